@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(mocapdb VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MOCAPDB_BUILD_TESTS "Build the test suite" ON)
+option(MOCAPDB_BUILD_BENCH "Build the benchmarks" ON)
+option(MOCAPDB_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+set(MOCAPDB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+
+include(GNUInstallDirs)
+include(cmake/MocapdbWarnings.cmake)
+
+find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(XercesC REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+
+if(MOCAPDB_SANITIZE)
+  add_compile_options(-fsanitize=${MOCAPDB_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${MOCAPDB_SANITIZE})
+endif()
+
+# Where tests and benchmarks look for ../shared/data; the environment variable
+# MOCAPDB_DATA overrides it at run time.
+set(MOCAPDB_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared test data")
+
+add_subdirectory(format)
+add_subdirectory(engine)
+add_subdirectory(query)
+add_subdirectory(select)
+
+add_library(mocapdb INTERFACE)
+add_library(mocapdb::mocapdb ALIAS mocapdb)
+target_link_libraries(mocapdb INTERFACE mocapdb_format mocapdb_engine mocapdb_query mocapdb_select)
+
+add_subdirectory(tools)
+
+if(MOCAPDB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MOCAPDB_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/MocapdbInstall.cmake)

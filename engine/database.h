@@ -1,0 +1,163 @@
+// Database: the raw motion database of mocapdb, one memory-mapped file in the
+// format of spec/format.md.
+//
+// Reading: Find() a motion by key (a hash probe in the mapped directory; no
+// allocation), then take zero-copy views (Rotations, Translations) or
+// materialize any frame range and joint subset into caller-owned buffers
+// (Get), which verifies checksums. Reads see the committed state as of Open()
+// or the last Refresh()/Commit(); a reader never sees a half-applied commit.
+//
+// Writing: open with read_only = false (one writer per file at a time, across
+// processes: a second writer gets Status::Busy). Put, Delete, Relayout and
+// PutSection stage changes; Commit() makes all staged changes durable and
+// visible at once. A crash at any point leaves the previous committed state or
+// the new one. Staged changes not committed when the Database is closed are
+// discarded.
+//
+// Thread safety: all const methods may be called from any number of threads at
+// once. Mutating methods (Put, Delete, Relayout, PutSection, Commit, Compact,
+// Refresh) must not run concurrently with each other or with reads on the same
+// object. Many processes may read one file while one process writes it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/layout.h"
+#include "engine/motion_view.h"
+#include "format/motion.h"
+#include "format/skeleton.h"
+#include "format/status.h"
+
+namespace mocapdb {
+
+struct OpenOptions {
+  bool read_only = true;
+  bool create_if_missing = false;  // only with read_only = false
+};
+
+// A stored motion as found in the directory: small, copyable, no allocation.
+// Valid until the Database that returned it is closed.
+struct MotionRef {
+  std::string_view key;
+  uint32_t frame_count = 0;
+  uint32_t joint_count = 0;
+  uint32_t translated_count = 0;  // joints with position channels
+  double frame_time = 0.0;
+  Layout layout;
+  uint32_t skeleton_id = 0;       // equal ids: one shared skeleton
+  uint32_t entry_index = 0;       // internal: the directory slot
+};
+
+enum class PoseOrder : uint8_t {
+  kFrameMajor,  // rotations[f * joints + j]
+  kJointMajor,  // rotations[j * frames + f]
+};
+
+struct GetRequest {
+  FrameRange frames;                  // REQUIRES: frames.end <= frame_count
+  std::span<const uint32_t> joints;   // joint indices in the order wanted; empty = all
+  PoseOrder order = PoseOrder::kFrameMajor;
+  bool verify_checksums = true;
+};
+
+// Caller-owned output of Get. Each span may be empty to skip that part.
+struct PoseBuffer {
+  std::span<Quat> rotations;       // frames.size() * (joints.size() or joint_count)
+  std::span<Vec3> root_positions;  // frames.size(); (0,0,0) if joint 0 has no position channels
+  std::span<Vec3> translations;    // frames.size() * translated_count, always frame-major
+};
+
+struct DatabaseStats {
+  uint64_t motion_count = 0;
+  uint64_t skeleton_count = 0;
+  uint64_t fragment_count = 0;
+  uint64_t file_bytes = 0;
+  uint64_t live_bytes = 0;  // bytes the committed state references; the rest is reclaimable
+  uint64_t generation = 0;  // commit counter
+};
+
+class Database {
+ public:
+  static Result<std::unique_ptr<Database>> Open(const std::string& path,
+                                                const OpenOptions& options = {});
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  const std::string& path() const;
+  bool read_only() const;
+
+  // --- Reading --------------------------------------------------------------
+
+  // The motion stored under `key`, or NotFound.
+  Result<MotionRef> Find(std::string_view key) const;
+  // Every key, in directory order (not sorted).
+  void ForEachMotion(const std::function<void(const MotionRef&)>& fn) const;
+  std::vector<std::string> Keys() const;  // sorted
+  DatabaseStats Stats() const;
+
+  // The skeleton of a stored motion, decoded once per distinct skeleton and cached.
+  Result<std::shared_ptr<const Skeleton>> GetSkeleton(const MotionRef& motion) const;
+
+  // Zero-copy view of one joint's rotations over `frames`; see motion_view.h.
+  // NotSupported for a compressed motion; InvalidArgument for a bad joint or range.
+  Result<RotationView> Rotations(const MotionRef& motion, uint32_t joint, FrameRange frames) const;
+  // Zero-copy view of one translated joint's positions (slot as in
+  // Skeleton::translated_joints; slot 0 is the root when it has position channels).
+  Result<PositionView> Translations(const MotionRef& motion, uint32_t slot,
+                                    FrameRange frames) const;
+
+  // Materializes frames and joints into `out`, touching only the fragments that
+  // hold them. With verify_checksums, every fragment region read is checked
+  // first: damage is Status::Corruption, never numbers.
+  Status Get(const MotionRef& motion, const GetRequest& request, const PoseBuffer& out) const;
+
+  // Convenience: the frames of a motion as a Motion (allocates).
+  Result<Motion> ReadMotion(const MotionRef& motion, FrameRange frames) const;
+
+  // A named section (such as the phase index, see query/), 64-byte aligned in
+  // the map, valid until the Database is closed; NotFound if absent. Its bytes
+  // are verified against their checksum when first asked for.
+  Result<std::span<const std::byte>> Section(std::string_view name) const;
+
+  // Verifies every checksum of the committed state; returns the first problem
+  // and appends every problem found to *problems (if not null).
+  Status Check(std::vector<std::string>* problems = nullptr) const;
+
+  // Moves this reader to the latest committed state (remapping if the file grew
+  // or was compacted). Views and MotionRefs taken before stay valid.
+  Status Refresh();
+
+  // --- Writing (read_only = false) ------------------------------------------
+
+  // Stages `motion` under `key`. An existing key is refused with
+  // InvalidArgument unless replace is true.
+  Status Put(std::string_view key, const Motion& motion, const Layout& layout,
+             bool replace = false);
+  Status Delete(std::string_view key);
+  // Rewrites a stored motion in another layout; readers keep seeing the old
+  // one until Commit.
+  Status Relayout(std::string_view key, const Layout& layout);
+  // Stages a named section's new contents (replacing the old).
+  Status PutSection(std::string_view name, std::span<const std::byte> bytes);
+  Status DeleteSection(std::string_view name);
+  // Makes every staged change durable and visible, atomically.
+  Status Commit();
+  // Rewrites the file with only the live data and atomically replaces it;
+  // readers with the old file keep reading it until they Refresh.
+  Status Compact();
+
+ private:
+  struct Impl;
+  explicit Database(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mocapdb

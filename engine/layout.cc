@@ -1,0 +1,128 @@
+#include "engine/layout.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+
+namespace mocapdb {
+namespace {
+
+std::string Lower(std::string_view text) {
+  std::string out(text);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+Result<uint32_t> ParseBlockSize(std::string_view text, std::string_view whole) {
+  uint32_t value = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || value == 0) {
+    return Status::InvalidArgument("access mode '" + std::string(whole) +
+                                   "': the block size must be a positive integer");
+  }
+  return value;
+}
+
+}  // namespace
+
+Result<Layout> ParseAccessMode(std::string_view text) {
+  std::string lower = Lower(text);
+  std::string name = lower;
+  std::string_view argument;
+  size_t colon = lower.find(':');
+  if (colon != std::string::npos) {
+    name = lower.substr(0, colon);
+    argument = std::string_view(text).substr(colon + 1);
+  }
+  Layout layout;
+  if (name == "full" || name == "fullaccess") {
+    layout.mode = AccessMode::kFullAccess;
+  } else if (name == "joint" || name == "byjoint") {
+    layout.mode = AccessMode::kByJoint;
+  } else if (name == "frame" || name == "byframe") {
+    layout.mode = AccessMode::kByFrame;
+  } else if (name == "joint-frame" || name == "byjointandframe") {
+    layout.mode = AccessMode::kByJointAndFrame;
+  } else {
+    return Status::InvalidArgument("unknown access mode '" + std::string(text) +
+                                   "' (expected full, frame:P, joint or joint-frame:P)");
+  }
+  bool blocked = layout.mode == AccessMode::kByFrame || layout.mode == AccessMode::kByJointAndFrame;
+  if (blocked) {
+    if (colon == std::string::npos) {
+      return Status::InvalidArgument("access mode '" + std::string(text) +
+                                     "' needs a block size, as in " + name + ":10");
+    }
+    MOCAPDB_ASSIGN_OR_RETURN(layout.frames_per_block, ParseBlockSize(argument, text));
+  } else if (colon != std::string::npos) {
+    return Status::InvalidArgument("access mode '" + std::string(text) + "' takes no block size");
+  }
+  return layout;
+}
+
+Status ParseCompression(std::string_view text, Layout* layout) {
+  std::string lower = Lower(text);
+  if (lower == "none") {
+    layout->compression = Compression::kNone;
+    return Status::Ok();
+  }
+  if (lower == "zstd") {
+    layout->compression = Compression::kZstd;
+    layout->zstd_level = 3;
+    return Status::Ok();
+  }
+  if (lower.rfind("zstd:", 0) == 0) {
+    int level = 0;
+    std::string_view digits = std::string_view(lower).substr(5);
+    auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), level);
+    if (ec != std::errc() || end != digits.data() + digits.size() || level < 1 || level > 22) {
+      return Status::InvalidArgument("compression '" + std::string(text) +
+                                     "': the zstd level must be 1 to 22");
+    }
+    layout->compression = Compression::kZstd;
+    layout->zstd_level = level;
+    return Status::Ok();
+  }
+  return Status::InvalidArgument("unknown compression '" + std::string(text) +
+                                 "' (expected none, zstd or zstd:LEVEL)");
+}
+
+std::string LayoutName(const Layout& layout) {
+  std::string name;
+  switch (layout.mode) {
+    case AccessMode::kFullAccess: name = "full"; break;
+    case AccessMode::kByFrame: name = "frame:" + std::to_string(layout.frames_per_block); break;
+    case AccessMode::kByJoint: name = "joint"; break;
+    case AccessMode::kByJointAndFrame:
+      name = "joint-frame:" + std::to_string(layout.frames_per_block);
+      break;
+  }
+  if (layout.compression == Compression::kZstd) name += "+zstd:" + std::to_string(layout.zstd_level);
+  return name;
+}
+
+std::string PaperName(const Layout& layout) {
+  switch (layout.mode) {
+    case AccessMode::kFullAccess: return "FullAccess";
+    case AccessMode::kByFrame: return "ByFrame:" + std::to_string(layout.frames_per_block);
+    case AccessMode::kByJoint: return "ByJoint";
+    case AccessMode::kByJointAndFrame:
+      return "ByJointAndFrame:" + std::to_string(layout.frames_per_block);
+  }
+  return "?";
+}
+
+uint64_t FragmentCount(const Layout& layout, uint32_t frame_count, uint32_t joint_count) {
+  uint64_t p = layout.frames_per_block == 0 ? 1 : layout.frames_per_block;
+  uint64_t blocks = (uint64_t{frame_count} + p - 1) / p;
+  switch (layout.mode) {
+    case AccessMode::kFullAccess: return 1;
+    case AccessMode::kByFrame: return blocks;
+    case AccessMode::kByJoint: return joint_count;
+    case AccessMode::kByJointAndFrame: return uint64_t{joint_count} * blocks;
+  }
+  return 0;
+}
+
+}  // namespace mocapdb

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One gtest binary per module directory, from every *_test.cc in it.
+function(mocapdb_test_dir dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc
+       ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_support.cc)
+  if(NOT sources)
+    return()
+  endif()
+  set(target ${dir}_tests)
+  add_executable(${target} ${sources})
+  mocapdb_warnings(${target})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE ${ARGN} mocapdb_test_support GTest::gtest_main)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "MOCAPDB_BIN=$<TARGET_FILE:mocapdb_cli>")
+endfunction()
+
+add_library(mocapdb_test_support STATIC test_support.cc)
+mocapdb_warnings(mocapdb_test_support)
+target_include_directories(mocapdb_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(mocapdb_test_support PRIVATE
+  MOCAPDB_SHARED_DATA="${MOCAPDB_SHARED_DATA}"
+  MOCAPDB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(mocapdb_test_support PUBLIC mocapdb_format GTest::gtest)
+
+mocapdb_test_dir(format mocapdb_format mocapdb_synth)
+mocapdb_test_dir(engine mocapdb_engine mocapdb_synth)
+mocapdb_test_dir(query mocapdb_query mocapdb_synth)
+mocapdb_test_dir(select mocapdb_select mocapdb_synth)
+mocapdb_test_dir(tools mocapdb mocapdb_synth)

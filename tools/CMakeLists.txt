@@ -1,0 +1,14 @@
+# tools/: the `mocapdb` command. Each subcommand lives in its own cmd_*.cc and
+# registers itself (see command.h). tools/synth/ is the generated-data library
+# that the synth command, the tests and the benchmarks share.
+file(GLOB synth_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/synth/*.cc)
+add_library(mocapdb_synth STATIC ${synth_sources})
+mocapdb_warnings(mocapdb_synth)
+target_include_directories(mocapdb_synth PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mocapdb_synth PUBLIC mocapdb_format)
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_executable(mocapdb_cli ${cli_sources})
+set_target_properties(mocapdb_cli PROPERTIES OUTPUT_NAME mocapdb)
+mocapdb_warnings(mocapdb_cli)
+target_link_libraries(mocapdb_cli PRIVATE mocapdb mocapdb_synth)

@@ -1,0 +1,57 @@
+// A small argument parser shared by the subcommands: positional arguments,
+// `--flag`, `--name VALUE` and `--name=VALUE`. Unknown options are an error.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "format/motion.h"
+#include "format/status.h"
+
+namespace mocapdb::cli {
+
+class Args {
+ public:
+  // `flags` take no value; `options` take one value (repeatable: the last wins,
+  // all are kept in Values()). `--help`/`-h` is always accepted.
+  Args(std::set<std::string> flags, std::set<std::string> options)
+      : flags_(std::move(flags)), options_(std::move(options)) {}
+
+  Status Parse(const std::vector<std::string>& args);
+
+  bool help() const { return help_; }
+  bool Has(const std::string& name) const;  // a flag given, or an option given
+  std::optional<std::string> Value(const std::string& name) const;
+  std::vector<std::string> Values(const std::string& name) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+  // An option that takes several values up to the next option, such as
+  // `--queries Q1 Q2 Q3`: declare it in `multi`.
+  void AllowMulti(std::string name) { multi_.insert(std::move(name)); }
+
+ private:
+  std::set<std::string> flags_;
+  std::set<std::string> options_;
+  std::set<std::string> multi_;
+  std::map<std::string, std::vector<std::string>> values_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
+// Parses "A:B" (0-based, half-open; "A:" means to the end, ":B" from 0) against
+// a motion of frame_count frames. Errors name the argument.
+Result<FrameRange> ParseFrameRange(const std::string& text, uint32_t frame_count);
+
+// Parses a non-negative integer or a floating-point number; errors name `what`.
+Result<uint64_t> ParseUnsigned(const std::string& text, const std::string& what);
+Result<double> ParseDouble(const std::string& text, const std::string& what);
+
+// Prints "mocapdb <command>: <status message>" to stderr and returns 1.
+int Fail(const std::string& command, const Status& status);
+// Prints "mocapdb <command>: <message>\n<usage>" to stderr and returns 2.
+int UsageError(const std::string& command, const std::string& message, const char* usage);
+
+}  // namespace mocapdb::cli

@@ -1,0 +1,36 @@
+// A minimal streaming JSON writer for the commands' --json output. Numbers are
+// printed in the shortest form that reads back to the same float32 or double
+// (std::to_chars); strings are escaped per RFC 8259.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace mocapdb::cli {
+
+class JsonWriter {
+ public:
+  void BeginObject();
+  void EndObject();
+  void BeginArray();
+  void EndArray();
+  void Key(std::string_view key);
+  void String(std::string_view value);
+  void Float(float value);    // shortest round-trip form
+  void Double(double value);  // shortest round-trip form
+  void Int(int64_t value);
+  void Uint(uint64_t value);
+  void Bool(bool value);
+  void Null();
+
+  const std::string& str() const { return out_; }
+  std::string Take() { return std::move(out_); }
+
+ private:
+  void Separate();
+  std::string out_;
+  bool need_comma_ = false;
+};
+
+}  // namespace mocapdb::cli

@@ -1,0 +1,63 @@
+// mocapdb: the command-line program. `mocapdb --help` lists the subcommands;
+// `mocapdb SUBCOMMAND --help` describes one.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "tools/command.h"
+
+namespace mocapdb::cli {
+
+std::vector<Command>& Registry() {
+  static std::vector<Command> commands;
+  return commands;
+}
+
+bool RegisterCommand(Command command) {
+  Registry().push_back(command);
+  return true;
+}
+
+const std::vector<Command>& Commands() {
+  std::sort(Registry().begin(), Registry().end(),
+            [](const Command& a, const Command& b) { return a.name < b.name; });
+  return Registry();
+}
+
+namespace {
+
+void PrintUsage(FILE* out) {
+  std::fprintf(out, "usage: mocapdb SUBCOMMAND [ARGS...]\n\nSubcommands:\n");
+  for (const Command& command : Commands()) {
+    std::fprintf(out, "  %-11.*s %.*s\n", static_cast<int>(command.name.size()),
+                 command.name.data(), static_cast<int>(command.summary.size()),
+                 command.summary.data());
+  }
+  std::fprintf(out, "\n`mocapdb SUBCOMMAND --help` describes one.\n");
+}
+
+}  // namespace
+}  // namespace mocapdb::cli
+
+int main(int argc, char** argv) {
+  using namespace mocapdb::cli;
+  if (argc < 2) {
+    PrintUsage(stderr);
+    return 2;
+  }
+  std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    PrintUsage(stdout);
+    return 0;
+  }
+  for (const Command& command : Commands()) {
+    if (command.name == name) {
+      std::vector<std::string> args(argv + 2, argv + argc);
+      return command.run(args);
+    }
+  }
+  std::fprintf(stderr, "mocapdb: unknown subcommand '%s'\n\n", name.c_str());
+  PrintUsage(stderr);
+  return 2;
+}
