@@ -41,7 +41,11 @@ add_subdirectory(select)
 
 add_library(mocapdb INTERFACE)
 add_library(mocapdb::mocapdb ALIAS mocapdb)
-target_link_libraries(mocapdb INTERFACE mocapdb_format mocapdb_engine mocapdb_query mocapdb_select)
+foreach(module mocapdb_format mocapdb_engine mocapdb_query mocapdb_select)
+  if(TARGET ${module})
+    target_link_libraries(mocapdb INTERFACE ${module})
+  endif()
+endforeach()
 
 add_subdirectory(tools)
 

@@ -2,7 +2,11 @@
 # registers itself (see command.h). tools/synth/ is the generated-data library
 # that the synth command, the tests and the benchmarks share.
 file(GLOB synth_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/synth/*.cc)
+if(NOT synth_sources)
+  set(synth_sources ${CMAKE_CURRENT_SOURCE_DIR}/synth/README.md)
+endif()
 add_library(mocapdb_synth STATIC ${synth_sources})
+set_target_properties(mocapdb_synth PROPERTIES LINKER_LANGUAGE CXX)
 mocapdb_warnings(mocapdb_synth)
 target_include_directories(mocapdb_synth PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mocapdb_synth PUBLIC mocapdb_format)
