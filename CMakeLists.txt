@@ -29,6 +29,10 @@ if(MOCAPDB_SANITIZE)
   add_compile_options(-fsanitize=${MOCAPDB_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${MOCAPDB_SANITIZE})
 endif()
+if(MOCAPDB_BUILD_FUZZ)
+  # Coverage instrumentation for every library; the fuzz targets add the libFuzzer main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Where tests and benchmarks look for ../shared/data; the environment variable
 # MOCAPDB_DATA overrides it at run time.
@@ -55,6 +59,9 @@ if(MOCAPDB_BUILD_TESTS)
 endif()
 if(MOCAPDB_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(MOCAPDB_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(cmake/MocapdbInstall.cmake)
