@@ -1,0 +1,59 @@
+// The generated corpus: CMU-like skeletons, smooth plausible motion and ELAN
+// phase annotations, for demos, tests and scale benchmarks when real data is
+// absent or too small.
+//
+// Everything here is deterministic: the same arguments give the same bytes on
+// every platform (a private SplitMix64 generator, never std:: distributions).
+// Motion is not noise: every joint angle is a sum of a few low-frequency
+// sinusoids (the legs and arms locked to one gait frequency per motion, left and
+// right half a cycle apart), the root walks a smooth curving path with its
+// heading following the path, and some joints stay constant as in real CMU data.
+// All functions are pure and thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "format/motion.h"
+#include "format/skeleton.h"
+
+namespace mocapdb::synth {
+
+// The CMU skeleton of the classic BVH conversion: 31 joints (Hips with
+// Xposition Yposition Zposition Zrotation Yrotation Xrotation, every other joint
+// Zrotation Yrotation Xrotation) plus 7 End Sites, 38 nodes in all (the paper's
+// "38 joints"), with the offsets of CMU subject 02.
+std::shared_ptr<const Skeleton> CmuLikeSkeleton();
+
+// A skeleton of `joints` joints for scale benchmarks: a Hips root with six
+// channels and five limb chains that grow in turn, every other joint with
+// three rotation channels Z Y X, an End Site on every chain tip.
+// REQUIRES: joints >= 1.
+std::shared_ptr<const Skeleton> SkeletonWithJoints(uint32_t joints);
+
+// `frames` frames of smooth motion on `skeleton`, deterministic for `seed`.
+// Rotations are unit and canonical (w >= 0); the root (joint 0, when it has
+// position channels) walks on the XZ plane at hip height. Joints named like
+// CMU's drive their own amplitudes (legs swing, knees bend one way, fingers and
+// hip joints stay constant); other names get seeded small amplitudes.
+Motion GenerateMotion(std::shared_ptr<const Skeleton> skeleton, uint32_t frames, uint64_t seed,
+                      double frame_time = 1.0 / 120);
+// The same, on a copy of `skeleton` owned by the returned motion.
+Motion GenerateMotion(const Skeleton& skeleton, uint32_t frames, uint64_t seed,
+                      double frame_time = 1.0 / 120);
+
+// An ELAN 3.0 document (.eaf text) annotating a motion of `frames` frames at
+// `frame_time` s, deterministic for `seed`, on the tiers of the CMU subject 6
+// annotations:
+//   Dribble  phases ForwardD, BackwardD, StillD, back to back over a middle part
+//   Hand     child of Dribble (Included_In): Rhand or Lhand, one segment inside
+//            each dribble phase
+//   Action   Walk, SideStep, TurnLeft, TurnRight, Crossover, Shoot, back to back
+//            over the whole motion
+// Times are whole milliseconds within [0, frames * frame_time]. `key` names the
+// media file (key + ".bvh").
+std::string GenerateElan(const std::string& key, uint32_t frames, double frame_time,
+                         uint64_t seed);
+
+}  // namespace mocapdb::synth
