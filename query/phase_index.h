@@ -26,6 +26,9 @@ namespace mocapdb {
 
 class Database;
 
+// The name of the Database section holding the index.
+inline constexpr std::string_view kPhaseIndexSection = "phase-index";
+
 // The raw-data timing of one motion, used to turn milliseconds into frames
 // (spec/phase-index.md, "From milliseconds to frames").
 struct MotionTiming {

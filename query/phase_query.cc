@@ -1,9 +1,12 @@
 #include "query/phase_query.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
 #include "query/query_node.h"
+#include "query/query_parser.h"
+#include "query/query_plan.h"
 
 namespace mocapdb {
 namespace {
@@ -20,7 +23,103 @@ QueryNodePtr Binary(QueryNode::Kind kind, QueryNodePtr left, QueryNodePtr right)
   return node;
 }
 
+static_assert(PhaseQuery::kDefaultThenGapMs * 1000 == QueryNode::kDefaultThenGapUs);
+
+// spec/phase-index.md, "From milliseconds to frames".
+void SetFrames(const std::optional<MotionTiming>& timing, QueryHit* hit) {
+  hit->start_frame.reset();
+  hit->end_frame.reset();
+  if (!timing || !(timing->frame_time > 0) || timing->frame_count == 0) return;
+  const double frames_per_ms = 1.0 / (1000.0 * timing->frame_time);
+  const double start = std::round(hit->start_ms * frames_per_ms);
+  if (!(start < timing->frame_count)) return;
+  const double end = std::round(hit->end_ms * frames_per_ms);
+  const auto start_frame = static_cast<uint32_t>(start < 0 ? 0 : start);
+  uint32_t end_frame = timing->frame_count;
+  if (end < timing->frame_count) end_frame = static_cast<uint32_t>(end < 0 ? 0 : end);
+  hit->start_frame = start_frame;
+  hit->end_frame = std::max(end_frame, start_frame + 1);
+}
+
+void FillHit(const QueryPlan& plan, uint32_t motion, const std::optional<MotionTiming>& timing,
+             const PlanHit& source, QueryHit* hit) {
+  const PhaseIndex& index = plan.index();
+  hit->key = index.MotionKey(motion);
+  hit->start_ms = static_cast<double>(source.start_us) / 1000.0;
+  hit->end_ms = static_cast<double>(source.end_us) / 1000.0;
+  SetFrames(timing, hit);
+  hit->phases.resize(source.phase_count);
+  for (uint32_t i = 0; i < source.phase_count; ++i) {
+    const PhaseRef& ref = plan.phases()[source.phase_begin + i];
+    const PhaseInterval interval = index.Interval(ref.interval);
+    MatchedPhase& phase = hit->phases[i];
+    phase.channel = index.ChannelName(index.LabelChannel(ref.label));
+    phase.value = index.LabelValue(ref.label);
+    phase.start_ms = static_cast<double>(interval.start_us) / 1000.0;
+    phase.end_ms = static_cast<double>(interval.end_us) / 1000.0;
+  }
+}
+
 }  // namespace
+
+// The lazy walk over the motions that both interfaces share: one motion's
+// hits are computed when the previous motion's are used up.
+struct QueryCursor::State {
+  std::unique_ptr<QueryPlan> plan;
+  uint32_t next_motion = 0;
+  uint32_t motion = 0;
+  size_t position = 0;
+  std::optional<MotionTiming> timing;
+
+  bool Next(QueryHit* hit) {
+    while (position >= plan->hits().size()) {
+      if (next_motion == QueryPlan::kNoMotion) return false;
+      motion = plan->NextCandidate(next_motion);
+      if (motion == QueryPlan::kNoMotion) {
+        next_motion = QueryPlan::kNoMotion;
+        return false;
+      }
+      plan->EvaluateMotion(motion);
+      position = 0;
+      next_motion = motion + 1;
+      if (!plan->hits().empty()) timing = plan->index().Timing(motion);
+    }
+    FillHit(*plan, motion, timing, plan->hits()[position++], hit);
+    return true;
+  }
+};
+
+Result<PhaseQuery> PhaseQuery::Parse(std::string_view text, const PhaseIndex& index) {
+  MOCAPDB_ASSIGN_OR_RETURN(QueryNodePtr root, ParseQueryText(text));
+  MOCAPDB_RETURN_IF_ERROR(
+      QueryPlan::Bind(index, *root, text, /*strict_keys=*/true).status());
+  return PhaseQuery(std::move(root));
+}
+
+std::string PhaseQuery::ToString() const { return root_ ? FormatQuery(*root_) : ""; }
+
+Result<QueryCursor> QueryCursor::Open(const PhaseIndex& index, const PhaseQuery& query) {
+  if (!query.root()) return Status::InvalidArgument("empty query");
+  auto state = std::make_unique<State>();
+  MOCAPDB_ASSIGN_OR_RETURN(state->plan, QueryPlan::Bind(index, *query.root()));
+  return QueryCursor(std::move(state));
+}
+
+QueryCursor::QueryCursor(std::unique_ptr<State> state) : state_(std::move(state)) {}
+QueryCursor::QueryCursor(QueryCursor&&) noexcept = default;
+QueryCursor& QueryCursor::operator=(QueryCursor&&) noexcept = default;
+QueryCursor::~QueryCursor() = default;
+
+bool QueryCursor::Next(QueryHit* hit) { return state_ && state_->Next(hit); }
+
+Result<std::vector<QueryHit>> Evaluate(const PhaseIndex& index, const PhaseQuery& query,
+                                       size_t limit) {
+  MOCAPDB_ASSIGN_OR_RETURN(QueryCursor cursor, QueryCursor::Open(index, query));
+  std::vector<QueryHit> hits;
+  QueryHit hit;
+  while (hits.size() < limit && cursor.Next(&hit)) hits.push_back(hit);
+  return hits;
+}
 
 PhaseQuery PhaseQuery::Phase(std::string_view channel, std::string_view value) {
   auto node = std::make_shared<QueryNode>();
@@ -58,7 +157,7 @@ PhaseQuery PhaseQuery::WithDuration(double min_ms, double max_ms) const {
   node->kind = QueryNode::Kind::kDuration;
   node->children = {root_};
   node->min_us = min_ms > 0 ? MsToUs(min_ms) : 0;
-  node->max_us = MsToUs(max_ms);
+  node->max_us = max_ms > 0 ? MsToUs(max_ms) : 0;
   return PhaseQuery(std::move(node));
 }
 

@@ -21,6 +21,8 @@ struct QueryNode {
     kKeys,        // children[0] restricted to the motions `keys`
   };
   static constexpr int64_t kUnbounded = std::numeric_limits<int64_t>::max();
+  // The bound of `then` when none is given (spec/phase-query.md).
+  static constexpr int64_t kDefaultThenGapUs = 1'000'000;
 
   Kind kind = Kind::kPhase;
   std::string channel;
@@ -29,8 +31,8 @@ struct QueryNode {
   int64_t min_us = 0;
   int64_t max_us = kUnbounded;
   std::vector<std::string> keys;
-  // 1-based columns of the names in the query text, for errors; 0 when the
-  // node came from the builder.
+  // 1-based byte positions of the names in the query text, for errors; 0
+  // when the node came from the builder.
   uint32_t channel_column = 0;
   uint32_t value_column = 0;
   std::vector<uint32_t> key_columns;

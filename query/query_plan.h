@@ -1,0 +1,71 @@
+// Internal: a PhaseQuery bound to one PhaseIndex (names resolved to label and
+// motion ids) and its per-motion evaluation.
+//
+// Evaluation is motion by motion. NextCandidate(m) finds the smallest motion
+// id >= m where the query may hold, by leapfrogging over the label postings
+// (which are sorted by motion) without looking at intervals; EvaluateMotion(m)
+// then computes every hit in that motion with merge-style sweeps over the
+// sorted interval lists and leaves them sorted in the canonical order:
+// (start, end, matched phases as (label id, interval id) sequences). The eager
+// and the lazy interface both drive this; a plan is not thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "format/status.h"
+#include "query/phase_index.h"
+#include "query/query_node.h"
+
+namespace mocapdb {
+
+// One phase of the index: a label and a global interval id.
+struct PhaseRef {
+  uint32_t label;
+  uint64_t interval;
+};
+
+// A hit inside one motion: [start_us, end_us] and its phases, a slice of the
+// plan's phase arena.
+struct PlanHit {
+  int64_t start_us;
+  int64_t end_us;
+  uint32_t phase_begin;
+  uint32_t phase_count;
+};
+
+class QueryPlan {
+ public:
+  // Binds `root` to `index`. Unknown channels and values are InvalidArgument
+  // with the nearest known name (pointing into `text`, the query's source, if
+  // given). Unknown keys are an error when strict_keys (the text language,
+  // where they are typos), else they match nothing (the builder).
+  static Result<std::unique_ptr<QueryPlan>> Bind(const PhaseIndex& index, const QueryNode& root,
+                                                 std::string_view text = {},
+                                                 bool strict_keys = false);
+  ~QueryPlan();
+
+  static constexpr uint32_t kNoMotion = UINT32_MAX;
+  // The smallest motion id >= motion where the query may have hits, or
+  // kNoMotion. REQUIRES: calls with non-decreasing `motion`.
+  uint32_t NextCandidate(uint32_t motion);
+  // Computes the hits of `motion`, sorted canonically, into hits().
+  // REQUIRES: motion was returned by NextCandidate (and no call since).
+  void EvaluateMotion(uint32_t motion);
+
+  const std::vector<PlanHit>& hits() const;
+  const std::vector<PhaseRef>& phases() const { return arena_; }
+  const PhaseIndex& index() const { return *index_; }
+
+  struct Node;
+
+ private:
+  QueryPlan() = default;
+  const PhaseIndex* index_ = nullptr;
+  std::unique_ptr<Node> root_;
+  std::vector<PhaseRef> arena_;
+};
+
+}  // namespace mocapdb
