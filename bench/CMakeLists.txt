@@ -1,12 +1,42 @@
-# Google Benchmark programs. Each *_bench.cc is one executable; the baselines
-# (Berkeley DB, Tokyo Cabinet, LMDB) live in bench/baselines/.
+# Google Benchmark programs. Each *_bench.cc is one executable. They link
+# mocapdb_baselines (bench/baselines/): the paper's fragments stored in
+# Berkeley DB, Tokyo Cabinet and LMDB behind one interface, mocapdb's own
+# store, the memcpy floor and the shared harness. The baseline engines are
+# required: a benchmark build without them would compare nothing.
 find_package(benchmark REQUIRED)
+
+set(bench_missing_hint "run scripts/install-deps, or configure with -DMOCAPDB_BUILD_BENCH=OFF")
+find_path(BERKELEY_DB_INCLUDE_DIR db_cxx.h)
+find_library(BERKELEY_DB_CXX_LIBRARY db_cxx)
+if(NOT BERKELEY_DB_INCLUDE_DIR OR NOT BERKELEY_DB_CXX_LIBRARY)
+  message(FATAL_ERROR "bench: Berkeley DB C++ (db_cxx.h, libdb_cxx; Debian libdb5.3++-dev) "
+                      "not found: ${bench_missing_hint}")
+endif()
+pkg_check_modules(TOKYOCABINET IMPORTED_TARGET tokyocabinet)
+if(NOT TOKYOCABINET_FOUND)
+  message(FATAL_ERROR "bench: Tokyo Cabinet (pkg-config tokyocabinet; Debian "
+                      "libtokyocabinet-dev) not found: ${bench_missing_hint}")
+endif()
+pkg_check_modules(LMDB IMPORTED_TARGET lmdb)
+if(NOT LMDB_FOUND)
+  message(FATAL_ERROR "bench: LMDB (pkg-config lmdb; Debian liblmdb-dev) not found: "
+                      "${bench_missing_hint}")
+endif()
+
+file(GLOB baseline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/baselines/*.cc)
+add_library(mocapdb_baselines STATIC ${baseline_sources})
+mocapdb_warnings(mocapdb_baselines)
+target_include_directories(mocapdb_baselines PUBLIC ${PROJECT_SOURCE_DIR}
+                           PRIVATE ${BERKELEY_DB_INCLUDE_DIR})
+target_compile_definitions(mocapdb_baselines PUBLIC MOCAPDB_SHARED_DATA="${MOCAPDB_SHARED_DATA}")
+target_link_libraries(mocapdb_baselines
+  PUBLIC mocapdb mocapdb_synth benchmark::benchmark
+  PRIVATE ${BERKELEY_DB_CXX_LIBRARY} PkgConfig::TOKYOCABINET PkgConfig::LMDB)
+
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   mocapdb_warnings(${name})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE MOCAPDB_SHARED_DATA="${MOCAPDB_SHARED_DATA}")
-  target_link_libraries(${name} PRIVATE mocapdb mocapdb_synth benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE mocapdb_baselines)
 endforeach()

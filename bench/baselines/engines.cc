@@ -1,0 +1,69 @@
+#include "bench/baselines/engines.h"
+
+#include "bench/baselines/berkeley_store.h"
+#include "bench/baselines/fragment_motion_store.h"
+#include "bench/baselines/lmdb_store.h"
+#include "bench/baselines/memcpy_store.h"
+#include "bench/baselines/tokyo_store.h"
+
+namespace mocapdb::bench {
+namespace {
+
+// Room for BDB's page overhead (hash buckets, partly filled overflow pages,
+// B-tree internal pages) so the whole database stays in its cache.
+uint64_t BerkeleyCacheBytes(const StoreSizing& sizing) {
+  return 2 * sizing.data_bytes + sizing.records * 256 + (64ull << 20);
+}
+
+Result<std::unique_ptr<MotionStore>> Wrap(Result<std::unique_ptr<FragmentStore>> store) {
+  if (!store.ok()) return store.status();
+  return std::unique_ptr<MotionStore>(new FragmentMotionStore(std::move(store).value()));
+}
+
+template <typename T>
+Result<std::unique_ptr<FragmentStore>> Upcast(Result<std::unique_ptr<T>> store) {
+  if (!store.ok()) return store.status();
+  return std::unique_ptr<FragmentStore>(std::move(store).value());
+}
+
+}  // namespace
+
+const std::vector<std::string>& StoreNames() {
+  static const std::vector<std::string> names = {
+      "memcpy",       "bdb-hash-4k", "bdb-hash-64k",
+      "bdb-btree-4k", "bdb-btree-64k", "tc-hash",     "lmdb"};
+  return names;
+}
+
+Result<std::unique_ptr<MotionStore>> CreateStore(std::string_view name,
+                                                 const std::string& directory,
+                                                 const StoreSizing& sizing) {
+  std::string base = directory + "/" + std::string(name);
+  if (name == "memcpy") return std::unique_ptr<MotionStore>(new MemcpyStore());
+  if (name.starts_with("bdb-")) {
+    BerkeleyOptions options;
+    options.method = name.starts_with("bdb-hash") ? BerkeleyOptions::Method::kHash
+                                                  : BerkeleyOptions::Method::kBtree;
+    options.page_bytes = name.ends_with("-64k") ? 65536 : 4096;
+    options.cache_bytes = BerkeleyCacheBytes(sizing);
+    return Wrap(Upcast(BerkeleyStore::Create(base + ".db", options)));
+  }
+  if (name == "tc-hash") {
+    TokyoOptions options;
+    options.expected_records = sizing.records;
+    return Wrap(Upcast(TokyoStore::Create(base + ".tch", options)));
+  }
+  if (name == "lmdb") return Wrap(Upcast(LmdbStore::Create(base + ".mdb", LmdbOptions{})));
+  return Status::InvalidArgument("unknown engine '" + std::string(name) + "'");
+}
+
+std::vector<EngineVariant> GetEngines() {
+  std::vector<EngineVariant> engines;
+  for (const std::string& store : StoreNames()) {
+    engines.push_back({store, store, false});
+    if (store == "mocapdb") engines.push_back({"mocapdb-verify", store, true});
+  }
+  return engines;
+}
+
+}  // namespace mocapdb::bench

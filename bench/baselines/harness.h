@@ -1,0 +1,101 @@
+// The shared harness of the paper benchmarks: generated datasets, stores built
+// on first use, and the timed get loop every engine runs through unchanged.
+//
+// Naming: BM_<workload>/<engine>/<layout>/<shape>/<part>/<cache>, e.g.
+//   BM_Get/bdb-hash-4k/FullAccess/4000x38/all/warm
+// with the same workload name for every engine, memcpy (the floor) included.
+// Every get benchmark reports bytes_per_second over the bytes it returns.
+//
+// Not thread-safe: Google Benchmark runs these one at a time on one thread.
+#pragma once
+
+#include <benchmark/benchmark.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench/baselines/engines.h"
+#include "bench/baselines/motion_store.h"
+#include "engine/layout.h"
+#include "format/motion.h"
+
+namespace mocapdb::bench {
+
+struct StoredMotion {
+  std::string key;
+  Motion motion;
+};
+
+struct Dataset {
+  std::string name;
+  std::vector<StoredMotion> motions;
+
+  // Bytes of every motion in PoseBuffer form (rotations and root positions).
+  uint64_t PoseBytes() const;
+};
+
+// The dataset `name`, made by `make` the first time it is asked for and kept
+// for the life of the process.
+const Dataset& GetDataset(const std::string& name, const std::function<Dataset()>& make);
+
+// The directory the benchmark databases go to: $MOCAPDB_BENCH_DIR, or a fresh
+// directory under /var/tmp removed when the process exits.
+const std::string& BenchDirectory();
+
+// The store `store` holding every motion of `dataset` in `layout`, built (and
+// checked: one get per motion compared with the source) on first use. Asking
+// for another store closes and deletes the previous one, so one store's files
+// exist at a time.
+Result<MotionStore*> OpenStore(const Dataset& dataset, const std::string& store,
+                               const Layout& layout);
+
+// One get: which motion, which frames, which joints (empty = all).
+struct Probe {
+  uint32_t motion = 0;
+  FrameRange frames;
+  std::vector<uint32_t> joints;
+};
+
+struct GetWorkload {
+  const Dataset* dataset = nullptr;
+  EngineVariant engine;
+  Layout layout;
+  bool cold = false;         // reopen the store and drop its pages before each get
+  bool root_positions = true;
+  std::vector<Probe> probes;  // cycled through in order
+};
+
+// The timed loop: each iteration gets the next probe. Cold iterations reopen
+// the store and drop its files from the page cache with the timer paused.
+// Skips with a reason if the store cannot be built, a cold run is impossible
+// here, or a get returns wrong numbers.
+void RunGets(benchmark::State& state, const GetWorkload& workload);
+
+// Bytes a probe returns: rotations of the requested joints and root positions.
+uint64_t ProbeBytes(const Probe& probe, uint32_t joint_count, bool root_positions);
+
+// Compares what a get returned with the source motion; empty if equal, else
+// a description of the first difference.
+std::string CompareWithSource(const Motion& motion, const Probe& probe, const PoseBuffer& out);
+
+// The common benchmark settings: real time (cold runs wait on I/O), microseconds.
+benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchmark, bool cold,
+                                          int cold_iterations = 5);
+
+// "4000x38".
+std::string ShapeName(uint32_t frames, uint32_t joints);
+
+// Deterministic random numbers for probe choice (SplitMix64).
+class ProbeRandom {
+ public:
+  explicit ProbeRandom(uint64_t seed) : state_(seed) {}
+  uint64_t Next();
+  // Uniform in [0, bound). REQUIRES: bound > 0.
+  uint32_t Below(uint32_t bound) { return uint32_t(Next() % bound); }
+
+ private:
+  uint64_t state_;
+};
+
+}  // namespace mocapdb::bench

@@ -1,0 +1,38 @@
+// MemcpyStore: the floor every engine is measured against. It keeps each
+// motion in memory already in the PoseBuffer layout and a get is one memcpy of
+// the bytes the request returns (rotations, then root positions), from the
+// first requested frame on.
+//
+// For a request of all joints that is exactly the answer; for a subset of
+// joints it copies the same number of bytes but not the same joints (a floor,
+// not an engine). Reopen() and Files() are no-ops: there is nothing on disk.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/baselines/motion_store.h"
+
+namespace mocapdb::bench {
+
+class MemcpyStore : public MotionStore {
+ public:
+  Status Put(std::string_view key, const Motion& motion, const Layout& layout) override;
+  Status Commit() override { return Status::Ok(); }
+  Status Reopen() override { return Status::Ok(); }
+  Status Get(std::string_view key, const GetRequest& request, const PoseBuffer& out) override;
+  std::vector<std::string> Files() const override { return {}; }
+  StoreSettings Settings() const override;
+
+ private:
+  struct Image {
+    uint32_t frame_count = 0;
+    uint32_t joint_count = 0;
+    std::vector<Quat> rotations;
+    std::vector<Vec3> root_positions;
+  };
+  std::map<std::string, Image, std::less<>> images_;
+};
+
+}  // namespace mocapdb::bench
