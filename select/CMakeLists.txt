@@ -2,6 +2,11 @@
 # and the motion synthesis loop.
 file(GLOB select_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 file(GLOB select_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+list(FILTER select_headers EXCLUDE REGEX "_internal\\.h$")
 mocapdb_module(mocapdb_select SOURCES ${select_sources} HEADERS ${select_headers}
   PUBLIC_DEPS mocapdb_engine mocapdb_query
   PRIVATE_DEPS Eigen3::Eigen)
+# The DTW kernel vectorises only if sqrt need not set errno and selects may
+# evaluate both sides (no floating-point traps are used anywhere).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dtw.cc PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
