@@ -149,9 +149,12 @@ void AppendHierarchy(const Skeleton& skeleton, std::string* out) {
       const size_t depth = stack.size();
       const std::vector<uint32_t>& own_sites = sites[top.joint];
       const std::vector<uint32_t>& own_children = children[top.joint];
+      // Own End Sites that precede the next child's first End Site go now;
+      // a child subtree without End Sites changes no order, so none go before it.
       size_t before = top.next_child < own_children.size()
                           ? first_site_in_subtree[own_children[top.next_child]]
                           : kNone;
+      if (before == kNone && top.next_child < own_children.size()) before = 0;
       while (top.next_site < own_sites.size() && own_sites[top.next_site] < before) {
         AppendEndSite(skeleton.end_sites()[own_sites[top.next_site++]], depth, out);
       }

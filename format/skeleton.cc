@@ -62,6 +62,15 @@ Result<std::shared_ptr<const Skeleton>> SkeletonBuilder::Build() {
       return Status::InvalidArgument("joint '" + joint.name + "' has an invalid parent index " +
                                      std::to_string(joint.parent));
     }
+    // Declaration (depth-first) order: the parent is the previous joint or one
+    // of its ancestors, or the joint starts a new root. BVH frame values follow
+    // this order, so a writer relies on it.
+    int32_t ancestor = static_cast<int32_t>(i) - 1;
+    while (ancestor >= 0 && ancestor != joint.parent) ancestor = joints_[ancestor].parent;
+    if (ancestor != joint.parent) {
+      return Status::InvalidArgument("joint '" + joint.name +
+                                     "' is not in depth-first declaration order");
+    }
     if (joint.channels.size() > 6) {
       return Status::InvalidArgument("joint '" + joint.name + "' has more than 6 channels");
     }

@@ -87,8 +87,9 @@ class SkeletonBuilder {
   void AddEndSite(int32_t parent, Vec3 offset, std::string name = {});
   size_t joint_count() const { return joints_.size(); }
 
-  // Checks the structure (at least one joint, parents valid, channels distinct
-  // and at most 6 per joint) and returns the immutable skeleton.
+  // Checks the structure (at least one joint, parents valid, joints in
+  // depth-first declaration order, channels distinct and at most 6 per joint)
+  // and returns the immutable skeleton.
   Result<std::shared_ptr<const Skeleton>> Build();
 
  private:
