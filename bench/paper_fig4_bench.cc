@@ -4,6 +4,7 @@
 //
 //   BM_Get/<engine>/FullAccess/<frames>x<joints>/all/warm   every cell
 //   BM_Get/<engine>/FullAccess/4000x<joints>/all/cold       the 4,000-frame row
+//   BM_Get/memcpy/floor/<frames>x<joints>/all/warm          the floor
 // Paper (2008 laptop, BDB/TC): 4,000 frames of 1 joint ~20 ms, of 38 joints ~140 ms.
 #include <benchmark/benchmark.h>
 
@@ -68,8 +69,8 @@ void Register() {
       for (uint32_t frames : kFrameCounts) {
         if (cold && frames != 4000) continue;
         for (uint32_t joints : kJointCounts) {
-          std::string name = "BM_Get/" + engine.name + "/FullAccess/" + ShapeName(frames, joints) +
-                             "/all/" + (cold ? "cold" : "warm");
+          std::string name =
+              BenchmarkName("Get", engine, full, ShapeName(frames, joints), "all", cold);
           auto* benchmark = benchmark::RegisterBenchmark(
               name.c_str(), [=](benchmark::State& state) {
                 GetWorkload workload;

@@ -26,6 +26,9 @@ class FragmentMotionStore : public MotionStore {
   std::vector<std::string> Files() const override { return store_->Files(); }
   StoreSettings Settings() const override { return store_->Settings(); }
 
+  // The key-value store underneath, for benchmarks of the engine alone.
+  FragmentStore& fragments() { return *store_; }
+
  private:
   // Fetches fragment (joint_slot, block) and decodes it.
   Status DecodeFrom(std::string_view key, const FragmentHeader& header, uint32_t joint_slot,

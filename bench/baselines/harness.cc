@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 
+#include "bench/baselines/fragment_motion_store.h"
 #include "bench/baselines/page_cache.h"
 
 namespace mocapdb::bench {
@@ -242,11 +243,66 @@ void RunGets(benchmark::State& state, const GetWorkload& workload) {
   state.SetLabel(SettingsLabel(store));
 }
 
+void RunValueGets(benchmark::State& state, const Dataset& dataset, const std::string& store,
+                  const Layout& layout, const std::vector<uint32_t>& motions) {
+  Result<MotionStore*> opened = OpenStore(dataset, store, layout);
+  if (!opened.ok()) {
+    state.SkipWithError(opened.status().ToString().c_str());
+    return;
+  }
+  auto* fragment_store = dynamic_cast<FragmentMotionStore*>(*opened);
+  if (fragment_store == nullptr) {
+    state.SkipWithError("not a key-value baseline");
+    return;
+  }
+  FragmentStore& values = fragment_store->fragments();
+  std::vector<std::byte> buffer;
+  for (uint32_t motion : motions) {
+    Result<size_t> size = values.GetInto(dataset.motions[motion].key, {});
+    if (!size.ok()) {
+      state.SkipWithError(size.status().ToString().c_str());
+      return;
+    }
+    buffer.resize(std::max(buffer.size(), *size));
+  }
+  for (uint32_t motion : motions) {
+    Result<size_t> warmed = values.GetInto(dataset.motions[motion].key, buffer);
+    if (!warmed.ok()) {
+      state.SkipWithError(warmed.status().ToString().c_str());
+      return;
+    }
+  }
+  uint64_t bytes = 0;
+  size_t next = 0;
+  for (auto _ : state) {
+    Result<size_t> size = values.GetInto(dataset.motions[motions[next]].key, buffer);
+    next = next + 1 == motions.size() ? 0 : next + 1;
+    if (!size.ok()) {
+      state.SkipWithError(size.status().ToString().c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(buffer.data());
+    benchmark::ClobberMemory();
+    bytes += *size;
+  }
+  state.SetBytesProcessed(int64_t(bytes));
+  state.SetLabel(SettingsLabel(**opened));
+}
+
 benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchmark, bool cold,
                                           int cold_iterations) {
   benchmark->UseRealTime()->Unit(benchmark::kMicrosecond);
   if (cold) benchmark->Iterations(cold_iterations);
   return benchmark;
+}
+
+std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
+                          const Layout& layout, const std::string& shape,
+                          const std::string& part, bool cold) {
+  std::string name = "BM_";
+  name.append(workload).append("/").append(engine.name).append("/");
+  name.append(engine.store == "memcpy" ? "floor" : PaperName(layout));
+  return name.append("/").append(shape).append("/").append(part).append(cold ? "/cold" : "/warm");
 }
 
 std::string ShapeName(uint32_t frames, uint32_t joints) {

@@ -66,11 +66,19 @@ struct GetWorkload {
   std::vector<Probe> probes;  // cycled through in order
 };
 
-// The timed loop: each iteration gets the next probe. Cold iterations reopen
-// the store and drop its files from the page cache with the timer paused.
+// The timed loop: each iteration gets the next probe. Before timing, every
+// probe is read once and compared with the source, so warm runs find the data
+// in the engine's cache and the page cache. Cold iterations reopen the store
+// and drop its files from the page cache with the timer paused.
 // Skips with a reason if the store cannot be built, a cold run is impossible
 // here, or a get returns wrong numbers.
 void RunGets(benchmark::State& state, const GetWorkload& workload);
+
+// The engine alone: each iteration copies the whole entry under the next key
+// of `keys` (for FullAccess: header, bind pose and every pose) into a buffer,
+// with no deserialization. Baselines only; skips for other stores.
+void RunValueGets(benchmark::State& state, const Dataset& dataset, const std::string& store,
+                  const Layout& layout, const std::vector<uint32_t>& motions);
 
 // Bytes a probe returns: rotations of the requested joints and root positions.
 uint64_t ProbeBytes(const Probe& probe, uint32_t joint_count, bool root_positions);
@@ -82,6 +90,12 @@ std::string CompareWithSource(const Motion& motion, const Probe& probe, const Po
 // The common benchmark settings: real time (cold runs wait on I/O), microseconds.
 benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchmark, bool cold,
                                           int cold_iterations = 5);
+
+// "BM_<workload>/<engine>/<layout>/<shape>/<part>/<warm|cold>"; the layout
+// of the memcpy floor is "floor" (it has none).
+std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
+                          const Layout& layout, const std::string& shape,
+                          const std::string& part, bool cold);
 
 // "4000x38".
 std::string ShapeName(uint32_t frames, uint32_t joints);
