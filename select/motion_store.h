@@ -1,0 +1,56 @@
+// MotionStore: how selection reads motion. The database implementation reads
+// candidate windows through the zero-copy views a user gets
+// (Database::Rotations), and falls back to Database::Get into a reusable buffer
+// for compressed motions, whose bytes cannot be viewed in place. Tests provide
+// an in-memory store.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "engine/database.h"
+#include "format/motion.h"
+#include "format/status.h"
+#include "select/frame_distance.h"
+#include "select/motion_window.h"
+
+namespace mocapdb {
+
+class MotionStore {
+ public:
+  virtual ~MotionStore() = default;
+  // The motion stored under `key`; NotFound if none. The ref's key and
+  // skeleton_id are what selection compares.
+  virtual Result<MotionRef> Find(std::string_view key) const = 0;
+  // Frames `frames` of the metric's joints into `window`.
+  // REQUIRES: frames.end <= motion.frame_count.
+  virtual Status FillWindow(const MotionRef& motion, FrameRange frames, const FrameMetric& metric,
+                            MotionWindow* window) = 0;
+  // Frames `frames` of every joint, root positions and translations, verified.
+  virtual Result<Motion> Fetch(const MotionRef& motion, FrameRange frames) = 0;
+};
+
+// A MotionStore over a Database. Borrows `db`, which must outlive it. Not
+// thread-safe (the fallback buffer is reused); one per thread.
+class DatabaseMotionStore : public MotionStore {
+ public:
+  explicit DatabaseMotionStore(const Database& db) : db_(db) {}
+  Result<MotionRef> Find(std::string_view key) const override;
+  Status FillWindow(const MotionRef& motion, FrameRange frames, const FrameMetric& metric,
+                    MotionWindow* window) override;
+  Result<Motion> Fetch(const MotionRef& motion, FrameRange frames) override;
+
+  // Windows read through views and through Get since construction.
+  uint64_t viewed_windows() const { return viewed_windows_; }
+  uint64_t copied_windows() const { return copied_windows_; }
+
+ private:
+  const Database& db_;
+  std::vector<RotationView> views_;
+  std::vector<Quat> buffer_;
+  uint64_t viewed_windows_ = 0;
+  uint64_t copied_windows_ = 0;
+};
+
+}  // namespace mocapdb
