@@ -10,14 +10,14 @@
 namespace mocapdb {
 
 struct AnnotatedPhase {
-  std::string channel;  // ELAN tier id, ANVIL track name (or "Track[attribute]")
-  std::string value;    // may be empty
+  std::string channel;   // ELAN tier id, ANVIL track name (or "Track[attribute]")
+  std::string value;     // may be empty
   int64_t start_us = 0;  // microseconds from the media start; start_us <= end_us
   int64_t end_us = 0;
 };
 
 struct Annotations {
-  std::vector<std::string> channels;  // every channel of the file, in file order
+  std::vector<std::string> channels;   // every channel of the file, in file order
   std::vector<AnnotatedPhase> phases;  // in file order
 };
 

@@ -24,9 +24,7 @@ struct PhaseIndexDecoder {
   std::span<const std::byte> bytes;
   PhaseIndex* out;
 
-  static Status Bad(const std::string& what) {
-    return Status::Corruption("phase-index: " + what);
-  }
+  static Status Bad(const std::string& what) { return Status::Corruption("phase-index: " + what); }
 
   Status Decode();
   Status Table(const char* name, uint64_t offset, uint64_t count, uint64_t entry_size,
@@ -91,9 +89,8 @@ Status PhaseIndexDecoder::Decode() {
                                 sizeof(ChannelEntry), &end, &index.channels_));
   MOCAPDB_RETURN_IF_ERROR(Table("label", header.labels_offset, header.label_count,
                                 sizeof(LabelEntry), &end, &index.labels_));
-  MOCAPDB_RETURN_IF_ERROR(Table("value name", header.value_names_offset,
-                                header.value_name_count, sizeof(ValueNameEntry), &end,
-                                &index.value_names_));
+  MOCAPDB_RETURN_IF_ERROR(Table("value name", header.value_names_offset, header.value_name_count,
+                                sizeof(ValueNameEntry), &end, &index.value_names_));
   MOCAPDB_RETURN_IF_ERROR(Table("value label", header.value_labels_offset, header.label_count,
                                 sizeof(uint32_t), &end, &index.value_labels_));
   MOCAPDB_RETURN_IF_ERROR(Table("motion", header.motions_offset, header.motion_count,
@@ -225,8 +222,7 @@ Status PhaseIndexDecoder::CheckGroupsAndIntervals() const {
       IntervalEntry previous{INT64_MIN, INT64_MIN};
       for (uint32_t i = 0; i < group.interval_count; ++i) {
         const auto interval = LoadEntry<IntervalEntry>(index.intervals_, next_interval + i);
-        if (interval.start_us > interval.end_us ||
-            interval.start_us < previous.start_us ||
+        if (interval.start_us > interval.end_us || interval.start_us < previous.start_us ||
             (interval.start_us == previous.start_us && interval.end_us < previous.end_us)) {
           return Bad(what + ": intervals not sorted or reversed");
         }
@@ -259,7 +255,10 @@ std::optional<uint32_t> PhaseIndex::FindChannel(std::string_view name) const {
   uint32_t lo = 0, hi = channel_count_;
   while (lo < hi) {
     const uint32_t mid = lo + (hi - lo) / 2;
-    if (ChannelName(mid) < name) lo = mid + 1; else hi = mid;
+    if (ChannelName(mid) < name)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   if (lo < channel_count_ && ChannelName(lo) == name) return lo;
   return std::nullopt;
@@ -288,7 +287,10 @@ std::optional<uint32_t> PhaseIndex::FindLabel(uint32_t channel, std::string_view
   uint32_t lo = range.first, hi = range.first + range.count;
   while (lo < hi) {
     const uint32_t mid = lo + (hi - lo) / 2;
-    if (LabelValue(mid) < value) lo = mid + 1; else hi = mid;
+    if (LabelValue(mid) < value)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   if (lo < range.first + range.count && LabelValue(lo) == value) return lo;
   return std::nullopt;
@@ -303,7 +305,10 @@ std::optional<uint32_t> PhaseIndex::FindValueName(std::string_view value) const 
   uint32_t lo = 0, hi = value_name_count_;
   while (lo < hi) {
     const uint32_t mid = lo + (hi - lo) / 2;
-    if (ValueName(mid) < value) lo = mid + 1; else hi = mid;
+    if (ValueName(mid) < value)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   if (lo < value_name_count_ && ValueName(lo) == value) return lo;
   return std::nullopt;
@@ -326,7 +331,10 @@ std::optional<uint32_t> PhaseIndex::FindMotion(std::string_view key) const {
   uint32_t lo = 0, hi = motion_count_;
   while (lo < hi) {
     const uint32_t mid = lo + (hi - lo) / 2;
-    if (MotionKey(mid) < key) lo = mid + 1; else hi = mid;
+    if (MotionKey(mid) < key)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   if (lo < motion_count_ && MotionKey(lo) == key) return lo;
   return std::nullopt;

@@ -54,8 +54,8 @@ uint32_t PhaseIndexBuilder::Pool::Intern(std::string_view name) {
   return it->second;
 }
 
-void PhaseIndexBuilder::Add(std::string_view key, std::string_view channel,
-                            std::string_view value, int64_t start_us, int64_t end_us) {
+void PhaseIndexBuilder::Add(std::string_view key, std::string_view channel, std::string_view value,
+                            int64_t start_us, int64_t end_us) {
   phases_.push_back(
       {keys_.Intern(key), channels_.Intern(channel), values_.Intern(value), start_us, end_us});
 }
@@ -174,8 +174,7 @@ std::vector<std::byte> PhaseIndexBuilder::Build() const {
   header.total_size = end;
 
   std::vector<std::byte> out(end);
-  std::memcpy(out.data() + header.strings_offset, strings.bytes().data(),
-              strings.bytes().size());
+  std::memcpy(out.data() + header.strings_offset, strings.bytes().data(), strings.bytes().size());
   Put(&out, header.channels_offset, channels);
   Put(&out, header.labels_offset, labels);
   Put(&out, header.value_names_offset, value_names);

@@ -25,8 +25,8 @@ namespace mocapdb {
 class PhaseIndexBuilder {
  public:
   // Adds one phase of motion `key`. REQUIRES: !key.empty(), start_us <= end_us.
-  void Add(std::string_view key, std::string_view channel, std::string_view value,
-           int64_t start_us, int64_t end_us);
+  void Add(std::string_view key, std::string_view channel, std::string_view value, int64_t start_us,
+           int64_t end_us);
   void Add(std::string_view key, const AnnotatedPhase& phase) {
     Add(key, phase.channel, phase.value, phase.start_us, phase.end_us);
   }

@@ -91,8 +91,7 @@ struct QueryCursor::State {
 
 Result<PhaseQuery> PhaseQuery::Parse(std::string_view text, const PhaseIndex& index) {
   MOCAPDB_ASSIGN_OR_RETURN(QueryNodePtr root, ParseQueryText(text));
-  MOCAPDB_RETURN_IF_ERROR(
-      QueryPlan::Bind(index, *root, text, /*strict_keys=*/true).status());
+  MOCAPDB_RETURN_IF_ERROR(QueryPlan::Bind(index, *root, text, /*strict_keys=*/true).status());
   return PhaseQuery(std::move(root));
 }
 

@@ -61,9 +61,8 @@ Status QueryError(std::string_view text, uint32_t position, std::string_view mes
     caret += text[i] == '\t' ? '\t' : ' ';
     ++column;
   }
-  return Status::InvalidArgument("query:1:" + std::to_string(column) + ": " +
-                                 std::string(message) + "\n  " + std::string(text) + "\n  " +
-                                 caret + "^");
+  return Status::InvalidArgument("query:1:" + std::to_string(column) + ": " + std::string(message) +
+                                 "\n  " + std::string(text) + "\n  " + caret + "^");
 }
 
 }  // namespace mocapdb

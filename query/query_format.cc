@@ -19,8 +19,8 @@ std::string Quote(const std::string& name, bool allow_brackets) {
   for (const char c : name) {
     const auto byte = static_cast<unsigned char>(c);
     const bool bracket = allow_brackets && (c == '[' || c == ']');
-    if (!bracket && (byte <= 0x20 || std::string_view("()&|=,[]{}\"<>").find(c) !=
-                                         std::string_view::npos)) {
+    if (!bracket &&
+        (byte <= 0x20 || std::string_view("()&|=,[]{}\"<>").find(c) != std::string_view::npos)) {
       bare = false;
     }
   }
@@ -45,9 +45,7 @@ std::string Milliseconds(int64_t us) {
 }
 
 std::string Format(const QueryNode& node, int level) {
-  auto wrap = [level](int own, std::string text) {
-    return level > own ? "(" + text + ")" : text;
-  };
+  auto wrap = [level](int own, std::string text) { return level > own ? "(" + text + ")" : text; };
   switch (node.kind) {
     case Kind::kPhase:
       return Quote(node.channel, false) + "=" + Quote(node.value, false);
@@ -66,8 +64,7 @@ std::string Format(const QueryNode& node, int level) {
       }
       // Parenthesized unless at the top: inside a chain, "X & key=k & Y"
       // would restrict X & Y, a different tree.
-      return wrap(kOrLevel,
-                  Format(*node.children[0], kAndLevel) + " & key in (" + keys + ")");
+      return wrap(kOrLevel, Format(*node.children[0], kAndLevel) + " & key in (" + keys + ")");
     }
     case Kind::kThen: {
       const std::string bound = node.max_us == QueryNode::kDefaultThenGapUs

@@ -111,8 +111,8 @@ class Parser {
     }
     const std::string_view word = PeekWord();
     if (word.empty()) {
-      return Error(pos_, "expected " + std::string(what) + ", found '" +
-                             std::string(1, text_[pos_]) + "'");
+      return Error(
+          pos_, "expected " + std::string(what) + ", found '" + std::string(1, text_[pos_]) + "'");
     }
     pos_ += word.size();
     name.text = std::string(word);

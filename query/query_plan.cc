@@ -51,10 +51,8 @@ class Binder {
       default:
         break;
     }
-    const size_t arity = query.kind == Kind::kAnd || query.kind == Kind::kOr ||
-                                 query.kind == Kind::kThen
-                             ? 2
-                             : 1;
+    const size_t arity =
+        query.kind == Kind::kAnd || query.kind == Kind::kOr || query.kind == Kind::kThen ? 2 : 1;
     if (query.children.size() != arity || !query.children[0] ||
         (arity == 2 && !query.children[1])) {
       return Status::InvalidArgument("malformed query: an operator lacks an operand");
@@ -73,9 +71,9 @@ class Binder {
       const auto nearest = NearestName(query.channel, index_.channel_count(), [&](size_t i) {
         return index_.ChannelName(static_cast<uint32_t>(i));
       });
-      return QueryError(text_, query.channel_column,
-                        "unknown channel '" + query.channel + "'" + DidYouMean(nearest) +
-                            NoPhasesNote());
+      return QueryError(
+          text_, query.channel_column,
+          "unknown channel '" + query.channel + "'" + DidYouMean(nearest) + NoPhasesNote());
     }
     const std::optional<uint32_t> label = index_.FindLabel(*channel, query.value);
     if (!label) {
@@ -84,8 +82,8 @@ class Binder {
         return index_.LabelValue(range.first + static_cast<uint32_t>(i));
       });
       return QueryError(text_, query.value_column,
-                        "unknown value '" + query.value + "' on channel '" + query.channel +
-                            "'" + DidYouMean(nearest));
+                        "unknown value '" + query.value + "' on channel '" + query.channel + "'" +
+                            DidYouMean(nearest));
     }
     node->labels.push_back({*label, 0});
     return Status::Ok();
@@ -95,9 +93,9 @@ class Binder {
     const std::optional<uint32_t> value = index_.FindValueName(query.value);
     if (!value) {
       if (index_.FindChannel(query.value)) {
-        return QueryError(text_, query.value_column,
-                          "'" + query.value + "' is a channel, not a value; write " +
-                              query.value + "=VALUE");
+        return QueryError(
+            text_, query.value_column,
+            "'" + query.value + "' is a channel, not a value; write " + query.value + "=VALUE");
       }
       const auto nearest = NearestName(query.value, index_.value_name_count(), [&](size_t i) {
         return index_.ValueName(static_cast<uint32_t>(i));
@@ -123,8 +121,7 @@ class Binder {
         });
         const uint32_t position = i < query.key_columns.size() ? query.key_columns[i] : 0;
         return QueryError(text_, position,
-                          "no phases for motion key '" + query.keys[i] + "'" +
-                              DidYouMean(nearest));
+                          "no phases for motion key '" + query.keys[i] + "'" + DidYouMean(nearest));
       }
     }
     std::sort(node->motions.begin(), node->motions.end());
@@ -277,8 +274,8 @@ class MotionEvaluator {
       const PhaseIndex::IntervalRange range = index_.GroupIntervals(cursor.label, cursor.group);
       for (uint64_t i = range.first; i < range.first + range.count; ++i) {
         const PhaseInterval interval = index_.Interval(i);
-        node->hits.push_back({interval.start_us, interval.end_us,
-                              static_cast<uint32_t>(arena_.size()), 1});
+        node->hits.push_back(
+            {interval.start_us, interval.end_us, static_cast<uint32_t>(arena_.size()), 1});
         arena_.push_back({cursor.label, i});
       }
     }
