@@ -15,6 +15,13 @@
 namespace mocapdb {
 namespace {
 
+// prefix + number (std::string's operator+ trips GCC 12's -Wrestrict at -O3).
+std::string KeyOf(const char* prefix, int number) {
+  std::string key = prefix;
+  key += std::to_string(number);
+  return key;
+}
+
 using testing::InMemoryMotionStore;
 using testing::VectorCandidateSource;
 
@@ -46,7 +53,7 @@ class SelectorTest : public ::testing::Test {
     auto skeleton = synth::CmuLikeSkeleton();
     store_.Add("current", synth::GenerateMotion(skeleton, 200, 1000));
     for (int i = 0; i < 6; ++i) {
-      std::string key = "m" + std::to_string(i);
+      std::string key = KeyOf("m", i);
       store_.Add(key, synth::GenerateMotion(skeleton, 240, 2000 + i));
       for (uint32_t start : {0u, 37u, 95u, 150u, 235u}) {
         items_.push_back({key, start, start + 40});

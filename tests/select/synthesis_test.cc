@@ -14,6 +14,13 @@
 namespace mocapdb {
 namespace {
 
+// prefix + number (std::string's operator+ trips GCC 12's -Wrestrict at -O3).
+std::string KeyOf(const char* prefix, int number) {
+  std::string key = prefix;
+  key += std::to_string(number);
+  return key;
+}
+
 using testing::InMemoryMotionStore;
 using testing::VectorCandidateSource;
 
@@ -84,13 +91,13 @@ TEST(Synthesis, ChainsOneChunkPerQueryWithContinuousRootMotion) {
   InMemoryMotionStore store;
   store.Add("start", synth::GenerateMotion(skeleton, 120, 1));
   for (int i = 0; i < 4; ++i) {
-    store.Add("clip" + std::to_string(i), synth::GenerateMotion(skeleton, 300, 100 + i));
+    store.Add(KeyOf("clip", i), synth::GenerateMotion(skeleton, 300, 100 + i));
   }
   auto sources = [](size_t step) -> Result<std::unique_ptr<CandidateSource>> {
     std::vector<VectorCandidateSource::Item> items;
     for (int i = 0; i < 4; ++i) {
       uint32_t start = static_cast<uint32_t>(20 * step + 30 * i);
-      items.push_back({"clip" + std::to_string(i), start, start + 90});
+      items.push_back({KeyOf("clip", i), start, start + 90});
     }
     return std::unique_ptr<CandidateSource>(new VectorCandidateSource(std::move(items)));
   };
@@ -102,7 +109,7 @@ TEST(Synthesis, ChainsOneChunkPerQueryWithContinuousRootMotion) {
   EXPECT_EQ(result->motion.frame_count, 120u + 3 * 90u);
   EXPECT_EQ(result->motion.skeleton, skeleton);
   double steps = LargestStep(store.motion("start"));
-  for (int i = 0; i < 4; ++i) steps = std::max(steps, LargestStep(store.motion("clip" + std::to_string(i))));
+  for (int i = 0; i < 4; ++i) steps = std::max(steps, LargestStep(store.motion(KeyOf("clip", i))));
   for (const SynthesisStep& step : result->steps) {
     EXPECT_EQ(step.output.size(), 90u);
     EXPECT_EQ(step.iterations, 4u);
