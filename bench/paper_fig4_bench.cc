@@ -23,9 +23,7 @@ constexpr uint32_t kKeysPerCell = 20;
 constexpr uint32_t kProbesPerCell = 60;
 
 std::string CellKey(uint32_t frames, uint32_t joints, uint32_t index) {
-  std::string key = "f";
-  key.append(std::to_string(frames)).append("j").append(std::to_string(joints));
-  return key.append("-").append(std::to_string(index));
+  return Numbered(Numbered(Numbered("f", frames) + "j", joints) + "-", index);
 }
 
 Dataset MakeGrid() {

@@ -55,7 +55,7 @@ void Register() {
       for (bool cold : {true, false}) {
         if (cold && floor) continue;
         for (uint32_t length : kRangeLengths) {
-          std::string part = "frames:" + std::to_string(length);
+          std::string part = Numbered("frames:", length);
           std::string name = BenchmarkName("Range", engine, layout, shape, part, cold);
           auto* benchmark = benchmark::RegisterBenchmark(
               name.c_str(), [=](benchmark::State& state) {

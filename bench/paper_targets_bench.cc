@@ -31,7 +31,7 @@ Dataset MakeMotions() {
   Dataset dataset;
   auto skeleton = synth::SkeletonWithJoints(kJoints);
   for (uint32_t i = 0; i < kMotions; ++i) {
-    dataset.motions.push_back({"m38-" + std::to_string(i),
+    dataset.motions.push_back({Numbered("m38-", i),
                                synth::GenerateMotion(skeleton, kFrames, 7000 + i)});
   }
   return dataset;
@@ -82,7 +82,7 @@ std::vector<Layout> Layouts() {
 void RegisterGets() {
   const std::vector<Part> parts = {{"all", true, WholeProbes},
                                    {"joint", false, JointProbes},
-                                   {"frames:" + std::to_string(kRangeFrames), true, RangeProbes}};
+                                   {Numbered("frames:", kRangeFrames), true, RangeProbes}};
   std::string shape = ShapeName(kFrames, kJoints);
   for (const EngineVariant& engine : GetEngines()) {
     bool floor = engine.store == "memcpy";

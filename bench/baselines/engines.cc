@@ -1,5 +1,7 @@
 #include "bench/baselines/engines.h"
 
+#include <charconv>
+
 #include "bench/baselines/berkeley_store.h"
 #include "bench/baselines/fragment_motion_store.h"
 #include "bench/baselines/lmdb_store.h"
@@ -38,14 +40,26 @@ const std::vector<std::string>& StoreNames() {
 Result<std::unique_ptr<MotionStore>> CreateStore(std::string_view name,
                                                  const std::string& directory,
                                                  const StoreSizing& sizing) {
-  std::string base = directory + "/" + std::string(name);
+  std::string base = directory + "/" + std::string(name.substr(0, name.find('@')));
+  uint64_t cache_override = 0;
+  if (size_t at = name.find('@'); at != std::string_view::npos) {
+    std::string_view size = name.substr(at + 1);
+    auto [end, ec] = std::from_chars(size.data(), size.data() + size.size(), cache_override);
+    std::string_view unit(end, size.data() + size.size() - end);
+    if (ec != std::errc() || unit != "MiB" || !name.starts_with("bdb-")) {
+      return Status::InvalidArgument("engine '" + std::string(name) +
+                                     "': only bdb-* take a cache size, as in @16MiB");
+    }
+    cache_override <<= 20;
+    name = name.substr(0, at);
+  }
   if (name == "memcpy") return std::unique_ptr<MotionStore>(new MemcpyStore());
   if (name.starts_with("bdb-")) {
     BerkeleyOptions options;
     options.method = name.starts_with("bdb-hash") ? BerkeleyOptions::Method::kHash
                                                   : BerkeleyOptions::Method::kBtree;
     options.page_bytes = name.ends_with("-64k") ? 65536 : 4096;
-    options.cache_bytes = BerkeleyCacheBytes(sizing);
+    options.cache_bytes = cache_override ? cache_override : BerkeleyCacheBytes(sizing);
     return Wrap(Upcast(BerkeleyStore::Create(base + ".db", options)));
   }
   if (name == "tc-hash") {

@@ -29,7 +29,9 @@ struct StoreSizing {
 // Every store name above, in report order.
 const std::vector<std::string>& StoreNames();
 
-// Creates an empty store `name` with its files under `directory`.
+// Creates an empty store `name` with its files under `directory`. Caches are
+// sized from `sizing` to hold everything; "bdb-...@<N>MiB" asks for a Berkeley
+// DB cache of N MiB instead (to measure a database larger than its cache).
 Result<std::unique_ptr<MotionStore>> CreateStore(std::string_view name,
                                                  const std::string& directory,
                                                  const StoreSizing& sizing);

@@ -298,11 +298,23 @@ benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchm
 
 std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
                           const Layout& layout, const std::string& shape,
-                          const std::string& part, bool cold) {
+                          const std::string& part) {
   std::string name = "BM_";
   name.append(workload).append("/").append(engine.name).append("/");
   name.append(engine.store == "memcpy" ? "floor" : PaperName(layout));
-  return name.append("/").append(shape).append("/").append(part).append(cold ? "/cold" : "/warm");
+  if (layout.compression == Compression::kZstd) name.append("+zstd");
+  return name.append("/").append(shape).append("/").append(part);
+}
+
+std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
+                          const Layout& layout, const std::string& shape,
+                          const std::string& part, bool cold) {
+  return BenchmarkName(workload, engine, layout, shape, part) + (cold ? "/cold" : "/warm");
+}
+
+std::string Numbered(std::string_view prefix, uint64_t number) {
+  std::string text(prefix);
+  return text.append(std::to_string(number));
 }
 
 std::string ShapeName(uint32_t frames, uint32_t joints) {

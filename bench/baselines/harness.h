@@ -92,10 +92,19 @@ benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchm
                                           int cold_iterations = 5);
 
 // "BM_<workload>/<engine>/<layout>/<shape>/<part>/<warm|cold>"; the layout
-// of the memcpy floor is "floor" (it has none).
+// of the memcpy floor is "floor" (it has none); "+zstd" follows a
+// compressed layout.
 std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
                           const Layout& layout, const std::string& shape,
                           const std::string& part, bool cold);
+// The same without the cache state, for workloads that are not gets.
+std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
+                          const Layout& layout, const std::string& shape,
+                          const std::string& part);
+
+// prefix followed by the decimal number ("m38-" 7 -> "m38-7"). (Spelled out
+// because GCC 12 warns falsely on "literal" + std::to_string(n) under -O2.)
+std::string Numbered(std::string_view prefix, uint64_t number);
 
 // "4000x38".
 std::string ShapeName(uint32_t frames, uint32_t joints);

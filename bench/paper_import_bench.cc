@@ -1,0 +1,198 @@
+// Import: BVH files into each store, and a generated corpus of the paper's size
+// (CMU's 2,548 motions) into each store; throughput and resulting size.
+//
+//   BM_Import/<engine>/<layout>/cmu-files/bvh        parse every shared CMU BVH file
+//                                                    and put it (bytes = BVH bytes)
+//   BM_Import/<engine>/<layout>/generated-2548/put   put pre-generated motions
+//                                                    (bytes = pose bytes)
+// Counters: motions, frames, input_bytes, db_bytes, db_per_input (size ratio).
+// Each store starts empty in a fresh directory; the time includes the final
+// commit (fsync or the engine's sync). mocapdb is also imported with zstd.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bench/baselines/harness.h"
+#include "format/bvh_reader.h"
+#include "tools/synth/synthetic_corpus.h"
+
+namespace mocapdb::bench {
+namespace {
+
+constexpr uint32_t kGeneratedMotions = 2548;
+
+std::vector<std::string> CmuFiles() {
+  std::vector<std::string> files;
+  std::filesystem::path root = std::filesystem::path(MOCAPDB_SHARED_DATA) / "bvh";
+  if (const char* chosen = std::getenv("MOCAPDB_DATA")) root = std::filesystem::path(chosen) / "bvh";
+  for (const char* folder : {"cmu-iclone", "cmu-hahne"}) {
+    std::error_code error;
+    for (auto it = std::filesystem::recursive_directory_iterator(root / folder, error);
+         !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
+      if (it->is_regular_file() && it->path().extension() == ".bvh") {
+        files.push_back(it->path().string());
+      }
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// CMU's motions run from a few seconds to minutes; these are kept short (40 to
+// 200 frames, mean 120) so that every engine imports the 2,548 within the
+// run's time budget. The count of entries is the paper's; the bytes are not.
+Dataset MakeGenerated() {
+  Dataset dataset;
+  auto skeleton = synth::CmuLikeSkeleton();
+  ProbeRandom random(2548);
+  for (uint32_t i = 0; i < kGeneratedMotions; ++i) {
+    uint32_t frames = 40 + random.Below(161);
+    dataset.motions.push_back(
+        {Numbered("gen-", i), synth::GenerateMotion(skeleton, frames, 90000 + i)});
+  }
+  return dataset;
+}
+
+struct ImportTally {
+  uint64_t motions = 0;
+  uint64_t frames = 0;
+  uint64_t input_bytes = 0;
+};
+
+Result<std::unique_ptr<MotionStore>> FreshStore(const std::string& store, const std::string& tag,
+                                                const StoreSizing& sizing) {
+  std::string directory = BenchDirectory() + "/import-" + tag + "-" + store;
+  std::error_code ignored;
+  std::filesystem::remove_all(directory, ignored);
+  std::filesystem::create_directories(directory);
+  return CreateStore(store, directory, sizing);
+}
+
+void Finish(benchmark::State& state, const ImportTally& tally, MotionStore& store) {
+  uint64_t db_bytes = FileBytes(store.Files());
+  state.SetBytesProcessed(int64_t(tally.input_bytes * state.iterations()));
+  state.counters["motions"] = double(tally.motions);
+  state.counters["frames"] = double(tally.frames);
+  state.counters["input_bytes"] = double(tally.input_bytes);
+  state.counters["db_bytes"] = double(db_bytes);
+  state.counters["db_per_input"] = tally.input_bytes ? double(db_bytes) / tally.input_bytes : 0;
+}
+
+void ImportCmuFiles(benchmark::State& state, const std::string& store_name, const Layout& layout) {
+  std::vector<std::string> files = CmuFiles();
+  if (files.empty()) {
+    state.SkipWithError("no CMU BVH files under ../shared/data/bvh (set MOCAPDB_DATA)");
+    return;
+  }
+  uint64_t bvh_bytes = 0;
+  for (const std::string& file : files) bvh_bytes += std::filesystem::file_size(file);
+  StoreSizing sizing{bvh_bytes, files.size() * 64};
+  std::unique_ptr<MotionStore> store;
+  ImportTally tally;
+  for (auto _ : state) {
+    state.PauseTiming();
+    store.reset();
+    Result<std::unique_ptr<MotionStore>> created = FreshStore(store_name, "cmu", sizing);
+    state.ResumeTiming();
+    if (!created.ok()) {
+      state.SkipWithError(created.status().ToString().c_str());
+      return;
+    }
+    store = std::move(created).value();
+    tally = ImportTally{};
+    for (const std::string& file : files) {
+      Result<BvhDocument> document = ReadBvhFile(file);
+      Status status = document.ok() ? store->Put(std::filesystem::path(file).stem().string(),
+                                                 document->motion, layout)
+                                    : document.status();
+      if (!status.ok()) {
+        state.SkipWithError(status.ToString().c_str());
+        return;
+      }
+      ++tally.motions;
+      tally.frames += document->motion.frame_count;
+    }
+    Status committed = store->Commit();
+    if (!committed.ok()) {
+      state.SkipWithError(committed.ToString().c_str());
+      return;
+    }
+    tally.input_bytes = bvh_bytes;
+  }
+  Finish(state, tally, *store);
+}
+
+void ImportGenerated(benchmark::State& state, const std::string& store_name,
+                     const Layout& layout) {
+  const Dataset& corpus = GetDataset("generated-2548", MakeGenerated);
+  StoreSizing sizing{corpus.PoseBytes(), corpus.motions.size() * 64};
+  std::unique_ptr<MotionStore> store;
+  ImportTally tally;
+  for (auto _ : state) {
+    state.PauseTiming();
+    store.reset();
+    Result<std::unique_ptr<MotionStore>> created = FreshStore(store_name, "generated", sizing);
+    state.ResumeTiming();
+    if (!created.ok()) {
+      state.SkipWithError(created.status().ToString().c_str());
+      return;
+    }
+    store = std::move(created).value();
+    tally = ImportTally{};
+    for (const StoredMotion& stored : corpus.motions) {
+      Status status = store->Put(stored.key, stored.motion, layout);
+      if (!status.ok()) {
+        state.SkipWithError(status.ToString().c_str());
+        return;
+      }
+      ++tally.motions;
+      tally.frames += stored.motion.frame_count;
+    }
+    Status committed = store->Commit();
+    if (!committed.ok()) {
+      state.SkipWithError(committed.ToString().c_str());
+      return;
+    }
+    tally.input_bytes = corpus.PoseBytes();
+  }
+  Finish(state, tally, *store);
+}
+
+void Register() {
+  Layout full;
+  Layout full_zstd = full;
+  full_zstd.compression = Compression::kZstd;
+  std::vector<std::pair<EngineVariant, Layout>> imports;
+  for (const EngineVariant& engine : GetEngines()) {
+    if (engine.store == "memcpy" || engine.verify) continue;
+    imports.push_back({engine, full});
+    if (engine.store == "mocapdb") imports.push_back({engine, full_zstd});
+  }
+  for (const auto& [engine, layout] : imports) {
+    std::string name = BenchmarkName("Import", engine, layout, "cmu-files", "bvh");
+    benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
+      ImportCmuFiles(state, engine.store, layout);
+    })->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+  }
+  for (const auto& [engine, layout] : imports) {
+    std::string name = BenchmarkName("Import", engine, layout, "generated-2548", "put");
+    benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
+      ImportGenerated(state, engine.store, layout);
+    })->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+  }
+}
+
+}  // namespace
+}  // namespace mocapdb::bench
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  mocapdb::bench::Register();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
