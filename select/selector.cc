@@ -1,6 +1,7 @@
 #include "select/selector.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 
@@ -22,6 +23,26 @@ Status SelectOptions::Validate() const {
     return Status::InvalidArgument("the threshold must be a number >= 0");
   }
   return Status::Ok();
+}
+
+Status ParseSelectMode(std::string_view text, SelectOptions* options) {
+  if (text == "first" || text == "best") {
+    options->mode = text == "first" ? SelectMode::kFirst : SelectMode::kBest;
+    options->k = 1;
+    return Status::Ok();
+  }
+  if (text.starts_with("k=")) {
+    std::string_view digits = text.substr(2);
+    uint32_t k = 0;
+    auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
+    if (error == std::errc() && end == digits.data() + digits.size() && k >= 1) {
+      options->mode = SelectMode::kKBest;
+      options->k = k;
+      return Status::Ok();
+    }
+  }
+  return Status::InvalidArgument("mode '" + std::string(text) +
+                                 "': expected first, best or k=K with K >= 1");
 }
 
 Result<Selector> Selector::Create(MotionStore* store, const SelectOptions& options) {

@@ -29,6 +29,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "format/motion.h"
@@ -57,6 +58,9 @@ struct SelectOptions {
   // InvalidArgument for window 0, k 0 in kKBest, or a NaN or negative threshold.
   Status Validate() const;
 };
+
+// Parses "first", "best" or "k=K" (K >= 1) into options->mode and options->k.
+Status ParseSelectMode(std::string_view text, SelectOptions* options);
 
 struct Choice {
   std::string key;

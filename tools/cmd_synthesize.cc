@@ -1,0 +1,156 @@
+// mocapdb synthesize: the motion synthesis loop of the paper's Figure 1.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/database.h"
+#include "format/bvh_writer.h"
+#include "query/phase_index.h"
+#include "query/phase_query.h"
+#include "select/candidate_source.h"
+#include "select/motion_store.h"
+#include "select/synthesis.h"
+#include "tools/args.h"
+#include "tools/command.h"
+#include "tools/json.h"
+#include "tools/select_args.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb synthesize DB --start KEY --queries Q1 Q2 ... --out OUT.bvh\n"
+    "                             [--threshold X] [--window N] [--mode first|best]\n"
+    "                             [--band R] [--crossfade F] [--json]\n"
+    "\n"
+    "Starts from the whole motion KEY and, for each phase query in turn, selects a\n"
+    "segment that continues what has been made so far (as `mocapdb select` does,\n"
+    "against its last N frames) and appends it: the segment is turned to the current\n"
+    "heading, its root path continues from the current root position, and every\n"
+    "joint's rotation is crossfaded (slerp) over its first F frames. Writes one BVH\n"
+    "on the start motion's skeleton and frame time.\n"
+    "\n"
+    "  --queries Q1 Q2 ...  one phase query per chunk (quote each)\n"
+    "  --threshold X        first mode accepts the first candidate under X; when none\n"
+    "                       is, the nearest candidate is taken (reported)\n"
+    "  --window N           frames compared on each side (default 10)\n"
+    "  --mode M             first (default) or best\n"
+    "  --band R             Sakoe-Chiba band radius in frames (default: none)\n"
+    "  --crossfade F        frames blended at each join (default 8)\n"
+    "  --json               print the steps as JSON: [{query, key, start_frame,\n"
+    "                       end_frame, distance, iterations, fell_back, output}]\n"
+    "\n"
+    "Exit status: 0 on success, 1 on an error (bad database, unknown key, a query\n"
+    "with no candidate of the start motion's skeleton), 2 on a usage error.\n";
+
+std::string StepsJson(const SynthesisResult& result, const std::vector<std::string>& queries) {
+  JsonWriter json;
+  json.BeginObject();
+  json.Key("frame_count");
+  json.Uint(result.motion.frame_count);
+  json.Key("steps");
+  json.BeginArray();
+  for (size_t i = 0; i < result.steps.size(); ++i) {
+    const SynthesisStep& step = result.steps[i];
+    json.BeginObject();
+    json.Key("query");
+    json.String(queries[i]);
+    json.Key("key");
+    json.String(step.choice.key);
+    json.Key("start_frame");
+    json.Uint(step.choice.start_frame);
+    json.Key("end_frame");
+    json.Uint(step.choice.end_frame);
+    json.Key("distance");
+    json.Double(step.choice.distance);
+    json.Key("iterations");
+    json.Uint(step.iterations);
+    json.Key("fell_back");
+    json.Bool(step.fell_back);
+    json.Key("output");
+    json.BeginArray();
+    json.Uint(step.output.begin);
+    json.Uint(step.output.end);
+    json.EndArray();
+    json.EndObject();
+  }
+  json.EndArray();
+  json.EndObject();
+  return json.Take();
+}
+
+int RunSynthesize(const std::vector<std::string>& argv) {
+  Args args({"json"}, {"start", "queries", "out", "threshold", "window", "mode", "band",
+                       "crossfade"});
+  args.AllowMulti("queries");
+  if (Status status = args.Parse(argv); !status.ok()) {
+    return UsageError("synthesize", std::string(status.message()), kUsage);
+  }
+  if (args.help()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (args.positional().size() != 1) return UsageError("synthesize", "expected DB", kUsage);
+  std::vector<std::string> queries = args.Values("queries");
+  if (!args.Has("start") || queries.empty() || !args.Has("out")) {
+    return UsageError("synthesize", "--start, --queries and --out are required", kUsage);
+  }
+  SynthesisOptions options;
+  if (Status status = ParseSelectOptions(args, &options.select); !status.ok()) {
+    return UsageError("synthesize", std::string(status.message()), kUsage);
+  }
+  if (options.select.mode == SelectMode::kKBest) {
+    return UsageError("synthesize", "--mode must be first or best", kUsage);
+  }
+  if (auto text = args.Value("crossfade")) {
+    auto frames = ParseUnsigned(*text, "--crossfade");
+    if (!frames.ok() || *frames > 10000) {
+      return UsageError("synthesize", "--crossfade must be 0 to 10000 frames", kUsage);
+    }
+    options.crossfade_frames = static_cast<uint32_t>(*frames);
+  }
+
+  auto db = Database::Open(args.positional()[0]);
+  if (!db.ok()) return Fail("synthesize", db.status());
+  auto index = PhaseIndex::Open(**db);
+  if (!index.ok()) return Fail("synthesize", index.status());
+  std::vector<PhaseQuery> parsed;
+  for (const std::string& text : queries) {
+    auto query = PhaseQuery::Parse(text, *index);
+    if (!query.ok()) return Fail("synthesize", query.status());
+    parsed.push_back(*query);
+  }
+  auto sources = [&](size_t step) -> Result<std::unique_ptr<CandidateSource>> {
+    MOCAPDB_ASSIGN_OR_RETURN(QueryCursor cursor, QueryCursor::Open(*index, parsed[step]));
+    return std::unique_ptr<CandidateSource>(new QueryCandidateSource(std::move(cursor)));
+  };
+  DatabaseMotionStore store(**db);
+  auto result = Synthesize(&store, *args.Value("start"), parsed.size(), sources, options);
+  if (!result.ok()) return Fail("synthesize", result.status());
+  if (Status status = WriteBvhFile(result->motion, *args.Value("out")); !status.ok()) {
+    return Fail("synthesize", status);
+  }
+
+  if (args.Has("json")) {
+    std::printf("%s\n", StepsJson(*result, queries).c_str());
+    return 0;
+  }
+  for (size_t i = 0; i < result->steps.size(); ++i) {
+    const SynthesisStep& step = result->steps[i];
+    std::printf("%zu. %s -> %s [%u, %u) distance %.6g, %llu candidates%s\n", i + 1,
+                queries[i].c_str(), step.choice.key.c_str(), step.choice.start_frame,
+                step.choice.end_frame, step.choice.distance,
+                static_cast<unsigned long long>(step.iterations),
+                step.fell_back ? " (none under the threshold: nearest taken)" : "");
+  }
+  std::printf("wrote %s: %u frames\n", args.Value("out")->c_str(), result->motion.frame_count);
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(synthesize, "synthesize",
+                "chain one selected segment per query into a new motion (BVH)", RunSynthesize);
+
+}  // namespace mocapdb::cli
