@@ -37,6 +37,10 @@
 
 namespace mocapdb {
 
+namespace internal {
+class Snapshot;
+}  // namespace internal
+
 struct OpenOptions {
   bool read_only = true;
   bool create_if_missing = false;  // only with read_only = false
@@ -53,6 +57,7 @@ struct MotionRef {
   Layout layout;
   uint32_t skeleton_id = 0;       // equal ids: one shared skeleton
   uint32_t entry_index = 0;       // internal: the directory slot
+  const internal::Snapshot* snapshot = nullptr;  // internal: the committed state it came from
 };
 
 enum class PoseOrder : uint8_t {
@@ -116,7 +121,9 @@ class Database {
 
   // Materializes frames and joints into `out`, touching only the fragments that
   // hold them. With verify_checksums, every fragment region read is checked
-  // first: damage is Status::Corruption, never numbers.
+  // first: damage is Status::Corruption, never numbers (on any error the
+  // buffers are overwritten with NaN). Each non-empty span must have exactly
+  // the size given in PoseBuffer.
   Status Get(const MotionRef& motion, const GetRequest& request, const PoseBuffer& out) const;
 
   // Convenience: the frames of a motion as a Motion (allocates).
@@ -143,7 +150,8 @@ class Database {
              bool replace = false);
   Status Delete(std::string_view key);
   // Rewrites a stored motion in another layout; readers keep seeing the old
-  // one until Commit.
+  // one until Commit. The key must have no staged change (InvalidArgument).
+  // Relayout to the motion's current layout changes nothing.
   Status Relayout(std::string_view key, const Layout& layout);
   // Stages a named section's new contents (replacing the old).
   Status PutSection(std::string_view name, std::span<const std::byte> bytes);
@@ -151,7 +159,9 @@ class Database {
   // Makes every staged change durable and visible, atomically.
   Status Commit();
   // Rewrites the file with only the live data and atomically replaces it;
-  // readers with the old file keep reading it until they Refresh.
+  // readers with the old file keep reading it until they Refresh. Commits
+  // staged changes first. Fails with Corruption (changing nothing) if a live
+  // motion is damaged: Delete it first.
   Status Compact();
 
  private:

@@ -1,0 +1,164 @@
+// The reading half of Database (see database.h); writes are in
+// database_write.cc, Open/Refresh in database_open.cc, Check in check.cc.
+#include "engine/database.h"
+
+#include <algorithm>
+
+#include "engine/database_impl.h"
+#include "engine/fragment_reader.h"
+
+namespace mocapdb {
+namespace {
+
+MotionRef MakeRef(const internal::MotionAccess& access, const internal::Snapshot* snapshot) {
+  MotionRef ref;
+  ref.key = access.key;
+  ref.frame_count = access.entry.frame_count;
+  ref.joint_count = access.entry.joint_count;
+  ref.translated_count = access.entry.translated_count;
+  ref.frame_time = access.entry.frame_time;
+  ref.layout = access.layout();
+  ref.skeleton_id = access.entry.skeleton_id;
+  ref.entry_index = access.entry_index;
+  ref.snapshot = snapshot;
+  return ref;
+}
+
+}  // namespace
+
+Database::Database(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Database::~Database() = default;
+
+const std::string& Database::path() const { return impl_->path; }
+bool Database::read_only() const { return impl_->read_only; }
+
+Status Database::Impl::RequireWriter(const char* operation) const {
+  if (read_only) {
+    return Status::InvalidArgument(path + ": " + operation + " needs a database opened for writing");
+  }
+  return Status::Ok();
+}
+
+Result<internal::MotionAccess> Database::Impl::AccessOf(const MotionRef& motion, bool verify) const {
+  const internal::Snapshot* snapshot = motion.snapshot;
+  if (snapshot == nullptr || motion.entry_index >= snapshot->motion_count()) {
+    return Status::InvalidArgument(path + ": a MotionRef that did not come from Find");
+  }
+  return snapshot->Access(motion.entry_index, verify);
+}
+
+Result<MotionRef> Database::Find(std::string_view key) const {
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->current->Find(key));
+  return MakeRef(access, impl_->current);
+}
+
+void Database::ForEachMotion(const std::function<void(const MotionRef&)>& fn) const {
+  const internal::Snapshot* snapshot = impl_->current;
+  for (uint64_t i = 0; i < snapshot->motion_count(); ++i) {
+    auto access = snapshot->Access(static_cast<uint32_t>(i), /*verify_checksum=*/true);
+    if (access.ok()) fn(MakeRef(*access, snapshot));
+  }
+}
+
+std::vector<std::string> Database::Keys() const {
+  std::vector<std::string> keys;
+  ForEachMotion([&](const MotionRef& motion) { keys.emplace_back(motion.key); });
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+DatabaseStats Database::Stats() const {
+  const internal::Snapshot* snapshot = impl_->current;
+  DatabaseStats stats;
+  stats.motion_count = snapshot->motion_count();
+  stats.skeleton_count = snapshot->skeletons().size();
+  stats.file_bytes = snapshot->superblock().file_end;
+  stats.live_bytes = snapshot->superblock().live_bytes;
+  stats.generation = snapshot->superblock().generation;
+  ForEachMotion([&](const MotionRef& motion) {
+    stats.fragment_count += FragmentCount(motion.layout, motion.frame_count, motion.joint_count);
+  });
+  return stats;
+}
+
+Result<std::shared_ptr<const Skeleton>> Database::GetSkeleton(const MotionRef& motion) const {
+  if (motion.snapshot == nullptr) {
+    return Status::InvalidArgument(impl_->path + ": a MotionRef that did not come from Find");
+  }
+  return motion.snapshot->GetSkeleton(motion.skeleton_id);
+}
+
+Result<RotationView> Database::Rotations(const MotionRef& motion, uint32_t joint,
+                                         FrameRange frames) const {
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion, false));
+  if (access.compressed()) {
+    return Status::NotSupported(impl_->path + ": motion '" + std::string(access.key) +
+                                "' is compressed: use Get (views need uncompressed fragments)");
+  }
+  if (joint >= access.entry.joint_count || frames.begin > frames.end ||
+      frames.end > access.entry.frame_count) {
+    return Status::InvalidArgument(impl_->path + ": motion '" + std::string(access.key) +
+                                   "': joint " + std::to_string(joint) + " or frames " +
+                                   std::to_string(frames.begin) + ":" + std::to_string(frames.end) +
+                                   " out of range");
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(internal::ColumnRef column, internal::ResolveColumn(access, joint));
+  return RotationView(column.base, frames.begin, frames.size(), access.entry.block_frames,
+                      column.block_stride, column.constant ? 0 : sizeof(Quat));
+}
+
+Result<PositionView> Database::Translations(const MotionRef& motion, uint32_t slot,
+                                            FrameRange frames) const {
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion, false));
+  if (access.compressed()) {
+    return Status::NotSupported(impl_->path + ": motion '" + std::string(access.key) +
+                                "' is compressed: use Get (views need uncompressed fragments)");
+  }
+  if (slot >= access.entry.translated_count || frames.begin > frames.end ||
+      frames.end > access.entry.frame_count) {
+    return Status::InvalidArgument(impl_->path + ": motion '" + std::string(access.key) +
+                                   "': translation slot " + std::to_string(slot) + " or frames " +
+                                   std::to_string(frames.begin) + ":" + std::to_string(frames.end) +
+                                   " out of range");
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(internal::ColumnRef column,
+                           internal::ResolveColumn(access, access.entry.joint_count + slot));
+  return PositionView(column.base, frames.begin, frames.size(), access.entry.block_frames,
+                      column.block_stride, column.constant ? 0 : sizeof(Vec3));
+}
+
+Status Database::Get(const MotionRef& motion, const GetRequest& request,
+                     const PoseBuffer& out) const {
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access,
+                           impl_->AccessOf(motion, request.verify_checksums));
+  return internal::ReadPoses(access, request, out);
+}
+
+Result<Motion> Database::ReadMotion(const MotionRef& motion, FrameRange frames) const {
+  MOCAPDB_ASSIGN_OR_RETURN(std::shared_ptr<const Skeleton> skeleton, GetSkeleton(motion));
+  if (frames.begin > frames.end || frames.end > motion.frame_count) {
+    return Status::InvalidArgument(impl_->path + ": motion '" + std::string(motion.key) +
+                                   "': frames " + std::to_string(frames.begin) + ":" +
+                                   std::to_string(frames.end) + " outside its " +
+                                   std::to_string(motion.frame_count) + " frames");
+  }
+  Motion out;
+  out.skeleton = std::move(skeleton);
+  out.frame_time = motion.frame_time;
+  out.frame_count = frames.size();
+  out.rotations.resize(size_t{out.frame_count} * out.joint_count());
+  out.translations.resize(size_t{out.frame_count} * out.translated_count());
+  GetRequest request;
+  request.frames = frames;
+  PoseBuffer buffer;
+  buffer.rotations = out.rotations;
+  buffer.translations = out.translations;
+  MOCAPDB_RETURN_IF_ERROR(Get(motion, request, buffer));
+  return out;
+}
+
+Result<std::span<const std::byte>> Database::Section(std::string_view name) const {
+  return impl_->current->Section(name);
+}
+
+}  // namespace mocapdb

@@ -1,0 +1,82 @@
+// Database::Impl: the state behind a Database handle. Internal to engine/;
+// see database.h for the contract and spec/format.md for the file.
+//
+// Readers hold a read-only descriptor and a list of snapshots (one per
+// generation seen; never freed before close, so MotionRefs and views stay
+// valid). A writer also holds the write lock (flock on its descriptor) and a
+// WriteBatch of staged changes whose extents are already appended past the
+// committed end of the file.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/database.h"
+#include "engine/file_io.h"
+#include "engine/mapped_file.h"
+#include "engine/snapshot.h"
+#include "format/file_format.h"
+
+namespace mocapdb {
+namespace internal {
+
+struct PendingSkeleton {
+  file_format::SkeletonDesc desc;
+  std::vector<std::byte> blob;
+};
+
+// Staged changes, keyed by motion key / section name; nullopt = delete.
+struct WriteBatch {
+  std::map<std::string, std::optional<file_format::MotionEntry>, std::less<>> motions;
+  std::map<std::string, std::optional<file_format::SectionDesc>, std::less<>> sections;
+  std::vector<PendingSkeleton> skeletons;  // ids follow the committed ones
+  uint64_t tail = 0;                       // where the next extent goes
+
+  bool empty() const { return motions.empty() && sections.empty() && skeletons.empty(); }
+};
+
+// Reads both superblocks of `file` and builds the snapshot of the newest
+// usable one, reusing `previous`'s mapping when it covers the committed end
+// of the same inode. A writer refuses a state older than a damaged newer one.
+Result<std::unique_ptr<Snapshot>> LoadSnapshot(const File& file, const Snapshot* previous,
+                                               bool writer);
+
+// Writes the metadata of `committed` + `batch` after batch.tail, syncs, and
+// writes the next superblock (spec 7.2). Returns the new superblock.
+Result<file_format::Superblock> WriteCommit(File& file, const Snapshot& committed,
+                                            const WriteBatch& batch);
+
+// Writes the directory, entry, skeleton and section tables at `base` (a
+// multiple of 64 at or after every extent they name), syncs, and writes the
+// superblock of `generation`.
+Result<file_format::Superblock> WriteMetadata(File& file, uint64_t base, uint64_t generation,
+                                              const std::vector<file_format::MotionEntry>& entries,
+                                              const std::vector<file_format::SkeletonDesc>& skeletons,
+                                              const std::vector<file_format::SectionDesc>& sections);
+
+// A fresh, empty database in `file` (of size 0): generation 1.
+Status InitializeDatabase(File& file);
+
+}  // namespace internal
+
+struct Database::Impl {
+  std::string path;
+  bool read_only = true;
+  internal::File file;
+  std::vector<std::unique_ptr<internal::Snapshot>> snapshots;
+  const internal::Snapshot* current = nullptr;
+  std::unique_ptr<internal::WriteBatch> batch;  // writers only
+
+  void Adopt(std::unique_ptr<internal::Snapshot> snapshot) {
+    current = snapshot.get();
+    snapshots.push_back(std::move(snapshot));
+  }
+  Status RequireWriter(const char* operation) const;
+  Result<internal::MotionAccess> AccessOf(const MotionRef& motion, bool verify) const;
+};
+
+}  // namespace mocapdb

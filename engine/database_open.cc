@@ -1,0 +1,122 @@
+// Database::Open and Refresh: choosing a committed state and mapping it
+// (spec/format.md sections 6.1, 6.2 and 7.1).
+#include <utility>
+
+#include "engine/database.h"
+#include "engine/database_impl.h"
+#include "engine/superblock.h"
+
+namespace mocapdb {
+namespace internal {
+namespace ff = file_format;
+
+Result<std::unique_ptr<Snapshot>> LoadSnapshot(const File& file, const Snapshot* previous,
+                                               bool writer) {
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t size, file.Size());
+  if (size == 0) {
+    return Status::Corruption(file.path() + ": the file is empty (not a mocapdb database)");
+  }
+  SuperblockChoice choice = ChooseSuperblock(file, size);
+  if (!choice.chosen) return choice.error.WithContext(file.path());
+  if (writer && choice.newer_state_rejected) {
+    std::string reasons;
+    for (const std::string& note : choice.rejections) reasons += "; " + note;
+    return Status::Corruption(file.path() +
+                              ": a newer committed state is damaged; refusing to write over it "
+                              "(open read-only to read the older state)" + reasons);
+  }
+  const ff::Superblock& sb = *choice.chosen;
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t inode, file.Inode());
+  std::shared_ptr<const MappedFile> map;
+  if (previous != nullptr && previous->map()->inode() == inode &&
+      sb.file_end <= previous->map()->reserved()) {
+    map = previous->map();
+  } else {
+    MOCAPDB_ASSIGN_OR_RETURN(map, MappedFile::Map(file, size));
+  }
+  return Snapshot::Create(file.path(), std::move(map), sb, std::move(choice.rejections),
+                          choice.newer_state_rejected, previous);
+}
+
+Status InitializeDatabase(File& file) {
+  ff::Superblock sb;
+  sb.generation = 1;
+  sb.file_end = ff::kDataStart;
+  sb.live_bytes = ff::kDataStart;
+  SealSuperblock(&sb);
+  std::vector<unsigned char> zeros(ff::kDataStart, 0);
+  MOCAPDB_RETURN_IF_ERROR(file.WriteAll(0, zeros.data(), zeros.size()));
+  MOCAPDB_RETURN_IF_ERROR(WriteSuperblock(file, sb));
+  MOCAPDB_RETURN_IF_ERROR(file.SyncData());
+  return SyncParentDirectory(file.path());
+}
+
+namespace {
+
+// Opens `path` for writing and takes its lock, making sure the lock is on the
+// inode the path names (compaction renames a new file over the old one).
+Result<File> OpenLocked(const std::string& path, bool create) {
+  constexpr int kAttempts = 8;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    MOCAPDB_ASSIGN_OR_RETURN(File file, File::Open(path, /*writable=*/true, create));
+    MOCAPDB_RETURN_IF_ERROR(file.TryLockExclusive());
+    MOCAPDB_ASSIGN_OR_RETURN(uint64_t locked, file.Inode());
+    auto named = InodeOfPath(path);
+    if (named.ok() && *named == locked) return file;
+  }
+  return Status::Busy(path + ": the file keeps being replaced while opening it for writing");
+}
+
+}  // namespace
+}  // namespace internal
+
+Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
+                                                 const OpenOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->read_only = options.read_only;
+  if (options.read_only) {
+    MOCAPDB_ASSIGN_OR_RETURN(impl->file, internal::File::Open(path, false, false));
+  } else {
+    MOCAPDB_ASSIGN_OR_RETURN(impl->file, internal::OpenLocked(path, options.create_if_missing));
+    MOCAPDB_ASSIGN_OR_RETURN(uint64_t size, impl->file.Size());
+    if (size == 0 && options.create_if_missing) {
+      MOCAPDB_RETURN_IF_ERROR(internal::InitializeDatabase(impl->file));
+    }
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(auto snapshot,
+                           internal::LoadSnapshot(impl->file, nullptr, !options.read_only));
+  if (!options.read_only) {
+    uint64_t file_end = snapshot->superblock().file_end;
+    MOCAPDB_ASSIGN_OR_RETURN(uint64_t size, impl->file.Size());
+    // Bytes after the committed end belong to a write that never committed.
+    if (size > file_end) MOCAPDB_RETURN_IF_ERROR(impl->file.Truncate(file_end));
+    impl->batch = std::make_unique<internal::WriteBatch>();
+    impl->batch->tail = file_end;
+  }
+  impl->Adopt(std::move(snapshot));
+  return std::unique_ptr<Database>(new Database(std::move(impl)));
+}
+
+Status Database::Refresh() {
+  if (!impl_->read_only) return Status::Ok();  // the writer's state is always the latest
+  auto named = internal::InodeOfPath(impl_->path);
+  if (!named.ok()) return named.status();
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t open_inode, impl_->file.Inode());
+  if (*named != open_inode) {
+    MOCAPDB_ASSIGN_OR_RETURN(internal::File file, internal::File::Open(impl_->path, false, false));
+    MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadSnapshot(file, impl_->current, false));
+    impl_->file = std::move(file);
+    impl_->Adopt(std::move(snapshot));
+    return Status::Ok();
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadSnapshot(impl_->file, impl_->current, false));
+  if (snapshot->superblock().generation == impl_->current->superblock().generation &&
+      snapshot->map() == impl_->current->map()) {
+    return Status::Ok();
+  }
+  impl_->Adopt(std::move(snapshot));
+  return Status::Ok();
+}
+
+}  // namespace mocapdb

@@ -1,0 +1,173 @@
+#include "engine/file_io.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <utility>
+
+namespace mocapdb::internal {
+namespace {
+
+std::string ErrnoText(int error) { return std::strerror(error); }
+
+}  // namespace
+
+File::~File() { Close(); }
+
+File::File(File&& other) noexcept
+    : fd_(std::exchange(other.fd_, -1)), path_(std::move(other.path_)) {}
+
+File& File::operator=(File&& other) noexcept {
+  if (this != &other) {
+    Close();
+    fd_ = std::exchange(other.fd_, -1);
+    path_ = std::move(other.path_);
+  }
+  return *this;
+}
+
+void File::Close() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+Status File::Error(const std::string& what) const {
+  int error = errno;
+  std::string message = path_ + ": " + what + ": " + ErrnoText(error);
+  if (error == ENOENT) return Status::NotFound(message);
+  return Status::IOError(message);
+}
+
+Result<File> File::Open(const std::string& path, bool writable, bool create) {
+  int flags = O_CLOEXEC | (writable ? O_RDWR : O_RDONLY);
+  if (writable && create) flags |= O_CREAT;
+  int fd = ::open(path.c_str(), flags, 0644);
+  if (fd < 0) {
+    int error = errno;
+    std::string message = path + ": cannot open: " + ErrnoText(error);
+    if (error == ENOENT) return Status::NotFound(message);
+    return Status::IOError(message);
+  }
+  struct stat st;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return Status::InvalidArgument(path + ": not a regular file");
+  }
+  return File(fd, path);
+}
+
+Result<uint64_t> File::Size() const {
+  struct stat st;
+  if (::fstat(fd_, &st) != 0) return Error("fstat");
+  return static_cast<uint64_t>(st.st_size);
+}
+
+Result<uint64_t> File::Inode() const {
+  struct stat st;
+  if (::fstat(fd_, &st) != 0) return Error("fstat");
+  return static_cast<uint64_t>(st.st_ino);
+}
+
+Result<size_t> File::ReadUpTo(uint64_t offset, void* buffer, size_t length) const {
+  size_t done = 0;
+  auto* out = static_cast<char*>(buffer);
+  while (done < length) {
+    ssize_t n = ::pread(fd_, out + done, length - done, static_cast<off_t>(offset + done));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return Error("read at offset " + std::to_string(offset + done));
+    }
+    if (n == 0) break;
+    done += static_cast<size_t>(n);
+  }
+  return done;
+}
+
+Status File::ReadExact(uint64_t offset, void* buffer, size_t length) const {
+  MOCAPDB_ASSIGN_OR_RETURN(size_t got, ReadUpTo(offset, buffer, length));
+  if (got != length) {
+    return Status::Corruption(path_ + ": offset " + std::to_string(offset) + ": file ends after " +
+                              std::to_string(got) + " of " + std::to_string(length) + " bytes");
+  }
+  return Status::Ok();
+}
+
+Status File::WriteAll(uint64_t offset, const void* data, size_t length) {
+  size_t done = 0;
+  const auto* in = static_cast<const char*>(data);
+  while (done < length) {
+    ssize_t n = ::pwrite(fd_, in + done, length - done, static_cast<off_t>(offset + done));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return Error("write at offset " + std::to_string(offset + done));
+    }
+    done += static_cast<size_t>(n);
+  }
+  return Status::Ok();
+}
+
+Status File::SyncData() {
+  if (::fdatasync(fd_) != 0) return Error("fdatasync");
+  return Status::Ok();
+}
+
+Status File::SyncAll() {
+  if (::fsync(fd_) != 0) return Error("fsync");
+  return Status::Ok();
+}
+
+Status File::Truncate(uint64_t length) {
+  if (::ftruncate(fd_, static_cast<off_t>(length)) != 0) return Error("ftruncate");
+  return Status::Ok();
+}
+
+Status File::TryLockExclusive() {
+  while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    if (errno == EINTR) continue;
+    if (errno == EWOULDBLOCK) {
+      return Status::Busy(path_ +
+                          ": another writer has this database open (its write lock is held); "
+                          "only one writer at a time");
+    }
+    return Error("flock");
+  }
+  return Status::Ok();
+}
+
+Result<uint64_t> InodeOfPath(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) {
+    int error = errno;
+    std::string message = path + ": stat: " + ErrnoText(error);
+    if (error == ENOENT) return Status::NotFound(message);
+    return Status::IOError(message);
+  }
+  return static_cast<uint64_t>(st.st_ino);
+}
+
+Status RenameFile(const std::string& from, const std::string& to) {
+  if (::rename(from.c_str(), to.c_str()) != 0) {
+    return Status::IOError(from + ": cannot rename to " + to + ": " + ErrnoText(errno));
+  }
+  return Status::Ok();
+}
+
+Status SyncParentDirectory(const std::string& path) {
+  std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (parent.empty()) parent = ".";
+  int fd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return Status::IOError(parent.string() + ": cannot open directory: " + ErrnoText(errno));
+  int rc = ::fsync(fd);
+  int error = errno;
+  ::close(fd);
+  if (rc != 0) return Status::IOError(parent.string() + ": fsync: " + ErrnoText(error));
+  return Status::Ok();
+}
+
+}  // namespace mocapdb::internal

@@ -1,0 +1,365 @@
+#include "engine/fragment_reader.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "engine/compression.h"
+#include "engine/motion_geometry.h"
+#include "format/checksum.h"
+
+namespace mocapdb::internal {
+namespace ff = file_format;
+namespace {
+
+// Frames per tile of the fused verify-and-copy loop: 64 Quats are 1 KiB and
+// 64 Vec3 768 B, both whole 64-byte stripes, so the per-chunk checksum streams
+// advance in place and every tile of every column stays in L1 while copied.
+constexpr uint32_t kTileFrames = 64;
+
+// One output column: where column `column` goes.
+struct Job {
+  uint32_t column = 0;
+  uint32_t element_bytes = 16;
+  std::byte* destination = nullptr;  // element of frame request.frames.begin
+  size_t destination_stride = 0;     // bytes between consecutive frames
+  ColumnRef ref;
+};
+
+struct Scratch {
+  std::vector<Job> jobs;
+  std::vector<ChecksumStream> streams;
+  std::vector<std::byte> fragment;
+};
+
+Scratch& ThreadScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+void CopyFrames(const std::byte* source, uint32_t count, uint32_t element_bytes,
+                std::byte* destination, size_t stride) {
+  if (count == 0) return;
+  if (stride == element_bytes) {
+    std::memcpy(destination, source, size_t{count} * element_bytes);
+  } else if (element_bytes == 16) {
+    for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, source + i * 16, 16);
+  } else {
+    for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, source + i * 12, 12);
+  }
+}
+
+void FillFrames(const std::byte* value, uint32_t count, uint32_t element_bytes,
+                std::byte* destination, size_t stride) {
+  for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, value, element_bytes);
+}
+
+void Poison(const PoseBuffer& out) {
+  constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+  std::fill(out.rotations.begin(), out.rotations.end(), Quat{kNan, kNan, kNan, kNan});
+  std::fill(out.root_positions.begin(), out.root_positions.end(), Vec3{kNan, kNan, kNan});
+  std::fill(out.translations.begin(), out.translations.end(), Vec3{kNan, kNan, kNan});
+}
+
+Status CheckRequest(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out) {
+  const ff::MotionEntry& e = motion.entry;
+  std::string what = *motion.path + ": motion '" + std::string(motion.key) + "': ";
+  if (request.frames.begin > request.frames.end || request.frames.end > e.frame_count) {
+    return Status::InvalidArgument(what + "frames " + std::to_string(request.frames.begin) + ":" +
+                                   std::to_string(request.frames.end) + " outside its " +
+                                   std::to_string(e.frame_count) + " frames");
+  }
+  for (uint32_t joint : request.joints) {
+    if (joint >= e.joint_count) {
+      return Status::InvalidArgument(what + "joint " + std::to_string(joint) + " of " +
+                                     std::to_string(e.joint_count));
+    }
+  }
+  size_t frames = request.frames.size();
+  size_t joints = request.joints.empty() ? e.joint_count : request.joints.size();
+  if ((!out.rotations.empty() && out.rotations.size() != frames * joints) ||
+      (!out.root_positions.empty() && out.root_positions.size() != frames) ||
+      (!out.translations.empty() && out.translations.size() != frames * e.translated_count)) {
+    return Status::InvalidArgument(what + "an output buffer has the wrong size (rotations " +
+                                   std::to_string(frames * joints) + ", root positions " +
+                                   std::to_string(frames) + ", translations " +
+                                   std::to_string(frames * e.translated_count) + " wanted)");
+  }
+  return Status::Ok();
+}
+
+// Fills scratch.jobs with one job per output column; constant columns are
+// written right away and left out.
+Status PlanJobs(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out,
+                std::vector<Job>* jobs) {
+  const ff::MotionEntry& e = motion.entry;
+  const uint32_t frames = request.frames.size();
+  jobs->clear();
+  auto add = [&](uint32_t column, std::byte* destination, size_t stride) -> Status {
+    MOCAPDB_ASSIGN_OR_RETURN(ColumnRef ref, ResolveColumn(motion, column));
+    if (ref.constant) {
+      FillFrames(ref.base, frames, ref.element_bytes, destination, stride);
+      return Status::Ok();
+    }
+    jobs->push_back(Job{column, ref.element_bytes, destination, stride, ref});
+    return Status::Ok();
+  };
+  if (!out.rotations.empty()) {
+    size_t joints = request.joints.empty() ? e.joint_count : request.joints.size();
+    auto* base = reinterpret_cast<std::byte*>(out.rotations.data());
+    bool frame_major = request.order == PoseOrder::kFrameMajor;
+    for (size_t i = 0; i < joints; ++i) {
+      uint32_t joint = request.joints.empty() ? static_cast<uint32_t>(i) : request.joints[i];
+      std::byte* destination = base + (frame_major ? i : i * frames) * sizeof(Quat);
+      MOCAPDB_RETURN_IF_ERROR(
+          add(joint, destination, frame_major ? joints * sizeof(Quat) : sizeof(Quat)));
+    }
+  }
+  if (!out.root_positions.empty()) {
+    auto* base = reinterpret_cast<std::byte*>(out.root_positions.data());
+    if ((e.flags & ff::kFlagRootTranslated) != 0) {
+      MOCAPDB_RETURN_IF_ERROR(add(e.joint_count, base, sizeof(Vec3)));
+    } else {
+      std::fill(out.root_positions.begin(), out.root_positions.end(), Vec3{});
+    }
+  }
+  if (!out.translations.empty()) {
+    auto* base = reinterpret_cast<std::byte*>(out.translations.data());
+    for (uint32_t slot = 0; slot < e.translated_count; ++slot) {
+      MOCAPDB_RETURN_IF_ERROR(add(e.joint_count + slot, base + slot * sizeof(Vec3),
+                                  e.translated_count * sizeof(Vec3)));
+    }
+  }
+  return Status::Ok();
+}
+
+uint64_t StoredChunkChecksum(const MotionAccess& motion, uint32_t ordinal, uint32_t block) {
+  uint64_t value;
+  std::memcpy(&value,
+              motion.table() + (uint64_t{ordinal} * motion.entry.block_count + block) * sizeof(value),
+              sizeof(value));
+  return value;
+}
+
+Status ChunkMismatch(const MotionAccess& motion, const Job& job, uint32_t block) {
+  const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
+  return Status::Corruption(motion.Where(motion.FileOffset(chunk),
+                                         "column " + std::to_string(job.column) + " block " +
+                                             std::to_string(block)) +
+                            "checksum mismatch");
+}
+
+// Uncompressed: per block, per tile of frames, per job: checksum and copy.
+Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request, Scratch& scratch) {
+  const ff::MotionEntry& e = motion.entry;
+  const uint32_t begin = request.frames.begin;
+  const uint32_t end = request.frames.end;
+  const uint32_t p = e.block_frames;
+  const bool verify = request.verify_checksums;
+  std::vector<Job>& jobs = scratch.jobs;
+  if (verify && scratch.streams.size() < jobs.size()) scratch.streams.resize(jobs.size());
+  for (uint32_t block = begin / p; block <= (end - 1) / p; ++block) {
+    const uint32_t first = block * p;
+    const uint32_t valid = BlockValidFrames(e, block);
+    const uint32_t copy_lo = std::max(begin, first) - first;
+    const uint32_t copy_hi = std::min(end, first + valid) - first;
+    // Verifying needs the whole chunk; copying only the requested frames.
+    const uint32_t lo = verify ? 0 : copy_lo;
+    const uint32_t hi = verify ? valid : copy_hi;
+    if (verify) {
+      for (size_t i = 0; i < jobs.size(); ++i) {
+        scratch.streams[i].Reset(ff::ChunkSeed(jobs[i].column, block));
+      }
+    }
+    for (uint32_t tile = lo; tile < hi; tile += kTileFrames) {
+      const uint32_t tile_end = std::min(hi, tile + kTileFrames);
+      const uint32_t a = std::max(tile, copy_lo);
+      const uint32_t b = std::min(tile_end, copy_hi);
+      for (size_t i = 0; i < jobs.size(); ++i) {
+        const Job& job = jobs[i];
+        const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
+        if (verify) {
+          scratch.streams[i].Update(chunk + size_t{tile} * job.element_bytes,
+                                    size_t{tile_end - tile} * job.element_bytes);
+        }
+        if (a < b) {
+          CopyFrames(chunk + size_t{a} * job.element_bytes, b - a, job.element_bytes,
+                     job.destination + size_t{first + a - begin} * job.destination_stride,
+                     job.destination_stride);
+        }
+      }
+    }
+    if (verify) {
+      for (size_t i = 0; i < jobs.size(); ++i) {
+        if (scratch.streams[i].Finish() != StoredChunkChecksum(motion, jobs[i].ref.ordinal, block)) {
+          return ChunkMismatch(motion, jobs[i], block);
+        }
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+struct VaryingCounts {
+  uint32_t quats = 0;
+  uint32_t vecs = 0;
+};
+
+VaryingCounts CountVarying(const MotionAccess& motion) {
+  VaryingCounts counts;
+  for (uint32_t c = 0; c < motion.columns(); ++c) {
+    ff::ColumnDesc desc;
+    std::memcpy(&desc, motion.extent + uint64_t{c} * sizeof(desc), sizeof(desc));
+    if ((desc.ordinal & ff::kConstantColumnBit) != 0) continue;
+    (c < motion.entry.joint_count ? counts.quats : counts.vecs)++;
+  }
+  return counts;
+}
+
+bool JointVarying(const MotionAccess& motion, uint32_t joint) {
+  ff::ColumnDesc desc;
+  std::memcpy(&desc, motion.extent + uint64_t{joint} * sizeof(desc), sizeof(desc));
+  return (desc.ordinal & ff::kConstantColumnBit) == 0;
+}
+
+// Loads fragment `index` (of joint `joint`) into `raw`, checked and decompressed.
+Status LoadFragment(const MotionAccess& motion, uint32_t index, uint32_t joint,
+                    const VaryingCounts& counts, bool verify, std::vector<std::byte>* raw) {
+  const ff::MotionEntry& e = motion.entry;
+  ff::FragmentDesc desc;
+  const std::byte* at = motion.table() + uint64_t{index} * sizeof(desc);
+  std::memcpy(&desc, at, sizeof(desc));
+  std::string where = motion.Where(motion.FileOffset(at), "fragment " + std::to_string(index));
+  FragmentShape shape = ShapeOfFragment(motion.mode(), e.block_frames, joint,
+                                        JointVarying(motion, joint), counts.quats, counts.vecs);
+  if (e.block_count == 0) shape = FragmentShape{e.block_frames, 0, 0};
+  if (shape.raw_size() > ff::kMaxRawFragmentBytes || desc.raw_length != shape.raw_size()) {
+    return Status::Corruption(where + "its size " + std::to_string(desc.raw_length) +
+                              " does not follow from the layout");
+  }
+  if (desc.offset > e.data_length || desc.stored_length > e.data_length - desc.offset) {
+    return Status::Corruption(where + "compressed bytes outside the data region");
+  }
+  std::span<const std::byte> stored(motion.data() + desc.offset, desc.stored_length);
+  if (verify && Checksum64(stored.data(), stored.size(), ff::FragmentSeed(index, desc.raw_length)) !=
+                    desc.checksum) {
+    return Status::Corruption(where + "checksum mismatch");
+  }
+  raw->resize(desc.raw_length);
+  if (desc.raw_length == 0) return Status::Ok();
+  return DecompressFragment(stored, shape, *raw, where);
+}
+
+Status ReadCompressed(const MotionAccess& motion, const GetRequest& request, Scratch& scratch) {
+  const ff::MotionEntry& e = motion.entry;
+  const uint32_t begin = request.frames.begin;
+  const uint32_t end = request.frames.end;
+  const uint32_t p = e.block_frames;
+  const AccessMode mode = motion.mode();
+  std::vector<Job>& jobs = scratch.jobs;
+  auto joint_of = [&](const Job& job) { return job.column < e.joint_count ? job.column : 0u; };
+  if (JointFragments(mode)) {
+    std::stable_sort(jobs.begin(), jobs.end(),
+                     [&](const Job& a, const Job& b) { return joint_of(a) < joint_of(b); });
+  }
+  VaryingCounts counts = CountVarying(motion);
+  for (uint32_t block = begin / p; block <= (end - 1) / p; ++block) {
+    const uint32_t first = block * p;
+    const uint32_t copy_lo = std::max(begin, first) - first;
+    const uint32_t copy_hi = std::min(end, first + BlockValidFrames(e, block)) - first;
+    uint64_t loaded = UINT64_MAX;
+    for (const Job& job : jobs) {
+      uint32_t joint = JointFragments(mode) ? joint_of(job) : 0;
+      uint32_t fragment = FragmentOf(mode, job.column, e.joint_count, block, e.block_count);
+      if (fragment != loaded) {
+        MOCAPDB_RETURN_IF_ERROR(LoadFragment(motion, fragment, joint, counts,
+                                             request.verify_checksums, &scratch.fragment));
+        loaded = fragment;
+      }
+      uint64_t chunk_bytes = job.element_bytes == 16 ? QuatChunkBytes(p) : VecChunkBytes(p);
+      if (job.ref.offset > scratch.fragment.size() ||
+          scratch.fragment.size() - job.ref.offset < chunk_bytes) {
+        return Status::Corruption(
+            motion.Where(e.extent_offset + uint64_t{job.column} * sizeof(ff::ColumnDesc),
+                         "column " + std::to_string(job.column)) +
+            "chunk outside its fragment");
+      }
+      const std::byte* chunk = scratch.fragment.data() + job.ref.offset;
+      CopyFrames(chunk + size_t{copy_lo} * job.element_bytes, copy_hi - copy_lo, job.element_bytes,
+                 job.destination + size_t{first + copy_lo - begin} * job.destination_stride,
+                 job.destination_stride);
+    }
+  }
+  if (scratch.fragment.capacity() > (uint64_t{64} << 20)) std::vector<std::byte>().swap(scratch.fragment);
+  return Status::Ok();
+}
+
+Status VerifyHeader(const MotionAccess& motion) {
+  if (Checksum64(motion.extent, motion.entry.table_offset, ChecksumSeed::kHeader) !=
+      motion.entry.header_checksum) {
+    return Status::Corruption(motion.Where(motion.entry.extent_offset, "header") +
+                              "checksum mismatch");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status ReadPoses(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out) {
+  MOCAPDB_RETURN_IF_ERROR(CheckRequest(motion, request, out));
+  Status status;
+  if (request.verify_checksums) status = VerifyHeader(motion);
+  Scratch& scratch = ThreadScratch();
+  if (status.ok()) status = PlanJobs(motion, request, out, &scratch.jobs);
+  if (status.ok() && request.frames.size() > 0 && !scratch.jobs.empty()) {
+    status = motion.compressed() ? ReadCompressed(motion, request, scratch)
+                                 : ReadUncompressed(motion, request, scratch);
+  }
+  if (!status.ok()) Poison(out);
+  return status;
+}
+
+Status VerifyMotionData(const MotionAccess& motion, std::vector<std::string>* problems) {
+  Status first;
+  auto note = [&](const Status& status) {
+    if (status.ok()) return;
+    if (first.ok()) first = status;
+    if (problems != nullptr) problems->push_back(std::string(status.message()));
+  };
+  note(VerifyHeader(motion));
+  if (!first.ok()) return first;
+  const ff::MotionEntry& e = motion.entry;
+  if (motion.compressed()) {
+    VaryingCounts counts = CountVarying(motion);
+    std::vector<std::byte> raw;
+    for (uint32_t f = 0; f < e.fragment_count; ++f) {
+      uint32_t joint = 0;
+      if (motion.mode() == AccessMode::kByJoint) joint = f;
+      if (motion.mode() == AccessMode::kByJointAndFrame) joint = f / e.block_count;
+      note(LoadFragment(motion, f, joint, counts, true, &raw));
+    }
+  }
+  for (uint32_t c = 0; c < motion.columns(); ++c) {
+    auto ref = ResolveColumn(motion, c);
+    if (!ref.ok()) {
+      note(ref.status());
+      continue;
+    }
+    if (ref->constant || motion.compressed()) continue;
+    for (uint32_t b = 0; b < e.block_count; ++b) {
+      const std::byte* chunk = ref->base + uint64_t{b} * ref->block_stride;
+      uint64_t got = Checksum64(chunk, uint64_t{BlockValidFrames(e, b)} * ref->element_bytes,
+                                ff::ChunkSeed(c, b));
+      if (got != StoredChunkChecksum(motion, ref->ordinal, b)) {
+        Job job;
+        job.column = c;
+        job.ref = *ref;
+        note(ChunkMismatch(motion, job, b));
+      }
+    }
+  }
+  return first;
+}
+
+}  // namespace mocapdb::internal

@@ -1,0 +1,235 @@
+#include "engine/fragment_writer.h"
+
+#include <cstring>
+#include <string>
+
+#include "engine/compression.h"
+#include "engine/motion_geometry.h"
+
+namespace mocapdb::internal {
+namespace ff = file_format;
+namespace {
+
+// The element of column c at frame f, as bytes (16 for a rotation, 12 for a translation).
+const std::byte* Element(const Motion& motion, uint32_t column, uint32_t frame) {
+  uint32_t joints = static_cast<uint32_t>(motion.joint_count());
+  if (column < joints) {
+    return reinterpret_cast<const std::byte*>(&motion.rotation(frame, column));
+  }
+  return reinterpret_cast<const std::byte*>(&motion.translation(frame, column - joints));
+}
+
+bool ColumnIsConstant(const Motion& motion, uint32_t column, uint32_t element_bytes) {
+  if (motion.frame_count == 0) return false;
+  const std::byte* first = Element(motion, column, 0);
+  for (uint32_t f = 1; f < motion.frame_count; ++f) {
+    if (std::memcmp(Element(motion, column, f), first, element_bytes) != 0) return false;
+  }
+  return true;
+}
+
+// Writes block b of column c into `chunk`: the block's frames, then padding
+// (zeros, or copies of the last frame when `repeat_last`) up to P frames.
+void FillChunk(const Motion& motion, uint32_t column, uint32_t element_bytes, uint32_t block,
+               uint32_t block_frames, bool repeat_last, std::byte* chunk) {
+  uint32_t first = block * block_frames;
+  uint32_t valid = motion.frame_count - first < block_frames ? motion.frame_count - first
+                                                              : block_frames;
+  for (uint32_t i = 0; i < valid; ++i) {
+    std::memcpy(chunk + size_t{i} * element_bytes, Element(motion, column, first + i),
+                element_bytes);
+  }
+  if (repeat_last && valid > 0) {
+    for (uint32_t i = valid; i < block_frames; ++i) {
+      std::memcpy(chunk + size_t{i} * element_bytes, Element(motion, column, first + valid - 1),
+                  element_bytes);
+    }
+  }
+}
+
+uint32_t ValidFrames(uint32_t frame_count, uint32_t block, uint32_t block_frames) {
+  uint32_t first = block * block_frames;
+  return frame_count - first < block_frames ? frame_count - first : block_frames;
+}
+
+}  // namespace
+
+Status ValidatePut(std::string_view key, const Motion& motion, const Layout& layout) {
+  if (key.empty() || key.size() > ff::kMaxKeyLength) {
+    return Status::InvalidArgument("a key must have 1 to " + std::to_string(ff::kMaxKeyLength) +
+                                   " bytes");
+  }
+  std::string what = "motion '" + std::string(key) + "': ";
+  if (motion.skeleton == nullptr || motion.skeleton->joint_count() == 0) {
+    return Status::InvalidArgument(what + "no skeleton");
+  }
+  if (motion.skeleton->joint_count() > 0x00FFFFFFu) {
+    return Status::InvalidArgument(what + "too many joints");
+  }
+  if (motion.rotations.size() != size_t{motion.frame_count} * motion.joint_count() ||
+      motion.translations.size() != size_t{motion.frame_count} * motion.translated_count()) {
+    return Status::InvalidArgument(what + "rotations or translations do not match frame_count");
+  }
+  bool blocked = layout.mode == AccessMode::kByFrame || layout.mode == AccessMode::kByJointAndFrame;
+  if (static_cast<uint8_t>(layout.mode) > 3 || (blocked && layout.frames_per_block == 0)) {
+    return Status::InvalidArgument(what + "invalid layout " + LayoutName(layout));
+  }
+  if (layout.compression == Compression::kZstd &&
+      (layout.zstd_level < 1 || layout.zstd_level > 22)) {
+    return Status::InvalidArgument(what + "the zstd level must be 1 to 22");
+  }
+  if (static_cast<uint8_t>(layout.compression) > 1) {
+    return Status::InvalidArgument(what + "unknown compression");
+  }
+  return Status::Ok();
+}
+
+Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
+                                   const Layout& layout, uint32_t skeleton_id) {
+  const uint32_t joints = static_cast<uint32_t>(motion.joint_count());
+  const uint32_t translated = static_cast<uint32_t>(motion.translated_count());
+  const uint32_t columns = joints + translated;
+  const uint32_t frames = motion.frame_count;
+  const bool compressed = layout.compression == Compression::kZstd;
+  auto element_bytes = [&](uint32_t c) { return c < joints ? 16u : 12u; };
+
+  std::vector<bool> constant(columns);
+  for (uint32_t c = 0; c < columns; ++c) constant[c] = ColumnIsConstant(motion, c, element_bytes(c));
+  MotionPlan plan = PlanMotion(layout, frames, joints, constant);
+  const uint32_t varying = plan.varying_quats + plan.varying_vecs;
+  const uint32_t blocks = plan.block_count;
+
+  // The header region: column table, constants, key.
+  uint64_t constants_offset = uint64_t{columns} * sizeof(ff::ColumnDesc);
+  uint64_t constants_bytes = 0;
+  for (uint32_t c = 0; c < columns; ++c) constants_bytes += constant[c] ? element_bytes(c) : 0;
+  uint64_t key_offset = constants_offset + constants_bytes;
+  uint64_t table_offset = ff::RoundUp64(key_offset + key.size());
+  uint64_t table_bytes = compressed ? plan.fragment_count * sizeof(ff::FragmentDesc)
+                                    : uint64_t{varying} * blocks * sizeof(uint64_t);
+  uint64_t data_offset = ff::RoundUp64(table_offset + table_bytes);
+
+  EncodedMotion out;
+  std::vector<std::byte>& extent = out.extent;
+  extent.assign(data_offset + (compressed ? 0 : plan.data_length), std::byte{0});
+
+  uint64_t constant_at = constants_offset;
+  for (uint32_t c = 0; c < columns; ++c) {
+    const ColumnPlan& column = plan.columns[c];
+    ff::ColumnDesc desc;
+    if (column.constant) {
+      desc.offset = constant_at - constants_offset;
+      desc.ordinal = ff::kConstantColumnBit | column.ordinal;
+      std::memcpy(extent.data() + constant_at, Element(motion, c, 0), element_bytes(c));
+      constant_at += element_bytes(c);
+    } else {
+      desc.offset = compressed ? column.offset_in_fragment : column.data_offset;
+      desc.block_stride64 = compressed ? 0 : static_cast<uint32_t>(column.block_stride / 64);
+      desc.ordinal = column.ordinal;
+    }
+    std::memcpy(extent.data() + uint64_t{c} * sizeof(desc), &desc, sizeof(desc));
+  }
+  std::memcpy(extent.data() + key_offset, key.data(), key.size());
+
+  if (!compressed) {
+    std::byte* data = extent.data() + data_offset;
+    for (uint32_t c = 0; c < columns; ++c) {
+      const ColumnPlan& column = plan.columns[c];
+      if (column.constant) continue;
+      for (uint32_t b = 0; b < blocks; ++b) {
+        std::byte* chunk = data + column.data_offset + uint64_t{b} * column.block_stride;
+        FillChunk(motion, c, element_bytes(c), b, plan.block_frames, false, chunk);
+        uint64_t checksum = Checksum64(
+            chunk, uint64_t{ValidFrames(frames, b, plan.block_frames)} * element_bytes(c),
+            ff::ChunkSeed(c, b));
+        std::memcpy(extent.data() + table_offset +
+                        (uint64_t{column.ordinal} * blocks + b) * sizeof(uint64_t),
+                    &checksum, sizeof(checksum));
+      }
+    }
+  } else {
+    std::vector<std::byte> raw;
+    std::vector<std::byte> stored;
+    std::vector<ff::FragmentDesc> fragments(plan.fragment_count);
+    for (uint64_t f = 0; f < plan.fragment_count; ++f) {
+      bool joint_fragments = JointFragments(layout.mode);
+      uint32_t joint = 0;
+      uint32_t block = 0;
+      if (layout.mode == AccessMode::kByFrame) block = static_cast<uint32_t>(f);
+      if (layout.mode == AccessMode::kByJoint) joint = static_cast<uint32_t>(f);
+      if (layout.mode == AccessMode::kByJointAndFrame) {
+        joint = static_cast<uint32_t>(f / blocks);
+        block = static_cast<uint32_t>(f % blocks);
+      }
+      FragmentShape shape = ShapeOfFragment(layout.mode, plan.block_frames, joint,
+                                            !constant[joint], plan.varying_quats,
+                                            plan.varying_vecs);
+      if (blocks == 0) shape = FragmentShape{plan.block_frames, 0, 0};
+      if (shape.raw_size() > ff::kMaxRawFragmentBytes) {
+        return Status::InvalidArgument(
+            "motion '" + std::string(key) + "': a compressed fragment of " +
+            std::to_string(shape.raw_size()) + " bytes exceeds the 1 GiB limit; store it with "
+            "frame:P or joint-frame:P");
+      }
+      ff::FragmentDesc& desc = fragments[f];
+      desc.offset = stored.size();
+      if (shape.raw_size() > 0) {
+        raw.assign(shape.raw_size(), std::byte{0});
+        for (uint32_t c = 0; c < columns; ++c) {
+          if (constant[c]) continue;
+          bool in_fragment = !joint_fragments || c == joint || (joint == 0 && c >= joints);
+          if (!in_fragment) continue;
+          FillChunk(motion, c, element_bytes(c), block, plan.block_frames, true,
+                    raw.data() + plan.columns[c].offset_in_fragment);
+        }
+        MOCAPDB_RETURN_IF_ERROR(CompressFragment(raw, shape, layout.zstd_level, &stored));
+      }
+      desc.stored_length = static_cast<uint32_t>(stored.size() - desc.offset);
+      desc.raw_length = static_cast<uint32_t>(shape.raw_size());
+      desc.checksum = Checksum64(stored.data() + desc.offset, desc.stored_length,
+                                 ff::FragmentSeed(static_cast<uint32_t>(f), desc.raw_length));
+    }
+    std::memcpy(extent.data() + table_offset, fragments.data(), table_bytes);
+    extent.insert(extent.end(), stored.begin(), stored.end());
+    plan.data_length = stored.size();
+  }
+  extent.resize(ff::RoundUp64(extent.size()), std::byte{0});
+
+  ff::MotionEntry& entry = out.entry;
+  entry.key_hash = Checksum64(key.data(), key.size(), ChecksumSeed::kKey);
+  entry.key_offset = static_cast<uint32_t>(key_offset);
+  entry.key_length = static_cast<uint32_t>(key.size());
+  entry.skeleton_id = skeleton_id;
+  entry.frame_count = frames;
+  entry.joint_count = joints;
+  entry.translated_count = translated;
+  bool blocked = layout.mode == AccessMode::kByFrame || layout.mode == AccessMode::kByJointAndFrame;
+  entry.frames_per_block = blocked ? layout.frames_per_block : 0;
+  entry.block_frames = plan.block_frames;
+  entry.frame_time = motion.frame_time;
+  entry.mode = static_cast<uint8_t>(layout.mode);
+  entry.compression = compressed ? ff::kCompressionZstdDeltaShuffle : ff::kCompressionNone;
+  entry.zstd_level = compressed ? static_cast<uint8_t>(layout.zstd_level) : 0;
+  entry.flags = motion.skeleton->joint(0).translation_slot == 0 ? ff::kFlagRootTranslated : 0;
+  entry.block_count = blocks;
+  entry.varying_count = varying;
+  entry.fragment_count = static_cast<uint32_t>(plan.fragment_count);
+  entry.extent_length = extent.size();
+  entry.constants_offset = constants_offset;
+  entry.table_offset = table_offset;
+  entry.data_offset = data_offset;
+  entry.data_length = plan.data_length;
+  entry.header_checksum = Checksum64(extent.data(), table_offset, ChecksumSeed::kHeader);
+  return out;
+}
+
+void SealEntry(ff::MotionEntry* entry) {
+  entry->entry_checksum = Checksum64(entry, ff::kEntryChecksummedBytes, ChecksumSeed::kEntry);
+}
+
+void PlaceEntry(ff::MotionEntry* entry, uint64_t extent_offset) {
+  entry->extent_offset = extent_offset;
+  SealEntry(entry);
+}
+
+}  // namespace mocapdb::internal

@@ -1,0 +1,35 @@
+// Encodes a Motion into a motion extent (spec/format.md sections 3.3 to 3.8
+// and 5): the column table, the constants, the key, the chunk checksum or
+// fragment table, and the column chunks, uncompressed or compressed per
+// fragment. Internal to engine/.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "engine/layout.h"
+#include "format/file_format.h"
+#include "format/motion.h"
+#include "format/status.h"
+
+namespace mocapdb::internal {
+
+struct EncodedMotion {
+  std::vector<std::byte> extent;   // a multiple of 64 bytes
+  file_format::MotionEntry entry;  // extent_offset 0 and no entry checksum until placed
+};
+
+// Checks a key (1 to 4096 bytes), a layout and a motion's sizes.
+Status ValidatePut(std::string_view key, const Motion& motion, const Layout& layout);
+
+// REQUIRES: ValidatePut(key, motion, layout) is ok.
+Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
+                                   const Layout& layout, uint32_t skeleton_id);
+
+// Sets extent_offset and the entry checksum.
+void PlaceEntry(file_format::MotionEntry* entry, uint64_t extent_offset);
+void SealEntry(file_format::MotionEntry* entry);
+
+}  // namespace mocapdb::internal

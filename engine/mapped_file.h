@@ -1,0 +1,44 @@
+// MappedFile: the RAII owner of one read-only shared mapping of a database
+// file. Internal to engine/.
+//
+// The mapping reserves more address space than the file has (spec 6.1):
+// commits only append, so bytes a later commit writes become readable through
+// the same mapping once the file has grown past them. Reading beyond the
+// file's current size faults (SIGBUS), so callers read only below a committed
+// file_end they checked against the size. The memory is read-only and stays
+// valid until the MappedFile is destroyed, even after the descriptor is closed
+// or the file renamed over. Thread-safe to read.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include "engine/file_io.h"
+#include "format/status.h"
+
+namespace mocapdb::internal {
+
+class MappedFile {
+ public:
+  // Maps `file` (of current size `file_size` > 0) reserving at least twice
+  // its size and at least 1 GiB of address space.
+  static Result<std::shared_ptr<const MappedFile>> Map(const File& file, uint64_t file_size);
+  ~MappedFile();
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+
+  const std::byte* data() const { return data_; }
+  // Bytes of address space reserved; only bytes below the file size may be read.
+  uint64_t reserved() const { return reserved_; }
+  uint64_t inode() const { return inode_; }
+
+ private:
+  MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode)
+      : data_(data), reserved_(reserved), inode_(inode) {}
+  const std::byte* data_;
+  uint64_t reserved_;
+  uint64_t inode_;
+};
+
+}  // namespace mocapdb::internal

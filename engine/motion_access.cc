@@ -1,0 +1,130 @@
+#include "engine/motion_access.h"
+
+#include <cstring>
+
+#include "engine/motion_geometry.h"
+
+namespace mocapdb::internal {
+namespace ff = file_format;
+
+Layout MotionAccess::layout() const {
+  Layout layout;
+  layout.mode = mode();
+  layout.frames_per_block = entry.frames_per_block;
+  layout.compression = compressed() ? Compression::kZstd : Compression::kNone;
+  if (compressed()) layout.zstd_level = entry.zstd_level;
+  return layout;
+}
+
+std::string MotionAccess::Where(uint64_t file_offset, const std::string& structure) const {
+  return *path + ": offset " + std::to_string(file_offset) + " (motion '" + std::string(key) +
+         "', " + structure + "): ";
+}
+
+Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
+                                uint64_t entry_file_offset, const std::byte* base,
+                                const EntryLimits& limits, const std::string& path,
+                                bool verify_checksum) {
+  auto fail = [&](const std::string& what) {
+    return Status::Corruption(path + ": offset " + std::to_string(entry_file_offset) +
+                              " (motion entry " + std::to_string(entry_index) + "): " + what);
+  };
+  if (verify_checksum &&
+      Checksum64(&e, ff::kEntryChecksummedBytes, ChecksumSeed::kEntry) != e.entry_checksum) {
+    return fail("checksum mismatch");
+  }
+  // The extent and its regions.
+  if (e.extent_offset < ff::kDataStart || e.extent_offset % ff::kAlignment != 0 ||
+      e.extent_offset > limits.file_end || e.extent_length > limits.file_end - e.extent_offset) {
+    return fail("extent outside the committed file");
+  }
+  uint64_t columns = uint64_t{e.joint_count} + e.translated_count;
+  if (e.joint_count == 0 || e.constants_offset != columns * sizeof(ff::ColumnDesc) ||
+      e.key_offset < e.constants_offset || e.key_length == 0 ||
+      e.key_length > ff::kMaxKeyLength || uint64_t{e.key_offset} + e.key_length > e.table_offset ||
+      e.table_offset % ff::kAlignment != 0 || e.table_offset > e.data_offset ||
+      e.data_offset % ff::kAlignment != 0 || e.data_offset > e.extent_length ||
+      e.data_length > e.extent_length - e.data_offset) {
+    return fail("inconsistent regions");
+  }
+  // Counts against the skeleton.
+  if (e.skeleton_id >= limits.skeleton_count) return fail("unknown skeleton id");
+  const ff::SkeletonDesc& skeleton = limits.skeletons[e.skeleton_id];
+  if (skeleton.joint_count != e.joint_count || skeleton.translated_count != e.translated_count) {
+    return fail("joint counts disagree with the skeleton");
+  }
+  // Layout arithmetic.
+  if (e.mode > 3 || e.compression > ff::kCompressionZstdDeltaShuffle ||
+      (e.flags & ~ff::kKnownEntryFlags) != 0 ||
+      ((e.flags & ff::kFlagRootTranslated) != 0 && e.translated_count == 0)) {
+    return fail("unknown mode, compression or flags");
+  }
+  auto mode = static_cast<AccessMode>(e.mode);
+  bool blocked = mode == AccessMode::kByFrame || mode == AccessMode::kByJointAndFrame;
+  if (blocked != (e.frames_per_block != 0) ||
+      e.block_frames != BlockFramesFor(mode, e.frames_per_block, e.frame_count) ||
+      e.block_count != BlockCountFor(e.frame_count, e.block_frames) ||
+      e.fragment_count != FragmentCountFor(mode, e.joint_count, e.block_count) ||
+      e.varying_count > columns) {
+    return fail("block or fragment counts do not follow from the layout");
+  }
+  uint64_t table_bytes = e.compression != ff::kCompressionNone
+                             ? uint64_t{e.fragment_count} * sizeof(ff::FragmentDesc)
+                             : uint64_t{e.varying_count} * e.block_count * sizeof(uint64_t);
+  if (table_bytes > e.data_offset - e.table_offset) return fail("table larger than its region");
+
+  MotionAccess access;
+  access.entry = e;
+  access.entry_index = entry_index;
+  access.extent = base + e.extent_offset;
+  access.path = &path;
+  access.key = std::string_view(reinterpret_cast<const char*>(access.extent + e.key_offset),
+                                e.key_length);
+  if (Checksum64(access.key.data(), access.key.size(), ChecksumSeed::kKey) != e.key_hash) {
+    return fail("the key bytes do not match the key hash");
+  }
+  return access;
+}
+
+Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column) {
+  const ff::MotionEntry& e = motion.entry;
+  ff::ColumnDesc desc;
+  std::memcpy(&desc, motion.extent + uint64_t{column} * sizeof(desc), sizeof(desc));
+  ColumnRef ref;
+  ref.element_bytes = column < e.joint_count ? 16 : 12;
+  auto fail = [&](const std::string& what) {
+    return Status::Corruption(motion.Where(e.extent_offset + uint64_t{column} * sizeof(desc),
+                                           "column " + std::to_string(column)) +
+                              what);
+  };
+  if ((desc.ordinal & ff::kConstantColumnBit) != 0) {
+    ref.constant = true;
+    if (desc.offset > motion.constants_length() ||
+        motion.constants_length() - desc.offset < ref.element_bytes) {
+      return fail("constant outside the constants region");
+    }
+    ref.base = motion.constants() + desc.offset;
+    ref.offset = desc.offset;
+    return ref;
+  }
+  ref.ordinal = desc.ordinal;
+  ref.offset = desc.offset;
+  if (desc.ordinal >= e.varying_count) return fail("varying ordinal out of range");
+  uint64_t chunk = ref.element_bytes == 16 ? QuatChunkBytes(e.block_frames)
+                                           : VecChunkBytes(e.block_frames);
+  if (motion.compressed()) {
+    // Checked against the fragment's raw size when the fragment is decoded.
+    if (desc.offset > ff::kMaxRawFragmentBytes) return fail("offset beyond any fragment");
+    return ref;
+  }
+  ref.block_stride = uint64_t{desc.block_stride64} * 64;
+  if (e.block_count > 0) {
+    unsigned __int128 last = static_cast<unsigned __int128>(e.block_count - 1) * ref.block_stride +
+                             desc.offset + chunk;
+    if (last > e.data_length) return fail("chunks outside the data region");
+  }
+  ref.base = motion.data() + desc.offset;
+  return ref;
+}
+
+}  // namespace mocapdb::internal

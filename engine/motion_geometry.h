@@ -1,0 +1,92 @@
+// The arithmetic of a motion's layout (spec/format.md sections 3.7 and 3.8):
+// frame blocks, chunk sizes, which fragment holds which chunk, and where each
+// chunk lies. Shared by the writer (to place chunks) and the reader (to check
+// what it finds). Pure functions; internal to engine/.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/layout.h"
+#include "format/file_format.h"
+
+namespace mocapdb::internal {
+
+inline uint64_t QuatChunkBytes(uint32_t block_frames) {
+  return file_format::RoundUp64(uint64_t{block_frames} * 16);
+}
+inline uint64_t VecChunkBytes(uint32_t block_frames) {
+  return file_format::RoundUp64(uint64_t{block_frames} * 12);
+}
+
+// P: the frames per block a motion of n frames is stored with.
+uint32_t BlockFramesFor(AccessMode mode, uint32_t frames_per_block, uint32_t frame_count);
+// B = ceil(n / P).
+inline uint32_t BlockCountFor(uint32_t frame_count, uint32_t block_frames) {
+  return static_cast<uint32_t>((uint64_t{frame_count} + block_frames - 1) / block_frames);
+}
+// F: the paper's fragment count (for B blocks of an m-joint motion).
+uint64_t FragmentCountFor(AccessMode mode, uint32_t joint_count, uint32_t block_count);
+// Is this a mode whose fragments are one joint's (ByJoint, ByJointAndFrame)?
+inline bool JointFragments(AccessMode mode) {
+  return mode == AccessMode::kByJoint || mode == AccessMode::kByJointAndFrame;
+}
+
+// The fragment holding column c (rotation columns 0..m-1, then translations)
+// in block b.
+inline uint32_t FragmentOf(AccessMode mode, uint32_t column, uint32_t joint_count, uint32_t block,
+                           uint32_t block_count) {
+  uint32_t joint = column < joint_count ? column : 0;
+  switch (mode) {
+    case AccessMode::kFullAccess: return 0;
+    case AccessMode::kByFrame: return block;
+    case AccessMode::kByJoint: return joint;
+    case AccessMode::kByJointAndFrame: return joint * block_count + block;
+  }
+  return 0;
+}
+
+// What one fragment holds: `quat_chunks` Quat chunks then `vec_chunks` Vec3
+// chunks of `frames` frames each.
+struct FragmentShape {
+  uint32_t frames = 0;
+  uint32_t quat_chunks = 0;
+  uint32_t vec_chunks = 0;
+  uint64_t raw_size() const {
+    return quat_chunks * QuatChunkBytes(frames) + vec_chunks * VecChunkBytes(frames);
+  }
+  // The bytes of the compression stream (spec 5.2): elements only, no padding.
+  uint64_t stream_size() const {
+    return uint64_t{frames} * (16 * uint64_t{quat_chunks} + 12 * uint64_t{vec_chunks});
+  }
+};
+
+// The shape of the fragment of joint `joint` (ByJoint*) or of any block
+// (FullAccess, ByFrame), from the counts of varying columns.
+FragmentShape ShapeOfFragment(AccessMode mode, uint32_t block_frames, uint32_t joint,
+                              bool joint_varying, uint32_t varying_quats, uint32_t varying_vecs);
+
+// Where every column of a motion goes.
+struct ColumnPlan {
+  bool constant = false;
+  uint32_t ordinal = 0;                // varying ordinal, or constant index
+  uint64_t offset_in_fragment = 0;     // varying: inside its (raw) fragment
+  uint64_t data_offset = 0;            // varying, uncompressed: chunk (c, 0) in the data region
+  uint64_t block_stride = 0;           // varying, uncompressed
+};
+
+struct MotionPlan {
+  uint32_t block_frames = 1;  // P
+  uint32_t block_count = 0;   // B
+  uint64_t fragment_count = 0;
+  uint32_t varying_quats = 0;
+  uint32_t varying_vecs = 0;
+  std::vector<ColumnPlan> columns;  // m + t
+  uint64_t data_length = 0;         // uncompressed data region
+};
+
+// REQUIRES: constant.size() == m + t, m >= 1, the layout valid.
+MotionPlan PlanMotion(const Layout& layout, uint32_t frame_count, uint32_t joint_count,
+                      const std::vector<bool>& constant);
+
+}  // namespace mocapdb::internal

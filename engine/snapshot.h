@@ -1,0 +1,98 @@
+// Snapshot: one committed generation of a database file as seen through a
+// mapping: the chosen superblock, the (verified) skeleton and section tables,
+// and lookups in the mapped directory and entry table. Internal to engine/.
+//
+// Lifetime: a Database keeps every Snapshot it made until it is closed, so
+// MotionRefs and views that point into one stay valid. Thread safety: every
+// method is const and safe from any number of threads (the skeleton cache
+// takes a mutex; section verification uses atomics).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/file_io.h"
+#include "engine/mapped_file.h"
+#include "engine/motion_access.h"
+#include "format/file_format.h"
+#include "format/skeleton.h"
+#include "format/status.h"
+
+namespace mocapdb::internal {
+
+class Snapshot {
+ public:
+  // Builds the snapshot of `sb` (already validated against the file size)
+  // over `map`; verifies the skeleton and section tables. `previous` (may be
+  // null) lends its decoded skeletons when blobs are shared.
+  static Result<std::unique_ptr<Snapshot>> Create(const std::string& path,
+                                                  std::shared_ptr<const MappedFile> map,
+                                                  const file_format::Superblock& sb,
+                                                  std::vector<std::string> superblock_notes,
+                                                  bool newer_state_rejected,
+                                                  const Snapshot* previous);
+
+  const std::string& path() const { return path_; }
+  const file_format::Superblock& superblock() const { return sb_; }
+  const std::shared_ptr<const MappedFile>& map() const { return map_; }
+  const std::byte* base() const { return map_->data(); }
+  uint64_t motion_count() const { return sb_.entries.count; }
+  // Superblock slots that were not used, with their reasons.
+  const std::vector<std::string>& superblock_notes() const { return superblock_notes_; }
+  bool newer_state_rejected() const { return newer_state_rejected_; }
+
+  // The motion stored under `key`: NotFound, or Corruption if a damaged slot
+  // or entry was in the way. Without verify_entries an entry whose checksum
+  // fails but whose key is readable is still found (to let Delete remove it).
+  Result<MotionAccess> Find(std::string_view key, bool verify_entries = true) const;
+  // The checked motion at `index`; REQUIRES index < motion_count().
+  Result<MotionAccess> Access(uint32_t index, bool verify_checksum) const;
+  // The raw entry bytes at `index` (unchecked), for copying forward at commit.
+  file_format::MotionEntry RawEntry(uint32_t index) const;
+  uint64_t EntryFileOffset(uint32_t index) const {
+    return sb_.entries.offset + uint64_t{index} * sizeof(file_format::MotionEntry);
+  }
+
+  std::span<const file_format::SkeletonDesc> skeletons() const { return skeletons_; }
+  std::span<const file_format::SectionDesc> sections() const { return sections_; }
+  // The decoded skeleton `id`, cached; Corruption if its blob is damaged.
+  Result<std::shared_ptr<const Skeleton>> GetSkeleton(uint32_t id) const;
+  std::span<const std::byte> SkeletonBlob(uint32_t id) const;
+
+  // The section named `name`: NotFound, or its verified bytes.
+  Result<std::span<const std::byte>> Section(std::string_view name) const;
+  std::string_view SectionName(size_t index) const;
+  // Verifies section `index` now (whatever its cached state).
+  Status VerifySection(size_t index) const;
+
+  // Verifies the directory slots: every occupied slot's check and entry index.
+  Status CheckDirectory(std::vector<std::string>* problems) const;
+
+ private:
+  Snapshot() = default;
+  EntryLimits Limits() const {
+    return EntryLimits{sb_.file_end, skeletons_.size(), skeletons_.data()};
+  }
+
+  std::string path_;
+  std::shared_ptr<const MappedFile> map_;
+  file_format::Superblock sb_;
+  std::vector<std::string> superblock_notes_;
+  bool newer_state_rejected_ = false;
+  std::vector<file_format::SkeletonDesc> skeletons_;
+  std::vector<file_format::SectionDesc> sections_;
+  mutable std::mutex skeleton_mutex_;
+  mutable std::vector<std::shared_ptr<const Skeleton>> skeleton_cache_;
+  // Per section: 0 not yet verified, 1 good, 2 damaged.
+  mutable std::unique_ptr<std::atomic<uint8_t>[]> section_state_;
+};
+
+}  // namespace mocapdb::internal

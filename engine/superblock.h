@@ -1,0 +1,47 @@
+// Reading, choosing and writing the two superblock slots (spec/format.md
+// sections 3.1, 6.1 and 7.2). Internal to engine/.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/file_io.h"
+#include "format/file_format.h"
+#include "format/status.h"
+
+namespace mocapdb::internal {
+
+// The outcome of reading both slots.
+struct SuperblockChoice {
+  std::optional<file_format::Superblock> chosen;
+  // One line per slot that was not chosen and held something, with the reason.
+  std::vector<std::string> rejections;
+  // A slot of a higher generation than the chosen one had a valid checksum but
+  // was unusable (not a torn write): a writer must not proceed.
+  bool newer_state_rejected = false;
+  // Set when no slot is usable: the error to report.
+  Status error;
+};
+
+// Reads both slots of `file` (whose size is `file_size`) and picks the newest
+// usable one. Only the superblocks are checked here (magic, checksum,
+// version, bounds of file_end and of the table references); the caller
+// verifies the tables it needs.
+SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size);
+
+// Checks one decoded superblock against the file size; the error names `slot_offset`.
+Status ValidateSuperblock(const file_format::Superblock& sb, uint64_t file_size,
+                          const std::string& path, uint64_t slot_offset);
+
+// Fills magic, version, size and checksum of `sb` (its other fields set by the caller).
+void SealSuperblock(file_format::Superblock* sb);
+// The slot offset of a generation: (generation % 2) * 4096.
+inline uint64_t SlotOffset(uint64_t generation) {
+  return (generation % file_format::kSuperblockSlots) * file_format::kSuperblockSlotSize;
+}
+// Writes `sb` (sealed) into its generation's slot as one 4096-byte write.
+Status WriteSuperblock(File& file, const file_format::Superblock& sb);
+
+}  // namespace mocapdb::internal

@@ -1,0 +1,182 @@
+#include "format/checksum.h"
+
+#include <bit>
+#include <cstring>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+namespace mocapdb {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "the checksum reads little-endian words in place");
+
+alignas(32) constexpr uint64_t kLaneKeys[8] = {
+    0x9E3779B185EBCA87ull, 0xC2B2AE3D27D4EB4Full, 0x165667B19E3779F9ull, 0x85EBCA77C2B2AE63ull,
+    0x27D4EB2F165667C5ull, 0xD6E8FEB86659FD93ull, 0xFF51AFD7ED558CCDull, 0xC4CEB9FE1A85EC53ull};
+constexpr uint64_t kLengthPrime = 0x9FB21C651E98DF25ull;
+
+struct Lanes {
+  uint64_t* acc;
+  uint64_t* sum;
+  uint64_t* wsum;
+};
+
+using AccumulateFn = void (*)(Lanes lanes, const unsigned char* p, size_t stripes);
+
+void AccumulateScalar(Lanes lanes, const unsigned char* p, size_t stripes) {
+  for (size_t s = 0; s < stripes; ++s, p += 64) {
+    for (int i = 0; i < 8; ++i) {
+      uint64_t d;
+      std::memcpy(&d, p + 8 * i, 8);
+      uint64_t x = d ^ kLaneKeys[i];
+      lanes.acc[i] += (x & 0xFFFFFFFFull) * (x >> 32);
+      lanes.sum[i] += d;
+      lanes.wsum[i] += lanes.sum[i];
+    }
+  }
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) inline __m256i Load256(const void* p) {
+  return _mm256_loadu_si256(static_cast<const __m256i*>(p));
+}
+
+// The same arithmetic, lanes 0-3 and 4-7 in two 256-bit registers per array.
+__attribute__((target("avx2"))) void AccumulateAvx2(Lanes lanes, const unsigned char* p,
+                                                    size_t stripes) {
+  __m256i acc0 = Load256(lanes.acc), acc1 = Load256(lanes.acc + 4);
+  __m256i sum0 = Load256(lanes.sum), sum1 = Load256(lanes.sum + 4);
+  __m256i wsum0 = Load256(lanes.wsum), wsum1 = Load256(lanes.wsum + 4);
+  const __m256i key0 = Load256(kLaneKeys), key1 = Load256(kLaneKeys + 4);
+  for (size_t s = 0; s < stripes; ++s, p += 64) {
+    __m256i d0 = Load256(p);
+    __m256i d1 = Load256(p + 32);
+    __m256i x0 = _mm256_xor_si256(d0, key0);
+    __m256i x1 = _mm256_xor_si256(d1, key1);
+    acc0 = _mm256_add_epi64(acc0, _mm256_mul_epu32(x0, _mm256_srli_epi64(x0, 32)));
+    acc1 = _mm256_add_epi64(acc1, _mm256_mul_epu32(x1, _mm256_srli_epi64(x1, 32)));
+    sum0 = _mm256_add_epi64(sum0, d0);
+    sum1 = _mm256_add_epi64(sum1, d1);
+    wsum0 = _mm256_add_epi64(wsum0, sum0);
+    wsum1 = _mm256_add_epi64(wsum1, sum1);
+  }
+  __m256i* out = reinterpret_cast<__m256i*>(lanes.acc);
+  _mm256_storeu_si256(out, acc0);
+  _mm256_storeu_si256(out + 1, acc1);
+  out = reinterpret_cast<__m256i*>(lanes.sum);
+  _mm256_storeu_si256(out, sum0);
+  _mm256_storeu_si256(out + 1, sum1);
+  out = reinterpret_cast<__m256i*>(lanes.wsum);
+  _mm256_storeu_si256(out, wsum0);
+  _mm256_storeu_si256(out + 1, wsum1);
+}
+#endif
+
+AccumulateFn SelectAccumulate() {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) return AccumulateAvx2;
+#endif
+  return AccumulateScalar;
+}
+
+// Chosen on first use (not at static initialization, which other files'
+// initializers might precede).
+AccumulateFn Accumulate() {
+  static const AccumulateFn fn = SelectAccumulate();
+  return fn;
+}
+
+void InitLanes(uint64_t seed, uint64_t* acc, uint64_t* sum, uint64_t* wsum) {
+  for (int i = 0; i < 8; ++i) {
+    acc[i] = kLaneKeys[i] + seed;
+    sum[i] = 0;
+    wsum[i] = 0;
+  }
+}
+
+uint64_t Finalize(uint64_t seed, uint64_t length, const uint64_t* acc, const uint64_t* sum,
+                  const uint64_t* wsum) {
+  uint64_t h = seed ^ (length * kLengthPrime);
+  for (int i = 0; i < 8; ++i) {
+    h = Mix64(h ^ (acc[i] + std::rotl(sum[i], 29) + std::rotl(wsum[i], 47)));
+  }
+  return h;
+}
+
+uint64_t ChecksumWith(AccumulateFn accumulate, const void* data, size_t length, uint64_t seed) {
+  uint64_t acc[8], sum[8], wsum[8];
+  InitLanes(seed, acc, sum, wsum);
+  const auto* p = static_cast<const unsigned char*>(data);
+  size_t stripes = length / 64;
+  Lanes lanes{acc, sum, wsum};
+  if (stripes > 0) accumulate(lanes, p, stripes);
+  size_t rest = length % 64;
+  if (rest > 0) {
+    unsigned char last[64] = {};
+    std::memcpy(last, p + stripes * 64, rest);
+    accumulate(lanes, last, 1);
+  }
+  return Finalize(seed, length, acc, sum, wsum);
+}
+
+}  // namespace
+
+uint64_t Checksum64(const void* data, size_t length, uint64_t seed) {
+  return ChecksumWith(Accumulate(), data, length, seed);
+}
+
+namespace internal {
+uint64_t ChecksumScalarForTest(const void* data, size_t length, uint64_t seed) {
+  return ChecksumWith(AccumulateScalar, data, length, seed);
+}
+}  // namespace internal
+
+void ChecksumStream::Reset(uint64_t seed) {
+  InitLanes(seed, acc_, sum_, wsum_);
+  seed_ = seed;
+  length_ = 0;
+  partial_length_ = 0;
+}
+
+void ChecksumStream::Update(const void* data, size_t length) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  length_ += length;
+  Lanes lanes{acc_, sum_, wsum_};
+  if (partial_length_ > 0) {
+    size_t take = 64 - partial_length_;
+    if (take > length) take = length;
+    std::memcpy(partial_ + partial_length_, p, take);
+    partial_length_ += take;
+    p += take;
+    length -= take;
+    if (partial_length_ < 64) return;
+    Accumulate()(lanes, partial_, 1);
+    partial_length_ = 0;
+  }
+  size_t stripes = length / 64;
+  if (stripes > 0) Accumulate()(lanes, p, stripes);
+  size_t rest = length % 64;
+  if (rest > 0) {
+    std::memcpy(partial_, p + stripes * 64, rest);
+    partial_length_ = rest;
+  }
+}
+
+uint64_t ChecksumStream::Finish() const {
+  uint64_t acc[8], sum[8], wsum[8];
+  std::memcpy(acc, acc_, sizeof(acc));
+  std::memcpy(sum, sum_, sizeof(sum));
+  std::memcpy(wsum, wsum_, sizeof(wsum));
+  if (partial_length_ > 0) {
+    unsigned char last[64] = {};
+    std::memcpy(last, partial_, partial_length_);
+    Accumulate()(Lanes{acc, sum, wsum}, last, 1);
+  }
+  return Finalize(seed_, length_, acc, sum, wsum);
+}
+
+}  // namespace mocapdb

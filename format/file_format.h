@@ -1,0 +1,62 @@
+// The mocapdb database file (spec/format.md): versions, constants and the
+// on-disk structures. Every struct is a plain, fixed-width, little-endian
+// image of its bytes in the file; offsets are u64 file offsets, never
+// pointers. Nothing here validates: engine/ checks every field before use
+// (spec section 6.3, 11).
+//
+// Include this header; it includes one header per structure:
+//   file_format_superblock.h  TableRef, Superblock          (spec 3.1)
+//   file_format_directory.h   DirectorySlot                 (spec 3.2)
+//   file_format_entry.h       MotionEntry, ColumnDesc, FragmentDesc (spec 3.3-3.7)
+//   file_format_tables.h      SkeletonDesc, SectionDesc     (spec 3.9, 3.10)
+#pragma once
+
+#include <array>
+#include <bit>
+#include <cstdint>
+
+namespace mocapdb::file_format {
+
+static_assert(std::endian::native == std::endian::little,
+              "mocapdb maps its little-endian structures in place");
+
+// Every format version ever written (spec section 10). Values are never reused
+// or renumbered; add new versions at the end and move kLatest.
+enum class FormatVersion : uint32_t {
+  kV1 = 1,  // spec/format.md as first released
+};
+inline constexpr FormatVersion kFirstSupported = FormatVersion::kV1;
+inline constexpr FormatVersion kLatest = FormatVersion::kV1;
+
+// "MOCAPDB" and 0x1A (stops `type` on old systems, catches text-mode damage).
+inline constexpr std::array<uint8_t, 8> kMagic = {0x4D, 0x4F, 0x43, 0x41, 0x50, 0x44, 0x42, 0x1A};
+
+inline constexpr uint64_t kSuperblockSlotSize = 4096;
+inline constexpr uint64_t kSuperblockSlots = 2;
+inline constexpr uint64_t kDataStart = kSuperblockSlots * kSuperblockSlotSize;  // 8192
+inline constexpr uint64_t kAlignment = 64;  // of every structure and column chunk (spec 2)
+
+inline constexpr uint32_t kMaxKeyLength = 4096;
+inline constexpr uint32_t kMaxSectionNameLength = 256;
+inline constexpr uint64_t kMaxRawFragmentBytes = uint64_t{1} << 30;
+inline constexpr uint32_t kMinDirectoryCapacity = 8;
+
+// Entry flags (MotionEntry::flags).
+inline constexpr uint8_t kFlagRootTranslated = 1;  // slot 0 is joint 0's position
+inline constexpr uint8_t kKnownEntryFlags = kFlagRootTranslated;
+
+// ColumnDesc::ordinal bit 31: the column is stored once (spec 3.5).
+inline constexpr uint32_t kConstantColumnBit = 0x80000000u;
+
+// Compression codes (MotionEntry::compression).
+inline constexpr uint8_t kCompressionNone = 0;
+inline constexpr uint8_t kCompressionZstdDeltaShuffle = 1;  // spec 5.2
+
+inline constexpr uint64_t RoundUp64(uint64_t x) { return (x + 63) & ~uint64_t{63}; }
+
+}  // namespace mocapdb::file_format
+
+#include "format/file_format_directory.h"
+#include "format/file_format_entry.h"
+#include "format/file_format_superblock.h"
+#include "format/file_format_tables.h"
