@@ -9,6 +9,7 @@
 #include "query/annotation_import.h"
 #include "query/phase_query.h"
 #include "tests/test_support.h"
+#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {
@@ -135,6 +136,34 @@ TEST(Annotate, PhasesWithoutRawDataHaveNoFrames) {
   ASSERT_FALSE(hits->empty());
   EXPECT_FALSE(hits->front().start_frame.has_value());
   EXPECT_FALSE(hits->front().end_frame.has_value());
+}
+
+TEST(Annotate, FramesComeFromRawDataImportedAfterTheAnnotations) {
+  MOCAPDB_REQUIRE_SHARED_DATA(data);
+  TempDir dir;
+  const std::string path = (dir / "cmu06.mocap").string();
+  Import(data / "annotations/cmu06/eaf", ".eaf", path);
+  {
+    auto db = Database::Open(path, {.read_only = false});
+    ASSERT_TRUE(db.ok()) << db.status().ToString();
+    const Motion motion = synth::GenerateMotion(synth::CmuLikeSkeleton(), 600, 7, 1.0 / 120);
+    ASSERT_TRUE((*db)->Put("006_02", motion, Layout{}).ok());
+    ASSERT_TRUE((*db)->Commit().ok());
+  }
+  auto db = Database::Open(path);
+  ASSERT_TRUE(db.ok());
+  auto index = PhaseIndex::Open(**db);
+  ASSERT_TRUE(index.ok());
+  auto hits = Evaluate(*index, PhaseQuery::Phase("Dribble", "ForwardD").InKeys({"006_02"}));
+  ASSERT_TRUE(hits.ok());
+  ASSERT_EQ(hits->size(), 10u);
+  // 150-828 ms at 120 fps: frames [18, 99). 4683-5298 ms runs past the 600
+  // frames (5 s) and is clamped; 5298-5850 ms starts after them: no frames.
+  EXPECT_EQ((*hits)[0].start_frame, 18u);
+  EXPECT_EQ((*hits)[0].end_frame, 99u);
+  EXPECT_EQ((*hits)[8].start_frame, 562u);
+  EXPECT_EQ((*hits)[8].end_frame, 600u);
+  EXPECT_FALSE((*hits)[9].start_frame.has_value());
 }
 
 }  // namespace

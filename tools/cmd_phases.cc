@@ -1,0 +1,103 @@
+// mocapdb phases: the channels and values of a database's phase index.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "engine/database.h"
+#include "query/phase_index.h"
+#include "tools/args.h"
+#include "tools/command.h"
+#include "tools/json.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb phases DB [KEY] [--json]\n"
+    "\n"
+    "Lists the channels (ELAN tiers, ANVIL tracks) of the phase index of DB and,\n"
+    "per channel, its values with the number of phases of each, over every motion\n"
+    "or, with KEY, in that motion only. Channels and values are sorted bytewise.\n"
+    "\n"
+    "  --json   one JSON object: {\"channels\": [{\"name\": ..., \"values\": {value: count}}]}\n"
+    "\n"
+    "Exit status: 0 on success, 1 if the database cannot be read or KEY has no\n"
+    "phases, 2 on a usage error.\n";
+
+// The number of phases of `label` in `motion`, or over all motions.
+uint64_t PhaseCount(const PhaseIndex& index, uint32_t label, std::optional<uint32_t> motion) {
+  if (!motion) return index.LabelPhaseCount(label);
+  const uint32_t group = index.LowerBoundGroup(label, *motion);
+  if (group == index.GroupCount(label) || index.GroupMotion(label, group) != *motion) return 0;
+  return index.GroupIntervals(label, group).count;
+}
+
+int RunPhases(const std::vector<std::string>& argv) {
+  Args args({"json"}, {});
+  if (Status status = args.Parse(argv); !status.ok()) {
+    return UsageError("phases", std::string(status.message()), kUsage);
+  }
+  if (args.help()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (args.positional().empty() || args.positional().size() > 2) {
+    return UsageError("phases", "expected DB and an optional KEY", kUsage);
+  }
+  auto db = Database::Open(args.positional()[0]);
+  if (!db.ok()) return Fail("phases", db.status());
+  auto index = PhaseIndex::Open(**db);
+  if (!index.ok()) return Fail("phases", index.status());
+  std::optional<uint32_t> motion;
+  if (args.positional().size() == 2) {
+    motion = index->FindMotion(args.positional()[1]);
+    if (!motion) {
+      return Fail("phases",
+                  Status::NotFound("no phases for motion key '" + args.positional()[1] + "'"));
+    }
+  }
+
+  JsonWriter json;
+  json.BeginObject();
+  json.Key("channels");
+  json.BeginArray();
+  for (uint32_t channel = 0; channel < index->channel_count(); ++channel) {
+    const PhaseIndex::LabelRange labels = index->ChannelLabels(channel);
+    std::vector<std::pair<std::string_view, uint64_t>> values;
+    for (uint32_t label = labels.first; label < labels.first + labels.count; ++label) {
+      const uint64_t count = PhaseCount(*index, label, motion);
+      if (count > 0) values.emplace_back(index->LabelValue(label), count);
+    }
+    if (values.empty()) continue;
+    const std::string_view name = index->ChannelName(channel);
+    json.BeginObject();
+    json.Key("name");
+    json.String(name);
+    json.Key("values");
+    json.BeginObject();
+    for (const auto& [value, count] : values) {
+      json.Key(value);
+      json.Uint(count);
+    }
+    json.EndObject();
+    json.EndObject();
+    if (!args.Has("json")) {
+      std::printf("%.*s:", static_cast<int>(name.size()), name.data());
+      for (const auto& [value, count] : values) {
+        std::printf("  %s %llu", value.empty() ? "\"\"" : std::string(value).c_str(),
+                    static_cast<unsigned long long>(count));
+      }
+      std::printf("\n");
+    }
+  }
+  json.EndArray();
+  json.EndObject();
+  if (args.Has("json")) std::printf("%s\n", json.str().c_str());
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(phases, "phases", "list the channels and values of the phase index", RunPhases);
+
+}  // namespace mocapdb::cli
