@@ -1,0 +1,717 @@
+#!/usr/bin/env python3
+"""Writes bench/REPORT.md and bench/plots/*.png from bench/results/*.json.
+
+Python 3 standard library only; plots with gnuplot (pngcairo if present,
+else png). Run by bench/run after the benchmarks; can be rerun alone:
+    python3 bench/report.py
+Benchmark names follow bench/baselines/harness.h:
+    BM_<workload>/<engine>/<layout>/<shape>/<part>[/<warm|cold>]
+"""
+
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RESULTS = os.path.join(HERE, "results")
+PLOTS = os.path.join(HERE, "plots")
+REPORT = os.path.join(HERE, "REPORT.md")
+
+ENGINES = ["memcpy", "mocapdb", "mocapdb-verify", "bdb-hash-4k", "bdb-hash-64k",
+           "bdb-btree-4k", "bdb-btree-64k", "tc-hash", "lmdb"]
+ENGINE_TEXT = {
+    "memcpy": "memcpy of the returned bytes, source in memory (the floor)",
+    "mocapdb": "mocapdb Database::Find + Database::Get, checksum verification off",
+    "mocapdb-verify": "the same, verification on",
+    "bdb-hash-4k": "Berkeley DB 5.3 hash, 4 KB pages (the paper's engine, default page size)",
+    "bdb-hash-64k": "Berkeley DB 5.3 hash, 64 KB pages (largest page size)",
+    "bdb-btree-4k": "Berkeley DB 5.3 B-tree, 4 KB pages",
+    "bdb-btree-64k": "Berkeley DB 5.3 B-tree, 64 KB pages",
+    "tc-hash": "Tokyo Cabinet 1.4 hash (the paper's second engine), xmsiz = file size",
+    "lmdb": "LMDB 0.9 (pointer into its map; the decoder copies from it)",
+}
+LAYOUTS = ["FullAccess", "ByFrame:10", "ByFrame:200", "ByJoint", "ByJointAndFrame:200"]
+TABLE1 = [  # the paper's Table 1: condition, results, eager ms, iterations, lazy ms, total ms
+    ("ForwardD", None, 79, 133, 7, 106, 220),
+    ("ForwardD", "Rhand", 52, 3410, 8, 908, 1047),
+    ("ForwardD", "Lhand", 27, 3342, 3, 626, 694),
+    ("BackwardD", None, 24, 125, 4, 110, 178),
+    ("BackwardD", "Rhand", 21, 1150, 4, 339, 438),
+    ("BackwardD", "Lhand", 3, 1129, 1, 935, 1052),
+    ("StillD", None, 26, 128, 8, 116, 256),
+    ("StillD", "Rhand", 24, 1248, 8, 515, 687),
+    ("StillD", "Lhand", 2, 1220, 1, 1225, 1235),
+]
+UNIT_TO_US = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+
+
+# --- loading ----------------------------------------------------------------
+
+def base_name(name):
+    """The benchmark name without Google Benchmark's suffixes."""
+    return re.sub(r"(/(iterations|min_time|repeats|threads):[^/]+|/real_time|/manual_time)+$",
+                  "", name)
+
+
+def load_results():
+    runs, contexts = {}, {}
+    if not os.path.isdir(RESULTS):
+        return runs, contexts
+    for file in sorted(os.listdir(RESULTS)):
+        if not file.endswith(".json"):
+            continue
+        program = file[:-5]
+        try:
+            with open(os.path.join(RESULTS, file)) as f:
+                data = json.load(f)
+        except (OSError, json.JSONDecodeError) as error:
+            print(f"report.py: skipping {file}: {error}", file=sys.stderr)
+            continue
+        contexts[program] = data.get("context", {})
+        for run in data.get("benchmarks", []):
+            if run.get("run_type") == "aggregate":
+                continue
+            name = base_name(run["name"])
+            record = dict(run)
+            record["program"] = program
+            if run.get("error_occurred"):
+                record["us"] = None
+            else:
+                record["us"] = run["real_time"] * UNIT_TO_US.get(run.get("time_unit", "ns"), 1e-3)
+            runs[name] = record
+    return runs, contexts
+
+
+def split(name):
+    parts = name.split("/")
+    return parts[0][3:] if parts[0].startswith("BM_") else parts[0], parts[1:]
+
+
+def us(runs, name):
+    record = runs.get(name)
+    return None if record is None else record["us"]
+
+
+def get_name(workload, engine, layout, shape, part, cache="warm"):
+    layout = "floor" if engine == "memcpy" else layout
+    return f"BM_{workload}/{engine}/{layout}/{shape}/{part}/{cache}"
+
+
+# --- formatting -------------------------------------------------------------
+
+def fmt_us(value):
+    if value is None:
+        return "-"
+    if value >= 10000:
+        return f"{value / 1000:.1f} ms"
+    if value >= 100:
+        return f"{value:.0f} us"
+    if value >= 1:
+        return f"{value:.2f} us"
+    return f"{value * 1000:.0f} ns"
+
+
+def fmt_ratio(value):
+    if value is None:
+        return "-"
+    return f"{value:.2f}x" if value < 100 else f"{value:.0f}x"
+
+
+def ratio(a, b):
+    return None if a is None or b is None or b == 0 else a / b
+
+
+def with_ratio(value, floor):
+    r = ratio(value, floor)
+    return fmt_us(value) + ("" if r is None else f" ({fmt_ratio(r)})")
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n" + "\n".join(lines) + "\n\n"
+
+
+def error_of(runs, name):
+    record = runs.get(name)
+    if record and record.get("error_occurred"):
+        return record.get("error_message", "error")
+    return None
+
+
+def verdict(ok):
+    return "-" if ok is None else ("met" if ok else "**missed**")
+
+
+# --- plots ------------------------------------------------------------------
+
+def gnuplot_terminal():
+    try:
+        out = subprocess.run(["gnuplot", "-e", "set terminal"], capture_output=True, text=True,
+                             timeout=20)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    text = out.stdout + out.stderr
+    if "pngcairo" in text:
+        return "pngcairo size 900,560 noenhanced font ',10'"
+    if re.search(r"^\s*png\s", text, re.M):
+        return "png size 900,560 noenhanced"
+    return None
+
+
+def plot(file, title, xlabel, ylabel, series, logx=True, logy=True):
+    """series: list of (title, [(x, y)], dashed[, color]). Returns the PNG path or None."""
+    series = [(s[0], s[1], s[2], s[3] if len(s) > 3 else i) for i, s in enumerate(series) if s[1]]
+    terminal = gnuplot_terminal()
+    if terminal is None or not series:
+        return None
+    os.makedirs(PLOTS, exist_ok=True)
+    out = os.path.join(PLOTS, file)
+    with tempfile.TemporaryDirectory() as tmp:
+        lines = [f"set terminal {terminal}", f"set output '{out}'", f"set title '{title}'",
+                 f"set xlabel '{xlabel}'", f"set ylabel '{ylabel}'", "set key outside right",
+                 "set grid", "set autoscale xfix"]
+        if logx:
+            lines.append("set logscale x")
+        if logy:
+            lines.append("set logscale y")
+        plots = []
+        for i, (name, points, dashed, color) in enumerate(series):
+            data = os.path.join(tmp, f"s{i}.dat")
+            with open(data, "w") as f:
+                for x, y in points:
+                    f.write(f"{x} {y}\n")
+            style = f"linespoints lw 2 dt {2 if dashed else 1} lc {color % 8 + 1} pt {color % 13 + 1}"
+            plots.append(f"'{data}' using 1:2 with {style} title '{name}'")
+        lines.append("plot " + ", ".join(plots))
+        script = os.path.join(tmp, "plot.gp")
+        with open(script, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        result = subprocess.run(["gnuplot", script], capture_output=True, text=True)
+        if result.returncode != 0:
+            print(f"report.py: gnuplot failed for {file}: {result.stderr}", file=sys.stderr)
+            return None
+    return out
+
+
+def image(path, alt):
+    if path is None:
+        return "(plot not drawn: gnuplot or data missing)\n"
+    return f"![{alt}](plots/{os.path.basename(path)})\n"
+
+
+# --- sections ---------------------------------------------------------------
+
+def machine_section(contexts):
+    text = ["## Machine\n\n"]
+    info = {}
+    path = os.path.join(RESULTS, "machine.txt")
+    raw = open(path).read() if os.path.exists(path) else ""
+    for key in ["date", "commit", "kernel", "compiler", "bench dir filesystem", "build_seconds",
+                "bench_seconds"]:
+        m = re.search(rf"^{re.escape(key)}: (.*)$", raw, re.M)
+        info[key] = m.group(1).strip() if m else "?"
+    lscpu = {}
+    for line in raw.splitlines():
+        if ":" in line:
+            k, v = line.split(":", 1)
+            lscpu[k.strip()] = v.strip()
+    mem = re.search(r"^Mem:\s+(\S+)", raw, re.M)
+    rows = [
+        ("CPU", f"{lscpu.get('Model name', '?')}, {lscpu.get('CPU(s)', '?')} CPUs, "
+                f"{lscpu.get('Thread(s) per core', '?')} thread(s) per core"),
+        ("Caches", f"L1d {lscpu.get('L1d cache', '?')}, L2 {lscpu.get('L2 cache', '?')}, "
+                   f"L3 {lscpu.get('L3 cache', '?')}"),
+        ("Memory", mem.group(1) if mem else "?"),
+        ("Kernel", info["kernel"]),
+        ("Compiler", info["compiler"]),
+        ("Hypervisor", lscpu.get("Hypervisor vendor", "none reported")),
+        ("Benchmark files on", info["bench dir filesystem"]),
+        ("Run", f"{info['date']}, commit {info['commit']}"),
+        ("Time", f"build {info['build_seconds']} s, benchmarks {info['bench_seconds']} s"),
+    ]
+    loads = [f"{p}: {', '.join(f'{x:.2f}' for x in c.get('load_avg', []))}"
+             for p, c in sorted(contexts.items()) if c.get("load_avg")]
+    if loads:
+        rows.append(("Load average at each program's start", "; ".join(loads)))
+    debug = sorted(p for p, c in contexts.items() if c.get("library_build_type") == "debug")
+    if debug:
+        rows.append(("Google Benchmark library",
+                     "Debian's libbenchmark reports itself as a debug build; it only runs the "
+                     "timing loop, the code measured is our Release build"))
+    text.append(table(["", ""], rows))
+    text.append("Full `lscpu` and `free -h` output: `bench/results/machine.txt`.\n")
+    return "".join(text)
+
+
+def engines_section(runs):
+    rows = []
+    for engine in ENGINES:
+        label = ""
+        for layout in ("FullAccess", "floor"):
+            record = runs.get(get_name("Get", engine, layout, "4000x38", "all"))
+            if record:
+                label = record.get("label", "")
+                break
+        page = re.search(r"page=(\d+)B", label)
+        cache = re.search(r"cache=(\d+)MiB", label)
+        rows.append((f"`{engine}`", ENGINE_TEXT[engine],
+                     f"{int(page.group(1)) // 1024} KB" if page else "-",
+                     f"{cache.group(1)} MiB" if cache else "-"))
+    text = ["## Engines\n\n",
+            "Every baseline stores exactly the paper's fragments (Section 3.1.1): one key per "
+            "motion (FullAccess: header, bind pose, then every pose as root position + one "
+            "quaternion per joint), per frame block (ByFrame:p), per joint (ByJoint; joint 0 "
+            "carries the root position) or per joint and block, in a plain float32 "
+            "serialization (`bench/baselines/paper_fragments.h`). A get reads the motion's "
+            "entry, fetches exactly the fragments holding the requested frames and joints and "
+            "deserializes them into the same `PoseBuffer` (frame-major `Quat` rotations and "
+            "root positions) that mocapdb's `Database::Get` fills. Every get benchmark first "
+            "reads each probe once and compares the numbers with the source motion; a wrong "
+            "answer aborts that benchmark.\n\n",
+            table(["engine", "what", "page", "cache (effective, as the engine reports it)"], rows),
+            "\nBerkeley DB runs without an environment (a private cache in process memory, "
+            "sized to twice the data plus 64 MiB; BDB raises sizes under 500 MB by 25%, the "
+            "table shows the effective size). Tokyo Cabinet's mapped region (xmsiz) is raised "
+            "to the file size; LMDB's map is 64 GiB (sparse), its only cache is the OS page "
+            "cache, like mocapdb's. Puts are not transactional in any engine (no write-ahead "
+            "log); each store syncs at the end of its import.\n"]
+    return "".join(text)
+
+
+def fig4_section(runs):
+    frames = [250, 500, 1000, 2000, 4000]
+    joints = [1, 5, 10, 20, 38]
+    present = [e for e in ENGINES if any(
+        us(runs, get_name("Get", e, "FullAccess", f"{f}x{j}", "all")) for f in frames for j in joints)]
+    if not present:
+        return "## Figure 4\n\nNo results (paper_fig4_bench did not run).\n"
+    text = ["## Figure 4: FullAccess get time over joints x frames\n\n",
+            "20 motions per cell (generated, `SkeletonWithJoints(n)`), random keys, the whole "
+            "motion with root positions into the caller's buffer; warm (every key read once "
+            "before timing). Each cell: time per get and its ratio to memcpy of the same bytes in "
+            "the same run. The paper (2008 laptop, Berkeley DB / Tokyo Cabinet): **4,000 frames "
+            "of 1 joint ~20 ms, of 38 joints ~140 ms**.\n\n"]
+    rows = []
+    for j in joints:
+        for f in frames:
+            floor = us(runs, get_name("Get", "memcpy", "", f"{f}x{j}", "all"))
+            row = [f"{f} x {j}"]
+            for e in present:
+                value = us(runs, get_name("Get", e, "FullAccess", f"{f}x{j}", "all"))
+                row.append(fmt_us(value) if e == "memcpy" else with_ratio(value, floor))
+            rows.append(row)
+    text.append(table(["frames x joints"] + [f"`{e}`" for e in present], rows))
+    text.append("\nAgainst the paper's two quoted points:\n\n")
+    rows = []
+    for j, paper_ms in ((1, 20), (38, 140)):
+        for e in present:
+            value = us(runs, get_name("Get", e, "FullAccess", f"4000x{j}", "all"))
+            if value is not None:
+                rows.append((f"4000 x {j}", f"`{e}`", fmt_us(value), f"{paper_ms} ms",
+                             f"{paper_ms * 1000 / value:,.0f}x faster"))
+    text.append(table(["cell", "engine", "here", "paper", "speed-up"], rows))
+    cold_rows = []
+    for j in joints:
+        row = [f"4000 x {j}"]
+        for e in present:
+            if e == "memcpy":
+                continue
+            row.append(fmt_us(us(runs, get_name("Get", e, "FullAccess", f"4000x{j}", "all", "cold"))))
+        cold_rows.append(row)
+    text.append("\nCold (store reopened, its files dropped from the page cache with "
+                "posix_fadvise before every get; 5 gets each):\n\n")
+    text.append(table(["frames x joints"] + [f"`{e}`" for e in present if e != "memcpy"],
+                      cold_rows))
+    by_frames = [(e, [(f, us(runs, get_name("Get", e, "FullAccess", f"{f}x38", "all")))
+                      for f in frames], False) for e in present]
+    by_joints = [(e, [(j, us(runs, get_name("Get", e, "FullAccess", f"4000x{j}", "all")))
+                      for j in joints], False) for e in present]
+    clean = lambda s: [(t, [(x, y) for x, y in p if y], d) for t, p, d in s]
+    text.append("\n" + image(plot("fig4_frames.png", "Figure 4: FullAccess get, 38 joints, warm",
+                                  "frames", "microseconds per get", clean(by_frames)),
+                             "Figure 4 by frames"))
+    text.append(image(plot("fig4_joints.png", "Figure 4: FullAccess get, 4000 frames, warm",
+                           "joints", "microseconds per get", clean(by_joints)),
+                      "Figure 4 by joints"))
+    return "".join(text)
+
+
+def targets_section(runs):
+    shape = "4000x38"
+    if not any(k.startswith("BM_Get/") and f"/{shape}/" in k for k in runs):
+        return ""
+    floor = {p: us(runs, get_name("Get", "memcpy", "", shape, p))
+             for p in ("all", "joint", "frames:400")}
+    get = lambda e, layout, part, cache="warm": us(runs, get_name("Get", e, layout, shape, part, cache))
+    text = ["## Issue 7 targets: 4,000 x 38 motions in every mode\n\n",
+            "8 generated motions of 4,000 frames x 38 joints (2.5 MB of poses each). "
+            "`all`: the whole motion with root positions; `joint`: one random joint (1..37) over "
+            "every frame, no root positions (64 KB); `frames:400`: 400 random consecutive "
+            "frames, all joints and root positions (248 KB). Ratios are to memcpy of the same "
+            "bytes in the same run.\n\n"]
+    rows, checks = [], []
+    mocapdb_full = get("mocapdb", "FullAccess", "all")
+    mocapdb_verify = get("mocapdb-verify", "FullAccess", "all")
+    lmdb_full = get("lmdb", "FullAccess", "all")
+    r = ratio(mocapdb_full, floor["all"])
+    checks.append(("whole motion, verification off", "<= 1.2x memcpy", fmt_ratio(r),
+                   verdict(None if r is None else r <= 1.2)))
+    r = ratio(mocapdb_verify, floor["all"])
+    checks.append(("whole motion, verification on", "<= 1.5x memcpy", fmt_ratio(r),
+                   verdict(None if r is None else r <= 1.5)))
+    r = ratio(mocapdb_full, lmdb_full)
+    checks.append(("whole motion, verification off", "no slower than LMDB (FullAccess get)",
+                   f"{fmt_ratio(r)} of LMDB", verdict(None if r is None else r <= 1.0)))
+    lmdb_value = us(runs, f"BM_GetValue/lmdb/FullAccess/{shape}/all/warm")
+    r = ratio(mocapdb_full, lmdb_value)
+    checks.append(("whole motion, verification off",
+                   "(for information) vs LMDB's bare copy of the value, no deserialization",
+                   f"{fmt_ratio(r)} of it", "-"))
+    for layout in ("ByJoint", "FullAccess"):
+        view = us(runs, f"BM_View/mocapdb/{layout}/{shape}/joint/warm")
+        bdb = get("bdb-hash-4k", layout, "joint")
+        r = ratio(bdb, view)
+        checks.append((f"zero-copy view of one joint ({layout})",
+                       ">= 1000x faster than BDB hash get of the same joint",
+                       f"{fmt_ratio(r)} ({fmt_us(view)} vs {fmt_us(bdb)})",
+                       verdict(None if r is None else r >= 1000)))
+    mocapdb_joint = get("mocapdb", "ByJoint", "joint")
+    for engine, need in (("bdb-hash-4k", 10), ("bdb-hash-64k", 10), ("bdb-btree-4k", 10),
+                         ("lmdb", 2)):
+        for layout in ("ByJoint", "FullAccess"):
+            other = get(engine, layout, "joint")
+            r = ratio(other, mocapdb_joint)
+            checks.append((f"one joint of 38 (mocapdb ByJoint)",
+                           f">= {need}x faster than `{engine}` {layout}",
+                           fmt_ratio(r), verdict(None if r is None else r >= need)))
+    for layout in ("FullAccess", "ByFrame:200", "ByJoint", "ByJointAndFrame:200"):
+        r = ratio(get("mocapdb", layout, "frames:400"), floor["frames:400"])
+        checks.append((f"400-frame range ({layout})", "<= 1.2x memcpy of the frames returned",
+                       fmt_ratio(r), verdict(None if r is None else r <= 1.2)))
+    full_joint = get("mocapdb", "FullAccess", "joint")
+    r = ratio(full_joint, mocapdb_joint)
+    checks.append(("(issue 3) one joint, ByJoint vs FullAccess", ">= 20x faster", fmt_ratio(r),
+                   verdict(None if r is None else r >= 20)))
+    text.append(table(["workload", "target", "measured", "verdict"], checks))
+    for cache in ("warm", "cold"):
+        for part in ("all", "joint", "frames:400"):
+            rows = []
+            for layout in ("FullAccess", "ByFrame:200", "ByJoint", "ByJointAndFrame:200"):
+                row = [layout]
+                for e in ENGINES:
+                    if e == "memcpy":
+                        continue
+                    value = get(e, layout, part, cache)
+                    row.append(with_ratio(value, floor[part]) if cache == "warm" else fmt_us(value))
+                rows.append(row)
+            head = f"\n### `{part}`, {cache}" + (
+                f" (memcpy: {fmt_us(floor[part])})" if cache == "warm" else
+                " (store reopened and its pages dropped before each get)")
+            text.append(head + "\n\n")
+            text.append(table(["layout"] + [f"`{e}`" for e in ENGINES if e != "memcpy"], rows))
+    value_rows = []
+    for e in ENGINES:
+        v = us(runs, f"BM_GetValue/{e}/FullAccess/{shape}/all/warm")
+        if v is not None:
+            value_rows.append((f"`{e}`", fmt_us(v), fmt_ratio(ratio(v, floor["all"])),
+                               fmt_us(get(e, "FullAccess", "all"))))
+    if value_rows:
+        text.append("\n### The engines alone: copying one whole FullAccess value\n\n"
+                    "`BM_GetValue`: the engine copies the 2.5 MB value into a caller buffer "
+                    "(BDB DB_DBT_USERMEM, TC tchdbget3, LMDB mdb_get + memcpy), no "
+                    "deserialization; the floor of any design that stores a motion as one value "
+                    "in that engine.\n\n")
+        text.append(table(["engine", "value copy", "x memcpy", "full get with deserialization"],
+                          value_rows))
+    views = [(k, r) for k, r in sorted(runs.items()) if k.startswith("BM_View")]
+    if views:
+        text.append("\n### Zero-copy views (mocapdb)\n\n`BM_View`: Find + Rotations of one joint "
+                    "over 4,000 frames, nothing read; `BM_ViewTouch`: the same, then every "
+                    "quaternion summed.\n\n")
+        text.append(table(["benchmark", "time"], [(f"`{k}`", fmt_us(r["us"])) for k, r in views]))
+    return "".join(text)
+
+
+def range_section(runs):
+    keys = [k for k in runs if k.startswith("BM_Range/")]
+    if not keys:
+        return ""
+    shape = split(keys[0])[1][2]
+    lengths = sorted({int(split(k)[1][3].split(":")[1]) for k in keys})
+    get = lambda e, layout, n, cache: us(runs, get_name("Range", e, layout, shape, f"frames:{n}", cache))
+    text = ["## Section 4.1.2: random frame ranges of one long motion\n\n",
+            f"One generated motion of {shape.replace('x', ' frames x ')} joints (the paper used "
+            "CMU 12_04, tai chi, 18,000+ frames), stored in each layout; each get asks for n "
+            "consecutive frames at a random start, all joints and root positions. **First "
+            "loads** = cold: the store reopened and its files dropped from the page cache "
+            "before each get (the paper: \"the first loads of the motion took more time because "
+            "the database cache was filled\"); **later loads** = warm. The paper saw FullAccess "
+            "flat in n (the whole motion is rebuilt, then cut) and ByFrame:10 and ByFrame:200 "
+            "linear in n.\n\n"]
+    for cache, title in (("warm", "Later loads (warm)"), ("cold", "First loads (cold)")):
+        rows = []
+        for layout in LAYOUTS:
+            for n in lengths:
+                floor = get("memcpy", "", n, "warm")
+                row = [layout, n]
+                for e in ENGINES:
+                    if e == "memcpy":
+                        continue
+                    value = get(e, layout, n, cache)
+                    row.append(with_ratio(value, floor) if cache == "warm" else fmt_us(value))
+                if any(c != "-" for c in row[2:]):
+                    rows.append(row)
+        text.append(f"\n### {title}\n\n")
+        if cache == "warm":
+            text.append("memcpy of the same frames: " + ", ".join(
+                f"{n}: {fmt_us(get('memcpy', '', n, 'warm'))}" for n in lengths) + "\n\n")
+        text.append(table(["layout", "frames"] + [f"`{e}`" for e in ENGINES if e != "memcpy"],
+                          rows))
+    for engine in ("mocapdb", "bdb-hash-4k", "lmdb"):
+        series = []
+        for color, layout in enumerate(LAYOUTS):
+            for cache, dashed in (("warm", False), ("cold", True)):
+                points = [(n, get(engine, layout, n, cache)) for n in lengths]
+                series.append((f"{layout} {'first' if dashed else 'later'}",
+                               [(x, y) for x, y in points if y], dashed, color))
+        series.append(("memcpy", [(n, get("memcpy", "", n, "warm")) for n in lengths
+                                  if get("memcpy", "", n, "warm")], False, 7))
+        path = plot(f"range_{engine}.png",
+                    f"Section 4.1.2: {engine}, solid = later loads, dashed = first loads",
+                    "frames requested", "microseconds per get", series)
+        text.append("\n" + image(path, f"Section 4.1.2 {engine}"))
+    return "".join(text)
+
+
+def table1_section(runs):
+    def cond_name(first, hand):
+        return f"Dribble={first}" + (f" & Hand={hand}" if hand else "")
+    select = {k: r for k, r in runs.items() if k.startswith("BM_Table1/")}
+    query = {k: r for k, r in runs.items() if r["program"] == "query_bench"}
+    text = ["## Table 1: PhaseQueries through both databases\n\n",
+            "Measured by the query helper (`bench/query_bench.cc`) and the selection helper "
+            "(`bench/select_bench.cc`); collected here. Paper times in milliseconds on the "
+            "2008 laptop, ours in microseconds.\n\n"]
+    rows = []
+    for first, hand, results, eager, iterations, lazy, total in TABLE1:
+        cond = cond_name(first, hand)
+        record = select.get(f"BM_Table1/{cond}")
+        counters = record or {}
+        ours = lambda key: counters.get(key)
+        stages = {k: ours(k) for k in ("query_us", "dtw_us", "get_us") if ours(k) is not None}
+        dominant = max(stages, key=stages.get).replace("_us", "") if stages else "-"
+        rows.append((cond.replace("Dribble=", "").replace(" & Hand=", " & "), results,
+                     eager, iterations, lazy, total,
+                     fmt_us(record["us"]) if record else "-",
+                     "-" if ours("iterations") is None else f"{ours('iterations'):.0f}",
+                     " / ".join(fmt_us(stages.get(k)) for k in ("query_us", "dtw_us", "get_us")),
+                     dominant))
+    text.append(table(["condition", "paper results", "paper eager ms", "paper iterations",
+                       "paper lazy ms", "paper total ms", "ours total", "ours iterations",
+                       "ours query / DTW / get", "dominant stage"], rows))
+    if query:
+        text.append("\nQuery benchmarks (`query_bench`):\n\n")
+        text.append(table(["benchmark", "time", "counters"],
+                          [(f"`{k}`", fmt_us(r["us"]), counters_text(r))
+                           for k, r in sorted(query.items())]))
+    elif not select:
+        text.append("\nNo results from query_bench or select_bench in this run.\n")
+    fig5 = [(cond_name(f, h), select.get(f"BM_Table1/{cond_name(f, h)}"))
+            for f, h, *_ in TABLE1]
+    fig5 = [(c, r) for c, r in fig5 if r]
+    if fig5:
+        text.append("\nFigure 5 (time split per query, microseconds): " + "; ".join(
+            f"{c.replace('Dribble=', '').replace(' & Hand=', '&')}: query "
+            f"{r.get('query_us', 0):.1f}, DTW {r.get('dtw_us', 0):.1f}, get {r.get('get_us', 0):.1f}"
+            for c, r in fig5) + ".\n")
+    return "".join(text)
+
+
+def counters_text(record):
+    skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
+            "iterations", "real_time", "cpu_time", "time_unit", "family_index",
+            "per_family_instance_index", "program", "us", "label", "error_occurred",
+            "error_message", "aggregate_name", "aggregate_unit"}
+    parts = []
+    for key, value in record.items():
+        if key in skip or not isinstance(value, (int, float)):
+            continue
+        if key == "bytes_per_second":
+            parts.append(f"{value / 1e9:.2f} GB/s")
+        else:
+            parts.append(f"{key}={value:.4g}")
+    return ", ".join(parts)
+
+
+def import_section(runs):
+    keys = sorted(k for k in runs if k.startswith("BM_Import/"))
+    if not keys:
+        return ""
+    rows = []
+    for corpus in ("cmu-files", "generated-2548"):
+        for k in keys:
+            workload, parts = split(k)
+            if parts[2] != corpus:
+                continue
+            r = runs[k]
+            if r["us"] is None:
+                rows.append((corpus, f"`{parts[0]}` {parts[1]}", "skipped: " + r.get("error_message", ""),
+                             "", "", "", "", ""))
+                continue
+            seconds = r["us"] / 1e6
+            mb_in = r.get("input_bytes", 0) / 1e6
+            rows.append((corpus, f"`{parts[0]}` {parts[1]}", f"{r.get('motions', 0):.0f}",
+                         f"{mb_in:.1f}", f"{seconds:.2f}", f"{mb_in / seconds:.0f}",
+                         f"{r.get('db_bytes', 0) / 1e6:.1f}", f"{r.get('db_per_input', 0):.3f}"))
+    text = ["## Import: throughput and size\n\n",
+            "`cmu-files`: every BVH file under `../shared/data/bvh/cmu-iclone` and "
+            "`cmu-hahne`, parsed (format/bvh_reader.h) and put, input = BVH text bytes; "
+            "`generated-2548`: CMU's count of motions (2,548, generated on the CMU skeleton, 40 "
+            "to 200 frames each so every engine imports them within the time budget), "
+            "pre-generated and put, input = pose bytes. Time includes the final sync. The "
+            "paper's database: 2,548 BVH files, 3 GB of text, 5 GB of database (1.67x); issue "
+            "3's targets for mocapdb: at most 0.6 of the BVH text uncompressed, at most 0.3 "
+            "with zstd.\n\n",
+            table(["corpus", "engine, layout", "motions", "input MB", "seconds", "MB/s",
+                   "database MB", "database / input"], rows)]
+    return "".join(text)
+
+
+def scale_section(runs):
+    keys = [k for k in runs if k.startswith("BM_Scale/")]
+    if not keys:
+        return ""
+    counts = sorted({int(split(k)[1][2].split(":")[1]) for k in keys})
+    engines = []
+    for k in sorted(keys, key=lambda k: (ENGINES.index(split(k)[1][0].split("@")[0])
+                                         if split(k)[1][0].split("@")[0] in ENGINES else 99, k)):
+        e = split(k)[1][0]
+        if e not in engines:
+            engines.append(e)
+    shape = split(keys[0])[1][3]
+    name = lambda e, n, cache: get_name("Scale", e, "FullAccess", f"motions:{n}", shape, cache)
+    text = ["## Scale: 100 to 100,000 motions\n\n",
+            f"Random whole-motion gets (FullAccess) over every key of a database of n small "
+            f"generated motions ({shape.replace('x', ' frames x ')} joints), up to 16,384 "
+            "distinct keys probed. `bdb-hash-4k@16MiB` has a 16 MiB cache: at 10,000 motions "
+            "and more the database (and the data probed) is larger than its cache.\n\n"]
+    for cache in ("warm", "cold"):
+        rows = []
+        for n in counts:
+            rows.append([f"{n:,}"] + [fmt_us(us(runs, name(e, n, cache))) for e in engines
+                                     if not (cache == "cold" and e == "memcpy")])
+        text.append(f"\n### {cache}\n\n")
+        text.append(table(["motions"] + [f"`{e}`" for e in engines
+                                         if not (cache == "cold" and e == "memcpy")], rows))
+    series = [(e, [(n, us(runs, name(e, n, "warm"))) for n in counts
+                   if us(runs, name(e, n, "warm"))], False) for e in engines]
+    text.append("\n" + image(plot("scale.png", "Scale: random whole-motion get, warm", "motions",
+                                  "microseconds per get", series), "Scale"))
+    return "".join(text)
+
+
+def others_section(runs):
+    mine = ("paper_",)
+    programs = sorted({r["program"] for r in runs.values()
+                       if not r["program"].startswith(mine) and r["program"] not in
+                       ("query_bench",)})
+    text = []
+    for program in programs:
+        rows = [(f"`{k}`", fmt_us(r["us"]) if r["us"] is not None else
+                 "skipped: " + r.get("error_message", ""), counters_text(r))
+                for k, r in sorted(runs.items()) if r["program"] == program
+                and not k.startswith("BM_Table1/")]
+        if rows:
+            text.append(f"\n### `{program}`\n\n")
+            text.append(table(["benchmark", "time", "counters"], rows))
+    if not text:
+        return ""
+    return "## Other benchmark programs\n\n" + "".join(text)
+
+
+def skipped_section(runs):
+    rows = [(f"`{k}`", r.get("error_message", "")) for k, r in sorted(runs.items())
+            if r.get("error_occurred")]
+    if not rows:
+        return ""
+    return "## Skipped benchmarks\n\n" + table(["benchmark", "reason"], rows)
+
+
+COMPARABILITY = """## What is and is not comparable with the paper
+
+- **Hardware.** The paper ran on a 2008 MacBook Pro (dual-core 2.4 GHz Core 2 Duo, 4 GB,
+  a laptop hard disk, Mac OS X 10.5). This run: the machine above, a virtual machine with a
+  virtual disk. Memory bandwidth is roughly 5-10x higher and a cached page is far cheaper;
+  the ratios between engines in the same run are the comparable quantity, not absolute times.
+- **Data.** The paper used the whole CMU database (2,548 files, 3 GB of BVH, a 5 GB database)
+  and real motions; Figure 4 and Section 4.1.2 here use generated motions of the same shapes
+  (joint and frame counts, CMU skeleton), the import uses the 61 shared CMU files plus a
+  generated corpus of 2,548 short motions. Get times depend on bytes, not on the numbers, so
+  the shapes are what matters; database sizes of generated data are not CMU's.
+- **Joints.** The paper's "38 joints" are 31 CMU joints plus 7 End Sites; Figure 4 and the
+  targets use 38 real joints (38 quaternions per pose), the conservative reading; Section
+  4.1.2 uses the CMU skeleton's 31 joints.
+- **Engines.** Berkeley DB 5.3 and Tokyo Cabinet 1.4.48 are the Debian packages, newer than
+  the paper's; the serialization of the fragments is ours (the paper's was not published),
+  a plain one a 2008 implementation would plausibly use. The paper's caches are unknown; here
+  they hold everything for warm runs (sizes above), and `bdb-hash-4k@16MiB` shows a cache
+  smaller than the database.
+- **Cold runs.** "First loads" in the paper filled the database's cache; whether the OS cache
+  was warm is not said. Here cold means both empty (store reopened, posix_fadvise DONTNEED
+  on its files, checked to work with mincore on this file system); on a virtual disk a miss
+  costs tens to hundreds of microseconds, on the paper's laptop disk ~10 ms per seek.
+- **Table 1.** Same nine PhaseQueries and the same phase counts (the shared cmu06
+  annotations were generated to match Table 1's counts), but the annotation boundaries are
+  generated, not the authors'; the selection threshold is ours.
+- **Noise.** Two shared cores; every benchmark runs briefly (`--benchmark_min_time` 0.02 s,
+  cold runs 5 gets), so differences under ~20% between engines are within the noise of one run.
+"""
+
+REPRODUCE = """## How to reproduce
+
+```
+scripts/install-deps        # Debian packages, including libdb5.3++-dev, libtokyocabinet-dev, liblmdb-dev, gnuplot-nox
+bench/run                   # Release build, every bench program, this report (5-10 minutes on 2 cores)
+```
+
+`bench/run` writes raw Google Benchmark JSON to `bench/results/<program>.json` (with each
+program's console output in `.txt`), the machine to `bench/results/machine.txt`, then runs
+`python3 bench/report.py`, which writes this file and `bench/plots/*.png`. One program alone:
+`build/bench/paper_targets_bench --benchmark_filter='mocapdb|lmdb' --benchmark_min_time=0.1`.
+Set `MOCAPDB_BENCH_DIR` to put the benchmark databases elsewhere (on a disk: cold runs skip
+with a reason on tmpfs), `BENCH_MIN_TIME` for longer runs, `MOCAPDB_DATA` for the shared data.
+"""
+
+
+def main():
+    runs, contexts = load_results()
+    sections = [
+        "# mocapdb benchmarks: the paper's experiments against Berkeley DB, Tokyo Cabinet and LMDB\n",
+        "Generated by `bench/report.py` from `bench/results/*.json` (written by `bench/run`). "
+        "Times are wall-clock per operation; `(1.23x)` is the ratio to memcpy of the same bytes "
+        "in the same run (lower is better, 1.00x is the floor).\n",
+        machine_section(contexts),
+        engines_section(runs),
+        targets_section(runs),
+        fig4_section(runs),
+        range_section(runs),
+        table1_section(runs),
+        import_section(runs),
+        scale_section(runs),
+        others_section(runs),
+        skipped_section(runs),
+        COMPARABILITY,
+        REPRODUCE,
+    ]
+    with open(REPORT, "w") as f:
+        f.write("\n".join(s for s in sections if s))
+    print(f"report.py: wrote {REPORT} from {len(runs)} benchmark results")
+
+
+if __name__ == "__main__":
+    main()
