@@ -30,7 +30,9 @@ std::string MotionKeyOf(const std::filesystem::path& path);
 
 // Stages (PutSection) a phase index in which every motion named in `motions`
 // has exactly the phases given (several entries for one key add up), and
-// every other motion keeps its phases. The caller commits.
+// every other motion keeps its phases. The caller commits. The phases kept
+// are read from the committed index, so stage once per commit: a second
+// StagePhases before Commit replaces the first.
 // REQUIRES: db opened with read_only = false.
 Status StagePhases(Database* db, const std::vector<std::pair<std::string, Annotations>>& motions);
 

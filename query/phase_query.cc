@@ -115,8 +115,14 @@ Result<std::vector<QueryHit>> Evaluate(const PhaseIndex& index, const PhaseQuery
                                        size_t limit) {
   MOCAPDB_ASSIGN_OR_RETURN(QueryCursor cursor, QueryCursor::Open(index, query));
   std::vector<QueryHit> hits;
-  QueryHit hit;
-  while (hits.size() < limit && cursor.Next(&hit)) hits.push_back(hit);
+  // Each hit is filled in place: no copy of its phases.
+  while (hits.size() < limit) {
+    hits.emplace_back();
+    if (!cursor.Next(&hits.back())) {
+      hits.pop_back();
+      break;
+    }
+  }
   return hits;
 }
 
