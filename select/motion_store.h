@@ -6,7 +6,9 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/database.h"
@@ -32,7 +34,14 @@ class MotionStore {
 };
 
 // A MotionStore over a Database. Borrows `db`, which must outlive it. Not
-// thread-safe (the fallback buffer is reused); one per thread.
+// thread-safe (the fallback buffer and the view cache are reused); one per
+// thread.
+//
+// The views of a motion's columns are taken once, over all its frames, and
+// kept (for up to kCachedMotions motions) so that a candidate window costs a
+// lookup and the reads, not one Database::Rotations call per joint. Views stay
+// valid while the Database is open, and a cached entry is used only while the
+// Database still returns the same entry, layout and frame count for the key.
 class DatabaseMotionStore : public MotionStore {
  public:
   explicit DatabaseMotionStore(const Database& db) : db_(db) {}
@@ -46,8 +55,18 @@ class DatabaseMotionStore : public MotionStore {
   uint64_t copied_windows() const { return copied_windows_; }
 
  private:
+  static constexpr size_t kCachedMotions = 4096;
+  struct Columns {
+    uint32_t entry_index = 0;
+    uint32_t frame_count = 0;
+    Layout layout;
+    std::vector<uint32_t> joints;
+    std::vector<RotationView> views;
+  };
+  Result<const Columns*> ColumnsOf(const MotionRef& motion, const FrameMetric& metric);
+
   const Database& db_;
-  std::vector<RotationView> views_;
+  std::unordered_map<std::string, Columns> columns_;
   std::vector<Quat> buffer_;
   uint64_t viewed_windows_ = 0;
   uint64_t copied_windows_ = 0;

@@ -34,16 +34,16 @@ void MotionWindow::Fill(const Motion& motion, FrameRange frames, const FrameMetr
   }
 }
 
-void MotionWindow::Fill(std::span<const RotationView> columns) {
-  uint32_t frames = columns.empty() ? 0 : columns[0].size();
-  Resize(frames, static_cast<uint32_t>(columns.size()), true);
+void MotionWindow::Fill(std::span<const RotationView> columns, FrameRange frames) {
+  Resize(frames.size(), static_cast<uint32_t>(columns.size()), true);
   for (uint32_t j = 0; j < joints_; ++j) {
     const RotationView& view = columns[j];
     // Walk each contiguous run with its byte stride rather than paying the
     // block arithmetic of operator[] per frame; a constant column has stride 0.
     for (uint32_t f = 0; f < frames_;) {
-      uint32_t run = view.ContiguousFrom(f);
-      const std::byte* element = reinterpret_cast<const std::byte*>(view.Pointer(f));
+      uint32_t run = std::min(view.ContiguousFrom(frames.begin + f), frames_ - f);
+      const std::byte* element =
+          reinterpret_cast<const std::byte*>(view.Pointer(frames.begin + f));
       for (uint32_t r = 0; r < run; ++r, element += view.element_stride()) {
         Quat q;
         std::memcpy(&q, element, sizeof(Quat));

@@ -53,8 +53,9 @@ class MotionWindow {
   // order. REQUIRES: frames.end <= motion.frame_count and the motion has at
   // least metric.min_joint_count() joints.
   void Fill(const Motion& motion, FrameRange frames, const FrameMetric& metric);
-  // One view per window joint, all of the same size, read in place.
-  void Fill(std::span<const RotationView> columns);
+  // Frames `frames` (indices into the views) of one view per window joint.
+  // REQUIRES: frames.end <= every view's size().
+  void Fill(std::span<const RotationView> columns, FrameRange frames);
   // A joint-major buffer: rotations[j * frame_count + f] for `joints` joints.
   void FillJointMajor(std::span<const Quat> rotations, uint32_t frame_count, uint32_t joints);
 

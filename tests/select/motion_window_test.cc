@@ -47,12 +47,12 @@ TEST(MotionWindow, ViewsInBlocksAndConstantColumnsFillLikeTheMotion) {
   storage.emplace_back(sizeof(Quat));
   std::memcpy(storage[2].data(), &motion.rotation(0, kJoints[2]), sizeof(Quat));
   for (int c = 0; c < 2; ++c) {
-    views.emplace_back(storage[c].data(), 11, 10, kBlock, kBlockStride, sizeof(Quat));
+    views.emplace_back(storage[c].data(), 0, 40, kBlock, kBlockStride, sizeof(Quat));
   }
-  views.emplace_back(storage[2].data(), 11, 10, 40, 0, 0);
+  views.emplace_back(storage[2].data(), 0, 40, 40, 0, 0);
 
   MotionWindow from_views, from_motion, from_buffer;
-  from_views.Fill(views);
+  from_views.Fill(views, FrameRange{11, 21});
   from_motion.Fill(motion, FrameRange{11, 21}, *metric);
   std::vector<Quat> joint_major;
   for (uint32_t joint : kJoints) {
