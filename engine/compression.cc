@@ -33,10 +33,10 @@ void ShuffleChunk(const std::byte* chunk, uint32_t frames, uint32_t element_byte
     for (uint32_t i = 0; i < frames; ++i) {
       uint32_t value;
       std::memcpy(&value, chunk + size_t{i} * element_bytes + lane * 4, 4);
-      uint32_t delta = value - previous;
+      uint32_t coded = value ^ previous;
       previous = value;
       for (uint32_t k = 0; k < 4; ++k) {
-        planes[size_t{lane * 4 + k} * frames + i] = static_cast<std::byte>(delta >> (8 * k));
+        planes[size_t{lane * 4 + k} * frames + i] = static_cast<std::byte>(coded >> (8 * k));
       }
     }
   }
@@ -52,9 +52,9 @@ void UnshuffleChunk(const std::byte* planes, uint32_t frames, uint32_t element_b
     const uint8_t* p3 = p2 + frames;
     uint32_t value = 0;
     for (uint32_t i = 0; i < frames; ++i) {
-      uint32_t delta = uint32_t{p0[i]} | uint32_t{p1[i]} << 8 | uint32_t{p2[i]} << 16 |
+      uint32_t coded = uint32_t{p0[i]} | uint32_t{p1[i]} << 8 | uint32_t{p2[i]} << 16 |
                        uint32_t{p3[i]} << 24;
-      value += delta;
+      value ^= coded;
       std::memcpy(chunk + size_t{i} * element_bytes + lane * 4, &value, 4);
     }
   }

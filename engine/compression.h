@@ -1,5 +1,6 @@
 // Compression 1 of spec/format.md section 5.2: per fragment, each chunk's
-// u32 lanes delta-coded and byte-shuffled into planes, then one zstd frame.
+// u32 lanes XOR-coded against the previous frame and byte-shuffled into
+// planes, then one zstd frame.
 // Internal to engine/.
 //
 // Thread safety: both functions may run on many threads at once; each thread

@@ -12,11 +12,7 @@
 namespace mocapdb::testing {
 namespace {
 
-std::string Key(uint64_t i) {
-  std::string key = "m";
-  key += std::to_string(i);
-  return key;
-}
+std::string Key(uint64_t i) { return NumberedKey("m", i); }
 
 class AccessModes : public ::testing::TestWithParam<Layout> {};
 

@@ -114,6 +114,12 @@ void ExpectSameFrames(const Motion& expected, FrameRange range, const Motion& ac
   }
 }
 
+std::string NumberedKey(std::string_view prefix, uint64_t i) {
+  std::string key(prefix);
+  key += std::to_string(i);
+  return key;
+}
+
 std::unique_ptr<Database> OpenWriter(const std::filesystem::path& path) {
   OpenOptions options;
   options.read_only = false;

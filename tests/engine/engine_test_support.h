@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/database.h"
@@ -44,6 +45,9 @@ bool SameBits(const Vec3& a, const Vec3& b);
 // Checks that `actual` holds frames [range.begin, range.end) of `expected`,
 // bit for bit, with an equal skeleton and frame time.
 void ExpectSameFrames(const Motion& expected, FrameRange range, const Motion& actual);
+
+// prefix + decimal i (built by appending: GCC 12 warns falsely on "lit" + string).
+std::string NumberedKey(std::string_view prefix, uint64_t i);
 
 // Opens (creating) a database for writing; fails the test if it cannot.
 std::unique_ptr<Database> OpenWriter(const std::filesystem::path& path);
