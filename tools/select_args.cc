@@ -12,8 +12,8 @@ Status ParseSelectOptions(const Args& args, SelectOptions* options) {
   }
   if (auto text = args.Value("window")) {
     MOCAPDB_ASSIGN_OR_RETURN(uint64_t window, ParseUnsigned(*text, "--window"));
-    if (window == 0 || window > 100000) {
-      return Status::InvalidArgument("--window must be between 1 and 100000 frames");
+    if (window == 0 || window > 1000) {
+      return Status::InvalidArgument("--window must be between 1 and 1000 frames");
     }
     options->window = static_cast<uint32_t>(window);
   }
