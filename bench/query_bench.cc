@@ -11,6 +11,8 @@
 //   BM_GeneratedEager/<q>     1,000,000 phases over 10,000 motions (generated
 //                             below), a two-condition query of ~1,000 hits (< 1 ms)
 //   BM_GeneratedLazyFirst/<q> the same, first hit only
+//   BM_OpenGeneratedIndex     checking the 1M-phase index on open (checksum and
+//                             every invariant of spec/phase-index.md)
 //   BM_BuildFromElan/<corpus> parse EAF text (in memory) and build the index
 //                             bytes, in EAF bytes per second (>= 50 MB/s)
 //   BM_ReadElan/<corpus>      the parse alone
@@ -233,6 +235,16 @@ void BM_GeneratedLazyFirst(benchmark::State& state) {
   LazyFirstOver(state, GeneratedData().index, kGeneratedQueries[state.range(0)]);
 }
 BENCHMARK(BM_GeneratedLazyFirst)->DenseRange(0, 2);
+
+void BM_OpenGeneratedIndex(benchmark::State& state) {
+  const Generated& data = GeneratedData();
+  for (auto _ : state) {
+    auto index = PhaseIndex::FromBytes(data.bytes);
+    benchmark::DoNotOptimize(index.ok());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * data.bytes.size()));
+}
+BENCHMARK(BM_OpenGeneratedIndex)->Unit(benchmark::kMillisecond);
 
 // EAF texts: "sample" is pympi's 3.0 sample (the largest real file), "cmu06"
 // the 14 small files, "synthetic" generated 120 s annotations.
