@@ -124,7 +124,7 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
       constant_at += element_bytes(c);
     } else {
       desc.offset = compressed ? column.offset_in_fragment : column.data_offset;
-      desc.block_stride64 = compressed ? 0 : static_cast<uint32_t>(column.block_stride / 64);
+      desc.block_stride16 = compressed ? 0 : static_cast<uint32_t>(column.block_stride / 16);
       desc.ordinal = column.ordinal;
     }
     std::memcpy(extent.data() + uint64_t{c} * sizeof(desc), &desc, sizeof(desc));

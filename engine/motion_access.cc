@@ -117,7 +117,7 @@ Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column) {
     if (desc.offset > ff::kMaxRawFragmentBytes) return fail("offset beyond any fragment");
     return ref;
   }
-  ref.block_stride = uint64_t{desc.block_stride64} * 64;
+  ref.block_stride = uint64_t{desc.block_stride16} * 16;
   if (e.block_count > 0) {
     unsigned __int128 last = static_cast<unsigned __int128>(e.block_count - 1) * ref.block_stride +
                              desc.offset + chunk;

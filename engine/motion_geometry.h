@@ -12,11 +12,19 @@
 
 namespace mocapdb::internal {
 
+// The bytes a chunk of `raw` element bytes occupies (spec 3.7): a multiple of
+// 64 from 33 bytes on, else 16 or 32, so that no chunk straddles a cache line
+// and a chunk of one Quat does not take four times its size.
+inline uint64_t ChunkBytes(uint64_t raw) {
+  if (raw <= 16) return 16;
+  if (raw <= 32) return 32;
+  return file_format::RoundUp64(raw);
+}
 inline uint64_t QuatChunkBytes(uint32_t block_frames) {
-  return file_format::RoundUp64(uint64_t{block_frames} * 16);
+  return ChunkBytes(uint64_t{block_frames} * 16);
 }
 inline uint64_t VecChunkBytes(uint32_t block_frames) {
-  return file_format::RoundUp64(uint64_t{block_frames} * 12);
+  return ChunkBytes(uint64_t{block_frames} * 12);
 }
 
 // P: the frames per block a motion of n frames is stored with.

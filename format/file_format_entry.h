@@ -50,7 +50,7 @@ inline constexpr size_t kEntryChecksummedBytes = offsetof(MotionEntry, entry_che
 // spec 3.5: where column c lives.
 struct ColumnDesc {
   uint64_t offset = 0;
-  uint32_t block_stride64 = 0;  // bytes between consecutive blocks / 64 (uncompressed)
+  uint32_t block_stride16 = 0;  // bytes between consecutive blocks / 16 (uncompressed)
   uint32_t ordinal = 0;         // kConstantColumnBit | constant index, or varying ordinal
 };
 static_assert(sizeof(ColumnDesc) == 16);
