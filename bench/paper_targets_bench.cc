@@ -9,12 +9,15 @@
 //   BM_Get/<engine>/<layout>/4000x38/joint/<warm|cold>       one random joint, every frame
 //   BM_Get/<engine>/<layout>/4000x38/frames:400/<warm|cold>  400 random consecutive frames
 //   BM_GetValue/<engine>/FullAccess/4000x38/all/warm         the engine's copy of the value
+//   BM_View/mocapdb/<layout>/4000x38/joint/warm              Find + a zero-copy view of one joint
+//   BM_ViewTouch/mocapdb/<layout>/4000x38/joint/warm         the same, every quaternion read
 #include <benchmark/benchmark.h>
 
 #include <string>
 #include <vector>
 
 #include "bench/baselines/harness.h"
+#include "bench/baselines/mocapdb_store.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::bench {
@@ -71,6 +74,46 @@ std::vector<Probe> RangeProbes() {
   return probes;
 }
 
+// Find, then a view of one joint over every frame; with `touch`, every
+// quaternion of it is read (summed), block by contiguous block.
+void RunViews(benchmark::State& state, const Layout& layout, bool touch) {
+  Result<MotionStore*> opened = OpenStore(Motions(), "mocapdb", layout);
+  if (!opened.ok()) {
+    state.SkipWithError(opened.status().ToString().c_str());
+    return;
+  }
+  const Database& database = dynamic_cast<MocapdbStore&>(**opened).database();
+  std::vector<Probe> probes = JointProbes();
+  size_t next = 0;
+  uint64_t bytes = 0;
+  for (auto _ : state) {
+    const Probe& probe = probes[next];
+    next = next + 1 == probes.size() ? 0 : next + 1;
+    Result<MotionRef> motion = database.Find(Motions().motions[probe.motion].key);
+    Result<RotationView> view = motion.ok() ? database.Rotations(*motion, probe.joints[0],
+                                                                 probe.frames)
+                                            : Result<RotationView>(motion.status());
+    if (!view.ok()) {
+      state.SkipWithError(view.status().ToString().c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(*view);
+    if (touch) {
+      float sum = 0.0f;
+      for (uint32_t i = 0; i < view->size();) {
+        uint32_t run = view->ContiguousFrom(i);
+        const Quat* quat = view->Pointer(i);
+        uint32_t step = view->element_stride() / sizeof(Quat);
+        for (uint32_t k = 0; k < run; ++k, quat += step) sum += quat->w + quat->x + quat->y + quat->z;
+        i += run;
+      }
+      benchmark::DoNotOptimize(sum);
+      bytes += uint64_t{view->size()} * sizeof(Quat);
+    }
+  }
+  if (touch) state.SetBytesProcessed(int64_t(bytes));
+}
+
 std::vector<Layout> Layouts() {
   std::vector<Layout> layouts;
   for (const char* mode : {"full", "frame:200", "joint", "joint-frame:200"}) {
@@ -105,6 +148,14 @@ void RegisterGets() {
               });
           Configure(benchmark, cold);
         }
+      }
+      if (engine.name != "mocapdb") continue;
+      for (bool touch : {false, true}) {
+        std::string name =
+            BenchmarkName(touch ? "ViewTouch" : "View", engine, layout, shape, "joint", false);
+        auto* benchmark = benchmark::RegisterBenchmark(
+            name.c_str(), [=](benchmark::State& state) { RunViews(state, layout, touch); });
+        Configure(benchmark, false);
       }
     }
   }

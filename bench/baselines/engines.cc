@@ -6,6 +6,7 @@
 #include "bench/baselines/fragment_motion_store.h"
 #include "bench/baselines/lmdb_store.h"
 #include "bench/baselines/memcpy_store.h"
+#include "bench/baselines/mocapdb_store.h"
 #include "bench/baselines/tokyo_store.h"
 
 namespace mocapdb::bench {
@@ -32,7 +33,7 @@ Result<std::unique_ptr<FragmentStore>> Upcast(Result<std::unique_ptr<T>> store) 
 
 const std::vector<std::string>& StoreNames() {
   static const std::vector<std::string> names = {
-      "memcpy",       "bdb-hash-4k", "bdb-hash-64k",
+      "memcpy",       "mocapdb",       "bdb-hash-4k", "bdb-hash-64k",
       "bdb-btree-4k", "bdb-btree-64k", "tc-hash",     "lmdb"};
   return names;
 }
@@ -54,6 +55,11 @@ Result<std::unique_ptr<MotionStore>> CreateStore(std::string_view name,
     name = name.substr(0, at);
   }
   if (name == "memcpy") return std::unique_ptr<MotionStore>(new MemcpyStore());
+  if (name == "mocapdb") {
+    MOCAPDB_ASSIGN_OR_RETURN(std::unique_ptr<MocapdbStore> store,
+                             MocapdbStore::Create(base + ".mocapdb"));
+    return std::unique_ptr<MotionStore>(std::move(store));
+  }
   if (name.starts_with("bdb-")) {
     BerkeleyOptions options;
     options.method = name.starts_with("bdb-hash") ? BerkeleyOptions::Method::kHash
