@@ -98,7 +98,8 @@ class PhaseQuery {
 Result<std::vector<QueryHit>> Evaluate(const PhaseIndex& index, const PhaseQuery& query,
                                        size_t limit = std::numeric_limits<size_t>::max());
 
-// Lazy evaluation. Not thread-safe; movable. Valid while the index's bytes are.
+// Lazy evaluation. Not thread-safe; movable. Valid while the index's bytes are
+// (the PhaseIndex object itself may go away: the cursor keeps a copy).
 class QueryCursor {
  public:
   static Result<QueryCursor> Open(const PhaseIndex& index, const PhaseQuery& query);

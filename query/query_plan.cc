@@ -151,7 +151,7 @@ Result<std::unique_ptr<QueryPlan>> QueryPlan::Bind(const PhaseIndex& index, cons
                                                    std::string_view text, bool strict_keys) {
   Binder binder(index, text, strict_keys);
   std::unique_ptr<QueryPlan> plan(new QueryPlan());
-  plan->index_ = &index;
+  plan->index_ = index;
   MOCAPDB_ASSIGN_OR_RETURN(plan->root_, binder.Bind(root));
   return plan;
 }
@@ -353,13 +353,13 @@ class MotionEvaluator {
 }  // namespace
 
 uint32_t QueryPlan::NextCandidate(uint32_t motion) {
-  if (motion >= index_->motion_count()) return kNoMotion;
-  return mocapdb::NextCandidate(*index_, root_.get(), motion);
+  if (motion >= index_.motion_count()) return kNoMotion;
+  return mocapdb::NextCandidate(index_, root_.get(), motion);
 }
 
 void QueryPlan::EvaluateMotion(uint32_t motion) {
   arena_.clear();
-  MotionEvaluator(*index_, &arena_).Evaluate(root_.get(), motion);
+  MotionEvaluator(index_, &arena_).Evaluate(root_.get(), motion);
 }
 
 }  // namespace mocapdb

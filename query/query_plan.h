@@ -57,13 +57,13 @@ class QueryPlan {
 
   const std::vector<PlanHit>& hits() const;
   const std::vector<PhaseRef>& phases() const { return arena_; }
-  const PhaseIndex& index() const { return *index_; }
+  const PhaseIndex& index() const { return index_; }
 
   struct Node;
 
  private:
   QueryPlan() = default;
-  const PhaseIndex* index_ = nullptr;
+  PhaseIndex index_;  // a copy (small): the plan outlives the caller's object
   std::unique_ptr<Node> root_;
   std::vector<PhaseRef> arena_;
 };
