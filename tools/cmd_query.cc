@@ -24,6 +24,8 @@ constexpr char kUsage[] =
     "  'ForwardD then[<=500ms] StillD'    a sequence (default bound 1000 ms)\n"
     "  'ForwardD{>=200ms}', 'ForwardD & key=006_02', 'ForwardD & key in (006_02, 006_03)'\n"
     "Frames are [start_frame, end_frame) from the motion's raw data; none without it.\n"
+    "Text output: one line per hit (key, times, frames, matched phases), then the\n"
+    "number of hits.\n"
     "\n"
     "  --lazy     evaluate lazily (one hit at a time; the same hits in the same order)\n"
     "  --limit N  stop after N hits\n"
