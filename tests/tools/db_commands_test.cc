@@ -1,0 +1,195 @@
+// End-to-end tests of the database subcommands: import, info, list, get,
+// export, relayout, rm, check, compact, through the real `mocapdb` binary.
+#include <gtest/gtest.h>
+
+#include <charconv>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "format/bvh_reader.h"
+#include "format/bvh_writer.h"
+#include "tests/test_support.h"
+#include "tools/synth/synthetic_corpus.h"
+
+namespace mocapdb::testing {
+namespace {
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::string Shortest(float value) {
+  char text[32];
+  auto result = std::to_chars(text, text + sizeof(text), value);
+  return std::string(text, result.ptr);
+}
+
+// Three generated BVH files and one broken one under dir/bvh.
+struct Corpus {
+  explicit Corpus(const TempDir& dir) : root(dir / "bvh") {
+    std::filesystem::create_directories(root / "sub");
+    for (int i = 0; i < 3; ++i) {
+      Motion motion = synth::GenerateMotion(synth::CmuLikeSkeleton(), 50 + 10 * i, 7 + i);
+      std::filesystem::path path = (i == 2 ? root / "sub" : root) / ("walk" + std::to_string(i) + ".bvh");
+      EXPECT_TRUE(WriteBvhFile(motion, path.string()).ok());
+      paths.push_back(path);
+    }
+    WriteFileOrDie(root / "broken.bvh", "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");
+  }
+  std::filesystem::path root;
+  std::vector<std::filesystem::path> paths;
+};
+
+TEST(DbCommands, ImportReportsABadFileImportsTheRestAndSummarizes) {
+  TempDir dir;
+  Corpus corpus(dir);
+  std::string db = (dir / "db.mocap").string();
+  CommandResult result = RunMocapdb({"import", db, corpus.root.string(), "--jobs", "2"});
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_TRUE(Contains(result.err, "broken.bvh")) << result.err;
+  EXPECT_TRUE(Contains(result.err, "1 of 4 files failed")) << result.err;
+  EXPECT_TRUE(Contains(result.out, "imported 3 motions (180 frames)")) << result.out;
+  EXPECT_TRUE(Contains(result.out, "of BVH in")) << result.out;
+  EXPECT_FALSE(Contains(result.err, "\r")) << "no progress bar when stderr is not a terminal";
+  CommandResult list = RunMocapdb({"list", db});
+  EXPECT_EQ(list.exit_code, 0);
+  EXPECT_EQ(list.out, "walk0\t50\t31\tfull\nwalk1\t60\t31\tfull\nwalk2\t70\t31\tfull\n");
+  CommandResult check = RunMocapdb({"check", db});
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_TRUE(Contains(check.out, "ok: 3 motions"));
+}
+
+TEST(DbCommands, ImportRefusesExistingKeysUnlessReplaceAndTakesEveryMode) {
+  TempDir dir;
+  Corpus corpus(dir);
+  std::string db = (dir / "db.mocap").string();
+  std::string file = corpus.paths[0].string();
+  EXPECT_EQ(RunMocapdb({"import", db, file, "--mode", "ByJointandFrame:10"}).exit_code, 0);
+  CommandResult again = RunMocapdb({"import", db, file});
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_TRUE(Contains(again.err, "already exists")) << again.err;
+  CommandResult replaced = RunMocapdb({"import", db, file, "--replace", "--mode", "frame:5",
+                                       "--compress", "zstd:5"});
+  EXPECT_EQ(replaced.exit_code, 0) << replaced.err;
+  CommandResult info = RunMocapdb({"info", db, "walk0"});
+  EXPECT_EQ(info.exit_code, 0);
+  EXPECT_TRUE(Contains(info.out, "layout: frame:5+zstd:5 (ByFrame:5, zstd)")) << info.out;
+  EXPECT_TRUE(Contains(info.out, "fragments: 10")) << info.out;
+  EXPECT_EQ(RunMocapdb({"import", db, file, "--mode", "sideways"}).exit_code, 2);
+  EXPECT_EQ(RunMocapdb({"import", db, file, "--compress", "zstd:99"}).exit_code, 2);
+  EXPECT_EQ(RunMocapdb({"import", db, (dir / "missing").string()}).exit_code, 1);
+}
+
+TEST(DbCommands, GetJsonHoldsTheSelectedJointsInOrderWithTheReaderNumbers) {
+  TempDir dir;
+  Corpus corpus(dir);
+  std::string db = (dir / "db.mocap").string();
+  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[1].string(), "--mode", "joint"}).exit_code, 0);
+  CommandResult result =
+      RunMocapdb({"get", db, "walk1", "--frames", "3:5", "--joints", "LeftUpLeg,Hips", "--json"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  auto document = ReadBvhFile(corpus.paths[1].string());
+  ASSERT_TRUE(document.ok());
+  const Motion& motion = document->motion;
+  int32_t left = motion.skeleton->FindJoint("LeftUpLeg");
+  ASSERT_GE(left, 0);
+  EXPECT_TRUE(Contains(result.out, "{\"key\":\"walk1\",\"frame_time\":")) << result.out;
+  EXPECT_TRUE(Contains(result.out, "\"joints\":[\"LeftUpLeg\",\"Hips\"]")) << result.out;
+  const Quat& q = motion.rotation(3, static_cast<uint32_t>(left));
+  std::string first = "{\"index\":3,\"rotations\":[[" + Shortest(q.w) + "," + Shortest(q.x) + "," +
+                      Shortest(q.y) + "," + Shortest(q.z) + "]";
+  EXPECT_TRUE(Contains(result.out, first)) << first << "\n" << result.out;
+  const Vec3& root = motion.translation(4, 0);
+  EXPECT_TRUE(Contains(result.out, "\"translations\":{\"Hips\":[" + Shortest(root.x) + "," +
+                                       Shortest(root.y) + "," + Shortest(root.z) + "]}"))
+      << result.out;
+  EXPECT_FALSE(Contains(result.out, "\"index\":5"));
+  CommandResult text = RunMocapdb({"get", db, "walk1", "--frames", "0:1"});
+  EXPECT_EQ(text.exit_code, 0);
+  EXPECT_TRUE(Contains(text.out, "frame 0:")) << text.out;
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--joints", "Tail"}).exit_code, 1);
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--frames", "5:900"}).exit_code, 1);
+  CommandResult missing = RunMocapdb({"get", db, "nope"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_TRUE(Contains(missing.err, "no motion 'nope'")) << missing.err;
+}
+
+TEST(DbCommands, ExportWritesTheStoredFramesBackAsBvh) {
+  TempDir dir;
+  Corpus corpus(dir);
+  std::string db = (dir / "db.mocap").string();
+  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[2].string(), "--compress", "zstd"}).exit_code, 0);
+  std::string out = (dir / "out.bvh").string();
+  CommandResult result = RunMocapdb({"export", db, "walk2", out, "--frames", "10:30"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  auto original = ReadBvhFile(corpus.paths[2].string());
+  auto exported = ReadBvhFile(out);
+  ASSERT_TRUE(original.ok() && exported.ok()) << exported.status().ToString();
+  ASSERT_EQ(exported->motion.frame_count, 20u);
+  EXPECT_EQ(exported->motion.frame_time, original->motion.frame_time);
+  for (uint32_t f = 0; f < 20; ++f) {
+    for (uint32_t j = 0; j < original->motion.joint_count(); ++j) {
+      EXPECT_LT(GeodesicAngle(exported->motion.rotation(f, j), original->motion.rotation(10 + f, j)),
+                1e-5f);
+    }
+  }
+}
+
+TEST(DbCommands, RelayoutRmCompactAndCheckKeepTheData) {
+  TempDir dir;
+  Corpus corpus(dir);
+  std::string db = (dir / "db.mocap").string();
+  for (const auto& path : corpus.paths) ASSERT_EQ(RunMocapdb({"import", db, path.string()}).exit_code, 0);
+  CommandResult before = RunMocapdb({"get", db, "walk1", "--json"});
+  CommandResult relayout = RunMocapdb({"relayout", db, "joint-frame:8", "walk1", "walk2"});
+  EXPECT_EQ(relayout.exit_code, 0) << relayout.err;
+  EXPECT_TRUE(Contains(relayout.out, "2 motions now joint-frame:8"));
+  EXPECT_EQ(RunMocapdb({"relayout", db, "frame:4", "--compress", "zstd"}).exit_code, 0);
+  EXPECT_TRUE(Contains(RunMocapdb({"list", db}).out, "walk0\t50\t31\tframe:4+zstd:3"));
+  EXPECT_EQ(RunMocapdb({"relayout", db, "joint", "absent"}).exit_code, 1);
+  EXPECT_EQ(RunMocapdb({"rm", db, "walk0"}).exit_code, 0);
+  EXPECT_EQ(RunMocapdb({"rm", db, "walk0"}).exit_code, 1);
+  CommandResult compact = RunMocapdb({"compact", db});
+  EXPECT_EQ(compact.exit_code, 0) << compact.err;
+  EXPECT_TRUE(Contains(compact.out, "compacted")) << compact.out;
+  EXPECT_EQ(RunMocapdb({"check", db}).exit_code, 0);
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--json"}).out, before.out);
+  CommandResult info = RunMocapdb({"info", db});
+  EXPECT_TRUE(Contains(info.out, "motions: 2 (130 frames)")) << info.out;
+}
+
+TEST(DbCommands, ADamagedDatabaseIsReportedWithOffsetsNeverACrash) {
+  TempDir dir;
+  Corpus corpus(dir);
+  std::string db = (dir / "db.mocap").string();
+  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[0].string()}).exit_code, 0);
+  std::string bytes = ReadFileOrDie(db);
+  bytes[10000] = static_cast<char>(bytes[10000] ^ 0x55);
+  WriteFileOrDie(db, bytes);
+  CommandResult check = RunMocapdb({"check", db});
+  EXPECT_EQ(check.exit_code, 1);
+  EXPECT_TRUE(Contains(check.out, "offset")) << check.out;
+  CommandResult get = RunMocapdb({"get", db, "walk0"});
+  EXPECT_EQ(get.exit_code, 1);
+  EXPECT_TRUE(Contains(get.err, "checksum mismatch")) << get.err;
+  EXPECT_EQ(RunMocapdb({"compact", db}).exit_code, 1);
+  WriteFileOrDie(dir / "foreign.mocap", std::string(9000, 'x'));
+  CommandResult foreign = RunMocapdb({"info", (dir / "foreign.mocap").string()});
+  EXPECT_EQ(foreign.exit_code, 1);
+  EXPECT_TRUE(Contains(foreign.err, "not a mocapdb database")) << foreign.err;
+}
+
+TEST(DbCommands, EverySubcommandHasHelpAndRejectsBadUsage) {
+  for (const char* command : {"import", "info", "list", "get", "export", "relayout", "rm", "check",
+                              "compact"}) {
+    CommandResult help = RunMocapdb({command, "--help"});
+    EXPECT_EQ(help.exit_code, 0) << command;
+    EXPECT_TRUE(Contains(help.out, std::string("usage: mocapdb ") + command)) << command;
+    EXPECT_EQ(RunMocapdb({command}).exit_code, 2) << command;
+    EXPECT_EQ(RunMocapdb({command, "a", "b", "--no-such-option"}).exit_code, 2) << command;
+  }
+}
+
+}  // namespace
+}  // namespace mocapdb::testing

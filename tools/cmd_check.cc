@@ -1,0 +1,56 @@
+// mocapdb check: verifies every checksum of a database.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "engine/database.h"
+#include "tools/args.h"
+#include "tools/command.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb check DB\n"
+    "\n"
+    "Verifies the superblocks, the directory, every motion entry, header, chunk\n"
+    "and compressed fragment, every skeleton and section. Prints each problem\n"
+    "(file offset and structure) or a one-line summary.\n"
+    "\n"
+    "Exit status: 0 if the database is intact, 1 if anything is damaged or it\n"
+    "cannot be opened, 2 on a usage error.\n";
+
+int RunCheck(const std::vector<std::string>& argv) {
+  Args args({}, {});
+  if (Status status = args.Parse(argv); !status.ok()) {
+    return UsageError("check", std::string(status.message()), kUsage);
+  }
+  if (args.help()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (args.positional().size() != 1) return UsageError("check", "expected DB", kUsage);
+  auto db = Database::Open(args.positional()[0]);
+  if (!db.ok()) return Fail("check", db.status());
+  std::vector<std::string> problems;
+  Status status = (*db)->Check(&problems);
+  if (!status.ok()) {
+    for (const std::string& problem : problems) std::printf("%s\n", problem.c_str());
+    std::fprintf(stderr, "mocapdb check: %zu problems in %s\n", problems.size(),
+                 args.positional()[0].c_str());
+    return 1;
+  }
+  DatabaseStats stats = (*db)->Stats();
+  std::printf("ok: %llu motions, %llu fragments, %llu skeletons verified (generation %llu)\n",
+              static_cast<unsigned long long>(stats.motion_count),
+              static_cast<unsigned long long>(stats.fragment_count),
+              static_cast<unsigned long long>(stats.skeleton_count),
+              static_cast<unsigned long long>(stats.generation));
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(check, "check", "verify every checksum of a database", RunCheck);
+
+}  // namespace mocapdb::cli

@@ -1,0 +1,57 @@
+// mocapdb export: a stored motion (or a frame range of it) back to BVH.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "engine/database.h"
+#include "format/bvh_writer.h"
+#include "tools/args.h"
+#include "tools/command.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb export DB KEY OUT.bvh [--frames A:B]\n"
+    "\n"
+    "Writes motion KEY (frames A to B-1, default all) as BVH in its original\n"
+    "channel layout, replacing OUT.bvh atomically.\n"
+    "\n"
+    "Exit status: 0 on success, 1 if DB cannot be read, KEY is absent, the data is\n"
+    "damaged or OUT.bvh cannot be written, 2 on a usage error.\n";
+
+int RunExport(const std::vector<std::string>& argv) {
+  Args args({}, {"frames"});
+  if (Status status = args.Parse(argv); !status.ok()) {
+    return UsageError("export", std::string(status.message()), kUsage);
+  }
+  if (args.help()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (args.positional().size() != 3) return UsageError("export", "expected DB, KEY and OUT.bvh", kUsage);
+  auto db = Database::Open(args.positional()[0]);
+  if (!db.ok()) return Fail("export", db.status());
+  auto ref = (*db)->Find(args.positional()[1]);
+  if (!ref.ok()) return Fail("export", ref.status());
+  FrameRange range{0, ref->frame_count};
+  if (auto text = args.Value("frames")) {
+    auto parsed = ParseFrameRange(*text, ref->frame_count);
+    if (!parsed.ok()) return Fail("export", parsed.status());
+    range = *parsed;
+  }
+  auto motion = (*db)->ReadMotion(*ref, range);
+  if (!motion.ok()) return Fail("export", motion.status());
+  if (Status status = WriteBvhFile(*motion, args.positional()[2]); !status.ok()) {
+    return Fail("export", status);
+  }
+  std::printf("wrote %u frames of %s to %s\n", range.size(), args.positional()[1].c_str(),
+              args.positional()[2].c_str());
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(export, "export", "write a stored motion back to a BVH file", RunExport);
+
+}  // namespace mocapdb::cli

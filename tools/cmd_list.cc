@@ -1,0 +1,48 @@
+// mocapdb list: the keys of a database.
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/database.h"
+#include "tools/args.h"
+#include "tools/command.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb list DB\n"
+    "\n"
+    "Prints every motion of DB sorted by key, one per line: key, frames, joints and\n"
+    "layout, separated by tabs.\n"
+    "\n"
+    "Exit status: 0 on success, 1 if DB cannot be read, 2 on a usage error.\n";
+
+int RunList(const std::vector<std::string>& argv) {
+  Args args({}, {});
+  if (Status status = args.Parse(argv); !status.ok()) {
+    return UsageError("list", std::string(status.message()), kUsage);
+  }
+  if (args.help()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (args.positional().size() != 1) return UsageError("list", "expected DB", kUsage);
+  auto db = Database::Open(args.positional()[0]);
+  if (!db.ok()) return Fail("list", db.status());
+  std::map<std::string, std::string> lines;
+  (*db)->ForEachMotion([&](const MotionRef& motion) {
+    lines[std::string(motion.key)] = std::to_string(motion.frame_count) + "\t" +
+                                     std::to_string(motion.joint_count) + "\t" +
+                                     LayoutName(motion.layout);
+  });
+  for (const auto& [key, line] : lines) std::printf("%s\t%s\n", key.c_str(), line.c_str());
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(list, "list", "list the motions of a database", RunList);
+
+}  // namespace mocapdb::cli

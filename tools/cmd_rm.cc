@@ -1,0 +1,48 @@
+// mocapdb rm: deletes motions.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "engine/database.h"
+#include "tools/args.h"
+#include "tools/command.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb rm DB KEY...\n"
+    "\n"
+    "Deletes the motions KEY... from DB in one commit (all or none). A damaged\n"
+    "motion can be deleted too. The space is reclaimed by `mocapdb compact`.\n"
+    "\n"
+    "Exit status: 0 on success, 1 if a KEY is absent or DB cannot be written, 2 on\n"
+    "a usage error.\n";
+
+int RunRm(const std::vector<std::string>& argv) {
+  Args args({}, {});
+  if (Status status = args.Parse(argv); !status.ok()) {
+    return UsageError("rm", std::string(status.message()), kUsage);
+  }
+  if (args.help()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (args.positional().size() < 2) return UsageError("rm", "expected DB and KEY", kUsage);
+  OpenOptions options;
+  options.read_only = false;
+  auto db = Database::Open(args.positional()[0], options);
+  if (!db.ok()) return Fail("rm", db.status());
+  for (size_t i = 1; i < args.positional().size(); ++i) {
+    if (Status status = (*db)->Delete(args.positional()[i]); !status.ok()) return Fail("rm", status);
+  }
+  if (Status status = (*db)->Commit(); !status.ok()) return Fail("rm", status);
+  std::printf("deleted %zu motions\n", args.positional().size() - 1);
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(rm, "rm", "delete motions from a database", RunRm);
+
+}  // namespace mocapdb::cli
