@@ -88,8 +88,8 @@ void BM_ReadBvh(benchmark::State& state, const std::string& name) {
   }
   state.SetBytesProcessed(state.iterations() * TotalBytes(texts));
   state.counters["files"] = static_cast<double>(texts.size());
-  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frames),
-                                                  benchmark::Counter::kIsRate);
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 
 // Every whitespace-separated token after MOTION's Frame Time line through
@@ -128,8 +128,7 @@ void BM_FromCharsFloor(benchmark::State& state) {
 }
 
 BENCHMARK_CAPTURE(BM_ReadBvh, cmu_hahne, std::string("cmu-hahne"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadBvh, cmu_iclone, std::string("cmu-iclone"))
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadBvh, cmu_iclone, std::string("cmu-iclone"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ReadBvh, synthetic, std::string("synthetic"))->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FromCharsFloor)->Unit(benchmark::kMillisecond);
 

@@ -12,7 +12,7 @@ namespace {
 // Where one joint's values sit in a frame line, worked out once per file.
 struct JointPlan {
   RotationOrder order;
-  std::array<uint32_t, 3> rotation_value{};  // value index of each rotation channel
+  std::array<uint32_t, 3> rotation_value{};           // value index of each rotation channel
   std::array<int64_t, 3> position_value{-1, -1, -1};  // value index per axis, -1 if absent
   int32_t translation_slot = -1;
 };
@@ -71,8 +71,8 @@ Status ReadEmptyFrames(Lexer& lexer, uint64_t declared, const Token& declared_at
   const size_t first_line = lexer.line();
   Token token = lexer.Next();
   if (!token.text.empty()) {
-    return lexer.Error(token, "a skeleton without channels has empty frame lines, found " +
-                                  Quoted(token.text));
+    return lexer.Error(
+        token, "a skeleton without channels has empty frame lines, found " + Quoted(token.text));
   }
   const uint64_t lines = lexer.line() - first_line;
   if (lines == 0 && declared > 0) return NoFrameData(lexer, declared, declared_at);

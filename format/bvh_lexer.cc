@@ -1,6 +1,6 @@
-#include "format/bvh_lexer_internal.h"
-
 #include <cstdio>
+
+#include "format/bvh_lexer_internal.h"
 
 namespace mocapdb::bvh_internal {
 
@@ -57,8 +57,7 @@ Token Lexer::Next() {
   }
   const char* begin = pos_;
   while (pos_ != end_ && !IsSpace(*pos_)) ++pos_;
-  return Token{std::string_view(begin, static_cast<size_t>(pos_ - begin)), line_,
-               ColumnOf(begin)};
+  return Token{std::string_view(begin, static_cast<size_t>(pos_ - begin)), line_, ColumnOf(begin)};
 }
 
 Token Lexer::RestOfLine() {

@@ -54,8 +54,7 @@ bool ParseChannelName(std::string_view text, Channel* channel) {
 
 class HierarchyParser {
  public:
-  HierarchyParser(Lexer& lexer, const BvhReadOptions& options)
-      : lexer_(lexer), options_(options) {}
+  HierarchyParser(Lexer& lexer, const BvhReadOptions& options) : lexer_(lexer), options_(options) {}
 
   // Parses from HIERARCHY up to and including the MOTION keyword.
   Status Parse();
@@ -136,8 +135,8 @@ std::string HierarchyParser::BlockName(const OpenBlock& block) const {
 
 Status HierarchyParser::CheckDepth(const Token& keyword) const {
   if (stack_.size() >= options_.max_depth) {
-    return lexer_.Error(keyword, "hierarchy deeper than " + std::to_string(options_.max_depth) +
-                                     " levels");
+    return lexer_.Error(keyword,
+                        "hierarchy deeper than " + std::to_string(options_.max_depth) + " levels");
   }
   return Status::Ok();
 }
@@ -190,8 +189,8 @@ Status HierarchyParser::ExpectOpenBrace(const Token& keyword, bool brace_on_name
   Token brace = lexer_.Next();
   if (brace.text == "{") return Status::Ok();
   if (brace.text.empty()) {
-    return lexer_.Error(brace, "unexpected end of input, expected '{' after " +
-                                   std::string(keyword.text));
+    return lexer_.Error(brace,
+                        "unexpected end of input, expected '{' after " + std::string(keyword.text));
   }
   return lexer_.Error(brace, "expected '{', found " + Quoted(brace.text));
 }
@@ -204,8 +203,9 @@ Status HierarchyParser::ParseOffset(OpenBlock& block, const Token& keyword) {
     double parsed = 0.0;
     const char* end = token.text.data() + token.text.size();
     if (token.text.empty() || ParseNumber(token.text.data(), end, &parsed) != end) {
-      return lexer_.Error(token, "expected 3 numbers after OFFSET, found " +
-                                     (token.text.empty() ? "the end of input" : Quoted(token.text)));
+      return lexer_.Error(token,
+                          "expected 3 numbers after OFFSET, found " +
+                              (token.text.empty() ? "the end of input" : Quoted(token.text)));
     }
     value = static_cast<float>(parsed);
   }
@@ -227,13 +227,14 @@ Status HierarchyParser::ParseChannels(OpenBlock& block, const Token& keyword) {
   Token count_token = lexer_.Next();
   uint64_t count = 0;
   const char* end = count_token.text.data() + count_token.text.size();
-  if (count_token.text.empty() || ParseUnsignedInteger(count_token.text.data(), end, &count) != end) {
-    return lexer_.Error(count_token, "expected a channel count after CHANNELS, found " +
-                                         Quoted(count_token.text));
+  if (count_token.text.empty() ||
+      ParseUnsignedInteger(count_token.text.data(), end, &count) != end) {
+    return lexer_.Error(
+        count_token, "expected a channel count after CHANNELS, found " + Quoted(count_token.text));
   }
   if (count > 6) {
-    return lexer_.Error(count_token,
-                        "CHANNELS " + std::string(count_token.text) + ": a joint has 0 to 6 channels");
+    return lexer_.Error(
+        count_token, "CHANNELS " + std::string(count_token.text) + ": a joint has 0 to 6 channels");
   }
   std::vector<Channel>& channels = joints_[block.joint].channels;
   uint8_t seen = 0;
@@ -241,9 +242,9 @@ Status HierarchyParser::ParseChannels(OpenBlock& block, const Token& keyword) {
     Token token = lexer_.Next();
     Channel channel;
     if (!ParseChannelName(token.text, &channel)) {
-      return lexer_.Error(token, "expected " + std::to_string(count) +
-                                     " channel names after CHANNELS, found " +
-                                     (token.text.empty() ? "the end of input" : Quoted(token.text)));
+      return lexer_.Error(
+          token, "expected " + std::to_string(count) + " channel names after CHANNELS, found " +
+                     (token.text.empty() ? "the end of input" : Quoted(token.text)));
     }
     uint8_t bit = static_cast<uint8_t>(1u << static_cast<unsigned>(channel));
     if (seen & bit) {
@@ -279,9 +280,10 @@ Status ParseMotion(Lexer& lexer, BvhDocument* document) {
   Token count_token = lexer.Next();
   uint64_t declared = 0;
   const char* end = count_token.text.data() + count_token.text.size();
-  if (count_token.text.empty() || ParseUnsignedInteger(count_token.text.data(), end, &declared) != end) {
-    return lexer.Error(count_token, "expected a frame count after Frames:, found " +
-                                        Quoted(count_token.text));
+  if (count_token.text.empty() ||
+      ParseUnsignedInteger(count_token.text.data(), end, &declared) != end) {
+    return lexer.Error(count_token,
+                       "expected a frame count after Frames:, found " + Quoted(count_token.text));
   }
   Token frame = lexer.Next();
   Token time = lexer.Next();

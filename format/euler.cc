@@ -14,10 +14,9 @@ constexpr double kRadiansToDegrees = 180.0 / std::numbers::pi;
 constexpr double kGimbalLockCosine = 1e-8;
 
 QuatD MultiplyD(const QuatD& a, const QuatD& b) {
-  return QuatD{a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
-               a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-               a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-               a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return QuatD{
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
 double Component(const QuatD& q, int axis) { return axis == 0 ? q.x : axis == 1 ? q.y : q.z; }
@@ -63,8 +62,8 @@ QuatD EulerToQuatD(const RotationOrder& order, const double* degrees) {
 
 Quat EulerToQuat(const RotationOrder& order, const double* degrees) {
   QuatD q = EulerToQuatD(order, degrees);
-  return Canonical(Quat{static_cast<float>(q.w), static_cast<float>(q.x),
-                        static_cast<float>(q.y), static_cast<float>(q.z)});
+  return Canonical(Quat{static_cast<float>(q.w), static_cast<float>(q.x), static_cast<float>(q.y),
+                        static_cast<float>(q.z)});
 }
 
 Quat JointRotation(std::span<const Channel> channels, std::span<const double> values) {
@@ -83,10 +82,10 @@ void QuatToEuler(const Quat& q, const RotationOrder& order, double* degrees) {
 }
 
 void QuatToEulerD(const QuatD& input, const RotationOrder& order, double* degrees) {
-  double norm = std::sqrt(input.w * input.w + input.x * input.x + input.y * input.y +
-                          input.z * input.z);
-  QuatD q = norm > 0.0 ? QuatD{input.w / norm, input.x / norm, input.y / norm, input.z / norm}
-                       : QuatD{};
+  double norm =
+      std::sqrt(input.w * input.w + input.x * input.x + input.y * input.y + input.z * input.z);
+  QuatD q =
+      norm > 0.0 ? QuatD{input.w / norm, input.x / norm, input.y / norm, input.z / norm} : QuatD{};
   if (q.w < 0.0) q = QuatD{-q.w, -q.x, -q.y, -q.z};
   if (order.count == 0) return;
   int a = order.axes[0];

@@ -11,10 +11,17 @@ Vec3 LocalTranslation(const Joint& joint, const Vec3& channel_values) {
   Vec3 t = joint.offset;
   for (Channel channel : joint.channels) {
     switch (channel) {
-      case Channel::kXposition: t.x = channel_values.x; break;
-      case Channel::kYposition: t.y = channel_values.y; break;
-      case Channel::kZposition: t.z = channel_values.z; break;
-      default: break;
+      case Channel::kXposition:
+        t.x = channel_values.x;
+        break;
+      case Channel::kYposition:
+        t.y = channel_values.y;
+        break;
+      case Channel::kZposition:
+        t.z = channel_values.z;
+        break;
+      default:
+        break;
     }
   }
   return t;
@@ -25,10 +32,11 @@ void GlobalPose(const Motion& motion, uint32_t frame, std::span<Vec3> positions,
   const Skeleton& skeleton = *motion.skeleton;
   for (size_t j = 0; j < skeleton.joint_count(); ++j) {
     const Joint& joint = skeleton.joint(j);
-    Vec3 local = joint.translation_slot < 0
-                     ? joint.offset
-                     : LocalTranslation(joint, motion.translation(
-                                                   frame, static_cast<uint32_t>(joint.translation_slot)));
+    Vec3 local =
+        joint.translation_slot < 0
+            ? joint.offset
+            : LocalTranslation(
+                  joint, motion.translation(frame, static_cast<uint32_t>(joint.translation_slot)));
     const Quat& own = motion.rotation(frame, static_cast<uint32_t>(j));
     // Parents precede children (Skeleton guarantees it), so one pass suffices.
     if (joint.parent < 0) {

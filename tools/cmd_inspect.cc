@@ -150,8 +150,7 @@ void PrintText(const std::string& path, const BvhDocument& document, const Frame
       for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
         const Quat& q = motion.rotation(f, j);
         const Joint& joint = skeleton.joint(j);
-        std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y,
-                    q.z);
+        std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y, q.z);
         if (joint.translation_slot >= 0) {
           const Vec3& t = motion.translation(f, static_cast<uint32_t>(joint.translation_slot));
           std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);

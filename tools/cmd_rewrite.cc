@@ -53,14 +53,12 @@ int RunRewrite(const std::vector<std::string>& argv) {
   if (Status status = WriteBvhFile(motion, range, out); !status.ok()) {
     return Fail("rewrite", status);
   }
-  std::printf("wrote %s: %u frames, %zu joints\n", out.c_str(), range.size(),
-              motion.joint_count());
+  std::printf("wrote %s: %u frames, %zu joints\n", out.c_str(), range.size(), motion.joint_count());
   return 0;
 }
 
 }  // namespace
 
-MOCAPDB_COMMAND(rewrite, "rewrite", "read a BVH file into the model and write it back",
-                RunRewrite);
+MOCAPDB_COMMAND(rewrite, "rewrite", "read a BVH file into the model and write it back", RunRewrite);
 
 }  // namespace mocapdb::cli

@@ -33,9 +33,13 @@ TEST(BvhErrors, EmptyAndBlankInput) {
 }
 
 TEST(BvhErrors, BinaryInputIsQuotedSafely) {
-  std::string elf("\x7f" "ELF\x02\x01\x01\0\0\0\0\0", 12);
-  EXPECT_EQ(ErrorOf(elf),
-            "<bvh>:1:1: expected HIERARCHY, found '\\x7FELF\\x02\\x01\\x01\\x00\\x00\\x00\\x00\\x00'");
+  std::string elf(
+      "\x7f"
+      "ELF\x02\x01\x01\0\0\0\0\0",
+      12);
+  EXPECT_EQ(
+      ErrorOf(elf),
+      "<bvh>:1:1: expected HIERARCHY, found '\\x7FELF\\x02\\x01\\x01\\x00\\x00\\x00\\x00\\x00'");
   std::string noise;
   for (int i = 0; i < 4096; ++i) noise += static_cast<char>((i * 7919) % 256);
   EXPECT_EQ(ErrorOf(noise).rfind("<bvh>:1:1: expected HIERARCHY, found '", 0), 0u);
@@ -57,8 +61,7 @@ TEST(BvhErrors, TruncatedInsideFrame) {
 
 TEST(BvhErrors, GluedNumbers) {
   std::string text = Replace(kMinimalBvh, "0 90 0 0 0 45", "0 90 0.0-7.5 0 0 45");
-  const std::string expected =
-      "<bvh>:20:12: malformed number '0.0-7.5' (numbers glued together?)";
+  const std::string expected = "<bvh>:20:12: malformed number '0.0-7.5' (numbers glued together?)";
   EXPECT_EQ(ErrorOf(text), expected);
   EXPECT_EQ(ErrorOf(WithLineBreaks(text, "\r\n")), expected);
   EXPECT_EQ(ErrorOf(WithLineBreaks(text, "\r")), expected);
@@ -131,8 +134,7 @@ TEST(BvhErrors, BrokenStructure) {
   EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "JOINT Chest", "BONE Chest")),
             "<bvh>:6:3: expected OFFSET, CHANNELS, JOINT, End Site or '}' in joint 'Hips', "
             "found 'BONE'");
-  EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "JOINT Chest", "JOINT")),
-            "<bvh>:6:8: JOINT needs a name");
+  EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "JOINT Chest", "JOINT")), "<bvh>:6:8: JOINT needs a name");
   EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "      OFFSET 0 5 0\n", "")),
             "<bvh>:12:5: the End Site of joint 'Chest' has no OFFSET");
   EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "OFFSET 0 10 0", "OFFSET 0 10 0 OFFSET 1 1 1")),

@@ -115,10 +115,15 @@ TEST(BvhReader, EndSiteInAnyCaseWithOrWithoutName) {
 
 TEST(BvhReader, KeywordsAndChannelNamesAreCaseInsensitive) {
   std::string text = kMinimalBvh;
-  for (auto [from, to] : {std::pair{"HIERARCHY", "hierarchy"}, {"ROOT", "Root"},
-                          {"JOINT", "joint"}, {"OFFSET", "offset"}, {"CHANNELS", "Channels"},
-                          {"MOTION", "Motion"}, {"Frames:", "FRAMES:"},
-                          {"Frame Time:", "frame time:"}, {"Zrotation", "ZROTATION"}}) {
+  for (auto [from, to] : {std::pair{"HIERARCHY", "hierarchy"},
+                          {"ROOT", "Root"},
+                          {"JOINT", "joint"},
+                          {"OFFSET", "offset"},
+                          {"CHANNELS", "Channels"},
+                          {"MOTION", "Motion"},
+                          {"Frames:", "FRAMES:"},
+                          {"Frame Time:", "frame time:"},
+                          {"Zrotation", "ZROTATION"}}) {
     text = Replace(text, from, to);
   }
   ExpectSameMotion(ReadOrDie(text).motion, ReadOrDie(kMinimalBvh).motion);
@@ -202,9 +207,11 @@ TEST(BvhReader, JointWithoutEndSite) {
 
 TEST(BvhReader, LinesOfManyKilobytes) {
   constexpr int kJoints = 2000;
-  std::string text = "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Yrotation Xrotation\n";
+  std::string text =
+      "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Yrotation Xrotation\n";
   for (int j = 1; j < kJoints; ++j) {
-    text += "JOINT J" + std::to_string(j) + "\n{\nOFFSET 0 1 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n";
+    text += "JOINT J" + std::to_string(j) +
+            "\n{\nOFFSET 0 1 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n";
   }
   text += "End Site\n{\nOFFSET 0 1 0\n}\n";
   for (int j = 0; j < kJoints; ++j) text += "}\n";
@@ -229,7 +236,8 @@ TEST(BvhReader, UnboundedDepthUsesNoRecursion) {
   constexpr int kDepth = 20000;
   std::string text = "HIERARCHY\n";
   for (int j = 0; j < kDepth; ++j) {
-    text += (j == 0 ? "ROOT J" : "JOINT J") + std::to_string(j) + "\n{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n";
+    text += (j == 0 ? "ROOT J" : "JOINT J") + std::to_string(j) +
+            "\n{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n";
   }
   for (int j = 0; j < kDepth; ++j) text += "}\n";
   text += "MOTION\nFrames: 1\nFrame Time: 0.01\n";
@@ -243,7 +251,8 @@ TEST(BvhReader, UnboundedDepthUsesNoRecursion) {
 
 TEST(BvhReader, SkeletonWithoutChannelsHasOneEmptyLinePerFrame) {
   BvhDocument document = ReadOrDie(
-      "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 3\nFrame Time: 0.1\n\n\n\n");
+      "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 3\nFrame Time: "
+      "0.1\n\n\n\n");
   EXPECT_EQ(document.motion.frame_count, 3u);
   EXPECT_EQ(document.motion.rotations.size(), 3u);
   EXPECT_TRUE(document.warnings.empty());

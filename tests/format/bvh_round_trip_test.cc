@@ -48,8 +48,8 @@ void ExpectSameWithinTolerance(const Motion& original, FrameRange range, const M
     for (uint32_t s = 0; s < original.translated_count(); ++s) {
       const Vec3& a = original.translation(range.begin + f, s);
       const Vec3& b = back.translation(f, s);
-      worst_position = std::max({worst_position, std::fabs(a.x - b.x), std::fabs(a.y - b.y),
-                                 std::fabs(a.z - b.z)});
+      worst_position = std::max(
+          {worst_position, std::fabs(a.x - b.x), std::fabs(a.y - b.y), std::fabs(a.z - b.z)});
     }
   }
   EXPECT_LT(worst_rotation, kRotationTolerance);
@@ -98,8 +98,8 @@ TEST(BvhRoundTrip, EmptyRangeWritesZeroFrames) {
   EXPECT_TRUE(*back.skeleton == *motion.skeleton);
 }
 
-// A random forest: random parents (in declaration order), 0 to 6 channels in a random order on every
-// joint, End Sites anywhere (also before a joint's children), random names.
+// A random forest: random parents (in declaration order), 0 to 6 channels in a random order on
+// every joint, End Sites anywhere (also before a joint's children), random names.
 std::shared_ptr<const Skeleton> RandomSkeleton(std::mt19937& random) {
   std::uniform_int_distribution<int> joint_count(1, 40);
   std::uniform_real_distribution<float> offset(-50.0f, 50.0f);
@@ -126,8 +126,7 @@ std::shared_ptr<const Skeleton> RandomSkeleton(std::mt19937& random) {
       // In file order too: on a joint whose block is still open, closing the
       // blocks below it.
       path.resize(1 + random() % path.size());
-      builder.AddEndSite(path.back(),
-                         Vec3{offset(random), offset(random), offset(random)},
+      builder.AddEndSite(path.back(), Vec3{offset(random), offset(random), offset(random)},
                          j % 2 ? "site" + std::to_string(j) : "");
     }
   }

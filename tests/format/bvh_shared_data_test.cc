@@ -86,7 +86,7 @@ TEST(BvhSharedData, CmuClassicConversionHas31JointsAnd7EndSites) {
   ASSERT_TRUE(document.ok()) << document.status().ToString();
   const Skeleton& skeleton = *document->motion.skeleton;
   EXPECT_EQ(skeleton.joint_count(), 31u);
-  EXPECT_EQ(skeleton.end_sites().size(), 7u);  // 38 nodes: the paper's "38 joints"
+  EXPECT_EQ(skeleton.end_sites().size(), 7u);                // 38 nodes: the paper's "38 joints"
   EXPECT_DOUBLE_EQ(document->motion.frame_time, 0.0083333);  // ".0083333" in the file
   // Not Z Y X everywhere: this edit of the conversion has 12 arm joints in
   // Z X Y order, so every joint's own order must be honoured.

@@ -45,7 +45,7 @@ TEST(Kinematics, KnownChainGivesKnownPositions) {
   std::vector<Vec3> positions(3);
   std::vector<Quat> rotations(3);
   GlobalPose(motion, 0, positions, rotations);
-  ExpectNear(positions[0], Vec3{1, 2, 3});  // channels replace the OFFSET
+  ExpectNear(positions[0], Vec3{1, 2, 3});   // channels replace the OFFSET
   ExpectNear(positions[1], Vec3{-9, 2, 3});  // Rz(90) (0, 10, 0) = (-10, 0, 0)
   ExpectNear(positions[2], Vec3{-9, 2, 8});  // Rz(90) Rx(90) (0, 5, 0) = (0, 0, 5)
   std::vector<Vec3> sites(1);
@@ -78,8 +78,8 @@ TEST(Kinematics, GlobalPositionsIsFrameMajorOverTheRange) {
 // length from its parent in every frame.
 TEST(Kinematics, BoneLengthsArePreservedOnSharedFiles) {
   MOCAPDB_REQUIRE_SHARED_DATA(data);
-  for (const char* name : {"bvh/cmu-hahne/02_01.bvh", "bvh/dialects/pymo_walk.bvh",
-                           "bvh/cmu-iclone/006/006_01.bvh"}) {
+  for (const char* name :
+       {"bvh/cmu-hahne/02_01.bvh", "bvh/dialects/pymo_walk.bvh", "bvh/cmu-iclone/006/006_01.bvh"}) {
     SCOPED_TRACE(name);
     auto document = ReadBvhFile((data / name).string());
     ASSERT_TRUE(document.ok()) << document.status().ToString();

@@ -93,9 +93,8 @@ TEST_F(InspectTest, JsonFramesHoldRotationsAndTranslations) {
     return out;
   };
   std::string expected_frames =
-      "\"frames\":[{\"index\":1,\"rotations\":[" + json_quat(EulerToQuat(zyx, hips_degrees)) +
-      "," + json_quat(EulerToQuat(zyx, chest_degrees)) +
-      "],\"translations\":{\"Hips\":[4,5,6]}}]}\n";
+      "\"frames\":[{\"index\":1,\"rotations\":[" + json_quat(EulerToQuat(zyx, hips_degrees)) + "," +
+      json_quat(EulerToQuat(zyx, chest_degrees)) + "],\"translations\":{\"Hips\":[4,5,6]}}]}\n";
   EXPECT_TRUE(Contains(result.out, expected_frames)) << result.out << "\n" << expected_frames;
 }
 
@@ -114,7 +113,9 @@ TEST_F(InspectTest, BadFileExitsOneWithFileLineColumn) {
   auto missing = RunMocapdb({"inspect", (dir_ / "none.bvh").string()});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_TRUE(Contains(missing.err, "none.bvh"));
-  auto binary = RunMocapdb({"inspect", Write("binary.bvh", std::string("\x7f" "ELF\0\0", 6))});
+  auto binary = RunMocapdb({"inspect", Write("binary.bvh", std::string("\x7f"
+                                                                       "ELF\0\0",
+                                                                       6))});
   EXPECT_EQ(binary.exit_code, 1);
   EXPECT_TRUE(Contains(binary.err, "binary.bvh:1:1: expected HIERARCHY"));
 }
