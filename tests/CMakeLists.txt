@@ -37,3 +37,8 @@ mocapdb_test_dir(query mocapdb_query mocapdb_synth)
 mocapdb_test_dir(select mocapdb_select mocapdb_synth)
 mocapdb_test_dir(tools mocapdb mocapdb_synth)
 mocapdb_test_dir(reliability mocapdb mocapdb_synth)
+
+# find_package(mocapdb) from an installed tree, and the README's example program.
+add_test(NAME Install.FindPackageConsumerBuildsAndRunsTheReadmeExample
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(Install.FindPackageConsumerBuildsAndRunsTheReadmeExample PROPERTIES TIMEOUT 300)
