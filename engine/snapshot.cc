@@ -185,6 +185,17 @@ Result<std::span<const std::byte>> Snapshot::Section(std::string_view name) cons
                              });
   size_t index = static_cast<size_t>(it - sections_.begin());
   if (it == sections_.end() || SectionName(index) != name) {
+    // Names are compared before they are verified: a damaged name must not
+    // make a stored section look absent (readers treat absent as empty).
+    for (size_t i = 0; i < sections_.size(); ++i) {
+      const std::string_view stored = SectionName(i);
+      if (Checksum64(stored.data(), stored.size(), ChecksumSeed::kKey) != sections_[i].name_hash) {
+        return Status::Corruption(path_ + ": offset " + std::to_string(sections_[i].name_offset) +
+                                  " (name of section " + std::to_string(i) +
+                                  "): checksum mismatch; '" + std::string(name) +
+                                  "' may be stored there");
+      }
+    }
     return Status::NotFound(path_ + ": no section '" + std::string(name) + "'");
   }
   uint8_t state = section_state_[index].load();
