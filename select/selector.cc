@@ -105,6 +105,9 @@ Result<SelectionReport> Selector::Select(CandidateSource* source) {
     if (!more) break;
 
     Result<MotionRef> motion = store_->Find(candidate.key);
+    if (!motion.ok() && !motion.status().IsNotFound()) {
+      return motion.status().WithContext("finding candidate " + std::string(candidate.key));
+    }
     uint32_t frame_count = motion.ok() ? motion->frame_count : 0;
     uint32_t end = std::min(candidate.end_frame.value_or(frame_count), frame_count);
     if (!motion.ok() || motion->skeleton_id != skeleton_id_ ||

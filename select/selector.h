@@ -19,7 +19,9 @@
 // Distances are between the last `window` frames before the current motion's
 // end and the first `window` frames of a candidate from its start frame (fewer
 // when either motion is shorter); see select/dtw.h. Candidates are compared
-// only with motions of the same skeleton; others are skipped and counted.
+// only with motions of the same skeleton; others are skipped and counted, as
+// are keys without raw data. Damage found while reading (Corruption) is an
+// error, never a silently skipped candidate.
 //
 // A Selector borrows its MotionStore, reuses its buffers across calls and is
 // not thread-safe; use one per thread.
