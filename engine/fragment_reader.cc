@@ -13,10 +13,12 @@ namespace mocapdb::internal {
 namespace ff = file_format;
 namespace {
 
-// Frames per tile of the fused verify-and-copy loop: 64 Quats are 1 KiB and
-// 64 Vec3 768 B, both whole 64-byte stripes, so the per-chunk checksum streams
-// advance in place and every tile of every column stays in L1 while copied.
-constexpr uint32_t kTileFrames = 64;
+// Frames per tile of the frame-major verify-and-copy loop: a multiple of 16
+// frames keeps every tile a whole number of 64-byte checksum stripes for
+// Quats (16 B) and Vec3s (12 B), so the streams advance in place; 256 frames
+// (4 KiB per column) measured best for 38 joints: smaller tiles pay the
+// per-call cost of the streams, larger ones spill the output rows from L2.
+constexpr uint32_t kTileFrames = 256;
 
 // One output column: where column `column` goes.
 struct Job {
@@ -150,7 +152,37 @@ Status ChunkMismatch(const MotionAccess& motion, const Job& job, uint32_t block)
                             "checksum mismatch");
 }
 
-// Uncompressed: per block, per tile of frames, per job: checksum and copy.
+// Checksums (when verifying) and copies frames [lo, hi) of one chunk for one
+// job, `copy_lo`..`copy_hi` of them into the output; one pass over the bytes.
+void StreamChunkPart(const Job& job, const std::byte* chunk, uint32_t lo, uint32_t hi,
+                     uint32_t copy_lo, uint32_t copy_hi, std::byte* block_destination,
+                     ChecksumStream* stream) {
+  const uint32_t a = std::max(lo, copy_lo);
+  const uint32_t b = std::min(hi, copy_hi);
+  const std::byte* source = chunk + size_t{lo} * job.element_bytes;
+  const size_t bytes = size_t{hi - lo} * job.element_bytes;
+  std::byte* destination = block_destination + size_t{a} * job.destination_stride;
+  if (stream != nullptr && a == lo && b == hi) {
+    if (job.destination_stride == job.element_bytes) {
+      stream->UpdateAndCopy(source, bytes, destination);
+      return;
+    }
+    if (job.element_bytes == 16) {
+      stream->UpdateAndScatter16(source, bytes, destination, job.destination_stride);
+      return;
+    }
+  }
+  if (stream != nullptr) stream->Update(source, bytes);
+  if (a < b) {
+    CopyFrames(chunk + size_t{a} * job.element_bytes, b - a, job.element_bytes, destination,
+               job.destination_stride);
+  }
+}
+
+// Uncompressed: per block, every job's chunk is checksummed while it is copied.
+// Jobs with a contiguous destination (joint-major output) stream their whole
+// chunk at once; strided ones (frame-major) go tile by tile across all jobs so
+// that the output rows being filled stay in cache.
 Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request, Scratch& scratch) {
   const ff::MotionEntry& e = motion.entry;
   const uint32_t begin = request.frames.begin;
@@ -159,6 +191,7 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request, S
   const bool verify = request.verify_checksums;
   std::vector<Job>& jobs = scratch.jobs;
   if (verify && scratch.streams.size() < jobs.size()) scratch.streams.resize(jobs.size());
+  auto stream_of = [&](size_t i) { return verify ? &scratch.streams[i] : nullptr; };
   for (uint32_t block = begin / p; block <= (end - 1) / p; ++block) {
     const uint32_t first = block * p;
     const uint32_t valid = BlockValidFrames(e, block);
@@ -167,27 +200,31 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request, S
     // Verifying needs the whole chunk; copying only the requested frames.
     const uint32_t lo = verify ? 0 : copy_lo;
     const uint32_t hi = verify ? valid : copy_hi;
-    if (verify) {
-      for (size_t i = 0; i < jobs.size(); ++i) {
-        scratch.streams[i].Reset(ff::ChunkSeed(jobs[i].column, block));
+    bool strided = false;
+    for (size_t i = 0; i < jobs.size(); ++i) {
+      const Job& job = jobs[i];
+      if (verify) scratch.streams[i].Reset(ff::ChunkSeed(job.column, block));
+      if (job.destination_stride != job.element_bytes) {
+        strided = true;
+        continue;
       }
+      // Frame `first` of this block would land at this address (it may lie
+      // before the buffer when the range starts inside the block; only
+      // frames >= copy_lo are written).
+      std::byte* block_destination =
+          job.destination + (ptrdiff_t{first} - ptrdiff_t{begin}) * ptrdiff_t(job.destination_stride);
+      StreamChunkPart(job, job.ref.base + uint64_t{block} * job.ref.block_stride, lo, hi, copy_lo,
+                      copy_hi, block_destination, stream_of(i));
     }
-    for (uint32_t tile = lo; tile < hi; tile += kTileFrames) {
+    for (uint32_t tile = lo; strided && tile < hi; tile += kTileFrames) {
       const uint32_t tile_end = std::min(hi, tile + kTileFrames);
-      const uint32_t a = std::max(tile, copy_lo);
-      const uint32_t b = std::min(tile_end, copy_hi);
       for (size_t i = 0; i < jobs.size(); ++i) {
         const Job& job = jobs[i];
-        const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
-        if (verify) {
-          scratch.streams[i].Update(chunk + size_t{tile} * job.element_bytes,
-                                    size_t{tile_end - tile} * job.element_bytes);
-        }
-        if (a < b) {
-          CopyFrames(chunk + size_t{a} * job.element_bytes, b - a, job.element_bytes,
-                     job.destination + size_t{first + a - begin} * job.destination_stride,
-                     job.destination_stride);
-        }
+        if (job.destination_stride == job.element_bytes) continue;
+        std::byte* block_destination =
+            job.destination + (ptrdiff_t{first} - ptrdiff_t{begin}) * ptrdiff_t(job.destination_stride);
+        StreamChunkPart(job, job.ref.base + uint64_t{block} * job.ref.block_stride, tile, tile_end,
+                        copy_lo, copy_hi, block_destination, stream_of(i));
       }
     }
     if (verify) {

@@ -73,7 +73,78 @@ __attribute__((target("avx2"))) void AccumulateAvx2(Lanes lanes, const unsigned 
   _mm256_storeu_si256(out, wsum0);
   _mm256_storeu_si256(out + 1, wsum1);
 }
+
+// Fused variants: each stripe is hashed and stored (contiguous, or as four
+// 16-byte elements `stride` apart) while it is in registers.
+__attribute__((target("avx2"))) void AccumulateCopyAvx2(Lanes lanes, const unsigned char* p,
+                                                        size_t stripes, unsigned char* out,
+                                                        size_t stride) {
+  __m256i acc0 = Load256(lanes.acc), acc1 = Load256(lanes.acc + 4);
+  __m256i sum0 = Load256(lanes.sum), sum1 = Load256(lanes.sum + 4);
+  __m256i wsum0 = Load256(lanes.wsum), wsum1 = Load256(lanes.wsum + 4);
+  const __m256i key0 = Load256(kLaneKeys), key1 = Load256(kLaneKeys + 4);
+  for (size_t s = 0; s < stripes; ++s, p += 64) {
+    __m256i d0 = Load256(p);
+    __m256i d1 = Load256(p + 32);
+    if (stride == 0) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), d0);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + 32), d1);
+      out += 64;
+    } else {
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm256_castsi256_si128(d0));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + stride), _mm256_extracti128_si256(d0, 1));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 2 * stride), _mm256_castsi256_si128(d1));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 3 * stride), _mm256_extracti128_si256(d1, 1));
+      out += 4 * stride;
+    }
+    __m256i x0 = _mm256_xor_si256(d0, key0);
+    __m256i x1 = _mm256_xor_si256(d1, key1);
+    acc0 = _mm256_add_epi64(acc0, _mm256_mul_epu32(x0, _mm256_srli_epi64(x0, 32)));
+    acc1 = _mm256_add_epi64(acc1, _mm256_mul_epu32(x1, _mm256_srli_epi64(x1, 32)));
+    sum0 = _mm256_add_epi64(sum0, d0);
+    sum1 = _mm256_add_epi64(sum1, d1);
+    wsum0 = _mm256_add_epi64(wsum0, sum0);
+    wsum1 = _mm256_add_epi64(wsum1, sum1);
+  }
+  __m256i* acc = reinterpret_cast<__m256i*>(lanes.acc);
+  _mm256_storeu_si256(acc, acc0);
+  _mm256_storeu_si256(acc + 1, acc1);
+  __m256i* sum = reinterpret_cast<__m256i*>(lanes.sum);
+  _mm256_storeu_si256(sum, sum0);
+  _mm256_storeu_si256(sum + 1, sum1);
+  __m256i* wsum = reinterpret_cast<__m256i*>(lanes.wsum);
+  _mm256_storeu_si256(wsum, wsum0);
+  _mm256_storeu_si256(wsum + 1, wsum1);
+}
 #endif
+
+using AccumulateCopyFn = void (*)(Lanes lanes, const unsigned char* p, size_t stripes,
+                                  unsigned char* out, size_t stride);
+
+AccumulateFn Accumulate();
+
+void AccumulateCopyPortable(Lanes lanes, const unsigned char* p, size_t stripes,
+                            unsigned char* out, size_t stride) {
+  Accumulate()(lanes, p, stripes);
+  if (stride == 0) {
+    std::memcpy(out, p, stripes * 64);
+    return;
+  }
+  for (size_t i = 0; i < stripes * 4; ++i) std::memcpy(out + i * stride, p + i * 16, 16);
+}
+
+AccumulateCopyFn SelectAccumulateCopy() {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) return AccumulateCopyAvx2;
+#endif
+  return AccumulateCopyPortable;
+}
+
+AccumulateCopyFn AccumulateCopy() {
+  static const AccumulateCopyFn fn = SelectAccumulateCopy();
+  return fn;
+}
 
 AccumulateFn SelectAccumulate() {
 #if defined(__x86_64__)
@@ -164,6 +235,40 @@ void ChecksumStream::Update(const void* data, size_t length) {
     std::memcpy(partial_, p + stripes * 64, rest);
     partial_length_ = rest;
   }
+}
+
+void ChecksumStream::UpdateAndCopy(const void* data, size_t length, void* out) {
+  if (partial_length_ != 0) {
+    std::memcpy(out, data, length);
+    Update(data, length);
+    return;
+  }
+  size_t whole = length / 64 * 64;
+  if (whole > 0) {
+    AccumulateCopy()(Lanes{acc_, sum_, wsum_}, static_cast<const unsigned char*>(data), whole / 64,
+                     static_cast<unsigned char*>(out), 0);
+    length_ += whole;
+  }
+  if (whole < length) {
+    std::memcpy(static_cast<unsigned char*>(out) + whole,
+                static_cast<const unsigned char*>(data) + whole, length - whole);
+    Update(static_cast<const unsigned char*>(data) + whole, length - whole);
+  }
+}
+
+void ChecksumStream::UpdateAndScatter16(const void* data, size_t length, void* out,
+                                        size_t stride) {
+  const auto* in = static_cast<const unsigned char*>(data);
+  auto* to = static_cast<unsigned char*>(out);
+  size_t whole = partial_length_ == 0 ? length / 64 * 64 : 0;
+  if (whole > 0) {
+    AccumulateCopy()(Lanes{acc_, sum_, wsum_}, in, whole / 64, to, stride);
+    length_ += whole;
+  }
+  for (size_t at = whole; at < length; at += 16) {
+    std::memcpy(to + at / 16 * stride, in + at, 16);
+  }
+  if (whole < length) Update(in + whole, length - whole);
 }
 
 uint64_t ChecksumStream::Finish() const {

@@ -51,6 +51,13 @@ class ChecksumStream {
   explicit ChecksumStream(uint64_t seed = 0) { Reset(seed); }
   void Reset(uint64_t seed);
   void Update(const void* data, size_t length);
+  // Update(data, length) that also copies the bytes to `out`, in the same pass
+  // over them (verification fused with the copy: the bytes are loaded once).
+  void UpdateAndCopy(const void* data, size_t length, void* out);
+  // Update(data, length) that also scatters the 16-byte elements of data to
+  // out, out + stride, out + 2 * stride, ... (a column into frame-major rows).
+  // REQUIRES: length % 16 == 0; the destinations do not overlap data.
+  void UpdateAndScatter16(const void* data, size_t length, void* out, size_t stride);
   uint64_t Finish() const;
 
  private:

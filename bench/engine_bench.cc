@@ -1,0 +1,222 @@
+// The raw motion database's own targets (issue 3), warm cache, one thread:
+//   BM_Find                    key lookup in a directory of 2,000 motions (< 200 ns)
+//   BM_View/<mode>             a zero-copy view of one joint over 4,000 frames (< 200 ns)
+//   BM_ViewSum/<mode>          the same view with every element read (data touched)
+//   BM_Get/<mode>/<order>/<v>  all 4,000 frames x 38 joints into a caller buffer,
+//                              checksums verified (v=1) or not (v=0)
+//   BM_Memcpy                  memcpy of the same 2.43 MB from the heap
+//   BM_MemcpyFromMap           memcpy of the 2.43 MB from the map: the floor (Get within 1.5x)
+//   BM_GetOneJoint/<mode>      one joint over 4,000 frames, verified (ByJoint vs
+//                              FullAccess, uncompressed and zstd)
+// The motion is generated (tools/synth): a 38-joint skeleton, 4,000 frames at
+// 120 fps, every joint moving (no constant columns), so Get copies all 2.43 MB.
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "engine/database.h"
+#include "tools/synth/synthetic_corpus.h"
+
+namespace mocapdb {
+namespace {
+
+constexpr uint32_t kFrames = 4000;
+constexpr uint32_t kJoints = 38;
+
+const char* const kModes[] = {"full", "frame:10", "frame:100", "joint", "joint-frame:10",
+                              "joint-frame:100", "full+zstd", "joint+zstd"};
+
+Layout LayoutFor(const std::string& name) {
+  std::string mode = name;
+  std::string compression = "none";
+  if (size_t plus = name.find('+'); plus != std::string::npos) {
+    mode = name.substr(0, plus);
+    compression = name.substr(plus + 1);
+  }
+  Layout layout = *ParseAccessMode(mode);
+  (void)ParseCompression(compression, &layout);
+  return layout;
+}
+
+// One database, built once per run in a temporary directory.
+class Fixture {
+ public:
+  static Fixture& Get() {
+    static Fixture fixture;
+    return fixture;
+  }
+  ~Fixture() {
+    db_.reset();
+    std::error_code error;
+    std::filesystem::remove_all(dir_, error);
+  }
+  const Database& db() const { return *db_; }
+  const Motion& motion() const { return motion_; }
+  const std::vector<std::string>& keys() const { return keys_; }
+
+ private:
+  Fixture() {
+    dir_ = std::filesystem::temp_directory_path() / ("mocapdb-bench-" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir_);
+    std::string path = (dir_ / "bench.mocap").string();
+    OpenOptions options;
+    options.read_only = false;
+    options.create_if_missing = true;
+    auto writer = std::move(Database::Open(path, options)).value();
+    motion_ = synth::GenerateMotion(synth::SkeletonWithJoints(kJoints), kFrames, 42);
+    for (const char* mode : kModes) (void)writer->Put(mode, motion_, LayoutFor(mode));
+    Motion small = synth::GenerateMotion(synth::CmuLikeSkeleton(), 8, 1);
+    for (int i = 0; i < 2000; ++i) {
+      keys_.push_back("subject_" + std::to_string(i / 20) + "/trial_" + std::to_string(i % 20));
+      (void)writer->Put(keys_.back(), small, LayoutFor("full"));
+    }
+    (void)writer->Commit();
+    writer.reset();
+    db_ = std::move(Database::Open(path)).value();
+  }
+
+  std::filesystem::path dir_;
+  std::unique_ptr<Database> db_;
+  Motion motion_;
+  std::vector<std::string> keys_;
+};
+
+MotionRef Ref(const std::string& key) { return *Fixture::Get().db().Find(key); }
+
+void BM_Find(benchmark::State& state) {
+  const Database& db = Fixture::Get().db();
+  const std::vector<std::string>& keys = Fixture::Get().keys();
+  std::vector<size_t> order(4096);
+  std::mt19937 rng(1);
+  for (size_t& i : order) i = rng() % keys.size();
+  size_t n = 0;
+  for (auto _ : state) {
+    auto ref = db.Find(keys[order[n++ & 4095]]);
+    benchmark::DoNotOptimize(ref);
+  }
+}
+BENCHMARK(BM_Find);
+
+void BM_View(benchmark::State& state, const std::string& mode) {
+  const Database& db = Fixture::Get().db();
+  MotionRef ref = Ref(mode);
+  uint32_t joint = 0;
+  for (auto _ : state) {
+    auto view = db.Rotations(ref, joint, FrameRange{0, kFrames});
+    benchmark::DoNotOptimize(view);
+    joint = (joint + 7) % kJoints;
+  }
+}
+
+void BM_ViewSum(benchmark::State& state, const std::string& mode) {
+  const Database& db = Fixture::Get().db();
+  MotionRef ref = Ref(mode);
+  uint32_t joint = 0;
+  for (auto _ : state) {
+    auto view = db.Rotations(ref, joint, FrameRange{0, kFrames});
+    float sum = 0;
+    for (uint32_t i = 0; i < view->size(); ++i) sum += (*view)[i].x;
+    benchmark::DoNotOptimize(sum);
+    joint = (joint + 7) % kJoints;
+  }
+  state.SetBytesProcessed(state.iterations() * int64_t{kFrames} * sizeof(Quat));
+}
+
+void BM_Get(benchmark::State& state, const std::string& mode, PoseOrder order, bool verify) {
+  const Database& db = Fixture::Get().db();
+  MotionRef ref = Ref(mode);
+  std::vector<Quat> rotations(size_t{kFrames} * kJoints);
+  GetRequest request;
+  request.frames = FrameRange{0, kFrames};
+  request.order = order;
+  request.verify_checksums = verify;
+  for (auto _ : state) {
+    Status status = db.Get(ref, request, PoseBuffer{rotations, {}, {}});
+    if (!status.ok()) state.SkipWithError(status.ToString().c_str());
+    benchmark::DoNotOptimize(rotations.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(state.iterations() * int64_t{kFrames} * kJoints * sizeof(Quat));
+}
+
+void BM_Memcpy(benchmark::State& state) {
+  const Motion& motion = Fixture::Get().motion();
+  std::vector<Quat> out(motion.rotations.size());
+  for (auto _ : state) {
+    std::memcpy(out.data(), motion.rotations.data(), out.size() * sizeof(Quat));
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(state.iterations() * int64_t(out.size() * sizeof(Quat)));
+}
+BENCHMARK(BM_Memcpy);
+
+// The same floor from the map itself: the FullAccess motion's 38 column chunks
+// lie back to back in its data region, so this copies exactly the bytes a Get
+// of it reads, from the same pages.
+void BM_MemcpyFromMap(benchmark::State& state) {
+  const Database& db = Fixture::Get().db();
+  auto view = db.Rotations(Ref("full"), 0, FrameRange{0, kFrames});
+  const auto* source = reinterpret_cast<const std::byte*>(view->Pointer(0));
+  size_t bytes = size_t{kFrames} * kJoints * sizeof(Quat);
+  std::vector<std::byte> out(bytes);
+  for (auto _ : state) {
+    std::memcpy(out.data(), source, bytes);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(state.iterations() * int64_t(bytes));
+}
+BENCHMARK(BM_MemcpyFromMap);
+
+void BM_GetOneJoint(benchmark::State& state, const std::string& mode) {
+  const Database& db = Fixture::Get().db();
+  MotionRef ref = Ref(mode);
+  std::vector<Quat> rotations(kFrames);
+  uint32_t joint = 0;
+  GetRequest request;
+  request.frames = FrameRange{0, kFrames};
+  for (auto _ : state) {
+    request.joints = std::span<const uint32_t>(&joint, 1);
+    Status status = db.Get(ref, request, PoseBuffer{rotations, {}, {}});
+    if (!status.ok()) state.SkipWithError(status.ToString().c_str());
+    benchmark::DoNotOptimize(rotations.data());
+    joint = (joint + 7) % kJoints;
+  }
+  state.SetBytesProcessed(state.iterations() * int64_t{kFrames} * sizeof(Quat));
+}
+
+int Register() {
+  for (const char* mode : kModes) {
+    std::string name = mode;
+    bool compressed = name.find("zstd") != std::string::npos;
+    if (!compressed) {
+      benchmark::RegisterBenchmark(("BM_View/" + name).c_str(), BM_View, name);
+      benchmark::RegisterBenchmark(("BM_ViewSum/" + name).c_str(), BM_ViewSum, name);
+    }
+    for (bool verify : {true, false}) {
+      benchmark::RegisterBenchmark(("BM_Get/" + name + "/frame_major/" + (verify ? "1" : "0")).c_str(),
+                                   BM_Get, name, PoseOrder::kFrameMajor, verify);
+      if (name == "full" || name == "joint") {
+        benchmark::RegisterBenchmark(("BM_Get/" + name + "/joint_major/" + (verify ? "1" : "0")).c_str(),
+                                     BM_Get, name, PoseOrder::kJointMajor, verify);
+      }
+    }
+    if (name == "full" || name == "joint" || compressed) {
+      benchmark::RegisterBenchmark(("BM_GetOneJoint/" + name).c_str(), BM_GetOneJoint, name);
+    }
+  }
+  return 0;
+}
+const int kRegistered = Register();
+
+}  // namespace
+}  // namespace mocapdb
+
+BENCHMARK_MAIN();
