@@ -39,7 +39,9 @@ inline float AngleFromSquares(float diff_sq, float sum_sq) {
   float z = x * x;
   // Cephes atanf on [-tan(pi/8), tan(pi/8)]: relative error below 2e-7.
   float p = (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z -
-             3.33329491539e-1f) * z * x + x;
+             3.33329491539e-1f) *
+                z * x +
+            x;
   return 4.0f * (p + Select(reduce, 0.78539816339f, 0.0f));
 }
 

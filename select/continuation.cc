@@ -34,13 +34,14 @@ void AppendContinuation(const Motion& chunk, uint32_t crossfade_frames, Motion* 
   const uint32_t frames = chunk.frame_count;
   const uint32_t fade = std::min(crossfade_frames, frames);
 
-  const Quat turn = RotationAboutY(Heading(output->rotation(last, 0)) -
-                                   Heading(chunk.rotation(0, 0)));
+  const Quat turn =
+      RotationAboutY(Heading(output->rotation(last, 0)) - Heading(chunk.rotation(0, 0)));
   std::vector<Quat> delta(joints);
   for (size_t j = 0; j < joints; ++j) {
     Quat first = chunk.rotation(0, static_cast<uint32_t>(j));
     if (j == 0) first = Multiply(turn, first);
-    delta[j] = Canonical(Multiply(output->rotation(last, static_cast<uint32_t>(j)), Conjugate(first)));
+    delta[j] =
+        Canonical(Multiply(output->rotation(last, static_cast<uint32_t>(j)), Conjugate(first)));
   }
 
   const int32_t root_slot = output->skeleton->joint(0).translation_slot;

@@ -16,8 +16,7 @@ FrameMetric FrameMetric::AllJoints(uint32_t joint_count) {
   return metric;
 }
 
-Result<FrameMetric> FrameMetric::Subset(std::span<const JointWeight> joints,
-                                        uint32_t joint_count) {
+Result<FrameMetric> FrameMetric::Subset(std::span<const JointWeight> joints, uint32_t joint_count) {
   if (joints.empty()) return Status::InvalidArgument("a frame metric needs at least one joint");
   FrameMetric metric;
   std::vector<bool> seen(joint_count, false);
@@ -47,8 +46,8 @@ double FrameDistance(const FrameMetric& metric, std::span<const Quat> a, std::sp
   for (size_t i = 0; i < metric.size(); ++i) {
     const Quat& p = a[metric.joints()[i]];
     const Quat& q = b[metric.joints()[i]];
-    sum += metric.weights()[i] *
-           select_internal::KernelAngle(p.w, p.x, p.y, p.z, q.w, q.x, q.y, q.z);
+    sum +=
+        metric.weights()[i] * select_internal::KernelAngle(p.w, p.x, p.y, p.z, q.w, q.x, q.y, q.z);
   }
   return sum;
 }

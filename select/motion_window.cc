@@ -16,7 +16,8 @@ void MotionWindow::Resize(uint32_t frames, uint32_t joints, bool keep) {
   for (uint32_t f = 0; f < frames; ++f) {
     float* base = data_.data() + size_t{f} * 4 * stride_;
     std::fill(base + first, base + stride_, 1.0f);
-    for (int c = 1; c < 4; ++c) std::fill(base + c * stride_ + first, base + (c + 1) * stride_, 0.0f);
+    for (int c = 1; c < 4; ++c)
+      std::fill(base + c * stride_ + first, base + (c + 1) * stride_, 0.0f);
   }
 }
 
@@ -42,8 +43,7 @@ void MotionWindow::Fill(std::span<const RotationView> columns, FrameRange frames
     // block arithmetic of operator[] per frame; a constant column has stride 0.
     for (uint32_t f = 0; f < frames_;) {
       uint32_t run = std::min(view.ContiguousFrom(frames.begin + f), frames_ - f);
-      const std::byte* element =
-          reinterpret_cast<const std::byte*>(view.Pointer(frames.begin + f));
+      const std::byte* element = reinterpret_cast<const std::byte*>(view.Pointer(frames.begin + f));
       for (uint32_t r = 0; r < run; ++r, element += view.element_stride()) {
         Quat q;
         std::memcpy(&q, element, sizeof(Quat));

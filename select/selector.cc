@@ -121,7 +121,7 @@ Result<SelectionReport> Selector::Select(CandidateSource* source) {
     Status filled = store_->FillWindow(*motion, FrameRange{candidate.start_frame, window_end},
                                        metric_, &candidate_);
     if (!filled.ok()) return filled.WithContext("reading candidate " + std::string(candidate.key));
-    const double bound = first_mode ? options_.threshold
+    const double bound = first_mode           ? options_.threshold
                          : kept.size() < keep ? std::numeric_limits<double>::infinity()
                                               : kept.back().distance;
     DtwResult result = dtw_.Run(current_, candidate_, metric_.weights(), options_.dtw, bound);

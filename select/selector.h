@@ -99,8 +99,7 @@ class Selector {
 
   // The current motion is stored: compares the `window` frames before
   // end_frame (its end when nullopt) over `metric`.
-  Status SetCurrent(const MotionRef& motion, std::optional<uint32_t> end_frame,
-                    FrameMetric metric);
+  Status SetCurrent(const MotionRef& motion, std::optional<uint32_t> end_frame, FrameMetric metric);
   // The current motion is in memory (the synthesis loop's output) and has the
   // skeleton the store calls skeleton_id; compares its last `window` frames.
   Status SetCurrent(const Motion& motion, uint32_t skeleton_id, FrameMetric metric);

@@ -31,9 +31,8 @@ Result<SynthesisResult> Synthesize(MotionStore* store, std::string_view start_ke
 
   for (size_t step = 0; step < steps; ++step) {
     MOCAPDB_ASSIGN_OR_RETURN(std::unique_ptr<CandidateSource> source, sources(step));
-    MOCAPDB_ASSIGN_OR_RETURN(
-        SelectionReport report,
-        SelectStep(store, select, result.motion, start.skeleton_id, source.get()));
+    MOCAPDB_ASSIGN_OR_RETURN(SelectionReport report, SelectStep(store, select, result.motion,
+                                                                start.skeleton_id, source.get()));
     SynthesisStep record;
     record.iterations = report.iterations;
     record.times = report.times;
@@ -51,10 +50,10 @@ Result<SynthesisResult> Synthesize(MotionStore* store, std::string_view start_ke
       record.times.get_us += report.times.get_us;
     }
     if (report.choices.empty()) {
-      return Status::NotFound("step " + std::to_string(step + 1) + ": no candidate of the skeleton of " +
-                              std::string(start_key) + " to continue with (" +
-                              std::to_string(report.iterations) + " compared, " +
-                              std::to_string(report.skipped) + " skipped)");
+      return Status::NotFound("step " + std::to_string(step + 1) +
+                              ": no candidate of the skeleton of " + std::string(start_key) +
+                              " to continue with (" + std::to_string(report.iterations) +
+                              " compared, " + std::to_string(report.skipped) + " skipped)");
     }
     Choice& choice = report.choices.front();
     uint32_t begin = result.motion.frame_count;

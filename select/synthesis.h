@@ -29,7 +29,7 @@ struct SynthesisOptions {
 };
 
 struct SynthesisStep {
-  Choice choice;          // without its frames (they are in the output)
+  Choice choice;  // without its frames (they are in the output)
   uint64_t iterations = 0;
   SelectionTimes times;
   bool fell_back = false;  // chosen by the best-mode retry
@@ -43,8 +43,7 @@ struct SynthesisResult {
 
 // The candidates of step `step`, a fresh pass each call (the fallback calls it
 // again for the same step).
-using CandidateSourceFactory =
-    std::function<Result<std::unique_ptr<CandidateSource>>(size_t step)>;
+using CandidateSourceFactory = std::function<Result<std::unique_ptr<CandidateSource>>(size_t step)>;
 
 // Runs `steps` steps from the whole of motion `start_key`, comparing every
 // joint. NotFound when a step has no usable candidate at all.

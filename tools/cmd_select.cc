@@ -165,7 +165,8 @@ int RunSelect(const std::vector<std::string>& argv) {
   DatabaseMotionStore store(**db);
   auto selector = Selector::Create(&store, options);
   if (!selector.ok()) return UsageError("select", std::string(selector.status().message()), kUsage);
-  Status set = selector->SetCurrent(*current, after->frame, FrameMetric::AllJoints(current->joint_count));
+  Status set =
+      selector->SetCurrent(*current, after->frame, FrameMetric::AllJoints(current->joint_count));
   if (!set.ok()) return Fail("select", set);
   auto report = selector->Select(&source);
   if (!report.ok()) return Fail("select", report.status());

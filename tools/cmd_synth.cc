@@ -80,8 +80,8 @@ int RunSynth(const std::vector<std::string>& argv) {
   auto frames = Bounded(args, "frames", 600, kMaxFrames);
   auto seed = Bounded(args, "seed", 1, UINT64_MAX);
   auto long_frames = Bounded(args, "long-frames", 0, kMaxFrames);
-  for (const Status* status : {&motions.status(), &frames.status(), &seed.status(),
-                               &long_frames.status()}) {
+  for (const Status* status :
+       {&motions.status(), &frames.status(), &seed.status(), &long_frames.status()}) {
     if (!status->ok()) return UsageError("synth", std::string(status->message()), kUsage);
   }
 
@@ -95,7 +95,8 @@ int RunSynth(const std::vector<std::string>& argv) {
   for (uint64_t i = 0; i < *motions; ++i) {
     std::string number = std::to_string(i + 1);
     std::string stem = "synth_" + std::string(width - number.size(), '0') + number;
-    Status status = WriteOne(dir, stem, static_cast<uint32_t>(*frames), synth::DeriveSeed(*seed, i));
+    Status status =
+        WriteOne(dir, stem, static_cast<uint32_t>(*frames), synth::DeriveSeed(*seed, i));
     if (!status.ok()) return Fail("synth", status);
   }
   if (*long_frames > 0) {

@@ -81,8 +81,8 @@ std::string StepsJson(const SynthesisResult& result, const std::vector<std::stri
 }
 
 int RunSynthesize(const std::vector<std::string>& argv) {
-  Args args({"json"}, {"start", "queries", "out", "threshold", "window", "mode", "band",
-                       "crossfade"});
+  Args args({"json"},
+            {"start", "queries", "out", "threshold", "window", "mode", "band", "crossfade"});
   args.AllowMulti("queries");
   if (Status status = args.Parse(argv); !status.ok()) {
     return UsageError("synthesize", std::string(status.message()), kUsage);

@@ -24,8 +24,7 @@ TEST(CmuLikeSkeleton, HasThirtyOneJointsAndSevenEndSites) {
                                   Channel::kZrotation, Channel::kYrotation, Channel::kXrotation}));
   for (size_t j = 1; j < skeleton->joint_count(); ++j) {
     EXPECT_EQ(skeleton->joint(j).channels,
-              (std::vector<Channel>{Channel::kZrotation, Channel::kYrotation,
-                                    Channel::kXrotation}))
+              (std::vector<Channel>{Channel::kZrotation, Channel::kYrotation, Channel::kXrotation}))
         << skeleton->joint(j).name;
   }
   EXPECT_EQ(skeleton->channel_count(), 96u);
@@ -83,7 +82,8 @@ TEST(GenerateMotion, MovesLimbsAndKeepsSomeJointsConstant) {
     uint32_t j = static_cast<uint32_t>(motion.skeleton->FindJoint(name));
     double widest = 0.0;
     for (uint32_t f = 0; f < motion.frame_count; ++f) {
-      widest = std::max<double>(widest, GeodesicAngle(motion.rotation(f, j), motion.rotation(0, j)));
+      widest =
+          std::max<double>(widest, GeodesicAngle(motion.rotation(f, j), motion.rotation(0, j)));
     }
     return widest;
   };

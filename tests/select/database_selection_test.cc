@@ -125,8 +125,8 @@ TEST_P(DatabaseSelection, AgreesWithTheSameSelectionInMemory) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, DatabaseSelection,
-                         ::testing::Values("full", "frame:7", "joint", "joint-frame:4",
-                                           "full+zstd", "joint-frame:16+zstd"),
+                         ::testing::Values("full", "frame:7", "joint", "joint-frame:4", "full+zstd",
+                                           "joint-frame:16+zstd"),
                          [](const auto& info) {
                            std::string name = info.param;
                            for (char& c : name) {

@@ -50,8 +50,8 @@ TEST(FrameDistance, MatchesTheDoubleReferenceOnRandomPoses) {
 
 TEST(FrameDistance, SubsetCountsOnlyTheChosenJointsWithTheirWeights) {
   std::vector<Quat> a(4, Quat::Identity());
-  std::vector<Quat> b = {AxisAngle(1, 0, 0, 0.1), AxisAngle(0, 1, 0, 0.2),
-                         AxisAngle(0, 0, 1, 0.3), AxisAngle(1, 1, 0, 0.4)};
+  std::vector<Quat> b = {AxisAngle(1, 0, 0, 0.1), AxisAngle(0, 1, 0, 0.2), AxisAngle(0, 0, 1, 0.3),
+                         AxisAngle(1, 1, 0, 0.4)};
   std::vector<JointWeight> joints = {{3, 2.0f}, {1, 0.5f}};
   auto metric = FrameMetric::Subset(joints, 4);
   ASSERT_TRUE(metric.ok()) << metric.status().ToString();

@@ -65,7 +65,8 @@ TEST(MotionWindow, ViewsInBlocksAndConstantColumnsFillLikeTheMotion) {
       EXPECT_EQ(from_motion.Get(j, f), motion.rotation(11 + f, kJoints[j]));
       EXPECT_EQ(from_buffer.Get(j, f), motion.rotation(11 + f, kJoints[j]));
     }
-    for (uint32_t j = 3; j < from_views.stride(); ++j) EXPECT_EQ(from_views.Get(j, f), Quat::Identity());
+    for (uint32_t j = 3; j < from_views.stride(); ++j)
+      EXPECT_EQ(from_views.Get(j, f), Quat::Identity());
   }
 }
 

@@ -22,10 +22,9 @@ inline Quat RandomUnitQuat(synth::SplitMix64& rng) {
   constexpr double kTwoPi = 6.283185307179586;
   double u1 = rng.Unit(), u2 = rng.Unit() * kTwoPi, u3 = rng.Unit() * kTwoPi;
   double a = std::sqrt(1 - u1), b = std::sqrt(u1);
-  return Canonical(Normalized(Quat{static_cast<float>(a * std::sin(u2)),
-                                   static_cast<float>(a * std::cos(u2)),
-                                   static_cast<float>(b * std::sin(u3)),
-                                   static_cast<float>(b * std::cos(u3))}));
+  return Canonical(
+      Normalized(Quat{static_cast<float>(a * std::sin(u2)), static_cast<float>(a * std::cos(u2)),
+                      static_cast<float>(b * std::sin(u3)), static_cast<float>(b * std::cos(u3))}));
 }
 
 // A window of random rotations, each a small random step from a random start
@@ -37,9 +36,9 @@ inline void RandomWindow(synth::SplitMix64& rng, uint32_t frames, uint32_t joint
     Quat q = RandomUnitQuat(rng);
     for (uint32_t f = 0; f < frames; ++f) {
       if (smooth) {
-        q = Canonical(Normalized(
-            Multiply(q, AxisAngle(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1) + 1e-3,
-                                  rng.Uniform(0, 0.05)))));
+        q = Canonical(
+            Normalized(Multiply(q, AxisAngle(rng.Uniform(-1, 1), rng.Uniform(-1, 1),
+                                             rng.Uniform(-1, 1) + 1e-3, rng.Uniform(0, 0.05)))));
       } else {
         q = RandomUnitQuat(rng);
       }

@@ -63,12 +63,13 @@ class SelectorTest : public ::testing::Test {
     for (const auto& item : items_) {
       const Motion& motion = store_.motion(item.key);
       uint32_t end = std::min(item.start_frame + 10, motion.frame_count);
-      distances_.push_back(NaiveDtw(current, FrameRange{190, 200}, motion,
-                                    FrameRange{item.start_frame, end}));
+      distances_.push_back(
+          NaiveDtw(current, FrameRange{190, 200}, motion, FrameRange{item.start_frame, end}));
     }
   }
 
-  SelectionReport Run(const SelectOptions& options, std::vector<VectorCandidateSource::Item> items) {
+  SelectionReport Run(const SelectOptions& options,
+                      std::vector<VectorCandidateSource::Item> items) {
     auto selector = Selector::Create(&store_, options);
     EXPECT_TRUE(selector.ok()) << selector.status().ToString();
     auto current = store_.Find("current");

@@ -189,8 +189,8 @@ class SelectCommands : public ::testing::Test {
 
   // Rotations of frames [begin, end) of a stored motion, from `get --json`.
   static std::vector<Pose> Frames(const std::string& key, uint32_t begin, uint32_t end) {
-    CommandResult get = RunMocapdb({"get", db_, key, "--frames",
-                                    std::to_string(begin) + ":" + std::to_string(end), "--json"});
+    CommandResult get = RunMocapdb(
+        {"get", db_, key, "--frames", std::to_string(begin) + ":" + std::to_string(end), "--json"});
     EXPECT_EQ(get.exit_code, 0) << get.err;
     Json json = ParseJson(get.out);
     std::vector<Pose> poses;
@@ -225,8 +225,8 @@ class SelectCommands : public ::testing::Test {
       std::vector<Pose> current = Frames("synth_0001", 290, 300);
       std::vector<double> out;
       for (const Hit& hit : Hits(kQuery)) {
-        out.push_back(Dtw(current, Frames(hit.key, hit.start_frame,
-                                          std::min(hit.start_frame + 10, kFrames))));
+        out.push_back(Dtw(
+            current, Frames(hit.key, hit.start_frame, std::min(hit.start_frame + 10, kFrames))));
       }
       return out;
     }();
@@ -234,8 +234,8 @@ class SelectCommands : public ::testing::Test {
   }
 
   static Json Select(std::vector<std::string> extra) {
-    std::vector<std::string> args = {"select", db_, "--after", "synth_0001@300", "--query", kQuery,
-                                     "--json"};
+    std::vector<std::string> args = {"select",  db_,    "--after", "synth_0001@300",
+                                     "--query", kQuery, "--json"};
     args.insert(args.end(), extra.begin(), extra.end());
     CommandResult result = RunMocapdb(args);
     EXPECT_EQ(result.exit_code, 0) << result.err;
@@ -300,8 +300,8 @@ TEST_F(SelectCommands, ABandAndABudgetAreAccepted) {
 }
 
 TEST_F(SelectCommands, NoCandidateUnderTheThresholdExitsOne) {
-  CommandResult result = RunMocapdb({"select", db_, "--after", "synth_0001", "--query", kQuery,
-                                     "--threshold", "0", "--json"});
+  CommandResult result = RunMocapdb(
+      {"select", db_, "--after", "synth_0001", "--query", kQuery, "--threshold", "0", "--json"});
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_TRUE(ParseJson(result.out)["key"].is_null());
 }
@@ -322,17 +322,17 @@ TEST_F(SelectCommands, BadInputGetsAClearMessage) {
   EXPECT_EQ(run({"--after", "synth_0001", "--query", kQuery, "--mode", "k=0"}).exit_code, 2);
   EXPECT_EQ(run({"--after", "synth_0001", "--query", kQuery, "--window", "0"}).exit_code, 2);
   EXPECT_EQ(run({"--query", kQuery}).exit_code, 2);
-  EXPECT_EQ(RunMocapdb({"select", (*dir_ / "missing.mocap").string(), "--after", "a", "--query",
-                        kQuery})
-                .exit_code,
-            1);
+  EXPECT_EQ(
+      RunMocapdb({"select", (*dir_ / "missing.mocap").string(), "--after", "a", "--query", kQuery})
+          .exit_code,
+      1);
 }
 
 TEST_F(SelectCommands, SynthesizeWritesAValidBvhWithContinuousRootMotion) {
   const std::string out = (*dir_ / "synthesized.bvh").string();
-  CommandResult result = RunMocapdb({"synthesize", db_, "--start", "synth_0002", "--queries",
-                                     "Dribble=ForwardD", "Action=Walk", "Dribble=StillD", "--out",
-                                     out, "--threshold", "20", "--json"});
+  CommandResult result =
+      RunMocapdb({"synthesize", db_, "--start", "synth_0002", "--queries", "Dribble=ForwardD",
+                  "Action=Walk", "Dribble=StillD", "--out", out, "--threshold", "20", "--json"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   Json report = ParseJson(result.out);
   ASSERT_EQ(report["steps"].size(), 3u);

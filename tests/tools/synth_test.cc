@@ -16,8 +16,8 @@ using testing::TempDir;
 
 TEST(SynthCommand, WritesABvhAndAnEafPerMotionPlusTheLongOne) {
   TempDir dir;
-  auto result = RunMocapdb({"synth", (dir / "corpus").string(), "--motions", "3", "--frames",
-                            "120", "--seed", "9", "--long-frames", "1500"});
+  auto result = RunMocapdb({"synth", (dir / "corpus").string(), "--motions", "3", "--frames", "120",
+                            "--seed", "9", "--long-frames", "1500"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   for (std::string stem : {"synth_0001", "synth_0002", "synth_0003", "synth_long"}) {
     auto bvh = dir / "corpus" / (stem + ".bvh");
@@ -35,15 +35,16 @@ TEST(SynthCommand, WritesABvhAndAnEafPerMotionPlusTheLongOne) {
 TEST(SynthCommand, SameSeedWritesTheSameBytesAndAnotherSeedDoesNot) {
   TempDir dir;
   for (auto [name, seed] : {std::pair{"a", "5"}, {"b", "5"}, {"c", "6"}}) {
-    auto result = RunMocapdb({"synth", (dir / name).string(), "--motions", "2", "--frames", "60",
-                              "--seed", seed});
+    auto result = RunMocapdb(
+        {"synth", (dir / name).string(), "--motions", "2", "--frames", "60", "--seed", seed});
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
   for (std::string file : {"synth_0001.bvh", "synth_0002.bvh", "synth_0002.eaf"}) {
     EXPECT_EQ(ReadFileOrDie(dir / "a" / file), ReadFileOrDie(dir / "b" / file)) << file;
     EXPECT_NE(ReadFileOrDie(dir / "a" / file), ReadFileOrDie(dir / "c" / file)) << file;
   }
-  EXPECT_NE(ReadFileOrDie(dir / "a" / "synth_0001.bvh"), ReadFileOrDie(dir / "a" / "synth_0002.bvh"));
+  EXPECT_NE(ReadFileOrDie(dir / "a" / "synth_0001.bvh"),
+            ReadFileOrDie(dir / "a" / "synth_0002.bvh"));
 }
 
 TEST(SynthCommand, RejectsBadArgumentsWithUsage) {

@@ -53,7 +53,6 @@ Motion GenerateMotion(const Skeleton& skeleton, uint32_t frames, uint64_t seed,
 //            over the whole motion
 // Times are whole milliseconds within [0, frames * frame_time]. `key` names the
 // media file (key + ".bvh").
-std::string GenerateElan(const std::string& key, uint32_t frames, double frame_time,
-                         uint64_t seed);
+std::string GenerateElan(const std::string& key, uint32_t frames, double frame_time, uint64_t seed);
 
 }  // namespace mocapdb::synth

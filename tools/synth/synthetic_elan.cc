@@ -54,12 +54,23 @@ std::string EscapeXml(std::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -98,10 +109,11 @@ class EafWriter {
         "xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
         "xsi:noNamespaceSchemaLocation=\"http://www.mpi.nl/tools/elan/EAFv3.0.xsd\">\n"
         "    <HEADER MEDIA_FILE=\"\" TIME_UNITS=\"milliseconds\">\n"
-        "        <MEDIA_DESCRIPTOR MEDIA_URL=\"file:///" + media +
-        "\" MIME_TYPE=\"unknown\" RELATIVE_MEDIA_URL=\"./" + media + "\"/>\n"
-        "        <PROPERTY NAME=\"lastUsedAnnotationId\">" + std::to_string(annotations_) +
-        "</PROPERTY>\n    </HEADER>\n    <TIME_ORDER>\n";
+        "        <MEDIA_DESCRIPTOR MEDIA_URL=\"file:///" +
+        media + "\" MIME_TYPE=\"unknown\" RELATIVE_MEDIA_URL=\"./" + media +
+        "\"/>\n"
+        "        <PROPERTY NAME=\"lastUsedAnnotationId\">" +
+        std::to_string(annotations_) + "</PROPERTY>\n    </HEADER>\n    <TIME_ORDER>\n";
     for (const auto& [id, value] : slots_) {
       out += "        <TIME_SLOT TIME_SLOT_ID=\"ts" + std::to_string(id) + "\" TIME_VALUE=\"" +
              std::to_string(value) + "\"/>\n";
@@ -139,9 +151,8 @@ std::string GenerateElan(const std::string& key, uint32_t frames, double frame_t
 
   uint32_t lead = static_cast<uint32_t>(duration * rng.Uniform(0.0, 0.15));
   uint32_t tail = static_cast<uint32_t>(duration * rng.Uniform(0.0, 0.15));
-  std::vector<Segment> dribble =
-      BackToBack<3>(lead, duration - tail, 400, 900, {"ForwardD", "BackwardD", "StillD"},
-                    {0.6, 0.2, 0.2}, rng);
+  std::vector<Segment> dribble = BackToBack<3>(
+      lead, duration - tail, 400, 900, {"ForwardD", "BackwardD", "StillD"}, {0.6, 0.2, 0.2}, rng);
   std::vector<Segment> hands;
   for (const Segment& phase : dribble) {
     uint32_t length = phase.end_ms - phase.begin_ms;

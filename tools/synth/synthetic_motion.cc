@@ -90,7 +90,8 @@ struct AxisCurve {
   std::vector<Wave> waves;
   double At(double t) const {
     double angle = base;
-    for (const Wave& w : waves) angle += w.amplitude * std::sin(kTwoPi * (w.frequency * t + w.phase));
+    for (const Wave& w : waves)
+      angle += w.amplitude * std::sin(kTwoPi * (w.frequency * t + w.phase));
     return angle;
   }
 };
@@ -237,8 +238,7 @@ Motion GenerateMotion(std::shared_ptr<const Skeleton> skeleton, uint32_t frames,
   return motion;
 }
 
-Motion GenerateMotion(const Skeleton& skeleton, uint32_t frames, uint64_t seed,
-                      double frame_time) {
+Motion GenerateMotion(const Skeleton& skeleton, uint32_t frames, uint64_t seed, double frame_time) {
   return GenerateMotion(std::make_shared<const Skeleton>(skeleton), frames, seed, frame_time);
 }
 

@@ -102,9 +102,9 @@ std::shared_ptr<const Skeleton> SkeletonWithJoints(uint32_t joints) {
     int32_t parent = 0;
     for (uint32_t k = 0; k < lengths[c]; ++k) {
       Vec3 offset = k == 0 ? kChains[c].first_offset : kChains[c].step;
-      parent = static_cast<int32_t>(builder.AddJoint(
-          std::string(kChains[c].name) + "_" + std::to_string(k + 1), parent, offset,
-          kJointChannels));
+      parent = static_cast<int32_t>(
+          builder.AddJoint(std::string(kChains[c].name) + "_" + std::to_string(k + 1), parent,
+                           offset, kJointChannels));
     }
     if (lengths[c] > 0) builder.AddEndSite(parent, kChains[c].step);
   }
