@@ -24,7 +24,7 @@ std::string MotionAccess::Where(uint64_t file_offset, const std::string& structu
 Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
                                 uint64_t entry_file_offset, const std::byte* base,
                                 const EntryLimits& limits, const std::string& path,
-                                bool verify_checksum) {
+                                bool verify_checksum, const std::string_view* wanted_key) {
   auto fail = [&](const std::string& what) {
     return Status::Corruption(path + ": offset " + std::to_string(entry_file_offset) +
                               " (motion entry " + std::to_string(entry_index) + "): " + what);
@@ -80,7 +80,9 @@ Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
   access.path = &path;
   access.key = std::string_view(reinterpret_cast<const char*>(access.extent + e.key_offset),
                                 e.key_length);
-  if (Checksum64(access.key.data(), access.key.size(), ChecksumSeed::kKey) != e.key_hash) {
+  if (wanted_key != nullptr) {
+    if (access.key != *wanted_key) return Status::NotFound("another key with the same hash");
+  } else if (Checksum64(access.key.data(), access.key.size(), ChecksumSeed::kKey) != e.key_hash) {
     return fail("the key bytes do not match the key hash");
   }
   return access;

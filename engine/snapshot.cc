@@ -109,13 +109,10 @@ Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) c
     ff::MotionEntry entry = RawEntry(index);
     if (entry.key_length != key.size() || entry.key_hash != hash) continue;
     auto access = CheckEntry(entry, index, EntryFileOffset(index), base(), Limits(), path_,
-                             verify_entries);
-    if (!access.ok()) {
-      // The key may still be this one: report the damage rather than NotFound.
-      damaged = access.status();
-      continue;
-    }
-    if (access->key == key) return access;
+                             verify_entries, &key);
+    if (access.ok()) return access;
+    // A damaged entry may still be this key's: report it rather than NotFound.
+    if (!access.status().IsNotFound()) damaged = access.status();
   }
   if (!damaged.ok()) return damaged;
   if (probe.damaged_slots() > 0) {

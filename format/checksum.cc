@@ -169,13 +169,17 @@ void InitLanes(uint64_t seed, uint64_t* acc, uint64_t* sum, uint64_t* wsum) {
   }
 }
 
+// A tree of three Mix levels (not a chain of eight), so that short inputs
+// such as keys and entries hash in a few tens of cycles.
 uint64_t Finalize(uint64_t seed, uint64_t length, const uint64_t* acc, const uint64_t* sum,
                   const uint64_t* wsum) {
-  uint64_t h = seed ^ (length * kLengthPrime);
-  for (int i = 0; i < 8; ++i) {
-    h = Mix64(h ^ (acc[i] + std::rotl(sum[i], 29) + std::rotl(wsum[i], 47)));
-  }
-  return h;
+  uint64_t v[8];
+  for (int i = 0; i < 8; ++i) v[i] = acc[i] + std::rotl(sum[i], 29) + std::rotl(wsum[i], 47);
+  uint64_t a[4];
+  for (int k = 0; k < 4; ++k) a[k] = Mix64(v[2 * k] + std::rotl(v[2 * k + 1], 31));
+  uint64_t b0 = Mix64(a[0] ^ std::rotl(a[1], 17));
+  uint64_t b1 = Mix64(a[2] ^ std::rotl(a[3], 17));
+  return Mix64((b0 + std::rotl(b1, 23)) ^ seed ^ (length * kLengthPrime));
 }
 
 uint64_t ChecksumWith(AccumulateFn accumulate, const void* data, size_t length, uint64_t seed) {
