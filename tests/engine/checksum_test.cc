@@ -45,12 +45,36 @@ TEST(Checksum, StreamInAnyPiecesEqualsOneShot) {
   }
 }
 
-TEST(Checksum, KnownValueIsStable) {
-  // Pins the definition: a change here is a new format version.
+TEST(Checksum, KnownValuesArePinned) {
+  // The definition of spec/format.md 4.1: a change here is a new format version.
   const char text[] = "mocapdb";
-  EXPECT_EQ(Checksum64(text, 7, 0), Checksum64(text, 7, 0));
+  EXPECT_EQ(Checksum64(text, 7, 0), 0x3A687799DB813B94ull);
+  std::vector<unsigned char> bytes(1000);
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<unsigned char>(i * 7);
+  EXPECT_EQ(Checksum64(bytes.data(), bytes.size(), 3), 0x83FCCAFEA768583Dull);
+  EXPECT_EQ(Checksum64(nullptr, 0, 0), 0xE76EBE3D562563D5ull);
   EXPECT_NE(Checksum64(text, 7, 0), Checksum64(text, 7, 1));
-  EXPECT_EQ(Checksum64(nullptr, 0, 5), Checksum64(text, 0, 5));
+}
+
+TEST(Checksum, FusedCopyAndScatterHashAndMoveTheSameBytes) {
+  auto bytes = RandomBytes(16 * 300, 12);
+  uint64_t expected = Checksum64(bytes.data(), bytes.size(), 8);
+  std::vector<unsigned char> copy(bytes.size());
+  ChecksumStream stream(8);
+  stream.UpdateAndCopy(bytes.data(), 1000, copy.data());
+  stream.UpdateAndCopy(bytes.data() + 1000, bytes.size() - 1000, copy.data() + 1000);
+  EXPECT_EQ(stream.Finish(), expected);
+  EXPECT_EQ(copy, bytes);
+  constexpr size_t kStride = 48;
+  std::vector<unsigned char> rows(300 * kStride, 0xEE);
+  ChecksumStream scatter(8);
+  scatter.UpdateAndScatter16(bytes.data(), 16 * 100, rows.data(), kStride);
+  scatter.UpdateAndScatter16(bytes.data() + 16 * 100, 16 * 200, rows.data() + 100 * kStride, kStride);
+  EXPECT_EQ(scatter.Finish(), expected);
+  for (size_t i = 0; i < 300; ++i) {
+    ASSERT_EQ(std::memcmp(rows.data() + i * kStride, bytes.data() + i * 16, 16), 0) << i;
+    ASSERT_EQ(rows[i * kStride + 16], 0xEE) << "only the element is written";
+  }
 }
 
 TEST(Checksum, EveryBitFlipChangesTheValue) {
