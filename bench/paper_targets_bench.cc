@@ -9,8 +9,9 @@
 //   BM_Get/<engine>/<layout>/4000x38/joint/<warm|cold>       one random joint, every frame
 //   BM_Get/<engine>/<layout>/4000x38/frames:400/<warm|cold>  400 random consecutive frames
 //   BM_GetValue/<engine>/FullAccess/4000x38/all/warm         the engine's copy of the value
-//   BM_View/mocapdb/<layout>/4000x38/joint/warm              Find + a zero-copy view of one joint
-//   BM_ViewTouch/mocapdb/<layout>/4000x38/joint/warm         the same, every quaternion read
+//   BM_View/mocapdb/<layout>/4000x38/joint/warm              a zero-copy view of one joint
+//   BM_FindView/mocapdb/<layout>/4000x38/joint/warm          key lookup, then the view
+//   BM_ViewTouch/mocapdb/<layout>/4000x38/joint/warm         lookup, view, every quaternion read
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -74,9 +75,12 @@ std::vector<Probe> RangeProbes() {
   return probes;
 }
 
-// Find, then a view of one joint over every frame; with `touch`, every
-// quaternion of it is read (summed), block by contiguous block.
-void RunViews(benchmark::State& state, const Layout& layout, bool touch) {
+enum class ViewWork { kView, kFindView, kViewTouch };
+
+// A zero-copy view of one joint over every frame: kView builds the view from a
+// MotionRef found before timing; kFindView looks the key up first; kViewTouch
+// does both and then reads (sums) every quaternion, block by contiguous block.
+void RunViews(benchmark::State& state, const Layout& layout, ViewWork work) {
   Result<MotionStore*> opened = OpenStore(Motions(), "mocapdb", layout);
   if (!opened.ok()) {
     state.SkipWithError(opened.status().ToString().c_str());
@@ -84,12 +88,22 @@ void RunViews(benchmark::State& state, const Layout& layout, bool touch) {
   }
   const Database& database = dynamic_cast<MocapdbStore&>(**opened).database();
   std::vector<Probe> probes = JointProbes();
+  std::vector<MotionRef> found;
+  for (const StoredMotion& stored : Motions().motions) {
+    Result<MotionRef> motion = database.Find(stored.key);
+    if (!motion.ok()) {
+      state.SkipWithError(motion.status().ToString().c_str());
+      return;
+    }
+    found.push_back(*motion);
+  }
   size_t next = 0;
   uint64_t bytes = 0;
   for (auto _ : state) {
     const Probe& probe = probes[next];
     next = next + 1 == probes.size() ? 0 : next + 1;
-    Result<MotionRef> motion = database.Find(Motions().motions[probe.motion].key);
+    Result<MotionRef> motion = found[probe.motion];
+    if (work != ViewWork::kView) motion = database.Find(Motions().motions[probe.motion].key);
     Result<RotationView> view = motion.ok() ? database.Rotations(*motion, probe.joints[0],
                                                                  probe.frames)
                                             : Result<RotationView>(motion.status());
@@ -98,12 +112,12 @@ void RunViews(benchmark::State& state, const Layout& layout, bool touch) {
       break;
     }
     benchmark::DoNotOptimize(*view);
-    if (touch) {
+    if (work == ViewWork::kViewTouch) {
       float sum = 0.0f;
+      uint32_t step = view->element_stride() / sizeof(Quat);
       for (uint32_t i = 0; i < view->size();) {
         uint32_t run = view->ContiguousFrom(i);
         const Quat* quat = view->Pointer(i);
-        uint32_t step = view->element_stride() / sizeof(Quat);
         for (uint32_t k = 0; k < run; ++k, quat += step) sum += quat->w + quat->x + quat->y + quat->z;
         i += run;
       }
@@ -111,7 +125,7 @@ void RunViews(benchmark::State& state, const Layout& layout, bool touch) {
       bytes += uint64_t{view->size()} * sizeof(Quat);
     }
   }
-  if (touch) state.SetBytesProcessed(int64_t(bytes));
+  if (work == ViewWork::kViewTouch) state.SetBytesProcessed(int64_t(bytes));
 }
 
 std::vector<Layout> Layouts() {
@@ -150,11 +164,13 @@ void RegisterGets() {
         }
       }
       if (engine.name != "mocapdb") continue;
-      for (bool touch : {false, true}) {
-        std::string name =
-            BenchmarkName(touch ? "ViewTouch" : "View", engine, layout, shape, "joint", false);
+      const std::pair<ViewWork, const char*> views[] = {
+          {ViewWork::kView, "View"}, {ViewWork::kFindView, "FindView"},
+          {ViewWork::kViewTouch, "ViewTouch"}};
+      for (const auto& [work, workload] : views) {
+        std::string name = BenchmarkName(workload, engine, layout, shape, "joint", false);
         auto* benchmark = benchmark::RegisterBenchmark(
-            name.c_str(), [=](benchmark::State& state) { RunViews(state, layout, touch); });
+            name.c_str(), [=](benchmark::State& state) { RunViews(state, layout, work); });
         Configure(benchmark, false);
       }
     }

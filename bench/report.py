@@ -81,8 +81,15 @@ def load_results():
             if run.get("error_occurred"):
                 record["us"] = None
             else:
-                record["us"] = run["real_time"] * UNIT_TO_US.get(run.get("time_unit", "ns"), 1e-3)
-            runs[name] = record
+                # Warm runs do no I/O: CPU time leaves out the time the thread waited
+                # for one of the two shared cores. Cold runs and imports wait on the
+                # disk: wall-clock. Other programs' benchmarks are in-memory: CPU time.
+                waits = name.endswith("/cold") or name.startswith("BM_Import/")
+                clock = "real_time" if waits else "cpu_time"
+                record["us"] = run[clock] * UNIT_TO_US.get(run.get("time_unit", "ns"), 1e-3)
+            # Names are unique among the paper_* programs; another program's
+            # names may repeat ours (BM_Get, BM_View), so they carry its name.
+            runs[name if program.startswith("paper_") else f"{program}:{name}"] = record
     return runs, contexts
 
 
@@ -221,15 +228,22 @@ def machine_section(contexts):
             k, v = line.split(":", 1)
             lscpu[k.strip()] = v.strip()
     mem = re.search(r"^Mem:\s+(\S+)", raw, re.M)
+    caches = {m.group(1): int(m.group(2)) for m in
+              re.finditer(r"^(LEVEL\d_(?:D)?CACHE_SIZE)\s+(\d+)", raw, re.M)}
+    kib = lambda key, name: (f"{lscpu[name]}" if name in lscpu else
+                             f"{caches[key] // 1024} KiB" if caches.get(key) else "?")
+    virtual = "hypervisor" in lscpu.get("Flags", "").split()
     rows = [
         ("CPU", f"{lscpu.get('Model name', '?')}, {lscpu.get('CPU(s)', '?')} CPUs, "
                 f"{lscpu.get('Thread(s) per core', '?')} thread(s) per core"),
-        ("Caches", f"L1d {lscpu.get('L1d cache', '?')}, L2 {lscpu.get('L2 cache', '?')}, "
-                   f"L3 {lscpu.get('L3 cache', '?')}"),
+        ("Caches (as the CPU reports them)",
+         f"L1d {kib('LEVEL1_DCACHE_SIZE', 'L1d cache')}, L2 {kib('LEVEL2_CACHE_SIZE', 'L2 cache')}, "
+         f"L3 {kib('LEVEL3_CACHE_SIZE', 'L3 cache')}"),
         ("Memory", mem.group(1) if mem else "?"),
         ("Kernel", info["kernel"]),
         ("Compiler", info["compiler"]),
-        ("Hypervisor", lscpu.get("Hypervisor vendor", "none reported")),
+        ("Virtual machine", lscpu.get("Hypervisor vendor", "yes (cpuid hypervisor flag)")
+         if virtual else "not reported"),
         ("Benchmark files on", info["bench dir filesystem"]),
         ("Run", f"{info['date']}, commit {info['commit']}"),
         ("Time", f"build {info['build_seconds']} s, benchmarks {info['bench_seconds']} s"),
@@ -373,13 +387,14 @@ def targets_section(runs):
                    "(for information) vs LMDB's bare copy of the value, no deserialization",
                    f"{fmt_ratio(r)} of it", "-"))
     for layout in ("ByJoint", "FullAccess"):
-        view = us(runs, f"BM_View/mocapdb/{layout}/{shape}/joint/warm")
-        bdb = get("bdb-hash-4k", layout, "joint")
-        r = ratio(bdb, view)
-        checks.append((f"zero-copy view of one joint ({layout})",
-                       ">= 1000x faster than BDB hash get of the same joint",
-                       f"{fmt_ratio(r)} ({fmt_us(view)} vs {fmt_us(bdb)})",
-                       verdict(None if r is None else r >= 1000)))
+        for workload, what in (("View", "view"), ("FindView", "Find + view")):
+            view = us(runs, f"BM_{workload}/mocapdb/{layout}/{shape}/joint/warm")
+            bdb = get("bdb-hash-4k", layout, "joint")
+            r = ratio(bdb, view)
+            checks.append((f"zero-copy {what} of one joint ({layout})",
+                           f">= 1000x faster than BDB hash {layout} get of that joint",
+                           f"{fmt_ratio(r)} ({fmt_us(view)} vs {fmt_us(bdb)})",
+                           verdict(None if r is None else r >= 1000)))
     mocapdb_joint = get("mocapdb", "ByJoint", "joint")
     for engine, need in (("bdb-hash-4k", 10), ("bdb-hash-64k", 10), ("bdb-btree-4k", 10),
                          ("lmdb", 2)):
@@ -428,12 +443,22 @@ def targets_section(runs):
                     "in that engine.\n\n")
         text.append(table(["engine", "value copy", "x memcpy", "full get with deserialization"],
                           value_rows))
-    views = [(k, r) for k, r in sorted(runs.items()) if k.startswith("BM_View")]
-    if views:
-        text.append("\n### Zero-copy views (mocapdb)\n\n`BM_View`: Find + Rotations of one joint "
-                    "over 4,000 frames, nothing read; `BM_ViewTouch`: the same, then every "
-                    "quaternion summed.\n\n")
-        text.append(table(["benchmark", "time"], [(f"`{k}`", fmt_us(r["us"])) for k, r in views]))
+    view_rows = []
+    for layout in ("FullAccess", "ByFrame:200", "ByJoint", "ByJointAndFrame:200"):
+        cells = [us(runs, f"BM_{w}/mocapdb/{layout}/{shape}/joint/warm")
+                 for w in ("View", "FindView", "ViewTouch")]
+        if any(c is not None for c in cells):
+            bdb = get("bdb-hash-4k", layout, "joint")
+            view_rows.append([layout] + [fmt_us(c) for c in cells] +
+                             [fmt_us(get("mocapdb", layout, "joint")), fmt_us(bdb),
+                              fmt_ratio(ratio(bdb, cells[0]))])
+    if view_rows:
+        text.append("\n### Zero-copy views (mocapdb)\n\nOne joint over 4,000 frames. `View`: "
+                    "`Database::Rotations` from a `MotionRef` found before; `Find + View`: the key "
+                    "lookup too; `+ read`: then every quaternion summed. Beside them mocapdb's "
+                    "materializing get and Berkeley DB hash's get of the same joint.\n\n")
+        text.append(table(["layout", "View", "Find + View", "Find + View + read", "mocapdb Get",
+                           "bdb-hash-4k get", "BDB / View"], view_rows))
     return "".join(text)
 
 
@@ -491,44 +516,60 @@ def range_section(runs):
 def table1_section(runs):
     def cond_name(first, hand):
         return f"Dribble={first}" + (f" & Hand={hand}" if hand else "")
-    select = {k: r for k, r in runs.items() if k.startswith("BM_Table1/")}
-    query = {k: r for k, r in runs.items() if r["program"] == "query_bench"}
+    select = {}  # condition -> {variant: record}
+    for key, record in runs.items():
+        m = re.match(r"select_bench:BM_Table1/(?:(.+?)/)?(Dribble=.*)$", key)
+        if m:
+            select.setdefault(m.group(2), {})[m.group(1) or "-"] = record
+    query = {}  # (workload, condition) -> record
+    for key, record in runs.items():
+        m = re.match(r"query_bench:BM_(Table1Eager|Table1LazyFirst)/", key)
+        if m and record.get("label"):
+            query[(m.group(1), record["label"].strip())] = record
+    variants = sorted({v for c in select.values() for v in c},
+                      key=lambda v: (v != "full", v))
     text = ["## Table 1: PhaseQueries through both databases\n\n",
-            "Measured by the query helper (`bench/query_bench.cc`) and the selection helper "
-            "(`bench/select_bench.cc`); collected here. Paper times in milliseconds on the "
-            "2008 laptop, ours in microseconds.\n\n"]
+            "Measured by the query helper (`bench/query_bench.cc`: eager evaluation with every "
+            "hit materialized, lazy = open a cursor and take the first hit) and the selection "
+            "helper (`bench/select_bench.cc`: parse + lazy cursor + Algorithm 1 + get of the "
+            "chosen frames, on the shared CMU subject 6 motions and cmu06 annotations); "
+            "collected here. The paper's times are milliseconds on the 2008 laptop, ours "
+            "microseconds (or nanoseconds).\n\n"]
+    main = variants[0] if variants else None
     rows = []
     for first, hand, results, eager, iterations, lazy, total in TABLE1:
         cond = cond_name(first, hand)
-        record = select.get(f"BM_Table1/{cond}")
+        record = select.get(cond, {}).get(main) if main else None
         counters = record or {}
-        ours = lambda key: counters.get(key)
-        stages = {k: ours(k) for k in ("query_us", "dtw_us", "get_us") if ours(k) is not None}
+        stages = {k: counters[k] for k in ("query_us", "dtw_us", "get_us") if k in counters}
         dominant = max(stages, key=stages.get).replace("_us", "") if stages else "-"
-        rows.append((cond.replace("Dribble=", "").replace(" & Hand=", " & "), results,
-                     eager, iterations, lazy, total,
-                     fmt_us(record["us"]) if record else "-",
-                     "-" if ours("iterations") is None else f"{ours('iterations'):.0f}",
+        eager_run = query.get(("Table1Eager", cond))
+        lazy_run = query.get(("Table1LazyFirst", cond))
+        hits = eager_run.get("hits") if eager_run else counters.get("results")
+        # select_bench's counter "iterations" (candidates tried) replaces Google
+        # Benchmark's own iteration count in the JSON.
+        ours_iterations = f"{counters['iterations']:.0f}" if "iterations" in counters else "-"
+        rows.append((cond.replace("Dribble=", "").replace(" & Hand=", " & "),
+                     f"{results} / {'-' if hits is None else f'{hits:.0f}'}",
+                     f"{eager} ms / {fmt_us(eager_run['us']) if eager_run else '-'}",
+                     f"{iterations} / {ours_iterations}",
+                     f"{lazy} ms / {fmt_us(lazy_run['us']) if lazy_run else '-'}",
+                     f"{total} ms / {fmt_us(record['us']) if record else '-'}",
                      " / ".join(fmt_us(stages.get(k)) for k in ("query_us", "dtw_us", "get_us")),
                      dominant))
-    text.append(table(["condition", "paper results", "paper eager ms", "paper iterations",
-                       "paper lazy ms", "paper total ms", "ours total", "ours iterations",
-                       "ours query / DTW / get", "dominant stage"], rows))
-    if query:
-        text.append("\nQuery benchmarks (`query_bench`):\n\n")
-        text.append(table(["benchmark", "time", "counters"],
-                          [(f"`{k}`", fmt_us(r["us"]), counters_text(r))
-                           for k, r in sorted(query.items())]))
-    elif not select:
-        text.append("\nNo results from query_bench or select_bench in this run.\n")
-    fig5 = [(cond_name(f, h), select.get(f"BM_Table1/{cond_name(f, h)}"))
-            for f, h, *_ in TABLE1]
-    fig5 = [(c, r) for c, r in fig5 if r]
-    if fig5:
-        text.append("\nFigure 5 (time split per query, microseconds): " + "; ".join(
-            f"{c.replace('Dribble=', '').replace(' & Hand=', '&')}: query "
-            f"{r.get('query_us', 0):.1f}, DTW {r.get('dtw_us', 0):.1f}, get {r.get('get_us', 0):.1f}"
-            for c, r in fig5) + ".\n")
+    text.append(table(["condition", "results (paper / ours)", "eager query", "iterations",
+                       "lazy query", "total", f"ours: query / DTW / get ({main or '-'})",
+                       "dominant stage"], rows))
+    if len(variants) > 1:
+        rows = []
+        for first, hand, *_ in TABLE1:
+            cond = cond_name(first, hand)
+            rows.append([cond.replace("Dribble=", "").replace(" & Hand=", " & ")] +
+                        [fmt_us(select.get(cond, {}).get(v, {}).get("us")) for v in variants])
+        text.append("\nTotal per layout of the raw database (select_bench variants):\n")
+        text.append(table(["condition"] + [f"`{v}`" for v in variants], rows))
+    if not select and not query:
+        text.append("\nNo Table 1 results from query_bench or select_bench in this run.\n")
     return "".join(text)
 
 
@@ -617,15 +658,13 @@ def scale_section(runs):
 
 def others_section(runs):
     mine = ("paper_",)
-    programs = sorted({r["program"] for r in runs.values()
-                       if not r["program"].startswith(mine) and r["program"] not in
-                       ("query_bench",)})
+    programs = sorted({r["program"] for r in runs.values() if not r["program"].startswith(mine)})
     text = []
     for program in programs:
-        rows = [(f"`{k}`", fmt_us(r["us"]) if r["us"] is not None else
-                 "skipped: " + r.get("error_message", ""), counters_text(r))
-                for k, r in sorted(runs.items()) if r["program"] == program
-                and not k.startswith("BM_Table1/")]
+        rows = [(f"`{k.split(':', 1)[1]}`", fmt_us(r["us"]) if r["us"] is not None else
+                 "skipped: " + r.get("error_message", ""),
+                 " ".join(x for x in (r.get("label", ""), counters_text(r)) if x))
+                for k, r in sorted(runs.items()) if r["program"] == program]
         if rows:
             text.append(f"\n### `{program}`\n\n")
             text.append(table(["benchmark", "time", "counters"], rows))
@@ -693,8 +732,11 @@ def main():
     sections = [
         "# mocapdb benchmarks: the paper's experiments against Berkeley DB, Tokyo Cabinet and LMDB\n",
         "Generated by `bench/report.py` from `bench/results/*.json` (written by `bench/run`). "
-        "Times are wall-clock per operation; `(1.23x)` is the ratio to memcpy of the same bytes "
-        "in the same run (lower is better, 1.00x is the floor).\n",
+        "Times are per operation: for warm (in-memory) runs the CPU time of the one benchmark thread (they "
+        "do no I/O, and on two shared cores CPU time leaves out the time the thread waited for "
+        "a core), for cold runs and imports the wall-clock time (they wait on the disk). "
+        "`(1.23x)` is the ratio to memcpy of the same bytes in the same run (lower is better, "
+        "1.00x is the floor).\n",
         machine_section(contexts),
         engines_section(runs),
         targets_section(runs),
