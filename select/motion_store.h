@@ -41,7 +41,9 @@ class MotionStore {
 // kept (for up to kCachedMotions motions) so that a candidate window costs a
 // lookup and the reads, not one Database::Rotations call per joint. Views stay
 // valid while the Database is open, and a cached entry is used only while the
-// Database still returns the same entry, layout and frame count for the key.
+// Database still returns the same entry, layout and frame count for the key;
+// a motion replaced in place by a writer and seen through Refresh() could
+// still match, so make a new store after refreshing the Database.
 class DatabaseMotionStore : public MotionStore {
  public:
   explicit DatabaseMotionStore(const Database& db) : db_(db) {}
