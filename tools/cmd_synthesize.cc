@@ -35,7 +35,8 @@ constexpr char kUsage[] =
     "  --threshold X        first mode accepts the first candidate under X; when none\n"
     "                       is, the nearest candidate is taken (reported)\n"
     "  --window N           frames compared on each side (default 10)\n"
-    "  --mode M             first (default) or best\n"
+    "  --mode M             first (the default with --threshold) or best (the default\n"
+    "                       without: the nearest candidate of each query)\n"
     "  --band R             Sakoe-Chiba band radius in frames (default: none)\n"
     "  --crossfade F        frames blended at each join (default 8)\n"
     "  --json               print the steps as JSON: [{query, key, start_frame,\n"
@@ -100,6 +101,9 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   if (Status status = ParseSelectOptions(args, &options.select); !status.ok()) {
     return UsageError("synthesize", std::string(status.message()), kUsage);
   }
+  // Without a threshold `first` would take every query's first hit; the
+  // nearest is what a caller without a threshold wants.
+  if (!args.Has("mode") && !args.Has("threshold")) options.select.mode = SelectMode::kBest;
   if (options.select.mode == SelectMode::kKBest) {
     return UsageError("synthesize", "--mode must be first or best", kUsage);
   }
