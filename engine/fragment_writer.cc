@@ -96,6 +96,13 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
   std::vector<bool> constant(columns);
   for (uint32_t c = 0; c < columns; ++c) constant[c] = ColumnIsConstant(motion, c, element_bytes(c));
   MotionPlan plan = PlanMotion(layout, frames, joints, constant);
+  for (const ColumnPlan& column : plan.columns) {
+    if (column.block_stride / 16 > UINT32_MAX || plan.fragment_count > UINT32_MAX) {
+      return Status::InvalidArgument("motion '" + std::string(key) +
+                                     "' is too large for its layout (fragments of more than "
+                                     "64 GiB, or more than 2^32 fragments)");
+    }
+  }
   const uint32_t varying = plan.varying_quats + plan.varying_vecs;
   const uint32_t blocks = plan.block_count;
 

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "engine/motion_geometry.h"
+#include "format/quaternion.h"
 
 namespace mocapdb::internal {
 namespace ff = file_format;
@@ -99,6 +100,10 @@ Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column) {
                                            "column " + std::to_string(column)) +
                               what);
   };
+  // Views hand out `const Quat&` / `const Vec3&` into the map: keep them aligned.
+  if (desc.offset % (ref.element_bytes == 16 ? alignof(Quat) : alignof(Vec3)) != 0) {
+    return fail("misaligned offset");
+  }
   if ((desc.ordinal & ff::kConstantColumnBit) != 0) {
     ref.constant = true;
     if (desc.offset > motion.constants_length() ||
