@@ -47,6 +47,14 @@ TABLE1 = [  # the paper's Table 1: condition, results, eager ms, iterations, laz
     ("StillD", "Lhand", 2, 1220, 1, 1225, 1235),
 ]
 UNIT_TO_US = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+ENGINE_COLORS = {
+    "memcpy": "#000000", "mocapdb": "#d62728", "mocapdb-verify": "#ff9896",
+    "bdb-hash-4k": "#1f77b4", "bdb-hash-64k": "#17becf", "bdb-btree-4k": "#2ca02c",
+    "bdb-btree-64k": "#98df8a", "tc-hash": "#9467bd", "lmdb": "#ff7f0e",
+    "bdb-hash-4k@16MiB": "#8c564b",
+}
+PALETTE = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
+           "#000000"]
 
 
 # --- loading ----------------------------------------------------------------
@@ -192,7 +200,8 @@ def plot(file, title, xlabel, ylabel, series, logx=True, logy=True):
             with open(data, "w") as f:
                 for x, y in points:
                     f.write(f"{x} {y}\n")
-            style = f"linespoints lw 2 dt {2 if dashed else 1} lc {color % 8 + 1} pt {color % 13 + 1}"
+            rgb = ENGINE_COLORS.get(name, PALETTE[color % len(PALETTE)])
+            style = f"linespoints lw 2 dt {2 if dashed else 1} lc rgb '{rgb}' pt {color % 13 + 1}"
             plots.append(f"'{data}' using 1:2 with {style} title '{name}'")
         lines.append("plot " + ", ".join(plots))
         script = os.path.join(tmp, "plot.gp")
@@ -505,7 +514,7 @@ def range_section(runs):
                 series.append((f"{layout} {'first' if dashed else 'later'}",
                                [(x, y) for x, y in points if y], dashed, color))
         series.append(("memcpy", [(n, get("memcpy", "", n, "warm")) for n in lengths
-                                  if get("memcpy", "", n, "warm")], False, 7))
+                                  if get("memcpy", "", n, "warm")], False, len(LAYOUTS)))
         path = plot(f"range_{engine}.png",
                     f"Section 4.1.2: {engine}, solid = later loads, dashed = first loads",
                     "frames requested", "microseconds per get", series)
@@ -590,7 +599,8 @@ def counters_text(record):
 
 
 def import_section(runs):
-    keys = sorted(k for k in runs if k.startswith("BM_Import/"))
+    order = lambda k: (ENGINES.index(split(k)[1][0]) if split(k)[1][0] in ENGINES else 99, k)
+    keys = sorted((k for k in runs if k.startswith("BM_Import/")), key=order)
     if not keys:
         return ""
     rows = []
@@ -689,7 +699,7 @@ COMPARABILITY = """## What is and is not comparable with the paper
   the ratios between engines in the same run are the comparable quantity, not absolute times.
 - **Data.** The paper used the whole CMU database (2,548 files, 3 GB of BVH, a 5 GB database)
   and real motions; Figure 4 and Section 4.1.2 here use generated motions of the same shapes
-  (joint and frame counts, CMU skeleton), the import uses the 61 shared CMU files plus a
+  (joint and frame counts, CMU skeleton), the import uses the shared CMU files plus a
   generated corpus of 2,548 short motions. Get times depend on bytes, not on the numbers, so
   the shapes are what matters; database sizes of generated data are not CMU's.
 - **Joints.** The paper's "38 joints" are 31 CMU joints plus 7 End Sites; Figure 4 and the

@@ -136,7 +136,8 @@ Result<std::span<const std::byte>> LmdbStore::Fetch(std::string_view key,
 StoreSettings LmdbStore::Settings() const {
   StoreSettings settings;
   settings.engine = std::string("LMDB ") + MDB_VERSION_STRING;
-  settings.page_bytes = 4096;
+  MDB_stat stat{};
+  if (mdb_env_stat(env_, &stat) == 0) settings.page_bytes = stat.ms_psize;
   settings.cache_bytes = options_.map_bytes;
   settings.notes = "map size (sparse); the OS page cache is LMDB's only cache";
   return settings;

@@ -8,8 +8,10 @@
 // not an engine). Reopen() and Files() are no-ops: there is nothing on disk.
 #pragma once
 
-#include <map>
+#include <functional>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "bench/baselines/motion_store.h"
@@ -32,7 +34,12 @@ class MemcpyStore : public MotionStore {
     std::vector<Quat> rotations;
     std::vector<Vec3> root_positions;
   };
-  std::map<std::string, Image, std::less<>> images_;
+  // Transparent, so a lookup by string_view builds no string.
+  struct KeyHash {
+    using is_transparent = void;
+    size_t operator()(std::string_view key) const { return std::hash<std::string_view>{}(key); }
+  };
+  std::unordered_map<std::string, Image, KeyHash, std::equal_to<>> images_;
 };
 
 }  // namespace mocapdb::bench
