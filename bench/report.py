@@ -222,6 +222,68 @@ def image(path, alt):
 
 # --- sections ---------------------------------------------------------------
 
+def best_of(runs, names):
+    """(engine, us) of the fastest among {engine: benchmark name}, or (None, None)."""
+    timed = [(us(runs, n), e) for e, n in names.items() if us(runs, n) is not None]
+    return (min(timed)[1], min(timed)[0]) if timed else (None, None)
+
+
+def summary_section(runs):
+    shape = "4000x38"
+    get = lambda e, layout, part, cache="warm": us(runs, get_name("Get", e, layout, shape, part, cache))
+    baselines = [e for e in ENGINES if e not in ("memcpy", "mocapdb", "mocapdb-verify")]
+    layouts = ("FullAccess", "ByFrame:200", "ByJoint", "ByJointAndFrame:200")
+    lines = []
+    floor = get("memcpy", "floor", "all")
+    mine = get("mocapdb", "FullAccess", "all")
+    if floor and mine:
+        engine, best = best_of(runs, {e: get_name("Get", e, "FullAccess", shape, "all")
+                                      for e in baselines})
+        lines.append(f"- Whole 4,000 x 38 motion, warm, FullAccess: memcpy {fmt_us(floor)}, mocapdb "
+                     f"{fmt_us(mine)} ({fmt_ratio(ratio(mine, floor))}), with verification "
+                     f"{fmt_us(get('mocapdb-verify', 'FullAccess', 'all'))}; fastest baseline "
+                     f"`{engine}` {fmt_us(best)} ({fmt_ratio(ratio(best, floor))}); the paper "
+                     f"quoted ~140 ms.")
+    joint = {layout: get("mocapdb", layout, "joint") for layout in layouts}
+    joint = {k: v for k, v in joint.items() if v is not None}
+    if joint:
+        layout = min(joint, key=joint.get)
+        engine, best = best_of(runs, {f"{e} {l}": get_name("Get", e, l, shape, "joint")
+                                      for e in baselines for l in layouts})
+        lines.append(f"- One joint of 38 over 4,000 frames, warm: mocapdb {fmt_us(joint[layout])} "
+                     f"({layout}), memcpy of the 64 KB {fmt_us(get('memcpy', 'floor', 'joint'))}; "
+                     f"fastest baseline `{engine}` {fmt_us(best)}; Berkeley DB hash FullAccess "
+                     f"(the paper's setting) {fmt_us(get('bdb-hash-4k', 'FullAccess', 'joint'))}.")
+    cold = get("mocapdb", "FullAccess", "all", "cold")
+    if cold:
+        engine, best = best_of(runs, {e: get_name("Get", e, "FullAccess", shape, "all", "cold")
+                                      for e in baselines})
+        lines.append(f"- Whole motion, cold (page cache dropped): mocapdb {fmt_us(cold)}, fastest "
+                     f"baseline `{engine}` {fmt_us(best)}.")
+    view = us(runs, f"BM_View/mocapdb/ByJoint/{shape}/joint/warm")
+    if view:
+        lines.append(f"- Zero-copy view of one joint: {fmt_us(view)} "
+                     f"({fmt_us(us(runs, f'BM_FindView/mocapdb/ByJoint/{shape}/joint/warm'))} with "
+                     f"the key lookup).")
+    for corpus in ("cmu-files",):
+        plain = runs.get(f"BM_Import/mocapdb/FullAccess/{corpus}/bvh")
+        packed = runs.get(f"BM_Import/mocapdb/FullAccess+zstd/{corpus}/bvh")
+        if plain and plain.get("db_per_input"):
+            lines.append(f"- Database size for the shared CMU BVH files: "
+                         f"{plain['db_per_input']:.2f} of the BVH text uncompressed"
+                         + (f", {packed['db_per_input']:.2f} with zstd" if packed and
+                            packed.get("db_per_input") else "") + ".")
+    totals = [r for k, r in runs.items() if k.startswith("select_bench:BM_Table1/") and r["us"]]
+    if totals:
+        lines.append(f"- Table 1 end to end (query + selection + get): "
+                     f"{fmt_us(min(r['us'] for r in totals))} to "
+                     f"{fmt_us(max(r['us'] for r in totals))} per query; the paper: 178 to "
+                     f"1,235 ms.")
+    if not lines:
+        return ""
+    return "## Summary\n\n" + "\n".join(lines) + "\n\nEvery target is checked in the next sections.\n"
+
+
 def machine_section(contexts):
     text = ["## Machine\n\n"]
     info = {}
@@ -747,6 +809,7 @@ def main():
         "a core), for cold runs and imports the wall-clock time (they wait on the disk). "
         "`(1.23x)` is the ratio to memcpy of the same bytes in the same run (lower is better, "
         "1.00x is the floor).\n",
+        summary_section(runs),
         machine_section(contexts),
         engines_section(runs),
         targets_section(runs),
