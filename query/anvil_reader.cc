@@ -55,6 +55,9 @@ class AnvilHandler : public XmlHandler {
       raw.track.ref = std::string(attributes.Find("ref").value_or(""));
       tracks_.push_back(std::move(raw));
       in_track_ = true;
+      // A track nested where it does not belong starts afresh: text must not
+      // go to an element or attribute of the new (empty) track.
+      in_element_ = in_attribute_ = false;
     } else if (name == "el-group" && in_track_) {
       MOCAPDB_ASSIGN_OR_RETURN(group_ref_, Number(attributes, "ref"));
       if (group_ref_ && !Integral(*group_ref_)) return Status::InvalidArgument("bad el-group ref");
@@ -69,6 +72,7 @@ class AnvilHandler : public XmlHandler {
       if (group_ref_) element.group_ref = static_cast<int64_t>(*group_ref_);
       tracks_.back().elements.push_back(std::move(element));
       in_element_ = true;
+      in_attribute_ = false;
     } else if (name == "attribute" && in_element_) {
       const auto attribute = attributes.Find("name");
       if (!attribute) return Status::InvalidArgument("attribute without name");
@@ -222,11 +226,13 @@ class SpanResolver {
     for (const auto& [group, members] : groups) {
       const Span whole = spans_[t][members.front()];
       const int64_t length = whole.end_us - whole.start_us;
+      // A local, not the binding: clang 14 cannot capture structured bindings.
+      const int64_t count = static_cast<int64_t>(members.size());
       for (size_t i = 0; i < members.size(); ++i) {
         const auto at = [&](size_t k) {
           return whole.start_us +
                  static_cast<int64_t>(static_cast<__int128>(length) * static_cast<int64_t>(k) /
-                                      static_cast<int64_t>(members.size()));
+                                      count);
         };
         spans_[t][members[i]] = {at(i), i + 1 == members.size() ? whole.end_us : at(i + 1)};
       }
