@@ -63,14 +63,31 @@ struct ImportTally {
   uint64_t input_bytes = 0;
 };
 
-Result<std::unique_ptr<MotionStore>> FreshStore(const std::string& store, const std::string& tag,
-                                                const StoreSizing& sizing) {
-  std::string directory = BenchDirectory() + "/import-" + tag + "-" + store;
-  std::error_code ignored;
-  std::filesystem::remove_all(directory, ignored);
-  std::filesystem::create_directories(directory);
-  return CreateStore(store, directory, sizing);
-}
+// A directory for one import, emptied before each iteration and removed with
+// everything in it at the end. Declared before the store it holds, so the
+// store is closed first.
+class ImportDirectory {
+ public:
+  explicit ImportDirectory(std::string path) : path_(std::move(path)) {}
+  ~ImportDirectory() { Clear(); }
+  ImportDirectory(const ImportDirectory&) = delete;
+  ImportDirectory& operator=(const ImportDirectory&) = delete;
+
+  // An empty store `store` in the emptied directory.
+  Result<std::unique_ptr<MotionStore>> FreshStore(const std::string& store,
+                                                  const StoreSizing& sizing) {
+    Clear();
+    std::filesystem::create_directories(path_);
+    return CreateStore(store, path_, sizing);
+  }
+
+ private:
+  void Clear() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  std::string path_;
+};
 
 void Finish(benchmark::State& state, const ImportTally& tally, MotionStore& store) {
   uint64_t db_bytes = FileBytes(store.Files());
@@ -91,12 +108,13 @@ void ImportCmuFiles(benchmark::State& state, const std::string& store_name, cons
   uint64_t bvh_bytes = 0;
   for (const std::string& file : files) bvh_bytes += std::filesystem::file_size(file);
   StoreSizing sizing{bvh_bytes, files.size() * 64};
+  ImportDirectory directory(BenchDirectory() + "/import-cmu-" + store_name);
   std::unique_ptr<MotionStore> store;
   ImportTally tally;
   for (auto _ : state) {
     state.PauseTiming();
     store.reset();
-    Result<std::unique_ptr<MotionStore>> created = FreshStore(store_name, "cmu", sizing);
+    Result<std::unique_ptr<MotionStore>> created = directory.FreshStore(store_name, sizing);
     state.ResumeTiming();
     if (!created.ok()) {
       state.SkipWithError(created.status().ToString().c_str());
@@ -130,12 +148,13 @@ void ImportGenerated(benchmark::State& state, const std::string& store_name,
                      const Layout& layout) {
   const Dataset& corpus = GetDataset("generated-2548", MakeGenerated);
   StoreSizing sizing{corpus.PoseBytes(), corpus.motions.size() * 64};
+  ImportDirectory directory(BenchDirectory() + "/import-generated-" + store_name);
   std::unique_ptr<MotionStore> store;
   ImportTally tally;
   for (auto _ : state) {
     state.PauseTiming();
     store.reset();
-    Result<std::unique_ptr<MotionStore>> created = FreshStore(store_name, "generated", sizing);
+    Result<std::unique_ptr<MotionStore>> created = directory.FreshStore(store_name, sizing);
     state.ResumeTiming();
     if (!created.ok()) {
       state.SkipWithError(created.status().ToString().c_str());
