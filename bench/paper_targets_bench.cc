@@ -8,6 +8,7 @@
 //   BM_Get/<engine>/<layout>/4000x38/all/<warm|cold>         whole motion, root positions
 //   BM_Get/<engine>/<layout>/4000x38/joint/<warm|cold>       one random joint, every frame
 //   BM_Get/<engine>/<layout>/4000x38/frames:400/<warm|cold>  400 random consecutive frames
+//   BM_Get/mocapdb/<layout>/4000x38/all:joint-major/warm    whole motion, joint-major output
 //   BM_GetValue/<engine>/FullAccess/4000x38/all/warm         the engine's copy of the value
 //   BM_View/mocapdb/<layout>/4000x38/joint/warm              a zero-copy view of one joint
 //   BM_FindView/mocapdb/<layout>/4000x38/joint/warm          key lookup, then the view
@@ -164,6 +165,19 @@ void RegisterGets() {
         }
       }
       if (engine.name != "mocapdb") continue;
+      std::string joint_major = BenchmarkName("Get", engine, layout, shape, "all:joint-major", false);
+      auto* benchmark = benchmark::RegisterBenchmark(
+          joint_major.c_str(), [=](benchmark::State& state) {
+            GetWorkload workload;
+            workload.dataset = &Motions();
+            workload.engine = engine;
+            workload.layout = layout;
+            workload.root_positions = true;
+            workload.order = PoseOrder::kJointMajor;
+            workload.probes = WholeProbes();
+            RunGets(state, workload);
+          });
+      Configure(benchmark, false);
       const std::pair<ViewWork, const char*> views[] = {
           {ViewWork::kView, "View"}, {ViewWork::kFindView, "FindView"},
           {ViewWork::kViewTouch, "ViewTouch"}};

@@ -514,6 +514,19 @@ def targets_section(runs):
                     "in that engine.\n\n")
         text.append(table(["engine", "value copy", "x memcpy", "full get with deserialization"],
                           value_rows))
+    major_rows = []
+    for layout in ("FullAccess", "ByFrame:200", "ByJoint", "ByJointAndFrame:200"):
+        joint_major = get("mocapdb", layout, "all:joint-major")
+        if joint_major is not None:
+            frame_major = get("mocapdb", layout, "all")
+            major_rows.append((layout, with_ratio(frame_major, floor["all"]),
+                               with_ratio(joint_major, floor["all"])))
+    if major_rows:
+        text.append("\n### mocapdb: frame-major against joint-major output (whole motion, warm)\n\n"
+                    "The comparison above uses frame-major buffers, the paper's pose layout and "
+                    "the only one the baselines' decoder fills; mocapdb stores joints as columns, "
+                    "so joint-major output is its natural order.\n\n")
+        text.append(table(["layout", "frame-major", "joint-major"], major_rows))
     view_rows = []
     for layout in ("FullAccess", "ByFrame:200", "ByJoint", "ByJointAndFrame:200"):
         cells = [us(runs, f"BM_{w}/mocapdb/{layout}/{shape}/joint/warm")

@@ -141,9 +141,14 @@ uint64_t ProbeBytes(const Probe& probe, uint32_t joint_count, bool root_position
          (joints * sizeof(Quat) + (root_positions ? sizeof(Vec3) : 0));
 }
 
-std::string CompareWithSource(const Motion& motion, const Probe& probe, const PoseBuffer& out) {
+std::string CompareWithSource(const Motion& motion, const Probe& probe, PoseOrder order,
+                              const PoseBuffer& out) {
   uint32_t width = probe.joints.empty() ? uint32_t(motion.joint_count())
                                         : uint32_t(probe.joints.size());
+  uint32_t frames = probe.frames.size();
+  auto at = [&](uint32_t row, uint32_t k) {
+    return order == PoseOrder::kFrameMajor ? size_t{row} * width + k : size_t{k} * frames + row;
+  };
   for (uint32_t row = 0; row < probe.frames.size(); ++row) {
     uint32_t frame = probe.frames.begin + row;
     if (!out.root_positions.empty() && !(out.root_positions[row] == motion.RootPosition(frame))) {
@@ -151,7 +156,7 @@ std::string CompareWithSource(const Motion& motion, const Probe& probe, const Po
     }
     for (uint32_t k = 0; k < width && !out.rotations.empty(); ++k) {
       uint32_t joint = probe.joints.empty() ? k : probe.joints[k];
-      if (!(out.rotations[size_t{row} * width + k] == motion.rotation(frame, joint))) {
+      if (!(out.rotations[at(row, k)] == motion.rotation(frame, joint))) {
         return "rotation of joint " + std::to_string(joint) + " at frame " +
                std::to_string(frame) + " differs";
       }
@@ -190,6 +195,7 @@ void RunGets(benchmark::State& state, const GetWorkload& workload) {
     request->frames = probe.frames;
     request->joints = probe.joints;
     request->verify_checksums = workload.engine.verify;
+    request->order = workload.order;
     out->rotations = std::span<Quat>(rotations.data(), probe.frames.size() * joints);
     out->root_positions =
         std::span<Vec3>(root_positions.data(), workload.root_positions ? probe.frames.size() : 0);
@@ -202,7 +208,8 @@ void RunGets(benchmark::State& state, const GetWorkload& workload) {
     make_call(probe, &request, &out);
     Status status = store.Get(motions[probe.motion].key, request, out);
     std::string difference = status.ok() && !(floor_only && !probe.joints.empty())
-                                 ? CompareWithSource(motions[probe.motion].motion, probe, out)
+                                 ? CompareWithSource(motions[probe.motion].motion, probe,
+                                                     workload.order, out)
                                  : std::string();
     if (!status.ok() || !difference.empty()) {
       std::string why = status.ok() ? "wrong data: " + difference : status.ToString();

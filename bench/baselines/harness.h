@@ -63,6 +63,9 @@ struct GetWorkload {
   Layout layout;
   bool cold = false;         // reopen the store and drop its pages before each get
   bool root_positions = true;
+  // Joint-major output only mocapdb supports (the baselines' fragments are
+  // decoded frame-major, as the paper's poses are).
+  PoseOrder order = PoseOrder::kFrameMajor;
   std::vector<Probe> probes;  // cycled through in order
 };
 
@@ -83,9 +86,10 @@ void RunValueGets(benchmark::State& state, const Dataset& dataset, const std::st
 // Bytes a probe returns: rotations of the requested joints and root positions.
 uint64_t ProbeBytes(const Probe& probe, uint32_t joint_count, bool root_positions);
 
-// Compares what a get returned with the source motion; empty if equal, else
-// a description of the first difference.
-std::string CompareWithSource(const Motion& motion, const Probe& probe, const PoseBuffer& out);
+// Compares what a get returned (in `order`) with the source motion; empty if
+// equal, else a description of the first difference.
+std::string CompareWithSource(const Motion& motion, const Probe& probe, PoseOrder order,
+                              const PoseBuffer& out);
 
 // The common benchmark settings: real time (cold runs wait on I/O), microseconds.
 benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchmark, bool cold,
