@@ -69,8 +69,8 @@ void Register() {
         for (uint32_t joints : kJointCounts) {
           std::string name =
               BenchmarkName("Get", engine, full, ShapeName(frames, joints), "all", cold);
-          auto* benchmark = benchmark::RegisterBenchmark(
-              name.c_str(), [=](benchmark::State& state) {
+          auto* benchmark =
+              benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
                 GetWorkload workload;
                 workload.dataset = &Grid();
                 workload.engine = engine;

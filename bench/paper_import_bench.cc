@@ -28,7 +28,8 @@ constexpr uint32_t kGeneratedMotions = 2548;
 std::vector<std::string> CmuFiles() {
   std::vector<std::string> files;
   std::filesystem::path root = std::filesystem::path(MOCAPDB_SHARED_DATA) / "bvh";
-  if (const char* chosen = std::getenv("MOCAPDB_DATA")) root = std::filesystem::path(chosen) / "bvh";
+  if (const char* chosen = std::getenv("MOCAPDB_DATA"))
+    root = std::filesystem::path(chosen) / "bvh";
   for (const char* folder : {"cmu-iclone", "cmu-hahne"}) {
     std::error_code error;
     for (auto it = std::filesystem::recursive_directory_iterator(root / folder, error);
@@ -144,8 +145,7 @@ void ImportCmuFiles(benchmark::State& state, const std::string& store_name, cons
   Finish(state, tally, *store);
 }
 
-void ImportGenerated(benchmark::State& state, const std::string& store_name,
-                     const Layout& layout) {
+void ImportGenerated(benchmark::State& state, const std::string& store_name, const Layout& layout) {
   const Dataset& corpus = GetDataset("generated-2548", MakeGenerated);
   StoreSizing sizing{corpus.PoseBytes(), corpus.motions.size() * 64};
   ImportDirectory directory(BenchDirectory() + "/import-generated-" + store_name);
@@ -193,15 +193,20 @@ void Register() {
   }
   for (const auto& [engine, layout] : imports) {
     std::string name = BenchmarkName("Import", engine, layout, "cmu-files", "bvh");
-    benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
-      ImportCmuFiles(state, engine.store, layout);
-    })->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(
+        name.c_str(), [=](benchmark::State& state) { ImportCmuFiles(state, engine.store, layout); })
+        ->Iterations(1)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
   }
   for (const auto& [engine, layout] : imports) {
     std::string name = BenchmarkName("Import", engine, layout, "generated-2548", "put");
-    benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
-      ImportGenerated(state, engine.store, layout);
-    })->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(
+        name.c_str(),
+        [=](benchmark::State& state) { ImportGenerated(state, engine.store, layout); })
+        ->Iterations(1)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
   }
 }
 

@@ -57,8 +57,8 @@ void Register() {
         for (uint32_t length : kRangeLengths) {
           std::string part = Numbered("frames:", length);
           std::string name = BenchmarkName("Range", engine, layout, shape, part, cold);
-          auto* benchmark = benchmark::RegisterBenchmark(
-              name.c_str(), [=](benchmark::State& state) {
+          auto* benchmark =
+              benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
                 GetWorkload workload;
                 workload.dataset = &LongMotion();
                 workload.engine = engine;

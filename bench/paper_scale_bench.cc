@@ -31,8 +31,8 @@ const Dataset& Corpus(uint32_t motions) {
     auto skeleton = synth::SkeletonWithJoints(kJoints);
     dataset.motions.reserve(motions);
     for (uint32_t i = 0; i < motions; ++i) {
-      dataset.motions.push_back({Numbered("s", i),
-                                 synth::GenerateMotion(skeleton, kFrames, 500000 + i)});
+      dataset.motions.push_back(
+          {Numbered("s", i), synth::GenerateMotion(skeleton, kFrames, 500000 + i)});
     }
     return dataset;
   });
@@ -50,7 +50,8 @@ std::vector<EngineVariant> ScaleEngines() {
   for (const EngineVariant& engine : GetEngines()) {
     if (engine.store.ends_with("-64k")) continue;
     engines.push_back(engine);
-    if (engine.store == "bdb-hash-4k") engines.push_back({"bdb-hash-4k@16MiB", "bdb-hash-4k@16MiB"});
+    if (engine.store == "bdb-hash-4k")
+      engines.push_back({"bdb-hash-4k@16MiB", "bdb-hash-4k@16MiB"});
   }
   return engines;
 }
@@ -61,19 +62,17 @@ void Register() {
     for (const EngineVariant& engine : ScaleEngines()) {
       for (bool cold : {false, true}) {
         if (cold && engine.store == "memcpy") continue;
-        std::string name = BenchmarkName("Scale", engine, full,
-                                         Numbered("motions:", motions),
+        std::string name = BenchmarkName("Scale", engine, full, Numbered("motions:", motions),
                                          ShapeName(kFrames, kJoints), cold);
-        auto* benchmark = benchmark::RegisterBenchmark(
-            name.c_str(), [=](benchmark::State& state) {
-              GetWorkload workload;
-              workload.dataset = &Corpus(motions);
-              workload.engine = engine;
-              workload.layout = full;
-              workload.cold = cold;
-              workload.probes = RandomKeys(motions);
-              RunGets(state, workload);
-            });
+        auto* benchmark = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
+          GetWorkload workload;
+          workload.dataset = &Corpus(motions);
+          workload.engine = engine;
+          workload.layout = full;
+          workload.cold = cold;
+          workload.probes = RandomKeys(motions);
+          RunGets(state, workload);
+        });
         Configure(benchmark, cold);
       }
     }

@@ -36,8 +36,8 @@ Dataset MakeMotions() {
   Dataset dataset;
   auto skeleton = synth::SkeletonWithJoints(kJoints);
   for (uint32_t i = 0; i < kMotions; ++i) {
-    dataset.motions.push_back({Numbered("m38-", i),
-                               synth::GenerateMotion(skeleton, kFrames, 7000 + i)});
+    dataset.motions.push_back(
+        {Numbered("m38-", i), synth::GenerateMotion(skeleton, kFrames, 7000 + i)});
   }
   return dataset;
 }
@@ -53,7 +53,8 @@ struct Part {
 std::vector<Probe> WholeProbes() {
   ProbeRandom random(1);
   std::vector<Probe> probes;
-  for (uint32_t i = 0; i < kProbes; ++i) probes.push_back({random.Below(kMotions), {0, kFrames}, {}});
+  for (uint32_t i = 0; i < kProbes; ++i)
+    probes.push_back({random.Below(kMotions), {0, kFrames}, {}});
   return probes;
 }
 
@@ -105,9 +106,9 @@ void RunViews(benchmark::State& state, const Layout& layout, ViewWork work) {
     next = next + 1 == probes.size() ? 0 : next + 1;
     Result<MotionRef> motion = found[probe.motion];
     if (work != ViewWork::kView) motion = database.Find(Motions().motions[probe.motion].key);
-    Result<RotationView> view = motion.ok() ? database.Rotations(*motion, probe.joints[0],
-                                                                 probe.frames)
-                                            : Result<RotationView>(motion.status());
+    Result<RotationView> view = motion.ok()
+                                    ? database.Rotations(*motion, probe.joints[0], probe.frames)
+                                    : Result<RotationView>(motion.status());
     if (!view.ok()) {
       state.SkipWithError(view.status().ToString().c_str());
       break;
@@ -119,7 +120,8 @@ void RunViews(benchmark::State& state, const Layout& layout, ViewWork work) {
       for (uint32_t i = 0; i < view->size();) {
         uint32_t run = view->ContiguousFrom(i);
         const Quat* quat = view->Pointer(i);
-        for (uint32_t k = 0; k < run; ++k, quat += step) sum += quat->w + quat->x + quat->y + quat->z;
+        for (uint32_t k = 0; k < run; ++k, quat += step)
+          sum += quat->w + quat->x + quat->y + quat->z;
         i += run;
       }
       benchmark::DoNotOptimize(sum);
@@ -150,8 +152,8 @@ void RegisterGets() {
         if (cold && floor) continue;
         for (const Part& part : parts) {
           std::string name = BenchmarkName("Get", engine, layout, shape, part.name, cold);
-          auto* benchmark = benchmark::RegisterBenchmark(
-              name.c_str(), [=](benchmark::State& state) {
+          auto* benchmark =
+              benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
                 GetWorkload workload;
                 workload.dataset = &Motions();
                 workload.engine = engine;
@@ -165,9 +167,10 @@ void RegisterGets() {
         }
       }
       if (engine.name != "mocapdb") continue;
-      std::string joint_major = BenchmarkName("Get", engine, layout, shape, "all:joint-major", false);
-      auto* benchmark = benchmark::RegisterBenchmark(
-          joint_major.c_str(), [=](benchmark::State& state) {
+      std::string joint_major =
+          BenchmarkName("Get", engine, layout, shape, "all:joint-major", false);
+      auto* benchmark =
+          benchmark::RegisterBenchmark(joint_major.c_str(), [=](benchmark::State& state) {
             GetWorkload workload;
             workload.dataset = &Motions();
             workload.engine = engine;
@@ -178,9 +181,9 @@ void RegisterGets() {
             RunGets(state, workload);
           });
       Configure(benchmark, false);
-      const std::pair<ViewWork, const char*> views[] = {
-          {ViewWork::kView, "View"}, {ViewWork::kFindView, "FindView"},
-          {ViewWork::kViewTouch, "ViewTouch"}};
+      const std::pair<ViewWork, const char*> views[] = {{ViewWork::kView, "View"},
+                                                        {ViewWork::kFindView, "FindView"},
+                                                        {ViewWork::kViewTouch, "ViewTouch"}};
       for (const auto& [work, workload] : views) {
         std::string name = BenchmarkName(workload, engine, layout, shape, "joint", false);
         auto* benchmark = benchmark::RegisterBenchmark(
@@ -199,10 +202,9 @@ void RegisterValueGets() {
     if (engine.store == "memcpy" || engine.store == "mocapdb") continue;
     std::string name =
         BenchmarkName("GetValue", engine, full, ShapeName(kFrames, kJoints), "all", false);
-    auto* benchmark = benchmark::RegisterBenchmark(
-        name.c_str(), [=](benchmark::State& state) {
-          RunValueGets(state, Motions(), engine.store, full, motions);
-        });
+    auto* benchmark = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
+      RunValueGets(state, Motions(), engine.store, full, motions);
+    });
     Configure(benchmark, false);
   }
 }

@@ -8,8 +8,7 @@ namespace mocapdb::bench {
 namespace {
 
 Status BerkeleyError(int code, const std::string& path, std::string_view what) {
-  return Status::IOError(path + ": Berkeley DB " + std::string(what) + ": " +
-                         db_strerror(code));
+  return Status::IOError(path + ": Berkeley DB " + std::string(what) + ": " + db_strerror(code));
 }
 
 Dbt KeyDbt(std::string_view key) {

@@ -32,9 +32,9 @@ Result<std::unique_ptr<FragmentStore>> Upcast(Result<std::unique_ptr<T>> store) 
 }  // namespace
 
 const std::vector<std::string>& StoreNames() {
-  static const std::vector<std::string> names = {
-      "memcpy",       "mocapdb",       "bdb-hash-4k", "bdb-hash-64k",
-      "bdb-btree-4k", "bdb-btree-64k", "tc-hash",     "lmdb"};
+  static const std::vector<std::string> names = {"memcpy",       "mocapdb",      "bdb-hash-4k",
+                                                 "bdb-hash-64k", "bdb-btree-4k", "bdb-btree-64k",
+                                                 "tc-hash",      "lmdb"};
   return names;
 }
 

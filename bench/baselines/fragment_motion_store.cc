@@ -16,8 +16,8 @@ uint32_t BlockCount(const FragmentHeader& header) {
 Status CheckSize(std::span<const std::byte> records, const FragmentExtent& extent,
                  std::string_view key) {
   if (records.size() != extent.bytes()) {
-    return Status::Corruption("fragment '" + std::string(key) + "': " +
-                              std::to_string(records.size()) + " bytes, expected " +
+    return Status::Corruption("fragment '" + std::string(key) +
+                              "': " + std::to_string(records.size()) + " bytes, expected " +
                               std::to_string(extent.bytes()));
   }
   return Status::Ok();
@@ -25,8 +25,7 @@ Status CheckSize(std::span<const std::byte> records, const FragmentExtent& exten
 
 }  // namespace
 
-Status FragmentMotionStore::Put(std::string_view key, const Motion& motion,
-                                const Layout& layout) {
+Status FragmentMotionStore::Put(std::string_view key, const Motion& motion, const Layout& layout) {
   encode_buffer_.clear();
   AppendHeaderAndBindPose(motion, layout, &encode_buffer_);
   MOCAPDB_ASSIGN_OR_RETURN(FragmentHeader header, ParseHeader(encode_buffer_, key));
@@ -52,8 +51,8 @@ Status FragmentMotionStore::Put(std::string_view key, const Motion& motion,
 
 Status FragmentMotionStore::DecodeFrom(std::string_view key, const FragmentHeader& header,
                                        uint32_t joint_slot, uint32_t block,
-                                       const GetRequest& request,
-                                       std::span<const uint32_t> joints, const PoseBuffer& out) {
+                                       const GetRequest& request, std::span<const uint32_t> joints,
+                                       const PoseBuffer& out) {
   FragmentKey(key, static_cast<AccessMode>(header.mode), joint_slot, block, &fragment_key_);
   MOCAPDB_ASSIGN_OR_RETURN(std::span<const std::byte> records,
                            store_->Fetch(fragment_key_, &scratch_));

@@ -21,9 +21,9 @@ namespace mocapdb::bench {
 // How a store was configured, for the report (effective sizes, as the engine
 // itself reports them after open).
 struct StoreSettings {
-  std::string engine;       // "Berkeley DB 5.3 hash", ...
-  uint32_t page_bytes = 0;  // 0 when the engine has no page size to choose
-  uint64_t cache_bytes = 0; // the engine's own cache (BDB mpool, TC xmsiz, LMDB map)
+  std::string engine;        // "Berkeley DB 5.3 hash", ...
+  uint32_t page_bytes = 0;   // 0 when the engine has no page size to choose
+  uint64_t cache_bytes = 0;  // the engine's own cache (BDB mpool, TC xmsiz, LMDB map)
   std::string notes;
 };
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -48,8 +49,8 @@ std::string LayoutId(const Layout& layout) { return LayoutName(layout); }
 uint64_t RecordCount(const Dataset& dataset, const Layout& layout) {
   uint64_t records = 0;
   for (const StoredMotion& stored : dataset.motions) {
-    records += 1 + FragmentCount(layout, stored.motion.frame_count,
-                                 uint32_t(stored.motion.joint_count()));
+    records +=
+        1 + FragmentCount(layout, stored.motion.frame_count, uint32_t(stored.motion.joint_count()));
   }
   return records;
 }
@@ -143,8 +144,8 @@ uint64_t ProbeBytes(const Probe& probe, uint32_t joint_count, bool root_position
 
 std::string CompareWithSource(const Motion& motion, const Probe& probe, PoseOrder order,
                               const PoseBuffer& out) {
-  uint32_t width = probe.joints.empty() ? uint32_t(motion.joint_count())
-                                        : uint32_t(probe.joints.size());
+  uint32_t width =
+      probe.joints.empty() ? uint32_t(motion.joint_count()) : uint32_t(probe.joints.size());
   uint32_t frames = probe.frames.size();
   auto at = [&](uint32_t row, uint32_t k) {
     return order == PoseOrder::kFrameMajor ? size_t{row} * width + k : size_t{k} * frames + row;
@@ -157,8 +158,8 @@ std::string CompareWithSource(const Motion& motion, const Probe& probe, PoseOrde
     for (uint32_t k = 0; k < width && !out.rotations.empty(); ++k) {
       uint32_t joint = probe.joints.empty() ? k : probe.joints[k];
       if (!(out.rotations[at(row, k)] == motion.rotation(frame, joint))) {
-        return "rotation of joint " + std::to_string(joint) + " at frame " +
-               std::to_string(frame) + " differs";
+        return "rotation of joint " + std::to_string(joint) + " at frame " + std::to_string(frame) +
+               " differs";
       }
     }
   }
@@ -167,10 +168,12 @@ std::string CompareWithSource(const Motion& motion, const Probe& probe, PoseOrde
 
 void RunGets(benchmark::State& state, const GetWorkload& workload) {
   if (workload.cold && !ColdRunsPossible().ok()) {
-    state.SkipWithError(("cold run impossible: " + std::string(ColdRunsPossible().message())).c_str());
+    state.SkipWithError(
+        ("cold run impossible: " + std::string(ColdRunsPossible().message())).c_str());
     return;
   }
-  Result<MotionStore*> opened = OpenStore(*workload.dataset, workload.engine.store, workload.layout);
+  Result<MotionStore*> opened =
+      OpenStore(*workload.dataset, workload.engine.store, workload.layout);
   if (!opened.ok()) {
     state.SkipWithError(opened.status().ToString().c_str());
     return;
@@ -202,15 +205,19 @@ void RunGets(benchmark::State& state, const GetWorkload& workload) {
   };
 
   bool floor_only = workload.engine.store == "memcpy";
+  // Poisoned first, so a get that leaves part of the buffer unwritten fails.
+  const Quat poison{-9.0f, -9.0f, -9.0f, -9.0f};
   for (const Probe& probe : workload.probes) {
+    std::fill(rotations.begin(), rotations.end(), poison);
+    std::fill(root_positions.begin(), root_positions.end(), Vec3{-9.0f, -9.0f, -9.0f});
     GetRequest request;
     PoseBuffer out;
     make_call(probe, &request, &out);
     Status status = store.Get(motions[probe.motion].key, request, out);
-    std::string difference = status.ok() && !(floor_only && !probe.joints.empty())
-                                 ? CompareWithSource(motions[probe.motion].motion, probe,
-                                                     workload.order, out)
-                                 : std::string();
+    std::string difference =
+        status.ok() && !(floor_only && !probe.joints.empty())
+            ? CompareWithSource(motions[probe.motion].motion, probe, workload.order, out)
+            : std::string();
     if (!status.ok() || !difference.empty()) {
       std::string why = status.ok() ? "wrong data: " + difference : status.ToString();
       state.SkipWithError(why.c_str());
@@ -304,8 +311,7 @@ benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchm
 }
 
 std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
-                          const Layout& layout, const std::string& shape,
-                          const std::string& part) {
+                          const Layout& layout, const std::string& shape, const std::string& part) {
   std::string name = "BM_";
   name.append(workload).append("/").append(engine.name).append("/");
   name.append(engine.store == "memcpy" ? "floor" : PaperName(layout));
@@ -314,8 +320,8 @@ std::string BenchmarkName(std::string_view workload, const EngineVariant& engine
 }
 
 std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
-                          const Layout& layout, const std::string& shape,
-                          const std::string& part, bool cold) {
+                          const Layout& layout, const std::string& shape, const std::string& part,
+                          bool cold) {
   return BenchmarkName(workload, engine, layout, shape, part) + (cold ? "/cold" : "/warm");
 }
 

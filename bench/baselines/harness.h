@@ -61,7 +61,7 @@ struct GetWorkload {
   const Dataset* dataset = nullptr;
   EngineVariant engine;
   Layout layout;
-  bool cold = false;         // reopen the store and drop its pages before each get
+  bool cold = false;  // reopen the store and drop its pages before each get
   bool root_positions = true;
   // Joint-major output only mocapdb supports (the baselines' fragments are
   // decoded frame-major, as the paper's poses are).
@@ -99,12 +99,11 @@ benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchm
 // of the memcpy floor is "floor" (it has none); "+zstd" follows a
 // compressed layout.
 std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
-                          const Layout& layout, const std::string& shape,
-                          const std::string& part, bool cold);
+                          const Layout& layout, const std::string& shape, const std::string& part,
+                          bool cold);
 // The same without the cache state, for workloads that are not gets.
 std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
-                          const Layout& layout, const std::string& shape,
-                          const std::string& part);
+                          const Layout& layout, const std::string& shape, const std::string& part);
 
 // prefix followed by the decimal number ("m38-" 7 -> "m38-7"). (Spelled out
 // because GCC 12 warns falsely on "literal" + std::to_string(n) under -O2.)

@@ -14,9 +14,7 @@ Status LmdbError(int code, const std::string& path, std::string_view what) {
   return Status::IOError(path + ": LMDB " + std::string(what) + ": " + mdb_strerror(code));
 }
 
-MDB_val KeyVal(std::string_view key) {
-  return MDB_val{key.size(), const_cast<char*>(key.data())};
-}
+MDB_val KeyVal(std::string_view key) { return MDB_val{key.size(), const_cast<char*>(key.data())}; }
 
 }  // namespace
 
@@ -128,8 +126,7 @@ Result<size_t> LmdbStore::GetInto(std::string_view key, std::span<std::byte> out
   return value.size();
 }
 
-Result<std::span<const std::byte>> LmdbStore::Fetch(std::string_view key,
-                                                    std::vector<std::byte>*) {
+Result<std::span<const std::byte>> LmdbStore::Fetch(std::string_view key, std::vector<std::byte>*) {
   return Lookup(key);
 }
 

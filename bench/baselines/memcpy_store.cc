@@ -10,7 +10,8 @@ Status MemcpyStore::Put(std::string_view key, const Motion& motion, const Layout
   image.joint_count = uint32_t(motion.joint_count());
   image.rotations = motion.rotations;
   image.root_positions.resize(motion.frame_count);
-  for (uint32_t f = 0; f < motion.frame_count; ++f) image.root_positions[f] = motion.RootPosition(f);
+  for (uint32_t f = 0; f < motion.frame_count; ++f)
+    image.root_positions[f] = motion.RootPosition(f);
   images_.insert_or_assign(std::string(key), std::move(image));
   return Status::Ok();
 }

@@ -35,10 +35,10 @@ inline constexpr uint32_t kFragmentMagic = 0x4752464d;  // "MFRG"
 // The fixed start of the entry under K.
 struct FragmentHeader {
   uint32_t magic = kFragmentMagic;
-  uint8_t mode = 0;              // AccessMode
-  uint8_t has_root = 0;          // 1 if joint 0 has position channels
+  uint8_t mode = 0;      // AccessMode
+  uint8_t has_root = 0;  // 1 if joint 0 has position channels
   uint16_t reserved = 0;
-  uint32_t frames_per_block = 0; // p; 0 for FullAccess and ByJoint
+  uint32_t frames_per_block = 0;  // p; 0 for FullAccess and ByJoint
   uint32_t frame_count = 0;
   uint32_t joint_count = 0;
   uint32_t bind_pose_bytes = 0;  // bytes of bind pose right after the header

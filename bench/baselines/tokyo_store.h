@@ -8,11 +8,11 @@
 // tchdbclose (a writer that is not closed leaves a damaged file).
 #pragma once
 
+#include <tchdb.h>
+#include <tcutil.h>
+
 #include <memory>
 #include <string>
-
-#include <tcutil.h>
-#include <tchdb.h>
 
 #include "bench/baselines/fragment_store.h"
 
