@@ -3,6 +3,7 @@
 // exact, or gives a clean Corruption (spec/format.md sections 6.4 and 11).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <random>
@@ -84,11 +85,13 @@ bool ReadEverything(const std::filesystem::path& path, const Fixture& fixture,
       ADD_FAILURE() << what << ": wrong frame count for " << key;
       return false;
     }
-    EXPECT_EQ(0, std::memcmp(motion->rotations.data(), expected.rotations.data(),
-                             expected.rotations.size() * sizeof(Quat)))
+    EXPECT_TRUE(std::equal(motion->rotations.begin(), motion->rotations.end(),
+                           expected.rotations.begin(), expected.rotations.end(),
+                           [](const Quat& a, const Quat& b) { return SameBits(a, b); }))
         << what << ": wrong rotations for " << key;
-    EXPECT_EQ(0, std::memcmp(motion->translations.data(), expected.translations.data(),
-                             expected.translations.size() * sizeof(Vec3)))
+    EXPECT_TRUE(std::equal(motion->translations.begin(), motion->translations.end(),
+                           expected.translations.begin(), expected.translations.end(),
+                           [](const Vec3& a, const Vec3& b) { return SameBits(a, b); }))
         << what << ": wrong translations for " << key;
     EXPECT_EQ(motion->frame_time, expected.frame_time) << what;
     // Views verify nothing but must stay inside the map.
