@@ -125,7 +125,15 @@ SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size) {
       continue;
     }
     slots[i].valid = true;
-    slots[i].usable = ValidateSuperblock(sb, file_size, file.path(), offset);
+  }
+  // The caller's size may predate these reads: a writer committing in between
+  // makes a sound superblock look truncated. Every state a slot read here can
+  // name was written before that slot, so the size taken now covers it.
+  if (auto now = file.Size(); now.ok() && *now > file_size) file_size = *now;
+  for (uint64_t i = 0; i < ff::kSuperblockSlots; ++i) {
+    if (!slots[i].valid) continue;
+    slots[i].usable =
+        ValidateSuperblock(slots[i].sb, file_size, file.path(), i * ff::kSuperblockSlotSize);
   }
   const Slot* best = nullptr;
   for (const Slot& slot : slots) {

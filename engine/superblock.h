@@ -25,10 +25,11 @@ struct SuperblockChoice {
   Status error;
 };
 
-// Reads both slots of `file` (whose size is `file_size`) and picks the newest
-// usable one. Only the superblocks are checked here (magic, checksum,
-// version, bounds of file_end and of the table references); the caller
-// verifies the tables it needs.
+// Reads both slots of `file` (whose size was `file_size` before the reads;
+// the size is taken again after them, as a writer may commit meanwhile) and
+// picks the newest usable one. Only the superblocks are checked here (magic,
+// checksum, version, bounds of file_end and of the table references); the
+// caller verifies the tables it needs.
 SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size);
 
 // Checks one decoded superblock against the file size; the error names `slot_offset`.

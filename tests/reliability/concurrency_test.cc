@@ -273,6 +273,60 @@ TEST(Concurrency, SecondWriterInTheSameProcessGetsBusyUntilTheFirstCloses) {
   EXPECT_TRUE(third.ok()) << third.status().ToString();
 }
 
+// Regression: Open and Refresh took the file size before reading the
+// superblocks, so two commits landing in between made both slots look
+// "truncated" and a healthy file failed with "no usable superblock" (found
+// under ThreadSanitizer, which widens the window). Tiny commits as fast as
+// possible against readers that open and refresh as fast as possible.
+TEST(Concurrency, OpenAndRefreshNeverFailWhileCommitsLand) {
+  ScratchDir scratch;
+  const std::filesystem::path path = scratch / "race.mocapdb";
+  std::unique_ptr<Database> writer_db = MustOpenWriter(path);
+  ASSERT_NE(writer_db, nullptr);
+  ASSERT_TRUE(writer_db->Commit().ok());
+  std::atomic<bool> stop{false};
+  std::atomic<uint64_t> commits{0};
+  std::thread writer([&] {
+    std::vector<std::byte> bytes(64);
+    while (!stop.load()) {
+      bytes[0] = static_cast<std::byte>(commits.load());
+      if (!writer_db->PutSection("tick", bytes).ok() || !writer_db->Commit().ok()) return;
+      commits.fetch_add(1);
+    }
+  });
+  std::vector<std::string> errors(2);
+  std::vector<uint64_t> opens(2, 0);
+  std::thread opener([&] {
+    while (!stop.load() && errors[0].empty()) {
+      auto db = Database::Open(path.string());
+      if (!db.ok()) errors[0] = db.status().ToString();
+      ++opens[0];
+    }
+  });
+  std::thread refresher([&] {
+    auto db = Database::Open(path.string());
+    if (!db.ok()) {
+      errors[1] = db.status().ToString();
+      return;
+    }
+    while (!stop.load() && errors[1].empty()) {
+      if (Status s = (*db)->Refresh(); !s.ok()) errors[1] = s.ToString();
+      ++opens[1];
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::duration<double>(Seconds(1.5)));
+  stop.store(true);
+  writer.join();
+  opener.join();
+  refresher.join();
+  EXPECT_EQ(errors[0], "") << "Open after " << opens[0] << " opens";
+  EXPECT_EQ(errors[1], "") << "Refresh after " << opens[1] << " refreshes";
+  EXPECT_GT(commits.load(), 10u);
+  std::printf("%llu commits against %llu opens and %llu refreshes\n",
+              static_cast<unsigned long long>(commits.load()),
+              static_cast<unsigned long long>(opens[0]), static_cast<unsigned long long>(opens[1]));
+}
+
 // In process: a writer thread on its own Database; reader threads each with
 // their own Database (Refresh between passes); and threads sharing one
 // Database object, which only its const methods may touch concurrently.

@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,25 @@ long PeakKb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return usage.ru_maxrss;
+}
+
+// Sanitizers add shadow memory and a quarantine of freed blocks: under them
+// the numbers say nothing about mocapdb, so bounds are asserted in plain
+// builds only (the behaviour is checked in every build).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kMemoryIsMeaningful = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kMemoryIsMeaningful = false;
+#else
+constexpr bool kMemoryIsMeaningful = true;
+#endif
+#else
+constexpr bool kMemoryIsMeaningful = true;
+#endif
+
+double MemoryBound(double mb) {
+  return kMemoryIsMeaningful ? mb : std::numeric_limits<double>::infinity();
 }
 
 // The anonymous part of the resident set (heap, stacks; not mapped files).
@@ -99,7 +119,7 @@ TEST(Limits, HugeDeclaredFrameCountAllocatesNothing) {
       return result.ok() ? std::string("accepted") : Describe(result.status());
     });
     EXPECT_NE(empty.error.find("huge.bvh:12:"), std::string::npos) << empty.error;
-    EXPECT_LT(empty.peak_growth_mb, 16) << frames;
+    EXPECT_LT(empty.peak_growth_mb, MemoryBound(16)) << frames;
     text += "1 2 3 4 5 6\n1 2 3 4 5 6\n";
     ChildResult two = RunInChild([&] {
       auto result = ReadBvh(text, {.source_name = "huge.bvh"});
@@ -113,7 +133,7 @@ TEST(Limits, HugeDeclaredFrameCountAllocatesNothing) {
                  : "frame_count " + std::to_string(result->motion.frame_count);
     });
     EXPECT_EQ(two.error, "") << frames << " frames declared, 2 present";
-    EXPECT_LT(two.peak_growth_mb, 16) << frames;
+    EXPECT_LT(two.peak_growth_mb, MemoryBound(16)) << frames;
   }
 }
 
@@ -174,7 +194,8 @@ TEST(Limits, HundredThousandJointsReadStoreAndReadBack) {
   });
   EXPECT_EQ(result.error, "");
   // The text is 6 MB; the skeleton, 3 frames and two stored copies are a few more.
-  EXPECT_LT(result.peak_growth_mb, 200) << "peak growth " << result.peak_growth_mb << " MB";
+  EXPECT_LT(result.peak_growth_mb, MemoryBound(200))
+      << "peak growth " << result.peak_growth_mb << " MB";
   std::printf("100,000 joints: %.1f MB text, peak growth %.1f MB\n", text.size() / 1e6,
               result.peak_growth_mb);
 
@@ -201,7 +222,7 @@ TEST(Limits, LinesOfSixtyFourMegabytes) {
       return document->motion.translations[0].z == 3.0f ? "" : "wrong value";
     });
     EXPECT_EQ(result.error, "");
-    EXPECT_LT(result.peak_growth_mb, 64) << "the reader copies the line";
+    EXPECT_LT(result.peak_growth_mb, MemoryBound(64)) << "the reader copies the line";
     std::printf("a 64 MB frame line of %s: peak growth %.1f MB\n",
                 text == &padded ? "blanks" : "digits", result.peak_growth_mb);
   }
@@ -225,7 +246,7 @@ TEST(Limits, LinesOfSixtyFourMegabytes) {
     return (*skeleton)->joint(0).name.size() == kLine ? "" : "name changed";
   });
   EXPECT_EQ(stored.error, "");
-  EXPECT_LT(stored.peak_growth_mb, 6 * 64) << "a few copies of the name at most";
+  EXPECT_LT(stored.peak_growth_mb, MemoryBound(6 * 64)) << "a few copies of the name at most";
   std::printf("a 64 MB joint name read, stored and decoded: peak growth %.1f MB\n",
               stored.peak_growth_mb);
 }
@@ -354,7 +375,7 @@ TEST(Limits, TablesClaimingHugeCountsAreRefusedWithoutAllocating) {
       return db.status().IsCorruption() ? "" : Describe(db.status());
     });
     EXPECT_EQ(result.error, "") << what;
-    EXPECT_LT(result.peak_growth_mb, 16) << what;
+    EXPECT_LT(result.peak_growth_mb, MemoryBound(16)) << what;
     std::printf("%s: refused, peak growth %.1f MB\n", what.c_str(), result.peak_growth_mb);
   }
 }
@@ -422,8 +443,8 @@ TEST(Limits, ManyTinyMotions) {
   // it touched through its mappings (every commit reads the previous tables),
   // which on tmpfs are the file itself.
   const double file_mb = std::filesystem::file_size(path) / (1024.0 * 1024.0);
-  EXPECT_LT(*anon_mb, 32 + count / 1000.0);
-  EXPECT_LT(result.peak_growth_mb, 32 + count / 1000.0 + file_mb);
+  EXPECT_LT(*anon_mb, MemoryBound(32 + count / 1000.0));
+  EXPECT_LT(result.peak_growth_mb, MemoryBound(32 + count / 1000.0 + file_mb));
   std::printf(
       "%d tiny motions: file %.1f MB, writer heap growth %.1f MB, peak RSS growth %.1f MB\n", count,
       file_mb, *anon_mb, result.peak_growth_mb);
