@@ -1,5 +1,6 @@
 // Database::Open and Refresh: choosing a committed state and mapping it
 // (spec/format.md sections 6.1, 6.2 and 7.1).
+#include <algorithm>
 #include <utility>
 
 #include "engine/database.h"
@@ -32,7 +33,8 @@ Result<std::unique_ptr<Snapshot>> LoadSnapshot(const File& file, const Snapshot*
       sb.file_end <= previous->map()->reserved()) {
     map = previous->map();
   } else {
-    MOCAPDB_ASSIGN_OR_RETURN(map, MappedFile::Map(file, size));
+    // The size was taken before the superblocks were read; a commit may have grown the file since.
+    MOCAPDB_ASSIGN_OR_RETURN(map, MappedFile::Map(file, std::max(size, sb.file_end)));
   }
   return Snapshot::Create(file.path(), std::move(map), sb, std::move(choice.rejections),
                           choice.newer_state_rejected, previous);
