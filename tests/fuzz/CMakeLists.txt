@@ -10,5 +10,6 @@ foreach(source ${fuzz_sources})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(${name} PRIVATE mocapdb)
+  # The read path only: nothing here needs select/ (keeps the fuzz build short).
+  target_link_libraries(${name} PRIVATE mocapdb_format mocapdb_engine mocapdb_query)
 endforeach()
