@@ -89,15 +89,6 @@ Result<size_t> File::ReadUpTo(uint64_t offset, void* buffer, size_t length) cons
   return done;
 }
 
-Status File::ReadExact(uint64_t offset, void* buffer, size_t length) const {
-  MOCAPDB_ASSIGN_OR_RETURN(size_t got, ReadUpTo(offset, buffer, length));
-  if (got != length) {
-    return Status::Corruption(path_ + ": offset " + std::to_string(offset) + ": file ends after " +
-                              std::to_string(got) + " of " + std::to_string(length) + " bytes");
-  }
-  return Status::Ok();
-}
-
 Status File::WriteAll(uint64_t offset, const void* data, size_t length) {
   size_t done = 0;
   const auto* in = static_cast<const char*>(data);

@@ -35,8 +35,6 @@ class File {
 
   Result<uint64_t> Size() const;
   Result<uint64_t> Inode() const;
-  // Reads exactly `length` bytes at `offset`; a short file is Corruption.
-  Status ReadExact(uint64_t offset, void* buffer, size_t length) const;
   // Reads up to `length` bytes; returns how many there were.
   Result<size_t> ReadUpTo(uint64_t offset, void* buffer, size_t length) const;
   Status WriteAll(uint64_t offset, const void* data, size_t length);
