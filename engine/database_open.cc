@@ -2,6 +2,7 @@
 // (spec/format.md sections 6.1, 6.2 and 7.1).
 #include <algorithm>
 #include <utility>
+#include <vector>
 
 #include "engine/database.h"
 #include "engine/database_impl.h"
@@ -69,6 +70,17 @@ Result<File> OpenLocked(const std::string& path, bool create) {
   return Status::Busy(path + ": the file keeps being replaced while opening it for writing");
 }
 
+// Whether `file` holds nothing but the zeros InitializeDatabase writes before
+// the first superblock: a creation that was killed (or never begun).
+Result<bool> NeverInitialized(const File& file) {
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t size, file.Size());
+  if (size > ff::kDataStart) return false;
+  std::vector<unsigned char> bytes(size);
+  MOCAPDB_ASSIGN_OR_RETURN(size_t got, file.ReadUpTo(0, bytes.data(), bytes.size()));
+  return std::all_of(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(got),
+                     [](unsigned char b) { return b == 0; });
+}
+
 }  // namespace
 }  // namespace internal
 
@@ -81,8 +93,8 @@ Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
     MOCAPDB_ASSIGN_OR_RETURN(impl->file, internal::File::Open(path, false, false));
   } else {
     MOCAPDB_ASSIGN_OR_RETURN(impl->file, internal::OpenLocked(path, options.create_if_missing));
-    MOCAPDB_ASSIGN_OR_RETURN(uint64_t size, impl->file.Size());
-    if (size == 0 && options.create_if_missing) {
+    MOCAPDB_ASSIGN_OR_RETURN(bool never_initialized, internal::NeverInitialized(impl->file));
+    if (never_initialized && options.create_if_missing) {
       MOCAPDB_RETURN_IF_ERROR(internal::InitializeDatabase(impl->file));
     }
   }

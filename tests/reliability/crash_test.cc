@@ -28,6 +28,7 @@
 #include "engine/database.h"
 #include "query/annotation_import.h"
 #include "tests/reliability/reliability_support.h"
+#include "tests/test_support.h"
 
 namespace mocapdb::testing {
 namespace {
@@ -194,6 +195,30 @@ void ExpectNumbers(const Database& db, const Model& model, const std::string& co
     EXPECT_TRUE(SameMotion(*motion, SourceMotion(id, FramesOf(id))))
         << context << ": " << KeyOf(id) << " differs from its source";
   }
+}
+
+// Regression: creating a database writes 8 KB of zeros, then the first
+// superblock. A writer killed between the two left a file that no open could
+// use, not even one asked to create it ("no usable superblock").
+TEST(CrashTest, CreationKilledBeforeItsFirstSuperblockIsCreatedAgain) {
+  ScratchDir scratch;
+  for (size_t zeros : {size_t{0}, size_t{100}, size_t{4096}, size_t{8192}}) {
+    const std::filesystem::path path = scratch / ("zeros-" + std::to_string(zeros));
+    WriteFileOrDie(path, std::string(zeros, '\0'));
+    auto reader = Database::Open(path.string());
+    EXPECT_TRUE(reader.status().IsCorruption()) << zeros << ": " << reader.status().ToString();
+    auto writer = Database::Open(path.string(), {.read_only = false});
+    EXPECT_FALSE(writer.ok()) << zeros << ": opened without create_if_missing";
+    auto created = Database::Open(path.string(), {.read_only = false, .create_if_missing = true});
+    ASSERT_TRUE(created.ok()) << zeros << " zero bytes: " << created.status().ToString();
+    ASSERT_TRUE((*created)->Put("m", SourceMotion(1, 5), LayoutOf(1)).ok());
+    ASSERT_TRUE((*created)->Commit().ok());
+  }
+  // Anything else than zeros is not taken for an unfinished creation.
+  const std::filesystem::path other = scratch / "other";
+  WriteFileOrDie(other, std::string(8192, '\0') + "x");
+  auto refused = Database::Open(other.string(), {.read_only = false, .create_if_missing = true});
+  EXPECT_TRUE(refused.status().IsCorruption()) << refused.status().ToString();
 }
 
 int Iterations() {

@@ -1,10 +1,10 @@
-// Damage: a database of eight motions in eight layouts (half compressed, five
-// skeletons) and a phase index, committed in three generations after the empty one, is damaged
-// byte by byte (flips at every 64th offset and at a seeded sample), truncated
-// at many lengths and has whole 4 KB pages zeroed. After each damage every
-// reader entry point gives an error or exactly the source numbers, never a
-// crash or wrong numbers, and every motion none of whose bytes were touched
-// stays readable (spec/format.md section 6.4).
+// Damage: a database of eight motions in eight layouts (half compressed, six
+// skeletons) and a phase index, committed in three generations after the
+// empty one, is damaged byte by byte (flips at every 64th offset and at a
+// seeded sample), truncated at many lengths and has whole 4 KB pages zeroed.
+// After each damage every reader entry point gives an error or exactly the
+// source numbers, never a crash or wrong numbers, and every motion none of
+// whose bytes were touched stays readable (spec/format.md section 6.4).
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -50,9 +50,9 @@ class DamageTest : public ::testing::Test {
     {
       std::unique_ptr<Database> db = MustOpenWriter(*path_);
       ASSERT_NE(db, nullptr);
-      PutMotions(db.get(), 0, kMotions / 2, 48);             // generation 1
-      PutMotions(db.get(), kMotions / 2, kMotions / 2, 71);  // generation 2
-      AnnotateMotions(db.get(), 0, kMotions);                // generation 3
+      PutMotions(db.get(), 0, kMotions / 2, 48);             // generation 2 (1: empty)
+      PutMotions(db.get(), kMotions / 2, kMotions / 2, 71);  // generation 3
+      AnnotateMotions(db.get(), 0, kMotions);                // generation 4
     }
     sources_ = new std::map<std::string, Motion>;
     phases_ = new std::vector<PhaseTuple>;
