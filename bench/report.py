@@ -61,8 +61,8 @@ PALETTE = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e
 
 def base_name(name):
     """The benchmark name without Google Benchmark's suffixes."""
-    return re.sub(r"(/(iterations|min_time|repeats|threads):[^/]+|/real_time|/manual_time)+$",
-                  "", name)
+    return re.sub(r"(/(iterations|min_time|repeats|threads):[^/]+|/real_time|/manual_time)+"
+                  r"(_(mean|median|stddev|cv|min))?$", "", name)
 
 
 def load_results():
@@ -81,9 +81,12 @@ def load_results():
             continue
         contexts[program] = data.get("context", {})
         for run in data.get("benchmarks", []):
-            if run.get("run_type") == "aggregate":
+            # Warm benchmarks of the paper programs run a few repetitions and
+            # report aggregates: the least ("min") is the one least disturbed by
+            # the other work on the machine. Other aggregates are left out.
+            if run.get("run_type") == "aggregate" and run.get("aggregate_name") != "min":
                 continue
-            name = base_name(run["name"])
+            name = base_name(run.get("run_name", run["name"]))
             record = dict(run)
             record["program"] = program
             if run.get("error_occurred"):
@@ -792,8 +795,10 @@ COMPARABILITY = """## What is and is not comparable with the paper
 - **Table 1.** Same nine PhaseQueries and the same phase counts (the shared cmu06
   annotations were generated to match Table 1's counts), but the annotation boundaries are
   generated, not the authors'; the selection threshold is ours.
-- **Noise.** Two shared cores; every benchmark runs briefly (`--benchmark_min_time` 0.02 s,
-  cold runs 5 gets), so differences under ~20% between engines are within the noise of one run.
+- **Noise.** Two shared cores; every benchmark runs briefly (`--benchmark_min_time` 0.01 s
+  per repetition, the least of three repetitions for warm runs, 5 gets for cold runs), so
+  differences under ~20% between engines are within the noise of one run; the load average at
+  each program's start is in the machine table.
 """
 
 REPRODUCE = """## How to reproduce
@@ -820,6 +825,9 @@ def main():
         "Times are per operation: for warm (in-memory) runs the CPU time of the one benchmark thread (they "
         "do no I/O, and on two shared cores CPU time leaves out the time the thread waited for "
         "a core), for cold runs and imports the wall-clock time (they wait on the disk). "
+        "Each warm benchmark runs three short repetitions and the least is reported (the "
+        "machine's two cores are shared with other work; the least disturbed repetition is the "
+        "best estimate of the cost). "
         "`(1.23x)` is the ratio to memcpy of the same bytes in the same run (lower is better, "
         "1.00x is the floor).\n",
         summary_section(runs),

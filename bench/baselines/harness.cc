@@ -15,6 +15,8 @@
 namespace mocapdb::bench {
 namespace {
 
+constexpr int kWarmRepetitions = 3;
+
 // Removes the benchmark directory at exit when the harness made it.
 struct OwnedDirectory {
   std::string path;
@@ -306,8 +308,14 @@ void RunValueGets(benchmark::State& state, const Dataset& dataset, const std::st
 benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchmark, bool cold,
                                           int cold_iterations) {
   benchmark->UseRealTime()->Unit(benchmark::kMicrosecond);
-  if (cold) benchmark->Iterations(cold_iterations);
-  return benchmark;
+  if (cold) return benchmark->Iterations(cold_iterations);
+  // The other helpers' builds share the two cores: the least of a few short
+  // repetitions is the least disturbed estimate of a warm get.
+  return benchmark->Repetitions(kWarmRepetitions)
+      ->ReportAggregatesOnly(true)
+      ->ComputeStatistics("min", [](const std::vector<double>& values) {
+        return *std::min_element(values.begin(), values.end());
+      });
 }
 
 std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,

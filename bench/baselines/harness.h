@@ -91,7 +91,9 @@ uint64_t ProbeBytes(const Probe& probe, uint32_t joint_count, bool root_position
 std::string CompareWithSource(const Motion& motion, const Probe& probe, PoseOrder order,
                               const PoseBuffer& out);
 
-// The common benchmark settings: real time (cold runs wait on I/O), microseconds.
+// The common benchmark settings: real time (cold runs wait on I/O),
+// microseconds; a cold benchmark runs `cold_iterations` gets; a warm one three
+// repetitions, reported as aggregates with "min" among them (the report uses it).
 benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchmark, bool cold,
                                           int cold_iterations = 5);
 
