@@ -363,7 +363,7 @@ def engines_section(runs):
             "answer aborts that benchmark.\n\n",
             table(["engine", "what", "page", "cache (effective, as the engine reports it)"], rows),
             "\nBerkeley DB runs without an environment (a private cache in process memory, "
-            "sized to twice the data plus 64 MiB; BDB raises sizes under 500 MB by 25%, the "
+            "asked for twice the data plus 256 bytes per entry plus 64 MiB; BDB raises sizes under 500 MB by 25%, the "
             "table shows the effective size). Tokyo Cabinet's mapped region (xmsiz) is raised "
             "to the file size; LMDB's map is 64 GiB (sparse), its only cache is the OS page "
             "cache, like mocapdb's. Puts are not transactional in any engine (no write-ahead "
