@@ -196,11 +196,8 @@ class DamageTest : public ::testing::Test {
           << context << ": a failed Get must leave NaN";
       return false;
     }
-    EXPECT_EQ(
-        0, std::memcmp(rotations.data(), source.rotations.data(), rotations.size() * sizeof(Quat)))
-        << context << ": wrong rotations of " << key;
-    EXPECT_EQ(0, std::memcmp(translations.data(), source.translations.data(),
-                             translations.size() * sizeof(Vec3)))
+    EXPECT_TRUE(SameBits(rotations, source.rotations)) << context << ": wrong rotations of " << key;
+    EXPECT_TRUE(SameBits(translations, source.translations))
         << context << ": wrong translations of " << key;
     for (uint32_t f = 0; f < source.frame_count; ++f) {
       const Vec3 root = source.RootPosition(f);

@@ -80,12 +80,8 @@ Annotations SourcePhases(uint64_t i, uint32_t version) {
 
 bool SameMotion(const Motion& a, const Motion& b) {
   return a.frame_count == b.frame_count && a.frame_time == b.frame_time && a.skeleton &&
-         b.skeleton && *a.skeleton == *b.skeleton && a.rotations.size() == b.rotations.size() &&
-         a.translations.size() == b.translations.size() &&
-         std::memcmp(a.rotations.data(), b.rotations.data(), a.rotations.size() * sizeof(Quat)) ==
-             0 &&
-         std::memcmp(a.translations.data(), b.translations.data(),
-                     a.translations.size() * sizeof(Vec3)) == 0;
+         b.skeleton && *a.skeleton == *b.skeleton && SameBits(a.rotations, b.rotations) &&
+         SameBits(a.translations, b.translations);
 }
 
 std::optional<std::vector<PhaseTuple>> ReadAllPhases(const Database& db) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -55,6 +56,14 @@ std::string KeyOf(uint64_t i);
 
 // Layouts in rotation, half of them zstd-compressed.
 Layout LayoutOf(uint64_t i);
+
+// Bitwise equality of two arrays (memcmp may not be given the null data() of
+// an empty vector).
+template <typename T>
+bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
 
 // Bitwise equality of every rotation, translation, the frame count, the frame
 // time and the skeleton.
