@@ -3,6 +3,13 @@
 # "module/header.h" from the project root.
 function(mocapdb_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  if(MOCAPDB_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Sanitizer instrumentation changes GCC 12's inlining and makes its flow
+    # warnings report false positives inside the standard library (std::regex,
+    # std::function); they stay errors in the normal build.
+    target_compile_options(${target} PRIVATE -Wno-error=maybe-uninitialized
+                                             -Wno-error=uninitialized)
+  endif()
 endfunction()
 
 function(mocapdb_module name)
