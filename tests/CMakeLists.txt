@@ -39,6 +39,11 @@ mocapdb_test_dir(tools mocapdb mocapdb_synth)
 mocapdb_test_dir(reliability mocapdb mocapdb_synth)
 
 # find_package(mocapdb) from an installed tree, and the README's example program.
-add_test(NAME Install.FindPackageConsumerBuildsAndRunsTheReadmeExample
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(Install.FindPackageConsumerBuildsAndRunsTheReadmeExample PROPERTIES TIMEOUT 300)
+# Not in sanitizer builds: the installed static libraries would need the
+# consumer to link the sanitizer runtimes too; the Release run covers packaging.
+if(NOT MOCAPDB_SANITIZE)
+  add_test(NAME Install.FindPackageConsumerBuildsAndRunsTheReadmeExample
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(Install.FindPackageConsumerBuildsAndRunsTheReadmeExample PROPERTIES
+    TIMEOUT 300)
+endif()
