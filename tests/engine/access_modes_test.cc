@@ -89,9 +89,20 @@ TEST_P(AccessModes, GetOfRandomRangesAndJointSubsetsMatchesBothOrders) {
 }
 
 TEST_P(AccessModes, ViewsEqualTheSourceForEveryJointAndFrame) {
-  if (GetParam().compression != Compression::kNone) GTEST_SKIP() << "views are uncompressed only";
   TempDir dir;
   auto db = OpenWriter(dir / "db.mocap");
+  if (GetParam().compression != Compression::kNone) {
+    // Compressed bytes cannot be viewed in place: views are refused, never garbage.
+    Motion motion = RandomMotion(1000);
+    ASSERT_TRUE(db->Put("m", motion, GetParam()).ok());
+    ASSERT_TRUE(db->Commit().ok());
+    auto ref = db->Find("m");
+    ASSERT_TRUE(ref.ok());
+    EXPECT_TRUE(db->Rotations(*ref, 0, FrameRange{0, ref->frame_count}).status().IsNotSupported());
+    EXPECT_TRUE(
+        db->Translations(*ref, 0, FrameRange{0, ref->frame_count}).status().IsNotSupported());
+    return;
+  }
   for (uint64_t seed = 0; seed < 6; ++seed) {
     Motion motion = RandomMotion(seed + 1000);
     ASSERT_TRUE(db->Put("m", motion, GetParam(), /*replace=*/true).ok());
