@@ -101,6 +101,13 @@ Result<FrameRange> ParseFrameRange(const std::string& text, uint32_t frame_count
   return range;
 }
 
+Result<FrameRange> ParseFramesOption(const Args& args, uint32_t frame_count) {
+  if (std::optional<std::string> text = args.Value("frames")) {
+    return ParseFrameRange(*text, frame_count);
+  }
+  return FrameRange{0, frame_count};
+}
+
 int Fail(const std::string& command, const Status& status) {
   std::fprintf(stderr, "mocapdb %s: %s\n", command.c_str(), std::string(status.message()).c_str());
   return 1;
@@ -109,6 +116,18 @@ int Fail(const std::string& command, const Status& status) {
 int UsageError(const std::string& command, const std::string& message, const char* usage) {
   std::fprintf(stderr, "mocapdb %s: %s\n%s", command.c_str(), message.c_str(), usage);
   return 2;
+}
+
+std::optional<int> ParseArgsOrExit(const std::string& command, const char* usage,
+                                   const std::vector<std::string>& argv, Args* args) {
+  if (Status status = args->Parse(argv); !status.ok()) {
+    return UsageError(command, std::string(status.message()), usage);
+  }
+  if (args->help()) {
+    std::fputs(usage, stdout);
+    return 0;
+  }
+  return std::nullopt;
 }
 
 }  // namespace mocapdb::cli

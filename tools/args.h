@@ -44,6 +44,8 @@ class Args {
 // Parses "A:B" (0-based, half-open; "A:" means to the end, ":B" from 0) against
 // a motion of frame_count frames. Errors name the argument.
 Result<FrameRange> ParseFrameRange(const std::string& text, uint32_t frame_count);
+// The --frames option of `args` parsed as above, or every frame without it.
+Result<FrameRange> ParseFramesOption(const Args& args, uint32_t frame_count);
 
 // Parses a non-negative integer or a floating-point number; errors name `what`.
 Result<uint64_t> ParseUnsigned(const std::string& text, const std::string& what);
@@ -53,5 +55,12 @@ Result<double> ParseDouble(const std::string& text, const std::string& what);
 int Fail(const std::string& command, const Status& status);
 // Prints "mocapdb <command>: <message>\n<usage>" to stderr and returns 2.
 int UsageError(const std::string& command, const std::string& message, const char* usage);
+
+// The start every subcommand shares: parses `argv` into *args. Returns the exit
+// status when the subcommand ends here: UsageError's 2 for arguments that do
+// not parse, 0 for --help (after printing `usage` to stdout). Returns nullopt
+// when the subcommand goes on.
+std::optional<int> ParseArgsOrExit(const std::string& command, const char* usage,
+                                   const std::vector<std::string>& argv, Args* args);
 
 }  // namespace mocapdb::cli

@@ -31,13 +31,7 @@ constexpr char kUsage[] =
 
 int RunAnnotate(const std::vector<std::string>& argv) {
   Args args({}, {"key"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("annotate", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("annotate", kUsage, argv, &args)) return *exit;
   if (args.positional().size() < 2) {
     return UsageError("annotate", "expected DB and at least one FILE", kUsage);
   }

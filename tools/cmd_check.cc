@@ -22,13 +22,7 @@ constexpr char kUsage[] =
 
 int RunCheck(const std::vector<std::string>& argv) {
   Args args({}, {});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("check", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("check", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("check", "expected DB", kUsage);
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("check", db.status());

@@ -24,17 +24,9 @@ constexpr char kUsage[] =
 
 int RunCompact(const std::vector<std::string>& argv) {
   Args args({}, {});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("compact", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("compact", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("compact", "expected DB", kUsage);
-  OpenOptions options;
-  options.read_only = false;
-  auto db = Database::Open(args.positional()[0], options);
+  auto db = Database::Open(args.positional()[0], {.read_only = false});
   if (!db.ok()) return Fail("compact", db.status());
   uint64_t before = (*db)->Stats().file_bytes;
   if (Status status = (*db)->Compact(); !status.ok()) return Fail("compact", status);

@@ -22,24 +22,15 @@ constexpr char kUsage[] =
 
 int RunExport(const std::vector<std::string>& argv) {
   Args args({}, {"frames"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("export", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("export", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 3) return UsageError("export", "expected DB, KEY and OUT.bvh", kUsage);
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("export", db.status());
   auto ref = (*db)->Find(args.positional()[1]);
   if (!ref.ok()) return Fail("export", ref.status());
-  FrameRange range{0, ref->frame_count};
-  if (auto text = args.Value("frames")) {
-    auto parsed = ParseFrameRange(*text, ref->frame_count);
-    if (!parsed.ok()) return Fail("export", parsed.status());
-    range = *parsed;
-  }
+  auto frames = ParseFramesOption(args, ref->frame_count);
+  if (!frames.ok()) return Fail("export", frames.status());
+  const FrameRange range = *frames;
   auto motion = (*db)->ReadMotion(*ref, range);
   if (!motion.ok()) return Fail("export", motion.status());
   if (Status status = WriteBvhFile(*motion, args.positional()[2]); !status.ok()) {

@@ -48,13 +48,7 @@ void JsonFloats(JsonWriter& json, std::initializer_list<float> values) {
 
 int RunGet(const std::vector<std::string>& argv) {
   Args args({"json"}, {"frames", "joints"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("get", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("get", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) return UsageError("get", "expected DB and KEY", kUsage);
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("get", db.status());
@@ -62,12 +56,9 @@ int RunGet(const std::vector<std::string>& argv) {
   if (!ref.ok()) return Fail("get", ref.status());
   auto skeleton = (*db)->GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("get", skeleton.status());
-  FrameRange range{0, ref->frame_count};
-  if (auto text = args.Value("frames")) {
-    auto parsed = ParseFrameRange(*text, ref->frame_count);
-    if (!parsed.ok()) return Fail("get", parsed.status());
-    range = *parsed;
-  }
+  auto frames = ParseFramesOption(args, ref->frame_count);
+  if (!frames.ok()) return Fail("get", frames.status());
+  const FrameRange range = *frames;
   std::vector<uint32_t> joints;
   if (auto text = args.Value("joints")) {
     for (const std::string& name : SplitNames(*text)) {

@@ -135,13 +135,7 @@ class ParallelParser {
 
 int RunImport(const std::vector<std::string>& argv) {
   Args args({"replace"}, {"mode", "compress", "jobs"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("import", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("import", kUsage, argv, &args)) return *exit;
   if (args.positional().size() < 2) return UsageError("import", "expected DB and FILES_OR_DIRS", kUsage);
   auto layout = ParseAccessMode(args.Value("mode").value_or("full"));
   if (!layout.ok()) return UsageError("import", std::string(layout.status().message()), kUsage);
@@ -160,10 +154,7 @@ int RunImport(const std::vector<std::string>& argv) {
   auto inputs = CollectInputs({args.positional().begin() + 1, args.positional().end()});
   if (!inputs.ok()) return Fail("import", inputs.status());
 
-  OpenOptions options;
-  options.read_only = false;
-  options.create_if_missing = true;
-  auto db = Database::Open(db_path, options);
+  auto db = Database::Open(db_path, {.read_only = false, .create_if_missing = true});
   if (!db.ok()) return Fail("import", db.status());
 
   uint64_t total_bytes = 0;

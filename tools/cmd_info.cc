@@ -47,13 +47,7 @@ int PrintMotion(const Database& db, const std::string& key) {
 
 int RunInfo(const std::vector<std::string>& argv) {
   Args args({}, {});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("info", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("info", kUsage, argv, &args)) return *exit;
   if (args.positional().empty() || args.positional().size() > 2) {
     return UsageError("info", "expected DB [KEY]", kUsage);
   }

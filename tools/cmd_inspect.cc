@@ -165,25 +165,14 @@ void PrintText(const std::string& path, const BvhDocument& document, const Frame
 
 int RunInspect(const std::vector<std::string>& argv) {
   Args args({"json"}, {"frames"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("inspect", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("inspect", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("inspect", "expected FILE.bvh", kUsage);
   const std::string& path = args.positional()[0];
   auto document = ReadBvhFile(path);
   if (!document.ok()) return Fail("inspect", document.status());
-  FrameRange range;
-  std::optional<std::string> frames = args.Value("frames");
-  if (frames) {
-    auto parsed = ParseFrameRange(*frames, document->motion.frame_count);
-    if (!parsed.ok()) return UsageError("inspect", std::string(parsed.status().message()), kUsage);
-    range = *parsed;
-  }
-  const FrameRange* selected = frames ? &range : nullptr;
+  auto range = ParseFramesOption(args, document->motion.frame_count);
+  if (!range.ok()) return UsageError("inspect", std::string(range.status().message()), kUsage);
+  const FrameRange* selected = args.Has("frames") ? &*range : nullptr;
   if (args.Has("json")) {
     for (const std::string& warning : document->warnings) {
       std::fprintf(stderr, "mocapdb inspect: warning: %s\n", warning.c_str());

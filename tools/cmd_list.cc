@@ -21,13 +21,7 @@ constexpr char kUsage[] =
 
 int RunList(const std::vector<std::string>& argv) {
   Args args({}, {});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("list", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("list", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("list", "expected DB", kUsage);
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("list", db.status());

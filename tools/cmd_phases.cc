@@ -3,11 +3,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
 #include "query/phase_index.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/query_session.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -34,23 +34,16 @@ uint64_t PhaseCount(const PhaseIndex& index, uint32_t label, std::optional<uint3
 
 int RunPhases(const std::vector<std::string>& argv) {
   Args args({"json"}, {});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("phases", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("phases", kUsage, argv, &args)) return *exit;
   if (args.positional().empty() || args.positional().size() > 2) {
     return UsageError("phases", "expected DB and an optional KEY", kUsage);
   }
-  auto db = Database::Open(args.positional()[0]);
-  if (!db.ok()) return Fail("phases", db.status());
-  auto index = PhaseIndex::Open(**db);
-  if (!index.ok()) return Fail("phases", index.status());
+  auto session = QuerySession::Open(args.positional()[0]);
+  if (!session.ok()) return Fail("phases", session.status());
+  const PhaseIndex& index = session->index();
   std::optional<uint32_t> motion;
   if (args.positional().size() == 2) {
-    motion = index->FindMotion(args.positional()[1]);
+    motion = index.FindMotion(args.positional()[1]);
     if (!motion) {
       return Fail("phases",
                   Status::NotFound("no phases for motion key '" + args.positional()[1] + "'"));
@@ -61,15 +54,15 @@ int RunPhases(const std::vector<std::string>& argv) {
   json.BeginObject();
   json.Key("channels");
   json.BeginArray();
-  for (uint32_t channel = 0; channel < index->channel_count(); ++channel) {
-    const PhaseIndex::LabelRange labels = index->ChannelLabels(channel);
+  for (uint32_t channel = 0; channel < index.channel_count(); ++channel) {
+    const PhaseIndex::LabelRange labels = index.ChannelLabels(channel);
     std::vector<std::pair<std::string_view, uint64_t>> values;
     for (uint32_t label = labels.first; label < labels.first + labels.count; ++label) {
-      const uint64_t count = PhaseCount(*index, label, motion);
-      if (count > 0) values.emplace_back(index->LabelValue(label), count);
+      const uint64_t count = PhaseCount(index, label, motion);
+      if (count > 0) values.emplace_back(index.LabelValue(label), count);
     }
     if (values.empty()) continue;
-    const std::string_view name = index->ChannelName(channel);
+    const std::string_view name = index.ChannelName(channel);
     json.BeginObject();
     json.Key("name");
     json.String(name);

@@ -3,11 +3,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
 #include "query/phase_query.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/query_session.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -92,13 +92,7 @@ void PrintText(const QueryHit& hit) {
 
 int RunQuery(const std::vector<std::string>& argv) {
   Args args({"lazy", "json"}, {"limit"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("query", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("query", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) return UsageError("query", "expected DB and EXPR", kUsage);
   size_t limit = SIZE_MAX;
   if (const auto text = args.Value("limit")) {
@@ -106,12 +100,11 @@ int RunQuery(const std::vector<std::string>& argv) {
     if (!parsed.ok()) return UsageError("query", std::string(parsed.status().message()), kUsage);
     limit = *parsed;
   }
-  auto db = Database::Open(args.positional()[0]);
-  if (!db.ok()) return Fail("query", db.status());
-  auto index = PhaseIndex::Open(**db);
-  if (!index.ok()) return Fail("query", index.status());
-  auto query = PhaseQuery::Parse(args.positional()[1], *index);
+  auto session = QuerySession::Open(args.positional()[0]);
+  if (!session.ok()) return Fail("query", session.status());
+  auto query = session->Parse(args.positional()[1]);
   if (!query.ok()) return Fail("query", query.status());
+  const PhaseIndex& index = session->index();
 
   const bool json = args.Has("json");
   size_t count = 0;
@@ -120,12 +113,12 @@ int RunQuery(const std::vector<std::string>& argv) {
     ++count;
   };
   if (args.Has("lazy")) {
-    auto cursor = QueryCursor::Open(*index, *query);
+    auto cursor = QueryCursor::Open(index, *query);
     if (!cursor.ok()) return Fail("query", cursor.status());
     QueryHit hit;
     while (count < limit && cursor->Next(&hit)) print(hit);
   } else {
-    auto hits = Evaluate(*index, *query, limit);
+    auto hits = Evaluate(index, *query, limit);
     if (!hits.ok()) return Fail("query", hits.status());
     for (const QueryHit& hit : *hits) print(hit);
   }

@@ -28,22 +28,14 @@ constexpr size_t kBatch = 64;
 
 int RunRelayout(const std::vector<std::string>& argv) {
   Args args({}, {"compress"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("relayout", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("relayout", kUsage, argv, &args)) return *exit;
   if (args.positional().size() < 2) return UsageError("relayout", "expected DB and MODE", kUsage);
   auto layout = ParseAccessMode(args.positional()[1]);
   if (!layout.ok()) return UsageError("relayout", std::string(layout.status().message()), kUsage);
   if (Status status = ParseCompression(args.Value("compress").value_or("none"), &*layout); !status.ok()) {
     return UsageError("relayout", std::string(status.message()), kUsage);
   }
-  OpenOptions options;
-  options.read_only = false;
-  auto db = Database::Open(args.positional()[0], options);
+  auto db = Database::Open(args.positional()[0], {.read_only = false});
   if (!db.ok()) return Fail("relayout", db.status());
   std::vector<std::string> keys(args.positional().begin() + 2, args.positional().end());
   if (keys.empty()) keys = (*db)->Keys();

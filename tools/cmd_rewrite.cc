@@ -26,13 +26,7 @@ constexpr char kUsage[] =
 
 int RunRewrite(const std::vector<std::string>& argv) {
   Args args({}, {"frames"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("rewrite", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("rewrite", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) {
     return UsageError("rewrite", "expected IN.bvh and OUT.bvh", kUsage);
   }
@@ -44,12 +38,9 @@ int RunRewrite(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "mocapdb rewrite: warning: %s\n", warning.c_str());
   }
   const Motion& motion = document->motion;
-  FrameRange range{0, motion.frame_count};
-  if (std::optional<std::string> frames = args.Value("frames")) {
-    auto parsed = ParseFrameRange(*frames, motion.frame_count);
-    if (!parsed.ok()) return UsageError("rewrite", std::string(parsed.status().message()), kUsage);
-    range = *parsed;
-  }
+  auto frames = ParseFramesOption(args, motion.frame_count);
+  if (!frames.ok()) return UsageError("rewrite", std::string(frames.status().message()), kUsage);
+  const FrameRange range = *frames;
   if (Status status = WriteBvhFile(motion, range, out); !status.ok()) {
     return Fail("rewrite", status);
   }

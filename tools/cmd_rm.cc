@@ -21,17 +21,9 @@ constexpr char kUsage[] =
 
 int RunRm(const std::vector<std::string>& argv) {
   Args args({}, {});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("rm", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("rm", kUsage, argv, &args)) return *exit;
   if (args.positional().size() < 2) return UsageError("rm", "expected DB and KEY", kUsage);
-  OpenOptions options;
-  options.read_only = false;
-  auto db = Database::Open(args.positional()[0], options);
+  auto db = Database::Open(args.positional()[0], {.read_only = false});
   if (!db.ok()) return Fail("rm", db.status());
   for (size_t i = 1; i < args.positional().size(); ++i) {
     if (Status status = (*db)->Delete(args.positional()[i]); !status.ok()) return Fail("rm", status);

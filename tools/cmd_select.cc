@@ -14,6 +14,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/query_session.h"
 #include "tools/select_args.h"
 
 namespace mocapdb::cli {
@@ -129,13 +130,7 @@ void PrintText(const SelectionReport& report) {
 
 int RunSelect(const std::vector<std::string>& argv) {
   Args args({"json"}, {"after", "query", "threshold", "window", "mode", "band", "budget-us"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("select", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("select", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("select", "expected DB", kUsage);
   if (!args.Has("after") || !args.Has("query")) {
     return UsageError("select", "--after and --query are required", kUsage);
@@ -153,16 +148,16 @@ int RunSelect(const std::vector<std::string>& argv) {
   if (!current.ok()) return Fail("select", current.status());
 
   Clock::time_point query_start = Clock::now();
-  auto index = PhaseIndex::Open(**db);
-  if (!index.ok()) return Fail("select", index.status());
-  auto query = PhaseQuery::Parse(*args.Value("query"), *index);
+  auto session = QuerySession::Open(std::move(db).value());
+  if (!session.ok()) return Fail("select", session.status());
+  auto query = session->Parse(*args.Value("query"));
   if (!query.ok()) return Fail("select", query.status());
-  auto cursor = QueryCursor::Open(*index, *query);
+  auto cursor = QueryCursor::Open(session->index(), *query);
   if (!cursor.ok()) return Fail("select", cursor.status());
   QueryCandidateSource source(std::move(cursor).value());
   double setup_us = std::chrono::duration<double, std::micro>(Clock::now() - query_start).count();
 
-  DatabaseMotionStore store(**db);
+  DatabaseMotionStore store(session->db());
   auto selector = Selector::Create(&store, options);
   if (!selector.ok()) return UsageError("select", std::string(selector.status().message()), kUsage);
   Status set =

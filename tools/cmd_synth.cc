@@ -68,13 +68,7 @@ Result<uint64_t> Bounded(const Args& args, const std::string& name, uint64_t fal
 
 int RunSynth(const std::vector<std::string>& argv) {
   Args args({}, {"motions", "frames", "seed", "long-frames"});
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("synth", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("synth", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("synth", "expected OUTDIR", kUsage);
   auto motions = Bounded(args, "motions", 10, kMaxMotions);
   auto frames = Bounded(args, "frames", 600, kMaxFrames);

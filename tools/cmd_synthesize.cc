@@ -4,9 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
 #include "format/bvh_writer.h"
-#include "query/phase_index.h"
 #include "query/phase_query.h"
 #include "select/candidate_source.h"
 #include "select/motion_store.h"
@@ -14,6 +12,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/query_session.h"
 #include "tools/select_args.h"
 
 namespace mocapdb::cli {
@@ -85,13 +84,7 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   Args args({"json"},
             {"start", "queries", "out", "threshold", "window", "mode", "band", "crossfade"});
   args.AllowMulti("queries");
-  if (Status status = args.Parse(argv); !status.ok()) {
-    return UsageError("synthesize", std::string(status.message()), kUsage);
-  }
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (auto exit = ParseArgsOrExit("synthesize", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("synthesize", "expected DB", kUsage);
   std::vector<std::string> queries = args.Values("queries");
   if (!args.Has("start") || queries.empty() || !args.Has("out")) {
@@ -115,22 +108,17 @@ int RunSynthesize(const std::vector<std::string>& argv) {
     options.crossfade_frames = static_cast<uint32_t>(*frames);
   }
 
-  auto db = Database::Open(args.positional()[0]);
-  if (!db.ok()) return Fail("synthesize", db.status());
-  auto index = PhaseIndex::Open(**db);
-  if (!index.ok()) return Fail("synthesize", index.status());
-  std::vector<PhaseQuery> parsed;
-  for (const std::string& text : queries) {
-    auto query = PhaseQuery::Parse(text, *index);
-    if (!query.ok()) return Fail("synthesize", query.status());
-    parsed.push_back(*query);
-  }
+  auto session = QuerySession::Open(args.positional()[0]);
+  if (!session.ok()) return Fail("synthesize", session.status());
+  auto parsed = session->ParseAll(queries);
+  if (!parsed.ok()) return Fail("synthesize", parsed.status());
   auto sources = [&](size_t step) -> Result<std::unique_ptr<CandidateSource>> {
-    MOCAPDB_ASSIGN_OR_RETURN(QueryCursor cursor, QueryCursor::Open(*index, parsed[step]));
+    MOCAPDB_ASSIGN_OR_RETURN(QueryCursor cursor,
+                             QueryCursor::Open(session->index(), (*parsed)[step]));
     return std::unique_ptr<CandidateSource>(new QueryCandidateSource(std::move(cursor)));
   };
-  DatabaseMotionStore store(**db);
-  auto result = Synthesize(&store, *args.Value("start"), parsed.size(), sources, options);
+  DatabaseMotionStore store(session->db());
+  auto result = Synthesize(&store, *args.Value("start"), parsed->size(), sources, options);
   if (!result.ok()) return Fail("synthesize", result.status());
   if (Status status = WriteBvhFile(result->motion, *args.Value("out")); !status.ok()) {
     return Fail("synthesize", status);

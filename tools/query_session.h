@@ -1,0 +1,46 @@
+// QuerySession: what the phase-query subcommands (query, phases, select,
+// synthesize) open before they run: a database, read-only, and its compiled
+// phase index, against which they parse their queries.
+//
+// The session owns the database; the index and every query parsed here borrow
+// from it, so they are valid while the session lives (moving the session keeps
+// them valid: the database stays where it is).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/database.h"
+#include "format/status.h"
+#include "query/phase_index.h"
+#include "query/phase_query.h"
+
+namespace mocapdb::cli {
+
+class QuerySession {
+ public:
+  // Opens the database at `path` read-only, then its phase index. The error is
+  // the first step's that fails, as is.
+  static Result<QuerySession> Open(const std::string& path);
+  // Opens the phase index of `db`, already open. REQUIRES: db != nullptr.
+  static Result<QuerySession> Open(std::unique_ptr<Database> db);
+
+  Database& db() const { return *db_; }
+  const PhaseIndex& index() const { return index_; }
+
+  // `text` parsed against the index (PhaseQuery::Parse's errors).
+  Result<PhaseQuery> Parse(std::string_view text) const;
+  // Each of `texts` parsed, in order; the first error stops.
+  Result<std::vector<PhaseQuery>> ParseAll(const std::vector<std::string>& texts) const;
+
+ private:
+  QuerySession(std::unique_ptr<Database> db, PhaseIndex index)
+      : db_(std::move(db)), index_(std::move(index)) {}
+
+  std::unique_ptr<Database> db_;
+  PhaseIndex index_;
+};
+
+}  // namespace mocapdb::cli
