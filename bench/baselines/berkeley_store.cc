@@ -28,7 +28,7 @@ Result<std::unique_ptr<BerkeleyStore>> BerkeleyStore::Create(const std::string& 
 }
 
 BerkeleyStore::BerkeleyStore(std::string path, const BerkeleyOptions& options)
-    : path_(std::move(path)), options_(options) {}
+    : SingleFileStore(std::move(path)), options_(options) {}
 
 BerkeleyStore::~BerkeleyStore() { Close(); }
 
@@ -37,15 +37,15 @@ Status BerkeleyStore::Open(bool create) {
   uint64_t cache = options_.cache_bytes;
   int code = db_->set_cachesize(static_cast<u_int32_t>(cache >> 30),
                                 static_cast<u_int32_t>(cache & ((1ull << 30) - 1)), 1);
-  if (code != 0) return BerkeleyError(code, path_, "set_cachesize");
+  if (code != 0) return BerkeleyError(code, path(), "set_cachesize");
   if (create) {
     code = db_->set_pagesize(options_.page_bytes);
-    if (code != 0) return BerkeleyError(code, path_, "set_pagesize");
+    if (code != 0) return BerkeleyError(code, path(), "set_pagesize");
   }
   DBTYPE type = options_.method == BerkeleyOptions::Method::kHash ? DB_HASH : DB_BTREE;
   u_int32_t flags = create ? DB_CREATE : DB_RDONLY;
-  code = db_->open(nullptr, path_.c_str(), nullptr, type, flags, 0644);
-  if (code != 0) return BerkeleyError(code, path_, "open");
+  code = db_->open(nullptr, path().c_str(), nullptr, type, flags, 0644);
+  if (code != 0) return BerkeleyError(code, path(), "open");
   return Status::Ok();
 }
 
@@ -58,13 +58,13 @@ Status BerkeleyStore::Put(std::string_view key, std::span<const std::byte> value
   Dbt key_dbt = KeyDbt(key);
   Dbt value_dbt(const_cast<std::byte*>(value.data()), static_cast<u_int32_t>(value.size()));
   int code = db_->put(nullptr, &key_dbt, &value_dbt, 0);
-  if (code != 0) return BerkeleyError(code, path_, "put");
+  if (code != 0) return BerkeleyError(code, path(), "put");
   return Status::Ok();
 }
 
 Status BerkeleyStore::Sync() {
   int code = db_->sync(0);
-  if (code != 0) return BerkeleyError(code, path_, "sync");
+  if (code != 0) return BerkeleyError(code, path(), "sync");
   return Status::Ok();
 }
 
@@ -81,8 +81,8 @@ Result<size_t> BerkeleyStore::GetInto(std::string_view key, std::span<std::byte>
   value_dbt.set_flags(DB_DBT_USERMEM);
   int code = db_->get(nullptr, &key_dbt, &value_dbt, 0);
   if (code == 0 || code == DB_BUFFER_SMALL) return size_t{value_dbt.get_size()};
-  if (code == DB_NOTFOUND) return Status::NotFound(path_ + ": no key '" + std::string(key) + "'");
-  return BerkeleyError(code, path_, "get");
+  if (code == DB_NOTFOUND) return MissingKey(key);
+  return BerkeleyError(code, path(), "get");
 }
 
 StoreSettings BerkeleyStore::Settings() const {

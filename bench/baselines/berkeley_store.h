@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "bench/baselines/fragment_store.h"
+#include "bench/baselines/single_file_store.h"
 
 class Db;
 
@@ -25,7 +25,7 @@ struct BerkeleyOptions {
   uint64_t cache_bytes = 64ull << 20;
 };
 
-class BerkeleyStore : public FragmentStore {
+class BerkeleyStore : public SingleFileStore {
  public:
   // Creates (truncating) the database file at `path`.
   static Result<std::unique_ptr<BerkeleyStore>> Create(const std::string& path,
@@ -36,7 +36,6 @@ class BerkeleyStore : public FragmentStore {
   Status Sync() override;
   Status Reopen() override;
   Result<size_t> GetInto(std::string_view key, std::span<std::byte> out) override;
-  std::vector<std::string> Files() const override { return {path_}; }
   StoreSettings Settings() const override;
 
  private:
@@ -44,7 +43,6 @@ class BerkeleyStore : public FragmentStore {
   Status Open(bool create);
   void Close();
 
-  std::string path_;
   BerkeleyOptions options_;
   std::unique_ptr<Db> db_;
 };

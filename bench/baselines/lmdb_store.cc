@@ -32,21 +32,21 @@ LmdbStore::~LmdbStore() { Close(); }
 
 Status LmdbStore::Open() {
   int code = mdb_env_create(&env_);
-  if (code != 0) return LmdbError(code, path_, "env_create");
+  if (code != 0) return LmdbError(code, path(), "env_create");
   code = mdb_env_set_mapsize(env_, options_.map_bytes);
-  if (code != 0) return LmdbError(code, path_, "set_mapsize");
-  code = mdb_env_open(env_, path_.c_str(), MDB_NOSUBDIR | MDB_NOSYNC, 0644);
-  if (code != 0) return LmdbError(code, path_, "env_open");
+  if (code != 0) return LmdbError(code, path(), "set_mapsize");
+  code = mdb_env_open(env_, path().c_str(), MDB_NOSUBDIR | MDB_NOSYNC, 0644);
+  if (code != 0) return LmdbError(code, path(), "env_open");
   MDB_txn* txn = nullptr;
   code = mdb_txn_begin(env_, nullptr, 0, &txn);
-  if (code != 0) return LmdbError(code, path_, "txn_begin");
+  if (code != 0) return LmdbError(code, path(), "txn_begin");
   code = mdb_dbi_open(txn, nullptr, 0, &dbi_);
   if (code != 0) {
     mdb_txn_abort(txn);
-    return LmdbError(code, path_, "dbi_open");
+    return LmdbError(code, path(), "dbi_open");
   }
   code = mdb_txn_commit(txn);
-  if (code != 0) return LmdbError(code, path_, "txn_commit");
+  if (code != 0) return LmdbError(code, path(), "txn_commit");
   return Status::Ok();
 }
 
@@ -68,12 +68,12 @@ Status LmdbStore::Put(std::string_view key, std::span<const std::byte> value) {
   }
   if (write_txn_ == nullptr) {
     int code = mdb_txn_begin(env_, nullptr, 0, &write_txn_);
-    if (code != 0) return LmdbError(code, path_, "txn_begin");
+    if (code != 0) return LmdbError(code, path(), "txn_begin");
   }
   MDB_val key_val = KeyVal(key);
   MDB_val value_val{value.size(), const_cast<std::byte*>(value.data())};
   int code = mdb_put(write_txn_, dbi_, &key_val, &value_val, 0);
-  if (code != 0) return LmdbError(code, path_, "put");
+  if (code != 0) return LmdbError(code, path(), "put");
   pending_bytes_ += value.size();
   if (pending_bytes_ >= kCommitEveryBytes) return CommitWrites();
   return Status::Ok();
@@ -84,14 +84,14 @@ Status LmdbStore::CommitWrites() {
   if (write_txn_ == nullptr) return Status::Ok();
   int code = mdb_txn_commit(write_txn_);
   write_txn_ = nullptr;
-  if (code != 0) return LmdbError(code, path_, "txn_commit");
+  if (code != 0) return LmdbError(code, path(), "txn_commit");
   return Status::Ok();
 }
 
 Status LmdbStore::Sync() {
   MOCAPDB_RETURN_IF_ERROR(CommitWrites());
   int code = mdb_env_sync(env_, 1);
-  if (code != 0) return LmdbError(code, path_, "env_sync");
+  if (code != 0) return LmdbError(code, path(), "env_sync");
   return Status::Ok();
 }
 
@@ -106,16 +106,14 @@ Result<std::span<const std::byte>> LmdbStore::Lookup(std::string_view key) {
   if (!read_txn_live_) {
     int code = read_txn_ == nullptr ? mdb_txn_begin(env_, nullptr, MDB_RDONLY, &read_txn_)
                                     : mdb_txn_renew(read_txn_);
-    if (code != 0) return LmdbError(code, path_, "read txn");
+    if (code != 0) return LmdbError(code, path(), "read txn");
     read_txn_live_ = true;
   }
   MDB_val key_val = KeyVal(key);
   MDB_val value_val{0, nullptr};
   int code = mdb_get(read_txn_, dbi_, &key_val, &value_val);
-  if (code == MDB_NOTFOUND) {
-    return Status::NotFound(path_ + ": no key '" + std::string(key) + "'");
-  }
-  if (code != 0) return LmdbError(code, path_, "get");
+  if (code == MDB_NOTFOUND) return MissingKey(key);
+  if (code != 0) return LmdbError(code, path(), "get");
   return std::span<const std::byte>(static_cast<const std::byte*>(value_val.mv_data),
                                     value_val.mv_size);
 }

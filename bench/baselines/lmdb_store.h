@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-#include "bench/baselines/fragment_store.h"
+#include "bench/baselines/single_file_store.h"
 
 struct MDB_env;
 struct MDB_txn;
@@ -23,7 +23,7 @@ struct LmdbOptions {
   uint64_t map_bytes = 64ull << 30;
 };
 
-class LmdbStore : public FragmentStore {
+class LmdbStore : public SingleFileStore {
  public:
   // Creates (truncating) the database file at `path` (and `path`-lock).
   static Result<std::unique_ptr<LmdbStore>> Create(const std::string& path,
@@ -36,18 +36,16 @@ class LmdbStore : public FragmentStore {
   Result<size_t> GetInto(std::string_view key, std::span<std::byte> out) override;
   Result<std::span<const std::byte>> Fetch(std::string_view key,
                                            std::vector<std::byte>* scratch) override;
-  std::vector<std::string> Files() const override { return {path_}; }
   StoreSettings Settings() const override;
 
  private:
   LmdbStore(std::string path, const LmdbOptions& options)
-      : path_(std::move(path)), options_(options) {}
+      : SingleFileStore(std::move(path)), options_(options) {}
   Status Open();
   void Close();
   Status CommitWrites();
   Result<std::span<const std::byte>> Lookup(std::string_view key);
 
-  std::string path_;
   LmdbOptions options_;
   MDB_env* env_ = nullptr;
   unsigned int dbi_ = 0;

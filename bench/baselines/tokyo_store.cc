@@ -21,7 +21,7 @@ Result<std::unique_ptr<TokyoStore>> TokyoStore::Create(const std::string& path,
 TokyoStore::~TokyoStore() { Close(); }
 
 Status TokyoStore::Error(std::string_view what) const {
-  return Status::IOError(path_ + ": Tokyo Cabinet " + std::string(what) + ": " +
+  return Status::IOError(path() + ": Tokyo Cabinet " + std::string(what) + ": " +
                          tchdberrmsg(tchdbecode(hdb_)));
 }
 
@@ -32,11 +32,11 @@ Status TokyoStore::Open(bool create) {
     if (!tchdbtune(hdb_, buckets, -1, -1, HDBTLARGE)) return Error("tune");
   }
   std::error_code error;
-  uintmax_t file_bytes = create ? 0 : std::filesystem::file_size(path_, error);
+  uintmax_t file_bytes = create ? 0 : std::filesystem::file_size(path(), error);
   xmsiz_ = std::max<int64_t>(kDefaultXmsiz, error ? 0 : int64_t(file_bytes));
   if (!tchdbsetxmsiz(hdb_, xmsiz_)) return Error("setxmsiz");
   int mode = create ? (HDBOWRITER | HDBOCREAT | HDBOTRUNC) : HDBOREADER;
-  if (!tchdbopen(hdb_, path_.c_str(), mode)) return Error("open");
+  if (!tchdbopen(hdb_, path().c_str(), mode)) return Error("open");
   return Status::Ok();
 }
 
@@ -68,16 +68,12 @@ Result<size_t> TokyoStore::GetInto(std::string_view key, std::span<std::byte> ou
   if (out.empty()) {
     int size = tchdbvsiz(hdb_, key.data(), int(key.size()));
     if (size >= 0) return size_t(size);
-    if (tchdbecode(hdb_) == TCENOREC) {
-      return Status::NotFound(path_ + ": no key '" + std::string(key) + "'");
-    }
+    if (tchdbecode(hdb_) == TCENOREC) return MissingKey(key);
     return Error("vsiz");
   }
   int got = tchdbget3(hdb_, key.data(), int(key.size()), out.data(), int(out.size()));
   if (got < 0) {
-    if (tchdbecode(hdb_) == TCENOREC) {
-      return Status::NotFound(path_ + ": no key '" + std::string(key) + "'");
-    }
+    if (tchdbecode(hdb_) == TCENOREC) return MissingKey(key);
     return Error("get");
   }
   if (size_t(got) < out.size()) return size_t(got);

@@ -14,7 +14,7 @@
 #include <memory>
 #include <string>
 
-#include "bench/baselines/fragment_store.h"
+#include "bench/baselines/single_file_store.h"
 
 namespace mocapdb::bench {
 
@@ -22,7 +22,7 @@ struct TokyoOptions {
   uint64_t expected_records = 0;  // sizes the bucket array (2x this); 0 = TC's default
 };
 
-class TokyoStore : public FragmentStore {
+class TokyoStore : public SingleFileStore {
  public:
   // Creates (truncating) the database file at `path`.
   static Result<std::unique_ptr<TokyoStore>> Create(const std::string& path,
@@ -36,17 +36,15 @@ class TokyoStore : public FragmentStore {
   // Keeps one spare byte in *scratch so a fit is told apart from a truncation.
   Result<std::span<const std::byte>> Fetch(std::string_view key,
                                            std::vector<std::byte>* scratch) override;
-  std::vector<std::string> Files() const override { return {path_}; }
   StoreSettings Settings() const override;
 
  private:
   TokyoStore(std::string path, const TokyoOptions& options)
-      : path_(std::move(path)), options_(options) {}
+      : SingleFileStore(std::move(path)), options_(options) {}
   Status Open(bool create);
   void Close();
   Status Error(std::string_view what) const;
 
-  std::string path_;
   TokyoOptions options_;
   TCHDB* hdb_ = nullptr;
   int64_t xmsiz_ = 0;
