@@ -69,17 +69,8 @@ void Register() {
         for (uint32_t joints : kJointCounts) {
           std::string name =
               BenchmarkName("Get", engine, full, ShapeName(frames, joints), "all", cold);
-          auto* benchmark =
-              benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
-                GetWorkload workload;
-                workload.dataset = &Grid();
-                workload.engine = engine;
-                workload.layout = full;
-                workload.cold = cold;
-                workload.probes = CellProbes(frames, joints);
-                RunGets(state, workload);
-              });
-          Configure(benchmark, cold);
+          RegisterGetBenchmark(name, engine, full, cold, Grid,
+                               [frames, joints] { return CellProbes(frames, joints); });
         }
       }
     }
@@ -90,9 +81,5 @@ void Register() {
 }  // namespace mocapdb::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  mocapdb::bench::Register();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocapdb::bench::RunBenchmarkProgram(argc, argv, mocapdb::bench::Register);
 }

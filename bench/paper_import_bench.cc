@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -100,6 +102,36 @@ void Finish(benchmark::State& state, const ImportTally& tally, MotionStore& stor
   state.counters["db_per_input"] = tally.input_bytes ? double(db_bytes) / tally.input_bytes : 0;
 }
 
+// The timed import: each iteration creates an empty store `store_name` in
+// `directory` (not timed), then `put_all` puts the motions into it and counts
+// them in *tally, then the store commits. Skips at the first error.
+void RunImports(benchmark::State& state, const std::string& store_name, const StoreSizing& sizing,
+                ImportDirectory& directory, uint64_t input_bytes,
+                const std::function<Status(MotionStore&, ImportTally*)>& put_all) {
+  std::unique_ptr<MotionStore> store;
+  ImportTally tally;
+  for (auto _ : state) {
+    state.PauseTiming();
+    store.reset();
+    Result<std::unique_ptr<MotionStore>> created = directory.FreshStore(store_name, sizing);
+    state.ResumeTiming();
+    if (!created.ok()) {
+      state.SkipWithError(created.status().ToString().c_str());
+      return;
+    }
+    store = std::move(created).value();
+    tally = ImportTally{};
+    Status status = put_all(*store, &tally);
+    if (status.ok()) status = store->Commit();
+    if (!status.ok()) {
+      state.SkipWithError(status.ToString().c_str());
+      return;
+    }
+    tally.input_bytes = input_bytes;
+  }
+  Finish(state, tally, *store);
+}
+
 void ImportCmuFiles(benchmark::State& state, const std::string& store_name, const Layout& layout) {
   std::vector<std::string> files = CmuFiles();
   if (files.empty()) {
@@ -110,75 +142,32 @@ void ImportCmuFiles(benchmark::State& state, const std::string& store_name, cons
   for (const std::string& file : files) bvh_bytes += std::filesystem::file_size(file);
   StoreSizing sizing{bvh_bytes, files.size() * 64};
   ImportDirectory directory(BenchDirectory() + "/import-cmu-" + store_name);
-  std::unique_ptr<MotionStore> store;
-  ImportTally tally;
-  for (auto _ : state) {
-    state.PauseTiming();
-    store.reset();
-    Result<std::unique_ptr<MotionStore>> created = directory.FreshStore(store_name, sizing);
-    state.ResumeTiming();
-    if (!created.ok()) {
-      state.SkipWithError(created.status().ToString().c_str());
-      return;
-    }
-    store = std::move(created).value();
-    tally = ImportTally{};
-    for (const std::string& file : files) {
-      Result<BvhDocument> document = ReadBvhFile(file);
-      Status status = document.ok() ? store->Put(std::filesystem::path(file).stem().string(),
-                                                 document->motion, layout)
-                                    : document.status();
-      if (!status.ok()) {
-        state.SkipWithError(status.ToString().c_str());
-        return;
-      }
-      ++tally.motions;
-      tally.frames += document->motion.frame_count;
-    }
-    Status committed = store->Commit();
-    if (!committed.ok()) {
-      state.SkipWithError(committed.ToString().c_str());
-      return;
-    }
-    tally.input_bytes = bvh_bytes;
-  }
-  Finish(state, tally, *store);
+  RunImports(
+      state, store_name, sizing, directory, bvh_bytes, [&](MotionStore& store, ImportTally* tally) {
+        for (const std::string& file : files) {
+          MOCAPDB_ASSIGN_OR_RETURN(BvhDocument document, ReadBvhFile(file));
+          MOCAPDB_RETURN_IF_ERROR(
+              store.Put(std::filesystem::path(file).stem().string(), document.motion, layout));
+          ++tally->motions;
+          tally->frames += document.motion.frame_count;
+        }
+        return Status::Ok();
+      });
 }
 
 void ImportGenerated(benchmark::State& state, const std::string& store_name, const Layout& layout) {
   const Dataset& corpus = GetDataset("generated-2548", MakeGenerated);
   StoreSizing sizing{corpus.PoseBytes(), corpus.motions.size() * 64};
   ImportDirectory directory(BenchDirectory() + "/import-generated-" + store_name);
-  std::unique_ptr<MotionStore> store;
-  ImportTally tally;
-  for (auto _ : state) {
-    state.PauseTiming();
-    store.reset();
-    Result<std::unique_ptr<MotionStore>> created = directory.FreshStore(store_name, sizing);
-    state.ResumeTiming();
-    if (!created.ok()) {
-      state.SkipWithError(created.status().ToString().c_str());
-      return;
-    }
-    store = std::move(created).value();
-    tally = ImportTally{};
-    for (const StoredMotion& stored : corpus.motions) {
-      Status status = store->Put(stored.key, stored.motion, layout);
-      if (!status.ok()) {
-        state.SkipWithError(status.ToString().c_str());
-        return;
-      }
-      ++tally.motions;
-      tally.frames += stored.motion.frame_count;
-    }
-    Status committed = store->Commit();
-    if (!committed.ok()) {
-      state.SkipWithError(committed.ToString().c_str());
-      return;
-    }
-    tally.input_bytes = corpus.PoseBytes();
-  }
-  Finish(state, tally, *store);
+  RunImports(state, store_name, sizing, directory, corpus.PoseBytes(),
+             [&](MotionStore& store, ImportTally* tally) {
+               for (const StoredMotion& stored : corpus.motions) {
+                 MOCAPDB_RETURN_IF_ERROR(store.Put(stored.key, stored.motion, layout));
+                 ++tally->motions;
+                 tally->frames += stored.motion.frame_count;
+               }
+               return Status::Ok();
+             });
 }
 
 void Register() {
@@ -191,32 +180,24 @@ void Register() {
     imports.push_back({engine, full});
     if (engine.store == "mocapdb") imports.push_back({engine, full_zstd});
   }
-  for (const auto& [engine, layout] : imports) {
-    std::string name = BenchmarkName("Import", engine, layout, "cmu-files", "bvh");
-    benchmark::RegisterBenchmark(
-        name.c_str(), [=](benchmark::State& state) { ImportCmuFiles(state, engine.store, layout); })
-        ->Iterations(1)
-        ->UseRealTime()
-        ->Unit(benchmark::kMillisecond);
-  }
-  for (const auto& [engine, layout] : imports) {
-    std::string name = BenchmarkName("Import", engine, layout, "generated-2548", "put");
-    benchmark::RegisterBenchmark(
-        name.c_str(),
-        [=](benchmark::State& state) { ImportGenerated(state, engine.store, layout); })
-        ->Iterations(1)
-        ->UseRealTime()
-        ->Unit(benchmark::kMillisecond);
-  }
+  using ImportFn = void (*)(benchmark::State&, const std::string&, const Layout&);
+  auto register_imports = [&](const char* shape, const char* part, ImportFn run) {
+    for (const auto& [engine, layout] : imports) {
+      std::string name = BenchmarkName("Import", engine, layout, shape, part);
+      benchmark::RegisterBenchmark(
+          name.c_str(), [=](benchmark::State& state) { run(state, engine.store, layout); })
+          ->Iterations(1)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
+    }
+  };
+  register_imports("cmu-files", "bvh", ImportCmuFiles);
+  register_imports("generated-2548", "put", ImportGenerated);
 }
 
 }  // namespace
 }  // namespace mocapdb::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  mocapdb::bench::Register();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocapdb::bench::RunBenchmarkProgram(argc, argv, mocapdb::bench::Register);
 }

@@ -56,18 +56,8 @@ void Register() {
         if (cold && floor) continue;
         for (uint32_t length : kRangeLengths) {
           std::string part = Numbered("frames:", length);
-          std::string name = BenchmarkName("Range", engine, layout, shape, part, cold);
-          auto* benchmark =
-              benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
-                GetWorkload workload;
-                workload.dataset = &LongMotion();
-                workload.engine = engine;
-                workload.layout = layout;
-                workload.cold = cold;
-                workload.probes = RangeProbes(length);
-                RunGets(state, workload);
-              });
-          Configure(benchmark, cold);
+          RegisterGetBenchmark(BenchmarkName("Range", engine, layout, shape, part, cold), engine,
+                               layout, cold, LongMotion, [length] { return RangeProbes(length); });
         }
       }
     }
@@ -78,9 +68,5 @@ void Register() {
 }  // namespace mocapdb::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  mocapdb::bench::Register();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocapdb::bench::RunBenchmarkProgram(argc, argv, mocapdb::bench::Register);
 }

@@ -64,16 +64,9 @@ void Register() {
         if (cold && engine.store == "memcpy") continue;
         std::string name = BenchmarkName("Scale", engine, full, Numbered("motions:", motions),
                                          ShapeName(kFrames, kJoints), cold);
-        auto* benchmark = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
-          GetWorkload workload;
-          workload.dataset = &Corpus(motions);
-          workload.engine = engine;
-          workload.layout = full;
-          workload.cold = cold;
-          workload.probes = RandomKeys(motions);
-          RunGets(state, workload);
-        });
-        Configure(benchmark, cold);
+        RegisterGetBenchmark(
+            name, engine, full, cold, [motions]() -> const Dataset& { return Corpus(motions); },
+            [motions] { return RandomKeys(motions); });
       }
     }
   }
@@ -83,9 +76,5 @@ void Register() {
 }  // namespace mocapdb::bench
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  mocapdb::bench::Register();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mocapdb::bench::RunBenchmarkProgram(argc, argv, mocapdb::bench::Register);
 }

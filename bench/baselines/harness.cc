@@ -318,6 +318,29 @@ benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchm
       });
 }
 
+void RegisterGetBenchmark(const std::string& name, const EngineVariant& engine,
+                          const Layout& layout, bool cold, std::function<const Dataset&()> dataset,
+                          std::function<std::vector<Probe>()> probes) {
+  auto* benchmark = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
+    GetWorkload workload;
+    workload.dataset = &dataset();
+    workload.engine = engine;
+    workload.layout = layout;
+    workload.cold = cold;
+    workload.probes = probes();
+    RunGets(state, workload);
+  });
+  Configure(benchmark, cold);
+}
+
+int RunBenchmarkProgram(int argc, char** argv, void (*register_benchmarks)()) {
+  benchmark::Initialize(&argc, argv);
+  register_benchmarks();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
+
 std::string BenchmarkName(std::string_view workload, const EngineVariant& engine,
                           const Layout& layout, const std::string& shape, const std::string& part) {
   std::string name = "BM_";

@@ -97,6 +97,18 @@ std::string CompareWithSource(const Motion& motion, const Probe& probe, PoseOrde
 benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchmark, bool cold,
                                           int cold_iterations = 5);
 
+// Registers the get benchmark `name`: RunGets over the probes `probes()` makes
+// of the dataset `dataset()` stored by `engine` in `layout`, configured
+// (Configure) for `cold`. Both are called when the benchmark runs, not here, so
+// a benchmark that a filter leaves out generates no data.
+void RegisterGetBenchmark(const std::string& name, const EngineVariant& engine,
+                          const Layout& layout, bool cold, std::function<const Dataset&()> dataset,
+                          std::function<std::vector<Probe>()> probes);
+
+// The main() of a benchmark program: Google Benchmark's flags, then
+// `register_benchmarks`, then the benchmarks the flags select. Returns 0.
+int RunBenchmarkProgram(int argc, char** argv, void (*register_benchmarks)());
+
 // "BM_<workload>/<engine>/<layout>/<shape>/<part>/<warm|cold>"; the layout
 // of the memcpy floor is "floor" (it has none); "+zstd" follows a
 // compressed layout.
