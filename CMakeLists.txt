@@ -14,6 +14,14 @@ option(MOCAPDB_BUILD_TESTS "Build the test suite" ON)
 option(MOCAPDB_BUILD_BENCH "Build the benchmarks" ON)
 option(MOCAPDB_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 set(MOCAPDB_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+# CI builds every configuration from clean; compiling each target as a few unity
+# sources parses the standard, gtest and Xerces headers once per batch instead of
+# once per file. Off by default: a normal build keeps one object per source file.
+option(MOCAPDB_UNITY_BUILD "Compile targets as unity (jumbo) sources, as CI does" OFF)
+if(MOCAPDB_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/MocapdbWarnings.cmake)
@@ -52,6 +60,8 @@ foreach(module mocapdb_format mocapdb_engine mocapdb_query mocapdb_select)
 endforeach()
 
 add_subdirectory(tools)
+# Every subcommand file has its own anonymous-namespace kUsage: one object each.
+set_target_properties(mocapdb_cli PROPERTIES UNITY_BUILD OFF)
 
 if(MOCAPDB_BUILD_TESTS)
   enable_testing()

@@ -31,6 +31,13 @@ target_compile_definitions(mocapdb_test_support PRIVATE
   MOCAPDB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(mocapdb_test_support PUBLIC mocapdb_format GTest::gtest)
 
+# Under MOCAPDB_UNITY_BUILD these files compile alone: each has an anonymous-namespace
+# helper whose name another test file of its binary also defines.
+set_source_files_properties(
+  format/kinematics_test.cc select/synthesis_test.cc tools/select_commands_test.cc
+  reliability/crash_test.cc
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
 mocapdb_test_dir(format mocapdb_format mocapdb_synth)
 mocapdb_test_dir(engine mocapdb_engine mocapdb_synth)
 mocapdb_test_dir(query mocapdb_query mocapdb_synth)
