@@ -39,12 +39,12 @@ Status Database::Impl::RequireWriter(const char* operation) const {
   return Status::Ok();
 }
 
-Result<internal::MotionAccess> Database::Impl::AccessOf(const MotionRef& motion, bool verify) const {
+Result<internal::MotionAccess> Database::Impl::AccessOf(const MotionRef& motion) const {
   const internal::Snapshot* snapshot = motion.snapshot;
   if (snapshot == nullptr || motion.entry_index >= snapshot->motion_count()) {
     return Status::InvalidArgument(path + ": a MotionRef that did not come from Find");
   }
-  return snapshot->Access(motion.entry_index, verify);
+  return snapshot->ReaderAccess(motion.entry_index);
 }
 
 Result<MotionRef> Database::Find(std::string_view key) const {
@@ -55,7 +55,7 @@ Result<MotionRef> Database::Find(std::string_view key) const {
 void Database::ForEachMotion(const std::function<void(const MotionRef&)>& fn) const {
   const internal::Snapshot* snapshot = impl_->current;
   for (uint64_t i = 0; i < snapshot->motion_count(); ++i) {
-    auto access = snapshot->Access(static_cast<uint32_t>(i), /*verify_checksum=*/true);
+    auto access = snapshot->ReaderAccess(static_cast<uint32_t>(i));
     if (access.ok()) fn(MakeRef(*access, snapshot));
   }
 }
@@ -90,7 +90,7 @@ Result<std::shared_ptr<const Skeleton>> Database::GetSkeleton(const MotionRef& m
 
 Result<RotationView> Database::Rotations(const MotionRef& motion, uint32_t joint,
                                          FrameRange frames) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion, false));
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
   if (access.compressed()) {
     return Status::NotSupported(impl_->path + ": motion '" + std::string(access.key) +
                                 "' is compressed: use Get (views need uncompressed fragments)");
@@ -109,7 +109,7 @@ Result<RotationView> Database::Rotations(const MotionRef& motion, uint32_t joint
 
 Result<PositionView> Database::Translations(const MotionRef& motion, uint32_t slot,
                                             FrameRange frames) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion, false));
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
   if (access.compressed()) {
     return Status::NotSupported(impl_->path + ": motion '" + std::string(access.key) +
                                 "' is compressed: use Get (views need uncompressed fragments)");
@@ -129,8 +129,7 @@ Result<PositionView> Database::Translations(const MotionRef& motion, uint32_t sl
 
 Status Database::Get(const MotionRef& motion, const GetRequest& request,
                      const PoseBuffer& out) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access,
-                           impl_->AccessOf(motion, request.verify_checksums));
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
   return internal::ReadPoses(access, request, out);
 }
 

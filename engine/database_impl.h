@@ -76,7 +76,8 @@ struct Database::Impl {
     snapshots.push_back(std::move(snapshot));
   }
   Status RequireWriter(const char* operation) const;
-  Result<internal::MotionAccess> AccessOf(const MotionRef& motion, bool verify) const;
+  // The checked entry behind a MotionRef (see Snapshot::ReaderAccess).
+  Result<internal::MotionAccess> AccessOf(const MotionRef& motion) const;
 };
 
 }  // namespace mocapdb

@@ -7,6 +7,7 @@
 
 #include "engine/compression.h"
 #include "engine/motion_geometry.h"
+#include "engine/row_scatter.h"
 #include "format/checksum.h"
 
 namespace mocapdb::internal {
@@ -52,9 +53,20 @@ void CopyFrames(const std::byte* source, uint32_t count, uint32_t element_bytes,
   }
 }
 
+template <size_t kBytes>
+void FillFramesOf(const std::byte* value, uint32_t count, std::byte* destination, size_t stride) {
+  std::byte element[kBytes];
+  std::memcpy(element, value, kBytes);
+  for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, element, kBytes);
+}
+
 void FillFrames(const std::byte* value, uint32_t count, uint32_t element_bytes,
                 std::byte* destination, size_t stride) {
-  for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, value, element_bytes);
+  if (element_bytes == 16) {
+    FillFramesOf<16>(value, count, destination, stride);
+  } else {
+    FillFramesOf<12>(value, count, destination, stride);
+  }
 }
 
 void Poison(const PoseBuffer& out) {
@@ -66,15 +78,15 @@ void Poison(const PoseBuffer& out) {
 
 Status CheckRequest(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out) {
   const ff::MotionEntry& e = motion.entry;
-  std::string what = *motion.path + ": motion '" + std::string(motion.key) + "': ";
+  auto what = [&] { return *motion.path + ": motion '" + std::string(motion.key) + "': "; };
   if (request.frames.begin > request.frames.end || request.frames.end > e.frame_count) {
-    return Status::InvalidArgument(what + "frames " + std::to_string(request.frames.begin) + ":" +
+    return Status::InvalidArgument(what() + "frames " + std::to_string(request.frames.begin) + ":" +
                                    std::to_string(request.frames.end) + " outside its " +
                                    std::to_string(e.frame_count) + " frames");
   }
   for (uint32_t joint : request.joints) {
     if (joint >= e.joint_count) {
-      return Status::InvalidArgument(what + "joint " + std::to_string(joint) + " of " +
+      return Status::InvalidArgument(what() + "joint " + std::to_string(joint) + " of " +
                                      std::to_string(e.joint_count));
     }
   }
@@ -83,7 +95,7 @@ Status CheckRequest(const MotionAccess& motion, const GetRequest& request, const
   if ((!out.rotations.empty() && out.rotations.size() != frames * joints) ||
       (!out.root_positions.empty() && out.root_positions.size() != frames) ||
       (!out.translations.empty() && out.translations.size() != frames * e.translated_count)) {
-    return Status::InvalidArgument(what + "an output buffer has the wrong size (rotations " +
+    return Status::InvalidArgument(what() + "an output buffer has the wrong size (rotations " +
                                    std::to_string(frames * joints) + ", root positions " +
                                    std::to_string(frames) + ", translations " +
                                    std::to_string(frames * e.translated_count) + " wanted)");
@@ -152,6 +164,14 @@ Status ChunkMismatch(const MotionAccess& motion, const Job& job, uint32_t block)
                             "checksum mismatch");
 }
 
+// Two rotation columns whose frame-major rows sit side by side: they are
+// moved together (row_scatter.h).
+bool AdjacentQuatRows(const Job& a, const Job& b) {
+  return a.element_bytes == 16 && b.element_bytes == 16 &&
+         a.destination_stride == b.destination_stride && a.destination_stride != 16 &&
+         b.destination == a.destination + 16;
+}
+
 // Checksums (when verifying) and copies frames [lo, hi) of one chunk for one
 // job, `copy_lo`..`copy_hi` of them into the output; one pass over the bytes.
 void StreamChunkPart(const Job& job, const std::byte* chunk, uint32_t lo, uint32_t hi,
@@ -218,13 +238,36 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request, S
     }
     for (uint32_t tile = lo; strided && tile < hi; tile += kTileFrames) {
       const uint32_t tile_end = std::min(hi, tile + kTileFrames);
-      for (size_t i = 0; i < jobs.size(); ++i) {
+      for (size_t i = 0; i < jobs.size();) {
         const Job& job = jobs[i];
-        if (job.destination_stride == job.element_bytes) continue;
+        if (job.destination_stride == job.element_bytes) {
+          ++i;
+          continue;
+        }
+        const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
         std::byte* block_destination =
             job.destination + (ptrdiff_t{first} - ptrdiff_t{begin}) * ptrdiff_t(job.destination_stride);
-        StreamChunkPart(job, job.ref.base + uint64_t{block} * job.ref.block_stride, tile, tile_end,
-                        copy_lo, copy_hi, block_destination, stream_of(i));
+        if (i + 1 < jobs.size() && AdjacentQuatRows(job, jobs[i + 1])) {
+          const Job& next = jobs[i + 1];
+          const std::byte* next_chunk = next.ref.base + uint64_t{block} * next.ref.block_stride;
+          if (verify) {
+            const size_t bytes = size_t{tile_end - tile} * 16;
+            scratch.streams[i].Update(chunk + size_t{tile} * 16, bytes);
+            scratch.streams[i + 1].Update(next_chunk + size_t{tile} * 16, bytes);
+          }
+          const uint32_t a = std::max(tile, copy_lo);
+          const uint32_t b = std::min(tile_end, copy_hi);
+          if (a < b) {
+            ScatterColumnPair16(chunk + size_t{a} * 16, next_chunk + size_t{a} * 16, b - a,
+                                block_destination + size_t{a} * job.destination_stride,
+                                job.destination_stride);
+          }
+          i += 2;
+          continue;
+        }
+        StreamChunkPart(job, chunk, tile, tile_end, copy_lo, copy_hi, block_destination,
+                        stream_of(i));
+        ++i;
       }
     }
     if (verify) {

@@ -74,18 +74,24 @@ Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
                              : uint64_t{e.varying_count} * e.block_count * sizeof(uint64_t);
   if (table_bytes > e.data_offset - e.table_offset) return fail("table larger than its region");
 
-  MotionAccess access;
-  access.entry = e;
-  access.entry_index = entry_index;
-  access.extent = base + e.extent_offset;
-  access.path = &path;
-  access.key = std::string_view(reinterpret_cast<const char*>(access.extent + e.key_offset),
-                                e.key_length);
+  MotionAccess access = ResolveCheckedEntry(e, entry_index, base, path);
   if (wanted_key != nullptr) {
     if (access.key != *wanted_key) return Status::NotFound("another key with the same hash");
   } else if (Checksum64(access.key.data(), access.key.size(), ChecksumSeed::kKey) != e.key_hash) {
     return fail("the key bytes do not match the key hash");
   }
+  return access;
+}
+
+MotionAccess ResolveCheckedEntry(const ff::MotionEntry& entry, uint32_t entry_index,
+                                 const std::byte* base, const std::string& path) {
+  MotionAccess access;
+  access.entry = entry;
+  access.entry_index = entry_index;
+  access.extent = base + entry.extent_offset;
+  access.path = &path;
+  access.key = std::string_view(reinterpret_cast<const char*>(access.extent + entry.key_offset),
+                                entry.key_length);
   return access;
 }
 

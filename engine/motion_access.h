@@ -51,6 +51,9 @@ Result<MotionAccess> CheckEntry(const file_format::MotionEntry& entry, uint32_t 
                                 uint64_t entry_file_offset, const std::byte* base,
                                 const EntryLimits& limits, const std::string& path,
                                 bool verify_checksum, const std::string_view* wanted_key = nullptr);
+// The access of an entry CheckEntry has already accepted (no checks).
+MotionAccess ResolveCheckedEntry(const file_format::MotionEntry& entry, uint32_t entry_index,
+                                 const std::byte* base, const std::string& path);
 
 // One column of a motion, checked against its regions.
 struct ColumnRef {

@@ -80,6 +80,9 @@ Result<std::unique_ptr<Snapshot>> Snapshot::Create(const std::string& path,
   }
   snapshot->section_state_.reset(new std::atomic<uint8_t>[snapshot->sections_.size()]);
   for (size_t i = 0; i < snapshot->sections_.size(); ++i) snapshot->section_state_[i] = 0;
+  const uint64_t words = (sb.entries.count + 63) / 64;
+  snapshot->entry_good_.reset(new std::atomic<uint64_t>[words]);
+  for (uint64_t i = 0; i < words; ++i) snapshot->entry_good_[i] = 0;
   return snapshot;
 }
 
@@ -92,6 +95,13 @@ ff::MotionEntry Snapshot::RawEntry(uint32_t index) const {
 Result<MotionAccess> Snapshot::Access(uint32_t index, bool verify_checksum) const {
   return CheckEntry(RawEntry(index), index, EntryFileOffset(index), base(), Limits(), path_,
                     verify_checksum);
+}
+
+Result<MotionAccess> Snapshot::ReaderAccess(uint32_t index) const {
+  if (EntryKnownGood(index)) return ResolveCheckedEntry(RawEntry(index), index, base(), path_);
+  MOCAPDB_ASSIGN_OR_RETURN(MotionAccess access, Access(index, /*verify_checksum=*/true));
+  RememberEntryGood(index);
+  return access;
 }
 
 Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) const {
@@ -108,9 +118,17 @@ Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) c
     }
     ff::MotionEntry entry = RawEntry(index);
     if (entry.key_length != key.size() || entry.key_hash != hash) continue;
+    if (EntryKnownGood(index)) {
+      MotionAccess access = ResolveCheckedEntry(entry, index, base(), path_);
+      if (access.key == key) return access;
+      continue;
+    }
     auto access = CheckEntry(entry, index, EntryFileOffset(index), base(), Limits(), path_,
                              verify_entries, &key);
-    if (access.ok()) return access;
+    if (access.ok()) {
+      if (verify_entries) RememberEntryGood(index);
+      return access;
+    }
     // A damaged entry may still be this key's: report it rather than NotFound.
     if (!access.status().IsNotFound()) damaged = access.status();
   }

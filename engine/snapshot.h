@@ -55,6 +55,11 @@ class Snapshot {
   Result<MotionAccess> Find(std::string_view key, bool verify_entries = true) const;
   // The checked motion at `index`; REQUIRES index < motion_count().
   Result<MotionAccess> Access(uint32_t index, bool verify_checksum) const;
+  // The motion at `index` for a reader: checked in full (checksum included)
+  // the first time, then remembered as good for the life of this snapshot
+  // (committed entries are never rewritten in place), so later reads of it
+  // skip the checks. REQUIRES index < motion_count().
+  Result<MotionAccess> ReaderAccess(uint32_t index) const;
   // The raw entry bytes at `index` (unchecked), for copying forward at commit.
   file_format::MotionEntry RawEntry(uint32_t index) const;
   uint64_t EntryFileOffset(uint32_t index) const {
@@ -93,6 +98,14 @@ class Snapshot {
   mutable std::vector<std::shared_ptr<const Skeleton>> skeleton_cache_;
   // Per section: 0 not yet verified, 1 good, 2 damaged.
   mutable std::unique_ptr<std::atomic<uint8_t>[]> section_state_;
+  // One bit per entry: checked in full and found good.
+  bool EntryKnownGood(uint32_t index) const {
+    return (entry_good_[index / 64].load(std::memory_order_relaxed) >> (index % 64)) & 1;
+  }
+  void RememberEntryGood(uint32_t index) const {
+    entry_good_[index / 64].fetch_or(uint64_t{1} << (index % 64), std::memory_order_relaxed);
+  }
+  mutable std::unique_ptr<std::atomic<uint64_t>[]> entry_good_;
 };
 
 }  // namespace mocapdb::internal
