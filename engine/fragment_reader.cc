@@ -141,8 +141,8 @@ Status PlanJobs(const MotionAccess& motion, const GetRequest& request, const Pos
   if (!out.translations.empty()) {
     auto* base = reinterpret_cast<std::byte*>(out.translations.data());
     for (uint32_t slot = 0; slot < e.translated_count; ++slot) {
-      MOCAPDB_RETURN_IF_ERROR(add(e.joint_count + slot, base + slot * sizeof(Vec3),
-                                  e.translated_count * sizeof(Vec3)));
+      MOCAPDB_RETURN_IF_ERROR(
+          add(e.joint_count + slot, base + slot * sizeof(Vec3), e.translated_count * sizeof(Vec3)));
     }
   }
   return Status::Ok();
@@ -150,18 +150,19 @@ Status PlanJobs(const MotionAccess& motion, const GetRequest& request, const Pos
 
 uint64_t StoredChunkChecksum(const MotionAccess& motion, uint32_t ordinal, uint32_t block) {
   uint64_t value;
-  std::memcpy(&value,
-              motion.table() + (uint64_t{ordinal} * motion.entry.block_count + block) * sizeof(value),
-              sizeof(value));
+  std::memcpy(
+      &value,
+      motion.table() + (uint64_t{ordinal} * motion.entry.block_count + block) * sizeof(value),
+      sizeof(value));
   return value;
 }
 
 Status ChunkMismatch(const MotionAccess& motion, const Job& job, uint32_t block) {
   const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
-  return Status::Corruption(motion.Where(motion.FileOffset(chunk),
-                                         "column " + std::to_string(job.column) + " block " +
-                                             std::to_string(block)) +
-                            "checksum mismatch");
+  return Status::Corruption(
+      motion.Where(motion.FileOffset(chunk),
+                   "column " + std::to_string(job.column) + " block " + std::to_string(block)) +
+      "checksum mismatch");
 }
 
 // Two rotation columns whose frame-major rows sit side by side: they are
@@ -231,8 +232,8 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request, S
       // Frame `first` of this block would land at this address (it may lie
       // before the buffer when the range starts inside the block; only
       // frames >= copy_lo are written).
-      std::byte* block_destination =
-          job.destination + (ptrdiff_t{first} - ptrdiff_t{begin}) * ptrdiff_t(job.destination_stride);
+      std::byte* block_destination = job.destination + (ptrdiff_t{first} - ptrdiff_t{begin}) *
+                                                           ptrdiff_t(job.destination_stride);
       StreamChunkPart(job, job.ref.base + uint64_t{block} * job.ref.block_stride, lo, hi, copy_lo,
                       copy_hi, block_destination, stream_of(i));
     }
@@ -245,18 +246,26 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request, S
           continue;
         }
         const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
-        std::byte* block_destination =
-            job.destination + (ptrdiff_t{first} - ptrdiff_t{begin}) * ptrdiff_t(job.destination_stride);
+        std::byte* block_destination = job.destination + (ptrdiff_t{first} - ptrdiff_t{begin}) *
+                                                             ptrdiff_t(job.destination_stride);
         if (i + 1 < jobs.size() && AdjacentQuatRows(job, jobs[i + 1])) {
           const Job& next = jobs[i + 1];
           const std::byte* next_chunk = next.ref.base + uint64_t{block} * next.ref.block_stride;
+          const uint32_t a = std::max(tile, copy_lo);
+          const uint32_t b = std::min(tile_end, copy_hi);
+          const size_t bytes = size_t{tile_end - tile} * 16;
+          if (verify && a == tile && b == tile_end) {
+            scratch.streams[i].UpdatePairAndInterleave16(
+                scratch.streams[i + 1], chunk + size_t{tile} * 16, next_chunk + size_t{tile} * 16,
+                bytes, block_destination + size_t{tile} * job.destination_stride,
+                job.destination_stride);
+            i += 2;
+            continue;
+          }
           if (verify) {
-            const size_t bytes = size_t{tile_end - tile} * 16;
             scratch.streams[i].Update(chunk + size_t{tile} * 16, bytes);
             scratch.streams[i + 1].Update(next_chunk + size_t{tile} * 16, bytes);
           }
-          const uint32_t a = std::max(tile, copy_lo);
-          const uint32_t b = std::min(tile_end, copy_hi);
           if (a < b) {
             ScatterColumnPair16(chunk + size_t{a} * 16, next_chunk + size_t{a} * 16, b - a,
                                 block_destination + size_t{a} * job.destination_stride,
@@ -272,7 +281,8 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request, S
     }
     if (verify) {
       for (size_t i = 0; i < jobs.size(); ++i) {
-        if (scratch.streams[i].Finish() != StoredChunkChecksum(motion, jobs[i].ref.ordinal, block)) {
+        if (scratch.streams[i].Finish() !=
+            StoredChunkChecksum(motion, jobs[i].ref.ordinal, block)) {
           return ChunkMismatch(motion, jobs[i], block);
         }
       }
@@ -322,8 +332,8 @@ Status LoadFragment(const MotionAccess& motion, uint32_t index, uint32_t joint,
     return Status::Corruption(where + "compressed bytes outside the data region");
   }
   std::span<const std::byte> stored(motion.data() + desc.offset, desc.stored_length);
-  if (verify && Checksum64(stored.data(), stored.size(), ff::FragmentSeed(index, desc.raw_length)) !=
-                    desc.checksum) {
+  if (verify && Checksum64(stored.data(), stored.size(),
+                           ff::FragmentSeed(index, desc.raw_length)) != desc.checksum) {
     return Status::Corruption(where + "checksum mismatch");
   }
   raw->resize(desc.raw_length);
@@ -371,7 +381,8 @@ Status ReadCompressed(const MotionAccess& motion, const GetRequest& request, Scr
                  job.destination_stride);
     }
   }
-  if (scratch.fragment.capacity() > (uint64_t{64} << 20)) std::vector<std::byte>().swap(scratch.fragment);
+  if (scratch.fragment.capacity() > (uint64_t{64} << 20))
+    std::vector<std::byte>().swap(scratch.fragment);
   return Status::Ok();
 }
 

@@ -43,35 +43,47 @@ void AccumulateScalar(Lanes lanes, const unsigned char* p, size_t stripes) {
 __attribute__((target("avx2"))) inline __m256i Load256(const void* p) {
   return _mm256_loadu_si256(static_cast<const __m256i*>(p));
 }
+__attribute__((target("avx2"))) inline void Store256(void* p, __m256i v) {
+  _mm256_storeu_si256(static_cast<__m256i*>(p), v);
+}
 
-// The same arithmetic, lanes 0-3 and 4-7 in two 256-bit registers per array.
+// The eight lanes of one stream in registers: lanes 0-3 and 4-7 of each array.
+struct LaneRegisters {
+  __m256i acc0, acc1, sum0, sum1, wsum0, wsum1;
+};
+
+__attribute__((target("avx2"))) inline LaneRegisters LoadLanes(Lanes lanes) {
+  return LaneRegisters{Load256(lanes.acc),     Load256(lanes.acc + 4), Load256(lanes.sum),
+                       Load256(lanes.sum + 4), Load256(lanes.wsum),    Load256(lanes.wsum + 4)};
+}
+
+__attribute__((target("avx2"))) inline void StoreLanes(const LaneRegisters& r, Lanes lanes) {
+  Store256(lanes.acc, r.acc0);
+  Store256(lanes.acc + 4, r.acc1);
+  Store256(lanes.sum, r.sum0);
+  Store256(lanes.sum + 4, r.sum1);
+  Store256(lanes.wsum, r.wsum0);
+  Store256(lanes.wsum + 4, r.wsum1);
+}
+
+// One 64-byte stripe (d0 = bytes 0-31, d1 = 32-63): AccumulateScalar's arithmetic.
+__attribute__((target("avx2"))) inline void AddStripe(LaneRegisters& r, __m256i d0, __m256i d1) {
+  const __m256i key0 = Load256(kLaneKeys), key1 = Load256(kLaneKeys + 4);
+  __m256i x0 = _mm256_xor_si256(d0, key0);
+  __m256i x1 = _mm256_xor_si256(d1, key1);
+  r.acc0 = _mm256_add_epi64(r.acc0, _mm256_mul_epu32(x0, _mm256_srli_epi64(x0, 32)));
+  r.acc1 = _mm256_add_epi64(r.acc1, _mm256_mul_epu32(x1, _mm256_srli_epi64(x1, 32)));
+  r.sum0 = _mm256_add_epi64(r.sum0, d0);
+  r.sum1 = _mm256_add_epi64(r.sum1, d1);
+  r.wsum0 = _mm256_add_epi64(r.wsum0, r.sum0);
+  r.wsum1 = _mm256_add_epi64(r.wsum1, r.sum1);
+}
+
 __attribute__((target("avx2"))) void AccumulateAvx2(Lanes lanes, const unsigned char* p,
                                                     size_t stripes) {
-  __m256i acc0 = Load256(lanes.acc), acc1 = Load256(lanes.acc + 4);
-  __m256i sum0 = Load256(lanes.sum), sum1 = Load256(lanes.sum + 4);
-  __m256i wsum0 = Load256(lanes.wsum), wsum1 = Load256(lanes.wsum + 4);
-  const __m256i key0 = Load256(kLaneKeys), key1 = Load256(kLaneKeys + 4);
-  for (size_t s = 0; s < stripes; ++s, p += 64) {
-    __m256i d0 = Load256(p);
-    __m256i d1 = Load256(p + 32);
-    __m256i x0 = _mm256_xor_si256(d0, key0);
-    __m256i x1 = _mm256_xor_si256(d1, key1);
-    acc0 = _mm256_add_epi64(acc0, _mm256_mul_epu32(x0, _mm256_srli_epi64(x0, 32)));
-    acc1 = _mm256_add_epi64(acc1, _mm256_mul_epu32(x1, _mm256_srli_epi64(x1, 32)));
-    sum0 = _mm256_add_epi64(sum0, d0);
-    sum1 = _mm256_add_epi64(sum1, d1);
-    wsum0 = _mm256_add_epi64(wsum0, sum0);
-    wsum1 = _mm256_add_epi64(wsum1, sum1);
-  }
-  __m256i* out = reinterpret_cast<__m256i*>(lanes.acc);
-  _mm256_storeu_si256(out, acc0);
-  _mm256_storeu_si256(out + 1, acc1);
-  out = reinterpret_cast<__m256i*>(lanes.sum);
-  _mm256_storeu_si256(out, sum0);
-  _mm256_storeu_si256(out + 1, sum1);
-  out = reinterpret_cast<__m256i*>(lanes.wsum);
-  _mm256_storeu_si256(out, wsum0);
-  _mm256_storeu_si256(out + 1, wsum1);
+  LaneRegisters r = LoadLanes(lanes);
+  for (size_t s = 0; s < stripes; ++s, p += 64) AddStripe(r, Load256(p), Load256(p + 32));
+  StoreLanes(r, lanes);
 }
 
 // Fused variants: each stripe is hashed and stored (contiguous, or as four
@@ -79,52 +91,61 @@ __attribute__((target("avx2"))) void AccumulateAvx2(Lanes lanes, const unsigned 
 __attribute__((target("avx2"))) void AccumulateCopyAvx2(Lanes lanes, const unsigned char* p,
                                                         size_t stripes, unsigned char* out,
                                                         size_t stride) {
-  __m256i acc0 = Load256(lanes.acc), acc1 = Load256(lanes.acc + 4);
-  __m256i sum0 = Load256(lanes.sum), sum1 = Load256(lanes.sum + 4);
-  __m256i wsum0 = Load256(lanes.wsum), wsum1 = Load256(lanes.wsum + 4);
-  const __m256i key0 = Load256(kLaneKeys), key1 = Load256(kLaneKeys + 4);
+  LaneRegisters r = LoadLanes(lanes);
   for (size_t s = 0; s < stripes; ++s, p += 64) {
     __m256i d0 = Load256(p);
     __m256i d1 = Load256(p + 32);
     if (stride == 0) {
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), d0);
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + 32), d1);
+      Store256(out, d0);
+      Store256(out + 32, d1);
       out += 64;
     } else {
       _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm256_castsi256_si128(d0));
       _mm_storeu_si128(reinterpret_cast<__m128i*>(out + stride), _mm256_extracti128_si256(d0, 1));
       _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 2 * stride), _mm256_castsi256_si128(d1));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 3 * stride), _mm256_extracti128_si256(d1, 1));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 3 * stride),
+                       _mm256_extracti128_si256(d1, 1));
       out += 4 * stride;
     }
-    __m256i x0 = _mm256_xor_si256(d0, key0);
-    __m256i x1 = _mm256_xor_si256(d1, key1);
-    acc0 = _mm256_add_epi64(acc0, _mm256_mul_epu32(x0, _mm256_srli_epi64(x0, 32)));
-    acc1 = _mm256_add_epi64(acc1, _mm256_mul_epu32(x1, _mm256_srli_epi64(x1, 32)));
-    sum0 = _mm256_add_epi64(sum0, d0);
-    sum1 = _mm256_add_epi64(sum1, d1);
-    wsum0 = _mm256_add_epi64(wsum0, sum0);
-    wsum1 = _mm256_add_epi64(wsum1, sum1);
+    AddStripe(r, d0, d1);
   }
-  __m256i* acc = reinterpret_cast<__m256i*>(lanes.acc);
-  _mm256_storeu_si256(acc, acc0);
-  _mm256_storeu_si256(acc + 1, acc1);
-  __m256i* sum = reinterpret_cast<__m256i*>(lanes.sum);
-  _mm256_storeu_si256(sum, sum0);
-  _mm256_storeu_si256(sum + 1, sum1);
-  __m256i* wsum = reinterpret_cast<__m256i*>(lanes.wsum);
-  _mm256_storeu_si256(wsum, wsum0);
-  _mm256_storeu_si256(wsum + 1, wsum1);
+  StoreLanes(r, lanes);
+}
+
+// Two streams at once: stripe s of a and of b are hashed into their lanes and
+// their four 16-byte elements stored side by side in four rows (a 2x2 block
+// transpose of 128-bit halves per pair of rows).
+__attribute__((target("avx2"))) void AccumulatePairAvx2(Lanes a_lanes, Lanes b_lanes,
+                                                        const unsigned char* a,
+                                                        const unsigned char* b, size_t stripes,
+                                                        unsigned char* out, size_t stride) {
+  LaneRegisters ra = LoadLanes(a_lanes);
+  LaneRegisters rb = LoadLanes(b_lanes);
+  for (size_t s = 0; s < stripes; ++s, a += 64, b += 64, out += 4 * stride) {
+    __m256i a0 = Load256(a), a1 = Load256(a + 32);
+    __m256i b0 = Load256(b), b1 = Load256(b + 32);
+    Store256(out, _mm256_permute2x128_si256(a0, b0, 0x20));
+    Store256(out + stride, _mm256_permute2x128_si256(a0, b0, 0x31));
+    Store256(out + 2 * stride, _mm256_permute2x128_si256(a1, b1, 0x20));
+    Store256(out + 3 * stride, _mm256_permute2x128_si256(a1, b1, 0x31));
+    AddStripe(ra, a0, a1);
+    AddStripe(rb, b0, b1);
+  }
+  StoreLanes(ra, a_lanes);
+  StoreLanes(rb, b_lanes);
 }
 #endif
 
 using AccumulateCopyFn = void (*)(Lanes lanes, const unsigned char* p, size_t stripes,
                                   unsigned char* out, size_t stride);
+using AccumulatePairFn = void (*)(Lanes a_lanes, Lanes b_lanes, const unsigned char* a,
+                                  const unsigned char* b, size_t stripes, unsigned char* out,
+                                  size_t stride);
 
 AccumulateFn Accumulate();
 
-void AccumulateCopyPortable(Lanes lanes, const unsigned char* p, size_t stripes,
-                            unsigned char* out, size_t stride) {
+void AccumulateCopyPortable(Lanes lanes, const unsigned char* p, size_t stripes, unsigned char* out,
+                            size_t stride) {
   Accumulate()(lanes, p, stripes);
   if (stride == 0) {
     std::memcpy(out, p, stripes * 64);
@@ -133,31 +154,52 @@ void AccumulateCopyPortable(Lanes lanes, const unsigned char* p, size_t stripes,
   for (size_t i = 0; i < stripes * 4; ++i) std::memcpy(out + i * stride, p + i * 16, 16);
 }
 
-AccumulateCopyFn SelectAccumulateCopy() {
-#if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2")) return AccumulateCopyAvx2;
-#endif
-  return AccumulateCopyPortable;
+void AccumulatePairPortable(Lanes a_lanes, Lanes b_lanes, const unsigned char* a,
+                            const unsigned char* b, size_t stripes, unsigned char* out,
+                            size_t stride) {
+  Accumulate()(a_lanes, a, stripes);
+  Accumulate()(b_lanes, b, stripes);
+  for (size_t i = 0; i < stripes * 4; ++i) {
+    std::memcpy(out + i * stride, a + i * 16, 16);
+    std::memcpy(out + i * stride + 16, b + i * 16, 16);
+  }
 }
 
+bool HasAvx2() {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+
+// Each implementation is chosen on first use (not at static initialization,
+// which other files' initializers might precede).
 AccumulateCopyFn AccumulateCopy() {
-  static const AccumulateCopyFn fn = SelectAccumulateCopy();
+#if defined(__x86_64__)
+  static const AccumulateCopyFn fn = HasAvx2() ? AccumulateCopyAvx2 : AccumulateCopyPortable;
+#else
+  static const AccumulateCopyFn fn = AccumulateCopyPortable;
+#endif
   return fn;
 }
 
-AccumulateFn SelectAccumulate() {
+AccumulatePairFn AccumulatePair() {
 #if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2")) return AccumulateAvx2;
+  static const AccumulatePairFn fn = HasAvx2() ? AccumulatePairAvx2 : AccumulatePairPortable;
+#else
+  static const AccumulatePairFn fn = AccumulatePairPortable;
 #endif
-  return AccumulateScalar;
+  return fn;
 }
 
-// Chosen on first use (not at static initialization, which other files'
-// initializers might precede).
 AccumulateFn Accumulate() {
-  static const AccumulateFn fn = SelectAccumulate();
+#if defined(__x86_64__)
+  static const AccumulateFn fn = HasAvx2() ? AccumulateAvx2 : AccumulateScalar;
+#else
+  static const AccumulateFn fn = AccumulateScalar;
+#endif
   return fn;
 }
 
@@ -260,8 +302,7 @@ void ChecksumStream::UpdateAndCopy(const void* data, size_t length, void* out) {
   }
 }
 
-void ChecksumStream::UpdateAndScatter16(const void* data, size_t length, void* out,
-                                        size_t stride) {
+void ChecksumStream::UpdateAndScatter16(const void* data, size_t length, void* out, size_t stride) {
   const auto* in = static_cast<const unsigned char*>(data);
   auto* to = static_cast<unsigned char*>(out);
   size_t whole = partial_length_ == 0 ? length / 64 * 64 : 0;
@@ -273,6 +314,28 @@ void ChecksumStream::UpdateAndScatter16(const void* data, size_t length, void* o
     std::memcpy(to + at / 16 * stride, in + at, 16);
   }
   if (whole < length) Update(in + whole, length - whole);
+}
+
+void ChecksumStream::UpdatePairAndInterleave16(ChecksumStream& other, const void* a, const void* b,
+                                               size_t length, void* out, size_t stride) {
+  const auto* pa = static_cast<const unsigned char*>(a);
+  const auto* pb = static_cast<const unsigned char*>(b);
+  auto* to = static_cast<unsigned char*>(out);
+  size_t whole = partial_length_ == 0 && other.partial_length_ == 0 ? length / 64 * 64 : 0;
+  if (whole > 0) {
+    AccumulatePair()(Lanes{acc_, sum_, wsum_}, Lanes{other.acc_, other.sum_, other.wsum_}, pa, pb,
+                     whole / 64, to, stride);
+    length_ += whole;
+    other.length_ += whole;
+  }
+  for (size_t at = whole; at < length; at += 16) {
+    std::memcpy(to + at / 16 * stride, pa + at, 16);
+    std::memcpy(to + at / 16 * stride + 16, pb + at, 16);
+  }
+  if (whole < length) {
+    Update(pa + whole, length - whole);
+    other.Update(pb + whole, length - whole);
+  }
 }
 
 uint64_t ChecksumStream::Finish() const {

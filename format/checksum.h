@@ -58,6 +58,13 @@ class ChecksumStream {
   // out, out + stride, out + 2 * stride, ... (a column into frame-major rows).
   // REQUIRES: length % 16 == 0; the destinations do not overlap data.
   void UpdateAndScatter16(const void* data, size_t length, void* out, size_t stride);
+  // Update(a, length) on this stream and other.Update(b, length), fused with
+  // writing the 16-byte elements of a and b side by side into rows: element i
+  // of a to out + i * stride, of b to out + i * stride + 16 (two joints'
+  // columns into frame-major rows, in one pass over the bytes).
+  // REQUIRES: length % 16 == 0; &other != this; no overlap with the output.
+  void UpdatePairAndInterleave16(ChecksumStream& other, const void* a, const void* b, size_t length,
+                                 void* out, size_t stride);
   uint64_t Finish() const;
 
  private:

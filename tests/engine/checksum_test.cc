@@ -69,11 +69,34 @@ TEST(Checksum, FusedCopyAndScatterHashAndMoveTheSameBytes) {
   std::vector<unsigned char> rows(300 * kStride, 0xEE);
   ChecksumStream scatter(8);
   scatter.UpdateAndScatter16(bytes.data(), 16 * 100, rows.data(), kStride);
-  scatter.UpdateAndScatter16(bytes.data() + 16 * 100, 16 * 200, rows.data() + 100 * kStride, kStride);
+  scatter.UpdateAndScatter16(bytes.data() + 16 * 100, 16 * 200, rows.data() + 100 * kStride,
+                             kStride);
   EXPECT_EQ(scatter.Finish(), expected);
   for (size_t i = 0; i < 300; ++i) {
     ASSERT_EQ(std::memcmp(rows.data() + i * kStride, bytes.data() + i * 16, 16), 0) << i;
     ASSERT_EQ(rows[i * kStride + 16], 0xEE) << "only the element is written";
+  }
+}
+
+TEST(Checksum, FusedPairHashesBothColumnsAndInterleavesThem) {
+  // 300 elements in pieces of 100 (whole stripes) and 1 + 199 (a partial
+  // stripe left over, which must fall back without losing bytes).
+  auto a = RandomBytes(16 * 300, 21);
+  auto b = RandomBytes(16 * 300, 22);
+  for (size_t first : {size_t{100}, size_t{1}}) {
+    constexpr size_t kStride = 80;
+    std::vector<unsigned char> rows(300 * kStride, 0xEE);
+    ChecksumStream sa(6), sb(7);
+    sa.UpdatePairAndInterleave16(sb, a.data(), b.data(), 16 * first, rows.data(), kStride);
+    sa.UpdatePairAndInterleave16(sb, a.data() + 16 * first, b.data() + 16 * first,
+                                 16 * (300 - first), rows.data() + first * kStride, kStride);
+    EXPECT_EQ(sa.Finish(), Checksum64(a.data(), a.size(), 6)) << first;
+    EXPECT_EQ(sb.Finish(), Checksum64(b.data(), b.size(), 7)) << first;
+    for (size_t i = 0; i < 300; ++i) {
+      ASSERT_EQ(std::memcmp(rows.data() + i * kStride, a.data() + i * 16, 16), 0) << i;
+      ASSERT_EQ(std::memcmp(rows.data() + i * kStride + 16, b.data() + i * 16, 16), 0) << i;
+      ASSERT_EQ(rows[i * kStride + 32], 0xEE) << "only the two elements are written";
+    }
   }
 }
 
