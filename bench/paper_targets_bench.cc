@@ -99,16 +99,20 @@ void RunViews(benchmark::State& state, const Layout& layout, ViewWork work) {
     }
     found.push_back(*motion);
   }
+  const std::vector<StoredMotion>& stored = Motions().motions;
+  auto take_view = [&](const Probe& probe) -> Result<RotationView> {
+    if (work == ViewWork::kView) {
+      return database.Rotations(found[probe.motion], probe.joints[0], probe.frames);
+    }
+    MOCAPDB_ASSIGN_OR_RETURN(MotionRef motion, database.Find(stored[probe.motion].key));
+    return database.Rotations(motion, probe.joints[0], probe.frames);
+  };
   size_t next = 0;
   uint64_t bytes = 0;
   for (auto _ : state) {
     const Probe& probe = probes[next];
     next = next + 1 == probes.size() ? 0 : next + 1;
-    Result<MotionRef> motion = found[probe.motion];
-    if (work != ViewWork::kView) motion = database.Find(Motions().motions[probe.motion].key);
-    Result<RotationView> view = motion.ok()
-                                    ? database.Rotations(*motion, probe.joints[0], probe.frames)
-                                    : Result<RotationView>(motion.status());
+    Result<RotationView> view = take_view(probe);
     if (!view.ok()) {
       state.SkipWithError(view.status().ToString().c_str());
       break;

@@ -21,6 +21,7 @@ MotionRef MakeRef(const internal::MotionAccess& access, const internal::Snapshot
   ref.skeleton_id = access.entry.skeleton_id;
   ref.entry_index = access.entry_index;
   ref.snapshot = snapshot;
+  ref.columns = access.space();
   return ref;
 }
 
@@ -34,7 +35,8 @@ bool Database::read_only() const { return impl_->read_only; }
 
 Status Database::Impl::RequireWriter(const char* operation) const {
   if (read_only) {
-    return Status::InvalidArgument(path + ": " + operation + " needs a database opened for writing");
+    return Status::InvalidArgument(path + ": " + operation +
+                                   " needs a database opened for writing");
   }
   return Status::Ok();
 }
@@ -88,42 +90,49 @@ Result<std::shared_ptr<const Skeleton>> Database::GetSkeleton(const MotionRef& m
   return motion.snapshot->GetSkeleton(motion.skeleton_id);
 }
 
-Result<RotationView> Database::Rotations(const MotionRef& motion, uint32_t joint,
-                                         FrameRange frames) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
-  if (access.compressed()) {
-    return Status::NotSupported(impl_->path + ": motion '" + std::string(access.key) +
+// Views read only the MotionRef and the column's descriptor: the entry was
+// checked when the motion was found.
+Status Database::Impl::ViewColumn(const MotionRef& motion, uint32_t index, bool translation,
+                                  FrameRange frames, internal::ColumnRef* ref) const {
+  if (motion.snapshot == nullptr || motion.columns.extent == nullptr) {
+    return Status::InvalidArgument(path + ": a MotionRef that did not come from Find");
+  }
+  if (motion.columns.compressed) {
+    return Status::NotSupported(path + ": motion '" + std::string(motion.key) +
                                 "' is compressed: use Get (views need uncompressed fragments)");
   }
-  if (joint >= access.entry.joint_count || frames.begin > frames.end ||
-      frames.end > access.entry.frame_count) {
-    return Status::InvalidArgument(impl_->path + ": motion '" + std::string(access.key) +
-                                   "': joint " + std::to_string(joint) + " or frames " +
+  const uint32_t count = translation ? motion.translated_count : motion.joint_count;
+  const char* what = translation ? "translation slot" : "joint";
+  if (index >= count || frames.begin > frames.end || frames.end > motion.frame_count) {
+    return Status::InvalidArgument(path + ": motion '" + std::string(motion.key) + "': " + what +
+                                   " " + std::to_string(index) + " or frames " +
                                    std::to_string(frames.begin) + ":" + std::to_string(frames.end) +
                                    " out of range");
   }
-  MOCAPDB_ASSIGN_OR_RETURN(internal::ColumnRef column, internal::ResolveColumn(access, joint));
-  return RotationView(column.base, frames.begin, frames.size(), access.entry.block_frames,
+  const uint32_t column = translation ? motion.joint_count + index : index;
+  if (const char* why = internal::CheckColumn(motion.columns, column, ref)) {
+    uint64_t offset = static_cast<uint64_t>(motion.columns.extent - motion.snapshot->base()) +
+                      uint64_t{column} * sizeof(file_format::ColumnDesc);
+    return Status::Corruption(path + ": offset " + std::to_string(offset) + " (motion '" +
+                              std::string(motion.key) + "', column " + std::to_string(column) +
+                              "): " + why);
+  }
+  return Status::Ok();
+}
+
+Result<RotationView> Database::Rotations(const MotionRef& motion, uint32_t joint,
+                                         FrameRange frames) const {
+  internal::ColumnRef column;
+  MOCAPDB_RETURN_IF_ERROR(impl_->ViewColumn(motion, joint, /*translation=*/false, frames, &column));
+  return RotationView(column.base, frames.begin, frames.size(), motion.columns.block_frames,
                       column.block_stride, column.constant ? 0 : sizeof(Quat));
 }
 
 Result<PositionView> Database::Translations(const MotionRef& motion, uint32_t slot,
                                             FrameRange frames) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
-  if (access.compressed()) {
-    return Status::NotSupported(impl_->path + ": motion '" + std::string(access.key) +
-                                "' is compressed: use Get (views need uncompressed fragments)");
-  }
-  if (slot >= access.entry.translated_count || frames.begin > frames.end ||
-      frames.end > access.entry.frame_count) {
-    return Status::InvalidArgument(impl_->path + ": motion '" + std::string(access.key) +
-                                   "': translation slot " + std::to_string(slot) + " or frames " +
-                                   std::to_string(frames.begin) + ":" + std::to_string(frames.end) +
-                                   " out of range");
-  }
-  MOCAPDB_ASSIGN_OR_RETURN(internal::ColumnRef column,
-                           internal::ResolveColumn(access, access.entry.joint_count + slot));
-  return PositionView(column.base, frames.begin, frames.size(), access.entry.block_frames,
+  internal::ColumnRef column;
+  MOCAPDB_RETURN_IF_ERROR(impl_->ViewColumn(motion, slot, /*translation=*/true, frames, &column));
+  return PositionView(column.base, frames.begin, frames.size(), motion.columns.block_frames,
                       column.block_stride, column.constant ? 0 : sizeof(Vec3));
 }
 

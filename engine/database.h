@@ -29,6 +29,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/column_space.h"
 #include "engine/layout.h"
 #include "engine/motion_view.h"
 #include "format/motion.h"
@@ -55,9 +56,10 @@ struct MotionRef {
   uint32_t translated_count = 0;  // joints with position channels
   double frame_time = 0.0;
   Layout layout;
-  uint32_t skeleton_id = 0;       // equal ids: one shared skeleton
-  uint32_t entry_index = 0;       // internal: the directory slot
+  uint32_t skeleton_id = 0;                      // equal ids: one shared skeleton
+  uint32_t entry_index = 0;                      // internal: the directory slot
   const internal::Snapshot* snapshot = nullptr;  // internal: the committed state it came from
+  internal::ColumnSpace columns;                 // internal: for views (column_space.h)
 };
 
 enum class PoseOrder : uint8_t {
@@ -66,8 +68,8 @@ enum class PoseOrder : uint8_t {
 };
 
 struct GetRequest {
-  FrameRange frames;                  // REQUIRES: frames.end <= frame_count
-  std::span<const uint32_t> joints;   // joint indices in the order wanted; empty = all
+  FrameRange frames;                 // REQUIRES: frames.end <= frame_count
+  std::span<const uint32_t> joints;  // joint indices in the order wanted; empty = all
   PoseOrder order = PoseOrder::kFrameMajor;
   bool verify_checksums = true;
 };

@@ -53,10 +53,11 @@ Result<file_format::Superblock> WriteCommit(File& file, const Snapshot& committe
 // Writes the directory, entry, skeleton and section tables at `base` (a
 // multiple of 64 at or after every extent they name), syncs, and writes the
 // superblock of `generation`.
-Result<file_format::Superblock> WriteMetadata(File& file, uint64_t base, uint64_t generation,
-                                              const std::vector<file_format::MotionEntry>& entries,
-                                              const std::vector<file_format::SkeletonDesc>& skeletons,
-                                              const std::vector<file_format::SectionDesc>& sections);
+Result<file_format::Superblock> WriteMetadata(
+    File& file, uint64_t base, uint64_t generation,
+    const std::vector<file_format::MotionEntry>& entries,
+    const std::vector<file_format::SkeletonDesc>& skeletons,
+    const std::vector<file_format::SectionDesc>& sections);
 
 // A fresh, empty database in `file` (of size 0): generation 1.
 Status InitializeDatabase(File& file);
@@ -78,6 +79,10 @@ struct Database::Impl {
   Status RequireWriter(const char* operation) const;
   // The checked entry behind a MotionRef (see Snapshot::ReaderAccess).
   Result<internal::MotionAccess> AccessOf(const MotionRef& motion) const;
+  // The checked column behind a view of joint `index` (or of translation
+  // slot `index`) over `frames`.
+  Status ViewColumn(const MotionRef& motion, uint32_t index, bool translation, FrameRange frames,
+                    internal::ColumnRef* ref) const;
 };
 
 }  // namespace mocapdb

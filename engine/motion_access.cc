@@ -41,8 +41,8 @@ Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
   }
   uint64_t columns = uint64_t{e.joint_count} + e.translated_count;
   if (e.joint_count == 0 || e.constants_offset != columns * sizeof(ff::ColumnDesc) ||
-      e.key_offset < e.constants_offset || e.key_length == 0 ||
-      e.key_length > ff::kMaxKeyLength || uint64_t{e.key_offset} + e.key_length > e.table_offset ||
+      e.key_offset < e.constants_offset || e.key_length == 0 || e.key_length > ff::kMaxKeyLength ||
+      uint64_t{e.key_offset} + e.key_length > e.table_offset ||
       e.table_offset % ff::kAlignment != 0 || e.table_offset > e.data_offset ||
       e.data_offset % ff::kAlignment != 0 || e.data_offset > e.extent_length ||
       e.data_length > e.extent_length - e.data_offset) {
@@ -95,48 +95,67 @@ MotionAccess ResolveCheckedEntry(const ff::MotionEntry& entry, uint32_t entry_in
   return access;
 }
 
-Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column) {
-  const ff::MotionEntry& e = motion.entry;
+ColumnSpace MotionAccess::space() const {
+  ColumnSpace space;
+  space.extent = extent;
+  space.data = data();
+  space.constants = constants();
+  space.data_length = entry.data_length;
+  space.constants_length = constants_length();
+  space.joint_count = entry.joint_count;
+  space.block_frames = entry.block_frames;
+  space.block_count = entry.block_count;
+  space.varying_count = entry.varying_count;
+  space.compressed = compressed();
+  return space;
+}
+
+const char* CheckColumn(const ColumnSpace& space, uint32_t column, ColumnRef* ref) {
   ff::ColumnDesc desc;
-  std::memcpy(&desc, motion.extent + uint64_t{column} * sizeof(desc), sizeof(desc));
-  ColumnRef ref;
-  ref.element_bytes = column < e.joint_count ? 16 : 12;
-  auto fail = [&](const std::string& what) {
-    return Status::Corruption(motion.Where(e.extent_offset + uint64_t{column} * sizeof(desc),
-                                           "column " + std::to_string(column)) +
-                              what);
-  };
+  std::memcpy(&desc, space.extent + uint64_t{column} * sizeof(desc), sizeof(desc));
+  *ref = ColumnRef();
+  ref->element_bytes = column < space.joint_count ? 16 : 12;
   // Views hand out `const Quat&` / `const Vec3&` into the map: keep them aligned.
-  if (desc.offset % (ref.element_bytes == 16 ? alignof(Quat) : alignof(Vec3)) != 0) {
-    return fail("misaligned offset");
+  if (desc.offset % (ref->element_bytes == 16 ? alignof(Quat) : alignof(Vec3)) != 0) {
+    return "misaligned offset";
   }
+  ref->offset = desc.offset;
   if ((desc.ordinal & ff::kConstantColumnBit) != 0) {
-    ref.constant = true;
-    if (desc.offset > motion.constants_length() ||
-        motion.constants_length() - desc.offset < ref.element_bytes) {
-      return fail("constant outside the constants region");
+    ref->constant = true;
+    if (desc.offset > space.constants_length ||
+        space.constants_length - desc.offset < ref->element_bytes) {
+      return "constant outside the constants region";
     }
-    ref.base = motion.constants() + desc.offset;
-    ref.offset = desc.offset;
-    return ref;
+    ref->base = space.constants + desc.offset;
+    return nullptr;
   }
-  ref.ordinal = desc.ordinal;
-  ref.offset = desc.offset;
-  if (desc.ordinal >= e.varying_count) return fail("varying ordinal out of range");
-  uint64_t chunk = ref.element_bytes == 16 ? QuatChunkBytes(e.block_frames)
-                                           : VecChunkBytes(e.block_frames);
-  if (motion.compressed()) {
+  ref->ordinal = desc.ordinal;
+  if (desc.ordinal >= space.varying_count) return "varying ordinal out of range";
+  if (space.compressed) {
     // Checked against the fragment's raw size when the fragment is decoded.
-    if (desc.offset > ff::kMaxRawFragmentBytes) return fail("offset beyond any fragment");
-    return ref;
+    return desc.offset > ff::kMaxRawFragmentBytes ? "offset beyond any fragment" : nullptr;
   }
-  ref.block_stride = uint64_t{desc.block_stride16} * 16;
-  if (e.block_count > 0) {
-    unsigned __int128 last = static_cast<unsigned __int128>(e.block_count - 1) * ref.block_stride +
-                             desc.offset + chunk;
-    if (last > e.data_length) return fail("chunks outside the data region");
+  uint64_t chunk = ref->element_bytes == 16 ? QuatChunkBytes(space.block_frames)
+                                            : VecChunkBytes(space.block_frames);
+  ref->block_stride = uint64_t{desc.block_stride16} * 16;
+  if (space.block_count > 0) {
+    unsigned __int128 last =
+        static_cast<unsigned __int128>(space.block_count - 1) * ref->block_stride + desc.offset +
+        chunk;
+    if (last > space.data_length) return "chunks outside the data region";
   }
-  ref.base = motion.data() + desc.offset;
+  ref->base = space.data + desc.offset;
+  return nullptr;
+}
+
+Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column) {
+  ColumnRef ref;
+  if (const char* why = CheckColumn(motion.space(), column, &ref)) {
+    return Status::Corruption(
+        motion.Where(motion.entry.extent_offset + uint64_t{column} * sizeof(ff::ColumnDesc),
+                     "column " + std::to_string(column)) +
+        why);
+  }
   return ref;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "engine/column_space.h"
 #include "engine/layout.h"
 #include "format/file_format.h"
 #include "format/status.h"
@@ -32,6 +33,7 @@ struct MotionAccess {
     return entry.extent_offset + static_cast<uint64_t>(p - extent);
   }
   Layout layout() const;
+  ColumnSpace space() const;
   // "db.mocap: offset 9000 (motion 'walk', column 3 block 0): " and similar.
   std::string Where(uint64_t file_offset, const std::string& structure) const;
 };
@@ -65,7 +67,11 @@ struct ColumnRef {
   uint64_t block_stride = 0;        // uncompressed
 };
 
-// REQUIRES: column < motion.columns().
+// Checks column `column`'s descriptor against `space` and fills *ref; returns
+// why it is refused (nullptr when it is fine). Allocates nothing.
+// REQUIRES: column < joint_count + translated columns of the motion.
+const char* CheckColumn(const ColumnSpace& space, uint32_t column, ColumnRef* ref);
+// CheckColumn with the refusal as a Corruption naming the file offset.
 Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column);
 
 // The valid frames of block b: min(P, n - b P).
