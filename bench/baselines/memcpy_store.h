@@ -3,9 +3,11 @@
 // the bytes the request returns (rotations, then root positions), from the
 // first requested frame on.
 //
-// For a request of all joints that is exactly the answer; for a subset of
-// joints it copies the same number of bytes but not the same joints (a floor,
-// not an engine). Reopen() and Files() are no-ops: there is nothing on disk.
+// For a request of all joints that is exactly the answer. A subset of joints
+// is copied from a joint-major image, one memcpy per joint of exactly that
+// joint's frames (the same bytes from where they would lie if stored
+// contiguously; the output is joint-major, a floor, not an engine). Reopen()
+// and Files() are no-ops: there is nothing on disk.
 #pragma once
 
 #include <functional>
@@ -31,7 +33,8 @@ class MemcpyStore : public MotionStore {
   struct Image {
     uint32_t frame_count = 0;
     uint32_t joint_count = 0;
-    std::vector<Quat> rotations;
+    std::vector<Quat> rotations;              // frame-major
+    std::vector<Quat> joint_major_rotations;  // rotations[j * frame_count + f]
     std::vector<Vec3> root_positions;
   };
   // Transparent, so a lookup by string_view builds no string.
