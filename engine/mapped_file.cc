@@ -1,6 +1,7 @@
 #include "engine/mapped_file.h"
 
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <bit>
 #include <cerrno>
@@ -19,6 +20,30 @@ Result<std::shared_ptr<const MappedFile>> MappedFile::Map(const File& file, uint
   }
   return std::shared_ptr<const MappedFile>(
       new MappedFile(static_cast<const std::byte*>(address), reserve, inode));
+}
+
+namespace {
+
+#ifndef MADV_POPULATE_READ
+constexpr int MADV_POPULATE_READ = 22;  // Linux 5.14
+#endif
+
+// madvise wants a page-aligned start.
+int Advise(const std::byte* data, uint64_t offset, uint64_t length, int advice) {
+  static const uint64_t page = uint64_t(::sysconf(_SC_PAGESIZE));
+  uint64_t start = offset / page * page;
+  return ::madvise(const_cast<std::byte*>(data) + start, length + (offset - start), advice);
+}
+
+}  // namespace
+
+void MappedFile::Populate(uint64_t offset, uint64_t length) const {
+  if (length == 0) return;
+  if (Advise(data_, offset, length, MADV_POPULATE_READ) != 0) WillNeed(offset, length);
+}
+
+void MappedFile::WillNeed(uint64_t offset, uint64_t length) const {
+  if (length > 0) Advise(data_, offset, length, MADV_WILLNEED);
 }
 
 MappedFile::~MappedFile() { ::munmap(const_cast<std::byte*>(data_), reserved_); }

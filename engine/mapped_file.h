@@ -33,6 +33,15 @@ class MappedFile {
   uint64_t reserved() const { return reserved_; }
   uint64_t inode() const { return inode_; }
 
+  // Reads [offset, offset + length) from the disk now and maps it, so that
+  // later reads of it never wait on the disk (MADV_POPULATE_READ; where the
+  // kernel lacks it, asynchronous read-ahead instead). Best effort: a failure
+  // only means the pages are read when first touched.
+  // REQUIRES: the range lies below the file size.
+  void Populate(uint64_t offset, uint64_t length) const;
+  // Starts reading the range in the background (MADV_WILLNEED). Best effort.
+  void WillNeed(uint64_t offset, uint64_t length) const;
+
  private:
   MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode)
       : data_(data), reserved_(reserved), inode_(inode) {}

@@ -23,6 +23,10 @@ Status ReadTable(const std::byte* base, const ff::TableRef& ref, const std::stri
   return Status::Ok();
 }
 
+// Up to this size the directory and entry table are read in when a snapshot
+// is made (about 100,000 motions); larger ones are only read ahead.
+constexpr uint64_t kPopulatedMetadataBytes = uint64_t{16} << 20;
+
 bool InsideFile(uint64_t offset, uint64_t length, uint64_t file_end) {
   return offset >= ff::kDataStart && offset <= file_end && length <= file_end - offset;
 }
@@ -50,10 +54,9 @@ Result<std::unique_ptr<Snapshot>> Snapshot::Create(const std::string& path,
   for (size_t i = 0; i < snapshot->skeletons_.size(); ++i) {
     const ff::SkeletonDesc& desc = snapshot->skeletons_[i];
     if (!InsideFile(desc.offset, desc.length, sb.file_end)) {
-      return Status::Corruption(path + ": offset " +
-                                std::to_string(sb.skeletons.offset + i * sizeof(desc)) +
-                                " (skeleton table): skeleton " + std::to_string(i) +
-                                " lies outside the committed file");
+      return Status::Corruption(
+          path + ": offset " + std::to_string(sb.skeletons.offset + i * sizeof(desc)) +
+          " (skeleton table): skeleton " + std::to_string(i) + " lies outside the committed file");
     }
   }
   for (size_t i = 0; i < snapshot->sections_.size(); ++i) {
@@ -62,10 +65,19 @@ Result<std::unique_ptr<Snapshot>> Snapshot::Create(const std::string& path,
         !InsideFile(desc.data_offset, desc.data_length, sb.file_end) ||
         desc.data_offset % ff::kAlignment != 0 || desc.name_length == 0 ||
         desc.name_length > ff::kMaxSectionNameLength) {
-      return Status::Corruption(path + ": offset " +
-                                std::to_string(sb.sections.offset + i * sizeof(desc)) +
-                                " (section table): section " + std::to_string(i) +
-                                " lies outside the committed file");
+      return Status::Corruption(
+          path + ": offset " + std::to_string(sb.sections.offset + i * sizeof(desc)) +
+          " (section table): section " + std::to_string(i) + " lies outside the committed file");
+    }
+  }
+  // Every Find reads the directory and the entry table: have them in memory
+  // from the start (when they are small enough to be worth holding).
+  const uint64_t metadata_bytes = sb.directory.length + sb.entries.length;
+  for (const ff::TableRef* table : {&sb.directory, &sb.entries}) {
+    if (metadata_bytes <= kPopulatedMetadataBytes) {
+      snapshot->map_->Populate(table->offset, table->length);
+    } else {
+      snapshot->map_->WillNeed(table->offset, table->length);
     }
   }
   snapshot->skeleton_cache_.resize(snapshot->skeletons_.size());
@@ -73,7 +85,8 @@ Result<std::unique_ptr<Snapshot>> Snapshot::Create(const std::string& path,
     std::lock_guard<std::mutex> lock(previous->skeleton_mutex_);
     size_t shared = std::min(previous->skeletons_.size(), snapshot->skeletons_.size());
     for (size_t i = 0; i < shared; ++i) {
-      if (std::memcmp(&previous->skeletons_[i], &snapshot->skeletons_[i], sizeof(ff::SkeletonDesc)) == 0) {
+      if (std::memcmp(&previous->skeletons_[i], &snapshot->skeletons_[i],
+                      sizeof(ff::SkeletonDesc)) == 0) {
         snapshot->skeleton_cache_[i] = previous->skeleton_cache_[i];
       }
     }
@@ -105,7 +118,8 @@ Result<MotionAccess> Snapshot::ReaderAccess(uint32_t index) const {
 }
 
 Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) const {
-  if (sb_.entries.count == 0) return Status::NotFound(path_ + ": no motion '" + std::string(key) + "'");
+  if (sb_.entries.count == 0)
+    return Status::NotFound(path_ + ": no motion '" + std::string(key) + "'");
   uint64_t hash = Checksum64(key.data(), key.size(), ChecksumSeed::kKey);
   DirectoryProbe probe(base() + sb_.directory.offset, sb_.directory.count, hash);
   Status damaged;
@@ -136,7 +150,8 @@ Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) c
   if (probe.damaged_slots() > 0) {
     uint64_t slot = probe.first_damaged_slot();
     return Status::Corruption(
-        path_ + ": offset " + std::to_string(sb_.directory.offset + slot * sizeof(ff::DirectorySlot)) +
+        path_ + ": offset " +
+        std::to_string(sb_.directory.offset + slot * sizeof(ff::DirectorySlot)) +
         " (motion directory slot " + std::to_string(slot) + "): damaged; '" + std::string(key) +
         "' may be stored there");
   }
@@ -157,8 +172,8 @@ Result<std::shared_ptr<const Skeleton>> Snapshot::GetSkeleton(uint32_t id) const
     if (skeleton_cache_[id] != nullptr) return skeleton_cache_[id];
   }
   const ff::SkeletonDesc& desc = skeletons_[id];
-  std::string where = path_ + ": offset " + std::to_string(desc.offset) + " (skeleton " +
-                      std::to_string(id) + ")";
+  std::string where =
+      path_ + ": offset " + std::to_string(desc.offset) + " (skeleton " + std::to_string(id) + ")";
   std::span<const std::byte> blob = SkeletonBlob(id);
   if (Checksum64(blob.data(), blob.size(), ChecksumSeed::kSkeleton) != desc.checksum) {
     return Status::Corruption(where + ": checksum mismatch");
@@ -232,10 +247,12 @@ Status Snapshot::CheckDirectory(std::vector<std::string>* problems) const {
     ff::DirectorySlot slot;
     std::memcpy(&slot, slots + i * sizeof(slot), sizeof(slot));
     if (slot.entry_plus_one == 0 && slot.key_hash == 0 && slot.check == 0) continue;
-    std::string where = path_ + ": offset " + std::to_string(sb_.directory.offset + i * sizeof(slot)) +
+    std::string where = path_ + ": offset " +
+                        std::to_string(sb_.directory.offset + i * sizeof(slot)) +
                         " (motion directory slot " + std::to_string(i) + "): ";
     std::string problem;
-    if (slot.entry_plus_one == 0 || slot.check != ff::SlotCheck(slot.key_hash, slot.entry_plus_one, i)) {
+    if (slot.entry_plus_one == 0 ||
+        slot.check != ff::SlotCheck(slot.key_hash, slot.entry_plus_one, i)) {
       problem = where + "damaged";
     } else if (slot.entry_plus_one > sb_.entries.count) {
       problem = where + "names a missing entry";
