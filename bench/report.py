@@ -24,7 +24,7 @@ REPORT = os.path.join(HERE, "REPORT.md")
 ENGINES = ["memcpy", "mocapdb", "mocapdb-verify", "bdb-hash-4k", "bdb-hash-64k",
            "bdb-btree-4k", "bdb-btree-64k", "tc-hash", "lmdb"]
 ENGINE_TEXT = {
-    "memcpy": "memcpy of the returned bytes, source in memory (the floor)",
+    "memcpy": "memcpy of the returned bytes, source in memory (the floor; a joint subset is copied joint by joint from a joint-major copy)",
     "mocapdb": "mocapdb Database::Find + Database::Get, checksum verification off",
     "mocapdb-verify": "the same, verification on",
     "bdb-hash-4k": "Berkeley DB 5.3 hash, 4 KB pages (the paper's engine, default page size)",
@@ -254,7 +254,7 @@ def summary_section(runs):
         engine, best = best_of(runs, {f"{e} {l}": get_name("Get", e, l, shape, "joint")
                                       for e in baselines for l in layouts})
         lines.append(f"- One joint of 38 over 4,000 frames, warm: mocapdb {fmt_us(joint[layout])} "
-                     f"({layout}), memcpy of the 64 KB {fmt_us(get('memcpy', 'floor', 'joint'))}; "
+                     f"({layout}), memcpy of that joint's 64 KB {fmt_us(get('memcpy', 'floor', 'joint'))}; "
                      f"fastest baseline `{engine}` {fmt_us(best)}; Berkeley DB hash FullAccess "
                      f"(the paper's setting) {fmt_us(get('bdb-hash-4k', 'FullAccess', 'joint'))}.")
     cold = get("mocapdb", "FullAccess", "all", "cold")
@@ -460,6 +460,10 @@ def targets_section(runs):
     checks.append(("whole motion, verification off",
                    "(for information) vs LMDB's bare copy of the value, no deserialization",
                    f"{fmt_ratio(r)} of it", "-"))
+    r = ratio(get("mocapdb", "FullAccess", "all:joint-major"), floor["all"])
+    checks.append(("whole motion, joint-major output (mocapdb's column order), verification off",
+                   "(for information) <= 1.2x memcpy", fmt_ratio(r),
+                   verdict(None if r is None else r <= 1.2)))
     for layout in ("ByJoint", "FullAccess"):
         for workload, what in (("View", "view"), ("FindView", "Find + view")):
             view = us(runs, f"BM_{workload}/mocapdb/{layout}/{shape}/joint/warm")
@@ -478,6 +482,14 @@ def targets_section(runs):
             checks.append((f"one joint of 38 (mocapdb ByJoint)",
                            f">= {need}x faster than `{engine}` {layout}",
                            fmt_ratio(r), verdict(None if r is None else r >= need)))
+    lmdb_joint = get("lmdb", "ByJoint", "joint")
+    if floor["joint"] and lmdb_joint:
+        checks.append(("one joint of 38: memcpy of exactly that joint's 64 KB",
+                       "(for information) the floor of any materializing get",
+                       f"{fmt_us(floor['joint'])}; `lmdb` ByJoint is "
+                       f"{fmt_ratio(ratio(lmdb_joint, floor['joint']))} of it, so no copying get "
+                       f"can be more than {fmt_ratio(ratio(lmdb_joint, floor['joint']))} faster "
+                       f"than it", "-"))
     for layout in ("FullAccess", "ByFrame:200", "ByJoint", "ByJointAndFrame:200"):
         r = ratio(get("mocapdb", layout, "frames:400"), floor["frames:400"])
         checks.append((f"400-frame range ({layout})", "<= 1.2x memcpy of the frames returned",
