@@ -33,8 +33,8 @@ bool ColumnIsConstant(const Motion& motion, uint32_t column, uint32_t element_by
 void FillChunk(const Motion& motion, uint32_t column, uint32_t element_bytes, uint32_t block,
                uint32_t block_frames, bool repeat_last, std::byte* chunk) {
   uint32_t first = block * block_frames;
-  uint32_t valid = motion.frame_count - first < block_frames ? motion.frame_count - first
-                                                              : block_frames;
+  uint32_t valid =
+      motion.frame_count - first < block_frames ? motion.frame_count - first : block_frames;
   for (uint32_t i = 0; i < valid; ++i) {
     std::memcpy(chunk + size_t{i} * element_bytes, Element(motion, column, first + i),
                 element_bytes);
@@ -84,8 +84,8 @@ Status ValidatePut(std::string_view key, const Motion& motion, const Layout& lay
   return Status::Ok();
 }
 
-Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
-                                   const Layout& layout, uint32_t skeleton_id) {
+Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, const Layout& layout,
+                                   uint32_t skeleton_id) {
   const uint32_t joints = static_cast<uint32_t>(motion.joint_count());
   const uint32_t translated = static_cast<uint32_t>(motion.translated_count());
   const uint32_t columns = joints + translated;
@@ -94,7 +94,8 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
   auto element_bytes = [&](uint32_t c) { return c < joints ? 16u : 12u; };
 
   std::vector<bool> constant(columns);
-  for (uint32_t c = 0; c < columns; ++c) constant[c] = ColumnIsConstant(motion, c, element_bytes(c));
+  for (uint32_t c = 0; c < columns; ++c)
+    constant[c] = ColumnIsConstant(motion, c, element_bytes(c));
   MotionPlan plan = PlanMotion(layout, frames, joints, constant);
   for (const ColumnPlan& column : plan.columns) {
     if (column.block_stride / 16 > UINT32_MAX || plan.fragment_count > UINT32_MAX) {
@@ -105,6 +106,10 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
   }
   const uint32_t varying = plan.varying_quats + plan.varying_vecs;
   const uint32_t blocks = plan.block_count;
+  const uint8_t flags =
+      (motion.skeleton->joint(0).translation_slot == 0 ? ff::kFlagRootTranslated : 0) |
+      (compressed ? 0 : ff::kFlagChecksumStripes);
+  const ChecksumUnits units = ChecksumUnitsOf(flags, plan.block_frames);
 
   // The header region: column table, constants, key.
   uint64_t constants_offset = uint64_t{columns} * sizeof(ff::ColumnDesc);
@@ -112,8 +117,9 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
   for (uint32_t c = 0; c < columns; ++c) constants_bytes += constant[c] ? element_bytes(c) : 0;
   uint64_t key_offset = constants_offset + constants_bytes;
   uint64_t table_offset = ff::RoundUp64(key_offset + key.size());
-  uint64_t table_bytes = compressed ? plan.fragment_count * sizeof(ff::FragmentDesc)
-                                    : uint64_t{varying} * blocks * sizeof(uint64_t);
+  uint64_t table_bytes = compressed
+                             ? plan.fragment_count * sizeof(ff::FragmentDesc)
+                             : uint64_t{varying} * blocks * units.per_block * sizeof(uint64_t);
   uint64_t data_offset = ff::RoundUp64(table_offset + table_bytes);
 
   EncodedMotion out;
@@ -146,12 +152,18 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
       for (uint32_t b = 0; b < blocks; ++b) {
         std::byte* chunk = data + column.data_offset + uint64_t{b} * column.block_stride;
         FillChunk(motion, c, element_bytes(c), b, plan.block_frames, false, chunk);
-        uint64_t checksum = Checksum64(
-            chunk, uint64_t{ValidFrames(frames, b, plan.block_frames)} * element_bytes(c),
-            ff::ChunkSeed(c, b));
-        std::memcpy(extent.data() + table_offset +
-                        (uint64_t{column.ordinal} * blocks + b) * sizeof(uint64_t),
-                    &checksum, sizeof(checksum));
+        const uint32_t valid = ValidFrames(frames, b, plan.block_frames);
+        for (uint32_t unit = 0; unit < units.per_block; ++unit) {
+          uint32_t lo, hi;
+          ChecksumUnitFrames(units, unit, valid, &lo, &hi);
+          uint64_t checksum =
+              Checksum64(chunk + uint64_t{lo} * element_bytes(c),
+                         uint64_t{hi - lo} * element_bytes(c), ChecksumUnitSeed(units, c, b, unit));
+          std::memcpy(
+              extent.data() + table_offset +
+                  ChecksumUnitIndex(units, column.ordinal, blocks, b, unit) * sizeof(uint64_t),
+              &checksum, sizeof(checksum));
+        }
       }
     }
   } else {
@@ -168,15 +180,15 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
         joint = static_cast<uint32_t>(f / blocks);
         block = static_cast<uint32_t>(f % blocks);
       }
-      FragmentShape shape = ShapeOfFragment(layout.mode, plan.block_frames, joint,
-                                            !constant[joint], plan.varying_quats,
-                                            plan.varying_vecs);
+      FragmentShape shape = ShapeOfFragment(layout.mode, plan.block_frames, joint, !constant[joint],
+                                            plan.varying_quats, plan.varying_vecs);
       if (blocks == 0) shape = FragmentShape{plan.block_frames, 0, 0};
       if (shape.raw_size() > ff::kMaxRawFragmentBytes) {
-        return Status::InvalidArgument(
-            "motion '" + std::string(key) + "': a compressed fragment of " +
-            std::to_string(shape.raw_size()) + " bytes exceeds the 1 GiB limit; store it with "
-            "frame:P or joint-frame:P");
+        return Status::InvalidArgument("motion '" + std::string(key) +
+                                       "': a compressed fragment of " +
+                                       std::to_string(shape.raw_size()) +
+                                       " bytes exceeds the 1 GiB limit; store it with "
+                                       "frame:P or joint-frame:P");
       }
       ff::FragmentDesc& desc = fragments[f];
       desc.offset = stored.size();
@@ -217,7 +229,7 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
   entry.mode = static_cast<uint8_t>(layout.mode);
   entry.compression = compressed ? ff::kCompressionZstdDeltaShuffle : ff::kCompressionNone;
   entry.zstd_level = compressed ? static_cast<uint8_t>(layout.zstd_level) : 0;
-  entry.flags = motion.skeleton->joint(0).translation_slot == 0 ? ff::kFlagRootTranslated : 0;
+  entry.flags = flags;
   entry.block_count = blocks;
   entry.varying_count = varying;
   entry.fragment_count = static_cast<uint32_t>(plan.fragment_count);

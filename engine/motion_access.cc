@@ -57,7 +57,8 @@ Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
   // Layout arithmetic.
   if (e.mode > 3 || e.compression > ff::kCompressionZstdDeltaShuffle ||
       (e.flags & ~ff::kKnownEntryFlags) != 0 ||
-      ((e.flags & ff::kFlagRootTranslated) != 0 && e.translated_count == 0)) {
+      ((e.flags & ff::kFlagRootTranslated) != 0 && e.translated_count == 0) ||
+      ((e.flags & ff::kFlagChecksumStripes) != 0 && e.compression != ff::kCompressionNone)) {
     return fail("unknown mode, compression or flags");
   }
   auto mode = static_cast<AccessMode>(e.mode);
@@ -69,9 +70,12 @@ Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
       e.varying_count > columns) {
     return fail("block or fragment counts do not follow from the layout");
   }
-  uint64_t table_bytes = e.compression != ff::kCompressionNone
-                             ? uint64_t{e.fragment_count} * sizeof(ff::FragmentDesc)
-                             : uint64_t{e.varying_count} * e.block_count * sizeof(uint64_t);
+  // Counts are below 2^32 and stripes per block below 2^24: the product fits in 128 bits.
+  unsigned __int128 table_bytes =
+      e.compression != ff::kCompressionNone
+          ? static_cast<unsigned __int128>(e.fragment_count) * sizeof(ff::FragmentDesc)
+          : static_cast<unsigned __int128>(e.varying_count) * e.block_count *
+                ChecksumUnitsOf(e.flags, e.block_frames).per_block * sizeof(uint64_t);
   if (table_bytes > e.data_offset - e.table_offset) return fail("table larger than its region");
 
   MotionAccess access = ResolveCheckedEntry(e, entry_index, base, path);

@@ -27,6 +27,38 @@ inline uint64_t VecChunkBytes(uint32_t block_frames) {
   return ChunkBytes(uint64_t{block_frames} * 12);
 }
 
+// The units an uncompressed motion's chunks are checksummed in (spec 3.7):
+// the whole chunk (version 1 entries), or stripes of kChecksumStripeFrames
+// frames (entries with kFlagChecksumStripes), so that a verifying read of a
+// few frames hashes only the stripes that hold them.
+struct ChecksumUnits {
+  uint32_t frames = 1;     // frames per unit
+  uint32_t per_block = 1;  // units per chunk
+  bool striped = false;
+};
+inline ChecksumUnits ChecksumUnitsOf(uint8_t flags, uint32_t block_frames) {
+  if ((flags & file_format::kFlagChecksumStripes) == 0) return {block_frames, 1, false};
+  constexpr uint32_t kStripe = file_format::kChecksumStripeFrames;
+  return {kStripe, static_cast<uint32_t>((uint64_t{block_frames} + kStripe - 1) / kStripe), true};
+}
+inline uint64_t ChecksumUnitSeed(const ChecksumUnits& units, uint32_t column, uint32_t block,
+                                 uint32_t unit) {
+  return units.striped ? file_format::StripeSeed(column, block, unit)
+                       : file_format::ChunkSeed(column, block);
+}
+// The index of (varying ordinal, block, unit) in the chunk checksum table.
+inline uint64_t ChecksumUnitIndex(const ChecksumUnits& units, uint32_t ordinal,
+                                  uint32_t block_count, uint32_t block, uint32_t unit) {
+  return (uint64_t{ordinal} * block_count + block) * units.per_block + unit;
+}
+// The frames [*lo, *hi) of `unit` in a block of `valid` frames (empty past them).
+inline void ChecksumUnitFrames(const ChecksumUnits& units, uint32_t unit, uint32_t valid,
+                               uint32_t* lo, uint32_t* hi) {
+  uint64_t first = uint64_t{unit} * units.frames;
+  *lo = static_cast<uint32_t>(first < valid ? first : valid);
+  *hi = static_cast<uint32_t>(first + units.frames < valid ? first + units.frames : valid);
+}
+
 // P: the frames per block a motion of n frames is stored with.
 uint32_t BlockFramesFor(AccessMode mode, uint32_t frames_per_block, uint32_t frame_count);
 // B = ceil(n / P).
@@ -46,10 +78,14 @@ inline uint32_t FragmentOf(AccessMode mode, uint32_t column, uint32_t joint_coun
                            uint32_t block_count) {
   uint32_t joint = column < joint_count ? column : 0;
   switch (mode) {
-    case AccessMode::kFullAccess: return 0;
-    case AccessMode::kByFrame: return block;
-    case AccessMode::kByJoint: return joint;
-    case AccessMode::kByJointAndFrame: return joint * block_count + block;
+    case AccessMode::kFullAccess:
+      return 0;
+    case AccessMode::kByFrame:
+      return block;
+    case AccessMode::kByJoint:
+      return joint;
+    case AccessMode::kByJointAndFrame:
+      return joint * block_count + block;
   }
   return 0;
 }
@@ -77,10 +113,10 @@ FragmentShape ShapeOfFragment(AccessMode mode, uint32_t block_frames, uint32_t j
 // Where every column of a motion goes.
 struct ColumnPlan {
   bool constant = false;
-  uint32_t ordinal = 0;                // varying ordinal, or constant index
-  uint64_t offset_in_fragment = 0;     // varying: inside its (raw) fragment
-  uint64_t data_offset = 0;            // varying, uncompressed: chunk (c, 0) in the data region
-  uint64_t block_stride = 0;           // varying, uncompressed
+  uint32_t ordinal = 0;             // varying ordinal, or constant index
+  uint64_t offset_in_fragment = 0;  // varying: inside its (raw) fragment
+  uint64_t data_offset = 0;         // varying, uncompressed: chunk (c, 0) in the data region
+  uint64_t block_stride = 0;        // varying, uncompressed
 };
 
 struct MotionPlan {

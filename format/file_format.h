@@ -24,9 +24,10 @@ static_assert(std::endian::native == std::endian::little,
 // or renumbered; add new versions at the end and move kLatest.
 enum class FormatVersion : uint32_t {
   kV1 = 1,  // spec/format.md as first released
+  kV2 = 2,  // entries may checksum their chunks per stripe (kFlagChecksumStripes)
 };
 inline constexpr FormatVersion kFirstSupported = FormatVersion::kV1;
-inline constexpr FormatVersion kLatest = FormatVersion::kV1;
+inline constexpr FormatVersion kLatest = FormatVersion::kV2;
 
 // "MOCAPDB" and 0x1A (stops `type` on old systems, catches text-mode damage).
 inline constexpr std::array<uint8_t, 8> kMagic = {0x4D, 0x4F, 0x43, 0x41, 0x50, 0x44, 0x42, 0x1A};
@@ -43,7 +44,11 @@ inline constexpr uint32_t kMinDirectoryCapacity = 8;
 
 // Entry flags (MotionEntry::flags).
 inline constexpr uint8_t kFlagRootTranslated = 1;  // slot 0 is joint 0's position
-inline constexpr uint8_t kKnownEntryFlags = kFlagRootTranslated;
+// Version 2: the chunk checksum table holds one checksum per stripe of
+// kChecksumStripeFrames frames of every chunk (uncompressed motions only).
+inline constexpr uint8_t kFlagChecksumStripes = 2;
+inline constexpr uint8_t kKnownEntryFlags = kFlagRootTranslated | kFlagChecksumStripes;
+inline constexpr uint32_t kChecksumStripeFrames = 256;
 
 // ColumnDesc::ordinal bit 31: the column is stored once (spec 3.5).
 inline constexpr uint32_t kConstantColumnBit = 0x80000000u;

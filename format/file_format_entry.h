@@ -68,6 +68,9 @@ inline uint64_t ChunkSeed(uint32_t column, uint32_t block) {
   return Mix64(static_cast<uint64_t>(ChecksumSeed::kChunk) ^
                (uint64_t{column} << 32 | uint64_t{block}));
 }
+inline uint64_t StripeSeed(uint32_t column, uint32_t block, uint32_t stripe) {
+  return Mix64(ChunkSeed(column, block) + stripe);
+}
 inline uint64_t FragmentSeed(uint32_t fragment, uint32_t raw_length) {
   return Mix64(static_cast<uint64_t>(ChecksumSeed::kFragment) ^
                (uint64_t{fragment} << 32 | uint64_t{raw_length}));

@@ -35,7 +35,9 @@ Fixture MakeFixture(const std::filesystem::path& path) {
     state[NumberedKey("m", i)] = motion;
   }
   std::string section = "phase index bytes";
-  EXPECT_TRUE(db->PutSection("phases", std::as_bytes(std::span<const char>(section.data(), section.size()))).ok());
+  EXPECT_TRUE(
+      db->PutSection("phases", std::as_bytes(std::span<const char>(section.data(), section.size())))
+          .ok());
   EXPECT_TRUE(db->Commit().ok());
   fixture.states[db->Stats().generation] = state;
   Motion replaced = RandomMotion(600, options);
@@ -125,7 +127,8 @@ TEST(Damage, ByteFlipsAnywhereGiveErrorsOrExactDataNeverWrongNumbers) {
   // Every 64-byte line gets a flip at a random position; the superblocks and
   // metadata (at the start and the end) every few bytes.
   std::vector<size_t> offsets;
-  for (size_t line = 0; line < fixture.bytes.size(); line += 64) offsets.push_back(line + rng() % 64);
+  for (size_t line = 0; line < fixture.bytes.size(); line += 64)
+    offsets.push_back(line + rng() % 64);
   for (size_t i = 0; i < 256; i += 3) offsets.push_back(i);
   for (size_t i = 4096; i < 4096 + 256; i += 3) offsets.push_back(i);
   for (size_t i = fixture.bytes.size() > 1024 ? fixture.bytes.size() - 1024 : 0;
@@ -230,6 +233,54 @@ TEST(Damage, DamageInOneMotionLeavesTheOthersReadableAndNamesThePlace) {
   EXPECT_TRUE(damaged->Check(&problems).IsCorruption());
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("column 2 block 4"), std::string::npos);
+}
+
+TEST(Damage, AVerifyingRangeReadChecksOnlyTheStripesThatHoldIt) {
+  // FullAccess keeps one 1,000-frame chunk per column; version 2 checksums it
+  // in stripes of 256 frames, so damage at frame 600 (stripe 2) spoils only
+  // the reads that need frames 512-767.
+  TempDir dir;
+  Motion a = RandomMotion(3, RandomMotionOptions{3, 3, 1000, 1000, 0.0});
+  {
+    auto db = OpenWriter(dir / "db.mocap");
+    ASSERT_TRUE(db->Put("a", a, MakeLayout("full")).ok());
+    ASSERT_TRUE(db->Commit().ok());
+  }
+  std::string bytes = ReadFileOrDie(dir / "db.mocap");
+  const std::string quat(reinterpret_cast<const char*>(&a.rotation(600, 1)), sizeof(Quat));
+  size_t at = bytes.find(quat);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at] ^= 0x01;
+  WriteFileOrDie(dir / "db.mocap", bytes);
+
+  auto db = OpenReader(dir / "db.mocap");
+  auto ref = db->Find("a");
+  ASSERT_TRUE(ref.ok());
+  auto read = [&](FrameRange frames, std::vector<Quat>* rotations) {
+    rotations->assign(size_t{frames.size()} * 3, Quat{});
+    GetRequest request;
+    request.frames = frames;
+    return db->Get(*ref, request, PoseBuffer{*rotations, {}, {}});
+  };
+  std::vector<Quat> rotations;
+  for (FrameRange good : {FrameRange{0, 512}, FrameRange{768, 1000}, FrameRange{300, 500}}) {
+    ASSERT_TRUE(read(good, &rotations).ok()) << good.begin;
+    for (uint32_t f = good.begin; f < good.end; ++f) {
+      for (uint32_t j = 0; j < 3; ++j) {
+        ASSERT_TRUE(SameBits(rotations[(f - good.begin) * 3 + j], a.rotation(f, j))) << f;
+      }
+    }
+  }
+  for (FrameRange bad : {FrameRange{600, 601}, FrameRange{500, 520}, FrameRange{0, 1000}}) {
+    Status status = read(bad, &rotations);
+    ASSERT_TRUE(status.IsCorruption()) << bad.begin << ": " << status.ToString();
+    EXPECT_NE(status.message().find("column 1 block 0 frames 512:768"), std::string_view::npos)
+        << status.ToString();
+  }
+  std::vector<std::string> problems;
+  EXPECT_TRUE(db->Check(&problems).IsCorruption());
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("frames 512:768"), std::string::npos) << problems[0];
 }
 
 }  // namespace

@@ -1,11 +1,15 @@
-// The golden database of format version 1 (tests/data/golden-v1.mocapdb): it
-// must be read, with these exact numbers, by every future mocapdb. Never
-// regenerate it for a new version; add golden-v2 beside it.
+// The golden databases (tests/data/golden-v<N>.mocapdb): each must be read,
+// with these exact numbers, by every future mocapdb. Never regenerate one for
+// a later version; add golden-v<N+1> beside it. golden-v1 was written by
+// version 1 of the writer, which no longer exists; golden-v2 adds motions long
+// enough to carry several checksum stripes per chunk.
 //
-// To (re)create it, once, for version 1 only:
+// To create the file of the latest version, once:
 //   engine_tests --gtest_also_run_disabled_tests --gtest_filter='Golden.DISABLED_Write*'
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 
 #include "engine/database.h"
@@ -16,7 +20,8 @@
 namespace mocapdb::testing {
 namespace {
 
-constexpr uint32_t kFrames = 25;
+constexpr uint32_t kFramesV1 = 25;
+constexpr uint32_t kFramesV2 = 600;
 
 // Values exact in binary32, so the expectation is bit-exact on any platform.
 // Joint 2 is constant (stored once).
@@ -29,60 +34,126 @@ Vec3 GoldenRoot(uint32_t f) {
   return Vec3{static_cast<float>(f) * 0.5f, 90.25f, -static_cast<float>(f) * 0.125f};
 }
 
-Motion GoldenMotion() {
+Motion GoldenMotion(uint32_t frames) {
   Motion motion;
   motion.skeleton = ThreeJointSkeleton();
-  motion.frame_count = kFrames;
+  motion.frame_count = frames;
   motion.frame_time = 1.0 / 120;
-  for (uint32_t f = 0; f < kFrames; ++f) {
+  for (uint32_t f = 0; f < frames; ++f) {
     for (uint32_t j = 0; j < 3; ++j) motion.rotations.push_back(GoldenRotation(f, j));
     motion.translations.push_back(GoldenRoot(f));
   }
   return motion;
 }
 
-const char* const kKeys[] = {"golden-full", "golden-joint-frame", "golden-zstd"};
-const char* const kModes[] = {"full", "joint-frame:4", "frame:5"};
-const char* const kCompression[] = {"none", "none", "zstd:3"};
+struct GoldenMotionSpec {
+  const char* key;
+  const char* mode;
+  const char* compression;
+};
+constexpr GoldenMotionSpec kV1Motions[] = {{"golden-full", "full", "none"},
+                                           {"golden-joint-frame", "joint-frame:4", "none"},
+                                           {"golden-zstd", "frame:5", "zstd:3"}};
+constexpr GoldenMotionSpec kV2Motions[] = {{"golden-full", "full", "none"},
+                                           {"golden-frame", "frame:300", "none"},
+                                           {"golden-joint", "joint", "none"},
+                                           {"golden-joint-frame", "joint-frame:4", "none"},
+                                           {"golden-zstd", "frame:5", "zstd:3"}};
 
-std::filesystem::path GoldenPath() { return TestDataDir() / "golden-v1.mocapdb"; }
-
-TEST(Golden, DISABLED_WriteGoldenV1) {
-  std::filesystem::remove(GoldenPath());
-  auto db = OpenWriter(GoldenPath());
-  ASSERT_NE(db, nullptr);
-  Motion motion = GoldenMotion();
-  for (int i = 0; i < 3; ++i) {
-    ASSERT_TRUE(db->Put(kKeys[i], motion, MakeLayout(kModes[i], kCompression[i])).ok());
-  }
-  std::string notes = "mocapdb golden database, format version 1";
-  ASSERT_TRUE(db->PutSection("notes", std::as_bytes(std::span<const char>(notes.data(), notes.size()))).ok());
-  ASSERT_TRUE(db->Commit().ok());
+std::string NotesOf(int version) {
+  return "mocapdb golden database, format version " + std::to_string(version);
 }
 
-TEST(Golden, VersionOneDatabaseReadsWithItsExactNumbers) {
-  auto db = OpenReader(GoldenPath());
-  ASSERT_NE(db, nullptr) << "missing " << GoldenPath();
-  std::string header = ReadFileOrDie(GoldenPath()).substr(4096, 12);
+uint32_t FormatVersionOf(const std::filesystem::path& path) {
+  std::string header = ReadFileOrDie(path).substr(4096, 12);
   uint32_t version = 0;
   std::memcpy(&version, header.data() + 8, 4);
-  EXPECT_EQ(version, static_cast<uint32_t>(file_format::FormatVersion::kV1));
+  return version;
+}
+
+// Reads every motion of a golden file and checks its exact numbers.
+template <size_t kCount>
+void ExpectGolden(const std::filesystem::path& path, const GoldenMotionSpec (&motions)[kCount],
+                  uint32_t frames, int version) {
+  auto db = OpenReader(path);
+  ASSERT_NE(db, nullptr) << "missing " << path;
+  EXPECT_EQ(FormatVersionOf(path), static_cast<uint32_t>(version));
   EXPECT_TRUE(db->Check().ok());
-  EXPECT_EQ(db->Keys(), (std::vector<std::string>{"golden-full", "golden-joint-frame", "golden-zstd"}));
-  for (int i = 0; i < 3; ++i) {
-    auto ref = db->Find(kKeys[i]);
+  std::vector<std::string> keys;
+  for (const GoldenMotionSpec& spec : motions) keys.push_back(spec.key);
+  std::sort(keys.begin(), keys.end());
+  EXPECT_EQ(db->Keys(), keys);
+  for (const GoldenMotionSpec& spec : motions) {
+    auto ref = db->Find(spec.key);
     ASSERT_TRUE(ref.ok()) << ref.status().ToString();
-    EXPECT_EQ(LayoutName(ref->layout), LayoutName(MakeLayout(kModes[i], kCompression[i])));
+    EXPECT_EQ(LayoutName(ref->layout), LayoutName(MakeLayout(spec.mode, spec.compression)));
     EXPECT_EQ(ref->frame_time, 1.0 / 120);
-    auto motion = db->ReadMotion(*ref, FrameRange{0, kFrames});
+    auto motion = db->ReadMotion(*ref, FrameRange{0, frames});
     ASSERT_TRUE(motion.ok()) << motion.status().ToString();
-    ExpectSameFrames(GoldenMotion(), FrameRange{0, kFrames}, *motion);
+    ExpectSameFrames(GoldenMotion(frames), FrameRange{0, frames}, *motion);
     EXPECT_EQ(motion->skeleton->joint(2).name, "Head");
+    // A verified read inside one part of the chunks (a stripe, in version 2).
+    FrameRange some{frames / 2, frames / 2 + 3};
+    auto part = db->ReadMotion(*ref, some);
+    ASSERT_TRUE(part.ok()) << part.status().ToString();
+    ExpectSameFrames(GoldenMotion(frames), some, *part);
   }
   auto notes = db->Section("notes");
   ASSERT_TRUE(notes.ok());
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(notes->data()), notes->size()),
-            "mocapdb golden database, format version 1");
+            NotesOf(version));
+}
+
+TEST(Golden, DISABLED_WriteGoldenV2) {
+  const std::filesystem::path path = TestDataDir() / "golden-v2.mocapdb";
+  std::filesystem::remove(path);
+  auto db = OpenWriter(path);
+  ASSERT_NE(db, nullptr);
+  Motion motion = GoldenMotion(kFramesV2);
+  for (const GoldenMotionSpec& spec : kV2Motions) {
+    ASSERT_TRUE(db->Put(spec.key, motion, MakeLayout(spec.mode, spec.compression)).ok());
+  }
+  std::string notes = NotesOf(2);
+  ASSERT_TRUE(
+      db->PutSection("notes", std::as_bytes(std::span<const char>(notes.data(), notes.size())))
+          .ok());
+  ASSERT_TRUE(db->Commit().ok());
+}
+
+TEST(Golden, VersionOneDatabaseReadsWithItsExactNumbers) {
+  ExpectGolden(TestDataDir() / "golden-v1.mocapdb", kV1Motions, kFramesV1, 1);
+}
+
+TEST(Golden, VersionTwoDatabaseReadsWithItsExactNumbers) {
+  ExpectGolden(TestDataDir() / "golden-v2.mocapdb", kV2Motions, kFramesV2, 2);
+}
+
+TEST(Golden, AWriterUpgradesAVersionOneFileAndKeepsItsMotions) {
+  TempDir dir;
+  const std::filesystem::path path = dir / "upgraded.mocapdb";
+  std::filesystem::copy_file(TestDataDir() / "golden-v1.mocapdb", path);
+  {
+    auto db = OpenWriter(path);
+    ASSERT_NE(db, nullptr);
+    ASSERT_TRUE(db->Put("long", GoldenMotion(kFramesV2), MakeLayout("full")).ok());
+    ASSERT_TRUE(db->Commit().ok());
+  }
+  EXPECT_EQ(FormatVersionOf(path), 2u);
+  auto db = OpenReader(path);
+  ASSERT_NE(db, nullptr);
+  EXPECT_TRUE(db->Check().ok());
+  for (const GoldenMotionSpec& spec : kV1Motions) {
+    auto ref = db->Find(spec.key);
+    ASSERT_TRUE(ref.ok()) << ref.status().ToString();
+    auto motion = db->ReadMotion(*ref, FrameRange{0, kFramesV1});
+    ASSERT_TRUE(motion.ok()) << motion.status().ToString();
+    ExpectSameFrames(GoldenMotion(kFramesV1), FrameRange{0, kFramesV1}, *motion);
+  }
+  auto ref = db->Find("long");
+  ASSERT_TRUE(ref.ok());
+  auto motion = db->ReadMotion(*ref, FrameRange{500, 520});
+  ASSERT_TRUE(motion.ok()) << motion.status().ToString();
+  ExpectSameFrames(GoldenMotion(kFramesV2), FrameRange{500, 520}, *motion);
 }
 
 }  // namespace
