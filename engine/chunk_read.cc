@@ -1,0 +1,191 @@
+#include "engine/chunk_read.h"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "engine/row_scatter.h"
+
+namespace mocapdb::internal {
+namespace ff = file_format;
+namespace {
+
+// Frames per tile of the frame-major verify-and-copy loop: a multiple of 16
+// frames keeps every tile a whole number of 64-byte checksum stripes for
+// Quats (16 B) and Vec3s (12 B), so the streams advance in place; 256 frames
+// (4 KiB per column) measured best for 38 joints: smaller tiles pay the
+// per-call cost of the streams, larger ones spill the output rows from L2.
+constexpr uint32_t kTileFrames = 256;
+
+// Two rotation columns whose frame-major rows sit side by side: they are
+// moved together (row_scatter.h).
+bool AdjacentQuatRows(const Job& a, const Job& b) {
+  return a.element_bytes == 16 && b.element_bytes == 16 &&
+         a.destination_stride == b.destination_stride && a.destination_stride != 16 &&
+         b.destination == a.destination + 16;
+}
+
+// Checksums (when verifying) and copies frames [lo, hi) of one chunk for one
+// job, `copy_lo`..`copy_hi` of them into the output; one pass over the bytes.
+void StreamChunkPart(const Job& job, const std::byte* chunk, uint32_t lo, uint32_t hi,
+                     uint32_t copy_lo, uint32_t copy_hi, std::byte* block_destination,
+                     ChecksumStream* stream) {
+  const uint32_t a = std::max(lo, copy_lo);
+  const uint32_t b = std::min(hi, copy_hi);
+  const std::byte* source = chunk + size_t{lo} * job.element_bytes;
+  const size_t bytes = size_t{hi - lo} * job.element_bytes;
+  std::byte* destination = block_destination + size_t{a} * job.destination_stride;
+  if (stream != nullptr && a == lo && b == hi) {
+    if (job.destination_stride == job.element_bytes) {
+      stream->UpdateAndCopy(source, bytes, destination);
+      return;
+    }
+    if (job.element_bytes == 16) {
+      stream->UpdateAndScatter16(source, bytes, destination, job.destination_stride);
+      return;
+    }
+  }
+  if (stream != nullptr) stream->Update(source, bytes);
+  if (a < b) {
+    CopyFrames(chunk + size_t{a} * job.element_bytes, b - a, job.element_bytes, destination,
+               job.destination_stride);
+  }
+}
+
+// Copies frames [lo, hi) of one block for every job (only those inside
+// [copy_lo, copy_hi) reach the output), feeding each job's stream when
+// verifying. Jobs with a contiguous destination (joint-major output) stream
+// their span at once; strided ones (frame-major) go tile by tile across all
+// jobs so that the output rows being filled stay in cache, two adjacent
+// rotation columns at a time.
+void CopyBlockSpan(std::vector<Job>& jobs, ChecksumStream* streams, uint32_t block,
+                   std::ptrdiff_t first_offset, uint32_t lo, uint32_t hi, uint32_t copy_lo,
+                   uint32_t copy_hi) {
+  auto stream_of = [&](size_t i) { return streams != nullptr ? &streams[i] : nullptr; };
+  // Frame `first` of this block would land at job.destination + first_offset *
+  // stride (it may lie before the buffer when the range starts inside the
+  // block; only frames >= copy_lo are written).
+  auto block_destination = [&](const Job& job) {
+    return job.destination + first_offset * std::ptrdiff_t(job.destination_stride);
+  };
+  bool strided = false;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    const Job& job = jobs[i];
+    if (job.destination_stride != job.element_bytes) {
+      strided = true;
+      continue;
+    }
+    StreamChunkPart(job, job.ref.base + uint64_t{block} * job.ref.block_stride, lo, hi, copy_lo,
+                    copy_hi, block_destination(job), stream_of(i));
+  }
+  for (uint32_t tile = lo; strided && tile < hi; tile += kTileFrames) {
+    const uint32_t tile_end = std::min(hi, tile + kTileFrames);
+    for (size_t i = 0; i < jobs.size();) {
+      const Job& job = jobs[i];
+      if (job.destination_stride == job.element_bytes) {
+        ++i;
+        continue;
+      }
+      const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
+      std::byte* destination = block_destination(job);
+      if (i + 1 < jobs.size() && AdjacentQuatRows(job, jobs[i + 1])) {
+        const Job& next = jobs[i + 1];
+        const std::byte* next_chunk = next.ref.base + uint64_t{block} * next.ref.block_stride;
+        const uint32_t a = std::max(tile, copy_lo);
+        const uint32_t b = std::min(tile_end, copy_hi);
+        const size_t bytes = size_t{tile_end - tile} * 16;
+        if (streams != nullptr && a == tile && b == tile_end) {
+          streams[i].UpdatePairAndInterleave16(
+              streams[i + 1], chunk + size_t{tile} * 16, next_chunk + size_t{tile} * 16, bytes,
+              destination + size_t{tile} * job.destination_stride, job.destination_stride);
+        } else {
+          if (streams != nullptr) {
+            streams[i].Update(chunk + size_t{tile} * 16, bytes);
+            streams[i + 1].Update(next_chunk + size_t{tile} * 16, bytes);
+          }
+          if (a < b) {
+            ScatterColumnPair16(chunk + size_t{a} * 16, next_chunk + size_t{a} * 16, b - a,
+                                destination + size_t{a} * job.destination_stride,
+                                job.destination_stride);
+          }
+        }
+        i += 2;
+        continue;
+      }
+      StreamChunkPart(job, chunk, tile, tile_end, copy_lo, copy_hi, destination, stream_of(i));
+      ++i;
+    }
+  }
+}
+
+}  // namespace
+
+uint64_t StoredUnitChecksum(const MotionAccess& motion, const ChecksumUnits& units,
+                            uint32_t ordinal, uint32_t block, uint32_t unit) {
+  uint64_t value;
+  std::memcpy(
+      &value,
+      motion.table() +
+          ChecksumUnitIndex(units, ordinal, motion.entry.block_count, block, unit) * sizeof(value),
+      sizeof(value));
+  return value;
+}
+
+Status UnitMismatch(const MotionAccess& motion, uint32_t column, const ColumnRef& ref,
+                    uint32_t block, const ChecksumUnits& units, uint32_t unit) {
+  uint32_t lo, hi;
+  ChecksumUnitFrames(units, unit, BlockValidFrames(motion.entry, block), &lo, &hi);
+  const std::byte* at =
+      ref.base + uint64_t{block} * ref.block_stride + uint64_t{lo} * ref.element_bytes;
+  std::string where = "column " + std::to_string(column) + " block " + std::to_string(block);
+  if (units.striped) {
+    const uint64_t first = uint64_t{block} * motion.entry.block_frames;
+    where += " frames " + std::to_string(first + lo) + ":" + std::to_string(first + hi);
+  }
+  return Status::Corruption(motion.Where(motion.FileOffset(at), where) + "checksum mismatch");
+}
+
+// Uncompressed: block by block; when verifying, checksum unit by unit (the
+// whole chunk, or the 256-frame stripes that hold the requested frames), each
+// unit checked as soon as it has been copied.
+Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request,
+                        ReadScratch& scratch) {
+  const ff::MotionEntry& e = motion.entry;
+  const uint32_t begin = request.frames.begin;
+  const uint32_t end = request.frames.end;
+  const uint32_t p = e.block_frames;
+  const bool verify = request.verify_checksums;
+  const ChecksumUnits units = ChecksumUnitsOf(e.flags, p);
+  std::vector<Job>& jobs = scratch.jobs;
+  if (verify && scratch.streams.size() < jobs.size()) scratch.streams.resize(jobs.size());
+  for (uint32_t block = begin / p; block <= (end - 1) / p; ++block) {
+    const uint32_t first = block * p;
+    const uint32_t valid = BlockValidFrames(e, block);
+    const uint32_t copy_lo = std::max(begin, first) - first;
+    const uint32_t copy_hi = std::min(end, first + valid) - first;
+    const std::ptrdiff_t first_offset = std::ptrdiff_t{first} - std::ptrdiff_t{begin};
+    if (!verify) {
+      CopyBlockSpan(jobs, nullptr, block, first_offset, copy_lo, copy_hi, copy_lo, copy_hi);
+      continue;
+    }
+    // Verifying reads whole units; only the requested frames are copied.
+    for (uint32_t unit = copy_lo / units.frames; unit <= (copy_hi - 1) / units.frames; ++unit) {
+      uint32_t lo, hi;
+      ChecksumUnitFrames(units, unit, valid, &lo, &hi);
+      for (size_t i = 0; i < jobs.size(); ++i) {
+        scratch.streams[i].Reset(ChecksumUnitSeed(units, jobs[i].column, block, unit));
+      }
+      CopyBlockSpan(jobs, scratch.streams.data(), block, first_offset, lo, hi, copy_lo, copy_hi);
+      for (size_t i = 0; i < jobs.size(); ++i) {
+        if (scratch.streams[i].Finish() !=
+            StoredUnitChecksum(motion, units, jobs[i].ref.ordinal, block, unit)) {
+          return UnitMismatch(motion, jobs[i].column, jobs[i].ref, block, units, unit);
+        }
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace mocapdb::internal

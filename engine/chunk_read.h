@@ -1,0 +1,29 @@
+// Reads of uncompressed motions (Database::Get): column chunks copied straight
+// from the map into the caller's buffers, frame-major rows written two joints
+// at a time (row_scatter.h), and, when verifying, every checksum unit of
+// spec 3.7 (the whole chunk, or in version 2 its 256-frame stripes) hashed in
+// the same pass over the bytes and checked as soon as it has been copied.
+// Internal to engine/.
+#pragma once
+
+#include <cstdint>
+
+#include "engine/motion_access.h"
+#include "engine/motion_geometry.h"
+#include "engine/read_jobs.h"
+
+namespace mocapdb::internal {
+
+// Materializes request.frames for scratch.jobs (planned by PlanJobs).
+Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request,
+                        ReadScratch& scratch);
+
+// The stored checksum of (varying ordinal, block, unit).
+uint64_t StoredUnitChecksum(const MotionAccess& motion, const ChecksumUnits& units,
+                            uint32_t ordinal, uint32_t block, uint32_t unit);
+// The Corruption for a unit whose bytes do not match: file offset, motion,
+// column, block and (striped) frames.
+Status UnitMismatch(const MotionAccess& motion, uint32_t column, const ColumnRef& ref,
+                    uint32_t block, const ChecksumUnits& units, uint32_t unit);
+
+}  // namespace mocapdb::internal
