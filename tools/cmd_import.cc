@@ -39,10 +39,15 @@ constexpr char kUsage[] =
     "imported. Exit status: 0 if every file was imported, 1 if any failed or the\n"
     "database cannot be written, 2 on a usage error.\n";
 
-// Motions are committed after this many bytes of BVH text or files, so a kill
-// loses at most one batch and memory stays bounded.
+// Motions are committed after this many bytes of BVH text, or after this many
+// files or a quarter of the motions already stored, whichever is more: a kill
+// loses at most one batch and memory stays bounded, while the batches grow
+// with the database so that the metadata every commit rewrites (spec/limits.md)
+// adds up to a few times its final size instead of growing with the square of
+// the motion count.
 constexpr uint64_t kBatchBytes = uint64_t{64} << 20;
-constexpr size_t kBatchFiles = 256;
+constexpr size_t kMinBatchFiles = 256;
+constexpr uint64_t kBatchFractionOfStored = 4;
 
 struct Input {
   std::filesystem::path path;
@@ -162,6 +167,7 @@ int RunImport(const std::vector<std::string>& argv) {
   ProgressBar progress(inputs->size(), total_bytes);
   ParallelParser parser(*inputs, jobs);
   std::map<std::string, std::string> seen;  // key -> the file it came from
+  const uint64_t stored_before = (*db)->Stats().motion_count;
   uint64_t motions = 0, frames = 0, bytes_in = 0, done_bytes = 0, batch_bytes = 0;
   size_t batch_files = 0;
   std::vector<std::string> failures;
@@ -193,7 +199,9 @@ int RunImport(const std::vector<std::string>& argv) {
         ++batch_files;
       }
     }
-    if (batch_bytes >= kBatchBytes || batch_files >= kBatchFiles) {
+    const uint64_t batch_limit =
+        std::max<uint64_t>(kMinBatchFiles, (stored_before + motions) / kBatchFractionOfStored);
+    if (batch_bytes >= kBatchBytes || batch_files >= batch_limit) {
       if (Status status = (*db)->Commit(); !status.ok()) return Fail("import", status);
       batch_bytes = 0;
       batch_files = 0;

@@ -81,6 +81,29 @@ TEST(DbCommands, ImportRefusesExistingKeysUnlessReplaceAndTakesEveryMode) {
   EXPECT_EQ(RunMocapdb({"import", db, (dir / "missing").string()}).exit_code, 1);
 }
 
+TEST(DbCommands, ImportBatchesGrowWithTheDatabaseSoFewerCommitsRewriteItsMetadata) {
+  // Every commit rewrites the directory and entry table of everything stored
+  // (spec/limits.md). 6,000 tiny files in batches of 256 would take 24
+  // commits (generation 25); batches of a quarter of what is stored take 11.
+  TempDir dir;
+  std::filesystem::create_directories(dir / "bvh");
+  auto skeleton = synth::SkeletonWithJoints(5);
+  for (int i = 0; i < 6000; ++i) {
+    Motion motion = synth::GenerateMotion(skeleton, 5, i);
+    std::string name = std::to_string(i);
+    name += ".bvh";
+    ASSERT_TRUE(WriteBvhFile(motion, (dir / "bvh" / name).string()).ok());
+  }
+  std::string db = (dir / "db.mocap").string();
+  ASSERT_EQ(RunMocapdb({"import", db, (dir / "bvh").string()}).exit_code, 0);
+  CommandResult info = RunMocapdb({"info", db});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_TRUE(Contains(info.out, "motions: 6000 ")) << info.out;
+  size_t at = info.out.find("generation: ");
+  ASSERT_NE(at, std::string::npos) << info.out;
+  EXPECT_LE(std::stoi(info.out.substr(at + 12)), 13) << info.out;
+}
+
 TEST(DbCommands, GetJsonHoldsTheSelectedJointsInOrderWithTheReaderNumbers) {
   TempDir dir;
   Corpus corpus(dir);
