@@ -84,7 +84,7 @@ TEST(DbCommands, ImportRefusesExistingKeysUnlessReplaceAndTakesEveryMode) {
 TEST(DbCommands, ImportBatchesGrowWithTheDatabaseSoFewerCommitsRewriteItsMetadata) {
   // Every commit rewrites the directory and entry table of everything stored
   // (spec/limits.md). 6,000 tiny files in batches of 256 would take 24
-  // commits (generation 25); batches of a quarter of what is stored take 11.
+  // commits (generation 25); batches of a quarter of what is stored take 12 (generation 13).
   TempDir dir;
   std::filesystem::create_directories(dir / "bvh");
   auto skeleton = synth::SkeletonWithJoints(5);
