@@ -2,8 +2,6 @@
 // its checked entry when the motion is found, so that taking a view reads only
 // the column's 16-byte descriptor (no entry, no allocation). Internal: filled
 // by Database::Find and carried in MotionRef; do not build or change one.
-// Views check their arguments against these copies, not against MotionRef's
-// public fields.
 #pragma once
 
 #include <cstddef>
@@ -17,9 +15,7 @@ struct ColumnSpace {
   const std::byte* constants = nullptr;  // the constants region
   uint64_t data_length = 0;
   uint64_t constants_length = 0;
-  uint32_t frame_count = 0;
   uint32_t joint_count = 0;
-  uint32_t translated_count = 0;
   uint32_t block_frames = 0;
   uint32_t block_count = 0;
   uint32_t varying_count = 0;

@@ -101,17 +101,24 @@ Status Database::Impl::ViewColumn(const MotionRef& motion, uint32_t index, bool 
     return Status::NotSupported(path + ": motion '" + std::string(motion.key) +
                                 "' is compressed: use Get (views need uncompressed fragments)");
   }
-  const internal::ColumnSpace& space = motion.columns;
-  const uint32_t count = translation ? space.translated_count : space.joint_count;
+  const uint32_t count = translation ? motion.translated_count : motion.joint_count;
   const char* what = translation ? "translation slot" : "joint";
-  if (index >= count || frames.begin > frames.end || frames.end > space.frame_count) {
+  if (index >= count || frames.begin > frames.end || frames.end > motion.frame_count) {
     return Status::InvalidArgument(path + ": motion '" + std::string(motion.key) + "': " + what +
                                    " " + std::to_string(index) + " or frames " +
                                    std::to_string(frames.begin) + ":" + std::to_string(frames.end) +
                                    " out of range");
   }
-  const uint32_t column = translation ? space.joint_count + index : index;
-  if (const char* why = internal::CheckColumn(space, column, ref)) {
+  // MotionRef's public counts are the caller's copy: the reads must also stay
+  // inside what the checked entry describes (its column table and blocks).
+  const internal::ColumnSpace& space = motion.columns;
+  const uint64_t column = translation ? uint64_t{motion.joint_count} + index : index;
+  const uint64_t columns = static_cast<uint64_t>(space.constants - space.extent) /
+                           sizeof(file_format::ColumnDesc);
+  if (column >= columns || frames.end > uint64_t{space.block_count} * space.block_frames) {
+    return Status::InvalidArgument(path + ": a MotionRef whose counts were changed");
+  }
+  if (const char* why = internal::CheckColumn(space, static_cast<uint32_t>(column), ref)) {
     uint64_t offset = static_cast<uint64_t>(motion.columns.extent - motion.snapshot->base()) +
                       uint64_t{column} * sizeof(file_format::ColumnDesc);
     return Status::Corruption(path + ": offset " + std::to_string(offset) + " (motion '" +

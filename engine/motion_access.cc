@@ -106,9 +106,7 @@ ColumnSpace MotionAccess::space() const {
   space.constants = constants();
   space.data_length = entry.data_length;
   space.constants_length = constants_length();
-  space.frame_count = entry.frame_count;
   space.joint_count = entry.joint_count;
-  space.translated_count = entry.translated_count;
   space.block_frames = entry.block_frames;
   space.block_count = entry.block_count;
   space.varying_count = entry.varying_count;
