@@ -808,7 +808,7 @@ COMPARABILITY = """## What is and is not comparable with the paper
   annotations were generated to match Table 1's counts), but the annotation boundaries are
   generated, not the authors'; the selection threshold is ours.
 - **Noise.** Two shared cores; every benchmark runs briefly (`--benchmark_min_time` 0.01 s
-  per repetition, the least of three repetitions for warm runs, 5 gets for cold runs), so
+  per repetition, the least of five repetitions for warm runs, 5 gets for cold runs), so
   differences under ~20% between engines are within the noise of one run; the load average at
   each program's start is in the machine table.
 """
@@ -837,7 +837,7 @@ def main():
         "Times are per operation: for warm (in-memory) runs the CPU time of the one benchmark thread (they "
         "do no I/O, and on two shared cores CPU time leaves out the time the thread waited for "
         "a core), for cold runs and imports the wall-clock time (they wait on the disk). "
-        "Each warm benchmark runs three short repetitions and the least is reported (the "
+        "Each warm benchmark runs five short repetitions and the least is reported (the "
         "machine's two cores are shared with other work; the least disturbed repetition is the "
         "best estimate of the cost). "
         "`(1.23x)` is the ratio to memcpy of the same bytes in the same run (lower is better, "

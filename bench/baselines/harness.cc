@@ -15,7 +15,7 @@
 namespace mocapdb::bench {
 namespace {
 
-constexpr int kWarmRepetitions = 3;
+constexpr int kWarmRepetitions = 5;
 
 // Removes the benchmark directory at exit when the harness made it.
 struct OwnedDirectory {

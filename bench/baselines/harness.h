@@ -92,7 +92,7 @@ std::string CompareWithSource(const Motion& motion, const Probe& probe, PoseOrde
                               const PoseBuffer& out);
 
 // The common benchmark settings: real time (cold runs wait on I/O),
-// microseconds; a cold benchmark runs `cold_iterations` gets; a warm one three
+// microseconds; a cold benchmark runs `cold_iterations` gets; a warm one five
 // repetitions, reported as aggregates with "min" among them (the report uses it).
 benchmark::internal::Benchmark* Configure(benchmark::internal::Benchmark* benchmark, bool cold,
                                           int cold_iterations = 5);
