@@ -22,8 +22,7 @@ constexpr uint32_t kTileFrames = 256;
 // moved together (row_scatter.h).
 bool AdjacentQuatRows(const Job& a, const Job& b) {
   return a.element_bytes == 16 && b.element_bytes == 16 &&
-         a.destination_stride == b.destination_stride && a.destination_stride != 16 &&
-         b.destination == a.destination + 16;
+         a.destination_stride == b.destination_stride && b.destination == a.destination + 16;
 }
 
 // Checksums (when verifying) and copies frames [lo, hi) of one chunk for one

@@ -3,8 +3,9 @@
 // only the chunks (or, compressed, the fragments) that hold them. Internal to
 // engine/.
 //
-// With verification, every chunk read is checked against its checksum while
-// it is copied (one pass over the bytes), the header region before anything
+// With verification, every checksum unit read (a whole chunk, or in format
+// version 2 a 256-frame stripe of it) is checked while it is copied (one pass
+// over the bytes), the header region before anything
 // is read, and every compressed fragment before it is decompressed. On any
 // error the output buffers are overwritten with NaN, so no number from a
 // damaged chunk survives in them.

@@ -165,43 +165,30 @@ void AccumulatePairPortable(Lanes a_lanes, Lanes b_lanes, const unsigned char* a
   }
 }
 
-bool HasAvx2() {
+// The kernels in use, chosen once on first use (not at static
+// initialization, which other files' initializers might precede).
+struct Kernels {
+  AccumulateFn accumulate;
+  AccumulateCopyFn copy;
+  AccumulatePairFn pair;
+};
+
+const Kernels& ChosenKernels() {
+  static const Kernels kernels = [] {
 #if defined(__x86_64__)
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
-#else
-  return false;
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2")) {
+      return Kernels{AccumulateAvx2, AccumulateCopyAvx2, AccumulatePairAvx2};
+    }
 #endif
+    return Kernels{AccumulateScalar, AccumulateCopyPortable, AccumulatePairPortable};
+  }();
+  return kernels;
 }
 
-// Each implementation is chosen on first use (not at static initialization,
-// which other files' initializers might precede).
-AccumulateCopyFn AccumulateCopy() {
-#if defined(__x86_64__)
-  static const AccumulateCopyFn fn = HasAvx2() ? AccumulateCopyAvx2 : AccumulateCopyPortable;
-#else
-  static const AccumulateCopyFn fn = AccumulateCopyPortable;
-#endif
-  return fn;
-}
-
-AccumulatePairFn AccumulatePair() {
-#if defined(__x86_64__)
-  static const AccumulatePairFn fn = HasAvx2() ? AccumulatePairAvx2 : AccumulatePairPortable;
-#else
-  static const AccumulatePairFn fn = AccumulatePairPortable;
-#endif
-  return fn;
-}
-
-AccumulateFn Accumulate() {
-#if defined(__x86_64__)
-  static const AccumulateFn fn = HasAvx2() ? AccumulateAvx2 : AccumulateScalar;
-#else
-  static const AccumulateFn fn = AccumulateScalar;
-#endif
-  return fn;
-}
+AccumulateFn Accumulate() { return ChosenKernels().accumulate; }
+AccumulateCopyFn AccumulateCopy() { return ChosenKernels().copy; }
+AccumulatePairFn AccumulatePair() { return ChosenKernels().pair; }
 
 void InitLanes(uint64_t seed, uint64_t* acc, uint64_t* sum, uint64_t* wsum) {
   for (int i = 0; i < 8; ++i) {
