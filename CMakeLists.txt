@@ -60,6 +60,7 @@ foreach(module mocapdb_format mocapdb_engine mocapdb_query mocapdb_select)
 endforeach()
 
 add_subdirectory(tools)
+add_subdirectory(server)
 # Every subcommand file has its own anonymous-namespace kUsage: one object each.
 set_target_properties(mocapdb_cli PROPERTIES UNITY_BUILD OFF)
 

@@ -44,6 +44,7 @@ mocapdb_test_dir(query mocapdb_query mocapdb_synth)
 mocapdb_test_dir(select mocapdb_select mocapdb_synth)
 mocapdb_test_dir(tools mocapdb mocapdb_synth)
 mocapdb_test_dir(reliability mocapdb mocapdb_synth)
+mocapdb_test_dir(server mocapdb_server mocapdb_synth)
 
 # find_package(mocapdb) from an installed tree, and the README's example program.
 # Not in sanitizer builds: the installed static libraries would need the
@@ -53,4 +54,16 @@ if(NOT MOCAPDB_SANITIZE)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(Install.FindPackageConsumerBuildsAndRunsTheReadmeExample PROPERTIES
     TIMEOUT 300)
+endif()
+
+# The page in a real browser: headless Chromium driven over the DevTools
+# protocol against `mocapdb serve` (tests/web/browser_test.py, standard library
+# only). Exit 77 (skipped, with the reason) only when chromium is absent.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Web.BrowserShowsSkeletonTimelineQueryAndSelection
+    COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py
+            --mocapdb $<TARGET_FILE:mocapdb_cli> --out ${PROJECT_BINARY_DIR}/web-artifacts)
+  set_tests_properties(Web.BrowserShowsSkeletonTimelineQueryAndSelection PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()

@@ -11,8 +11,16 @@ mocapdb_warnings(mocapdb_synth)
 target_include_directories(mocapdb_synth PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mocapdb_synth PUBLIC mocapdb_format)
 
-file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_executable(mocapdb_cli ${cli_sources})
+# What the command and the server share: argument parsing, the JSON writer and
+# the JSON shapes (one definition each, see json_shapes.h), the query session.
+add_library(mocapdb_cli_common STATIC args.cc json.cc json_shapes.cc query_session.cc
+            select_args.cc)
+mocapdb_warnings(mocapdb_cli_common)
+target_include_directories(mocapdb_cli_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mocapdb_cli_common PUBLIC mocapdb)
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+add_executable(mocapdb_cli main.cc progress.cc ${cli_sources})
 set_target_properties(mocapdb_cli PROPERTIES OUTPUT_NAME mocapdb)
 mocapdb_warnings(mocapdb_cli)
-target_link_libraries(mocapdb_cli PRIVATE mocapdb mocapdb_synth)
+target_link_libraries(mocapdb_cli PRIVATE mocapdb mocapdb_cli_common mocapdb_server mocapdb_synth)

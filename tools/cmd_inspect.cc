@@ -8,6 +8,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/json_shapes.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -30,14 +31,6 @@ constexpr char kUsage[] =
     "Exit status: 0 on success, 1 if the file cannot be read or parsed (the message\n"
     "names file:line:column), 2 on a usage error.\n";
 
-void JsonVec3(JsonWriter& json, const Vec3& v) {
-  json.BeginArray();
-  json.Float(v.x);
-  json.Float(v.y);
-  json.Float(v.z);
-  json.EndArray();
-}
-
 std::string PrintJson(const Motion& motion, const FrameRange* range) {
   const Skeleton& skeleton = *motion.skeleton;
   JsonWriter json;
@@ -47,22 +40,7 @@ std::string PrintJson(const Motion& motion, const FrameRange* range) {
   json.Key("frame_count");
   json.Uint(motion.frame_count);
   json.Key("joints");
-  json.BeginArray();
-  for (const Joint& joint : skeleton.joints()) {
-    json.BeginObject();
-    json.Key("name");
-    json.String(joint.name);
-    json.Key("parent");
-    json.Int(joint.parent);
-    json.Key("offset");
-    JsonVec3(json, joint.offset);
-    json.Key("channels");
-    json.BeginArray();
-    for (Channel channel : joint.channels) json.String(ChannelName(channel));
-    json.EndArray();
-    json.EndObject();
-  }
-  json.EndArray();
+  WriteJoints(json, skeleton);
   if (range != nullptr) {
     json.Key("frames");
     json.BeginArray();
@@ -86,7 +64,7 @@ std::string PrintJson(const Motion& motion, const FrameRange* range) {
       json.BeginObject();
       for (uint32_t slot = 0; slot < motion.translated_count(); ++slot) {
         json.Key(skeleton.joint(skeleton.translated_joints()[slot]).name);
-        JsonVec3(json, motion.translation(f, slot));
+        WriteVec3(json, motion.translation(f, slot));
       }
       json.EndObject();
       json.EndObject();

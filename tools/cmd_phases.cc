@@ -7,6 +7,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/json_shapes.h"
 #include "tools/query_session.h"
 
 namespace mocapdb::cli {
@@ -23,14 +24,6 @@ constexpr char kUsage[] =
     "\n"
     "Exit status: 0 on success, 1 if the database cannot be read or KEY has no\n"
     "phases, 2 on a usage error.\n";
-
-// The number of phases of `label` in `motion`, or over all motions.
-uint64_t PhaseCount(const PhaseIndex& index, uint32_t label, std::optional<uint32_t> motion) {
-  if (!motion) return index.LabelPhaseCount(label);
-  const uint32_t group = index.LowerBoundGroup(label, *motion);
-  if (group == index.GroupCount(label) || index.GroupMotion(label, group) != *motion) return 0;
-  return index.GroupIntervals(label, group).count;
-}
 
 int RunPhases(const std::vector<std::string>& argv) {
   Args args({"json"}, {});
@@ -50,10 +43,12 @@ int RunPhases(const std::vector<std::string>& argv) {
     }
   }
 
-  JsonWriter json;
-  json.BeginObject();
-  json.Key("channels");
-  json.BeginArray();
+  if (args.Has("json")) {
+    JsonWriter json;
+    WritePhaseDictionary(json, index, motion);
+    std::printf("%s\n", json.str().c_str());
+    return 0;
+  }
   for (uint32_t channel = 0; channel < index.channel_count(); ++channel) {
     const PhaseIndex::LabelRange labels = index.ChannelLabels(channel);
     std::vector<std::pair<std::string_view, uint64_t>> values;
@@ -63,29 +58,13 @@ int RunPhases(const std::vector<std::string>& argv) {
     }
     if (values.empty()) continue;
     const std::string_view name = index.ChannelName(channel);
-    json.BeginObject();
-    json.Key("name");
-    json.String(name);
-    json.Key("values");
-    json.BeginObject();
+    std::printf("%.*s:", static_cast<int>(name.size()), name.data());
     for (const auto& [value, count] : values) {
-      json.Key(value);
-      json.Uint(count);
+      std::printf("  %s %llu", value.empty() ? "\"\"" : std::string(value).c_str(),
+                  static_cast<unsigned long long>(count));
     }
-    json.EndObject();
-    json.EndObject();
-    if (!args.Has("json")) {
-      std::printf("%.*s:", static_cast<int>(name.size()), name.data());
-      for (const auto& [value, count] : values) {
-        std::printf("  %s %llu", value.empty() ? "\"\"" : std::string(value).c_str(),
-                    static_cast<unsigned long long>(count));
-      }
-      std::printf("\n");
-    }
+    std::printf("\n");
   }
-  json.EndArray();
-  json.EndObject();
-  if (args.Has("json")) std::printf("%s\n", json.str().c_str());
   return 0;
 }
 

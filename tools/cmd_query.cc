@@ -7,6 +7,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/json_shapes.h"
 #include "tools/query_session.h"
 
 namespace mocapdb::cli {
@@ -39,39 +40,7 @@ constexpr char kUsage[] =
 
 void PrintJson(const QueryHit& hit) {
   JsonWriter json;
-  json.BeginObject();
-  json.Key("key");
-  json.String(hit.key);
-  json.Key("start_ms");
-  json.Double(hit.start_ms);
-  json.Key("end_ms");
-  json.Double(hit.end_ms);
-  json.Key("start_frame");
-  if (hit.start_frame)
-    json.Uint(*hit.start_frame);
-  else
-    json.Null();
-  json.Key("end_frame");
-  if (hit.end_frame)
-    json.Uint(*hit.end_frame);
-  else
-    json.Null();
-  json.Key("phases");
-  json.BeginArray();
-  for (const MatchedPhase& phase : hit.phases) {
-    json.BeginObject();
-    json.Key("channel");
-    json.String(phase.channel);
-    json.Key("value");
-    json.String(phase.value);
-    json.Key("start_ms");
-    json.Double(phase.start_ms);
-    json.Key("end_ms");
-    json.Double(phase.end_ms);
-    json.EndObject();
-  }
-  json.EndArray();
-  json.EndObject();
+  WriteQueryHit(json, hit);
   std::printf("%s\n", json.str().c_str());
 }
 

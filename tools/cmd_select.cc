@@ -14,6 +14,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/json_shapes.h"
 #include "tools/query_session.h"
 #include "tools/select_args.h"
 
@@ -51,64 +52,9 @@ constexpr char kUsage[] =
 
 using Clock = std::chrono::steady_clock;
 
-void JsonChoice(JsonWriter& json, const Choice& choice) {
-  json.Key("key");
-  json.String(choice.key);
-  json.Key("start_frame");
-  json.Uint(choice.start_frame);
-  json.Key("end_frame");
-  json.Uint(choice.end_frame);
-  json.Key("distance");
-  json.Double(choice.distance);
-  json.Key("under_threshold");
-  json.Bool(choice.under_threshold);
-  json.Key("iteration");
-  json.Uint(choice.iteration);
-}
-
 std::string ReportJson(const SelectionReport& report, const SelectOptions& options) {
   JsonWriter json;
-  json.BeginObject();
-  if (report.choices.empty()) {
-    json.Key("key");
-    json.Null();
-  } else {
-    JsonChoice(json, report.choices.front());
-  }
-  json.Key("iterations");
-  json.Uint(report.iterations);
-  json.Key("abandoned");
-  json.Uint(report.abandoned);
-  json.Key("skipped");
-  json.Uint(report.skipped);
-  json.Key("budget_exhausted");
-  json.Bool(report.budget_exhausted);
-  json.Key("mode");
-  json.String(options.mode == SelectMode::kFirst  ? "first"
-              : options.mode == SelectMode::kBest ? "best"
-                                                  : "k-best");
-  json.Key("window");
-  json.Uint(options.window);
-  json.Key("time_us");
-  json.BeginObject();
-  json.Key("query");
-  json.Double(report.times.query_us);
-  json.Key("dtw");
-  json.Double(report.times.dtw_us);
-  json.Key("get");
-  json.Double(report.times.get_us);
-  json.EndObject();
-  if (options.mode == SelectMode::kKBest) {
-    json.Key("choices");
-    json.BeginArray();
-    for (const Choice& choice : report.choices) {
-      json.BeginObject();
-      JsonChoice(json, choice);
-      json.EndObject();
-    }
-    json.EndArray();
-  }
-  json.EndObject();
+  WriteSelectionReport(json, report, options);
   return json.Take();
 }
 

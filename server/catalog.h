@@ -1,0 +1,41 @@
+// Catalog: what the server reads, a database opened read-only and its phase
+// index, following the file as other processes commit to it.
+//
+// Follow() moves to the latest committed state (Database::Refresh) and reopens
+// the phase index when the commit generation changed, so a motion imported or
+// annotated by another process is served from the next request on.
+//
+// Thread safety: none; the server calls it from its one I/O thread.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "engine/database.h"
+#include "format/status.h"
+#include "query/phase_index.h"
+
+namespace mocapdb::server {
+
+class Catalog {
+ public:
+  static Result<std::unique_ptr<Catalog>> Open(const std::string& path);
+
+  // Refreshes the database and, after a new commit, the phase index. An error
+  // (the file replaced by something unreadable) leaves the previous state.
+  Status Follow();
+
+  const Database& db() const { return *db_; }
+  const PhaseIndex& index() const { return index_; }
+  uint64_t generation() const { return generation_; }
+
+ private:
+  Catalog(std::unique_ptr<Database> db, PhaseIndex index, uint64_t generation)
+      : db_(std::move(db)), index_(std::move(index)), generation_(generation) {}
+
+  std::unique_ptr<Database> db_;
+  PhaseIndex index_;
+  uint64_t generation_ = 0;
+};
+
+}  // namespace mocapdb::server

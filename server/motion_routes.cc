@@ -1,0 +1,186 @@
+// /api/motions, /api/skeleton, /api/phases and /api/frames (spec/http.md).
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "server/route_handlers.h"
+#include "tools/json_shapes.h"
+
+namespace mocapdb::server::internal {
+namespace {
+
+Result<MotionRef> FindKeyParam(const Catalog& catalog, const RequestTarget& target) {
+  const std::optional<std::string> key = target.Param("key");
+  if (!key) return Status::InvalidArgument("the parameter 'key' is required");
+  return catalog.db().Find(*key);
+}
+
+Result<uint32_t> FrameParam(const RequestTarget& target, std::string_view name,
+                            uint32_t missing) {
+  const std::optional<std::string> text = target.Param(name);
+  if (!text) return missing;
+  uint32_t value = 0;
+  const auto [end, ec] = std::from_chars(text->data(), text->data() + text->size(), value);
+  if (ec != std::errc() || end != text->data() + text->size()) {
+    return Status::InvalidArgument("the parameter '" + std::string(name) +
+                                   "' must be a frame number, not '" + *text + "'");
+  }
+  return value;
+}
+
+}  // namespace
+
+Response MotionList(const Catalog& catalog) {
+  std::map<std::string_view, MotionRef> sorted;
+  catalog.db().ForEachMotion([&](const MotionRef& motion) { sorted.emplace(motion.key, motion); });
+  cli::JsonWriter json;
+  json.BeginObject();
+  json.Key("generation");
+  json.Uint(catalog.generation());
+  json.Key("motions");
+  json.BeginArray();
+  for (const auto& [key, motion] : sorted) cli::WriteMotionSummary(json, motion);
+  json.EndArray();
+  json.EndObject();
+  return JsonResponse(json.Take());
+}
+
+Response MotionSkeleton(const Catalog& catalog, const RequestTarget& target) {
+  auto motion = FindKeyParam(catalog, target);
+  if (!motion.ok()) return ErrorResponse(motion.status());
+  auto skeleton = catalog.db().GetSkeleton(*motion);
+  if (!skeleton.ok()) return ErrorResponse(skeleton.status());
+  cli::JsonWriter json;
+  json.BeginObject();
+  json.Key("key");
+  json.String(motion->key);
+  json.Key("frame_count");
+  json.Uint(motion->frame_count);
+  json.Key("frame_time");
+  json.Double(motion->frame_time);
+  json.Key("joints");
+  cli::WriteJoints(json, **skeleton);
+  json.Key("end_sites");
+  json.BeginArray();
+  for (const EndSite& site : (*skeleton)->end_sites()) {
+    json.BeginObject();
+    json.Key("parent");
+    json.Int(site.parent);
+    json.Key("offset");
+    cli::WriteVec3(json, site.offset);
+    json.EndObject();
+  }
+  json.EndArray();
+  json.EndObject();
+  return JsonResponse(json.Take());
+}
+
+Response MotionPhases(const Catalog& catalog, const RequestTarget& target) {
+  const std::optional<std::string> key = target.Param("key");
+  if (!key) return ErrorResponse(Status::InvalidArgument("the parameter 'key' is required"));
+  const PhaseIndex& index = catalog.index();
+  const std::optional<uint32_t> motion = index.FindMotion(*key);
+  cli::JsonWriter json;
+  json.BeginObject();
+  json.Key("key");
+  json.String(*key);
+  json.Key("channels");
+  json.BeginArray();
+  for (uint32_t channel = 0; motion && channel < index.channel_count(); ++channel) {
+    struct Segment {
+      PhaseInterval interval;
+      std::string_view value;
+    };
+    std::vector<Segment> segments;
+    const PhaseIndex::LabelRange labels = index.ChannelLabels(channel);
+    for (uint32_t label = labels.first; label < labels.first + labels.count; ++label) {
+      const uint32_t group = index.LowerBoundGroup(label, *motion);
+      if (group == index.GroupCount(label) || index.GroupMotion(label, group) != *motion) continue;
+      const PhaseIndex::IntervalRange range = index.GroupIntervals(label, group);
+      for (uint64_t i = range.first; i < range.first + range.count; ++i) {
+        segments.push_back({index.Interval(i), index.LabelValue(label)});
+      }
+    }
+    if (segments.empty()) continue;
+    std::sort(segments.begin(), segments.end(), [](const Segment& a, const Segment& b) {
+      return a.interval.start_us != b.interval.start_us ? a.interval.start_us < b.interval.start_us
+                                                        : a.interval.end_us < b.interval.end_us;
+    });
+    json.BeginObject();
+    json.Key("name");
+    json.String(index.ChannelName(channel));
+    json.Key("segments");
+    json.BeginArray();
+    for (const Segment& segment : segments) {
+      json.BeginObject();
+      json.Key("value");
+      json.String(segment.value);
+      json.Key("start_ms");
+      json.Double(static_cast<double>(segment.interval.start_us) / 1000.0);
+      json.Key("end_ms");
+      json.Double(static_cast<double>(segment.interval.end_us) / 1000.0);
+      json.EndObject();
+    }
+    json.EndArray();
+    json.EndObject();
+  }
+  json.EndArray();
+  json.EndObject();
+  return JsonResponse(json.Take());
+}
+
+Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
+                      const RequestTarget& target) {
+  auto motion = FindKeyParam(catalog, target);
+  if (!motion.ok()) return ErrorResponse(motion.status());
+  auto start = FrameParam(target, "start", 0);
+  if (!start.ok()) return ErrorResponse(start.status());
+  auto end = FrameParam(target, "end", std::min<uint64_t>(motion->frame_count,
+                                                          uint64_t{*start} + limits.max_frames_per_request));
+  if (!end.ok()) return ErrorResponse(end.status());
+  if (*start > *end || *end > motion->frame_count) {
+    return ErrorResponse(Status::InvalidArgument(
+        "frames [" + std::to_string(*start) + ", " + std::to_string(*end) + ") are not inside [0, " +
+        std::to_string(motion->frame_count) + ") of '" + std::string(motion->key) + "'"));
+  }
+  if (*end - *start > limits.max_frames_per_request) {
+    return ErrorResponse(Status::InvalidArgument(
+        "at most " + std::to_string(limits.max_frames_per_request) + " frames per request"));
+  }
+  const uint32_t frames = *end - *start;
+  const uint32_t joints = motion->joint_count;
+  std::vector<Quat> rotations(size_t{frames} * joints);
+  std::vector<Vec3> root(frames);
+  GetRequest request;
+  request.frames = {*start, *end};
+  if (Status status = catalog.db().Get(*motion, request, {rotations, root, {}}); !status.ok()) {
+    return ErrorResponse(status);
+  }
+  // Frame-major float32: per frame the root position (x, y, z), then each
+  // joint's rotation (w, x, y, z). Host order is little-endian on every target.
+  static_assert(std::endian::native == std::endian::little);
+  const size_t floats_per_frame = 3 + size_t{4} * joints;
+  Response response;
+  response.content_type = "application/octet-stream";
+  response.body.resize(size_t{frames} * floats_per_frame * sizeof(float));
+  char* out = response.body.data();
+  for (uint32_t f = 0; f < frames; ++f) {
+    std::memcpy(out, &root[f], sizeof(Vec3));
+    out += sizeof(Vec3);
+    for (uint32_t j = 0; j < joints; ++j) {
+      const Quat& q = rotations[size_t{f} * joints + j];
+      const float wxyz[4] = {q.w, q.x, q.y, q.z};
+      std::memcpy(out, wxyz, sizeof wxyz);
+      out += sizeof wxyz;
+    }
+  }
+  response.headers.emplace_back("X-Mocapdb-Frames", std::to_string(*start) + "-" + std::to_string(*end));
+  response.headers.emplace_back("X-Mocapdb-Joints", std::to_string(joints));
+  return response;
+}
+
+}  // namespace mocapdb::server::internal

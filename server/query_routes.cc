@@ -1,0 +1,125 @@
+// /api/channels, /api/query and /api/select (spec/http.md): the phase index,
+// PhaseQuery and Algorithm 1, with the command's parsing, errors and shapes.
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "select/candidate_source.h"
+#include "select/motion_store.h"
+#include "select/selector.h"
+#include "server/route_handlers.h"
+#include "tools/args.h"
+#include "tools/json_shapes.h"
+#include "tools/select_args.h"
+
+namespace mocapdb::server::internal {
+namespace {
+
+Result<PhaseQuery> ParseQueryParam(const Catalog& catalog, const RequestTarget& target) {
+  const std::optional<std::string> text = target.Param("q");
+  if (!text) return Status::InvalidArgument("the parameter 'q' (a phase query) is required");
+  return PhaseQuery::Parse(*text, catalog.index());
+}
+
+// The parameters of /api/select as `mocapdb select` options, so that the same
+// parser checks them and its errors name the same options.
+std::vector<std::string> SelectArguments(const RequestTarget& target) {
+  static constexpr std::pair<const char*, const char*> kNames[] = {
+      {"after", "--after"}, {"q", "--query"},   {"threshold", "--threshold"},
+      {"window", "--window"}, {"mode", "--mode"}, {"band", "--band"},
+      {"budget_us", "--budget-us"}};
+  std::vector<std::string> argv;
+  for (const auto& [param, option] : kNames) {
+    if (auto value = target.Param(param)) {
+      argv.emplace_back(option);
+      argv.push_back(*value);
+    }
+  }
+  return argv;
+}
+
+}  // namespace
+
+Response Channels(const Catalog& catalog, const RequestTarget& target) {
+  std::optional<uint32_t> motion;
+  if (const std::optional<std::string> key = target.Param("key")) {
+    motion = catalog.index().FindMotion(*key);
+    if (!motion) return ErrorResponse(Status::NotFound("no phases for motion key '" + *key + "'"));
+  }
+  cli::JsonWriter json;
+  cli::WritePhaseDictionary(json, catalog.index(), motion);
+  return JsonResponse(json.Take());
+}
+
+Response Query(const Catalog& catalog, const ServerLimits& limits, const RequestTarget& target) {
+  auto query = ParseQueryParam(catalog, target);
+  if (!query.ok()) return ErrorResponse(query.status());
+  uint64_t limit = limits.max_query_hits;
+  if (const std::optional<std::string> text = target.Param("limit")) {
+    auto parsed = cli::ParseUnsigned(*text, "limit");
+    if (!parsed.ok()) return ErrorResponse(parsed.status());
+    limit = std::min<uint64_t>(*parsed, limit);
+  }
+  // One more than asked for, to say whether the list was cut.
+  auto hits = Evaluate(catalog.index(), *query, limit + 1);
+  if (!hits.ok()) return ErrorResponse(hits.status());
+  const bool truncated = hits->size() > limit;
+  if (truncated) hits->pop_back();
+  cli::JsonWriter json;
+  json.BeginObject();
+  json.Key("count");
+  json.Uint(hits->size());
+  json.Key("truncated");
+  json.Bool(truncated);
+  json.Key("hits");
+  json.BeginArray();
+  for (const QueryHit& hit : *hits) cli::WriteQueryHit(json, hit);
+  json.EndArray();
+  json.EndObject();
+  return JsonResponse(json.Take());
+}
+
+Response Select(const Catalog& catalog, const RequestTarget& target) {
+  cli::Args args({}, {"after", "query", "threshold", "window", "mode", "band", "budget-us"});
+  if (Status parsed = args.Parse(SelectArguments(target)); !parsed.ok()) {
+    return ErrorResponse(parsed);
+  }
+  if (!args.Has("after") || !args.Has("query")) {
+    return ErrorResponse(Status::InvalidArgument("the parameters 'after' and 'q' are required"));
+  }
+  SelectOptions options;
+  if (Status status = cli::ParseSelectOptions(args, &options); !status.ok()) {
+    return ErrorResponse(status);
+  }
+  auto after = cli::ParseMotionPoint(*args.Value("after"));
+  if (!after.ok()) return ErrorResponse(after.status());
+  auto current = catalog.db().Find(after->key);
+  if (!current.ok()) return ErrorResponse(current.status());
+
+  const auto query_start = std::chrono::steady_clock::now();
+  auto query = PhaseQuery::Parse(*args.Value("query"), catalog.index());
+  if (!query.ok()) return ErrorResponse(query.status());
+  auto cursor = QueryCursor::Open(catalog.index(), *query);
+  if (!cursor.ok()) return ErrorResponse(cursor.status());
+  QueryCandidateSource source(std::move(cursor).value());
+  const double setup_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - query_start)
+          .count();
+
+  DatabaseMotionStore store(catalog.db());
+  auto selector = Selector::Create(&store, options);
+  if (!selector.ok()) return ErrorResponse(selector.status());
+  if (Status set = selector->SetCurrent(*current, after->frame,
+                                        FrameMetric::AllJoints(current->joint_count));
+      !set.ok()) {
+    return ErrorResponse(set);
+  }
+  auto report = selector->Select(&source);
+  if (!report.ok()) return ErrorResponse(report.status());
+  report->times.query_us += setup_us;
+  cli::JsonWriter json;
+  cli::WriteSelectionReport(json, *report, options);
+  return JsonResponse(json.Take());
+}
+
+}  // namespace mocapdb::server::internal

@@ -1,0 +1,76 @@
+#include "server/routes.h"
+
+#include "server/assets.h"
+#include "server/route_handlers.h"
+#include "tools/json.h"
+
+namespace mocapdb::server {
+namespace internal {
+
+Response ErrorResponse(const Status& status) {
+  Response response;
+  switch (status.code()) {
+    case Status::Code::kInvalidArgument:
+    case Status::Code::kNotSupported:
+      response.status = 400;
+      break;
+    case Status::Code::kNotFound:
+      response.status = 404;
+      break;
+    case Status::Code::kBusy:
+      response.status = 503;
+      break;
+    default:
+      response.status = 500;
+  }
+  cli::JsonWriter json;
+  json.BeginObject();
+  json.Key("error");
+  json.String(status.message());
+  json.EndObject();
+  response.body = json.Take();
+  return response;
+}
+
+Response JsonResponse(std::string body) {
+  Response response;
+  response.body = std::move(body);
+  return response;
+}
+
+}  // namespace internal
+
+Response Route(Catalog& catalog, const ServerLimits& limits, std::string_view method,
+               std::string_view target_text) {
+  using namespace internal;
+  if (method != "GET" && method != "HEAD") {
+    Response response = ErrorResponse(Status::InvalidArgument("only GET and HEAD are served"));
+    response.status = 405;
+    response.headers.emplace_back("Allow", "GET, HEAD");
+    return response;
+  }
+  auto target = ParseTarget(target_text);
+  if (!target.ok()) return ErrorResponse(target.status());
+  const std::string& path = target->path;
+
+  if (!path.starts_with("/api/")) {
+    const Asset* asset = FindAsset(path == "/" ? "/index.html" : path);
+    if (asset == nullptr) return ErrorResponse(Status::NotFound("no page asset " + path));
+    Response response;
+    response.content_type = std::string(asset->content_type);
+    response.body = std::string(asset->bytes);
+    return response;
+  }
+
+  if (Status followed = catalog.Follow(); !followed.ok()) return ErrorResponse(followed);
+  if (path == "/api/motions") return MotionList(catalog);
+  if (path == "/api/skeleton") return MotionSkeleton(catalog, *target);
+  if (path == "/api/phases") return MotionPhases(catalog, *target);
+  if (path == "/api/frames") return MotionFrames(catalog, limits, *target);
+  if (path == "/api/channels") return Channels(catalog, *target);
+  if (path == "/api/query") return Query(catalog, limits, *target);
+  if (path == "/api/select") return Select(catalog, *target);
+  return ErrorResponse(Status::NotFound("no API route " + path));
+}
+
+}  // namespace mocapdb::server

@@ -1,0 +1,35 @@
+// A small HTTP client for the server tests, on Boost.Beast, and a raw socket
+// for requests no well-behaved client would send.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+// Boost 1.74's asio/awaitable.hpp uses std::exchange without including <utility>.
+#include <utility>
+
+#include <boost/asio.hpp>
+#include <boost/beast/http.hpp>
+
+namespace mocapdb::testing {
+
+struct HttpReply {
+  unsigned status = 0;
+  std::string content_type;
+  std::string body;
+  boost::beast::http::response<boost::beast::http::string_body> message;
+};
+
+// GET (or `method`) `target` from 127.0.0.1:port on a new connection.
+HttpReply HttpGet(uint16_t port, const std::string& target, const std::string& method = "GET");
+
+// Sends `bytes` as they are, then reads until the server closes the
+// connection or `wait` passes; returns what was read. *closed tells which.
+std::string RawExchange(uint16_t port, const std::string& bytes, std::chrono::milliseconds wait,
+                        bool* closed);
+
+// "%xx" for every byte outside unreserved characters (RFC 3986).
+std::string UrlEncode(const std::string& text);
+
+}  // namespace mocapdb::testing

@@ -1,0 +1,237 @@
+#!/usr/bin/env python3
+"""Browser test of `mocapdb serve`: a generated corpus is imported and
+annotated with the real command, the real server serves it, and headless
+Chromium (Debian's `chromium`) loads the page, driven over the DevTools
+protocol. Checks: no console errors; the canvas shows the skeleton (pixels
+differ from the background) and changes as frames advance; the timeline has one
+lane per annotated channel with the phases; a query shows the command's hit
+count; a click on a hit moves the playhead there; a selection shows its DTW
+distance. Screenshots go to --out (the build directory).
+
+Exit status: 0 pass, 1 fail, 77 skipped (no chromium)."""
+
+import argparse
+import base64
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cdp import DevTools  # noqa: E402
+
+BACKGROUND = (0x1D, 0x22, 0x30)  # web/stage.js BACKGROUND
+QUERY = "Dribble=ForwardD"
+
+
+def run(*args):
+    result = subprocess.run(args, capture_output=True, text=True, timeout=60)
+    if result.returncode != 0:
+        sys.exit(f"FAIL: {' '.join(args)}: {result.stderr}")
+    return result.stdout
+
+
+def wait_for(devtools, expression, what, timeout=20):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        value = devtools.evaluate(expression)
+        if value:
+            return value
+        time.sleep(0.1)
+    sys.exit(f"FAIL: timed out waiting for {what} ({expression})")
+
+
+# Counts the viewport canvas's pixels that differ from the background, and
+# returns a coarse fingerprint of where they are (for "the picture changed").
+CANVAS_PIXELS = """(() => {
+  const canvas = document.querySelector('%s canvas');
+  const copy = document.createElement('canvas');
+  copy.width = canvas.width; copy.height = canvas.height;
+  const context = copy.getContext('2d');
+  context.drawImage(canvas, 0, 0);
+  const data = context.getImageData(0, 0, copy.width, copy.height).data;
+  let differing = 0; const cells = new Array(64).fill(0);
+  for (let i = 0; i < data.length; i += 4) {
+    if (Math.abs(data[i] - %d) + Math.abs(data[i + 1] - %d) + Math.abs(data[i + 2] - %d) > 60) {
+      differing++;
+      const p = i / 4, x = p %% copy.width, y = Math.floor(p / copy.width);
+      cells[Math.floor(8 * y / copy.height) * 8 + Math.floor(8 * x / copy.width)]++;
+    }
+  }
+  return {differing, cells, total: data.length / 4};
+})()"""
+
+
+def canvas_pixels(devtools, container):
+    return devtools.evaluate(CANVAS_PIXELS % ((container,) + BACKGROUND))
+
+
+def screenshot(devtools, path):
+    data = devtools.call("Page.captureScreenshot", format="png")["data"]
+    with open(path, "wb") as out:
+        out.write(base64.b64decode(data))
+    print(f"screenshot: {path}")
+
+
+def click(devtools, selector):
+    rect = devtools.evaluate(f"""(() => {{ const r = document.querySelector({json.dumps(selector)})
+        .getBoundingClientRect(); return {{x: r.x + r.width / 2, y: r.y + r.height / 2}}; }})()""")
+    for kind in ("mousePressed", "mouseReleased"):
+        devtools.call("Input.dispatchMouseEvent", type=kind, x=rect["x"], y=rect["y"],
+                      button="left", clickCount=1)
+
+
+def console_errors(events):
+    errors = []
+    for event in events:
+        method, params = event["method"], event.get("params", {})
+        if method == "Runtime.exceptionThrown":
+            errors.append(params["exceptionDetails"].get("exception", {}).get("description")
+                          or params["exceptionDetails"].get("text"))
+        elif method == "Runtime.consoleAPICalled" and params.get("type") in ("error", "assert"):
+            errors.append(" ".join(str(a.get("value", a.get("description"))) for a in params["args"]))
+        elif method == "Log.entryAdded" and params["entry"]["level"] == "error":
+            errors.append(f"{params['entry'].get('text')} {params['entry'].get('url', '')}")
+    return errors
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--mocapdb", required=True)
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--chromium", default=shutil.which("chromium") or "")
+    args = parser.parse_args()
+    if not args.chromium or not os.path.exists(args.chromium):
+        print("SKIP: chromium is not installed (scripts/install-deps installs Debian's chromium)")
+        return 77
+    os.makedirs(args.out, exist_ok=True)
+
+    with tempfile.TemporaryDirectory() as work:
+        corpus, db = os.path.join(work, "corpus"), os.path.join(work, "motions.mocap")
+        run(args.mocapdb, "synth", corpus, "--motions", "3", "--frames", "600", "--seed", "5")
+        run(args.mocapdb, "import", db, corpus)
+        run(args.mocapdb, "annotate", db, *sorted(os.path.join(corpus, f)
+                                                  for f in os.listdir(corpus) if f.endswith(".eaf")))
+        expected_hits = [json.loads(line) for line in
+                         run(args.mocapdb, "query", db, QUERY, "--json").splitlines()]
+        first_key = sorted(f[:-4] for f in os.listdir(corpus) if f.endswith(".bvh"))[0]
+        channels = json.loads(run(args.mocapdb, "phases", db, first_key, "--json"))["channels"]
+        expected_segments = sum(sum(c["values"].values()) for c in channels)
+
+        server = subprocess.Popen([args.mocapdb, "serve", db, "--port", "0"],
+                                  stdout=subprocess.PIPE, text=True)
+        browser = None
+        try:
+            line = server.stdout.readline()
+            if "http://" not in line:
+                sys.exit(f"FAIL: the server did not say where it listens: {line!r}")
+            url = line[line.index("http://"):].strip()
+            profile = os.path.join(work, "profile")
+            browser = subprocess.Popen(
+                [args.chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
+                 "--enable-unsafe-swiftshader", "--window-size=1280,900",
+                 "--remote-debugging-port=0", f"--user-data-dir={profile}", "--no-first-run",
+                 "--no-default-browser-check", "about:blank"],
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            port_file = os.path.join(profile, "DevToolsActivePort")
+            deadline = time.time() + 20
+            while not os.path.exists(port_file) or not open(port_file).read().strip():
+                if time.time() > deadline:
+                    sys.exit("FAIL: chromium did not open its DevTools port")
+                time.sleep(0.1)
+            devtools_port = open(port_file).read().split()[0]
+            targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{devtools_port}/json/list"))
+            page = next(t for t in targets if t["type"] == "page")
+            devtools = DevTools(page["webSocketDebuggerUrl"])
+            for domain in ("Runtime", "Log", "Page"):
+                devtools.call(f"{domain}.enable")
+            devtools.call("Page.navigate", url=url)
+            wait_for(devtools, "window.mocapdbPage && window.mocapdbPage.ready === true", "the page")
+            failures = []
+
+            def check(condition, message):
+                print(("ok   " if condition else "FAIL ") + message)
+                if not condition:
+                    failures.append(message)
+
+            # The skeleton is drawn and moves as frames advance.
+            time.sleep(0.5)
+            first = canvas_pixels(devtools, "#viewport")
+            frame_a = devtools.evaluate("window.mocapdbPage.frame")
+            screenshot(devtools, os.path.join(args.out, "page.png"))
+            check(first["differing"] > 800,
+                  f"the canvas shows the skeleton: {first['differing']} of {first['total']} "
+                  "pixels differ from the background")
+            time.sleep(1.0)
+            second = canvas_pixels(devtools, "#viewport")
+            frame_b = devtools.evaluate("window.mocapdbPage.frame")
+            moved = sum(abs(a - b) for a, b in zip(first["cells"], second["cells"]))
+            check(frame_b != frame_a, f"frames advance while playing ({frame_a} -> {frame_b})")
+            check(moved > 50, f"the picture changes as frames advance ({moved} pixels moved cells)")
+
+            # The timeline shows the annotated phases: a lane per channel.
+            lanes = devtools.evaluate(
+                "[...document.querySelectorAll('.phase-lane .lane-label')].map(e => e.textContent)")
+            segments = devtools.evaluate(
+                "[...document.querySelectorAll('.phase-lane .segment')].map(e => e.textContent)")
+            check(lanes == [c["name"] for c in channels],
+                  f"one timeline lane per channel: {lanes}")
+            check(len(segments) == expected_segments and "ForwardD" in segments,
+                  f"the timeline has every phase of {first_key}: {len(segments)} of {expected_segments}")
+
+            # A query shows the command's hit count, listed and marked.
+            devtools.evaluate(f"""document.getElementById('query-input').value = {json.dumps(QUERY)};
+                document.getElementById('query-form').requestSubmit(); true""")
+            status = wait_for(devtools, "(t => t.endsWith('hits') || t.endsWith('hit') ? t : '')"
+                              "(document.getElementById('query-status').textContent)", "the hits")
+            listed = devtools.evaluate("document.querySelectorAll('#hits li').length")
+            marked = devtools.evaluate("document.querySelectorAll('.hit-lane .segment').length")
+            in_motion = [h for h in expected_hits if h["key"] == first_key]
+            check(status == f"{len(expected_hits)} hits" and listed == len(expected_hits),
+                  f"the query shows {len(expected_hits)} hits: '{status}', {listed} listed")
+            check(marked == len(in_motion), f"{len(in_motion)} hits marked on the timeline: {marked}")
+
+            # A click on a hit moves the playhead there.
+            click(devtools, "#play")  # pause
+            target = max(in_motion, key=lambda h: h["start_frame"])
+            index = expected_hits.index(target)
+            playhead_before = devtools.evaluate("document.querySelector('.playhead').style.left")
+            click(devtools, f"#hits li:nth-child({index + 1})")
+            wait_for(devtools, f"window.mocapdbPage.frame === {target['start_frame']}",
+                     "the playhead at the hit", timeout=5)
+            playhead_after = devtools.evaluate("document.querySelector('.playhead').style.left")
+            check(playhead_after != playhead_before,
+                  f"a click on a hit moves the playhead to frame {target['start_frame']} "
+                  f"({playhead_before} -> {playhead_after})")
+            screenshot(devtools, os.path.join(args.out, "query.png"))
+
+            # A selection after the playhead shows the chosen segment and its distance.
+            devtools.evaluate(f"""document.getElementById('select-query').value = {json.dumps(QUERY)};
+                document.getElementById('select-form').requestSubmit(); true""")
+            selected = wait_for(devtools, "(t => t.includes('DTW distance') || t.includes('no candidate')"
+                                " ? t : '')(document.getElementById('select-status').textContent)",
+                                "the selection")
+            check("DTW distance" in selected, f"the selection names its distance: {selected}")
+            time.sleep(0.3)
+            chosen = canvas_pixels(devtools, "#select-view")
+            check(chosen["differing"] > 300,
+                  f"the selection view shows both skeletons: {chosen['differing']} pixels")
+            screenshot(devtools, os.path.join(args.out, "selection.png"))
+
+            errors = console_errors(devtools.events)
+            check(not errors, f"no console errors: {errors}")
+            return 1 if failures else 0
+        finally:
+            if browser:
+                browser.terminate()
+                browser.wait(timeout=10)
+            server.terminate()
+            server.wait(timeout=10)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,52 @@
+// The JSON shapes that the command's --json output and the HTTP API
+// (spec/http.md) share. Each shape is written here once; `mocapdb query`,
+// `select`, `phases`, `inspect` and the server's routes all call these, so a
+// shape cannot drift between the two.
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include "format/skeleton.h"
+#include "query/phase_index.h"
+#include "query/phase_query.h"
+#include "select/selector.h"
+#include "tools/json.h"
+
+namespace mocapdb {
+struct MotionRef;
+}
+
+namespace mocapdb::cli {
+
+// [x, y, z]
+void WriteVec3(JsonWriter& json, const Vec3& v);
+
+// {key, start_ms, end_ms, start_frame, end_frame (null without raw data),
+//  phases: [{channel, value, start_ms, end_ms}]}: one line of `query --json`.
+void WriteQueryHit(JsonWriter& json, const QueryHit& hit);
+
+// {key (null when none was chosen), start_frame, end_frame, distance,
+//  under_threshold, iteration, iterations, abandoned, skipped, budget_exhausted,
+//  mode, window, time_us: {query, dtw, get}, choices (k=K only)}: `select --json`.
+void WriteSelectionReport(JsonWriter& json, const SelectionReport& report,
+                          const SelectOptions& options);
+
+// {"channels": [{"name", "values": {value: count}}]}: `phases --json`, over
+// every motion or, with `motion`, that motion's phases only. Channels without a
+// phase are left out.
+void WritePhaseDictionary(JsonWriter& json, const PhaseIndex& index,
+                          std::optional<uint32_t> motion);
+
+// The number of phases of `label` in `motion`, or over every motion without
+// it (the counts of WritePhaseDictionary and of `phases`' text form).
+uint64_t PhaseCount(const PhaseIndex& index, uint32_t label, std::optional<uint32_t> motion);
+
+// [{name, parent, offset, channels}] in declaration order: `inspect --json`'s
+// "joints".
+void WriteJoints(JsonWriter& json, const Skeleton& skeleton);
+
+// {key, frame_count, joint_count, frame_time, layout}: one motion of the list.
+void WriteMotionSummary(JsonWriter& json, const MotionRef& motion);
+
+}  // namespace mocapdb::cli

@@ -1,0 +1,95 @@
+// The phase timeline, drawn as ELAN draws tiers: one lane per channel, each
+// phase a colored segment labelled with its value, a playhead, and the current
+// query's hits marked in a lane of their own. A click anywhere seeks there.
+
+const PALETTE = ["#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2", "#edc948",
+                 "#b07aa1", "#ff9da7", "#9c755f", "#bab0ac"];
+
+function colorOf(value, colors) {
+  if (!colors.has(value)) colors.set(value, PALETTE[colors.size % PALETTE.length]);
+  return colors.get(value);
+}
+
+export class Timeline {
+  // onSeek(seconds) is called on a click.
+  constructor(container, onSeek) {
+    this.container = container;
+    this.onSeek = onSeek;
+    this.duration = 1;
+    this.lanes = document.createElement("div");
+    this.lanes.className = "lanes";
+    this.playhead = document.createElement("div");
+    this.playhead.className = "playhead";
+    container.append(this.lanes, this.playhead);
+    container.addEventListener("click", (event) => {
+      const area = this.lanes.getBoundingClientRect();
+      const labelWidth = this.labelWidth();
+      const x = event.clientX - area.left - labelWidth;
+      if (x < 0) return;
+      this.onSeek((x / (area.width - labelWidth)) * this.duration);
+    });
+  }
+
+  labelWidth() {
+    const label = this.lanes.querySelector(".lane-label");
+    return label ? label.getBoundingClientRect().width : 0;
+  }
+
+  percent(ms) {
+    return `${Math.max(0, Math.min(100, (ms / 1000 / this.duration) * 100))}%`;
+  }
+
+  addLane(name, className) {
+    const lane = document.createElement("div");
+    lane.className = `lane ${className}`;
+    const label = document.createElement("div");
+    label.className = "lane-label";
+    label.textContent = name;
+    label.title = name;
+    const track = document.createElement("div");
+    track.className = "lane-track";
+    lane.append(label, track);
+    this.lanes.append(lane);
+    return track;
+  }
+
+  addSegment(track, startMs, endMs, text, color) {
+    const segment = document.createElement("div");
+    segment.className = "segment";
+    segment.style.left = this.percent(startMs);
+    segment.style.width = `calc(${this.percent(endMs - startMs)} - 1px)`;
+    segment.style.background = color;
+    segment.textContent = text;
+    segment.title = `${text}  ${(startMs / 1000).toFixed(2)}-${(endMs / 1000).toFixed(2)} s`;
+    track.append(segment);
+    return segment;
+  }
+
+  // `phases` is /api/phases; `durationSeconds` the motion's length.
+  show(phases, durationSeconds) {
+    this.duration = Math.max(durationSeconds, 1e-3);
+    this.lanes.replaceChildren();
+    this.colors = new Map();
+    for (const channel of phases.channels) {
+      const track = this.addLane(channel.name, "phase-lane");
+      for (const s of channel.segments) {
+        this.addSegment(track, s.start_ms, s.end_ms, s.value, colorOf(s.value, this.colors));
+      }
+    }
+    if (phases.channels.length === 0) this.addLane("(no phases)", "empty-lane");
+    this.hitTrack = this.addLane("query hits", "hit-lane");
+  }
+
+  // Marks the hits (query.js) that fall in this motion.
+  markHits(hits) {
+    if (!this.hitTrack) return;
+    this.hitTrack.replaceChildren();
+    for (const hit of hits) this.addSegment(this.hitTrack, hit.start_ms, hit.end_ms, "", "#ffffff");
+  }
+
+  setTime(seconds) {
+    const labelWidth = this.labelWidth();
+    const fraction = Math.max(0, Math.min(1, seconds / this.duration));
+    this.playhead.style.left = `calc(${labelWidth}px + (100% - ${labelWidth}px) * ${fraction})`;
+  }
+}
