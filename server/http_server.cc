@@ -4,13 +4,7 @@
 #include <iterator>
 #include <optional>
 
-// Boost 1.74's asio/awaitable.hpp uses std::exchange without including <utility>.
-#include <utility>
-
-#include <boost/asio.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
-
+#include "server/beast.h"
 #include "server/routes.h"
 #include "tools/json.h"
 
@@ -22,8 +16,7 @@ namespace net = boost::asio;
 using tcp = boost::asio::ip::tcp;
 
 struct HttpServer::Impl {
-  Impl(Catalog* catalog, const ServerOptions& options)
-      : catalog(catalog), limits(options.limits) {}
+  Impl(Catalog* catalog, const ServerOptions& options) : catalog(catalog), limits(options.limits) {}
   void Accept();
 
   // Declared before io: sessions still pending when the server is destroyed
@@ -88,9 +81,9 @@ class Session : public std::enable_shared_from_this<Session> {
     }
     const beast::string_view method = request.method_string();
     const beast::string_view target = request.target();
-    Response routed = Route(*server_->catalog, server_->limits,
-                            std::string_view(method.data(), method.size()),
-                            std::string_view(target.data(), target.size()));
+    Response routed =
+        Route(*server_->catalog, server_->limits, std::string_view(method.data(), method.size()),
+              std::string_view(target.data(), target.size()));
     Write(std::move(routed), request.version(), request.keep_alive(),
           request.method() == http::verb::head);
   }
@@ -199,6 +192,8 @@ void HttpServer::Run() {
   impl_->io.run();
 }
 
-void HttpServer::Stop() { net::post(impl_->io, [impl = impl_.get()] { impl->io.stop(); }); }
+void HttpServer::Stop() {
+  net::post(impl_->io, [impl = impl_.get()] { impl->io.stop(); });
+}
 
 }  // namespace mocapdb::server

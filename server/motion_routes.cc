@@ -19,8 +19,7 @@ Result<MotionRef> FindKeyParam(const Catalog& catalog, const RequestTarget& targ
   return catalog.db().Find(*key);
 }
 
-Result<uint32_t> FrameParam(const RequestTarget& target, std::string_view name,
-                            uint32_t missing) {
+Result<uint32_t> FrameParam(const RequestTarget& target, std::string_view name, uint32_t missing) {
   const std::optional<std::string> text = target.Param(name);
   if (!text) return missing;
   uint32_t value = 0;
@@ -139,13 +138,15 @@ Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
   if (!motion.ok()) return ErrorResponse(motion.status());
   auto start = FrameParam(target, "start", 0);
   if (!start.ok()) return ErrorResponse(start.status());
-  auto end = FrameParam(target, "end", std::min<uint64_t>(motion->frame_count,
-                                                          uint64_t{*start} + limits.max_frames_per_request));
+  auto end = FrameParam(
+      target, "end",
+      std::min<uint64_t>(motion->frame_count, uint64_t{*start} + limits.max_frames_per_request));
   if (!end.ok()) return ErrorResponse(end.status());
   if (*start > *end || *end > motion->frame_count) {
-    return ErrorResponse(Status::InvalidArgument(
-        "frames [" + std::to_string(*start) + ", " + std::to_string(*end) + ") are not inside [0, " +
-        std::to_string(motion->frame_count) + ") of '" + std::string(motion->key) + "'"));
+    return ErrorResponse(Status::InvalidArgument("frames [" + std::to_string(*start) + ", " +
+                                                 std::to_string(*end) + ") are not inside [0, " +
+                                                 std::to_string(motion->frame_count) + ") of '" +
+                                                 std::string(motion->key) + "'"));
   }
   if (*end - *start > limits.max_frames_per_request) {
     return ErrorResponse(Status::InvalidArgument(
@@ -178,7 +179,8 @@ Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
       out += sizeof wxyz;
     }
   }
-  response.headers.emplace_back("X-Mocapdb-Frames", std::to_string(*start) + "-" + std::to_string(*end));
+  response.headers.emplace_back("X-Mocapdb-Frames",
+                                std::to_string(*start) + "-" + std::to_string(*end));
   response.headers.emplace_back("X-Mocapdb-Joints", std::to_string(joints));
   return response;
 }

@@ -25,8 +25,8 @@ Result<PhaseQuery> ParseQueryParam(const Catalog& catalog, const RequestTarget& 
 // parser checks them and its errors name the same options.
 std::vector<std::string> SelectArguments(const RequestTarget& target) {
   static constexpr std::pair<const char*, const char*> kNames[] = {
-      {"after", "--after"}, {"q", "--query"},   {"threshold", "--threshold"},
-      {"window", "--window"}, {"mode", "--mode"}, {"band", "--band"},
+      {"after", "--after"},        {"q", "--query"},   {"threshold", "--threshold"},
+      {"window", "--window"},      {"mode", "--mode"}, {"band", "--band"},
       {"budget_us", "--budget-us"}};
   std::vector<std::string> argv;
   for (const auto& [param, option] : kNames) {

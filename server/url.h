@@ -15,7 +15,7 @@
 namespace mocapdb::server {
 
 struct RequestTarget {
-  std::string path;  // percent-decoded, e.g. "/api/query"
+  std::string path;                                         // percent-decoded, e.g. "/api/query"
   std::vector<std::pair<std::string, std::string>> params;  // in order, decoded
 
   // The value of the last parameter named `name`, or nullopt.

@@ -100,7 +100,9 @@ function jump(key, frame) {
 
 function draw() {
   const motion = state.motion;
-  figure.pose(motion.pose.compute(motion.data, state.frame));
+  const positions = motion.pose.compute(motion.data, state.frame);
+  figure.pose(positions);
+  stage.follow(positions[0]);
   stage.render();
   timeline.setTime(state.time);
   $("scrub").value = state.frame;

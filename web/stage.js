@@ -89,16 +89,33 @@ export class Stage {
     const height = Math.max(size.y, size.x, size.z, 1e-3);
     const center = box.getCenter(new THREE.Vector3());
     if (this.grid) this.scene.remove(this.grid);
-    this.grid = new THREE.GridHelper(height * 12, 24, 0x6a7390, 0x3a4052);
+    this.gridCell = height / 2;
+    this.grid = new THREE.GridHelper(this.gridCell * 24, 24, 0x6a7390, 0x3a4052);
     this.grid.position.set(center.x, box.min.y, center.z);
     this.scene.add(this.grid);
+    this.followed = positions[0].clone();
     this.camera.near = height / 100;
     this.camera.far = height * 200;
-    this.camera.position.set(center.x + height * 1.2, center.y + height * 0.5, center.z + height * 2.2);
+    this.camera.position.set(center.x + height * 0.9, center.y + height * 0.45, center.z + height * 1.7);
     this.controls.target.copy(center);
     this.controls.update();
     this.camera.updateProjectionMatrix();
     return height;
+  }
+
+  // Keeps the camera on a walking figure: moves camera and target by the
+  // ground-plane motion of `point` (the root) since the last call, and the grid
+  // by whole cells, so that it looks fixed to the ground.
+  follow(point) {
+    if (!this.followed) return;
+    const delta = new THREE.Vector3(point.x - this.followed.x, 0, point.z - this.followed.z);
+    this.followed.copy(point);
+    this.camera.position.add(delta);
+    this.controls.target.add(delta);
+    this.controls.update();
+    const cell = this.gridCell;
+    this.grid.position.x = Math.round(point.x / cell) * cell;
+    this.grid.position.z = Math.round(point.z / cell) * cell;
   }
 
   render() {

@@ -1,7 +1,6 @@
 #include "tests/server/http_client_support.h"
 
-#include <boost/beast/core.hpp>
-#include <boost/beast/version.hpp>
+#include <cctype>
 
 namespace mocapdb::testing {
 

@@ -6,11 +6,7 @@
 #include <cstdint>
 #include <string>
 
-// Boost 1.74's asio/awaitable.hpp uses std::exchange without including <utility>.
-#include <utility>
-
-#include <boost/asio.hpp>
-#include <boost/beast/http.hpp>
+#include "server/beast.h"
 
 namespace mocapdb::testing {
 

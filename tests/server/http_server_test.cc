@@ -3,6 +3,8 @@
 // command: every endpoint, the same JSON as the command's --json, and hostile
 // requests (traversal, huge and many headers, slow clients, malformed
 // requests and queries, damage).
+#include "server/http_server.h"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -14,7 +16,6 @@
 #include "engine/database.h"
 #include "server/assets.h"
 #include "server/catalog.h"
-#include "server/http_server.h"
 #include "tests/server/http_client_support.h"
 #include "tests/test_support.h"
 
@@ -99,7 +100,8 @@ TEST_F(ServerTest, MotionListHasEveryKeySortedWithItsCounts) {
   ASSERT_EQ(reply.status, 200u) << reply.body;
   EXPECT_EQ(reply.content_type, "application/json");
   for (const char* key : {"synth_0001", "synth_0002", "synth_0003", "synth_0004"}) {
-    EXPECT_NE(reply.body.find(std::string("{\"key\":\"") + key + "\",\"frame_count\":240,"
+    EXPECT_NE(reply.body.find(std::string("{\"key\":\"") + key +
+                              "\",\"frame_count\":240,"
                               "\"joint_count\":31,"),
               std::string::npos)
         << key << " in " << reply.body;
@@ -110,12 +112,13 @@ TEST_F(ServerTest, MotionListHasEveryKeySortedWithItsCounts) {
 TEST_F(ServerTest, SkeletonIsTheJointsOfInspectJsonPlusEndSites) {
   HttpReply reply = HttpGet(port(), "/api/skeleton?key=synth_0002");
   ASSERT_EQ(reply.status, 200u) << reply.body;
-  CommandResult inspect = RunMocapdb({"inspect", (dir_->path() / "corpus/synth_0002.bvh").string(),
-                                      "--json"});
+  CommandResult inspect =
+      RunMocapdb({"inspect", (dir_->path() / "corpus/synth_0002.bvh").string(), "--json"});
   ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
   const size_t joints = inspect.out.find("\"joints\":");
   ASSERT_NE(joints, std::string::npos);
-  const std::string inspect_joints = inspect.out.substr(joints, inspect.out.rfind(']') + 1 - joints);
+  const std::string inspect_joints =
+      inspect.out.substr(joints, inspect.out.rfind(']') + 1 - joints);
   EXPECT_NE(reply.body.find(inspect_joints), std::string::npos) << reply.body;
   EXPECT_NE(reply.body.find("\"end_sites\":[{\"parent\":"), std::string::npos);
   EXPECT_NE(reply.body.find("\"frame_time\":0.008333333333333333"), std::string::npos);
@@ -136,7 +139,8 @@ TEST_F(ServerTest, PhasesOfAMotionAreItsSegmentsPerChannel) {
   HttpReply channels = HttpGet(port(), "/api/channels?key=synth_0003");
   EXPECT_EQ(channels.body + "\n", phases.out);
   size_t segments = 0;
-  for (size_t at = 0; (at = reply.body.find("\"value\":", at)) != std::string::npos; ++at) ++segments;
+  for (size_t at = 0; (at = reply.body.find("\"value\":", at)) != std::string::npos; ++at)
+    ++segments;
   size_t counted = 0;
   for (size_t at = 0; (at = phases.out.find("\":", at)) != std::string::npos; ++at) {
     const char next = phases.out[at + 2];
@@ -161,7 +165,8 @@ TEST_F(ServerTest, QueryHitsAreTheQueryCommandsJsonLines) {
   ASSERT_EQ(command.exit_code, 0) << command.err;
   const std::vector<std::string> lines = Lines(command.out);
   ASSERT_FALSE(lines.empty());
-  std::string expected = "{\"count\":" + std::to_string(lines.size()) + ",\"truncated\":false,\"hits\":[";
+  std::string expected =
+      "{\"count\":" + std::to_string(lines.size()) + ",\"truncated\":false,\"hits\":[";
   for (size_t i = 0; i < lines.size(); ++i) expected += (i ? "," : "") + lines[i];
   expected += "]}";
   HttpReply reply = HttpGet(port(), "/api/query?q=" + UrlEncode(expr));
@@ -169,9 +174,9 @@ TEST_F(ServerTest, QueryHitsAreTheQueryCommandsJsonLines) {
   EXPECT_EQ(reply.body, expected);
 
   HttpReply limited = HttpGet(port(), "/api/query?limit=1&q=" + UrlEncode(expr));
-  const std::string limited_start = "{\"count\":1,\"truncated\":" +
-                                    std::string(lines.size() > 1 ? "true" : "false") + ",\"hits\":[" +
-                                    lines[0] + "]}";
+  const std::string limited_start =
+      "{\"count\":1,\"truncated\":" + std::string(lines.size() > 1 ? "true" : "false") +
+      ",\"hits\":[" + lines[0] + "]}";
   EXPECT_EQ(limited.body, limited_start);
 }
 
@@ -195,12 +200,11 @@ TEST_F(ServerTest, BadQueryIs400WithTheCommandsMessageAndColumn) {
 }
 
 TEST_F(ServerTest, SelectIsTheSelectCommandsJson) {
-  CommandResult command =
-      RunMocapdb({"select", db_->string(), "--after", "synth_0001@120", "--query",
-                  "Dribble=ForwardD", "--mode", "best", "--json"});
+  CommandResult command = RunMocapdb({"select", db_->string(), "--after", "synth_0001@120",
+                                      "--query", "Dribble=ForwardD", "--mode", "best", "--json"});
   ASSERT_EQ(command.exit_code, 0) << command.err;
-  HttpReply reply = HttpGet(port(), "/api/select?after=synth_0001%40120&mode=best&q=" +
-                                        UrlEncode("Dribble=ForwardD"));
+  HttpReply reply = HttpGet(
+      port(), "/api/select?after=synth_0001%40120&mode=best&q=" + UrlEncode("Dribble=ForwardD"));
   ASSERT_EQ(reply.status, 200u) << reply.body;
   // Identical up to the measured times.
   const size_t times = command.out.find("\"time_us\"");
@@ -279,11 +283,11 @@ TEST_F(ServerTest, EveryAssetIsServedWithItsTypeAndTheRootIsThePage) {
 }
 
 TEST_F(ServerTest, NoPathReachesTheFileSystem) {
-  for (const char* target :
-       {"/../../../../etc/passwd", "/%2e%2e/%2e%2e/%2e%2e/etc/passwd", "/etc/passwd",
-        "/vendor/three/../../../../../../etc/passwd", "/vendor/three/build/",
-        "/..%2f..%2f..%2fetc%2fpasswd", "//etc/passwd", "/app.js/../../../etc/passwd",
-        "/api/../../etc/passwd", "/CMakeLists.txt", "/web/app.js", "/api/frames/../../etc/passwd"}) {
+  for (const char* target : {"/../../../../etc/passwd", "/%2e%2e/%2e%2e/%2e%2e/etc/passwd",
+                             "/etc/passwd", "/vendor/three/../../../../../../etc/passwd",
+                             "/vendor/three/build/", "/..%2f..%2f..%2fetc%2fpasswd", "//etc/passwd",
+                             "/app.js/../../../etc/passwd", "/api/../../etc/passwd",
+                             "/CMakeLists.txt", "/web/app.js", "/api/frames/../../etc/passwd"}) {
     HttpReply reply = HttpGet(port(), target);
     EXPECT_EQ(reply.status, 404u) << target << ": " << reply.body;
     EXPECT_EQ(reply.body.find("root:"), std::string::npos) << target;
@@ -303,17 +307,17 @@ TEST_F(ServerTest, OnlyGetAndHeadAreServed) {
   EXPECT_EQ(post.message["Allow"], "GET, HEAD");
   EXPECT_EQ(HttpGet(port(), "/api/motions", "DELETE").status, 405u);
   bool closed = false;
-  const std::string reply = RawExchange(
-      port(), "POST /api/motions HTTP/1.1\r\nHost: x\r\nContent-Length: 100000\r\n\r\n", 2s,
-      &closed);
+  const std::string reply =
+      RawExchange(port(), "POST /api/motions HTTP/1.1\r\nHost: x\r\nContent-Length: 100000\r\n\r\n",
+                  2s, &closed);
   EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 413") << reply;
   EXPECT_TRUE(closed);
 }
 
 TEST_F(ServerTest, HugeOrManyHeadersAre431AndClose) {
   bool closed = false;
-  std::string huge = "GET /api/motions HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(20000, 'a') +
-                     "\r\n\r\n";
+  std::string huge =
+      "GET /api/motions HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(20000, 'a') + "\r\n\r\n";
   std::string reply = RawExchange(port(), huge, 2s, &closed);
   EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 431") << reply.substr(0, 200);
   EXPECT_TRUE(closed);
@@ -328,8 +332,9 @@ TEST_F(ServerTest, HugeOrManyHeadersAre431AndClose) {
 }
 
 TEST_F(ServerTest, MalformedRequestsAre400) {
-  for (const char* bytes : {"BLAH\r\n\r\n", "GET / HTTP/9.9\r\n\r\n", "GET / HTTP/1.1\r\nNo colon\r\n\r\n",
-                            "GET / HTTP/1.1\r\nContent-Length: x\r\n\r\n"}) {
+  for (const char* bytes :
+       {"BLAH\r\n\r\n", "GET / HTTP/9.9\r\n\r\n", "GET / HTTP/1.1\r\nNo colon\r\n\r\n",
+        "GET / HTTP/1.1\r\nContent-Length: x\r\n\r\n"}) {
     bool closed = false;
     const std::string reply = RawExchange(port(), bytes, 2s, &closed);
     EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 400") << bytes << " -> " << reply;

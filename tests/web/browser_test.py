@@ -135,7 +135,7 @@ def main():
                 [args.chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
                  "--enable-unsafe-swiftshader", "--window-size=1280,900",
                  "--remote-debugging-port=0", f"--user-data-dir={profile}", "--no-first-run",
-                 "--no-default-browser-check", "about:blank"],
+                 "--no-default-browser-check", "--no-proxy-server", "about:blank"],
                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             port_file = os.path.join(profile, "DevToolsActivePort")
             deadline = time.time() + 20
@@ -144,7 +144,9 @@ def main():
                     sys.exit("FAIL: chromium did not open its DevTools port")
                 time.sleep(0.1)
             devtools_port = open(port_file).read().split()[0]
-            targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{devtools_port}/json/list"))
+            # Straight to the loopback port, whatever proxy the environment names.
+            direct = urllib.request.build_opener(urllib.request.ProxyHandler({}))
+            targets = json.load(direct.open(f"http://127.0.0.1:{devtools_port}/json/list"))
             page = next(t for t in targets if t["type"] == "page")
             devtools = DevTools(page["webSocketDebuggerUrl"])
             for domain in ("Runtime", "Log", "Page"):
