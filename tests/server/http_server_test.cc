@@ -416,6 +416,7 @@ TEST(ServerDamage, ADamagedMotionIs500NamingTheStructureAndOthersAreServed) {
   EXPECT_EQ(damaged.status, 500u) << damaged.body;
   EXPECT_NE(damaged.body.find("checksum"), std::string::npos) << damaged.body;
   EXPECT_NE(damaged.body.find("offset"), std::string::npos) << damaged.body;
+  std::printf("the damaged motion's error: %s\n", damaged.body.c_str());
   for (const char* key : {"synth_0001", "synth_0002", "synth_0004"}) {
     EXPECT_EQ(HttpGet(server.port(), std::string("/api/frames?key=") + key).status, 200u) << key;
   }

@@ -109,6 +109,7 @@ def main():
         print("SKIP: chromium is not installed (scripts/install-deps installs Debian's chromium)")
         return 77
     os.makedirs(args.out, exist_ok=True)
+    started = time.time()
 
     with tempfile.TemporaryDirectory() as work:
         corpus, db = os.path.join(work, "corpus"), os.path.join(work, "motions.mocap")
@@ -151,12 +152,15 @@ def main():
             devtools = DevTools(page["webSocketDebuggerUrl"])
             for domain in ("Runtime", "Log", "Page"):
                 devtools.call(f"{domain}.enable")
+            print(f"[{time.time() - started:5.1f} s] database made, server and chromium started")
             devtools.call("Page.navigate", url=url)
             wait_for(devtools, "window.mocapdbPage && window.mocapdbPage.ready === true", "the page")
+            print(f"[{time.time() - started:5.1f} s] the page is ready")
             failures = []
 
             def check(condition, message):
-                print(("ok   " if condition else "FAIL ") + message)
+                elapsed = time.time() - started
+                print(("ok   " if condition else "FAIL ") + f"[{elapsed:5.1f} s] " + message)
                 if not condition:
                     failures.append(message)
 
