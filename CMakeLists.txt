@@ -46,6 +46,9 @@ endif()
 # MOCAPDB_DATA overrides it at run time.
 set(MOCAPDB_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared test data")
 
+add_subdirectory(base)
+add_subdirectory(motion)
+add_subdirectory(bvh)
 add_subdirectory(format)
 add_subdirectory(engine)
 add_subdirectory(query)
@@ -53,7 +56,8 @@ add_subdirectory(select)
 
 add_library(mocapdb INTERFACE)
 add_library(mocapdb::mocapdb ALIAS mocapdb)
-foreach(module mocapdb_format mocapdb_engine mocapdb_query mocapdb_select)
+foreach(module mocapdb_base mocapdb_motion mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_query
+               mocapdb_select)
   if(TARGET ${module})
     target_link_libraries(mocapdb INTERFACE ${module})
   endif()

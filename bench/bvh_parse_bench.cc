@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "format/bvh_reader.h"
-#include "format/bvh_writer.h"
+#include "mocapdb/bvh_reader.h"
+#include "mocapdb/bvh_writer.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace {

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "bench/baselines/harness.h"
-#include "format/bvh_reader.h"
+#include "mocapdb/bvh_reader.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::bench {

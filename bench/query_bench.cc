@@ -26,11 +26,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/annotation_import.h"
+#include "mocapdb/database.h"
+#include "mocapdb/annotation_import.h"
 #include "query/elan_reader.h"
 #include "query/phase_index_builder.h"
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace {

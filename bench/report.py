@@ -711,7 +711,7 @@ def import_section(runs):
                          f"{r.get('db_bytes', 0) / 1e6:.1f}", f"{r.get('db_per_input', 0):.3f}"))
     text = ["## Import: throughput and size\n\n",
             "`cmu-files`: every BVH file under `../shared/data/bvh/cmu-iclone` and "
-            "`cmu-hahne`, parsed (format/bvh_reader.h) and put, input = BVH text bytes; "
+            "`cmu-hahne`, parsed (include/mocapdb/bvh_reader.h) and put, input = BVH text bytes; "
             "`generated-2548`: CMU's count of motions (2,548, generated on the CMU skeleton, 40 "
             "to 200 frames each so every engine imports them within the time budget), "
             "pre-generated and put, input = pose bytes. Time includes the final sync. The "

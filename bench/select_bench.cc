@@ -25,14 +25,14 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "format/bvh_reader.h"
-#include "query/annotation_import.h"
-#include "query/phase_query.h"
-#include "select/candidate_source.h"
-#include "select/dtw.h"
-#include "select/motion_store.h"
-#include "select/selector.h"
+#include "mocapdb/database.h"
+#include "mocapdb/bvh_reader.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/candidate_source.h"
+#include "mocapdb/dtw.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/selector.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
@@ -211,7 +211,7 @@ void BM_Table1(benchmark::State& state, const std::string& layout, const char* t
     state.SkipWithError("setup failed");
     return;
   }
-  FrameMetric metric = FrameMetric::AllJoints(current->joint_count);
+  FrameMetric metric = FrameMetric::AllJoints(current->joint_count());
   DatabaseMotionStore store(*corpus.db);
   double setup_us = 0;
   SelectOptions all;
@@ -257,7 +257,7 @@ void BM_Table1(benchmark::State& state, const std::string& layout, const char* t
   state.counters["dtw_us"] = dtw_us / n;
   state.counters["get_us"] = get_us / n;
   state.counters["frames_got"] = frames / n;
-  state.counters["joints"] = current->joint_count;
+  state.counters["joints"] = current->joint_count();
   state.counters["real_data"] = corpus.real ? 1 : 0;
 }
 

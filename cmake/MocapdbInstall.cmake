@@ -4,7 +4,27 @@ get_property(modules GLOBAL PROPERTY MOCAPDB_MODULES)
 install(TARGETS mocapdb ${modules} EXPORT mocapdbTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mocapdb)
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The public API, and only it, by an explicit list (as leveldb installs
+# include/leveldb/): internal headers stay beside their code. tests/install
+# fails if one of these reaches a header outside this list.
+set(MOCAPDB_PUBLIC_HEADERS
+  status.h
+  quaternion.h skeleton.h motion.h
+  bvh_reader.h bvh_writer.h
+  layout.h motion_view.h database.h
+  annotation.h annotation_import.h phase_index.h phase_query.h
+  frame_distance.h motion_window.h dtw.h motion_store.h candidate_source.h selector.h synthesis.h)
+list(TRANSFORM MOCAPDB_PUBLIC_HEADERS PREPEND ${PROJECT_SOURCE_DIR}/include/mocapdb/)
+file(GLOB present_headers ${PROJECT_SOURCE_DIR}/include/mocapdb/*.h)
+foreach(header ${present_headers})
+  if(NOT header IN_LIST MOCAPDB_PUBLIC_HEADERS)
+    message(FATAL_ERROR "${header} is in include/mocapdb/ but not in MOCAPDB_PUBLIC_HEADERS "
+                        "(cmake/MocapdbInstall.cmake): list it, or move it beside its code")
+  endif()
+endforeach()
+install(FILES ${MOCAPDB_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mocapdb)
 install(TARGETS mocapdb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT mocapdbTargets NAMESPACE mocapdb::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mocapdb)

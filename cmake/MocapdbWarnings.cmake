@@ -1,6 +1,7 @@
 # mocapdb_module(NAME SOURCES... [DEPS ...]) defines a static library for one
-# top-level module with the project's warnings; its headers are included as
-# "module/header.h" from the project root.
+# top-level module with the project's warnings. Public headers are included as
+# "mocapdb/header.h" (include/), internal ones as "module/header.h" from the
+# project root; only include/mocapdb/ is installed (cmake/MocapdbInstall.cmake).
 function(mocapdb_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
   if(MOCAPDB_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -13,7 +14,7 @@ function(mocapdb_warnings target)
 endfunction()
 
 function(mocapdb_module name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;HEADERS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   if(NOT ARG_SOURCES)
     message(STATUS "mocapdb: module ${name} has no sources yet; not built")
     return()
@@ -22,12 +23,9 @@ function(mocapdb_module name)
   add_library(mocapdb::${name} ALIAS ${name})
   mocapdb_warnings(${name})
   target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mocapdb>)
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   set_property(GLOBAL APPEND PROPERTY MOCAPDB_MODULES ${name})
-  get_filename_component(dir "${CMAKE_CURRENT_SOURCE_DIR}" NAME)
-  if(ARG_HEADERS)
-    install(FILES ${ARG_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mocapdb/${dir})
-  endif()
 endfunction()

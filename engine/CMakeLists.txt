@@ -1,6 +1,5 @@
 # engine/: the database (open, put, get, views, relayout, compact); the public API.
 file(GLOB engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-file(GLOB engine_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-mocapdb_module(mocapdb_engine SOURCES ${engine_sources} HEADERS ${engine_headers}
+mocapdb_module(mocapdb_engine SOURCES ${engine_sources}
   PUBLIC_DEPS mocapdb_format Threads::Threads
   PRIVATE_DEPS Boost::headers PkgConfig::ZSTD)

@@ -2,7 +2,7 @@
 // committed state (spec/format.md section 4.4), reporting every problem.
 #include <set>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "engine/database_impl.h"
 #include "engine/fragment_reader.h"
 

@@ -3,7 +3,7 @@
 #include <cstring>
 #include <map>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "engine/database_impl.h"
 #include "engine/fragment_writer.h"
 #include "engine/superblock.h"

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "engine/motion_geometry.h"
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::internal {
 

@@ -1,28 +1,20 @@
 // The reading half of Database (see database.h); writes are in
 // database_write.cc, Open/Refresh in database_open.cc, Check in check.cc.
-#include "engine/database.h"
+#include "mocapdb/database.h"
 
 #include <algorithm>
 
 #include "engine/database_impl.h"
 #include "engine/fragment_reader.h"
+#include "engine/motion_ref_access.h"
 
 namespace mocapdb {
 namespace {
 
+using internal::MotionRefAccess;
+
 MotionRef MakeRef(const internal::MotionAccess& access, const internal::Snapshot* snapshot) {
-  MotionRef ref;
-  ref.key = access.key;
-  ref.frame_count = access.entry.frame_count;
-  ref.joint_count = access.entry.joint_count;
-  ref.translated_count = access.entry.translated_count;
-  ref.frame_time = access.entry.frame_time;
-  ref.layout = access.layout();
-  ref.skeleton_id = access.entry.skeleton_id;
-  ref.entry_index = access.entry_index;
-  ref.snapshot = snapshot;
-  ref.columns = access.space();
-  return ref;
+  return MotionRefAccess::Make(access, snapshot);
 }
 
 }  // namespace
@@ -42,11 +34,12 @@ Status Database::Impl::RequireWriter(const char* operation) const {
 }
 
 Result<internal::MotionAccess> Database::Impl::AccessOf(const MotionRef& motion) const {
-  const internal::Snapshot* snapshot = motion.snapshot;
-  if (snapshot == nullptr || motion.entry_index >= snapshot->motion_count()) {
+  const internal::Snapshot* snapshot = MotionRefAccess::snapshot(motion);
+  const uint32_t entry = MotionRefAccess::entry_index(motion);
+  if (snapshot == nullptr || entry >= snapshot->motion_count()) {
     return Status::InvalidArgument(path + ": a MotionRef that did not come from Find");
   }
-  return snapshot->ReaderAccess(motion.entry_index);
+  return snapshot->ReaderAccess(entry);
 }
 
 Result<MotionRef> Database::Find(std::string_view key) const {
@@ -64,7 +57,7 @@ void Database::ForEachMotion(const std::function<void(const MotionRef&)>& fn) co
 
 std::vector<std::string> Database::Keys() const {
   std::vector<std::string> keys;
-  ForEachMotion([&](const MotionRef& motion) { keys.emplace_back(motion.key); });
+  ForEachMotion([&](const MotionRef& motion) { keys.emplace_back(motion.key()); });
   std::sort(keys.begin(), keys.end());
   return keys;
 }
@@ -78,51 +71,48 @@ DatabaseStats Database::Stats() const {
   stats.live_bytes = snapshot->superblock().live_bytes;
   stats.generation = snapshot->superblock().generation;
   ForEachMotion([&](const MotionRef& motion) {
-    stats.fragment_count += FragmentCount(motion.layout, motion.frame_count, motion.joint_count);
+    stats.fragment_count += FragmentCount(motion.layout(), motion.frame_count(), motion.joint_count());
   });
   return stats;
 }
 
 Result<std::shared_ptr<const Skeleton>> Database::GetSkeleton(const MotionRef& motion) const {
-  if (motion.snapshot == nullptr) {
+  const internal::Snapshot* snapshot = MotionRefAccess::snapshot(motion);
+  if (snapshot == nullptr) {
     return Status::InvalidArgument(impl_->path + ": a MotionRef that did not come from Find");
   }
-  return motion.snapshot->GetSkeleton(motion.skeleton_id);
+  return snapshot->GetSkeleton(motion.skeleton_id());
 }
 
 // Views read only the MotionRef and the column's descriptor: the entry was
 // checked when the motion was found.
 Status Database::Impl::ViewColumn(const MotionRef& motion, uint32_t index, bool translation,
                                   FrameRange frames, internal::ColumnRef* ref) const {
-  if (motion.snapshot == nullptr || motion.columns.extent == nullptr) {
+  const internal::ColumnSpace& space = MotionRefAccess::columns(motion);
+  const internal::Snapshot* snapshot = MotionRefAccess::snapshot(motion);
+  if (snapshot == nullptr || space.extent == nullptr) {
     return Status::InvalidArgument(path + ": a MotionRef that did not come from Find");
   }
-  if (motion.columns.compressed) {
-    return Status::NotSupported(path + ": motion '" + std::string(motion.key) +
+  if (space.compressed) {
+    return Status::NotSupported(path + ": motion '" + std::string(motion.key()) +
                                 "' is compressed: use Get (views need uncompressed fragments)");
   }
-  const uint32_t count = translation ? motion.translated_count : motion.joint_count;
+  const uint32_t count = translation ? motion.translated_count() : motion.joint_count();
   const char* what = translation ? "translation slot" : "joint";
-  if (index >= count || frames.begin > frames.end || frames.end > motion.frame_count) {
-    return Status::InvalidArgument(path + ": motion '" + std::string(motion.key) + "': " + what +
+  if (index >= count || frames.begin > frames.end || frames.end > motion.frame_count()) {
+    return Status::InvalidArgument(path + ": motion '" + std::string(motion.key()) + "': " + what +
                                    " " + std::to_string(index) + " or frames " +
                                    std::to_string(frames.begin) + ":" + std::to_string(frames.end) +
                                    " out of range");
   }
-  // MotionRef's public counts are the caller's copy: the reads must also stay
-  // inside what the checked entry describes (its column table and blocks).
-  const internal::ColumnSpace& space = motion.columns;
-  const uint64_t column = translation ? uint64_t{motion.joint_count} + index : index;
-  const uint64_t columns = static_cast<uint64_t>(space.constants - space.extent) /
-                           sizeof(file_format::ColumnDesc);
-  if (column >= columns || frames.end > uint64_t{space.block_count} * space.block_frames) {
-    return Status::InvalidArgument(path + ": a MotionRef whose counts were changed");
-  }
+  // The counts are the checked entry's own (MotionRef is opaque), so the
+  // column lies inside the entry's column table and blocks.
+  const uint64_t column = translation ? uint64_t{motion.joint_count()} + index : index;
   if (const char* why = internal::CheckColumn(space, static_cast<uint32_t>(column), ref)) {
-    uint64_t offset = static_cast<uint64_t>(motion.columns.extent - motion.snapshot->base()) +
+    uint64_t offset = static_cast<uint64_t>(space.extent - snapshot->base()) +
                       uint64_t{column} * sizeof(file_format::ColumnDesc);
     return Status::Corruption(path + ": offset " + std::to_string(offset) + " (motion '" +
-                              std::string(motion.key) + "', column " + std::to_string(column) +
+                              std::string(motion.key()) + "', column " + std::to_string(column) +
                               "): " + why);
   }
   return Status::Ok();
@@ -132,7 +122,7 @@ Result<RotationView> Database::Rotations(const MotionRef& motion, uint32_t joint
                                          FrameRange frames) const {
   internal::ColumnRef column;
   MOCAPDB_RETURN_IF_ERROR(impl_->ViewColumn(motion, joint, /*translation=*/false, frames, &column));
-  return RotationView(column.base, frames.begin, frames.size(), motion.columns.block_frames,
+  return RotationView(column.base, frames.begin, frames.size(), MotionRefAccess::columns(motion).block_frames,
                       column.block_stride, column.constant ? 0 : sizeof(Quat));
 }
 
@@ -140,7 +130,7 @@ Result<PositionView> Database::Translations(const MotionRef& motion, uint32_t sl
                                             FrameRange frames) const {
   internal::ColumnRef column;
   MOCAPDB_RETURN_IF_ERROR(impl_->ViewColumn(motion, slot, /*translation=*/true, frames, &column));
-  return PositionView(column.base, frames.begin, frames.size(), motion.columns.block_frames,
+  return PositionView(column.base, frames.begin, frames.size(), MotionRefAccess::columns(motion).block_frames,
                       column.block_stride, column.constant ? 0 : sizeof(Vec3));
 }
 
@@ -152,15 +142,15 @@ Status Database::Get(const MotionRef& motion, const GetRequest& request,
 
 Result<Motion> Database::ReadMotion(const MotionRef& motion, FrameRange frames) const {
   MOCAPDB_ASSIGN_OR_RETURN(std::shared_ptr<const Skeleton> skeleton, GetSkeleton(motion));
-  if (frames.begin > frames.end || frames.end > motion.frame_count) {
-    return Status::InvalidArgument(impl_->path + ": motion '" + std::string(motion.key) +
+  if (frames.begin > frames.end || frames.end > motion.frame_count()) {
+    return Status::InvalidArgument(impl_->path + ": motion '" + std::string(motion.key()) +
                                    "': frames " + std::to_string(frames.begin) + ":" +
                                    std::to_string(frames.end) + " outside its " +
-                                   std::to_string(motion.frame_count) + " frames");
+                                   std::to_string(motion.frame_count()) + " frames");
   }
   Motion out;
   out.skeleton = std::move(skeleton);
-  out.frame_time = motion.frame_time;
+  out.frame_time = motion.frame_time();
   out.frame_count = frames.size();
   out.rotations.resize(size_t{out.frame_count} * out.joint_count());
   out.translations.resize(size_t{out.frame_count} * out.translated_count());

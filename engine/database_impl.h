@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "engine/file_io.h"
 #include "engine/mapped_file.h"
 #include "engine/snapshot.h"

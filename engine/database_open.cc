@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "engine/database_impl.h"
 #include "engine/superblock.h"
 

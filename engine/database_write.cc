@@ -3,10 +3,10 @@
 // reachable (spec/format.md section 7).
 #include <cstring>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "engine/database_impl.h"
 #include "engine/fragment_writer.h"
-#include "engine/skeleton_codec.h"
+#include "format/skeleton_codec.h"
 
 namespace mocapdb {
 namespace ff = file_format;
@@ -113,8 +113,8 @@ Status Database::Relayout(std::string_view key, const Layout& layout) {
                                    "' has uncommitted changes; Commit before Relayout");
   }
   MOCAPDB_ASSIGN_OR_RETURN(MotionRef ref, Find(key));
-  if (Normalized(ref.layout) == Normalized(layout)) return Status::Ok();
-  MOCAPDB_ASSIGN_OR_RETURN(Motion motion, ReadMotion(ref, FrameRange{0, ref.frame_count}));
+  if (Normalized(ref.layout()) == Normalized(layout)) return Status::Ok();
+  MOCAPDB_ASSIGN_OR_RETURN(Motion motion, ReadMotion(ref, FrameRange{0, ref.frame_count()}));
   return Put(key, motion, layout, /*replace=*/true);
 }
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <utility>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::internal {
 

@@ -14,7 +14,7 @@
 // steady stream of reads allocates nothing.
 #pragma once
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "engine/motion_access.h"
 
 namespace mocapdb::internal {

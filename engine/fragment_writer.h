@@ -9,10 +9,10 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/layout.h"
+#include "mocapdb/layout.h"
 #include "format/file_format.h"
-#include "format/motion.h"
-#include "format/status.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::internal {
 

@@ -1,4 +1,4 @@
-#include "engine/layout.h"
+#include "mocapdb/layout.h"
 
 #include <algorithm>
 #include <cctype>

@@ -15,7 +15,7 @@
 #include <memory>
 
 #include "engine/file_io.h"
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::internal {
 

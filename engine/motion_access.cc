@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "engine/motion_geometry.h"
-#include "format/quaternion.h"
+#include "mocapdb/quaternion.h"
 
 namespace mocapdb::internal {
 namespace ff = file_format;

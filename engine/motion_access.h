@@ -8,10 +8,10 @@
 #include <string>
 #include <string_view>
 
-#include "engine/column_space.h"
-#include "engine/layout.h"
+#include "mocapdb/database.h"
+#include "mocapdb/layout.h"
 #include "format/file_format.h"
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::internal {
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/layout.h"
+#include "mocapdb/layout.h"
 #include "format/file_format.h"
 
 namespace mocapdb::internal {

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "engine/motion_access.h"
 #include "format/checksum.h"
 

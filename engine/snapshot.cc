@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "engine/directory.h"
-#include "engine/skeleton_codec.h"
+#include "format/skeleton_codec.h"
 
 namespace mocapdb::internal {
 namespace ff = file_format;

@@ -23,8 +23,8 @@
 #include "engine/mapped_file.h"
 #include "engine/motion_access.h"
 #include "format/file_format.h"
-#include "format/skeleton.h"
-#include "format/status.h"
+#include "mocapdb/skeleton.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::internal {
 

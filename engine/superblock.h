@@ -9,7 +9,7 @@
 
 #include "engine/file_io.h"
 #include "format/file_format.h"
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::internal {
 

@@ -1,5 +1,5 @@
-# format/: BVH in and out, the motion model, and the on-disk structures of the
-# mapped file format. Knows nothing of engine/, query/ or select/.
+# format/: the mapped file format and nothing else: the on-disk structs
+# (file_format*.h, phase_index_format.h), the checksum and the skeleton codec.
+# Knows nothing of engine/, query/ or select/.
 file(GLOB format_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-file(GLOB format_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-mocapdb_module(mocapdb_format SOURCES ${format_sources} HEADERS ${format_headers})
+mocapdb_module(mocapdb_format SOURCES ${format_sources} PUBLIC_DEPS mocapdb_motion)

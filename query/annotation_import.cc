@@ -1,12 +1,12 @@
-#include "query/annotation_import.h"
+#include "mocapdb/annotation_import.h"
 
 #include <algorithm>
 #include <set>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "query/anvil_reader.h"
 #include "query/elan_reader.h"
-#include "query/phase_index.h"
+#include "mocapdb/phase_index.h"
 #include "query/phase_index_builder.h"
 
 namespace mocapdb {

@@ -32,8 +32,8 @@
 #include <string_view>
 #include <vector>
 
-#include "format/status.h"
-#include "query/annotation.h"
+#include "mocapdb/status.h"
+#include "mocapdb/annotation.h"
 #include "query/xml_parser.h"
 
 namespace mocapdb {

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 #include "query/xml_parser.h"
 
 namespace mocapdb::anvil {

@@ -8,7 +8,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 #include "query/elan_reader.h"
 
 namespace mocapdb::elan {

@@ -1,9 +1,9 @@
-#include "query/phase_index.h"
+#include "mocapdb/phase_index.h"
 
 #include <algorithm>
 #include <cstring>
 
-#include "query/phase_index_format.h"
+#include "format/phase_index_format.h"
 
 namespace mocapdb {
 

@@ -4,8 +4,7 @@
 #include <cstring>
 #include <numeric>
 
-#include "query/crc32c.h"
-#include "query/phase_index_format.h"
+#include "format/phase_index_format.h"
 
 namespace mocapdb {
 namespace {
@@ -183,8 +182,6 @@ std::vector<std::byte> PhaseIndexBuilder::Build() const {
   Put(&out, header.groups_offset, groups);
   Put(&out, header.intervals_offset, intervals);
   std::memcpy(out.data(), &header, sizeof(header));
-  const uint32_t checksum = Crc32c(out);
-  std::memcpy(out.data() + kChecksumOffset, &checksum, sizeof(checksum));
   return out;
 }
 

@@ -17,8 +17,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "query/annotation.h"
-#include "query/phase_index.h"
+#include "mocapdb/annotation.h"
+#include "mocapdb/phase_index.h"
 
 namespace mocapdb {
 

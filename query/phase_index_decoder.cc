@@ -4,8 +4,8 @@
 #include <string>
 
 #include "query/crc32c.h"
-#include "query/phase_index.h"
-#include "query/phase_index_format.h"
+#include "mocapdb/phase_index.h"
+#include "format/phase_index_format.h"
 
 namespace mocapdb {
 
@@ -71,11 +71,17 @@ Status PhaseIndexDecoder::Decode() {
     return Bad("size " + std::to_string(bytes.size()) + " but header says " +
                std::to_string(header.total_size));
   }
-  const uint32_t zero = 0;
-  uint32_t crc = Crc32c(bytes.first(phase_format::kChecksumOffset));
-  crc = Crc32c(std::as_bytes(std::span(&zero, 1)), crc);
-  crc = Crc32c(bytes.subspan(phase_format::kChecksumOffset + sizeof(zero)), crc);
-  if (crc != header.checksum) return Bad("checksum mismatch");
+  // Version 1 carried a CRC-32C of its own; from version 2 on the Database's
+  // checksum of the section is the one check of these bytes and the field is 0.
+  if (header.version == static_cast<uint32_t>(phase_format::Version::kV1)) {
+    const uint32_t zero = 0;
+    uint32_t crc = Crc32c(bytes.first(phase_format::kChecksumOffset));
+    crc = Crc32c(std::as_bytes(std::span(&zero, 1)), crc);
+    crc = Crc32c(bytes.subspan(phase_format::kChecksumOffset + sizeof(zero)), crc);
+    if (crc != header.checksum) return Bad("checksum mismatch");
+  } else if (header.checksum != 0) {
+    return Bad("bad header");
+  }
   if (header.group_count > UINT32_MAX || header.strings_size > UINT32_MAX) {
     return Bad("count out of range");
   }

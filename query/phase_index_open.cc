@@ -1,7 +1,7 @@
 // PhaseIndex::Open lives apart from the decoder so that a program using only
 // in-memory indexes (FromBytes) does not link the Database.
-#include "engine/database.h"
-#include "query/phase_index.h"
+#include "mocapdb/database.h"
+#include "mocapdb/phase_index.h"
 
 namespace mocapdb {
 
@@ -14,7 +14,7 @@ Result<PhaseIndex> PhaseIndex::Open(const Database& db) {
   TimingSource timing = [&db](std::string_view key) -> std::optional<MotionTiming> {
     Result<MotionRef> motion = db.Find(key);
     if (!motion.ok()) return std::nullopt;
-    return MotionTiming{motion->frame_time, motion->frame_count};
+    return MotionTiming{motion->frame_time(), motion->frame_count()};
   };
   Result<PhaseIndex> index = FromBytes(*section, std::move(timing));
   if (!index.ok()) return index.status().WithContext(db.path());

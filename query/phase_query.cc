@@ -1,4 +1,4 @@
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb {
 

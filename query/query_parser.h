@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 #include "query/query_node.h"
 
 namespace mocapdb {

@@ -15,8 +15,8 @@
 #include <string_view>
 #include <vector>
 
-#include "format/status.h"
-#include "query/phase_index.h"
+#include "mocapdb/status.h"
+#include "mocapdb/phase_index.h"
 #include "query/query_node.h"
 
 namespace mocapdb {

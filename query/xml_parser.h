@@ -25,7 +25,7 @@
 #include <utility>
 #include <vector>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb {
 

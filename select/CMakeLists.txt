@@ -1,9 +1,7 @@
 # select/: DTW selection over the mapped quaternions (the paper's Algorithm 1)
 # and the motion synthesis loop.
 file(GLOB select_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-file(GLOB select_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-list(FILTER select_headers EXCLUDE REGEX "_internal\\.h$")
-mocapdb_module(mocapdb_select SOURCES ${select_sources} HEADERS ${select_headers}
+mocapdb_module(mocapdb_select SOURCES ${select_sources}
   PUBLIC_DEPS mocapdb_engine mocapdb_query
   PRIVATE_DEPS Eigen3::Eigen)
 # The DTW kernel vectorises only if sqrt need not set errno and selects may

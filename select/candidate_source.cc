@@ -1,4 +1,4 @@
-#include "select/candidate_source.h"
+#include "mocapdb/candidate_source.h"
 
 namespace mocapdb {
 

@@ -22,8 +22,8 @@
 
 #include <cstdint>
 
-#include "format/motion.h"
-#include "format/quaternion.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/quaternion.h"
 
 namespace mocapdb {
 

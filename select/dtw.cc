@@ -1,11 +1,11 @@
-#include "select/dtw.h"
+#include "mocapdb/dtw.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
 #include "select/angle_kernel_internal.h"
-#include "select/frame_distance.h"
+#include "mocapdb/frame_distance.h"
 
 namespace mocapdb {
 namespace {

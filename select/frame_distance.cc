@@ -1,4 +1,4 @@
-#include "select/frame_distance.h"
+#include "mocapdb/frame_distance.h"
 
 #include <cmath>
 #include <string>

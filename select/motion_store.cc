@@ -1,4 +1,4 @@
-#include "select/motion_store.h"
+#include "mocapdb/motion_store.h"
 
 #include <algorithm>
 
@@ -12,33 +12,30 @@ Result<Motion> DatabaseMotionStore::Fetch(const MotionRef& motion, FrameRange fr
 
 Result<const DatabaseMotionStore::Columns*> DatabaseMotionStore::ColumnsOf(
     const MotionRef& motion, const FrameMetric& metric) {
-  auto it = columns_.find(std::string(motion.key));
+  auto it = columns_.find(std::string(motion.key()));
   if (it != columns_.end()) {
     const Columns& cached = it->second;
-    if (cached.entry_index == motion.entry_index && cached.frame_count == motion.frame_count &&
-        cached.layout == motion.layout && std::ranges::equal(cached.joints, metric.joints())) {
+    if (cached.motion.SameEntry(motion) && std::ranges::equal(cached.joints, metric.joints())) {
       return &cached;
     }
   }
   Columns columns;
-  columns.entry_index = motion.entry_index;
-  columns.frame_count = motion.frame_count;
-  columns.layout = motion.layout;
+  columns.motion = motion;
   columns.joints.assign(metric.joints().begin(), metric.joints().end());
   for (uint32_t joint : metric.joints()) {
     MOCAPDB_ASSIGN_OR_RETURN(RotationView view,
-                             db_.Rotations(motion, joint, FrameRange{0, motion.frame_count}));
+                             db_.Rotations(motion, joint, FrameRange{0, motion.frame_count()}));
     columns.views.push_back(view);
   }
   if (columns_.size() >= kCachedMotions) columns_.clear();
-  Columns& stored = columns_[std::string(motion.key)];
+  Columns& stored = columns_[std::string(motion.key())];
   stored = std::move(columns);
   return &stored;
 }
 
 Status DatabaseMotionStore::FillWindow(const MotionRef& motion, FrameRange frames,
                                        const FrameMetric& metric, MotionWindow* window) {
-  if (motion.layout.compression == Compression::kNone) {
+  if (motion.layout().compression == Compression::kNone) {
     MOCAPDB_ASSIGN_OR_RETURN(const Columns* columns, ColumnsOf(motion, metric));
     window->Fill(columns->views, frames);
     ++viewed_windows_;

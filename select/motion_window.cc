@@ -1,4 +1,4 @@
-#include "select/motion_window.h"
+#include "mocapdb/motion_window.h"
 
 #include <algorithm>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "select/selector.h"
+#include "mocapdb/selector.h"
 
 #include <algorithm>
 #include <charconv>
@@ -52,20 +52,20 @@ Result<Selector> Selector::Create(MotionStore* store, const SelectOptions& optio
 
 Status Selector::SetCurrent(const MotionRef& motion, std::optional<uint32_t> end_frame,
                             FrameMetric metric) {
-  uint32_t end = end_frame.value_or(motion.frame_count);
-  if (end == 0 || end > motion.frame_count) {
-    return Status::InvalidArgument(std::string(motion.key) + ": frame " + std::to_string(end) +
-                                   " is outside 1.." + std::to_string(motion.frame_count) +
+  uint32_t end = end_frame.value_or(motion.frame_count());
+  if (end == 0 || end > motion.frame_count()) {
+    return Status::InvalidArgument(std::string(motion.key()) + ": frame " + std::to_string(end) +
+                                   " is outside 1.." + std::to_string(motion.frame_count()) +
                                    " (the current motion must end after its first frame)");
   }
-  if (metric.min_joint_count() > motion.joint_count) {
-    return Status::InvalidArgument(std::string(motion.key) + " has fewer joints than the metric");
+  if (metric.min_joint_count() > motion.joint_count()) {
+    return Status::InvalidArgument(std::string(motion.key()) + " has fewer joints than the metric");
   }
   FrameRange frames{end - std::min(end, options_.window), end};
   MOCAPDB_RETURN_IF_ERROR(store_->FillWindow(motion, frames, metric, &current_));
   metric_ = std::move(metric);
-  skeleton_id_ = motion.skeleton_id;
-  joint_count_ = motion.joint_count;
+  skeleton_id_ = motion.skeleton_id();
+  joint_count_ = motion.joint_count();
   has_current_ = true;
   return Status::Ok();
 }
@@ -108,10 +108,10 @@ Result<SelectionReport> Selector::Select(CandidateSource* source) {
     if (!motion.ok() && !motion.status().IsNotFound()) {
       return motion.status().WithContext("finding candidate " + std::string(candidate.key));
     }
-    uint32_t frame_count = motion.ok() ? motion->frame_count : 0;
+    uint32_t frame_count = motion.ok() ? motion->frame_count() : 0;
     uint32_t end = std::min(candidate.end_frame.value_or(frame_count), frame_count);
-    if (!motion.ok() || motion->skeleton_id != skeleton_id_ ||
-        motion->joint_count != joint_count_ || candidate.start_frame >= end) {
+    if (!motion.ok() || motion->skeleton_id() != skeleton_id_ ||
+        motion->joint_count() != joint_count_ || candidate.start_frame >= end) {
       ++report.skipped;
       report.times.dtw_us += MicrosecondsBetween(after_query, Clock::now());
       continue;

@@ -1,4 +1,4 @@
-#include "select/synthesis.h"
+#include "mocapdb/synthesis.h"
 
 #include "select/continuation.h"
 
@@ -21,18 +21,18 @@ Result<SynthesisResult> Synthesize(MotionStore* store, std::string_view start_ke
                                    const SynthesisOptions& options) {
   MOCAPDB_RETURN_IF_ERROR(options.select.Validate());
   MOCAPDB_ASSIGN_OR_RETURN(MotionRef start, store->Find(start_key));
-  if (start.frame_count == 0) {
+  if (start.frame_count() == 0) {
     return Status::InvalidArgument(std::string(start_key) + ": the start motion has no frames");
   }
   SynthesisResult result;
-  MOCAPDB_ASSIGN_OR_RETURN(result.motion, store->Fetch(start, FrameRange{0, start.frame_count}));
+  MOCAPDB_ASSIGN_OR_RETURN(result.motion, store->Fetch(start, FrameRange{0, start.frame_count()}));
   SelectOptions select = options.select;
   select.fetch_frames = true;
 
   for (size_t step = 0; step < steps; ++step) {
     MOCAPDB_ASSIGN_OR_RETURN(std::unique_ptr<CandidateSource> source, sources(step));
     MOCAPDB_ASSIGN_OR_RETURN(SelectionReport report, SelectStep(store, select, result.motion,
-                                                                start.skeleton_id, source.get()));
+                                                                start.skeleton_id(), source.get()));
     SynthesisStep record;
     record.iterations = report.iterations;
     record.times = report.times;
@@ -42,7 +42,7 @@ Result<SynthesisResult> Synthesize(MotionStore* store, std::string_view start_ke
       best.budget_us.reset();
       MOCAPDB_ASSIGN_OR_RETURN(source, sources(step));
       MOCAPDB_ASSIGN_OR_RETURN(
-          report, SelectStep(store, best, result.motion, start.skeleton_id, source.get()));
+          report, SelectStep(store, best, result.motion, start.skeleton_id(), source.get()));
       record.fell_back = true;
       record.iterations += report.iterations;
       record.times.query_us += report.times.query_us;

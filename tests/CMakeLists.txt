@@ -17,7 +17,7 @@ function(mocapdb_test_dir dir)
   set(target ${dir}_tests)
   add_executable(${target} ${sources})
   mocapdb_warnings(${target})
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
   target_link_libraries(${target} PRIVATE ${ARGN} mocapdb_test_support GTest::gtest_main)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "MOCAPDB_BIN=$<TARGET_FILE:mocapdb_cli>")
@@ -25,20 +25,24 @@ endfunction()
 
 add_library(mocapdb_test_support STATIC test_support.cc)
 mocapdb_warnings(mocapdb_test_support)
-target_include_directories(mocapdb_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(mocapdb_test_support PUBLIC ${PROJECT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(mocapdb_test_support PRIVATE
   MOCAPDB_SHARED_DATA="${MOCAPDB_SHARED_DATA}"
   MOCAPDB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-target_link_libraries(mocapdb_test_support PUBLIC mocapdb_format GTest::gtest)
+target_link_libraries(mocapdb_test_support PUBLIC mocapdb_base GTest::gtest)
 
 # Under MOCAPDB_UNITY_BUILD these files compile alone: each has an anonymous-namespace
 # helper whose name another test file of its binary also defines.
 set_source_files_properties(
-  format/kinematics_test.cc select/synthesis_test.cc tools/select_commands_test.cc
+  motion/kinematics_test.cc select/synthesis_test.cc tools/select_commands_test.cc
   reliability/crash_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
-mocapdb_test_dir(format mocapdb_format mocapdb_synth)
+mocapdb_test_dir(base mocapdb_base)
+mocapdb_test_dir(motion mocapdb_motion mocapdb_synth)
+mocapdb_test_dir(bvh mocapdb_bvh mocapdb_synth)
+mocapdb_test_dir(format mocapdb_format)
 mocapdb_test_dir(engine mocapdb_engine mocapdb_synth)
 mocapdb_test_dir(query mocapdb_query mocapdb_synth)
 mocapdb_test_dir(select mocapdb_select mocapdb_synth)

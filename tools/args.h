@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "format/motion.h"
-#include "format/status.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::cli {
 

@@ -5,8 +5,8 @@
 #include <utility>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/annotation_import.h"
+#include "mocapdb/database.h"
+#include "mocapdb/annotation_import.h"
 #include "tools/args.h"
 #include "tools/command.h"
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
 

@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "format/bvh_writer.h"
+#include "mocapdb/database.h"
+#include "mocapdb/bvh_writer.h"
 #include "tools/args.h"
 #include "tools/command.h"
 
@@ -28,7 +28,7 @@ int RunExport(const std::vector<std::string>& argv) {
   if (!db.ok()) return Fail("export", db.status());
   auto ref = (*db)->Find(args.positional()[1]);
   if (!ref.ok()) return Fail("export", ref.status());
-  auto frames = ParseFramesOption(args, ref->frame_count);
+  auto frames = ParseFramesOption(args, ref->frame_count());
   if (!frames.ok()) return Fail("export", frames.status());
   const FrameRange range = *frames;
   auto motion = (*db)->ReadMotion(*ref, range);

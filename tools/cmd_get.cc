@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -56,7 +56,7 @@ int RunGet(const std::vector<std::string>& argv) {
   if (!ref.ok()) return Fail("get", ref.status());
   auto skeleton = (*db)->GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("get", skeleton.status());
-  auto frames = ParseFramesOption(args, ref->frame_count);
+  auto frames = ParseFramesOption(args, ref->frame_count());
   if (!frames.ok()) return Fail("get", frames.status());
   const FrameRange range = *frames;
   std::vector<uint32_t> joints;
@@ -70,10 +70,10 @@ int RunGet(const std::vector<std::string>& argv) {
       joints.push_back(static_cast<uint32_t>(joint));
     }
   } else {
-    for (uint32_t j = 0; j < ref->joint_count; ++j) joints.push_back(j);
+    for (uint32_t j = 0; j < ref->joint_count(); ++j) joints.push_back(j);
   }
   std::vector<Quat> rotations(size_t{range.size()} * joints.size());
-  std::vector<Vec3> translations(size_t{range.size()} * ref->translated_count);
+  std::vector<Vec3> translations(size_t{range.size()} * ref->translated_count());
   GetRequest request;
   request.frames = range;
   request.joints = joints;
@@ -86,9 +86,9 @@ int RunGet(const std::vector<std::string>& argv) {
     JsonWriter json;
     json.BeginObject();
     json.Key("key");
-    json.String(ref->key);
+    json.String(ref->key());
     json.Key("frame_time");
-    json.Double(ref->frame_time);
+    json.Double(ref->frame_time());
     json.Key("joints");
     json.BeginArray();
     for (uint32_t joint : joints) json.String(bones.joint(joint).name);
@@ -111,7 +111,7 @@ int RunGet(const std::vector<std::string>& argv) {
       for (uint32_t joint : joints) {
         int32_t slot = bones.joint(joint).translation_slot;
         if (slot < 0) continue;
-        const Vec3& t = translations[f * ref->translated_count + static_cast<uint32_t>(slot)];
+        const Vec3& t = translations[f * ref->translated_count() + static_cast<uint32_t>(slot)];
         json.Key(bones.joint(joint).name);
         JsonFloats(json, {t.x, t.y, t.z});
       }
@@ -130,7 +130,7 @@ int RunGet(const std::vector<std::string>& argv) {
       const Quat& q = rotations[f * width + i];
       std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y, q.z);
       if (joint.translation_slot >= 0) {
-        const Vec3& t = translations[f * ref->translated_count + static_cast<uint32_t>(joint.translation_slot)];
+        const Vec3& t = translations[f * ref->translated_count() + static_cast<uint32_t>(joint.translation_slot)];
         std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
       }
       std::printf("\n");

@@ -11,8 +11,8 @@
 #include <thread>
 #include <vector>
 
-#include "engine/database.h"
-#include "format/bvh_reader.h"
+#include "mocapdb/database.h"
+#include "mocapdb/bvh_reader.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/progress.h"

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/progress.h"
@@ -29,15 +29,15 @@ int PrintMotion(const Database& db, const std::string& key) {
   if (!ref.ok()) return Fail("info", ref.status());
   auto skeleton = db.GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("info", skeleton.status());
-  std::printf("key: %.*s\n", static_cast<int>(ref->key.size()), ref->key.data());
-  std::printf("frames: %u\n", ref->frame_count);
-  std::printf("frame time: %.9g s\n", ref->frame_time);
-  std::printf("joints: %u (%u with position channels)\n", ref->joint_count, ref->translated_count);
-  std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout).c_str(), PaperName(ref->layout).c_str(),
-              ref->layout.compression == Compression::kZstd ? ", zstd" : "");
+  std::printf("key: %.*s\n", static_cast<int>(ref->key().size()), ref->key().data());
+  std::printf("frames: %u\n", ref->frame_count());
+  std::printf("frame time: %.9g s\n", ref->frame_time());
+  std::printf("joints: %u (%u with position channels)\n", ref->joint_count(), ref->translated_count());
+  std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout()).c_str(), PaperName(ref->layout()).c_str(),
+              ref->layout().compression == Compression::kZstd ? ", zstd" : "");
   std::printf("fragments: %llu\n", static_cast<unsigned long long>(
-                                       FragmentCount(ref->layout, ref->frame_count, ref->joint_count)));
-  std::printf("skeleton: %u\n", ref->skeleton_id);
+                                       FragmentCount(ref->layout(), ref->frame_count(), ref->joint_count())));
+  std::printf("skeleton: %u\n", ref->skeleton_id());
   for (size_t j = 0; j < (*skeleton)->joint_count(); ++j) {
     const Joint& joint = (*skeleton)->joint(j);
     std::printf("  %4zu %4d  %s\n", j, joint.parent, joint.name.c_str());
@@ -58,8 +58,8 @@ int RunInfo(const std::vector<std::string>& argv) {
   std::map<std::string, uint64_t> layouts;
   uint64_t frames = 0;
   (*db)->ForEachMotion([&](const MotionRef& motion) {
-    ++layouts[LayoutName(motion.layout)];
-    frames += motion.frame_count;
+    ++layouts[LayoutName(motion.layout())];
+    frames += motion.frame_count();
   });
   std::printf("database: %s\n", (*db)->path().c_str());
   std::printf("motions: %llu (%llu frames)\n", static_cast<unsigned long long>(stats.motion_count),

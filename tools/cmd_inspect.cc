@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "format/bvh_reader.h"
+#include "mocapdb/bvh_reader.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
 
@@ -27,9 +27,9 @@ int RunList(const std::vector<std::string>& argv) {
   if (!db.ok()) return Fail("list", db.status());
   std::map<std::string, std::string> lines;
   (*db)->ForEachMotion([&](const MotionRef& motion) {
-    lines[std::string(motion.key)] = std::to_string(motion.frame_count) + "\t" +
-                                     std::to_string(motion.joint_count) + "\t" +
-                                     LayoutName(motion.layout);
+    lines[std::string(motion.key())] = std::to_string(motion.frame_count()) + "\t" +
+                                     std::to_string(motion.joint_count()) + "\t" +
+                                     LayoutName(motion.layout());
   });
   for (const auto& [key, line] : lines) std::printf("%s\t%s\n", key.c_str(), line.c_str());
   return 0;

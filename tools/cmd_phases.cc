@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "query/phase_index.h"
+#include "mocapdb/phase_index.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"

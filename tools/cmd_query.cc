@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"

@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "format/bvh_reader.h"
-#include "format/bvh_writer.h"
+#include "mocapdb/bvh_reader.h"
+#include "mocapdb/bvh_writer.h"
 #include "tools/args.h"
 #include "tools/command.h"
 

@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/phase_index.h"
-#include "query/phase_query.h"
-#include "select/candidate_source.h"
-#include "select/motion_store.h"
-#include "select/selector.h"
+#include "mocapdb/database.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/candidate_source.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/selector.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -161,7 +161,7 @@ int RunSelect(const std::vector<std::string>& argv) {
   auto selector = Selector::Create(&store, options);
   if (!selector.ok()) return UsageError("select", std::string(selector.status().message()), kUsage);
   Status set =
-      selector->SetCurrent(*current, after->frame, FrameMetric::AllJoints(current->joint_count));
+      selector->SetCurrent(*current, after->frame, FrameMetric::AllJoints(current->joint_count()));
   if (!set.ok()) return Fail("select", set);
   auto report = selector->Select(&source);
   if (!report.ok()) return Fail("select", report.status());

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "format/bvh_writer.h"
+#include "mocapdb/bvh_writer.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/synth/splitmix.h"

@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "format/bvh_writer.h"
-#include "query/phase_query.h"
-#include "select/candidate_source.h"
-#include "select/motion_store.h"
-#include "select/synthesis.h"
+#include "mocapdb/bvh_writer.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/candidate_source.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/synthesis.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"

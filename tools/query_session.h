@@ -12,10 +12,10 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/database.h"
-#include "format/status.h"
-#include "query/phase_index.h"
-#include "query/phase_query.h"
+#include "mocapdb/database.h"
+#include "mocapdb/status.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
 
 namespace mocapdb::cli {
 

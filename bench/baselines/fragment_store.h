@@ -14,7 +14,7 @@
 #include <string_view>
 #include <vector>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::bench {
 

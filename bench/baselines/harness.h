@@ -17,8 +17,8 @@
 
 #include "bench/baselines/engines.h"
 #include "bench/baselines/motion_store.h"
-#include "engine/layout.h"
-#include "format/motion.h"
+#include "mocapdb/layout.h"
+#include "mocapdb/motion.h"
 
 namespace mocapdb::bench {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "bench/baselines/motion_store.h"
-#include "engine/database.h"
+#include "mocapdb/database.h"
 
 namespace mocapdb::bench {
 

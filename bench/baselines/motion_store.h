@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "bench/baselines/fragment_store.h"
-#include "engine/database.h"
-#include "engine/layout.h"
-#include "format/motion.h"
-#include "format/status.h"
+#include "mocapdb/database.h"
+#include "mocapdb/layout.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::bench {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::bench {
 

@@ -23,10 +23,10 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/database.h"
-#include "engine/layout.h"
-#include "format/motion.h"
-#include "format/status.h"
+#include "mocapdb/database.h"
+#include "mocapdb/layout.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::bench {
 

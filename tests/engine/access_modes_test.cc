@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -31,8 +31,8 @@ TEST_P(AccessModes, ReadMotionReturnsTheSameNumbersForRandomMotions) {
   for (size_t i = 0; i < motions.size(); ++i) {
     auto ref = reader->Find(Key(i));
     ASSERT_TRUE(ref.ok()) << ref.status().ToString();
-    EXPECT_EQ(LayoutName(ref->layout), LayoutName(GetParam()));
-    auto motion = reader->ReadMotion(*ref, FrameRange{0, ref->frame_count});
+    EXPECT_EQ(LayoutName(ref->layout()), LayoutName(GetParam()));
+    auto motion = reader->ReadMotion(*ref, FrameRange{0, ref->frame_count()});
     ASSERT_TRUE(motion.ok()) << motion.status().ToString();
     ExpectSameFrames(motions[i], FrameRange{0, motions[i].frame_count}, *motion);
   }
@@ -98,9 +98,9 @@ TEST_P(AccessModes, ViewsEqualTheSourceForEveryJointAndFrame) {
     ASSERT_TRUE(db->Commit().ok());
     auto ref = db->Find("m");
     ASSERT_TRUE(ref.ok());
-    EXPECT_TRUE(db->Rotations(*ref, 0, FrameRange{0, ref->frame_count}).status().IsNotSupported());
+    EXPECT_TRUE(db->Rotations(*ref, 0, FrameRange{0, ref->frame_count()}).status().IsNotSupported());
     EXPECT_TRUE(
-        db->Translations(*ref, 0, FrameRange{0, ref->frame_count}).status().IsNotSupported());
+        db->Translations(*ref, 0, FrameRange{0, ref->frame_count()}).status().IsNotSupported());
     return;
   }
   for (uint64_t seed = 0; seed < 6; ++seed) {

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <thread>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -87,7 +87,7 @@ TEST(Concurrency, ReaderProcessesReadWhileAWriterProcessRelayouts) {
         auto ref = (*db)->Find("walk");
         if (!ref.ok()) _exit(5);
         GetRequest request;
-        request.frames = FrameRange{0, ref->frame_count};
+        request.frames = FrameRange{0, ref->frame_count()};
         if (!(*db)->Get(*ref, request, PoseBuffer{rotations, {}, {}}).ok()) _exit(6);
         if (std::memcmp(rotations.data(), motion.rotations.data(),
                         rotations.size() * sizeof(Quat)) != 0) {

@@ -11,7 +11,7 @@
 #include <random>
 #include <thread>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -58,7 +58,7 @@ void ExpectCommittedState(const std::filesystem::path& path, int round, size_t* 
   for (const std::string& key : (*reader)->Keys()) {
     auto ref = (*reader)->Find(key);
     ASSERT_TRUE(ref.ok());
-    auto motion = (*reader)->ReadMotion(*ref, FrameRange{0, ref->frame_count});
+    auto motion = (*reader)->ReadMotion(*ref, FrameRange{0, ref->frame_count()});
     ASSERT_TRUE(motion.ok()) << motion.status().ToString();
     Motion expected = MotionFor(std::stoull(key.substr(1)));
     ExpectSameFrames(expected, FrameRange{0, expected.frame_count}, *motion);

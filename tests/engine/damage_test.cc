@@ -8,7 +8,7 @@
 #include <map>
 #include <random>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -76,7 +76,7 @@ bool ReadEverything(const std::filesystem::path& path, const Fixture& fixture,
       intact = false;
       continue;
     }
-    auto motion = (*db)->ReadMotion(*ref, FrameRange{0, ref->frame_count});
+    auto motion = (*db)->ReadMotion(*ref, FrameRange{0, ref->frame_count()});
     if (!motion.ok()) {
       EXPECT_TRUE(motion.status().IsCorruption()) << what << ": " << motion.status().ToString();
       intact = false;
@@ -97,8 +97,8 @@ bool ReadEverything(const std::filesystem::path& path, const Fixture& fixture,
         << what << ": wrong translations for " << key;
     EXPECT_EQ(motion->frame_time, expected.frame_time) << what;
     // Views verify nothing but must stay inside the map.
-    for (uint32_t j = 0; j < ref->joint_count; ++j) {
-      auto view = (*db)->Rotations(*ref, j, FrameRange{0, ref->frame_count});
+    for (uint32_t j = 0; j < ref->joint_count(); ++j) {
+      auto view = (*db)->Rotations(*ref, j, FrameRange{0, ref->frame_count()});
       if (!view.ok()) continue;
       float sum = 0;
       for (uint32_t f = 0; f < view->size(); ++f) sum += (*view)[f].w;

@@ -12,9 +12,9 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/database.h"
-#include "engine/layout.h"
-#include "format/motion.h"
+#include "mocapdb/database.h"
+#include "mocapdb/layout.h"
+#include "mocapdb/motion.h"
 
 namespace mocapdb::testing {
 

@@ -12,7 +12,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "format/file_format.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
@@ -86,8 +86,8 @@ void ExpectGolden(const std::filesystem::path& path, const GoldenMotionSpec (&mo
   for (const GoldenMotionSpec& spec : motions) {
     auto ref = db->Find(spec.key);
     ASSERT_TRUE(ref.ok()) << ref.status().ToString();
-    EXPECT_EQ(LayoutName(ref->layout), LayoutName(MakeLayout(spec.mode, spec.compression)));
-    EXPECT_EQ(ref->frame_time, 1.0 / 120);
+    EXPECT_EQ(LayoutName(ref->layout()), LayoutName(MakeLayout(spec.mode, spec.compression)));
+    EXPECT_EQ(ref->frame_time(), 1.0 / 120);
     auto motion = db->ReadMotion(*ref, FrameRange{0, frames});
     ASSERT_TRUE(motion.ok()) << motion.status().ToString();
     ExpectSameFrames(GoldenMotion(frames), FrameRange{0, frames}, *motion);

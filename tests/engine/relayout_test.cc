@@ -5,7 +5,7 @@
 #include <atomic>
 #include <thread>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -28,11 +28,11 @@ TEST(Relayout, ReadersKeepTheOldLayoutUntilRefreshThenSeeTheNew) {
   ASSERT_TRUE(writer->Commit().ok());
   auto still = reader->Find("walk");
   ASSERT_TRUE(still.ok());
-  EXPECT_EQ(LayoutName(still->layout), "full");
+  EXPECT_EQ(LayoutName(still->layout()), "full");
   ASSERT_TRUE(reader->Refresh().ok());
   auto after = reader->Find("walk");
   ASSERT_TRUE(after.ok());
-  EXPECT_EQ(LayoutName(after->layout), "joint-frame:10");
+  EXPECT_EQ(LayoutName(after->layout()), "joint-frame:10");
   auto read = reader->ReadMotion(*after, FrameRange{0, 250});
   ASSERT_TRUE(read.ok());
   ExpectSameFrames(motion, FrameRange{0, 250}, *read);
@@ -74,7 +74,7 @@ TEST(Relayout, AnotherThreadReadingWhileRelayoutCommitsSeesOnlyWholeStates) {
         failures++;
         continue;
       }
-      auto read = reader->ReadMotion(*ref, FrameRange{0, ref->frame_count});
+      auto read = reader->ReadMotion(*ref, FrameRange{0, ref->frame_count()});
       if (!read.ok() || read->rotations.size() != motion.rotations.size() ||
           std::memcmp(read->rotations.data(), motion.rotations.data(),
                       motion.rotations.size() * sizeof(Quat)) != 0) {
@@ -131,7 +131,7 @@ TEST(Compact, KeepsEveryMotionAndSectionAndShrinksTheFile) {
       continue;
     }
     ASSERT_TRUE(ref.ok());
-    auto motion = db->ReadMotion(*ref, FrameRange{0, ref->frame_count});
+    auto motion = db->ReadMotion(*ref, FrameRange{0, ref->frame_count()});
     ASSERT_TRUE(motion.ok());
     ExpectSameFrames(motions[i], FrameRange{0, motions[i].frame_count}, *motion);
   }
@@ -139,7 +139,7 @@ TEST(Compact, KeepsEveryMotionAndSectionAndShrinksTheFile) {
   ASSERT_TRUE(section.ok());
   EXPECT_EQ(section->size(), payload.size());
   // The reader keeps the old file until it refreshes, then follows the new inode.
-  auto old_motion = reader->ReadMotion(*old_ref, FrameRange{0, old_ref->frame_count});
+  auto old_motion = reader->ReadMotion(*old_ref, FrameRange{0, old_ref->frame_count()});
   ASSERT_TRUE(old_motion.ok());
   ExpectSameFrames(motions[1], FrameRange{0, motions[1].frame_count}, *old_motion);
   ASSERT_TRUE(reader->Refresh().ok());

@@ -2,8 +2,8 @@
 // reader, for every frame and joint of every shared BVH file.
 #include <gtest/gtest.h>
 
-#include "engine/database.h"
-#include "format/bvh_reader.h"
+#include "mocapdb/database.h"
+#include "mocapdb/bvh_reader.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -30,13 +30,13 @@ TEST(SharedData, EveryLayoutReturnsTheBvhReaderNumbersForEveryFile) {
     for (const auto& [key, motion] : motions) {
       auto ref = reader->Find(key);
       ASSERT_TRUE(ref.ok()) << key;
-      auto read = reader->ReadMotion(*ref, FrameRange{0, ref->frame_count});
+      auto read = reader->ReadMotion(*ref, FrameRange{0, ref->frame_count()});
       ASSERT_TRUE(read.ok()) << read.status().ToString();
       SCOPED_TRACE(key + " in " + LayoutName(layout));
       ExpectSameFrames(motion, FrameRange{0, motion.frame_count}, *read);
       if (layout.compression == Compression::kNone && motion.frame_count > 0) {
-        uint32_t joint = ref->joint_count / 2;
-        auto view = reader->Rotations(*ref, joint, FrameRange{0, ref->frame_count});
+        uint32_t joint = ref->joint_count() / 2;
+        auto view = reader->Rotations(*ref, joint, FrameRange{0, ref->frame_count()});
         ASSERT_TRUE(view.ok());
         for (uint32_t f = 0; f < view->size(); ++f) {
           ASSERT_TRUE(SameBits((*view)[f], motion.rotation(f, joint)));

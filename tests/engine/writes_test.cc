@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -30,7 +30,7 @@ TEST(Writes, PutOfAnExistingKeyIsRefusedUnlessReplaced) {
   ASSERT_TRUE(db->Commit().ok());
   auto ref = db->Find("walk");
   ASSERT_TRUE(ref.ok());
-  auto motion = db->ReadMotion(*ref, FrameRange{0, ref->frame_count});
+  auto motion = db->ReadMotion(*ref, FrameRange{0, ref->frame_count()});
   ASSERT_TRUE(motion.ok());
   ExpectSameFrames(second, FrameRange{0, second.frame_count}, *motion);
   EXPECT_EQ(db->Stats().motion_count, 1u);
@@ -83,7 +83,7 @@ TEST(Writes, EqualSkeletonsAreStoredOnce) {
   auto a = db->Find("m0");
   auto b = db->Find("m5");
   ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(a->skeleton_id, b->skeleton_id);
+  EXPECT_EQ(a->skeleton_id(), b->skeleton_id);
   auto skeleton_a = db->GetSkeleton(*a);
   auto skeleton_b = db->GetSkeleton(*b);
   ASSERT_TRUE(skeleton_a.ok() && skeleton_b.ok());

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "format/bvh_reader.h"
+#include "mocapdb/bvh_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   mocapdb::BvhReadOptions options;

@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/phase_index.h"
-#include "query/phase_query.h"
+#include "mocapdb/database.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
 
 namespace {
 

@@ -12,9 +12,9 @@
 #include <string_view>
 #include <vector>
 
-#include "query/phase_index.h"
+#include "mocapdb/phase_index.h"
 #include "query/phase_index_builder.h"
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 
 namespace {
 

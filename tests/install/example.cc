@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/phase_query.h"
-#include "select/selector.h"
+#include "mocapdb/database.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/selector.h"
 
 int main(int argc, char** argv) {
   if (argc != 4) {

@@ -8,6 +8,18 @@ here="$(cd "$(dirname "$0")" && pwd)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
+# The installed tree is the public API only: include/mocapdb/ and nothing beside
+# it, and every project header a public header includes is itself installed.
+leaked="$(find "$work/prefix/include" -mindepth 1 -maxdepth 1 ! -name mocapdb)"
+[ -z "$leaked" ] || { echo "install: not part of the public API: $leaked" >&2; exit 1; }
+for header in "$work/prefix/include/mocapdb"/*.h; do
+  while read -r included; do
+    [ -f "$work/prefix/include/$included" ] || {
+      echo "install: $(basename "$header") includes \"$included\", which is not public" >&2
+      exit 1
+    }
+  done < <(sed -n 's/^#include "\([^"]*\)".*/\1/p' "$header")
+done
 cmake -S "$here" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$work/consumer" -j2 >/dev/null
 mocapdb="$work/prefix/bin/mocapdb"

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 #include "tests/query/phase_test_support.h"
 
 namespace mocapdb {

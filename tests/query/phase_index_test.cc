@@ -1,4 +1,4 @@
-#include "query/phase_index.h"
+#include "mocapdb/phase_index.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "query/crc32c.h"
 #include "query/phase_index_builder.h"
-#include "query/phase_index_format.h"
+#include "format/phase_index_format.h"
 
 namespace mocapdb {
 namespace {
@@ -23,12 +23,6 @@ std::vector<std::byte> SmallIndex() {
   return builder.Build();
 }
 
-// Rewrites the checksum after a deliberate change, as a hostile writer would.
-void Reseal(std::vector<std::byte>* bytes) {
-  std::memset(bytes->data() + phase_format::kChecksumOffset, 0, 4);
-  const uint32_t crc = Crc32c(*bytes);
-  std::memcpy(bytes->data() + phase_format::kChecksumOffset, &crc, 4);
-}
 
 TEST(PhaseIndex, DictionaryIsSortedAndSearchable) {
   const std::vector<std::byte> bytes = SmallIndex();
@@ -133,8 +127,9 @@ TEST(PhaseIndexDamage, EveryTruncationIsCorruption) {
   }
 }
 
-// A hostile file with a valid checksum: every u32 of the header and tables
-// set to a huge or off-by-one value must be refused, never followed.
+// A hostile section under a valid Database checksum (version 2 has no checksum
+// of its own): every u32 of the header and tables set to a huge or off-by-one
+// value must be refused, never followed.
 TEST(PhaseIndexDamage, ResealedGarbageInEveryWordIsRefused) {
   const std::vector<std::byte> good = SmallIndex();
   for (size_t offset = 0; offset + 4 <= good.size(); offset += 4) {
@@ -145,7 +140,6 @@ TEST(PhaseIndexDamage, ResealedGarbageInEveryWordIsRefused) {
       std::memcpy(&word, bad.data() + offset, 4);
       const uint32_t changed = value == 1u ? word + 1 : value;
       std::memcpy(bad.data() + offset, &changed, 4);
-      Reseal(&bad);
       auto index = PhaseIndex::FromBytes(bad);
       if (index.ok()) {
         // A change inside string bytes or interval times can leave a valid
@@ -166,7 +160,6 @@ TEST(PhaseIndexDamage, MessagesNameTheSectionAndStructure) {
   std::memcpy(&header, bad.data(), sizeof(header));
   header.label_count += 1000;
   std::memcpy(bad.data(), &header, sizeof(header));
-  Reseal(&bad);
   auto index = PhaseIndex::FromBytes(bad);
   ASSERT_FALSE(index.ok());
   EXPECT_NE(index.status().message().find("phase-index: "), std::string_view::npos)

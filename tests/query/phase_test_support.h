@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "query/phase_index.h"
-#include "query/phase_query.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
 
 namespace mocapdb::testing {
 

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 #include "tests/query/phase_test_support.h"
 
 namespace mocapdb {

@@ -5,9 +5,9 @@
 
 #include <utility>
 
-#include "engine/database.h"
-#include "query/annotation_import.h"
-#include "query/phase_query.h"
+#include "mocapdb/database.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/phase_query.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
 

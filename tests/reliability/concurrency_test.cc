@@ -25,8 +25,8 @@
 #include <thread>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/annotation_import.h"
+#include "mocapdb/database.h"
+#include "mocapdb/annotation_import.h"
 #include "tests/reliability/reliability_support.h"
 
 namespace mocapdb::testing {
@@ -57,7 +57,7 @@ std::string VerifyState(const Database& db, uint64_t* reads) {
     if (!motion.ok()) return motion.status().ToString();
     if (!SameMotion(*motion, SourceMotion(id, FramesOf(id))))
       return key + " differs from its source";
-    if (ref->layout.compression == Compression::kNone && ref->joint_count > 1) {
+    if (ref->layout().compression == Compression::kNone && ref->joint_count > 1) {
       auto view = db.Rotations(*ref, 1, {0, ref->frame_count});
       if (!view.ok()) return view.status().ToString();
       for (uint32_t f = 0; f < view->size(); ++f) {

@@ -25,8 +25,8 @@
 #include <thread>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/annotation_import.h"
+#include "mocapdb/database.h"
+#include "mocapdb/annotation_import.h"
 #include "tests/reliability/reliability_support.h"
 #include "tests/test_support.h"
 
@@ -172,7 +172,7 @@ bool HoldsState(const Database& db, const Model& model) {
   if (db.Keys() != keys) return false;
   for (const auto& [id, layout] : model.motions) {
     auto ref = db.Find(KeyOf(id));
-    if (!ref.ok() || !(ref->layout == layout)) return false;
+    if (!ref.ok() || !(ref->layout() == layout)) return false;
   }
   std::vector<PhaseTuple> expected;
   for (const auto& [id, version] : model.phases) {

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/phase_index.h"
+#include "mocapdb/database.h"
+#include "mocapdb/phase_index.h"
 #include "tests/reliability/reliability_support.h"
 #include "tests/test_support.h"
 
@@ -128,7 +128,7 @@ class DamageTest : public ::testing::Test {
       }
     }
     db.ForEachMotion([&](const MotionRef& ref) {
-      EXPECT_TRUE(sources_->contains(std::string(ref.key))) << context << ": " << ref.key;
+      EXPECT_TRUE(sources_->contains(std::string(ref.key()))) << context << ": " << ref.key();
       WalkViews(db, ref);
     });
 
@@ -167,11 +167,11 @@ class DamageTest : public ::testing::Test {
           << context << ": " << ref.status().ToString();
       return false;
     }
-    EXPECT_EQ(ref->frame_count, source.frame_count) << context << " " << key;
-    EXPECT_EQ(ref->joint_count, source.joint_count()) << context << " " << key;
-    EXPECT_EQ(ref->translated_count, source.translated_count()) << context << " " << key;
-    if (ref->frame_count != source.frame_count || ref->joint_count != source.joint_count() ||
-        ref->translated_count != source.translated_count()) {
+    EXPECT_EQ(ref->frame_count(), source.frame_count) << context << " " << key;
+    EXPECT_EQ(ref->joint_count(), source.joint_count()) << context << " " << key;
+    EXPECT_EQ(ref->translated_count(), source.translated_count()) << context << " " << key;
+    if (ref->frame_count() != source.frame_count || ref->joint_count() != source.joint_count() ||
+        ref->translated_count() != source.translated_count()) {
       return false;
     }
     auto skeleton = db.GetSkeleton(*ref);
@@ -213,12 +213,12 @@ class DamageTest : public ::testing::Test {
   // inside the map.
   static void WalkViews(const Database& db, const MotionRef& ref) {
     volatile float sink = 0;
-    for (uint32_t j = 0; j < ref.joint_count; ++j) {
+    for (uint32_t j = 0; j < ref.joint_count(); ++j) {
       auto view = db.Rotations(ref, j, {0, ref.frame_count});
       if (!view.ok()) continue;
       for (uint32_t f = 0; f < view->size(); ++f) sink = sink + (*view)[f].x;
     }
-    for (uint32_t s = 0; s < ref.translated_count; ++s) {
+    for (uint32_t s = 0; s < ref.translated_count(); ++s) {
       auto view = db.Translations(ref, s, {0, ref.frame_count});
       if (!view.ok()) continue;
       for (uint32_t f = 0; f < view->size(); ++f) sink = sink + (*view)[f].y;

@@ -8,8 +8,8 @@
 
 #include "format/checksum.h"
 #include "format/file_format.h"
-#include "query/annotation_import.h"
-#include "query/phase_index.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/phase_index.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
 

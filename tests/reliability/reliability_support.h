@@ -20,10 +20,10 @@
 #include <tuple>
 #include <vector>
 
-#include "engine/database.h"
-#include "engine/layout.h"
-#include "format/motion.h"
-#include "query/annotation.h"
+#include "mocapdb/database.h"
+#include "mocapdb/layout.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/annotation.h"
 
 namespace mocapdb::testing {
 

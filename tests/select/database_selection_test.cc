@@ -7,12 +7,12 @@
 #include <memory>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/annotation_import.h"
-#include "query/phase_query.h"
-#include "select/candidate_source.h"
-#include "select/motion_store.h"
-#include "select/selector.h"
+#include "mocapdb/database.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/candidate_source.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/selector.h"
 #include "tests/select/memory_store_support.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"

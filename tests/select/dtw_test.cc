@@ -1,5 +1,5 @@
 // DTW: the fast computer against the textbook reference, bands, abandoning.
-#include "select/dtw.h"
+#include "mocapdb/dtw.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The frame distance: the geodesic angle formula and the joint metric.
-#include "select/frame_distance.h"
+#include "mocapdb/frame_distance.h"
 
 #include <gtest/gtest.h>
 

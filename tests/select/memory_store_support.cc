@@ -13,23 +13,23 @@ Result<MotionRef> InMemoryMotionStore::Find(std::string_view key) const {
   auto it = motions_.find(key);
   if (it == motions_.end()) return Status::NotFound("no motion '" + std::string(key) + "'");
   MotionRef ref;
-  ref.key = it->first;
-  ref.frame_count = it->second.motion.frame_count;
-  ref.joint_count = static_cast<uint32_t>(it->second.motion.joint_count());
-  ref.translated_count = static_cast<uint32_t>(it->second.motion.translated_count());
-  ref.frame_time = it->second.motion.frame_time;
-  ref.skeleton_id = it->second.skeleton_id;
+  ref.key() = it->first;
+  ref.frame_count() = it->second.motion.frame_count;
+  ref.joint_count() = static_cast<uint32_t>(it->second.motion.joint_count());
+  ref.translated_count() = static_cast<uint32_t>(it->second.motion.translated_count());
+  ref.frame_time() = it->second.motion.frame_time;
+  ref.skeleton_id() = it->second.skeleton_id;
   return ref;
 }
 
 Status InMemoryMotionStore::FillWindow(const MotionRef& motion, FrameRange frames,
                                        const FrameMetric& metric, MotionWindow* window) {
-  window->Fill(motions_.at(std::string(motion.key)).motion, frames, metric);
+  window->Fill(motions_.at(std::string(motion.key())).motion, frames, metric);
   return Status::Ok();
 }
 
 Result<Motion> InMemoryMotionStore::Fetch(const MotionRef& motion, FrameRange frames) {
-  return motions_.at(std::string(motion.key)).motion.Slice(frames);
+  return motions_.at(std::string(motion.key())).motion.Slice(frames);
 }
 
 bool VectorCandidateSource::Next(Candidate* candidate) {

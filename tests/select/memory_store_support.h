@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "select/candidate_source.h"
-#include "select/motion_store.h"
+#include "mocapdb/candidate_source.h"
+#include "mocapdb/motion_store.h"
 
 namespace mocapdb::testing {
 

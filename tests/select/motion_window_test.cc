@@ -1,6 +1,6 @@
 // MotionWindow: filling from views (blocked and constant columns), from a
 // joint-major buffer and from a Motion gives the same window.
-#include "select/motion_window.h"
+#include "mocapdb/motion_window.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The selection algorithm (first / best / k-best / budget) against a naive
 // DTW over the same frames.
-#include "select/selector.h"
+#include "mocapdb/selector.h"
 
 #include <gtest/gtest.h>
 

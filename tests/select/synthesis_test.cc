@@ -1,6 +1,6 @@
 // The synthesis loop and its splice: continuity of root motion, heading and
 // rotations at every join.
-#include "select/synthesis.h"
+#include "mocapdb/synthesis.h"
 
 #include <gtest/gtest.h>
 

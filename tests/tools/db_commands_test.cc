@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "format/bvh_reader.h"
-#include "format/bvh_writer.h"
+#include "mocapdb/bvh_reader.h"
+#include "mocapdb/bvh_writer.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
 

@@ -3,9 +3,9 @@
 
 #include <charconv>
 
-#include "format/bvh_reader.h"
-#include "format/euler.h"
-#include "tests/format/bvh_test_texts.h"
+#include "mocapdb/bvh_reader.h"
+#include "motion/euler.h"
+#include "tests/bvh/bvh_test_texts.h"
 #include "tests/test_support.h"
 
 namespace mocapdb {

@@ -17,7 +17,7 @@
 #include <variant>
 #include <vector>
 
-#include "format/bvh_reader.h"
+#include "mocapdb/bvh_reader.h"
 #include "tests/test_support.h"
 
 namespace mocapdb {

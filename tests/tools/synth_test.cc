@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "format/bvh_reader.h"
+#include "mocapdb/bvh_reader.h"
 #include "tests/test_support.h"
 
 namespace mocapdb {

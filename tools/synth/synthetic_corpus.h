@@ -15,8 +15,8 @@
 #include <memory>
 #include <string>
 
-#include "format/motion.h"
-#include "format/skeleton.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/skeleton.h"
 
 namespace mocapdb::synth {
 

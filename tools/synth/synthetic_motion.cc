@@ -138,7 +138,7 @@ std::array<AxisCurve, 3> JointCurves(std::string_view name, const Gait& gait, Sp
   return curves;
 }
 
-// The rotation of channels c1 c2 c3 as R_c1 * R_c2 * R_c3 (format/quaternion.h),
+// The rotation of channels c1 c2 c3 as R_c1 * R_c2 * R_c3 (include/mocapdb/quaternion.h),
 // from angles in degrees indexed by axis.
 Quat ComposeChannels(const std::vector<Channel>& channels, const std::array<double, 3>& degrees) {
   double w = 1, x = 0, y = 0, z = 0;

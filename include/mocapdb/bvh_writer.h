@@ -1,0 +1,23 @@
+// Writes a Motion (or a frame range of it) as BVH text in its skeleton's
+// original channel layout: each joint's channels in their file order, rotations
+// converted back to Euler degrees in that order, End Sites restored.
+// Import -> export -> import reproduces every rotation within 1e-5 rad and every
+// position within 1e-4 units, with the same Frame Time and frame count.
+#pragma once
+
+#include <string>
+
+#include "mocapdb/motion.h"
+#include "mocapdb/status.h"
+
+namespace mocapdb {
+
+// Appends the BVH text of frames [range.begin, range.end) to *out.
+// REQUIRES: range.end <= motion.frame_count.
+Status WriteBvh(const Motion& motion, FrameRange range, std::string* out);
+
+// Writes all frames to `path` (replacing it atomically: a temporary file, then rename).
+Status WriteBvhFile(const Motion& motion, const std::string& path);
+Status WriteBvhFile(const Motion& motion, FrameRange range, const std::string& path);
+
+}  // namespace mocapdb

@@ -1,0 +1,220 @@
+// Database: the raw motion database of mocapdb, one memory-mapped file in the
+// format of spec/format.md.
+//
+// Reading: Find() a motion by key (a hash probe in the mapped directory; no
+// allocation), then take zero-copy views (Rotations, Translations) or
+// materialize any frame range and joint subset into caller-owned buffers
+// (Get), which verifies checksums. Reads see the committed state as of Open()
+// or the last Refresh()/Commit(); a reader never sees a half-applied commit.
+//
+// Writing: open with read_only = false (one writer per file at a time, across
+// processes: a second writer gets Status::Busy). Put, Delete, Relayout and
+// PutSection stage changes; Commit() makes all staged changes durable and
+// visible at once. A crash at any point leaves the previous committed state or
+// the new one. Staged changes not committed when the Database is closed are
+// discarded.
+//
+// Thread safety: all const methods may be called from any number of threads at
+// once. Mutating methods (Put, Delete, Relayout, PutSection, Commit, Compact,
+// Refresh) must not run concurrently with each other or with reads on the same
+// object. Many processes may read one file while one process writes it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mocapdb/layout.h"
+#include "mocapdb/motion_view.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/skeleton.h"
+#include "mocapdb/status.h"
+
+namespace mocapdb {
+
+struct OpenOptions {
+  bool read_only = true;
+  bool create_if_missing = false;  // only with read_only = false
+};
+
+namespace internal {
+class Snapshot;
+struct MotionRefAccess;  // engine/motion_ref_access.h: the engine's door to a MotionRef
+
+// Where one found motion's columns lie in the map, copied from its checked entry
+// by Find so that a view reads only its column's 16-byte descriptor. Private to
+// MotionRef: no caller can build or change one.
+struct ColumnSpace {
+  const std::byte* extent = nullptr;     // the column descriptors start here
+  const std::byte* data = nullptr;       // the data region
+  const std::byte* constants = nullptr;  // the constants region
+  uint64_t data_length = 0;
+  uint64_t constants_length = 0;
+  uint32_t joint_count = 0;
+  uint32_t block_frames = 0;
+  uint32_t block_count = 0;
+  uint32_t varying_count = 0;
+  bool compressed = false;
+};
+
+}  // namespace internal
+
+// A stored motion as found in the directory: a small, copyable, opaque handle
+// (no allocation). Only Database::Find and ForEachMotion make valid ones; a
+// default-constructed MotionRef is refused by every Database call. Valid until
+// the Database that returned it is closed.
+class MotionRef {
+ public:
+  MotionRef() = default;
+
+  std::string_view key() const { return key_; }
+  uint32_t frame_count() const { return frame_count_; }
+  uint32_t joint_count() const { return joint_count_; }
+  uint32_t translated_count() const { return translated_count_; }  // joints with position channels
+  double frame_time() const { return frame_time_; }                 // seconds per frame
+  const Layout& layout() const { return layout_; }
+  uint32_t skeleton_id() const { return skeleton_id_; }  // equal ids: one shared skeleton
+  bool valid() const { return snapshot_ != nullptr; }
+
+  // True when both name the same stored version of a motion (the same entry of
+  // the same committed state).
+  bool SameEntry(const MotionRef& other) const {
+    return snapshot_ == other.snapshot_ && entry_index_ == other.entry_index_;
+  }
+
+ private:
+  friend struct internal::MotionRefAccess;
+
+  std::string_view key_;
+  uint32_t frame_count_ = 0;
+  uint32_t joint_count_ = 0;
+  uint32_t translated_count_ = 0;
+  double frame_time_ = 0.0;
+  Layout layout_;
+  uint32_t skeleton_id_ = 0;
+  uint32_t entry_index_ = 0;
+  const internal::Snapshot* snapshot_ = nullptr;
+  internal::ColumnSpace columns_;
+};
+
+enum class PoseOrder : uint8_t {
+  kFrameMajor,  // rotations[f * joints + j]
+  kJointMajor,  // rotations[j * frames + f]
+};
+
+struct GetRequest {
+  FrameRange frames;                 // REQUIRES: frames.end <= frame_count
+  std::span<const uint32_t> joints;  // joint indices in the order wanted; empty = all
+  PoseOrder order = PoseOrder::kFrameMajor;
+  bool verify_checksums = true;
+};
+
+// Caller-owned output of Get. Each span may be empty to skip that part.
+struct PoseBuffer {
+  std::span<Quat> rotations;       // frames.size() * (joints.size() or joint_count)
+  std::span<Vec3> root_positions;  // frames.size(); (0,0,0) if joint 0 has no position channels
+  std::span<Vec3> translations;    // frames.size() * translated_count, always frame-major
+};
+
+struct DatabaseStats {
+  uint64_t motion_count = 0;
+  uint64_t skeleton_count = 0;
+  uint64_t fragment_count = 0;
+  uint64_t file_bytes = 0;
+  uint64_t live_bytes = 0;  // bytes the committed state references; the rest is reclaimable
+  uint64_t generation = 0;  // commit counter
+};
+
+class Database {
+ public:
+  // Opens (or with create_if_missing creates) the database at `path`. The
+  // directory and entry table are read into memory now when they are under
+  // 16 MB together (about 100,000 motions), so that Find does not wait on the
+  // disk for them later; larger ones are read ahead in the background. Each
+  // entry's checksum is verified the first time it is found.
+  static Result<std::unique_ptr<Database>> Open(const std::string& path,
+                                                const OpenOptions& options = {});
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  const std::string& path() const;
+  bool read_only() const;
+
+  // --- Reading --------------------------------------------------------------
+
+  // The motion stored under `key`, or NotFound.
+  Result<MotionRef> Find(std::string_view key) const;
+  // Every key, in directory order (not sorted).
+  void ForEachMotion(const std::function<void(const MotionRef&)>& fn) const;
+  std::vector<std::string> Keys() const;  // sorted
+  DatabaseStats Stats() const;
+
+  // The skeleton of a stored motion, decoded once per distinct skeleton and cached.
+  Result<std::shared_ptr<const Skeleton>> GetSkeleton(const MotionRef& motion) const;
+
+  // Zero-copy view of one joint's rotations over `frames`; see motion_view.h.
+  // NotSupported for a compressed motion; InvalidArgument for a bad joint or range.
+  Result<RotationView> Rotations(const MotionRef& motion, uint32_t joint, FrameRange frames) const;
+  // Zero-copy view of one translated joint's positions (slot as in
+  // Skeleton::translated_joints; slot 0 is the root when it has position channels).
+  Result<PositionView> Translations(const MotionRef& motion, uint32_t slot,
+                                    FrameRange frames) const;
+
+  // Materializes frames and joints into `out`, touching only the fragments that
+  // hold them. With verify_checksums, every fragment region read is checked
+  // first: damage is Status::Corruption, never numbers (on any error the
+  // buffers are overwritten with NaN). Each non-empty span must have exactly
+  // the size given in PoseBuffer.
+  Status Get(const MotionRef& motion, const GetRequest& request, const PoseBuffer& out) const;
+
+  // Convenience: the frames of a motion as a Motion (allocates).
+  Result<Motion> ReadMotion(const MotionRef& motion, FrameRange frames) const;
+
+  // A named section (such as the phase index, see query/), 64-byte aligned in
+  // the map, valid until the Database is closed; NotFound if absent. Its bytes
+  // are verified against their checksum when first asked for.
+  Result<std::span<const std::byte>> Section(std::string_view name) const;
+
+  // Verifies every checksum of the committed state; returns the first problem
+  // and appends every problem found to *problems (if not null).
+  Status Check(std::vector<std::string>* problems = nullptr) const;
+
+  // Moves this reader to the latest committed state (remapping if the file grew
+  // or was compacted). Views and MotionRefs taken before stay valid.
+  Status Refresh();
+
+  // --- Writing (read_only = false) ------------------------------------------
+
+  // Stages `motion` under `key`. An existing key is refused with
+  // InvalidArgument unless replace is true.
+  Status Put(std::string_view key, const Motion& motion, const Layout& layout,
+             bool replace = false);
+  Status Delete(std::string_view key);
+  // Rewrites a stored motion in another layout; readers keep seeing the old
+  // one until Commit. The key must have no staged change (InvalidArgument).
+  // Relayout to the motion's current layout changes nothing.
+  Status Relayout(std::string_view key, const Layout& layout);
+  // Stages a named section's new contents (replacing the old).
+  Status PutSection(std::string_view name, std::span<const std::byte> bytes);
+  Status DeleteSection(std::string_view name);
+  // Makes every staged change durable and visible, atomically.
+  Status Commit();
+  // Rewrites the file with only the live data and atomically replaces it;
+  // readers with the old file keep reading it until they Refresh. Commits
+  // staged changes first. Fails with Corruption (changing nothing) if a live
+  // motion is damaged: Delete it first.
+  Status Compact();
+
+ private:
+  struct Impl;
+  explicit Database(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mocapdb

@@ -1,0 +1,75 @@
+// Zero-copy views of stored motion: one joint's rotations (or one translated
+// joint's positions) over a frame range, read straight from the mapped file.
+//
+// A view is a few words of arithmetic state: element i lives at
+//   base + (f / p) * block_stride + (f % p) * element_stride,  f = first + i
+// where p is the frames per block of the motion's layout (the whole motion for
+// FullAccess and ByJoint) and element_stride is 0 for a column stored once
+// because it never changes. Building or reading a view allocates nothing.
+//
+// Lifetime: a view borrows read-only memory of the Database that made it and
+// stays valid until that Database is closed (a Database keeps every mapping it
+// made while open; committed bytes are never overwritten in place).
+// Verification: views do NOT verify checksums (that would touch every byte);
+// use Database::Get, which does, when the data must be proven intact.
+// Views exist only for uncompressed motions (Database::Rotations returns
+// NotSupported for a compressed one).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "mocapdb/quaternion.h"
+
+namespace mocapdb {
+
+template <typename T>
+class ColumnView {
+ public:
+  ColumnView() = default;
+  ColumnView(const std::byte* base, uint32_t first, uint32_t count, uint32_t frames_per_block,
+             size_t block_stride, uint32_t element_stride)
+      : base_(base),
+        first_(first),
+        count_(count),
+        frames_per_block_(frames_per_block),
+        block_stride_(block_stride),
+        element_stride_(element_stride) {}
+
+  uint32_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+
+  // The element for frame first + i. REQUIRES: i < size().
+  const T& operator[](uint32_t i) const { return *Pointer(i); }
+  const T* Pointer(uint32_t i) const {
+    uint32_t f = first_ + i;
+    return reinterpret_cast<const T*>(base_ + size_t{f / frames_per_block_} * block_stride_ +
+                                      size_t{f % frames_per_block_} * element_stride_);
+  }
+
+  // The number of elements from i on that are contiguous in memory with stride
+  // element_stride() (up to the end of i's frame block or of the view).
+  uint32_t ContiguousFrom(uint32_t i) const {
+    uint32_t f = first_ + i;
+    uint32_t in_block = frames_per_block_ - f % frames_per_block_;
+    return in_block < count_ - i ? in_block : count_ - i;
+  }
+  // Bytes between consecutive elements inside a block: sizeof(T), or 0 for a
+  // column stored once.
+  uint32_t element_stride() const { return element_stride_; }
+  bool constant() const { return element_stride_ == 0; }
+
+ private:
+  const std::byte* base_ = nullptr;
+  uint32_t first_ = 0;
+  uint32_t count_ = 0;
+  uint32_t frames_per_block_ = 1;
+  size_t block_stride_ = 0;
+  uint32_t element_stride_ = 0;
+};
+
+using RotationView = ColumnView<Quat>;
+using PositionView = ColumnView<Vec3>;
+
+}  // namespace mocapdb

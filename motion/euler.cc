@@ -1,0 +1,133 @@
+#include "motion/euler.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace mocapdb {
+namespace {
+
+constexpr double kDegreesToHalfRadians = std::numbers::pi / 360.0;
+constexpr double kRadiansToDegrees = 180.0 / std::numbers::pi;
+// Below this cosine of the middle angle the 3-angle decomposition treats the
+// rotation as gimbal-locked. Either branch errs by about max(t, 1e-16 / t)
+// radians, so 1e-8 keeps both near 1e-8, far inside the 1e-5 round-trip budget.
+constexpr double kGimbalLockCosine = 1e-8;
+
+QuatD MultiplyD(const QuatD& a, const QuatD& b) {
+  return QuatD{
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+double Component(const QuatD& q, int axis) { return axis == 0 ? q.x : axis == 1 ? q.y : q.z; }
+
+// +1 when (a, b, the third axis) is a cyclic permutation of (x, y, z), else -1.
+double Parity(int a, int b) { return (b - a + 3) % 3 == 1 ? 1.0 : -1.0; }
+
+using Matrix3 = std::array<std::array<double, 3>, 3>;
+
+Matrix3 ToMatrix(const QuatD& q) {
+  double xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
+  double xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z;
+  double wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
+  return Matrix3{{{1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy)},
+                  {2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx)},
+                  {2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy)}}};
+}
+
+}  // namespace
+
+RotationOrder RotationOrder::Of(std::span<const Channel> channels) {
+  RotationOrder order;
+  for (Channel channel : channels) {
+    if (IsRotation(channel) && order.count < 3) {
+      order.axes[order.count++] = static_cast<uint8_t>(AxisOf(channel));
+    }
+  }
+  return order;
+}
+
+QuatD EulerToQuatD(const RotationOrder& order, const double* degrees) {
+  QuatD q;
+  for (int i = 0; i < order.count; ++i) {
+    double half = degrees[i] * kDegreesToHalfRadians;
+    QuatD axis{std::cos(half), 0.0, 0.0, 0.0};
+    double s = std::sin(half);
+    int a = order.axes[i];
+    (a == 0 ? axis.x : a == 1 ? axis.y : axis.z) = s;
+    q = MultiplyD(q, axis);
+  }
+  return q;
+}
+
+Quat EulerToQuat(const RotationOrder& order, const double* degrees) {
+  QuatD q = EulerToQuatD(order, degrees);
+  return Canonical(Quat{static_cast<float>(q.w), static_cast<float>(q.x), static_cast<float>(q.y),
+                        static_cast<float>(q.z)});
+}
+
+Quat JointRotation(std::span<const Channel> channels, std::span<const double> values) {
+  RotationOrder order;
+  double degrees[3] = {0.0, 0.0, 0.0};
+  for (size_t i = 0; i < channels.size() && order.count < 3; ++i) {
+    if (!IsRotation(channels[i])) continue;
+    degrees[order.count] = values[i];
+    order.axes[order.count++] = static_cast<uint8_t>(AxisOf(channels[i]));
+  }
+  return EulerToQuat(order, degrees);
+}
+
+void QuatToEuler(const Quat& q, const RotationOrder& order, double* degrees) {
+  QuatToEulerD(ToQuatD(q), order, degrees);
+}
+
+void QuatToEulerD(const QuatD& input, const RotationOrder& order, double* degrees) {
+  double norm =
+      std::sqrt(input.w * input.w + input.x * input.x + input.y * input.y + input.z * input.z);
+  QuatD q =
+      norm > 0.0 ? QuatD{input.w / norm, input.x / norm, input.y / norm, input.z / norm} : QuatD{};
+  if (q.w < 0.0) q = QuatD{-q.w, -q.x, -q.y, -q.z};
+  if (order.count == 0) return;
+  int a = order.axes[0];
+  if (order.count == 1) {
+    // The twist of q about the axis: exact for a rotation about that axis.
+    degrees[0] = 2.0 * std::atan2(Component(q, a), q.w) * kRadiansToDegrees;
+    return;
+  }
+  int b = order.axes[1];
+  int c = 3 - a - b;
+  double s = Parity(a, b);
+  Matrix3 m = ToMatrix(q);
+  if (order.count == 2) {
+    // R = R_a(alpha) R_b(beta): R e_b = R_a(alpha) e_b and e_a^T R = e_a^T R_b(beta).
+    degrees[0] = std::atan2(s * m[c][b], m[b][b]) * kRadiansToDegrees;
+    degrees[1] = std::atan2(s * m[a][c], m[a][a]) * kRadiansToDegrees;
+    return;
+  }
+  // R = R_a(alpha) R_b(beta) R_c(gamma); m[a][c] = s sin(beta). The middle
+  // angle from atan2 rather than asin keeps its precision near +-90 degrees.
+  double cos_beta = std::hypot(m[a][a], m[a][b]);
+  degrees[1] = std::atan2(s * m[a][c], cos_beta) * kRadiansToDegrees;
+  if (cos_beta > kGimbalLockCosine) {
+    degrees[0] = std::atan2(-s * m[b][c], m[c][c]) * kRadiansToDegrees;
+    degrees[2] = std::atan2(-s * m[a][b], m[a][a]) * kRadiansToDegrees;
+  } else {
+    // Locked: R_b(+-90) R_c(gamma) = R_a(+-gamma) R_b(+-90), so gamma = 0 and
+    // alpha takes the rest, read as in the 2-channel case.
+    degrees[0] = std::atan2(s * m[c][b], m[b][b]) * kRadiansToDegrees;
+    degrees[2] = 0.0;
+  }
+}
+
+double GeodesicAngleD(const QuatD& a, const QuatD& b) {
+  QuatD r = MultiplyD(a, QuatD{b.w, -b.x, -b.y, -b.z});
+  double v = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
+  return 2.0 * std::atan2(v, std::fabs(r.w));
+}
+
+std::array<double, 3> RotateD(const QuatD& q, const std::array<double, 3>& v) {
+  QuatD p = MultiplyD(MultiplyD(q, QuatD{0.0, v[0], v[1], v[2]}), QuatD{q.w, -q.x, -q.y, -q.z});
+  return {p.x, p.y, p.z};
+}
+
+}  // namespace mocapdb

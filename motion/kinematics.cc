@@ -1,0 +1,72 @@
+#include "motion/kinematics.h"
+
+namespace mocapdb {
+namespace {
+
+Vec3 Add(const Vec3& a, const Vec3& b) { return Vec3{a.x + b.x, a.y + b.y, a.z + b.z}; }
+
+}  // namespace
+
+Vec3 LocalTranslation(const Joint& joint, const Vec3& channel_values) {
+  Vec3 t = joint.offset;
+  for (Channel channel : joint.channels) {
+    switch (channel) {
+      case Channel::kXposition:
+        t.x = channel_values.x;
+        break;
+      case Channel::kYposition:
+        t.y = channel_values.y;
+        break;
+      case Channel::kZposition:
+        t.z = channel_values.z;
+        break;
+      default:
+        break;
+    }
+  }
+  return t;
+}
+
+void GlobalPose(const Motion& motion, uint32_t frame, std::span<Vec3> positions,
+                std::span<Quat> rotations) {
+  const Skeleton& skeleton = *motion.skeleton;
+  for (size_t j = 0; j < skeleton.joint_count(); ++j) {
+    const Joint& joint = skeleton.joint(j);
+    Vec3 local =
+        joint.translation_slot < 0
+            ? joint.offset
+            : LocalTranslation(
+                  joint, motion.translation(frame, static_cast<uint32_t>(joint.translation_slot)));
+    const Quat& own = motion.rotation(frame, static_cast<uint32_t>(j));
+    // Parents precede children (Skeleton guarantees it), so one pass suffices.
+    if (joint.parent < 0) {
+      positions[j] = local;
+      rotations[j] = own;
+    } else {
+      const Quat& parent_rotation = rotations[joint.parent];
+      positions[j] = Add(positions[joint.parent], Rotate(parent_rotation, local));
+      rotations[j] = Multiply(parent_rotation, own);
+    }
+  }
+}
+
+void EndSitePositions(const Skeleton& skeleton, std::span<const Vec3> positions,
+                      std::span<const Quat> rotations, std::span<Vec3> out) {
+  for (size_t s = 0; s < skeleton.end_sites().size(); ++s) {
+    const EndSite& site = skeleton.end_sites()[s];
+    out[s] = Add(positions[site.parent], Rotate(rotations[site.parent], site.offset));
+  }
+}
+
+std::vector<Vec3> GlobalPositions(const Motion& motion, FrameRange range) {
+  const size_t joints = motion.joint_count();
+  std::vector<Vec3> result(size_t{range.size()} * joints);
+  std::vector<Quat> rotations(joints);
+  for (uint32_t f = range.begin; f < range.end; ++f) {
+    std::span<Vec3> positions(result.data() + size_t{f - range.begin} * joints, joints);
+    GlobalPose(motion, f, positions, rotations);
+  }
+  return result;
+}
+
+}  // namespace mocapdb
