@@ -11,9 +11,9 @@
 #include <memory>
 #include <string>
 
-#include "engine/database.h"
-#include "format/status.h"
-#include "query/phase_index.h"
+#include "mocapdb/database.h"
+#include "mocapdb/status.h"
+#include "mocapdb/phase_index.h"
 
 namespace mocapdb::server {
 

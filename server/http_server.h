@@ -13,7 +13,7 @@
 #include <memory>
 #include <string>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 #include "server/catalog.h"
 #include "server/limits.h"
 

@@ -35,7 +35,7 @@ Result<uint32_t> FrameParam(const RequestTarget& target, std::string_view name, 
 
 Response MotionList(const Catalog& catalog) {
   std::map<std::string_view, MotionRef> sorted;
-  catalog.db().ForEachMotion([&](const MotionRef& motion) { sorted.emplace(motion.key, motion); });
+  catalog.db().ForEachMotion([&](const MotionRef& motion) { sorted.emplace(motion.key(), motion); });
   cli::JsonWriter json;
   json.BeginObject();
   json.Key("generation");
@@ -56,11 +56,11 @@ Response MotionSkeleton(const Catalog& catalog, const RequestTarget& target) {
   cli::JsonWriter json;
   json.BeginObject();
   json.Key("key");
-  json.String(motion->key);
+  json.String(motion->key());
   json.Key("frame_count");
-  json.Uint(motion->frame_count);
+  json.Uint(motion->frame_count());
   json.Key("frame_time");
-  json.Double(motion->frame_time);
+  json.Double(motion->frame_time());
   json.Key("joints");
   cli::WriteJoints(json, **skeleton);
   json.Key("end_sites");
@@ -140,20 +140,20 @@ Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
   if (!start.ok()) return ErrorResponse(start.status());
   auto end = FrameParam(
       target, "end",
-      std::min<uint64_t>(motion->frame_count, uint64_t{*start} + limits.max_frames_per_request));
+      std::min<uint64_t>(motion->frame_count(), uint64_t{*start} + limits.max_frames_per_request));
   if (!end.ok()) return ErrorResponse(end.status());
-  if (*start > *end || *end > motion->frame_count) {
+  if (*start > *end || *end > motion->frame_count()) {
     return ErrorResponse(Status::InvalidArgument("frames [" + std::to_string(*start) + ", " +
                                                  std::to_string(*end) + ") are not inside [0, " +
-                                                 std::to_string(motion->frame_count) + ") of '" +
-                                                 std::string(motion->key) + "'"));
+                                                 std::to_string(motion->frame_count()) + ") of '" +
+                                                 std::string(motion->key()) + "'"));
   }
   if (*end - *start > limits.max_frames_per_request) {
     return ErrorResponse(Status::InvalidArgument(
         "at most " + std::to_string(limits.max_frames_per_request) + " frames per request"));
   }
   const uint32_t frames = *end - *start;
-  const uint32_t joints = motion->joint_count;
+  const uint32_t joints = motion->joint_count();
   std::vector<Quat> rotations(size_t{frames} * joints);
   std::vector<Vec3> root(frames);
   GetRequest request;

@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "select/candidate_source.h"
-#include "select/motion_store.h"
-#include "select/selector.h"
+#include "mocapdb/candidate_source.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/selector.h"
 #include "server/route_handlers.h"
 #include "tools/args.h"
 #include "tools/json_shapes.h"
@@ -110,7 +110,7 @@ Response Select(const Catalog& catalog, const RequestTarget& target) {
   auto selector = Selector::Create(&store, options);
   if (!selector.ok()) return ErrorResponse(selector.status());
   if (Status set = selector->SetCurrent(*current, after->frame,
-                                        FrameMetric::AllJoints(current->joint_count));
+                                        FrameMetric::AllJoints(current->joint_count()));
       !set.ok()) {
     return ErrorResponse(set);
   }

@@ -2,7 +2,7 @@
 // the error response they share.
 #pragma once
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 #include "server/catalog.h"
 #include "server/limits.h"
 #include "server/routes.h"

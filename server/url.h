@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::server {
 

@@ -8,8 +8,8 @@ endif()
 add_library(mocapdb_synth STATIC ${synth_sources})
 set_target_properties(mocapdb_synth PROPERTIES LINKER_LANGUAGE CXX)
 mocapdb_warnings(mocapdb_synth)
-target_include_directories(mocapdb_synth PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mocapdb_synth PUBLIC mocapdb_format)
+target_include_directories(mocapdb_synth PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(mocapdb_synth PUBLIC mocapdb_bvh)
 
 # What the command and the server share: argument parsing, the JSON writer and
 # the JSON shapes (one definition each, see json_shapes.h), the query session.

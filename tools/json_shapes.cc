@@ -3,7 +3,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -174,15 +174,15 @@ void WriteJoints(JsonWriter& json, const Skeleton& skeleton) {
 void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
   json.BeginObject();
   json.Key("key");
-  json.String(motion.key);
+  json.String(motion.key());
   json.Key("frame_count");
-  json.Uint(motion.frame_count);
+  json.Uint(motion.frame_count());
   json.Key("joint_count");
-  json.Uint(motion.joint_count);
+  json.Uint(motion.joint_count());
   json.Key("frame_time");
-  json.Double(motion.frame_time);
+  json.Double(motion.frame_time());
   json.Key("layout");
-  json.String(LayoutName(motion.layout));
+  json.String(LayoutName(motion.layout()));
   json.EndObject();
 }
 

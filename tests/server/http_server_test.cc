@@ -13,7 +13,7 @@
 #include <sstream>
 #include <thread>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "server/assets.h"
 #include "server/catalog.h"
 #include "tests/server/http_client_support.h"
