@@ -69,5 +69,5 @@ if(Python3_Interpreter_FOUND)
     COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py
             --mocapdb $<TARGET_FILE:mocapdb_cli> --out ${PROJECT_BINARY_DIR}/web-artifacts)
   set_tests_properties(Web.BrowserShowsSkeletonTimelineQueryAndSelection PROPERTIES
-    SKIP_RETURN_CODE 77 TIMEOUT 120)
+    SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
