@@ -40,3 +40,5 @@ foreach(source ${bench_sources})
   mocapdb_warnings(${name})
   target_link_libraries(${name} PRIVATE mocapdb_baselines)
 endforeach()
+# The measurement behind not requiring Boost.Interprocess (README, "The design's libraries").
+target_link_libraries(mapping_bench PRIVATE Boost::headers)

@@ -72,6 +72,22 @@ class MotionRef {
  public:
   MotionRef() = default;
 
+  // A description of a motion held outside any Database, for a MotionStore of
+  // one's own (select/): it carries the counts and nothing else, and every
+  // Database call refuses it. `key` must outlive the ref.
+  static MotionRef Describe(std::string_view key, uint32_t frame_count, uint32_t joint_count,
+                            uint32_t translated_count, double frame_time,
+                            uint32_t skeleton_id = 0) {
+    MotionRef ref;
+    ref.key_ = key;
+    ref.frame_count_ = frame_count;
+    ref.joint_count_ = joint_count;
+    ref.translated_count_ = translated_count;
+    ref.frame_time_ = frame_time;
+    ref.skeleton_id_ = skeleton_id;
+    return ref;
+  }
+
   std::string_view key() const { return key_; }
   uint32_t frame_count() const { return frame_count_; }
   uint32_t joint_count() const { return joint_count_; }
@@ -79,7 +95,7 @@ class MotionRef {
   double frame_time() const { return frame_time_; }                 // seconds per frame
   const Layout& layout() const { return layout_; }
   uint32_t skeleton_id() const { return skeleton_id_; }  // equal ids: one shared skeleton
-  bool valid() const { return snapshot_ != nullptr; }
+  bool valid() const { return snapshot_ != nullptr; }  // made by a Database
 
   // True when both name the same stored version of a motion (the same entry of
   // the same committed state).

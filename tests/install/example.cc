@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   if (!motion.ok()) return std::fprintf(stderr, "%s\n", motion.status().ToString().c_str()), 1;
 
   // Zero-copy: joint 0's rotations over every frame, straight from the map.
-  auto view = (*db)->Rotations(*motion, 0, {0, motion->frame_count});
+  auto view = (*db)->Rotations(*motion, 0, {0, motion->frame_count()});
   if (view.ok()) {
     const mocapdb::Quat& q = (*view)[view->size() - 1];
     std::printf("last rotation of joint 0: %g %g %g %g\n", q.w, q.x, q.y, q.z);
@@ -32,8 +32,8 @@ int main(int argc, char** argv) {
 
   // Materialized, verified: frames [0, 10) of every joint into our own buffer.
   mocapdb::GetRequest request;
-  request.frames = {0, std::min<uint32_t>(10, motion->frame_count)};
-  std::vector<mocapdb::Quat> rotations(request.frames.size() * motion->joint_count);
+  request.frames = {0, std::min<uint32_t>(10, motion->frame_count())};
+  std::vector<mocapdb::Quat> rotations(request.frames.size() * motion->joint_count());
   std::vector<mocapdb::Vec3> root(request.frames.size());
   mocapdb::Status status = (*db)->Get(*motion, request, {rotations, root, {}});
   if (!status.ok()) return std::fprintf(stderr, "%s\n", status.ToString().c_str()), 1;
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   auto selector = mocapdb::Selector::Create(&store, options);
   if (!selector.ok()) return 1;
   status = selector->SetCurrent(*motion, std::nullopt,
-                                mocapdb::FrameMetric::AllJoints(motion->joint_count));
+                                mocapdb::FrameMetric::AllJoints(motion->joint_count()));
   if (!status.ok()) return std::fprintf(stderr, "%s\n", status.ToString().c_str()), 1;
   mocapdb::QueryCandidateSource candidates(std::move(*cursor));
   auto report = selector->Select(&candidates);

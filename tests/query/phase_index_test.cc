@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <string>
 #include <vector>
 
+#include "mocapdb/database.h"
 #include "query/crc32c.h"
+#include "tests/test_support.h"
 #include "query/phase_index_builder.h"
 #include "format/phase_index_format.h"
 
@@ -106,15 +109,53 @@ TEST(PhaseIndex, ReannotatingReplacesOnlyThatMotion) {
   EXPECT_EQ(index->MotionKey(index->GroupMotion(*backward, 0)), "006_02");
 }
 
-TEST(PhaseIndexDamage, EveryFlippedByteIsCorruption) {
+// Version 2 has no checksum of its own: a flipped byte in the bare bytes is
+// refused or, inside strings or times, decodes to an index whose every
+// accessor stays in bounds.
+TEST(PhaseIndexDamage, EveryFlippedByteIsRefusedOrStaysInBounds) {
   const std::vector<std::byte> good = SmallIndex();
+  size_t refused = 0;
   for (size_t i = 0; i < good.size(); ++i) {
     std::vector<std::byte> bad = good;
     bad[i] ^= std::byte{0x20};
     auto index = PhaseIndex::FromBytes(bad);
-    ASSERT_FALSE(index.ok()) << "byte " << i;
-    EXPECT_TRUE(index.status().IsCorruption() || index.status().IsNotSupported())
-        << index.status().ToString();
+    if (!index.ok()) {
+      ++refused;
+      EXPECT_TRUE(index.status().IsCorruption() || index.status().IsNotSupported())
+          << index.status().ToString();
+      continue;
+    }
+    for (uint32_t c = 0; c < index->channel_count(); ++c) (void)index->ChannelName(c);
+    for (uint32_t l = 0; l < index->label_count(); ++l) (void)index->LabelValue(l);
+    for (uint32_t m = 0; m < index->motion_count(); ++m) (void)index->MotionKey(m);
+  }
+  EXPECT_GT(refused, good.size() / 4);
+}
+
+// Inside a database the section's bytes are covered by the Database's checksum:
+// any flipped byte of a stored phase index is Corruption when it is opened.
+TEST(PhaseIndexDamage, AFlippedByteInTheStoredSectionIsCorruption) {
+  testing::TempDir dir;
+  const std::string path = (dir / "db.mocap").string();
+  const std::vector<std::byte> bytes = SmallIndex();
+  {
+    auto db = Database::Open(path, {.read_only = false, .create_if_missing = true});
+    ASSERT_TRUE(db.ok()) << db.status().ToString();
+    ASSERT_TRUE((*db)->PutSection("phase-index", bytes).ok());
+    ASSERT_TRUE((*db)->Commit().ok());
+  }
+  const std::string file = testing::ReadFileOrDie(path);
+  const size_t at = file.find(std::string(phase_format::kMagic, 7));
+  ASSERT_NE(at, std::string::npos);
+  for (size_t offset : {size_t{8}, size_t{140}, bytes.size() - 1}) {
+    std::string damaged = file;
+    damaged[at + offset] ^= 0x20;
+    testing::WriteFileOrDie(path, damaged);
+    auto db = Database::Open(path);
+    ASSERT_TRUE(db.ok()) << db.status().ToString();
+    auto index = PhaseIndex::Open(**db);
+    ASSERT_FALSE(index.ok()) << "byte " << offset;
+    EXPECT_TRUE(index.status().IsCorruption()) << index.status().ToString();
   }
 }
 

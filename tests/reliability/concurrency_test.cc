@@ -53,12 +53,12 @@ std::string VerifyState(const Database& db, uint64_t* reads) {
     ids.push_back(id);
     auto ref = db.Find(key);
     if (!ref.ok()) return ref.status().ToString();
-    auto motion = db.ReadMotion(*ref, {0, ref->frame_count});
+    auto motion = db.ReadMotion(*ref, {0, ref->frame_count()});
     if (!motion.ok()) return motion.status().ToString();
     if (!SameMotion(*motion, SourceMotion(id, FramesOf(id))))
       return key + " differs from its source";
-    if (ref->layout().compression == Compression::kNone && ref->joint_count > 1) {
-      auto view = db.Rotations(*ref, 1, {0, ref->frame_count});
+    if (ref->layout().compression == Compression::kNone && ref->joint_count() > 1) {
+      auto view = db.Rotations(*ref, 1, {0, ref->frame_count()});
       if (!view.ok()) return view.status().ToString();
       for (uint32_t f = 0; f < view->size(); ++f) {
         if (std::memcmp(&(*view)[f], &motion->rotation(f, 1), sizeof(Quat)) != 0) {

@@ -190,7 +190,7 @@ void ExpectNumbers(const Database& db, const Model& model, const std::string& co
   for (const auto& [id, layout] : model.motions) {
     auto ref = db.Find(KeyOf(id));
     ASSERT_TRUE(ref.ok()) << context << ": " << ref.status().ToString();
-    auto motion = db.ReadMotion(*ref, {0, ref->frame_count});
+    auto motion = db.ReadMotion(*ref, {0, ref->frame_count()});
     ASSERT_TRUE(motion.ok()) << context << ": " << motion.status().ToString();
     EXPECT_TRUE(SameMotion(*motion, SourceMotion(id, FramesOf(id))))
         << context << ": " << KeyOf(id) << " differs from its source";

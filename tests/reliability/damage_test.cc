@@ -214,12 +214,12 @@ class DamageTest : public ::testing::Test {
   static void WalkViews(const Database& db, const MotionRef& ref) {
     volatile float sink = 0;
     for (uint32_t j = 0; j < ref.joint_count(); ++j) {
-      auto view = db.Rotations(ref, j, {0, ref.frame_count});
+      auto view = db.Rotations(ref, j, {0, ref.frame_count()});
       if (!view.ok()) continue;
       for (uint32_t f = 0; f < view->size(); ++f) sink = sink + (*view)[f].x;
     }
     for (uint32_t s = 0; s < ref.translated_count(); ++s) {
-      auto view = db.Translations(ref, s, {0, ref.frame_count});
+      auto view = db.Translations(ref, s, {0, ref.frame_count()});
       if (!view.ok()) continue;
       for (uint32_t f = 0; f < view->size(); ++f) sink = sink + (*view)[f].y;
     }

@@ -12,14 +12,11 @@ void InMemoryMotionStore::Add(const std::string& key, Motion motion) {
 Result<MotionRef> InMemoryMotionStore::Find(std::string_view key) const {
   auto it = motions_.find(key);
   if (it == motions_.end()) return Status::NotFound("no motion '" + std::string(key) + "'");
-  MotionRef ref;
-  ref.key() = it->first;
-  ref.frame_count() = it->second.motion.frame_count;
-  ref.joint_count() = static_cast<uint32_t>(it->second.motion.joint_count());
-  ref.translated_count() = static_cast<uint32_t>(it->second.motion.translated_count());
-  ref.frame_time() = it->second.motion.frame_time;
-  ref.skeleton_id() = it->second.skeleton_id;
-  return ref;
+  const Motion& motion = it->second.motion;
+  return MotionRef::Describe(it->first, motion.frame_count,
+                             static_cast<uint32_t>(motion.joint_count()),
+                             static_cast<uint32_t>(motion.translated_count()), motion.frame_time,
+                             it->second.skeleton_id);
 }
 
 Status InMemoryMotionStore::FillWindow(const MotionRef& motion, FrameRange frames,
