@@ -16,11 +16,9 @@ Status Database::Check(std::vector<std::string>* problems) const {
     if (first.ok()) first = status;
     if (problems != nullptr) problems->push_back(std::string(status.message()));
   };
-  if (snapshot.newer_state_rejected()) {
-    for (const std::string& reason : snapshot.superblock_notes()) {
-      note(Status::Corruption(reason + " (a newer state than the one read)"));
-    }
-  }
+  // A slot that held something and was not used is damage, whether or not a
+  // newer commit went with it (each note says which).
+  for (const std::string& reason : snapshot.superblock_notes()) note(Status::Corruption(reason));
   std::vector<std::string> directory_problems;
   Status directory = snapshot.CheckDirectory(&directory_problems);
   for (const std::string& problem : directory_problems) note(Status::Corruption(problem));

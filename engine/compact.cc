@@ -1,5 +1,11 @@
 // Database::Compact (spec/format.md section 7.4): a new file with only the
 // live extents, made durable, locked, then renamed over the database.
+//
+// The new file is a temporary made by format/output_file.h in the directory
+// of the file the database path resolves to (a symbolic link at the path is
+// kept and its target replaced), created with O_EXCL | O_NOFOLLOW (nothing
+// planted at a predictable name can be followed), with the database's mode,
+// owner and group; any error (ENOSPC included) removes it.
 #include <cstring>
 #include <map>
 
@@ -7,6 +13,7 @@
 #include "engine/database_impl.h"
 #include "engine/fragment_writer.h"
 #include "engine/superblock.h"
+#include "format/output_file.h"
 
 namespace mocapdb {
 namespace ff = file_format;
@@ -42,13 +49,18 @@ Status Database::Compact() {
   std::vector<std::string> problems;
   Status check = Check(&problems);
   if (!check.ok()) {
-    return Status::Corruption("compaction refused, the database has damage (delete the damaged "
-                              "motions first): " + std::string(check.message()));
+    return Status::Corruption(
+        "compaction refused, the database has damage (delete the damaged "
+        "motions first): " +
+        std::string(check.message()));
   }
   const internal::Snapshot& old = *impl_->current;
   const std::byte* base = old.base();
-  std::string temporary = impl_->path + ".compact";
-  MOCAPDB_ASSIGN_OR_RETURN(internal::File file, internal::File::Open(temporary, true, true));
+  MOCAPDB_ASSIGN_OR_RETURN(
+      OutputTarget target,
+      CheckOutputPath(impl_->path, {.overwrite = true, .protected_files = {}}));
+  MOCAPDB_ASSIGN_OR_RETURN(TemporaryFile temporary, TemporaryFile::CreateBeside(target));
+  internal::File file = internal::File::Adopt(temporary.ReleaseDescriptor(), temporary.path());
   MOCAPDB_RETURN_IF_ERROR(file.TryLockExclusive());
   MOCAPDB_RETURN_IF_ERROR(file.Truncate(0));
   std::vector<unsigned char> zeros(ff::kDataStart, 0);
@@ -62,7 +74,8 @@ Status Database::Compact() {
     MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access,
                              old.Access(static_cast<uint32_t>(i), /*verify_checksum=*/true));
     ff::MotionEntry entry = access.entry;
-    auto [it, added] = skeleton_ids.emplace(entry.skeleton_id, static_cast<uint32_t>(skeletons.size()));
+    auto [it, added] =
+        skeleton_ids.emplace(entry.skeleton_id, static_cast<uint32_t>(skeletons.size()));
     if (added) {
       ff::SkeletonDesc desc = old.skeletons()[entry.skeleton_id];
       MOCAPDB_ASSIGN_OR_RETURN(desc.offset, copier.Copy(base + desc.offset, desc.length));
@@ -77,16 +90,21 @@ Status Database::Compact() {
   std::vector<ff::SectionDesc> sections;
   for (const ff::SectionDesc& section : old.sections()) {
     ff::SectionDesc desc = section;
-    MOCAPDB_ASSIGN_OR_RETURN(desc.name_offset, copier.Copy(base + section.name_offset, section.name_length));
-    MOCAPDB_ASSIGN_OR_RETURN(desc.data_offset, copier.Copy(base + section.data_offset, section.data_length));
+    MOCAPDB_ASSIGN_OR_RETURN(desc.name_offset,
+                             copier.Copy(base + section.name_offset, section.name_length));
+    MOCAPDB_ASSIGN_OR_RETURN(desc.data_offset,
+                             copier.Copy(base + section.data_offset, section.data_length));
     sections.push_back(desc);
   }
-  MOCAPDB_RETURN_IF_ERROR(internal::WriteMetadata(file, copier.tail(), old.superblock().generation + 1,
-                                                  entries, skeletons, sections)
-                              .status());
+  MOCAPDB_ASSIGN_OR_RETURN(
+      ff::Superblock written,
+      internal::WriteMetadata(file, copier.tail(), old.superblock().generation + 1, entries,
+                              skeletons, sections));
+  // The other slot gets the same state one generation on (spec 7.4): a
+  // compacted file has two sound superblocks, as a committed one does.
+  MOCAPDB_RETURN_IF_ERROR(internal::RewriteOtherSuperblock(file, written));
   MOCAPDB_RETURN_IF_ERROR(file.SyncAll());
-  MOCAPDB_RETURN_IF_ERROR(internal::RenameFile(temporary, impl_->path));
-  MOCAPDB_RETURN_IF_ERROR(internal::SyncParentDirectory(impl_->path));
+  MOCAPDB_RETURN_IF_ERROR(temporary.Commit(target, /*overwrite=*/true));
   // The new file is locked and named by the path; closing the old one releases its lock.
   file.Renamed(impl_->path);
   MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadSnapshot(file, impl_->current, true));

@@ -3,6 +3,7 @@
 #include "engine/database.h"
 
 #include <algorithm>
+#include <new>
 
 #include "engine/database_impl.h"
 #include "engine/fragment_reader.h"
@@ -54,12 +55,23 @@ Result<MotionRef> Database::Find(std::string_view key) const {
   return MakeRef(access, impl_->current);
 }
 
-void Database::ForEachMotion(const std::function<void(const MotionRef&)>& fn) const {
+Status Database::ForEachMotion(const std::function<void(const MotionRef&)>& fn) const {
   const internal::Snapshot* snapshot = impl_->current;
+  uint64_t damaged = 0;
+  Status first;
   for (uint64_t i = 0; i < snapshot->motion_count(); ++i) {
     auto access = snapshot->ReaderAccess(static_cast<uint32_t>(i));
-    if (access.ok()) fn(MakeRef(*access, snapshot));
+    if (access.ok()) {
+      fn(MakeRef(*access, snapshot));
+    } else if (damaged++ == 0) {
+      first = access.status();
+    }
   }
+  if (damaged == 0) return Status::Ok();
+  return Status::Corruption(impl_->path + ": " + std::to_string(damaged) + " of " +
+                            std::to_string(snapshot->motion_count()) +
+                            " motion entries are damaged and were skipped (the first: " +
+                            std::string(first.message()) + ")");
 }
 
 std::vector<std::string> Database::Keys() const {
@@ -77,9 +89,12 @@ DatabaseStats Database::Stats() const {
   stats.file_bytes = snapshot->superblock().file_end;
   stats.live_bytes = snapshot->superblock().live_bytes;
   stats.generation = snapshot->superblock().generation;
-  ForEachMotion([&](const MotionRef& motion) {
+  uint64_t readable = 0;
+  Status damage = ForEachMotion([&](const MotionRef& motion) {
+    ++readable;
     stats.fragment_count += FragmentCount(motion.layout, motion.frame_count, motion.joint_count);
   });
+  if (!damage.ok()) stats.damaged_motion_count = stats.motion_count - readable;
   return stats;
 }
 
@@ -158,12 +173,31 @@ Result<Motion> Database::ReadMotion(const MotionRef& motion, FrameRange frames) 
                                    std::to_string(frames.end) + " outside its " +
                                    std::to_string(motion.frame_count) + " frames");
   }
+  // The counts come from the file: a few bytes of constant columns may
+  // legally declare 2^32 - 1 frames. The product is formed in 64 bits from
+  // 32-bit counts and checked before anything is allocated.
+  const uint64_t bytes =
+      uint64_t{frames.size()} * (uint64_t{motion.joint_count} * sizeof(Quat) +
+                                 uint64_t{motion.translated_count} * sizeof(Vec3));
+  if (bytes > kMaxReadMotionBytes) {
+    return Status::InvalidArgument(
+        impl_->path + ": motion '" + std::string(motion.key) + "': frames " +
+        std::to_string(frames.begin) + ":" + std::to_string(frames.end) + " of " +
+        std::to_string(motion.joint_count) + " joints are " + std::to_string(bytes) +
+        " bytes decoded, more than the " + std::to_string(kMaxReadMotionBytes) +
+        " one read materializes; read a smaller frame range");
+  }
   Motion out;
   out.skeleton = std::move(skeleton);
   out.frame_time = motion.frame_time;
   out.frame_count = frames.size();
-  out.rotations.resize(size_t{out.frame_count} * out.joint_count());
-  out.translations.resize(size_t{out.frame_count} * out.translated_count());
+  try {
+    out.rotations.resize(size_t{out.frame_count} * out.joint_count());
+    out.translations.resize(size_t{out.frame_count} * out.translated_count());
+  } catch (const std::bad_alloc&) {
+    return Status::IOError(impl_->path + ": motion '" + std::string(motion.key) +
+                           "': out of memory for " + std::to_string(bytes) + " bytes");
+  }
   GetRequest request;
   request.frames = frames;
   PoseBuffer buffer;

@@ -81,8 +81,13 @@ struct PoseBuffer {
   std::span<Vec3> translations;    // frames.size() * translated_count, always frame-major
 };
 
+// The most one ReadMotion (and so Relayout, which decodes a whole motion)
+// materializes: 1 GiB of rotations and translations (spec/limits.md 4).
+inline constexpr uint64_t kMaxReadMotionBytes = uint64_t{1} << 30;
+
 struct DatabaseStats {
-  uint64_t motion_count = 0;
+  uint64_t motion_count = 0;          // entries in the committed state, damaged ones included
+  uint64_t damaged_motion_count = 0;  // entries that fail their checks (not in Keys())
   uint64_t skeleton_count = 0;
   uint64_t fragment_count = 0;
   uint64_t file_bytes = 0;
@@ -99,6 +104,14 @@ class Database {
   // entry's checksum is verified the first time it is found.
   static Result<std::unique_ptr<Database>> Open(const std::string& path,
                                                 const OpenOptions& options = {});
+  // A writer refuses (Corruption) a file whose newer superblock is damaged:
+  // writing would cut that commit off for good. RepairSuperblocks is the
+  // explicit way on: it takes the write lock and, if a superblock slot is
+  // damaged or names a state the file cannot back, gives that commit up by
+  // writing the intact state, one generation on, over it (spec/format.md
+  // 6.1). Appends one line per repaired slot (what was lost) to *repaired;
+  // Ok with nothing appended when both slots were sound.
+  static Status RepairSuperblocks(const std::string& path, std::vector<std::string>* repaired);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
@@ -110,9 +123,13 @@ class Database {
 
   // The motion stored under `key`, or NotFound.
   Result<MotionRef> Find(std::string_view key) const;
-  // Every key, in directory order (not sorted).
-  void ForEachMotion(const std::function<void(const MotionRef&)>& fn) const;
-  std::vector<std::string> Keys() const;  // sorted
+  // Calls `fn` for every motion whose entry is sound, in directory order (not
+  // sorted). Damage is never absence: if any entry is damaged, returns
+  // Corruption saying how many were skipped and naming the first.
+  Status ForEachMotion(const std::function<void(const MotionRef&)>& fn) const;
+  // The keys of the sound entries, sorted (Stats().damaged_motion_count says
+  // how many damaged ones there are besides).
+  std::vector<std::string> Keys() const;
   DatabaseStats Stats() const;
 
   // The skeleton of a stored motion, decoded once per distinct skeleton and cached.
@@ -133,7 +150,10 @@ class Database {
   // the size given in PoseBuffer.
   Status Get(const MotionRef& motion, const GetRequest& request, const PoseBuffer& out) const;
 
-  // Convenience: the frames of a motion as a Motion (allocates).
+  // Convenience: the frames of a motion as a Motion (allocates). A range
+  // whose decoded size passes kMaxReadMotionBytes is refused with
+  // InvalidArgument before anything is allocated (a file may declare 2^32 - 1
+  // frames in a few bytes); read such a motion in ranges, or with Get.
   Result<Motion> ReadMotion(const MotionRef& motion, FrameRange frames) const;
 
   // A named section (such as the phase index, see query/), 64-byte aligned in

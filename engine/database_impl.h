@@ -41,9 +41,15 @@ struct WriteBatch {
 
 // Reads both superblocks of `file` and builds the snapshot of the newest
 // usable one, reusing `previous`'s mapping when it covers the committed end
-// of the same inode. A writer refuses a state older than a damaged newer one.
+// of the same inode. A writer refuses a state older than a damaged newer one
+// unless `repair`.
 Result<std::unique_ptr<Snapshot>> LoadSnapshot(const File& file, const Snapshot* previous,
-                                               bool writer);
+                                               bool writer, bool repair = false);
+
+// Writes the state of `chosen` as generation chosen.generation + 1 into the
+// other slot and syncs: both slots then hold sound superblocks of one state
+// (compaction's second superblock; an explicit repair of a damaged slot).
+Status RewriteOtherSuperblock(File& file, const file_format::Superblock& chosen);
 
 // Writes the metadata of `committed` + `batch` after batch.tail, syncs, and
 // writes the next superblock (spec 7.2). Returns the new superblock.

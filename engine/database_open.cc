@@ -13,19 +13,21 @@ namespace internal {
 namespace ff = file_format;
 
 Result<std::unique_ptr<Snapshot>> LoadSnapshot(const File& file, const Snapshot* previous,
-                                               bool writer) {
+                                               bool writer, bool repair) {
   MOCAPDB_ASSIGN_OR_RETURN(uint64_t size, file.Size());
   if (size == 0) {
     return Status::Corruption(file.path() + ": the file is empty (not a mocapdb database)");
   }
   SuperblockChoice choice = ChooseSuperblock(file, size);
   if (!choice.chosen) return choice.error.WithContext(file.path());
-  if (writer && choice.newer_state_rejected) {
+  if (writer && choice.newer_state_rejected && !repair) {
     std::string reasons;
     for (const std::string& note : choice.rejections) reasons += "; " + note;
-    return Status::Corruption(file.path() +
-                              ": a newer committed state is damaged; refusing to write over it "
-                              "(open read-only to read the older state)" + reasons);
+    return Status::Corruption(
+        file.path() +
+        ": a newer committed state is damaged; refusing to write over it (reading works; "
+        "`mocapdb check --repair` gives the newer state up and continues from generation " +
+        std::to_string(choice.chosen->generation) + ")" + reasons);
   }
   const ff::Superblock& sb = *choice.chosen;
   MOCAPDB_ASSIGN_OR_RETURN(uint64_t inode, file.Inode());
@@ -52,6 +54,14 @@ Status InitializeDatabase(File& file) {
   MOCAPDB_RETURN_IF_ERROR(WriteSuperblock(file, sb));
   MOCAPDB_RETURN_IF_ERROR(file.SyncData());
   return SyncParentDirectory(file.path());
+}
+
+Status RewriteOtherSuperblock(File& file, const ff::Superblock& chosen) {
+  ff::Superblock twin = chosen;
+  twin.generation += 1;
+  SealSuperblock(&twin);
+  MOCAPDB_RETURN_IF_ERROR(WriteSuperblock(file, twin));
+  return file.SyncData();
 }
 
 namespace {
@@ -112,6 +122,25 @@ Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
   return std::unique_ptr<Database>(new Database(std::move(impl)));
 }
 
+Status Database::RepairSuperblocks(const std::string& path, std::vector<std::string>* repaired) {
+  MOCAPDB_ASSIGN_OR_RETURN(internal::File file, internal::OpenLocked(path, /*create=*/false));
+  MOCAPDB_ASSIGN_OR_RETURN(auto snapshot,
+                           internal::LoadSnapshot(file, nullptr, /*writer=*/true, /*repair=*/true));
+  if (snapshot->superblock_notes().empty()) return Status::Ok();
+  // The slot that is not the chosen one is damaged (or names a state the file
+  // cannot back): the chosen state, one generation on, replaces it. Bytes
+  // after the chosen state's end are left for the next writer to cut.
+  MOCAPDB_RETURN_IF_ERROR(internal::RewriteOtherSuperblock(file, snapshot->superblock()));
+  if (repaired != nullptr) {
+    for (const std::string& note : snapshot->superblock_notes()) {
+      repaired->push_back(note + "; rewritten with generation " +
+                          std::to_string(snapshot->superblock().generation + 1) +
+                          " of the intact state");
+    }
+  }
+  return Status::Ok();
+}
+
 Status Database::Refresh() {
   if (!impl_->read_only) return Status::Ok();  // the writer's state is always the latest
   auto named = internal::InodeOfPath(impl_->path);
@@ -124,7 +153,8 @@ Status Database::Refresh() {
     impl_->Adopt(std::move(snapshot));
     return Status::Ok();
   }
-  MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadSnapshot(impl_->file, impl_->current, false));
+  MOCAPDB_ASSIGN_OR_RETURN(auto snapshot,
+                           internal::LoadSnapshot(impl_->file, impl_->current, false));
   if (snapshot->superblock().generation == impl_->current->superblock().generation &&
       snapshot->map() == impl_->current->map()) {
     return Status::Ok();

@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <utility>
 
+#include "format/fault_injection.h"
+
 namespace mocapdb::internal {
 namespace {
 
@@ -44,10 +46,19 @@ Status File::Error(const std::string& what) const {
   return Status::IOError(message);
 }
 
+File File::Adopt(int fd, std::string path) { return File(fd, std::move(path)); }
+
 Result<File> File::Open(const std::string& path, bool writable, bool create) {
   int flags = O_CLOEXEC | (writable ? O_RDWR : O_RDONLY);
   if (writable && create) flags |= O_CREAT;
-  int fd = ::open(path.c_str(), flags, 0644);
+  // O_NONBLOCK: a FIFO at the path is refused below instead of waiting for a writer.
+  flags |= O_NONBLOCK;
+  if (writable && create) {
+    if (int error = FileFaultPoint(FileOp::kCreate)) {
+      return Status::IOError(path + ": cannot open: " + ErrnoText(error));
+    }
+  }
+  int fd = ::open(path.c_str(), flags, 0666);
   if (fd < 0) {
     int error = errno;
     std::string message = path + ": cannot open: " + ErrnoText(error);
@@ -59,6 +70,8 @@ Result<File> File::Open(const std::string& path, bool writable, bool create) {
     ::close(fd);
     return Status::InvalidArgument(path + ": not a regular file");
   }
+  // Back to blocking I/O for the regular file (O_NONBLOCK has no effect on one, but keep it plain).
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   return File(fd, path);
 }
 
@@ -93,6 +106,10 @@ Status File::WriteAll(uint64_t offset, const void* data, size_t length) {
   size_t done = 0;
   const auto* in = static_cast<const char*>(data);
   while (done < length) {
+    if (int error = FileFaultPoint(FileOp::kWrite)) {
+      errno = error;
+      return Error("write at offset " + std::to_string(offset + done));
+    }
     ssize_t n = ::pwrite(fd_, in + done, length - done, static_cast<off_t>(offset + done));
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -104,16 +121,28 @@ Status File::WriteAll(uint64_t offset, const void* data, size_t length) {
 }
 
 Status File::SyncData() {
+  if (int error = FileFaultPoint(FileOp::kSync)) {
+    errno = error;
+    return Error("fdatasync");
+  }
   if (::fdatasync(fd_) != 0) return Error("fdatasync");
   return Status::Ok();
 }
 
 Status File::SyncAll() {
+  if (int error = FileFaultPoint(FileOp::kSync)) {
+    errno = error;
+    return Error("fsync");
+  }
   if (::fsync(fd_) != 0) return Error("fsync");
   return Status::Ok();
 }
 
 Status File::Truncate(uint64_t length) {
+  if (int error = FileFaultPoint(FileOp::kTruncate)) {
+    errno = error;
+    return Error("ftruncate");
+  }
   if (::ftruncate(fd_, static_cast<off_t>(length)) != 0) return Error("ftruncate");
   return Status::Ok();
 }
@@ -142,16 +171,12 @@ Result<uint64_t> InodeOfPath(const std::string& path) {
   return static_cast<uint64_t>(st.st_ino);
 }
 
-Status RenameFile(const std::string& from, const std::string& to) {
-  if (::rename(from.c_str(), to.c_str()) != 0) {
-    return Status::IOError(from + ": cannot rename to " + to + ": " + ErrnoText(errno));
-  }
-  return Status::Ok();
-}
-
 Status SyncParentDirectory(const std::string& path) {
   std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (parent.empty()) parent = ".";
+  if (int error = FileFaultPoint(FileOp::kSync)) {
+    return Status::IOError(parent.string() + ": fsync: " + ErrnoText(error));
+  }
   int fd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) return Status::IOError(parent.string() + ": cannot open directory: " + ErrnoText(errno));
   int rc = ::fsync(fd);

@@ -1,5 +1,7 @@
 // File: an owned POSIX file descriptor with the few operations the database
 // needs, each returning a Status that names the file. Internal to engine/.
+// Every call that changes the file passes a fault-injection point
+// (format/fault_injection.h) first.
 //
 // Ownership: a File closes its descriptor on destruction (closing releases an
 // flock held through it). Not thread-safe for concurrent writes; pread may be
@@ -26,8 +28,12 @@ class File {
   File(const File&) = delete;
   File& operator=(const File&) = delete;
 
-  // Opens read-only, or read-write (creating it if `create`). A missing file is NotFound.
+  // Opens read-only, or read-write (creating it if `create`, mode 0666 minus
+  // the umask). A missing file is NotFound; anything but a regular file
+  // (a FIFO is not waited on) is InvalidArgument.
   static Result<File> Open(const std::string& path, bool writable, bool create);
+  // Takes ownership of an open descriptor of a regular file named `path`.
+  static File Adopt(int fd, std::string path);
 
   bool is_open() const { return fd_ >= 0; }
   int fd() const { return fd_; }
@@ -56,8 +62,6 @@ class File {
 
 // The inode `path` names now (NotFound if it names nothing).
 Result<uint64_t> InodeOfPath(const std::string& path);
-// rename(2): atomically makes `to` name the file `from` names.
-Status RenameFile(const std::string& from, const std::string& to);
 // fsync of the directory holding `path`, so that a create or rename in it is durable.
 Status SyncParentDirectory(const std::string& path);
 

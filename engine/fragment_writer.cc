@@ -208,7 +208,9 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
       desc.checksum = Checksum64(stored.data() + desc.offset, desc.stored_length,
                                  ff::FragmentSeed(static_cast<uint32_t>(f), desc.raw_length));
     }
-    std::memcpy(extent.data() + table_offset, fragments.data(), table_bytes);
+    // A motion of 0 frames has no fragments: fragments.data() may be null,
+    // which memcpy may not be given even for 0 bytes.
+    if (table_bytes > 0) std::memcpy(extent.data() + table_offset, fragments.data(), table_bytes);
     extent.insert(extent.end(), stored.begin(), stored.end());
     plan.data_length = stored.size();
   }

@@ -3,6 +3,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cstring>
@@ -10,8 +11,10 @@
 namespace mocapdb::internal {
 
 Result<std::shared_ptr<const MappedFile>> MappedFile::Map(const File& file, uint64_t file_size) {
-  constexpr uint64_t kMinReserve = uint64_t{1} << 30;
-  uint64_t reserve = std::bit_ceil(file_size < kMinReserve / 2 ? kMinReserve : 2 * file_size);
+  // In proportion to the file, so that a small database opens under a tight
+  // address-space limit (ulimit -v); a file that outgrows the reservation is
+  // mapped again (spec 6.2), at most once per doubling.
+  uint64_t reserve = std::bit_ceil(std::max(kMinReservedBytes, 2 * file_size));
   MOCAPDB_ASSIGN_OR_RETURN(uint64_t inode, file.Inode());
   void* address = ::mmap(nullptr, reserve, PROT_READ, MAP_SHARED, file.fd(), 0);
   if (address == MAP_FAILED) {

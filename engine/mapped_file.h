@@ -21,8 +21,10 @@ namespace mocapdb::internal {
 
 class MappedFile {
  public:
-  // Maps `file` (of current size `file_size` > 0) reserving at least twice
-  // its size and at least 1 GiB of address space.
+  // The least address space a mapping reserves.
+  static constexpr uint64_t kMinReservedBytes = uint64_t{16} << 20;
+  // Maps `file` (of current size `file_size` > 0) reserving twice its size
+  // (at least kMinReservedBytes), rounded up to a power of two.
   static Result<std::shared_ptr<const MappedFile>> Map(const File& file, uint64_t file_size);
   ~MappedFile();
   MappedFile(const MappedFile&) = delete;

@@ -16,10 +16,12 @@ namespace mocapdb::internal {
 // The outcome of reading both slots.
 struct SuperblockChoice {
   std::optional<file_format::Superblock> chosen;
-  // One line per slot that was not chosen and held something, with the reason.
+  // One line per slot that was not chosen and held something (is not all
+  // zero): damaged, or sound but unusable, with the reason and, where it
+  // follows, the generation lost. Every line is damage Check reports.
   std::vector<std::string> rejections;
-  // A slot of a higher generation than the chosen one had a valid checksum but
-  // was unusable (not a torn write): a writer must not proceed.
+  // A rejected slot held, or may have held, a generation newer than the chosen
+  // one (spec 6.1): a writer must not write over it without an explicit repair.
   bool newer_state_rejected = false;
   // Set when no slot is usable: the error to report.
   Status error;

@@ -7,6 +7,7 @@
 
 #include "format/bvh_frames_internal.h"
 #include "format/bvh_lexer_internal.h"
+#include "format/input_file.h"
 #include "format/number.h"
 
 namespace mocapdb {
@@ -328,13 +329,7 @@ Result<BvhDocument> ReadBvh(std::string_view text, const BvhReadOptions& options
 
 Result<BvhDocument> ReadBvhFile(const std::string& path, BvhReadOptions options) {
   if (options.source_name == BvhReadOptions().source_name) options.source_name = path;
-  std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!file) return Status::IOError(path + ": " + std::strerror(errno));
-  std::string text;
-  char buffer[1 << 16];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) text.append(buffer, n);
-  if (std::ferror(file.get())) return Status::IOError(path + ": read error");
+  MOCAPDB_ASSIGN_OR_RETURN(const std::string text, ReadInputFile(path, options.max_file_bytes));
   return ReadBvh(text, options);
 }
 

@@ -8,6 +8,7 @@
 // allocated from a declared count before the data is there.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +24,9 @@ struct BvhReadOptions {
   // Limits (see spec/bvh.md); passing one is a clean error.
   size_t max_joints = 100000;
   size_t max_depth = 1000;
+  // ReadBvhFile: a larger file (or one that is not a regular file) is refused
+  // before anything is allocated (format/input_file.h).
+  uint64_t max_file_bytes = uint64_t{4} << 30;
 };
 
 struct BvhDocument {

@@ -1,14 +1,8 @@
 #include "format/bvh_writer.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -240,45 +234,16 @@ Status WriteBvh(const Motion& motion, FrameRange range, std::string* out) {
   return AppendFrames(motion, range, out);
 }
 
-Status WriteBvhFile(const Motion& motion, const std::string& path) {
-  return WriteBvhFile(motion, FrameRange{0, motion.frame_count}, path);
+Status WriteBvhFile(const Motion& motion, const std::string& path,
+                    const OutputFileOptions& options) {
+  return WriteBvhFile(motion, FrameRange{0, motion.frame_count}, path, options);
 }
 
-Status WriteBvhFile(const Motion& motion, FrameRange range, const std::string& path) {
+Status WriteBvhFile(const Motion& motion, FrameRange range, const std::string& path,
+                    const OutputFileOptions& options) {
   std::string text;
   MOCAPDB_RETURN_IF_ERROR(WriteBvh(motion, range, &text));
-  std::string temp = path + ".tmp-XXXXXX";
-  int fd = mkstemp(temp.data());
-  if (fd < 0) return Status::IOError(path + ": cannot create a temporary file: " + strerror(errno));
-  size_t written = 0;
-  while (written < text.size()) {
-    ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      std::string reason = strerror(errno);
-      ::close(fd);
-      ::unlink(temp.c_str());
-      return Status::IOError(path + ": write failed: " + reason);
-    }
-    written += static_cast<size_t>(n);
-  }
-  // mkstemp makes the file 0600; a BVH file is ordinary shared data.
-  bool closed = ::fchmod(fd, 0644) == 0;
-  std::string reason = closed ? "" : strerror(errno);
-  if (::close(fd) != 0 && closed) {
-    closed = false;
-    reason = strerror(errno);
-  }
-  if (!closed) {
-    ::unlink(temp.c_str());
-    return Status::IOError(path + ": " + reason);
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    reason = strerror(errno);
-    ::unlink(temp.c_str());
-    return Status::IOError(path + ": cannot replace: " + reason);
-  }
-  return Status::Ok();
+  return WriteOutputFile(path, text, options);
 }
 
 }  // namespace mocapdb

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "format/motion.h"
+#include "format/output_file.h"
 #include "format/status.h"
 
 namespace mocapdb {
@@ -16,8 +17,12 @@ namespace mocapdb {
 // REQUIRES: range.end <= motion.frame_count.
 Status WriteBvh(const Motion& motion, FrameRange range, std::string* out);
 
-// Writes all frames to `path` (replacing it atomically: a temporary file, then rename).
-Status WriteBvhFile(const Motion& motion, const std::string& path);
-Status WriteBvhFile(const Motion& motion, FrameRange range, const std::string& path);
+// Writes all frames (or `range`) to `path` as an output file
+// (format/output_file.h: a regular file only, through a temporary and an
+// atomic rename; an existing file only with options.overwrite).
+Status WriteBvhFile(const Motion& motion, const std::string& path,
+                    const OutputFileOptions& options = {});
+Status WriteBvhFile(const Motion& motion, FrameRange range, const std::string& path,
+                    const OutputFileOptions& options = {});
 
 }  // namespace mocapdb

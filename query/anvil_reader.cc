@@ -6,6 +6,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "format/input_file.h"
 #include "query/anvil_spec.h"
 
 namespace mocapdb {
@@ -301,7 +302,7 @@ Result<AnvilDocument> ReadAnvil(std::span<const char> bytes, std::string_view so
 }
 
 Result<AnvilDocument> ReadAnvilFile(const std::string& path, const XmlLimits& limits) {
-  MOCAPDB_ASSIGN_OR_RETURN(const std::string bytes, ReadWholeFile(path));
+  MOCAPDB_ASSIGN_OR_RETURN(const std::string bytes, ReadInputFile(path));
   return ReadAnvil(bytes, path, std::filesystem::path(path).parent_path(), limits);
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <system_error>
 
+#include "format/input_file.h"
+
 namespace mocapdb::anvil {
 namespace {
 
@@ -66,7 +68,7 @@ bool IsFile(const std::filesystem::path& path) {
 }  // namespace
 
 Result<Spec> ReadSpecFile(const std::filesystem::path& path, const XmlLimits& limits) {
-  MOCAPDB_ASSIGN_OR_RETURN(const std::string bytes, ReadWholeFile(path.string()));
+  MOCAPDB_ASSIGN_OR_RETURN(const std::string bytes, ReadInputFile(path.string()));
   Spec spec;
   SpecHandler handler(&spec);
   MOCAPDB_RETURN_IF_ERROR(ParseXml(bytes, path.string(), &handler, limits));

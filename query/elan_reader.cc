@@ -4,6 +4,7 @@
 
 #include <charconv>
 
+#include "format/input_file.h"
 #include "query/elan_raw.h"
 
 namespace mocapdb {
@@ -154,7 +155,7 @@ Result<ElanDocument> ReadElan(std::span<const char> bytes, std::string_view sour
 }
 
 Result<ElanDocument> ReadElanFile(const std::string& path, const XmlLimits& limits) {
-  MOCAPDB_ASSIGN_OR_RETURN(const std::string bytes, ReadWholeFile(path));
+  MOCAPDB_ASSIGN_OR_RETURN(const std::string bytes, ReadInputFile(path));
   return ReadElan(bytes, path, limits);
 }
 

@@ -34,10 +34,15 @@ inline constexpr std::string_view kPhaseIndexSection = "phase-index";
 struct MotionTiming {
   double frame_time = 0.0;  // seconds per frame; 0 means no frames
   uint32_t frame_count = 0;
+  // The Database has raw data for the key but cannot read it (its entry or
+  // a directory slot on the way is damaged): frames are unknown, and that is
+  // damage, never "no raw data".
+  bool damaged = false;
 };
 
 // Returns the timing of the motion stored under a key, or nullopt when the
-// Database has no raw data for it. Called at most once per motion per query.
+// Database has no raw data for it (a key that is not stored); a damaged one
+// is a MotionTiming with `damaged` set. Called at most once per motion per query.
 using TimingSource = std::function<std::optional<MotionTiming>(std::string_view key)>;
 
 // One phase interval, [start_us, end_us]; start_us <= end_us.

@@ -13,7 +13,8 @@ Result<PhaseIndex> PhaseIndex::Open(const Database& db) {
   }
   TimingSource timing = [&db](std::string_view key) -> std::optional<MotionTiming> {
     Result<MotionRef> motion = db.Find(key);
-    if (!motion.ok()) return std::nullopt;
+    if (motion.status().IsNotFound()) return std::nullopt;
+    if (!motion.ok()) return MotionTiming{.damaged = true};
     return MotionTiming{motion->frame_time, motion->frame_count};
   };
   Result<PhaseIndex> index = FromBytes(*section, std::move(timing));

@@ -29,6 +29,7 @@ static_assert(PhaseQuery::kDefaultThenGapMs * 1000 == QueryNode::kDefaultThenGap
 void SetFrames(const std::optional<MotionTiming>& timing, QueryHit* hit) {
   hit->start_frame.reset();
   hit->end_frame.reset();
+  hit->raw_data_damaged = timing && timing->damaged;
   if (!timing || !(timing->frame_time > 0) || timing->frame_count == 0) return;
   const double frames_per_ms = 1.0 / (1000.0 * timing->frame_time);
   const double start = std::round(hit->start_ms * frames_per_ms);

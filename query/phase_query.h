@@ -15,7 +15,8 @@
 // is a time segment of one motion where the query holds: for `A & B` the
 // intersection of an A phase and a B phase. Its frames are half-open
 // [start_frame, end_frame) derived from the motion's raw data at query time
-// (absent when the Database has no raw data for the key). Hits borrow their
+// (absent when the Database has no raw data for the key, or when it is
+// damaged: raw_data_damaged says which). Hits borrow their
 // strings from the index: they are valid while the PhaseIndex's bytes are
 // (for an index opened from a Database, while the Database is open).
 #pragma once
@@ -48,6 +49,7 @@ struct QueryHit {
   double end_ms = 0.0;
   std::optional<uint32_t> start_frame;  // [start_frame, end_frame), absent without raw data
   std::optional<uint32_t> end_frame;
+  bool raw_data_damaged = false;  // frames absent because the raw data is damaged (MotionTiming)
   std::vector<MatchedPhase> phases;  // in the order of the query's conditions
 };
 

@@ -257,15 +257,4 @@ Status ParseXml(std::span<const char> bytes, std::string_view source_name, XmlHa
   return Status::Ok();
 }
 
-Result<std::string> ReadWholeFile(const std::string& path) {
-  std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!file) return Status::IOError(path + ": cannot open: " + std::strerror(errno));
-  std::string contents;
-  char buffer[1 << 16];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0) contents.append(buffer, n);
-  if (std::ferror(file.get())) return Status::IOError(path + ": read error");
-  return contents;
-}
-
 }  // namespace mocapdb

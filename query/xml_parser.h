@@ -71,7 +71,4 @@ class XmlHandler {
 Status ParseXml(std::span<const char> bytes, std::string_view source_name, XmlHandler* handler,
                 const XmlLimits& limits = {});
 
-// Reads a file whole (IOError naming it if it cannot).
-Result<std::string> ReadWholeFile(const std::string& path);
-
 }  // namespace mocapdb

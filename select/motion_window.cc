@@ -62,4 +62,12 @@ void MotionWindow::FillJointMajor(std::span<const Quat> rotations, uint32_t fram
   }
 }
 
+bool MotionWindow::AllFinite() const {
+  // x - x is 0 for a finite x and NaN for NaN or infinity; summing keeps the
+  // loop branch-free so that it vectorizes.
+  float sum = 0.0f;
+  for (float value : data_) sum += value - value;
+  return sum == 0.0f;
+}
+
 }  // namespace mocapdb

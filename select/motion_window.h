@@ -59,6 +59,12 @@ class MotionWindow {
   // A joint-major buffer: rotations[j * frame_count + f] for `joints` joints.
   void FillJointMajor(std::span<const Quat> rotations, uint32_t frame_count, uint32_t joints);
 
+  // Whether every component is finite. Views read unverified bytes, so a
+  // damaged chunk can hold NaN or infinity; DTW's minima would step around
+  // such a cell (a NaN never compares less) and still return a finite
+  // distance, so the selector asks this before trusting a window.
+  bool AllFinite() const;
+
  private:
   // Sets the shape; the padding joints [joints, stride) become identity and,
   // unless `keep`, so do the real ones (which the caller then overwrites).

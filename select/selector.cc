@@ -63,6 +63,11 @@ Status Selector::SetCurrent(const MotionRef& motion, std::optional<uint32_t> end
   }
   FrameRange frames{end - std::min(end, options_.window), end};
   MOCAPDB_RETURN_IF_ERROR(store_->FillWindow(motion, frames, metric, &current_));
+  if (!current_.AllFinite()) {
+    return Status::Corruption(std::string(motion.key) + " frames " + std::to_string(frames.begin) +
+                              "-" + std::to_string(frames.end) +
+                              ": non-finite rotations in the current motion (damaged data)");
+  }
   metric_ = std::move(metric);
   skeleton_id_ = motion.skeleton_id;
   joint_count_ = motion.joint_count;
@@ -121,6 +126,12 @@ Result<SelectionReport> Selector::Select(CandidateSource* source) {
     Status filled = store_->FillWindow(*motion, FrameRange{candidate.start_frame, window_end},
                                        metric_, &candidate_);
     if (!filled.ok()) return filled.WithContext("reading candidate " + std::string(candidate.key));
+    if (!candidate_.AllFinite()) {
+      return Status::Corruption("candidate " + std::string(candidate.key) + " frames " +
+                                std::to_string(candidate.start_frame) + "-" +
+                                std::to_string(window_end) +
+                                ": non-finite rotations (damaged data; `mocapdb check` finds it)");
+    }
     const double bound = first_mode           ? options_.threshold
                          : kept.size() < keep ? std::numeric_limits<double>::infinity()
                                               : kept.back().distance;
@@ -131,7 +142,7 @@ Result<SelectionReport> Selector::Select(CandidateSource* source) {
       ++report.abandoned;
       continue;
     }
-    if (std::isinf(result.distance)) continue;  // no warping path, or damaged data
+    if (std::isinf(result.distance)) continue;  // no warping path (the band)
     // First mode keeps the nearest fully compared candidate as a fallback; it
     // is >= threshold, so a candidate under the threshold always replaces it.
     if (kept.size() == keep && !(result.distance < kept.back().distance)) continue;

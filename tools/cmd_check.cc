@@ -11,19 +11,32 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb check DB\n"
+    "usage: mocapdb check DB [--repair]\n"
     "\n"
     "Verifies the superblocks, the directory, every motion entry, header, chunk\n"
     "and compressed fragment, every skeleton and section. Prints each problem\n"
-    "(file offset and structure) or a one-line summary.\n"
+    "(file offset and structure) or a one-line summary. A damaged superblock is\n"
+    "reported with the commit generation it lost; writers refuse such a file.\n"
+    "\n"
+    "  --repair   give up a damaged superblock's commit: rewrite it with the\n"
+    "             intact state (one generation on), then check; only the\n"
+    "             superblocks are repaired, damaged motions stay as they are\n"
     "\n"
     "Exit status: 0 if the database is intact, 1 if anything is damaged or it\n"
     "cannot be opened, 2 on a usage error.\n";
 
 int RunCheck(const std::vector<std::string>& argv) {
-  Args args({}, {});
+  Args args({"repair"}, {});
   if (auto exit = ParseArgsOrExit("check", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("check", "expected DB", kUsage);
+  if (args.Has("repair")) {
+    std::vector<std::string> repaired;
+    if (Status status = Database::RepairSuperblocks(args.positional()[0], &repaired);
+        !status.ok()) {
+      return Fail("check", status);
+    }
+    for (const std::string& line : repaired) std::printf("repaired: %s\n", line.c_str());
+  }
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("check", db.status());
   std::vector<std::string> problems;

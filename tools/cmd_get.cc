@@ -1,4 +1,5 @@
 // mocapdb get: frames and joints of a stored motion, as text or JSON.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -72,70 +73,93 @@ int RunGet(const std::vector<std::string>& argv) {
   } else {
     for (uint32_t j = 0; j < ref->joint_count; ++j) joints.push_back(j);
   }
-  std::vector<Quat> rotations(size_t{range.size()} * joints.size());
-  std::vector<Vec3> translations(size_t{range.size()} * ref->translated_count);
-  GetRequest request;
-  request.frames = range;
-  request.joints = joints;
-  if (Status status = (*db)->Get(*ref, request, PoseBuffer{rotations, {}, translations}); !status.ok()) {
-    return Fail("get", status);
-  }
   const Skeleton& bones = **skeleton;
   const size_t width = joints.size();
-  if (args.Has("json")) {
-    JsonWriter json;
-    json.BeginObject();
-    json.Key("key");
-    json.String(ref->key);
-    json.Key("frame_time");
-    json.Double(ref->frame_time);
-    json.Key("joints");
-    json.BeginArray();
-    for (uint32_t joint : joints) json.String(bones.joint(joint).name);
-    json.EndArray();
-    json.Key("frames");
-    json.BeginArray();
-    for (uint32_t f = 0; f < range.size(); ++f) {
-      json.BeginObject();
-      json.Key("index");
-      json.Uint(range.begin + f);
-      json.Key("rotations");
-      json.BeginArray();
+  // Frames are read and printed in batches of at most 64 MiB, so that memory
+  // follows the batch, never the frame count a (possibly hostile) file
+  // declares. A motion that fits one batch is verified whole before anything
+  // is printed; a larger one may print some batches before a damaged one.
+  const uint64_t frame_bytes =
+      width * sizeof(Quat) + uint64_t{ref->translated_count} * sizeof(Vec3) + 1;
+  const uint32_t batch_frames = static_cast<uint32_t>(
+      std::clamp<uint64_t>((uint64_t{64} << 20) / frame_bytes, 1, range.size() + 1));
+  std::vector<Quat> rotations;
+  std::vector<Vec3> translations;
+  const bool json = args.Has("json");
+  if (json) {
+    JsonWriter head;
+    head.BeginObject();
+    head.Key("key");
+    head.String(ref->key);
+    head.Key("frame_time");
+    head.Double(ref->frame_time);
+    head.Key("joints");
+    head.BeginArray();
+    for (uint32_t joint : joints) head.String(bones.joint(joint).name);
+    head.EndArray();
+    head.Key("frames");
+    // The frames array is written by hand, one frame's object at a time.
+    std::fputs(head.str().c_str(), stdout);
+  }
+  bool first_frame = true;
+  for (uint32_t begin = range.begin; begin < range.end;) {
+    const uint32_t end = begin + std::min(batch_frames, range.end - begin);
+    const uint32_t count = end - begin;
+    rotations.resize(size_t{count} * width);
+    translations.resize(size_t{count} * ref->translated_count);
+    GetRequest request;
+    request.frames = {begin, end};
+    request.joints = joints;
+    if (Status status = (*db)->Get(*ref, request, PoseBuffer{rotations, {}, translations});
+        !status.ok()) {
+      if (json) std::fputs("\n", stdout);
+      return Fail("get", status);
+    }
+    for (uint32_t f = 0; f < count; ++f) {
+      if (json) {
+        JsonWriter frame;
+        frame.BeginObject();
+        frame.Key("index");
+        frame.Uint(begin + f);
+        frame.Key("rotations");
+        frame.BeginArray();
+        for (size_t i = 0; i < width; ++i) {
+          const Quat& q = rotations[f * width + i];
+          JsonFloats(frame, {q.w, q.x, q.y, q.z});
+        }
+        frame.EndArray();
+        frame.Key("translations");
+        frame.BeginObject();
+        for (uint32_t joint : joints) {
+          int32_t slot = bones.joint(joint).translation_slot;
+          if (slot < 0) continue;
+          const Vec3& t = translations[f * ref->translated_count + static_cast<uint32_t>(slot)];
+          frame.Key(bones.joint(joint).name);
+          JsonFloats(frame, {t.x, t.y, t.z});
+        }
+        frame.EndObject();
+        frame.EndObject();
+        std::fputs(first_frame ? "[" : ",", stdout);
+        std::fputs(frame.str().c_str(), stdout);
+        first_frame = false;
+        continue;
+      }
+      std::printf("frame %u:\n", begin + f);
       for (size_t i = 0; i < width; ++i) {
+        const Joint& joint = bones.joint(joints[i]);
         const Quat& q = rotations[f * width + i];
-        JsonFloats(json, {q.w, q.x, q.y, q.z});
+        std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y, q.z);
+        if (joint.translation_slot >= 0) {
+          const Vec3& t = translations[f * ref->translated_count +
+                                       static_cast<uint32_t>(joint.translation_slot)];
+          std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
+        }
+        std::printf("\n");
       }
-      json.EndArray();
-      json.Key("translations");
-      json.BeginObject();
-      for (uint32_t joint : joints) {
-        int32_t slot = bones.joint(joint).translation_slot;
-        if (slot < 0) continue;
-        const Vec3& t = translations[f * ref->translated_count + static_cast<uint32_t>(slot)];
-        json.Key(bones.joint(joint).name);
-        JsonFloats(json, {t.x, t.y, t.z});
-      }
-      json.EndObject();
-      json.EndObject();
     }
-    json.EndArray();
-    json.EndObject();
-    std::printf("%s\n", json.str().c_str());
-    return 0;
+    begin = end;
   }
-  for (uint32_t f = 0; f < range.size(); ++f) {
-    std::printf("frame %u:\n", range.begin + f);
-    for (size_t i = 0; i < width; ++i) {
-      const Joint& joint = bones.joint(joints[i]);
-      const Quat& q = rotations[f * width + i];
-      std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y, q.z);
-      if (joint.translation_slot >= 0) {
-        const Vec3& t = translations[f * ref->translated_count + static_cast<uint32_t>(joint.translation_slot)];
-        std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
-      }
-      std::printf("\n");
-    }
-  }
+  if (json) std::fputs(first_frame ? "[]}\n" : "]}\n", stdout);
   return 0;
 }
 

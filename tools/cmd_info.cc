@@ -21,8 +21,10 @@ constexpr char kUsage[] =
     "With KEY: that motion's frames, frame time, joints, layout (also in the\n"
     "paper's terms), fragment count and skeleton.\n"
     "\n"
-    "Exit status: 0 on success, 1 if DB cannot be read or KEY is absent, 2 on a\n"
-    "usage error.\n";
+    "Damaged motion entries are counted (\"damaged: N\") and reported on stderr.\n"
+    "\n"
+    "Exit status: 0 on success, 1 if DB cannot be read, KEY is absent or any\n"
+    "motion entry is damaged, 2 on a usage error.\n";
 
 int PrintMotion(const Database& db, const std::string& key) {
   auto ref = db.Find(key);
@@ -57,13 +59,17 @@ int RunInfo(const std::vector<std::string>& argv) {
   DatabaseStats stats = (*db)->Stats();
   std::map<std::string, uint64_t> layouts;
   uint64_t frames = 0;
-  (*db)->ForEachMotion([&](const MotionRef& motion) {
+  Status damage = (*db)->ForEachMotion([&](const MotionRef& motion) {
     ++layouts[LayoutName(motion.layout)];
     frames += motion.frame_count;
   });
   std::printf("database: %s\n", (*db)->path().c_str());
   std::printf("motions: %llu (%llu frames)\n", static_cast<unsigned long long>(stats.motion_count),
               static_cast<unsigned long long>(frames));
+  if (stats.damaged_motion_count > 0) {
+    std::printf("damaged: %llu (their frames are not counted)\n",
+                static_cast<unsigned long long>(stats.damaged_motion_count));
+  }
   std::printf("skeletons: %llu\n", static_cast<unsigned long long>(stats.skeleton_count));
   std::printf("fragments: %llu\n", static_cast<unsigned long long>(stats.fragment_count));
   std::printf("file: %s, live %s\n", Megabytes(stats.file_bytes).c_str(),
@@ -72,6 +78,7 @@ int RunInfo(const std::vector<std::string>& argv) {
   for (const auto& [layout, count] : layouts) {
     std::printf("layout %s: %llu motions\n", layout.c_str(), static_cast<unsigned long long>(count));
   }
+  if (!damage.ok()) return Fail("info", damage);
   return 0;
 }
 

@@ -17,7 +17,10 @@ constexpr char kUsage[] =
     "Prints every motion of DB sorted by key, one per line: key, frames, joints and\n"
     "layout, separated by tabs.\n"
     "\n"
-    "Exit status: 0 on success, 1 if DB cannot be read, 2 on a usage error.\n";
+    "Damaged motion entries are reported on stderr (how many, the first one).\n"
+    "\n"
+    "Exit status: 0 on success, 1 if DB cannot be read or any entry is damaged\n"
+    "(the sound ones are still listed), 2 on a usage error.\n";
 
 int RunList(const std::vector<std::string>& argv) {
   Args args({}, {});
@@ -26,12 +29,13 @@ int RunList(const std::vector<std::string>& argv) {
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("list", db.status());
   std::map<std::string, std::string> lines;
-  (*db)->ForEachMotion([&](const MotionRef& motion) {
+  Status damage = (*db)->ForEachMotion([&](const MotionRef& motion) {
     lines[std::string(motion.key)] = std::to_string(motion.frame_count) + "\t" +
                                      std::to_string(motion.joint_count) + "\t" +
                                      LayoutName(motion.layout);
   });
   for (const auto& [key, line] : lines) std::printf("%s\t%s\n", key.c_str(), line.c_str());
+  if (!damage.ok()) return Fail("list", damage);
   return 0;
 }
 

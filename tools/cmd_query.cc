@@ -30,12 +30,15 @@ constexpr char kUsage[] =
     "  --lazy     evaluate lazily (one hit at a time; the same hits in the same order)\n"
     "  --limit N  stop after N hits\n"
     "  --json     one JSON object per line: key, start_ms, end_ms, start_frame,\n"
-    "             end_frame (null without raw data), phases [{channel, value,\n"
-    "             start_ms, end_ms}]\n"
+    "             end_frame (null without raw data), damaged (true when the\n"
+    "             motion's raw data is damaged: frames unknown), phases\n"
+    "             [{channel, value, start_ms, end_ms}]\n"
+    "A hit whose motion's raw data is damaged shows `frames damaged` and is counted\n"
+    "in the summary; the command then exits 1.\n"
     "\n"
-    "Exit status: 0 on success (also with no hits), 1 if the database cannot be read\n"
-    "or EXPR is wrong (the message points at the column and suggests the nearest\n"
-    "name), 2 on a usage error.\n";
+    "Exit status: 0 on success (also with no hits), 1 if the database cannot be read,\n"
+    "EXPR is wrong (the message points at the column and suggests the nearest name)\n"
+    "or a hit's raw data is damaged, 2 on a usage error.\n";
 
 void PrintJson(const QueryHit& hit) {
   JsonWriter json;
@@ -56,6 +59,8 @@ void PrintJson(const QueryHit& hit) {
     json.Uint(*hit.end_frame);
   else
     json.Null();
+  json.Key("damaged");
+  json.Bool(hit.raw_data_damaged);
   json.Key("phases");
   json.BeginArray();
   for (const MatchedPhase& phase : hit.phases) {
@@ -80,6 +85,8 @@ void PrintText(const QueryHit& hit) {
               hit.end_ms);
   if (hit.start_frame) {
     std::printf("  frames %u-%u", *hit.start_frame, *hit.end_frame);
+  } else if (hit.raw_data_damaged) {
+    std::printf("  frames damaged");
   } else {
     std::printf("  frames -");
   }
@@ -108,9 +115,11 @@ int RunQuery(const std::vector<std::string>& argv) {
 
   const bool json = args.Has("json");
   size_t count = 0;
+  size_t damaged = 0;
   auto print = [&](const QueryHit& hit) {
     json ? PrintJson(hit) : PrintText(hit);
     ++count;
+    damaged += hit.raw_data_damaged ? 1 : 0;
   };
   if (args.Has("lazy")) {
     auto cursor = QueryCursor::Open(index, *query);
@@ -122,7 +131,18 @@ int RunQuery(const std::vector<std::string>& argv) {
     if (!hits.ok()) return Fail("query", hits.status());
     for (const QueryHit& hit : *hits) print(hit);
   }
-  if (!json) std::printf("%zu hits\n", count);
+  if (!json) {
+    std::printf("%zu hits", count);
+    if (damaged > 0) std::printf(" (%zu damaged)", damaged);
+    std::printf("\n");
+  }
+  if (damaged > 0) {
+    std::fprintf(stderr,
+                 "mocapdb query: %zu hits are in motions whose raw data is damaged (frames "
+                 "unknown); `mocapdb check %s` lists the damage\n",
+                 damaged, args.positional()[0].c_str());
+    return 1;
+  }
   return 0;
 }
 

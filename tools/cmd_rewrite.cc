@@ -12,26 +12,31 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb rewrite IN.bvh OUT.bvh [--frames A:B]\n"
+    "usage: mocapdb rewrite IN.bvh OUT.bvh [--frames A:B] [--force]\n"
     "\n"
     "Reads IN.bvh into the motion model (quaternions, raw translations) and writes\n"
     "it to OUT.bvh in its original channel layout, with its End Sites, Frame Time\n"
     "and frame count. Rotations come back within 1e-5 rad, positions exactly.\n"
-    "OUT.bvh is replaced atomically; IN.bvh and OUT.bvh may be the same file.\n"
+    "OUT.bvh is written through a temporary file and an atomic rename; it must be\n"
+    "a regular file (a device, FIFO or directory is refused). An existing OUT.bvh\n"
+    "(IN.bvh itself too) is replaced only with --force.\n"
     "\n"
     "  --frames A:B   write only frames A to B-1 (0-based, half-open)\n"
+    "  --force        replace an existing OUT.bvh\n"
     "\n"
     "Exit status: 0 on success, 1 if IN.bvh cannot be read or parsed (the message\n"
     "names file:line:column) or OUT.bvh cannot be written, 2 on a usage error.\n";
 
 int RunRewrite(const std::vector<std::string>& argv) {
-  Args args({}, {"frames"});
+  Args args({"force"}, {"frames"});
   if (auto exit = ParseArgsOrExit("rewrite", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) {
     return UsageError("rewrite", "expected IN.bvh and OUT.bvh", kUsage);
   }
   const std::string& in = args.positional()[0];
   const std::string& out = args.positional()[1];
+  const OutputFileOptions output{.overwrite = args.Has("force"), .protected_files = {}};
+  if (auto target = CheckOutputPath(out, output); !target.ok()) return Fail("rewrite", target.status());
   auto document = ReadBvhFile(in);
   if (!document.ok()) return Fail("rewrite", document.status());
   for (const std::string& warning : document->warnings) {
@@ -41,7 +46,7 @@ int RunRewrite(const std::vector<std::string>& argv) {
   auto frames = ParseFramesOption(args, motion.frame_count);
   if (!frames.ok()) return UsageError("rewrite", std::string(frames.status().message()), kUsage);
   const FrameRange range = *frames;
-  if (Status status = WriteBvhFile(motion, range, out); !status.ok()) {
+  if (Status status = WriteBvhFile(motion, range, out, output); !status.ok()) {
     return Fail("rewrite", status);
   }
   std::printf("wrote %s: %u frames, %zu joints\n", out.c_str(), range.size(), motion.joint_count());

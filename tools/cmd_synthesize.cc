@@ -21,14 +21,16 @@ namespace {
 constexpr char kUsage[] =
     "usage: mocapdb synthesize DB --start KEY --queries Q1 Q2 ... --out OUT.bvh\n"
     "                             [--threshold X] [--window N] [--mode first|best]\n"
-    "                             [--band R] [--crossfade F] [--json]\n"
+    "                             [--band R] [--crossfade F] [--json] [--force]\n"
     "\n"
     "Starts from the whole motion KEY and, for each phase query in turn, selects a\n"
     "segment that continues what has been made so far (as `mocapdb select` does,\n"
     "against its last N frames) and appends it: the segment is turned to the current\n"
     "heading, its root path continues from the current root position, and every\n"
     "joint's rotation is crossfaded (slerp) over its first F frames. Writes one BVH\n"
-    "on the start motion's skeleton and frame time.\n"
+    "on the start motion's skeleton and frame time to OUT.bvh (a regular file,\n"
+    "written through a temporary and an atomic rename; an existing one is\n"
+    "replaced only with --force; never a device, FIFO, directory or DB itself).\n"
     "\n"
     "  --queries Q1 Q2 ...  one phase query per chunk (quote each)\n"
     "  --threshold X        first mode accepts the first candidate under X; when none\n"
@@ -40,6 +42,7 @@ constexpr char kUsage[] =
     "  --crossfade F        frames blended at each join (default 8)\n"
     "  --json               print the steps as JSON: [{query, key, start_frame,\n"
     "                       end_frame, distance, iterations, fell_back, output}]\n"
+    "  --force              replace an existing OUT.bvh\n"
     "\n"
     "Exit status: 0 on success, 1 on an error (bad database, unknown key, a query\n"
     "with no candidate of the start motion's skeleton), 2 on a usage error.\n";
@@ -81,7 +84,7 @@ std::string StepsJson(const SynthesisResult& result, const std::vector<std::stri
 }
 
 int RunSynthesize(const std::vector<std::string>& argv) {
-  Args args({"json"},
+  Args args({"json", "force"},
             {"start", "queries", "out", "threshold", "window", "mode", "band", "crossfade"});
   args.AllowMulti("queries");
   if (auto exit = ParseArgsOrExit("synthesize", kUsage, argv, &args)) return *exit;
@@ -89,6 +92,12 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   std::vector<std::string> queries = args.Values("queries");
   if (!args.Has("start") || queries.empty() || !args.Has("out")) {
     return UsageError("synthesize", "--start, --queries and --out are required", kUsage);
+  }
+  const OutputFileOptions output{.overwrite = args.Has("force"),
+                                 .protected_files = {args.positional()[0]}};
+  // Checked before the work too, so that a refused path costs nothing.
+  if (auto target = CheckOutputPath(*args.Value("out"), output); !target.ok()) {
+    return Fail("synthesize", target.status());
   }
   SynthesisOptions options;
   if (Status status = ParseSelectOptions(args, &options.select); !status.ok()) {
@@ -120,7 +129,7 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   DatabaseMotionStore store(session->db());
   auto result = Synthesize(&store, *args.Value("start"), parsed->size(), sources, options);
   if (!result.ok()) return Fail("synthesize", result.status());
-  if (Status status = WriteBvhFile(result->motion, *args.Value("out")); !status.ok()) {
+  if (Status status = WriteBvhFile(result->motion, *args.Value("out"), output); !status.ok()) {
     return Fail("synthesize", status);
   }
 

@@ -2,6 +2,8 @@
 // `mocapdb SUBCOMMAND --help` describes one.
 #include <algorithm>
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -52,10 +54,21 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (const Command& command : Commands()) {
-    if (command.name == name) {
+    if (command.name != name) continue;
+    // The last line of defence: every path of every command returns a Status
+    // (an input too large, a request too large for memory included), so an
+    // exception here is a defect; it still ends as an error, never an abort.
+    try {
       std::vector<std::string> args(argv + 2, argv + argc);
       return command.run(args);
+    } catch (const std::bad_alloc&) {
+      std::fprintf(stderr, "mocapdb %s: out of memory\n", name.c_str());
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "mocapdb %s: internal error: %s\n", name.c_str(), error.what());
+    } catch (...) {
+      std::fprintf(stderr, "mocapdb %s: internal error\n", name.c_str());
     }
+    return 1;
   }
   std::fprintf(stderr, "mocapdb: unknown subcommand '%s'\n\n", name.c_str());
   PrintUsage(stderr);

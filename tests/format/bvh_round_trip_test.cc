@@ -215,12 +215,14 @@ TEST(BvhRoundTrip, WriterRefusesWhatCannotBeReadBack) {
   EXPECT_TRUE(WriteBvh(bad, FrameRange{1, 3}, &text).IsInvalidArgument());
 }
 
-TEST(BvhRoundTrip, WriteBvhFileReplacesTheFile) {
+TEST(BvhRoundTrip, WriteBvhFileReplacesAnExistingFileOnlyWhenAsked) {
   testing::TempDir dir;
   std::string path = (dir / "out.bvh").string();
   testing::WriteFileOrDie(path, "old contents");
   Motion motion = ReadBvh(testing::kMinimalBvh)->motion;
-  ASSERT_TRUE(WriteBvhFile(motion, path).ok());
+  EXPECT_TRUE(WriteBvhFile(motion, path).IsInvalidArgument());
+  EXPECT_EQ(testing::ReadFileOrDie(path), "old contents");
+  ASSERT_TRUE(WriteBvhFile(motion, path, {.overwrite = true, .protected_files = {}}).ok());
   auto back = ReadBvhFile(path);
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   ExpectSameWithinTolerance(motion, FrameRange{0, 2}, back->motion);
