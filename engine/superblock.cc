@@ -204,7 +204,7 @@ SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size) {
   const uint64_t generation = best->sb.generation;
   for (uint64_t i = 0; i < ff::kSuperblockSlots; ++i) {
     const Slot& slot = slots[i];
-    if (&slot == best || !slot.written) continue;
+    if (&slot == best || !slot.written || (slot.valid && slot.usable.ok())) continue;
     const uint64_t offset = i * ff::kSuperblockSlotSize;
     if (slot.valid) {
       // Sound, but its state does not fit the file (truncated, bad tables).

@@ -27,7 +27,9 @@ class CandidateSource {
 };
 
 // The hits of a PhaseQuery, in query order, as candidates. Hits without
-// frames (a key with annotations but no raw motion) are skipped and counted.
+// frames (a key with annotations but no raw motion) are skipped and counted;
+// hits whose raw data is damaged are not skipped (damage is never absence):
+// the selector reports them as Corruption.
 // Borrows nothing but the cursor it owns; valid while the cursor's index is.
 class QueryCandidateSource : public CandidateSource {
  public:

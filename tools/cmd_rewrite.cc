@@ -35,8 +35,6 @@ int RunRewrite(const std::vector<std::string>& argv) {
   }
   const std::string& in = args.positional()[0];
   const std::string& out = args.positional()[1];
-  const OutputFileOptions output{.overwrite = args.Has("force"), .protected_files = {}};
-  if (auto target = CheckOutputPath(out, output); !target.ok()) return Fail("rewrite", target.status());
   auto document = ReadBvhFile(in);
   if (!document.ok()) return Fail("rewrite", document.status());
   for (const std::string& warning : document->warnings) {
@@ -46,6 +44,7 @@ int RunRewrite(const std::vector<std::string>& argv) {
   auto frames = ParseFramesOption(args, motion.frame_count);
   if (!frames.ok()) return UsageError("rewrite", std::string(frames.status().message()), kUsage);
   const FrameRange range = *frames;
+  const OutputFileOptions output{.overwrite = args.Has("force"), .protected_files = {}};
   if (Status status = WriteBvhFile(motion, range, out, output); !status.ok()) {
     return Fail("rewrite", status);
   }

@@ -1,7 +1,11 @@
 // Crashes: a child process imports (Put + Commit in batches), annotates
 // (phase index sections), relayouts, deletes and compacts one database, and
-// is killed with SIGKILL, either after a random delay or by itself at a
-// chosen step (between two Puts, just before or after a Commit). After each
+// dies at a deterministic point: either at its n-th file-changing call (a
+// write, fsync, truncate, rename or create: the fault injection of
+// format/fault_injection.h ends it with _exit there, leveldb-style), or by
+// SIGKILL at a chosen step (between two Puts, just before or after a Commit).
+// No kill depends on timing, so the rounds and their kills are the same on a
+// loaded machine as on an idle one. After each
 // kill the parent reopens the file read-write and runs Check(): the database
 // must be exactly the state after the last commit the child saw succeed, or
 // the one after the commit it was in (a commit is atomic), with every motion
@@ -17,15 +21,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cstdlib>
 #include <map>
 #include <random>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "engine/database.h"
+#include "format/fault_injection.h"
 #include "query/annotation_import.h"
 #include "tests/reliability/reliability_support.h"
 #include "tests/test_support.h"
@@ -78,9 +81,13 @@ struct Model {
 
 // Shared with the child: how far it got.
 struct Progress {
-  std::atomic<uint32_t> commits;  // transactions whose Commit returned ok
-  std::atomic<uint32_t> steps;    // ops and commits begun
+  std::atomic<uint32_t> commits;     // transactions whose Commit returned ok
+  std::atomic<uint32_t> steps;       // ops and commits begun
+  std::atomic<uint64_t> file_calls;  // file-changing calls made, set by a child that finished
 };
+
+// The exit status of a child ended at its fault point.
+constexpr int kKilledAtFileCall = 77;
 
 std::vector<Transaction> PlanRound(const Model& start, std::mt19937_64& random) {
   std::vector<Transaction> plan;
@@ -120,12 +127,18 @@ std::vector<Transaction> PlanRound(const Model& start, std::mt19937_64& random) 
   return plan;
 }
 
-// The child: runs the plan, dies at step `kill_step` (or never if negative).
+// The child: runs the plan, dies at step `kill_step` or at file call
+// `kill_call` (never if negative).
 [[noreturn]] void RunChild(const std::filesystem::path& path, const std::vector<Transaction>& plan,
-                           int64_t kill_step, Progress* progress) {
+                           int64_t kill_step, int64_t kill_call, Progress* progress) {
   auto step = [&] {
     if (static_cast<int64_t>(progress->steps.fetch_add(1)) == kill_step) kill(getpid(), SIGKILL);
   };
+  if (kill_call >= 0) {
+    ArmFileFault(FileFault::ExitWith(static_cast<uint64_t>(kill_call), kKilledAtFileCall));
+  } else {
+    ArmFileFault(FileFault::ExitWith(UINT64_MAX, kKilledAtFileCall));  // counts only
+  }
   auto opened = Database::Open(path.string(), {.read_only = false, .create_if_missing = true});
   if (!opened.ok()) _exit(10);
   Database* db = opened->get();
@@ -160,6 +173,7 @@ std::vector<Transaction> PlanRound(const Model& start, std::mt19937_64& random) 
     step();  // a kill here: durable, but the parent has not been told
     progress->commits.fetch_add(1);
   }
+  progress->file_calls.store(FileCallsCounted());
   _exit(0);
 }
 
@@ -234,35 +248,36 @@ TEST(CrashTest, KilledWriterLeavesTheLastCommittedStateIntact) {
   ASSERT_NE(progress, MAP_FAILED);
   std::mt19937_64 random(7);
   Model model;
-  std::chrono::microseconds round_time(20000);  // learnt from rounds run to completion
+  // The file calls of a round that ran to completion; kill points are drawn
+  // a little beyond the largest seen, so that some rounds complete and the
+  // bound follows the plans.
+  uint64_t calls_per_round = 64;
   int kills = 0, whole_rounds = 0, in_flight_commits = 0;
   const int iterations = Iterations();
   for (int round = 0; round < iterations; ++round) {
     const std::vector<Transaction> plan = PlanRound(model, random);
     size_t steps = 0;
     for (const Transaction& transaction : plan) steps += transaction.size() + 2;
-    const bool from_inside = round % 2 == 1;
-    const int64_t kill_step = from_inside ? static_cast<int64_t>(random() % steps) : -1;
+    const bool at_a_step = round % 2 == 1;
+    const int64_t kill_step = at_a_step ? static_cast<int64_t>(random() % steps) : -1;
+    const int64_t kill_call =
+        at_a_step ? -1 : static_cast<int64_t>(random() % (calls_per_round + calls_per_round / 4));
     new (progress) Progress{};
-    const auto started = std::chrono::steady_clock::now();
     const pid_t child = fork();
     ASSERT_GE(child, 0);
-    if (child == 0) RunChild(path, plan, kill_step, progress);
-    if (!from_inside) {
-      // Rounds vary with the machine's load; aim inside the shorter ones.
-      const int64_t window = std::max<int64_t>(1000, round_time.count() * 3 / 4);
-      std::this_thread::sleep_for(std::chrono::microseconds(random() % window));
-      kill(child, SIGKILL);
-    }
+    if (child == 0) RunChild(path, plan, kill_step, kill_call, progress);
     int wait_status = 0;
     ASSERT_EQ(waitpid(child, &wait_status, 0), child);
-    if (WIFEXITED(wait_status)) {
+    if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == kKilledAtFileCall) {
+      ASSERT_GE(kill_call, 0) << "round " << round;
+      ++kills;
+    } else if (WIFEXITED(wait_status)) {
       ASSERT_EQ(WEXITSTATUS(wait_status), 0) << "round " << round << ": the child failed";
       ++whole_rounds;
-      round_time = std::chrono::duration_cast<std::chrono::microseconds>(
-          std::chrono::steady_clock::now() - started);
+      calls_per_round = std::max<uint64_t>(calls_per_round, progress->file_calls.load());
     } else {
       ASSERT_TRUE(WIFSIGNALED(wait_status) && WTERMSIG(wait_status) == SIGKILL);
+      ASSERT_TRUE(at_a_step) << "round " << round;
       ++kills;
     }
 
@@ -296,7 +311,11 @@ TEST(CrashTest, KilledWriterLeavesTheLastCommittedStateIntact) {
       "%d kills (%d rounds ran to completion); %d commits were durable before the "
       "child saw them return; %zu motions at the end\n",
       kills, whole_rounds, in_flight_commits, model.motions.size());
-  EXPECT_GE(kills, iterations * 2 / 3);
+  // Deterministic for the seed (no timing is involved): most rounds died at
+  // a file call or a step, some ran to completion, and the state after every
+  // one of them was checked above.
+  EXPECT_GT(kills, iterations / 2);
+  EXPECT_GT(whole_rounds, 0);
 }
 
 }  // namespace

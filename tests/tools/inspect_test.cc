@@ -151,7 +151,10 @@ TEST_F(InspectTest, RewriteRoundTripsThroughTheModel) {
   }
   EXPECT_EQ(a->motion.translations, b->motion.translations);
 
-  auto slice = RunMocapdb({"rewrite", in, out, "--frames", "1:"});
+  auto refused = RunMocapdb({"rewrite", in, out, "--frames", "1:"});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_TRUE(Contains(refused.err, "exists; refusing to replace it (--force replaces it)"));
+  auto slice = RunMocapdb({"rewrite", in, out, "--frames", "1:", "--force"});
   ASSERT_EQ(slice.exit_code, 0) << slice.err;
   auto c = ReadBvhFile(out);
   ASSERT_TRUE(c.ok());
