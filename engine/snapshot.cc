@@ -131,7 +131,15 @@ Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) c
       continue;
     }
     ff::MotionEntry entry = RawEntry(index);
-    if (entry.key_length != key.size() || entry.key_hash != hash) continue;
+    if (entry.key_length != key.size() || entry.key_hash != hash) {
+      // The slot (self-checked) carries this key's full 64-bit hash: an entry
+      // that disagrees is damaged, not another key (damage is never absence).
+      damaged = Status::Corruption(path_ + ": offset " + std::to_string(EntryFileOffset(index)) +
+                                   " (motion entry " + std::to_string(index) +
+                                   "): damaged; its key hash or length does not match the "
+                                   "directory slot that names it for '" + std::string(key) + "'");
+      continue;
+    }
     if (EntryKnownGood(index)) {
       MotionAccess access = ResolveCheckedEntry(entry, index, base(), path_);
       if (access.key == key) return access;

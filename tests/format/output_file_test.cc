@@ -5,10 +5,12 @@
 
 #include <errno.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "format/fault_injection.h"
 #include "format/input_file.h"
@@ -27,7 +29,12 @@ TEST(OutputFile, DevicesFifosAndDirectoriesAreRefusedAndLeftAlone) {
   testing::TempDir dir;
   const std::string fifo = (dir / "pipe").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  for (const std::string& path : {std::string("/dev/null"), fifo, dir.path().string()}) {
+  // A null device of our own: a defective build must not replace the machine's.
+  const std::string device = (dir / "null").string();
+  const bool have_device = ::mknod(device.c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0;
+  std::vector<std::string> paths = {fifo, dir.path().string()};
+  if (have_device) paths.push_back(device);
+  for (const std::string& path : paths) {
     for (bool overwrite : {false, true}) {
       Status status = WriteOutputFile(path, "bytes", {.overwrite = overwrite, .protected_files = {}});
       EXPECT_TRUE(status.IsInvalidArgument()) << path << ": " << status.ToString();
@@ -35,11 +42,13 @@ TEST(OutputFile, DevicesFifosAndDirectoriesAreRefusedAndLeftAlone) {
     }
   }
   struct stat st;
-  ASSERT_EQ(::stat("/dev/null", &st), 0);
-  EXPECT_TRUE(S_ISCHR(st.st_mode)) << "/dev/null was replaced";
+  if (have_device) {
+    ASSERT_EQ(::lstat(device.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISCHR(st.st_mode)) << "the device was replaced";
+  }
   ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
   EXPECT_TRUE(S_ISFIFO(st.st_mode));
-  EXPECT_EQ(EntriesIn(dir.path()), 1u) << "a temporary was left behind";
+  EXPECT_EQ(EntriesIn(dir.path()), have_device ? 2u : 1u) << "a temporary was left behind";
 }
 
 TEST(OutputFile, AnExistingFileIsReplacedOnlyWithOverwriteAndAProtectedOneNever) {

@@ -4,6 +4,7 @@
 // and select must report instead of presenting it as absence.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 
 #include <cstring>
 #include <filesystem>
@@ -71,12 +72,23 @@ TempDir* StorageCommands::dir_ = nullptr;
 std::string StorageCommands::db_;
 std::string StorageCommands::key_;
 
+// A character device of our own (the null device's numbers) in `dir`, so that
+// a defective build cannot replace the machine's /dev/null; empty when the
+// process may not create device nodes.
+std::string PrivateNullDevice(const TempDir& dir) {
+  const std::string path = (dir / "null").string();
+  return ::mknod(path.c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0 ? path : std::string();
+}
+
 TEST_F(StorageCommands, ExportRefusesDevicesFifosDirectoriesAndTheDatabase) {
   TempDir dir;
   const std::string fifo = (dir / "fifo").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string device = PrivateNullDevice(dir);
   const std::string before = ReadFileOrDie(db_);
-  for (const std::string& out : {std::string("/dev/null"), fifo, dir.path().string(), db_}) {
+  std::vector<std::string> outputs = {fifo, dir.path().string(), db_};
+  if (!device.empty()) outputs.push_back(device);
+  for (const std::string& out : outputs) {
     for (bool force : {false, true}) {
       std::vector<std::string> args = {"export", db_, key_, out};
       if (force) args.push_back("--force");
@@ -86,8 +98,12 @@ TEST_F(StorageCommands, ExportRefusesDevicesFifosDirectoriesAndTheDatabase) {
     }
   }
   struct stat st;
-  ASSERT_EQ(::stat("/dev/null", &st), 0);
-  EXPECT_TRUE(S_ISCHR(st.st_mode)) << "/dev/null was replaced by a regular file";
+  if (!device.empty()) {
+    ASSERT_EQ(::lstat(device.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISCHR(st.st_mode)) << "the device was replaced by a regular file";
+  }
+  ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
   EXPECT_EQ(ReadFileOrDie(db_), before) << "the database was overwritten";
 }
 
@@ -112,7 +128,7 @@ TEST_F(StorageCommands, OutputsAreNewFilesUnlessForcedAndHonourTheUmask) {
   CommandResult in_place = RunMocapdb({"rewrite", out, out});
   EXPECT_EQ(in_place.exit_code, 1) << in_place.err;
   EXPECT_EQ(RunMocapdb({"rewrite", out, out, "--force"}).exit_code, 0);
-  EXPECT_EQ(RunMocapdb({"rewrite", out, "/dev/null", "--force"}).exit_code, 1);
+  EXPECT_EQ(RunMocapdb({"rewrite", out, dir.path().string(), "--force"}).exit_code, 1);
   CommandResult synthesize = RunMocapdb(
       {"synthesize", db_, "--start", key_, "--queries", "Dribble=ForwardD", "--out", db_, "--force"});
   EXPECT_EQ(synthesize.exit_code, 1);
