@@ -9,11 +9,11 @@
 #include <cstring>
 #include <map>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "engine/database_impl.h"
 #include "engine/fragment_writer.h"
 #include "engine/superblock.h"
-#include "format/output_file.h"
+#include "mocapdb/output_file.h"
 
 namespace mocapdb {
 namespace ff = file_format;

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <utility>
 
-#include "format/fault_injection.h"
+#include "base/fault_injection.h"
 
 namespace mocapdb::internal {
 namespace {

@@ -6,7 +6,7 @@
 #include <optional>
 #include <unordered_map>
 
-#include "format/input_file.h"
+#include "base/input_file.h"
 #include "query/anvil_spec.h"
 
 namespace mocapdb {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <system_error>
 
-#include "format/input_file.h"
+#include "base/input_file.h"
 
 namespace mocapdb::anvil {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <charconv>
 
-#include "format/input_file.h"
+#include "base/input_file.h"
 #include "query/elan_raw.h"
 
 namespace mocapdb {

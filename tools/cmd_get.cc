@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -57,7 +57,7 @@ int RunGet(const std::vector<std::string>& argv) {
   if (!ref.ok()) return Fail("get", ref.status());
   auto skeleton = (*db)->GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("get", skeleton.status());
-  auto frames = ParseFramesOption(args, ref->frame_count);
+  auto frames = ParseFramesOption(args, ref->frame_count());
   if (!frames.ok()) return Fail("get", frames.status());
   const FrameRange range = *frames;
   std::vector<uint32_t> joints;
@@ -71,7 +71,7 @@ int RunGet(const std::vector<std::string>& argv) {
       joints.push_back(static_cast<uint32_t>(joint));
     }
   } else {
-    for (uint32_t j = 0; j < ref->joint_count; ++j) joints.push_back(j);
+    for (uint32_t j = 0; j < ref->joint_count(); ++j) joints.push_back(j);
   }
   const Skeleton& bones = **skeleton;
   const size_t width = joints.size();
@@ -80,7 +80,7 @@ int RunGet(const std::vector<std::string>& argv) {
   // declares. A motion that fits one batch is verified whole before anything
   // is printed; a larger one may print some batches before a damaged one.
   const uint64_t frame_bytes =
-      width * sizeof(Quat) + uint64_t{ref->translated_count} * sizeof(Vec3) + 1;
+      width * sizeof(Quat) + uint64_t{ref->translated_count()} * sizeof(Vec3) + 1;
   const uint32_t batch_frames = static_cast<uint32_t>(
       std::clamp<uint64_t>((uint64_t{64} << 20) / frame_bytes, 1, range.size() + 1));
   std::vector<Quat> rotations;
@@ -90,9 +90,9 @@ int RunGet(const std::vector<std::string>& argv) {
     JsonWriter head;
     head.BeginObject();
     head.Key("key");
-    head.String(ref->key);
+    head.String(ref->key());
     head.Key("frame_time");
-    head.Double(ref->frame_time);
+    head.Double(ref->frame_time());
     head.Key("joints");
     head.BeginArray();
     for (uint32_t joint : joints) head.String(bones.joint(joint).name);
@@ -106,7 +106,7 @@ int RunGet(const std::vector<std::string>& argv) {
     const uint32_t end = begin + std::min(batch_frames, range.end - begin);
     const uint32_t count = end - begin;
     rotations.resize(size_t{count} * width);
-    translations.resize(size_t{count} * ref->translated_count);
+    translations.resize(size_t{count} * ref->translated_count());
     GetRequest request;
     request.frames = {begin, end};
     request.joints = joints;
@@ -133,7 +133,7 @@ int RunGet(const std::vector<std::string>& argv) {
         for (uint32_t joint : joints) {
           int32_t slot = bones.joint(joint).translation_slot;
           if (slot < 0) continue;
-          const Vec3& t = translations[f * ref->translated_count + static_cast<uint32_t>(slot)];
+          const Vec3& t = translations[f * ref->translated_count() + static_cast<uint32_t>(slot)];
           frame.Key(bones.joint(joint).name);
           JsonFloats(frame, {t.x, t.y, t.z});
         }
@@ -150,7 +150,7 @@ int RunGet(const std::vector<std::string>& argv) {
         const Quat& q = rotations[f * width + i];
         std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y, q.z);
         if (joint.translation_slot >= 0) {
-          const Vec3& t = translations[f * ref->translated_count +
+          const Vec3& t = translations[f * ref->translated_count() +
                                        static_cast<uint32_t>(joint.translation_slot)];
           std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
         }

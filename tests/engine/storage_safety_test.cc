@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "base/fault_injection.h"
 #include "engine/file_io.h"
 #include "engine/mapped_file.h"
 #include "format/checksum.h"
-#include "format/fault_injection.h"
 #include "format/file_format.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -200,8 +200,8 @@ TEST(SuperblockDamage, AFlippedBitInTheNewestIsReportedWithTheLostGeneration) {
           << problems[0];
     }
     auto writer = Database::Open(path.string(), {.read_only = false, .create_if_missing = false});
-    EXPECT_TRUE(writer.status().IsCorruption()) << offset << ": a writer would cut commit " << lost
-                                               << " off";
+    EXPECT_TRUE(writer.status().IsCorruption())
+        << offset << ": a writer would cut commit " << lost << " off";
   }
   // The explicit repair gives that commit up and makes both slots sound.
   std::vector<std::string> repaired;
@@ -265,8 +265,8 @@ TEST(HugeDeclaredMotion, ReadsAreBoundedByTheRequestOrRefused) {
   ASSERT_TRUE(db.ok()) << db.status().ToString();
   auto ref = (*db)->Find("huge");
   ASSERT_TRUE(ref.ok()) << ref.status().message();
-  ASSERT_EQ(ref->frame_count, 0xFFFFFFFFu);
-  auto whole = (*db)->ReadMotion(*ref, {0, ref->frame_count});
+  ASSERT_EQ(ref->frame_count(), 0xFFFFFFFFu);
+  auto whole = (*db)->ReadMotion(*ref, {0, ref->frame_count()});
   EXPECT_TRUE(whole.status().IsInvalidArgument()) << whole.status().ToString();
   auto tail = (*db)->ReadMotion(*ref, {0xFFFFFFF0u, 0xFFFFFFFFu});
   ASSERT_TRUE(tail.ok()) << tail.status().ToString();
@@ -308,7 +308,9 @@ TEST(AddressSpace, ASmallDatabaseReservesInProportionToItsSize) {
   pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    struct rlimit limit{1000000ull * 1024, 1000000ull * 1024};
+    struct rlimit limit {
+      1000000ull * 1024, 1000000ull * 1024
+    };
     if (::setrlimit(RLIMIT_AS, &limit) != 0) _exit(3);
     auto reader = Database::Open(path.string());
     _exit(reader.ok() && (*reader)->Keys().size() == 2 ? 0 : 1);

@@ -27,9 +27,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "format/fault_injection.h"
-#include "query/annotation_import.h"
+#include "base/fault_injection.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/database.h"
 #include "tests/reliability/reliability_support.h"
 #include "tests/test_support.h"
 
@@ -186,7 +186,7 @@ bool HoldsState(const Database& db, const Model& model) {
   if (db.Keys() != keys) return false;
   for (const auto& [id, layout] : model.motions) {
     auto ref = db.Find(KeyOf(id));
-    if (!ref.ok() || !(ref->layout == layout)) return false;
+    if (!ref.ok() || !(ref->layout() == layout)) return false;
   }
   std::vector<PhaseTuple> expected;
   for (const auto& [id, version] : model.phases) {

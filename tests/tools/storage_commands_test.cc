@@ -129,8 +129,8 @@ TEST_F(StorageCommands, OutputsAreNewFilesUnlessForcedAndHonourTheUmask) {
   EXPECT_EQ(in_place.exit_code, 1) << in_place.err;
   EXPECT_EQ(RunMocapdb({"rewrite", out, out, "--force"}).exit_code, 0);
   EXPECT_EQ(RunMocapdb({"rewrite", out, dir.path().string(), "--force"}).exit_code, 1);
-  CommandResult synthesize = RunMocapdb(
-      {"synthesize", db_, "--start", key_, "--queries", "Dribble=ForwardD", "--out", db_, "--force"});
+  CommandResult synthesize = RunMocapdb({"synthesize", db_, "--start", key_, "--queries",
+                                         "Dribble=ForwardD", "--out", db_, "--force"});
   EXPECT_EQ(synthesize.exit_code, 1);
   EXPECT_TRUE(Has(synthesize.err, "is the database")) << synthesize.err;
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
