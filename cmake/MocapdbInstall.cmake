@@ -10,7 +10,7 @@ install(TARGETS mocapdb ${modules} EXPORT mocapdbTargets
 # include/leveldb/): internal headers stay beside their code. tests/install
 # fails if one of these reaches a header outside this list.
 set(MOCAPDB_PUBLIC_HEADERS
-  status.h
+  status.h output_file.h
   quaternion.h skeleton.h motion.h
   bvh_reader.h bvh_writer.h
   layout.h motion_view.h database.h
