@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -136,6 +137,10 @@ Status ReadFrames(Lexer& lexer, uint64_t declared, const Token& declared_at, Mot
         return error_at(p, stop == nullptr
                                ? "expected a finite number, found " + token
                                : "malformed number " + token + " (numbers glued together?)");
+      }
+      if (!std::isfinite(static_cast<float>(values[count]))) {
+        const std::string token(p, static_cast<size_t>(stop - p));
+        return error_at(p, "value " + Quoted(token) + " " + std::string(kOutOfFloatRange));
       }
       ++count;
       p = stop;

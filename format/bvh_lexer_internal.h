@@ -31,6 +31,11 @@ bool EqualsIgnoreCase(std::string_view a, std::string_view b);
 // ASCII shown as \xNN (binary input must not reach the terminal raw).
 std::string Quoted(std::string_view text);
 
+// The end of the message for a number that is finite as a double but not as
+// the float32 it is stored as (1e39, 1e308): refused, never stored as inf.
+inline constexpr std::string_view kOutOfFloatRange =
+    "is outside the float32 range (values are stored as finite float32)";
+
 class Lexer {
  public:
   Lexer(std::string_view text, std::string_view source_name);

@@ -1,9 +1,11 @@
 #include "format/bvh_reader.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <unordered_map>
 
 #include "format/bvh_frames_internal.h"
 #include "format/bvh_lexer_internal.h"
@@ -75,6 +77,8 @@ class HierarchyParser {
   std::vector<RawJoint> joints_;
   std::vector<RawEndSite> end_sites_;
   std::vector<OpenBlock> stack_;
+  // Joint name -> the line it was first declared on (names must be unique).
+  std::unordered_map<std::string_view, size_t> joint_lines_;
 };
 
 Status HierarchyParser::Parse() {
@@ -164,6 +168,14 @@ Status HierarchyParser::OpenJoint(const Token& keyword, int32_t parent) {
     return lexer_.Error(keyword.line, keyword.column + keyword.text.size(),
                         std::string(keyword.text) + " needs a name");
   }
+  // A second joint of the same name could not be addressed by name (--joints,
+  // JSON object keys): refused, spec/bvh.md section 3.
+  const auto [first, inserted] = joint_lines_.emplace(name.text, name.line);
+  if (!inserted) {
+    return lexer_.Error(name, "duplicate joint name " + Quoted(name.text) +
+                                  " (first declared at line " + std::to_string(first->second) +
+                                  ")");
+  }
   MOCAPDB_RETURN_IF_ERROR(ExpectOpenBrace(keyword, brace));
   joints_.push_back(RawJoint{std::string(name.text), parent, Vec3{}, {}});
   stack_.push_back(OpenBlock{static_cast<int32_t>(joints_.size() - 1), -1, keyword});
@@ -208,6 +220,10 @@ Status HierarchyParser::ParseOffset(OpenBlock& block, const Token& keyword) {
                               (token.text.empty() ? "the end of input" : Quoted(token.text)));
     }
     value = static_cast<float>(parsed);
+    if (!std::isfinite(value)) {
+      return lexer_.Error(token, "OFFSET value " + Quoted(token.text) + " " +
+                                     std::string(bvh_internal::kOutOfFloatRange));
+    }
   }
   Vec3 offset{xyz[0], xyz[1], xyz[2]};
   if (block.joint >= 0) {

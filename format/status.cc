@@ -12,6 +12,7 @@ std::string_view CodeName(Status::Code code) {
     case Status::Code::kIOError: return "IOError";
     case Status::Code::kNotSupported: return "NotSupported";
     case Status::Code::kBusy: return "Busy";
+    case Status::Code::kResourceExhausted: return "ResourceExhausted";
   }
   return "Unknown";
 }

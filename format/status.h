@@ -27,6 +27,7 @@ class Status {
     kIOError,
     kNotSupported,
     kBusy,  // another writer holds the database lock
+    kResourceExhausted,  // a configured budget (memory, time) ran out
   };
 
   Status() = default;
@@ -39,6 +40,9 @@ class Status {
   static Status IOError(std::string_view msg) { return Status(Code::kIOError, msg); }
   static Status NotSupported(std::string_view msg) { return Status(Code::kNotSupported, msg); }
   static Status Busy(std::string_view msg) { return Status(Code::kBusy, msg); }
+  static Status ResourceExhausted(std::string_view msg) {
+    return Status(Code::kResourceExhausted, msg);
+  }
 
   bool ok() const { return state_ == nullptr; }
   Code code() const { return state_ ? state_->code : Code::kOk; }
@@ -48,6 +52,7 @@ class Status {
   bool IsIOError() const { return code() == Code::kIOError; }
   bool IsNotSupported() const { return code() == Code::kNotSupported; }
   bool IsBusy() const { return code() == Code::kBusy; }
+  bool IsResourceExhausted() const { return code() == Code::kResourceExhausted; }
 
   // The message alone, without the code name; empty when ok.
   std::string_view message() const {

@@ -4,12 +4,15 @@
 #include <set>
 
 #include "engine/database.h"
+#include "format/file_format.h"
 #include "query/anvil_reader.h"
 #include "query/elan_reader.h"
 #include "query/phase_index.h"
 #include "query/phase_index_builder.h"
 
 namespace mocapdb {
+
+using file_format::kMaxKeyLength;
 
 Result<Annotations> ReadAnnotationFile(const std::filesystem::path& path) {
   std::string extension = path.extension().string();
@@ -32,7 +35,10 @@ std::string MotionKeyOf(const std::filesystem::path& path) { return path.stem().
 Status StagePhases(Database* db, const std::vector<std::pair<std::string, Annotations>>& motions) {
   std::set<std::string, std::less<>> keys;
   for (const auto& [key, annotations] : motions) {
-    if (key.empty()) return Status::InvalidArgument("empty motion key");
+    if (key.empty() || key.size() > kMaxKeyLength) {
+      return Status::InvalidArgument("a motion key has 1 to " + std::to_string(kMaxKeyLength) +
+                                     " bytes; this one has " + std::to_string(key.size()));
+    }
     keys.insert(key);
   }
   MOCAPDB_ASSIGN_OR_RETURN(const PhaseIndex old_index, PhaseIndex::Open(*db));

@@ -32,7 +32,9 @@ std::string MotionKeyOf(const std::filesystem::path& path);
 // has exactly the phases given (several entries for one key add up), and
 // every other motion keeps its phases. The caller commits. The phases kept
 // are read from the committed index, so stage once per commit: a second
-// StagePhases before Commit replaces the first.
+// StagePhases before Commit replaces the first. A key must have 1 to
+// file_format::kMaxKeyLength (4096) bytes, the Database's own key limit;
+// others are InvalidArgument and nothing is staged.
 // REQUIRES: db opened with read_only = false.
 Status StagePhases(Database* db, const std::vector<std::pair<std::string, Annotations>>& motions);
 

@@ -206,7 +206,13 @@ class SpanResolver {
       } else {
         return Bad(t, "unknown track type '" + type + "'");
       }
-      if (span.end_us < span.start_us) std::swap(span.start_us, span.end_us);
+      // Swapping would invent a phase the file does not describe
+      // (spec/phase-index.md, "Reversed intervals").
+      if (span.end_us < span.start_us) {
+        return Bad(t, "element " + std::to_string(element.index.value_or(static_cast<int64_t>(e))) +
+                          " ends before it starts (" + std::to_string(span.end_us) + " us < " +
+                          std::to_string(span.start_us) + " us)");
+      }
       spans.push_back(span);
     }
     if (type == "subdivision") DivideUntimed(t);
@@ -230,9 +236,8 @@ class SpanResolver {
       const int64_t count = static_cast<int64_t>(members.size());
       for (size_t i = 0; i < members.size(); ++i) {
         const auto at = [&](size_t k) {
-          return whole.start_us +
-                 static_cast<int64_t>(static_cast<__int128>(length) * static_cast<int64_t>(k) /
-                                      count);
+          return whole.start_us + static_cast<int64_t>(static_cast<__int128>(length) *
+                                                       static_cast<int64_t>(k) / count);
         };
         spans_[t][members[i]] = {at(i), i + 1 == members.size() ? whole.end_us : at(i + 1)};
       }

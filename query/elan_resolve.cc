@@ -1,6 +1,7 @@
 // Resolution of a RawDocument: tier hierarchy, interpolation of unaligned
 // time slots along their chains, spans of reference annotations.
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
 #include "query/elan_raw.h"
@@ -15,6 +16,16 @@ struct Span {
 
 Status Bad(std::string_view source, const std::string& message) {
   return Status::InvalidArgument(std::string(source) + ": " + message);
+}
+
+// "1500 ms", "12.25 ms": microseconds for a message.
+std::string Milliseconds(int64_t us) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.3f", static_cast<double>(us) / 1000.0);
+  std::string out = text;
+  out.erase(out.find_last_not_of('0') + 1);
+  if (out.back() == '.') out.pop_back();
+  return out + " ms";
 }
 
 Status ResolveTiers(const RawDocument& raw, std::string_view source, ElanDocument* doc) {
@@ -182,9 +193,14 @@ Status ComputeSpans(const RawDocument& raw, const std::vector<std::optional<int6
     for (uint32_t x = a; state[x] != 2;) {
       const RawAnnotation& annotation = raw.annotations[x];
       if (annotation.aligned) {
-        int64_t start = times[annotation.slot1].value_or(0);
-        int64_t end = times[annotation.slot2].value_or(start);
-        if (end < start) std::swap(start, end);
+        const int64_t start = times[annotation.slot1].value_or(0);
+        const int64_t end = times[annotation.slot2].value_or(start);
+        // Swapping would invent a phase the file does not describe
+        // (spec/phase-index.md, "Reversed intervals").
+        if (end < start) {
+          return Bad(source, "annotation '" + annotation.id + "' ends before it starts (" +
+                                 Milliseconds(end) + " < " + Milliseconds(start) + ")");
+        }
         (*spans)[x] = {start, end};
         state[x] = 2;
         break;

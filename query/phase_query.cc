@@ -16,10 +16,20 @@ int64_t MsToUs(double ms) {
   return static_cast<int64_t>(std::llround(ms * 1000.0));
 }
 
-QueryNodePtr Binary(QueryNode::Kind kind, QueryNodePtr left, QueryNodePtr right) {
+// `left OP right`, appended to left's chain when left is already an OP chain,
+// so a builder loop makes one flat node, as the parser does.
+QueryNodePtr Chain(QueryNode::Kind kind, const QueryNodePtr& left, QueryNodePtr right,
+                   int64_t gap_us = 0) {
   auto node = std::make_shared<QueryNode>();
   node->kind = kind;
-  node->children = {std::move(left), std::move(right)};
+  if (left && left->kind == kind) {
+    node->children = left->children;
+    node->gaps_us = left->gaps_us;
+  } else {
+    node->children = {left};
+  }
+  node->children.push_back(std::move(right));
+  if (kind == QueryNode::Kind::kThen) node->gaps_us.push_back(gap_us);
   return node;
 }
 
@@ -70,6 +80,7 @@ struct QueryCursor::State {
   uint32_t motion = 0;
   size_t position = 0;
   std::optional<MotionTiming> timing;
+  Status status;
 
   bool Next(QueryHit* hit) {
     while (position >= plan->hits().size()) {
@@ -79,9 +90,13 @@ struct QueryCursor::State {
         next_motion = QueryPlan::kNoMotion;
         return false;
       }
-      plan->EvaluateMotion(motion);
       position = 0;
       next_motion = motion + 1;
+      status = plan->EvaluateMotion(motion);
+      if (!status.ok()) {
+        next_motion = QueryPlan::kNoMotion;
+        return false;
+      }
       if (!plan->hits().empty()) timing = plan->index().Timing(motion);
     }
     FillHit(*plan, motion, timing, plan->hits()[position++], hit);
@@ -97,10 +112,11 @@ Result<PhaseQuery> PhaseQuery::Parse(std::string_view text, const PhaseIndex& in
 
 std::string PhaseQuery::ToString() const { return root_ ? FormatQuery(*root_) : ""; }
 
-Result<QueryCursor> QueryCursor::Open(const PhaseIndex& index, const PhaseQuery& query) {
+Result<QueryCursor> QueryCursor::Open(const PhaseIndex& index, const PhaseQuery& query,
+                                      const QueryBudget& budget) {
   if (!query.root()) return Status::InvalidArgument("empty query");
   auto state = std::make_unique<State>();
-  MOCAPDB_ASSIGN_OR_RETURN(state->plan, QueryPlan::Bind(index, *query.root()));
+  MOCAPDB_ASSIGN_OR_RETURN(state->plan, QueryPlan::Bind(index, *query.root(), {}, false, budget));
   return QueryCursor(std::move(state));
 }
 
@@ -111,9 +127,19 @@ QueryCursor::~QueryCursor() = default;
 
 bool QueryCursor::Next(QueryHit* hit) { return state_ && state_->Next(hit); }
 
+const Status& QueryCursor::status() const {
+  static const Status kOk;
+  return state_ ? state_->status : kOk;
+}
+
+const QueryStats& QueryCursor::stats() const {
+  static const QueryStats kNone;
+  return state_ ? state_->plan->stats() : kNone;
+}
+
 Result<std::vector<QueryHit>> Evaluate(const PhaseIndex& index, const PhaseQuery& query,
-                                       size_t limit) {
-  MOCAPDB_ASSIGN_OR_RETURN(QueryCursor cursor, QueryCursor::Open(index, query));
+                                       size_t limit, const QueryBudget& budget) {
+  MOCAPDB_ASSIGN_OR_RETURN(QueryCursor cursor, QueryCursor::Open(index, query, budget));
   std::vector<QueryHit> hits;
   // Each hit is filled in place: no copy of its phases.
   while (hits.size() < limit) {
@@ -123,6 +149,7 @@ Result<std::vector<QueryHit>> Evaluate(const PhaseIndex& index, const PhaseQuery
       break;
     }
   }
+  MOCAPDB_RETURN_IF_ERROR(cursor.status());
   return hits;
 }
 
@@ -142,27 +169,29 @@ PhaseQuery PhaseQuery::Value(std::string_view value) {
 }
 
 PhaseQuery PhaseQuery::And(const PhaseQuery& other) const {
-  return PhaseQuery(Binary(QueryNode::Kind::kAnd, root_, other.root_));
+  return PhaseQuery(Chain(QueryNode::Kind::kAnd, root_, other.root_));
 }
 
 PhaseQuery PhaseQuery::Or(const PhaseQuery& other) const {
-  return PhaseQuery(Binary(QueryNode::Kind::kOr, root_, other.root_));
+  return PhaseQuery(Chain(QueryNode::Kind::kOr, root_, other.root_));
 }
 
 PhaseQuery PhaseQuery::Then(const PhaseQuery& next, double max_gap_ms) const {
-  auto node = std::make_shared<QueryNode>();
-  node->kind = QueryNode::Kind::kThen;
-  node->children = {root_, next.root_};
-  node->max_us = MsToUs(max_gap_ms < 0 ? 0 : max_gap_ms);
-  return PhaseQuery(std::move(node));
+  return PhaseQuery(
+      Chain(QueryNode::Kind::kThen, root_, next.root_, MsToUs(max_gap_ms < 0 ? 0 : max_gap_ms)));
 }
 
+// Bounds on bounds tighten one node, as in the parser (`Q{>=1s}{<=2s}`).
 PhaseQuery PhaseQuery::WithDuration(double min_ms, double max_ms) const {
   auto node = std::make_shared<QueryNode>();
-  node->kind = QueryNode::Kind::kDuration;
-  node->children = {root_};
-  node->min_us = min_ms > 0 ? MsToUs(min_ms) : 0;
-  node->max_us = max_ms > 0 ? MsToUs(max_ms) : 0;
+  if (root_ && root_->kind == QueryNode::Kind::kDuration) {
+    *node = *root_;
+  } else {
+    node->kind = QueryNode::Kind::kDuration;
+    node->children = {root_};
+  }
+  node->min_us = std::max(node->min_us, min_ms > 0 ? MsToUs(min_ms) : int64_t{0});
+  node->max_us = std::min(node->max_us, max_ms > 0 ? MsToUs(max_ms) : int64_t{0});
   return PhaseQuery(std::move(node));
 }
 
@@ -170,7 +199,7 @@ PhaseQuery PhaseQuery::InKeys(std::vector<std::string> keys) const {
   auto node = std::make_shared<QueryNode>();
   node->kind = QueryNode::Kind::kKeys;
   node->children = {root_};
-  node->keys = std::move(keys);
+  node->key_lists = {{std::move(keys), {}}};
   return PhaseQuery(std::move(node));
 }
 

@@ -20,6 +20,7 @@
 // (for an index opened from a Database, while the Database is open).
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -49,6 +50,27 @@ struct QueryHit {
   std::optional<uint32_t> start_frame;  // [start_frame, end_frame), absent without raw data
   std::optional<uint32_t> end_frame;
   std::vector<MatchedPhase> phases;  // in the order of the query's conditions
+};
+
+// Limits on the work of one query (spec/phase-query.md, "Cost"). Evaluation
+// that would pass one stops with Status::ResourceExhausted naming the limit
+// and the motion; the hits already returned stay valid.
+struct QueryBudget {
+  // The most bytes evaluation may hold at once for the hits of one motion,
+  // intermediate and final, with their phases.
+  size_t max_memory_bytes = size_t{512} << 20;
+  // The most time evaluation may take: for Evaluate the whole call, for a
+  // cursor the sum over its Next calls. Zero means no limit.
+  std::chrono::nanoseconds max_time{0};
+};
+
+// What evaluation did, for tests and tuning. `work` counts the hits every
+// operator produced, the pairs of hits it examined and the phases it copied:
+// it is what the costs of spec/phase-query.md bound.
+struct QueryStats {
+  uint64_t work = 0;
+  uint64_t peak_memory_bytes = 0;
+  uint64_t motions_evaluated = 0;
 };
 
 struct QueryNode;  // internal: the syntax tree (query_node.h)
@@ -94,22 +116,30 @@ class PhaseQuery {
   std::shared_ptr<const QueryNode> root_;
 };
 
-// Every hit of `query`, up to `limit`, in the documented order.
+// Every hit of `query`, up to `limit`, in the documented order. The work is
+// bounded by `budget`; with a limit, motions after the one that completes it
+// are not evaluated.
 Result<std::vector<QueryHit>> Evaluate(const PhaseIndex& index, const PhaseQuery& query,
-                                       size_t limit = std::numeric_limits<size_t>::max());
+                                       size_t limit = std::numeric_limits<size_t>::max(),
+                                       const QueryBudget& budget = {});
 
 // Lazy evaluation. Not thread-safe; movable. Valid while the index's bytes are
 // (the PhaseIndex object itself may go away: the cursor keeps a copy).
 class QueryCursor {
  public:
-  static Result<QueryCursor> Open(const PhaseIndex& index, const PhaseQuery& query);
+  static Result<QueryCursor> Open(const PhaseIndex& index, const PhaseQuery& query,
+                                  const QueryBudget& budget = {});
   QueryCursor(QueryCursor&&) noexcept;
   QueryCursor& operator=(QueryCursor&&) noexcept;
   ~QueryCursor();
 
   // Writes the next hit into *hit (reusing its phases vector) and returns
-  // true, or returns false when there are no more hits.
+  // true, or returns false when there are no more hits or evaluation failed:
+  // check status() after the last Next.
   bool Next(QueryHit* hit);
+  // Ok, or why Next stopped early (ResourceExhausted: the budget ran out).
+  const Status& status() const;
+  const QueryStats& stats() const;
 
  private:
   struct State;

@@ -44,6 +44,19 @@ std::string Milliseconds(int64_t us) {
   return text + "ms";
 }
 
+std::string Format(const QueryNode& node, int level);
+
+// The terms of an n-ary chain, each at `level` (a nested chain of the same
+// operator keeps its parentheses: it is a different tree).
+std::string Join(const std::vector<QueryNodePtr>& children, std::string_view separator, int level) {
+  std::string text;
+  for (size_t i = 0; i < children.size(); ++i) {
+    if (i > 0) text += separator;
+    text += Format(*children[i], level);
+  }
+  return text;
+}
+
 std::string Format(const QueryNode& node, int level) {
   auto wrap = [level](int own, std::string text) { return level > own ? "(" + text + ")" : text; };
   switch (node.kind) {
@@ -52,26 +65,31 @@ std::string Format(const QueryNode& node, int level) {
     case Kind::kAnyChannel:
       return Quote(node.value, false);
     case Kind::kOr:
-      return wrap(kOrLevel, Format(*node.children[0], kOrLevel) + " | " +
-                                Format(*node.children[1], kAndLevel));
+      return wrap(kOrLevel, Join(node.children, " | ", kAndLevel));
     case Kind::kAnd:
-      return wrap(kAndLevel, Format(*node.children[0], kAndLevel) + " & " +
-                                 Format(*node.children[1], kThenLevel));
+      return wrap(kAndLevel, Join(node.children, " & ", kThenLevel));
     case Kind::kKeys: {
-      std::string keys;
-      for (size_t i = 0; i < node.keys.size(); ++i) {
-        keys += (i ? ", " : "") + Quote(node.keys[i], false);
+      std::string text = Format(*node.children[0], kAndLevel);
+      for (const QueryNode::KeyList& list : node.key_lists) {
+        text += " & key in (";
+        for (size_t i = 0; i < list.keys.size(); ++i) {
+          text += (i ? ", " : "") + Quote(list.keys[i], false);
+        }
+        text += ")";
       }
       // Parenthesized unless at the top: inside a chain, "X & key=k & Y"
       // would restrict X & Y, a different tree.
-      return wrap(kOrLevel, Format(*node.children[0], kAndLevel) + " & key in (" + keys + ")");
+      return wrap(kOrLevel, text);
     }
     case Kind::kThen: {
-      const std::string bound = node.max_us == QueryNode::kDefaultThenGapUs
-                                    ? ""
-                                    : "[<=" + Milliseconds(node.max_us) + "]";
-      return wrap(kThenLevel, Format(*node.children[0], kThenLevel) + " then" + bound + " " +
-                                  Format(*node.children[1], kPostfixLevel));
+      std::string text = Format(*node.children[0], kPostfixLevel);
+      for (size_t i = 1; i < node.children.size(); ++i) {
+        const int64_t gap = node.gaps_us[i - 1];
+        text +=
+            gap == QueryNode::kDefaultThenGapUs ? " then " : " then[<=" + Milliseconds(gap) + "] ";
+        text += Format(*node.children[i], kPostfixLevel);
+      }
+      return wrap(kThenLevel, text);
     }
     case Kind::kDuration: {
       std::string bounds;

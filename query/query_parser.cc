@@ -119,49 +119,53 @@ class Parser {
     return name;
   }
 
+  // Chains of one operator become one n-ary node (query_node.h): a flat chain
+  // of any length costs no recursion here or anywhere after.
   Result<QueryNodePtr> Or() {
-    MOCAPDB_ASSIGN_OR_RETURN(QueryNodePtr left, And());
-    while (Accept('|')) {
-      MOCAPDB_ASSIGN_OR_RETURN(QueryNodePtr right, And());
-      left = Binary(Kind::kOr, std::move(left), std::move(right));
-    }
-    return left;
+    std::vector<QueryNodePtr> terms;
+    do {
+      MOCAPDB_ASSIGN_OR_RETURN(QueryNodePtr term, And());
+      terms.push_back(std::move(term));
+    } while (Accept('|'));
+    return Chain(Kind::kOr, std::move(terms));
   }
 
-  // An '&' chain; key restrictions in it wrap the conjunction of the rest.
+  // An '&' chain; its key restrictions, all together, restrict the
+  // conjunction of the rest.
   Result<QueryNodePtr> And() {
-    std::vector<Operand> operands;
+    std::vector<QueryNodePtr> conditions;
+    std::vector<QueryNode::KeyList> key_lists;
+    uint32_t first_position = 0;
     do {
       MOCAPDB_ASSIGN_OR_RETURN(Operand operand, Sequence());
-      operands.push_back(std::move(operand));
+      if (first_position == 0) first_position = operand.position;
+      if (operand.is_keys) {
+        key_lists.push_back({std::move(operand.keys), std::move(operand.key_positions)});
+      } else {
+        conditions.push_back(std::move(operand.node));
+      }
     } while (Accept('&'));
-    QueryNodePtr conjunction;
-    for (Operand& operand : operands) {
-      if (operand.is_keys) continue;
-      conjunction = conjunction ? Binary(Kind::kAnd, conjunction, operand.node) : operand.node;
-    }
-    if (!conjunction) {
-      return Error(operands.front().position - 1,
+    if (conditions.empty()) {
+      return Error(first_position - 1,
                    "a key restriction needs a phase condition: write COND & key=...");
     }
-    for (Operand& operand : operands) {
-      if (!operand.is_keys) continue;
-      auto node = std::make_shared<QueryNode>();
-      node->kind = Kind::kKeys;
-      node->children = {conjunction};
-      node->keys = std::move(operand.keys);
-      node->key_columns = std::move(operand.key_positions);
-      conjunction = std::move(node);
-    }
-    return conjunction;
+    QueryNodePtr conjunction = Chain(Kind::kAnd, std::move(conditions));
+    if (key_lists.empty()) return conjunction;
+    auto node = std::make_shared<QueryNode>();
+    node->kind = Kind::kKeys;
+    node->children = {std::move(conjunction)};
+    node->key_lists = std::move(key_lists);
+    return QueryNodePtr(std::move(node));
   }
 
   Result<Operand> Sequence() {
-    MOCAPDB_ASSIGN_OR_RETURN(Operand left, Postfix());
+    MOCAPDB_ASSIGN_OR_RETURN(Operand first, Postfix());
+    std::vector<QueryNodePtr> steps;
+    std::vector<int64_t> gaps;
     while (PeekWord() == "then") {
       const size_t at = pos_;
       pos_ += 4;
-      if (left.is_keys) return Error(at, "'then' cannot follow a key restriction");
+      if (first.is_keys) return Error(at, "'then' cannot follow a key restriction");
       int64_t max_us = QueryNode::kDefaultThenGapUs;
       SkipSpace();
       if (Accept('[')) {
@@ -170,27 +174,36 @@ class Parser {
         MOCAPDB_ASSIGN_OR_RETURN(max_us, ParseDuration());
         MOCAPDB_RETURN_IF_ERROR(Expect(']', "after the bound of 'then'"));
       }
-      MOCAPDB_ASSIGN_OR_RETURN(Operand right, Postfix());
-      if (right.is_keys) return Error(right.position - 1, "'then' cannot take a key restriction");
+      MOCAPDB_ASSIGN_OR_RETURN(Operand next, Postfix());
+      if (next.is_keys) return Error(next.position - 1, "'then' cannot take a key restriction");
+      if (steps.empty()) steps.push_back(first.node);
+      steps.push_back(std::move(next.node));
+      gaps.push_back(max_us);
+    }
+    if (!steps.empty()) {
       auto node = std::make_shared<QueryNode>();
       node->kind = Kind::kThen;
-      node->children = {left.node, right.node};
-      node->max_us = max_us;
-      left.node = std::move(node);
+      node->children = std::move(steps);
+      node->gaps_us = std::move(gaps);
+      first.node = std::move(node);
     }
-    return left;
+    return first;
   }
 
   Result<Operand> Postfix() {
-    if (++depth_ > kMaxQueryDepth) return Error(pos_, "query nested too deeply");
     MOCAPDB_ASSIGN_OR_RETURN(Operand operand, Primary());
-    --depth_;
     while (Accept('{')) {
       const size_t at = pos_ - 1;
       if (operand.is_keys) return Error(at, "a key restriction has no duration");
+      // Bounds after bounds (`Q{>=1s}{<=2s}`) tighten one node: a long run of
+      // them nests nothing.
       auto node = std::make_shared<QueryNode>();
-      node->kind = Kind::kDuration;
-      node->children = {operand.node};
+      if (operand.node->kind == Kind::kDuration) {
+        *node = *operand.node;
+      } else {
+        node->kind = Kind::kDuration;
+        node->children = {operand.node};
+      }
       do {
         SkipSpace();
         const size_t sign_at = pos_;
@@ -247,8 +260,14 @@ class Parser {
     Operand operand;
     operand.position = static_cast<uint32_t>(pos_ + 1);
     if (Accept('(')) {
+      // The only recursion of the parser: bounded by kMaxQueryDepth.
+      if (++depth_ > kMaxQueryDepth) {
+        return Error(pos_ - 1,
+                     "more than " + std::to_string(kMaxQueryDepth) + " nested parentheses");
+      }
       MOCAPDB_ASSIGN_OR_RETURN(operand.node, Or());
       MOCAPDB_RETURN_IF_ERROR(Expect(')', "to close '('"));
+      --depth_;
       return operand;
     }
     if (PeekWord() == "key") {
@@ -307,10 +326,11 @@ class Parser {
     return Status::Ok();
   }
 
-  static QueryNodePtr Binary(Kind kind, QueryNodePtr left, QueryNodePtr right) {
+  static QueryNodePtr Chain(Kind kind, std::vector<QueryNodePtr> terms) {
+    if (terms.size() == 1) return std::move(terms.front());
     auto node = std::make_shared<QueryNode>();
     node->kind = kind;
-    node->children = {std::move(left), std::move(right)};
+    node->children = std::move(terms);
     return node;
   }
 

@@ -12,8 +12,10 @@
 namespace mocapdb {
 
 // Errors are InvalidArgument "query:1:COLUMN: ..." with a caret line.
-// Queries longer than kMaxQueryBytes or nested deeper than kMaxQueryDepth
-// are refused, so a hostile query cannot exhaust the stack.
+// Queries longer than kMaxQueryBytes or with more than kMaxQueryDepth nested
+// parentheses are refused (100 levels are accepted). Parentheses are the only
+// recursion: chains of any length parse into n-ary nodes (query_node.h), so
+// a hostile query cannot exhaust the stack.
 inline constexpr size_t kMaxQueryBytes = 64 * 1024;
 inline constexpr int kMaxQueryDepth = 100;
 Result<QueryNodePtr> ParseQueryText(std::string_view text);

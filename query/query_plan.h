@@ -4,12 +4,13 @@
 // Evaluation is motion by motion. NextCandidate(m) finds the smallest motion
 // id >= m where the query may hold, by leapfrogging over the label postings
 // (which are sorted by motion) without looking at intervals; EvaluateMotion(m)
-// then computes every hit in that motion with merge-style sweeps over the
-// sorted interval lists and leaves them sorted in the canonical order:
+// then computes every hit in that motion with sweeps over the sorted interval
+// lists (query_evaluator.cc) and leaves them sorted in the canonical order:
 // (start, end, matched phases as (label id, interval id) sequences). The eager
 // and the lazy interface both drive this; a plan is not thread-safe.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string_view>
@@ -17,6 +18,7 @@
 
 #include "format/status.h"
 #include "query/phase_index.h"
+#include "query/phase_query.h"
 #include "query/query_node.h"
 
 namespace mocapdb {
@@ -28,7 +30,7 @@ struct PhaseRef {
 };
 
 // A hit inside one motion: [start_us, end_us] and its phases, a slice of the
-// plan's phase arena.
+// phase arena of the hits' owner.
 struct PlanHit {
   int64_t start_us;
   int64_t end_us;
@@ -41,23 +43,29 @@ class QueryPlan {
   // Binds `root` to `index`. Unknown channels and values are InvalidArgument
   // with the nearest known name (pointing into `text`, the query's source, if
   // given). Unknown keys are an error when strict_keys (the text language,
-  // where they are typos), else they match nothing (the builder).
+  // where they are typos), else they match nothing (the builder). A tree
+  // nested deeper than kMaxPlanDepth (only the builder can make one) is
+  // InvalidArgument.
   static Result<std::unique_ptr<QueryPlan>> Bind(const PhaseIndex& index, const QueryNode& root,
                                                  std::string_view text = {},
-                                                 bool strict_keys = false);
+                                                 bool strict_keys = false,
+                                                 const QueryBudget& budget = {});
   ~QueryPlan();
 
+  static constexpr int kMaxPlanDepth = 1000;
   static constexpr uint32_t kNoMotion = UINT32_MAX;
   // The smallest motion id >= motion where the query may have hits, or
   // kNoMotion. REQUIRES: calls with non-decreasing `motion`.
   uint32_t NextCandidate(uint32_t motion);
-  // Computes the hits of `motion`, sorted canonically, into hits().
+  // Computes the hits of `motion`, sorted canonically, into hits(). Fails
+  // with ResourceExhausted when the budget runs out (hits() is then empty).
   // REQUIRES: motion was returned by NextCandidate (and no call since).
-  void EvaluateMotion(uint32_t motion);
+  Status EvaluateMotion(uint32_t motion);
 
   const std::vector<PlanHit>& hits() const;
-  const std::vector<PhaseRef>& phases() const { return arena_; }
+  const std::vector<PhaseRef>& phases() const;
   const PhaseIndex& index() const { return index_; }
+  const QueryStats& stats() const { return stats_; }
 
   struct Node;
 
@@ -65,7 +73,9 @@ class QueryPlan {
   QueryPlan() = default;
   PhaseIndex index_;  // a copy (small): the plan outlives the caller's object
   std::unique_ptr<Node> root_;
-  std::vector<PhaseRef> arena_;
+  QueryBudget budget_;
+  std::chrono::nanoseconds time_spent_{0};
+  QueryStats stats_;
 };
 
 }  // namespace mocapdb

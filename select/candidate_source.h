@@ -22,8 +22,11 @@ struct Candidate {
 class CandidateSource {
  public:
   virtual ~CandidateSource() = default;
-  // Writes the next candidate and returns true, or returns false at the end.
+  // Writes the next candidate and returns true, or returns false at the end
+  // or on an error.
   virtual bool Next(Candidate* candidate) = 0;
+  // After Next returned false: Ok at the end, else why it stopped.
+  virtual Status status() const { return Status::Ok(); }
 };
 
 // The hits of a PhaseQuery, in query order, as candidates. Hits without
@@ -33,6 +36,7 @@ class QueryCandidateSource : public CandidateSource {
  public:
   explicit QueryCandidateSource(QueryCursor cursor) : cursor_(std::move(cursor)) {}
   bool Next(Candidate* candidate) override;
+  Status status() const override { return cursor_.status(); }
   uint64_t hits_without_frames() const { return hits_without_frames_; }
 
  private:

@@ -102,7 +102,12 @@ Result<SelectionReport> Selector::Select(CandidateSource* source) {
     bool more = source->Next(&candidate);
     Clock::time_point after_query = Clock::now();
     report.times.query_us += MicrosecondsBetween(before_query, after_query);
-    if (!more) break;
+    if (!more) {
+      // A source that stopped on an error (a query over its budget) is not
+      // a source that ran dry.
+      MOCAPDB_RETURN_IF_ERROR(source->status());
+      break;
+    }
 
     Result<MotionRef> motion = store_->Find(candidate.key);
     if (!motion.ok() && !motion.status().IsNotFound()) {

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cstdio>
 
+#include "tools/terminal_text.h"
+
 namespace mocapdb::cli {
 
 Status Args::Parse(const std::vector<std::string>& args) {
@@ -108,13 +110,20 @@ Result<FrameRange> ParseFramesOption(const Args& args, uint32_t frame_count) {
   return FrameRange{0, frame_count};
 }
 
+Status CheckFramesSyntax(const Args& args) {
+  if (std::optional<std::string> text = args.Value("frames")) {
+    return ParseFrameRange(*text, UINT32_MAX).status();
+  }
+  return Status::Ok();
+}
+
 int Fail(const std::string& command, const Status& status) {
-  std::fprintf(stderr, "mocapdb %s: %s\n", command.c_str(), std::string(status.message()).c_str());
+  std::fprintf(stderr, "mocapdb %s: %s\n", command.c_str(), Printable(status.message()).c_str());
   return 1;
 }
 
 int UsageError(const std::string& command, const std::string& message, const char* usage) {
-  std::fprintf(stderr, "mocapdb %s: %s\n%s", command.c_str(), message.c_str(), usage);
+  std::fprintf(stderr, "mocapdb %s: %s\n%s", command.c_str(), Printable(message).c_str(), usage);
   return 2;
 }
 

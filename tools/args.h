@@ -46,6 +46,10 @@ class Args {
 Result<FrameRange> ParseFrameRange(const std::string& text, uint32_t frame_count);
 // The --frames option of `args` parsed as above, or every frame without it.
 Result<FrameRange> ParseFramesOption(const Args& args, uint32_t frame_count);
+// The syntax of the --frames option alone (A:B, numbers, A <= B), checked
+// before anything is opened: a malformed option is a usage error (exit 2),
+// one out of range for the motion found later is not.
+Status CheckFramesSyntax(const Args& args);
 
 // Parses a non-negative integer or a floating-point number; errors name `what`.
 Result<uint64_t> ParseUnsigned(const std::string& text, const std::string& what);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/database.h"
+#include "format/file_format.h"
 #include "query/annotation_import.h"
 #include "tools/args.h"
 #include "tools/command.h"
@@ -24,7 +25,8 @@ constexpr char kUsage[] =
     "key add up. Every file is read before anything is stored: if one cannot be\n"
     "read, nothing is stored.\n"
     "\n"
-    "  --key K   the motion key of every FILE (instead of the file stems)\n"
+    "  --key K   the motion key of every FILE (instead of the file stems), 1 to 4096\n"
+    "            bytes\n"
     "\n"
     "Exit status: 0 on success, 1 if a file or the database cannot be read or\n"
     "written (the message names the file and place), 2 on a usage error.\n";
@@ -36,7 +38,13 @@ int RunAnnotate(const std::vector<std::string>& argv) {
     return UsageError("annotate", "expected DB and at least one FILE", kUsage);
   }
   const std::optional<std::string> key = args.Value("key");
-  if (key && key->empty()) return UsageError("annotate", "--key must not be empty", kUsage);
+  if (key && (key->empty() || key->size() > file_format::kMaxKeyLength)) {
+    return UsageError("annotate",
+                      "--key must have 1 to " + std::to_string(file_format::kMaxKeyLength) +
+                          " bytes (the database's key limit); it has " +
+                          std::to_string(key->size()),
+                      kUsage);
+  }
 
   std::vector<std::pair<std::string, Annotations>> motions;
   for (size_t i = 1; i < args.positional().size(); ++i) {

@@ -6,6 +6,7 @@
 #include "engine/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -29,7 +30,7 @@ int RunCheck(const std::vector<std::string>& argv) {
   std::vector<std::string> problems;
   Status status = (*db)->Check(&problems);
   if (!status.ok()) {
-    for (const std::string& problem : problems) std::printf("%s\n", problem.c_str());
+    for (const std::string& problem : problems) std::printf("%s\n", Printable(problem).c_str());
     std::fprintf(stderr, "mocapdb check: %zu problems in %s\n", problems.size(),
                  args.positional()[0].c_str());
     return 1;

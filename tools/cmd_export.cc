@@ -23,7 +23,11 @@ constexpr char kUsage[] =
 int RunExport(const std::vector<std::string>& argv) {
   Args args({}, {"frames"});
   if (auto exit = ParseArgsOrExit("export", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 3) return UsageError("export", "expected DB, KEY and OUT.bvh", kUsage);
+  if (args.positional().size() != 3)
+    return UsageError("export", "expected DB, KEY and OUT.bvh", kUsage);
+  if (Status frames = CheckFramesSyntax(args); !frames.ok()) {
+    return UsageError("export", std::string(frames.message()), kUsage);
+  }
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("export", db.status());
   auto ref = (*db)->Find(args.positional()[1]);

@@ -7,6 +7,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -50,6 +51,9 @@ int RunGet(const std::vector<std::string>& argv) {
   Args args({"json"}, {"frames", "joints"});
   if (auto exit = ParseArgsOrExit("get", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) return UsageError("get", "expected DB and KEY", kUsage);
+  if (Status frames = CheckFramesSyntax(args); !frames.ok()) {
+    return UsageError("get", std::string(frames.message()), kUsage);
+  }
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("get", db.status());
   auto ref = (*db)->Find(args.positional()[1]);
@@ -77,7 +81,8 @@ int RunGet(const std::vector<std::string>& argv) {
   GetRequest request;
   request.frames = range;
   request.joints = joints;
-  if (Status status = (*db)->Get(*ref, request, PoseBuffer{rotations, {}, translations}); !status.ok()) {
+  if (Status status = (*db)->Get(*ref, request, PoseBuffer{rotations, {}, translations});
+      !status.ok()) {
     return Fail("get", status);
   }
   const Skeleton& bones = **skeleton;
@@ -128,9 +133,11 @@ int RunGet(const std::vector<std::string>& argv) {
     for (size_t i = 0; i < width; ++i) {
       const Joint& joint = bones.joint(joints[i]);
       const Quat& q = rotations[f * width + i];
-      std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y, q.z);
+      std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", Printable(joint.name).c_str(), q.w, q.x,
+                  q.y, q.z);
       if (joint.translation_slot >= 0) {
-        const Vec3& t = translations[f * ref->translated_count + static_cast<uint32_t>(joint.translation_slot)];
+        const Vec3& t =
+            translations[f * ref->translated_count + static_cast<uint32_t>(joint.translation_slot)];
         std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
       }
       std::printf("\n");

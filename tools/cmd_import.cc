@@ -16,6 +16,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/progress.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -173,7 +174,7 @@ int RunImport(const std::vector<std::string>& argv) {
   std::vector<std::string> failures;
   auto report = [&](const std::string& message) {
     progress.Clear();
-    std::fprintf(stderr, "mocapdb import: %s\n", message.c_str());
+    std::fprintf(stderr, "mocapdb import: %s\n", Printable(message).c_str());
     failures.push_back(message);
   };
   for (size_t i = 0; i < inputs->size(); ++i) {

@@ -8,6 +8,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/progress.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -29,18 +30,19 @@ int PrintMotion(const Database& db, const std::string& key) {
   if (!ref.ok()) return Fail("info", ref.status());
   auto skeleton = db.GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("info", skeleton.status());
-  std::printf("key: %.*s\n", static_cast<int>(ref->key.size()), ref->key.data());
+  std::printf("key: %s\n", Printable(ref->key).c_str());
   std::printf("frames: %u\n", ref->frame_count);
   std::printf("frame time: %.9g s\n", ref->frame_time);
   std::printf("joints: %u (%u with position channels)\n", ref->joint_count, ref->translated_count);
-  std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout).c_str(), PaperName(ref->layout).c_str(),
+  std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout).c_str(),
+              PaperName(ref->layout).c_str(),
               ref->layout.compression == Compression::kZstd ? ", zstd" : "");
-  std::printf("fragments: %llu\n", static_cast<unsigned long long>(
-                                       FragmentCount(ref->layout, ref->frame_count, ref->joint_count)));
+  std::printf("fragments: %llu\n", static_cast<unsigned long long>(FragmentCount(
+                                       ref->layout, ref->frame_count, ref->joint_count)));
   std::printf("skeleton: %u\n", ref->skeleton_id);
   for (size_t j = 0; j < (*skeleton)->joint_count(); ++j) {
     const Joint& joint = (*skeleton)->joint(j);
-    std::printf("  %4zu %4d  %s\n", j, joint.parent, joint.name.c_str());
+    std::printf("  %4zu %4d  %s\n", j, joint.parent, Printable(joint.name).c_str());
   }
   return 0;
 }
@@ -70,7 +72,8 @@ int RunInfo(const std::vector<std::string>& argv) {
               Megabytes(stats.live_bytes).c_str());
   std::printf("generation: %llu\n", static_cast<unsigned long long>(stats.generation));
   for (const auto& [layout, count] : layouts) {
-    std::printf("layout %s: %llu motions\n", layout.c_str(), static_cast<unsigned long long>(count));
+    std::printf("layout %s: %llu motions\n", layout.c_str(),
+                static_cast<unsigned long long>(count));
   }
   return 0;
 }

@@ -8,6 +8,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -136,13 +137,14 @@ void PrintText(const std::string& path, const BvhDocument& document, const Frame
   std::printf("\n\nskeleton (index parent name offset channels):\n");
   for (size_t j = 0; j < skeleton.joint_count(); ++j) {
     const Joint& joint = skeleton.joint(j);
-    std::printf("  %4zu %4d  %s  (%g, %g, %g)  %s\n", j, joint.parent, joint.name.c_str(),
-                joint.offset.x, joint.offset.y, joint.offset.z, Channels(joint).c_str());
+    std::printf("  %4zu %4d  %s  (%g, %g, %g)  %s\n", j, joint.parent,
+                Printable(joint.name).c_str(), joint.offset.x, joint.offset.y, joint.offset.z,
+                Channels(joint).c_str());
   }
   for (const EndSite& site : skeleton.end_sites()) {
     std::printf("     - %4d  End Site%s%s  (%g, %g, %g)\n", site.parent,
-                site.name.empty() ? "" : " ", site.name.c_str(), site.offset.x, site.offset.y,
-                site.offset.z);
+                site.name.empty() ? "" : " ", Printable(site.name).c_str(), site.offset.x,
+                site.offset.y, site.offset.z);
   }
   if (range != nullptr) {
     for (uint32_t f = range->begin; f < range->end; ++f) {
@@ -150,7 +152,8 @@ void PrintText(const std::string& path, const BvhDocument& document, const Frame
       for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
         const Quat& q = motion.rotation(f, j);
         const Joint& joint = skeleton.joint(j);
-        std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y, q.z);
+        std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", Printable(joint.name).c_str(), q.w, q.x,
+                    q.y, q.z);
         if (joint.translation_slot >= 0) {
           const Vec3& t = motion.translation(f, static_cast<uint32_t>(joint.translation_slot));
           std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
@@ -160,7 +163,9 @@ void PrintText(const std::string& path, const BvhDocument& document, const Frame
     }
   }
   std::printf("\nwarnings: %zu\n", document.warnings.size());
-  for (const std::string& warning : document.warnings) std::printf("  %s\n", warning.c_str());
+  for (const std::string& warning : document.warnings) {
+    std::printf("  %s\n", Printable(warning).c_str());
+  }
 }
 
 int RunInspect(const std::vector<std::string>& argv) {
@@ -175,7 +180,7 @@ int RunInspect(const std::vector<std::string>& argv) {
   const FrameRange* selected = args.Has("frames") ? &*range : nullptr;
   if (args.Has("json")) {
     for (const std::string& warning : document->warnings) {
-      std::fprintf(stderr, "mocapdb inspect: warning: %s\n", warning.c_str());
+      std::fprintf(stderr, "mocapdb inspect: warning: %s\n", Printable(warning).c_str());
     }
     std::string json = PrintJson(document->motion, selected);
     std::fwrite(json.data(), 1, json.size(), stdout);

@@ -7,6 +7,7 @@
 #include "engine/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -31,7 +32,9 @@ int RunList(const std::vector<std::string>& argv) {
                                      std::to_string(motion.joint_count) + "\t" +
                                      LayoutName(motion.layout);
   });
-  for (const auto& [key, line] : lines) std::printf("%s\t%s\n", key.c_str(), line.c_str());
+  for (const auto& [key, line] : lines) {
+    std::printf("%s\t%s\n", Printable(key).c_str(), line.c_str());
+  }
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include "tools/command.h"
 #include "tools/json.h"
 #include "tools/query_session.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -75,9 +76,9 @@ int RunPhases(const std::vector<std::string>& argv) {
     json.EndObject();
     json.EndObject();
     if (!args.Has("json")) {
-      std::printf("%.*s:", static_cast<int>(name.size()), name.data());
+      std::printf("%s:", Printable(name).c_str());
       for (const auto& [value, count] : values) {
-        std::printf("  %s %llu", value.empty() ? "\"\"" : std::string(value).c_str(),
+        std::printf("  %s %llu", value.empty() ? "\"\"" : Printable(value).c_str(),
                     static_cast<unsigned long long>(count));
       }
       std::printf("\n");

@@ -1,4 +1,6 @@
 // mocapdb query: runs a PhaseQuery over a database's phase index.
+#include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -8,12 +10,14 @@
 #include "tools/command.h"
 #include "tools/json.h"
 #include "tools/query_session.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb query DB 'EXPR' [--lazy] [--limit N] [--json]\n"
+    "usage: mocapdb query DB 'EXPR' [--lazy] [--limit N] [--json] [--max-memory MIB]\n"
+    "                     [--timeout SECONDS]\n"
     "\n"
     "Prints the segments of annotated motions where EXPR holds (spec/phase-query.md),\n"
     "ordered by motion key, then start time. Examples:\n"
@@ -28,14 +32,19 @@ constexpr char kUsage[] =
     "number of hits.\n"
     "\n"
     "  --lazy     evaluate lazily (one hit at a time; the same hits in the same order)\n"
-    "  --limit N  stop after N hits\n"
+    "  --limit N  stop after N hits (motions after the one that completes them are\n"
+    "             not evaluated)\n"
+    "  --max-memory MIB  the most memory the hits of one motion may take while they\n"
+    "             are computed (default 512); a query that needs more fails\n"
+    "  --timeout SECONDS  the most time evaluation may take (default: no limit)\n"
     "  --json     one JSON object per line: key, start_ms, end_ms, start_frame,\n"
     "             end_frame (null without raw data), phases [{channel, value,\n"
     "             start_ms, end_ms}]\n"
     "\n"
-    "Exit status: 0 on success (also with no hits), 1 if the database cannot be read\n"
-    "or EXPR is wrong (the message points at the column and suggests the nearest\n"
-    "name), 2 on a usage error.\n";
+    "Exit status: 0 on success (also with no hits), 1 if the database cannot be read,\n"
+    "EXPR is wrong (the message points at the column and suggests the nearest\n"
+    "name) or evaluation passes --max-memory or --timeout (the hits printed before\n"
+    "stay valid), 2 on a usage error.\n";
 
 void PrintJson(const QueryHit& hit) {
   JsonWriter json;
@@ -76,22 +85,39 @@ void PrintJson(const QueryHit& hit) {
 }
 
 void PrintText(const QueryHit& hit) {
-  std::printf("%.*s  %.3f-%.3f ms", static_cast<int>(hit.key.size()), hit.key.data(), hit.start_ms,
-              hit.end_ms);
+  std::printf("%s  %.3f-%.3f ms", Printable(hit.key).c_str(), hit.start_ms, hit.end_ms);
   if (hit.start_frame) {
     std::printf("  frames %u-%u", *hit.start_frame, *hit.end_frame);
   } else {
     std::printf("  frames -");
   }
   for (const MatchedPhase& phase : hit.phases) {
-    std::printf("  %.*s=%.*s", static_cast<int>(phase.channel.size()), phase.channel.data(),
-                static_cast<int>(phase.value.size()), phase.value.data());
+    std::printf("  %s=%s", Printable(phase.channel).c_str(), Printable(phase.value).c_str());
   }
   std::printf("\n");
 }
 
+Result<QueryBudget> ParseBudget(const Args& args) {
+  QueryBudget budget;
+  if (const auto text = args.Value("max-memory")) {
+    MOCAPDB_ASSIGN_OR_RETURN(const uint64_t mib, ParseUnsigned(*text, "--max-memory"));
+    if (mib == 0 || mib > (uint64_t{1} << 40)) {
+      return Status::InvalidArgument("--max-memory: expected 1 to 2^40 MiB");
+    }
+    budget.max_memory_bytes = static_cast<size_t>(mib << 20);
+  }
+  if (const auto text = args.Value("timeout")) {
+    MOCAPDB_ASSIGN_OR_RETURN(const double seconds, ParseDouble(*text, "--timeout"));
+    if (!(seconds > 0) || seconds > 1e6) {
+      return Status::InvalidArgument("--timeout: expected more than 0 and at most 1e6 seconds");
+    }
+    budget.max_time = std::chrono::nanoseconds(static_cast<int64_t>(seconds * 1e9));
+  }
+  return budget;
+}
+
 int RunQuery(const std::vector<std::string>& argv) {
-  Args args({"lazy", "json"}, {"limit"});
+  Args args({"lazy", "json"}, {"limit", "max-memory", "timeout"});
   if (auto exit = ParseArgsOrExit("query", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) return UsageError("query", "expected DB and EXPR", kUsage);
   size_t limit = SIZE_MAX;
@@ -100,6 +126,8 @@ int RunQuery(const std::vector<std::string>& argv) {
     if (!parsed.ok()) return UsageError("query", std::string(parsed.status().message()), kUsage);
     limit = *parsed;
   }
+  auto budget = ParseBudget(args);
+  if (!budget.ok()) return UsageError("query", std::string(budget.status().message()), kUsage);
   auto session = QuerySession::Open(args.positional()[0]);
   if (!session.ok()) return Fail("query", session.status());
   auto query = session->Parse(args.positional()[1]);
@@ -113,12 +141,14 @@ int RunQuery(const std::vector<std::string>& argv) {
     ++count;
   };
   if (args.Has("lazy")) {
-    auto cursor = QueryCursor::Open(index, *query);
+    auto cursor = QueryCursor::Open(index, *query, *budget);
     if (!cursor.ok()) return Fail("query", cursor.status());
     QueryHit hit;
     while (count < limit && cursor->Next(&hit)) print(hit);
+    std::fflush(stdout);
+    if (!cursor->status().ok()) return Fail("query", cursor->status());
   } else {
-    auto hits = Evaluate(index, *query, limit);
+    auto hits = Evaluate(index, *query, limit, *budget);
     if (!hits.ok()) return Fail("query", hits.status());
     for (const QueryHit& hit : *hits) print(hit);
   }

@@ -7,6 +7,7 @@
 #include "format/bvh_writer.h"
 #include "tools/args.h"
 #include "tools/command.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -35,7 +36,7 @@ int RunRewrite(const std::vector<std::string>& argv) {
   auto document = ReadBvhFile(in);
   if (!document.ok()) return Fail("rewrite", document.status());
   for (const std::string& warning : document->warnings) {
-    std::fprintf(stderr, "mocapdb rewrite: warning: %s\n", warning.c_str());
+    std::fprintf(stderr, "mocapdb rewrite: warning: %s\n", Printable(warning).c_str());
   }
   const Motion& motion = document->motion;
   auto frames = ParseFramesOption(args, motion.frame_count);

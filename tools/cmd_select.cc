@@ -16,6 +16,7 @@
 #include "tools/json.h"
 #include "tools/query_session.h"
 #include "tools/select_args.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -114,7 +115,7 @@ std::string ReportJson(const SelectionReport& report, const SelectOptions& optio
 
 void PrintText(const SelectionReport& report) {
   for (const Choice& choice : report.choices) {
-    std::printf("%s [%u, %u) distance %.6g%s (candidate %llu)\n", choice.key.c_str(),
+    std::printf("%s [%u, %u) distance %.6g%s (candidate %llu)\n", Printable(choice.key).c_str(),
                 choice.start_frame, choice.end_frame, choice.distance,
                 choice.under_threshold ? "" : " (not under the threshold)",
                 static_cast<unsigned long long>(choice.iteration));

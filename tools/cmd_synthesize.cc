@@ -14,6 +14,7 @@
 #include "tools/json.h"
 #include "tools/query_session.h"
 #include "tools/select_args.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -131,8 +132,8 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   for (size_t i = 0; i < result->steps.size(); ++i) {
     const SynthesisStep& step = result->steps[i];
     std::printf("%zu. %s -> %s [%u, %u) distance %.6g, %llu candidates%s\n", i + 1,
-                queries[i].c_str(), step.choice.key.c_str(), step.choice.start_frame,
-                step.choice.end_frame, step.choice.distance,
+                Printable(queries[i]).c_str(), Printable(step.choice.key).c_str(),
+                step.choice.start_frame, step.choice.end_frame, step.choice.distance,
                 static_cast<unsigned long long>(step.iterations),
                 step.fell_back ? " (none under the threshold: nearest taken)" : "");
   }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "tools/utf8.h"
+
 namespace mocapdb::cli {
 
 void JsonWriter::Separate() {
@@ -34,25 +36,49 @@ void JsonWriter::Key(std::string_view key) {
   need_comma_ = false;
 }
 
+// Input files may hold any bytes: control characters are escaped, and every
+// byte that is not part of well-formed UTF-8 becomes U+FFFD, so the output is
+// always valid JSON (RFC 8259 requires UTF-8). The C1 controls and U+2028/9
+// are escaped too: they are valid JSON but act on terminals or break
+// JavaScript that embeds the text.
 void JsonWriter::String(std::string_view value) {
   Separate();
   out_ += '"';
-  for (unsigned char c : value) {
-    switch (c) {
-      case '"': out_ += "\\\""; break;
-      case '\\': out_ += "\\\\"; break;
-      case '\n': out_ += "\\n"; break;
-      case '\r': out_ += "\\r"; break;
-      case '\t': out_ += "\\t"; break;
+  while (!value.empty()) {
+    uint32_t code_point = 0;
+    const size_t length = DecodeUtf8(value, &code_point);
+    if (length == 0) {
+      out_ += "\\ufffd";
+      value.remove_prefix(1);
+      continue;
+    }
+    switch (code_point) {
+      case '"':
+        out_ += "\\\"";
+        break;
+      case '\\':
+        out_ += "\\\\";
+        break;
+      case '\n':
+        out_ += "\\n";
+        break;
+      case '\r':
+        out_ += "\\r";
+        break;
+      case '\t':
+        out_ += "\\t";
+        break;
       default:
-        if (c < 0x20) {
+        if (code_point < 0x20 || (code_point >= 0x7F && code_point <= 0x9F) ||
+            code_point == 0x2028 || code_point == 0x2029) {
           char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(code_point));
           out_ += buf;
         } else {
-          out_ += static_cast<char>(c);
+          out_.append(value.data(), length);
         }
     }
+    value.remove_prefix(length);
   }
   out_ += '"';
   need_comma_ = true;

@@ -1,6 +1,8 @@
 // A minimal streaming JSON writer for the commands' --json output. Numbers are
 // printed in the shortest form that reads back to the same float32 or double
-// (std::to_chars); strings are escaped per RFC 8259.
+// (std::to_chars); strings are escaped per RFC 8259, and bytes that are not
+// well-formed UTF-8 become U+FFFD, so the output is valid JSON whatever the
+// input files held.
 #pragma once
 
 #include <cstdint>

@@ -78,6 +78,30 @@ TEST(BvhErrors, NonNumericAndNonFiniteValues) {
             "<bvh>:20:5: expected a finite number, found '\\x00'");
 }
 
+// Finite as a double, infinite as the float32 they are stored as: refused
+// where they stand instead of becoming inf (and "OFFSET inf" on export).
+TEST(BvhErrors, ValuesBeyondTheFloat32RangeAreRefused) {
+  EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "4 5 6", "4 1e39 6")),
+            "<bvh>:20:3: value '1e39' is outside the float32 range (values are stored as finite "
+            "float32)");
+  EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "0 90 0 0 0 45", "0 90 0 0 0 -1e308")),
+            "<bvh>:20:19: value '-1e308' is outside the float32 range (values are stored as "
+            "finite float32)");
+  EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "OFFSET 0 10 0", "OFFSET 0 1e308 0")),
+            "<bvh>:8:14: OFFSET value '1e308' is outside the float32 range (values are stored "
+            "as finite float32)");
+  // The largest float32 itself is a value like any other.
+  EXPECT_TRUE(ReadBvh(Replace(kMinimalBvh, "4 5 6", "4 3.4028234e38 6")).ok());
+}
+
+TEST(BvhErrors, DuplicateJointNamesAreRefused) {
+  EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "JOINT Chest", "JOINT Hips")),
+            "<bvh>:6:9: duplicate joint name 'Hips' (first declared at line 2)");
+  // Case matters, and End Site names are not joint names.
+  EXPECT_TRUE(ReadBvh(Replace(kMinimalBvh, "JOINT Chest", "JOINT hips")).ok());
+  EXPECT_TRUE(ReadBvh(Replace(kMinimalBvh, "End Site", "End Site Hips")).ok());
+}
+
 TEST(BvhErrors, WrongValueCountPerFrame) {
   EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "0 0 0 45", "0 0 0 45 1")),
             "<bvh>:20:21: frame index 1 has more than 9 values");

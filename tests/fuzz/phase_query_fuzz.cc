@@ -5,6 +5,7 @@
 // without raw data). A query that parses is evaluated eagerly and lazily; the
 // two must agree hit for hit, in the documented order, and the query's text
 // form must parse back to a query with the same hits.
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -18,10 +19,20 @@
 
 namespace {
 
-// Evaluation stops after this many hits: a query like `A then A then A ...`
-// has exponentially many, and the fuzzer looks for wrong answers, not for
-// expensive questions.
+// Evaluation stops after this many hits, and every evaluation runs under a
+// memory and a time budget (spec/phase-query.md, "Cost"): a query like
+// `A & A & A & A & ...` has exponentially many intermediate hits, and the
+// budget must end it cleanly (ResourceExhausted) well inside the fuzzer's
+// -rss_limit_mb and -timeout (scripts/fuzz), never by an out-of-memory abort
+// or a hang. Anything else than a clean result or a budget error is a bug.
 constexpr size_t kMaxHits = 2000;
+
+mocapdb::QueryBudget Budget() {
+  mocapdb::QueryBudget budget;
+  budget.max_memory_bytes = size_t{64} << 20;
+  budget.max_time = std::chrono::seconds(2);
+  return budget;
+}
 
 struct FixedPhase {
   const char* key;
@@ -103,13 +114,21 @@ bool InOrder(const mocapdb::QueryHit& a, const mocapdb::QueryHit& b) {
   return a.end_ms <= b.end_ms;
 }
 
-std::vector<mocapdb::QueryHit> Lazy(const mocapdb::PhaseIndex& index,
-                                    const mocapdb::PhaseQuery& query) {
-  auto cursor = mocapdb::QueryCursor::Open(index, query);
+// The hits of a lazy evaluation, or nullopt when it ran out of budget.
+std::optional<std::vector<mocapdb::QueryHit>> Lazy(const mocapdb::PhaseIndex& index,
+                                                   const mocapdb::PhaseQuery& query) {
+  auto cursor = mocapdb::QueryCursor::Open(index, query, Budget());
   if (!cursor.ok()) __builtin_trap();
   std::vector<mocapdb::QueryHit> hits;
   mocapdb::QueryHit hit;
   while (hits.size() < kMaxHits && cursor->Next(&hit)) hits.push_back(hit);
+  if (!cursor->status().ok()) {
+    if (!cursor->status().IsResourceExhausted()) __builtin_trap();
+    if (cursor->stats().peak_memory_bytes > Budget().max_memory_bytes + (1 << 20)) {
+      __builtin_trap();
+    }
+    return std::nullopt;
+  }
   return hits;
 }
 
@@ -133,22 +152,27 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!query.status().IsInvalidArgument() || query.status().message().empty()) __builtin_trap();
     return 0;
   }
-  auto eager = mocapdb::Evaluate(index, *query, kMaxHits);
-  if (!eager.ok()) __builtin_trap();
-  const std::vector<mocapdb::QueryHit> lazy = Lazy(index, *query);
-  if (eager->size() != lazy.size()) __builtin_trap();
-  for (size_t i = 0; i < lazy.size(); ++i) {
-    if (!SameHit((*eager)[i], lazy[i])) __builtin_trap();
+  auto eager = mocapdb::Evaluate(index, *query, kMaxHits, Budget());
+  if (!eager.ok()) {
+    if (!eager.status().IsResourceExhausted()) __builtin_trap();
+    return 0;
   }
-  CheckHits(lazy);
+  const auto lazy = Lazy(index, *query);
+  if (!lazy) return 0;  // the time budget can differ between two runs
+  if (eager->size() != lazy->size()) __builtin_trap();
+  for (size_t i = 0; i < lazy->size(); ++i) {
+    if (!SameHit((*eager)[i], (*lazy)[i])) __builtin_trap();
+  }
+  CheckHits(*lazy);
 
   const std::string round_trip = query->ToString();
   auto reparsed = mocapdb::PhaseQuery::Parse(round_trip, index);
   if (!reparsed.ok()) __builtin_trap();
-  const std::vector<mocapdb::QueryHit> again = Lazy(index, *reparsed);
-  if (again.size() != lazy.size()) __builtin_trap();
-  for (size_t i = 0; i < lazy.size(); ++i) {
-    if (!SameHit(again[i], lazy[i])) __builtin_trap();
+  const auto again = Lazy(index, *reparsed);
+  if (!again) return 0;
+  if (again->size() != lazy->size()) __builtin_trap();
+  for (size_t i = 0; i < lazy->size(); ++i) {
+    if (!SameHit((*again)[i], (*lazy)[i])) __builtin_trap();
   }
   return 0;
 }

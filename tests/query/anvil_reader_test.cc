@@ -224,5 +224,22 @@ TEST(AnvilReader, MissingSpecAndBadReferencesAreClearErrors) {
   EXPECT_NE(bad_time.status().message().find("start 'soon'"), std::string_view::npos);
 }
 
+TEST(AnvilReader, AnElementEndingBeforeItStartsIsRefused) {
+  TempDir dir;
+  WriteFileOrDie(dir / "spec.xml", kSpec);
+  WriteFileOrDie(dir / "reversed.anvil",
+                 "<annotation><head><specification src=\"spec.xml\"/></head><body>"
+                 "<track name=\"words\" type=\"primary\">"
+                 "<el index=\"0\" start=\"0\" end=\"1\"/>"
+                 "<el index=\"1\" start=\"2\" end=\"1.5\"/></track></body></annotation>");
+  auto reversed = ReadAnvilFile((dir / "reversed.anvil").string());
+  ASSERT_FALSE(reversed.ok()) << "reversed interval accepted (swapped?)";
+  EXPECT_NE(reversed.status().message().find(
+                "reversed.anvil: track 'words': element 1 ends before it starts "
+                "(1500000 us < 2000000 us)"),
+            std::string_view::npos)
+      << reversed.status().ToString();
+}
+
 }  // namespace
 }  // namespace mocapdb

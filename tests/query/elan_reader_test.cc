@@ -194,6 +194,24 @@ TEST(ElanReader, InterpolationFollowsTheChainNotTheDocumentOrder) {
   EXPECT_EQ(child[2]->end_us, 600'000);
 }
 
+TEST(ElanReader, AnAnnotationEndingBeforeItStartsIsRefused) {
+  const std::string slots = R"(<TIME_SLOT TIME_SLOT_ID="ts1" TIME_VALUE="900"/>
+      <TIME_SLOT TIME_SLOT_ID="ts2" TIME_VALUE="500"/>)";
+  const std::string tiers = R"(
+  <TIER LINGUISTIC_TYPE_REF="top" TIER_ID="t">
+    <ANNOTATION><ALIGNABLE_ANNOTATION ANNOTATION_ID="a12" TIME_SLOT_REF1="ts1" TIME_SLOT_REF2="ts2">
+      <ANNOTATION_VALUE>v</ANNOTATION_VALUE></ALIGNABLE_ANNOTATION></ANNOTATION>
+  </TIER>)";
+  auto doc = Parse(Document(tiers, slots));
+  ASSERT_FALSE(doc.ok()) << "reversed interval accepted (swapped?)";
+  EXPECT_EQ(doc.status().message(),
+            "test.eaf: annotation 'a12' ends before it starts (500 ms < 900 ms)");
+  // A point is an interval like any other.
+  const std::string point = R"(<TIME_SLOT TIME_SLOT_ID="ts1" TIME_VALUE="500"/>
+      <TIME_SLOT TIME_SLOT_ID="ts2" TIME_VALUE="500"/>)";
+  EXPECT_TRUE(Parse(Document(tiers, point)).ok());
+}
+
 TEST(ElanReader, BrokenStructureIsAClearError) {
   const std::string slots = R"(<TIME_SLOT TIME_SLOT_ID="ts1" TIME_VALUE="0"/>)";
   const auto error_of = [&](const std::string& tiers) {

@@ -1,0 +1,19 @@
+// Text from input files (motion keys, joint, channel and value names, and
+// messages quoting them) on its way to a terminal. Such text may hold any
+// bytes; printed raw, an ESC or CSI would let a file move the cursor, retitle
+// the window or rewrite what was printed before.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace mocapdb::cli {
+
+// `text` with every byte a terminal could act on shown as \xNN: the C0
+// controls (tab and line breaks included: one name stays on one line), DEL,
+// the C1 controls U+0080..U+009F, and every byte that is not part of a
+// well-formed UTF-8 sequence. A backslash becomes "\\", so the output is
+// unambiguous. Other text, non-ASCII letters included, is unchanged.
+std::string Printable(std::string_view text);
+
+}  // namespace mocapdb::cli
