@@ -118,12 +118,14 @@ Status CheckFramesSyntax(const Args& args) {
 }
 
 int Fail(const std::string& command, const Status& status) {
-  std::fprintf(stderr, "mocapdb %s: %s\n", command.c_str(), Printable(status.message()).c_str());
+  std::fprintf(stderr, "mocapdb %s: %s\n", command.c_str(),
+               PrintableLines(status.message()).c_str());
   return 1;
 }
 
 int UsageError(const std::string& command, const std::string& message, const char* usage) {
-  std::fprintf(stderr, "mocapdb %s: %s\n%s", command.c_str(), Printable(message).c_str(), usage);
+  std::fprintf(stderr, "mocapdb %s: %s\n%s", command.c_str(), PrintableLines(message).c_str(),
+               usage);
   return 2;
 }
 

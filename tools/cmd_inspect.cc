@@ -121,7 +121,7 @@ std::string RotationOrderText(const Joint& joint) {
 void PrintText(const std::string& path, const BvhDocument& document, const FrameRange* range) {
   const Motion& motion = document.motion;
   const Skeleton& skeleton = *motion.skeleton;
-  std::printf("%s\n", path.c_str());
+  std::printf("%s\n", Printable(path).c_str());
   std::printf("frames: %u\n", motion.frame_count);
   if (motion.frame_time > 0.0) {
     std::printf("frame time: %.9g s (%.7g fps)\n", motion.frame_time, 1.0 / motion.frame_time);

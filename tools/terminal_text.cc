@@ -16,18 +16,18 @@ void AppendHex(std::string_view bytes, std::string* out) {
   }
 }
 
-}  // namespace
-
-std::string Printable(std::string_view text) {
+std::string Escape(std::string_view text, bool keep_line_breaks) {
   std::string out;
   out.reserve(text.size());
   while (!text.empty()) {
     uint32_t code_point = 0;
     const size_t length = DecodeUtf8(text, &code_point);
     const std::string_view sequence = text.substr(0, length == 0 ? 1 : length);
-    if (length == 0 || code_point < 0x20 || (code_point >= 0x7F && code_point <= 0x9F)) {
+    if (keep_line_breaks && code_point == '\n') {
+      out += '\n';
+    } else if (length == 0 || code_point < 0x20 || (code_point >= 0x7F && code_point <= 0x9F)) {
       AppendHex(sequence, &out);
-    } else if (code_point == '\\') {
+    } else if (code_point == '\\' && !keep_line_breaks) {
       out += "\\\\";
     } else {
       out += sequence;
@@ -36,5 +36,10 @@ std::string Printable(std::string_view text) {
   }
   return out;
 }
+
+}  // namespace
+
+std::string Printable(std::string_view text) { return Escape(text, false); }
+std::string PrintableLines(std::string_view text) { return Escape(text, true); }
 
 }  // namespace mocapdb::cli

@@ -15,5 +15,8 @@ namespace mocapdb::cli {
 // well-formed UTF-8 sequence. A backslash becomes "\\", so the output is
 // unambiguous. Other text, non-ASCII letters included, is unchanged.
 std::string Printable(std::string_view text);
+// The same for our own messages: line breaks ('\n') pass (a query error's
+// caret line) and backslashes are not doubled (paths, quoted query text).
+std::string PrintableLines(std::string_view text);
 
 }  // namespace mocapdb::cli

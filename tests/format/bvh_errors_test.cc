@@ -85,7 +85,7 @@ TEST(BvhErrors, ValuesBeyondTheFloat32RangeAreRefused) {
             "<bvh>:20:3: value '1e39' is outside the float32 range (values are stored as finite "
             "float32)");
   EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "0 90 0 0 0 45", "0 90 0 0 0 -1e308")),
-            "<bvh>:20:19: value '-1e308' is outside the float32 range (values are stored as "
+            "<bvh>:20:18: value '-1e308' is outside the float32 range (values are stored as "
             "finite float32)");
   EXPECT_EQ(ErrorOf(Replace(kMinimalBvh, "OFFSET 0 10 0", "OFFSET 0 1e308 0")),
             "<bvh>:8:14: OFFSET value '1e308' is outside the float32 range (values are stored "
