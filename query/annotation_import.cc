@@ -1,13 +1,13 @@
-#include "query/annotation_import.h"
+#include "mocapdb/annotation_import.h"
 
 #include <algorithm>
 #include <set>
 
-#include "engine/database.h"
 #include "format/file_format.h"
+#include "mocapdb/database.h"
+#include "mocapdb/phase_index.h"
 #include "query/anvil_reader.h"
 #include "query/elan_reader.h"
-#include "query/phase_index.h"
 #include "query/phase_index_builder.h"
 
 namespace mocapdb {

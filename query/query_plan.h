@@ -16,9 +16,9 @@
 #include <string_view>
 #include <vector>
 
-#include "format/status.h"
-#include "query/phase_index.h"
-#include "query/phase_query.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/status.h"
 #include "query/query_node.h"
 
 namespace mocapdb {

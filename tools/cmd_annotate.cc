@@ -5,9 +5,9 @@
 #include <utility>
 #include <vector>
 
-#include "engine/database.h"
 #include "format/file_format.h"
-#include "query/annotation_import.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "mocapdb/phase_query.h"
 #include "query/elan_reader.h"
 #include "query/phase_index_builder.h"
-#include "query/phase_query.h"
 #include "query/query_parser.h"
 #include "tests/query/phase_test_support.h"
 #include "tests/test_support.h"
