@@ -25,7 +25,12 @@ constexpr char kUsage[] =
 int RunExport(const std::vector<std::string>& argv) {
   Args args({"force"}, {"frames"});
   if (auto exit = ParseArgsOrExit("export", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 3) return UsageError("export", "expected DB, KEY and OUT.bvh", kUsage);
+  if (args.positional().size() != 3) {
+    return UsageError("export", "expected DB, KEY and OUT.bvh", kUsage);
+  }
+  if (Status frames = CheckFramesSyntax(args); !frames.ok()) {
+    return UsageError("export", std::string(frames.message()), kUsage);
+  }
   const OutputFileOptions output{.overwrite = args.Has("force"),
                                  .protected_files = {args.positional()[0]}};
   if (auto target = CheckOutputPath(args.positional()[2], output); !target.ok()) {

@@ -1,4 +1,6 @@
 // mocapdb query: runs a PhaseQuery over a database's phase index.
+#include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -8,12 +10,14 @@
 #include "tools/command.h"
 #include "tools/json.h"
 #include "tools/query_session.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb query DB 'EXPR' [--lazy] [--limit N] [--json]\n"
+    "usage: mocapdb query DB 'EXPR' [--lazy] [--limit N] [--json] [--max-memory MIB]\n"
+    "                     [--timeout SECONDS]\n"
     "\n"
     "Prints the segments of annotated motions where EXPR holds (spec/phase-query.md),\n"
     "ordered by motion key, then start time. Examples:\n"
@@ -28,7 +32,11 @@ constexpr char kUsage[] =
     "number of hits.\n"
     "\n"
     "  --lazy     evaluate lazily (one hit at a time; the same hits in the same order)\n"
-    "  --limit N  stop after N hits\n"
+    "  --limit N  stop after N hits (motions after the one that completes them are\n"
+    "             not evaluated)\n"
+    "  --max-memory MIB  the most memory the hits of one motion may take while they\n"
+    "             are computed (default 512); a query that needs more fails\n"
+    "  --timeout SECONDS  the most time evaluation may take (default: no limit)\n"
     "  --json     one JSON object per line: key, start_ms, end_ms, start_frame,\n"
     "             end_frame (null without raw data), damaged (true when the\n"
     "             motion's raw data is damaged: frames unknown), phases\n"
@@ -37,8 +45,9 @@ constexpr char kUsage[] =
     "in the summary; the command then exits 1.\n"
     "\n"
     "Exit status: 0 on success (also with no hits), 1 if the database cannot be read,\n"
-    "EXPR is wrong (the message points at the column and suggests the nearest name)\n"
-    "or a hit's raw data is damaged, 2 on a usage error.\n";
+    "EXPR is wrong (the message points at the column and suggests the nearest\n"
+    "name), a hit's raw data is damaged, or evaluation passes --max-memory or\n"
+    "--timeout (the hits printed before stay valid), 2 on a usage error.\n";
 
 void PrintJson(const QueryHit& hit) {
   JsonWriter json;
@@ -81,8 +90,7 @@ void PrintJson(const QueryHit& hit) {
 }
 
 void PrintText(const QueryHit& hit) {
-  std::printf("%.*s  %.3f-%.3f ms", static_cast<int>(hit.key.size()), hit.key.data(), hit.start_ms,
-              hit.end_ms);
+  std::printf("%s  %.3f-%.3f ms", Printable(hit.key).c_str(), hit.start_ms, hit.end_ms);
   if (hit.start_frame) {
     std::printf("  frames %u-%u", *hit.start_frame, *hit.end_frame);
   } else if (hit.raw_data_damaged) {
@@ -91,14 +99,32 @@ void PrintText(const QueryHit& hit) {
     std::printf("  frames -");
   }
   for (const MatchedPhase& phase : hit.phases) {
-    std::printf("  %.*s=%.*s", static_cast<int>(phase.channel.size()), phase.channel.data(),
-                static_cast<int>(phase.value.size()), phase.value.data());
+    std::printf("  %s=%s", Printable(phase.channel).c_str(), Printable(phase.value).c_str());
   }
   std::printf("\n");
 }
 
+Result<QueryBudget> ParseBudget(const Args& args) {
+  QueryBudget budget;
+  if (const auto text = args.Value("max-memory")) {
+    MOCAPDB_ASSIGN_OR_RETURN(const uint64_t mib, ParseUnsigned(*text, "--max-memory"));
+    if (mib == 0 || mib > (uint64_t{1} << 40)) {
+      return Status::InvalidArgument("--max-memory: expected 1 to 2^40 MiB");
+    }
+    budget.max_memory_bytes = static_cast<size_t>(mib << 20);
+  }
+  if (const auto text = args.Value("timeout")) {
+    MOCAPDB_ASSIGN_OR_RETURN(const double seconds, ParseDouble(*text, "--timeout"));
+    if (!(seconds > 0) || seconds > 1e6) {
+      return Status::InvalidArgument("--timeout: expected more than 0 and at most 1e6 seconds");
+    }
+    budget.max_time = std::chrono::nanoseconds(static_cast<int64_t>(seconds * 1e9));
+  }
+  return budget;
+}
+
 int RunQuery(const std::vector<std::string>& argv) {
-  Args args({"lazy", "json"}, {"limit"});
+  Args args({"lazy", "json"}, {"limit", "max-memory", "timeout"});
   if (auto exit = ParseArgsOrExit("query", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) return UsageError("query", "expected DB and EXPR", kUsage);
   size_t limit = SIZE_MAX;
@@ -107,6 +133,8 @@ int RunQuery(const std::vector<std::string>& argv) {
     if (!parsed.ok()) return UsageError("query", std::string(parsed.status().message()), kUsage);
     limit = *parsed;
   }
+  auto budget = ParseBudget(args);
+  if (!budget.ok()) return UsageError("query", std::string(budget.status().message()), kUsage);
   auto session = QuerySession::Open(args.positional()[0]);
   if (!session.ok()) return Fail("query", session.status());
   auto query = session->Parse(args.positional()[1]);
@@ -122,12 +150,14 @@ int RunQuery(const std::vector<std::string>& argv) {
     damaged += hit.raw_data_damaged ? 1 : 0;
   };
   if (args.Has("lazy")) {
-    auto cursor = QueryCursor::Open(index, *query);
+    auto cursor = QueryCursor::Open(index, *query, *budget);
     if (!cursor.ok()) return Fail("query", cursor.status());
     QueryHit hit;
     while (count < limit && cursor->Next(&hit)) print(hit);
+    std::fflush(stdout);
+    if (!cursor->status().ok()) return Fail("query", cursor->status());
   } else {
-    auto hits = Evaluate(index, *query, limit);
+    auto hits = Evaluate(index, *query, limit, *budget);
     if (!hits.ok()) return Fail("query", hits.status());
     for (const QueryHit& hit : *hits) print(hit);
   }
@@ -140,7 +170,7 @@ int RunQuery(const std::vector<std::string>& argv) {
     std::fprintf(stderr,
                  "mocapdb query: %zu hits are in motions whose raw data is damaged (frames "
                  "unknown); `mocapdb check %s` lists the damage\n",
-                 damaged, args.positional()[0].c_str());
+                 damaged, Printable(args.positional()[0]).c_str());
     return 1;
   }
   return 0;
