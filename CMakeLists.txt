@@ -48,12 +48,13 @@ set(MOCAPDB_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Share
 
 add_subdirectory(format)
 add_subdirectory(engine)
+add_subdirectory(import)
 add_subdirectory(query)
 add_subdirectory(select)
 
 add_library(mocapdb INTERFACE)
 add_library(mocapdb::mocapdb ALIAS mocapdb)
-foreach(module mocapdb_format mocapdb_engine mocapdb_query mocapdb_select)
+foreach(module mocapdb_format mocapdb_engine mocapdb_import mocapdb_query mocapdb_select)
   if(TARGET ${module})
     target_link_libraries(mocapdb INTERFACE ${module})
   endif()

@@ -6,6 +6,8 @@
 
 #include "engine/database_impl.h"
 #include "engine/fragment_reader.h"
+#include "engine/motion_warnings.h"
+#include "format/checksum.h"
 
 namespace mocapdb {
 namespace {
@@ -171,6 +173,16 @@ Result<Motion> Database::ReadMotion(const MotionRef& motion, FrameRange frames) 
   buffer.translations = out.translations;
   MOCAPDB_RETURN_IF_ERROR(Get(motion, request, buffer));
   return out;
+}
+
+Result<std::vector<std::string>> Database::Warnings(const MotionRef& motion) const {
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
+  if (Checksum64(access.extent, access.entry.table_offset, ChecksumSeed::kHeader) !=
+      access.entry.header_checksum) {
+    return Status::Corruption(access.Where(access.entry.extent_offset, "header") +
+                              "checksum mismatch");
+  }
+  return internal::DecodeWarnings(access);
 }
 
 Result<std::span<const std::byte>> Database::Section(std::string_view name) const {

@@ -133,6 +133,10 @@ class Database {
   // the size given in PoseBuffer.
   Status Get(const MotionRef& motion, const GetRequest& request, const PoseBuffer& out) const;
 
+  // The warnings stored with a motion by Put, in order; empty if none. Verifies
+  // the motion's header checksum (Corruption on damage).
+  Result<std::vector<std::string>> Warnings(const MotionRef& motion) const;
+
   // Convenience: the frames of a motion as a Motion (allocates).
   Result<Motion> ReadMotion(const MotionRef& motion, FrameRange frames) const;
 
@@ -152,9 +156,11 @@ class Database {
   // --- Writing (read_only = false) ------------------------------------------
 
   // Stages `motion` under `key`. An existing key is refused with
-  // InvalidArgument unless replace is true.
+  // InvalidArgument unless replace is true. `warnings` (the BVH reader's, say)
+  // are kept with the motion: at most 64 of at most 1024 bytes each, the rest
+  // counted in a last one (spec/format.md 3.4.1).
   Status Put(std::string_view key, const Motion& motion, const Layout& layout,
-             bool replace = false);
+             bool replace = false, std::span<const std::string> warnings = {});
   Status Delete(std::string_view key);
   // Rewrites a stored motion in another layout; readers keep seeing the old
   // one until Commit. The key must have no staged change (InvalidArgument).

@@ -78,7 +78,7 @@ bool SectionExists(const internal::Snapshot& committed, std::string_view name) {
 }  // namespace
 
 Status Database::Put(std::string_view key, const Motion& motion, const Layout& layout,
-                     bool replace) {
+                     bool replace, std::span<const std::string> warnings) {
   MOCAPDB_RETURN_IF_ERROR(impl_->RequireWriter("Put"));
   MOCAPDB_RETURN_IF_ERROR(internal::ValidatePut(key, motion, layout));
   internal::WriteBatch& batch = *impl_->batch;
@@ -89,7 +89,7 @@ Status Database::Put(std::string_view key, const Motion& motion, const Layout& l
   MOCAPDB_ASSIGN_OR_RETURN(uint32_t skeleton_id,
                            SkeletonId(*impl_->current, impl_->file, batch, *motion.skeleton));
   MOCAPDB_ASSIGN_OR_RETURN(internal::EncodedMotion encoded,
-                           internal::EncodeMotion(key, motion, layout, skeleton_id));
+                           internal::EncodeMotion(key, motion, layout, skeleton_id, warnings));
   uint64_t offset = 0;
   MOCAPDB_RETURN_IF_ERROR(AppendExtent(impl_->file, batch, encoded.extent, &offset));
   internal::PlaceEntry(&encoded.entry, offset);
@@ -115,7 +115,8 @@ Status Database::Relayout(std::string_view key, const Layout& layout) {
   MOCAPDB_ASSIGN_OR_RETURN(MotionRef ref, Find(key));
   if (Normalized(ref.layout) == Normalized(layout)) return Status::Ok();
   MOCAPDB_ASSIGN_OR_RETURN(Motion motion, ReadMotion(ref, FrameRange{0, ref.frame_count}));
-  return Put(key, motion, layout, /*replace=*/true);
+  MOCAPDB_ASSIGN_OR_RETURN(std::vector<std::string> warnings, Warnings(ref));
+  return Put(key, motion, layout, /*replace=*/true, warnings);
 }
 
 Status Database::PutSection(std::string_view name, std::span<const std::byte> bytes) {

@@ -5,6 +5,7 @@
 
 #include "engine/compression.h"
 #include "engine/motion_geometry.h"
+#include "engine/motion_warnings.h"
 
 namespace mocapdb::internal {
 namespace ff = file_format;
@@ -85,7 +86,7 @@ Status ValidatePut(std::string_view key, const Motion& motion, const Layout& lay
 }
 
 Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, const Layout& layout,
-                                   uint32_t skeleton_id) {
+                                   uint32_t skeleton_id, std::span<const std::string> warnings) {
   const uint32_t joints = static_cast<uint32_t>(motion.joint_count());
   const uint32_t translated = static_cast<uint32_t>(motion.translated_count());
   const uint32_t columns = joints + translated;
@@ -108,15 +109,16 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
   const uint32_t blocks = plan.block_count;
   const uint8_t flags =
       (motion.skeleton->joint(0).translation_slot == 0 ? ff::kFlagRootTranslated : 0) |
-      (compressed ? 0 : ff::kFlagChecksumStripes);
+      (compressed ? 0 : ff::kFlagChecksumStripes) | (warnings.empty() ? 0 : ff::kFlagWarnings);
+  const std::vector<std::byte> warnings_record = EncodeWarnings(warnings);
   const ChecksumUnits units = ChecksumUnitsOf(flags, plan.block_frames);
 
-  // The header region: column table, constants, key.
+  // The header region: column table, constants, key, warnings record.
   uint64_t constants_offset = uint64_t{columns} * sizeof(ff::ColumnDesc);
   uint64_t constants_bytes = 0;
   for (uint32_t c = 0; c < columns; ++c) constants_bytes += constant[c] ? element_bytes(c) : 0;
   uint64_t key_offset = constants_offset + constants_bytes;
-  uint64_t table_offset = ff::RoundUp64(key_offset + key.size());
+  uint64_t table_offset = ff::RoundUp64(key_offset + key.size() + warnings_record.size());
   uint64_t table_bytes = compressed
                              ? plan.fragment_count * sizeof(ff::FragmentDesc)
                              : uint64_t{varying} * blocks * units.per_block * sizeof(uint64_t);
@@ -143,6 +145,10 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
     std::memcpy(extent.data() + uint64_t{c} * sizeof(desc), &desc, sizeof(desc));
   }
   std::memcpy(extent.data() + key_offset, key.data(), key.size());
+  if (!warnings_record.empty()) {
+    std::memcpy(extent.data() + key_offset + key.size(), warnings_record.data(),
+                warnings_record.size());
+  }
 
   if (!compressed) {
     std::byte* data = extent.data() + data_offset;

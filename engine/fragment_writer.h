@@ -6,6 +6,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -24,9 +26,11 @@ struct EncodedMotion {
 // Checks a key (1 to 4096 bytes), a layout and a motion's sizes.
 Status ValidatePut(std::string_view key, const Motion& motion, const Layout& layout);
 
-// REQUIRES: ValidatePut(key, motion, layout) is ok.
+// REQUIRES: ValidatePut(key, motion, layout) is ok. `warnings` are kept in the
+// header region (motion_warnings.h); none leaves the entry as version 2 wrote it.
 Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
-                                   const Layout& layout, uint32_t skeleton_id);
+                                   const Layout& layout, uint32_t skeleton_id,
+                                   std::span<const std::string> warnings = {});
 
 // Sets extent_offset and the entry checksum.
 void PlaceEntry(file_format::MotionEntry* entry, uint64_t extent_offset);

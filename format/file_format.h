@@ -25,9 +25,10 @@ static_assert(std::endian::native == std::endian::little,
 enum class FormatVersion : uint32_t {
   kV1 = 1,  // spec/format.md as first released
   kV2 = 2,  // entries may checksum their chunks per stripe (kFlagChecksumStripes)
+  kV3 = 3,  // entries may keep the BVH reader's warnings after the key (kFlagWarnings)
 };
 inline constexpr FormatVersion kFirstSupported = FormatVersion::kV1;
-inline constexpr FormatVersion kLatest = FormatVersion::kV2;
+inline constexpr FormatVersion kLatest = FormatVersion::kV3;
 
 // "MOCAPDB" and 0x1A (stops `type` on old systems, catches text-mode damage).
 inline constexpr std::array<uint8_t, 8> kMagic = {0x4D, 0x4F, 0x43, 0x41, 0x50, 0x44, 0x42, 0x1A};
@@ -47,7 +48,14 @@ inline constexpr uint8_t kFlagRootTranslated = 1;  // slot 0 is joint 0's positi
 // Version 2: the chunk checksum table holds one checksum per stripe of
 // kChecksumStripeFrames frames of every chunk (uncompressed motions only).
 inline constexpr uint8_t kFlagChecksumStripes = 2;
-inline constexpr uint8_t kKnownEntryFlags = kFlagRootTranslated | kFlagChecksumStripes;
+// Version 3: a warnings record follows the key bytes in the header region
+// (spec 3.4.1).
+inline constexpr uint8_t kFlagWarnings = 4;
+inline constexpr uint8_t kKnownEntryFlags =
+    kFlagRootTranslated | kFlagChecksumStripes | kFlagWarnings;
+// What a writer keeps of a motion's warnings (spec 3.4.1).
+inline constexpr uint32_t kMaxStoredWarnings = 64;
+inline constexpr uint32_t kMaxWarningLength = 1024;
 inline constexpr uint32_t kChecksumStripeFrames = 256;
 
 // ColumnDesc::ordinal bit 31: the column is stored once (spec 3.5).

@@ -94,6 +94,14 @@ class PhaseQuery {
   std::shared_ptr<const QueryNode> root_;
 };
 
+// A channel name, value or key as a query must write it: bare when every byte
+// may stand in an unquoted name (spec/phase-query.md), else in double quotes
+// with '"' and '\' escaped ("Global error[type]" -> "\"Global error[type]\"").
+std::string QueryName(std::string_view name);
+// How messages show a name: the bare form in single quotes ('Dribble'), or the
+// quoted form as it is ("\"Global error[type]\""), so what is shown can be typed.
+std::string ShownName(std::string_view name);
+
 // Every hit of `query`, up to `limit`, in the documented order.
 Result<std::vector<QueryHit>> Evaluate(const PhaseIndex& index, const PhaseQuery& query,
                                        size_t limit = std::numeric_limits<size_t>::max());

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "query/phase_query.h"
+
 namespace mocapdb {
 namespace {
 
@@ -48,7 +50,16 @@ std::optional<std::string> NearestName(std::string_view name, size_t count,
 
 std::string DidYouMean(const std::optional<std::string>& suggestion) {
   if (!suggestion) return "";
-  return "; did you mean '" + *suggestion + "'?";
+  return "; did you mean " + ShownName(*suggestion) + "?";
+}
+
+std::string DidYouMeanOneOf(const std::vector<std::string>& suggestions) {
+  std::string text = "; did you mean ";
+  for (size_t i = 0; i < suggestions.size(); ++i) {
+    if (i > 0) text += i + 1 == suggestions.size() ? " or " : ", ";
+    text += ShownName(suggestions[i]);
+  }
+  return text + "?";
 }
 
 Status QueryError(std::string_view text, uint32_t position, std::string_view message) {

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "format/status.h"
 
@@ -21,8 +22,10 @@ size_t EditDistance(std::string_view a, std::string_view b);
 std::optional<std::string> NearestName(std::string_view name, size_t count,
                                        const std::function<std::string_view(size_t)>& get);
 
-// "; did you mean 'X'?" or "".
+// "; did you mean 'X'?" or "" (the name as ShownName shows it).
 std::string DidYouMean(const std::optional<std::string>& suggestion);
+// "; did you mean 'A', 'B' or \"C[x]\"?". REQUIRES: suggestions not empty.
+std::string DidYouMeanOneOf(const std::vector<std::string>& suggestions);
 
 // InvalidArgument "query:1:COLUMN: message" followed by the query text and a
 // caret line. `position` is the 1-based byte position in `text` (0: none, then

@@ -1,6 +1,7 @@
 // FormatQuery: the canonical text of a syntax tree (see query_parser.h).
 #include <string>
 
+#include "query/phase_query.h"
 #include "query/query_parser.h"
 
 namespace mocapdb {
@@ -14,24 +15,7 @@ constexpr int kAndLevel = 1;
 constexpr int kThenLevel = 2;
 constexpr int kPostfixLevel = 3;
 
-std::string Quote(const std::string& name, bool allow_brackets) {
-  bool bare = !name.empty() && name != "then" && name != "key";
-  for (const char c : name) {
-    const auto byte = static_cast<unsigned char>(c);
-    const bool bracket = allow_brackets && (c == '[' || c == ']');
-    if (!bracket &&
-        (byte <= 0x20 || std::string_view("()&|=,[]{}\"<>").find(c) != std::string_view::npos)) {
-      bare = false;
-    }
-  }
-  if (bare) return name;
-  std::string quoted = "\"";
-  for (const char c : name) {
-    if (c == '"' || c == '\\') quoted += '\\';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
+std::string Quote(const std::string& name) { return QueryName(name); }
 
 std::string Milliseconds(int64_t us) {
   std::string text = std::to_string(us / 1000);
@@ -48,9 +32,9 @@ std::string Format(const QueryNode& node, int level) {
   auto wrap = [level](int own, std::string text) { return level > own ? "(" + text + ")" : text; };
   switch (node.kind) {
     case Kind::kPhase:
-      return Quote(node.channel, false) + "=" + Quote(node.value, false);
+      return Quote(node.channel) + "=" + Quote(node.value);
     case Kind::kAnyChannel:
-      return Quote(node.value, false);
+      return Quote(node.value);
     case Kind::kOr:
       return wrap(kOrLevel, Format(*node.children[0], kOrLevel) + " | " +
                                 Format(*node.children[1], kAndLevel));
@@ -60,7 +44,7 @@ std::string Format(const QueryNode& node, int level) {
     case Kind::kKeys: {
       std::string keys;
       for (size_t i = 0; i < node.keys.size(); ++i) {
-        keys += (i ? ", " : "") + Quote(node.keys[i], false);
+        keys += (i ? ", " : "") + Quote(node.keys[i]);
       }
       // Parenthesized unless at the top: inside a chain, "X & key=k & Y"
       // would restrict X & Y, a different tree.
@@ -88,6 +72,28 @@ std::string Format(const QueryNode& node, int level) {
 }
 
 }  // namespace
+
+std::string QueryName(std::string_view name) {
+  bool bare = !name.empty() && name != "then" && name != "key";
+  for (const char c : name) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte <= 0x20 || std::string_view("()&|=,[]{}\"<>").find(c) != std::string_view::npos) {
+      bare = false;
+    }
+  }
+  if (bare) return std::string(name);
+  std::string quoted = "\"";
+  for (const char c : name) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+std::string ShownName(std::string_view name) {
+  std::string written = QueryName(name);
+  return written.front() == '"' ? written : "'" + written + "'";
+}
 
 std::string FormatQuery(const QueryNode& node) { return Format(node, kOrLevel); }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "query/phase_query.h"
 #include "query/query_errors.h"
 
 namespace mocapdb {
@@ -27,6 +28,9 @@ namespace {
 
 using Kind = QueryNode::Kind;
 using Node = QueryPlan::Node;
+
+// How many channels an unknown channel's hint lists at most.
+constexpr size_t kMaxHints = 8;
 
 class Binder {
  public:
@@ -68,12 +72,22 @@ class Binder {
   Status BindPhase(const QueryNode& query, Node* node) {
     const std::optional<uint32_t> channel = index_.FindChannel(query.channel);
     if (!channel) {
+      // An ANVIL track with several attributes is a channel per attribute,
+      // "Track[attr]": the track's name alone is the likely mistake.
+      std::vector<std::string> extending;
+      for (uint32_t i = 0; i < index_.channel_count() && extending.size() < kMaxHints; ++i) {
+        const std::string_view name = index_.ChannelName(i);
+        if (name.size() > query.channel.size() && name.starts_with(query.channel)) {
+          extending.emplace_back(name);
+        }
+      }
       const auto nearest = NearestName(query.channel, index_.channel_count(), [&](size_t i) {
         return index_.ChannelName(static_cast<uint32_t>(i));
       });
-      return QueryError(
-          text_, query.channel_column,
-          "unknown channel '" + query.channel + "'" + DidYouMean(nearest) + NoPhasesNote());
+      return QueryError(text_, query.channel_column,
+                        "unknown channel " + ShownName(query.channel) +
+                            (extending.empty() ? DidYouMean(nearest) : DidYouMeanOneOf(extending)) +
+                            NoPhasesNote());
     }
     const std::optional<uint32_t> label = index_.FindLabel(*channel, query.value);
     if (!label) {
@@ -82,8 +96,8 @@ class Binder {
         return index_.LabelValue(range.first + static_cast<uint32_t>(i));
       });
       return QueryError(text_, query.value_column,
-                        "unknown value '" + query.value + "' on channel '" + query.channel + "'" +
-                            DidYouMean(nearest));
+                        "unknown value " + ShownName(query.value) + " on channel " +
+                            ShownName(query.channel) + DidYouMean(nearest));
     }
     node->labels.push_back({*label, 0});
     return Status::Ok();
@@ -95,13 +109,14 @@ class Binder {
       if (index_.FindChannel(query.value)) {
         return QueryError(
             text_, query.value_column,
-            "'" + query.value + "' is a channel, not a value; write " + query.value + "=VALUE");
+            ShownName(query.value) + " is a channel, not a value; write " +
+                QueryName(query.value) + "=VALUE");
       }
       const auto nearest = NearestName(query.value, index_.value_name_count(), [&](size_t i) {
         return index_.ValueName(static_cast<uint32_t>(i));
       });
       return QueryError(text_, query.value_column,
-                        "unknown value '" + query.value + "' (on any channel)" +
+                        "unknown value " + ShownName(query.value) + " (on any channel)" +
                             DidYouMean(nearest) + NoPhasesNote());
     }
     for (uint32_t i = 0; i < index_.ValueNameLabelCount(*value); ++i) {
@@ -121,7 +136,8 @@ class Binder {
         });
         const uint32_t position = i < query.key_columns.size() ? query.key_columns[i] : 0;
         return QueryError(text_, position,
-                          "no phases for motion key '" + query.keys[i] + "'" + DidYouMean(nearest));
+                          "no phases for motion key " + ShownName(query.keys[i]) +
+                              DidYouMean(nearest));
       }
     }
     std::sort(node->motions.begin(), node->motions.end());

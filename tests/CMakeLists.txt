@@ -40,6 +40,7 @@ set_source_files_properties(
 
 mocapdb_test_dir(format mocapdb_format mocapdb_synth)
 mocapdb_test_dir(engine mocapdb_engine mocapdb_synth)
+mocapdb_test_dir(import mocapdb_import mocapdb_synth)
 mocapdb_test_dir(query mocapdb_query mocapdb_synth)
 mocapdb_test_dir(select mocapdb_select mocapdb_synth)
 mocapdb_test_dir(tools mocapdb mocapdb_synth)

@@ -1,20 +1,16 @@
-// mocapdb import: BVH files into a database, parsed in parallel, put in order,
-// committed in batches.
-#include <algorithm>
-#include <condition_variable>
+// mocapdb import: BVH files into a database through the library's bulk
+// importer (import/bulk_importer.h): keys, warnings and errors printed here.
 #include <cstdio>
-#include <filesystem>
-#include <map>
-#include <mutex>
-#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "engine/database.h"
-#include "format/bvh_reader.h"
+#include "import/bulk_importer.h"
+#include "import/input_files.h"
 #include "tools/args.h"
 #include "tools/command.h"
+#include "tools/key_args.h"
 #include "tools/progress.h"
 
 namespace mocapdb::cli {
@@ -22,10 +18,14 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: mocapdb import DB FILES_OR_DIRS... [--mode MODE] [--compress C] [--jobs N]\n"
-    "                      [--replace]\n"
+    "                      [--replace] [--key-from R] [--key-prefix P] [--stats]\n"
     "\n"
-    "Reads BVH files (directories are searched recursively for *.bvh) and stores\n"
-    "each motion in DB (created if missing) under its file stem as key.\n"
+    "Reads BVH files (directories are searched recursively for *.bvh; links to\n"
+    "directories are not followed) and stores each motion in DB (created if\n"
+    "missing). A file found under a directory is keyed by its path relative to\n"
+    "that directory without the extension (subject01/walk); a file named\n"
+    "directly by its stem (walk). Two files with one key are an error naming both,\n"
+    "before anything is written.\n"
     "\n"
     "  --mode MODE     full (default), frame:P, joint or joint-frame:P; the paper's\n"
     "                  FullAccess, ByFrame:P, ByJoint, ByJointAndFrame:P work too\n"
@@ -33,192 +33,118 @@ constexpr char kUsage[] =
     "  --jobs N        parser threads (default: the number of CPUs)\n"
     "  --replace       replace motions whose key is already stored (otherwise they\n"
     "                  are reported and skipped)\n"
+    "%s"
+    "  --stats         print where the time went (read, parse, store, commit)\n"
     "\n"
-    "A progress bar (files, MB, rate, ETA) is drawn when stderr is a terminal. A file\n"
-    "that cannot be read is reported with its error and skipped; the rest are\n"
-    "imported. Exit status: 0 if every file was imported, 1 if any failed or the\n"
-    "database cannot be written, 2 on a usage error.\n";
+    "Precision: rotations are stored as float32 quaternions and come back within\n"
+    "1e-5 rad of the file's Euler angles; positions and offsets are stored as\n"
+    "float32 (about 7 significant digits), so -880.362641 reads back as -880.3627.\n"
+    "\n"
+    "Every warning of the BVH reader (a Frames: count that disagrees with the data,\n"
+    "...) is printed with its file, counted in the summary and kept with the motion\n"
+    "(`mocapdb info DB KEY`). A progress bar is drawn when stderr is a terminal.\n"
+    "A path that cannot be read (missing, unreadable directory, broken link, a\n"
+    "device) or a file that does not parse is reported with its reason and\n"
+    "skipped; every other file is imported. Exit status: 0 if every file was\n"
+    "imported, 1 if any failed or the database cannot be written, 2 on a usage\n"
+    "error.\n";
 
-// Motions are committed after this many bytes of BVH text, or after this many
-// files or a quarter of the motions already stored, whichever is more: a kill
-// loses at most one batch and memory stays bounded, while the batches grow
-// with the database so that the metadata every commit rewrites (spec/limits.md)
-// adds up to a few times its final size instead of growing with the square of
-// the motion count.
-constexpr uint64_t kBatchBytes = uint64_t{64} << 20;
-constexpr size_t kMinBatchFiles = 256;
-constexpr uint64_t kBatchFractionOfStored = 4;
-
-struct Input {
-  std::filesystem::path path;
-  uint64_t bytes = 0;
-};
-
-Result<std::vector<Input>> CollectInputs(const std::vector<std::string>& names) {
-  std::vector<Input> inputs;
-  for (const std::string& name : names) {
-    std::error_code error;
-    if (std::filesystem::is_directory(name, error)) {
-      std::vector<std::filesystem::path> found;
-      for (auto it = std::filesystem::recursive_directory_iterator(name, error);
-           !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
-        std::string extension = it->path().extension().string();
-        std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
-        if (it->is_regular_file() && extension == ".bvh") found.push_back(it->path());
-      }
-      if (error) return Status::IOError(name + ": " + error.message());
-      std::sort(found.begin(), found.end());
-      for (const auto& path : found) inputs.push_back(Input{path, 0});
-    } else if (std::filesystem::exists(name, error)) {
-      inputs.push_back(Input{name, 0});
-    } else {
-      return Status::NotFound(name + ": no such file or directory");
-    }
+void PrintStats(const ImportReport& report) {
+  const ImportTimes& t = report.times;
+  std::printf("import stats (%u parser threads, %llu commits):\n", t.jobs,
+              static_cast<unsigned long long>(t.commits));
+  std::printf("  wall            %8.3f s\n", t.wall);
+  std::printf("  parser threads: read %.3f s, parse %.3f s (summed over threads)\n", t.read,
+              t.parse);
+  std::printf("  store thread:   waiting for parses %.3f s, put %.3f s, commit %.3f s\n", t.wait,
+              t.put, t.commit);
+  if (t.wall > 0) {
+    std::printf("  BVH in          %8.1f MB/s\n", static_cast<double>(report.bytes_in) / 1e6 / t.wall);
   }
-  for (Input& input : inputs) {
-    std::error_code error;
-    uint64_t size = std::filesystem::file_size(input.path, error);
-    input.bytes = error ? 0 : size;
-  }
-  return inputs;
 }
 
-// Parses inputs on `jobs` threads, at most `window` files ahead of the consumer.
-class ParallelParser {
- public:
-  ParallelParser(const std::vector<Input>& inputs, unsigned jobs)
-      : inputs_(inputs), results_(inputs.size()), window_(2 * size_t{jobs} + 2) {
-    for (unsigned i = 0; i < jobs; ++i) threads_.emplace_back([this] { Work(); });
-  }
-  ~ParallelParser() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    ready_.notify_all();
-    for (std::thread& thread : threads_) thread.join();
-  }
-
-  // The parse of input i, in order; i must be consumed in increasing order.
-  Result<BvhDocument> Take(size_t i) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    ready_.wait(lock, [&] { return results_[i].has_value(); });
-    Result<BvhDocument> result = std::move(*results_[i]);
-    results_[i].reset();
-    consumed_ = i + 1;
-    ready_.notify_all();
-    return result;
-  }
-
- private:
-  void Work() {
-    for (;;) {
-      size_t i;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        ready_.wait(lock, [&] { return stop_ || (next_ < inputs_.size() && next_ < consumed_ + window_); });
-        if (stop_ || next_ >= inputs_.size()) return;
-        i = next_++;
-      }
-      Result<BvhDocument> parsed = ReadBvhFile(inputs_[i].path.string());
-      std::lock_guard<std::mutex> lock(mutex_);
-      results_[i] = std::move(parsed);
-      ready_.notify_all();
-    }
-  }
-
-  const std::vector<Input>& inputs_;
-  std::vector<std::optional<Result<BvhDocument>>> results_;
-  size_t window_;
-  size_t next_ = 0;
-  size_t consumed_ = 0;
-  bool stop_ = false;
-  std::mutex mutex_;
-  std::condition_variable ready_;
-  std::vector<std::thread> threads_;
-};
-
 int RunImport(const std::vector<std::string>& argv) {
-  Args args({"replace"}, {"mode", "compress", "jobs"});
-  if (auto exit = ParseArgsOrExit("import", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() < 2) return UsageError("import", "expected DB and FILES_OR_DIRS", kUsage);
-  auto layout = ParseAccessMode(args.Value("mode").value_or("full"));
-  if (!layout.ok()) return UsageError("import", std::string(layout.status().message()), kUsage);
-  if (Status status = ParseCompression(args.Value("compress").value_or("none"), &*layout); !status.ok()) {
-    return UsageError("import", std::string(status.message()), kUsage);
+  static const std::string usage = [] {
+    std::string text(sizeof kUsage + sizeof kKeyOptionsHelp, '\0');
+    text.resize(std::snprintf(text.data(), text.size(), kUsage, kKeyOptionsHelp));
+    return text;
+  }();
+  Args args({"replace", "stats"}, {"mode", "compress", "jobs", "key-from", "key-prefix"});
+  if (auto exit = ParseArgsOrExit("import", usage.c_str(), argv, &args)) return *exit;
+  if (args.positional().size() < 2) {
+    return UsageError("import", "expected DB and FILES_OR_DIRS", usage.c_str());
   }
-  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  ImportOptions options;
+  auto layout = ParseAccessMode(args.Value("mode").value_or("full"));
+  if (!layout.ok()) return UsageError("import", std::string(layout.status().message()), usage.c_str());
+  options.layout = *layout;
+  if (Status status = ParseCompression(args.Value("compress").value_or("none"), &options.layout);
+      !status.ok()) {
+    return UsageError("import", std::string(status.message()), usage.c_str());
+  }
   if (auto text = args.Value("jobs")) {
     auto parsed = ParseUnsigned(*text, "--jobs");
     if (!parsed.ok() || *parsed == 0 || *parsed > 256) {
-      return UsageError("import", "--jobs " + *text + ": expected 1 to 256", kUsage);
+      return UsageError("import", "--jobs " + *text + ": expected 1 to 256", usage.c_str());
     }
-    jobs = static_cast<unsigned>(*parsed);
+    options.jobs = static_cast<unsigned>(*parsed);
   }
+  options.replace = args.Has("replace");
+  auto rule = ParseKeyRule(args);
+  if (!rule.ok()) return UsageError("import", std::string(rule.status().message()), usage.c_str());
+
   const std::string& db_path = args.positional()[0];
-  auto inputs = CollectInputs({args.positional().begin() + 1, args.positional().end()});
-  if (!inputs.ok()) return Fail("import", inputs.status());
+  InputSet inputs =
+      CollectInputFiles({args.positional().begin() + 1, args.positional().end()}, kBvhExtensions, *rule);
+  for (const InputProblem& problem : inputs.problems) {
+    std::fprintf(stderr, "mocapdb import: %s (skipped)\n", problem.Message().c_str());
+  }
+  if (std::vector<std::string> collisions = KeyCollisions(inputs.files); !collisions.empty()) {
+    for (const std::string& collision : collisions) {
+      std::fprintf(stderr, "mocapdb import: %s\n", collision.c_str());
+    }
+    std::fprintf(stderr,
+                 "mocapdb import: %zu key collisions, nothing imported (see --key-from, "
+                 "--key-prefix)\n",
+                 collisions.size());
+    return 1;
+  }
 
   auto db = Database::Open(db_path, {.read_only = false, .create_if_missing = true});
   if (!db.ok()) return Fail("import", db.status());
-
   uint64_t total_bytes = 0;
-  for (const Input& input : *inputs) total_bytes += input.bytes;
-  ProgressBar progress(inputs->size(), total_bytes);
-  ParallelParser parser(*inputs, jobs);
-  std::map<std::string, std::string> seen;  // key -> the file it came from
-  const uint64_t stored_before = (*db)->Stats().motion_count;
-  uint64_t motions = 0, frames = 0, bytes_in = 0, done_bytes = 0, batch_bytes = 0;
-  size_t batch_files = 0;
-  std::vector<std::string> failures;
-  auto report = [&](const std::string& message) {
-    progress.Clear();
-    std::fprintf(stderr, "mocapdb import: %s\n", message.c_str());
-    failures.push_back(message);
+  for (const InputFile& input : inputs.files) total_bytes += input.bytes;
+  ProgressBar progress(inputs.files.size(), total_bytes);
+  auto on_file = [&](const ImportedFile& file, uint64_t files_done, uint64_t bytes_done) {
+    if (!file.warnings.empty() || !file.status.ok()) progress.Clear();
+    for (const std::string& warning : file.warnings) {
+      std::fprintf(stderr, "mocapdb import: warning: %s\n", warning.c_str());
+    }
+    if (!file.status.ok()) {
+      std::fprintf(stderr, "mocapdb import: %s (%s skipped)\n",
+                   std::string(file.status.message()).c_str(), file.input->path.c_str());
+    }
+    progress.Update(files_done, bytes_done);
   };
-  for (size_t i = 0; i < inputs->size(); ++i) {
-    const Input& input = (*inputs)[i];
-    Result<BvhDocument> parsed = parser.Take(i);
-    done_bytes += input.bytes;
-    std::string key = input.path.stem().string();
-    if (!parsed.ok()) {
-      report(std::string(parsed.status().message()) + " (skipped)");
-    } else if (auto it = seen.find(key); it != seen.end()) {
-      report(input.path.string() + ": key '" + key + "' is already taken by " + it->second +
-             " (skipped)");
-    } else {
-      Status put = (*db)->Put(key, parsed->motion, *layout, args.Has("replace"));
-      if (!put.ok()) {
-        report(std::string(put.message()) + " (" + input.path.string() + " skipped)");
-      } else {
-        seen.emplace(key, input.path.string());
-        ++motions;
-        frames += parsed->motion.frame_count;
-        bytes_in += input.bytes;
-        batch_bytes += input.bytes;
-        ++batch_files;
-      }
-    }
-    const uint64_t batch_limit =
-        std::max<uint64_t>(kMinBatchFiles, (stored_before + motions) / kBatchFractionOfStored);
-    if (batch_bytes >= kBatchBytes || batch_files >= batch_limit) {
-      if (Status status = (*db)->Commit(); !status.ok()) return Fail("import", status);
-      batch_bytes = 0;
-      batch_files = 0;
-    }
-    progress.Update(i + 1, done_bytes);
-  }
-  if (Status status = (*db)->Commit(); !status.ok()) return Fail("import", status);
+  auto report = ImportFiles(db->get(), inputs.files, options, on_file);
   progress.Clear();
+  if (!report.ok()) return Fail("import", report.status());
+
   DatabaseStats stats = (*db)->Stats();
   std::printf("imported %llu motions (%llu frames) from %zu files as %s: %s of BVH in, database %s "
-              "(%s, %.3f of the BVH text)\n",
-              static_cast<unsigned long long>(motions), static_cast<unsigned long long>(frames),
-              inputs->size(), LayoutName(*layout).c_str(), Megabytes(bytes_in).c_str(),
+              "(%s, %.3f of the BVH text); %llu warnings in %llu files\n",
+              static_cast<unsigned long long>(report->motions),
+              static_cast<unsigned long long>(report->frames), inputs.files.size(),
+              LayoutName(options.layout).c_str(), Megabytes(report->bytes_in).c_str(),
               db_path.c_str(), Megabytes(stats.file_bytes).c_str(),
-              bytes_in == 0 ? 0.0 : static_cast<double>(stats.file_bytes) / bytes_in);
-  if (!failures.empty()) {
-    std::fprintf(stderr, "mocapdb import: %zu of %zu files failed\n", failures.size(), inputs->size());
+              report->bytes_in == 0 ? 0.0 : static_cast<double>(stats.file_bytes) / report->bytes_in,
+              static_cast<unsigned long long>(report->warnings),
+              static_cast<unsigned long long>(report->warned_files));
+  if (args.Has("stats")) PrintStats(*report);
+  const size_t failed = report->failures.size() + inputs.problems.size();
+  if (failed > 0) {
+    std::fprintf(stderr, "mocapdb import: %zu of %zu files failed\n", failed,
+                 inputs.files.size() + inputs.problems.size());
     return 1;
   }
   return 0;

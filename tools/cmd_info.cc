@@ -7,26 +7,58 @@
 #include "engine/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
+#include "tools/json.h"
 #include "tools/progress.h"
 
 namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb info DB [KEY]\n"
+    "usage: mocapdb info DB [KEY [--json]]\n"
     "\n"
     "Without KEY: the number of motions, skeletons and fragments, the file size,\n"
     "the bytes still referenced (the rest is reclaimed by `mocapdb compact`), the\n"
     "commit generation and how many motions use each layout.\n"
     "With KEY: that motion's frames, frame time, joints, layout (also in the\n"
-    "paper's terms), fragment count and skeleton.\n"
+    "paper's terms), fragment count, the warnings the BVH reader gave when it was\n"
+    "imported, and its skeleton. With --json, one object: {key, frames,\n"
+    "frame_time, joints, translated_joints, layout, fragments, warnings: [text]}.\n"
     "\n"
     "Exit status: 0 on success, 1 if DB cannot be read or KEY is absent, 2 on a\n"
     "usage error.\n";
 
-int PrintMotion(const Database& db, const std::string& key) {
+int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnings) {
+  JsonWriter json;
+  json.BeginObject();
+  json.Key("key");
+  json.String(ref.key);
+  json.Key("frames");
+  json.Uint(ref.frame_count);
+  json.Key("frame_time");
+  json.Double(ref.frame_time);
+  json.Key("joints");
+  json.Uint(ref.joint_count);
+  json.Key("translated_joints");
+  json.Uint(ref.translated_count);
+  json.Key("layout");
+  json.String(LayoutName(ref.layout));
+  json.Key("fragments");
+  json.Uint(FragmentCount(ref.layout, ref.frame_count, ref.joint_count));
+  json.Key("warnings");
+  json.BeginArray();
+  for (const std::string& warning : warnings) json.String(warning);
+  json.EndArray();
+  json.EndObject();
+  std::printf("%s\n", json.str().c_str());
+  return 0;
+}
+
+int PrintMotion(const Database& db, const std::string& key, bool as_json) {
   auto ref = db.Find(key);
   if (!ref.ok()) return Fail("info", ref.status());
+  auto warnings = db.Warnings(*ref);
+  if (!warnings.ok()) return Fail("info", warnings.status());
+  if (as_json) return PrintMotionJson(*ref, *warnings);
   auto skeleton = db.GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("info", skeleton.status());
   std::printf("key: %.*s\n", static_cast<int>(ref->key.size()), ref->key.data());
@@ -37,6 +69,8 @@ int PrintMotion(const Database& db, const std::string& key) {
               ref->layout.compression == Compression::kZstd ? ", zstd" : "");
   std::printf("fragments: %llu\n", static_cast<unsigned long long>(
                                        FragmentCount(ref->layout, ref->frame_count, ref->joint_count)));
+  std::printf("warnings: %zu\n", warnings->size());
+  for (const std::string& warning : *warnings) std::printf("  %s\n", warning.c_str());
   std::printf("skeleton: %u\n", ref->skeleton_id);
   for (size_t j = 0; j < (*skeleton)->joint_count(); ++j) {
     const Joint& joint = (*skeleton)->joint(j);
@@ -46,14 +80,17 @@ int PrintMotion(const Database& db, const std::string& key) {
 }
 
 int RunInfo(const std::vector<std::string>& argv) {
-  Args args({}, {});
+  Args args({"json"}, {});
   if (auto exit = ParseArgsOrExit("info", kUsage, argv, &args)) return *exit;
   if (args.positional().empty() || args.positional().size() > 2) {
     return UsageError("info", "expected DB [KEY]", kUsage);
   }
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("info", db.status());
-  if (args.positional().size() == 2) return PrintMotion(**db, args.positional()[1]);
+  if (args.positional().size() == 2) {
+    return PrintMotion(**db, args.positional()[1], args.Has("json"));
+  }
+  if (args.Has("json")) return UsageError("info", "--json needs a KEY", kUsage);
   DatabaseStats stats = (*db)->Stats();
   std::map<std::string, uint64_t> layouts;
   uint64_t frames = 0;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "query/phase_index.h"
+#include "query/phase_query.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -17,9 +18,12 @@ constexpr char kUsage[] =
     "\n"
     "Lists the channels (ELAN tiers, ANVIL tracks) of the phase index of DB and,\n"
     "per channel, its values with the number of phases of each, over every motion\n"
-    "or, with KEY, in that motion only. Channels and values are sorted bytewise.\n"
+    "or, with KEY, in that motion only. Channels and values are sorted bytewise and\n"
+    "printed as a query must write them: quoted when they hold a space or one of\n"
+    "()&|=,[]{}\"<> (an ANVIL attribute channel: \"Global error[type]\"=none).\n"
     "\n"
-    "  --json   one JSON object: {\"channels\": [{\"name\": ..., \"values\": {value: count}}]}\n"
+    "  --json   one JSON object: {\"channels\": [{\"name\": ..., \"query_name\": ...,\n"
+    "           \"values\": {value: count}, \"query_values\": [value as a query writes it]}]}\n"
     "\n"
     "Exit status: 0 on success, 1 if the database cannot be read or KEY has no\n"
     "phases, 2 on a usage error.\n";
@@ -66,6 +70,8 @@ int RunPhases(const std::vector<std::string>& argv) {
     json.BeginObject();
     json.Key("name");
     json.String(name);
+    json.Key("query_name");
+    json.String(QueryName(name));
     json.Key("values");
     json.BeginObject();
     for (const auto& [value, count] : values) {
@@ -73,12 +79,15 @@ int RunPhases(const std::vector<std::string>& argv) {
       json.Uint(count);
     }
     json.EndObject();
+    json.Key("query_values");
+    json.BeginArray();
+    for (const auto& value : values) json.String(QueryName(value.first));
+    json.EndArray();
     json.EndObject();
     if (!args.Has("json")) {
-      std::printf("%.*s:", static_cast<int>(name.size()), name.data());
+      std::printf("%s:", QueryName(name).c_str());
       for (const auto& [value, count] : values) {
-        std::printf("  %s %llu", value.empty() ? "\"\"" : std::string(value).c_str(),
-                    static_cast<unsigned long long>(count));
+        std::printf("  %s %llu", QueryName(value).c_str(), static_cast<unsigned long long>(count));
       }
       std::printf("\n");
     }

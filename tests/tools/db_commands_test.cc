@@ -54,7 +54,7 @@ TEST(DbCommands, ImportReportsABadFileImportsTheRestAndSummarizes) {
   EXPECT_FALSE(Contains(result.err, "\r")) << "no progress bar when stderr is not a terminal";
   CommandResult list = RunMocapdb({"list", db});
   EXPECT_EQ(list.exit_code, 0);
-  EXPECT_EQ(list.out, "walk0\t50\t31\tfull\nwalk1\t60\t31\tfull\nwalk2\t70\t31\tfull\n");
+  EXPECT_EQ(list.out, "sub/walk2\t70\t31\tfull\nwalk0\t50\t31\tfull\nwalk1\t60\t31\tfull\n");
   CommandResult check = RunMocapdb({"check", db});
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
   EXPECT_TRUE(Contains(check.out, "ok: 3 motions"));

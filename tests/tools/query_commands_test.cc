@@ -82,15 +82,17 @@ TEST(QueryCommands, PhasesListsChannelsAndValueCounts) {
   const std::string db = Annotated(dir, data, ".eaf");
   const auto all = RunMocapdb({"phases", db, "--json"});
   ASSERT_EQ(all.exit_code, 0) << all.err;
-  EXPECT_NE(all.out.find("{\"name\":\"Dribble\",\"values\":{\"BackwardD\":24,\"ForwardD\":79,"
-                         "\"StillD\":26}}"),
+  EXPECT_NE(all.out.find("{\"name\":\"Dribble\",\"query_name\":\"Dribble\",\"values\":{"
+                         "\"BackwardD\":24,\"ForwardD\":79,\"StillD\":26},\"query_values\":["
+                         "\"BackwardD\",\"ForwardD\",\"StillD\"]}"),
             std::string::npos)
       << all.out;
   const auto one = RunMocapdb({"phases", db, "006_02", "--json"});
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_EQ(one.out,
-            "{\"channels\":[{\"name\":\"Dribble\",\"values\":{\"ForwardD\":10}},"
-            "{\"name\":\"Hand\",\"values\":{\"Lhand\":3,\"Rhand\":7}}]}\n");
+            "{\"channels\":[{\"name\":\"Dribble\",\"query_name\":\"Dribble\",\"values\":{"
+            "\"ForwardD\":10},\"query_values\":[\"ForwardD\"]},{\"name\":\"Hand\",\"query_name\":"
+            "\"Hand\",\"values\":{\"Lhand\":3,\"Rhand\":7},\"query_values\":[\"Lhand\",\"Rhand\"]}]}\n");
   const auto missing = RunMocapdb({"phases", db, "006_99"});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("no phases for motion key '006_99'"), std::string::npos);

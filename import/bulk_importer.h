@@ -1,0 +1,83 @@
+// ImportFiles: many BVH files into a Database, the way `mocapdb import` does
+// it (spec/keys.md for the keys, spec/limits.md section 4 for the batches).
+//
+//   auto inputs = mocapdb::CollectInputFiles({"data/cmu"}, mocapdb::kBvhExtensions, {});
+//   auto report = mocapdb::ImportFiles(db.get(), inputs.files, {.layout = layout});
+//
+// Files are read and parsed on `jobs` threads and stored in input order, so
+// the result does not depend on the thread count. Each motion is stored with
+// the warnings its BVH reader produced (Database::Warnings). Motions are
+// committed in batches: after 64 MB of BVH, or after max(256, a quarter of
+// the motions already stored) files, and once at the end; a crash loses at
+// most the batch under way, never a committed one.
+//
+// Errors: two inputs with one key are InvalidArgument naming both paths,
+// returned before anything is written. A file that cannot be read or parsed,
+// or whose key is already stored (without replace), is a per-file failure in
+// the report and the import goes on. Only a database that cannot be written
+// ends the import with an error (what was committed before stays).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/database.h"
+#include "engine/layout.h"
+#include "format/status.h"
+#include "import/input_files.h"
+
+namespace mocapdb {
+
+inline constexpr std::string_view kBvhExtensionList[] = {".bvh"};
+inline constexpr std::span<const std::string_view> kBvhExtensions = kBvhExtensionList;
+
+struct ImportOptions {
+  Layout layout;
+  unsigned jobs = 0;     // parser threads; 0 = the number of CPUs
+  bool replace = false;  // replace motions already stored under a key
+};
+
+// One file's outcome, passed to the callback as it is stored (in input order).
+struct ImportedFile {
+  const InputFile* input = nullptr;
+  Status status;                      // ok, or why the file was skipped
+  std::vector<std::string> warnings;  // the BVH reader's, "path:line:col: message"
+  uint32_t frames = 0;
+};
+
+// Where the import's time went (seconds). The parser columns are summed over
+// the parser threads; the others are the storing thread's own wall time.
+struct ImportTimes {
+  unsigned jobs = 0;
+  double wall = 0;         // the whole ImportFiles call
+  double read = 0;         // parser threads: reading files
+  double parse = 0;        // parser threads: BVH text to motions
+  double wait = 0;         // storing thread: waiting for the next parsed file
+  double put = 0;          // storing thread: Database::Put (encode, checksum, append)
+  double commit = 0;       // storing thread: Database::Commit (metadata, fdatasync)
+  uint64_t commits = 0;
+};
+
+struct ImportReport {
+  uint64_t files = 0;
+  uint64_t motions = 0;      // stored
+  uint64_t frames = 0;       // of the stored motions
+  uint64_t bytes_in = 0;     // BVH bytes of the stored motions
+  uint64_t warnings = 0;     // over all files read
+  uint64_t warned_files = 0;
+  std::vector<ImportedFile> failures;  // files skipped, with their status
+  ImportTimes times;
+};
+
+using ImportCallback = std::function<void(const ImportedFile& file, uint64_t files_done,
+                                          uint64_t bytes_done)>;
+
+// REQUIRES: db was opened with read_only = false.
+Result<ImportReport> ImportFiles(Database* db, const std::vector<InputFile>& inputs,
+                                 const ImportOptions& options,
+                                 const ImportCallback& on_file = {});
+
+}  // namespace mocapdb

@@ -1,0 +1,57 @@
+// Reads and parses BVH files on a pool of threads, at most a window of files
+// ahead of the consumer, handing the results out in input order. Internal to
+// import/ (the bulk importer's producer side).
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "format/bvh_reader.h"
+#include "import/input_files.h"
+
+namespace mocapdb::internal {
+
+// What the parser threads spent, summed over threads (CPU-side wall time of
+// each call, so waiting for the disk counts as reading).
+struct ParseTimes {
+  double read_seconds = 0;   // open, fstat, read the whole file
+  double parse_seconds = 0;  // ReadBvh: text to skeleton, quaternions, warnings
+};
+
+class ParallelParser {
+ public:
+  // REQUIRES: jobs >= 1; `inputs` outlives the parser.
+  ParallelParser(const std::vector<InputFile>& inputs, unsigned jobs);
+  ~ParallelParser();
+  ParallelParser(const ParallelParser&) = delete;
+  ParallelParser& operator=(const ParallelParser&) = delete;
+
+  // The parse of input i. REQUIRES: i = 0, 1, 2, ... in turn.
+  Result<BvhDocument> Take(size_t i);
+  // Totals so far (complete once every input has been taken).
+  ParseTimes times() const;
+
+ private:
+  void Work();
+
+  const std::vector<InputFile>& inputs_;
+  std::vector<std::optional<Result<BvhDocument>>> results_;
+  size_t window_;
+  size_t next_ = 0;
+  size_t consumed_ = 0;
+  bool stop_ = false;
+  ParseTimes times_;
+  mutable std::mutex mutex_;
+  std::condition_variable ready_;
+  std::vector<std::thread> threads_;
+};
+
+// Reads a regular file whole (refusing devices, FIFOs and files above
+// 4 GiB), then parses it. Exposed for the benchmark of parse alone.
+Result<BvhDocument> ReadAndParseBvh(const InputFile& input, ParseTimes* times);
+
+}  // namespace mocapdb::internal
