@@ -95,7 +95,8 @@ def load_results():
                 # Warm runs do no I/O: CPU time leaves out the time the thread waited
                 # for one of the two shared cores. Cold runs and imports wait on the
                 # disk: wall-clock. Other programs' benchmarks are in-memory: CPU time.
-                waits = name.endswith("/cold") or name.startswith("BM_Import/")
+                waits = name.endswith("/cold") or name.startswith(
+                    ("BM_Import/", "BM_ImportFiles/", "BM_ParseOnly/"))
                 clock = "real_time" if waits else "cpu_time"
                 record["us"] = run[clock] * UNIT_TO_US.get(run.get("time_unit", "ns"), 1e-3)
             # Names are unique among the paper_* programs; another program's
@@ -723,6 +724,42 @@ def import_section(runs):
     return "".join(text)
 
 
+def import_breakdown_section(runs):
+    """Where `mocapdb import` spends its time against parsing alone (issue 13)."""
+    def run(kind, jobs):
+        return runs.get(f"import_breakdown_bench:BM_{kind}/jobs:{jobs}")
+    rows, verdicts = [], []
+    for jobs in (1, 2):
+        parse, imp = run("ParseOnly", jobs), run("ImportFiles", jobs)
+        if not parse or not imp or parse["us"] is None or imp["us"] is None:
+            continue
+        mb = parse.get("bytes_per_second", 0) * parse["us"] / 1e6 / 1e6
+        p_s, i_s = parse["us"] / 1e6, imp["us"] / 1e6
+        rows.append((str(jobs), f"{mb:.1f}", f"{p_s:.3f}", f"{mb / p_s:.0f}", f"{i_s:.3f}",
+                     f"{mb / i_s:.0f}", f"{i_s / p_s:.2f}x",
+                     f"{imp.get('read_s', 0):.3f}", f"{imp.get('parse_s', 0):.3f}",
+                     f"{imp.get('wait_s', 0):.3f}", f"{imp.get('put_s', 0):.3f}",
+                     f"{imp.get('commit_s', 0):.3f}"))
+        if jobs == 2:
+            verdicts.append(f"Target (issue 13): import within 1.5x of the parse time on 2 cores: "
+                            f"{i_s / p_s:.2f}x, {verdict(i_s / p_s <= 1.5)}.")
+    if not rows:
+        return ""
+    text = ["## Import breakdown: where import time goes, against parsing alone\n\n",
+            "`import_breakdown_bench`, every BVH file under `../shared/data/bvh/cmu-iclone` and "
+            "`cmu-hahne`, wall-clock seconds per pass (mean of 3). `parse only`: the importer's "
+            "parallel parser (read + BVH parse on J threads, in order, results dropped). "
+            "`import`: `ImportFiles` into a fresh database (FullAccess, uncompressed): the same "
+            "parser, then Put, batched commits and the final fdatasync. The last five columns "
+            "are the import's `ImportTimes` (also printed by `mocapdb import --stats`): read and "
+            "parse summed over the parser threads; wait (for the next parsed file), put and "
+            "commit on the storing thread.\n\n",
+            table(["jobs", "BVH MB", "parse only s", "MB/s", "import s", "MB/s", "import / parse",
+                   "read s", "parse s", "wait s", "put s", "commit s"], rows),
+            "\n" + " ".join(verdicts) + "\n"]
+    return "".join(text)
+
+
 def scale_section(runs):
     keys = [k for k in runs if k.startswith("BM_Scale/")]
     if not keys:
@@ -757,7 +794,7 @@ def scale_section(runs):
 
 
 def others_section(runs):
-    mine = ("paper_",)
+    mine = ("paper_", "import_breakdown_bench")
     programs = sorted({r["program"] for r in runs.values() if not r["program"].startswith(mine)})
     text = []
     for program in programs:
@@ -850,6 +887,7 @@ def main():
         range_section(runs),
         table1_section(runs),
         import_section(runs),
+        import_breakdown_section(runs),
         scale_section(runs),
         others_section(runs),
         skipped_section(runs),

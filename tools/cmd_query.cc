@@ -84,8 +84,8 @@ void PrintText(const QueryHit& hit) {
     std::printf("  frames -");
   }
   for (const MatchedPhase& phase : hit.phases) {
-    std::printf("  %.*s=%.*s", static_cast<int>(phase.channel.size()), phase.channel.data(),
-                static_cast<int>(phase.value.size()), phase.value.data());
+    // As a query writes them, so a phase shown can be pasted into the next query.
+    std::printf("  %s=%s", QueryName(phase.channel).c_str(), QueryName(phase.value).c_str());
   }
   std::printf("\n");
 }

@@ -57,6 +57,7 @@ struct Precision {
   uint64_t positions_not_float32 = 0;  // stored != float32 nearest the file's text
   uint64_t positions_changed_by_export = 0;
   uint64_t positions_differing_from_text = 0;  // the float32 is not the decimal (as rewrite shows)
+  double max_position_difference = 0;          // |float32 - decimal|, in the file's units
 };
 
 void Measure(const Motion& file_motion, const std::vector<double>& values, const Motion& stored,
@@ -85,6 +86,8 @@ void Measure(const Motion& file_motion, const std::vector<double>& values, const
         p->positions_not_float32 += kept != static_cast<float>(value);
         p->positions_changed_by_export += again != kept;
         p->positions_differing_from_text += static_cast<double>(kept) != value;
+        p->max_position_difference =
+            std::max(p->max_position_difference, std::fabs(static_cast<double>(kept) - value));
       }
       const QuatD exact = EulerToQuatD(order, degrees);
       p->max_rotation_error = std::max(p->max_rotation_error, AngleBetween(stored.rotation(f, j), exact));
@@ -99,17 +102,25 @@ TEST(Precision, SharedFilesKeepRotationsWithin1e5RadAndPositionsAsFloat32) {
   TempDir dir;
   auto db = Database::Open((dir / "db.mocap").string(), {.read_only = false, .create_if_missing = true});
   ASSERT_TRUE(db.ok()) << db.status().ToString();
+  std::vector<std::filesystem::path> paths;
+  for (const char* set : {"cmu-hahne", "cmu-iclone"}) {
+    for (const auto& path : FilesUnder(data / "bvh" / set, ".bvh")) paths.push_back(path);
+  }
+  // One commit for all (each commit syncs the disk).
+  for (size_t i = 0; i < paths.size(); ++i) {
+    auto document = ReadBvh(ReadFileOrDie(paths[i]));
+    ASSERT_TRUE(document.ok()) << paths[i] << ": " << document.status().ToString();
+    ASSERT_TRUE((*db)->Put(std::to_string(i), document->motion, Layout{}).ok());
+  }
+  ASSERT_TRUE((*db)->Commit().ok());
   Precision precision;
   size_t files = 0;
-  for (const char* set : {"cmu-hahne", "cmu-iclone"}) {
-    for (const auto& path : FilesUnder(data / "bvh" / set, ".bvh")) {
+  for (const auto& path : paths) {
+    {
       const std::string text = ReadFileOrDie(path);
       auto document = ReadBvh(text);
-      ASSERT_TRUE(document.ok()) << path << ": " << document.status().ToString();
-      const std::string key = path.stem().string() + "@" + std::to_string(files++);
-      ASSERT_TRUE((*db)->Put(key, document->motion, Layout{}).ok());
-      ASSERT_TRUE((*db)->Commit().ok());
-      auto ref = (*db)->Find(key);
+      ASSERT_TRUE(document.ok());
+      auto ref = (*db)->Find(std::to_string(files++));
       ASSERT_TRUE(ref.ok());
       auto stored = (*db)->ReadMotion(*ref, FrameRange{0, ref->frame_count});
       ASSERT_TRUE(stored.ok()) << stored.status().ToString();
@@ -126,10 +137,11 @@ TEST(Precision, SharedFilesKeepRotationsWithin1e5RadAndPositionsAsFloat32) {
   RecordProperty("max_exported_rotation_error_nrad",
                  static_cast<int>(precision.max_exported_rotation * 1e9));
   std::printf("precision over %zu files: rotations stored %.3g rad, exported and read %.3g rad; "
-              "%llu of %llu positions are not the decimal text exactly (float32)\n",
+              "%llu of %llu positions are not the decimal text exactly (float32), by up to %.3g\n",
               files, precision.max_rotation_error, precision.max_exported_rotation,
               static_cast<unsigned long long>(precision.positions_differing_from_text),
-              static_cast<unsigned long long>(precision.positions));
+              static_cast<unsigned long long>(precision.positions),
+              precision.max_position_difference);
   EXPECT_LE(precision.max_rotation_error, 1e-5);
   EXPECT_LE(precision.max_exported_rotation, 1e-5);
   EXPECT_GT(precision.positions, 0u);

@@ -28,11 +28,11 @@ fs::path WriteTree(const TempDir& dir) {
   for (const char* name : {"s01/walk", "s02/walk", "run"}) {
     const fs::path bvh = tree / (std::string(name) + ".bvh");
     fs::create_directories(bvh.parent_path());
-    const Motion motion = synth::GenerateMotion(synth::CmuLikeSkeleton(), 120, seed++);
+    const Motion motion = synth::GenerateMotion(synth::CmuLikeSkeleton(), 600, seed++);
     EXPECT_TRUE(WriteBvhFile(motion, bvh.string()).ok());
     if (std::string(name) != "run") {
       WriteFileOrDie(fs::path(bvh).replace_extension(".eaf"),
-                     synth::GenerateElan("walk", 120, motion.frame_time, seed));
+                     synth::GenerateElan("walk", 600, motion.frame_time, seed));
     }
   }
   return tree;
@@ -46,7 +46,7 @@ TEST(ImportKeys, ATreeWithRepeatedStemsImportsEveryFileAndAnnotatesAgainstPathKe
   ASSERT_EQ(import.exit_code, 0) << import.err;
   EXPECT_TRUE(Contains(import.out, "imported 3 motions")) << import.out;
   CommandResult list = RunMocapdb({"list", db});
-  EXPECT_EQ(list.out, "run\t120\t31\tfull\ns01/walk\t120\t31\tfull\ns02/walk\t120\t31\tfull\n");
+  EXPECT_EQ(list.out, "run\t600\t31\tfull\ns01/walk\t600\t31\tfull\ns02/walk\t600\t31\tfull\n");
 
   CommandResult annotate = RunMocapdb({"annotate", db, tree.string()});
   ASSERT_EQ(annotate.exit_code, 0) << annotate.err;
