@@ -77,7 +77,9 @@ void BM_ImportFiles(benchmark::State& state) {
                              {.read_only = false, .create_if_missing = true});
     state.ResumeTiming();
     if (!db.ok()) return state.SkipWithError(db.status().ToString().c_str());
-    auto report = ImportFiles(db->get(), files, {.jobs = static_cast<unsigned>(state.range(0))});
+    ImportOptions options;
+    options.jobs = static_cast<unsigned>(state.range(0));
+    auto report = ImportFiles(db->get(), files, options);
     if (!report.ok()) return state.SkipWithError(report.status().ToString().c_str());
     if (!report->failures.empty()) return state.SkipWithError("a shared file failed to import");
     sum.read += report->times.read;

@@ -741,8 +741,14 @@ def import_breakdown_section(runs):
                      f"{imp.get('wait_s', 0):.3f}", f"{imp.get('put_s', 0):.3f}",
                      f"{imp.get('commit_s', 0):.3f}"))
         if jobs == 2:
+            stored = imp.get("put_s", 0) + imp.get("commit_s", 0)
             verdicts.append(f"Target (issue 13): import within 1.5x of the parse time on 2 cores: "
-                            f"{i_s / p_s:.2f}x, {verdict(i_s / p_s <= 1.5)}.")
+                            f"{i_s / p_s:.2f}x, {verdict(i_s / p_s <= 1.5)}. Put and commit take "
+                            f"{stored:.3f} s ({100 * stored / i_s:.0f}% of the import); the storing "
+                            f"thread waits for parsed files {imp.get('wait_s', 0):.3f} s, so the "
+                            "import is bound by the parse. Compare the MB/s with the load average "
+                            "of this program in the Machine section: on two shared cores every "
+                            "thread competes with the other work.")
     if not rows:
         return ""
     text = ["## Import breakdown: where import time goes, against parsing alone\n\n",
