@@ -13,7 +13,6 @@
 // read and parse summed over the parser threads; wait, put and commit of the
 // storing thread. bytes_per_second counts BVH bytes.
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <cstdlib>
@@ -31,7 +30,8 @@ namespace {
 
 std::vector<InputFile> SharedFiles() {
   std::filesystem::path root = std::filesystem::path(MOCAPDB_SHARED_DATA) / "bvh";
-  if (const char* chosen = std::getenv("MOCAPDB_DATA")) root = std::filesystem::path(chosen) / "bvh";
+  if (const char* chosen = std::getenv("MOCAPDB_DATA"))
+    root = std::filesystem::path(chosen) / "bvh";
   return CollectInputFiles({(root / "cmu-iclone").string(), (root / "cmu-hahne").string()},
                            kBvhExtensions, {KeyFrom::kPath, ""})
       .files;
@@ -99,8 +99,20 @@ void BM_ImportFiles(benchmark::State& state) {
   state.counters["commit_s"] = sum.commit / n;
 }
 
-BENCHMARK(BM_ParseOnly)->ArgName("jobs")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_ImportFiles)->ArgName("jobs")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_ParseOnly)
+    ->ArgName("jobs")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK(BM_ImportFiles)
+    ->ArgName("jobs")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace mocapdb::bench

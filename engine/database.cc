@@ -115,8 +115,8 @@ Status Database::Impl::ViewColumn(const MotionRef& motion, uint32_t index, bool 
   // inside what the checked entry describes (its column table and blocks).
   const internal::ColumnSpace& space = motion.columns;
   const uint64_t column = translation ? uint64_t{motion.joint_count} + index : index;
-  const uint64_t columns = static_cast<uint64_t>(space.constants - space.extent) /
-                           sizeof(file_format::ColumnDesc);
+  const uint64_t columns =
+      static_cast<uint64_t>(space.constants - space.extent) / sizeof(file_format::ColumnDesc);
   if (column >= columns || frames.end > uint64_t{space.block_count} * space.block_frames) {
     return Status::InvalidArgument(path + ": a MotionRef whose counts were changed");
   }

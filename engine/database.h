@@ -159,8 +159,8 @@ class Database {
   // InvalidArgument unless replace is true. `warnings` (the BVH reader's, say)
   // are kept with the motion: at most 64 of at most 1024 bytes each, the rest
   // counted in a last one (spec/format.md 3.4.1).
-  Status Put(std::string_view key, const Motion& motion, const Layout& layout,
-             bool replace = false, std::span<const std::string> warnings = {});
+  Status Put(std::string_view key, const Motion& motion, const Layout& layout, bool replace = false,
+             std::span<const std::string> warnings = {});
   Status Delete(std::string_view key);
   // Rewrites a stored motion in another layout; readers keep seeing the old
   // one until Commit. The key must have no staged change (InvalidArgument).

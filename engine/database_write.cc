@@ -77,8 +77,8 @@ bool SectionExists(const internal::Snapshot& committed, std::string_view name) {
 
 }  // namespace
 
-Status Database::Put(std::string_view key, const Motion& motion, const Layout& layout,
-                     bool replace, std::span<const std::string> warnings) {
+Status Database::Put(std::string_view key, const Motion& motion, const Layout& layout, bool replace,
+                     std::span<const std::string> warnings) {
   MOCAPDB_RETURN_IF_ERROR(impl_->RequireWriter("Put"));
   MOCAPDB_RETURN_IF_ERROR(internal::ValidatePut(key, motion, layout));
   internal::WriteBatch& batch = *impl_->batch;
@@ -126,7 +126,8 @@ Status Database::PutSection(std::string_view name, std::span<const std::byte> by
   }
   std::vector<std::byte> extent(ff::RoundUp64(name.size()) + bytes.size());
   std::memcpy(extent.data(), name.data(), name.size());
-  if (!bytes.empty()) std::memcpy(extent.data() + ff::RoundUp64(name.size()), bytes.data(), bytes.size());
+  if (!bytes.empty())
+    std::memcpy(extent.data() + ff::RoundUp64(name.size()), bytes.data(), bytes.size());
   extent.resize(ff::RoundUp64(extent.size()), std::byte{0});
   ff::SectionDesc desc;
   MOCAPDB_RETURN_IF_ERROR(AppendExtent(impl_->file, *impl_->batch, extent, &desc.name_offset));

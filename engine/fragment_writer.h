@@ -28,8 +28,8 @@ Status ValidatePut(std::string_view key, const Motion& motion, const Layout& lay
 
 // REQUIRES: ValidatePut(key, motion, layout) is ok. `warnings` are kept in the
 // header region (motion_warnings.h); none leaves the entry as version 2 wrote it.
-Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion,
-                                   const Layout& layout, uint32_t skeleton_id,
+Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, const Layout& layout,
+                                   uint32_t skeleton_id,
                                    std::span<const std::string> warnings = {});
 
 // Sets extent_offset and the entry checksum.

@@ -32,14 +32,14 @@ std::string Bounded(const std::string& warning) {
 std::vector<std::byte> EncodeWarnings(std::span<const std::string> warnings) {
   std::vector<std::byte> out;
   if (warnings.empty()) return out;
-  const size_t kept = warnings.size() <= ff::kMaxStoredWarnings ? warnings.size()
-                                                                : ff::kMaxStoredWarnings - 1;
+  const size_t kept =
+      warnings.size() <= ff::kMaxStoredWarnings ? warnings.size() : ff::kMaxStoredWarnings - 1;
   const bool cut = kept < warnings.size();
   AppendU32(&out, static_cast<uint32_t>(kept + (cut ? 1 : 0)));
   for (size_t i = 0; i < kept; ++i) AppendText(&out, Bounded(warnings[i]));
   if (cut) {
-    AppendText(&out, "... and " + std::to_string(warnings.size() - kept) +
-                         " more warnings (not stored)");
+    AppendText(&out,
+               "... and " + std::to_string(warnings.size() - kept) + " more warnings (not stored)");
   }
   return out;
 }
@@ -67,7 +67,8 @@ Result<std::vector<std::string>> DecodeWarnings(const MotionAccess& motion) {
   for (uint32_t i = 0; i < count; ++i) {
     uint32_t length = 0;
     if (!read_u32(&length)) return fail("truncated warning length");
-    if (length > ff::kMaxWarningLength || length > end - at) return fail("warning outside its region");
+    if (length > ff::kMaxWarningLength || length > end - at)
+      return fail("warning outside its region");
     warnings.emplace_back(reinterpret_cast<const char*>(motion.extent + at), length);
     at += length;
   }

@@ -36,8 +36,9 @@ Result<ImportReport> ImportFiles(Database* db, const std::vector<InputFile>& inp
   const auto start = std::chrono::steady_clock::now();
   ImportReport report;
   if (std::vector<std::string> collisions = KeyCollisions(inputs); !collisions.empty()) {
-    std::string message = "two inputs have one key (nothing was imported; choose --key-from or"
-                          " --key-prefix, or import them apart):";
+    std::string message =
+        "two inputs have one key (nothing was imported; choose --key-from or"
+        " --key-prefix, or import them apart):";
     for (const std::string& collision : collisions) message += "\n  " + collision;
     return Status::InvalidArgument(message);
   }

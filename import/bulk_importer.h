@@ -52,32 +52,31 @@ struct ImportedFile {
 // the parser threads; the others are the storing thread's own wall time.
 struct ImportTimes {
   unsigned jobs = 0;
-  double wall = 0;         // the whole ImportFiles call
-  double read = 0;         // parser threads: reading files
-  double parse = 0;        // parser threads: BVH text to motions
-  double wait = 0;         // storing thread: waiting for the next parsed file
-  double put = 0;          // storing thread: Database::Put (encode, checksum, append)
-  double commit = 0;       // storing thread: Database::Commit (metadata, fdatasync)
+  double wall = 0;    // the whole ImportFiles call
+  double read = 0;    // parser threads: reading files
+  double parse = 0;   // parser threads: BVH text to motions
+  double wait = 0;    // storing thread: waiting for the next parsed file
+  double put = 0;     // storing thread: Database::Put (encode, checksum, append)
+  double commit = 0;  // storing thread: Database::Commit (metadata, fdatasync)
   uint64_t commits = 0;
 };
 
 struct ImportReport {
   uint64_t files = 0;
-  uint64_t motions = 0;      // stored
-  uint64_t frames = 0;       // of the stored motions
-  uint64_t bytes_in = 0;     // BVH bytes of the stored motions
-  uint64_t warnings = 0;     // over all files read
+  uint64_t motions = 0;   // stored
+  uint64_t frames = 0;    // of the stored motions
+  uint64_t bytes_in = 0;  // BVH bytes of the stored motions
+  uint64_t warnings = 0;  // over all files read
   uint64_t warned_files = 0;
   std::vector<ImportedFile> failures;  // files skipped, with their status
   ImportTimes times;
 };
 
-using ImportCallback = std::function<void(const ImportedFile& file, uint64_t files_done,
-                                          uint64_t bytes_done)>;
+using ImportCallback =
+    std::function<void(const ImportedFile& file, uint64_t files_done, uint64_t bytes_done)>;
 
 // REQUIRES: db was opened with read_only = false.
 Result<ImportReport> ImportFiles(Database* db, const std::vector<InputFile>& inputs,
-                                 const ImportOptions& options,
-                                 const ImportCallback& on_file = {});
+                                 const ImportOptions& options, const ImportCallback& on_file = {});
 
 }  // namespace mocapdb

@@ -1,6 +1,5 @@
 #include "import/input_files.h"
 
-
 #include <algorithm>
 #include <map>
 #include <string>

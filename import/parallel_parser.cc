@@ -98,9 +98,8 @@ void ParallelParser::Work() {
     size_t i;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      ready_.wait(lock, [&] {
-        return stop_ || (next_ < inputs_.size() && next_ < consumed_ + window_);
-      });
+      ready_.wait(lock,
+                  [&] { return stop_ || (next_ < inputs_.size() && next_ < consumed_ + window_); });
       if (stop_ || next_ >= inputs_.size()) return;
       i = next_++;
     }

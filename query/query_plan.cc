@@ -107,10 +107,9 @@ class Binder {
     const std::optional<uint32_t> value = index_.FindValueName(query.value);
     if (!value) {
       if (index_.FindChannel(query.value)) {
-        return QueryError(
-            text_, query.value_column,
-            ShownName(query.value) + " is a channel, not a value; write " +
-                QueryName(query.value) + "=VALUE");
+        return QueryError(text_, query.value_column,
+                          ShownName(query.value) + " is a channel, not a value; write " +
+                              QueryName(query.value) + "=VALUE");
       }
       const auto nearest = NearestName(query.value, index_.value_name_count(), [&](size_t i) {
         return index_.ValueName(static_cast<uint32_t>(i));
@@ -135,9 +134,9 @@ class Binder {
           return index_.MotionKey(static_cast<uint32_t>(k));
         });
         const uint32_t position = i < query.key_columns.size() ? query.key_columns[i] : 0;
-        return QueryError(text_, position,
-                          "no phases for motion key " + ShownName(query.keys[i]) +
-                              DidYouMean(nearest));
+        return QueryError(
+            text_, position,
+            "no phases for motion key " + ShownName(query.keys[i]) + DidYouMean(nearest));
       }
     }
     std::sort(node->motions.begin(), node->motions.end());

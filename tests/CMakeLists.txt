@@ -35,6 +35,7 @@ target_link_libraries(mocapdb_test_support PUBLIC mocapdb_format GTest::gtest)
 # helper whose name another test file of its binary also defines.
 set_source_files_properties(
   format/kinematics_test.cc select/synthesis_test.cc tools/select_commands_test.cc
+  tools/import_keys_test.cc
   reliability/crash_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 

@@ -54,7 +54,8 @@ int RunAnnotate(const std::vector<std::string>& argv) {
   const std::optional<std::string> key = args.Value("key");
   if (key && key->empty()) return UsageError("annotate", "--key must not be empty", usage.c_str());
   auto rule = ParseKeyRule(args);
-  if (!rule.ok()) return UsageError("annotate", std::string(rule.status().message()), usage.c_str());
+  if (!rule.ok())
+    return UsageError("annotate", std::string(rule.status().message()), usage.c_str());
 
   for (size_t i = 1; i < args.positional().size(); ++i) {
     const std::filesystem::path named = args.positional()[i];
@@ -64,8 +65,9 @@ int RunAnnotate(const std::vector<std::string>& argv) {
     std::transform(extension.begin(), extension.end(), extension.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (extension != ".eaf" && extension != ".anvil") {
-      return Fail("annotate", Status::InvalidArgument(
-                                  named.string() + ": not an annotation file (expected .eaf or .anvil)"));
+      return Fail("annotate",
+                  Status::InvalidArgument(named.string() +
+                                          ": not an annotation file (expected .eaf or .anvil)"));
     }
   }
   InputSet inputs = CollectInputFiles({args.positional().begin() + 1, args.positional().end()},

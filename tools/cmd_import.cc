@@ -59,7 +59,8 @@ void PrintStats(const ImportReport& report) {
   std::printf("  store thread:   waiting for parses %.3f s, put %.3f s, commit %.3f s\n", t.wait,
               t.put, t.commit);
   if (t.wall > 0) {
-    std::printf("  BVH in          %8.1f MB/s\n", static_cast<double>(report.bytes_in) / 1e6 / t.wall);
+    std::printf("  BVH in          %8.1f MB/s\n",
+                static_cast<double>(report.bytes_in) / 1e6 / t.wall);
   }
 }
 
@@ -76,7 +77,8 @@ int RunImport(const std::vector<std::string>& argv) {
   }
   ImportOptions options;
   auto layout = ParseAccessMode(args.Value("mode").value_or("full"));
-  if (!layout.ok()) return UsageError("import", std::string(layout.status().message()), usage.c_str());
+  if (!layout.ok())
+    return UsageError("import", std::string(layout.status().message()), usage.c_str());
   options.layout = *layout;
   if (Status status = ParseCompression(args.Value("compress").value_or("none"), &options.layout);
       !status.ok()) {
@@ -94,8 +96,8 @@ int RunImport(const std::vector<std::string>& argv) {
   if (!rule.ok()) return UsageError("import", std::string(rule.status().message()), usage.c_str());
 
   const std::string& db_path = args.positional()[0];
-  InputSet inputs =
-      CollectInputFiles({args.positional().begin() + 1, args.positional().end()}, kBvhExtensions, *rule);
+  InputSet inputs = CollectInputFiles({args.positional().begin() + 1, args.positional().end()},
+                                      kBvhExtensions, *rule);
   for (const InputProblem& problem : inputs.problems) {
     std::fprintf(stderr, "mocapdb import: %s (skipped)\n", problem.Message().c_str());
   }
@@ -131,15 +133,16 @@ int RunImport(const std::vector<std::string>& argv) {
   if (!report.ok()) return Fail("import", report.status());
 
   DatabaseStats stats = (*db)->Stats();
-  std::printf("imported %llu motions (%llu frames) from %zu files as %s: %s of BVH in, database %s "
-              "(%s, %.3f of the BVH text); %llu warnings in %llu files\n",
-              static_cast<unsigned long long>(report->motions),
-              static_cast<unsigned long long>(report->frames), inputs.files.size(),
-              LayoutName(options.layout).c_str(), Megabytes(report->bytes_in).c_str(),
-              db_path.c_str(), Megabytes(stats.file_bytes).c_str(),
-              report->bytes_in == 0 ? 0.0 : static_cast<double>(stats.file_bytes) / report->bytes_in,
-              static_cast<unsigned long long>(report->warnings),
-              static_cast<unsigned long long>(report->warned_files));
+  std::printf(
+      "imported %llu motions (%llu frames) from %zu files as %s: %s of BVH in, database %s "
+      "(%s, %.3f of the BVH text); %llu warnings in %llu files\n",
+      static_cast<unsigned long long>(report->motions),
+      static_cast<unsigned long long>(report->frames), inputs.files.size(),
+      LayoutName(options.layout).c_str(), Megabytes(report->bytes_in).c_str(), db_path.c_str(),
+      Megabytes(stats.file_bytes).c_str(),
+      report->bytes_in == 0 ? 0.0 : static_cast<double>(stats.file_bytes) / report->bytes_in,
+      static_cast<unsigned long long>(report->warnings),
+      static_cast<unsigned long long>(report->warned_files));
   if (args.Has("stats")) PrintStats(*report);
   const size_t failed = report->failures.size() + inputs.problems.size();
   if (failed > 0) {

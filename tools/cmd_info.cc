@@ -65,10 +65,11 @@ int PrintMotion(const Database& db, const std::string& key, bool as_json) {
   std::printf("frames: %u\n", ref->frame_count);
   std::printf("frame time: %.9g s\n", ref->frame_time);
   std::printf("joints: %u (%u with position channels)\n", ref->joint_count, ref->translated_count);
-  std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout).c_str(), PaperName(ref->layout).c_str(),
+  std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout).c_str(),
+              PaperName(ref->layout).c_str(),
               ref->layout.compression == Compression::kZstd ? ", zstd" : "");
-  std::printf("fragments: %llu\n", static_cast<unsigned long long>(
-                                       FragmentCount(ref->layout, ref->frame_count, ref->joint_count)));
+  std::printf("fragments: %llu\n", static_cast<unsigned long long>(FragmentCount(
+                                       ref->layout, ref->frame_count, ref->joint_count)));
   std::printf("warnings: %zu\n", warnings->size());
   for (const std::string& warning : *warnings) std::printf("  %s\n", warning.c_str());
   std::printf("skeleton: %u\n", ref->skeleton_id);
@@ -107,7 +108,8 @@ int RunInfo(const std::vector<std::string>& argv) {
               Megabytes(stats.live_bytes).c_str());
   std::printf("generation: %llu\n", static_cast<unsigned long long>(stats.generation));
   for (const auto& [layout, count] : layouts) {
-    std::printf("layout %s: %llu motions\n", layout.c_str(), static_cast<unsigned long long>(count));
+    std::printf("layout %s: %llu motions\n", layout.c_str(),
+                static_cast<unsigned long long>(count));
   }
   return 0;
 }

@@ -138,7 +138,7 @@ TEST(Golden, AWriterUpgradesAVersionOneFileAndKeepsItsMotions) {
     ASSERT_TRUE(db->Put("long", GoldenMotion(kFramesV2), MakeLayout("full")).ok());
     ASSERT_TRUE(db->Commit().ok());
   }
-  EXPECT_EQ(FormatVersionOf(path), 2u);
+  EXPECT_EQ(FormatVersionOf(path), static_cast<uint32_t>(file_format::kLatest));
   auto db = OpenReader(path);
   ASSERT_NE(db, nullptr);
   EXPECT_TRUE(db->Check().ok());

@@ -46,7 +46,8 @@ TEST(Warnings, StoredWithTheMotionInEveryLayoutAndKeptByRelayoutAndCompact) {
     ASSERT_TRUE(back.ok()) << key;
     ExpectSameFrames(motion, FrameRange{0, motion.frame_count}, *back);
   }
-  EXPECT_EQ(LayoutName(db->Find("w/full")->layout), LayoutName(MakeLayout("joint-frame:10", "zstd")));
+  EXPECT_EQ(LayoutName(db->Find("w/full")->layout),
+            LayoutName(MakeLayout("joint-frame:10", "zstd")));
 }
 
 TEST(Warnings, ManyOrLongWarningsAreBoundedAndTheCutIsCounted) {

@@ -62,7 +62,8 @@ TEST(InputFiles, RepeatedStemsInATreeGetDistinctKeysAndCollisionsNameBothPaths) 
   EXPECT_EQ(KeysOf(set), (std::vector<std::string>{"a/walk", "b/walk"}));
   EXPECT_TRUE(KeyCollisions(set.files).empty());
 
-  InputSet stems = CollectInputFiles({(dir / "tree").string()}, kBvhExtensions, {KeyFrom::kStem, ""});
+  InputSet stems =
+      CollectInputFiles({(dir / "tree").string()}, kBvhExtensions, {KeyFrom::kStem, ""});
   const std::vector<std::string> collisions = KeyCollisions(stems.files);
   ASSERT_EQ(collisions.size(), 1u);
   EXPECT_NE(collisions[0].find("a/walk.bvh"), std::string::npos) << collisions[0];
@@ -77,7 +78,7 @@ TEST(InputFiles, BadPathsAreReportedWithTheirReasonAndGoodOnesKept) {
   fs::create_symlink(dir / "nowhere.bvh", dir / "tree/dangling.bvh");
   fs::create_symlink("/dev/zero", dir / "tree/zero.bvh");
   fs::create_symlink("loop.bvh", dir / "tree/loop.bvh");  // refers to itself
-  fs::create_symlink(".", dir / "tree/sub/self");          // a directory cycle
+  fs::create_symlink(".", dir / "tree/sub/self");         // a directory cycle
   ASSERT_EQ(::mkfifo((dir / "tree/fifo.bvh").c_str(), 0600), 0);
   InputSet set = CollectInputFiles(
       {(dir / "tree").string(), (dir / "missing.bvh").string(), "/dev/null"}, kBvhExtensions, {});

@@ -51,8 +51,8 @@ double AngleBetween(const Quat& a, const QuatD& b) {
 }
 
 struct Precision {
-  double max_rotation_error = 0;      // rad, stored vs the file's Euler angles in double
-  double max_exported_rotation = 0;   // rad, stored, exported and read again vs the file
+  double max_rotation_error = 0;     // rad, stored vs the file's Euler angles in double
+  double max_exported_rotation = 0;  // rad, stored, exported and read again vs the file
   uint64_t positions = 0;
   uint64_t positions_not_float32 = 0;  // stored != float32 nearest the file's text
   uint64_t positions_changed_by_export = 0;
@@ -90,7 +90,8 @@ void Measure(const Motion& file_motion, const std::vector<double>& values, const
             std::max(p->max_position_difference, std::fabs(static_cast<double>(kept) - value));
       }
       const QuatD exact = EulerToQuatD(order, degrees);
-      p->max_rotation_error = std::max(p->max_rotation_error, AngleBetween(stored.rotation(f, j), exact));
+      p->max_rotation_error =
+          std::max(p->max_rotation_error, AngleBetween(stored.rotation(f, j), exact));
       p->max_exported_rotation =
           std::max(p->max_exported_rotation, AngleBetween(exported.rotation(f, j), exact));
     }
@@ -100,7 +101,8 @@ void Measure(const Motion& file_motion, const std::vector<double>& values, const
 TEST(Precision, SharedFilesKeepRotationsWithin1e5RadAndPositionsAsFloat32) {
   MOCAPDB_REQUIRE_SHARED_DATA(data);
   TempDir dir;
-  auto db = Database::Open((dir / "db.mocap").string(), {.read_only = false, .create_if_missing = true});
+  auto db =
+      Database::Open((dir / "db.mocap").string(), {.read_only = false, .create_if_missing = true});
   ASSERT_TRUE(db.ok()) << db.status().ToString();
   std::vector<std::filesystem::path> paths;
   for (const char* set : {"cmu-hahne", "cmu-iclone"}) {
@@ -136,12 +138,12 @@ TEST(Precision, SharedFilesKeepRotationsWithin1e5RadAndPositionsAsFloat32) {
   RecordProperty("max_rotation_error_nrad", static_cast<int>(precision.max_rotation_error * 1e9));
   RecordProperty("max_exported_rotation_error_nrad",
                  static_cast<int>(precision.max_exported_rotation * 1e9));
-  std::printf("precision over %zu files: rotations stored %.3g rad, exported and read %.3g rad; "
-              "%llu of %llu positions are not the decimal text exactly (float32), by up to %.3g\n",
-              files, precision.max_rotation_error, precision.max_exported_rotation,
-              static_cast<unsigned long long>(precision.positions_differing_from_text),
-              static_cast<unsigned long long>(precision.positions),
-              precision.max_position_difference);
+  std::printf(
+      "precision over %zu files: rotations stored %.3g rad, exported and read %.3g rad; "
+      "%llu of %llu positions are not the decimal text exactly (float32), by up to %.3g\n",
+      files, precision.max_rotation_error, precision.max_exported_rotation,
+      static_cast<unsigned long long>(precision.positions_differing_from_text),
+      static_cast<unsigned long long>(precision.positions), precision.max_position_difference);
   EXPECT_LE(precision.max_rotation_error, 1e-5);
   EXPECT_LE(precision.max_exported_rotation, 1e-5);
   EXPECT_GT(precision.positions, 0u);

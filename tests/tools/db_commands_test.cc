@@ -31,7 +31,8 @@ struct Corpus {
     std::filesystem::create_directories(root / "sub");
     for (int i = 0; i < 3; ++i) {
       Motion motion = synth::GenerateMotion(synth::CmuLikeSkeleton(), 50 + 10 * i, 7 + i);
-      std::filesystem::path path = (i == 2 ? root / "sub" : root) / ("walk" + std::to_string(i) + ".bvh");
+      std::filesystem::path path =
+          (i == 2 ? root / "sub" : root) / ("walk" + std::to_string(i) + ".bvh");
       EXPECT_TRUE(WriteBvhFile(motion, path.string()).ok());
       paths.push_back(path);
     }
@@ -69,8 +70,8 @@ TEST(DbCommands, ImportRefusesExistingKeysUnlessReplaceAndTakesEveryMode) {
   CommandResult again = RunMocapdb({"import", db, file});
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_TRUE(Contains(again.err, "already exists")) << again.err;
-  CommandResult replaced = RunMocapdb({"import", db, file, "--replace", "--mode", "frame:5",
-                                       "--compress", "zstd:5"});
+  CommandResult replaced =
+      RunMocapdb({"import", db, file, "--replace", "--mode", "frame:5", "--compress", "zstd:5"});
   EXPECT_EQ(replaced.exit_code, 0) << replaced.err;
   CommandResult info = RunMocapdb({"info", db, "walk0"});
   EXPECT_EQ(info.exit_code, 0);
@@ -142,7 +143,8 @@ TEST(DbCommands, ExportWritesTheStoredFramesBackAsBvh) {
   TempDir dir;
   Corpus corpus(dir);
   std::string db = (dir / "db.mocap").string();
-  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[2].string(), "--compress", "zstd"}).exit_code, 0);
+  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[2].string(), "--compress", "zstd"}).exit_code,
+            0);
   std::string out = (dir / "out.bvh").string();
   CommandResult result = RunMocapdb({"export", db, "walk2", out, "--frames", "10:30"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -153,8 +155,9 @@ TEST(DbCommands, ExportWritesTheStoredFramesBackAsBvh) {
   EXPECT_EQ(exported->motion.frame_time, original->motion.frame_time);
   for (uint32_t f = 0; f < 20; ++f) {
     for (uint32_t j = 0; j < original->motion.joint_count(); ++j) {
-      EXPECT_LT(GeodesicAngle(exported->motion.rotation(f, j), original->motion.rotation(10 + f, j)),
-                1e-5f);
+      EXPECT_LT(
+          GeodesicAngle(exported->motion.rotation(f, j), original->motion.rotation(10 + f, j)),
+          1e-5f);
     }
   }
 }
@@ -163,7 +166,8 @@ TEST(DbCommands, RelayoutRmCompactAndCheckKeepTheData) {
   TempDir dir;
   Corpus corpus(dir);
   std::string db = (dir / "db.mocap").string();
-  for (const auto& path : corpus.paths) ASSERT_EQ(RunMocapdb({"import", db, path.string()}).exit_code, 0);
+  for (const auto& path : corpus.paths)
+    ASSERT_EQ(RunMocapdb({"import", db, path.string()}).exit_code, 0);
   CommandResult before = RunMocapdb({"get", db, "walk1", "--json"});
   CommandResult relayout = RunMocapdb({"relayout", db, "joint-frame:8", "walk1", "walk2"});
   EXPECT_EQ(relayout.exit_code, 0) << relayout.err;
@@ -204,8 +208,8 @@ TEST(DbCommands, ADamagedDatabaseIsReportedWithOffsetsNeverACrash) {
 }
 
 TEST(DbCommands, EverySubcommandHasHelpAndRejectsBadUsage) {
-  for (const char* command : {"import", "info", "list", "get", "export", "relayout", "rm", "check",
-                              "compact"}) {
+  for (const char* command :
+       {"import", "info", "list", "get", "export", "relayout", "rm", "check", "compact"}) {
     CommandResult help = RunMocapdb({command, "--help"});
     EXPECT_EQ(help.exit_code, 0) << command;
     EXPECT_TRUE(Contains(help.out, std::string("usage: mocapdb ") + command)) << command;

@@ -119,14 +119,14 @@ TEST(ImportKeys, BadPathsAreReportedTheRestImportedAndTheExitIsOne) {
   fs::create_symlink("loop.bvh", tree / "loop.bvh");
   fs::create_symlink(".", tree / "s01/self");
   const std::string db = (dir / "db.mocap").string();
-  CommandResult result =
-      RunMocapdb({"import", db, tree.string(), (dir / "missing.bvh").string()});
+  CommandResult result = RunMocapdb({"import", db, tree.string(), (dir / "missing.bvh").string()});
   EXPECT_EQ(result.exit_code, 1) << result.err;
   EXPECT_TRUE(Contains(result.out, "imported 3 motions")) << result.out;
   EXPECT_TRUE(Contains(result.err, (tree / "dangling.bvh").string() + ": broken symbolic link"))
       << result.err;
   EXPECT_TRUE(Contains(result.err, (tree / "loop.bvh").string() + ": broken symbolic link"));
-  EXPECT_TRUE(Contains(result.err, (tree / "zero.bvh").string() + ": not a regular file (a device)"));
+  EXPECT_TRUE(
+      Contains(result.err, (tree / "zero.bvh").string() + ": not a regular file (a device)"));
   EXPECT_TRUE(Contains(result.err, (dir / "missing.bvh").string() + ": no such file or directory"));
   EXPECT_TRUE(Contains(result.err, "4 of 7 files failed")) << result.err;
 }
@@ -141,7 +141,8 @@ TEST(ImportKeys, ReaderWarningsArePrintedCountedAndKeptWithTheMotion) {
   const std::string db = (dir / "db.mocap").string();
   CommandResult import = RunMocapdb({"import", db, file.string()});
   ASSERT_EQ(import.exit_code, 0) << import.err;
-  EXPECT_TRUE(Contains(import.err, "mocapdb import: warning: " + file.string() + ":")) << import.err;
+  EXPECT_TRUE(Contains(import.err, "mocapdb import: warning: " + file.string() + ":"))
+      << import.err;
   EXPECT_TRUE(Contains(import.out, "; 1 warnings in 1 files")) << import.out;
   CommandResult info = RunMocapdb({"info", db, "short"});
   ASSERT_EQ(info.exit_code, 0) << info.err;

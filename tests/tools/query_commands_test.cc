@@ -89,10 +89,11 @@ TEST(QueryCommands, PhasesListsChannelsAndValueCounts) {
       << all.out;
   const auto one = RunMocapdb({"phases", db, "006_02", "--json"});
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  EXPECT_EQ(one.out,
-            "{\"channels\":[{\"name\":\"Dribble\",\"query_name\":\"Dribble\",\"values\":{"
-            "\"ForwardD\":10},\"query_values\":[\"ForwardD\"]},{\"name\":\"Hand\",\"query_name\":"
-            "\"Hand\",\"values\":{\"Lhand\":3,\"Rhand\":7},\"query_values\":[\"Lhand\",\"Rhand\"]}]}\n");
+  EXPECT_EQ(
+      one.out,
+      "{\"channels\":[{\"name\":\"Dribble\",\"query_name\":\"Dribble\",\"values\":{"
+      "\"ForwardD\":10},\"query_values\":[\"ForwardD\"]},{\"name\":\"Hand\",\"query_name\":"
+      "\"Hand\",\"values\":{\"Lhand\":3,\"Rhand\":7},\"query_values\":[\"Lhand\",\"Rhand\"]}]}\n");
   const auto missing = RunMocapdb({"phases", db, "006_99"});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("no phases for motion key '006_99'"), std::string::npos);
