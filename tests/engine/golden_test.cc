@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "engine/database.h"
 #include "format/file_format.h"
@@ -118,6 +120,54 @@ TEST(Golden, DISABLED_WriteGoldenV2) {
       db->PutSection("notes", std::as_bytes(std::span<const char>(notes.data(), notes.size())))
           .ok());
   ASSERT_TRUE(db->Commit().ok());
+}
+
+// Version 3 adds the warnings record (spec/format.md 3.4.1): the version 2
+// motions again, each with these warnings.
+const std::vector<std::string> kV3Warnings = {
+    "golden.bvh:14:9: Frames: declares 601 frames but the data has 600; using 600",
+    "a second warning, with UTF-8: \xc3\xa9"};
+
+TEST(Golden, DISABLED_WriteGoldenV3) {
+  const std::filesystem::path path = TestDataDir() / "golden-v3.mocapdb";
+  std::filesystem::remove(path);
+  auto db = OpenWriter(path);
+  ASSERT_NE(db, nullptr);
+  Motion motion = GoldenMotion(kFramesV2);
+  for (const GoldenMotionSpec& spec : kV2Motions) {
+    ASSERT_TRUE(
+        db->Put(spec.key, motion, MakeLayout(spec.mode, spec.compression), false, kV3Warnings)
+            .ok());
+  }
+  std::string notes = NotesOf(3);
+  ASSERT_TRUE(
+      db->PutSection("notes", std::as_bytes(std::span<const char>(notes.data(), notes.size())))
+          .ok());
+  ASSERT_TRUE(db->Commit().ok());
+}
+
+TEST(Golden, VersionThreeDatabaseReadsWithItsExactNumbersAndWarnings) {
+  const std::filesystem::path path = TestDataDir() / "golden-v3.mocapdb";
+  ExpectGolden(path, kV2Motions, kFramesV2, 3);
+  auto db = OpenReader(path);
+  ASSERT_NE(db, nullptr);
+  for (const GoldenMotionSpec& spec : kV2Motions) {
+    auto warnings = db->Warnings(*db->Find(spec.key));
+    ASSERT_TRUE(warnings.ok()) << warnings.status().ToString();
+    EXPECT_EQ(*warnings, kV3Warnings) << spec.key;
+  }
+}
+
+TEST(Golden, OlderVersionsHaveNoWarnings) {
+  for (const char* name : {"golden-v1.mocapdb", "golden-v2.mocapdb"}) {
+    auto db = OpenReader(TestDataDir() / name);
+    ASSERT_NE(db, nullptr);
+    for (const std::string& key : db->Keys()) {
+      auto warnings = db->Warnings(*db->Find(key));
+      ASSERT_TRUE(warnings.ok()) << warnings.status().ToString();
+      EXPECT_TRUE(warnings->empty()) << name << " " << key;
+    }
+  }
 }
 
 TEST(Golden, VersionOneDatabaseReadsWithItsExactNumbers) {
