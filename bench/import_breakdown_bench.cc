@@ -9,7 +9,7 @@
 //                           batched commits and the final fdatasync
 //
 // Wall time (UseRealTime): the work runs on J threads. Counters of
-// BM_ImportFiles, in seconds per import, are ImportTimes (import/bulk_importer.h):
+// BM_ImportFiles, in seconds per import, are ImportTimes (mocapdb/bulk_importer.h):
 // read and parse summed over the parser threads; wait, put and commit of the
 // storing thread. bytes_per_second counts BVH bytes.
 #include <benchmark/benchmark.h>
@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "import/bulk_importer.h"
-#include "import/input_files.h"
+#include "mocapdb/database.h"
+#include "mocapdb/bulk_importer.h"
+#include "mocapdb/input_files.h"
 #include "import/parallel_parser.h"
 
 namespace mocapdb::bench {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "engine/motion_access.h"
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::internal {
 

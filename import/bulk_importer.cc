@@ -1,4 +1,4 @@
-#include "import/bulk_importer.h"
+#include "mocapdb/bulk_importer.h"
 
 #include <algorithm>
 #include <chrono>

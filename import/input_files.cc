@@ -1,4 +1,4 @@
-#include "import/input_files.h"
+#include "mocapdb/input_files.h"
 
 #include <algorithm>
 #include <map>

@@ -1,4 +1,4 @@
-#include "import/motion_keys.h"
+#include "mocapdb/motion_keys.h"
 
 namespace mocapdb {
 

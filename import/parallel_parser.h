@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "format/bvh_reader.h"
-#include "import/input_files.h"
+#include "mocapdb/bvh_reader.h"
+#include "mocapdb/input_files.h"
 
 namespace mocapdb::internal {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 
 namespace mocapdb {
 namespace {

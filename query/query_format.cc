@@ -1,7 +1,7 @@
 // FormatQuery: the canonical text of a syntax tree (see query_parser.h).
 #include <string>
 
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 #include "query/query_parser.h"
 
 namespace mocapdb {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <string>
 
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 #include "query/query_errors.h"
 
 namespace mocapdb {

@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "engine/database.h"
-#include "import/input_files.h"
-#include "query/annotation_import.h"
+#include "mocapdb/database.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/input_files.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/key_args.h"

@@ -1,13 +1,13 @@
 // mocapdb import: BVH files into a database through the library's bulk
-// importer (import/bulk_importer.h): keys, warnings and errors printed here.
+// importer (mocapdb/bulk_importer.h): keys, warnings and errors printed here.
 #include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "engine/database.h"
-#include "import/bulk_importer.h"
-#include "import/input_files.h"
+#include "mocapdb/database.h"
+#include "mocapdb/bulk_importer.h"
+#include "mocapdb/input_files.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/key_args.h"

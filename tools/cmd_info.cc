@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -31,19 +31,19 @@ int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnin
   JsonWriter json;
   json.BeginObject();
   json.Key("key");
-  json.String(ref.key);
+  json.String(ref.key());
   json.Key("frames");
-  json.Uint(ref.frame_count);
+  json.Uint(ref.frame_count());
   json.Key("frame_time");
-  json.Double(ref.frame_time);
+  json.Double(ref.frame_time());
   json.Key("joints");
-  json.Uint(ref.joint_count);
+  json.Uint(ref.joint_count());
   json.Key("translated_joints");
-  json.Uint(ref.translated_count);
+  json.Uint(ref.translated_count());
   json.Key("layout");
-  json.String(LayoutName(ref.layout));
+  json.String(LayoutName(ref.layout()));
   json.Key("fragments");
-  json.Uint(FragmentCount(ref.layout, ref.frame_count, ref.joint_count));
+  json.Uint(FragmentCount(ref.layout(), ref.frame_count(), ref.joint_count()));
   json.Key("warnings");
   json.BeginArray();
   for (const std::string& warning : warnings) json.String(warning);
@@ -61,18 +61,17 @@ int PrintMotion(const Database& db, const std::string& key, bool as_json) {
   if (as_json) return PrintMotionJson(*ref, *warnings);
   auto skeleton = db.GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("info", skeleton.status());
-  std::printf("key: %.*s\n", static_cast<int>(ref->key.size()), ref->key.data());
-  std::printf("frames: %u\n", ref->frame_count);
-  std::printf("frame time: %.9g s\n", ref->frame_time);
-  std::printf("joints: %u (%u with position channels)\n", ref->joint_count, ref->translated_count);
-  std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout).c_str(),
-              PaperName(ref->layout).c_str(),
-              ref->layout.compression == Compression::kZstd ? ", zstd" : "");
-  std::printf("fragments: %llu\n", static_cast<unsigned long long>(FragmentCount(
-                                       ref->layout, ref->frame_count, ref->joint_count)));
+  std::printf("key: %.*s\n", static_cast<int>(ref->key().size()), ref->key().data());
+  std::printf("frames: %u\n", ref->frame_count());
+  std::printf("frame time: %.9g s\n", ref->frame_time());
+  std::printf("joints: %u (%u with position channels)\n", ref->joint_count(), ref->translated_count());
+  std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout()).c_str(), PaperName(ref->layout()).c_str(),
+              ref->layout().compression == Compression::kZstd ? ", zstd" : "");
+  std::printf("fragments: %llu\n", static_cast<unsigned long long>(
+                                       FragmentCount(ref->layout(), ref->frame_count(), ref->joint_count())));
   std::printf("warnings: %zu\n", warnings->size());
   for (const std::string& warning : *warnings) std::printf("  %s\n", warning.c_str());
-  std::printf("skeleton: %u\n", ref->skeleton_id);
+  std::printf("skeleton: %u\n", ref->skeleton_id());
   for (size_t j = 0; j < (*skeleton)->joint_count(); ++j) {
     const Joint& joint = (*skeleton)->joint(j);
     std::printf("  %4zu %4d  %s\n", j, joint.parent, joint.name.c_str());
@@ -96,8 +95,8 @@ int RunInfo(const std::vector<std::string>& argv) {
   std::map<std::string, uint64_t> layouts;
   uint64_t frames = 0;
   (*db)->ForEachMotion([&](const MotionRef& motion) {
-    ++layouts[LayoutName(motion.layout)];
-    frames += motion.frame_count;
+    ++layouts[LayoutName(motion.layout())];
+    frames += motion.frame_count();
   });
   std::printf("database: %s\n", (*db)->path().c_str());
   std::printf("motions: %llu (%llu frames)\n", static_cast<unsigned long long>(stats.motion_count),

@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "query/phase_index.h"
-#include "query/phase_query.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -42,11 +42,11 @@ TEST(Warnings, StoredWithTheMotionInEveryLayoutAndKeptByRelayoutAndCompact) {
     auto warnings = db->Warnings(*ref);
     ASSERT_TRUE(warnings.ok()) << warnings.status().ToString();
     EXPECT_EQ(*warnings, key == "quiet" ? std::vector<std::string>{} : kTwoWarnings) << key;
-    auto back = db->ReadMotion(*ref, FrameRange{0, ref->frame_count});
+    auto back = db->ReadMotion(*ref, FrameRange{0, ref->frame_count()});
     ASSERT_TRUE(back.ok()) << key;
     ExpectSameFrames(motion, FrameRange{0, motion.frame_count}, *back);
   }
-  EXPECT_EQ(LayoutName(db->Find("w/full")->layout),
+  EXPECT_EQ(LayoutName(db->Find("w/full")->layout()),
             LayoutName(MakeLayout("joint-frame:10", "zstd")));
 }
 

@@ -1,13 +1,13 @@
 // ImportFiles, the library's bulk importer: what `mocapdb import` does, for a
-// C++ caller (import/bulk_importer.h).
-#include "import/bulk_importer.h"
+// C++ caller (mocapdb/bulk_importer.h).
+#include "mocapdb/bulk_importer.h"
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
-#include "format/bvh_writer.h"
+#include "mocapdb/bvh_writer.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
 

@@ -1,6 +1,6 @@
 // The key rule (spec/keys.md) and the input walk: every good file is found,
 // every bad path is reported with its reason, nothing throws.
-#include "import/input_files.h"
+#include "mocapdb/input_files.h"
 
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "import/bulk_importer.h"
+#include "mocapdb/bulk_importer.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {

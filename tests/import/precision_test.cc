@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "format/bvh_reader.h"
-#include "format/bvh_writer.h"
-#include "format/euler.h"
+#include "mocapdb/database.h"
+#include "mocapdb/bvh_reader.h"
+#include "mocapdb/bvh_writer.h"
+#include "motion/euler.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {
@@ -124,7 +124,7 @@ TEST(Precision, SharedFilesKeepRotationsWithin1e5RadAndPositionsAsFloat32) {
       ASSERT_TRUE(document.ok());
       auto ref = (*db)->Find(std::to_string(files++));
       ASSERT_TRUE(ref.ok());
-      auto stored = (*db)->ReadMotion(*ref, FrameRange{0, ref->frame_count});
+      auto stored = (*db)->ReadMotion(*ref, FrameRange{0, ref->frame_count()});
       ASSERT_TRUE(stored.ok()) << stored.status().ToString();
       std::string exported_text;
       ASSERT_TRUE(WriteBvh(*stored, FrameRange{0, stored->frame_count}, &exported_text).ok());
