@@ -51,12 +51,13 @@ add_subdirectory(motion)
 add_subdirectory(bvh)
 add_subdirectory(format)
 add_subdirectory(engine)
+add_subdirectory(import)
 add_subdirectory(query)
 add_subdirectory(select)
 
 add_library(mocapdb INTERFACE)
 add_library(mocapdb::mocapdb ALIAS mocapdb)
-foreach(module mocapdb_base mocapdb_motion mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_query
+foreach(module mocapdb_base mocapdb_motion mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_import mocapdb_query
                mocapdb_select)
   if(TARGET ${module})
     target_link_libraries(mocapdb INTERFACE ${module})

@@ -15,7 +15,8 @@ set(MOCAPDB_PUBLIC_HEADERS
   bvh_reader.h bvh_writer.h
   layout.h motion_view.h database.h
   annotation.h annotation_import.h phase_index.h phase_query.h
-  frame_distance.h motion_window.h dtw.h motion_store.h candidate_source.h selector.h synthesis.h)
+  frame_distance.h motion_window.h dtw.h motion_store.h candidate_source.h selector.h synthesis.h
+  motion_keys.h input_files.h bulk_importer.h)
 list(TRANSFORM MOCAPDB_PUBLIC_HEADERS PREPEND ${PROJECT_SOURCE_DIR}/include/mocapdb/)
 file(GLOB present_headers ${PROJECT_SOURCE_DIR}/include/mocapdb/*.h)
 foreach(header ${present_headers})

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "mocapdb/phase_query.h"
 #include "query/query_errors.h"
 #include "query/query_plan_internal.h"
 
@@ -11,6 +12,9 @@ namespace {
 
 using Kind = QueryNode::Kind;
 using Node = QueryPlan::Node;
+
+// How many channels an unknown channel's hint lists at most.
+constexpr size_t kMaxHints = 8;
 
 class Binder {
  public:
@@ -66,12 +70,22 @@ class Binder {
   Status BindPhase(const QueryNode& query, Node* node) {
     const std::optional<uint32_t> channel = index_.FindChannel(query.channel);
     if (!channel) {
+      // An ANVIL track with several attributes is a channel per attribute,
+      // "Track[attr]": the track's name alone is the likely mistake.
+      std::vector<std::string> extending;
+      for (uint32_t i = 0; i < index_.channel_count() && extending.size() < kMaxHints; ++i) {
+        const std::string_view name = index_.ChannelName(i);
+        if (name.size() > query.channel.size() && name.starts_with(query.channel)) {
+          extending.emplace_back(name);
+        }
+      }
       const auto nearest = NearestName(query.channel, index_.channel_count(), [&](size_t i) {
         return index_.ChannelName(static_cast<uint32_t>(i));
       });
-      return QueryError(
-          text_, query.channel_column,
-          "unknown channel '" + query.channel + "'" + DidYouMean(nearest) + NoPhasesNote());
+      return QueryError(text_, query.channel_column,
+                        "unknown channel " + ShownName(query.channel) +
+                            (extending.empty() ? DidYouMean(nearest) : DidYouMeanOneOf(extending)) +
+                            NoPhasesNote());
     }
     const std::optional<uint32_t> label = index_.FindLabel(*channel, query.value);
     if (!label) {
@@ -80,8 +94,8 @@ class Binder {
         return index_.LabelValue(range.first + static_cast<uint32_t>(i));
       });
       return QueryError(text_, query.value_column,
-                        "unknown value '" + query.value + "' on channel '" + query.channel + "'" +
-                            DidYouMean(nearest));
+                        "unknown value " + ShownName(query.value) + " on channel " +
+                            ShownName(query.channel) + DidYouMean(nearest));
     }
     node->labels.push_back({*label, 0});
     return Status::Ok();
@@ -91,15 +105,15 @@ class Binder {
     const std::optional<uint32_t> value = index_.FindValueName(query.value);
     if (!value) {
       if (index_.FindChannel(query.value)) {
-        return QueryError(
-            text_, query.value_column,
-            "'" + query.value + "' is a channel, not a value; write " + query.value + "=VALUE");
+        return QueryError(text_, query.value_column,
+                          ShownName(query.value) + " is a channel, not a value; write " +
+                              QueryName(query.value) + "=VALUE");
       }
       const auto nearest = NearestName(query.value, index_.value_name_count(), [&](size_t i) {
         return index_.ValueName(static_cast<uint32_t>(i));
       });
       return QueryError(text_, query.value_column,
-                        "unknown value '" + query.value + "' (on any channel)" +
+                        "unknown value " + ShownName(query.value) + " (on any channel)" +
                             DidYouMean(nearest) + NoPhasesNote());
     }
     for (uint32_t i = 0; i < index_.ValueNameLabelCount(*value); ++i) {
@@ -124,7 +138,7 @@ class Binder {
           const uint32_t position = i < list.columns.size() ? list.columns[i] : 0;
           return QueryError(
               text_, position,
-              "no phases for motion key '" + list.keys[i] + "'" + DidYouMean(nearest));
+              "no phases for motion key " + ShownName(list.keys[i]) + DidYouMean(nearest));
         }
       }
       std::sort(motions.begin(), motions.end());

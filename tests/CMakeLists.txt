@@ -36,6 +36,7 @@ target_link_libraries(mocapdb_test_support PUBLIC mocapdb_base GTest::gtest)
 # helper whose name another test file of its binary also defines.
 set_source_files_properties(
   motion/kinematics_test.cc select/synthesis_test.cc tools/select_commands_test.cc
+  tools/import_keys_test.cc
   reliability/crash_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
@@ -44,6 +45,7 @@ mocapdb_test_dir(motion mocapdb_motion mocapdb_synth)
 mocapdb_test_dir(bvh mocapdb_bvh mocapdb_synth)
 mocapdb_test_dir(format mocapdb_format)
 mocapdb_test_dir(engine mocapdb_engine mocapdb_synth)
+mocapdb_test_dir(import mocapdb_import mocapdb_synth)
 mocapdb_test_dir(query mocapdb_query mocapdb_synth)
 mocapdb_test_dir(select mocapdb_select mocapdb_synth)
 mocapdb_test_dir(tools mocapdb mocapdb_synth)

@@ -99,7 +99,9 @@ void PrintText(const QueryHit& hit) {
     std::printf("  frames -");
   }
   for (const MatchedPhase& phase : hit.phases) {
-    std::printf("  %s=%s", Printable(phase.channel).c_str(), Printable(phase.value).c_str());
+    // As a query writes them, so a phase shown can be pasted into the next query.
+    std::printf("  %s=%s", Printable(QueryName(phase.channel)).c_str(),
+                Printable(QueryName(phase.value)).c_str());
   }
   std::printf("\n");
 }
