@@ -42,6 +42,9 @@ namespace internal {
 class Snapshot;
 }  // namespace internal
 
+struct SampleOptions;  // sample.h
+class Sampler;         // sample.h
+
 struct OpenOptions {
   bool read_only = true;
   bool create_if_missing = false;  // only with read_only = false
@@ -133,6 +136,14 @@ class Database {
   // the size given in PoseBuffer.
   Status Get(const MotionRef& motion, const GetRequest& request, const PoseBuffer& out) const;
 
+  // The pose at time t seconds (between frames, before 0, past the end, looped:
+  // see sample.h, which declares SampleOptions) into `out`, sized for one
+  // frame. Uncompressed: straight from the map, no allocation, no lock, no
+  // checksum (like a view). Compressed: the one or two frames are decoded
+  // through Get (verified) on every call; a Sampler caches decoded blocks.
+  Status Sample(const MotionRef& motion, double t, const SampleOptions& options,
+                const PoseBuffer& out) const;
+
   // Convenience: the frames of a motion as a Motion (allocates).
   Result<Motion> ReadMotion(const MotionRef& motion, FrameRange frames) const;
 
@@ -172,6 +183,7 @@ class Database {
   Status Compact();
 
  private:
+  friend class Sampler;
   struct Impl;
   explicit Database(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
