@@ -1,9 +1,11 @@
 // mocapdb get: frames and joints of a stored motion, as text or JSON.
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/database.h"
+#include "engine/sample.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -12,7 +14,8 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb get DB KEY [--frames A:B] [--joints NAME,NAME...] [--json]\n"
+    "usage: mocapdb get DB KEY [--frames A:B | --at T [--interpolate] [--wrap]]\n"
+    "                  [--joints NAME,NAME...] [--json]\n"
     "\n"
     "Reads frames A to B-1 (default: all) of motion KEY, verifying checksums, and\n"
     "prints per frame the rotation quaternion w x y z of each selected joint (in the\n"
@@ -20,10 +23,16 @@ constexpr char kUsage[] =
     "selected joints that have position channels.\n"
     "\n"
     "  --frames A:B        0-based, half-open; \"A:\" to the end, \":B\" from 0\n"
+    "  --at T              instead of frames, the pose at T seconds (spec/sampling.md):\n"
+    "                      the nearest frame, clamped to the motion\n"
+    "  --interpolate       with --at: slerp/lerp between the frames around T\n"
+    "  --wrap              with --at: loop the motion (the last frame joins the first)\n"
     "  --joints NAME,...   joint names, comma-separated\n"
     "  --json              one JSON object: {key, frame_time, joints: [names],\n"
     "                      frames: [{index, rotations: [[w,x,y,z]...],\n"
-    "                      translations: {name: [x,y,z]}}]}, as inspect --json\n"
+    "                      translations: {name: [x,y,z]}}]}, as inspect --json;\n"
+    "                      with --at one frame, plus \"time\": T, whose index is\n"
+    "                      the frame used (--interpolate: the one at or before T)\n"
     "\n"
     "Exit status: 0 on success, 1 if DB cannot be read, KEY or a joint is absent\n"
     "or the data is damaged, 2 on a usage error.\n";
@@ -47,7 +56,7 @@ void JsonFloats(JsonWriter& json, std::initializer_list<float> values) {
 }
 
 int RunGet(const std::vector<std::string>& argv) {
-  Args args({"json"}, {"frames", "joints"});
+  Args args({"json", "interpolate", "wrap"}, {"frames", "joints", "at"});
   if (auto exit = ParseArgsOrExit("get", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) return UsageError("get", "expected DB and KEY", kUsage);
   auto db = Database::Open(args.positional()[0]);
@@ -56,9 +65,21 @@ int RunGet(const std::vector<std::string>& argv) {
   if (!ref.ok()) return Fail("get", ref.status());
   auto skeleton = (*db)->GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("get", skeleton.status());
+  if (args.Has("at") && args.Has("frames")) {
+    return UsageError("get", "--at and --frames exclude each other", kUsage);
+  }
+  if ((args.Has("interpolate") || args.Has("wrap")) && !args.Has("at")) {
+    return UsageError("get", "--interpolate and --wrap need --at", kUsage);
+  }
+  std::optional<double> at;
+  if (auto text = args.Value("at")) {
+    auto seconds = ParseDouble(*text, "--at");
+    if (!seconds.ok()) return UsageError("get", std::string(seconds.status().message()), kUsage);
+    at = *seconds;
+  }
   auto frames = ParseFramesOption(args, ref->frame_count);
   if (!frames.ok()) return Fail("get", frames.status());
-  const FrameRange range = *frames;
+  FrameRange range = *frames;
   std::vector<uint32_t> joints;
   if (auto text = args.Value("joints")) {
     for (const std::string& name : SplitNames(*text)) {
@@ -72,13 +93,38 @@ int RunGet(const std::vector<std::string>& argv) {
   } else {
     for (uint32_t j = 0; j < ref->joint_count; ++j) joints.push_back(j);
   }
-  std::vector<Quat> rotations(size_t{range.size()} * joints.size());
-  std::vector<Vec3> translations(size_t{range.size()} * ref->translated_count);
-  GetRequest request;
-  request.frames = range;
-  request.joints = joints;
-  if (Status status = (*db)->Get(*ref, request, PoseBuffer{rotations, {}, translations}); !status.ok()) {
-    return Fail("get", status);
+  std::vector<Quat> rotations;
+  std::vector<Vec3> translations;
+  if (at) {
+    SampleOptions options;
+    options.rounding =
+        args.Has("interpolate") ? SampleRounding::kInterpolate : SampleRounding::kNearest;
+    options.looping = args.Has("wrap") ? SampleLooping::kWrap : SampleLooping::kClamp;
+    options.joints = joints;
+    auto point =
+        LocateSample(ref->frame_count, ref->frame_time, *at, options.rounding, options.looping);
+    if (!point.ok()) {
+      return Fail("get", Status::InvalidArgument(args.positional()[0] + ": motion '" +
+                                                 args.positional()[1] +
+                                                 "': " + std::string(point.status().message())));
+    }
+    range = FrameRange{point->frames[0], point->frames[0] + 1};
+    rotations.resize(joints.size());
+    translations.resize(ref->translated_count);
+    if (Status status = (*db)->Sample(*ref, *at, options, PoseBuffer{rotations, {}, translations});
+        !status.ok()) {
+      return Fail("get", status);
+    }
+  } else {
+    rotations.resize(size_t{range.size()} * joints.size());
+    translations.resize(size_t{range.size()} * ref->translated_count);
+    GetRequest request;
+    request.frames = range;
+    request.joints = joints;
+    if (Status status = (*db)->Get(*ref, request, PoseBuffer{rotations, {}, translations});
+        !status.ok()) {
+      return Fail("get", status);
+    }
   }
   const Skeleton& bones = **skeleton;
   const size_t width = joints.size();
@@ -99,6 +145,10 @@ int RunGet(const std::vector<std::string>& argv) {
       json.BeginObject();
       json.Key("index");
       json.Uint(range.begin + f);
+      if (at) {
+        json.Key("time");
+        json.Double(*at);
+      }
       json.Key("rotations");
       json.BeginArray();
       for (size_t i = 0; i < width; ++i) {
@@ -124,13 +174,18 @@ int RunGet(const std::vector<std::string>& argv) {
     return 0;
   }
   for (uint32_t f = 0; f < range.size(); ++f) {
-    std::printf("frame %u:\n", range.begin + f);
+    if (at) {
+      std::printf("time %.9g s (frame %u):\n", *at, range.begin);
+    } else {
+      std::printf("frame %u:\n", range.begin + f);
+    }
     for (size_t i = 0; i < width; ++i) {
       const Joint& joint = bones.joint(joints[i]);
       const Quat& q = rotations[f * width + i];
       std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y, q.z);
       if (joint.translation_slot >= 0) {
-        const Vec3& t = translations[f * ref->translated_count + static_cast<uint32_t>(joint.translation_slot)];
+        const Vec3& t =
+            translations[f * ref->translated_count + static_cast<uint32_t>(joint.translation_slot)];
         std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
       }
       std::printf("\n");

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/database.h"
+#include "engine/sample.h"
 #include "format/bvh_reader.h"
 #include "format/bvh_writer.h"
 #include "tests/test_support.h"
@@ -31,7 +33,8 @@ struct Corpus {
     std::filesystem::create_directories(root / "sub");
     for (int i = 0; i < 3; ++i) {
       Motion motion = synth::GenerateMotion(synth::CmuLikeSkeleton(), 50 + 10 * i, 7 + i);
-      std::filesystem::path path = (i == 2 ? root / "sub" : root) / ("walk" + std::to_string(i) + ".bvh");
+      std::filesystem::path path =
+          (i == 2 ? root / "sub" : root) / ("walk" + std::to_string(i) + ".bvh");
       EXPECT_TRUE(WriteBvhFile(motion, path.string()).ok());
       paths.push_back(path);
     }
@@ -69,8 +72,8 @@ TEST(DbCommands, ImportRefusesExistingKeysUnlessReplaceAndTakesEveryMode) {
   CommandResult again = RunMocapdb({"import", db, file});
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_TRUE(Contains(again.err, "already exists")) << again.err;
-  CommandResult replaced = RunMocapdb({"import", db, file, "--replace", "--mode", "frame:5",
-                                       "--compress", "zstd:5"});
+  CommandResult replaced =
+      RunMocapdb({"import", db, file, "--replace", "--mode", "frame:5", "--compress", "zstd:5"});
   EXPECT_EQ(replaced.exit_code, 0) << replaced.err;
   CommandResult info = RunMocapdb({"info", db, "walk0"});
   EXPECT_EQ(info.exit_code, 0);
@@ -138,11 +141,64 @@ TEST(DbCommands, GetJsonHoldsTheSelectedJointsInOrderWithTheReaderNumbers) {
   EXPECT_TRUE(Contains(missing.err, "no motion 'nope'")) << missing.err;
 }
 
+TEST(DbCommands, GetAtPrintsThePoseAtATimeNearestOrInterpolated) {
+  TempDir dir;
+  Corpus corpus(dir);
+  std::string db = (dir / "db.mocap").string();
+  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[1].string(), "--compress", "zstd"}).exit_code,
+            0);
+  auto reader = Database::Open(db);
+  ASSERT_TRUE(reader.ok());
+  auto ref = (*reader)->Find("walk1");
+  ASSERT_TRUE(ref.ok());
+  auto expect_pose = [&](const std::string& at, SampleRounding rounding, SampleLooping looping,
+                         const std::string& index) {
+    std::vector<std::string> args = {"get", db, "walk1", "--at", at, "--joints", "Hips", "--json"};
+    if (rounding == SampleRounding::kInterpolate) args.push_back("--interpolate");
+    if (looping == SampleLooping::kWrap) args.push_back("--wrap");
+    CommandResult result = RunMocapdb(args);
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    Quat q;
+    SampleOptions options;
+    options.rounding = rounding;
+    options.looping = looping;
+    uint32_t hips = 0;
+    options.joints = std::span<const uint32_t>(&hips, 1);
+    ASSERT_TRUE((*reader)->Sample(*ref, std::stod(at), options, PoseBuffer{{&q, 1}, {}, {}}).ok());
+    std::string want = "\"index\":" + index + ",\"time\":" + at + ",\"rotations\":[[" +
+                       Shortest(q.w) + "," + Shortest(q.x) + "," + Shortest(q.y) + "," +
+                       Shortest(q.z) + "]]";
+    EXPECT_TRUE(Contains(result.out, want)) << want << "\n" << result.out;
+  };
+  const double dt = ref->frame_time;
+  auto text = [](double t) {
+    char buffer[64];
+    auto written = std::to_chars(buffer, buffer + sizeof(buffer), t);
+    return std::string(buffer, written.ptr);
+  };
+  expect_pose(text(3 * dt), SampleRounding::kNearest, SampleLooping::kClamp, "3");
+  expect_pose(text(3.4 * dt), SampleRounding::kInterpolate, SampleLooping::kClamp, "3");
+  expect_pose(text(59.5 * dt), SampleRounding::kInterpolate, SampleLooping::kWrap, "59");
+  expect_pose("-2", SampleRounding::kNearest, SampleLooping::kClamp, "0");
+  CommandResult plain = RunMocapdb({"get", db, "walk1", "--at", "0.1", "--interpolate"});
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_TRUE(Contains(plain.out, "time 0.1 s (frame 12):")) << plain.out;
+  CommandResult nan = RunMocapdb({"get", db, "walk1", "--at", "nan"});
+  EXPECT_EQ(nan.exit_code, 1);
+  EXPECT_TRUE(Contains(nan.err, "motion 'walk1': sample time nan s is not a finite number"))
+      << nan.err;
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--at", "inf"}).exit_code, 1);
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--at", "1", "--frames", "0:2"}).exit_code, 2);
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--interpolate"}).exit_code, 2);
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--at", "soon"}).exit_code, 2);
+}
+
 TEST(DbCommands, ExportWritesTheStoredFramesBackAsBvh) {
   TempDir dir;
   Corpus corpus(dir);
   std::string db = (dir / "db.mocap").string();
-  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[2].string(), "--compress", "zstd"}).exit_code, 0);
+  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[2].string(), "--compress", "zstd"}).exit_code,
+            0);
   std::string out = (dir / "out.bvh").string();
   CommandResult result = RunMocapdb({"export", db, "walk2", out, "--frames", "10:30"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -153,8 +209,9 @@ TEST(DbCommands, ExportWritesTheStoredFramesBackAsBvh) {
   EXPECT_EQ(exported->motion.frame_time, original->motion.frame_time);
   for (uint32_t f = 0; f < 20; ++f) {
     for (uint32_t j = 0; j < original->motion.joint_count(); ++j) {
-      EXPECT_LT(GeodesicAngle(exported->motion.rotation(f, j), original->motion.rotation(10 + f, j)),
-                1e-5f);
+      EXPECT_LT(
+          GeodesicAngle(exported->motion.rotation(f, j), original->motion.rotation(10 + f, j)),
+          1e-5f);
     }
   }
 }
@@ -163,7 +220,8 @@ TEST(DbCommands, RelayoutRmCompactAndCheckKeepTheData) {
   TempDir dir;
   Corpus corpus(dir);
   std::string db = (dir / "db.mocap").string();
-  for (const auto& path : corpus.paths) ASSERT_EQ(RunMocapdb({"import", db, path.string()}).exit_code, 0);
+  for (const auto& path : corpus.paths)
+    ASSERT_EQ(RunMocapdb({"import", db, path.string()}).exit_code, 0);
   CommandResult before = RunMocapdb({"get", db, "walk1", "--json"});
   CommandResult relayout = RunMocapdb({"relayout", db, "joint-frame:8", "walk1", "walk2"});
   EXPECT_EQ(relayout.exit_code, 0) << relayout.err;
@@ -204,8 +262,8 @@ TEST(DbCommands, ADamagedDatabaseIsReportedWithOffsetsNeverACrash) {
 }
 
 TEST(DbCommands, EverySubcommandHasHelpAndRejectsBadUsage) {
-  for (const char* command : {"import", "info", "list", "get", "export", "relayout", "rm", "check",
-                              "compact"}) {
+  for (const char* command :
+       {"import", "info", "list", "get", "export", "relayout", "rm", "check", "compact"}) {
     CommandResult help = RunMocapdb({command, "--help"});
     EXPECT_EQ(help.exit_code, 0) << command;
     EXPECT_TRUE(Contains(help.out, std::string("usage: mocapdb ") + command)) << command;
