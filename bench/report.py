@@ -756,8 +756,55 @@ def scale_section(runs):
     return "".join(text)
 
 
+def sampling_section(runs):
+    """Issue 14: ns per sampled pose (bench/sample_bench), beside the memcpy floor."""
+    name = lambda rest: f"sample_bench:BM_{rest}"
+    if not any(k.startswith("sample_bench:") for k in runs):
+        return ""
+    skeletons = [("cmu31", "31 (CMU)"), ("nodes38", "38"), ("joints99", "99 (iClone CMU)")]
+    orders = ["forward", "backward", "random"]
+    layouts = ["full", "frame:10", "joint", "joint-frame:10", "full+zstd", "frame:10+zstd",
+               "joint-frame:100+zstd"]
+    text = ["## Sampling a pose at a time (issue 14)\n\n",
+            "`build/bench/sample_bench`: `Sampler::Sample`, interpolated (slerp/lerp, clamp), one "
+            "pose of every joint per call, at 60 fps times between the 120 fps frames of a 4,000-frame "
+            "motion, in three orders; the floor is a memcpy of the two frames a sample reads "
+            "(2 x joints x 16 bytes from a frame-major array, same frames, same order). CPU time, "
+            "least of five repetitions. Target: an interpolated 38-joint pose in <= 300 ns warm, "
+            "any order. For context only (not measured here): ACL publishes 0.9 us for one "
+            "CMU pose, cold, on a tablet.\n"]
+    for skeleton, label in skeletons:
+        rows = []
+        for order in orders:
+            floor = us(runs, name(f"MemcpyTwoFrames/{skeleton}/{order}"))
+            row = [order, fmt_us(floor)]
+            for layout in layouts:
+                row.append(with_ratio(us(runs, name(f"Sample/{skeleton}/{layout}/{order}")), floor))
+            row.append(fmt_us(us(runs, name(f"DatabaseSample/{skeleton}/full/{order}"))))
+            rows.append(row)
+        text.append(f"\n### {label} joints\n")
+        text.append(table(["order", "memcpy floor"] + [f"`{l}`" for l in layouts] +
+                          ["`Database::Sample` full"], rows))
+    rows = []
+    for layout in layouts[:4]:
+        for order in orders:
+            value = us(runs, name(f"Sample/nodes38/{layout}/{order}"))
+            floor = us(runs, name(f"MemcpyTwoFrames/nodes38/{order}"))
+            rows.append([f"`{layout}` {order}", fmt_us(value), fmt_us(floor),
+                         verdict(None if value is None else value <= 0.300)])
+    text.append("\n### Target: 38 joints, interpolated, warm, <= 300 ns in any order\n")
+    text.append(table(["layout, order", "mocapdb", "memcpy floor", "target"], rows))
+    text.append("Compressed motions decode whole frame blocks (spec/sampling.md section 5): the "
+                "zstd columns show what a seek costs, one block decode per block change "
+                "(`frame:10+zstd`: 10 frames of every joint; `joint-frame:100+zstd`: 38 fragments "
+                "of 100 frames), while `full+zstd` decodes the whole motion once into the Sampler "
+                "and then samples at the uncompressed cost. `Database::Sample` (no Sampler) "
+                "resolves the entry and every column per call.\n\n")
+    return "".join(text)
+
+
 def others_section(runs):
-    mine = ("paper_",)
+    mine = ("paper_", "sample_bench")
     programs = sorted({r["program"] for r in runs.values() if not r["program"].startswith(mine)})
     text = []
     for program in programs:
@@ -851,6 +898,7 @@ def main():
         table1_section(runs),
         import_section(runs),
         scale_section(runs),
+        sampling_section(runs),
         others_section(runs),
         skipped_section(runs),
         COMPARABILITY,

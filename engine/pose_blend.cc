@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace mocapdb::internal {
 namespace {
 
@@ -15,13 +19,16 @@ struct SeriesCoefficients {
   float k[kTerms];
 };
 
+// 1 / (i (2i + 1)) and i / (2i + 1) for i = 1..kTerms, folded at compile time
+// (a division per term per sample would cost more than the series itself).
+constexpr float kInverseProducts[kTerms] = {1.0f / 3,  1.0f / 10, 1.0f / 21,
+                                            1.0f / 36, 1.0f / 55, 1.0f / 78};
+constexpr float kRatios[kTerms] = {1.0f / 3, 2.0f / 5, 3.0f / 7, 4.0f / 9, 5.0f / 11, 6.0f / 13};
+
 SeriesCoefficients CoefficientsFor(float t) {
   SeriesCoefficients c;
   const float t2 = t * t;
-  for (int i = 1; i <= kTerms; ++i) {
-    c.k[i - 1] = t2 / static_cast<float>(i * (2 * i + 1)) -
-                 static_cast<float>(i) / static_cast<float>(2 * i + 1);
-  }
+  for (int i = 0; i < kTerms; ++i) c.k[i] = t2 * kInverseProducts[i] - kRatios[i];
   return c;
 }
 
@@ -32,9 +39,27 @@ inline float SeriesWeight(const SeriesCoefficients& c, float t, float y) {
   return t * sum;
 }
 
+// Quat is 16 bytes and 16-byte aligned: one SSE register (x86-64 always has
+// SSE2); other targets take the scalar forms.
+#if defined(__SSE2__)
+inline float Dot(const Quat& a, const Quat& b) {
+  __m128 p = _mm_mul_ps(_mm_load_ps(&a.w), _mm_load_ps(&b.w));
+  p = _mm_add_ps(p, _mm_movehl_ps(p, p));
+  p = _mm_add_ss(p, _mm_shuffle_ps(p, p, 1));
+  return _mm_cvtss_f32(p);
+}
+inline void Blend(const Quat& a, float u, const Quat& b, float v, Quat* out) {
+  _mm_store_ps(&out->w, _mm_add_ps(_mm_mul_ps(_mm_load_ps(&a.w), _mm_set1_ps(u)),
+                                   _mm_mul_ps(_mm_load_ps(&b.w), _mm_set1_ps(v))));
+}
+#else
 inline float Dot(const Quat& a, const Quat& b) {
   return a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;
 }
+inline void Blend(const Quat& a, float u, const Quat& b, float v, Quat* out) {
+  *out = Quat{u * a.w + v * b.w, u * a.x + v * b.x, u * a.y + v * b.y, u * a.z + v * b.z};
+}
+#endif
 
 // The weights of a pair too far apart for the series, in double.
 void WideWeights(double cosine, double t, float* weight_from, float* weight_to) {
@@ -55,15 +80,15 @@ void SlerpJoints(const Quat* const* from, const Quat* const* to, uint32_t count,
     const uint32_t n = count - start < kBatch ? count - start : kBatch;
     for (uint32_t i = 0; i < n; ++i) cosine[i] = Dot(*from[start + i], *to[start + i]);
     // Branch-free over the batch so that the compiler vectorizes it.
-    bool any_wide = false;
+    uint32_t wide = 0;
     for (uint32_t i = 0; i < n; ++i) {
-      const float sign = cosine[i] < 0.0f ? -1.0f : 1.0f;
-      const float y = sign * cosine[i] - 1.0f;
+      const float magnitude = std::fabs(cosine[i]);
+      const float y = magnitude - 1.0f;
       weight_from[i] = SeriesWeight(backward, 1.0f - t, y);
-      weight_to[i] = sign * SeriesWeight(forward, t, y);
-      any_wide |= sign * cosine[i] < kSeriesMinCos;
+      weight_to[i] = std::copysign(SeriesWeight(forward, t, y), cosine[i]);
+      wide += magnitude < kSeriesMinCos ? 1u : 0u;
     }
-    if (any_wide) {
+    if (wide != 0) {
       for (uint32_t i = 0; i < n; ++i) {
         const float magnitude = std::fabs(cosine[i]);
         if (magnitude >= kSeriesMinCos) continue;
@@ -72,11 +97,7 @@ void SlerpJoints(const Quat* const* from, const Quat* const* to, uint32_t count,
       }
     }
     for (uint32_t i = 0; i < n; ++i) {
-      const Quat& a = *from[start + i];
-      const Quat& b = *to[start + i];
-      const float u = weight_from[i], v = weight_to[i];
-      out[start + i] =
-          Quat{u * a.w + v * b.w, u * a.x + v * b.x, u * a.y + v * b.y, u * a.z + v * b.z};
+      Blend(*from[start + i], weight_from[i], *to[start + i], weight_to[i], &out[start + i]);
     }
   }
 }
