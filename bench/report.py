@@ -772,7 +772,9 @@ def sampling_section(runs):
             "(2 x joints x 16 bytes from a frame-major array, same frames, same order). CPU time, "
             "least of five repetitions. Target: an interpolated 38-joint pose in <= 300 ns warm, "
             "any order. For context only (not measured here): ACL publishes 0.9 us for one "
-            "CMU pose, cold, on a tablet.\n"]
+            "CMU pose, cold, on a tablet. The machine was shared while this ran (load average in "
+            "the machine table, `sample_bench`): the same arithmetic in four uncompressed layouts "
+            "gives the spread of one run.\n"]
     for skeleton, label in skeletons:
         rows = []
         for order in orders:
@@ -798,7 +800,8 @@ def sampling_section(runs):
                 "zstd columns show what a seek costs, one block decode per block change "
                 "(`frame:10+zstd`: 10 frames of every joint; `joint-frame:100+zstd`: 38 fragments "
                 "of 100 frames), while `full+zstd` decodes the whole motion once into the Sampler "
-                "and then samples at the uncompressed cost. `Database::Sample` (no Sampler) "
+                "(outside the timed loop, as every Sampler's first sample is) and then samples at "
+                "the uncompressed cost. `Database::Sample` (no Sampler) "
                 "resolves the entry and every column per call.\n\n")
     return "".join(text)
 

@@ -133,6 +133,8 @@ void BM_Sample(benchmark::State& state, const std::string& skeleton, const std::
   PoseBuffer out{rotations, {&root, 1}, {}};
   const std::vector<double> times = TimesFor(order);
   SampleOptions options;
+  // Warm: a compressed Sampler decodes its first block here, not in the loop.
+  (void)sampler->Sample(times[0], options, out);
   size_t i = 0;
   for (auto _ : state) {
     Status status = sampler->Sample(times[i++ % kTimes], options, out);
@@ -180,6 +182,15 @@ void BM_MemcpyTwoFrames(benchmark::State& state, const std::string& skeleton,
   state.SetBytesProcessed(state.iterations() * 2 * int64_t(joints) * sizeof(Quat));
 }
 
+// Warm benchmarks on shared cores: five repetitions, the least is reported
+// (as bench/baselines/harness.cc does for the paper programs).
+void Repeat(benchmark::internal::Benchmark* benchmark) {
+  benchmark->Repetitions(5)->ReportAggregatesOnly(true)->ComputeStatistics(
+      "min", [](const std::vector<double>& values) {
+        return *std::min_element(values.begin(), values.end());
+      });
+}
+
 int Register() {
   for (const char* skeleton : kSkeletons) {
     for (const char* order : kOrders) {
@@ -189,14 +200,14 @@ int Register() {
       for (const char* layout : kLayouts) {
         std::string name = std::string(skeleton) + "/" + layout + "/" + order;
         benchmark::RegisterBenchmark(("BM_Sample/" + name).c_str(), BM_Sample,
-                                     std::string(skeleton), std::string(layout),
-                                     std::string(order));
+                                     std::string(skeleton), std::string(layout), std::string(order))
+            ->Apply(Repeat);
       }
       for (const char* layout : {"full", "frame:10+zstd"}) {
         std::string name = std::string(skeleton) + "/" + layout + "/" + order;
         benchmark::RegisterBenchmark(("BM_DatabaseSample/" + name).c_str(), BM_DatabaseSample,
-                                     std::string(skeleton), std::string(layout),
-                                     std::string(order));
+                                     std::string(skeleton), std::string(layout), std::string(order))
+            ->Apply(Repeat);
       }
     }
   }

@@ -230,6 +230,27 @@ Status Sampler::LoadBlock(uint32_t block, const CachedBlock** loaded) {
   return Status::Ok();
 }
 
+// Playback moves by about the same step every call: ask the caches for the
+// rotations the next call would read if it does (one line per column). A
+// seek elsewhere costs what it would without this (the hint is a few dozen
+// instructions); the next frames' loads are what a sample otherwise waits on.
+void Sampler::PrefetchPredicted(uint32_t frame, const SampleOptions& options) {
+  const int64_t step = int64_t{frame} - int64_t{last_frame_};
+  last_frame_ = frame;
+  if (step == 0 || step > kMaxPredictedStep || step < -kMaxPredictedStep) return;
+  const int64_t next = int64_t{frame} + step;
+  if (next < 0 || next + 1 >= int64_t{frame_count_}) return;
+  const uint32_t block = static_cast<uint32_t>(next) / block_frames_;
+  const uint32_t offset = static_cast<uint32_t>(next) % block_frames_;
+  const uint32_t joints =
+      options.joints.empty() ? joint_count_ : static_cast<uint32_t>(options.joints.size());
+  for (uint32_t i = 0; i < joints; ++i) {
+    const Column& c = columns_[options.joints.empty() ? i : options.joints[i]];
+    __builtin_prefetch(c.base + uint64_t{block} * c.block_stride +
+                       uint64_t{offset} * c.element_stride);
+  }
+}
+
 Status Sampler::Sample(double t, const SampleOptions& options, const PoseBuffer& out) {
   const internal::SampleShape shape{joint_count_, translated_count_, root_translated_};
   MOCAPDB_RETURN_IF_ERROR(internal::CheckSampleRequest(shape, options, out, *path_, motion_.key));
@@ -250,6 +271,7 @@ Status Sampler::Sample(double t, const SampleOptions& options, const PoseBuffer&
         [&](uint32_t slot, int k) {
           return reinterpret_cast<const Vec3*>(element(joint_count_ + slot, k));
         });
+    PrefetchPredicted(point.frames[0], options);
     return Status::Ok();
   }
   const CachedBlock* cached[2] = {nullptr, nullptr};

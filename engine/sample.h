@@ -86,6 +86,8 @@ class Sampler {
   struct CachedBlock;
   Sampler() = default;
   Status LoadBlock(uint32_t block, const CachedBlock** loaded);
+  void PrefetchPredicted(uint32_t frame, const SampleOptions& options);
+  static constexpr int64_t kMaxPredictedStep = 16;  // frames
 
   const Database* database_ = nullptr;
   MotionRef motion_;
@@ -101,6 +103,7 @@ class Sampler {
   std::vector<Column> columns_;      // uncompressed: joints, then translation slots
   std::vector<CachedBlock> blocks_;  // compressed: two slots
   uint32_t next_victim_ = 0;
+  uint32_t last_frame_ = 0;  // uncompressed: frames[0] of the last sample
 };
 
 }  // namespace mocapdb
