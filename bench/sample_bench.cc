@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "engine/sample.h"
+#include "mocapdb/database.h"
+#include "mocapdb/sample.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
@@ -128,7 +128,7 @@ void BM_Sample(benchmark::State& state, const std::string& skeleton, const std::
   MotionRef ref = *db.Find(Key(skeleton, layout));
   auto sampler = Sampler::Create(db, ref);
   if (!sampler.ok()) return state.SkipWithError(sampler.status().ToString().c_str());
-  std::vector<Quat> rotations(ref.joint_count);
+  std::vector<Quat> rotations(ref.joint_count());
   Vec3 root;
   PoseBuffer out{rotations, {&root, 1}, {}};
   const std::vector<double> times = TimesFor(order);
@@ -142,14 +142,14 @@ void BM_Sample(benchmark::State& state, const std::string& skeleton, const std::
     benchmark::DoNotOptimize(rotations.data());
     benchmark::ClobberMemory();
   }
-  state.SetBytesProcessed(state.iterations() * 2 * int64_t{ref.joint_count} * sizeof(Quat));
+  state.SetBytesProcessed(state.iterations() * 2 * int64_t{ref.joint_count()} * sizeof(Quat));
 }
 
 void BM_DatabaseSample(benchmark::State& state, const std::string& skeleton,
                        const std::string& layout, const std::string& order) {
   const Database& db = Fixture::Get().db();
   MotionRef ref = *db.Find(Key(skeleton, layout));
-  std::vector<Quat> rotations(ref.joint_count);
+  std::vector<Quat> rotations(ref.joint_count());
   Vec3 root;
   PoseBuffer out{rotations, {&root, 1}, {}};
   const std::vector<double> times = TimesFor(order);
@@ -161,7 +161,7 @@ void BM_DatabaseSample(benchmark::State& state, const std::string& skeleton,
     benchmark::DoNotOptimize(rotations.data());
     benchmark::ClobberMemory();
   }
-  state.SetBytesProcessed(state.iterations() * 2 * int64_t{ref.joint_count} * sizeof(Quat));
+  state.SetBytesProcessed(state.iterations() * 2 * int64_t{ref.joint_count()} * sizeof(Quat));
 }
 
 // The floor: the bytes a sample reads (two frames of every joint) copied from

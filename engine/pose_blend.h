@@ -15,7 +15,7 @@
 
 #include <cstdint>
 
-#include "format/quaternion.h"
+#include "mocapdb/quaternion.h"
 
 namespace mocapdb::internal {
 

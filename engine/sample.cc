@@ -1,5 +1,5 @@
 // Database::Sample and Sampler (sample.h; spec/sampling.md).
-#include "engine/sample.h"
+#include "mocapdb/sample.h"
 
 #include <algorithm>
 #include <limits>
@@ -253,9 +253,9 @@ void Sampler::PrefetchPredicted(uint32_t frame, const SampleOptions& options) {
 
 Status Sampler::Sample(double t, const SampleOptions& options, const PoseBuffer& out) {
   const internal::SampleShape shape{joint_count_, translated_count_, root_translated_};
-  MOCAPDB_RETURN_IF_ERROR(internal::CheckSampleRequest(shape, options, out, *path_, motion_.key));
+  MOCAPDB_RETURN_IF_ERROR(internal::CheckSampleRequest(shape, options, out, *path_, motion_.key()));
   MOCAPDB_ASSIGN_OR_RETURN(SamplePoint point, internal::Locate(frame_count_, frame_time_, t,
-                                                               options, *path_, motion_.key));
+                                                               options, *path_, motion_.key()));
   const uint32_t block[2] = {point.frames[0] / block_frames_, point.frames[1] / block_frames_};
   const uint32_t offset[2] = {point.frames[0] % block_frames_, point.frames[1] % block_frames_};
   if (!compressed_) {

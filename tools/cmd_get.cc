@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "engine/sample.h"
+#include "mocapdb/database.h"
+#include "mocapdb/sample.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -77,7 +77,7 @@ int RunGet(const std::vector<std::string>& argv) {
     if (!seconds.ok()) return UsageError("get", std::string(seconds.status().message()), kUsage);
     at = *seconds;
   }
-  auto frames = ParseFramesOption(args, ref->frame_count);
+  auto frames = ParseFramesOption(args, ref->frame_count());
   if (!frames.ok()) return Fail("get", frames.status());
   FrameRange range = *frames;
   std::vector<uint32_t> joints;
@@ -91,7 +91,7 @@ int RunGet(const std::vector<std::string>& argv) {
       joints.push_back(static_cast<uint32_t>(joint));
     }
   } else {
-    for (uint32_t j = 0; j < ref->joint_count; ++j) joints.push_back(j);
+    for (uint32_t j = 0; j < ref->joint_count(); ++j) joints.push_back(j);
   }
   std::vector<Quat> rotations;
   std::vector<Vec3> translations;
@@ -102,7 +102,7 @@ int RunGet(const std::vector<std::string>& argv) {
     options.looping = args.Has("wrap") ? SampleLooping::kWrap : SampleLooping::kClamp;
     options.joints = joints;
     auto point =
-        LocateSample(ref->frame_count, ref->frame_time, *at, options.rounding, options.looping);
+        LocateSample(ref->frame_count(), ref->frame_time(), *at, options.rounding, options.looping);
     if (!point.ok()) {
       return Fail("get", Status::InvalidArgument(args.positional()[0] + ": motion '" +
                                                  args.positional()[1] +
@@ -110,14 +110,14 @@ int RunGet(const std::vector<std::string>& argv) {
     }
     range = FrameRange{point->frames[0], point->frames[0] + 1};
     rotations.resize(joints.size());
-    translations.resize(ref->translated_count);
+    translations.resize(ref->translated_count());
     if (Status status = (*db)->Sample(*ref, *at, options, PoseBuffer{rotations, {}, translations});
         !status.ok()) {
       return Fail("get", status);
     }
   } else {
     rotations.resize(size_t{range.size()} * joints.size());
-    translations.resize(size_t{range.size()} * ref->translated_count);
+    translations.resize(size_t{range.size()} * ref->translated_count());
     GetRequest request;
     request.frames = range;
     request.joints = joints;
@@ -132,9 +132,9 @@ int RunGet(const std::vector<std::string>& argv) {
     JsonWriter json;
     json.BeginObject();
     json.Key("key");
-    json.String(ref->key);
+    json.String(ref->key());
     json.Key("frame_time");
-    json.Double(ref->frame_time);
+    json.Double(ref->frame_time());
     json.Key("joints");
     json.BeginArray();
     for (uint32_t joint : joints) json.String(bones.joint(joint).name);
@@ -161,7 +161,7 @@ int RunGet(const std::vector<std::string>& argv) {
       for (uint32_t joint : joints) {
         int32_t slot = bones.joint(joint).translation_slot;
         if (slot < 0) continue;
-        const Vec3& t = translations[f * ref->translated_count + static_cast<uint32_t>(slot)];
+        const Vec3& t = translations[f * ref->translated_count() + static_cast<uint32_t>(slot)];
         json.Key(bones.joint(joint).name);
         JsonFloats(json, {t.x, t.y, t.z});
       }
@@ -184,8 +184,8 @@ int RunGet(const std::vector<std::string>& argv) {
       const Quat& q = rotations[f * width + i];
       std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", joint.name.c_str(), q.w, q.x, q.y, q.z);
       if (joint.translation_slot >= 0) {
-        const Vec3& t =
-            translations[f * ref->translated_count + static_cast<uint32_t>(joint.translation_slot)];
+        const Vec3& t = translations[f * ref->translated_count() +
+                                     static_cast<uint32_t>(joint.translation_slot)];
         std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
       }
       std::printf("\n");

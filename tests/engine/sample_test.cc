@@ -1,7 +1,7 @@
 // Sampling (engine/sample.h, spec/sampling.md): poses at any time, in every
 // layout, against a double-precision reference computed here from the motion
 // that was stored (its own time arithmetic, acos/sin slerp in double).
-#include "engine/sample.h"
+#include "mocapdb/sample.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "engine/pose_blend.h"
-#include "format/bvh_reader.h"
+#include "mocapdb/bvh_reader.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 
@@ -258,7 +258,7 @@ TEST(Sample, EveryLayoutMatchesTheReferenceOnGeneratedMotions) {
       auto ref = reader->Find(NumberedKey("m", i));
       ASSERT_TRUE(ref.ok());
       CheckEveryTime(*reader, *ref, motions[i], {}, i);
-      std::vector<uint32_t> subset = {ref->joint_count - 1, 0};
+      std::vector<uint32_t> subset = {ref->joint_count() - 1, 0};
       CheckEveryTime(*reader, *ref, motions[i], subset, i + 100);
       if (::testing::Test::HasFailure()) return;
     }

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "engine/sample.h"
-#include "format/bvh_reader.h"
-#include "format/bvh_writer.h"
+#include "mocapdb/database.h"
+#include "mocapdb/sample.h"
+#include "mocapdb/bvh_reader.h"
+#include "mocapdb/bvh_writer.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
 
@@ -170,7 +170,7 @@ TEST(DbCommands, GetAtPrintsThePoseAtATimeNearestOrInterpolated) {
                        Shortest(q.z) + "]]";
     EXPECT_TRUE(Contains(result.out, want)) << want << "\n" << result.out;
   };
-  const double dt = ref->frame_time;
+  const double dt = ref->frame_time();
   auto text = [](double t) {
     char buffer[64];
     auto written = std::to_chars(buffer, buffer + sizeof(buffer), t);
