@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "engine/pose_blend.h"
-#include "engine/sample.h"
+#include "mocapdb/sample.h"
 
 namespace mocapdb::internal {
 

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <string>
 
-#include "engine/sample.h"
+#include "mocapdb/sample.h"
 
 namespace mocapdb {
 namespace {
