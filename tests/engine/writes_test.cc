@@ -83,7 +83,7 @@ TEST(Writes, EqualSkeletonsAreStoredOnce) {
   auto a = db->Find("m0");
   auto b = db->Find("m5");
   ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(a->skeleton_id(), b->skeleton_id);
+  EXPECT_EQ(a->skeleton_id(), b->skeleton_id());
   auto skeleton_a = db->GetSkeleton(*a);
   auto skeleton_b = db->GetSkeleton(*b);
   ASSERT_TRUE(skeleton_a.ok() && skeleton_b.ok());
