@@ -1,10 +1,12 @@
 // mocapdb get: frames and joints of a stored motion, as text or JSON.
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mocapdb/database.h"
+#include "mocapdb/sample.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -14,7 +16,8 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb get DB KEY [--frames A:B] [--joints NAME,NAME...] [--json]\n"
+    "usage: mocapdb get DB KEY [--frames A:B | --at T [--interpolate] [--wrap]]\n"
+    "                  [--joints NAME,NAME...] [--json]\n"
     "\n"
     "Reads frames A to B-1 (default: all) of motion KEY, verifying checksums, and\n"
     "prints per frame the rotation quaternion w x y z of each selected joint (in the\n"
@@ -22,10 +25,16 @@ constexpr char kUsage[] =
     "selected joints that have position channels.\n"
     "\n"
     "  --frames A:B        0-based, half-open; \"A:\" to the end, \":B\" from 0\n"
+    "  --at T              instead of frames, the pose at T seconds (spec/sampling.md):\n"
+    "                      the nearest frame, clamped to the motion\n"
+    "  --interpolate       with --at: slerp/lerp between the frames around T\n"
+    "  --wrap              with --at: loop the motion (the last frame joins the first)\n"
     "  --joints NAME,...   joint names, comma-separated\n"
     "  --json              one JSON object: {key, frame_time, joints: [names],\n"
     "                      frames: [{index, rotations: [[w,x,y,z]...],\n"
-    "                      translations: {name: [x,y,z]}}]}, as inspect --json\n"
+    "                      translations: {name: [x,y,z]}}]}, as inspect --json;\n"
+    "                      with --at one frame, plus \"time\": T, whose index is\n"
+    "                      the frame used (--interpolate: the one at or before T)\n"
     "\n"
     "Exit status: 0 on success, 1 if DB cannot be read, KEY or a joint is absent\n"
     "or the data is damaged, 2 on a usage error.\n";
@@ -48,8 +57,83 @@ void JsonFloats(JsonWriter& json, std::initializer_list<float> values) {
   json.EndArray();
 }
 
+// The pose at `at` seconds (--at), as one frame of text or JSON.
+int PrintSampledPose(const Database& db, const MotionRef& ref, const Skeleton& bones,
+                     const std::vector<uint32_t>& joints, double at, const Args& args) {
+  SampleOptions options;
+  options.rounding =
+      args.Has("interpolate") ? SampleRounding::kInterpolate : SampleRounding::kNearest;
+  options.looping = args.Has("wrap") ? SampleLooping::kWrap : SampleLooping::kClamp;
+  options.joints = joints;
+  auto point =
+      LocateSample(ref.frame_count(), ref.frame_time(), at, options.rounding, options.looping);
+  if (!point.ok()) {
+    return Fail("get", Status::InvalidArgument(args.positional()[0] + ": motion '" +
+                                               args.positional()[1] +
+                                               "': " + std::string(point.status().message())));
+  }
+  const uint32_t frame = point->frames[0];
+  std::vector<Quat> rotations(joints.size());
+  std::vector<Vec3> translations(ref.translated_count());
+  if (Status status = db.Sample(ref, at, options, PoseBuffer{rotations, {}, translations});
+      !status.ok()) {
+    return Fail("get", status);
+  }
+  if (args.Has("json")) {
+    JsonWriter json;
+    json.BeginObject();
+    json.Key("key");
+    json.String(ref.key());
+    json.Key("frame_time");
+    json.Double(ref.frame_time());
+    json.Key("joints");
+    json.BeginArray();
+    for (uint32_t joint : joints) json.String(bones.joint(joint).name);
+    json.EndArray();
+    json.Key("frames");
+    json.BeginArray();
+    json.BeginObject();
+    json.Key("index");
+    json.Uint(frame);
+    json.Key("time");
+    json.Double(at);
+    json.Key("rotations");
+    json.BeginArray();
+    for (const Quat& q : rotations) JsonFloats(json, {q.w, q.x, q.y, q.z});
+    json.EndArray();
+    json.Key("translations");
+    json.BeginObject();
+    for (uint32_t joint : joints) {
+      const int32_t slot = bones.joint(joint).translation_slot;
+      if (slot < 0) continue;
+      const Vec3& t = translations[static_cast<uint32_t>(slot)];
+      json.Key(bones.joint(joint).name);
+      JsonFloats(json, {t.x, t.y, t.z});
+    }
+    json.EndObject();
+    json.EndObject();
+    json.EndArray();
+    json.EndObject();
+    std::printf("%s\n", json.str().c_str());
+    return 0;
+  }
+  std::printf("time %.9g s (frame %u):\n", at, frame);
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const Joint& joint = bones.joint(joints[i]);
+    const Quat& q = rotations[i];
+    std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", Printable(joint.name).c_str(), q.w, q.x,
+                q.y, q.z);
+    if (joint.translation_slot >= 0) {
+      const Vec3& t = translations[static_cast<uint32_t>(joint.translation_slot)];
+      std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
+
 int RunGet(const std::vector<std::string>& argv) {
-  Args args({"json"}, {"frames", "joints"});
+  Args args({"json", "interpolate", "wrap"}, {"frames", "joints", "at"});
   if (auto exit = ParseArgsOrExit("get", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) return UsageError("get", "expected DB and KEY", kUsage);
   if (Status frames = CheckFramesSyntax(args); !frames.ok()) {
@@ -61,9 +145,21 @@ int RunGet(const std::vector<std::string>& argv) {
   if (!ref.ok()) return Fail("get", ref.status());
   auto skeleton = (*db)->GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("get", skeleton.status());
+  if (args.Has("at") && args.Has("frames")) {
+    return UsageError("get", "--at and --frames exclude each other", kUsage);
+  }
+  if ((args.Has("interpolate") || args.Has("wrap")) && !args.Has("at")) {
+    return UsageError("get", "--interpolate and --wrap need --at", kUsage);
+  }
+  std::optional<double> at;
+  if (auto text = args.Value("at")) {
+    auto seconds = ParseDouble(*text, "--at");
+    if (!seconds.ok()) return UsageError("get", std::string(seconds.status().message()), kUsage);
+    at = *seconds;
+  }
   auto frames = ParseFramesOption(args, ref->frame_count());
   if (!frames.ok()) return Fail("get", frames.status());
-  const FrameRange range = *frames;
+  FrameRange range = *frames;
   std::vector<uint32_t> joints;
   if (auto text = args.Value("joints")) {
     for (const std::string& name : SplitNames(*text)) {
@@ -78,6 +174,7 @@ int RunGet(const std::vector<std::string>& argv) {
     for (uint32_t j = 0; j < ref->joint_count(); ++j) joints.push_back(j);
   }
   const Skeleton& bones = **skeleton;
+  if (at) return PrintSampledPose(**db, *ref, bones, joints, *at, args);
   const size_t width = joints.size();
   // Frames are read and printed in batches of at most 64 MiB, so that memory
   // follows the batch, never the frame count a (possibly hostile) file

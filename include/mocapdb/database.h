@@ -37,6 +37,9 @@
 
 namespace mocapdb {
 
+struct SampleOptions;  // sample.h
+class Sampler;         // sample.h
+
 struct OpenOptions {
   bool read_only = true;
   bool create_if_missing = false;  // only with read_only = false
@@ -214,6 +217,14 @@ class Database {
   // whose decoded size passes kMaxReadMotionBytes is refused with
   // InvalidArgument before anything is allocated (a file may declare 2^32 - 1
   // frames in a few bytes); read such a motion in ranges, or with Get.
+  // The pose at time t seconds (between frames, before 0, past the end, looped:
+  // see sample.h, which declares SampleOptions) into `out`, sized for one
+  // frame. Uncompressed: straight from the map, no allocation, no lock, no
+  // checksum (like a view). Compressed: the one or two frames are decoded
+  // through Get (verified) on every call; a Sampler caches decoded blocks.
+  Status Sample(const MotionRef& motion, double t, const SampleOptions& options,
+                const PoseBuffer& out) const;
+
   Result<Motion> ReadMotion(const MotionRef& motion, FrameRange frames) const;
 
   // A named section (such as the phase index, see query/), 64-byte aligned in
@@ -254,6 +265,7 @@ class Database {
   Status Compact();
 
  private:
+  friend class Sampler;
   struct Impl;
   explicit Database(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

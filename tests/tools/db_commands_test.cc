@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "mocapdb/database.h"
+#include "mocapdb/sample.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/bvh_writer.h"
 #include "tests/test_support.h"
@@ -146,6 +148,58 @@ TEST(DbCommands, GetJsonHoldsTheSelectedJointsInOrderWithTheReaderNumbers) {
   CommandResult missing = RunMocapdb({"get", db, "nope"});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_TRUE(Contains(missing.err, "no motion 'nope'")) << missing.err;
+}
+
+TEST(DbCommands, GetAtPrintsThePoseAtATimeNearestOrInterpolated) {
+  TempDir dir;
+  Corpus corpus(dir);
+  std::string db = (dir / "db.mocap").string();
+  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[1].string(), "--compress", "zstd"}).exit_code,
+            0);
+  auto reader = Database::Open(db);
+  ASSERT_TRUE(reader.ok());
+  auto ref = (*reader)->Find("walk1");
+  ASSERT_TRUE(ref.ok());
+  auto expect_pose = [&](const std::string& at, SampleRounding rounding, SampleLooping looping,
+                         const std::string& index) {
+    std::vector<std::string> args = {"get", db, "walk1", "--at", at, "--joints", "Hips", "--json"};
+    if (rounding == SampleRounding::kInterpolate) args.push_back("--interpolate");
+    if (looping == SampleLooping::kWrap) args.push_back("--wrap");
+    CommandResult result = RunMocapdb(args);
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    Quat q;
+    SampleOptions options;
+    options.rounding = rounding;
+    options.looping = looping;
+    uint32_t hips = 0;
+    options.joints = std::span<const uint32_t>(&hips, 1);
+    ASSERT_TRUE((*reader)->Sample(*ref, std::stod(at), options, PoseBuffer{{&q, 1}, {}, {}}).ok());
+    std::string want = "\"index\":" + index + ",\"time\":" + at + ",\"rotations\":[[" +
+                       Shortest(q.w) + "," + Shortest(q.x) + "," + Shortest(q.y) + "," +
+                       Shortest(q.z) + "]]";
+    EXPECT_TRUE(Contains(result.out, want)) << want << "\n" << result.out;
+  };
+  const double dt = ref->frame_time();
+  auto text = [](double t) {
+    char buffer[64];
+    auto written = std::to_chars(buffer, buffer + sizeof(buffer), t);
+    return std::string(buffer, written.ptr);
+  };
+  expect_pose(text(3 * dt), SampleRounding::kNearest, SampleLooping::kClamp, "3");
+  expect_pose(text(3.4 * dt), SampleRounding::kInterpolate, SampleLooping::kClamp, "3");
+  expect_pose(text(59.5 * dt), SampleRounding::kInterpolate, SampleLooping::kWrap, "59");
+  expect_pose("-2", SampleRounding::kNearest, SampleLooping::kClamp, "0");
+  CommandResult plain = RunMocapdb({"get", db, "walk1", "--at", "0.1", "--interpolate"});
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_TRUE(Contains(plain.out, "time 0.1 s (frame 12):")) << plain.out;
+  CommandResult nan = RunMocapdb({"get", db, "walk1", "--at", "nan"});
+  EXPECT_EQ(nan.exit_code, 1);
+  EXPECT_TRUE(Contains(nan.err, "motion 'walk1': sample time nan s is not a finite number"))
+      << nan.err;
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--at", "inf"}).exit_code, 1);
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--at", "1", "--frames", "0:2"}).exit_code, 2);
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--interpolate"}).exit_code, 2);
+  EXPECT_EQ(RunMocapdb({"get", db, "walk1", "--at", "soon"}).exit_code, 2);
 }
 
 TEST(DbCommands, ExportWritesTheStoredFramesBackAsBvh) {
