@@ -213,10 +213,6 @@ class Database {
   // the motion's header checksum (Corruption on damage).
   Result<std::vector<std::string>> Warnings(const MotionRef& motion) const;
 
-  // Convenience: the frames of a motion as a Motion (allocates). A range
-  // whose decoded size passes kMaxReadMotionBytes is refused with
-  // InvalidArgument before anything is allocated (a file may declare 2^32 - 1
-  // frames in a few bytes); read such a motion in ranges, or with Get.
   // The pose at time t seconds (between frames, before 0, past the end, looped:
   // see sample.h, which declares SampleOptions) into `out`, sized for one
   // frame. Uncompressed: straight from the map, no allocation, no lock, no
@@ -225,6 +221,10 @@ class Database {
   Status Sample(const MotionRef& motion, double t, const SampleOptions& options,
                 const PoseBuffer& out) const;
 
+  // Convenience: the frames of a motion as a Motion (allocates). A range
+  // whose decoded size passes kMaxReadMotionBytes is refused with
+  // InvalidArgument before anything is allocated (a file may declare 2^32 - 1
+  // frames in a few bytes); read such a motion in ranges, or with Get.
   Result<Motion> ReadMotion(const MotionRef& motion, FrameRange frames) const;
 
   // A named section (such as the phase index, see query/), 64-byte aligned in
