@@ -13,6 +13,7 @@
 
 #include "engine/database.h"
 #include "format/bvh_reader.h"
+#include "select/feature_store.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/progress.h"
@@ -22,7 +23,7 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: mocapdb import DB FILES_OR_DIRS... [--mode MODE] [--compress C] [--jobs N]\n"
-    "                      [--replace]\n"
+    "                      [--replace] [--no-features]\n"
     "\n"
     "Reads BVH files (directories are searched recursively for *.bvh) and stores\n"
     "each motion in DB (created if missing) under its file stem as key.\n"
@@ -33,6 +34,11 @@ constexpr char kUsage[] =
     "  --jobs N        parser threads (default: the number of CPUs)\n"
     "  --replace       replace motions whose key is already stored (otherwise they\n"
     "                  are reported and skipped)\n"
+    "  --no-features   do not compute the motion-matching features (spec/features.md;\n"
+    "                  by default each motion's are computed with the database's\n"
+    "                  feature schema, or the default one, and committed with it; a\n"
+    "                  motion whose features cannot be computed is stored without\n"
+    "                  them, with a warning)\n"
     "\n"
     "A progress bar (files, MB, rate, ETA) is drawn when stderr is a terminal. A file\n"
     "that cannot be read is reported with its error and skipped; the rest are\n"
@@ -139,7 +145,7 @@ class ParallelParser {
 };
 
 int RunImport(const std::vector<std::string>& argv) {
-  Args args({"replace"}, {"mode", "compress", "jobs"});
+  Args args({"replace", "no-features"}, {"mode", "compress", "jobs"});
   if (auto exit = ParseArgsOrExit("import", kUsage, argv, &args)) return *exit;
   if (args.positional().size() < 2) return UsageError("import", "expected DB and FILES_OR_DIRS", kUsage);
   auto layout = ParseAccessMode(args.Value("mode").value_or("full"));
@@ -161,6 +167,20 @@ int RunImport(const std::vector<std::string>& argv) {
 
   auto db = Database::Open(db_path, {.read_only = false, .create_if_missing = true});
   if (!db.ok()) return Fail("import", db.status());
+
+  std::optional<FeatureSchema> schema;
+  if (!args.Has("no-features")) {
+    auto stored = LoadFeatureSchema(**db);
+    if (stored.ok()) {
+      schema = std::move(*stored);
+    } else if (stored.status().IsNotFound()) {
+      schema = FeatureSchema::Default();
+      if (Status s = StageFeatureSchema(db->get(), *schema); !s.ok()) return Fail("import", s);
+    } else {
+      return Fail("import", stored.status());
+    }
+  }
+  size_t featureless = 0;
 
   uint64_t total_bytes = 0;
   for (const Input& input : *inputs) total_bytes += input.bytes;
@@ -191,6 +211,17 @@ int RunImport(const std::vector<std::string>& argv) {
       if (!put.ok()) {
         report(std::string(put.message()) + " (" + input.path.string() + " skipped)");
       } else {
+        if (schema) {
+          Status features = StageMotionFeatures(db->get(), key, parsed->motion, *schema);
+          if (!features.ok()) {
+            progress.Clear();
+            std::fprintf(stderr, "mocapdb import: warning: %s; stored without features\n",
+                         std::string(features.message()).c_str());
+            ++featureless;
+            // A replaced motion must not keep the features of its old frames.
+            if (Status d = DeleteMotionFeatures(db->get(), key); !d.ok()) return Fail("import", d);
+          }
+        }
         seen.emplace(key, input.path.string());
         ++motions;
         frames += parsed->motion.frame_count;
@@ -217,6 +248,9 @@ int RunImport(const std::vector<std::string>& argv) {
               inputs->size(), LayoutName(*layout).c_str(), Megabytes(bytes_in).c_str(),
               db_path.c_str(), Megabytes(stats.file_bytes).c_str(),
               bytes_in == 0 ? 0.0 : static_cast<double>(stats.file_bytes) / bytes_in);
+  if (featureless > 0) {
+    std::fprintf(stderr, "mocapdb import: %zu motions stored without features\n", featureless);
+  }
   if (!failures.empty()) {
     std::fprintf(stderr, "mocapdb import: %zu of %zu files failed\n", failures.size(), inputs->size());
     return 1;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "engine/database.h"
+#include "select/feature_store.h"
 #include "tools/args.h"
 #include "tools/command.h"
 
@@ -27,6 +28,10 @@ int RunRm(const std::vector<std::string>& argv) {
   if (!db.ok()) return Fail("rm", db.status());
   for (size_t i = 1; i < args.positional().size(); ++i) {
     if (Status status = (*db)->Delete(args.positional()[i]); !status.ok()) return Fail("rm", status);
+    // Its pose features go in the same commit (spec/features.md section 4).
+    if (Status status = DeleteMotionFeatures(db->get(), args.positional()[i]); !status.ok()) {
+      return Fail("rm", status);
+    }
   }
   if (Status status = (*db)->Commit(); !status.ok()) return Fail("rm", status);
   std::printf("deleted %zu motions\n", args.positional().size() - 1);

@@ -1,0 +1,55 @@
+// The bytes of a motion's feature section (spec/features.md section 4.1) and
+// the section names of section 4. Encoding is pure; decoding checks every field
+// of the section against what the caller expects (the motion and the schema)
+// and returns a view into the bytes, or Corruption naming the motion, the
+// section and the field.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "format/status.h"
+#include "select/feature_extractor.h"
+
+namespace mocapdb {
+
+inline constexpr std::string_view kFeatureSchemaSection = "features.schema";
+
+// "features/" + 16 lower-case hex digits of H(key, SEED_KEY).
+std::string FeatureSectionName(std::string_view key);
+
+std::vector<std::byte> EncodeFeatureSection(std::string_view key, uint64_t schema_hash,
+                                            const MotionFeatures& features);
+
+// What a reader expects the section to say.
+struct FeatureSectionExpectation {
+  std::string_view key;
+  uint32_t dimensions = 0;
+  uint32_t frame_count = 0;
+  double frame_time = 0.0;
+  uint64_t schema_hash = 0;
+};
+
+// A decoded section: spans borrow the section bytes (for a section of a
+// Database, valid while the Database is open). Values may be unaligned to 16
+// but are aligned to 4.
+struct FeatureSectionView {
+  uint32_t dimensions = 0;
+  uint32_t frame_count = 0;
+  uint32_t complete_count = 0;
+  uint32_t first_complete = 0;
+  std::span<const DimensionStats> stats;  // dimensions
+  std::span<const float> values;          // frame_count * dimensions
+  std::span<const uint8_t> flags;         // frame_count
+};
+
+// `where` names the section in errors (e.g. "db.mocap: section features/...").
+Result<FeatureSectionView> DecodeFeatureSection(std::span<const std::byte> bytes,
+                                                const FeatureSectionExpectation& expect,
+                                                std::string_view where);
+
+}  // namespace mocapdb

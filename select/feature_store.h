@@ -1,0 +1,43 @@
+// Feature storage in a Database (spec/features.md section 4): the schema
+// section and one section per motion, staged with Database::PutSection so that
+// they are committed by the same crash-safe Commit as the motion itself.
+//
+// The staging functions need a writable Database; the readers borrow a
+// Database and return views valid while it is open.
+#pragma once
+
+#include <string_view>
+
+#include "engine/database.h"
+#include "format/motion.h"
+#include "format/status.h"
+#include "select/feature_schema.h"
+#include "select/feature_section.h"
+
+namespace mocapdb {
+
+// The schema stored in `db`; NotFound when it has none, InvalidArgument (naming
+// the section) when its text does not parse.
+Result<FeatureSchema> LoadFeatureSchema(const Database& db);
+
+// The stored schema, or the default schema when there is none.
+Result<FeatureSchema> FeatureSchemaOrDefault(const Database& db);
+
+// Stages `schema` as the database's schema. Every motion's features must then
+// be staged again (their schema hash changes) before they can be read.
+Status StageFeatureSchema(Database* db, const FeatureSchema& schema);
+
+// Extracts the features of `motion` and stages them under `key`.
+Status StageMotionFeatures(Database* db, std::string_view key, const Motion& motion,
+                           const FeatureSchema& schema);
+
+// Stages the deletion of the features of `key`; Ok when it has none.
+Status DeleteMotionFeatures(Database* db, std::string_view key);
+
+// The checked features of a stored motion (DecodeFeatureSection against the
+// motion and `schema`); NotFound (saying to run `mocapdb features`) when the
+// motion has none.
+Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
+                                              const FeatureSchema& schema);
+
+}  // namespace mocapdb

@@ -1,0 +1,51 @@
+// The state of a PoseIndex, shared by its construction (pose_index.cc) and its
+// search (pose_search.cc). Internal to select/.
+#pragma once
+
+#include <algorithm>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "query/phase_index.h"
+#include "select/feature_schema.h"
+#include "select/pose_candidates_internal.h"
+#include "select/pose_index.h"
+#include "select/pose_scan_internal.h"
+
+namespace mocapdb {
+
+struct PoseIndex::Impl {
+  FeatureSchema schema;
+  uint32_t dims = 0;
+  uint32_t stride = 0;
+  std::vector<double> mean;
+  std::vector<double> scale;
+  std::vector<float> root_weight;  // sqrt(weight) of each dimension's feature
+  std::vector<internal::IndexedMotion> motions;  // ascending key
+  uint64_t rows = 0;
+  std::vector<float> values;  // rows * stride, normalised and weighted
+  std::vector<float> lo16, hi16, lo64, hi64;
+  std::optional<PhaseIndex> phases;
+
+  internal::ScanData scan_data() const {
+    return {stride,      values.data(), rows,        lo16.data(),
+            hi16.data(), lo64.data(),   hi64.data()};
+  }
+  // The motion of `key`, or nullptr.
+  const internal::IndexedMotion* FindMotion(std::string_view key) const {
+    auto it = std::lower_bound(motions.begin(), motions.end(), key,
+                               [](const internal::IndexedMotion& m, std::string_view k) {
+                                 return std::string_view(m.key) < k;
+                               });
+    return it != motions.end() && it->key == key ? &*it : nullptr;
+  }
+  const internal::IndexedMotion& MotionOfRow(uint64_t row) const {
+    auto it = std::upper_bound(
+        motions.begin(), motions.end(), row,
+        [](uint64_t r, const internal::IndexedMotion& m) { return r < m.first_row; });
+    return *std::prev(it);
+  }
+};
+
+}  // namespace mocapdb

@@ -1,0 +1,73 @@
+// The scan of PoseIndex (spec/features.md section 6): weighted squared distance
+// of a normalised query to index rows, block bounds over 16 and 64 rows, and
+// the k best in (cost, row) order. Rows are `stride` floats (the dimensions
+// rounded up to 8, padded with zeros), so the cost is eight lanes of partial
+// sums reduced in a fixed order: the bounded scan and the brute force give the
+// same bits. Internal to select/.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace mocapdb::internal {
+
+// Rows [begin, end) of the index to scan, all belonging to one motion and one
+// segment (or none: -1).
+struct RowPiece {
+  uint64_t begin = 0;
+  uint64_t end = 0;
+  int64_t segment = -1;
+};
+
+struct ScoredRow {
+  float cost = 0.0f;
+  uint64_t row = 0;
+  int64_t segment = -1;
+};
+
+// The k least (cost, row) seen so far, ascending.
+class TopK {
+ public:
+  explicit TopK(size_t k) : k_(k) { best_.reserve(k + 1); }
+  bool full() const { return best_.size() == k_; }
+  // The cost a row must not exceed to enter (infinity while not full).
+  float threshold() const;
+  void Offer(float cost, uint64_t row, int64_t segment);
+  const std::vector<ScoredRow>& rows() const { return best_; }
+
+ private:
+  size_t k_;
+  std::vector<ScoredRow> best_;
+};
+
+struct ScanData {
+  uint32_t stride = 0;         // floats per row, a multiple of 8
+  const float* rows = nullptr; // row r at rows + r * stride
+  uint64_t row_count = 0;
+  const float* lo16 = nullptr;  // block b (rows [16b, 16b + 16)) at lo16 + b * stride
+  const float* hi16 = nullptr;
+  const float* lo64 = nullptr;
+  const float* hi64 = nullptr;
+};
+
+struct ScanCounters {
+  uint64_t evaluated = 0;
+  bool budget_exhausted = false;
+};
+
+float RowCost(const float* query, const float* row, uint32_t stride);
+
+// Scans `pieces` (ascending, disjoint) into `top`. With `use_bounds`, skips
+// blocks whose bound exceeds the current threshold. Stops at `deadline`.
+void ScanPieces(const ScanData& data, std::span<const float> query, std::span<const RowPiece> pieces,
+                bool use_bounds, std::optional<std::chrono::steady_clock::time_point> deadline,
+                TopK* top, ScanCounters* counters);
+
+// Per-dimension minimum and maximum of each block of `block` rows.
+void BuildBounds(const float* rows, uint64_t row_count, uint32_t stride, uint32_t block,
+                 std::vector<float>* lo, std::vector<float>* hi);
+
+}  // namespace mocapdb::internal
