@@ -40,3 +40,10 @@ foreach(source ${bench_sources})
   mocapdb_warnings(${name})
   target_link_libraries(${name} PRIVATE mocapdb_baselines)
 endforeach()
+
+# The pose-search benchmark's baselines (Debian libfaiss-dev, libnanoflann-dev):
+# benchmarks only, never the library.
+find_package(faiss REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(OpenMP REQUIRED)
+target_link_libraries(pose_search_bench PRIVATE faiss nanoflann::nanoflann OpenMP::OpenMP_CXX)

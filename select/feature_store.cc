@@ -43,7 +43,8 @@ Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRe
       return Status::NotFound(db.path() + ": motion '" + std::string(motion.key) +
                               "' has no features (run mocapdb features " + db.path() + ")");
     }
-    return bytes.status();
+    return bytes.status().WithContext("features of motion '" + std::string(motion.key) +
+                                      "' (section " + name + ")");
   }
   FeatureSectionExpectation expect{motion.key, schema.dimensions(), motion.frame_count,
                                    motion.frame_time, schema.Hash()};

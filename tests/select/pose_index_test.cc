@@ -41,7 +41,8 @@ std::vector<GeneratedMotion> Generate(uint32_t dims, int motions, uint64_t seed)
   std::vector<GeneratedMotion> out;
   for (int m = 0; m < motions; ++m) {
     GeneratedMotion g;
-    g.key = "m" + std::to_string((m * 7919) % 1000);  // not in key order
+    g.key = std::to_string((m * 7919) % 1000);  // not in key order
+    g.key.insert(g.key.begin(), 'm');
     g.first_complete = static_cast<uint32_t>(rng() % 5);
     g.complete = 20 + static_cast<uint32_t>(rng() % 300);
     std::vector<float> x(dims);
@@ -161,7 +162,9 @@ TEST_P(PoseIndexRandom, SearchIsTheExactKBestWithTiesByKeyThenFrame) {
       auto brute = index->SearchBruteForce(*q, options);
       ASSERT_TRUE(brute.ok());
       EXPECT_EQ(brute->evaluated_frames, index->frame_count());
-      if (k == 1) EXPECT_LT(got->evaluated_frames, index->frame_count());
+      if (k == 1) {
+        EXPECT_LT(got->evaluated_frames, index->frame_count());
+      }
     }
   }
 }

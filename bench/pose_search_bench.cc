@@ -1,0 +1,283 @@
+// Pose search (motion matching, spec/features.md) against its baselines, in one
+// run, on features computed by the real pipeline from generated motions
+// (tools/synth: CMU-like skeleton, 120 fps, walking-like motion):
+//
+//   BM_Features                      feature extraction (frames/s; the target: >= 1M)
+//   BM_PoseSearch/k:K/frames:N       PoseIndex::Search, exact, block bounds
+//   BM_PlainScan/k:K/frames:N        the same candidates, every cost evaluated (the floor)
+//   BM_FaissFlat/k:K/frames:N        FAISS IndexFlatL2 (exact), one thread
+//   BM_FaissHnsw/k:K/frames:N        FAISS IndexHNSWFlat (M 32, efSearch 64), one thread;
+//                                    counters recall_at_1 / recall_at_10 against the exact result
+//   BM_Nanoflann/k:K/frames:N        nanoflann kd-tree (leaf 16), exact
+//   BM_PoseSearchFiltered/pass:P     frames restricted to segments covering P per mille of 1M frames
+//
+// Queries are frames of 64 motions held out of the database (generated with
+// other seeds), normalised with the database's statistics; each iteration is
+// one query, cycling through 256 of them. Every engine indexes the same
+// normalised, weighted vectors, so the squared L2 distance is the pose cost.
+#include <benchmark/benchmark.h>
+#include <faiss/IndexFlat.h>
+#include <faiss/IndexHNSW.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <nanoflann.hpp>
+#include <set>
+#include <vector>
+
+#include "select/feature_extractor.h"
+#include "select/pose_index.h"
+#include "tools/synth/synthetic_corpus.h"
+
+namespace mocapdb {
+namespace {
+
+constexpr uint32_t kFramesPerMotion = 2000;
+constexpr size_t kQueries = 256;
+
+struct Corpus {
+  std::unique_ptr<PoseIndex> index;
+  std::vector<std::vector<float>> queries;  // normalised
+  std::vector<float> matrix;                // frame_count x dims, the index's rows
+  std::vector<std::pair<std::string, uint32_t>> row_frames;
+  std::vector<std::string> keys;
+  uint32_t dims = 0;
+};
+
+std::vector<MotionFeatures> Extract(uint32_t motions, uint64_t seed_base) {
+  auto skeleton = synth::CmuLikeSkeleton();
+  FeatureSchema schema = FeatureSchema::Default();
+  std::vector<MotionFeatures> out;
+  for (uint32_t i = 0; i < motions; ++i) {
+    Motion motion = synth::GenerateMotion(skeleton, kFramesPerMotion, seed_base + i);
+    auto features = ExtractFeatures(schema, motion, "bench");
+    if (!features.ok()) std::abort();
+    out.push_back(std::move(*features));
+  }
+  return out;
+}
+
+const Corpus& CorpusOf(uint64_t frames) {
+  static std::map<uint64_t, std::unique_ptr<Corpus>> cache;
+  auto& slot = cache[frames];
+  if (slot) return *slot;
+  slot = std::make_unique<Corpus>();
+  Corpus& c = *slot;
+  // Complete frames per motion: 2000 - 120 (the 1 s trajectory sample).
+  const uint32_t motions = static_cast<uint32_t>((frames + 1879) / 1880);
+  std::vector<MotionFeatures> features = Extract(motions, 1000);
+  std::vector<PoseIndexMotion> in;
+  for (uint32_t i = 0; i < motions; ++i) {
+    const MotionFeatures& f = features[i];
+    char key[32];
+    std::snprintf(key, sizeof key, "m%06u", i);
+    in.push_back({key, f.first_complete, f.complete_count,
+                  std::span<const float>(f.values).subspan(0, size_t{f.complete_count} * 27),
+                  f.stats});
+  }
+  auto index = PoseIndex::Build(FeatureSchema::Default(), std::move(in));
+  if (!index.ok()) std::abort();
+  c.index = std::move(*index);
+  c.dims = c.index->dimensions();
+  for (uint32_t i = 0; i < motions; ++i) {
+    char key[32];
+    std::snprintf(key, sizeof key, "m%06u", i);
+    for (uint32_t f = 0; f < features[i].complete_count; ++f) {
+      auto row = c.index->StoredFeatures(key, f);
+      c.matrix.insert(c.matrix.end(), row->begin(), row->end());
+    }
+  }
+  std::vector<MotionFeatures> held_out = Extract(64, 900000);
+  for (size_t q = 0; q < kQueries; ++q) {
+    const MotionFeatures& f = held_out[q % 64];
+    c.queries.push_back(c.index->Normalise(f.frame(static_cast<uint32_t>((q * 131) % 1800))));
+  }
+  return c;
+}
+
+void Report(benchmark::State& state, const Corpus& c) {
+  state.counters["frames"] = static_cast<double>(c.index->frame_count());
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_PoseSearch(benchmark::State& state, bool bounds) {
+  const Corpus& c = CorpusOf(state.range(1));
+  PoseSearchOptions options;
+  options.k = state.range(0);
+  size_t q = 0;
+  uint64_t evaluated = 0;
+  for (auto _ : state) {
+    auto result = bounds ? c.index->Search(c.queries[q++ % kQueries], options)
+                         : c.index->SearchBruteForce(c.queries[q++ % kQueries], options);
+    evaluated += result->evaluated_frames;
+    benchmark::DoNotOptimize(result->matches.data());
+  }
+  Report(state, c);
+  state.counters["evaluated_share"] =
+      static_cast<double>(evaluated) / state.iterations() / c.index->frame_count();
+  state.counters["index_bytes_per_frame"] =
+      static_cast<double>(c.index->bound_bytes()) / c.index->frame_count();
+  state.counters["feature_bytes_per_frame"] =
+      static_cast<double>(c.index->feature_bytes()) / c.index->frame_count();
+}
+
+void BM_FaissFlat(benchmark::State& state) {
+  const Corpus& c = CorpusOf(state.range(1));
+  omp_set_num_threads(1);
+  faiss::IndexFlatL2 index(c.dims);
+  index.add(static_cast<faiss::idx_t>(c.index->frame_count()), c.matrix.data());
+  const faiss::idx_t k = state.range(0);
+  std::vector<float> distances(k);
+  std::vector<faiss::idx_t> labels(k);
+  size_t q = 0;
+  for (auto _ : state) {
+    index.search(1, c.queries[q++ % kQueries].data(), k, distances.data(), labels.data());
+    benchmark::DoNotOptimize(labels.data());
+  }
+  Report(state, c);
+}
+
+void BM_FaissHnsw(benchmark::State& state) {
+  const Corpus& c = CorpusOf(state.range(1));
+  omp_set_num_threads(1);
+  static std::map<uint64_t, std::unique_ptr<faiss::IndexHNSWFlat>> built;
+  auto& index = built[state.range(1)];
+  if (!index) {
+    index = std::make_unique<faiss::IndexHNSWFlat>(c.dims, 32);
+    index->hnsw.efConstruction = 64;
+    index->add(static_cast<faiss::idx_t>(c.index->frame_count()), c.matrix.data());
+  }
+  index->hnsw.efSearch = 64;
+  const faiss::idx_t k = state.range(0);
+  std::vector<float> distances(k);
+  std::vector<faiss::idx_t> labels(k);
+  // Recall against the exact search, over all queries, outside the timing.
+  double hit1 = 0, hit10 = 0;
+  for (size_t q = 0; q < kQueries; ++q) {
+    std::vector<float> d10(10);
+    std::vector<faiss::idx_t> l10(10);
+    index->search(1, c.queries[q].data(), 10, d10.data(), l10.data());
+    PoseSearchOptions options;
+    options.k = 10;
+    auto exact = c.index->Search(c.queries[q], options);
+    std::set<std::pair<std::string, uint32_t>> truth;
+    for (const PoseMatch& m : exact->matches) truth.insert({std::string(m.key), m.frame});
+    auto location = [&](faiss::idx_t row) {
+      uint64_t r = static_cast<uint64_t>(row);
+      char key[32];
+      std::snprintf(key, sizeof key, "m%06u", static_cast<uint32_t>(r / 1880));
+      return std::pair<std::string, uint32_t>{key, static_cast<uint32_t>(r % 1880)};
+    };
+    hit1 += location(l10[0]) == std::pair<std::string, uint32_t>{std::string(exact->matches[0].key),
+                                                                 exact->matches[0].frame};
+    for (faiss::idx_t row : l10) hit10 += truth.count(location(row)) / 10.0;
+  }
+  size_t q = 0;
+  for (auto _ : state) {
+    index->search(1, c.queries[q++ % kQueries].data(), k, distances.data(), labels.data());
+    benchmark::DoNotOptimize(labels.data());
+  }
+  Report(state, c);
+  state.counters["recall_at_1"] = hit1 / kQueries;
+  state.counters["recall_at_10"] = hit10 / kQueries;
+}
+
+struct MatrixAdaptor {
+  const Corpus* c;
+  size_t kdtree_get_point_count() const { return c->index->frame_count(); }
+  float kdtree_get_pt(size_t row, size_t d) const { return c->matrix[row * c->dims + d]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<
+    nanoflann::L2_Simple_Adaptor<float, MatrixAdaptor>, MatrixAdaptor, -1, size_t>;
+
+void BM_Nanoflann(benchmark::State& state) {
+  const Corpus& c = CorpusOf(state.range(1));
+  static std::map<uint64_t, std::pair<std::unique_ptr<MatrixAdaptor>, std::unique_ptr<KdTree>>>
+      built;
+  auto& slot = built[state.range(1)];
+  if (!slot.second) {
+    slot.first = std::make_unique<MatrixAdaptor>(MatrixAdaptor{&c});
+    slot.second = std::make_unique<KdTree>(static_cast<int>(c.dims), *slot.first,
+                                           nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    slot.second->buildIndex();
+  }
+  const size_t k = state.range(0);
+  std::vector<size_t> labels(k);
+  std::vector<float> distances(k);
+  size_t q = 0;
+  for (auto _ : state) {
+    slot.second->knnSearch(c.queries[q++ % kQueries].data(), k, labels.data(), distances.data());
+    benchmark::DoNotOptimize(labels.data());
+  }
+  Report(state, c);
+}
+
+// Segments of 200 frames spread evenly, covering `per_mille` of the 1M frames.
+void BM_PoseSearchFiltered(benchmark::State& state) {
+  const Corpus& c = CorpusOf(1000000);
+  const uint64_t per_mille = state.range(0);
+  std::vector<PoseSegment> segments;
+  const uint32_t motions = static_cast<uint32_t>(c.index->motion_count());
+  const uint64_t wanted = c.index->frame_count() * per_mille / 1000;
+  for (uint64_t covered = 0, i = 0; covered < wanted; ++i) {
+    char key[32];
+    std::snprintf(key, sizeof key, "m%06u", static_cast<uint32_t>((i * 7) % motions));
+    uint32_t start = static_cast<uint32_t>((i * 613) % 1600);
+    segments.push_back({key, {start, start + 200}});
+    covered += 200;
+  }
+  PoseSearchOptions options;
+  options.segments = segments;
+  size_t q = 0;
+  uint64_t candidates = 0;
+  for (auto _ : state) {
+    auto result = c.index->Search(c.queries[q++ % kQueries], options);
+    candidates += result->candidate_frames;
+    benchmark::DoNotOptimize(result->matches.data());
+  }
+  Report(state, c);
+  state.counters["candidate_frames"] = static_cast<double>(candidates) / state.iterations();
+}
+
+void BM_Features(benchmark::State& state) {
+  auto skeleton = synth::CmuLikeSkeleton();
+  Motion motion = synth::GenerateMotion(skeleton, 20000, 77);
+  FeatureSchema schema = FeatureSchema::Default();
+  auto binding = schema.Bind(*skeleton, "bench");
+  for (auto _ : state) {
+    auto features = ExtractFeatures(schema, *binding, motion, "bench");
+    benchmark::DoNotOptimize(features->values.data());
+  }
+  state.SetItemsProcessed(state.iterations() * motion.frame_count);
+}
+
+void Sizes(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"k", "frames"});
+  for (int64_t frames : {50000, 1000000}) {
+    for (int64_t k : {1, 10}) b->Args({k, frames});
+  }
+}
+
+BENCHMARK(BM_Features)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PoseSearch, bounds, true)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PoseSearch, plain_scan, false)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FaissFlat)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FaissHnsw)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Nanoflann)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PoseSearchFiltered)
+    ->ArgName("pass_per_mille")
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace mocapdb
+
+BENCHMARK_MAIN();
