@@ -34,6 +34,7 @@ target_link_libraries(mocapdb_baselines
   PRIVATE ${BERKELEY_DB_CXX_LIBRARY} PkgConfig::TOKYOCABINET PkgConfig::LMDB)
 
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+list(FILTER bench_sources EXCLUDE REGEX "pose_search_bench\\.cc$")
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -46,4 +47,9 @@ endforeach()
 find_package(faiss REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(OpenMP REQUIRED)
-target_link_libraries(pose_search_bench PRIVATE faiss nanoflann::nanoflann OpenMP::OpenMP_CXX)
+# It needs none of the storage baselines, so it does not link mocapdb_baselines.
+add_executable(pose_search_bench ${CMAKE_CURRENT_SOURCE_DIR}/pose_search_bench.cc)
+mocapdb_warnings(pose_search_bench)
+target_include_directories(pose_search_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(pose_search_bench PRIVATE mocapdb mocapdb_synth benchmark::benchmark faiss
+                      nanoflann::nanoflann OpenMP::OpenMP_CXX)

@@ -127,10 +127,10 @@ void BM_FaissFlat(benchmark::State& state) {
   const Corpus& c = CorpusOf(state.range(1));
   omp_set_num_threads(1);
   faiss::IndexFlatL2 index(c.dims);
-  index.add(static_cast<faiss::idx_t>(c.index->frame_count()), c.matrix.data());
-  const faiss::idx_t k = state.range(0);
+  index.add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), c.matrix.data());
+  const faiss::Index::idx_t k = state.range(0);
   std::vector<float> distances(k);
-  std::vector<faiss::idx_t> labels(k);
+  std::vector<faiss::Index::idx_t> labels(k);
   size_t q = 0;
   for (auto _ : state) {
     index.search(1, c.queries[q++ % kQueries].data(), k, distances.data(), labels.data());
@@ -147,24 +147,24 @@ void BM_FaissHnsw(benchmark::State& state) {
   if (!index) {
     index = std::make_unique<faiss::IndexHNSWFlat>(c.dims, 32);
     index->hnsw.efConstruction = 64;
-    index->add(static_cast<faiss::idx_t>(c.index->frame_count()), c.matrix.data());
+    index->add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), c.matrix.data());
   }
   index->hnsw.efSearch = 64;
-  const faiss::idx_t k = state.range(0);
+  const faiss::Index::idx_t k = state.range(0);
   std::vector<float> distances(k);
-  std::vector<faiss::idx_t> labels(k);
+  std::vector<faiss::Index::idx_t> labels(k);
   // Recall against the exact search, over all queries, outside the timing.
   double hit1 = 0, hit10 = 0;
   for (size_t q = 0; q < kQueries; ++q) {
     std::vector<float> d10(10);
-    std::vector<faiss::idx_t> l10(10);
+    std::vector<faiss::Index::idx_t> l10(10);
     index->search(1, c.queries[q].data(), 10, d10.data(), l10.data());
     PoseSearchOptions options;
     options.k = 10;
     auto exact = c.index->Search(c.queries[q], options);
     std::set<std::pair<std::string, uint32_t>> truth;
     for (const PoseMatch& m : exact->matches) truth.insert({std::string(m.key), m.frame});
-    auto location = [&](faiss::idx_t row) {
+    auto location = [&](faiss::Index::idx_t row) {
       uint64_t r = static_cast<uint64_t>(row);
       char key[32];
       std::snprintf(key, sizeof key, "m%06u", static_cast<uint32_t>(r / 1880));
@@ -172,7 +172,7 @@ void BM_FaissHnsw(benchmark::State& state) {
     };
     hit1 += location(l10[0]) == std::pair<std::string, uint32_t>{std::string(exact->matches[0].key),
                                                                  exact->matches[0].frame};
-    for (faiss::idx_t row : l10) hit10 += truth.count(location(row)) / 10.0;
+    for (faiss::Index::idx_t row : l10) hit10 += truth.count(location(row)) / 10.0;
   }
   size_t q = 0;
   for (auto _ : state) {
