@@ -9,7 +9,8 @@
 //   BM_FaissHnsw/k:K/frames:N        FAISS IndexHNSWFlat (M 32, efSearch 64), one thread;
 //                                    counters recall_at_1 / recall_at_10 against the exact result
 //   BM_Nanoflann/k:K/frames:N        nanoflann kd-tree (leaf 16), exact
-//   BM_PoseSearchFiltered/pass:P     frames restricted to segments covering P per mille of 1M frames
+//   BM_PoseSearchFiltered/pass:P     frames restricted to segments covering P per mille of 1M
+//   frames
 //
 // Queries are frames of 64 motions held out of the database (generated with
 // other seeds), normalised with the database's statistics; each iteration is
@@ -27,8 +28,8 @@
 #include <set>
 #include <vector>
 
-#include "select/feature_extractor.h"
-#include "select/pose_index.h"
+#include "mocapdb/feature_extractor.h"
+#include "mocapdb/pose_index.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
@@ -193,8 +194,9 @@ struct MatrixAdaptor {
     return false;
   }
 };
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<
-    nanoflann::L2_Simple_Adaptor<float, MatrixAdaptor>, MatrixAdaptor, -1, size_t>;
+using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, MatrixAdaptor>,
+                                        MatrixAdaptor, -1, size_t>;
 
 void BM_Nanoflann(benchmark::State& state) {
   const Corpus& c = CorpusOf(state.range(1));

@@ -2,7 +2,7 @@
 // patterns of spec/features.md section 2.1.
 #include <array>
 
-#include "select/feature_schema.h"
+#include "mocapdb/feature_schema.h"
 
 namespace mocapdb {
 namespace {
@@ -18,8 +18,7 @@ constexpr RolePatterns kPatterns[] = {
     {"hips", {"Hips", "CC_Base_Hip", "Hip", "pelvis", "Pelvis", "root"}},
     {"left_foot", {"LeftFoot", "CC_Base_L_Foot", "Foot_L", "LeftAnkle", "l_foot", "lFoot"}},
     {"right_foot", {"RightFoot", "CC_Base_R_Foot", "Foot_R", "RightAnkle", "r_foot", "rFoot"}},
-    {"left_upleg",
-     {"LeftUpLeg", "CC_Base_L_Thigh", "UpperLeg_L", "LeftHip", "l_thigh", "lThigh"}},
+    {"left_upleg", {"LeftUpLeg", "CC_Base_L_Thigh", "UpperLeg_L", "LeftHip", "l_thigh", "lThigh"}},
     {"right_upleg",
      {"RightUpLeg", "CC_Base_R_Thigh", "UpperLeg_R", "RightHip", "r_thigh", "rThigh"}},
 };
@@ -32,7 +31,8 @@ std::string_view Unprefixed(std::string_view name) {
 
 }  // namespace
 
-Result<FeatureBinding> FeatureSchema::Bind(const Skeleton& skeleton, std::string_view motion) const {
+Result<FeatureBinding> FeatureSchema::Bind(const Skeleton& skeleton,
+                                           std::string_view motion) const {
   FeatureBinding binding;
   for (const std::string& role : Roles()) {
     if (auto it = explicit_joints_.find(role); it != explicit_joints_.end()) {

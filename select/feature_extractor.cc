@@ -1,11 +1,11 @@
-#include "select/feature_extractor.h"
+#include "mocapdb/feature_extractor.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "format/kinematics.h"
+#include "motion/kinematics.h"
 
 namespace mocapdb {
 namespace {
@@ -54,8 +54,8 @@ void ChainPositions(const Motion& motion, const KinematicChain& chain,
       Eigen::Vector3f local = ToEigen(
           joint.translation_slot < 0
               ? joint.offset
-              : LocalTranslation(joint, motion.translation(
-                                            f, static_cast<uint32_t>(joint.translation_slot))));
+              : LocalTranslation(
+                    joint, motion.translation(f, static_cast<uint32_t>(joint.translation_slot))));
       const Quat& q = motion.rotation(f, chain.joints[s]);
       Eigen::Quaternionf own(q.w, q.x, q.y, q.z);
       int32_t p = chain.parent_slot[s];
@@ -139,7 +139,8 @@ Result<MotionFeatures> ExtractFeatures(const FeatureSchema& schema, const Featur
     const Eigen::Vector2f leftward(forward.y(), -forward.x());
     // Ground (x, z) of a point or vector in f's frame: (dot with L, dot with F).
     auto ground = [&](float x, float z) {
-      return Eigen::Vector2f(x * leftward.x() + z * leftward.y(), x * forward.x() + z * forward.y());
+      return Eigen::Vector2f(x * leftward.x() + z * leftward.y(),
+                             x * forward.x() + z * forward.y());
     };
     float* row = out.values.data() + static_cast<size_t>(f) * out.dimensions;
     for (const SampledFeature& s : sampled) {

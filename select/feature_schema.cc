@@ -1,4 +1,4 @@
-#include "select/feature_schema.h"
+#include "mocapdb/feature_schema.h"
 
 #include <charconv>
 #include <cmath>
@@ -102,8 +102,8 @@ Result<FeatureSchema> FeatureSchema::Parse(std::string_view text, std::string_vi
     std::vector<Field> fields = SplitFields(line);
     if (fields.empty()) continue;
     auto error = [&](const Field& field, const std::string& what) {
-      return Status::InvalidArgument(std::string(source) + ":" + std::to_string(line_number) +
-                                     ":" + std::to_string(field.column) + ": " + what);
+      return Status::InvalidArgument(std::string(source) + ":" + std::to_string(line_number) + ":" +
+                                     std::to_string(field.column) + ": " + what);
     };
     const Field& head = fields[0];
     if (head.text == "joint") {
@@ -114,8 +114,8 @@ Result<FeatureSchema> FeatureSchema::Parse(std::string_view text, std::string_vi
       continue;
     }
     if (head.text != "feature") {
-      return error(head, "unknown line '" + std::string(head.text) +
-                             "' (expected 'joint' or 'feature')");
+      return error(head,
+                   "unknown line '" + std::string(head.text) + "' (expected 'joint' or 'feature')");
     }
     if (fields.size() != 6) {
       return error(head, "expected 'feature NAME QUANTITY ROLE OFFSET_S WEIGHT'");

@@ -114,7 +114,8 @@ Result<FeatureSectionView> DecodeFeatureSection(std::span<const std::byte> bytes
   at += Pad8(key_length);
   view.stats = {reinterpret_cast<const DimensionStats*>(p + at), view.dimensions};
   at += 16 * size_t{view.dimensions};
-  view.values = {reinterpret_cast<const float*>(p + at), size_t{view.frame_count} * view.dimensions};
+  view.values = {reinterpret_cast<const float*>(p + at),
+                 size_t{view.frame_count} * view.dimensions};
   const size_t values_at = at;
   at += view.values.size() * sizeof(float);
   view.flags = {reinterpret_cast<const uint8_t*>(p + at), view.frame_count};
@@ -123,7 +124,8 @@ Result<FeatureSectionView> DecodeFeatureSection(std::span<const std::byte> bytes
   uint32_t last = 0;
   for (uint32_t f = 0; f < view.frame_count; ++f) {
     uint8_t flag = view.flags[f];
-    if (flag > 1) return bad(at + f, "frame " + std::to_string(f) + " has flag " + std::to_string(flag));
+    if (flag > 1)
+      return bad(at + f, "frame " + std::to_string(f) + " has flag " + std::to_string(flag));
     const float* row = view.values.data() + size_t{f} * view.dimensions;
     for (uint32_t d = 0; d < view.dimensions; ++d) {
       if (flag == 1 ? !std::isfinite(row[d]) : !std::isnan(row[d])) {

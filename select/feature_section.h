@@ -12,8 +12,8 @@
 #include <string_view>
 #include <vector>
 
-#include "format/status.h"
-#include "select/feature_extractor.h"
+#include "mocapdb/feature_extractor.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb {
 

@@ -36,18 +36,18 @@ Status DeleteMotionFeatures(Database* db, std::string_view key) {
 
 Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
                                               const FeatureSchema& schema) {
-  const std::string name = FeatureSectionName(motion.key);
+  const std::string name = FeatureSectionName(motion.key());
   Result<std::span<const std::byte>> bytes = db.Section(name);
   if (!bytes.ok()) {
     if (bytes.status().IsNotFound()) {
-      return Status::NotFound(db.path() + ": motion '" + std::string(motion.key) +
+      return Status::NotFound(db.path() + ": motion '" + std::string(motion.key()) +
                               "' has no features (run mocapdb features " + db.path() + ")");
     }
-    return bytes.status().WithContext("features of motion '" + std::string(motion.key) +
+    return bytes.status().WithContext("features of motion '" + std::string(motion.key()) +
                                       "' (section " + name + ")");
   }
-  FeatureSectionExpectation expect{motion.key, schema.dimensions(), motion.frame_count,
-                                   motion.frame_time, schema.Hash()};
+  FeatureSectionExpectation expect{motion.key(), schema.dimensions(), motion.frame_count(),
+                                   motion.frame_time(), schema.Hash()};
   return DecodeFeatureSection(*bytes, expect, db.path() + ": section " + name);
 }
 

@@ -8,10 +8,10 @@
 
 #include <string_view>
 
-#include "engine/database.h"
-#include "format/motion.h"
-#include "format/status.h"
-#include "select/feature_schema.h"
+#include "mocapdb/database.h"
+#include "mocapdb/feature_schema.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/status.h"
 #include "select/feature_section.h"
 
 namespace mocapdb {

@@ -23,8 +23,7 @@ Interval RowsOf(const IndexedMotion& m, FrameRange frames, uint32_t end_margin) 
 
 // Appends `piece` minus the intervals of `taken` (disjoint, keyed by begin),
 // and adds what it appended to `taken`.
-void AddUncovered(RowPiece piece, std::map<uint64_t, uint64_t>* taken,
-                  std::vector<RowPiece>* out) {
+void AddUncovered(RowPiece piece, std::map<uint64_t, uint64_t>* taken, std::vector<RowPiece>* out) {
   uint64_t cursor = piece.begin;
   auto it = taken->upper_bound(cursor);
   if (it != taken->begin()) {

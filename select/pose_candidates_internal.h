@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "format/motion.h"
+#include "mocapdb/motion.h"
 #include "select/pose_scan_internal.h"
 
 namespace mocapdb::internal {

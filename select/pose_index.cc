@@ -1,4 +1,4 @@
-#include "select/pose_index.h"
+#include "mocapdb/pose_index.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,8 +24,7 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
     if (i > 0 && motions[i - 1].key == m.key) {
       return Status::InvalidArgument("pose index: key '" + m.key + "' given twice");
     }
-    if (m.values.size() != size_t{m.complete_count} * impl->dims ||
-        m.stats.size() != impl->dims) {
+    if (m.values.size() != size_t{m.complete_count} * impl->dims || m.stats.size() != impl->dims) {
       return Status::InvalidArgument("pose index: motion '" + m.key +
                                      "' has features of another size than the schema's");
     }
@@ -70,8 +69,8 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
     const float* in = motions[i].values.data();
     for (uint32_t r = 0; r < motions[i].complete_count; ++r) {
       for (uint32_t k = 0; k < impl->dims; ++k) {
-        out[k] = static_cast<float>((in[k] - impl->mean[k]) / impl->scale[k]) *
-                 impl->root_weight[k];
+        out[k] =
+            static_cast<float>((in[k] - impl->mean[k]) / impl->scale[k]) * impl->root_weight[k];
       }
       out += impl->stride;
       in += impl->dims;
@@ -85,12 +84,12 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
 }
 
 Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
-  MOCAPDB_ASSIGN_OR_RETURN(FeatureSchema schema, LoadFeatureSchema(db).status().IsNotFound()
-                                                     ? Result<FeatureSchema>(Status::NotFound(
-                                                           db.path() +
-                                                           ": no features (run mocapdb features " +
-                                                           db.path() + ")"))
-                                                     : LoadFeatureSchema(db));
+  MOCAPDB_ASSIGN_OR_RETURN(
+      FeatureSchema schema,
+      LoadFeatureSchema(db).status().IsNotFound()
+          ? Result<FeatureSchema>(Status::NotFound(
+                db.path() + ": no features (run mocapdb features " + db.path() + ")"))
+          : LoadFeatureSchema(db));
   std::vector<PoseIndexMotion> motions;
   Status failure;
   db.ForEachMotion([&](const MotionRef& ref) {
@@ -101,7 +100,7 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
       return;
     }
     const size_t first = size_t{view->first_complete} * view->dimensions;
-    motions.push_back({std::string(ref.key), view->first_complete, view->complete_count,
+    motions.push_back({std::string(ref.key()), view->first_complete, view->complete_count,
                        view->values.subspan(first, size_t{view->complete_count} * view->dimensions),
                        view->stats});
   });
@@ -128,8 +127,7 @@ uint64_t PoseIndex::bound_bytes() const {
          sizeof(float);
 }
 
-Result<std::vector<float>> PoseIndex::StoredFeatures(std::string_view key,
-                                                     uint32_t frame) const {
+Result<std::vector<float>> PoseIndex::StoredFeatures(std::string_view key, uint32_t frame) const {
   const internal::IndexedMotion* m = impl_->FindMotion(key);
   if (m == nullptr) return Status::NotFound("pose index: no motion '" + std::string(key) + "'");
   if (frame < m->first_frame || frame - m->first_frame >= m->rows) {
@@ -147,8 +145,8 @@ Result<std::vector<float>> PoseIndex::StoredFeatures(std::string_view key,
 std::vector<float> PoseIndex::Normalise(std::span<const float> raw) const {
   std::vector<float> out(impl_->dims, 0.0f);
   for (uint32_t d = 0; d < impl_->dims; ++d) {
-    out[d] = static_cast<float>((raw[d] - impl_->mean[d]) / impl_->scale[d]) *
-             impl_->root_weight[d];
+    out[d] =
+        static_cast<float>((raw[d] - impl_->mean[d]) / impl_->scale[d]) * impl_->root_weight[d];
   }
   return out;
 }

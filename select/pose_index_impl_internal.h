@@ -7,10 +7,10 @@
 #include <string_view>
 #include <vector>
 
-#include "query/phase_index.h"
-#include "select/feature_schema.h"
+#include "mocapdb/feature_schema.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/pose_index.h"
 #include "select/pose_candidates_internal.h"
-#include "select/pose_index.h"
 #include "select/pose_scan_internal.h"
 
 namespace mocapdb {
@@ -21,7 +21,7 @@ struct PoseIndex::Impl {
   uint32_t stride = 0;
   std::vector<double> mean;
   std::vector<double> scale;
-  std::vector<float> root_weight;  // sqrt(weight) of each dimension's feature
+  std::vector<float> root_weight;                // sqrt(weight) of each dimension's feature
   std::vector<internal::IndexedMotion> motions;  // ascending key
   uint64_t rows = 0;
   std::vector<float> values;  // rows * stride, normalised and weighted
@@ -29,8 +29,7 @@ struct PoseIndex::Impl {
   std::optional<PhaseIndex> phases;
 
   internal::ScanData scan_data() const {
-    return {stride,      values.data(), rows,        lo16.data(),
-            hi16.data(), lo64.data(),   hi64.data()};
+    return {stride, values.data(), rows, lo16.data(), hi16.data(), lo64.data(), hi64.data()};
   }
   // The motion of `key`, or nullptr.
   const internal::IndexedMotion* FindMotion(std::string_view key) const {

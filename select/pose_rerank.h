@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/database.h"
-#include "format/status.h"
-#include "select/motion_store.h"
-#include "select/pose_index.h"
+#include "mocapdb/database.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/pose_index.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb {
 

@@ -124,9 +124,9 @@ __attribute__((target_clones("avx2", "default"))) void ScanPieces(
     for (uint64_t r = piece.begin; r < piece.end;) {
       const uint64_t large = r / 64;
       const uint64_t end = std::min(piece.end, (large + 1) * 64);
-      float bound =
-          use_bounds ? Bound(q, data.lo64 + large * stride, data.hi64 + large * stride, stride)
-                     : 0.0f;
+      float bound = use_bounds
+                        ? Bound(q, data.lo64 + large * stride, data.hi64 + large * stride, stride)
+                        : 0.0f;
       tasks.push_back({bound, r, end, piece.segment});
       r = end;
     }

@@ -44,8 +44,8 @@ class TopK {
 };
 
 struct ScanData {
-  uint32_t stride = 0;         // floats per row, a multiple of 8
-  const float* rows = nullptr; // row r at rows + r * stride
+  uint32_t stride = 0;          // floats per row, a multiple of 8
+  const float* rows = nullptr;  // row r at rows + r * stride
   uint64_t row_count = 0;
   const float* lo16 = nullptr;  // block b (rows [16b, 16b + 16)) at lo16 + b * stride
   const float* hi16 = nullptr;
@@ -62,9 +62,10 @@ float RowCost(const float* query, const float* row, uint32_t stride);
 
 // Scans `pieces` (ascending, disjoint) into `top`. With `use_bounds`, skips
 // blocks whose bound exceeds the current threshold. Stops at `deadline`.
-void ScanPieces(const ScanData& data, std::span<const float> query, std::span<const RowPiece> pieces,
-                bool use_bounds, std::optional<std::chrono::steady_clock::time_point> deadline,
-                TopK* top, ScanCounters* counters);
+void ScanPieces(const ScanData& data, std::span<const float> query,
+                std::span<const RowPiece> pieces, bool use_bounds,
+                std::optional<std::chrono::steady_clock::time_point> deadline, TopK* top,
+                ScanCounters* counters);
 
 // Per-dimension minimum and maximum of each block of `block` rows.
 void BuildBounds(const float* rows, uint64_t row_count, uint32_t stride, uint32_t block,

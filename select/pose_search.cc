@@ -82,9 +82,8 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
     MOCAPDB_ASSIGN_OR_RETURN(size_t m, motion_index(e.key));
     exclusions.push_back({m, e.frames});
   }
-  std::vector<internal::RowPiece> pieces =
-      internal::CandidatePieces(index.motions, segments, exclusions, options.end_margin,
-                                std::nullopt);
+  std::vector<internal::RowPiece> pieces = internal::CandidatePieces(
+      index.motions, segments, exclusions, options.end_margin, std::nullopt);
 
   std::vector<float> q(index.stride, 0.0f);
   std::copy(query.begin(), query.end(), q.begin());
@@ -97,9 +96,9 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
     if (next >= motion.first_frame && next - motion.first_frame < motion.rows) {
       const uint64_t row = motion.first_row + (next - motion.first_frame);
       if (std::optional<int64_t> segment = TakeRow(row, &pieces)) {
-        float cost = internal::RowCost(q.data(), index.values.data() + row * index.stride,
-                                       index.stride) -
-                     options.continuation_bias;
+        float cost =
+            internal::RowCost(q.data(), index.values.data() + row * index.stride, index.stride) -
+            options.continuation_bias;
         top.Offer(cost, row, *segment);
         ++result.candidate_frames;
         ++result.evaluated_frames;

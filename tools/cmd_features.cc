@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
+#include "mocapdb/database.h"
+#include "mocapdb/pose_index.h"
 #include "select/feature_store.h"
-#include "select/pose_index.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -47,7 +47,7 @@ int Show(const Database& db, const Args& args) {
   if (!view.ok()) return Fail("features", view.status());
   auto index = PoseIndex::Open(db);
   if (!index.ok()) return Fail("features", index.status());
-  auto frames = ParseFramesOption(args, motion->frame_count);
+  auto frames = ParseFramesOption(args, motion->frame_count());
   if (!frames.ok()) return Fail("features", frames.status());
   const std::vector<std::string> names = schema->DimensionNames();
   const uint32_t dims = view->dimensions;
@@ -133,7 +133,7 @@ int Compute(Database* db, const Args& args) {
       ++kept;
       continue;
     }
-    auto motion = db->ReadMotion(*ref, {0, ref->frame_count});
+    auto motion = db->ReadMotion(*ref, {0, ref->frame_count()});
     Status status = motion.ok() ? StageMotionFeatures(db, key, *motion, schema) : motion.status();
     if (!status.ok()) {
       std::fprintf(stderr, "mocapdb features: %s\n", std::string(status.message()).c_str());

@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/database.h"
-#include "query/phase_index.h"
-#include "query/phase_query.h"
-#include "select/motion_store.h"
-#include "select/pose_index.h"
+#include "mocapdb/database.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/pose_index.h"
 #include "select/pose_rerank.h"
 #include "tools/args.h"
 #include "tools/command.h"
@@ -103,8 +103,7 @@ int RunMatch(const std::vector<std::string>& argv) {
     if (!parsed.ok()) return Fail("match", parsed.status());
     options.filter = *parsed;
   }
-  options.excluded.push_back(
-      {point->key, {frame > *near ? frame - *near : 0, frame + *near + 1}});
+  options.excluded.push_back({point->key, {frame > *near ? frame - *near : 0, frame + *near + 1}});
   options.current = PoseLocation{point->key, frame};
   auto features = (*index)->StoredFeatures(point->key, frame);
   if (!features.ok()) return Fail("match", features.status());
@@ -123,8 +122,8 @@ int RunMatch(const std::vector<std::string>& argv) {
     DatabaseMotionStore store(**db);
     const auto t = std::chrono::steady_clock::now();
     auto reranked = RerankByDtw(&store, *current, frame, *window, result->matches);
-    rerank_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t)
-                    .count();
+    rerank_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t).count();
     if (!reranked.ok()) return Fail("match", reranked.status());
     ranked = std::move(*reranked);
   } else {

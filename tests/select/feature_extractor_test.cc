@@ -2,13 +2,13 @@
 // expressed in the root's ground frame; the future samples near a motion's end
 // are marked incomplete (NaN), never padded; the features do not change when
 // the whole motion is turned about the vertical and moved on the ground.
-#include "select/feature_extractor.h"
+#include "mocapdb/feature_extractor.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "format/kinematics.h"
+#include "motion/kinematics.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {

@@ -1,10 +1,10 @@
 // The feature schema: the default schema, the text form and its errors, and
 // binding roles to the joints of CMU, Character Creator, Mixamo and Bandai rigs.
-#include "select/feature_schema.h"
+#include "mocapdb/feature_schema.h"
 
 #include <gtest/gtest.h>
 
-#include "format/bvh_reader.h"
+#include "mocapdb/bvh_reader.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
 
@@ -29,9 +29,8 @@ TEST(FeatureSchema, DefaultIsHoldensTwentySevenValues) {
   ASSERT_EQ(names.size(), 27u);
   EXPECT_EQ(names[0], "left_foot_position.x");
   EXPECT_EQ(names[26], "trajectory_direction_1.00.z");
-  EXPECT_EQ(schema.Roles(),
-            (std::vector<std::string>{"hips", "left_foot", "left_upleg", "right_foot",
-                                      "right_upleg"}));
+  EXPECT_EQ(schema.Roles(), (std::vector<std::string>{"hips", "left_foot", "left_upleg",
+                                                      "right_foot", "right_upleg"}));
 }
 
 TEST(FeatureSchema, CanonicalTextParsesBackToTheSameSchema) {
@@ -103,9 +102,9 @@ TEST(FeatureSchema, BindsTheRigsOfCmuCharacterCreatorMixamoAndBandaiByName) {
 TEST(FeatureSchema, BindsTheSharedRealRigs) {
   MOCAPDB_REQUIRE_SHARED_DATA(data);
   FeatureSchema schema = FeatureSchema::Default();
-  for (const char* file : {"bvh/cmu-hahne/02_01.bvh", "bvh/cmu-iclone/006/006_01.bvh",
-                           "bvh/dialects/freebvh.bvh", "bvh/dialects/mocapbank_crlf_tabs.bvh",
-                           "bvh/dialects/pymo_walk.bvh"}) {
+  for (const char* file :
+       {"bvh/cmu-hahne/02_01.bvh", "bvh/cmu-iclone/006/006_01.bvh", "bvh/dialects/freebvh.bvh",
+        "bvh/dialects/mocapbank_crlf_tabs.bvh", "bvh/dialects/pymo_walk.bvh"}) {
     auto document = ReadBvhFile((data / file).string());
     ASSERT_TRUE(document.ok()) << document.status().ToString();
     auto binding = schema.Bind(*document->motion.skeleton, file);

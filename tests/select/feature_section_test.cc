@@ -47,8 +47,8 @@ TEST_F(FeatureSection, RoundTripsTheFeaturesAndTheirStatistics) {
   ASSERT_TRUE(view.ok()) << view.status().ToString();
   EXPECT_EQ(view->complete_count, features_.complete_count);
   EXPECT_EQ(view->first_complete, 0u);
-  EXPECT_EQ(0, std::memcmp(view->values.data(), features_.values.data(),
-                           features_.values.size() * 4));
+  EXPECT_EQ(0,
+            std::memcmp(view->values.data(), features_.values.data(), features_.values.size() * 4));
   EXPECT_EQ(view->stats[5].mean, features_.stats[5].mean);
   EXPECT_EQ(view->flags[199], 0);
   EXPECT_EQ(FeatureSectionName("walk_01").size(), 9u + 16u);
@@ -59,16 +59,18 @@ TEST_F(FeatureSection, RoundTripsTheFeaturesAndTheirStatistics) {
 TEST_F(FeatureSection, StaleOrForeignSectionsAreRefusedNamingTheField) {
   FeatureSectionExpectation other = expect_;
   other.frame_count = 201;
-  EXPECT_NE(DecodeError(bytes_, other).find("offset 16 (feature section of 'walk_01'): 200 frames, "
-                                            "the motion has 201 (stale features"),
+  EXPECT_NE(DecodeError(bytes_, other)
+                .find("offset 16 (feature section of 'walk_01'): 200 frames, "
+                      "the motion has 201 (stale features"),
             std::string::npos);
   other = expect_;
   other.schema_hash = 43;
   EXPECT_NE(DecodeError(bytes_, other).find("offset 32"), std::string::npos);
   other = expect_;
   other.key = "walk_02";
-  EXPECT_NE(DecodeError(bytes_, other).find("offset 64 (feature section of 'walk_02'): holds "
-                                            "another key"),
+  EXPECT_NE(DecodeError(bytes_, other)
+                .find("offset 64 (feature section of 'walk_02'): holds "
+                      "another key"),
             std::string::npos);
   other = expect_;
   other.frame_time = 0.01;

@@ -6,11 +6,11 @@
 
 #include <fstream>
 
-#include "engine/database.h"
-#include "query/annotation_import.h"
-#include "query/phase_query.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/database.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/pose_index.h"
 #include "select/feature_store.h"
-#include "select/pose_index.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
 
@@ -39,8 +39,7 @@ void PutWithFeatures(const std::string& path, int from, int to) {
   ASSERT_TRUE((*db)->Commit().ok());
 }
 
-std::unique_ptr<PoseIndex> OpenIndex(const std::string& path,
-                                     std::unique_ptr<Database>* db_out) {
+std::unique_ptr<PoseIndex> OpenIndex(const std::string& path, std::unique_ptr<Database>* db_out) {
   auto db = Database::Open(path);
   EXPECT_TRUE(db.ok()) << db.status().ToString();
   auto index = PoseIndex::Open(**db);

@@ -3,7 +3,7 @@
 // float lanes, ties by key then frame), with and without segments, exclusions,
 // end margins and the continuation bias; the statistics are those of all
 // frames together.
-#include "select/pose_index.h"
+#include "mocapdb/pose_index.h"
 
 #include <gtest/gtest.h>
 
@@ -26,8 +26,9 @@ struct GeneratedMotion {
 FeatureSchema SchemaWith(int features) {
   std::string text;
   for (int i = 0; i < features; ++i) {
-    text += "feature f" + std::to_string(i) + (i % 2 ? " trajectory hips 0." : " position hips 0.") +
-            std::to_string(i) + " " + std::to_string(1 + i % 3) + "\n";
+    text += "feature f" + std::to_string(i) +
+            (i % 2 ? " trajectory hips 0." : " position hips 0.") + std::to_string(i) + " " +
+            std::to_string(1 + i % 3) + "\n";
   }
   auto schema = FeatureSchema::Parse(text, "generated");
   EXPECT_TRUE(schema.ok()) << schema.status().ToString();
@@ -157,8 +158,8 @@ TEST_P(PoseIndexRandom, SearchIsTheExactKBestWithTiesByKeyThenFrame) {
       options.k = k;
       auto got = index->Search(*q, options);
       ASSERT_TRUE(got.ok()) << got.status().ToString();
-      ExpectSame(*got, Reference(*index, motions, *q, k,
-                                 [](const std::string&, uint32_t) { return -1; }));
+      ExpectSame(
+          *got, Reference(*index, motions, *q, k, [](const std::string&, uint32_t) { return -1; }));
       auto brute = index->SearchBruteForce(*q, options);
       ASSERT_TRUE(brute.ok());
       EXPECT_EQ(brute->evaluated_frames, index->frame_count());

@@ -46,7 +46,8 @@ TEST_F(MatchCommands, ImportComputesTheFeaturesAndFeaturesKeepsThem) {
   EXPECT_NE(again.out.find("features of 0 motions computed, 4 kept, 0 failed (27 values"),
             std::string::npos)
       << again.out;
-  auto show = RunMocapdb({"features", db_, "--show", "synth_0002", "--frames", "578:582", "--json"});
+  auto show =
+      RunMocapdb({"features", db_, "--show", "synth_0002", "--frames", "578:582", "--json"});
   ASSERT_EQ(show.exit_code, 0) << show.err;
   EXPECT_NE(show.out.find("\"names\":[\"left_foot_position.x\""), std::string::npos) << show.out;
   // 700 frames at 120 fps: frames from 580 on lack the sample 1 s ahead.
@@ -82,7 +83,8 @@ TEST_F(MatchCommands, SchemaErrorsNameTheFileAndRmTakesTheFeatures) {
   testing::WriteFileOrDie(dir_ / "bad.schema", "feature a speed hips 0 1\n");
   auto bad = RunMocapdb({"features", db_, "--schema", (dir_ / "bad.schema").string()});
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.err.find("bad.schema:1:11: unknown quantity 'speed'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("bad.schema:1:11: unknown quantity 'speed'"), std::string::npos)
+      << bad.err;
 
   testing::WriteFileOrDie(dir_ / "toes.schema",
                           "joint left_foot NoSuchToe\nfeature lf position left_foot 0 1\n");
