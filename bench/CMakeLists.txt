@@ -34,6 +34,7 @@ target_link_libraries(mocapdb_baselines
   PRIVATE ${BERKELEY_DB_CXX_LIBRARY} PkgConfig::TOKYOCABINET PkgConfig::LMDB)
 
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+list(FILTER bench_sources EXCLUDE REGEX "pose_search_bench\\.cc$")
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -49,3 +50,15 @@ foreach(source ${bench_sources})
 endforeach()
 # The measurement behind not requiring Boost.Interprocess (README, "The design's libraries").
 target_link_libraries(mapping_bench PRIVATE Boost::headers)
+
+# The pose-search benchmark's baselines (Debian libfaiss-dev, libnanoflann-dev):
+# benchmarks only, never the library.
+find_package(faiss REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(OpenMP REQUIRED)
+# It needs none of the storage baselines, so it does not link mocapdb_baselines.
+add_executable(pose_search_bench ${CMAKE_CURRENT_SOURCE_DIR}/pose_search_bench.cc)
+mocapdb_warnings(pose_search_bench)
+target_include_directories(pose_search_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(pose_search_bench PRIVATE mocapdb mocapdb_synth benchmark::benchmark faiss
+                      nanoflann::nanoflann OpenMP::OpenMP_CXX)

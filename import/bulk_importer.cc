@@ -69,6 +69,10 @@ Result<ImportReport> ImportFiles(Database* db, const std::vector<InputFile>& inp
       Stopwatch put(&report.times.put);
       outcome.status =
           db->Put(input.key, parsed->motion, options.layout, options.replace, outcome.warnings);
+      if (outcome.status.ok() && options.stage_with_motion) {
+        MOCAPDB_RETURN_IF_ERROR(
+            options.stage_with_motion(db, input.key, parsed->motion, &outcome.warnings));
+      }
     }
     if (outcome.status.ok()) {
       ++report.motions;

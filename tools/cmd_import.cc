@@ -1,6 +1,7 @@
 // mocapdb import: BVH files into a database through the library's bulk
 // importer (mocapdb/bulk_importer.h): keys, warnings and errors printed here.
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -8,6 +9,7 @@
 #include "mocapdb/database.h"
 #include "mocapdb/bulk_importer.h"
 #include "mocapdb/input_files.h"
+#include "select/feature_store.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/key_args.h"
@@ -20,6 +22,7 @@ namespace {
 constexpr char kUsage[] =
     "usage: mocapdb import DB FILES_OR_DIRS... [--mode MODE] [--compress C] [--jobs N]\n"
     "                      [--replace] [--key-from R] [--key-prefix P] [--stats]\n"
+    "                      [--no-features]\n"
     "\n"
     "Reads BVH files (directories are searched recursively for *.bvh; links to\n"
     "directories are not followed) and stores each motion in DB (created if\n"
@@ -36,6 +39,11 @@ constexpr char kUsage[] =
     "                  are reported and skipped)\n"
     "%s"
     "  --stats         print where the time went (read, parse, store, commit)\n"
+    "  --no-features   do not compute the motion-matching features (spec/features.md;\n"
+    "                  by default each motion's are computed with the database's\n"
+    "                  feature schema, or the default one, and committed with it; a\n"
+    "                  motion whose features cannot be computed is stored without\n"
+    "                  them, with a warning)\n"
     "\n"
     "Precision: rotations are stored as float32 quaternions and come back within\n"
     "1e-5 rad of the file's Euler angles; positions and offsets are stored as\n"
@@ -71,7 +79,8 @@ int RunImport(const std::vector<std::string>& argv) {
     text.resize(std::snprintf(text.data(), text.size(), kUsage, kKeyOptionsHelp));
     return text;
   }();
-  Args args({"replace", "stats"}, {"mode", "compress", "jobs", "key-from", "key-prefix"});
+  Args args({"replace", "stats", "no-features"},
+            {"mode", "compress", "jobs", "key-from", "key-prefix"});
   if (auto exit = ParseArgsOrExit("import", usage.c_str(), argv, &args)) return *exit;
   if (args.positional().size() < 2) {
     return UsageError("import", "expected DB and FILES_OR_DIRS", usage.c_str());
@@ -115,6 +124,30 @@ int RunImport(const std::vector<std::string>& argv) {
 
   auto db = Database::Open(db_path, {.read_only = false, .create_if_missing = true});
   if (!db.ok()) return Fail("import", db.status());
+  std::optional<FeatureSchema> schema;
+  if (!args.Has("no-features")) {
+    auto stored = LoadFeatureSchema(**db);
+    if (stored.ok()) {
+      schema = std::move(*stored);
+    } else if (stored.status().IsNotFound()) {
+      schema = FeatureSchema::Default();
+      if (Status s = StageFeatureSchema(db->get(), *schema); !s.ok()) return Fail("import", s);
+    } else {
+      return Fail("import", stored.status());
+    }
+  }
+  size_t featureless = 0;
+  if (schema) {
+    options.stage_with_motion = [&](Database* target, std::string_view key, const Motion& motion,
+                                    std::vector<std::string>* warnings) {
+      Status features = StageMotionFeatures(target, key, motion, *schema);
+      if (features.ok()) return Status::Ok();
+      warnings->push_back(std::string(features.message()) + "; stored without features");
+      ++featureless;
+      // A replaced motion must not keep the features of its old frames.
+      return DeleteMotionFeatures(target, key);
+    };
+  }
   uint64_t total_bytes = 0;
   for (const InputFile& input : inputs.files) total_bytes += input.bytes;
   ProgressBar progress(inputs.files.size(), total_bytes);
@@ -145,6 +178,9 @@ int RunImport(const std::vector<std::string>& argv) {
       static_cast<unsigned long long>(report->warnings),
       static_cast<unsigned long long>(report->warned_files));
   if (args.Has("stats")) PrintStats(*report);
+  if (featureless > 0) {
+    std::fprintf(stderr, "mocapdb import: %zu motions stored without features\n", featureless);
+  }
   const size_t failed = report->failures.size() + inputs.problems.size();
   if (failed > 0) {
     std::fprintf(stderr, "mocapdb import: %zu of %zu files failed\n", failed,

@@ -38,6 +38,13 @@ struct ImportOptions {
   Layout layout;
   unsigned jobs = 0;     // parser threads; 0 = the number of CPUs
   bool replace = false;  // replace motions already stored under a key
+  // Called on the storing thread right after each motion is staged, so that what
+  // it stages (such as the motion's pose-search features) lands in the same
+  // commit. What it appends to *warnings is reported with the file's warnings;
+  // an error it returns ends the import (nothing of the open batch is committed).
+  std::function<Status(Database* db, std::string_view key, const Motion& motion,
+                       std::vector<std::string>* warnings)>
+      stage_with_motion;
 };
 
 // One file's outcome, passed to the callback as it is stored (in input order).
