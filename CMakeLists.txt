@@ -62,6 +62,7 @@ endforeach()
 add_subdirectory(tools)
 # Every subcommand file has its own anonymous-namespace kUsage: one object each.
 set_target_properties(mocapdb_cli PROPERTIES UNITY_BUILD OFF)
+add_subdirectory(python)
 
 if(MOCAPDB_BUILD_TESTS)
   enable_testing()

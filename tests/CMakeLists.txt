@@ -54,3 +54,16 @@ if(NOT MOCAPDB_SANITIZE)
   set_tests_properties(Install.FindPackageConsumerBuildsAndRunsTheReadmeExample PROPERTIES
     TIMEOUT 300)
 endif()
+
+# The Python module's pytest suite (tests/python), with the build's module first on the path
+# and the interpreter it was compiled for. pytest's exit status 5 ("no tests collected") is a
+# skip, not a pass and not a failure.
+if(TARGET mocapdb_python)
+  add_test(NAME Python.pytest
+    COMMAND ${MOCAPDB_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOCAPDB_BIN=$<TARGET_FILE:mocapdb_cli>;MOCAPDB_SHARED_DATA=${MOCAPDB_SHARED_DATA};MOCAPDB_SOURCE_DIR=${PROJECT_SOURCE_DIR};MOCAPDB_BUILD_DIR=${PROJECT_BINARY_DIR};MOCAPDB_PYTHON_INSTALL_DIR=${MOCAPDB_PYTHON_INSTALL_DIR}"
+    SKIP_RETURN_CODE 5
+    TIMEOUT 300)
+endif()

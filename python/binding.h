@@ -1,0 +1,92 @@
+// The pieces of the mocapdb Python module shared between its files: the object
+// that owns an open Database for Python, the conversion of Status into Python
+// exceptions, and the registration functions module.cc calls.
+//
+// Ownership: a Python Database, every Motion taken from it, every lazy query
+// iterator and every numpy array that views the map hold a
+// std::shared_ptr<SharedDatabase>, so the mapping lives as long as the last of
+// them ("del db" and then reading an old array is safe).
+//
+// Locking: the C++ Database allows any number of concurrent reads but no read
+// during a write (Put, Commit). Calls that release the GIL take `lock` (shared
+// for reads, exclusive for writes) only after releasing the GIL, so a thread
+// waiting for the lock never holds the GIL that the lock's holder needs.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <shared_mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/database.h"
+#include "format/status.h"
+#include "query/phase_index.h"
+
+namespace mocapdb::python {
+
+namespace py = pybind11;
+
+// Carries a non-ok Status to the exception translator (errors.cc), which
+// raises the mocapdb.Error subclass of its code with the same message.
+class StatusError : public std::exception {
+ public:
+  explicit StatusError(Status status) : status_(std::move(status)), text_(status_.message()) {}
+  const Status& status() const { return status_; }
+  const char* what() const noexcept override { return text_.c_str(); }
+
+ private:
+  Status status_;
+  std::string text_;
+};
+
+inline void ThrowIfError(const Status& status) {
+  if (!status.ok()) throw StatusError(status);
+}
+template <typename T>
+T ValueOrThrow(Result<T> result) {
+  if (!result.ok()) throw StatusError(result.status());
+  return std::move(result).value();
+}
+
+struct SharedDatabase {
+  std::unique_ptr<Database> db;
+  mutable std::shared_mutex lock;
+  // The phase index, opened on first use and dropped by every commit (it
+  // borrows the section's bytes, which a commit replaces). Guarded by `lock`.
+  mutable std::optional<PhaseIndex> phase_index;
+
+  // The phase index of the committed state. REQUIRES: `lock` held (shared or exclusive).
+  const PhaseIndex& Index() const;
+};
+using DatabaseHandle = std::shared_ptr<SharedDatabase>;
+
+// A capsule that keeps `owner` alive; the `base` of every array viewing its map.
+py::capsule KeepAlive(DatabaseHandle owner);
+// A float32 array over `data` with the given shape and strides (bytes) that
+// keeps `base` alive and is not writable.
+py::array ReadOnlyFloatArray(const void* data, std::vector<py::ssize_t> shape,
+                             std::vector<py::ssize_t> strides, py::handle base);
+// Clears the array's WRITEABLE flag (for arrays over memory that must not change).
+void MakeReadOnly(py::array& array);
+// The database of a handle that close() may have emptied: Error if closed.
+const Database& Open(const DatabaseHandle& handle);
+
+// The live handle of a mocapdb.Database object (Error when closed).
+DatabaseHandle HandleOf(const py::object& database);
+
+void RegisterErrors(py::module_& m);
+void BindSkeleton(py::module_& m);
+void BindBvh(py::module_& m);
+void BindMotion(py::module_& m);
+void BindDatabase(py::module_& m);
+void BindQuery(py::module_& m);
+void BindSelect(py::module_& m);
+void BindImport(py::module_& m);
+
+}  // namespace mocapdb::python

@@ -1,0 +1,155 @@
+// mocapdb.open and mocapdb.Database: keys, lookup, check, refresh.
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "python/motion_binding.h"
+
+namespace mocapdb::python {
+namespace {
+
+// The Python object: a handle that close() empties. Motions and arrays taken
+// from it hold their own handle, so closing never invalidates them.
+struct PyDatabase {
+  DatabaseHandle handle;
+
+  const DatabaseHandle& Live() const {
+    Open(handle);
+    return handle;
+  }
+};
+
+PyDatabase OpenDatabase(const std::filesystem::path& path, bool writable) {
+  OpenOptions options;
+  options.read_only = !writable;
+  options.create_if_missing = writable;
+  Result<std::unique_ptr<Database>> db = [&] {
+    py::gil_scoped_release release;
+    return Database::Open(path.string(), options);
+  }();
+  auto shared = std::make_shared<SharedDatabase>();
+  shared->db = ValueOrThrow(std::move(db));
+  return PyDatabase{std::move(shared)};
+}
+
+std::vector<std::string> Keys(const PyDatabase& self) {
+  const DatabaseHandle& handle = self.Live();
+  py::gil_scoped_release release;
+  std::shared_lock lock(handle->lock);
+  return handle->db->Keys();
+}
+
+}  // namespace
+
+void BindDatabase(py::module_& m) {
+  py::class_<PyDatabase>(
+      m, "Database",
+      "An open mocapdb database (mocapdb.open). A mapping from key to Motion. Reads see the "
+      "state committed when it was opened or last refreshed/committed. Thread-safe: calls that "
+      "read may run from many threads; writes (import_bvh, annotate) exclude them.")
+      .def_property_readonly(
+          "path", [](const PyDatabase& self) { return Open(self.handle).path(); },
+          "The file's path.")
+      .def_property_readonly(
+          "writable", [](const PyDatabase& self) { return !Open(self.handle).read_only(); },
+          "True when opened with writable=True.")
+      .def("keys", &Keys, "Every key, sorted.")
+      .def("__iter__", [](const PyDatabase& self) { return py::iter(py::cast(Keys(self))); })
+      .def("__len__",
+           [](const PyDatabase& self) {
+             const DatabaseHandle& handle = self.Live();
+             std::shared_lock lock(handle->lock);
+             return handle->db->Stats().motion_count;
+           })
+      .def(
+          "__contains__",
+          [](const PyDatabase& self, const py::object& key) {
+            if (!py::isinstance<py::str>(key)) return false;
+            const DatabaseHandle& handle = self.Live();
+            std::shared_lock lock(handle->lock);
+            return handle->db->Find(key.cast<std::string>()).ok();
+          },
+          py::arg("key"))
+      .def(
+          "__getitem__",
+          [](const PyDatabase& self, const std::string& key) {
+            return FindMotion(self.Live(), key);
+          },
+          py::arg("key"), "The Motion stored under `key` (NotFoundError, a KeyError, if none).")
+      .def(
+          "get",
+          [](const PyDatabase& self, const std::string& key, const py::object& fallback) {
+            const DatabaseHandle& handle = self.Live();
+            {
+              std::shared_lock lock(handle->lock);
+              if (!handle->db->Find(key).ok()) return fallback;
+            }
+            return py::cast(FindMotion(handle, key));
+          },
+          py::arg("key"), py::arg("default") = py::none(),
+          "The Motion under `key`, or `default` when there is none.")
+      .def(
+          "stats",
+          [](const PyDatabase& self) {
+            const DatabaseHandle& handle = self.Live();
+            std::shared_lock lock(handle->lock);
+            DatabaseStats stats = handle->db->Stats();
+            py::dict out;
+            out["motion_count"] = stats.motion_count;
+            out["skeleton_count"] = stats.skeleton_count;
+            out["fragment_count"] = stats.fragment_count;
+            out["file_bytes"] = stats.file_bytes;
+            out["live_bytes"] = stats.live_bytes;
+            out["generation"] = stats.generation;
+            return out;
+          },
+          "Counts and sizes of the committed state, as a dict.")
+      .def(
+          "check",
+          [](const PyDatabase& self) {
+            const DatabaseHandle& handle = self.Live();
+            std::vector<std::string> problems;
+            py::gil_scoped_release release;
+            std::shared_lock lock(handle->lock);
+            handle->db->Check(&problems);
+            return problems;
+          },
+          "Verifies every checksum of the committed state; returns the problems found (empty "
+          "when intact), each naming the offset and structure. Releases the GIL.")
+      .def(
+          "refresh",
+          [](const PyDatabase& self) {
+            const DatabaseHandle& handle = self.Live();
+            py::gil_scoped_release release;
+            std::unique_lock lock(handle->lock);
+            handle->phase_index.reset();
+            ThrowIfError(handle->db->Refresh());
+          },
+          "Moves to the latest committed state (another process may have written). Motions and "
+          "arrays taken before stay valid.")
+      .def(
+          "close", [](PyDatabase& self) { self.handle.reset(); },
+          "Drops this object's hold on the database. Motions and arrays taken from it stay "
+          "valid (they hold it); the file is unmapped when the last of them goes.")
+      .def("__enter__", [](PyDatabase& self) -> PyDatabase& { return self; })
+      .def("__exit__", [](PyDatabase& self, const py::args&) { self.handle.reset(); })
+      .def("__repr__", [](const PyDatabase& self) {
+        if (!self.handle) return std::string("<mocapdb.Database (closed)>");
+        return "<mocapdb.Database '" + self.handle->db->path() + "'>";
+      });
+
+  m.def("open", &OpenDatabase, py::arg("path"), py::arg("writable") = false,
+        "Opens the database at `path`, mapped read-only; writable=True opens it for "
+        "import_bvh/annotate (created if missing; one writer per file, BusyError otherwise). "
+        "Corrupt or foreign files raise CorruptionError naming the offset and structure.");
+}
+
+// For the other binding files: the handle of a mocapdb.Database argument.
+DatabaseHandle HandleOf(const py::object& database) {
+  return database.cast<const PyDatabase&>().Live();
+}
+
+}  // namespace mocapdb::python

@@ -1,0 +1,165 @@
+// mocapdb.import_bvh and mocapdb.annotate: BVH files and ELAN/ANVIL annotations into a
+// writable database, with a progress callback.
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "format/bvh_reader.h"
+#include "python/binding.h"
+#include "query/annotation_import.h"
+
+namespace mocapdb::python {
+namespace {
+
+// Motions are committed in batches so that memory stays bounded and an error
+// loses nothing committed before it.
+constexpr size_t kBatchFiles = 256;
+
+// `paths` (a str or a list of them); directories contribute their files with
+// one of `extensions`, recursively and sorted.
+std::vector<std::string> CollectPaths(const py::object& paths,
+                                      const std::vector<std::string>& extensions) {
+  std::vector<std::string> names;
+  if (py::isinstance<py::str>(paths) ||
+      py::isinstance(paths, py::module_::import("os").attr("PathLike"))) {
+    names.push_back(py::str(py::module_::import("os").attr("fspath")(paths)));
+  } else {
+    for (py::handle item : paths)
+      names.push_back(py::str(py::module_::import("os").attr("fspath")(item)));
+  }
+  std::vector<std::string> files;
+  for (const std::string& name : names) {
+    std::error_code error;
+    if (!std::filesystem::is_directory(name, error)) {
+      if (!std::filesystem::exists(name, error)) {
+        throw StatusError(Status::NotFound(name + ": no such file or directory"));
+      }
+      files.push_back(name);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (auto it = std::filesystem::recursive_directory_iterator(name, error);
+         !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
+      std::string extension = it->path().extension().string();
+      std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+      if (it->is_regular_file() &&
+          std::find(extensions.begin(), extensions.end(), extension) != extensions.end()) {
+        found.push_back(it->path().string());
+      }
+    }
+    if (error) throw StatusError(Status::IOError(name + ": " + error.message()));
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
+}
+
+Layout LayoutOf(const std::string& mode, const std::string& compress) {
+  Layout layout = ValueOrThrow(ParseAccessMode(mode));
+  ThrowIfError(ParseCompression(compress, &layout));
+  return layout;
+}
+
+void Report(const py::object& progress, size_t done, size_t total, const std::string& path) {
+  if (!progress.is_none()) progress(done, total, path);
+}
+
+// Commits what is staged; on `failure`, after committing, raises it.
+void CommitBatch(const DatabaseHandle& handle, const Status& failure = Status::Ok()) {
+  {
+    py::gil_scoped_release release;
+    std::unique_lock lock(handle->lock);
+    handle->phase_index.reset();
+    ThrowIfError(handle->db->Commit());
+  }
+  ThrowIfError(failure);
+}
+
+std::vector<std::string> ImportBvh(const py::object& database, const py::object& paths,
+                                   const std::string& layout_text, const std::string& compress,
+                                   bool replace, const py::object& progress) {
+  DatabaseHandle handle = HandleOf(database);
+  if (handle->db->read_only()) {
+    throw StatusError(
+        Status::InvalidArgument("import_bvh: the database is read-only; open it "
+                                "with writable=True"));
+  }
+  Layout layout = LayoutOf(layout_text, compress);
+  std::vector<std::string> files = CollectPaths(paths, {".bvh"});
+  std::vector<std::string> keys;
+  for (size_t i = 0; i < files.size(); ++i) {
+    std::string key = std::filesystem::path(files[i]).stem().string();
+    Status status = [&] {
+      py::gil_scoped_release release;
+      Result<BvhDocument> parsed = ReadBvhFile(files[i]);
+      if (!parsed.ok()) return parsed.status();
+      std::unique_lock lock(handle->lock);
+      return handle->db->Put(key, parsed->motion, layout, replace);
+    }();
+    if (!status.ok()) CommitBatch(handle, status);
+    keys.push_back(key);
+    if ((i + 1) % kBatchFiles == 0) CommitBatch(handle);
+    try {
+      Report(progress, i + 1, files.size(), files[i]);
+    } catch (py::error_already_set&) {
+      CommitBatch(handle);
+      throw;
+    }
+  }
+  CommitBatch(handle);
+  return keys;
+}
+
+size_t Annotate(const py::object& database, const py::object& paths,
+                const std::optional<std::string>& key, const py::object& progress) {
+  DatabaseHandle handle = HandleOf(database);
+  if (handle->db->read_only()) {
+    throw StatusError(
+        Status::InvalidArgument("annotate: the database is read-only; open it "
+                                "with writable=True"));
+  }
+  std::vector<std::string> files = CollectPaths(paths, {".eaf", ".anvil"});
+  std::vector<std::pair<std::string, Annotations>> motions;
+  for (size_t i = 0; i < files.size(); ++i) {
+    Result<Annotations> read = [&] {
+      py::gil_scoped_release release;
+      return ReadAnnotationFile(files[i]);
+    }();
+    motions.emplace_back(key.value_or(MotionKeyOf(files[i])), ValueOrThrow(std::move(read)));
+    Report(progress, i + 1, files.size(), files[i]);
+  }
+  py::gil_scoped_release release;
+  std::unique_lock lock(handle->lock);
+  handle->phase_index.reset();
+  ThrowIfError(StagePhases(handle->db.get(), motions));
+  ThrowIfError(handle->db->Commit());
+  return files.size();
+}
+
+}  // namespace
+
+void BindImport(py::module_& m) {
+  m.def("import_bvh", &ImportBvh, py::arg("db"), py::arg("paths"), py::kw_only(),
+        py::arg("layout") = "full", py::arg("compress") = "none", py::arg("replace") = false,
+        py::arg("progress") = py::none(),
+        "Parses BVH files (a path, or a list; directories are searched recursively for *.bvh) "
+        "and stores each under its file stem, committing every 256 files and at the end. "
+        "layout: 'full', 'frame:P', 'joint', 'joint-frame:P' (or the paper's names); compress: "
+        "'none', 'zstd', 'zstd:L'. progress(done, total, path) is called after each file. A "
+        "file that fails raises its error (file:line:col), and an exception raised by progress "
+        "propagates, after the files before it are committed. Returns the keys stored. Releases "
+        "the GIL while parsing.");
+  m.def("annotate", &Annotate, py::arg("db"), py::arg("paths"), py::kw_only(),
+        py::arg("key") = py::none(), py::arg("progress") = py::none(),
+        "Reads ELAN .eaf / ANVIL .anvil files (a path, a list, or directories) into the "
+        "compiled phase index, each under its file stem (or `key`), replacing those motions' "
+        "phases, and commits once. progress(done, total, path) after each file. Returns the "
+        "number of files. A file that fails raises its error and nothing is staged.");
+}
+
+}  // namespace mocapdb::python

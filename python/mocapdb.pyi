@@ -1,0 +1,219 @@
+"""Type stubs for the mocapdb extension module (python/*.cc). Keep in step with the bindings."""
+
+import os
+from typing import Callable, Iterator, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+_Path = Union[str, os.PathLike[str]]
+_Paths = Union[_Path, Sequence[_Path]]
+_Progress = Optional[Callable[[int, int, str], object]]
+_Joints = Optional[Sequence[Union[int, str]]]
+
+class Error(Exception):
+    """Base class of every error reported by the mocapdb library."""
+
+class NotFoundError(Error, KeyError):
+    """No motion, section or file of that name."""
+
+class CorruptionError(Error):
+    """The database is damaged; the message names offset and structure."""
+
+class InvalidArgumentError(Error, ValueError):
+    """A bad argument or input text (file:line:col)."""
+
+class IOError(Error, OSError):
+    """Reading or writing a file failed."""
+
+class NotSupportedError(Error, NotImplementedError):
+    """The operation does not apply (e.g. a view of a compressed motion)."""
+
+class BusyError(Error):
+    """Another writer holds the database lock."""
+
+class Skeleton:
+    """The bind pose of a motion: joints in BVH declaration order, End Sites apart."""
+    @property
+    def joint_count(self) -> int: ...
+    @property
+    def names(self) -> list[str]: ...
+    @property
+    def parents(self) -> npt.NDArray[np.int32]:
+        """(joints,): the parent of each joint, -1 for a root."""
+    @property
+    def offsets(self) -> npt.NDArray[np.float32]:
+        """(joints, 3): each joint's OFFSET in its parent's frame."""
+    @property
+    def channels(self) -> list[list[str]]:
+        """Each joint's BVH CHANNELS in file order."""
+    @property
+    def translated_joints(self) -> list[int]: ...
+    @property
+    def end_sites(self) -> list[tuple[int, tuple[float, float, float], str]]: ...
+    def index(self, name: str) -> int:
+        """The index of the joint with this exact name (NotFoundError if none)."""
+    def __len__(self) -> int: ...
+
+class MotionData:
+    """A motion in memory (read_bvh, Motion.read); arrays are read-only views of it."""
+    @property
+    def skeleton(self) -> Skeleton: ...
+    @property
+    def frame_count(self) -> int: ...
+    @property
+    def joint_count(self) -> int: ...
+    @property
+    def frame_time(self) -> float: ...
+    @property
+    def rotations(self) -> npt.NDArray[np.float32]:
+        """(frames, joints, 4) w, x, y, z unit quaternions, read-only."""
+    @property
+    def translations(self) -> npt.NDArray[np.float32]:
+        """(frames, translated joints, 3) raw position channel values, read-only."""
+    @property
+    def root(self) -> npt.NDArray[np.float32]:
+        """(frames, 3) root positions (a copy)."""
+    @property
+    def warnings(self) -> list[str]: ...
+    def __len__(self) -> int: ...
+
+class Motion:
+    """A motion stored in a Database; keeps it alive, as do its arrays."""
+    @property
+    def key(self) -> str: ...
+    @property
+    def frame_count(self) -> int: ...
+    @property
+    def joint_count(self) -> int: ...
+    @property
+    def frame_time(self) -> float: ...
+    @property
+    def layout(self) -> str: ...
+    @property
+    def skeleton(self) -> Skeleton: ...
+    @property
+    def rotations(self) -> npt.NDArray[np.float32]:
+        """(frames, joints, 4), read-only: a view into the map when the layout allows
+        (uncompressed, one frame block, no constant joint), else a verified copy."""
+    @property
+    def rotations_is_view(self) -> bool: ...
+    def joint_rotations(self, joint: int) -> npt.NDArray[np.float32]:
+        """(frames, 4), read-only: a view for any uncompressed one-block motion."""
+    @property
+    def root(self) -> npt.NDArray[np.float32]:
+        """(frames, 3), read-only root positions."""
+    def get(
+        self,
+        frames: Optional[slice] = None,
+        joints: _Joints = None,
+        verify: bool = True,
+        order: str = "frame",
+    ) -> npt.NDArray[np.float32]:
+        """A writable verified copy: (frames, joints, 4), or (joints, frames, 4) for order='joint'."""
+    def get_root(self, frames: Optional[slice] = None, verify: bool = True) -> npt.NDArray[np.float32]: ...
+    def read(self, frames: Optional[slice] = None) -> MotionData: ...
+    def __len__(self) -> int: ...
+
+class Phase:
+    """One phase that contributed to a hit."""
+    channel: str
+    value: str
+    start_ms: float
+    end_ms: float
+
+class Hit:
+    """A segment of one motion where the query holds."""
+    key: str
+    start_ms: float
+    end_ms: float
+    start_frame: Optional[int]
+    end_frame: Optional[int]
+    phases: list[Phase]
+
+class HitIterator(Iterator[Hit]):
+    """The hits of a lazy query; each step does the work for one hit only."""
+    def __iter__(self) -> HitIterator: ...
+    def __next__(self) -> Hit: ...
+
+class Choice:
+    """A selected candidate segment."""
+    key: str
+    start_frame: int
+    end_frame: int
+    distance: float
+    under_threshold: bool
+    iteration: int
+    rotations: Optional[npt.NDArray[np.float32]]
+
+class SelectionReport:
+    """What Database.select found and how long it took."""
+    choices: list[Choice]
+    iterations: int
+    abandoned: int
+    skipped: int
+    budget_exhausted: bool
+    times: dict[str, float]
+
+class Database:
+    """An open database: a mapping from key to Motion."""
+    @property
+    def path(self) -> str: ...
+    @property
+    def writable(self) -> bool: ...
+    def keys(self) -> list[str]:
+        """Every key, sorted."""
+    def __iter__(self) -> Iterator[str]: ...
+    def __len__(self) -> int: ...
+    def __contains__(self, key: object) -> bool: ...
+    def __getitem__(self, key: str) -> Motion: ...
+    def get(self, key: str, default: object = None) -> Optional[Motion]: ...
+    def stats(self) -> dict[str, int]: ...
+    def check(self) -> list[str]:
+        """Every checksum verified; the problems found (empty when intact)."""
+    def refresh(self) -> None: ...
+    def close(self) -> None: ...
+    def __enter__(self) -> Database: ...
+    def __exit__(self, *args: object) -> None: ...
+    def query(
+        self, expr: str, lazy: bool = False, limit: Optional[int] = None, as_array: bool = False
+    ) -> Union[list[Hit], HitIterator, npt.NDArray[np.void]]:
+        """PhaseQuery: a list of Hit, a lazy HitIterator, or a structured array."""
+    def select(
+        self,
+        after: str,
+        query: str,
+        *,
+        end_frame: Optional[int] = None,
+        mode: str = "first",
+        threshold: float = ...,
+        window: int = 10,
+        budget_us: Optional[int] = None,
+        band: Optional[int] = None,
+        joints: _Joints = None,
+        fetch: bool = True,
+    ) -> SelectionReport:
+        """Algorithm 1: the candidate of `query` that best continues motion `after`."""
+
+def open(path: _Path, writable: bool = False) -> Database:
+    """Opens a database, mapped read-only; writable=True for import (created if missing)."""
+
+def read_bvh(path: _Path) -> MotionData:
+    """Reads and parses a BVH file."""
+
+def write_bvh(path: _Path, motion: Union[MotionData, Motion], frames: Optional[slice] = None) -> None:
+    """Writes a motion (or a frame slice of it) as BVH."""
+
+def import_bvh(
+    db: Database,
+    paths: _Paths,
+    *,
+    layout: str = "full",
+    compress: str = "none",
+    replace: bool = False,
+    progress: _Progress = None,
+) -> list[str]:
+    """BVH files into a writable database; returns the keys stored."""
+
+def annotate(db: Database, paths: _Paths, *, key: Optional[str] = None, progress: _Progress = None) -> int:
+    """ELAN/ANVIL files into the phase index; returns the number of files."""

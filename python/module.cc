@@ -1,0 +1,19 @@
+// The `mocapdb` Python module: a thin pybind11 layer over the public C++ API
+// (include/mocapdb). No logic of its own: every call is one or a few C++ calls,
+// Status becomes an exception (errors.cc), arrays borrow from the map.
+#include "python/binding.h"
+
+PYBIND11_MODULE(mocapdb, m) {
+  namespace python = mocapdb::python;
+  m.doc() =
+      "mocapdb: a memory-mapped motion-capture database. Motions as numpy arrays read straight "
+      "from the map, PhaseQuery over ELAN/ANVIL annotations, DTW selection.";
+  python::RegisterErrors(m);
+  python::BindSkeleton(m);
+  python::BindBvh(m);
+  python::BindMotion(m);
+  python::BindDatabase(m);
+  python::BindQuery(m);
+  python::BindSelect(m);
+  python::BindImport(m);
+}

@@ -1,0 +1,32 @@
+// The owner of an open Database on the Python side, and the arrays that borrow from it.
+#include "python/binding.h"
+
+namespace mocapdb::python {
+
+const PhaseIndex& SharedDatabase::Index() const {
+  if (!phase_index) phase_index = ValueOrThrow(PhaseIndex::Open(*db));
+  return *phase_index;
+}
+
+py::capsule KeepAlive(DatabaseHandle owner) {
+  auto* held = new DatabaseHandle(std::move(owner));
+  return py::capsule(held, [](void* pointer) { delete static_cast<DatabaseHandle*>(pointer); });
+}
+
+void MakeReadOnly(py::array& array) {
+  py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+}
+
+py::array ReadOnlyFloatArray(const void* data, std::vector<py::ssize_t> shape,
+                             std::vector<py::ssize_t> strides, py::handle base) {
+  py::array array(py::dtype::of<float>(), std::move(shape), std::move(strides), data, base);
+  MakeReadOnly(array);
+  return array;
+}
+
+const Database& Open(const DatabaseHandle& handle) {
+  if (!handle || !handle->db) throw StatusError(Status::InvalidArgument("the database is closed"));
+  return *handle->db;
+}
+
+}  // namespace mocapdb::python
