@@ -21,6 +21,7 @@
 #include <optional>
 #include <shared_mutex>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -61,8 +62,22 @@ struct SharedDatabase {
   // borrows the section's bytes, which a commit replaces). Guarded by `lock`.
   mutable std::optional<PhaseIndex> phase_index;
 
+  // Whether each motion looked at gives one strided rotations view, and where
+  // (motion_binding.cc), by key: deciding takes a view of every joint, which
+  // would cost more than the rest of `db[key].rotations`. Valid for the
+  // committed state this object reads; cleared by every commit and refresh.
+  struct StridedRotations {
+    const void* first = nullptr;  // joint 0, frame 0; nullptr: no strided view
+    py::ssize_t joint_stride = 0;
+  };
+  static constexpr size_t kMaxStridedEntries = 4096;  // then cleared and refilled
+  mutable std::mutex strided_lock;
+  mutable std::unordered_map<std::string, StridedRotations> strided;
+
   // The phase index of the committed state. REQUIRES: `lock` held (shared or exclusive).
   const PhaseIndex& Index() const;
+  // Drops what was derived from the committed state. REQUIRES: `lock` held exclusively.
+  void ForgetCommittedState() const;
 };
 using DatabaseHandle = std::shared_ptr<SharedDatabase>;
 

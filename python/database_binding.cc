@@ -125,7 +125,7 @@ void BindDatabase(py::module_& m) {
             const DatabaseHandle& handle = self.Live();
             py::gil_scoped_release release;
             std::unique_lock lock(handle->lock);
-            handle->phase_index.reset();
+            handle->ForgetCommittedState();
             ThrowIfError(handle->db->Refresh());
           },
           "Moves to the latest committed state (another process may have written). Motions and "

@@ -74,7 +74,7 @@ void CommitBatch(const DatabaseHandle& handle, const Status& failure = Status::O
   {
     py::gil_scoped_release release;
     std::unique_lock lock(handle->lock);
-    handle->phase_index.reset();
+    handle->ForgetCommittedState();
     ThrowIfError(handle->db->Commit());
   }
   ThrowIfError(failure);
@@ -135,7 +135,7 @@ size_t Annotate(const py::object& database, const py::object& paths,
   }
   py::gil_scoped_release release;
   std::unique_lock lock(handle->lock);
-  handle->phase_index.reset();
+  handle->ForgetCommittedState();
   ThrowIfError(StagePhases(handle->db.get(), motions));
   ThrowIfError(handle->db->Commit());
   return files.size();

@@ -99,16 +99,33 @@ std::optional<py::ssize_t> ColumnSpacing(const std::vector<RotationView>& views)
   return spacing;
 }
 
-py::object Rotations(const StoredMotion& motion, bool* is_view) {
-  const MotionRef& ref = motion.ref;
-  if (auto views = JointViews(motion)) {
-    if (auto spacing = ColumnSpacing(*views)) {
-      *is_view = true;
-      return ReadOnlyFloatArray((*views)[0].Pointer(0), {ref.frame_count, ref.joint_count, 4},
-                                {kQuatBytes, *spacing, kFloatBytes}, KeepAlive(motion.owner));
-    }
+// Where the motion's rotations lie as one strided array, decided once per
+// key and committed state (SharedDatabase::strided).
+SharedDatabase::StridedRotations StridedPlan(const StoredMotion& motion) {
+  const SharedDatabase& shared = *motion.owner;
+  {
+    std::lock_guard guard(shared.strided_lock);
+    auto found = shared.strided.find(motion.key);
+    if (found != shared.strided.end()) return found->second;
   }
-  *is_view = false;
+  SharedDatabase::StridedRotations plan;
+  if (auto views = JointViews(motion)) {
+    if (auto spacing = ColumnSpacing(*views)) plan = {(*views)[0].Pointer(0), *spacing};
+  }
+  std::lock_guard guard(shared.strided_lock);
+  if (shared.strided.size() >= SharedDatabase::kMaxStridedEntries) shared.strided.clear();
+  shared.strided.emplace(motion.key, plan);
+  return plan;
+}
+
+py::object Rotations(const StoredMotion& motion) {
+  const MotionRef& ref = motion.ref;
+  SharedDatabase::StridedRotations plan = StridedPlan(motion);
+  if (plan.first != nullptr) {
+    return ReadOnlyFloatArray(plan.first, {ref.frame_count, ref.joint_count, 4},
+                              {kQuatBytes, plan.joint_stride, kFloatBytes},
+                              KeepAlive(motion.owner));
+  }
   py::array copy = CopyRotations(motion, {0, ref.frame_count}, AllJoints(ref.joint_count),
                                  PoseOrder::kFrameMajor, true);
   MakeReadOnly(copy);
@@ -210,21 +227,14 @@ void BindMotion(py::module_& m) {
           "skeleton", [](const StoredMotion& s) { return PySkeleton{SkeletonOf(s)}; },
           "The motion's Skeleton (shared by every motion with an equal one).")
       .def_property_readonly(
-          "rotations",
-          [](const StoredMotion& s) {
-            bool is_view = false;
-            return Rotations(s, &is_view);
-          },
+          "rotations", &Rotations,
           "float32 (frames, joints, 4) rotations as w, x, y, z unit quaternions (w >= 0), "
           "read-only. A strided view into the map when the motion is uncompressed, has one "
           "frame block (FullAccess, or P >= frames), no constant joint and equally spaced "
           "columns; otherwise a verified copy. `rotations_is_view` says which.")
       .def_property_readonly(
           "rotations_is_view",
-          [](const StoredMotion& s) {
-            if (auto views = JointViews(s)) return ColumnSpacing(*views).has_value();
-            return false;
-          },
+          [](const StoredMotion& s) { return StridedPlan(s).first != nullptr; },
           "True when `rotations` is a view into the map rather than a copy.")
       .def("joint_rotations", &JointRotations, py::arg("joint"),
            "float32 (frames, 4), read-only: one joint's rotations. A view into the map for any "

@@ -8,6 +8,12 @@ const PhaseIndex& SharedDatabase::Index() const {
   return *phase_index;
 }
 
+void SharedDatabase::ForgetCommittedState() const {
+  phase_index.reset();
+  std::lock_guard guard(strided_lock);
+  strided.clear();
+}
+
 py::capsule KeepAlive(DatabaseHandle owner) {
   auto* held = new DatabaseHandle(std::move(owner));
   return py::capsule(held, [](void* pointer) { delete static_cast<DatabaseHandle*>(pointer); });

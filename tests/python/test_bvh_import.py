@@ -63,8 +63,13 @@ def test_import_and_annotate_with_progress(tmp_path, corpus, chain_file):
         assert db.query("Dribble=ForwardD")
         with pytest.raises(mocapdb.InvalidArgumentError, match="already"):
             mocapdb.import_bvh(db, chain_file)
+        mocapdb.import_bvh(db, chain_file, replace=True, layout="full")
+        old_view = db["chain"].rotations
+        assert db["chain"].rotations_is_view
         mocapdb.import_bvh(db, chain_file, replace=True, layout="full", compress="zstd")
         assert db["chain"].layout.startswith("full+zstd")
+        assert not db["chain"].rotations_is_view  # the commit dropped the old decision
+        np.testing.assert_array_equal(db["chain"].rotations, old_view)
     with mocapdb.open(tmp_path / "db.mocap") as db:
         assert "chain" in db and db.check() == []
 

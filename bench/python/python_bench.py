@@ -1,0 +1,140 @@
+"""Benchmarks of the mocapdb Python module (issue 16), timed with time.perf_counter.
+
+  PYTHONPATH=build/python /usr/bin/python3 bench/python/python_bench.py [--data ../shared/data]
+
+1. A 4,000 x 38 motion as a numpy view from its key: db[key].rotations (target <= 5 us).
+2. A verified copy of it (Motion.get) against a numpy copy of the same 2.4 MB (target <= 1.5x).
+3. All of CMU subject 6 (shared data) into numpy from the database against parsing the same
+   BVH files with bvh_numpy_loader.py (target >= 100x faster). Skipped without the data.
+
+Each case runs `repeat` rounds of `number` calls; the report gives the per-call minimum and
+median over rounds. The 4,000 x 38 motion is generated (tests/python/bvh_text.py) so that every
+joint moves: a motion with a constant joint gives per-joint views, not one strided array."""
+
+import argparse
+import pathlib
+import statistics
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+import mocapdb
+
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1] / "tests" / "python"))
+sys.path.insert(0, str(HERE))
+from bvh_numpy_loader import load_bvh  # noqa: E402
+from bvh_text import chain_bvh  # noqa: E402
+
+
+def timed(fn, number, repeat):
+    """(min, median) seconds per call over `repeat` rounds of `number` calls."""
+    rounds = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            fn()
+        rounds.append((time.perf_counter() - start) / number)
+    return min(rounds), statistics.median(rounds)
+
+
+def row(name, result, unit=1e-6, suffix="us"):
+    low, median = result
+    print(f"| {name} | {low / unit:,.2f} {suffix} | {median / unit:,.2f} {suffix} |")
+
+
+def big_motion(directory):
+    path = directory / "big.bvh"
+    path.write_text(chain_bvh(38, 4000))
+    db_path = directory / "big.mocap"
+    with mocapdb.open(db_path, writable=True) as db:
+        mocapdb.import_bvh(db, path)
+    return db_path
+
+
+def view_and_copy(directory, repeat):
+    db = mocapdb.open(big_motion(directory))
+    motion = db["big"]
+    assert motion.rotations_is_view and motion.rotations.shape == (4000, 38, 4)
+    print("| case | min | median |\n|---|---|---|")
+    row("`db['big']` (lookup, Motion object)", timed(lambda: db["big"], 20000, repeat))
+    row("`db['big'].rotations` (4,000 x 38 view from the key)",
+        timed(lambda: db["big"].rotations, 20000, repeat))
+    row("`motion.rotations` (view, Motion already found)",
+        timed(lambda: motion.rotations, 20000, repeat))
+    row("`motion.joint_rotations(5)` (one-joint view)",
+        timed(lambda: motion.joint_rotations(5), 20000, repeat))
+    source = np.ascontiguousarray(motion.rotations)
+    floor = timed(source.copy, 300, repeat)
+    row("numpy copy of the same 2.4 MB (`contiguous.copy()`)", floor)
+    cases = [("`motion.get()` verified, frame-major", lambda: motion.get()),
+             ("`motion.get(verify=False)` frame-major", lambda: motion.get(verify=False)),
+             ("`motion.get(order='joint')` verified, joint-major",
+              lambda: motion.get(order="joint")),
+             ("`motion.rotations.copy()` (numpy copy of the strided view)",
+              lambda: motion.rotations.copy())]
+    for name, fn in cases:
+        result = timed(fn, 300, repeat)
+        row(name + f" ({result[0] / floor[0]:.2f}x / {result[1] / floor[1]:.2f}x the copy)",
+            result)
+
+
+def subject_6(directory, data, repeat):
+    subject = data / "bvh" / "cmu-iclone" / "006"
+    files = sorted(subject.glob("*.bvh"))
+    if not files:
+        print(f"\n(CMU subject 6 absent at {subject}: skipped)")
+        return
+    db_path = directory / "cmu06.mocap"
+    with mocapdb.open(db_path, writable=True) as db:
+        mocapdb.import_bvh(db, subject)
+    db = mocapdb.open(db_path)
+    keys = db.keys()
+    frames = sum(db[k].frame_count for k in keys)
+    megabytes = sum(f.stat().st_size for f in files) / 1e6
+    print(f"\nCMU subject 6: {len(files)} files, {megabytes:.1f} MB of BVH, {frames:,} frames, "
+          f"{db[keys[0]].joint_count} joints")
+    for f in files[:2]:  # the baseline computes the same numbers
+        _, _, _, _, rotations, root = load_bvh(f)
+        np.testing.assert_allclose(rotations, db[f.stem].rotations, atol=2e-4)
+        np.testing.assert_allclose(root, db[f.stem].root, atol=1e-3)
+
+    def from_database_arrays():
+        return [(db[k].rotations, db[k].root) for k in keys]
+
+    def from_database_joint_views():
+        return [[m.joint_rotations(j) for j in range(m.joint_count)]
+                for m in (db[k] for k in keys)]
+
+    def parse_in_python():
+        return [load_bvh(f) for f in files]
+
+    print("| case | min | median |\n|---|---|---|")
+    arrays = timed(from_database_arrays, 20, repeat)
+    views = timed(from_database_joint_views, 20, repeat)
+    parsed = timed(parse_in_python, 1, max(3, repeat // 2))
+    row("database: `.rotations` + `.root` of every motion (verified copies: constant joints)",
+        arrays, 1e-3, "ms")
+    row("database: every joint as a `joint_rotations` view", views, 1e-3, "ms")
+    row("Python + numpy BVH loader (bvh_numpy_loader.py)", parsed, 1e-3, "ms")
+    print(f"\nspeedup, min/min: arrays {parsed[0] / arrays[0]:,.0f}x, "
+          f"joint views {parsed[0] / views[0]:,.0f}x")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--data", type=pathlib.Path,
+                        default=HERE.parents[2] / "shared" / "data")
+    parser.add_argument("--repeat", type=int, default=7)
+    args = parser.parse_args()
+    print(f"mocapdb module: {mocapdb.__file__}\npython {sys.version.split()[0]}, "
+          f"numpy {np.__version__}\n")
+    with tempfile.TemporaryDirectory() as directory:
+        view_and_copy(pathlib.Path(directory), args.repeat)
+        subject_6(pathlib.Path(directory), args.data, args.repeat)
+
+
+if __name__ == "__main__":
+    main()
