@@ -109,8 +109,9 @@ class Motion:
         joints: _Joints = None,
         verify: bool = True,
         order: str = "frame",
+        out: Optional[npt.NDArray[np.float32]] = None,
     ) -> npt.NDArray[np.float32]:
-        """A writable verified copy: (frames, joints, 4), or (joints, frames, 4) for order='joint'."""
+        """A writable verified copy (into `out` when given): (frames, joints, 4), or (joints, frames, 4) for order='joint'."""
     def get_root(self, frames: Optional[slice] = None, verify: bool = True) -> npt.NDArray[np.float32]: ...
     def read(self, frames: Optional[slice] = None) -> MotionData: ...
     def __len__(self) -> int: ...

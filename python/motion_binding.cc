@@ -44,12 +44,30 @@ Status GetLocked(const StoredMotion& motion, const GetRequest& request, const Po
   return Open(motion.owner).Get(motion.ref, request, out);
 }
 
+// `out` as the destination of a get of `shape`: a writable, C-contiguous,
+// 16-byte aligned float32 array of exactly that shape, or TypeError/ValueError.
+py::array_t<float> CheckedOut(const py::object& out, const std::vector<py::ssize_t>& shape) {
+  if (!py::isinstance<py::array_t<float>>(out))
+    throw py::type_error("out: expected a float32 array");
+  py::array_t<float> array = out.cast<py::array_t<float>>();
+  std::vector<py::ssize_t> actual(array.shape(), array.shape() + array.ndim());
+  if (actual != shape) throw py::value_error("out: wrong shape for this get");
+  if (!array.writeable() || !(array.flags() & py::array::c_style) ||
+      reinterpret_cast<uintptr_t>(array.data()) % alignof(Quat) != 0) {
+    throw py::value_error("out: must be writable, C-contiguous and 16-byte aligned");
+  }
+  return array;
+}
+
 py::array CopyRotations(const StoredMotion& motion, FrameRange frames,
-                        const std::vector<uint32_t>& joints, PoseOrder order, bool verify) {
+                        const std::vector<uint32_t>& joints, PoseOrder order, bool verify,
+                        const py::object& out = py::none()) {
   py::ssize_t f = frames.size();
   py::ssize_t k = static_cast<py::ssize_t>(joints.size());
-  py::array_t<float> array =
-      order == PoseOrder::kFrameMajor ? NewFloatArray({f, k, 4}) : NewFloatArray({k, f, 4});
+  std::vector<py::ssize_t> shape = order == PoseOrder::kFrameMajor
+                                       ? std::vector<py::ssize_t>{f, k, 4}
+                                       : std::vector<py::ssize_t>{k, f, 4};
+  py::array_t<float> array = out.is_none() ? NewFloatArray(shape) : CheckedOut(out, shape);
   GetRequest request;
   request.frames = frames;
   request.joints = joints;
@@ -247,7 +265,7 @@ void BindMotion(py::module_& m) {
       .def(
           "get",
           [](const StoredMotion& s, const py::object& frames, const py::object& joints, bool verify,
-             const std::string& order) {
+             const std::string& order, const py::object& out) {
             if (order != "frame" && order != "joint") {
               throw py::value_error("order: expected 'frame' or 'joint', not '" + order + "'");
             }
@@ -255,15 +273,16 @@ void BindMotion(py::module_& m) {
                                                              : JointIndices(*SkeletonOf(s), joints);
             return CopyRotations(s, FramesOf(frames, s.ref.frame_count), indices,
                                  order == "frame" ? PoseOrder::kFrameMajor : PoseOrder::kJointMajor,
-                                 verify);
+                                 verify, out);
           },
           py::arg("frames") = py::none(), py::arg("joints") = py::none(), py::arg("verify") = true,
-          py::arg("order") = "frame",
+          py::arg("order") = "frame", py::arg("out") = py::none(),
           "A writable copy of the rotations of `frames` (a slice, step 1) and `joints` (indices "
           "or names, in the order wanted): (frames, joints, 4) for order='frame', (joints, "
           "frames, 4) for order='joint' (the file's order, the fastest). With verify=True every "
           "stripe read is checked against its checksum first (CorruptionError on damage). "
-          "Releases the GIL.")
+          "out: an existing float32 array of that shape (C-contiguous, 16-byte aligned) to "
+          "write into instead of a new one; it is returned. Releases the GIL.")
       .def(
           "get_root",
           [](const StoredMotion& s, const py::object& frames, bool verify) {

@@ -69,6 +69,9 @@ def view_and_copy(directory, repeat):
     source = np.ascontiguousarray(motion.rotations)
     floor = timed(source.copy, 300, repeat)
     row("numpy copy of the same 2.4 MB (`contiguous.copy()`)", floor)
+    target = np.empty_like(source)
+    floor_into = timed(lambda: np.copyto(target, source), 300, repeat)
+    row("numpy copy into an existing array (`np.copyto`)", floor_into)
     cases = [("`motion.get()` verified, frame-major", lambda: motion.get()),
              ("`motion.get(verify=False)` frame-major", lambda: motion.get(verify=False)),
              ("`motion.get(order='joint')` verified, joint-major",
@@ -79,6 +82,13 @@ def view_and_copy(directory, repeat):
         result = timed(fn, 300, repeat)
         row(name + f" ({result[0] / floor[0]:.2f}x / {result[1] / floor[1]:.2f}x the copy)",
             result)
+    into = [("`motion.get(out=buffer)` verified, frame-major", lambda: motion.get(out=target)),
+            ("`motion.get(order='joint', out=buffer)` verified, joint-major",
+             lambda: motion.get(order="joint", out=target.reshape(38, 4000, 4)))]
+    for name, fn in into:
+        result = timed(fn, 300, repeat)
+        row(name + f" ({result[0] / floor_into[0]:.2f}x / {result[1] / floor_into[1]:.2f}x "
+            "np.copyto)", result)
 
 
 def subject_6(directory, data, repeat):

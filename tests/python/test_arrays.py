@@ -119,6 +119,15 @@ def test_get_frames_joints_order_and_verify(db):
     joint_major = motion.get(frames=slice(-5, None), order="joint")
     np.testing.assert_array_equal(joint_major, np.transpose(full[-5:], (1, 0, 2)))
     assert motion.get(frames=slice(7, 7)).shape == (0, 8, 4)
+    buffer = np.full((10, 2, 4), np.nan, dtype=np.float32)
+    assert motion.get(frames=slice(10, 20), joints=[3, 0], out=buffer) is not None
+    np.testing.assert_array_equal(buffer, part)
+    with pytest.raises(ValueError):
+        motion.get(frames=slice(10, 21), joints=[3, 0], out=buffer)
+    with pytest.raises(ValueError):
+        motion.get(frames=slice(0, 10), joints=[3, 0], out=np.zeros((2, 10, 4), np.float32).T)
+    with pytest.raises(TypeError):
+        motion.get(frames=slice(0, 10), joints=[3, 0], out=np.zeros((10, 2, 4)))
     np.testing.assert_array_equal(motion.get_root(frames=slice(0, 3)), motion.root[0:3])
     assert (motion.rotations[:, :, 0] >= 0).all()
 
