@@ -781,6 +781,27 @@ def skipped_section(runs):
     return "## Skipped benchmarks\n\n" + table(["benchmark", "reason"], rows)
 
 
+def python_section():
+    """The Python module's benchmarks (bench/python/python_bench.py, run by bench/run)."""
+    path = os.path.join(HERE, "results", "python_bench.md")
+    if not os.path.exists(path):
+        return ""
+    with open(path) as f:
+        body = f.read()
+    return (
+        "## Python: the database as numpy arrays (issue 16)\n\n"
+        "`PYTHONPATH=build/python /usr/bin/python3 bench/python/python_bench.py --data "
+        "../shared/data` (run by `bench/run`), timed with `time.perf_counter` in the Python "
+        "process, wall-clock: per call, least and median over rounds. Targets: a 4,000 x 38 "
+        "motion as a numpy view from the key <= 5 us; a verified copy <= 1.5x a numpy copy of "
+        "the same bytes; CMU subject 6 from the database >= 100x faster than parsing its BVH "
+        "files with a straightforward Python + numpy loader (`bench/python/bvh_numpy_loader.py`, "
+        "whose numbers are checked against the database's). The 4,000 x 38 motion is generated "
+        "with every joint moving, which gives one strided view; CMU motions have constant "
+        "joints, so their `.rotations` is a verified copy and `joint_rotations` gives the "
+        "views.\n\n" + body)
+
+
 COMPARABILITY = """## What is and is not comparable with the paper
 
 - **Hardware.** The paper ran on a 2008 MacBook Pro (dual-core 2.4 GHz Core 2 Duo, 4 GB,
@@ -853,6 +874,7 @@ def main():
         scale_section(runs),
         others_section(runs),
         skipped_section(runs),
+        python_section(),
         COMPARABILITY,
         REPRODUCE,
     ]

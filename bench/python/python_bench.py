@@ -12,6 +12,7 @@ median over rounds. The 4,000 x 38 motion is generated (tests/python/bvh_text.py
 joint moves: a motion with a constant joint gives per-joint views, not one strided array."""
 
 import argparse
+import os
 import pathlib
 import statistics
 import sys
@@ -139,8 +140,10 @@ def main():
                         default=HERE.parents[2] / "shared" / "data")
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
-    print(f"mocapdb module: {mocapdb.__file__}\npython {sys.version.split()[0]}, "
-          f"numpy {np.__version__}\n")
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    print(f"Module `{pathlib.Path(mocapdb.__file__).name}`, python {sys.version.split()[0]}, "
+          f"numpy {np.__version__}, {args.repeat} rounds per case, load average at start "
+          f"{load} (2 cores).\n")
     with tempfile.TemporaryDirectory() as directory:
         view_and_copy(pathlib.Path(directory), args.repeat)
         subject_6(pathlib.Path(directory), args.data, args.repeat)
