@@ -25,9 +25,9 @@
 #include <utility>
 #include <vector>
 
-#include "engine/database.h"
-#include "format/status.h"
-#include "query/phase_index.h"
+#include "mocapdb/database.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::python {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <variant>
 
-#include "format/bvh_reader.h"
-#include "format/bvh_writer.h"
+#include "mocapdb/bvh_reader.h"
+#include "mocapdb/bvh_writer.h"
 #include "python/motion_binding.h"
 #include "python/skeleton_binding.h"
 
@@ -40,7 +40,7 @@ void WriteBvh(const std::filesystem::path& path,
     return;
   }
   const StoredMotion& stored = std::get<StoredMotion>(source);
-  Motion motion = ReadStoredMotion(stored, FramesOf(frames, stored.ref.frame_count));
+  Motion motion = ReadStoredMotion(stored, FramesOf(frames, stored.ref.frame_count()));
   py::gil_scoped_release release;
   ThrowIfError(WriteBvhFile(motion, path.string()));
 }

@@ -9,9 +9,9 @@
 #include <utility>
 #include <vector>
 
-#include "format/bvh_reader.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/bvh_reader.h"
 #include "python/binding.h"
-#include "query/annotation_import.h"
 
 namespace mocapdb::python {
 namespace {

@@ -92,13 +92,13 @@ std::shared_ptr<const Skeleton> SkeletonOf(const StoredMotion& motion) {
 // The views of every joint over every frame, or nullopt when the layout gives none.
 std::optional<std::vector<RotationView>> JointViews(const StoredMotion& motion) {
   const MotionRef& ref = motion.ref;
-  if (ref.layout.compression != Compression::kNone || ref.frame_count == 0) return std::nullopt;
+  if (ref.layout().compression != Compression::kNone || ref.frame_count() == 0) return std::nullopt;
   std::shared_lock lock(motion.owner->lock);
   std::vector<RotationView> views;
-  views.reserve(ref.joint_count);
-  for (uint32_t j = 0; j < ref.joint_count; ++j) {
-    views.push_back(ValueOrThrow(Open(motion.owner).Rotations(ref, j, {0, ref.frame_count})));
-    if (views.back().ContiguousFrom(0) != ref.frame_count) return std::nullopt;
+  views.reserve(ref.joint_count());
+  for (uint32_t j = 0; j < ref.joint_count(); ++j) {
+    views.push_back(ValueOrThrow(Open(motion.owner).Rotations(ref, j, {0, ref.frame_count()})));
+    if (views.back().ContiguousFrom(0) != ref.frame_count()) return std::nullopt;
   }
   return views;
 }
@@ -140,11 +140,11 @@ py::object Rotations(const StoredMotion& motion) {
   const MotionRef& ref = motion.ref;
   SharedDatabase::StridedRotations plan = StridedPlan(motion);
   if (plan.first != nullptr) {
-    return ReadOnlyFloatArray(plan.first, {ref.frame_count, ref.joint_count, 4},
+    return ReadOnlyFloatArray(plan.first, {ref.frame_count(), ref.joint_count(), 4},
                               {kQuatBytes, plan.joint_stride, kFloatBytes},
                               KeepAlive(motion.owner));
   }
-  py::array copy = CopyRotations(motion, {0, ref.frame_count}, AllJoints(ref.joint_count),
+  py::array copy = CopyRotations(motion, {0, ref.frame_count()}, AllJoints(ref.joint_count()),
                                  PoseOrder::kFrameMajor, true);
   MakeReadOnly(copy);
   return copy;
@@ -152,21 +152,21 @@ py::object Rotations(const StoredMotion& motion) {
 
 py::object JointRotations(const StoredMotion& motion, long long joint) {
   const MotionRef& ref = motion.ref;
-  if (joint < 0 || joint >= ref.joint_count) {
+  if (joint < 0 || joint >= ref.joint_count()) {
     throw py::index_error("joint " + std::to_string(joint) + " out of range (" +
-                          std::to_string(ref.joint_count) + " joints)");
+                          std::to_string(ref.joint_count()) + " joints)");
   }
   uint32_t j = static_cast<uint32_t>(joint);
-  if (ref.layout.compression == Compression::kNone && ref.frame_count > 0) {
+  if (ref.layout().compression == Compression::kNone && ref.frame_count() > 0) {
     std::shared_lock lock(motion.owner->lock);
-    RotationView view = ValueOrThrow(Open(motion.owner).Rotations(ref, j, {0, ref.frame_count}));
-    if (view.ContiguousFrom(0) == ref.frame_count) {
-      return ReadOnlyFloatArray(view.Pointer(0), {ref.frame_count, 4},
+    RotationView view = ValueOrThrow(Open(motion.owner).Rotations(ref, j, {0, ref.frame_count()}));
+    if (view.ContiguousFrom(0) == ref.frame_count()) {
+      return ReadOnlyFloatArray(view.Pointer(0), {ref.frame_count(), 4},
                                 {view.element_stride(), kFloatBytes}, KeepAlive(motion.owner));
     }
   }
-  py::array copy = CopyRotations(motion, {0, ref.frame_count}, {j}, PoseOrder::kJointMajor, true);
-  copy = copy.attr("reshape")(ref.frame_count, 4);
+  py::array copy = CopyRotations(motion, {0, ref.frame_count()}, {j}, PoseOrder::kJointMajor, true);
+  copy = copy.attr("reshape")(ref.frame_count(), 4);
   MakeReadOnly(copy);
   return copy;
 }
@@ -176,19 +176,20 @@ py::object JointRotations(const StoredMotion& motion, long long joint) {
 py::object Root(const StoredMotion& motion) {
   const MotionRef& ref = motion.ref;
   std::shared_ptr<const Skeleton> skeleton = SkeletonOf(motion);
-  if (skeleton->joint(0).translation_slot == 0 && ref.layout.compression == Compression::kNone &&
-      ref.frame_count > 0) {
+  if (skeleton->joint(0).translation_slot == 0 && ref.layout().compression == Compression::kNone &&
+      ref.frame_count() > 0) {
     std::shared_lock lock(motion.owner->lock);
-    PositionView view = ValueOrThrow(Open(motion.owner).Translations(ref, 0, {0, ref.frame_count}));
-    if (view.ContiguousFrom(0) == ref.frame_count) {
-      return ReadOnlyFloatArray(view.Pointer(0), {ref.frame_count, 3},
+    PositionView view =
+        ValueOrThrow(Open(motion.owner).Translations(ref, 0, {0, ref.frame_count()}));
+    if (view.ContiguousFrom(0) == ref.frame_count()) {
+      return ReadOnlyFloatArray(view.Pointer(0), {ref.frame_count(), 3},
                                 {view.element_stride(), kFloatBytes}, KeepAlive(motion.owner));
     }
   }
-  py::array_t<float> root = NewFloatArray({ref.frame_count, 3});
+  py::array_t<float> root = NewFloatArray({ref.frame_count(), 3});
   GetRequest request;
-  request.frames = {0, ref.frame_count};
-  std::span<Vec3> positions(reinterpret_cast<Vec3*>(root.mutable_data()), ref.frame_count);
+  request.frames = {0, ref.frame_count()};
+  std::span<Vec3> positions(reinterpret_cast<Vec3*>(root.mutable_data()), ref.frame_count());
   ThrowIfError(GetLocked(motion, request, {{}, positions, {}}));
   py::array result = std::move(root);
   MakeReadOnly(result);
@@ -229,16 +230,16 @@ void BindMotion(py::module_& m) {
       "database alive too.")
       .def_readonly("key", &StoredMotion::key, "The motion's key.")
       .def_property_readonly(
-          "frame_count", [](const StoredMotion& s) { return s.ref.frame_count; },
+          "frame_count", [](const StoredMotion& s) { return s.ref.frame_count(); },
           "Number of frames.")
       .def_property_readonly(
-          "joint_count", [](const StoredMotion& s) { return s.ref.joint_count; },
+          "joint_count", [](const StoredMotion& s) { return s.ref.joint_count(); },
           "Number of joints.")
       .def_property_readonly(
-          "frame_time", [](const StoredMotion& s) { return s.ref.frame_time; },
+          "frame_time", [](const StoredMotion& s) { return s.ref.frame_time(); },
           "Seconds per frame, as in the BVH file (may be 0).")
       .def_property_readonly(
-          "layout", [](const StoredMotion& s) { return LayoutName(s.ref.layout); },
+          "layout", [](const StoredMotion& s) { return LayoutName(s.ref.layout()); },
           "The storage layout: 'full', 'frame:P', 'joint', 'joint-frame:P', with '+zstd:L' "
           "when compressed.")
       .def_property_readonly(
@@ -269,9 +270,9 @@ void BindMotion(py::module_& m) {
             if (order != "frame" && order != "joint") {
               throw py::value_error("order: expected 'frame' or 'joint', not '" + order + "'");
             }
-            std::vector<uint32_t> indices = joints.is_none() ? AllJoints(s.ref.joint_count)
+            std::vector<uint32_t> indices = joints.is_none() ? AllJoints(s.ref.joint_count())
                                                              : JointIndices(*SkeletonOf(s), joints);
-            return CopyRotations(s, FramesOf(frames, s.ref.frame_count), indices,
+            return CopyRotations(s, FramesOf(frames, s.ref.frame_count()), indices,
                                  order == "frame" ? PoseOrder::kFrameMajor : PoseOrder::kJointMajor,
                                  verify, out);
           },
@@ -286,7 +287,7 @@ void BindMotion(py::module_& m) {
       .def(
           "get_root",
           [](const StoredMotion& s, const py::object& frames, bool verify) {
-            FrameRange range = FramesOf(frames, s.ref.frame_count);
+            FrameRange range = FramesOf(frames, s.ref.frame_count());
             py::array_t<float> root = NewFloatArray({range.size(), 3});
             GetRequest request;
             request.frames = range;
@@ -300,16 +301,16 @@ void BindMotion(py::module_& m) {
       .def(
           "read",
           [](const StoredMotion& s, const py::object& frames) {
-            Motion motion = ReadStoredMotion(s, FramesOf(frames, s.ref.frame_count));
+            Motion motion = ReadStoredMotion(s, FramesOf(frames, s.ref.frame_count()));
             return MotionData{std::make_shared<const Motion>(std::move(motion)), {}};
           },
           py::arg("frames") = py::none(),
           "The frames (a slice) as an in-memory MotionData (verified copy; for write_bvh).")
-      .def("__len__", [](const StoredMotion& s) { return s.ref.frame_count; })
+      .def("__len__", [](const StoredMotion& s) { return s.ref.frame_count(); })
       .def("__repr__", [](const StoredMotion& s) {
-        return "<mocapdb.Motion '" + s.key + "': " + std::to_string(s.ref.frame_count) +
-               " frames x " + std::to_string(s.ref.joint_count) + " joints, " +
-               LayoutName(s.ref.layout) + ">";
+        return "<mocapdb.Motion '" + s.key + "': " + std::to_string(s.ref.frame_count()) +
+               " frames x " + std::to_string(s.ref.joint_count()) + " joints, " +
+               LayoutName(s.ref.layout()) + ">";
       });
 }
 

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "format/motion.h"
+#include "mocapdb/motion.h"
 #include "python/binding.h"
 
 namespace mocapdb::python {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "mocapdb/phase_query.h"
 #include "python/binding.h"
-#include "query/phase_query.h"
 
 namespace mocapdb::python {
 namespace {

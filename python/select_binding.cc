@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "mocapdb/candidate_source.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/selector.h"
 #include "python/binding.h"
 #include "python/skeleton_binding.h"
-#include "query/phase_query.h"
-#include "select/candidate_source.h"
-#include "select/motion_store.h"
-#include "select/selector.h"
 
 namespace mocapdb::python {
 namespace {
@@ -76,11 +76,11 @@ PyReport Select(const py::object& database, const std::string& after, const std:
     std::shared_lock lock(handle->lock);
     const Database& db = *handle->db;
     MotionRef current = ValueOrThrow(db.Find(after));
-    FrameMetric metric = FrameMetric::AllJoints(current.joint_count);
+    FrameMetric metric = FrameMetric::AllJoints(current.joint_count());
     if (!metric_joints.empty()) {
       std::vector<JointWeight> weights;
       for (uint32_t joint : metric_joints) weights.push_back(JointWeight{joint, 1.0f});
-      metric = ValueOrThrow(FrameMetric::Subset(weights, current.joint_count));
+      metric = ValueOrThrow(FrameMetric::Subset(weights, current.joint_count()));
     }
     const PhaseIndex& index = handle->Index();
     PhaseQuery query = ValueOrThrow(PhaseQuery::Parse(text, index));

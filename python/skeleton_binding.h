@@ -3,7 +3,7 @@
 
 #include <memory>
 
-#include "format/skeleton.h"
+#include "mocapdb/skeleton.h"
 #include "python/binding.h"
 
 namespace mocapdb::python {
