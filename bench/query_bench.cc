@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/baselines/generated_phases.h"
 #include "engine/database.h"
 #include "query/annotation_import.h"
 #include "query/elan_reader.h"
@@ -111,45 +112,16 @@ Cmu06& Cmu06Data() {
   return data;
 }
 
-// 10,000 motions x 100 phases: per motion 40 back-to-back Dribble phases
-// (ForwardD 60%, BackwardD 20%, StillD 20%), one Hand segment inside each
-// (Rhand 2/3, Lhand 1/3) and 20 back-to-back Action phases over the same span
-// (10 actions; Shoot rare, 0.75%).
+// 10,000 motions x 100 phases (bench/baselines/generated_phases.h), built
+// straight into an index.
 struct Generated {
   std::vector<std::byte> bytes;
   PhaseIndex index;
 
   Generated() {
-    std::mt19937_64 random(42);
-    auto uniform = [&](int lo, int hi) {
-      return std::uniform_int_distribution<int>(lo, hi)(random);
-    };
-    const char* const actions[] = {"Walk",  "SideStep", "TurnLeft", "TurnRight", "Crossover",
-                                   "Pivot", "Jump",     "Stop",     "Pass"};
     PhaseIndexBuilder builder;
-    for (int m = 0; m < 10000; ++m) {
-      char key[16];
-      std::snprintf(key, sizeof(key), "g%05d", m);
-      int64_t t = 0;
-      for (int p = 0; p < 40; ++p) {
-        const int64_t length = uniform(300, 700) * 1000;
-        const int draw = uniform(0, 9);
-        builder.Add(key, "Dribble",
-                    draw < 6   ? "ForwardD"
-                    : draw < 8 ? "BackwardD"
-                               : "StillD",
-                    t, t + length);
-        const int64_t inset = uniform(10, 40) * 1000;
-        builder.Add(key, "Hand", uniform(0, 2) < 2 ? "Rhand" : "Lhand", t + inset,
-                    t + length - inset);
-        t += length;
-      }
-      const int64_t action_length = t / 20;
-      for (int a = 0; a < 20; ++a) {
-        const bool shoot = uniform(0, 9999) < 75;
-        builder.Add(key, "Action", shoot ? "Shoot" : actions[uniform(0, 8)], a * action_length,
-                    (a + 1) * action_length);
-      }
+    for (const bench::GeneratedMotion& motion : bench::GeneratePhaseCorpus(10000)) {
+      for (const AnnotatedPhase& phase : motion.annotations.phases) builder.Add(motion.key, phase);
     }
     bytes = builder.Build();
     index = *PhaseIndex::FromBytes(bytes);
