@@ -40,3 +40,11 @@ foreach(source ${bench_sources})
   mocapdb_warnings(${name})
   target_link_libraries(${name} PRIVATE mocapdb_baselines)
 endforeach()
+
+# basex_query_bench runs a BaseX server (a JVM) at run time; it builds without
+# one and skips its BaseX benchmarks with the reason when none can start.
+find_program(BASEX_SERVER basexserver)
+if(NOT BASEX_SERVER)
+  message(STATUS "bench: basexserver not found: basex_query_bench will skip its BaseX "
+                 "benchmarks (scripts/install-deps --bench installs basex and a Java runtime)")
+endif()

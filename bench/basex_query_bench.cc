@@ -6,14 +6,15 @@
 // PhaseQuery, in the same run.
 //
 // Corpora: the CMU subject 6 ELAN annotations (../shared/data), and the
-// generated corpus of query_bench at 10,000, 100,000 and 1,000,000 phases
-// (100, 1,000 and 10,000 motions of 100 phases), written as one .eaf per motion.
+// generated corpus of query_bench (prefixes of its 1,000,000 phases) at the
+// scale points of $MOCAPDB_BASEX_PHASES, by default 10,000 phases (100
+// motions of 100 phases), written as one .eaf per motion.
 //
 // Workloads (wall-clock time: BaseX works in another process):
 //   BM_Load/<engine>/<corpus>           documents into the database: BaseX
-//                                       db:create + time-slot resolution +
-//                                       OPTIMIZE (indexes rebuilt); mocapdb
-//                                       read every .eaf, stage, commit
+//                                       db:create with time-slot resolution
+//                                       and its indexes; mocapdb read every
+//                                       .eaf, stage, commit
 //   BM_PhaseQuery/<engine>/<corpus>/eager/<q>   every hit, serialized (BaseX)
 //                                       or materialized (mocapdb)
 //   BM_PhaseQuery/<engine>/<corpus>/first/<q>   the first hit: BaseX head(),
@@ -32,6 +33,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -193,23 +195,16 @@ Status CheckIndexes(BaseXSession& session, const std::string& database) {
   return Status::Ok();
 }
 
-// The documents into BaseX: create (indexes built), then for kPrecomputed the
-// slot resolution and OPTIMIZE, which rebuilds the indexes the update made stale.
+// The documents into BaseX (indexes built as the database is created).
 Status LoadBaseX(Corpus* corpus, SlotTimes times) {
   BaseX& basex = Server();
   if (!basex.status.ok()) return basex.status;
   const std::string database = DatabaseName(*corpus, times == SlotTimes::kResolvedInQuery);
-  auto created = basex.session->Command("XQUERY " + CreateDatabaseXQuery(database, corpus->folder));
+  auto created =
+      basex.session->Command("XQUERY " + CreateDatabaseXQuery(database, corpus->folder, times));
   if (!created.ok()) return created.status();
-  if (times == SlotTimes::kPrecomputed) {
-    auto resolved = basex.session->Command("XQUERY " + ResolveSlotsXQuery(database));
-    if (!resolved.ok()) return resolved.status();
-  }
-  std::vector<std::string> commands = {"OPEN " + database};
-  if (times == SlotTimes::kPrecomputed) commands.push_back("OPTIMIZE");
-  for (const std::string& command : commands) {
-    auto done = basex.session->Command(command);
-    if (!done.ok()) return done.status();
+  if (auto opened = basex.session->Command("OPEN " + database); !opened.ok()) {
+    return opened.status();
   }
   Status checked = CheckIndexes(*basex.session, database);
   auto closed = basex.session->Command("CLOSE");
@@ -235,11 +230,18 @@ Status EnsureLoaded(Corpus* corpus, const std::string& engine) {
 void BM_Load(benchmark::State& state, const std::string& engine, const std::string& name) {
   Corpus& corpus = GetCorpus(name);
   if (!corpus.exists) return state.SkipWithError((corpus.folder.string() + " is absent").c_str());
+  auto load = [&] {
+    return engine == "mocapdb" ? LoadMocapdb(&corpus)
+           : engine == "basex" ? LoadBaseX(&corpus, SlotTimes::kPrecomputed)
+                               : LoadBaseX(&corpus, SlotTimes::kResolvedInQuery);
+  };
+  // One untimed load first: the JVM compiles BaseX's parser and index builder
+  // on it (and the page cache holds the files for both engines).
+  if (Status status = load(); !status.ok()) return state.SkipWithError(status.ToString().c_str());
   for (auto _ : state) {
-    const Status status = engine == "mocapdb" ? LoadMocapdb(&corpus)
-                          : engine == "basex" ? LoadBaseX(&corpus, SlotTimes::kPrecomputed)
-                                              : LoadBaseX(&corpus, SlotTimes::kResolvedInQuery);
-    if (!status.ok()) return state.SkipWithError(status.ToString().c_str());
+    if (Status status = load(); !status.ok()) {
+      return state.SkipWithError(status.ToString().c_str());
+    }
   }
   state.counters["documents"] = static_cast<double>(corpus.documents);
   state.counters["phases"] = static_cast<double>(corpus.phases);
@@ -417,6 +419,25 @@ void BM_RoundTrip(benchmark::State& state) {
   basex.session->CloseQuery(*id);
 }
 
+// The generated corpus sizes, in phases: $MOCAPDB_BASEX_PHASES (a comma-separated
+// list, e.g. 10000,100000,1000000), by default 10,000 only: on this project's
+// loaded 2-core machine BaseX took 21 s to load 10,000 phases and 315 s for
+// 100,000 (with the stored-update resolution since replaced), so larger points
+// do not fit a benchmark run of a few minutes.
+std::vector<int> GeneratedScalePoints() {
+  const char* env = std::getenv("MOCAPDB_BASEX_PHASES");
+  std::vector<int> points;
+  std::string list = env ? env : "10000";
+  for (size_t at = 0; at < list.size();) {
+    size_t comma = list.find(',', at);
+    if (comma == std::string::npos) comma = list.size();
+    const int phases = std::atoi(list.substr(at, comma - at).c_str());
+    if (phases >= kGeneratedPhasesPerMotion) points.push_back(phases);
+    at = comma + 1;
+  }
+  return points;
+}
+
 // The least of a few repetitions: the machine's two cores are shared.
 benchmark::internal::Benchmark* LeastOf(benchmark::internal::Benchmark* b, int repetitions) {
   return b->UseRealTime()
@@ -461,9 +482,9 @@ int main(int argc, char** argv) {
   LeastOf(benchmark::RegisterBenchmark("BM_RoundTrip/basex", BM_RoundTrip), 3)
       ->Unit(benchmark::kMicrosecond);
   RegisterCorpus("cmu06", Table1(), {"mocapdb", "basex", "basex-slots"}, false);
-  for (int phases : {10000, 100000, 1000000}) {
+  for (int phases : GeneratedScalePoints()) {
     RegisterCorpus("phases:" + std::to_string(phases), GeneratedQueries(), {"mocapdb", "basex"},
-                   phases >= 1000000);
+                   phases >= 100000);
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

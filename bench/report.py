@@ -95,7 +95,9 @@ def load_results():
                 # Warm runs do no I/O: CPU time leaves out the time the thread waited
                 # for one of the two shared cores. Cold runs and imports wait on the
                 # disk: wall-clock. Other programs' benchmarks are in-memory: CPU time.
-                waits = name.endswith("/cold") or name.startswith("BM_Import/")
+                # basex_query_bench: the work happens in the BaseX server process.
+                waits = (name.endswith("/cold") or name.startswith("BM_Import/")
+                         or program == "basex_query_bench")
                 clock = "real_time" if waits else "cpu_time"
                 record["us"] = run[clock] * UNIT_TO_US.get(run.get("time_unit", "ns"), 1e-3)
             # Names are unique among the paper_* programs; another program's
@@ -672,6 +674,92 @@ def table1_section(runs):
     return "".join(text)
 
 
+def basex_section(runs, contexts):
+    prefix = "basex_query_bench:"
+    mine = {k[len(prefix):]: r for k, r in runs.items() if k.startswith(prefix)}
+    if not mine:
+        return ""
+    get = lambda name: mine.get(name, {}).get("us")
+    query = lambda engine, corpus, mode, q: get(f"BM_PhaseQuery/{engine}/{corpus}/{mode}/{q}")
+    context = contexts.get("basex_query_bench", {})
+    load = context.get("load_avg", [])
+    text = ["## Table 1 in an XML database: BaseX against the phase index\n\n",
+            "`bench/basex_query_bench.cc`: the same ELAN documents in BaseX 9.7.2 (Debian's "
+            "`basex`, its server on 127.0.0.1 started and stopped by the benchmark, queried over "
+            "its TCP client protocol from C++: a query is prepared once and each iteration is "
+            "one EXECUTE request and its serialized result, so JVM start-up is never timed; the "
+            "text, attribute and token indexes on, checked with `INFO DB`) and in mocapdb (the "
+            "work of `mocapdb annotate`). Each PhaseQuery is XQuery over the documents "
+            "(`bench/baselines/phase_xquery.h`): a condition selects the annotations of one tier "
+            "with one value, two conditions join the annotations of one document whose "
+            "intervals intersect. `basex`: ELAN's time slots resolved once at load into START/END "
+            "attributes (the fair comparison: mocapdb's index resolves them at load too); "
+            "`basex-slots`: the documents as ELAN wrote them, slots looked up by the query. "
+            "Eager = every hit serialized (BaseX) or materialized (mocapdb); first = BaseX "
+            "`head()` (evaluated lazily by BaseX), mocapdb a `QueryCursor`'s first `Next()`. "
+            "Every BaseX result was compared with mocapdb's before timing (same hits, segments "
+            "and phase times; the program exits 1 on a difference). All times here are "
+            "**wall-clock** (the work runs in another process), least of three repetitions; "
+            f"the round trip of an empty prepared query, the floor of any BaseX time, was "
+            f"{fmt_us(get('BM_RoundTrip/basex'))}. **The machine was loaded by other engineers' "
+            f"builds and tests during this run** ({context.get('date', '?')}, load average "
+            f"{', '.join(f'{x:.1f}' for x in load) or '?'} on 2 cores at the start), which "
+            "inflates wall-clock times, BaseX's (several JVM threads) most; the ratios are "
+            "indicative only.\n\n"]
+    rows = []
+    for q, (first, hand, results, eager, iterations, lazy, total) in enumerate(TABLE1):
+        cond = first + (f" & {hand}" if hand else "")
+        hits = mine.get(f"BM_PhaseQuery/mocapdb/cmu06/eager/{q}", {}).get("hits")
+        rows.append((cond, "-" if hits is None else f"{hits:.0f}",
+                     fmt_us(query("basex", "cmu06", "eager", q)),
+                     fmt_us(query("basex", "cmu06", "first", q)),
+                     fmt_us(query("basex-slots", "cmu06", "eager", q)),
+                     fmt_us(query("basex-slots", "cmu06", "first", q)),
+                     fmt_us(query("mocapdb", "cmu06", "eager", q)),
+                     fmt_us(query("mocapdb", "cmu06", "first", q)),
+                     f"{eager} ms", f"{lazy} ms"))
+    text.append(table(["condition", "hits", "BaseX eager", "BaseX first", "BaseX eager, slots "
+                       "in query", "BaseX first, slots in query", "mocapdb eager",
+                       "mocapdb lazy (first)", "paper eager", "paper lazy"], rows))
+    generated = sorted({k.split("/")[2] for k in mine if k.startswith("BM_PhaseQuery/")
+                        and k.split("/")[2].startswith("phases:")},
+                       key=lambda c: int(c.split(":")[1]))
+    if generated:
+        rows = []
+        for corpus in generated:
+            for q in range(3):
+                record = mine.get(f"BM_PhaseQuery/mocapdb/{corpus}/eager/{q}")
+                if not record:
+                    continue
+                rows.append((f"{int(corpus.split(':')[1]):,}", record.get("label", "").strip(),
+                             f"{record.get('hits', 0):.0f}",
+                             fmt_us(query("basex", corpus, "eager", q)),
+                             fmt_us(query("basex", corpus, "first", q)),
+                             fmt_us(query("mocapdb", corpus, "eager", q)),
+                             fmt_us(query("mocapdb", corpus, "first", q))))
+        text.append("\nThe generated corpus (query_bench's, one .eaf per motion of 100 phases; "
+                    "the scale points are `$MOCAPDB_BASEX_PHASES`, by default 10,000 phases):\n")
+        text.append(table(["phases", "query", "hits", "BaseX eager", "BaseX first",
+                           "mocapdb eager", "mocapdb lazy (first)"], rows))
+    rows = []
+    for corpus in ["cmu06"] + generated:
+        m = mine.get(f"BM_Load/mocapdb/{corpus}", {})
+        if not m:
+            continue
+        rows.append((corpus, f"{m.get('documents', 0):.0f}", f"{m.get('phases', 0):.0f}",
+                     f"{m.get('input_bytes', 0) / 1e6:.2f}",
+                     fmt_us(get(f"BM_Load/basex/{corpus}")),
+                     fmt_us(get(f"BM_Load/basex-slots/{corpus}")), fmt_us(m.get("us"))))
+    text.append("\nLoad: the documents into the database, after one untimed load (JVM "
+                "warm-up, files in the page cache). BaseX: `db:create` from the files, with "
+                "the slots resolved in memory as each document is stored (`basex`) or not "
+                "(`basex-slots`), indexes built; mocapdb: read every .eaf with Xerces, build "
+                "the phase index, commit (what `mocapdb annotate DB *.eaf` does):\n")
+    text.append(table(["corpus", "documents", "phases", "input MB", "BaseX (slots resolved)",
+                       "BaseX (as written)", "mocapdb annotate"], rows))
+    return "".join(text)
+
+
 def counters_text(record):
     skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
             "iterations", "real_time", "cpu_time", "time_unit", "family_index",
@@ -757,7 +845,7 @@ def scale_section(runs):
 
 
 def others_section(runs):
-    mine = ("paper_",)
+    mine = ("paper_", "basex_query_bench")
     programs = sorted({r["program"] for r in runs.values() if not r["program"].startswith(mine)})
     text = []
     for program in programs:
@@ -849,6 +937,7 @@ def main():
         fig4_section(runs),
         range_section(runs),
         table1_section(runs),
+        basex_section(runs, contexts),
         import_section(runs),
         scale_section(runs),
         others_section(runs),

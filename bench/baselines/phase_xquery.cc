@@ -77,25 +77,31 @@ std::string PhaseXQuery(const std::string& database, const std::vector<PhaseCond
   return prolog + (first_only ? "head((\n" + flwor + "\n))" : flwor);
 }
 
-std::string CreateDatabaseXQuery(const std::string& database, const std::filesystem::path& folder) {
+std::string CreateDatabaseXQuery(const std::string& database, const std::filesystem::path& folder,
+                                 SlotTimes times) {
   const std::string dir = Literal(folder.string() + "/");
+  // kPrecomputed: each document is copied in memory with START and END added
+  // to its annotations (one map of its slots), then stored. Updating the
+  // stored documents instead (insert node into the database) costs BaseX a
+  // table shift per attribute: 52 s for 10,000 phases on this machine.
+  const std::string documents =
+      times == SlotTimes::kResolvedInQuery
+          ? "$files ! (" + dir + " || .)"
+          : "$files ! (copy $d := doc(" + dir +
+                " || .) modify (\n"
+                "  let $t := map:merge($d/ANNOTATION_DOCUMENT/TIME_ORDER/TIME_SLOT ! "
+                "map:entry(string(@TIME_SLOT_ID), string(@TIME_VALUE)))\n"
+                "  for $a in $d/ANNOTATION_DOCUMENT/TIER/ANNOTATION/ALIGNABLE_ANNOTATION\n"
+                "  return (insert node attribute START { $t(string($a/@TIME_SLOT_REF1)) } into "
+                "$a,\n"
+                "          insert node attribute END { $t(string($a/@TIME_SLOT_REF2)) } into $a))\n"
+                "  return $d)";
   return "let $files := sort(file:list(" + dir +
          ", false(), '*.eaf'))\n"
          "return db:create(" +
-         Literal(database) + ", $files ! (" + dir +
-         " || .), $files, map { 'textindex': true(), 'attrindex': true(), 'tokenindex': true(), "
+         Literal(database) + ", " + documents +
+         ", $files, map { 'textindex': true(), 'attrindex': true(), 'tokenindex': true(), "
          "'ftindex': false(), 'updindex': false() })";
-}
-
-std::string ResolveSlotsXQuery(const std::string& database) {
-  // One map of a document's slots, then two attributes per annotation.
-  return "for $d in db:open(" + Literal(database) +
-         ")\n"
-         "let $t := map:merge($d/ANNOTATION_DOCUMENT/TIME_ORDER/TIME_SLOT ! "
-         "map:entry(string(@TIME_SLOT_ID), string(@TIME_VALUE)))\n"
-         "for $a in $d/ANNOTATION_DOCUMENT/TIER/ANNOTATION/ALIGNABLE_ANNOTATION\n"
-         "return (insert node attribute START { $t(string($a/@TIME_SLOT_REF1)) } into $a,\n"
-         "        insert node attribute END { $t(string($a/@TIME_SLOT_REF2)) } into $a)";
 }
 
 std::string HitLine(const QueryHit& hit) {

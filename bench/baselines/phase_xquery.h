@@ -10,9 +10,9 @@
 // the other interval, ends included), the hit being [max(starts), min(ends)].
 //
 // Times come from ELAN's time slots either
-//   - kPrecomputed: resolved once at load (LoadScript adds START and END
-//     attributes, in ms, to every ALIGNABLE_ANNOTATION, then the indexes are
-//     rebuilt), the counterpart of mocapdb annotate resolving them into the
+//   - kPrecomputed: resolved once at load (CreateDatabaseXQuery adds START and
+//     END attributes, in ms, to every ALIGNABLE_ANNOTATION before the indexes
+//     are built), the counterpart of mocapdb annotate resolving them into the
 //     phase index; or
 //   - kResolvedInQuery: looked up in TIME_ORDER by TIME_SLOT_REF1/2 while the
 //     query runs, over the documents as ELAN wrote them.
@@ -47,11 +47,11 @@ std::string PhaseXQuery(const std::string& database, const std::vector<PhaseCond
                         SlotTimes times, bool first_only);
 
 // The XQuery that creates `database` from every *.eaf file in `folder`, in
-// file-name order, with BaseX's text, attribute and token indexes.
-std::string CreateDatabaseXQuery(const std::string& database, const std::filesystem::path& folder);
-// The XQuery update that resolves every annotation's time slots into START and
-// END attributes (kPrecomputed). The indexes must be rebuilt after it (OPTIMIZE).
-std::string ResolveSlotsXQuery(const std::string& database);
+// file-name order, with BaseX's text, attribute and token indexes; for
+// kPrecomputed each document gets START and END attributes (ms) on every
+// ALIGNABLE_ANNOTATION, resolved from its time slots as it is stored.
+std::string CreateDatabaseXQuery(const std::string& database, const std::filesystem::path& folder,
+                                 SlotTimes times);
 
 // A hit as one line in the format of the XQuery results.
 std::string HitLine(const QueryHit& hit);
