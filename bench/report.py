@@ -904,9 +904,13 @@ COMPARABILITY = """## What is and is not comparable with the paper
 REPRODUCE = """## How to reproduce
 
 ```
-scripts/install-deps        # Debian packages, including libdb5.3++-dev, libtokyocabinet-dev, liblmdb-dev, gnuplot-nox
-bench/run                   # Release build, every bench program, this report (5-10 minutes on 2 cores)
+scripts/install-deps --bench  # Debian packages, including libdb5.3++-dev, libtokyocabinet-dev, liblmdb-dev, gnuplot-nox, and (--bench) basex + default-jre-headless
+bench/run                     # the same install, Release build, every bench program, this report (5-10 minutes on 2 cores)
 ```
+
+`build/bench/basex_query_bench` alone: about 2 minutes on the loaded machine (BaseX loads
+dominate); `MOCAPDB_BASEX_PHASES=10000,100000` adds generated scale points (BaseX took 315 s to
+load 100,000 phases with its first loader, so they are not in the default run).
 
 `bench/run` writes raw Google Benchmark JSON to `bench/results/<program>.json` (with each
 program's console output in `.txt`), the machine to `bench/results/machine.txt`, then runs
