@@ -42,7 +42,7 @@ enum class SlotTimes { kPrecomputed, kResolvedInQuery };
 
 // The XQuery of the conjunction of `conditions` (one or two) over database
 // `database`; `first_only` returns only the first hit in document order
-// (head()), which BaseX evaluates lazily.
+// (head() of the same FLWOR, which BaseX iterates and can stop early).
 std::string PhaseXQuery(const std::string& database, const std::vector<PhaseCondition>& conditions,
                         SlotTimes times, bool first_only);
 
