@@ -45,9 +45,9 @@
 #include "bench/baselines/generated_phases.h"
 #include "bench/baselines/harness.h"
 #include "bench/baselines/phase_xquery.h"
-#include "engine/database.h"
-#include "query/annotation_import.h"
-#include "query/phase_query.h"
+#include "mocapdb/annotation_import.h"
+#include "mocapdb/database.h"
+#include "mocapdb/phase_query.h"
 
 namespace {
 

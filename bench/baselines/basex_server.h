@@ -16,7 +16,7 @@
 #include <string>
 
 #include "bench/baselines/basex_session.h"
-#include "format/status.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::bench {
 

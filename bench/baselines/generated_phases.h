@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "format/status.h"
-#include "query/annotation.h"
+#include "mocapdb/annotation.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::bench {
 

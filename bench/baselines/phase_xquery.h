@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "query/phase_query.h"
+#include "mocapdb/phase_query.h"
 
 namespace mocapdb::bench {
 
