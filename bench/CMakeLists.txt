@@ -62,3 +62,11 @@ mocapdb_warnings(pose_search_bench)
 target_include_directories(pose_search_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(pose_search_bench PRIVATE mocapdb mocapdb_synth benchmark::benchmark faiss
                       nanoflann::nanoflann OpenMP::OpenMP_CXX)
+
+# basex_query_bench runs a BaseX server (a JVM) at run time; it builds without
+# one and skips its BaseX benchmarks with the reason when none can start.
+find_program(BASEX_SERVER basexserver)
+if(NOT BASEX_SERVER)
+  message(STATUS "bench: basexserver not found: basex_query_bench will skip its BaseX "
+                 "benchmarks (scripts/install-deps --bench installs basex and a Java runtime)")
+endif()
