@@ -34,9 +34,39 @@ target_link_libraries(mocapdb_baselines
   PRIVATE ${BERKELEY_DB_CXX_LIBRARY} PkgConfig::TOKYOCABINET PkgConfig::LMDB)
 
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+list(FILTER bench_sources EXCLUDE REGEX "pose_search_bench\\.cc$")
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   mocapdb_warnings(${name})
-  target_link_libraries(${name} PRIVATE mocapdb_baselines)
+  if(name STREQUAL "import_breakdown_bench")
+    # mocapdb against itself (import vs parse): no baseline engine involved.
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE MOCAPDB_SHARED_DATA="${MOCAPDB_SHARED_DATA}")
+    target_link_libraries(${name} PRIVATE mocapdb benchmark::benchmark)
+  else()
+    target_link_libraries(${name} PRIVATE mocapdb_baselines)
+  endif()
 endforeach()
+# The measurement behind not requiring Boost.Interprocess (README, "The design's libraries").
+target_link_libraries(mapping_bench PRIVATE Boost::headers)
+
+# The pose-search benchmark's baselines (Debian libfaiss-dev, libnanoflann-dev):
+# benchmarks only, never the library.
+find_package(faiss REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(OpenMP REQUIRED)
+# It needs none of the storage baselines, so it does not link mocapdb_baselines.
+add_executable(pose_search_bench ${CMAKE_CURRENT_SOURCE_DIR}/pose_search_bench.cc)
+mocapdb_warnings(pose_search_bench)
+target_include_directories(pose_search_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(pose_search_bench PRIVATE mocapdb mocapdb_synth benchmark::benchmark faiss
+                      nanoflann::nanoflann OpenMP::OpenMP_CXX)
+
+# basex_query_bench runs a BaseX server (a JVM) at run time; it builds without
+# one and skips its BaseX benchmarks with the reason when none can start.
+find_program(BASEX_SERVER basexserver)
+if(NOT BASEX_SERVER)
+  message(STATUS "bench: basexserver not found: basex_query_bench will skip its BaseX "
+                 "benchmarks (scripts/install-deps --bench installs basex and a Java runtime)")
+endif()

@@ -95,7 +95,10 @@ def load_results():
                 # Warm runs do no I/O: CPU time leaves out the time the thread waited
                 # for one of the two shared cores. Cold runs and imports wait on the
                 # disk: wall-clock. Other programs' benchmarks are in-memory: CPU time.
-                waits = name.endswith("/cold") or name.startswith("BM_Import/")
+                # basex_query_bench: the work happens in the BaseX server process.
+                waits = (name.endswith("/cold") or name.startswith(
+                    ("BM_Import/", "BM_ImportFiles/", "BM_ParseOnly/"))
+                         or program == "basex_query_bench")
                 clock = "real_time" if waits else "cpu_time"
                 record["us"] = run[clock] * UNIT_TO_US.get(run.get("time_unit", "ns"), 1e-3)
             # Names are unique among the paper_* programs; another program's
@@ -672,6 +675,93 @@ def table1_section(runs):
     return "".join(text)
 
 
+def basex_section(runs, contexts):
+    prefix = "basex_query_bench:"
+    mine = {k[len(prefix):]: r for k, r in runs.items() if k.startswith(prefix)}
+    if not mine:
+        return ""
+    get = lambda name: mine.get(name, {}).get("us")
+    query = lambda engine, corpus, mode, q: get(f"BM_PhaseQuery/{engine}/{corpus}/{mode}/{q}")
+    context = contexts.get("basex_query_bench", {})
+    load = context.get("load_avg", [])
+    text = ["## Table 1 in an XML database: BaseX against the phase index\n\n",
+            "`bench/basex_query_bench.cc`: the same ELAN documents in BaseX 9.7.2 (Debian's "
+            "`basex`, its server on 127.0.0.1 started and stopped by the benchmark, queried over "
+            "its TCP client protocol from C++: a query is prepared once and each iteration is "
+            "one EXECUTE request and its serialized result, so JVM start-up is never timed; the "
+            "text, attribute and token indexes on, checked with `INFO DB`) and in mocapdb (the "
+            "work of `mocapdb annotate`). Each PhaseQuery is XQuery over the documents "
+            "(`bench/baselines/phase_xquery.h`): a condition selects the annotations of one tier "
+            "with one value, two conditions join the annotations of one document whose "
+            "intervals intersect. `basex`: ELAN's time slots resolved once at load into START/END "
+            "attributes (the fair comparison: mocapdb's index resolves them at load too); "
+            "`basex-slots`: the documents as ELAN wrote them, slots looked up by the query. "
+            "Eager = every hit serialized (BaseX) or materialized (mocapdb); first = BaseX "
+            "`head()` of the same FLWOR (BaseX iterates it and can stop at the first item), "
+            "mocapdb a `QueryCursor`'s first `Next()`. "
+            "Every BaseX result was compared with mocapdb's before timing (same hits, segments "
+            "and phase times; the program exits 1 on a difference). All times here are "
+            "**wall-clock** (the work runs in another process), least of three repetitions; "
+            f"the round trip of an empty prepared query, the floor of any BaseX time, was "
+            f"{fmt_us(get('BM_RoundTrip/basex'))}. **The machine was loaded by other engineers' "
+            f"builds and tests during this run** ({context.get('date', '?')}, load average "
+            f"{', '.join(f'{x:.1f}' for x in load) or '?'} on 2 cores at the start), which "
+            "inflates wall-clock times, BaseX's (several JVM threads) most; the ratios are "
+            "indicative only.\n\n"]
+    rows = []
+    for q, (first, hand, results, eager, iterations, lazy, total) in enumerate(TABLE1):
+        cond = first + (f" & {hand}" if hand else "")
+        hits = mine.get(f"BM_PhaseQuery/mocapdb/cmu06/eager/{q}", {}).get("hits")
+        rows.append((cond, "-" if hits is None else f"{hits:.0f}",
+                     fmt_us(query("basex", "cmu06", "eager", q)),
+                     fmt_us(query("basex", "cmu06", "first", q)),
+                     fmt_us(query("basex-slots", "cmu06", "eager", q)),
+                     fmt_us(query("basex-slots", "cmu06", "first", q)),
+                     fmt_us(query("mocapdb", "cmu06", "eager", q)),
+                     fmt_us(query("mocapdb", "cmu06", "first", q)),
+                     f"{eager} ms", f"{lazy} ms"))
+    text.append(table(["condition", "hits", "BaseX eager", "BaseX first", "BaseX eager, slots "
+                       "in query", "BaseX first, slots in query", "mocapdb eager",
+                       "mocapdb lazy (first)", "paper eager", "paper lazy"], rows))
+    generated = sorted({k.split("/")[2] for k in mine if k.startswith("BM_PhaseQuery/")
+                        and k.split("/")[2].startswith("phases:")},
+                       key=lambda c: int(c.split(":")[1]))
+    if generated:
+        rows = []
+        for corpus in generated:
+            for q in range(3):
+                record = mine.get(f"BM_PhaseQuery/mocapdb/{corpus}/eager/{q}")
+                if not record:
+                    continue
+                rows.append((f"{int(corpus.split(':')[1]):,}", record.get("label", "").strip(),
+                             f"{record.get('hits', 0):.0f}",
+                             fmt_us(query("basex", corpus, "eager", q)),
+                             fmt_us(query("basex", corpus, "first", q)),
+                             fmt_us(query("mocapdb", corpus, "eager", q)),
+                             fmt_us(query("mocapdb", corpus, "first", q))))
+        text.append("\nThe generated corpus (query_bench's, one .eaf per motion of 100 phases; "
+                    "the scale points are `$MOCAPDB_BASEX_PHASES`, by default 10,000 phases):\n")
+        text.append(table(["phases", "query", "hits", "BaseX eager", "BaseX first",
+                           "mocapdb eager", "mocapdb lazy (first)"], rows))
+    rows = []
+    for corpus in ["cmu06"] + generated:
+        m = mine.get(f"BM_Load/mocapdb/{corpus}", {})
+        if not m:
+            continue
+        rows.append((corpus, f"{m.get('documents', 0):.0f}", f"{m.get('phases', 0):.0f}",
+                     f"{m.get('input_bytes', 0) / 1e6:.2f}",
+                     fmt_us(get(f"BM_Load/basex/{corpus}")),
+                     fmt_us(get(f"BM_Load/basex-slots/{corpus}")), fmt_us(m.get("us"))))
+    text.append("\nLoad: the documents into the database, after one untimed load (JVM "
+                "warm-up, files in the page cache). BaseX: `db:create` from the files, with "
+                "the slots resolved in memory as each document is stored (`basex`) or not "
+                "(`basex-slots`), indexes built; mocapdb: read every .eaf with Xerces, build "
+                "the phase index, commit (what `mocapdb annotate DB *.eaf` does):\n")
+    text.append(table(["corpus", "documents", "phases", "input MB", "BaseX (slots resolved)",
+                       "BaseX (as written)", "mocapdb annotate"], rows))
+    return "".join(text)
+
+
 def counters_text(record):
     skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
             "iterations", "real_time", "cpu_time", "time_unit", "family_index",
@@ -723,6 +813,48 @@ def import_section(runs):
     return "".join(text)
 
 
+def import_breakdown_section(runs):
+    """Where `mocapdb import` spends its time against parsing alone (issue 13)."""
+    def run(kind, jobs):
+        return runs.get(f"import_breakdown_bench:BM_{kind}/jobs:{jobs}")
+    rows, verdicts = [], []
+    for jobs in (1, 2):
+        parse, imp = run("ParseOnly", jobs), run("ImportFiles", jobs)
+        if not parse or not imp or parse["us"] is None or imp["us"] is None:
+            continue
+        mb = parse.get("bytes_per_second", 0) * parse["us"] / 1e6 / 1e6
+        p_s, i_s = parse["us"] / 1e6, imp["us"] / 1e6
+        rows.append((str(jobs), f"{mb:.1f}", f"{p_s:.3f}", f"{mb / p_s:.0f}", f"{i_s:.3f}",
+                     f"{mb / i_s:.0f}", f"{i_s / p_s:.2f}x",
+                     f"{imp.get('read_s', 0):.3f}", f"{imp.get('parse_s', 0):.3f}",
+                     f"{imp.get('wait_s', 0):.3f}", f"{imp.get('put_s', 0):.3f}",
+                     f"{imp.get('commit_s', 0):.3f}"))
+        if jobs == 2:
+            stored = imp.get("put_s", 0) + imp.get("commit_s", 0)
+            verdicts.append(f"Target (issue 13): import within 1.5x of the parse time on 2 cores: "
+                            f"{i_s / p_s:.2f}x, {verdict(i_s / p_s <= 1.5)}. Put and commit take "
+                            f"{stored:.3f} s ({100 * stored / i_s:.0f}% of the import); the storing "
+                            f"thread waits for parsed files {imp.get('wait_s', 0):.3f} s, so the "
+                            "import is bound by the parse. Compare the MB/s with the load average "
+                            "of this program in the Machine section: on two shared cores every "
+                            "thread competes with the other work.")
+    if not rows:
+        return ""
+    text = ["## Import breakdown: where import time goes, against parsing alone\n\n",
+            "`import_breakdown_bench`, every BVH file under `../shared/data/bvh/cmu-iclone` and "
+            "`cmu-hahne`, wall-clock seconds per pass (mean of 3). `parse only`: the importer's "
+            "parallel parser (read + BVH parse on J threads, in order, results dropped). "
+            "`import`: `ImportFiles` into a fresh database (FullAccess, uncompressed): the same "
+            "parser, then Put, batched commits and the final fdatasync. The last five columns "
+            "are the import's `ImportTimes` (also printed by `mocapdb import --stats`): read and "
+            "parse summed over the parser threads; wait (for the next parsed file), put and "
+            "commit on the storing thread.\n\n",
+            table(["jobs", "BVH MB", "parse only s", "MB/s", "import s", "MB/s", "import / parse",
+                   "read s", "parse s", "wait s", "put s", "commit s"], rows),
+            "\n" + " ".join(verdicts) + "\n"]
+    return "".join(text)
+
+
 def scale_section(runs):
     keys = [k for k in runs if k.startswith("BM_Scale/")]
     if not keys:
@@ -756,8 +888,58 @@ def scale_section(runs):
     return "".join(text)
 
 
+def sampling_section(runs):
+    """Issue 14: ns per sampled pose (bench/sample_bench), beside the memcpy floor."""
+    name = lambda rest: f"sample_bench:BM_{rest}"
+    if not any(k.startswith("sample_bench:") for k in runs):
+        return ""
+    skeletons = [("cmu31", "31 (CMU)"), ("nodes38", "38"), ("joints99", "99 (iClone CMU)")]
+    orders = ["forward", "backward", "random"]
+    layouts = ["full", "frame:10", "joint", "joint-frame:10", "full+zstd", "frame:10+zstd",
+               "joint-frame:100+zstd"]
+    text = ["## Sampling a pose at a time (issue 14)\n\n",
+            "`build/bench/sample_bench`: `Sampler::Sample`, interpolated (slerp/lerp, clamp), one "
+            "pose of every joint per call, at 60 fps times between the 120 fps frames of a 4,000-frame "
+            "motion, in three orders; the floor is a memcpy of the two frames a sample reads "
+            "(2 x joints x 16 bytes from a frame-major array, same frames, same order). CPU time, "
+            "least of five repetitions. Target: an interpolated 38-joint pose in <= 300 ns warm, "
+            "any order. For context only (not measured here): ACL publishes 0.9 us for one "
+            "CMU pose, cold, on a tablet. The machine was shared while this ran (load average in "
+            "the machine table, `sample_bench`): the same arithmetic in four uncompressed layouts "
+            "gives the spread of one run.\n"]
+    for skeleton, label in skeletons:
+        rows = []
+        for order in orders:
+            floor = us(runs, name(f"MemcpyTwoFrames/{skeleton}/{order}"))
+            row = [order, fmt_us(floor)]
+            for layout in layouts:
+                row.append(with_ratio(us(runs, name(f"Sample/{skeleton}/{layout}/{order}")), floor))
+            row.append(fmt_us(us(runs, name(f"DatabaseSample/{skeleton}/full/{order}"))))
+            rows.append(row)
+        text.append(f"\n### {label} joints\n")
+        text.append(table(["order", "memcpy floor"] + [f"`{l}`" for l in layouts] +
+                          ["`Database::Sample` full"], rows))
+    rows = []
+    for layout in layouts[:4]:
+        for order in orders:
+            value = us(runs, name(f"Sample/nodes38/{layout}/{order}"))
+            floor = us(runs, name(f"MemcpyTwoFrames/nodes38/{order}"))
+            rows.append([f"`{layout}` {order}", fmt_us(value), fmt_us(floor),
+                         verdict(None if value is None else value <= 0.300)])
+    text.append("\n### Target: 38 joints, interpolated, warm, <= 300 ns in any order\n")
+    text.append(table(["layout, order", "mocapdb", "memcpy floor", "target"], rows))
+    text.append("Compressed motions decode whole frame blocks (spec/sampling.md section 5): the "
+                "zstd columns show what a seek costs, one block decode per block change "
+                "(`frame:10+zstd`: 10 frames of every joint; `joint-frame:100+zstd`: 38 fragments "
+                "of 100 frames), while `full+zstd` decodes the whole motion once into the Sampler "
+                "(outside the timed loop, as every Sampler's first sample is) and then samples at "
+                "the uncompressed cost. `Database::Sample` (no Sampler) "
+                "resolves the entry and every column per call.\n\n")
+    return "".join(text)
+
+
 def others_section(runs):
-    mine = ("paper_",)
+    mine = ("paper_", "import_breakdown_bench", "sample_bench", "basex_query_bench")
     programs = sorted({r["program"] for r in runs.values() if not r["program"].startswith(mine)})
     text = []
     for program in programs:
@@ -779,6 +961,27 @@ def skipped_section(runs):
     if not rows:
         return ""
     return "## Skipped benchmarks\n\n" + table(["benchmark", "reason"], rows)
+
+
+def python_section():
+    """The Python module's benchmarks (bench/python/python_bench.py, run by bench/run)."""
+    path = os.path.join(HERE, "results", "python_bench.md")
+    if not os.path.exists(path):
+        return ""
+    with open(path) as f:
+        body = f.read()
+    return (
+        "## Python: the database as numpy arrays (issue 16)\n\n"
+        "`PYTHONPATH=build/python /usr/bin/python3 bench/python/python_bench.py --data "
+        "../shared/data` (run by `bench/run`), timed with `time.perf_counter` in the Python "
+        "process, wall-clock: per call, least and median over rounds. Targets: a 4,000 x 38 "
+        "motion as a numpy view from the key <= 5 us; a verified copy <= 1.5x a numpy copy of "
+        "the same bytes; CMU subject 6 from the database >= 100x faster than parsing its BVH "
+        "files with a straightforward Python + numpy loader (`bench/python/bvh_numpy_loader.py`, "
+        "whose numbers are checked against the database's). The 4,000 x 38 motion is generated "
+        "with every joint moving, which gives one strided view; CMU motions have constant "
+        "joints, so their `.rotations` is a verified copy and `joint_rotations` gives the "
+        "views.\n\n" + body)
 
 
 COMPARABILITY = """## What is and is not comparable with the paper
@@ -816,9 +1019,13 @@ COMPARABILITY = """## What is and is not comparable with the paper
 REPRODUCE = """## How to reproduce
 
 ```
-scripts/install-deps        # Debian packages, including libdb5.3++-dev, libtokyocabinet-dev, liblmdb-dev, gnuplot-nox
-bench/run                   # Release build, every bench program, this report (5-10 minutes on 2 cores)
+scripts/install-deps --bench  # Debian packages, including libdb5.3++-dev, libtokyocabinet-dev, liblmdb-dev, gnuplot-nox, and (--bench) basex + default-jre-headless
+bench/run                     # the same install, Release build, every bench program, this report (5-10 minutes on 2 cores)
 ```
+
+`build/bench/basex_query_bench` alone: about 2 minutes on the loaded machine (BaseX loads
+dominate); `MOCAPDB_BASEX_PHASES=10000,100000` adds generated scale points (BaseX took 315 s to
+load 100,000 phases with its first loader, so they are not in the default run).
 
 `bench/run` writes raw Google Benchmark JSON to `bench/results/<program>.json` (with each
 program's console output in `.txt`), the machine to `bench/results/machine.txt`, then runs
@@ -849,10 +1056,14 @@ def main():
         fig4_section(runs),
         range_section(runs),
         table1_section(runs),
+        basex_section(runs, contexts),
         import_section(runs),
+        import_breakdown_section(runs),
         scale_section(runs),
+        sampling_section(runs),
         others_section(runs),
         skipped_section(runs),
+        python_section(),
         COMPARABILITY,
         REPRODUCE,
     ]

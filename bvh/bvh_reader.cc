@@ -1,13 +1,16 @@
 #include "mocapdb/bvh_reader.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <unordered_map>
 
+#include "base/input_file.h"
+#include "base/number.h"
 #include "bvh/bvh_frames_internal.h"
 #include "bvh/bvh_lexer_internal.h"
-#include "base/number.h"
 
 namespace mocapdb {
 namespace {
@@ -75,6 +78,8 @@ class HierarchyParser {
   std::vector<RawJoint> joints_;
   std::vector<RawEndSite> end_sites_;
   std::vector<OpenBlock> stack_;
+  // Joint name -> the line it was first declared on (names must be unique).
+  std::unordered_map<std::string_view, size_t> joint_lines_;
 };
 
 Status HierarchyParser::Parse() {
@@ -164,6 +169,14 @@ Status HierarchyParser::OpenJoint(const Token& keyword, int32_t parent) {
     return lexer_.Error(keyword.line, keyword.column + keyword.text.size(),
                         std::string(keyword.text) + " needs a name");
   }
+  // A second joint of the same name could not be addressed by name (--joints,
+  // JSON object keys): refused, spec/bvh.md section 3.
+  const auto [first, inserted] = joint_lines_.emplace(name.text, name.line);
+  if (!inserted) {
+    return lexer_.Error(name, "duplicate joint name " + Quoted(name.text) +
+                                  " (first declared at line " + std::to_string(first->second) +
+                                  ")");
+  }
   MOCAPDB_RETURN_IF_ERROR(ExpectOpenBrace(keyword, brace));
   joints_.push_back(RawJoint{std::string(name.text), parent, Vec3{}, {}});
   stack_.push_back(OpenBlock{static_cast<int32_t>(joints_.size() - 1), -1, keyword});
@@ -208,6 +221,10 @@ Status HierarchyParser::ParseOffset(OpenBlock& block, const Token& keyword) {
                               (token.text.empty() ? "the end of input" : Quoted(token.text)));
     }
     value = static_cast<float>(parsed);
+    if (!std::isfinite(value)) {
+      return lexer_.Error(token, "OFFSET value " + Quoted(token.text) + " " +
+                                     std::string(bvh_internal::kOutOfFloatRange));
+    }
   }
   Vec3 offset{xyz[0], xyz[1], xyz[2]};
   if (block.joint >= 0) {
@@ -328,13 +345,7 @@ Result<BvhDocument> ReadBvh(std::string_view text, const BvhReadOptions& options
 
 Result<BvhDocument> ReadBvhFile(const std::string& path, BvhReadOptions options) {
   if (options.source_name == BvhReadOptions().source_name) options.source_name = path;
-  std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!file) return Status::IOError(path + ": " + std::strerror(errno));
-  std::string text;
-  char buffer[1 << 16];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) text.append(buffer, n);
-  if (std::ferror(file.get())) return Status::IOError(path + ": read error");
+  MOCAPDB_ASSIGN_OR_RETURN(const std::string text, ReadInputFile(path, options.max_file_bytes));
   return ReadBvh(text, options);
 }
 

@@ -10,12 +10,14 @@ install(TARGETS mocapdb ${modules} EXPORT mocapdbTargets
 # include/leveldb/): internal headers stay beside their code. tests/install
 # fails if one of these reaches a header outside this list.
 set(MOCAPDB_PUBLIC_HEADERS
-  status.h
+  status.h output_file.h
   quaternion.h skeleton.h motion.h
   bvh_reader.h bvh_writer.h
-  layout.h motion_view.h database.h
+  layout.h motion_view.h database.h sample.h
   annotation.h annotation_import.h phase_index.h phase_query.h
-  frame_distance.h motion_window.h dtw.h motion_store.h candidate_source.h selector.h synthesis.h)
+  frame_distance.h motion_window.h dtw.h motion_store.h candidate_source.h selector.h synthesis.h
+  motion_keys.h input_files.h bulk_importer.h
+  feature_schema.h feature_extractor.h pose_index.h)
 list(TRANSFORM MOCAPDB_PUBLIC_HEADERS PREPEND ${PROJECT_SOURCE_DIR}/include/mocapdb/)
 file(GLOB present_headers ${PROJECT_SOURCE_DIR}/include/mocapdb/*.h)
 foreach(header ${present_headers})

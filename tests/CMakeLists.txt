@@ -36,6 +36,7 @@ target_link_libraries(mocapdb_test_support PUBLIC mocapdb_base GTest::gtest)
 # helper whose name another test file of its binary also defines.
 set_source_files_properties(
   motion/kinematics_test.cc select/synthesis_test.cc tools/select_commands_test.cc
+  tools/import_keys_test.cc
   reliability/crash_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
@@ -44,6 +45,7 @@ mocapdb_test_dir(motion mocapdb_motion mocapdb_synth)
 mocapdb_test_dir(bvh mocapdb_bvh mocapdb_synth)
 mocapdb_test_dir(format mocapdb_format)
 mocapdb_test_dir(engine mocapdb_engine mocapdb_synth)
+mocapdb_test_dir(import mocapdb_import mocapdb_synth)
 mocapdb_test_dir(query mocapdb_query mocapdb_synth)
 mocapdb_test_dir(select mocapdb_select mocapdb_synth)
 mocapdb_test_dir(tools mocapdb mocapdb_synth)
@@ -70,4 +72,15 @@ if(Python3_Interpreter_FOUND)
             --mocapdb $<TARGET_FILE:mocapdb_cli> --out ${PROJECT_BINARY_DIR}/web-artifacts)
   set_tests_properties(Web.BrowserShowsSkeletonTimelineQueryAndSelection PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 240)
+# The Python module's pytest suite (tests/python), with the build's module first on the path
+# and the interpreter it was compiled for. pytest's exit status 5 ("no tests collected") is a
+# skip, not a pass and not a failure.
+if(TARGET mocapdb_python)
+  add_test(NAME Python.pytest
+    COMMAND ${MOCAPDB_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOCAPDB_BIN=$<TARGET_FILE:mocapdb_cli>;MOCAPDB_SHARED_DATA=${MOCAPDB_SHARED_DATA};MOCAPDB_SOURCE_DIR=${PROJECT_SOURCE_DIR};MOCAPDB_BUILD_DIR=${PROJECT_BINARY_DIR};MOCAPDB_PYTHON_INSTALL_DIR=${MOCAPDB_PYTHON_INSTALL_DIR}"
+    SKIP_RETURN_CODE 5
+    TIMEOUT 300)
 endif()

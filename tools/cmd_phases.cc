@@ -4,11 +4,13 @@
 #include <vector>
 
 #include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
 #include "tools/json_shapes.h"
 #include "tools/query_session.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -18,9 +20,12 @@ constexpr char kUsage[] =
     "\n"
     "Lists the channels (ELAN tiers, ANVIL tracks) of the phase index of DB and,\n"
     "per channel, its values with the number of phases of each, over every motion\n"
-    "or, with KEY, in that motion only. Channels and values are sorted bytewise.\n"
+    "or, with KEY, in that motion only. Channels and values are sorted bytewise and\n"
+    "printed as a query must write them: quoted when they hold a space or one of\n"
+    "()&|=,[]{}\"<> (an ANVIL attribute channel: \"Global error[type]\"=none).\n"
     "\n"
-    "  --json   one JSON object: {\"channels\": [{\"name\": ..., \"values\": {value: count}}]}\n"
+    "  --json   one JSON object: {\"channels\": [{\"name\": ..., \"query_name\": ...,\n"
+    "           \"values\": {value: count}, \"query_values\": [value as a query writes it]}]}\n"
     "\n"
     "Exit status: 0 on success, 1 if the database cannot be read or KEY has no\n"
     "phases, 2 on a usage error.\n";
@@ -58,9 +63,9 @@ int RunPhases(const std::vector<std::string>& argv) {
     }
     if (values.empty()) continue;
     const std::string_view name = index.ChannelName(channel);
-    std::printf("%.*s:", static_cast<int>(name.size()), name.data());
+    std::printf("%s:", Printable(QueryName(name)).c_str());
     for (const auto& [value, count] : values) {
-      std::printf("  %s %llu", value.empty() ? "\"\"" : std::string(value).c_str(),
+      std::printf("  %s %llu", Printable(QueryName(value)).c_str(),
                   static_cast<unsigned long long>(count));
     }
     std::printf("\n");

@@ -60,6 +60,8 @@ void WriteQueryHit(JsonWriter& json, const QueryHit& hit) {
   WriteOptionalFrame(json, hit.start_frame);
   json.Key("end_frame");
   WriteOptionalFrame(json, hit.end_frame);
+  json.Key("damaged");
+  json.Bool(hit.raw_data_damaged);
   json.Key("phases");
   json.BeginArray();
   for (const MatchedPhase& phase : hit.phases) {
@@ -139,6 +141,8 @@ void WritePhaseDictionary(JsonWriter& json, const PhaseIndex& index,
     json.BeginObject();
     json.Key("name");
     json.String(index.ChannelName(channel));
+    json.Key("query_name");
+    json.String(QueryName(index.ChannelName(channel)));
     json.Key("values");
     json.BeginObject();
     for (const auto& [value, count] : values) {
@@ -146,6 +150,10 @@ void WritePhaseDictionary(JsonWriter& json, const PhaseIndex& index,
       json.Uint(count);
     }
     json.EndObject();
+    json.Key("query_values");
+    json.BeginArray();
+    for (const auto& value : values) json.String(QueryName(value.first));
+    json.EndArray();
     json.EndObject();
   }
   json.EndArray();

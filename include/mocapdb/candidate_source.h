@@ -22,17 +22,23 @@ struct Candidate {
 class CandidateSource {
  public:
   virtual ~CandidateSource() = default;
-  // Writes the next candidate and returns true, or returns false at the end.
+  // Writes the next candidate and returns true, or returns false at the end
+  // or on an error.
   virtual bool Next(Candidate* candidate) = 0;
+  // After Next returned false: Ok at the end, else why it stopped.
+  virtual Status status() const { return Status::Ok(); }
 };
 
 // The hits of a PhaseQuery, in query order, as candidates. Hits without
-// frames (a key with annotations but no raw motion) are skipped and counted.
+// frames (a key with annotations but no raw motion) are skipped and counted;
+// hits whose raw data is damaged are not skipped (damage is never absence):
+// the selector reports them as Corruption.
 // Borrows nothing but the cursor it owns; valid while the cursor's index is.
 class QueryCandidateSource : public CandidateSource {
  public:
   explicit QueryCandidateSource(QueryCursor cursor) : cursor_(std::move(cursor)) {}
   bool Next(Candidate* candidate) override;
+  Status status() const override { return cursor_.status(); }
   uint64_t hits_without_frames() const { return hits_without_frames_; }
 
  private:

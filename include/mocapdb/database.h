@@ -37,6 +37,9 @@
 
 namespace mocapdb {
 
+struct SampleOptions;  // sample.h
+class Sampler;         // sample.h
+
 struct OpenOptions {
   bool read_only = true;
   bool create_if_missing = false;  // only with read_only = false
@@ -72,6 +75,22 @@ class MotionRef {
  public:
   MotionRef() = default;
 
+  // A description of a motion held outside any Database, for a MotionStore of
+  // one's own (select/): it carries the counts and nothing else, and every
+  // Database call refuses it. `key` must outlive the ref.
+  static MotionRef Describe(std::string_view key, uint32_t frame_count, uint32_t joint_count,
+                            uint32_t translated_count, double frame_time,
+                            uint32_t skeleton_id = 0) {
+    MotionRef ref;
+    ref.key_ = key;
+    ref.frame_count_ = frame_count;
+    ref.joint_count_ = joint_count;
+    ref.translated_count_ = translated_count;
+    ref.frame_time_ = frame_time;
+    ref.skeleton_id_ = skeleton_id;
+    return ref;
+  }
+
   std::string_view key() const { return key_; }
   uint32_t frame_count() const { return frame_count_; }
   uint32_t joint_count() const { return joint_count_; }
@@ -79,7 +98,7 @@ class MotionRef {
   double frame_time() const { return frame_time_; }                 // seconds per frame
   const Layout& layout() const { return layout_; }
   uint32_t skeleton_id() const { return skeleton_id_; }  // equal ids: one shared skeleton
-  bool valid() const { return snapshot_ != nullptr; }
+  bool valid() const { return snapshot_ != nullptr; }  // made by a Database
 
   // True when both name the same stored version of a motion (the same entry of
   // the same committed state).
@@ -121,8 +140,13 @@ struct PoseBuffer {
   std::span<Vec3> translations;    // frames.size() * translated_count, always frame-major
 };
 
+// The most one ReadMotion (and so Relayout, which decodes a whole motion)
+// materializes: 1 GiB of rotations and translations (spec/limits.md 4).
+inline constexpr uint64_t kMaxReadMotionBytes = uint64_t{1} << 30;
+
 struct DatabaseStats {
-  uint64_t motion_count = 0;
+  uint64_t motion_count = 0;          // entries in the committed state, damaged ones included
+  uint64_t damaged_motion_count = 0;  // entries that fail their checks (not in Keys())
   uint64_t skeleton_count = 0;
   uint64_t fragment_count = 0;
   uint64_t file_bytes = 0;
@@ -139,6 +163,14 @@ class Database {
   // entry's checksum is verified the first time it is found.
   static Result<std::unique_ptr<Database>> Open(const std::string& path,
                                                 const OpenOptions& options = {});
+  // A writer refuses (Corruption) a file whose newer superblock is damaged:
+  // writing would cut that commit off for good. RepairSuperblocks is the
+  // explicit way on: it takes the write lock and, if a superblock slot is
+  // damaged or names a state the file cannot back, gives that commit up by
+  // writing the intact state, one generation on, over it (spec/format.md
+  // 6.1). Appends one line per repaired slot (what was lost) to *repaired;
+  // Ok with nothing appended when both slots were sound.
+  static Status RepairSuperblocks(const std::string& path, std::vector<std::string>* repaired);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
@@ -150,9 +182,13 @@ class Database {
 
   // The motion stored under `key`, or NotFound.
   Result<MotionRef> Find(std::string_view key) const;
-  // Every key, in directory order (not sorted).
-  void ForEachMotion(const std::function<void(const MotionRef&)>& fn) const;
-  std::vector<std::string> Keys() const;  // sorted
+  // Calls `fn` for every motion whose entry is sound, in directory order (not
+  // sorted). Damage is never absence: if any entry is damaged, returns
+  // Corruption saying how many were skipped and naming the first.
+  Status ForEachMotion(const std::function<void(const MotionRef&)>& fn) const;
+  // The keys of the sound entries, sorted (Stats().damaged_motion_count says
+  // how many damaged ones there are besides).
+  std::vector<std::string> Keys() const;
   DatabaseStats Stats() const;
 
   // The skeleton of a stored motion, decoded once per distinct skeleton and cached.
@@ -173,7 +209,22 @@ class Database {
   // the size given in PoseBuffer.
   Status Get(const MotionRef& motion, const GetRequest& request, const PoseBuffer& out) const;
 
-  // Convenience: the frames of a motion as a Motion (allocates).
+  // The warnings stored with a motion by Put, in order; empty if none. Verifies
+  // the motion's header checksum (Corruption on damage).
+  Result<std::vector<std::string>> Warnings(const MotionRef& motion) const;
+
+  // The pose at time t seconds (between frames, before 0, past the end, looped:
+  // see sample.h, which declares SampleOptions) into `out`, sized for one
+  // frame. Uncompressed: straight from the map, no allocation, no lock, no
+  // checksum (like a view). Compressed: the one or two frames are decoded
+  // through Get (verified) on every call; a Sampler caches decoded blocks.
+  Status Sample(const MotionRef& motion, double t, const SampleOptions& options,
+                const PoseBuffer& out) const;
+
+  // Convenience: the frames of a motion as a Motion (allocates). A range
+  // whose decoded size passes kMaxReadMotionBytes is refused with
+  // InvalidArgument before anything is allocated (a file may declare 2^32 - 1
+  // frames in a few bytes); read such a motion in ranges, or with Get.
   Result<Motion> ReadMotion(const MotionRef& motion, FrameRange frames) const;
 
   // A named section (such as the phase index, see query/), 64-byte aligned in
@@ -192,9 +243,11 @@ class Database {
   // --- Writing (read_only = false) ------------------------------------------
 
   // Stages `motion` under `key`. An existing key is refused with
-  // InvalidArgument unless replace is true.
-  Status Put(std::string_view key, const Motion& motion, const Layout& layout,
-             bool replace = false);
+  // InvalidArgument unless replace is true. `warnings` (the BVH reader's, say)
+  // are kept with the motion: at most 64 of at most 1024 bytes each, the rest
+  // counted in a last one (spec/format.md 3.4.1).
+  Status Put(std::string_view key, const Motion& motion, const Layout& layout, bool replace = false,
+             std::span<const std::string> warnings = {});
   Status Delete(std::string_view key);
   // Rewrites a stored motion in another layout; readers keep seeing the old
   // one until Commit. The key must have no staged change (InvalidArgument).
@@ -212,6 +265,7 @@ class Database {
   Status Compact();
 
  private:
+  friend class Sampler;
   struct Impl;
   explicit Database(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
