@@ -8,17 +8,10 @@
 #include <cstring>
 #include <new>
 
+#include "base/file_kind.h"
+
 namespace mocapdb {
 namespace {
-
-const char* KindOf(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
 
 class Descriptor {
  public:
@@ -48,7 +41,7 @@ Result<std::string> ReadInputFile(const std::string& path, uint64_t max_bytes) {
   if (::fstat(fd.get(), &st) != 0)
     return Status::IOError(path + ": fstat: " + std::strerror(errno));
   if (!S_ISREG(st.st_mode)) {
-    return Status::InvalidArgument(path + ": is " + std::string(KindOf(st.st_mode)) +
+    return Status::InvalidArgument(path + ": is " + std::string(internal::FileKind(st.st_mode)) +
                                    ", not a regular file; not read");
   }
   const auto size = static_cast<uint64_t>(st.st_size);

@@ -13,19 +13,12 @@
 
 #include "base/fault_injection.h"
 
+#include "base/file_kind.h"
+
 namespace mocapdb {
 namespace {
 
 std::string Reason(int error) { return std::strerror(error); }
-
-const char* KindOf(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
 
 std::string DirectoryOf(const std::string& path) {
   size_t slash = path.find_last_of('/');
@@ -73,7 +66,7 @@ Result<OutputTarget> CheckOutputPath(const std::string& path, const OutputFileOp
     if (::stat(target.path.c_str(), &st) != 0) return Status::IOError(path + ": " + Reason(errno));
   }
   if (!S_ISREG(st.st_mode)) {
-    return Status::InvalidArgument(path + ": is " + std::string(KindOf(st.st_mode)) +
+    return Status::InvalidArgument(path + ": is " + std::string(internal::FileKind(st.st_mode)) +
                                    ", not a regular file; refusing to write it");
   }
   for (const std::string& guarded : options.protected_files) {

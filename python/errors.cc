@@ -7,6 +7,7 @@
 //     IOError                     also an OSError
 //     NotSupportedError           also a NotImplementedError
 //     BusyError                   another writer holds the database
+//     ResourceExhaustedError      a query passed its memory or time budget
 //
 // The message is the C++ Status message unchanged ("006_02.bvh:41:17: ...").
 #include <Python.h>
@@ -24,6 +25,7 @@ struct ErrorClasses {
   PyObject* io = nullptr;
   PyObject* not_supported = nullptr;
   PyObject* busy = nullptr;
+  PyObject* resource_exhausted = nullptr;
 };
 // Module-lifetime references (the module keeps them too); never freed, as
 // pybind11's own registered exceptions are not.
@@ -54,6 +56,8 @@ PyObject* ClassOf(Status::Code code) {
       return classes.not_supported;
     case Status::Code::kBusy:
       return classes.busy;
+    case Status::Code::kResourceExhausted:
+      return classes.resource_exhausted;
     case Status::Code::kOk:
       break;
   }
@@ -80,6 +84,9 @@ void RegisterErrors(py::module_& m) {
   classes.not_supported =
       NewError(m, "NotSupportedError", classes.base, PyExc_NotImplementedError,
                "The operation does not apply (e.g. a view of a compressed motion).");
+  classes.resource_exhausted =
+      NewError(m, "ResourceExhaustedError", classes.base, nullptr,
+               "An operation passed its budget (a query's memory or time limit).");
   classes.busy =
       NewError(m, "BusyError", classes.base, nullptr, "Another writer holds the database lock.");
 

@@ -29,6 +29,9 @@ class IOError(Error, OSError):
 class NotSupportedError(Error, NotImplementedError):
     """The operation does not apply (e.g. a view of a compressed motion)."""
 
+class ResourceExhaustedError(Error):
+    """An operation passed its budget (a query's memory or time limit)."""
+
 class BusyError(Error):
     """Another writer holds the database lock."""
 

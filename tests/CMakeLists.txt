@@ -72,6 +72,8 @@ if(Python3_Interpreter_FOUND)
             --mocapdb $<TARGET_FILE:mocapdb_cli> --out ${PROJECT_BINARY_DIR}/web-artifacts)
   set_tests_properties(Web.BrowserShowsSkeletonTimelineQueryAndSelection PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 240)
+endif()
+
 # The Python module's pytest suite (tests/python), with the build's module first on the path
 # and the interpreter it was compiled for. pytest's exit status 5 ("no tests collected") is a
 # skip, not a pass and not a failure.

@@ -158,7 +158,7 @@ int RunImport(const std::vector<std::string>& argv) {
     }
     if (!file.status.ok()) {
       std::fprintf(stderr, "mocapdb import: %s (%s skipped)\n",
-                   Printable(file.status.message()).c_str(), Printable(file.input->path).c_str());
+                   Printable(file.status.message()).c_str(), Printable(file.input->path.string()).c_str());
     }
     progress.Update(files_done, bytes_done);
   };
