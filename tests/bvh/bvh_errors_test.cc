@@ -183,7 +183,7 @@ TEST(BvhErrors, FileErrorsNameThePath) {
   testing::TempDir dir;
   auto missing = ReadBvhFile((dir / "missing.bvh").string());
   ASSERT_FALSE(missing.ok());
-  EXPECT_TRUE(missing.status().IsIOError());
+  EXPECT_TRUE(missing.status().IsNotFound());  // base/input_file: ENOENT is NotFound
   EXPECT_NE(missing.status().message().find("missing.bvh"), std::string_view::npos);
 
   std::string path = (dir / "glued.bvh").string();

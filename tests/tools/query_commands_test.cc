@@ -71,7 +71,8 @@ TEST(QueryCommands, JsonLinesCarryKeyTimesNullFramesAndPhases) {
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(result.out,
             "{\"key\":\"006_02\",\"start_ms\":187,\"end_ms\":794,\"start_frame\":null,"
-            "\"end_frame\":null,\"phases\":[{\"channel\":\"Dribble\",\"value\":\"ForwardD\","
+            "\"end_frame\":null,\"damaged\":false,\"phases\":[{\"channel\":\"Dribble\","
+            "\"value\":\"ForwardD\","
             "\"start_ms\":150,\"end_ms\":828},{\"channel\":\"Hand\",\"value\":\"Rhand\","
             "\"start_ms\":187,\"end_ms\":794}]}\n");
 }
