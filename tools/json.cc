@@ -71,7 +71,7 @@ void JsonWriter::String(std::string_view value) {
       default:
         if (code_point < 0x20 || (code_point >= 0x7F && code_point <= 0x9F) ||
             code_point == 0x2028 || code_point == 0x2029) {
-          char buf[8];
+          char buf[16];  // "\\u" and up to 8 hex digits as GCC counts an unsigned
           std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(code_point));
           out_ += buf;
         } else {
