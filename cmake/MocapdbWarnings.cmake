@@ -4,6 +4,11 @@
 # project root; only include/mocapdb/ is installed (cmake/MocapdbInstall.cmake).
 function(mocapdb_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  if(MOCAPDB_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Boost.Asio (server/) calls std::atomic_thread_fence, which GCC's ThreadSanitizer
+    # cannot model and warns about; the concurrency tests do not run the server.
+    target_compile_options(${target} PRIVATE -Wno-error=tsan)
+  endif()
   if(MOCAPDB_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # Sanitizer instrumentation changes GCC 12's inlining and makes its flow
     # warnings report false positives inside the standard library (std::regex,
