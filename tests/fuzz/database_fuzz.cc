@@ -58,11 +58,11 @@ bool SameBits(const void* a, const void* b, size_t bytes) { return std::memcmp(a
 // Reads frames [0, frames) of every joint both ways and one sub-range; the
 // three must agree. Returns false if the first read failed (damage).
 bool ReadAndCompare(const Database& db, const MotionRef& ref, uint32_t frames) {
-  const uint32_t joints = ref.joint_count;
+  const uint32_t joints = ref.joint_count();
   std::vector<mocapdb::Quat> frame_major(size_t{frames} * joints);
   std::vector<mocapdb::Quat> joint_major(frame_major.size());
   std::vector<mocapdb::Vec3> roots(frames);
-  std::vector<mocapdb::Vec3> translations(size_t{frames} * ref.translated_count);
+  std::vector<mocapdb::Vec3> translations(size_t{frames} * ref.translated_count());
   mocapdb::GetRequest request;
   request.frames = {0, frames};
   const mocapdb::Status first = db.Get(ref, request, {frame_major, roots, translations});
@@ -99,7 +99,7 @@ bool ReadAndCompare(const Database& db, const MotionRef& ref, uint32_t frames) {
   }
   // Views read the same bytes without verification; for an uncompressed motion
   // they must show what Get returned.
-  if (ref.layout.compression == mocapdb::Compression::kNone) {
+  if (ref.layout().compression == mocapdb::Compression::kNone) {
     for (uint32_t j = 0; j < joints; ++j) {
       auto view = db.Rotations(ref, j, {0, frames});
       if (!view.ok()) __builtin_trap();
@@ -109,11 +109,11 @@ bool ReadAndCompare(const Database& db, const MotionRef& ref, uint32_t frames) {
         }
       }
     }
-    for (uint32_t s = 0; s < ref.translated_count; ++s) {
+    for (uint32_t s = 0; s < ref.translated_count(); ++s) {
       auto view = db.Translations(ref, s, {0, frames});
       if (!view.ok()) __builtin_trap();
       for (uint32_t f = 0; f < view->size(); ++f) {
-        if (!SameBits(&(*view)[f], &translations[size_t{f} * ref.translated_count + s],
+        if (!SameBits(&(*view)[f], &translations[size_t{f} * ref.translated_count() + s],
                       sizeof(mocapdb::Vec3))) {
           __builtin_trap();
         }
@@ -127,12 +127,12 @@ bool ReadAndCompare(const Database& db, const MotionRef& ref, uint32_t frames) {
 // numbers, but must stay inside the map.
 void WalkViews(const Database& db, const MotionRef& ref, uint32_t frames) {
   volatile float sink = 0;
-  for (uint32_t j = 0; j < ref.joint_count; ++j) {
+  for (uint32_t j = 0; j < ref.joint_count(); ++j) {
     auto view = db.Rotations(ref, j, {0, frames});
     if (!view.ok()) continue;
     for (uint32_t f = 0; f < view->size(); ++f) sink = sink + (*view)[f].w;
   }
-  for (uint32_t s = 0; s < ref.translated_count; ++s) {
+  for (uint32_t s = 0; s < ref.translated_count(); ++s) {
     auto view = db.Translations(ref, s, {0, frames});
     if (!view.ok()) continue;
     for (uint32_t f = 0; f < view->size(); ++f) sink = sink + (*view)[f].x;
@@ -156,20 +156,21 @@ void QueryPhases(const Database& db, bool must_open) {
 // Reads everything; returns whether every read succeeded.
 bool ReadEverything(const Database& db) {
   bool all_ok = true;
-  db.ForEachMotion([&](const MotionRef& ref) {
-    auto found = db.Find(ref.key);
-    if (!found.ok() || found->entry_index != ref.entry_index) {
+  const mocapdb::Status walked = db.ForEachMotion([&](const MotionRef& ref) {
+    auto found = db.Find(ref.key());
+    if (!found.ok() || !found->SameEntry(ref)) {
       all_ok = false;  // a damaged directory slot on the probe path
     }
     if (!db.GetSkeleton(ref).ok()) all_ok = false;
-    const uint64_t per_frame = uint64_t{ref.joint_count} + ref.translated_count + 1;
+    const uint64_t per_frame = uint64_t{ref.joint_count()} + ref.translated_count() + 1;
     const uint32_t frames =
-        static_cast<uint32_t>(std::min<uint64_t>(ref.frame_count, kMaxValues / per_frame));
+        static_cast<uint32_t>(std::min<uint64_t>(ref.frame_count(), kMaxValues / per_frame));
     if (!ReadAndCompare(db, ref, frames)) {
       all_ok = false;
       WalkViews(db, ref, frames);
     }
   });
+  if (!walked.ok()) all_ok = false;  // damaged entries are counted, not skipped
   (void)db.Keys();
   (void)db.Stats();
   return all_ok;
