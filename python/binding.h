@@ -27,6 +27,7 @@
 
 #include "mocapdb/database.h"
 #include "mocapdb/phase_index.h"
+#include "mocapdb/pose_index.h"
 #include "mocapdb/status.h"
 
 namespace mocapdb::python {
@@ -58,9 +59,13 @@ T ValueOrThrow(Result<T> result) {
 struct SharedDatabase {
   std::unique_ptr<Database> db;
   mutable std::shared_mutex lock;
-  // The phase index, opened on first use and dropped by every commit (it
-  // borrows the section's bytes, which a commit replaces). Guarded by `lock`.
+  // The phase index and the pose index, each opened on first use and dropped
+  // by every commit and refresh (they borrow sections of the committed state).
+  // Opened under `lock` held shared, by any reader thread, so `derived_lock`
+  // serializes the opening; dropped under `lock` held exclusively.
+  mutable std::mutex derived_lock;
   mutable std::optional<PhaseIndex> phase_index;
+  mutable std::unique_ptr<PoseIndex> pose_index;
 
   // Whether each motion looked at gives one strided rotations view, and where
   // (motion_binding.cc), by key: deciding takes a view of every joint, which
@@ -76,6 +81,10 @@ struct SharedDatabase {
 
   // The phase index of the committed state. REQUIRES: `lock` held (shared or exclusive).
   const PhaseIndex& Index() const;
+  // The pose index (PoseIndex::Open: every motion's stored features) of the
+  // committed state; NotFoundError when the database has no features.
+  // REQUIRES: `lock` held (shared or exclusive).
+  const PoseIndex& Poses() const;
   // Drops what was derived from the committed state. REQUIRES: `lock` held exclusively.
   void ForgetCommittedState() const;
 };
@@ -87,6 +96,14 @@ py::capsule KeepAlive(DatabaseHandle owner);
 // keeps `base` alive and is not writable.
 py::array ReadOnlyFloatArray(const void* data, std::vector<py::ssize_t> shape,
                              std::vector<py::ssize_t> strides, py::handle base);
+// A fresh float32 array of `shape`, C-contiguous, aligned for Quat (numpy's
+// allocator gives 16 bytes on 64-bit glibc; checked, not assumed).
+py::array_t<float> NewFloatArray(std::vector<py::ssize_t> shape);
+// `out` (the argument called `name`) as a destination of `shape`: a writable,
+// C-contiguous, 16-byte aligned float32 array of exactly that shape, or
+// TypeError/ValueError naming the argument.
+py::array_t<float> CheckedFloatOut(const py::object& out, const std::vector<py::ssize_t>& shape,
+                                   const char* name = "out");
 // Clears the array's WRITEABLE flag (for arrays over memory that must not change).
 void MakeReadOnly(py::array& array);
 // The database of a handle that close() may have emptied: Error if closed.
@@ -102,6 +119,8 @@ void BindMotion(py::module_& m);
 void BindDatabase(py::module_& m);
 void BindQuery(py::module_& m);
 void BindSelect(py::module_& m);
+void BindSample(py::module_& m);
+void BindMatch(py::module_& m);
 void BindImport(py::module_& m);
 
 }  // namespace mocapdb::python

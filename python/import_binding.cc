@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +13,8 @@
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/bvh_reader.h"
 #include "python/binding.h"
+// Not public yet: staging a motion's pose features beside it (as `mocapdb import` does).
+#include "select/feature_store.h"
 
 namespace mocapdb::python {
 namespace {
@@ -80,9 +83,35 @@ void CommitBatch(const DatabaseHandle& handle, const Status& failure = Status::O
   ThrowIfError(failure);
 }
 
+// The schema features are computed with: the stored one, else the default
+// (staged, so that it is committed with the first batch); nullopt without features.
+std::optional<FeatureSchema> SchemaForImport(Database* db, bool features) {
+  if (!features) return std::nullopt;
+  Result<FeatureSchema> stored = LoadFeatureSchema(*db);
+  if (stored.ok()) return std::move(stored).value();
+  if (!stored.status().IsNotFound()) throw StatusError(stored.status());
+  FeatureSchema schema = FeatureSchema::Default();
+  ThrowIfError(StageFeatureSchema(db, schema));
+  return schema;
+}
+
+// Stages `motion` and, with a schema, its features in the same commit. A
+// motion whose features cannot be computed is stored without them (and
+// without the features of a motion it replaces), as `mocapdb import` does.
+Status PutWithFeatures(Database* db, const std::string& key, const Motion& motion,
+                       const Layout& layout, bool replace,
+                       const std::optional<FeatureSchema>& schema,
+                       std::vector<std::string>* featureless) {
+  MOCAPDB_RETURN_IF_ERROR(db->Put(key, motion, layout, replace));
+  if (!schema) return Status::Ok();
+  if (StageMotionFeatures(db, key, motion, *schema).ok()) return Status::Ok();
+  featureless->push_back(key);
+  return DeleteMotionFeatures(db, key);
+}
+
 std::vector<std::string> ImportBvh(const py::object& database, const py::object& paths,
                                    const std::string& layout_text, const std::string& compress,
-                                   bool replace, const py::object& progress) {
+                                   bool replace, bool features, const py::object& progress) {
   DatabaseHandle handle = HandleOf(database);
   if (handle->db->read_only()) {
     throw StatusError(
@@ -91,6 +120,12 @@ std::vector<std::string> ImportBvh(const py::object& database, const py::object&
   }
   Layout layout = LayoutOf(layout_text, compress);
   std::vector<std::string> files = CollectPaths(paths, {".bvh"});
+  std::optional<FeatureSchema> schema = [&] {
+    py::gil_scoped_release release;
+    std::unique_lock lock(handle->lock);
+    return SchemaForImport(handle->db.get(), features);
+  }();
+  std::vector<std::string> featureless;
   std::vector<std::string> keys;
   for (size_t i = 0; i < files.size(); ++i) {
     std::string key = std::filesystem::path(files[i]).stem().string();
@@ -99,7 +134,8 @@ std::vector<std::string> ImportBvh(const py::object& database, const py::object&
       Result<BvhDocument> parsed = ReadBvhFile(files[i]);
       if (!parsed.ok()) return parsed.status();
       std::unique_lock lock(handle->lock);
-      return handle->db->Put(key, parsed->motion, layout, replace);
+      return PutWithFeatures(handle->db.get(), key, parsed->motion, layout, replace, schema,
+                             &featureless);
     }();
     if (!status.ok()) CommitBatch(handle, status);
     keys.push_back(key);
@@ -112,6 +148,13 @@ std::vector<std::string> ImportBvh(const py::object& database, const py::object&
     }
   }
   CommitBatch(handle);
+  if (!featureless.empty()) {
+    std::string message = std::to_string(featureless.size()) +
+                          " motion(s) stored without pose features (too short or no matching "
+                          "joints for the schema), first '" +
+                          featureless.front() + "'";
+    if (PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1) != 0) throw py::error_already_set();
+  }
   return keys;
 }
 
@@ -146,11 +189,14 @@ size_t Annotate(const py::object& database, const py::object& paths,
 void BindImport(py::module_& m) {
   m.def("import_bvh", &ImportBvh, py::arg("db"), py::arg("paths"), py::kw_only(),
         py::arg("layout") = "full", py::arg("compress") = "none", py::arg("replace") = false,
-        py::arg("progress") = py::none(),
+        py::arg("features") = true, py::arg("progress") = py::none(),
         "Parses BVH files (a path, or a list; directories are searched recursively for *.bvh) "
         "and stores each under its file stem, committing every 256 files and at the end. "
         "layout: 'full', 'frame:P', 'joint', 'joint-frame:P' (or the paper's names); compress: "
-        "'none', 'zstd', 'zstd:L'. progress(done, total, path) is called after each file. A "
+        "'none', 'zstd', 'zstd:L'. features=True (the default, as `mocapdb import`) also stores "
+        "each motion's pose features (spec/features.md) in the same commit, for "
+        "Database.match; a motion whose features cannot be computed is stored without them. "
+        "progress(done, total, path) is called after each file. A "
         "file that fails raises its error (file:line:col), and an exception raised by progress "
         "propagates, after the files before it are committed. Returns the keys stored. Releases "
         "the GIL while parsing.");

@@ -15,5 +15,7 @@ PYBIND11_MODULE(mocapdb, m) {
   python::BindDatabase(m);
   python::BindQuery(m);
   python::BindSelect(m);
+  python::BindSample(m);
+  python::BindMatch(m);
   python::BindImport(m);
 }

@@ -28,35 +28,10 @@ namespace {
 constexpr py::ssize_t kQuatBytes = sizeof(Quat);
 constexpr py::ssize_t kFloatBytes = sizeof(float);
 
-// A fresh float32 array of `shape`, C-contiguous, aligned for Quat (numpy's
-// allocator gives 16 bytes on 64-bit glibc; checked, not assumed).
-py::array_t<float> NewFloatArray(std::vector<py::ssize_t> shape) {
-  py::array_t<float> array(shape);
-  if (reinterpret_cast<uintptr_t>(array.data()) % alignof(Quat) != 0) {
-    throw StatusError(Status::NotSupported("numpy returned a buffer not aligned to 16 bytes"));
-  }
-  return array;
-}
-
 Status GetLocked(const StoredMotion& motion, const GetRequest& request, const PoseBuffer& out) {
   py::gil_scoped_release release;
   std::shared_lock lock(motion.owner->lock);
   return Open(motion.owner).Get(motion.ref, request, out);
-}
-
-// `out` as the destination of a get of `shape`: a writable, C-contiguous,
-// 16-byte aligned float32 array of exactly that shape, or TypeError/ValueError.
-py::array_t<float> CheckedOut(const py::object& out, const std::vector<py::ssize_t>& shape) {
-  if (!py::isinstance<py::array_t<float>>(out))
-    throw py::type_error("out: expected a float32 array");
-  py::array_t<float> array = out.cast<py::array_t<float>>();
-  std::vector<py::ssize_t> actual(array.shape(), array.shape() + array.ndim());
-  if (actual != shape) throw py::value_error("out: wrong shape for this get");
-  if (!array.writeable() || !(array.flags() & py::array::c_style) ||
-      reinterpret_cast<uintptr_t>(array.data()) % alignof(Quat) != 0) {
-    throw py::value_error("out: must be writable, C-contiguous and 16-byte aligned");
-  }
-  return array;
 }
 
 py::array CopyRotations(const StoredMotion& motion, FrameRange frames,
@@ -67,7 +42,7 @@ py::array CopyRotations(const StoredMotion& motion, FrameRange frames,
   std::vector<py::ssize_t> shape = order == PoseOrder::kFrameMajor
                                        ? std::vector<py::ssize_t>{f, k, 4}
                                        : std::vector<py::ssize_t>{k, f, 4};
-  py::array_t<float> array = out.is_none() ? NewFloatArray(shape) : CheckedOut(out, shape);
+  py::array_t<float> array = out.is_none() ? NewFloatArray(shape) : CheckedFloatOut(out, shape);
   GetRequest request;
   request.frames = frames;
   request.joints = joints;

@@ -1,15 +1,30 @@
 // The owner of an open Database on the Python side, and the arrays that borrow from it.
+#include <cstdint>
+#include <string>
+
+#include "mocapdb/quaternion.h"
 #include "python/binding.h"
 
 namespace mocapdb::python {
 
 const PhaseIndex& SharedDatabase::Index() const {
+  std::lock_guard guard(derived_lock);
   if (!phase_index) phase_index = ValueOrThrow(PhaseIndex::Open(*db));
   return *phase_index;
 }
 
+const PoseIndex& SharedDatabase::Poses() const {
+  std::lock_guard guard(derived_lock);
+  if (!pose_index) pose_index = ValueOrThrow(PoseIndex::Open(*db));
+  return *pose_index;
+}
+
 void SharedDatabase::ForgetCommittedState() const {
-  phase_index.reset();
+  {
+    std::lock_guard guard(derived_lock);
+    phase_index.reset();
+    pose_index.reset();
+  }
   std::lock_guard guard(strided_lock);
   strided.clear();
 }
@@ -27,6 +42,33 @@ py::array ReadOnlyFloatArray(const void* data, std::vector<py::ssize_t> shape,
                              std::vector<py::ssize_t> strides, py::handle base) {
   py::array array(py::dtype::of<float>(), std::move(shape), std::move(strides), data, base);
   MakeReadOnly(array);
+  return array;
+}
+
+py::array_t<float> NewFloatArray(std::vector<py::ssize_t> shape) {
+  py::array_t<float> array(shape);
+  if (reinterpret_cast<uintptr_t>(array.data()) % alignof(Quat) != 0) {
+    throw StatusError(Status::NotSupported("numpy returned a buffer not aligned to 16 bytes"));
+  }
+  return array;
+}
+
+py::array_t<float> CheckedFloatOut(const py::object& out, const std::vector<py::ssize_t>& shape,
+                                   const char* name) {
+  const std::string what(name);
+  if (!py::isinstance<py::array_t<float>>(out))
+    throw py::type_error(what + ": expected a float32 array");
+  py::array_t<float> array = out.cast<py::array_t<float>>();
+  std::vector<py::ssize_t> actual(array.shape(), array.shape() + array.ndim());
+  if (actual != shape) {
+    std::string expected;
+    for (py::ssize_t n : shape) expected += (expected.empty() ? "" : ", ") + std::to_string(n);
+    throw py::value_error(what + ": wrong shape, expected (" + expected + ")");
+  }
+  if (!array.writeable() || !(array.flags() & py::array::c_style) ||
+      reinterpret_cast<uintptr_t>(array.data()) % alignof(Quat) != 0) {
+    throw py::value_error(what + ": must be writable, C-contiguous and 16-byte aligned");
+  }
   return array;
 }
 

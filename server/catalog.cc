@@ -15,8 +15,16 @@ Status Catalog::Follow() {
   if (generation == generation_) return Status::Ok();
   MOCAPDB_ASSIGN_OR_RETURN(PhaseIndex index, PhaseIndex::Open(*db_));
   index_ = std::move(index);
+  poses_.reset();
   generation_ = generation;
   return Status::Ok();
+}
+
+Result<const PoseIndex*> Catalog::Poses() {
+  if (!poses_) {
+    MOCAPDB_ASSIGN_OR_RETURN(poses_, PoseIndex::Open(*db_));
+  }
+  return poses_.get();
 }
 
 }  // namespace mocapdb::server

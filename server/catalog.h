@@ -2,8 +2,8 @@
 // index, following the file as other processes commit to it.
 //
 // Follow() moves to the latest committed state (Database::Refresh) and reopens
-// the phase index when the commit generation changed, so a motion imported or
-// annotated by another process is served from the next request on.
+// the phase index (and drops the pose index) when the commit generation changed, so a motion
+// imported or annotated by another process is served from the next request on.
 //
 // Thread safety: none; the server calls it from its one I/O thread.
 #pragma once
@@ -12,8 +12,9 @@
 #include <string>
 
 #include "mocapdb/database.h"
-#include "mocapdb/status.h"
 #include "mocapdb/phase_index.h"
+#include "mocapdb/pose_index.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::server {
 
@@ -27,6 +28,10 @@ class Catalog {
 
   const Database& db() const { return *db_; }
   const PhaseIndex& index() const { return index_; }
+  // The pose index of the current state (every motion's stored features),
+  // opened on first use and dropped by Follow() after a new commit. NotFound
+  // when the database has no features; the error is not remembered.
+  Result<const PoseIndex*> Poses();
   uint64_t generation() const { return generation_; }
 
  private:
@@ -35,6 +40,7 @@ class Catalog {
 
   std::unique_ptr<Database> db_;
   PhaseIndex index_;
+  std::unique_ptr<PoseIndex> poses_;  // borrows *db_
   uint64_t generation_ = 0;
 };
 

@@ -26,6 +26,11 @@ struct ServerLimits {
   uint32_t max_frames_per_request = 4096;
   // Hits of one /api/query response.
   uint32_t max_query_hits = 10'000;
+  // Matches of one /api/match response (k above this is a 400), and the longest
+  // one search may take (a larger budget_us is cut to this; the response then
+  // says budget_exhausted).
+  uint32_t max_match_results = 100;
+  std::chrono::microseconds max_match_time{200'000};
 };
 
 }  // namespace mocapdb::server

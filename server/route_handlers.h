@@ -26,4 +26,7 @@ Response Channels(const Catalog& catalog, const RequestTarget& target);
 Response Query(const Catalog& catalog, const ServerLimits& limits, const RequestTarget& target);
 Response Select(const Catalog& catalog, const RequestTarget& target);
 
+// match_routes.cc (not const: the Catalog opens its pose index on first use)
+Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget& target);
+
 }  // namespace mocapdb::server::internal

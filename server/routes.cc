@@ -70,6 +70,7 @@ Response Route(Catalog& catalog, const ServerLimits& limits, std::string_view me
   if (path == "/api/channels") return Channels(catalog, *target);
   if (path == "/api/query") return Query(catalog, limits, *target);
   if (path == "/api/select") return Select(catalog, *target);
+  if (path == "/api/match") return Match(catalog, limits, *target);
   return ErrorResponse(Status::NotFound("no API route " + path));
 }
 

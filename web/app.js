@@ -1,7 +1,8 @@
 // The page: the motion list, the player (3D skeleton at the motion's frame
-// rate with play, pause, scrub and speed), the phase timeline, the query box
-// and the selection view. Everything comes from this server (spec/http.md).
+// rate with play, pause, scrub and speed), the phase timeline, the query box,
+// the selection view and the matches of the current frame. Everything comes from this server (spec/http.md).
 import { getJson, getFrames } from "./api.js";
+import { MatchPanel } from "./matches.js";
 import { SkeletonPose } from "./pose.js";
 import { QueryPanel } from "./query.js";
 import { SelectionView } from "./selection.js";
@@ -20,6 +21,11 @@ const timeline = new Timeline($("timeline"), (seconds) => seek(seconds));
 const query = new QueryPanel($("query-form"), $("query-status"), $("hits"), jump);
 query.onHits = () => timeline.markHits(query.hitsOf(state.key));
 const selection = new SelectionView($("select-form"), $("select-status"), $("select-view"));
+const matches = new MatchPanel($("match-form"), $("match-status"), $("matches"), (key, frame) => {
+  pause();
+  jump(key, frame);
+});
+window.mocapdbMatches = matches;  // read by the browser test
 
 function durationOf(motion) {
   return motion.frame_count * motion.frame_time;
@@ -109,6 +115,7 @@ function draw() {
   $("clock").textContent = `frame ${state.frame} / ${motion.frame_count}  ` +
                            `${state.time.toFixed(2)} s`;
   document.body.dataset.frame = state.frame;
+  matches.follow(state.key, state.frame);
 }
 
 // Plays at the motion's frame rate times the speed, from the wall clock.
@@ -128,13 +135,17 @@ function tick(now) {
   requestAnimationFrame(tick);
 }
 
+function pause() {
+  state.playing = false;
+  $("play").textContent = "Play";
+}
+
 $("play").addEventListener("click", () => {
   state.playing = !state.playing;
   $("play").textContent = state.playing ? "Pause" : "Play";
 });
 $("scrub").addEventListener("input", (event) => {
-  state.playing = false;
-  $("play").textContent = "Play";
+  pause();
   seekFrame(Number(event.target.value));
 });
 $("speed").addEventListener("change", (event) => { state.speed = Number(event.target.value); });

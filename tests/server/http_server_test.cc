@@ -220,6 +220,83 @@ TEST_F(ServerTest, SelectIsTheSelectCommandsJson) {
   EXPECT_EQ(HttpGet(port(), "/api/select?after=synth_0001&q=Nope%3DX").status, 400u);
 }
 
+TEST_F(ServerTest, MatchIsTheMatchCommandsJson) {
+  CommandResult command = RunMocapdb({"match", db_->string(), "--after", "synth_0001@60", "--query",
+                                      "Dribble=ForwardD", "--k", "4", "--json"});
+  ASSERT_EQ(command.exit_code, 0) << command.err;
+  HttpReply reply = HttpGet(
+      port(), "/api/match?after=synth_0001%4060&k=4&query=" + UrlEncode("Dribble=ForwardD"));
+  ASSERT_EQ(reply.status, 200u) << reply.body;
+  EXPECT_EQ(reply.content_type, "application/json");
+  // The same matches, in the same order, as the command finds.
+  const size_t times = command.out.find("\"time_us\"");
+  ASSERT_NE(times, std::string::npos);
+  EXPECT_EQ(reply.body.substr(0, times), command.out.substr(0, times));
+  size_t matches = 0;
+  for (size_t at = reply.body.find("\"segment\":{\"index\":"); at != std::string::npos;
+       at = reply.body.find("\"segment\":{\"index\":", at + 1)) {
+    ++matches;
+  }
+  EXPECT_EQ(matches, 4u) << reply.body;
+  EXPECT_NE(reply.body.find("\"time_us\":{\"search\":"), std::string::npos) << reply.body;
+  EXPECT_NE(reply.body.find("\"budget_exhausted\":false"), std::string::npos) << reply.body;
+
+  // Without a query every frame is a candidate and no match names a segment;
+  // the frames near the current one are left out.
+  HttpReply all = HttpGet(port(), "/api/match?after=synth_0002%4030&k=3&exclude_near=5");
+  ASSERT_EQ(all.status, 200u) << all.body;
+  EXPECT_NE(all.body.find("\"segment\":null"), std::string::npos) << all.body;
+  for (int frame = 25; frame <= 35; ++frame) {
+    EXPECT_EQ(all.body.find("{\"key\":\"synth_0002\",\"frame\":" + std::to_string(frame) + ","),
+              std::string::npos)
+        << frame << " in " << all.body;
+  }
+}
+
+TEST_F(ServerTest, BadMatchParametersAre4xxNamingTheParameter) {
+  struct Case {
+    const char* target;
+    unsigned status;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"/api/match", 400, "'after' (KEY@FRAME) is required"},
+      {"/api/match?after=synth_0001", 400, "expected KEY@FRAME"},
+      {"/api/match?after=nope%4010", 404, "nope"},
+      {"/api/match?after=synth_0001%4010&k=0", 400, "k 0: must be at least 1"},
+      {"/api/match?after=synth_0001%4010&k=101", 400, "k 101: at most 100"},
+      {"/api/match?after=synth_0001%4010&k=x", 400, "k"},
+      {"/api/match?after=synth_0001%4010&bias=nan%3F", 400, "bias"},
+      {"/api/match?after=synth_0001%4010&query=Nope%3DX", 400, "Nope"},
+      {"/api/match?after=synth_0001%4010&query=%28", 400, "query:1:"},
+      // 240 frames at 120 fps: frames whose future samples lie past the end are incomplete.
+      {"/api/match?after=synth_0001%40230", 400, "is incomplete"},
+  };
+  for (const Case& c : cases) {
+    HttpReply reply = HttpGet(port(), c.target);
+    EXPECT_EQ(reply.status, c.status) << c.target << ": " << reply.body;
+    EXPECT_NE(reply.body.find(c.message), std::string::npos) << c.target << ": " << reply.body;
+  }
+}
+
+TEST(ServerMatch, ADatabaseWithoutFeaturesIs404SayingSoAndABigBudgetIsCut) {
+  TempDir dir;
+  const std::filesystem::path db = dir / "motions.mocap";
+  const std::filesystem::path corpus = dir / "corpus";
+  RunOrFail({"synth", corpus.string(), "--motions", "2", "--frames", "240", "--seed", "5"});
+  RunOrFail({"import", db.string(), corpus.string(), "--no-features"});
+  RunningServer server(db);
+  HttpReply none = HttpGet(server.port(), "/api/match?after=synth_0001%4010");
+  EXPECT_EQ(none.status, 404u) << none.body;
+  EXPECT_NE(none.body.find("no features (run mocapdb features"), std::string::npos) << none.body;
+  // Features computed by another process are found from the next request on.
+  RunOrFail({"features", db.string()});
+  HttpReply found =
+      HttpGet(server.port(), "/api/match?after=synth_0001%4010&k=2&budget_us=99999999999");
+  EXPECT_EQ(found.status, 200u) << found.body;
+  EXPECT_NE(found.body.find("\"key\":\"synth_000"), std::string::npos) << found.body;
+}
+
 TEST_F(ServerTest, FramesAreFloat32RootThenQuaternionsPerFrame) {
   HttpReply reply = HttpGet(port(), "/api/frames?key=synth_0004&start=10&end=30");
   ASSERT_EQ(reply.status, 200u) << reply.body;

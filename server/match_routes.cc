@@ -1,0 +1,141 @@
+// /api/match (spec/http.md): motion matching, the frames of the database whose
+// pose features best continue KEY@FRAME, through the Catalog's PoseIndex, with
+// `mocapdb match --json`'s shape. k and the search time are bounded by
+// ServerLimits; every parameter error is a 400 naming the parameter.
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+#include "mocapdb/phase_query.h"
+#include "mocapdb/pose_index.h"
+#include "server/route_handlers.h"
+#include "tools/args.h"
+#include "tools/json.h"
+#include "tools/select_args.h"
+
+namespace mocapdb::server::internal {
+namespace {
+
+// The parameter `name` as an unsigned number no larger than `max`, or
+// `fallback` when absent.
+Result<uint64_t> UnsignedParam(const RequestTarget& target, const char* name, uint64_t fallback,
+                               uint64_t max) {
+  const std::optional<std::string> text = target.Param(name);
+  if (!text) return fallback;
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t value, cli::ParseUnsigned(*text, name));
+  if (value > max) {
+    return Status::InvalidArgument(std::string(name) + " " + *text + ": at most " +
+                                   std::to_string(max));
+  }
+  return value;
+}
+
+// PoseSearchOptions from the request, except the query vector.
+Status ParseMatchOptions(const Catalog& catalog, const ServerLimits& limits,
+                         const RequestTarget& target, const cli::MotionPoint& after,
+                         PoseSearchOptions* options) {
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t k, UnsignedParam(target, "k", 5, limits.max_match_results));
+  if (k == 0) return Status::InvalidArgument("k 0: must be at least 1");
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t near, UnsignedParam(target, "exclude_near", 10, UINT32_MAX));
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t margin, UnsignedParam(target, "end_margin", 0, UINT32_MAX));
+  const uint64_t limit_us = static_cast<uint64_t>(limits.max_match_time.count());
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t budget_us,
+                           UnsignedParam(target, "budget_us", limit_us, UINT64_MAX));
+  options->k = k;
+  options->end_margin = static_cast<uint32_t>(margin);
+  // Never longer than the server allows: a bigger budget is cut, not refused.
+  options->budget = std::chrono::microseconds(std::min(budget_us, limit_us));
+  if (const std::optional<std::string> bias = target.Param("bias")) {
+    MOCAPDB_ASSIGN_OR_RETURN(double value, cli::ParseDouble(*bias, "bias"));
+    options->continuation_bias = static_cast<float>(value);
+  }
+  if (const std::optional<std::string> query = target.Param("query")) {
+    MOCAPDB_ASSIGN_OR_RETURN(PhaseQuery parsed, PhaseQuery::Parse(*query, catalog.index()));
+    options->filter = std::move(parsed);
+  }
+  const uint32_t frame = *after.frame;
+  const uint32_t first = frame > near ? frame - static_cast<uint32_t>(near) : 0;
+  const uint32_t end =
+      static_cast<uint32_t>(std::min<uint64_t>(uint64_t{frame} + near + 1, UINT32_MAX));
+  options->excluded.push_back({after.key, {first, end}});
+  options->current = PoseLocation{after.key, frame};
+  return Status::Ok();
+}
+
+void WriteMatch(cli::JsonWriter& json, const PoseMatch& match) {
+  json.BeginObject();
+  json.Key("key");
+  json.String(match.key);
+  json.Key("frame");
+  json.Uint(match.frame);
+  json.Key("cost");
+  json.Float(match.cost);
+  json.Key("segment");
+  if (match.segment < 0) {
+    json.Null();
+  } else {
+    json.BeginObject();
+    json.Key("index");
+    json.Int(match.segment);
+    json.Key("start_frame");
+    json.Uint(match.segment_frames.begin);
+    json.Key("end_frame");
+    json.Uint(match.segment_frames.end);
+    json.EndObject();
+  }
+  json.EndObject();
+}
+
+}  // namespace
+
+Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget& target) {
+  const std::optional<std::string> after_text = target.Param("after");
+  if (!after_text) {
+    return ErrorResponse(Status::InvalidArgument("the parameter 'after' (KEY@FRAME) is required"));
+  }
+  auto after = cli::ParseMotionPoint(*after_text);
+  if (!after.ok()) return ErrorResponse(after.status());
+  if (!after->frame) {
+    return ErrorResponse(
+        Status::InvalidArgument("after '" + *after_text + "': expected KEY@FRAME"));
+  }
+  if (auto motion = catalog.db().Find(after->key); !motion.ok()) {
+    return ErrorResponse(motion.status());
+  }
+  PoseSearchOptions options;
+  if (Status parsed = ParseMatchOptions(catalog, limits, target, *after, &options); !parsed.ok()) {
+    return ErrorResponse(parsed);
+  }
+  auto index = catalog.Poses();
+  if (!index.ok()) return ErrorResponse(index.status());
+  auto features = (*index)->StoredFeatures(after->key, *after->frame);
+  if (!features.ok()) return ErrorResponse(features.status());
+
+  const auto start = std::chrono::steady_clock::now();
+  auto result = (*index)->Search(*features, options);
+  const double search_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  if (!result.ok()) return ErrorResponse(result.status());
+
+  cli::JsonWriter json;
+  json.BeginObject();
+  json.Key("matches");
+  json.BeginArray();
+  for (const PoseMatch& match : result->matches) WriteMatch(json, match);
+  json.EndArray();
+  json.Key("time_us");
+  json.BeginObject();
+  json.Key("search");
+  json.Double(search_us);
+  json.EndObject();
+  json.Key("candidate_frames");
+  json.Uint(result->candidate_frames);
+  json.Key("evaluated_frames");
+  json.Uint(result->evaluated_frames);
+  json.Key("budget_exhausted");
+  json.Bool(result->budget_exhausted);
+  json.EndObject();
+  return JsonResponse(json.Take());
+}
+
+}  // namespace mocapdb::server::internal

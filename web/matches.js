@@ -1,0 +1,86 @@
+// The matches panel: the frames of the database whose pose features best
+// continue the current frame of the shown motion (/api/match), kept up to date
+// as the playhead moves, and a click on one asks the page to show that motion
+// at that frame. A frame the index cannot match (incomplete, or a database
+// without features) shows the server's message instead.
+import { getJson } from "./api.js";
+
+// At most one request in flight and one every `kInterval` ms: a playing motion
+// changes frame 120 times a second, the list need not.
+const kInterval = 250;
+
+export class MatchPanel {
+  // onJump(key, frame, match) is called when a match is clicked.
+  constructor(form, status, list, onJump) {
+    this.query = form.querySelector("#match-query");
+    this.k = form.querySelector("#match-k");
+    this.status = status;
+    this.list = list;
+    this.onJump = onJump;
+    this.matches = [];
+    this.wanted = null;   // {key, frame} the list should show
+    this.shown = null;    // the {key, frame, query, k} it shows (or is fetching)
+    this.busy = false;
+    this.last = 0;
+    form.addEventListener("submit", (event) => {
+      event.preventDefault();
+      this.shown = null;  // the options changed: ask again
+      this.pump();
+    });
+  }
+
+  // The page calls this whenever the shown frame changes.
+  follow(key, frame) {
+    this.wanted = { key, frame };
+    this.pump();
+  }
+
+  pump() {
+    if (!this.wanted || this.busy) return;
+    const want = { ...this.wanted, query: this.query.value.trim(), k: this.k.value };
+    const same = this.shown && Object.keys(want).every((name) => want[name] === this.shown[name]);
+    if (same) return;
+    const wait = this.last + kInterval - performance.now();
+    if (wait > 0) {
+      if (!this.timer) this.timer = setTimeout(() => { this.timer = null; this.pump(); }, wait);
+      return;
+    }
+    this.fetch(want);
+  }
+
+  async fetch(want) {
+    this.busy = true;
+    this.shown = want;
+    this.last = performance.now();
+    const params = { after: `${want.key}@${want.frame}`, k: want.k };
+    if (want.query) params.query = want.query;
+    try {
+      const result = await getJson("/api/match", params);
+      this.matches = result.matches;
+      this.status.classList.remove("error");
+      this.status.textContent =
+          `${want.key}@${want.frame}: ${result.matches.length} match` +
+          `${result.matches.length === 1 ? "" : "es"} of ${result.candidate_frames} frames in ` +
+          `${result.time_us.search.toFixed(0)} us${result.budget_exhausted ? " (budget cut)" : ""}`;
+      this.list.replaceChildren(...result.matches.map((match) => this.item(match)));
+    } catch (error) {
+      this.matches = [];
+      this.list.replaceChildren();
+      this.status.classList.add("error");
+      this.status.textContent = error.message;
+    }
+    this.busy = false;
+    this.pump();
+  }
+
+  item(match) {
+    const li = document.createElement("li");
+    const segment = match.segment
+        ? `  hit ${match.segment.index} [${match.segment.start_frame}, ${match.segment.end_frame})` : "";
+    li.textContent = `${match.key}@${match.frame}  cost ${match.cost.toPrecision(4)}${segment}`;
+    li.dataset.key = match.key;
+    li.dataset.frame = match.frame;
+    li.addEventListener("click", () => this.onJump(match.key, match.frame, match));
+    return li;
+  }
+}
