@@ -6,7 +6,8 @@ protocol. Checks: no console errors; the canvas shows the skeleton (pixels
 differ from the background) and changes as frames advance; the timeline has one
 lane per annotated channel with the phases; a query shows the command's hit
 count; a click on a hit moves the playhead there; a selection shows its DTW
-distance. Screenshots go to --out (the build directory).
+distance; the matches of the current frame are `mocapdb match`'s, and a click
+on one shows that motion at that frame. Screenshots go to --out (the build directory).
 
 Exit status: 0 pass, 1 fail, 77 skipped (no chromium)."""
 
@@ -227,6 +228,34 @@ def main():
             check(chosen["differing"] > 300,
                   f"the selection view shows both skeletons: {chosen['differing']} pixels")
             screenshot(devtools, os.path.join(args.out, "selection.png"))
+
+            # The matches of the current frame are listed as the command finds them, and a
+            # click on one shows that motion at that frame.
+            match_frame = 100
+            expected_matches = json.loads(run(args.mocapdb, "match", db, "--after",
+                                              f"{first_key}@{match_frame}", "--k", "5",
+                                              "--json"))["matches"]
+            devtools.evaluate(f"""(() => {{ const scrub = document.getElementById('scrub');
+                scrub.value = {match_frame}; scrub.dispatchEvent(new Event('input')); return true; }})()""")
+            wait_for(devtools, f"document.getElementById('match-status').textContent"
+                     f".startsWith({json.dumps(f'{first_key}@{match_frame}:')})", "the matches")
+            listed_matches = devtools.evaluate(
+                "[...document.querySelectorAll('#matches li')].map(e => [e.dataset.key, Number(e.dataset.frame)])")
+            check(listed_matches == [[m["key"], m["frame"]] for m in expected_matches],
+                  f"the matches of {first_key}@{match_frame} are the command's: {listed_matches}")
+            others = [i for i, m in enumerate(expected_matches) if m["key"] != first_key]
+            pick = others[0] if others else len(expected_matches) - 1
+            chosen_match = expected_matches[pick]
+            click(devtools, f"#matches li:nth-child({pick + 1})")
+            wait_for(devtools, f"window.mocapdbPage.key === {json.dumps(chosen_match['key'])} && "
+                     f"window.mocapdbPage.frame === {chosen_match['frame']}",
+                     "the clicked match shown", timeout=10)
+            followed = wait_for(devtools, f"document.getElementById('match-status').textContent"
+                                f".startsWith({json.dumps(chosen_match['key'] + '@' + str(chosen_match['frame']) + ':')})",
+                                "the matches of the new frame")
+            check(followed, f"a click on a match shows {chosen_match['key']}@{chosen_match['frame']} "
+                  "and the list follows it")
+            screenshot(devtools, os.path.join(args.out, "matches.png"))
 
             errors = console_errors(devtools.events)
             check(not errors, f"no console errors: {errors}")
