@@ -58,9 +58,10 @@ void StreamChunkPart(const Job& job, const std::byte* chunk, uint32_t lo, uint32
 // their span at once; strided ones (frame-major) go tile by tile across all
 // jobs so that the output rows being filled stay in cache, two adjacent
 // rotation columns at a time.
+// With contiguous=false the contiguous jobs are skipped (the caller did them).
 void CopyBlockSpan(std::vector<Job>& jobs, ChecksumStream* streams, uint32_t block,
                    std::ptrdiff_t first_offset, uint32_t lo, uint32_t hi, uint32_t copy_lo,
-                   uint32_t copy_hi) {
+                   uint32_t copy_hi, bool contiguous = true) {
   auto stream_of = [&](size_t i) { return streams != nullptr ? &streams[i] : nullptr; };
   // Frame `first` of this block would land at job.destination + first_offset *
   // stride (it may lie before the buffer when the range starts inside the
@@ -75,6 +76,7 @@ void CopyBlockSpan(std::vector<Job>& jobs, ChecksumStream* streams, uint32_t blo
       strided = true;
       continue;
     }
+    if (!contiguous) continue;
     StreamChunkPart(job, job.ref.base + uint64_t{block} * job.ref.block_stride, lo, hi, copy_lo,
                     copy_hi, block_destination(job), stream_of(i));
   }
@@ -169,14 +171,42 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request,
       continue;
     }
     // Verifying reads whole units; only the requested frames are copied.
-    for (uint32_t unit = copy_lo / units.frames; unit <= (copy_hi - 1) / units.frames; ++unit) {
+    const uint32_t first_unit = copy_lo / units.frames;
+    const uint32_t last_unit = (copy_hi - 1) / units.frames;
+    // Contiguous (joint-major) destinations: column by column, each through
+    // its units in file order, so that the bytes read are one sequential
+    // stream per column. Going unit by unit across the columns jumps to the
+    // next column every 4 KiB, which the hardware prefetchers do not follow:
+    // out of cache it cost 2.2x a copy of the same bytes (bench/python).
+    for (size_t i = 0; i < jobs.size(); ++i) {
+      const Job& job = jobs[i];
+      if (job.destination_stride != job.element_bytes) continue;
+      const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
+      std::byte* destination =
+          job.destination + first_offset * std::ptrdiff_t(job.destination_stride);
+      for (uint32_t unit = first_unit; unit <= last_unit; ++unit) {
+        uint32_t lo, hi;
+        ChecksumUnitFrames(units, unit, valid, &lo, &hi);
+        ChecksumStream& stream = scratch.streams[i];
+        stream.Reset(ChecksumUnitSeed(units, job.column, block, unit));
+        StreamChunkPart(job, chunk, lo, hi, copy_lo, copy_hi, destination, &stream);
+        if (stream.Finish() != StoredUnitChecksum(motion, units, job.ref.ordinal, block, unit)) {
+          return UnitMismatch(motion, job.column, job.ref, block, units, unit);
+        }
+      }
+    }
+    // Strided (frame-major) destinations: unit by unit across the columns, so
+    // that the output rows being filled stay in cache.
+    for (uint32_t unit = first_unit; unit <= last_unit; ++unit) {
       uint32_t lo, hi;
       ChecksumUnitFrames(units, unit, valid, &lo, &hi);
       for (size_t i = 0; i < jobs.size(); ++i) {
         scratch.streams[i].Reset(ChecksumUnitSeed(units, jobs[i].column, block, unit));
       }
-      CopyBlockSpan(jobs, scratch.streams.data(), block, first_offset, lo, hi, copy_lo, copy_hi);
+      CopyBlockSpan(jobs, scratch.streams.data(), block, first_offset, lo, hi, copy_lo, copy_hi,
+                    /*contiguous=*/false);
       for (size_t i = 0; i < jobs.size(); ++i) {
+        if (jobs[i].destination_stride == jobs[i].element_bytes) continue;  // done above
         if (scratch.streams[i].Finish() !=
             StoredUnitChecksum(motion, units, jobs[i].ref.ordinal, block, unit)) {
           return UnitMismatch(motion, jobs[i].column, jobs[i].ref, block, units, unit);

@@ -3,7 +3,8 @@
   PYTHONPATH=build/python /usr/bin/python3 bench/python/python_bench.py [--data ../shared/data]
 
 1. A 4,000 x 38 motion as a numpy view from its key: db[key].rotations (target <= 5 us).
-2. A verified copy of it (Motion.get) against a numpy copy of the same 2.4 MB (target <= 1.5x).
+2. A verified copy of it (Motion.get) against a numpy copy of the same 2.4 MB (target <= 1.5x),
+   split into the copy and the checksum, in cache and out of it (40 such motions in turn).
 3. All of CMU subject 6 (shared data) into numpy from the database against parsing the same
    BVH files with bvh_numpy_loader.py (target >= 100x faster). Skipped without the data.
 
@@ -51,7 +52,7 @@ def big_motion(directory):
     path.write_text(chain_bvh(38, 4000))
     db_path = directory / "big.mocap"
     with mocapdb.open(db_path, writable=True) as db:
-        mocapdb.import_bvh(db, path)
+        mocapdb.import_bvh(db, path, features=False)
     return db_path
 
 
@@ -83,13 +84,69 @@ def view_and_copy(directory, repeat):
         result = timed(fn, 300, repeat)
         row(name + f" ({result[0] / floor[0]:.2f}x / {result[1] / floor[1]:.2f}x the copy)",
             result)
+    # Where a verified copy's time goes: the same bytes copied by numpy straight from the map,
+    # the engine's copy without the checksum, and the checksum alone (db.check() hashes every
+    # stored byte, these 2.4 MB and a few hundred bytes of tables, and copies nothing).
+    joint_major = motion.rotations.transpose(1, 0, 2)  # the map's own order, contiguous
+    assert joint_major.flags.c_contiguous
+    target_joint = target.reshape(38, 4000, 4)
+    from_map = timed(lambda: np.copyto(target_joint, joint_major), 300, repeat)
+    row("numpy copy from the map into an existing array (`np.copyto`, joint-major view)", from_map)
+    row("checksum alone: `db.check()` (hashes the 2.4 MB, copies nothing)",
+        timed(db.check, 300, repeat))
     into = [("`motion.get(out=buffer)` verified, frame-major", lambda: motion.get(out=target)),
             ("`motion.get(order='joint', out=buffer)` verified, joint-major",
-             lambda: motion.get(order="joint", out=target.reshape(38, 4000, 4)))]
+             lambda: motion.get(order="joint", out=target_joint)),
+            ("`motion.get(order='joint', verify=False, out=buffer)` (the engine's copy alone)",
+             lambda: motion.get(order="joint", verify=False, out=target_joint))]
     for name, fn in into:
         result = timed(fn, 300, repeat)
         row(name + f" ({result[0] / floor_into[0]:.2f}x / {result[1] / floor_into[1]:.2f}x "
             "np.copyto)", result)
+
+
+def cold_copies(directory, repeat, count=40):
+    """The verified copy when the bytes come from memory, not the cache: `count` 4,000 x 38
+    motions (97 MB, more than a CCD's L3) read in turn, against numpy copying the same bytes
+    from the map in the same turn."""
+    text = chain_bvh(38, 4000)
+    files = []
+    for i in range(count):
+        path = directory / f"cold_{i:02d}.bvh"
+        path.write_text(text)
+        files.append(path)
+    db_path = directory / "cold.mocap"
+    with mocapdb.open(db_path, writable=True) as db:
+        mocapdb.import_bvh(db, files, features=False)
+    db = mocapdb.open(db_path)
+    motions = [db[f.stem] for f in files]
+    views = [m.rotations.transpose(1, 0, 2) for m in motions]
+    assert all(v.flags.c_contiguous for v in views)
+    target = np.empty((38, 4000, 4), np.float32)
+
+    def each(fn):
+        return lambda: [fn(i) for i in range(count)]
+
+    numpy_copy = timed(each(lambda i: np.copyto(target, views[i])), 5, repeat)
+    verified = timed(each(lambda i: motions[i].get(order="joint", out=target)), 5, repeat)
+    unverified = timed(each(lambda i: motions[i].get(order="joint", verify=False, out=target)),
+                       5, repeat)
+    rows = target.reshape(4000, 38, 4)
+    frame_verified = timed(each(lambda i: motions[i].get(out=rows)), 5, repeat)
+    frame_unverified = timed(each(lambda i: motions[i].get(verify=False, out=rows)), 5, repeat)
+    per = 1e-6 * count
+    print(f"\nOut of cache: {count} motions of 4,000 x 38 ({count * 2.432:.0f} MB) read in turn, "
+          "per motion:")
+    print("| case | min | median |\n|---|---|---|")
+    row("numpy copy from the map (`np.copyto`, joint-major view)", numpy_copy, per)
+    row(f"`get(order='joint', out=buffer)` verified ({verified[0] / numpy_copy[0]:.2f}x / "
+        f"{verified[1] / numpy_copy[1]:.2f}x)", verified, per)
+    row(f"`get(order='joint', verify=False, out=buffer)` ({unverified[0] / numpy_copy[0]:.2f}x / "
+        f"{unverified[1] / numpy_copy[1]:.2f}x)", unverified, per)
+    row(f"`get(out=buffer)` verified, frame-major ({frame_verified[0] / numpy_copy[0]:.2f}x / "
+        f"{frame_verified[1] / numpy_copy[1]:.2f}x)", frame_verified, per)
+    row(f"`get(verify=False, out=buffer)` frame-major ({frame_unverified[0] / numpy_copy[0]:.2f}x"
+        f" / {frame_unverified[1] / numpy_copy[1]:.2f}x)", frame_unverified, per)
 
 
 def subject_6(directory, data, repeat):
@@ -100,7 +157,7 @@ def subject_6(directory, data, repeat):
         return
     db_path = directory / "cmu06.mocap"
     with mocapdb.open(db_path, writable=True) as db:
-        mocapdb.import_bvh(db, subject)
+        mocapdb.import_bvh(db, subject, features=False)
     db = mocapdb.open(db_path)
     keys = db.keys()
     frames = sum(db[k].frame_count for k in keys)
@@ -146,6 +203,7 @@ def main():
           f"{load} (2 cores).\n")
     with tempfile.TemporaryDirectory() as directory:
         view_and_copy(pathlib.Path(directory), args.repeat)
+        cold_copies(pathlib.Path(directory), args.repeat)
         subject_6(pathlib.Path(directory), args.data, args.repeat)
 
 

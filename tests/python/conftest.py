@@ -46,7 +46,9 @@ def _build(directory: pathlib.Path, corpus: pathlib.Path, chain: pathlib.Path, l
     mode, _, compress = layout.partition("+")
     path = directory / f"{layout.replace(':', '_').replace('+', '_')}.mocap"
     with mocapdb.open(path, writable=True) as db:
-        mocapdb.import_bvh(db, [corpus, chain], layout=mode, compress=compress or "none")
+        # Without features: the chain motion has no joints the feature schema names.
+        mocapdb.import_bvh(db, [corpus, chain], layout=mode, compress=compress or "none",
+                           features=False)
         mocapdb.annotate(db, corpus)
     return path
 

@@ -1,5 +1,6 @@
 """mocapdb.open and the Database mapping: keys, len, in, [], get, stats, check, close."""
 
+import numpy as np
 import pytest
 
 import mocapdb
@@ -68,6 +69,15 @@ def test_damaged_motion_raises_on_verified_get_and_others_stay_readable(db_path,
         with pytest.raises(mocapdb.CorruptionError) as error:
             db["chain"].get(verify=True)
         assert "damaged.mocap" in str(error.value)
+        # Joint-major reads verify column by column (engine/chunk_read.cc): the same damage
+        # is found, named by its column and frames, and a range without it reads clean.
+        with pytest.raises(mocapdb.CorruptionError, match="column 3 block 0 frames 0:256"):
+            db["chain"].get(order="joint", verify=True)
+        with pytest.raises(mocapdb.CorruptionError, match="column 3"):
+            db["chain"].get(frames=slice(90, 110), joints=[0, 3], order="joint")
+        clean = db["chain"].get(frames=slice(300, 500), order="joint")
+        np.testing.assert_array_equal(clean, db["chain"].get(frames=slice(300, 500),
+                                                             order="joint", verify=False))
         unverified = db["chain"].get(verify=False)
         assert unverified.shape == (500, 8, 4)
         others = [key for key in db.keys() if key != "chain"]
