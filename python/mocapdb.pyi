@@ -159,6 +159,48 @@ class SelectionReport:
     budget_exhausted: bool
     times: dict[str, float]
 
+class Sampler:
+    """Samples one stored motion many times (Database.sampler); options fixed when made."""
+    key: str
+    @property
+    def joints(self) -> list[int]:
+        """The joint indices sampled, in output order."""
+    @property
+    def frame_count(self) -> int: ...
+    @property
+    def frame_time(self) -> float: ...
+    def sample(
+        self,
+        t: float,
+        out: Optional[npt.NDArray[np.float32]] = None,
+        root_out: Optional[npt.NDArray[np.float32]] = None,
+    ) -> npt.NDArray[np.float32]:
+        """(joints, 4) rotations at t seconds; out / root_out (3,) are filled in place."""
+    def sample_many(
+        self,
+        times: npt.ArrayLike,
+        out: Optional[npt.NDArray[np.float32]] = None,
+        root_out: Optional[npt.NDArray[np.float32]] = None,
+    ) -> npt.NDArray[np.float32]:
+        """(len(times), joints, 4) rotations; root_out (n, 3). Releases the GIL."""
+
+class Match:
+    """One frame found by Database.match."""
+    key: str
+    frame: int
+    cost: float
+    segment: Optional[tuple[int, int, int]]  # (hit index, start frame, end frame) with query=
+
+class MatchResult:
+    """Database.match's matches (ascending cost) and counts; iterable, len, indexable."""
+    matches: list[Match]
+    budget_exhausted: bool
+    candidate_frames: int
+    evaluated_frames: int
+    def __len__(self) -> int: ...
+    def __getitem__(self, index: int) -> Match: ...
+    def __iter__(self) -> Iterator[Match]: ...
+
 class Database:
     """An open database: a mapping from key to Motion."""
     @property
@@ -198,6 +240,40 @@ class Database:
         fetch: bool = True,
     ) -> SelectionReport:
         """Algorithm 1: the candidate of `query` that best continues motion `after`."""
+    def sampler(
+        self, key: str, *, rounding: str = "interpolate", looping: str = "clamp", joints: _Joints = None
+    ) -> Sampler:
+        """A Sampler: rounding 'floor'|'nearest'|'interpolate', looping 'clamp'|'wrap'."""
+    def sample(
+        self,
+        key: str,
+        t: float,
+        *,
+        rounding: str = "interpolate",
+        looping: str = "clamp",
+        joints: _Joints = None,
+        out: Optional[npt.NDArray[np.float32]] = None,
+        root_out: Optional[npt.NDArray[np.float32]] = None,
+    ) -> npt.NDArray[np.float32]:
+        """(joints, 4) rotations of motion `key` at t seconds (one-off; a Sampler is cheaper)."""
+    def match(
+        self,
+        *,
+        after: Optional[tuple[str, int]] = None,
+        features: Optional[npt.ArrayLike] = None,
+        k: int = 5,
+        query: Optional[str] = None,
+        exclude_near: int = 10,
+        exclude: Optional[Sequence[tuple[str, int, int]]] = None,
+        end_margin: int = 0,
+        bias: float = 0.0,
+        budget_us: Optional[int] = None,
+    ) -> MatchResult:
+        """Motion matching: the k frames nearest to after=(key, frame) or a raw feature vector."""
+    def features(self, key: str, *, normalised: bool = False) -> npt.NDArray[np.float32]:
+        """(frames, dimensions) stored pose features; NaN rows for incomplete frames."""
+    def feature_names(self) -> list[str]:
+        """The name of each feature dimension."""
 
 def open(path: _Path, writable: bool = False) -> Database:
     """Opens a database, mapped read-only; writable=True for import (created if missing)."""
@@ -215,6 +291,7 @@ def import_bvh(
     layout: str = "full",
     compress: str = "none",
     replace: bool = False,
+    features: bool = True,
     progress: _Progress = None,
 ) -> list[str]:
     """BVH files into a writable database; returns the keys stored."""

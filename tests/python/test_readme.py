@@ -30,6 +30,8 @@ def test_readme_example_runs(tmp_path, corpus):
     assert re.match(r"synth_\d+ 300 frames, knee bends up to \d+ deg", lines[0])
     assert re.match(r"\d+ hits, first: synth_\d+ \d+ \d+", lines[1])
     assert re.match(r"continue with synth_\d+ \d+ at DTW distance [\d.]+", lines[2])
+    assert re.match(r"pose at 5 s \(wrapped\): \(31, 4\) root \[.+\]", lines[3])
+    assert re.match(r"frames that continue frame 60: (synth_\d+@\d+(, )?){3}$", lines[4])
     try:
         import matplotlib  # noqa: F401
         assert (tmp_path / "knee.png").stat().st_size > 0
