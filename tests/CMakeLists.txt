@@ -51,6 +51,9 @@ mocapdb_test_dir(select mocapdb_select mocapdb_synth)
 mocapdb_test_dir(tools mocapdb mocapdb_synth)
 mocapdb_test_dir(reliability mocapdb mocapdb_synth)
 mocapdb_test_dir(server mocapdb_server mocapdb_synth)
+# The baselines of bench/ (built only with MOCAPDB_BUILD_BENCH): the BaseX client and
+# PhaseXQuery against a real BaseX server, skipped with the reason when none can start.
+mocapdb_test_dir(bench mocapdb_baselines)
 
 # find_package(mocapdb) from an installed tree, and the README's example program.
 # Not in sanitizer builds: the installed static libraries would need the
