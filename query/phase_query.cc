@@ -73,8 +73,9 @@ void FillHit(const QueryPlan& plan, uint32_t motion, const std::optional<MotionT
 
 }  // namespace
 
-// The lazy walk over the motions that both interfaces share: one motion's
-// hits are computed when the previous motion's are used up.
+// The lazy walk over the motions that both interfaces share: a motion's hits
+// are pulled from the plan as they are read, the next motion's when the
+// current one has no more.
 struct QueryCursor::State {
   std::unique_ptr<QueryPlan> plan;
   uint32_t next_motion = 0;
@@ -85,6 +86,14 @@ struct QueryCursor::State {
 
   bool Next(QueryHit* hit) {
     while (position >= plan->hits().size()) {
+      if (!plan->motion_done()) {
+        status = plan->PullHits();
+        if (!status.ok()) {
+          next_motion = QueryPlan::kNoMotion;
+          return false;
+        }
+        continue;
+      }
       if (next_motion == QueryPlan::kNoMotion) return false;
       motion = plan->NextCandidate(next_motion);
       if (motion == QueryPlan::kNoMotion) {
@@ -93,13 +102,10 @@ struct QueryCursor::State {
       }
       position = 0;
       next_motion = motion + 1;
-      status = plan->EvaluateMotion(motion);
-      if (!status.ok()) {
-        next_motion = QueryPlan::kNoMotion;
-        return false;
-      }
-      if (!plan->hits().empty()) timing = plan->index().Timing(motion);
+      plan->StartMotion(motion);
+      timing.reset();
     }
+    if (position == 0) timing = plan->index().Timing(motion);
     FillHit(*plan, motion, timing, plan->hits()[position++], hit);
     return true;
   }

@@ -220,12 +220,12 @@ uint32_t NextCandidate(const PhaseIndex& index, Node* node, uint32_t motion) {
 
 namespace query_internal {
 
-WorkMeter::WorkMeter(const QueryBudget& budget, std::chrono::nanoseconds time_left,
-                     QueryStats* stats)
-    : budget_(budget),
-      deadline_(std::chrono::steady_clock::now() + time_left),
-      timed_(budget.max_time.count() > 0),
-      stats_(*stats) {}
+WorkMeter::WorkMeter(const QueryBudget& budget, QueryStats* stats)
+    : budget_(budget), timed_(budget.max_time.count() > 0), stats_(*stats) {}
+
+void WorkMeter::StartCall(std::chrono::nanoseconds time_left) {
+  deadline_ = std::chrono::steady_clock::now() + time_left;
+}
 
 bool WorkMeter::Work(uint64_t units) {
   stats_.work += units;
@@ -264,13 +264,14 @@ Result<std::unique_ptr<QueryPlan>> QueryPlan::Bind(const PhaseIndex& index, cons
   std::unique_ptr<QueryPlan> plan(new QueryPlan());
   plan->index_ = index;
   plan->budget_ = budget;
+  plan->meter_ = std::make_unique<query_internal::WorkMeter>(plan->budget_, &plan->stats_);
   MOCAPDB_ASSIGN_OR_RETURN(plan->root_, binder.Bind(root));
   return plan;
 }
 
 QueryPlan::~QueryPlan() = default;
 
-const std::vector<PlanHit>& QueryPlan::hits() const { return root_->out.hits; }
+std::span<const PlanHit> QueryPlan::hits() const { return {root_->out.hits.data(), root_->ready}; }
 const std::vector<PhaseRef>& QueryPlan::phases() const { return root_->out.phases; }
 
 uint32_t QueryPlan::NextCandidate(uint32_t motion) {
@@ -278,20 +279,29 @@ uint32_t QueryPlan::NextCandidate(uint32_t motion) {
   return mocapdb::NextCandidate(index_, root_.get(), motion);
 }
 
-Status QueryPlan::EvaluateMotion(uint32_t motion) {
-  using std::chrono::nanoseconds;
-  const auto started = std::chrono::steady_clock::now();
-  const nanoseconds time_left = budget_.max_time.count() > 0
-                                    ? std::max(nanoseconds(0), budget_.max_time - time_spent_)
-                                    : nanoseconds(0);
-  query_internal::WorkMeter meter(budget_, time_left, &stats_);
-  query_internal::ClearHits(root_.get(), &meter);
+void QueryPlan::StartMotion(uint32_t motion) {
+  query_internal::ResetNode(root_.get(), meter_.get());
+  motion_ = motion;
   ++stats_.motions_evaluated;
-  const bool done = query_internal::EvaluateNode(index_, &meter, root_.get(), motion);
+}
+
+bool QueryPlan::motion_done() const { return motion_ == kNoMotion || root_->exhausted; }
+
+Status QueryPlan::PullHits() {
+  using std::chrono::nanoseconds;
+  if (!meter_->error().ok()) return meter_->error();
+  const auto started = std::chrono::steady_clock::now();
+  meter_->StartCall(budget_.max_time.count() > 0
+                        ? std::max(nanoseconds(0), budget_.max_time - time_spent_)
+                        : nanoseconds(0));
+  const size_t before = root_->ready;
+  bool pulled = true;
+  while (pulled && root_->ready == before && !root_->exhausted) {
+    pulled = query_internal::PullNode(index_, meter_.get(), root_.get(), motion_);
+  }
   time_spent_ += std::chrono::steady_clock::now() - started;
-  if (done) return Status::Ok();
-  query_internal::ClearHits(root_.get(), &meter);
-  return meter.error().WithContext("motion '" + std::string(index_.MotionKey(motion)) + "'");
+  if (pulled) return Status::Ok();
+  return meter_->error().WithContext("motion '" + std::string(index_.MotionKey(motion_)) + "'");
 }
 
 }  // namespace mocapdb

@@ -3,16 +3,18 @@
 //
 // Evaluation is motion by motion. NextCandidate(m) finds the smallest motion
 // id >= m where the query may hold, by leapfrogging over the label postings
-// (which are sorted by motion) without looking at intervals; EvaluateMotion(m)
-// then computes every hit in that motion with sweeps over the sorted interval
-// lists (query_evaluator.cc) and leaves them sorted in the canonical order:
-// (start, end, matched phases as (label id, interval id) sequences). The eager
-// and the lazy interface both drive this; a plan is not thread-safe.
+// (which are sorted by motion) without looking at intervals; StartMotion(m)
+// and PullHits() then compute that motion's hits as a stream, with sweeps over
+// the sorted interval lists (query_evaluator.cc), in the canonical order:
+// (start, end, matched phases as (label id, interval id) sequences), only as
+// many as are pulled. The eager and the lazy interface both drive this; a
+// plan is not thread-safe.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -22,6 +24,9 @@
 #include "query/query_node.h"
 
 namespace mocapdb {
+namespace query_internal {
+class WorkMeter;
+}
 
 // One phase of the index: a label and a global interval id.
 struct PhaseRef {
@@ -57,12 +62,17 @@ class QueryPlan {
   // The smallest motion id >= motion where the query may have hits, or
   // kNoMotion. REQUIRES: calls with non-decreasing `motion`.
   uint32_t NextCandidate(uint32_t motion);
-  // Computes the hits of `motion`, sorted canonically, into hits(). Fails
-  // with ResourceExhausted when the budget runs out (hits() is then empty).
+  // Starts the hits of `motion` (hits() empty, motion_done() false).
   // REQUIRES: motion was returned by NextCandidate (and no call since).
-  Status EvaluateMotion(uint32_t motion);
-
-  const std::vector<PlanHit>& hits() const;
+  void StartMotion(uint32_t motion);
+  // Computes more hits of the current motion, in canonical order: at least
+  // one more in hits(), or motion_done(). Fails with ResourceExhausted when the
+  // budget runs out (the hits before stay; the plan is then done).
+  Status PullHits();
+  // True when the current motion has no more hits (or none was started).
+  bool motion_done() const;
+  // The current motion's hits computed so far, canonically sorted.
+  std::span<const PlanHit> hits() const;
   const std::vector<PhaseRef>& phases() const;
   const PhaseIndex& index() const { return index_; }
   const QueryStats& stats() const { return stats_; }
@@ -76,6 +86,8 @@ class QueryPlan {
   QueryBudget budget_;
   std::chrono::nanoseconds time_spent_{0};
   QueryStats stats_;
+  std::unique_ptr<query_internal::WorkMeter> meter_;  // of the current motion
+  uint32_t motion_ = kNoMotion;
 };
 
 }  // namespace mocapdb

@@ -19,6 +19,28 @@ struct NodeHits {
   std::vector<PhaseRef> phases;
 };
 
+// A partial hit of an `&` or `then` chain: its interval, the partial hit of
+// the previous stage (in stage 0, the hit of operand 0) it extends, and the
+// hit of this stage's operand it was combined with.
+struct Step {
+  int64_t start_us;
+  int64_t end_us;
+  uint32_t previous;
+  uint32_t operand;
+};
+
+// Stage i of a chain: the partial hits of operands 0..i, produced as a stream
+// in start order, and where its sweep stands (query_evaluator.cc).
+struct ChainStage {
+  std::vector<Step> steps;  // [0, ready) final and sorted; the rest share one start
+  size_t ready = 0;
+  bool exhausted = false;
+  size_t left = 0;                   // the next partial hit of stage i - 1 to take
+  size_t right = 0;                  // the next hit of operand i to take (`&`)
+  std::vector<uint32_t> open_left;   // `&`: intervals of either side that may
+  std::vector<uint32_t> open_right;  // still meet an interval to come
+};
+
 struct QueryPlan::Node {
   struct LabelCursor {
     uint32_t label = 0;
@@ -32,7 +54,17 @@ struct QueryPlan::Node {
   std::vector<int64_t> gaps_us;   // kThen
   std::vector<uint32_t> motions;  // kKeys: sorted, every key list applied
   size_t motion_position = 0;
-  NodeHits out;  // empty except while the parent uses it, and at the root
+
+  // The stream of this node's hits in the current motion: out.hits[0, ready)
+  // are final, in canonical order, and never split a group of hits with the
+  // same start; each pull adds whole groups or sets exhausted. Everything
+  // pulled stays until the motion ends (a parent refers to it by index).
+  NodeHits out;
+  size_t ready = 0;
+  bool exhausted = false;
+  std::vector<ChainStage> stages;  // kAnd, kThen: one per operand
+  size_t materialized = 0;         // kAnd, kThen: steps of the last stage in out
+  std::vector<size_t> consumed;    // kOr, kDuration, kKeys: per child, hits taken
 };
 
 namespace query_internal {
@@ -40,11 +72,14 @@ namespace query_internal {
 // Counts the work and the bytes of hits held during one motion's evaluation
 // against a QueryBudget. Every operator charges what it produces before it
 // keeps it and stops as soon as a charge is refused; the first refusal's
-// Status is kept.
+// Status is kept. One meter lasts a whole motion (its hits are pulled over
+// several calls); the time left is set again at each call.
 class WorkMeter {
  public:
-  WorkMeter(const QueryBudget& budget, std::chrono::nanoseconds time_left, QueryStats* stats);
+  WorkMeter(const QueryBudget& budget, QueryStats* stats);
 
+  // Starts a call that may take `time_left` (when the budget is timed).
+  void StartCall(std::chrono::nanoseconds time_left);
   // Records `units` of work; false once the time budget is spent (the clock
   // is read every kClockInterval units, so a check costs a few cycles).
   bool Work(uint64_t units);
@@ -65,13 +100,14 @@ class WorkMeter {
   Status error_;
 };
 
-// Computes node->out for `motion` (query_evaluator.cc). False when the meter
-// refused a charge; the nodes' buffers may then hold partial results (clear
-// them with ClearHits).
-bool EvaluateNode(const PhaseIndex& index, WorkMeter* meter, QueryPlan::Node* node,
-                  uint32_t motion);
-// Empties the buffers of `node` and of every node below it.
-void ClearHits(QueryPlan::Node* node, WorkMeter* meter);
+// Empties the streams of `node` and every node below it, for a new motion.
+void ResetNode(QueryPlan::Node* node, WorkMeter* meter);
+// One step of `node`'s stream in `motion` (query_evaluator.cc): adds whole
+// groups of hits to node->out (advancing node->ready), or takes input and
+// drops it (a filter), or sets node->exhausted; a caller pulls until it has
+// what it needs. False when the meter refused a charge. REQUIRES:
+// !node->exhausted.
+bool PullNode(const PhaseIndex& index, WorkMeter* meter, QueryPlan::Node* node, uint32_t motion);
 
 }  // namespace query_internal
 }  // namespace mocapdb

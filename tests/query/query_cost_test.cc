@@ -169,8 +169,9 @@ TEST(QueryCost, IntersectionRetiresIntervalsThatCanMeetNothingMore) {
 }
 
 // Chains of `then` on the shared ELAN sample: 1,593 "hold" phases on two
-// tiers. Twelve `then` used to take 2.3 GB; now the memory budget holds, and
-// a short chain agrees with a count by dynamic programming.
+// tiers. Twelve `then` used to take 2.3 GB; now the memory budget holds, a
+// short chain agrees with a count by dynamic programming, and longer ones
+// give their first hits.
 TEST(QueryCost, ThenChainsOnTheSharedSampleKeepToTheBudgetAndAgreeWithACount) {
   MOCAPDB_REQUIRE_SHARED_DATA(data);
   auto document = ReadElanFile((data / "eaf/sample_3.0.eaf").string());
@@ -185,9 +186,12 @@ TEST(QueryCost, ThenChainsOnTheSharedSampleKeepToTheBudgetAndAgreeWithACount) {
   auto index = PhaseIndex::FromBytes(bytes, {});
   ASSERT_TRUE(index.ok()) << index.status().ToString();
 
-  // Chains of k holds, each starting 0..1000 ms after the previous ends.
+  // Chains of k holds, each starting 0..1000 ms after the previous ends,
+  // counted by dynamic programming for k = 1..13.
+  std::vector<uint64_t> chains(14, 0);
   std::vector<uint64_t> ending(holds.size(), 1);  // chains of length 1 ending at each
-  for (int length = 2; length <= 3; ++length) {
+  chains[1] = holds.size();
+  for (int length = 2; length <= 13; ++length) {
     std::vector<uint64_t> next(holds.size(), 0);
     for (size_t b = 0; b < holds.size(); ++b) {
       for (size_t a = 0; a < holds.size(); ++a) {
@@ -196,23 +200,36 @@ TEST(QueryCost, ThenChainsOnTheSharedSampleKeepToTheBudgetAndAgreeWithACount) {
       }
     }
     ending = std::move(next);
+    for (const uint64_t count : ending) chains[length] += count;
   }
-  uint64_t chains = 0;
-  for (const uint64_t count : ending) chains += count;
 
   const Outcome three = RunLazily(*index, "hold then hold then hold", QueryBudget{});
   ASSERT_TRUE(three.status.ok()) << three.status.ToString();
-  EXPECT_EQ(three.hits.size(), chains);
-  EXPECT_GT(chains, 0u);
+  EXPECT_EQ(three.hits.size(), chains[3]);
+  EXPECT_GT(chains[3], 0u);
 
-  std::string twelve = "hold";
-  for (int i = 0; i < 12; ++i) twelve += " then hold";
+  // Up to twelve `then` with a limit of 10 and a budget of 64 MiB: the
+  // first hits (as many as there are, up to 10), each a chain of holds.
   QueryBudget budget;
   budget.max_memory_bytes = 64 << 20;
-  const Outcome limited = RunLazily(*index, twelve, budget, 10);
-  EXPECT_TRUE(limited.status.ok() || limited.status.IsResourceExhausted())
-      << limited.status.ToString();
-  EXPECT_LE(limited.stats.peak_memory_bytes, budget.max_memory_bytes + 4096);
+  std::string text = "hold";
+  for (size_t length = 2; length <= 13; ++length) {
+    text += " then hold";
+    const Outcome limited = RunLazily(*index, text, budget, 10);
+    ASSERT_TRUE(limited.status.ok()) << length << ": " << limited.status.ToString();
+    EXPECT_LE(limited.stats.peak_memory_bytes, budget.max_memory_bytes + 4096);
+    ASSERT_EQ(limited.hits.size(), std::min<uint64_t>(10, chains[length])) << length;
+    for (const QueryHit& hit : limited.hits) {
+      ASSERT_EQ(hit.phases.size(), length);
+      for (size_t p = 1; p < length; ++p) {
+        const double gap = hit.phases[p].start_ms - hit.phases[p - 1].end_ms;
+        EXPECT_GE(gap, 0);
+        EXPECT_LE(gap, 1000);
+      }
+      EXPECT_EQ(hit.start_ms, hit.phases.front().start_ms);
+    }
+  }
+  EXPECT_GT(chains[7], 0u);  // the lengths asked for include non-empty results
 }
 
 // A lazy query does the work of the motions it needs for its limit only.
@@ -244,7 +261,52 @@ TEST(QueryCost, TheTimeBudgetEndsAQuery) {
   ASSERT_TRUE(outcome.status.IsResourceExhausted()) << outcome.status.ToString();
   EXPECT_NE(outcome.status.message().find("query exceeds its time budget"), std::string_view::npos)
       << outcome.status.ToString();
-  EXPECT_TRUE(outcome.hits.empty());
+  // The hits returned before the clock was read stay; far from all 40,000.
+  EXPECT_LT(outcome.hits.size(), 4096u);
+  auto query = PhaseQuery::Parse("A & A", fixture.index);
+  ASSERT_TRUE(query.ok());
+  auto eager = Evaluate(fixture.index, *query, SIZE_MAX, budget);
+  ASSERT_FALSE(eager.ok());
+  EXPECT_TRUE(eager.status().IsResourceExhausted()) << eager.status().ToString();
+}
+
+// A motion's hits are a stream: the first ten of `A & A & A & A` over 200
+// phases that all overlap (1.6e9 hits in that one motion) cost a few hundred
+// units of work and fit a 1 MiB budget, lazily and with an eager limit.
+TEST(QueryCost, ALimitBoundsTheWorkWithinOneMotion) {
+  std::vector<TestPhase> phases;
+  for (int i = 0; i < 200; ++i) phases.push_back({"m", "C", "A", i, 100'000 + i});
+  TestIndex fixture = MakeIndex(phases);
+  QueryBudget budget;
+  budget.max_memory_bytes = 1 << 20;
+  const Outcome lazy = RunLazily(fixture.index, "A & A & A & A", budget, 10);
+  ASSERT_TRUE(lazy.status.ok()) << lazy.status.ToString();
+  ASSERT_EQ(lazy.hits.size(), 10u);
+  EXPECT_LE(lazy.stats.work, 1000u);
+  // By hand: phase i is [i, 100000 + i] ms, so a hit of phases (a, b, c, d)
+  // is [max, 100000 + min]. Start 0 only (0,0,0,0); start 1 with end 100000:
+  // the tuples over {0, 1} with a 0 and a 1, by phase then in query order.
+  const std::vector<std::vector<int>> want = {
+      {0, 0, 0, 0}, {0, 0, 0, 1}, {0, 0, 1, 0}, {0, 0, 1, 1}, {0, 1, 0, 0},
+      {0, 1, 0, 1}, {0, 1, 1, 0}, {0, 1, 1, 1}, {1, 0, 0, 0}, {1, 0, 0, 1}};
+  for (size_t h = 0; h < want.size(); ++h) {
+    const QueryHit& hit = lazy.hits[h];
+    EXPECT_EQ(hit.start_ms, h == 0 ? 0 : 1) << h;
+    EXPECT_EQ(hit.end_ms, 100'000) << h;
+    ASSERT_EQ(hit.phases.size(), 4u);
+    for (size_t p = 0; p < 4; ++p) EXPECT_EQ(hit.phases[p].start_ms, want[h][p]) << h << "," << p;
+  }
+  auto query = PhaseQuery::Parse("A & A & A & A", fixture.index);
+  ASSERT_TRUE(query.ok());
+  auto eager = Evaluate(fixture.index, *query, 10, budget);
+  ASSERT_TRUE(eager.ok()) << eager.status().ToString();
+  ASSERT_EQ(eager->size(), 10u);
+  for (size_t h = 0; h < 10; ++h) {
+    EXPECT_EQ((*eager)[h].start_ms, lazy.hits[h].start_ms);
+    for (size_t p = 0; p < 4; ++p) {
+      EXPECT_EQ((*eager)[h].phases[p].start_ms, lazy.hits[h].phases[p].start_ms);
+    }
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // the commands' argument limits: annotate --key, query --max-memory.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -150,11 +151,18 @@ TEST(HostileText, QueryOverItsMemoryBudgetFailsClearly) {
   ASSERT_EQ(RunMocapdb({"annotate", db, (dir / "dense.eaf").string()}).exit_code, 0);
   for (const char* mode : {"--lazy", "--json"}) {
     const CommandResult result =
-        RunMocapdb({"query", db, "v & v & v & v", mode, "--limit", "5", "--max-memory", "8"});
+        RunMocapdb({"query", db, "v & v & v & v", mode, "--max-memory", "8"});
     EXPECT_EQ(result.exit_code, 1) << mode << ": " << result.err;
     EXPECT_NE(result.err.find("motion 'dense': query exceeds its memory budget of 8 MiB"),
               std::string::npos)
         << result.err;
+    // A limit computes no hit after the last it prints: 5 fit in the budget.
+    const CommandResult first =
+        RunMocapdb({"query", db, "v & v & v & v", mode, "--limit", "5", "--max-memory", "8"});
+    EXPECT_EQ(first.exit_code, 0) << mode << ": " << first.err;
+    EXPECT_EQ(std::count(first.out.begin(), first.out.end(), '\n'),
+              std::string(mode) == "--json" ? 5 : 6)
+        << first.out;
   }
   const CommandResult fits = RunMocapdb({"query", db, "v & v", "--max-memory", "8"});
   EXPECT_EQ(fits.exit_code, 0) << fits.err;
