@@ -57,6 +57,98 @@ void JsonFloats(JsonWriter& json, std::initializer_list<float> values) {
   json.EndArray();
 }
 
+// Prints the frames of one motion, one at a time, as text or as the JSON
+// object of --json (written by hand around the frames, so that memory follows
+// a batch of frames, never the motion).
+class FramePrinter {
+ public:
+  FramePrinter(const MotionRef& ref, const Skeleton& bones, const std::vector<uint32_t>& joints,
+               bool json)
+      : bones_(bones), joints_(joints), json_(json) {
+    if (!json_) return;
+    JsonWriter head;
+    head.BeginObject();
+    head.Key("key");
+    head.String(ref.key());
+    head.Key("frame_time");
+    head.Double(ref.frame_time());
+    head.Key("joints");
+    head.BeginArray();
+    for (uint32_t joint : joints_) head.String(bones_.joint(joint).name);
+    head.EndArray();
+    head.Key("frames");
+    std::fputs(head.str().c_str(), stdout);
+  }
+
+  // Frame `index` (sampled at `time` seconds for --at): the rotations of the
+  // selected joints and the motion's translations for that frame.
+  void Print(uint32_t index, std::optional<double> time, const Quat* rotations,
+             const Vec3* translations) {
+    if (json_) {
+      JsonWriter frame;
+      frame.BeginObject();
+      frame.Key("index");
+      frame.Uint(index);
+      if (time) {
+        frame.Key("time");
+        frame.Double(*time);
+      }
+      frame.Key("rotations");
+      frame.BeginArray();
+      for (size_t i = 0; i < joints_.size(); ++i) {
+        JsonFloats(frame, {rotations[i].w, rotations[i].x, rotations[i].y, rotations[i].z});
+      }
+      frame.EndArray();
+      frame.Key("translations");
+      frame.BeginObject();
+      for (uint32_t joint : joints_) {
+        const int32_t slot = bones_.joint(joint).translation_slot;
+        if (slot < 0) continue;
+        const Vec3& t = translations[slot];
+        frame.Key(bones_.joint(joint).name);
+        JsonFloats(frame, {t.x, t.y, t.z});
+      }
+      frame.EndObject();
+      frame.EndObject();
+      std::fputs(frames_ == 0 ? "[" : ",", stdout);
+      std::fputs(frame.str().c_str(), stdout);
+    } else {
+      if (time) {
+        std::printf("time %.9g s (frame %u):\n", *time, index);
+      } else {
+        std::printf("frame %u:\n", index);
+      }
+      for (size_t i = 0; i < joints_.size(); ++i) {
+        const Joint& joint = bones_.joint(joints_[i]);
+        const Quat& q = rotations[i];
+        std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", Printable(joint.name).c_str(), q.w, q.x,
+                    q.y, q.z);
+        if (joint.translation_slot >= 0) {
+          const Vec3& t = translations[joint.translation_slot];
+          std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
+        }
+        std::printf("\n");
+      }
+    }
+    ++frames_;
+  }
+
+  // Ends the output after the last frame.
+  void Finish() {
+    if (json_) std::fputs(frames_ == 0 ? "[]}\n" : "]}\n", stdout);
+  }
+  // Ends the line of a JSON output cut short by an error (the error follows on stderr).
+  void Abandon() {
+    if (json_) std::fputs("\n", stdout);
+  }
+
+ private:
+  const Skeleton& bones_;
+  const std::vector<uint32_t>& joints_;
+  const bool json_;
+  uint64_t frames_ = 0;
+};
+
 // The pose at `at` seconds (--at), as one frame of text or JSON.
 int PrintSampledPose(const Database& db, const MotionRef& ref, const Skeleton& bones,
                      const std::vector<uint32_t>& joints, double at, const Args& args) {
@@ -68,67 +160,19 @@ int PrintSampledPose(const Database& db, const MotionRef& ref, const Skeleton& b
   auto point =
       LocateSample(ref.frame_count(), ref.frame_time(), at, options.rounding, options.looping);
   if (!point.ok()) {
-    return Fail("get", Status::InvalidArgument(args.positional()[0] + ": motion '" +
-                                               args.positional()[1] +
-                                               "': " + std::string(point.status().message())));
+    return Fail("get",
+                Status::InvalidArgument(args.positional()[0] + ": motion '" + args.positional()[1] +
+                                        "': " + std::string(point.status().message())));
   }
-  const uint32_t frame = point->frames[0];
   std::vector<Quat> rotations(joints.size());
   std::vector<Vec3> translations(ref.translated_count());
   if (Status status = db.Sample(ref, at, options, PoseBuffer{rotations, {}, translations});
       !status.ok()) {
     return Fail("get", status);
   }
-  if (args.Has("json")) {
-    JsonWriter json;
-    json.BeginObject();
-    json.Key("key");
-    json.String(ref.key());
-    json.Key("frame_time");
-    json.Double(ref.frame_time());
-    json.Key("joints");
-    json.BeginArray();
-    for (uint32_t joint : joints) json.String(bones.joint(joint).name);
-    json.EndArray();
-    json.Key("frames");
-    json.BeginArray();
-    json.BeginObject();
-    json.Key("index");
-    json.Uint(frame);
-    json.Key("time");
-    json.Double(at);
-    json.Key("rotations");
-    json.BeginArray();
-    for (const Quat& q : rotations) JsonFloats(json, {q.w, q.x, q.y, q.z});
-    json.EndArray();
-    json.Key("translations");
-    json.BeginObject();
-    for (uint32_t joint : joints) {
-      const int32_t slot = bones.joint(joint).translation_slot;
-      if (slot < 0) continue;
-      const Vec3& t = translations[static_cast<uint32_t>(slot)];
-      json.Key(bones.joint(joint).name);
-      JsonFloats(json, {t.x, t.y, t.z});
-    }
-    json.EndObject();
-    json.EndObject();
-    json.EndArray();
-    json.EndObject();
-    std::printf("%s\n", json.str().c_str());
-    return 0;
-  }
-  std::printf("time %.9g s (frame %u):\n", at, frame);
-  for (size_t i = 0; i < joints.size(); ++i) {
-    const Joint& joint = bones.joint(joints[i]);
-    const Quat& q = rotations[i];
-    std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", Printable(joint.name).c_str(), q.w, q.x,
-                q.y, q.z);
-    if (joint.translation_slot >= 0) {
-      const Vec3& t = translations[static_cast<uint32_t>(joint.translation_slot)];
-      std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
-    }
-    std::printf("\n");
-  }
+  FramePrinter printer(ref, bones, joints, args.Has("json"));
+  printer.Print(point->frames[0], at, rotations.data(), translations.data());
+  printer.Finish();
   return 0;
 }
 
@@ -186,81 +230,28 @@ int RunGet(const std::vector<std::string>& argv) {
       std::clamp<uint64_t>((uint64_t{64} << 20) / frame_bytes, 1, range.size() + 1));
   std::vector<Quat> rotations;
   std::vector<Vec3> translations;
-  const bool json = args.Has("json");
-  if (json) {
-    JsonWriter head;
-    head.BeginObject();
-    head.Key("key");
-    head.String(ref->key());
-    head.Key("frame_time");
-    head.Double(ref->frame_time());
-    head.Key("joints");
-    head.BeginArray();
-    for (uint32_t joint : joints) head.String(bones.joint(joint).name);
-    head.EndArray();
-    head.Key("frames");
-    // The frames array is written by hand, one frame's object at a time.
-    std::fputs(head.str().c_str(), stdout);
-  }
-  bool first_frame = true;
+  FramePrinter printer(*ref, bones, joints, args.Has("json"));
+  const uint32_t translated = ref->translated_count();
   for (uint32_t begin = range.begin; begin < range.end;) {
     const uint32_t end = begin + std::min(batch_frames, range.end - begin);
     const uint32_t count = end - begin;
     rotations.resize(size_t{count} * width);
-    translations.resize(size_t{count} * ref->translated_count());
+    translations.resize(size_t{count} * translated);
     GetRequest request;
     request.frames = {begin, end};
     request.joints = joints;
     if (Status status = (*db)->Get(*ref, request, PoseBuffer{rotations, {}, translations});
         !status.ok()) {
-      if (json) std::fputs("\n", stdout);
+      printer.Abandon();
       return Fail("get", status);
     }
     for (uint32_t f = 0; f < count; ++f) {
-      if (json) {
-        JsonWriter frame;
-        frame.BeginObject();
-        frame.Key("index");
-        frame.Uint(begin + f);
-        frame.Key("rotations");
-        frame.BeginArray();
-        for (size_t i = 0; i < width; ++i) {
-          const Quat& q = rotations[f * width + i];
-          JsonFloats(frame, {q.w, q.x, q.y, q.z});
-        }
-        frame.EndArray();
-        frame.Key("translations");
-        frame.BeginObject();
-        for (uint32_t joint : joints) {
-          int32_t slot = bones.joint(joint).translation_slot;
-          if (slot < 0) continue;
-          const Vec3& t = translations[f * ref->translated_count() + static_cast<uint32_t>(slot)];
-          frame.Key(bones.joint(joint).name);
-          JsonFloats(frame, {t.x, t.y, t.z});
-        }
-        frame.EndObject();
-        frame.EndObject();
-        std::fputs(first_frame ? "[" : ",", stdout);
-        std::fputs(frame.str().c_str(), stdout);
-        first_frame = false;
-        continue;
-      }
-      std::printf("frame %u:\n", begin + f);
-      for (size_t i = 0; i < width; ++i) {
-        const Joint& joint = bones.joint(joints[i]);
-        const Quat& q = rotations[f * width + i];
-        std::printf("  %-24s q = (%.7f, %.7f, %.7f, %.7f)", Printable(joint.name).c_str(), q.w, q.x, q.y, q.z);
-        if (joint.translation_slot >= 0) {
-          const Vec3& t = translations[f * ref->translated_count() +
-                                       static_cast<uint32_t>(joint.translation_slot)];
-          std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
-        }
-        std::printf("\n");
-      }
+      printer.Print(begin + f, std::nullopt, rotations.data() + size_t{f} * width,
+                    translations.data() + size_t{f} * translated);
     }
     begin = end;
   }
-  if (json) std::fputs(first_frame ? "[]}\n" : "]}\n", stdout);
+  printer.Finish();
   return 0;
 }
 
