@@ -13,13 +13,13 @@
 #include <benchmark/benchmark.h>
 
 #include <cstring>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "bench/baselines/scratch_database.h"
 #include "mocapdb/database.h"
 #include "tools/synth/synthetic_corpus.h"
 
@@ -29,20 +29,8 @@ namespace {
 constexpr uint32_t kFrames = 4000;
 constexpr uint32_t kJoints = 38;
 
-const char* const kModes[] = {"full", "frame:10", "frame:100", "joint", "joint-frame:10",
-                              "joint-frame:100", "full+zstd", "joint+zstd"};
-
-Layout LayoutFor(const std::string& name) {
-  std::string mode = name;
-  std::string compression = "none";
-  if (size_t plus = name.find('+'); plus != std::string::npos) {
-    mode = name.substr(0, plus);
-    compression = name.substr(plus + 1);
-  }
-  Layout layout = *ParseAccessMode(mode);
-  (void)ParseCompression(compression, &layout);
-  return layout;
-}
+const char* const kModes[] = {"full",           "frame:10",        "frame:100", "joint",
+                              "joint-frame:10", "joint-frame:100", "full+zstd", "joint+zstd"};
 
 // One database, built once per run in a temporary directory.
 class Fixture {
@@ -51,40 +39,30 @@ class Fixture {
     static Fixture fixture;
     return fixture;
   }
-  ~Fixture() {
-    db_.reset();
-    std::error_code error;
-    std::filesystem::remove_all(dir_, error);
-  }
-  const Database& db() const { return *db_; }
+  const Database& db() const { return scratch_.db(); }
   const Motion& motion() const { return motion_; }
   const std::vector<std::string>& keys() const { return keys_; }
 
  private:
-  Fixture() {
-    dir_ = std::filesystem::temp_directory_path() / ("mocapdb-bench-" + std::to_string(getpid()));
-    std::filesystem::create_directories(dir_);
-    std::string path = (dir_ / "bench.mocap").string();
-    OpenOptions options;
-    options.read_only = false;
-    options.create_if_missing = true;
-    auto writer = std::move(Database::Open(path, options)).value();
-    motion_ = synth::GenerateMotion(synth::SkeletonWithJoints(kJoints), kFrames, 42);
-    for (const char* mode : kModes) (void)writer->Put(mode, motion_, LayoutFor(mode));
+  Fixture()
+      : motion_(synth::GenerateMotion(synth::SkeletonWithJoints(kJoints), kFrames, 42)),
+        scratch_("engine-bench", [this](Database& writer) { return Fill(writer); }) {}
+
+  Status Fill(Database& writer) {
+    for (const char* mode : kModes) {
+      MOCAPDB_RETURN_IF_ERROR(writer.Put(mode, motion_, bench::BenchLayout(mode)));
+    }
     Motion small = synth::GenerateMotion(synth::CmuLikeSkeleton(), 8, 1);
     for (int i = 0; i < 2000; ++i) {
       keys_.push_back("subject_" + std::to_string(i / 20) + "/trial_" + std::to_string(i % 20));
-      (void)writer->Put(keys_.back(), small, LayoutFor("full"));
+      MOCAPDB_RETURN_IF_ERROR(writer.Put(keys_.back(), small, bench::BenchLayout("full")));
     }
-    (void)writer->Commit();
-    writer.reset();
-    db_ = std::move(Database::Open(path)).value();
+    return Status::Ok();
   }
 
-  std::filesystem::path dir_;
-  std::unique_ptr<Database> db_;
   Motion motion_;
   std::vector<std::string> keys_;
+  bench::ScratchDatabase scratch_;  // last: built from the members above
 };
 
 MotionRef Ref(const std::string& key) { return *Fixture::Get().db().Find(key); }
@@ -201,11 +179,13 @@ int Register() {
       benchmark::RegisterBenchmark(("BM_ViewSum/" + name).c_str(), BM_ViewSum, name);
     }
     for (bool verify : {true, false}) {
-      benchmark::RegisterBenchmark(("BM_Get/" + name + "/frame_major/" + (verify ? "1" : "0")).c_str(),
-                                   BM_Get, name, PoseOrder::kFrameMajor, verify);
+      benchmark::RegisterBenchmark(
+          ("BM_Get/" + name + "/frame_major/" + (verify ? "1" : "0")).c_str(), BM_Get, name,
+          PoseOrder::kFrameMajor, verify);
       if (name == "full" || name == "joint") {
-        benchmark::RegisterBenchmark(("BM_Get/" + name + "/joint_major/" + (verify ? "1" : "0")).c_str(),
-                                     BM_Get, name, PoseOrder::kJointMajor, verify);
+        benchmark::RegisterBenchmark(
+            ("BM_Get/" + name + "/joint_major/" + (verify ? "1" : "0")).c_str(), BM_Get, name,
+            PoseOrder::kJointMajor, verify);
       }
     }
     if (name == "full" || name == "joint" || compressed) {

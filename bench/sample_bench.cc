@@ -12,18 +12,17 @@
 // cost: ByFrame:10 decodes a 10-frame block per block change, FullAccess
 // decodes the whole motion once into the Sampler.
 #include <benchmark/benchmark.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "bench/baselines/scratch_database.h"
 #include "mocapdb/database.h"
 #include "mocapdb/sample.h"
 #include "tools/synth/synthetic_corpus.h"
@@ -45,18 +44,6 @@ const char* const kLayouts[] = {"full",
                                 "joint-frame:100+zstd"};
 const char* const kOrders[] = {"forward", "backward", "random"};
 
-Layout LayoutFor(const std::string& name) {
-  std::string mode = name;
-  std::string compression = "none";
-  if (size_t plus = name.find('+'); plus != std::string::npos) {
-    mode = name.substr(0, plus);
-    compression = name.substr(plus + 1);
-  }
-  Layout layout = *ParseAccessMode(mode);
-  (void)ParseCompression(compression, &layout);
-  return layout;
-}
-
 std::shared_ptr<const Skeleton> SkeletonFor(const std::string& name) {
   if (name == "cmu31") return synth::CmuLikeSkeleton();
   return synth::SkeletonWithJoints(name == "nodes38" ? 38 : 99);
@@ -72,38 +59,26 @@ class Fixture {
     static Fixture fixture;
     return fixture;
   }
-  ~Fixture() {
-    db_.reset();
-    std::error_code error;
-    std::filesystem::remove_all(dir_, error);
-  }
-  const Database& db() const { return *db_; }
+  const Database& db() const { return scratch_.db(); }
   const Motion& motion(const std::string& skeleton) const { return motions_.at(skeleton); }
 
  private:
-  Fixture() {
-    dir_ = std::filesystem::temp_directory_path() / ("mocapdb-sample-" + std::to_string(getpid()));
-    std::filesystem::create_directories(dir_);
-    std::string path = (dir_ / "sample.mocap").string();
-    OpenOptions options;
-    options.read_only = false;
-    options.create_if_missing = true;
-    auto writer = std::move(Database::Open(path, options)).value();
+  Fixture() : scratch_("sample-bench", [this](Database& writer) { return Fill(writer); }) {}
+
+  Status Fill(Database& writer) {
     for (const char* skeleton : kSkeletons) {
       Motion motion = synth::GenerateMotion(SkeletonFor(skeleton), kFrames, 7, kFrameTime);
       for (const char* layout : kLayouts) {
-        (void)writer->Put(Key(skeleton, layout), motion, LayoutFor(layout));
+        MOCAPDB_RETURN_IF_ERROR(
+            writer.Put(Key(skeleton, layout), motion, bench::BenchLayout(layout)));
       }
       motions_.emplace(skeleton, std::move(motion));
     }
-    (void)writer->Commit();
-    writer.reset();
-    db_ = std::move(Database::Open(path)).value();
+    return Status::Ok();
   }
 
-  std::filesystem::path dir_;
-  std::unique_ptr<Database> db_;
   std::map<std::string, Motion> motions_;
+  bench::ScratchDatabase scratch_;  // last: built from the members above
 };
 
 // Sample times at 60 fps (between the 120 fps frames, alpha 0.25 or so) in
