@@ -25,18 +25,6 @@ bool AdjacentQuatRows(const Job& a, const Job& b) {
          a.destination_stride == b.destination_stride && b.destination == a.destination + 16;
 }
 
-// Asks for frames [from, to) of a chunk to be brought into the cache. The
-// frame-major loop reads one 4 KiB tile of each column in turn; out of cache
-// the hardware prefetchers, which stop at page boundaries, miss the start of
-// every tile, so the next tile of each column is fetched while this one is
-// copied (bench/python: frame-major gets out of cache, with and without).
-void PrefetchFrames(const std::byte* chunk, uint32_t from, uint32_t to, uint32_t element_bytes) {
-  const std::byte* end = chunk + size_t{to} * element_bytes;
-  for (const std::byte* p = chunk + size_t{from} * element_bytes; p < end; p += 64) {
-    __builtin_prefetch(p);
-  }
-}
-
 // Checksums (when verifying) and copies frames [lo, hi) of one chunk for one
 // job, `copy_lo`..`copy_hi` of them into the output; one pass over the bytes.
 void StreamChunkPart(const Job& job, const std::byte* chunk, uint32_t lo, uint32_t hi,
@@ -70,11 +58,10 @@ void StreamChunkPart(const Job& job, const std::byte* chunk, uint32_t lo, uint32
 // their span at once; strided ones (frame-major) go tile by tile across all
 // jobs so that the output rows being filled stay in cache, two adjacent
 // rotation columns at a time.
-// `valid` is the block's frame count (how far ahead may be prefetched). With
-// contiguous=false the contiguous jobs are skipped (the caller did them).
+// With contiguous=false the contiguous jobs are skipped (the caller did them).
 void CopyBlockSpan(std::vector<Job>& jobs, ChecksumStream* streams, uint32_t block,
                    std::ptrdiff_t first_offset, uint32_t lo, uint32_t hi, uint32_t copy_lo,
-                   uint32_t copy_hi, uint32_t valid, bool contiguous = true) {
+                   uint32_t copy_hi, bool contiguous = true) {
   auto stream_of = [&](size_t i) { return streams != nullptr ? &streams[i] : nullptr; };
   // Frame `first` of this block would land at job.destination + first_offset *
   // stride (it may lie before the buffer when the range starts inside the
@@ -95,7 +82,6 @@ void CopyBlockSpan(std::vector<Job>& jobs, ChecksumStream* streams, uint32_t blo
   }
   for (uint32_t tile = lo; strided && tile < hi; tile += kTileFrames) {
     const uint32_t tile_end = std::min(hi, tile + kTileFrames);
-    const uint32_t ahead = std::min(valid, tile_end + kTileFrames);
     for (size_t i = 0; i < jobs.size();) {
       const Job& job = jobs[i];
       if (job.destination_stride == job.element_bytes) {
@@ -104,11 +90,9 @@ void CopyBlockSpan(std::vector<Job>& jobs, ChecksumStream* streams, uint32_t blo
       }
       const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
       std::byte* destination = block_destination(job);
-      PrefetchFrames(chunk, tile_end, ahead, job.element_bytes);
       if (i + 1 < jobs.size() && AdjacentQuatRows(job, jobs[i + 1])) {
         const Job& next = jobs[i + 1];
         const std::byte* next_chunk = next.ref.base + uint64_t{block} * next.ref.block_stride;
-        PrefetchFrames(next_chunk, tile_end, ahead, next.element_bytes);
         const uint32_t a = std::max(tile, copy_lo);
         const uint32_t b = std::min(tile_end, copy_hi);
         const size_t bytes = size_t{tile_end - tile} * 16;
@@ -183,7 +167,7 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request,
     const uint32_t copy_hi = std::min(end, first + valid) - first;
     const std::ptrdiff_t first_offset = std::ptrdiff_t{first} - std::ptrdiff_t{begin};
     if (!verify) {
-      CopyBlockSpan(jobs, nullptr, block, first_offset, copy_lo, copy_hi, copy_lo, copy_hi, valid);
+      CopyBlockSpan(jobs, nullptr, block, first_offset, copy_lo, copy_hi, copy_lo, copy_hi);
       continue;
     }
     // Verifying reads whole units; only the requested frames are copied.
@@ -220,7 +204,7 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request,
         scratch.streams[i].Reset(ChecksumUnitSeed(units, jobs[i].column, block, unit));
       }
       CopyBlockSpan(jobs, scratch.streams.data(), block, first_offset, lo, hi, copy_lo, copy_hi,
-                    valid, /*contiguous=*/false);
+                    /*contiguous=*/false);
       for (size_t i = 0; i < jobs.size(); ++i) {
         if (jobs[i].destination_stride == jobs[i].element_bytes) continue;  // done above
         if (scratch.streams[i].Finish() !=
