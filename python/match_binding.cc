@@ -43,6 +43,9 @@ PoseLocation LocationOf(const py::object& after) {
     throw py::type_error("after: expected a (key, frame) tuple");
   }
   py::tuple pair = after.cast<py::tuple>();
+  if (!py::isinstance<py::str>(pair[0]) || !py::isinstance<py::int_>(pair[1])) {
+    throw py::type_error("after: expected a (key, frame) tuple of a str and an int");
+  }
   long long frame = pair[1].cast<long long>();
   if (frame < 0 || frame > std::numeric_limits<uint32_t>::max()) {
     throw py::value_error("after: frame " + std::to_string(frame) + " out of range");

@@ -62,7 +62,10 @@ py::array_t<float> CheckedFloatOut(const py::object& out, const std::vector<py::
   std::vector<py::ssize_t> actual(array.shape(), array.shape() + array.ndim());
   if (actual != shape) {
     std::string expected;
-    for (py::ssize_t n : shape) expected += (expected.empty() ? "" : ", ") + std::to_string(n);
+    for (py::ssize_t n : shape) {
+      if (!expected.empty()) expected += ", ";
+      expected += std::to_string(n);
+    }
     throw py::value_error(what + ": wrong shape, expected (" + expected + ")");
   }
   if (!array.writeable() || !(array.flags() & py::array::c_style) ||

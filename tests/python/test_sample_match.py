@@ -276,6 +276,10 @@ def test_bad_match_arguments_raise(mdb):
         mdb.match(after=("synth_0001", 10), features=np.zeros(27, np.float32))
     with pytest.raises(TypeError, match=r"\(key, frame\)"):
         mdb.match(after="synth_0001@10")
+    with pytest.raises(TypeError, match="a str and an int"):
+        mdb.match(after=("synth_0001", "10"))
+    with pytest.raises(ValueError, match="frame -1 out of range"):
+        mdb.match(after=("synth_0001", -1))
     with pytest.raises(ValueError, match="k: must be >= 1"):
         mdb.match(after=("synth_0001", 10), k=0)
     with pytest.raises(mocapdb.InvalidArgumentError, match="frame 250 of 'synth_0001' is incomplete"):
