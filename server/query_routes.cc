@@ -26,7 +26,7 @@ Result<PhaseQuery> ParseQueryParam(const Catalog& catalog, const RequestTarget& 
 std::vector<std::string> SelectArguments(const RequestTarget& target) {
   static constexpr std::pair<const char*, const char*> kNames[] = {
       {"after", "--after"},        {"q", "--query"},   {"threshold", "--threshold"},
-      {"window", "--window"},      {"mode", "--mode"}, {"band", "--band"},
+      {"window", "--window"},      {"mode", "--pick"}, {"band", "--band"},
       {"budget_us", "--budget-us"}};
   std::vector<std::string> argv;
   for (const auto& [param, option] : kNames) {
@@ -80,7 +80,7 @@ Response Query(const Catalog& catalog, const ServerLimits& limits, const Request
 }
 
 Response Select(const Catalog& catalog, const RequestTarget& target) {
-  cli::Args args({}, {"after", "query", "threshold", "window", "mode", "band", "budget-us"});
+  cli::Args args({}, {"after", "query", "threshold", "window", "pick", "band", "budget-us"});
   if (Status parsed = args.Parse(SelectArguments(target)); !parsed.ok()) {
     return ErrorResponse(parsed);
   }

@@ -23,6 +23,10 @@ Status Args::Parse(const std::vector<std::string>& args) {
         inline_value = name.substr(eq + 1);
         name = name.substr(0, eq);
       }
+      if (auto renamed = renamed_.find(name); renamed != renamed_.end()) {
+        deprecated_.push_back("--" + name + " is now --" + renamed->second);
+        name = renamed->second;
+      }
       if (flags_.count(name)) {
         if (inline_value) return Status::InvalidArgument("--" + name + " takes no value");
         values_[name];
@@ -137,6 +141,10 @@ std::optional<int> ParseArgsOrExit(const std::string& command, const char* usage
   if (args->help()) {
     std::fputs(usage, stdout);
     return 0;
+  }
+  for (const std::string& note : args->deprecated()) {
+    std::fprintf(stderr, "mocapdb %s: warning: %s (the old spelling will be removed)\n",
+                 command.c_str(), note.c_str());
   }
   return std::nullopt;
 }

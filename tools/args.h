@@ -31,11 +31,20 @@ class Args {
   // An option that takes several values up to the next option, such as
   // `--queries Q1 Q2 Q3`: declare it in `multi`.
   void AllowMulti(std::string name) { multi_.insert(std::move(name)); }
+  // Accepts the old spelling `--old_name` of the option or flag `new_name`
+  // (spec/cli.md, "Renamed"); each use is listed in deprecated().
+  void Rename(std::string old_name, std::string new_name) {
+    renamed_.emplace(std::move(old_name), std::move(new_name));
+  }
+  // "--old is now --new" for each old spelling given.
+  const std::vector<std::string>& deprecated() const { return deprecated_; }
 
  private:
   std::set<std::string> flags_;
   std::set<std::string> options_;
   std::set<std::string> multi_;
+  std::map<std::string, std::string> renamed_;
+  std::vector<std::string> deprecated_;
   std::map<std::string, std::vector<std::string>> values_;
   std::vector<std::string> positional_;
   bool help_ = false;

@@ -20,7 +20,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb import DB FILES_OR_DIRS... [--mode MODE] [--compress C] [--jobs N]\n"
+    "usage: mocapdb import DB FILES_OR_DIRS... [--layout L] [--compress C] [--jobs N]\n"
     "                      [--replace] [--key-from R] [--key-prefix P] [--stats]\n"
     "                      [--no-features]\n"
     "\n"
@@ -31,8 +31,9 @@ constexpr char kUsage[] =
     "directly by its stem (walk). Two files with one key are an error naming both,\n"
     "before anything is written.\n"
     "\n"
-    "  --mode MODE     full (default), frame:P, joint or joint-frame:P; the paper's\n"
-    "                  FullAccess, ByFrame:P, ByJoint, ByJointAndFrame:P work too\n"
+    "  --layout L      the access mode: full (default), frame:P, joint or\n"
+    "                  joint-frame:P; the paper's FullAccess, ByFrame:P, ByJoint,\n"
+    "                  ByJointAndFrame:P work too (--mode: the old spelling)\n"
     "  --compress C    none (default), zstd or zstd:LEVEL (1-22)\n"
     "  --jobs N        parser threads (default: the number of CPUs)\n"
     "  --replace       replace motions whose key is already stored (otherwise they\n"
@@ -80,13 +81,14 @@ int RunImport(const std::vector<std::string>& argv) {
     return text;
   }();
   Args args({"replace", "stats", "no-features"},
-            {"mode", "compress", "jobs", "key-from", "key-prefix"});
+            {"layout", "compress", "jobs", "key-from", "key-prefix"});
+  args.Rename("mode", "layout");
   if (auto exit = ParseArgsOrExit("import", usage.c_str(), argv, &args)) return *exit;
   if (args.positional().size() < 2) {
     return UsageError("import", "expected DB and FILES_OR_DIRS", usage.c_str());
   }
   ImportOptions options;
-  auto layout = ParseAccessMode(args.Value("mode").value_or("full"));
+  auto layout = ParseAccessMode(args.Value("layout").value_or("full"));
   if (!layout.ok())
     return UsageError("import", std::string(layout.status().message()), usage.c_str());
   options.layout = *layout;

@@ -15,15 +15,18 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb info DB [KEY [--json]]\n"
+    "usage: mocapdb info DB [KEY] [--json]\n"
     "\n"
     "Without KEY: the number of motions, skeletons and fragments, the file size,\n"
     "the bytes still referenced (the rest is reclaimed by `mocapdb compact`), the\n"
-    "commit generation and how many motions use each layout.\n"
+    "commit generation and how many motions use each layout. With --json, one\n"
+    "object: {database, motions, frames, damaged, skeletons, fragments,\n"
+    "file_bytes, live_bytes, generation, layouts: {layout: motions}}.\n"
     "With KEY: that motion's frames, frame time, joints, layout (also in the\n"
     "paper's terms), fragment count, the warnings the BVH reader gave when it was\n"
     "imported, and its skeleton. With --json, one object: {key, frames,\n"
     "frame_time, joints, translated_joints, layout, fragments, warnings: [text]}.\n"
+    "The shapes: spec/cli.md.\n"
     "\n"
     "Damaged motion entries are counted (\"damaged: N\") and reported on stderr.\n"
     "\n"
@@ -54,6 +57,40 @@ int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnin
   json.EndObject();
   std::printf("%s\n", json.str().c_str());
   return 0;
+}
+
+// `info DB --json` (spec/cli.md).
+void PrintDatabaseJson(const Database& db, const DatabaseStats& stats, uint64_t frames,
+                       const std::map<std::string, uint64_t>& layouts) {
+  JsonWriter json;
+  json.BeginObject();
+  json.Key("database");
+  json.String(db.path());
+  json.Key("motions");
+  json.Uint(stats.motion_count);
+  json.Key("frames");
+  json.Uint(frames);
+  json.Key("damaged");
+  json.Uint(stats.damaged_motion_count);
+  json.Key("skeletons");
+  json.Uint(stats.skeleton_count);
+  json.Key("fragments");
+  json.Uint(stats.fragment_count);
+  json.Key("file_bytes");
+  json.Uint(stats.file_bytes);
+  json.Key("live_bytes");
+  json.Uint(stats.live_bytes);
+  json.Key("generation");
+  json.Uint(stats.generation);
+  json.Key("layouts");
+  json.BeginObject();
+  for (const auto& [layout, count] : layouts) {
+    json.Key(layout);
+    json.Uint(count);
+  }
+  json.EndObject();
+  json.EndObject();
+  std::printf("%s\n", json.str().c_str());
 }
 
 int PrintMotion(const Database& db, const std::string& key, bool as_json) {
@@ -95,7 +132,6 @@ int RunInfo(const std::vector<std::string>& argv) {
   if (args.positional().size() == 2) {
     return PrintMotion(**db, args.positional()[1], args.Has("json"));
   }
-  if (args.Has("json")) return UsageError("info", "--json needs a KEY", kUsage);
   DatabaseStats stats = (*db)->Stats();
   std::map<std::string, uint64_t> layouts;
   uint64_t frames = 0;
@@ -103,6 +139,11 @@ int RunInfo(const std::vector<std::string>& argv) {
     ++layouts[LayoutName(motion.layout())];
     frames += motion.frame_count();
   });
+  if (args.Has("json")) {
+    PrintDatabaseJson(**db, stats, frames, layouts);
+    if (!damage.ok()) return Fail("info", damage);
+    return 0;
+  }
   std::printf("database: %s\n", (*db)->path().c_str());
   std::printf("motions: %llu (%llu frames)\n", static_cast<unsigned long long>(stats.motion_count),
               static_cast<unsigned long long>(frames));

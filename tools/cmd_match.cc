@@ -183,7 +183,7 @@ int RunMatch(const std::vector<std::string>& argv) {
       std::printf("%.*s@%u cost %.6g", static_cast<int>(r.match.key.size()), r.match.key.data(),
                   r.match.frame, r.match.cost);
       if (r.match.segment >= 0) {
-        std::printf(" segment %lld [%u, %u)", static_cast<long long>(r.match.segment),
+        std::printf(" segment %lld frames %u:%u", static_cast<long long>(r.match.segment),
                     r.match.segment_frames.begin, r.match.segment_frames.end);
       }
       if (args.Has("rerank")) std::printf(" dtw %.6g", r.dtw);

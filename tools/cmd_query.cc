@@ -59,7 +59,7 @@ void PrintJson(const QueryHit& hit) {
 void PrintText(const QueryHit& hit) {
   std::printf("%s  %.3f-%.3f ms", Printable(hit.key).c_str(), hit.start_ms, hit.end_ms);
   if (hit.start_frame) {
-    std::printf("  frames %u-%u", *hit.start_frame, *hit.end_frame);
+    std::printf("  frames %u:%u", *hit.start_frame, *hit.end_frame);
   } else if (hit.raw_data_damaged) {
     std::printf("  frames damaged");
   } else {

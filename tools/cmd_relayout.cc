@@ -11,9 +11,9 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb relayout DB MODE [KEY...] [--compress C]\n"
+    "usage: mocapdb relayout DB LAYOUT [KEY...] [--compress C]\n"
     "\n"
-    "Rewrites the motions KEY... (default: all) in access mode MODE (full, frame:P,\n"
+    "Rewrites the motions KEY... (default: all) in the access mode LAYOUT (full, frame:P,\n"
     "joint, joint-frame:P, or the paper's names) and compression C (none, zstd,\n"
     "zstd:LEVEL; default none). Readers keep reading the old layout until the\n"
     "change commits, then see the new one; the old bytes are reclaimed by\n"

@@ -24,7 +24,7 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: mocapdb select DB --after KEY[@FRAME] --query 'EXPR' [--threshold X]\n"
-    "                         [--window N] [--mode first|best|k=K] [--band R]\n"
+    "                         [--window N] [--pick first|best|k=K] [--band R]\n"
     "                         [--budget-us T] [--json]\n"
     "\n"
     "Chooses, among the segments the phase query EXPR returns (in query order), one\n"
@@ -41,8 +41,9 @@ constexpr char kUsage[] =
     "  --threshold X        first: accept the first candidate with distance < X\n"
     "                       (default: no threshold, the first candidate)\n"
     "  --window N           frames compared on each side (default 10)\n"
-    "  --mode M             first (the paper's algorithm, default), best (the\n"
-    "                       minimum over all candidates) or k=K (the K nearest)\n"
+    "  --pick P             first (the paper's algorithm, default), best (the\n"
+    "                       minimum over all candidates) or k=K (the K nearest);\n"
+    "                       --mode is the old spelling\n"
     "  --band R             Sakoe-Chiba band radius in frames (default: none)\n"
     "  --budget-us T        stop after T microseconds with the best found so far\n"
     "  --json               print {key, start_frame, end_frame, distance, iterations,\n"
@@ -61,7 +62,7 @@ std::string ReportJson(const SelectionReport& report, const SelectOptions& optio
 
 void PrintText(const SelectionReport& report) {
   for (const Choice& choice : report.choices) {
-    std::printf("%s [%u, %u) distance %.6g%s (candidate %llu)\n", Printable(choice.key).c_str(),
+    std::printf("%s frames %u:%u distance %.6g%s (candidate %llu)\n", Printable(choice.key).c_str(),
                 choice.start_frame, choice.end_frame, choice.distance,
                 choice.under_threshold ? "" : " (not under the threshold)",
                 static_cast<unsigned long long>(choice.iteration));
@@ -76,7 +77,8 @@ void PrintText(const SelectionReport& report) {
 }
 
 int RunSelect(const std::vector<std::string>& argv) {
-  Args args({"json"}, {"after", "query", "threshold", "window", "mode", "band", "budget-us"});
+  Args args({"json"}, {"after", "query", "threshold", "window", "pick", "band", "budget-us"});
+  args.Rename("mode", "pick");
   if (auto exit = ParseArgsOrExit("select", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("select", "expected DB", kUsage);
   if (!args.Has("after") || !args.Has("query")) {

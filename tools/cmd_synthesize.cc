@@ -21,7 +21,7 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: mocapdb synthesize DB --start KEY --queries Q1 Q2 ... --out OUT.bvh\n"
-    "                             [--threshold X] [--window N] [--mode first|best]\n"
+    "                             [--threshold X] [--window N] [--pick first|best]\n"
     "                             [--band R] [--crossfade F] [--json] [--force]\n"
     "\n"
     "Starts from the whole motion KEY and, for each phase query in turn, selects a\n"
@@ -37,8 +37,9 @@ constexpr char kUsage[] =
     "  --threshold X        first mode accepts the first candidate under X; when none\n"
     "                       is, the nearest candidate is taken (reported)\n"
     "  --window N           frames compared on each side (default 10)\n"
-    "  --mode M             first (the default with --threshold) or best (the default\n"
-    "                       without: the nearest candidate of each query)\n"
+    "  --pick P             first (the default with --threshold) or best (the default\n"
+    "                       without: the nearest candidate of each query); --mode is\n"
+    "                       the old spelling\n"
     "  --band R             Sakoe-Chiba band radius in frames (default: none)\n"
     "  --crossfade F        frames blended at each join (default 8)\n"
     "  --json               print the steps as JSON: [{query, key, start_frame,\n"
@@ -86,7 +87,8 @@ std::string StepsJson(const SynthesisResult& result, const std::vector<std::stri
 
 int RunSynthesize(const std::vector<std::string>& argv) {
   Args args({"json", "force"},
-            {"start", "queries", "out", "threshold", "window", "mode", "band", "crossfade"});
+            {"start", "queries", "out", "threshold", "window", "pick", "band", "crossfade"});
+  args.Rename("mode", "pick");
   args.AllowMulti("queries");
   if (auto exit = ParseArgsOrExit("synthesize", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("synthesize", "expected DB", kUsage);
@@ -106,9 +108,9 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   }
   // Without a threshold `first` would take every query's first hit; the
   // nearest is what a caller without a threshold wants.
-  if (!args.Has("mode") && !args.Has("threshold")) options.select.mode = SelectMode::kBest;
+  if (!args.Has("pick") && !args.Has("threshold")) options.select.mode = SelectMode::kBest;
   if (options.select.mode == SelectMode::kKBest) {
-    return UsageError("synthesize", "--mode must be first or best", kUsage);
+    return UsageError("synthesize", "--pick must be first or best", kUsage);
   }
   if (auto text = args.Value("crossfade")) {
     auto frames = ParseUnsigned(*text, "--crossfade");
@@ -140,7 +142,7 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   }
   for (size_t i = 0; i < result->steps.size(); ++i) {
     const SynthesisStep& step = result->steps[i];
-    std::printf("%zu. %s -> %s [%u, %u) distance %.6g, %llu candidates%s\n", i + 1,
+    std::printf("%zu. %s -> %s frames %u:%u distance %.6g, %llu candidates%s\n", i + 1,
                 Printable(queries[i]).c_str(), Printable(step.choice.key).c_str(),
                 step.choice.start_frame, step.choice.end_frame, step.choice.distance,
                 static_cast<unsigned long long>(step.iterations),

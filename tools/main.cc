@@ -5,6 +5,7 @@
 #include <exception>
 #include <new>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tools/command.h"
@@ -52,6 +53,15 @@ int main(int argc, char** argv) {
   if (name == "--help" || name == "-h" || name == "help") {
     PrintUsage(stdout);
     return 0;
+  }
+  // Renamed subcommands (spec/cli.md, "Renamed"): the old name still runs the new one.
+  static constexpr std::pair<std::string_view, std::string_view> kRenamed[] = {
+      {"synth", "generate"}};
+  for (const auto& [old_name, new_name] : kRenamed) {
+    if (name != old_name) continue;
+    std::fprintf(stderr, "mocapdb: warning: '%s' is now '%s' (the old name will be removed)\n",
+                 name.c_str(), std::string(new_name).c_str());
+    name = new_name;
   }
   for (const Command& command : Commands()) {
     if (command.name != name) continue;

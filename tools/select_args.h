@@ -11,7 +11,7 @@
 
 namespace mocapdb::cli {
 
-// Reads --threshold, --window, --mode, --band and --budget-us (those present)
+// Reads --threshold, --window, --pick, --band and --budget-us (those present)
 // into *options; errors name the option.
 Status ParseSelectOptions(const Args& args, SelectOptions* options);
 

@@ -1,6 +1,6 @@
 """BVH text for tests and benchmarks: a chain skeleton whose every joint moves.
 
-The corpus of `mocapdb synth` keeps hips, fingers and thumbs constant, as CMU data does, and a
+The corpus of `mocapdb generate` keeps hips, fingers and thumbs constant, as CMU data does, and a
 constant joint is stored once, so such motions never give one strided (frames, joints, 4) view.
 This writer makes motions in which every joint varies, to test and time that view.
 """

@@ -1,4 +1,4 @@
-"""Fixtures for the Python tests: a generated corpus (the `mocapdb synth` command) imported
+"""Fixtures for the Python tests: a generated corpus (the `mocapdb generate` command) imported
 through the binding, an all-varying motion for the strided view, and the shared data when
 present. Run by ctest (tests/CMakeLists.txt), which sets PYTHONPATH to the build's python/
 folder, MOCAPDB_BIN to the mocapdb command and MOCAPDB_SHARED_DATA to the shared data."""
@@ -29,7 +29,7 @@ def _cli() -> str:
 def corpus(tmp_path_factory) -> pathlib.Path:
     """Four generated motions of 300 frames (BVH + ELAN), seed 3."""
     directory = tmp_path_factory.mktemp("corpus")
-    subprocess.run([_cli(), "synth", str(directory), "--motions", "4", "--frames", "300",
+    subprocess.run([_cli(), "generate", str(directory), "--motions", "4", "--frames", "300",
                     "--seed", "3"], check=True, capture_output=True)
     return directory
 

@@ -58,7 +58,7 @@ void RunOrFail(const std::vector<std::string>& args) {
 // synth + import + annotate: four motions of 240 frames, keys synth_0001 to synth_0004
 void MakeDatabase(const std::filesystem::path& dir, const std::filesystem::path& db) {
   const std::filesystem::path corpus = dir / "corpus";
-  RunOrFail({"synth", corpus.string(), "--motions", "4", "--frames", "240", "--seed", "3"});
+  RunOrFail({"generate", corpus.string(), "--motions", "4", "--frames", "240", "--seed", "3"});
   RunOrFail({"import", db.string(), corpus.string()});
   std::vector<std::string> annotate = {"annotate", db.string()};
   for (const auto& eaf : FilesUnder(corpus, ".eaf")) annotate.push_back(eaf.string());
@@ -201,7 +201,7 @@ TEST_F(ServerTest, BadQueryIs400WithTheCommandsMessageAndColumn) {
 
 TEST_F(ServerTest, SelectIsTheSelectCommandsJson) {
   CommandResult command = RunMocapdb({"select", db_->string(), "--after", "synth_0001@120",
-                                      "--query", "Dribble=ForwardD", "--mode", "best", "--json"});
+                                      "--query", "Dribble=ForwardD", "--pick", "best", "--json"});
   ASSERT_EQ(command.exit_code, 0) << command.err;
   HttpReply reply = HttpGet(
       port(), "/api/select?after=synth_0001%40120&mode=best&q=" + UrlEncode("Dribble=ForwardD"));

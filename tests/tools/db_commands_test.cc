@@ -68,18 +68,22 @@ TEST(DbCommands, ImportRefusesExistingKeysUnlessReplaceAndTakesEveryMode) {
   Corpus corpus(dir);
   std::string db = (dir / "db.mocap").string();
   std::string file = corpus.paths[0].string();
-  EXPECT_EQ(RunMocapdb({"import", db, file, "--mode", "ByJointandFrame:10"}).exit_code, 0);
+  // --mode is the old spelling of --layout: accepted, with a warning.
+  CommandResult old_spelling = RunMocapdb({"import", db, file, "--mode", "ByJointandFrame:10"});
+  EXPECT_EQ(old_spelling.exit_code, 0) << old_spelling.err;
+  EXPECT_TRUE(Contains(old_spelling.err, "mocapdb import: warning: --mode is now --layout"))
+      << old_spelling.err;
   CommandResult again = RunMocapdb({"import", db, file});
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_TRUE(Contains(again.err, "already exists")) << again.err;
   CommandResult replaced =
-      RunMocapdb({"import", db, file, "--replace", "--mode", "frame:5", "--compress", "zstd:5"});
+      RunMocapdb({"import", db, file, "--replace", "--layout", "frame:5", "--compress", "zstd:5"});
   EXPECT_EQ(replaced.exit_code, 0) << replaced.err;
   CommandResult info = RunMocapdb({"info", db, "walk0"});
   EXPECT_EQ(info.exit_code, 0);
   EXPECT_TRUE(Contains(info.out, "layout: frame:5+zstd:5 (ByFrame:5, zstd)")) << info.out;
   EXPECT_TRUE(Contains(info.out, "fragments: 10")) << info.out;
-  EXPECT_EQ(RunMocapdb({"import", db, file, "--mode", "sideways"}).exit_code, 2);
+  EXPECT_EQ(RunMocapdb({"import", db, file, "--layout", "sideways"}).exit_code, 2);
   EXPECT_EQ(RunMocapdb({"import", db, file, "--compress", "zstd:99"}).exit_code, 2);
   EXPECT_EQ(RunMocapdb({"import", db, (dir / "missing").string()}).exit_code, 1);
 }
@@ -111,7 +115,7 @@ TEST(DbCommands, GetJsonHoldsTheSelectedJointsInOrderWithTheReaderNumbers) {
   TempDir dir;
   Corpus corpus(dir);
   std::string db = (dir / "db.mocap").string();
-  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[1].string(), "--mode", "joint"}).exit_code, 0);
+  ASSERT_EQ(RunMocapdb({"import", db, corpus.paths[1].string(), "--layout", "joint"}).exit_code, 0);
   CommandResult result =
       RunMocapdb({"get", db, "walk1", "--frames", "3:5", "--joints", "LeftUpLeg,Hips", "--json"});
   ASSERT_EQ(result.exit_code, 0) << result.err;

@@ -26,7 +26,7 @@ class MatchCommands : public ::testing::Test {
   void SetUp() override {
     corpus_ = (dir_ / "corpus").string();
     db_ = (dir_ / "m.mocap").string();
-    ASSERT_EQ(RunMocapdb({"synth", corpus_, "--motions", "4", "--frames", "700"}).exit_code, 0);
+    ASSERT_EQ(RunMocapdb({"generate", corpus_, "--motions", "4", "--frames", "700"}).exit_code, 0);
     auto imported = RunMocapdb({"import", db_, corpus_});
     ASSERT_EQ(imported.exit_code, 0) << imported.err;
     std::vector<std::string> annotate = {"annotate", db_};

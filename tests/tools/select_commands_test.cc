@@ -19,104 +19,16 @@
 
 #include "mocapdb/bvh_reader.h"
 #include "tests/test_support.h"
+#include "tests/tools/json_value.h"
 
 namespace mocapdb {
 namespace {
 
 using testing::CommandResult;
+using testing::Json;
+using testing::ParseJson;
 using testing::RunMocapdb;
 using testing::TempDir;
-
-// --- A small JSON reader, enough for the commands' output -------------------
-
-struct Json {
-  std::variant<std::nullptr_t, bool, double, std::string, std::vector<Json>,
-               std::map<std::string, Json>>
-      value;
-  const Json& operator[](const std::string& key) const {
-    return std::get<std::map<std::string, Json>>(value).at(key);
-  }
-  const Json& operator[](size_t i) const { return std::get<std::vector<Json>>(value).at(i); }
-  size_t size() const { return std::get<std::vector<Json>>(value).size(); }
-  double number() const { return std::get<double>(value); }
-  const std::string& str() const { return std::get<std::string>(value); }
-  bool is_null() const { return std::holds_alternative<std::nullptr_t>(value); }
-  bool has(const std::string& key) const {
-    return std::get<std::map<std::string, Json>>(value).count(key) > 0;
-  }
-};
-
-class JsonReader {
- public:
-  explicit JsonReader(const std::string& text) : text_(text) {}
-  Json Read() {
-    Skip();
-    Json json;
-    char c = text_.at(at_);
-    if (c == '{') {
-      std::map<std::string, Json> object;
-      ++at_;
-      for (Skip(); text_.at(at_) != '}'; Skip()) {
-        std::string key = ReadString();
-        Skip();
-        Expect(':');
-        object[key] = Read();
-        Skip();
-        if (text_.at(at_) == ',') ++at_;
-      }
-      ++at_;
-      json.value = std::move(object);
-    } else if (c == '[') {
-      std::vector<Json> array;
-      ++at_;
-      for (Skip(); text_.at(at_) != ']'; Skip()) {
-        array.push_back(Read());
-        Skip();
-        if (text_.at(at_) == ',') ++at_;
-      }
-      ++at_;
-      json.value = std::move(array);
-    } else if (c == '"') {
-      json.value = ReadString();
-    } else if (text_.compare(at_, 4, "null") == 0) {
-      at_ += 4;
-    } else if (text_.compare(at_, 4, "true") == 0) {
-      at_ += 4;
-      json.value = true;
-    } else if (text_.compare(at_, 5, "false") == 0) {
-      at_ += 5;
-      json.value = false;
-    } else {
-      size_t used = 0;
-      json.value = std::stod(text_.substr(at_, 64), &used);
-      at_ += used;
-    }
-    return json;
-  }
-
- private:
-  void Skip() {
-    while (at_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[at_]))) ++at_;
-  }
-  void Expect(char c) {
-    ASSERT_EQ(text_.at(at_), c);
-    ++at_;
-  }
-  std::string ReadString() {
-    std::string out;
-    ++at_;  // the opening quote; keys and values here have no escapes but \"
-    while (text_.at(at_) != '"') {
-      if (text_[at_] == '\\') ++at_;
-      out += text_[at_++];
-    }
-    ++at_;
-    return out;
-  }
-  const std::string& text_;
-  size_t at_ = 0;
-};
-
-Json ParseJson(const std::string& text) { return JsonReader(text).Read(); }
 
 // --- The independent DTW ----------------------------------------------------
 
@@ -173,9 +85,9 @@ class SelectCommands : public ::testing::Test {
     db_ = (*dir_ / "corpus.mocap").string();
     std::string corpus = (*dir_ / "corpus").string();
     CommandResult synth = RunMocapdb(
-        {"synth", corpus, "--motions", "6", "--frames", std::to_string(kFrames), "--seed", "3"});
+        {"generate", corpus, "--motions", "6", "--frames", std::to_string(kFrames), "--seed", "3"});
     ASSERT_EQ(synth.exit_code, 0) << synth.err;
-    CommandResult import = RunMocapdb({"import", db_, corpus, "--mode", "frame:10"});
+    CommandResult import = RunMocapdb({"import", db_, corpus, "--layout", "frame:10"});
     ASSERT_EQ(import.exit_code, 0) << import.err;
     std::vector<std::string> annotate = {"annotate", db_};
     for (const auto& file : testing::FilesUnder(corpus, ".eaf")) annotate.push_back(file.string());
@@ -275,7 +187,7 @@ TEST_F(SelectCommands, BestReturnsTheTrueMinimum) {
   const std::vector<Hit> hits = Hits(kQuery);
   const std::vector<double>& distances = Distances();
   size_t argmin = std::min_element(distances.begin(), distances.end()) - distances.begin();
-  Json best = Select({"--mode", "best"});
+  Json best = Select({"--pick", "best"});
   EXPECT_EQ(best["key"].str(), hits[argmin].key);
   EXPECT_EQ(best["start_frame"].number(), hits[argmin].start_frame);
   EXPECT_NEAR(best["distance"].number(), distances[argmin], distances[argmin] * 1e-5);
@@ -285,7 +197,7 @@ TEST_F(SelectCommands, BestReturnsTheTrueMinimum) {
 TEST_F(SelectCommands, KBestListsTheKNearestInOrder) {
   std::vector<double> sorted = Distances();
   std::sort(sorted.begin(), sorted.end());
-  Json three = Select({"--mode", "k=3"});
+  Json three = Select({"--pick", "k=3"});
   ASSERT_EQ(three["choices"].size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
     EXPECT_NEAR(three["choices"][i]["distance"].number(), sorted[i], sorted[i] * 1e-5);
@@ -293,9 +205,9 @@ TEST_F(SelectCommands, KBestListsTheKNearestInOrder) {
 }
 
 TEST_F(SelectCommands, ABandAndABudgetAreAccepted) {
-  Json banded = Select({"--mode", "best", "--band", "2"});
-  EXPECT_GE(banded["distance"].number(), Select({"--mode", "best"})["distance"].number());
-  Json hurried = Select({"--mode", "best", "--budget-us", "100000000"});
+  Json banded = Select({"--pick", "best", "--band", "2"});
+  EXPECT_GE(banded["distance"].number(), Select({"--pick", "best"})["distance"].number());
+  Json hurried = Select({"--pick", "best", "--budget-us", "100000000"});
   EXPECT_FALSE(std::get<bool>(hurried["budget_exhausted"].value));
 }
 
@@ -319,7 +231,7 @@ TEST_F(SelectCommands, BadInputGetsAClearMessage) {
   EXPECT_NE(bad_query.err.find("ForwardX"), std::string::npos) << bad_query.err;
   EXPECT_EQ(run({"--after", "synth_0001@0", "--query", kQuery}).exit_code, 1);
   EXPECT_EQ(run({"--after", "synth_0001@601", "--query", kQuery}).exit_code, 1);
-  EXPECT_EQ(run({"--after", "synth_0001", "--query", kQuery, "--mode", "k=0"}).exit_code, 2);
+  EXPECT_EQ(run({"--after", "synth_0001", "--query", kQuery, "--pick", "k=0"}).exit_code, 2);
   EXPECT_EQ(run({"--after", "synth_0001", "--query", kQuery, "--window", "0"}).exit_code, 2);
   EXPECT_EQ(run({"--query", kQuery}).exit_code, 2);
   EXPECT_EQ(

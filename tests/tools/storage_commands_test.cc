@@ -43,7 +43,7 @@ class StorageCommands : public ::testing::Test {
     dir_ = new TempDir();
     db_ = (*dir_ / "corpus.mocap").string();
     const std::string corpus = (*dir_ / "corpus").string();
-    CommandResult synth = RunMocapdb({"synth", corpus, "--motions", "3", "--frames", "60"});
+    CommandResult synth = RunMocapdb({"generate", corpus, "--motions", "3", "--frames", "60"});
     ASSERT_EQ(synth.exit_code, 0) << synth.err;
     CommandResult import = RunMocapdb({"import", db_, corpus});
     ASSERT_EQ(import.exit_code, 0) << import.err;

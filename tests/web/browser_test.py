@@ -113,7 +113,7 @@ def main():
 
     with tempfile.TemporaryDirectory() as work:
         corpus, db = os.path.join(work, "corpus"), os.path.join(work, "motions.mocap")
-        run(args.mocapdb, "synth", corpus, "--motions", "3", "--frames", "600", "--seed", "5")
+        run(args.mocapdb, "generate", corpus, "--motions", "3", "--frames", "600", "--seed", "5")
         run(args.mocapdb, "import", db, corpus)
         run(args.mocapdb, "annotate", db, *sorted(os.path.join(corpus, f)
                                                   for f in os.listdir(corpus) if f.endswith(".eaf")))

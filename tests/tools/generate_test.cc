@@ -1,4 +1,4 @@
-// `mocapdb synth`: the generated corpus on disk.
+// `mocapdb generate`: the generated corpus on disk.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -14,9 +14,9 @@ using testing::ReadFileOrDie;
 using testing::RunMocapdb;
 using testing::TempDir;
 
-TEST(SynthCommand, WritesABvhAndAnEafPerMotionPlusTheLongOne) {
+TEST(GenerateCommand, WritesABvhAndAnEafPerMotionPlusTheLongOne) {
   TempDir dir;
-  auto result = RunMocapdb({"synth", (dir / "corpus").string(), "--motions", "3", "--frames", "120",
+  auto result = RunMocapdb({"generate", (dir / "corpus").string(), "--motions", "3", "--frames", "120",
                             "--seed", "9", "--long-frames", "1500"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   for (std::string stem : {"synth_0001", "synth_0002", "synth_0003", "synth_long"}) {
@@ -32,11 +32,11 @@ TEST(SynthCommand, WritesABvhAndAnEafPerMotionPlusTheLongOne) {
   EXPECT_FALSE(std::filesystem::exists(dir / "corpus" / "synth_0004.bvh"));
 }
 
-TEST(SynthCommand, SameSeedWritesTheSameBytesAndAnotherSeedDoesNot) {
+TEST(GenerateCommand, SameSeedWritesTheSameBytesAndAnotherSeedDoesNot) {
   TempDir dir;
   for (auto [name, seed] : {std::pair{"a", "5"}, {"b", "5"}, {"c", "6"}}) {
     auto result = RunMocapdb(
-        {"synth", (dir / name).string(), "--motions", "2", "--frames", "60", "--seed", seed});
+        {"generate", (dir / name).string(), "--motions", "2", "--frames", "60", "--seed", seed});
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
   for (std::string file : {"synth_0001.bvh", "synth_0002.bvh", "synth_0002.eaf"}) {
@@ -47,26 +47,36 @@ TEST(SynthCommand, SameSeedWritesTheSameBytesAndAnotherSeedDoesNot) {
             ReadFileOrDie(dir / "a" / "synth_0002.bvh"));
 }
 
-TEST(SynthCommand, RejectsBadArgumentsWithUsage) {
+TEST(GenerateCommand, RejectsBadArgumentsWithUsage) {
   TempDir dir;
-  EXPECT_EQ(RunMocapdb({"synth"}).exit_code, 2);
-  auto bad = RunMocapdb({"synth", dir.path().string(), "--motions", "many"});
+  EXPECT_EQ(RunMocapdb({"generate"}).exit_code, 2);
+  auto bad = RunMocapdb({"generate", dir.path().string(), "--motions", "many"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--motions"), std::string::npos) << bad.err;
-  EXPECT_EQ(RunMocapdb({"synth", dir.path().string(), "--frames", "99999999999"}).exit_code, 2);
-  EXPECT_EQ(RunMocapdb({"synth", dir.path().string(), "--bogus", "1"}).exit_code, 2);
+  EXPECT_EQ(RunMocapdb({"generate", dir.path().string(), "--frames", "99999999999"}).exit_code, 2);
+  EXPECT_EQ(RunMocapdb({"generate", dir.path().string(), "--bogus", "1"}).exit_code, 2);
 }
 
-TEST(SynthCommand, FailsCleanlyWhenTheDirectoryCannotBeMade) {
+TEST(GenerateCommand, FailsCleanlyWhenTheDirectoryCannotBeMade) {
   TempDir dir;
   testing::WriteFileOrDie(dir / "file", "x");
-  auto result = RunMocapdb({"synth", (dir / "file" / "sub").string(), "--motions", "1"});
+  auto result = RunMocapdb({"generate", (dir / "file" / "sub").string(), "--motions", "1"});
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_NE(result.err.find("mocapdb synth:"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("mocapdb generate:"), std::string::npos) << result.err;
 }
 
-TEST(SynthCommand, HelpDescribesTheOptions) {
-  auto result = RunMocapdb({"synth", "--help"});
+// `synth` was the command's name: it still runs it, with a warning.
+TEST(GenerateCommand, TheOldNameRunsItWithAWarning) {
+  TempDir dir;
+  auto result = RunMocapdb({"synth", (dir / "old").string(), "--motions", "1", "--frames", "30"});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("mocapdb: warning: 'synth' is now 'generate'"), std::string::npos)
+      << result.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "old" / "synth_0001.bvh"));
+}
+
+TEST(GenerateCommand, HelpDescribesTheOptions) {
+  auto result = RunMocapdb({"generate", "--help"});
   EXPECT_EQ(result.exit_code, 0);
   EXPECT_NE(result.out.find("--long-frames"), std::string::npos);
   EXPECT_NE(result.out.find("Dribble"), std::string::npos);

@@ -1,4 +1,4 @@
-// mocapdb synth: writes a generated corpus (BVH motions and ELAN annotations).
+// mocapdb generate: writes a generated corpus (BVH motions and ELAN annotations).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,7 +15,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb synth OUTDIR [--motions N] [--frames F] [--seed S] [--long-frames L]\n"
+    "usage: mocapdb generate OUTDIR [--motions N] [--frames F] [--seed S] [--long-frames L]\n"
     "\n"
     "Writes a generated corpus to OUTDIR (created if missing): N motions on a\n"
     "CMU-like 31-joint skeleton (38 nodes with End Sites) at 120 fps, each F frames\n"
@@ -68,22 +68,22 @@ Result<uint64_t> Bounded(const Args& args, const std::string& name, uint64_t fal
 
 int RunSynth(const std::vector<std::string>& argv) {
   Args args({}, {"motions", "frames", "seed", "long-frames"});
-  if (auto exit = ParseArgsOrExit("synth", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("synth", "expected OUTDIR", kUsage);
+  if (auto exit = ParseArgsOrExit("generate", kUsage, argv, &args)) return *exit;
+  if (args.positional().size() != 1) return UsageError("generate", "expected OUTDIR", kUsage);
   auto motions = Bounded(args, "motions", 10, kMaxMotions);
   auto frames = Bounded(args, "frames", 600, kMaxFrames);
   auto seed = Bounded(args, "seed", 1, UINT64_MAX);
   auto long_frames = Bounded(args, "long-frames", 0, kMaxFrames);
   for (const Status* status :
        {&motions.status(), &frames.status(), &seed.status(), &long_frames.status()}) {
-    if (!status->ok()) return UsageError("synth", std::string(status->message()), kUsage);
+    if (!status->ok()) return UsageError("generate", std::string(status->message()), kUsage);
   }
 
   std::filesystem::path dir = args.positional()[0];
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) {
-    return Fail("synth", Status::IOError(dir.string() + ": cannot create: " + error.message()));
+    return Fail("generate", Status::IOError(dir.string() + ": cannot create: " + error.message()));
   }
   int width = std::max<int>(4, static_cast<int>(std::to_string(*motions).size()));
   for (uint64_t i = 0; i < *motions; ++i) {
@@ -91,12 +91,12 @@ int RunSynth(const std::vector<std::string>& argv) {
     std::string stem = "synth_" + std::string(width - number.size(), '0') + number;
     Status status =
         WriteOne(dir, stem, static_cast<uint32_t>(*frames), synth::DeriveSeed(*seed, i));
-    if (!status.ok()) return Fail("synth", status);
+    if (!status.ok()) return Fail("generate", status);
   }
   if (*long_frames > 0) {
     Status status = WriteOne(dir, "synth_long", static_cast<uint32_t>(*long_frames),
                              synth::DeriveSeed(*seed, UINT64_MAX));
-    if (!status.ok()) return Fail("synth", status);
+    if (!status.ok()) return Fail("generate", status);
   }
   std::printf("wrote %llu motions of %llu frames%s to %s\n",
               static_cast<unsigned long long>(*motions), static_cast<unsigned long long>(*frames),
@@ -106,7 +106,7 @@ int RunSynth(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-MOCAPDB_COMMAND(synth, "synth", "write a generated corpus of BVH motions and ELAN annotations",
+MOCAPDB_COMMAND(generate, "generate", "write a generated corpus of BVH motions and ELAN annotations",
                 RunSynth);
 
 }  // namespace mocapdb::cli
