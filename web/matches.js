@@ -76,7 +76,7 @@ export class MatchPanel {
   item(match) {
     const li = document.createElement("li");
     const segment = match.segment
-        ? `  hit ${match.segment.index} [${match.segment.start_frame}, ${match.segment.end_frame})` : "";
+        ? `  hit ${match.segment.index} frames ${match.segment.start_frame}:${match.segment.end_frame}` : "";
     li.textContent = `${match.key}@${match.frame}  cost ${match.cost.toPrecision(4)}${segment}`;
     li.dataset.key = match.key;
     li.dataset.frame = match.frame;

@@ -283,7 +283,7 @@ TEST(ServerMatch, ADatabaseWithoutFeaturesIs404SayingSoAndABigBudgetIsCut) {
   TempDir dir;
   const std::filesystem::path db = dir / "motions.mocap";
   const std::filesystem::path corpus = dir / "corpus";
-  RunOrFail({"synth", corpus.string(), "--motions", "2", "--frames", "240", "--seed", "5"});
+  RunOrFail({"generate", corpus.string(), "--motions", "2", "--frames", "240", "--seed", "5"});
   RunOrFail({"import", db.string(), corpus.string(), "--no-features"});
   RunningServer server(db);
   HttpReply none = HttpGet(server.port(), "/api/match?after=synth_0001%4010");
