@@ -8,6 +8,7 @@
 
 #include "mocapdb/phase_query.h"
 #include "mocapdb/pose_index.h"
+#include "select/feature_store.h"
 #include "server/route_handlers.h"
 #include "tools/args.h"
 #include "tools/json.h"
@@ -134,6 +135,38 @@ Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget
   json.Uint(result->evaluated_frames);
   json.Key("budget_exhausted");
   json.Bool(result->budget_exhausted);
+  json.EndObject();
+  return JsonResponse(json.Take());
+}
+
+Response MatchableFrames(Catalog& catalog, const RequestTarget& target) {
+  const std::optional<std::string> key = target.Param("key");
+  if (!key) return ErrorResponse(Status::InvalidArgument("the parameter 'key' is required"));
+  auto motion = catalog.db().Find(*key);
+  if (!motion.ok()) return ErrorResponse(motion.status());
+  cli::JsonWriter json;
+  json.BeginObject();
+  json.Key("key");
+  json.String(*key);
+  auto index = catalog.Poses();
+  if (!index.ok() && !index.status().IsNotFound()) return ErrorResponse(index.status());
+  json.Key("features");
+  if (!index.ok()) {
+    json.Null();
+    json.Key("reason");
+    json.String(index.status().message());
+  } else {
+    auto stored = ReadMotionFeatures(catalog.db(), *motion, (*index)->schema());
+    if (!stored.ok()) return ErrorResponse(stored.status());
+    json.BeginObject();
+    json.Key("dimensions");
+    json.Uint(stored->dimensions);
+    json.Key("first_complete");
+    json.Uint(stored->first_complete);
+    json.Key("complete_count");
+    json.Uint(stored->complete_count);
+    json.EndObject();
+  }
   json.EndObject();
   return JsonResponse(json.Take());
 }

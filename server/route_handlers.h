@@ -28,5 +28,7 @@ Response Select(const Catalog& catalog, const RequestTarget& target);
 
 // match_routes.cc (not const: the Catalog opens its pose index on first use)
 Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget& target);
+// Which frames of a motion /api/match can start from (its complete feature frames).
+Response MatchableFrames(Catalog& catalog, const RequestTarget& target);
 
 }  // namespace mocapdb::server::internal

@@ -6,7 +6,9 @@
 import { getJson } from "./api.js";
 
 // At most one request in flight and one every `kInterval` ms: a playing motion
-// changes frame 120 times a second, the list need not.
+// changes frame 120 times a second, the list need not. Only frames whose
+// features are complete are asked for (/api/features): the last second or so
+// of a motion cannot be matched, and asking would be a 400 each time.
 const kInterval = 250;
 
 export class MatchPanel {
@@ -19,6 +21,7 @@ export class MatchPanel {
     this.onJump = onJump;
     this.matches = [];
     this.wanted = null;   // {key, frame} the list should show
+    this.matchable = new Map();  // key -> {first, end} of complete frames, or {reason}
     this.shown = null;    // the {key, frame, query, k} it shows (or is fetching)
     this.busy = false;
     this.last = 0;
@@ -32,14 +35,41 @@ export class MatchPanel {
   // The page calls this whenever the shown frame changes.
   follow(key, frame) {
     this.wanted = { key, frame };
+    if (!this.matchable.has(key)) {
+      this.matchable.set(key, null);  // asking
+      getJson("/api/features", { key }).then((result) => {
+        const f = result.features;
+        this.matchable.set(key, f ? { first: f.first_complete, end: f.first_complete + f.complete_count }
+                                  : { reason: result.reason });
+        this.pump();
+      }, (error) => this.matchable.set(key, { reason: error.message }));
+    }
     this.pump();
   }
 
+  // Why the frame wanted cannot be matched, or "" when it can.
+  unmatchable(want) {
+    const range = this.matchable.get(want.key);
+    if (range.reason) return `${want.key}: ${range.reason}`;
+    if (want.frame >= range.first && want.frame < range.end) return "";
+    return `${want.key}@${want.frame}: not matchable (its features reach past the motion); ` +
+           `frames ${range.first}:${range.end} are`;
+  }
+
   pump() {
-    if (!this.wanted || this.busy) return;
+    if (!this.wanted || this.busy || !this.matchable.get(this.wanted.key)) return;
     const want = { ...this.wanted, query: this.query.value.trim(), k: this.k.value };
     const same = this.shown && Object.keys(want).every((name) => want[name] === this.shown[name]);
     if (same) return;
+    const why = this.unmatchable(want);
+    if (why) {
+      this.shown = want;
+      this.matches = [];
+      this.list.replaceChildren();
+      this.status.classList.remove("error");
+      this.status.textContent = why;
+      return;
+    }
     const wait = this.last + kInterval - performance.now();
     if (wait > 0) {
       if (!this.timer) this.timer = setTimeout(() => { this.timer = null; this.pump(); }, wait);

@@ -253,6 +253,19 @@ TEST_F(ServerTest, MatchIsTheMatchCommandsJson) {
   }
 }
 
+TEST_F(ServerTest, FeaturesSayWhichFramesCanBeMatched) {
+  // 240 frames at 120 fps: the default schema samples 1 s ahead, so 120 frames are complete.
+  HttpReply reply = HttpGet(port(), "/api/features?key=synth_0003");
+  ASSERT_EQ(reply.status, 200u) << reply.body;
+  EXPECT_EQ(reply.body,
+            "{\"key\":\"synth_0003\",\"features\":{\"dimensions\":27,\"first_complete\":0,"
+            "\"complete_count\":120}}");
+  EXPECT_EQ(HttpGet(port(), "/api/match?after=synth_0003%40119&k=1").status, 200u);
+  EXPECT_EQ(HttpGet(port(), "/api/match?after=synth_0003%40120&k=1").status, 400u);
+  EXPECT_EQ(HttpGet(port(), "/api/features?key=nope").status, 404u);
+  EXPECT_EQ(HttpGet(port(), "/api/features").status, 400u);
+}
+
 TEST_F(ServerTest, BadMatchParametersAre4xxNamingTheParameter) {
   struct Case {
     const char* target;
@@ -289,6 +302,10 @@ TEST(ServerMatch, ADatabaseWithoutFeaturesIs404SayingSoAndABigBudgetIsCut) {
   HttpReply none = HttpGet(server.port(), "/api/match?after=synth_0001%4010");
   EXPECT_EQ(none.status, 404u) << none.body;
   EXPECT_NE(none.body.find("no features (run mocapdb features"), std::string::npos) << none.body;
+  HttpReply features = HttpGet(server.port(), "/api/features?key=synth_0001");
+  EXPECT_EQ(features.status, 200u) << features.body;
+  EXPECT_NE(features.body.find("\"features\":null,\"reason\":\""), std::string::npos)
+      << features.body;
   // Features computed by another process are found from the next request on.
   RunOrFail({"features", db.string()});
   HttpReply found =

@@ -256,6 +256,14 @@ def main():
             check(followed, f"a click on a match shows {chosen_match['key']}@{chosen_match['frame']} "
                   "and the list follows it")
             screenshot(devtools, os.path.join(args.out, "matches.png"))
+            # The last second of a 600-frame motion at 120 fps has no complete features: the
+            # panel says so without asking (a 400 would be a console error, checked below).
+            devtools.evaluate("""(() => { const scrub = document.getElementById('scrub');
+                scrub.value = 590; scrub.dispatchEvent(new Event('input')); return true; })()""")
+            late = wait_for(devtools, "(t => t.includes('not matchable') ? t : '')"
+                            "(document.getElementById('match-status').textContent)",
+                            "the unmatchable frame's note", timeout=5)
+            check("frames 0:480 are" in late, f"an incomplete frame is not asked for: {late}")
 
             errors = console_errors(devtools.events)
             check(not errors, f"no console errors: {errors}")
