@@ -98,7 +98,7 @@ def load_results():
                 # basex_query_bench: the work happens in the BaseX server process.
                 waits = (name.endswith("/cold") or name.startswith(
                     ("BM_Import/", "BM_ImportFiles/", "BM_ParseOnly/"))
-                         or program == "basex_query_bench")
+                         or program.startswith("basex_query_bench"))
                 clock = "real_time" if waits else "cpu_time"
                 record["us"] = run[clock] * UNIT_TO_US.get(run.get("time_unit", "ns"), 1e-3)
             # Names are unique among the paper_* programs; another program's
@@ -762,6 +762,57 @@ def basex_section(runs, contexts):
     return "".join(text)
 
 
+def basex_large_section(runs, contexts):
+    """The opt-in scale points of basex_query_bench (MOCAPDB_BASEX_PHASES=100000,1000000),
+    run apart from bench/run (BaseX takes about 25 minutes to load 1M phases) and kept in
+    bench/results/basex_query_bench_large.json."""
+    prefix = "basex_query_bench_large:"
+    mine = {k[len(prefix):]: r for k, r in runs.items() if k.startswith(prefix)}
+    if not mine:
+        return ""
+    get = lambda name: mine.get(name, {}).get("us")
+    context = contexts.get("basex_query_bench_large", {})
+    load = context.get("load_avg", [])
+    corpora = sorted({k.split("/")[2] for k in mine if k.startswith("BM_Load/")},
+                     key=lambda c: int(c.split(":")[1]))
+    rows = []
+    for corpus in corpora:
+        for q in range(3):
+            record = mine.get(f"BM_PhaseQuery/mocapdb/{corpus}/eager/{q}")
+            if not record:
+                continue
+            basex_eager = get(f"BM_PhaseQuery/basex/{corpus}/eager/{q}")
+            mocapdb_eager = record.get("us")
+            rows.append((f"{int(corpus.split(':')[1]):,}", record.get("label", "").strip(),
+                         f"{record.get('hits', 0):.0f}", fmt_us(basex_eager),
+                         fmt_us(get(f"BM_PhaseQuery/basex/{corpus}/first/{q}")),
+                         fmt_us(mocapdb_eager),
+                         fmt_us(get(f"BM_PhaseQuery/mocapdb/{corpus}/first/{q}")),
+                         f"{basex_eager / mocapdb_eager:,.0f}x" if basex_eager and mocapdb_eager
+                         else "-"))
+    loads = []
+    for corpus in corpora:
+        m = mine.get(f"BM_Load/mocapdb/{corpus}", {})
+        loads.append((f"{int(corpus.split(':')[1]):,}", f"{m.get('documents', 0):.0f}",
+                      f"{m.get('input_bytes', 0) / 1e6:.1f}",
+                      fmt_us(get(f"BM_Load/basex/{corpus}")), fmt_us(m.get("us"))))
+    text = ["\n### The paper's scale and beyond: 100,000 and 1,000,000 phases\n\n",
+            "`MOCAPDB_BASEX_PHASES=100000,1000000 build/bench/basex_query_bench "
+            "--benchmark_filter=phases:1` (the generated corpus, 100 phases per document; "
+            "every BaseX result compared equal to mocapdb's before timing, no mismatch). "
+            "Wall-clock; BaseX eager is one execution (seconds each), first and mocapdb the "
+            f"least of three. Run {context.get('date', '?')}, load average "
+            f"{', '.join(f'{x:.1f}' for x in load) or '?'} at the start, then 6-11 while other "
+            "engineers built on the same 2 cores: the mocapdb wall times include waiting for a "
+            "core (their CPU times, in the JSON, are 2-10x lower).\n\n",
+            table(["phases", "query", "hits", "BaseX eager", "BaseX first", "mocapdb eager",
+                   "mocapdb lazy (first)", "BaseX / mocapdb, eager"], rows),
+            "\nLoad (the documents into each database):\n",
+            table(["phases", "documents", "input MB", "BaseX (slots resolved)",
+                   "mocapdb annotate"], loads)]
+    return "".join(text)
+
+
 def counters_text(record):
     skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
             "iterations", "real_time", "cpu_time", "time_unit", "family_index",
@@ -1024,8 +1075,9 @@ bench/run                     # the same install, Release build, every bench pro
 ```
 
 `build/bench/basex_query_bench` alone: about 2 minutes on the loaded machine (BaseX loads
-dominate); `MOCAPDB_BASEX_PHASES=10000,100000` adds generated scale points (BaseX took 315 s to
-load 100,000 phases with its first loader, so they are not in the default run).
+dominate); `MOCAPDB_BASEX_PHASES=100000,1000000` adds the larger scale points (BaseX took 16 s to
+load 100,000 phases and 25 minutes for 1,000,000, so they are not in the default run; their
+results are kept in `bench/results/basex_query_bench_large.json`).
 
 `bench/run` writes raw Google Benchmark JSON to `bench/results/<program>.json` (with each
 program's console output in `.txt`), the machine to `bench/results/machine.txt`, then runs
@@ -1057,6 +1109,7 @@ def main():
         range_section(runs),
         table1_section(runs),
         basex_section(runs, contexts),
+        basex_large_section(runs, contexts),
         import_section(runs),
         import_breakdown_section(runs),
         scale_section(runs),
