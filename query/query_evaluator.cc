@@ -219,7 +219,8 @@ class MotionEvaluator {
       return true;
     }
     const size_t from = node->out.hits.size();
-    std::vector<uint32_t> chosen(n);
+    std::vector<uint32_t>& chosen = node->chosen;
+    chosen.resize(n);
     for (; node->materialized < last.ready; ++node->materialized) {
       uint32_t at = static_cast<uint32_t>(node->materialized);
       for (size_t i = n; i-- > 0;) {

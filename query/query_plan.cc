@@ -290,16 +290,20 @@ bool QueryPlan::motion_done() const { return motion_ == kNoMotion || root_->exha
 Status QueryPlan::PullHits() {
   using std::chrono::nanoseconds;
   if (!meter_->error().ok()) return meter_->error();
-  const auto started = std::chrono::steady_clock::now();
-  meter_->StartCall(budget_.max_time.count() > 0
-                        ? std::max(nanoseconds(0), budget_.max_time - time_spent_)
-                        : nanoseconds(0));
+  // The clock is read only under a time budget: a pull is often one group of
+  // one hit, and two clock reads would be most of its cost.
+  const bool timed = budget_.max_time.count() > 0;
+  std::chrono::steady_clock::time_point started;
+  if (timed) {
+    started = std::chrono::steady_clock::now();
+    meter_->StartCall(std::max(nanoseconds(0), budget_.max_time - time_spent_));
+  }
   const size_t before = root_->ready;
   bool pulled = true;
   while (pulled && root_->ready == before && !root_->exhausted) {
     pulled = query_internal::PullNode(index_, meter_.get(), root_.get(), motion_);
   }
-  time_spent_ += std::chrono::steady_clock::now() - started;
+  if (timed) time_spent_ += std::chrono::steady_clock::now() - started;
   if (pulled) return Status::Ok();
   return meter_->error().WithContext("motion '" + std::string(index_.MotionKey(motion_)) + "'");
 }

@@ -64,6 +64,7 @@ struct QueryPlan::Node {
   bool exhausted = false;
   std::vector<ChainStage> stages;  // kAnd, kThen: one per operand
   size_t materialized = 0;         // kAnd, kThen: steps of the last stage in out
+  std::vector<uint32_t> chosen;    // kAnd, kThen: scratch, an operand hit per stage
   std::vector<size_t> consumed;    // kOr, kDuration, kKeys: per child, hits taken
 };
 
