@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "base/cpu_features.h"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -37,8 +39,7 @@ __attribute__((target("avx2"))) void PairAvx2(const std::byte* a, const std::byt
 
 PairFn SelectPair() {
 #if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2")) return PairAvx2;
+  if (Cpu().avx2) return PairAvx2;
 #endif
   return PairPortable;
 }

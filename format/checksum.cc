@@ -3,6 +3,8 @@
 #include <bit>
 #include <cstring>
 
+#include "base/cpu_features.h"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -176,8 +178,7 @@ struct Kernels {
 const Kernels& ChosenKernels() {
   static const Kernels kernels = [] {
 #if defined(__x86_64__)
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2")) {
+    if (Cpu().avx2) {
       return Kernels{AccumulateAvx2, AccumulateCopyAvx2, AccumulatePairAvx2};
     }
 #endif

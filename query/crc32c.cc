@@ -3,6 +3,8 @@
 #include <array>
 #include <cstring>
 
+#include "base/cpu_features.h"
+
 #if defined(__x86_64__)
 #include <nmmintrin.h>
 #endif
@@ -42,10 +44,7 @@ __attribute__((target("sse4.2"))) uint32_t Crc32cHardware(const unsigned char* p
   return narrow;
 }
 
-bool HasSse42() {
-  static const bool has = __builtin_cpu_supports("sse4.2");
-  return has;
-}
+bool HasSse42() { return Cpu().sse42; }
 #endif
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "motion/euler.h"
 #include "select/angle_kernel_internal.h"
 
 namespace mocapdb {
@@ -53,13 +54,7 @@ double FrameDistance(const FrameMetric& metric, std::span<const Quat> a, std::sp
 }
 
 double ReferenceGeodesicAngle(const Quat& a, const Quat& b) {
-  double aw = a.w, ax = a.x, ay = a.y, az = a.z;
-  double bw = b.w, bx = -b.x, by = -b.y, bz = -b.z;  // conj(b)
-  double rw = aw * bw - ax * bx - ay * by - az * bz;
-  double rx = aw * bx + ax * bw + ay * bz - az * by;
-  double ry = aw * by - ax * bz + ay * bw + az * bx;
-  double rz = aw * bz + ax * by - ay * bx + az * bw;
-  return 2.0 * std::atan2(std::sqrt(rx * rx + ry * ry + rz * rz), std::fabs(rw));
+  return GeodesicAngleD(ToQuatD(a), ToQuatD(b));
 }
 
 double ReferenceFrameDistance(const FrameMetric& metric, std::span<const Quat> a,
