@@ -3,10 +3,11 @@
 // reachable (spec/format.md section 7).
 #include <cstring>
 
-#include "mocapdb/database.h"
 #include "engine/database_impl.h"
 #include "engine/fragment_writer.h"
+#include "engine/motion_geometry.h"
 #include "format/skeleton_codec.h"
+#include "mocapdb/database.h"
 
 namespace mocapdb {
 namespace ff = file_format;
@@ -62,7 +63,7 @@ Result<uint32_t> SkeletonId(const internal::Snapshot& committed, internal::File&
 
 // The layout as stored: no block size for unblocked modes, no level when uncompressed.
 Layout Normalized(Layout layout) {
-  bool blocked = layout.mode == AccessMode::kByFrame || layout.mode == AccessMode::kByJointAndFrame;
+  bool blocked = internal::FrameBlocks(layout.mode);
   if (!blocked) layout.frames_per_block = 0;
   if (layout.compression == Compression::kNone) layout.zstd_level = 0;
   return layout;

@@ -148,9 +148,7 @@ Status VerifyMotionData(const MotionAccess& motion, std::vector<std::string>* pr
     VaryingCounts counts = CountVarying(motion);
     std::vector<std::byte> raw;
     for (uint32_t f = 0; f < e.fragment_count; ++f) {
-      uint32_t joint = 0;
-      if (motion.mode() == AccessMode::kByJoint) joint = f;
-      if (motion.mode() == AccessMode::kByJointAndFrame) joint = f / e.block_count;
+      const uint32_t joint = PlaceOfFragment(motion.mode(), f, e.block_count).joint;
       note(LoadFragment(motion, f, joint, counts, true, &raw));
     }
   }

@@ -71,8 +71,9 @@ Status ValidatePut(std::string_view key, const Motion& motion, const Layout& lay
       motion.translations.size() != size_t{motion.frame_count} * motion.translated_count()) {
     return Status::InvalidArgument(what + "rotations or translations do not match frame_count");
   }
-  bool blocked = layout.mode == AccessMode::kByFrame || layout.mode == AccessMode::kByJointAndFrame;
-  if (static_cast<uint8_t>(layout.mode) > 3 || (blocked && layout.frames_per_block == 0)) {
+  bool blocked = FrameBlocks(layout.mode);
+  if (!KnownAccessMode(static_cast<uint8_t>(layout.mode)) ||
+      (blocked && layout.frames_per_block == 0)) {
     return Status::InvalidArgument(what + "invalid layout " + LayoutName(layout));
   }
   if (layout.compression == Compression::kZstd &&
@@ -178,14 +179,7 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
     std::vector<ff::FragmentDesc> fragments(plan.fragment_count);
     for (uint64_t f = 0; f < plan.fragment_count; ++f) {
       bool joint_fragments = JointFragments(layout.mode);
-      uint32_t joint = 0;
-      uint32_t block = 0;
-      if (layout.mode == AccessMode::kByFrame) block = static_cast<uint32_t>(f);
-      if (layout.mode == AccessMode::kByJoint) joint = static_cast<uint32_t>(f);
-      if (layout.mode == AccessMode::kByJointAndFrame) {
-        joint = static_cast<uint32_t>(f / blocks);
-        block = static_cast<uint32_t>(f % blocks);
-      }
+      const auto [joint, block] = PlaceOfFragment(layout.mode, f, blocks);
       FragmentShape shape = ShapeOfFragment(layout.mode, plan.block_frames, joint, !constant[joint],
                                             plan.varying_quats, plan.varying_vecs);
       if (blocks == 0) shape = FragmentShape{plan.block_frames, 0, 0};
@@ -230,7 +224,7 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
   entry.frame_count = frames;
   entry.joint_count = joints;
   entry.translated_count = translated;
-  bool blocked = layout.mode == AccessMode::kByFrame || layout.mode == AccessMode::kByJointAndFrame;
+  bool blocked = FrameBlocks(layout.mode);
   entry.frames_per_block = blocked ? layout.frames_per_block : 0;
   entry.block_frames = plan.block_frames;
   entry.frame_time = motion.frame_time;

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <charconv>
 
+#include "engine/motion_geometry.h"
+
 namespace mocapdb {
 namespace {
 
@@ -48,7 +50,7 @@ Result<Layout> ParseAccessMode(std::string_view text) {
     return Status::InvalidArgument("unknown access mode '" + std::string(text) +
                                    "' (expected full, frame:P, joint or joint-frame:P)");
   }
-  bool blocked = layout.mode == AccessMode::kByFrame || layout.mode == AccessMode::kByJointAndFrame;
+  bool blocked = internal::FrameBlocks(layout.mode);
   if (blocked) {
     if (colon == std::string::npos) {
       return Status::InvalidArgument("access mode '" + std::string(text) +
@@ -91,22 +93,32 @@ Status ParseCompression(std::string_view text, Layout* layout) {
 std::string LayoutName(const Layout& layout) {
   std::string name;
   switch (layout.mode) {
-    case AccessMode::kFullAccess: name = "full"; break;
-    case AccessMode::kByFrame: name = "frame:" + std::to_string(layout.frames_per_block); break;
-    case AccessMode::kByJoint: name = "joint"; break;
+    case AccessMode::kFullAccess:
+      name = "full";
+      break;
+    case AccessMode::kByFrame:
+      name = "frame:" + std::to_string(layout.frames_per_block);
+      break;
+    case AccessMode::kByJoint:
+      name = "joint";
+      break;
     case AccessMode::kByJointAndFrame:
       name = "joint-frame:" + std::to_string(layout.frames_per_block);
       break;
   }
-  if (layout.compression == Compression::kZstd) name += "+zstd:" + std::to_string(layout.zstd_level);
+  if (layout.compression == Compression::kZstd)
+    name += "+zstd:" + std::to_string(layout.zstd_level);
   return name;
 }
 
 std::string PaperName(const Layout& layout) {
   switch (layout.mode) {
-    case AccessMode::kFullAccess: return "FullAccess";
-    case AccessMode::kByFrame: return "ByFrame:" + std::to_string(layout.frames_per_block);
-    case AccessMode::kByJoint: return "ByJoint";
+    case AccessMode::kFullAccess:
+      return "FullAccess";
+    case AccessMode::kByFrame:
+      return "ByFrame:" + std::to_string(layout.frames_per_block);
+    case AccessMode::kByJoint:
+      return "ByJoint";
     case AccessMode::kByJointAndFrame:
       return "ByJointAndFrame:" + std::to_string(layout.frames_per_block);
   }
@@ -117,10 +129,14 @@ uint64_t FragmentCount(const Layout& layout, uint32_t frame_count, uint32_t join
   uint64_t p = layout.frames_per_block == 0 ? 1 : layout.frames_per_block;
   uint64_t blocks = (uint64_t{frame_count} + p - 1) / p;
   switch (layout.mode) {
-    case AccessMode::kFullAccess: return 1;
-    case AccessMode::kByFrame: return blocks;
-    case AccessMode::kByJoint: return joint_count;
-    case AccessMode::kByJointAndFrame: return uint64_t{joint_count} * blocks;
+    case AccessMode::kFullAccess:
+      return 1;
+    case AccessMode::kByFrame:
+      return blocks;
+    case AccessMode::kByJoint:
+      return joint_count;
+    case AccessMode::kByJointAndFrame:
+      return uint64_t{joint_count} * blocks;
   }
   return 0;
 }

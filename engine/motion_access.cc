@@ -55,14 +55,14 @@ Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
     return fail("joint counts disagree with the skeleton");
   }
   // Layout arithmetic.
-  if (e.mode > 3 || e.compression > ff::kCompressionZstdDeltaShuffle ||
+  if (!KnownAccessMode(e.mode) || e.compression > ff::kCompressionZstdDeltaShuffle ||
       (e.flags & ~ff::kKnownEntryFlags) != 0 ||
       ((e.flags & ff::kFlagRootTranslated) != 0 && e.translated_count == 0) ||
       ((e.flags & ff::kFlagChecksumStripes) != 0 && e.compression != ff::kCompressionNone)) {
     return fail("unknown mode, compression or flags");
   }
   auto mode = static_cast<AccessMode>(e.mode);
-  bool blocked = mode == AccessMode::kByFrame || mode == AccessMode::kByJointAndFrame;
+  bool blocked = FrameBlocks(mode);
   if (blocked != (e.frames_per_block != 0) ||
       e.block_frames != BlockFramesFor(mode, e.frames_per_block, e.frame_count) ||
       e.block_count != BlockCountFor(e.frame_count, e.block_frames) ||

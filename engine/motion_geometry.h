@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "mocapdb/layout.h"
 #include "format/file_format.h"
+#include "mocapdb/layout.h"
 
 namespace mocapdb::internal {
 
@@ -67,6 +67,14 @@ inline uint32_t BlockCountFor(uint32_t frame_count, uint32_t block_frames) {
 }
 // F: the paper's fragment count (for B blocks of an m-joint motion).
 uint64_t FragmentCountFor(AccessMode mode, uint32_t joint_count, uint32_t block_count);
+// Is `mode` (as stored in an entry, or given to a writer) one of the four?
+inline bool KnownAccessMode(uint8_t mode) {
+  return mode <= static_cast<uint8_t>(AccessMode::kByJointAndFrame);
+}
+// Is this a mode cut into blocks of frames (ByFrame, ByJointAndFrame)?
+inline bool FrameBlocks(AccessMode mode) {
+  return mode == AccessMode::kByFrame || mode == AccessMode::kByJointAndFrame;
+}
 // Is this a mode whose fragments are one joint's (ByJoint, ByJointAndFrame)?
 inline bool JointFragments(AccessMode mode) {
   return mode == AccessMode::kByJoint || mode == AccessMode::kByJointAndFrame;
@@ -88,6 +96,27 @@ inline uint32_t FragmentOf(AccessMode mode, uint32_t column, uint32_t joint_coun
       return joint * block_count + block;
   }
   return 0;
+}
+
+// The inverse of FragmentOf: the joint and the block fragment f holds (joint 0
+// when fragments are not one joint's, block 0 when there are no blocks).
+struct FragmentPlace {
+  uint32_t joint = 0;
+  uint32_t block = 0;
+};
+inline FragmentPlace PlaceOfFragment(AccessMode mode, uint64_t fragment, uint32_t block_count) {
+  const auto f = static_cast<uint32_t>(fragment);
+  switch (mode) {
+    case AccessMode::kFullAccess:
+      return {};
+    case AccessMode::kByFrame:
+      return {0, f};
+    case AccessMode::kByJoint:
+      return {f, 0};
+    case AccessMode::kByJointAndFrame:
+      return {f / block_count, f % block_count};
+  }
+  return {};
 }
 
 // What one fragment holds: `quat_chunks` Quat chunks then `vec_chunks` Vec3
