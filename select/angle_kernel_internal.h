@@ -53,4 +53,28 @@ inline float KernelAngle(float aw, float ax, float ay, float az, float bw, float
                           sw * sw + sx * sx + sy * sy + sz * sz);
 }
 
+// The chordal distance min(|a - b|, |a + b|) = sqrt(2 - 2 |a . b|) for unit
+// quaternions (JointDistance::kQuaternionChord): one dot product and one
+// square root, no division.
+inline float KernelChord(float aw, float ax, float ay, float az, float bw, float bx, float by,
+                         float bz) {
+  const float dot = std::fabs(aw * bw + ax * bx + ay * by + az * bz);
+  return std::sqrt(std::max(2.0f - 2.0f * dot, 0.0f));
+}
+
+// The per-joint kernels as types, for loops templated on the metric: the
+// metric is chosen once per row, and each instantiation vectorises alone.
+struct GeodesicAngleKernel {
+  static float Apply(float aw, float ax, float ay, float az, float bw, float bx, float by,
+                     float bz) {
+    return KernelAngle(aw, ax, ay, az, bw, bx, by, bz);
+  }
+};
+struct QuaternionChordKernel {
+  static float Apply(float aw, float ax, float ay, float az, float bw, float bx, float by,
+                     float bz) {
+    return KernelChord(aw, ax, ay, az, bw, bx, by, bz);
+  }
+};
+
 }  // namespace mocapdb::select_internal

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "select/angle_kernel_internal.h"
 #include "mocapdb/frame_distance.h"
+#include "select/angle_kernel_internal.h"
 
 namespace mocapdb {
 namespace {
@@ -15,6 +15,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // The cost of cell (i, k): sum over joints of weight * angle, the joints in
 // kLanes independent partial sums (one vector) added in a fixed order at the
 // end, so the compiler vectorises without reassociating anything.
+template <typename Kernel>
 inline float CellCost(const float* __restrict q, const float* __restrict c,
                       const float* __restrict weights, size_t stride) {
   constexpr size_t kLanes = MotionWindow::kLanes;
@@ -26,8 +27,8 @@ inline float CellCost(const float* __restrict q, const float* __restrict c,
   for (size_t j0 = 0; j0 < stride; j0 += kLanes) {
     for (size_t l = 0; l < kLanes; ++l) {
       const size_t j = j0 + l;
-      partial[l] += weights[j] * select_internal::KernelAngle(qw[j], qx[j], qy[j], qz[j], cw[j],
-                                                              cx[j], cy[j], cz[j]);
+      partial[l] +=
+          weights[j] * Kernel::Apply(qw[j], qx[j], qy[j], qz[j], cw[j], cx[j], cy[j], cz[j]);
     }
   }
   float sum = 0.0f;
@@ -41,11 +42,25 @@ inline float CellCost(const float* __restrict q, const float* __restrict c,
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
-void CostRow(const MotionWindow& query, uint32_t i, const MotionWindow& candidate,
-             const float* weights, uint32_t first, uint32_t last, float* costs) {
+void CostRow(JointDistance metric, const MotionWindow& query, uint32_t i,
+             const MotionWindow& candidate, const float* weights, uint32_t first, uint32_t last,
+             float* costs) {
   const float* q = query.frame(i);
-  for (uint32_t k = first; k <= last; ++k) {
-    costs[k] = CellCost(q, candidate.frame(k), weights, candidate.stride());
+  const size_t stride = candidate.stride();
+  // The metric is chosen here, once per row; each loop is vectorised on its own.
+  switch (metric) {
+    case JointDistance::kGeodesicAngle:
+      for (uint32_t k = first; k <= last; ++k) {
+        costs[k] =
+            CellCost<select_internal::GeodesicAngleKernel>(q, candidate.frame(k), weights, stride);
+      }
+      return;
+    case JointDistance::kQuaternionChord:
+      for (uint32_t k = first; k <= last; ++k) {
+        costs[k] = CellCost<select_internal::QuaternionChordKernel>(q, candidate.frame(k), weights,
+                                                                    stride);
+      }
+      return;
   }
 }
 
@@ -69,6 +84,19 @@ BandRow BandOf(uint32_t i, uint32_t n, uint32_t m, const DtwOptions& options) {
 
 }  // namespace
 
+double ReferenceJointDistance(JointDistance metric, const Quat& a, const Quat& b) {
+  switch (metric) {
+    case JointDistance::kGeodesicAngle:
+      return ReferenceGeodesicAngle(a, b);
+    case JointDistance::kQuaternionChord: {
+      const double dot =
+          std::fabs(double{a.w} * b.w + double{a.x} * b.x + double{a.y} * b.y + double{a.z} * b.z);
+      return std::sqrt(std::max(2.0 - 2.0 * dot, 0.0));
+    }
+  }
+  return ReferenceGeodesicAngle(a, b);
+}
+
 DtwResult DtwComputer::Run(const MotionWindow& query, const MotionWindow& candidate,
                            std::span<const float> weights, const DtwOptions& options,
                            double abandon_above) {
@@ -78,9 +106,10 @@ DtwResult DtwComputer::Run(const MotionWindow& query, const MotionWindow& candid
   weights_.assign(candidate.stride(), 0.0f);
   std::copy(weights.begin(), weights.end(), weights_.begin());
   costs_.resize(m);
-  CostRow(query, n - 1, candidate, weights_.data(), m - 1, m - 1, costs_.data());
+  CostRow(options.joint_distance, query, n - 1, candidate, weights_.data(), m - 1, m - 1,
+          costs_.data());
   const double last_cell = n == 1 && m == 1 ? 0.0 : costs_[m - 1];
-  CostRow(query, 0, candidate, weights_.data(), 0, 0, costs_.data());
+  CostRow(options.joint_distance, query, 0, candidate, weights_.data(), 0, 0, costs_.data());
   const double bound = costs_[0] + last_cell;
   if (bound > abandon_above) return DtwResult{bound, true};
 
@@ -89,8 +118,8 @@ DtwResult DtwComputer::Run(const MotionWindow& query, const MotionWindow& candid
   for (uint32_t i = 0; i < n; ++i) {
     BandRow band = BandOf(i, n, m, options);
     if (band.first <= band.last) {
-      CostRow(query, i, candidate, weights_.data(), static_cast<uint32_t>(band.first),
-              static_cast<uint32_t>(band.last), costs_.data());
+      CostRow(options.joint_distance, query, i, candidate, weights_.data(),
+              static_cast<uint32_t>(band.first), static_cast<uint32_t>(band.last), costs_.data());
     }
     std::fill(current_.begin(), current_.end(), kInfinity);
     double row_min = kInfinity;
@@ -129,7 +158,8 @@ double ReferenceDtw(const MotionWindow& query, const MotionWindow& candidate,
       }
       double cost = 0.0;
       for (uint32_t j = 0; j < query.joints(); ++j) {
-        cost += weights[j] * ReferenceGeodesicAngle(query.Get(j, i), candidate.Get(j, k));
+        cost += weights[j] * ReferenceJointDistance(options.joint_distance, query.Get(j, i),
+                                                    candidate.Get(j, k));
       }
       double best = 0.0;
       if (i > 0 || k > 0) {

@@ -2,7 +2,9 @@
 // a candidate (the paper's selection distance), exact and fast.
 //
 // For a query window Q of n frames and a candidate window C of m frames, with
-// c(i, k) = d(Q_i, C_k) the frame distance of select/frame_distance.h:
+// c(i, k) = d(Q_i, C_k) the frame distance of select/frame_distance.h (the sum
+// of weighted per-joint distances; the geodesic angle by default, or another
+// JointDistance):
 //   D(0, 0) = c(0, 0)
 //   D(i, k) = c(i, k) + min(D(i-1, k), D(i, k-1), D(i-1, k-1))
 //   distance = D(n-1, m-1)
@@ -32,13 +34,28 @@
 #include <vector>
 
 #include "mocapdb/motion_window.h"
+#include "mocapdb/quaternion.h"
 
 namespace mocapdb {
+
+// The distance between two joint rotations that the cell cost sums (with the
+// joints' weights). Each is a metric on rotations (q and -q are one rotation).
+enum class JointDistance : uint8_t {
+  // The geodesic angle in radians, in [0, pi]: the paper's metric (default).
+  kGeodesicAngle,
+  // The chordal distance min(|a - b|, |a + b|) = sqrt(2 - 2 |a . b|), in
+  // [0, sqrt(2)]: monotone in the angle (2 sin(theta / 4)), cheaper to compute.
+  kQuaternionChord,
+};
 
 struct DtwOptions {
   // Sakoe-Chiba band radius in frames; nullopt: every cell.
   std::optional<uint32_t> band_radius;
+  JointDistance joint_distance = JointDistance::kGeodesicAngle;
 };
+
+// One joint's distance by `metric`, in double: the reference the kernels are held to.
+double ReferenceJointDistance(JointDistance metric, const Quat& a, const Quat& b);
 
 struct DtwResult {
   // The DTW distance; when abandoned, a lower bound of it that is > abandon_above.

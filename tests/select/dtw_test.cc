@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "mocapdb/frame_distance.h"
 #include "tests/select/random_quat_support.h"
 #include "tools/synth/synthetic_corpus.h"
 
@@ -46,6 +47,42 @@ TEST(Dtw, EqualsTheReferenceOnRandomWindowsWithAndWithoutBands) {
     DtwResult fast = dtw.Run(query, candidate, weights, options);
     EXPECT_FALSE(fast.abandoned);
     ExpectRelativelyEqual(fast.distance, reference, "no abandoning");
+  }
+}
+
+// The chordal joint distance through the same seam: the vectorised kernel
+// equals the double reference, abandoning included, and the reference is
+// 2 sin(theta / 4) of the geodesic angle.
+TEST(Dtw, TheChordalJointDistanceEqualsItsReference) {
+  synth::SplitMix64 rng(77);
+  DtwComputer dtw;
+  MotionWindow query, candidate;
+  DtwOptions chord;
+  chord.joint_distance = JointDistance::kQuaternionChord;
+  for (int trial = 0; trial < 300; ++trial) {
+    uint32_t n = 1 + rng.Below(12), m = 1 + rng.Below(12), joints = 1 + rng.Below(40);
+    RandomWindow(rng, n, joints, rng.Chance(0.5), &query);
+    RandomWindow(rng, m, joints, rng.Chance(0.5), &candidate);
+    std::vector<float> weights = RandomWeights(rng, joints);
+    const double reference = ReferenceDtw(query, candidate, weights, chord);
+    ExpectRelativelyEqual(dtw.Run(query, candidate, weights, chord).distance, reference, "chord");
+    // A different metric gives a different distance (the seam is not ignored).
+    if (reference > 1e-3) {
+      EXPECT_NE(dtw.Run(query, candidate, weights).distance, reference);
+    }
+    const DtwResult cut = dtw.Run(query, candidate, weights, chord, reference * 0.5);
+    if (cut.abandoned) {
+      EXPECT_GT(cut.distance, reference * 0.5);
+    } else {
+      ExpectRelativelyEqual(cut.distance, reference, "chord, not abandoned");
+    }
+  }
+  for (int trial = 0; trial < 200; ++trial) {
+    const Quat a = testing::RandomUnitQuat(rng), b = testing::RandomUnitQuat(rng);
+    const double theta = ReferenceGeodesicAngle(a, b);
+    EXPECT_NEAR(ReferenceJointDistance(JointDistance::kQuaternionChord, a, b),
+                2.0 * std::sin(theta / 4.0), 1e-6);
+    EXPECT_EQ(ReferenceJointDistance(JointDistance::kGeodesicAngle, a, b), theta);
   }
 }
 
