@@ -119,12 +119,6 @@ void QuatToEulerD(const QuatD& input, const RotationOrder& order, double* degree
   }
 }
 
-double GeodesicAngleD(const QuatD& a, const QuatD& b) {
-  QuatD r = MultiplyD(a, QuatD{b.w, -b.x, -b.y, -b.z});
-  double v = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
-  return 2.0 * std::atan2(v, std::fabs(r.w));
-}
-
 std::array<double, 3> RotateD(const QuatD& q, const std::array<double, 3>& v) {
   QuatD p = MultiplyD(MultiplyD(q, QuatD{0.0, v[0], v[1], v[2]}), QuatD{q.w, -q.x, -q.y, -q.z});
   return {p.x, p.y, p.z};

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -61,8 +62,15 @@ void QuatToEuler(const Quat& q, const RotationOrder& order, double* degrees);
 void QuatToEulerD(const QuatD& q, const RotationOrder& order, double* degrees);
 
 // The geodesic angle in radians between two rotations, computed in double
-// (2 * atan2(|vec(r)|, |w(r)|), r = a * conj(b)); q and -q are equal.
-double GeodesicAngleD(const QuatD& a, const QuatD& b);
+// (2 * atan2(|vec(r)|, |w(r)|), r = a * conj(b)); q and -q are equal. Inline:
+// the reference DTW calls it for every cell and joint.
+inline double GeodesicAngleD(const QuatD& a, const QuatD& b) {
+  const double rw = a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;  // r = a * conj(b)
+  const double rx = -a.w * b.x + a.x * b.w - a.y * b.z + a.z * b.y;
+  const double ry = -a.w * b.y + a.x * b.z + a.y * b.w - a.z * b.x;
+  const double rz = -a.w * b.z - a.x * b.y + a.y * b.x + a.z * b.w;
+  return 2.0 * std::atan2(std::sqrt(rx * rx + ry * ry + rz * rz), std::fabs(rw));
+}
 inline QuatD ToQuatD(const Quat& q) { return QuatD{q.w, q.x, q.y, q.z}; }
 
 // v rotated by q (double), for tests and forward kinematics checks.

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "mocapdb/frame_distance.h"
+#include "motion/euler.h"
 #include "select/angle_kernel_internal.h"
 
 namespace mocapdb {
@@ -87,14 +88,14 @@ BandRow BandOf(uint32_t i, uint32_t n, uint32_t m, const DtwOptions& options) {
 double ReferenceJointDistance(JointDistance metric, const Quat& a, const Quat& b) {
   switch (metric) {
     case JointDistance::kGeodesicAngle:
-      return ReferenceGeodesicAngle(a, b);
+      return GeodesicAngleD(ToQuatD(a), ToQuatD(b));
     case JointDistance::kQuaternionChord: {
       const double dot =
           std::fabs(double{a.w} * b.w + double{a.x} * b.x + double{a.y} * b.y + double{a.z} * b.z);
       return std::sqrt(std::max(2.0 - 2.0 * dot, 0.0));
     }
   }
-  return ReferenceGeodesicAngle(a, b);
+  return GeodesicAngleD(ToQuatD(a), ToQuatD(b));
 }
 
 DtwResult DtwComputer::Run(const MotionWindow& query, const MotionWindow& candidate,
