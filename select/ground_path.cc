@@ -63,13 +63,13 @@ Result<GroundPath> GroundPath::Parse(std::string_view text, std::string_view sou
     const char* last = first + token.size();
     GroundPoint p;
     const char* comma = ParseNumber(first, last, &p.x);
-    const char* stop = comma != nullptr && comma != last && *comma == ',' ?
-                           ParseNumber(comma + 1, last, &p.z) :
-                           nullptr;
+    const char* stop = comma != nullptr && comma != last && *comma == ','
+                           ? ParseNumber(comma + 1, last, &p.z)
+                           : nullptr;
     if (stop != last) {
       return Status::InvalidArgument(std::string(source) + ": point " +
-                                     std::to_string(points.size() + 1) + " '" +
-                                     std::string(token) + "': expected two numbers x,z");
+                                     std::to_string(points.size() + 1) + " '" + std::string(token) +
+                                     "': expected two numbers x,z");
     }
     points.push_back(p);
     at = end;

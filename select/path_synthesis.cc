@@ -50,7 +50,8 @@ GroundFrame ReferenceFrameOf(const Motion& motion, uint32_t frame, const Feature
   const double ax = double{left.x} - right.x, az = double{left.z} - right.z;
   GroundPoint forward{-az, ax};
   const double length = std::hypot(forward.x, forward.z);
-  forward = length < 1e-6 ? GroundPoint{0.0, 1.0} : GroundPoint{forward.x / length, forward.z / length};
+  forward =
+      length < 1e-6 ? GroundPoint{0.0, 1.0} : GroundPoint{forward.x / length, forward.z / length};
   return {{hips.x, hips.z}, forward};
 }
 
@@ -115,8 +116,9 @@ Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* 
                                            const PoseLocation& start, const GroundPath& path,
                                            const PathSynthesisOptions& options) {
   if (!(options.search_interval_seconds > 0) || !(options.blend_halflife_seconds > 0)) {
-    return Status::InvalidArgument("path synthesis: the search interval and the blend half-life"
-                                   " must be positive");
+    return Status::InvalidArgument(
+        "path synthesis: the search interval and the blend half-life"
+        " must be positive");
   }
   if (options.speed && !(*options.speed > 0 && std::isfinite(*options.speed))) {
     return Status::InvalidArgument("path synthesis: the speed must be a positive number");
@@ -144,9 +146,9 @@ Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* 
   }
   MOCAPDB_ASSIGN_OR_RETURN(FeatureBinding binding, index.schema().Bind(*whole.skeleton, start.key));
   const uint32_t max_frames =
-      options.max_frames > 0 ?
-          options.max_frames :
-          static_cast<uint32_t>(std::ceil(2.0 * path.length() / speed / dt) + std::lround(1.0 / dt));
+      options.max_frames > 0 ? options.max_frames
+                             : static_cast<uint32_t>(std::ceil(2.0 * path.length() / speed / dt) +
+                                                     std::lround(1.0 / dt));
 
   PathDimensions dimensions;
   for (const FeatureSpec& feature : index.schema().features()) {
@@ -188,8 +190,8 @@ Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* 
       result.reached_end = true;
       break;
     }
-    MOCAPDB_ASSIGN_OR_RETURN(std::vector<float> query, BuildQuery(index, key, cur, here, path,
-                                                                   progress, speed, dimensions));
+    MOCAPDB_ASSIGN_OR_RETURN(std::vector<float> query,
+                             BuildQuery(index, key, cur, here, path, progress, speed, dimensions));
     PoseSearchOptions search;
     search.k = 1;
     search.segments = options.segments;
@@ -202,9 +204,9 @@ Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* 
     while (true) {
       const auto began = std::chrono::steady_clock::now();
       MOCAPDB_ASSIGN_OR_RETURN(PoseSearchResult found, index.Search(query, search));
-      result.search_us += std::chrono::duration<double, std::micro>(
-                              std::chrono::steady_clock::now() - began)
-                              .count();
+      result.search_us +=
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - began)
+              .count();
       ++result.searches;
       if (found.matches.empty()) {
         return Status::NotFound("path synthesis: the search at output frame " +
@@ -219,8 +221,8 @@ Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* 
     }
     const bool can_go_on =
         window.frame_count == interval + 1 && index.StoredFeatures(key, cur + interval).ok();
-    const bool near_here = match.key == key && match.frame + interval > cur &&
-                           match.frame < cur + interval;
+    const bool near_here =
+        match.key == key && match.frame + interval > cur && match.frame < cur + interval;
     if (!(can_go_on && near_here)) {
       MOCAPDB_ASSIGN_OR_RETURN(Motion next,
                                store->Fetch(match_ref, {match.frame, match.frame + interval + 1}));
@@ -230,11 +232,12 @@ Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* 
       const Vec3 new_root = next.RootPosition(0);
       const Vec3 new_after = next.RootPosition(1);
       Placement moved{placement.yaw + Heading(window.rotation(0, 0)) - Heading(next.rotation(0, 0)),
-                      {new_root.x, new_root.z}, placement.Apply({old_root.x, old_root.z})};
+                      {new_root.x, new_root.z},
+                      placement.Apply({old_root.x, old_root.z})};
       const double heights[4] = {old_root.y, old_after.y, new_root.y, new_after.y};
-      inertializer.Switch(TurnedPose(window, 0, placement.yaw), TurnedPose(window, after, placement.yaw),
-                          TurnedPose(next, 0, moved.yaw), TurnedPose(next, 1, moved.yaw), heights,
-                          dt);
+      inertializer.Switch(TurnedPose(window, 0, placement.yaw),
+                          TurnedPose(window, after, placement.yaw), TurnedPose(next, 0, moved.yaw),
+                          TurnedPose(next, 1, moved.yaw), heights, dt);
       placement = moved;
       window = std::move(next);
       key = std::string(match.key);

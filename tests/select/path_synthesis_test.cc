@@ -44,11 +44,11 @@ std::unique_ptr<Library> MakeLibrary() {
   }
   for (int i = 0; i < kClips; ++i) {
     const MotionFeatures& f = library->features[i];
-    motions.push_back({library->keys[i], f.first_complete, f.complete_count,
-                       std::span<const float>(f.values).subspan(
-                           size_t{f.first_complete} * f.dimensions,
-                           size_t{f.complete_count} * f.dimensions),
-                       f.stats});
+    motions.push_back(
+        {library->keys[i], f.first_complete, f.complete_count,
+         std::span<const float>(f.values).subspan(size_t{f.first_complete} * f.dimensions,
+                                                  size_t{f.complete_count} * f.dimensions),
+         f.stats});
   }
   auto index = PoseIndex::Build(FeatureSchema::Default(), std::move(motions));
   EXPECT_TRUE(index.ok()) << index.status().ToString();
@@ -109,10 +109,10 @@ TEST_F(PathSynthesis, FollowsAStraightPath) {
   ASSERT_TRUE(path.ok());
   auto result = SynthesizePath(*library_->index, &library_->store, {"clip10", 0}, *path, {});
   ASSERT_TRUE(result.ok()) << result.status().ToString();
-  std::printf("straight: length %.3g, %u frames, %llu switches, error mean %.3g max %.3g end %.3g\n",
-              length, result->motion.frame_count,
-              static_cast<unsigned long long>(result->switches), result->path_error.mean,
-              result->path_error.max, result->path_error.end);
+  std::printf(
+      "straight: length %.3g, %u frames, %llu switches, error mean %.3g max %.3g end %.3g\n",
+      length, result->motion.frame_count, static_cast<unsigned long long>(result->switches),
+      result->path_error.mean, result->path_error.max, result->path_error.end);
   EXPECT_TRUE(result->reached_end);
   ExpectWithinTheStatedError(*result, length);
   ExpectSegmentsCoverTheOutput(*result);
@@ -143,11 +143,12 @@ TEST_F(PathSynthesis, FollowsACurvedPath) {
     const GroundPath path = QuarterCircle(4.0 * speed, 32, side);  // about 6.3 s of walking
     auto result = SynthesizePath(*library_->index, &library_->store, {"clip10", 0}, path, {});
     ASSERT_TRUE(result.ok()) << result.status().ToString();
-    std::printf("curved %+g: length %.3g, %u frames, %llu switches, error mean %.3g max %.3g "
-                "end %.3g\n",
-                side, path.length(), result->motion.frame_count,
-                static_cast<unsigned long long>(result->switches), result->path_error.mean,
-                result->path_error.max, result->path_error.end);
+    std::printf(
+        "curved %+g: length %.3g, %u frames, %llu switches, error mean %.3g max %.3g "
+        "end %.3g\n",
+        side, path.length(), result->motion.frame_count,
+        static_cast<unsigned long long>(result->switches), result->path_error.mean,
+        result->path_error.max, result->path_error.end);
     EXPECT_TRUE(result->reached_end);
     ExpectWithinTheStatedError(*result, path.length());
     ExpectSegmentsCoverTheOutput(*result);
