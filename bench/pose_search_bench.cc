@@ -12,6 +12,11 @@
 //   BM_PoseSearchFiltered/pass:P     frames restricted to segments covering P per mille of 1M
 //   frames
 //
+// The default run stops at 1M frames (HNSW at 50k: its index build at 1M takes minutes).
+// MOCAPDB_BENCH_LARGE=1 adds the big cases: BM_PoseSearch (bounds and plain scan) at 10M frames,
+// with features computed by the same pipeline (5,320 generated motions; about 2.5 GB while the
+// index is built), and BM_FaissHnsw at 1M frames (recall at 1 and 10 against the exact search).
+//
 // Queries are frames of 64 motions held out of the database (generated with
 // other seeds), normalised with the database's statistics; each iteration is
 // one query, cycling through 256 of them. Every engine indexes the same
@@ -22,10 +27,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <nanoflann.hpp>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "mocapdb/feature_extractor.h"
@@ -41,7 +48,9 @@ constexpr size_t kQueries = 256;
 struct Corpus {
   std::unique_ptr<PoseIndex> index;
   std::vector<std::vector<float>> queries;  // normalised
-  std::vector<float> matrix;                // frame_count x dims, the index's rows
+  // frame_count x dims, the index's rows, for the baselines (MatrixOf; not built for the 10M
+  // case, which runs PoseIndex alone).
+  mutable std::vector<float> matrix;
   std::vector<std::pair<std::string, uint32_t>> row_frames;
   std::vector<std::string> keys;
   uint32_t dims = 0;
@@ -82,20 +91,26 @@ const Corpus& CorpusOf(uint64_t frames) {
   if (!index.ok()) std::abort();
   c.index = std::move(*index);
   c.dims = c.index->dimensions();
-  for (uint32_t i = 0; i < motions; ++i) {
-    char key[32];
-    std::snprintf(key, sizeof key, "m%06u", i);
-    for (uint32_t f = 0; f < features[i].complete_count; ++f) {
-      auto row = c.index->StoredFeatures(key, f);
-      c.matrix.insert(c.matrix.end(), row->begin(), row->end());
-    }
-  }
   std::vector<MotionFeatures> held_out = Extract(64, 900000);
   for (size_t q = 0; q < kQueries; ++q) {
     const MotionFeatures& f = held_out[q % 64];
     c.queries.push_back(c.index->Normalise(f.frame(static_cast<uint32_t>((q * 131) % 1800))));
   }
   return c;
+}
+
+const std::vector<float>& MatrixOf(const Corpus& c) {
+  if (!c.matrix.empty()) return c.matrix;
+  for (size_t i = 0; i < c.index->motion_count(); ++i) {
+    char key[32];
+    std::snprintf(key, sizeof key, "m%06u", static_cast<uint32_t>(i));
+    for (uint32_t f = 0;; ++f) {
+      auto row = c.index->StoredFeatures(key, f);
+      if (!row.ok()) break;
+      c.matrix.insert(c.matrix.end(), row->begin(), row->end());
+    }
+  }
+  return c.matrix;
 }
 
 void Report(benchmark::State& state, const Corpus& c) {
@@ -128,7 +143,7 @@ void BM_FaissFlat(benchmark::State& state) {
   const Corpus& c = CorpusOf(state.range(1));
   omp_set_num_threads(1);
   faiss::IndexFlatL2 index(c.dims);
-  index.add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), c.matrix.data());
+  index.add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), MatrixOf(c).data());
   const faiss::Index::idx_t k = state.range(0);
   std::vector<float> distances(k);
   std::vector<faiss::Index::idx_t> labels(k);
@@ -148,7 +163,7 @@ void BM_FaissHnsw(benchmark::State& state) {
   if (!index) {
     index = std::make_unique<faiss::IndexHNSWFlat>(c.dims, 32);
     index->hnsw.efConstruction = 64;
-    index->add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), c.matrix.data());
+    index->add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), MatrixOf(c).data());
   }
   index->hnsw.efSearch = 64;
   const faiss::Index::idx_t k = state.range(0);
@@ -204,6 +219,7 @@ void BM_Nanoflann(benchmark::State& state) {
       built;
   auto& slot = built[state.range(1)];
   if (!slot.second) {
+    MatrixOf(c);
     slot.first = std::make_unique<MatrixAdaptor>(MatrixAdaptor{&c});
     slot.second = std::make_unique<KdTree>(static_cast<int>(c.dims), *slot.first,
                                            nanoflann::KDTreeSingleIndexAdaptorParams(16));
@@ -266,11 +282,21 @@ void Sizes(benchmark::internal::Benchmark* b) {
   }
 }
 
+void SmallSizes(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"k", "frames"});
+  for (int64_t k : {1, 10}) b->Args({k, 50000});
+}
+
+void LargeSizes(benchmark::internal::Benchmark* b, int64_t frames) {
+  b->ArgNames({"k", "frames"});
+  for (int64_t k : {1, 10}) b->Args({k, frames});
+}
+
 BENCHMARK(BM_Features)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PoseSearch, bounds, true)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PoseSearch, plain_scan, false)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FaissFlat)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_FaissHnsw)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FaissHnsw)->Apply(SmallSizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Nanoflann)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PoseSearchFiltered)
     ->ArgName("pass_per_mille")
@@ -279,7 +305,29 @@ BENCHMARK(BM_PoseSearchFiltered)
     ->Arg(1000)
     ->Unit(benchmark::kMicrosecond);
 
+// The cases MOCAPDB_BENCH_LARGE=1 adds (see the top of the file).
+void RegisterLargeCases() {
+  benchmark::RegisterBenchmark("BM_PoseSearch/bounds", BM_PoseSearch, true)
+      ->Apply([](benchmark::internal::Benchmark* b) { LargeSizes(b, 10000000); })
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_PoseSearch/plain_scan", BM_PoseSearch, false)
+      ->Apply([](benchmark::internal::Benchmark* b) { LargeSizes(b, 10000000); })
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_FaissHnsw", BM_FaissHnsw)
+      ->Apply([](benchmark::internal::Benchmark* b) { LargeSizes(b, 1000000); })
+      ->Unit(benchmark::kMicrosecond);
+}
+
 }  // namespace
 }  // namespace mocapdb
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  if (const char* large = std::getenv("MOCAPDB_BENCH_LARGE"); large && std::string(large) == "1") {
+    mocapdb::RegisterLargeCases();
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
