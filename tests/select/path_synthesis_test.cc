@@ -155,6 +155,34 @@ TEST_F(PathSynthesis, FollowsACurvedPath) {
   }
 }
 
+TEST_F(PathSynthesis, SwitchesOnlyToFramesInsideTheSegments) {
+  const double speed = MeanSpeed(library_->store.motion("clip10"));
+  auto path = GroundPath::FromPoints({{0, 0}, {0, 5.0 * speed}}, "test");
+  ASSERT_TRUE(path.ok());
+  PathSynthesisOptions options;
+  options.segments.emplace();
+  for (int i = 1; i < kClips; i += 2) {
+    for (uint32_t start : {100u, 500u, 800u}) {
+      options.segments->push_back({library_->keys[i], {start, start + 150}});
+    }
+  }
+  auto result = SynthesizePath(*library_->index, &library_->store, {"clip10", 0}, *path, options);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  ASSERT_GT(result->segments.size(), 1u);
+  ExpectSegmentsCoverTheOutput(*result);
+  const bool started_on_the_start = result->segments.front().key == "clip10";
+  for (size_t s = started_on_the_start ? 1 : 0; s < result->segments.size(); ++s) {
+    const PathSegment& played = result->segments[s];
+    bool inside = false;
+    for (const PoseSegment& allowed : *options.segments) {
+      inside =
+          inside || (allowed.key == played.key && played.source.begin >= allowed.frames.begin &&
+                     played.source.begin < allowed.frames.end);
+    }
+    EXPECT_TRUE(inside) << played.key << "@" << played.source.begin;
+  }
+}
+
 TEST_F(PathSynthesis, RefusesBadStartsAndOptions) {
   auto path = GroundPath::FromPoints({{0, 0}, {0, 100}}, "test");
   ASSERT_TRUE(path.ok());
