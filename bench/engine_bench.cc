@@ -1,5 +1,9 @@
 // The raw motion database's own targets (issue 3), warm cache, one thread:
 //   BM_Find                    key lookup in a directory of 2,000 motions (< 200 ns)
+//   BM_FindGetSmall            a runtime's small read: Find a random key, then Get all of
+//                              its 8 frames x 31 joints, verified (1 and 2 threads: the
+//                              MotionRef pins its snapshot, one shared atomic count)
+//   BM_CopyMotionRef           copying a MotionRef and dropping the copy
 //   BM_View/<mode>             a zero-copy view of one joint over 4,000 frames (< 200 ns)
 //   BM_ViewSum/<mode>          the same view with every element read (data touched)
 //   BM_Get/<mode>/<order>/<v>  all 4,000 frames x 38 joints into a caller buffer,
@@ -102,6 +106,37 @@ void BM_Find(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Find);
+
+void BM_FindGetSmall(benchmark::State& state) {
+  const Database& db = Fixture::Get().db();
+  const std::vector<std::string>& keys = Fixture::Get().keys();
+  std::vector<size_t> order(4096);
+  std::mt19937 rng(1 + state.thread_index());
+  for (size_t& i : order) i = rng() % keys.size();
+  const MotionRef first = Ref(keys[0]);
+  std::vector<Quat> rotations(size_t{first.frame_count()} * first.joint_count());
+  std::vector<Vec3> root(first.frame_count());
+  GetRequest request;
+  request.frames = FrameRange{0, first.frame_count()};
+  size_t n = 0;
+  for (auto _ : state) {
+    Result<MotionRef> ref = db.Find(keys[order[n++ & 4095]]);
+    Status status = ref.ok() ? db.Get(*ref, request, PoseBuffer{rotations, root, {}}) : ref.status();
+    if (!status.ok()) state.SkipWithError(status.ToString().c_str());
+    benchmark::DoNotOptimize(rotations.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_FindGetSmall)->Threads(1)->Threads(2)->UseRealTime();
+
+void BM_CopyMotionRef(benchmark::State& state) {
+  const MotionRef ref = Ref("full");
+  for (auto _ : state) {
+    MotionRef copy = ref;
+    benchmark::DoNotOptimize(copy);
+  }
+}
+BENCHMARK(BM_CopyMotionRef);
 
 void BM_View(benchmark::State& state, const std::string& mode) {
   const Database& db = Fixture::Get().db();
