@@ -9,7 +9,7 @@
 namespace mocapdb {
 
 Status Database::Check(std::vector<std::string>* problems) const {
-  const internal::Snapshot& snapshot = *impl_->current;
+  const internal::Snapshot& snapshot = *impl_->current();
   Status first;
   auto note = [&](const Status& status) {
     if (status.ok()) return;

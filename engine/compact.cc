@@ -54,7 +54,7 @@ Status Database::Compact() {
         "motions first): " +
         std::string(check.message()));
   }
-  const internal::Snapshot& old = *impl_->current;
+  const internal::Snapshot& old = *impl_->current();
   const std::byte* base = old.base();
   MOCAPDB_ASSIGN_OR_RETURN(
       OutputTarget target,
@@ -107,11 +107,11 @@ Status Database::Compact() {
   MOCAPDB_RETURN_IF_ERROR(temporary.Commit(target, /*overwrite=*/true));
   // The new file is locked and named by the path; closing the old one releases its lock.
   file.Renamed(impl_->path);
-  MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadSnapshot(file, impl_->current, true));
+  MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadSnapshot(file, impl_->current(), true));
   impl_->file = std::move(file);
   impl_->Adopt(std::move(snapshot));
   impl_->batch = std::make_unique<internal::WriteBatch>();
-  impl_->batch->tail = impl_->current->superblock().file_end;
+  impl_->batch->tail = impl_->current()->superblock().file_end;
   return Status::Ok();
 }
 

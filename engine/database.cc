@@ -7,9 +7,9 @@
 
 #include "engine/database_impl.h"
 #include "engine/fragment_reader.h"
+#include "engine/motion_ref_access.h"
 #include "engine/motion_warnings.h"
 #include "format/checksum.h"
-#include "engine/motion_ref_access.h"
 
 namespace mocapdb {
 namespace {
@@ -20,7 +20,47 @@ MotionRef MakeRef(const internal::MotionAccess& access, const internal::Snapshot
   return MotionRefAccess::Make(access, snapshot);
 }
 
+// The state a snapshot handle holds, or InvalidArgument naming the database.
+Result<const internal::Snapshot*> HeldState(const DatabaseSnapshot& snapshot,
+                                            const std::string& path) {
+  const internal::Snapshot* held = MotionRefAccess::snapshot(snapshot);
+  if (held == nullptr) {
+    return Status::InvalidArgument(path + ": a DatabaseSnapshot that holds no state");
+  }
+  return held;
+}
+
+Status ForEachMotionIn(const internal::Snapshot* snapshot, const std::string& path,
+                       const std::function<void(const MotionRef&)>& fn) {
+  uint64_t damaged = 0;
+  Status first;
+  MotionRef ref;  // one hold for the whole iteration
+  for (uint64_t i = 0; i < snapshot->motion_count(); ++i) {
+    auto access = snapshot->ReaderAccess(static_cast<uint32_t>(i));
+    if (access.ok()) {
+      if (ref.valid()) {
+        MotionRefAccess::SetMotion(*access, &ref);
+      } else {
+        ref = MakeRef(*access, snapshot);
+      }
+      fn(ref);
+    } else if (damaged++ == 0) {
+      first = access.status();
+    }
+  }
+  if (damaged == 0) return Status::Ok();
+  return Status::Corruption(
+      path + ": " + std::to_string(damaged) + " of " + std::to_string(snapshot->motion_count()) +
+      " motion entries are damaged and were skipped (the first: " + std::string(first.message()) +
+      ")");
+}
+
 }  // namespace
+
+uint64_t DatabaseSnapshot::generation() const {
+  const internal::Snapshot* held = MotionRefAccess::snapshot(*this);
+  return held == nullptr ? 0 : held->superblock().generation;
+}
 
 Database::Database(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Database::~Database() = default;
@@ -45,28 +85,29 @@ Result<internal::MotionAccess> Database::Impl::AccessOf(const MotionRef& motion)
   return snapshot->ReaderAccess(entry);
 }
 
+DatabaseSnapshot Database::GetSnapshot() const {
+  return MotionRefAccess::MakeSnapshot(impl_->current());
+}
+
 Result<MotionRef> Database::Find(std::string_view key) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->current->Find(key));
-  return MakeRef(access, impl_->current);
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->current()->Find(key));
+  return MakeRef(access, impl_->current());
+}
+
+Result<MotionRef> Database::Find(std::string_view key, const DatabaseSnapshot& snapshot) const {
+  MOCAPDB_ASSIGN_OR_RETURN(const internal::Snapshot* held, HeldState(snapshot, impl_->path));
+  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, held->Find(key));
+  return MakeRef(access, held);
 }
 
 Status Database::ForEachMotion(const std::function<void(const MotionRef&)>& fn) const {
-  const internal::Snapshot* snapshot = impl_->current;
-  uint64_t damaged = 0;
-  Status first;
-  for (uint64_t i = 0; i < snapshot->motion_count(); ++i) {
-    auto access = snapshot->ReaderAccess(static_cast<uint32_t>(i));
-    if (access.ok()) {
-      fn(MakeRef(*access, snapshot));
-    } else if (damaged++ == 0) {
-      first = access.status();
-    }
-  }
-  if (damaged == 0) return Status::Ok();
-  return Status::Corruption(impl_->path + ": " + std::to_string(damaged) + " of " +
-                            std::to_string(snapshot->motion_count()) +
-                            " motion entries are damaged and were skipped (the first: " +
-                            std::string(first.message()) + ")");
+  return ForEachMotionIn(impl_->current(), impl_->path, fn);
+}
+
+Status Database::ForEachMotion(const std::function<void(const MotionRef&)>& fn,
+                               const DatabaseSnapshot& snapshot) const {
+  MOCAPDB_ASSIGN_OR_RETURN(const internal::Snapshot* held, HeldState(snapshot, impl_->path));
+  return ForEachMotionIn(held, impl_->path, fn);
 }
 
 std::vector<std::string> Database::Keys() const {
@@ -77,7 +118,7 @@ std::vector<std::string> Database::Keys() const {
 }
 
 DatabaseStats Database::Stats() const {
-  const internal::Snapshot* snapshot = impl_->current;
+  const internal::Snapshot* snapshot = impl_->current();
   DatabaseStats stats;
   stats.motion_count = snapshot->motion_count();
   stats.skeleton_count = snapshot->skeletons().size();
@@ -87,7 +128,8 @@ DatabaseStats Database::Stats() const {
   uint64_t readable = 0;
   Status damage = ForEachMotion([&](const MotionRef& motion) {
     ++readable;
-    stats.fragment_count += FragmentCount(motion.layout(), motion.frame_count(), motion.joint_count());
+    stats.fragment_count +=
+        FragmentCount(motion.layout(), motion.frame_count(), motion.joint_count());
   });
   if (!damage.ok()) stats.damaged_motion_count = stats.motion_count - readable;
   return stats;
@@ -139,16 +181,18 @@ Result<RotationView> Database::Rotations(const MotionRef& motion, uint32_t joint
                                          FrameRange frames) const {
   internal::ColumnRef column;
   MOCAPDB_RETURN_IF_ERROR(impl_->ViewColumn(motion, joint, /*translation=*/false, frames, &column));
-  return RotationView(column.base, frames.begin, frames.size(), MotionRefAccess::columns(motion).block_frames,
-                      column.block_stride, column.constant ? 0 : sizeof(Quat));
+  return RotationView(column.base, frames.begin, frames.size(),
+                      MotionRefAccess::columns(motion).block_frames, column.block_stride,
+                      column.constant ? 0 : sizeof(Quat), MotionRefAccess::holder(motion));
 }
 
 Result<PositionView> Database::Translations(const MotionRef& motion, uint32_t slot,
                                             FrameRange frames) const {
   internal::ColumnRef column;
   MOCAPDB_RETURN_IF_ERROR(impl_->ViewColumn(motion, slot, /*translation=*/true, frames, &column));
-  return PositionView(column.base, frames.begin, frames.size(), MotionRefAccess::columns(motion).block_frames,
-                      column.block_stride, column.constant ? 0 : sizeof(Vec3));
+  return PositionView(column.base, frames.begin, frames.size(),
+                      MotionRefAccess::columns(motion).block_frames, column.block_stride,
+                      column.constant ? 0 : sizeof(Vec3), MotionRefAccess::holder(motion));
 }
 
 Status Database::Get(const MotionRef& motion, const GetRequest& request,
@@ -210,7 +254,13 @@ Result<std::vector<std::string>> Database::Warnings(const MotionRef& motion) con
 }
 
 Result<std::span<const std::byte>> Database::Section(std::string_view name) const {
-  return impl_->current->Section(name);
+  return impl_->current()->Section(name);
+}
+
+Result<std::span<const std::byte>> Database::Section(std::string_view name,
+                                                     const DatabaseSnapshot& snapshot) const {
+  MOCAPDB_ASSIGN_OR_RETURN(const internal::Snapshot* held, HeldState(snapshot, impl_->path));
+  return held->Section(name);
 }
 
 }  // namespace mocapdb

@@ -1,11 +1,12 @@
 // Database::Impl: the state behind a Database handle. Internal to engine/;
 // see database.h for the contract and spec/format.md for the file.
 //
-// Readers hold a read-only descriptor and a list of snapshots (one per
-// generation seen; never freed before close, so MotionRefs and views stay
-// valid). A writer also holds the write lock (flock on its descriptor) and a
-// WriteBatch of staged changes whose extents are already appended past the
-// committed end of the file.
+// Readers hold a read-only descriptor and their current snapshot (one hold
+// among its counted holders: refs, views and snapshot handles keep older ones,
+// and an older one no one holds is freed when Refresh moves on). A writer
+// also holds the write lock (flock on its descriptor) and a WriteBatch of
+// staged changes whose extents are already appended past the committed end of
+// the file.
 #pragma once
 
 #include <cstdint>
@@ -15,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "mocapdb/database.h"
 #include "engine/file_io.h"
 #include "engine/mapped_file.h"
 #include "engine/snapshot.h"
 #include "format/file_format.h"
+#include "mocapdb/database.h"
 
 namespace mocapdb {
 namespace internal {
@@ -74,13 +75,14 @@ struct Database::Impl {
   std::string path;
   bool read_only = true;
   internal::File file;
-  std::vector<std::unique_ptr<internal::Snapshot>> snapshots;
-  const internal::Snapshot* current = nullptr;
+  internal::SnapshotPin current_state;          // never empty once opened
   std::unique_ptr<internal::WriteBatch> batch;  // writers only
 
+  const internal::Snapshot* current() const { return internal::SnapshotOf(current_state); }
+  // Makes `snapshot` the current state; the one before is dropped by this
+  // Database (freed now if no one else holds it).
   void Adopt(std::unique_ptr<internal::Snapshot> snapshot) {
-    current = snapshot.get();
-    snapshots.push_back(std::move(snapshot));
+    current_state = internal::SnapshotPin(snapshot.release());
   }
   Status RequireWriter(const char* operation) const;
   // The checked entry behind a MotionRef (see Snapshot::ReaderAccess).

@@ -148,15 +148,15 @@ Status Database::Refresh() {
   MOCAPDB_ASSIGN_OR_RETURN(uint64_t open_inode, impl_->file.Inode());
   if (*named != open_inode) {
     MOCAPDB_ASSIGN_OR_RETURN(internal::File file, internal::File::Open(impl_->path, false, false));
-    MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadSnapshot(file, impl_->current, false));
+    MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadSnapshot(file, impl_->current(), false));
     impl_->file = std::move(file);
     impl_->Adopt(std::move(snapshot));
     return Status::Ok();
   }
   MOCAPDB_ASSIGN_OR_RETURN(auto snapshot,
-                           internal::LoadSnapshot(impl_->file, impl_->current, false));
-  if (snapshot->superblock().generation == impl_->current->superblock().generation &&
-      snapshot->map() == impl_->current->map()) {
+                           internal::LoadSnapshot(impl_->file, impl_->current(), false));
+  if (snapshot->superblock().generation == impl_->current()->superblock().generation &&
+      snapshot->map() == impl_->current()->map()) {
     return Status::Ok();
   }
   impl_->Adopt(std::move(snapshot));

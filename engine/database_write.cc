@@ -82,12 +82,12 @@ Status Database::Put(std::string_view key, const Motion& motion, const Layout& l
   MOCAPDB_RETURN_IF_ERROR(impl_->RequireWriter("Put"));
   MOCAPDB_RETURN_IF_ERROR(internal::ValidatePut(key, motion, layout));
   internal::WriteBatch& batch = *impl_->batch;
-  if (!replace && KeyExists(*impl_->current, batch, key)) {
+  if (!replace && KeyExists(*impl_->current(), batch, key)) {
     return Status::InvalidArgument(impl_->path + ": motion '" + std::string(key) +
                                    "' already exists (replace it explicitly)");
   }
   MOCAPDB_ASSIGN_OR_RETURN(uint32_t skeleton_id,
-                           SkeletonId(*impl_->current, impl_->file, batch, *motion.skeleton));
+                           SkeletonId(*impl_->current(), impl_->file, batch, *motion.skeleton));
   MOCAPDB_ASSIGN_OR_RETURN(internal::EncodedMotion encoded,
                            internal::EncodeMotion(key, motion, layout, skeleton_id, warnings));
   uint64_t offset = 0;
@@ -99,7 +99,7 @@ Status Database::Put(std::string_view key, const Motion& motion, const Layout& l
 
 Status Database::Delete(std::string_view key) {
   MOCAPDB_RETURN_IF_ERROR(impl_->RequireWriter("Delete"));
-  if (!KeyExists(*impl_->current, *impl_->batch, key)) {
+  if (!KeyExists(*impl_->current(), *impl_->batch, key)) {
     return Status::NotFound(impl_->path + ": no motion '" + std::string(key) + "'");
   }
   impl_->batch->motions.insert_or_assign(std::string(key), std::nullopt);
@@ -144,7 +144,7 @@ Status Database::DeleteSection(std::string_view name) {
   MOCAPDB_RETURN_IF_ERROR(impl_->RequireWriter("DeleteSection"));
   auto staged = impl_->batch->sections.find(name);
   bool exists = staged != impl_->batch->sections.end() ? staged->second.has_value()
-                                                       : SectionExists(*impl_->current, name);
+                                                       : SectionExists(*impl_->current(), name);
   if (!exists) return Status::NotFound(impl_->path + ": no section '" + std::string(name) + "'");
   impl_->batch->sections.insert_or_assign(std::string(name), std::nullopt);
   return Status::Ok();
@@ -155,9 +155,9 @@ Status Database::Commit() {
   internal::WriteBatch& batch = *impl_->batch;
   if (batch.empty()) return Status::Ok();
   MOCAPDB_ASSIGN_OR_RETURN(ff::Superblock sb,
-                           internal::WriteCommit(impl_->file, *impl_->current, batch));
+                           internal::WriteCommit(impl_->file, *impl_->current(), batch));
   MOCAPDB_ASSIGN_OR_RETURN(auto snapshot,
-                           internal::LoadSnapshot(impl_->file, impl_->current, /*writer=*/true));
+                           internal::LoadSnapshot(impl_->file, impl_->current(), /*writer=*/true));
   if (snapshot->superblock().generation != sb.generation) {
     return Status::IOError(impl_->path + ": the commit of generation " +
                            std::to_string(sb.generation) + " did not read back");

@@ -99,6 +99,10 @@ Result<std::unique_ptr<Snapshot>> Snapshot::Create(const std::string& path,
   return snapshot;
 }
 
+void DestroySnapshot(const SnapshotHolders* snapshot) noexcept {
+  delete static_cast<const Snapshot*>(snapshot);
+}
+
 ff::MotionEntry Snapshot::RawEntry(uint32_t index) const {
   ff::MotionEntry entry;
   std::memcpy(&entry, base() + EntryFileOffset(index), sizeof(entry));
@@ -137,7 +141,8 @@ Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) c
       damaged = Status::Corruption(path_ + ": offset " + std::to_string(EntryFileOffset(index)) +
                                    " (motion entry " + std::to_string(index) +
                                    "): damaged; its key hash or length does not match the "
-                                   "directory slot that names it for '" + std::string(key) + "'");
+                                   "directory slot that names it for '" +
+                                   std::string(key) + "'");
       continue;
     }
     if (EntryKnownGood(index)) {

@@ -2,10 +2,14 @@
 // mapping: the chosen superblock, the (verified) skeleton and section tables,
 // and lookups in the mapped directory and entry table. Internal to engine/.
 //
-// Lifetime: a Database keeps every Snapshot it made until it is closed, so
-// MotionRefs and views that point into one stay valid. Thread safety: every
-// method is const and safe from any number of threads (the skeleton cache
-// takes a mutex; section verification uses atomics).
+// Lifetime: counted (SnapshotHolders, include/mocapdb/database_snapshot.h).
+// The Database holds its current Snapshot; MotionRefs, views, Samplers,
+// DatabaseSnapshots and PhaseIndexes hold the one they came from. The last
+// holder to go deletes it, which drops its share of the mapping (unmapped
+// when no Snapshot uses it). A Snapshot needs nothing from the Database or
+// its descriptor. Thread safety: every method is const and safe from any
+// number of threads (the skeleton cache takes a mutex; section verification
+// uses atomics).
 #pragma once
 
 #include <atomic>
@@ -23,12 +27,13 @@
 #include "engine/mapped_file.h"
 #include "engine/motion_access.h"
 #include "format/file_format.h"
+#include "mocapdb/database_snapshot.h"
 #include "mocapdb/skeleton.h"
 #include "mocapdb/status.h"
 
 namespace mocapdb::internal {
 
-class Snapshot {
+class Snapshot : public SnapshotHolders {
  public:
   // Builds the snapshot of `sb` (already validated against the file size)
   // over `map`; verifies the skeleton and section tables. `previous` (may be
@@ -107,5 +112,10 @@ class Snapshot {
   }
   mutable std::unique_ptr<std::atomic<uint64_t>[]> entry_good_;
 };
+
+// The Snapshot a pin holds (null for none).
+inline const Snapshot* SnapshotOf(const SnapshotPin& pin) {
+  return static_cast<const Snapshot*>(pin.get());
+}
 
 }  // namespace mocapdb::internal

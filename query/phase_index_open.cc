@@ -6,13 +6,17 @@
 namespace mocapdb {
 
 Result<PhaseIndex> PhaseIndex::Open(const Database& db) {
-  Result<std::span<const std::byte>> section = db.Section(kPhaseIndexSection);
+  // The index borrows the section's bytes in the map: its timing source keeps
+  // a hold on the state they belong to (and every copy of the index, a cursor's
+  // included, copies that hold), so Refresh or Commit cannot unmap them.
+  DatabaseSnapshot snapshot = db.GetSnapshot();
+  Result<std::span<const std::byte>> section = db.Section(kPhaseIndexSection, snapshot);
   if (!section.ok()) {
     if (section.status().IsNotFound()) return PhaseIndex();
     return section.status();
   }
-  TimingSource timing = [&db](std::string_view key) -> std::optional<MotionTiming> {
-    Result<MotionRef> motion = db.Find(key);
+  TimingSource timing = [&db, snapshot](std::string_view key) -> std::optional<MotionTiming> {
+    Result<MotionRef> motion = db.Find(key, snapshot);
     if (motion.status().IsNotFound()) return std::nullopt;
     if (!motion.ok()) return MotionTiming{.damaged = true};
     return MotionTiming{motion->frame_time(), motion->frame_count()};

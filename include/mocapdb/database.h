@@ -7,6 +7,14 @@
 // (Get), which verifies checksums. Reads see the committed state as of Open()
 // or the last Refresh()/Commit(); a reader never sees a half-applied commit.
 //
+// Snapshots (database_snapshot.h, spec/format.md 6.2): every MotionRef, view
+// and Sampler holds the committed state it came from, and GetSnapshot() holds
+// one explicitly; reads through them see that state, whatever has been
+// committed or refreshed since. A state no one holds (neither this Database as
+// its current one, nor a snapshot, ref, view or Sampler) is freed at once, and
+// its mapping unmapped when no state uses it, so a reader that refreshes every
+// frame for hours holds only what it still uses.
+//
 // Writing: open with read_only = false (one writer per file at a time, across
 // processes: a second writer gets Status::Busy). Put, Delete, Relayout and
 // PutSection stage changes; Commit() makes all staged changes durable and
@@ -16,8 +24,16 @@
 //
 // Thread safety: all const methods may be called from any number of threads at
 // once. Mutating methods (Put, Delete, Relayout, PutSection, Commit, Compact,
-// Refresh) must not run concurrently with each other or with reads on the same
-// object. Many processes may read one file while one process writes it.
+// Refresh) must not run concurrently with each other or with the reads of the
+// current state on the same object: Find(key), ForEachMotion(fn), Keys, Stats,
+// Section(name), GetSnapshot and Check. Reads through a holder (Get, Rotations,
+// Translations, Sample, GetSkeleton, Warnings, ReadMotion given a MotionRef;
+// Find, ForEachMotion and Section given a DatabaseSnapshot; a Sampler; reading
+// a view) read only the state held and MAY run on other threads while one
+// thread refreshes or commits; so may copying and dropping holders. A reader
+// thread that must not wait for the refreshing one takes its refs through a
+// DatabaseSnapshot handed over by that thread. Many processes may read one
+// file while one process writes it.
 #pragma once
 
 #include <cstddef>
@@ -29,9 +45,10 @@
 #include <string_view>
 #include <vector>
 
+#include "mocapdb/database_snapshot.h"
 #include "mocapdb/layout.h"
-#include "mocapdb/motion_view.h"
 #include "mocapdb/motion.h"
+#include "mocapdb/motion_view.h"
 #include "mocapdb/skeleton.h"
 #include "mocapdb/status.h"
 
@@ -69,8 +86,10 @@ struct ColumnSpace {
 
 // A stored motion as found in the directory: a small, copyable, opaque handle
 // (no allocation). Only Database::Find and ForEachMotion make valid ones; a
-// default-constructed MotionRef is refused by every Database call. Valid until
-// the Database that returned it is closed.
+// default-constructed MotionRef is refused by every Database call. Holds the
+// committed state it was found in (database_snapshot.h): valid, and naming
+// that stored version, for as long as it is held. Copying one is an atomic
+// increment; passing it by reference costs nothing.
 class MotionRef {
  public:
   MotionRef() = default;
@@ -95,15 +114,15 @@ class MotionRef {
   uint32_t frame_count() const { return frame_count_; }
   uint32_t joint_count() const { return joint_count_; }
   uint32_t translated_count() const { return translated_count_; }  // joints with position channels
-  double frame_time() const { return frame_time_; }                 // seconds per frame
+  double frame_time() const { return frame_time_; }                // seconds per frame
   const Layout& layout() const { return layout_; }
-  uint32_t skeleton_id() const { return skeleton_id_; }  // equal ids: one shared skeleton
-  bool valid() const { return snapshot_ != nullptr; }  // made by a Database
+  uint32_t skeleton_id() const { return skeleton_id_; }      // equal ids: one shared skeleton
+  bool valid() const { return snapshot_.get() != nullptr; }  // made by a Database
 
   // True when both name the same stored version of a motion (the same entry of
-  // the same committed state).
+  // the same committed state; a state's address is not reused while held).
   bool SameEntry(const MotionRef& other) const {
-    return snapshot_ == other.snapshot_ && entry_index_ == other.entry_index_;
+    return snapshot_.get() == other.snapshot_.get() && entry_index_ == other.entry_index_;
   }
 
  private:
@@ -117,7 +136,7 @@ class MotionRef {
   Layout layout_;
   uint32_t skeleton_id_ = 0;
   uint32_t entry_index_ = 0;
-  const internal::Snapshot* snapshot_ = nullptr;
+  internal::SnapshotPin snapshot_;
   internal::ColumnSpace columns_;
 };
 
@@ -180,12 +199,21 @@ class Database {
 
   // --- Reading --------------------------------------------------------------
 
+  // The current committed state, held until the returned handle (and every
+  // copy) goes; Refresh, Commit and Compact do not change what it reads.
+  DatabaseSnapshot GetSnapshot() const;
+
   // The motion stored under `key`, or NotFound.
   Result<MotionRef> Find(std::string_view key) const;
+  // The same in the state `snapshot` holds (InvalidArgument if it holds none).
+  Result<MotionRef> Find(std::string_view key, const DatabaseSnapshot& snapshot) const;
   // Calls `fn` for every motion whose entry is sound, in directory order (not
   // sorted). Damage is never absence: if any entry is damaged, returns
-  // Corruption saying how many were skipped and naming the first.
+  // Corruption saying how many were skipped and naming the first. The ref
+  // passed to `fn` may be copied to keep it.
   Status ForEachMotion(const std::function<void(const MotionRef&)>& fn) const;
+  Status ForEachMotion(const std::function<void(const MotionRef&)>& fn,
+                       const DatabaseSnapshot& snapshot) const;
   // The keys of the sound entries, sorted (Stats().damaged_motion_count says
   // how many damaged ones there are besides).
   std::vector<std::string> Keys() const;
@@ -228,16 +256,22 @@ class Database {
   Result<Motion> ReadMotion(const MotionRef& motion, FrameRange frames) const;
 
   // A named section (such as the phase index, see query/), 64-byte aligned in
-  // the map, valid until the Database is closed; NotFound if absent. Its bytes
-  // are verified against their checksum when first asked for.
+  // the map; NotFound if absent. Its bytes are verified against their checksum
+  // when first asked for. The span is valid while its state is held: without
+  // a snapshot, until this Database's next Refresh, Commit or Compact (or its
+  // close); with one, while that snapshot is held.
   Result<std::span<const std::byte>> Section(std::string_view name) const;
+  Result<std::span<const std::byte>> Section(std::string_view name,
+                                             const DatabaseSnapshot& snapshot) const;
 
   // Verifies every checksum of the committed state; returns the first problem
   // and appends every problem found to *problems (if not null).
   Status Check(std::vector<std::string>* problems = nullptr) const;
 
   // Moves this reader to the latest committed state (remapping if the file grew
-  // or was compacted). Views and MotionRefs taken before stay valid.
+  // or was compacted). Views, MotionRefs and snapshots taken before stay valid
+  // and keep reading their state; the state left, if no one holds it, is freed
+  // now (with its mapping, when no other state uses it).
   Status Refresh();
 
   // --- Writing (read_only = false) ------------------------------------------

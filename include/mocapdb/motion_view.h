@@ -1,15 +1,17 @@
 // Zero-copy views of stored motion: one joint's rotations (or one translated
 // joint's positions) over a frame range, read straight from the mapped file.
 //
-// A view is a few words of arithmetic state: element i lives at
+// A view is a few words of arithmetic state and a hold on its snapshot: element i lives at
 //   base + (f / p) * block_stride + (f % p) * element_stride,  f = first + i
 // where p is the frames per block of the motion's layout (the whole motion for
 // FullAccess and ByJoint) and element_stride is 0 for a column stored once
 // because it never changes. Building or reading a view allocates nothing.
 //
-// Lifetime: a view borrows read-only memory of the Database that made it and
-// stays valid until that Database is closed (a Database keeps every mapping it
-// made while open; committed bytes are never overwritten in place).
+// Lifetime: a view made by a Database holds the committed state it reads (see
+// database_snapshot.h): it stays valid and unchanged for as long as it (or a
+// copy) is held, across Refresh, Commit and Compact, and even after the
+// Database is closed; committed bytes are never overwritten in place. Copying
+// a view is one atomic increment of that state's count; moving it is free.
 // Verification: views do NOT verify checksums (that would touch every byte);
 // use Database::Get, which does, when the data must be proven intact.
 // Views exist only for uncompressed motions (Database::Rotations returns
@@ -19,7 +21,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
+#include "mocapdb/database_snapshot.h"
 #include "mocapdb/quaternion.h"
 
 namespace mocapdb {
@@ -28,9 +32,11 @@ template <typename T>
 class ColumnView {
  public:
   ColumnView() = default;
+  // `holder` keeps the memory under `base` alive (none: the caller keeps it).
   ColumnView(const std::byte* base, uint32_t first, uint32_t count, uint32_t frames_per_block,
-             size_t block_stride, uint32_t element_stride)
-      : base_(base),
+             size_t block_stride, uint32_t element_stride, internal::SnapshotPin holder = {})
+      : holder_(std::move(holder)),
+        base_(base),
         first_(first),
         count_(count),
         frames_per_block_(frames_per_block),
@@ -61,6 +67,7 @@ class ColumnView {
   bool constant() const { return element_stride_ == 0; }
 
  private:
+  internal::SnapshotPin holder_;
   const std::byte* base_ = nullptr;
   uint32_t first_ = 0;
   uint32_t count_ = 0;

@@ -57,8 +57,10 @@ class PhaseIndex {
   PhaseIndex() = default;
 
   // The index stored in `db` (section "phase-index"); an empty index when the
-  // section is absent. Frames are derived from db.Find(key).
-  // The PhaseIndex is valid while `db` is open.
+  // section is absent. Frames are derived from db.Find(key) in the same
+  // committed state. The index (and every copy) holds that state, so its
+  // bytes stay mapped across Refresh, Commit and Compact; it is valid while
+  // `db` is open.
   static Result<PhaseIndex> Open(const Database& db);
 
   // The index encoded in `bytes` (any alignment), validated as by Open().

@@ -64,8 +64,9 @@ Result<SamplePoint> LocateSample(uint32_t frame_count, double frame_time, double
 // Sample() allocates nothing and takes no lock; a random seek costs the same
 // as the next frame (compressed: inside the cached blocks).
 //
-// Lifetime: borrows the Database and the motion's committed state like a
-// view does; valid until the Database is closed. Thread safety: one Sampler
+// Lifetime: holds the motion's committed state as its MotionRef does (it
+// samples that state across Refresh, Commit and Compact) and borrows the
+// Database, which must stay open (compressed motions are read through it). Thread safety: one Sampler
 // per thread (Sample() updates the block cache); many Samplers may share a
 // Database.
 class Sampler {
