@@ -4,8 +4,11 @@
 //
 // Ownership: a Python Database, every Motion taken from it, every lazy query
 // iterator and every numpy array that views the map hold a
-// std::shared_ptr<SharedDatabase>, so the mapping lives as long as the last of
-// them ("del db" and then reading an old array is safe).
+// std::shared_ptr<SharedDatabase> ("del db" and then reading an old array is
+// safe). What keeps the mapped bytes is the committed state they belong to
+// (database_snapshot.h): a Motion's MotionRef holds it, a view array's base
+// holds that MotionRef, and a phase index (so a lazy iterator's cursor) holds
+// its own; refresh() frees states that none of them holds.
 //
 // Locking: the C++ Database allows any number of concurrent reads but no read
 // during a write (Put, Commit). Calls that release the GIL take `lock` (shared
@@ -67,6 +70,7 @@ struct SharedDatabase {
   // would cost more than the rest of `db[key].rotations`. Valid for the
   // committed state this object reads; cleared by every commit and refresh.
   struct StridedRotations {
+    MotionRef motion;             // the stored version the plan was made from
     const void* first = nullptr;  // joint 0, frame 0; nullptr: no strided view
     py::ssize_t joint_stride = 0;
   };
@@ -81,8 +85,9 @@ struct SharedDatabase {
 };
 using DatabaseHandle = std::shared_ptr<SharedDatabase>;
 
-// A capsule that keeps `owner` alive; the `base` of every array viewing its map.
-py::capsule KeepAlive(DatabaseHandle owner);
+// A capsule that keeps `owner` and the state `held` reads alive; the `base` of
+// every array viewing the map through `held`.
+py::capsule KeepAlive(DatabaseHandle owner, MotionRef held);
 // A float32 array over `data` with the given shape and strides (bytes) that
 // keeps `base` alive and is not writable.
 py::array ReadOnlyFloatArray(const void* data, std::vector<py::ssize_t> shape,

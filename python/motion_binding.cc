@@ -118,21 +118,28 @@ std::optional<py::ssize_t> ColumnSpacing(const std::vector<RotationView>& views)
 }
 
 // Where the motion's rotations lie as one strided array, decided once per
-// key and committed state (SharedDatabase::strided).
+// stored version (SharedDatabase::strided): a plan made from another version
+// of the key (a Motion taken before a refresh) points into another state.
 SharedDatabase::StridedRotations StridedPlan(const StoredMotion& motion) {
   const SharedDatabase& shared = *motion.owner;
   {
     std::lock_guard guard(shared.strided_lock);
     auto found = shared.strided.find(motion.key);
-    if (found != shared.strided.end()) return found->second;
+    if (found != shared.strided.end() && found->second.motion.SameEntry(motion.ref)) {
+      return found->second;
+    }
   }
   SharedDatabase::StridedRotations plan;
+  plan.motion = motion.ref;
   if (auto views = JointViews(motion)) {
-    if (auto spacing = ColumnSpacing(*views)) plan = {(*views)[0].Pointer(0), *spacing};
+    if (auto spacing = ColumnSpacing(*views)) {
+      plan.first = (*views)[0].Pointer(0);
+      plan.joint_stride = *spacing;
+    }
   }
   std::lock_guard guard(shared.strided_lock);
   if (shared.strided.size() >= SharedDatabase::kMaxStridedEntries) shared.strided.clear();
-  shared.strided.emplace(motion.key, plan);
+  shared.strided.insert_or_assign(motion.key, plan);
   return plan;
 }
 
@@ -142,7 +149,7 @@ py::object Rotations(const StoredMotion& motion) {
   if (plan.first != nullptr) {
     return ReadOnlyFloatArray(plan.first, {ref.frame_count(), ref.joint_count(), 4},
                               {kQuatBytes, plan.joint_stride, kFloatBytes},
-                              KeepAlive(motion.owner));
+                              KeepAlive(motion.owner, ref));
   }
   py::array copy = CopyRotations(motion, {0, ref.frame_count()}, AllJoints(ref.joint_count()),
                                  PoseOrder::kFrameMajor, true);
@@ -162,7 +169,7 @@ py::object JointRotations(const StoredMotion& motion, long long joint) {
     RotationView view = ValueOrThrow(Open(motion.owner).Rotations(ref, j, {0, ref.frame_count()}));
     if (view.ContiguousFrom(0) == ref.frame_count()) {
       return ReadOnlyFloatArray(view.Pointer(0), {ref.frame_count(), 4},
-                                {view.element_stride(), kFloatBytes}, KeepAlive(motion.owner));
+                                {view.element_stride(), kFloatBytes}, KeepAlive(motion.owner, ref));
     }
   }
   py::array copy = CopyRotations(motion, {0, ref.frame_count()}, {j}, PoseOrder::kJointMajor, true);
@@ -183,7 +190,7 @@ py::object Root(const StoredMotion& motion) {
         ValueOrThrow(Open(motion.owner).Translations(ref, 0, {0, ref.frame_count()}));
     if (view.ContiguousFrom(0) == ref.frame_count()) {
       return ReadOnlyFloatArray(view.Pointer(0), {ref.frame_count(), 3},
-                                {view.element_stride(), kFloatBytes}, KeepAlive(motion.owner));
+                                {view.element_stride(), kFloatBytes}, KeepAlive(motion.owner, ref));
     }
   }
   py::array_t<float> root = NewFloatArray({ref.frame_count(), 3});

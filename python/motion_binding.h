@@ -10,8 +10,8 @@
 
 namespace mocapdb::python {
 
-// A motion found in a Database. Holds the database alive; `ref` is valid while
-// it is (MotionRefs stay valid across commits and refreshes).
+// A motion found in a Database. Holds the database alive, and `ref` holds the
+// committed state it was found in (valid across commits and refreshes).
 struct StoredMotion {
   DatabaseHandle owner;
   MotionRef ref;

@@ -14,9 +14,18 @@ void SharedDatabase::ForgetCommittedState() const {
   strided.clear();
 }
 
-py::capsule KeepAlive(DatabaseHandle owner) {
-  auto* held = new DatabaseHandle(std::move(owner));
-  return py::capsule(held, [](void* pointer) { delete static_cast<DatabaseHandle*>(pointer); });
+namespace {
+
+struct ViewOwner {
+  DatabaseHandle database;
+  MotionRef state;  // holds the committed state (and so the mapping) the array reads
+};
+
+}  // namespace
+
+py::capsule KeepAlive(DatabaseHandle owner, MotionRef held) {
+  auto* kept = new ViewOwner{std::move(owner), std::move(held)};
+  return py::capsule(kept, [](void* pointer) { delete static_cast<ViewOwner*>(pointer); });
 }
 
 void MakeReadOnly(py::array& array) {

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 namespace mocapdb::testing {
 
@@ -14,9 +16,8 @@ Motion RandomMotion(uint64_t seed, const RandomMotionOptions& options) {
   uint32_t frames = options.min_frames + below(options.max_frames - options.min_frames + 1);
   const std::vector<Channel> kRotation = {Channel::kZrotation, Channel::kYrotation,
                                           Channel::kXrotation};
-  const std::vector<Channel> kSix = {Channel::kXposition, Channel::kYposition,
-                                     Channel::kZposition, Channel::kZrotation,
-                                     Channel::kYrotation, Channel::kXrotation};
+  const std::vector<Channel> kSix = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
+                                     Channel::kZrotation, Channel::kYrotation, Channel::kXrotation};
   SkeletonBuilder builder;
   // Depth-first declaration order: a joint's parent is on the path from the
   // root to the joint declared before it.
@@ -82,8 +83,8 @@ Layout MakeLayout(const std::string& mode, const std::string& compression) {
 
 std::vector<Layout> AllLayouts() {
   std::vector<Layout> layouts;
-  for (const char* mode : {"full", "frame:1", "frame:10", "frame:200", "joint", "joint-frame:1",
-                           "joint-frame:10"}) {
+  for (const char* mode :
+       {"full", "frame:1", "frame:10", "frame:200", "joint", "joint-frame:1", "joint-frame:10"}) {
     layouts.push_back(MakeLayout(mode));
   }
   for (const char* mode : {"full", "frame:10", "joint", "joint-frame:10"}) {
@@ -133,6 +134,29 @@ std::unique_ptr<Database> OpenReader(const std::filesystem::path& path) {
   auto db = Database::Open(path.string());
   EXPECT_TRUE(db.ok()) << db.status().ToString();
   return db.ok() ? std::move(db).value() : nullptr;
+}
+
+FileMappings MappingsOfFile(const std::filesystem::path& path) {
+  FileMappings found;
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  const std::string name = path.string();
+  while (std::getline(maps, line)) {
+    std::istringstream fields(line);
+    std::string range, perms, offset, device;
+    uint64_t inode = 0;
+    fields >> range >> perms >> offset >> device >> inode;
+    std::string mapped;
+    std::getline(fields >> std::ws, mapped);
+    if (mapped != name && mapped != name + " (deleted)") continue;
+    const size_t dash = range.find('-');
+    const uint64_t start = std::stoull(range.substr(0, dash), nullptr, 16);
+    const uint64_t end = std::stoull(range.substr(dash + 1), nullptr, 16);
+    ++found.count;
+    found.bytes += end - start;
+    found.inodes.push_back(inode);
+  }
+  return found;
 }
 
 }  // namespace mocapdb::testing

@@ -49,6 +49,15 @@ void ExpectSameFrames(const Motion& expected, FrameRange range, const Motion& ac
 // prefix + decimal i (built by appending: GCC 12 warns falsely on "lit" + string).
 std::string NumberedKey(std::string_view prefix, uint64_t i);
 
+// The mappings of this process of the file at `path`, including files that a
+// compaction renamed another over ("PATH (deleted)"), from /proc/self/maps.
+struct FileMappings {
+  size_t count = 0;
+  uint64_t bytes = 0;
+  std::vector<uint64_t> inodes;
+};
+FileMappings MappingsOfFile(const std::filesystem::path& path);
+
 // Opens (creating) a database for writing; fails the test if it cannot.
 std::unique_ptr<Database> OpenWriter(const std::filesystem::path& path);
 std::unique_ptr<Database> OpenReader(const std::filesystem::path& path);
