@@ -33,8 +33,8 @@ constexpr char kUsage[] =
     "number of hits.\n"
     "\n"
     "  --lazy     evaluate lazily (one hit at a time; the same hits in the same order)\n"
-    "  --limit N  stop after N hits (motions after the one that completes them are\n"
-    "             not evaluated)\n"
+    "  --limit N  stop after N hits: no hit after the N-th is computed, in its\n"
+    "             motion or after it\n"
     "  --max-memory MIB  the most memory the hits of one motion may take while they\n"
     "             are computed (default 512); a query that needs more fails\n"
     "  --timeout SECONDS  the most time evaluation may take (default: no limit)\n"
@@ -59,7 +59,7 @@ void PrintJson(const QueryHit& hit) {
 void PrintText(const QueryHit& hit) {
   std::printf("%s  %.3f-%.3f ms", Printable(hit.key).c_str(), hit.start_ms, hit.end_ms);
   if (hit.start_frame) {
-    std::printf("  frames %u-%u", *hit.start_frame, *hit.end_frame);
+    std::printf("  frames %u:%u", *hit.start_frame, *hit.end_frame);
   } else if (hit.raw_data_damaged) {
     std::printf("  frames damaged");
   } else {
