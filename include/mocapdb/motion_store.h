@@ -39,11 +39,11 @@ class MotionStore {
 //
 // The views of a motion's columns are taken once, over all its frames, and
 // kept (for up to kCachedMotions motions) so that a candidate window costs a
-// lookup and the reads, not one Database::Rotations call per joint. Views stay
-// valid while the Database is open, and a cached entry is used only while the
-// Database still returns the same entry, layout and frame count for the key;
-// a motion replaced in place by a writer and seen through Refresh() could
-// still match, so make a new store after refreshing the Database.
+// lookup and the reads, not one Database::Rotations call per joint. A cached
+// entry holds the committed state its views read (database_snapshot.h) and is
+// used only for a MotionRef of the same entry of the same state (SameEntry),
+// so after a Refresh() the views are taken again; the cache holds at most
+// kCachedMotions motions' states until it is cleared.
 class DatabaseMotionStore : public MotionStore {
  public:
   explicit DatabaseMotionStore(const Database& db) : db_(db) {}
