@@ -23,12 +23,32 @@
 namespace mocapdb::testing {
 namespace {
 
-uint64_t ResidentBytes() {
-  std::ifstream statm("/proc/self/statm");
-  uint64_t size = 0, resident = 0;
-  statm >> size >> resident;
-  return resident * uint64_t(::sysconf(_SC_PAGESIZE));
+// The resident set (VmRSS) and its part that is mapped file pages (RssFile +
+// RssShmem: a database on tmpfs is shared memory), from /proc/self/status.
+struct Resident {
+  uint64_t total = 0;
+  uint64_t files = 0;
+};
+
+Resident ResidentNow() {
+  std::ifstream status("/proc/self/status");
+  Resident resident;
+  std::string field;
+  uint64_t kib = 0;
+  while (status >> field) {
+    if (field == "VmRSS:" && status >> kib) resident.total = kib << 10;
+    if ((field == "RssFile:" || field == "RssShmem:") && status >> kib) resident.files += kib << 10;
+  }
+  return resident;
 }
+
+// AddressSanitizer keeps freed heap in quarantine (256 MB by default), so the
+// whole resident set says nothing there; the file pages still do.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kHeapIsQuarantined = true;
+#else
+constexpr bool kHeapIsQuarantined = false;
+#endif
 
 uint64_t InodeOf(const std::filesystem::path& path) {
   struct stat info {};
@@ -93,7 +113,7 @@ TEST(Concurrency, RefreshingReaderKeepsItsMappingsAndResidentSetBounded) {
   // Held for the whole run: a ref and a view of the first file.
   std::optional<MotionRef> held_ref = *reader->Find("base/0");
   std::optional<RotationView> held_view = *reader->Rotations(*held_ref, 3, {0, 500});
-  const uint64_t resident_before = ResidentBytes();
+  const Resident resident_before = ResidentNow();
   const FileMappings mappings_before = MappingsOfFile(path);
   ASSERT_EQ(mappings_before.count, 1u);
 
@@ -112,12 +132,15 @@ TEST(Concurrency, RefreshingReaderKeepsItsMappingsAndResidentSetBounded) {
   ASSERT_EQ(::fcntl(done[0], F_SETFL, O_NONBLOCK), 0);
 
   size_t most_mappings = 0;
-  uint64_t most_mapped = 0, most_resident = resident_before;
+  uint64_t most_mapped = 0;
+  Resident most_resident = resident_before;
   auto sample = [&] {
     FileMappings now = MappingsOfFile(path);
     most_mappings = std::max(most_mappings, now.count);
     most_mapped = std::max(most_mapped, now.bytes);
-    most_resident = std::max(most_resident, ResidentBytes());
+    const Resident now_resident = ResidentNow();
+    most_resident.total = std::max(most_resident.total, now_resident.total);
+    most_resident.files = std::max(most_resident.files, now_resident.files);
   };
   int compactions_seen = 0;
   bool writer_done = false;
@@ -148,9 +171,13 @@ TEST(Concurrency, RefreshingReaderKeepsItsMappingsAndResidentSetBounded) {
   ASSERT_TRUE(reader->Refresh().ok());
   EXPECT_EQ(reader->Keys().size(), size_t{kBaseMotions + kCommits});
 
-  std::printf("most mappings %zu, most mapped %llu bytes, resident growth %lld bytes\n",
-              most_mappings, static_cast<unsigned long long>(most_mapped),
-              static_cast<long long>(most_resident - resident_before));
+  const int64_t total_growth = int64_t(most_resident.total) - int64_t(resident_before.total);
+  const int64_t file_growth = int64_t(most_resident.files) - int64_t(resident_before.files);
+  std::printf(
+      "most mappings %zu, most mapped %llu bytes, resident growth %lld bytes (file pages "
+      "%lld)\n",
+      most_mappings, static_cast<unsigned long long>(most_mapped),
+      static_cast<long long>(total_growth), static_cast<long long>(file_growth));
   // At most the held first file and the current one (and, for a moment inside
   // Refresh, none more): one mapping per file moved through would be 21.
   EXPECT_LE(most_mappings, 2u) << "mappings of " << path;
@@ -158,8 +185,10 @@ TEST(Concurrency, RefreshingReaderKeepsItsMappingsAndResidentSetBounded) {
   // Each file read whole is about 2.3 MB resident while mapped: keeping all
   // 21 adds 45 MiB (measured on the code that did). Counted: 2.5 MiB in
   // Release, 11 MiB under TSan (its shadow memory).
-  EXPECT_LT(most_resident - resident_before, uint64_t{24} << 20)
-      << "resident set grew from " << resident_before << " to " << most_resident << " bytes";
+  EXPECT_LT(file_growth, int64_t{16} << 20) << "file pages resident grew by " << file_growth;
+  if (!kHeapIsQuarantined) {
+    EXPECT_LT(total_growth, int64_t{24} << 20) << "resident set grew by " << total_growth;
+  }
 
   // The view of the first file, renamed over 20 times since, is still right.
   for (uint32_t f = 0; f < held_view->size(); ++f) {
