@@ -35,7 +35,10 @@ Result<uint32_t> FrameParam(const RequestTarget& target, std::string_view name, 
 
 Response MotionList(const Catalog& catalog) {
   std::map<std::string_view, MotionRef> sorted;
-  catalog.db().ForEachMotion([&](const MotionRef& motion) { sorted.emplace(motion.key(), motion); });
+  // Damage is never absence: the sound motions are listed and the damaged ones
+  // counted (as `mocapdb list --json` does).
+  const Status listed = catalog.db().ForEachMotion(
+      [&](const MotionRef& motion) { sorted.emplace(motion.key(), motion); });
   cli::JsonWriter json;
   json.BeginObject();
   json.Key("generation");
@@ -44,6 +47,8 @@ Response MotionList(const Catalog& catalog) {
   json.BeginArray();
   for (const auto& [key, motion] : sorted) cli::WriteMotionSummary(json, motion);
   json.EndArray();
+  json.Key("damaged");
+  json.Uint(listed.ok() ? 0 : std::max<uint64_t>(1, catalog.db().Stats().damaged_motion_count));
   json.EndObject();
   return JsonResponse(json.Take());
 }
