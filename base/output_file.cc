@@ -12,7 +12,6 @@
 #include <utility>
 
 #include "base/fault_injection.h"
-
 #include "base/file_kind.h"
 
 namespace mocapdb {

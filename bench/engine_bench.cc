@@ -99,7 +99,8 @@ void BM_FindGetSmall(benchmark::State& state) {
   size_t n = 0;
   for (auto _ : state) {
     Result<MotionRef> ref = db.Find(keys[order[n++ & 4095]]);
-    Status status = ref.ok() ? db.Get(*ref, request, PoseBuffer{rotations, root, {}}) : ref.status();
+    Status status =
+        ref.ok() ? db.Get(*ref, request, PoseBuffer{rotations, root, {}}) : ref.status();
     if (!status.ok()) state.SkipWithError(status.ToString().c_str());
     benchmark::DoNotOptimize(rotations.data());
     benchmark::ClobberMemory();

@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "mocapdb/database.h"
-#include "mocapdb/bulk_importer.h"
-#include "mocapdb/input_files.h"
 #include "import/parallel_parser.h"
+#include "mocapdb/bulk_importer.h"
+#include "mocapdb/database.h"
+#include "mocapdb/input_files.h"
 
 namespace mocapdb::bench {
 namespace {

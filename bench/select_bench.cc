@@ -25,13 +25,13 @@
 #include <string>
 #include <vector>
 
-#include "mocapdb/database.h"
-#include "mocapdb/bvh_reader.h"
 #include "mocapdb/annotation_import.h"
-#include "mocapdb/phase_query.h"
+#include "mocapdb/bvh_reader.h"
 #include "mocapdb/candidate_source.h"
+#include "mocapdb/database.h"
 #include "mocapdb/dtw.h"
 #include "mocapdb/motion_store.h"
+#include "mocapdb/phase_query.h"
 #include "mocapdb/selector.h"
 #include "tools/synth/synthetic_corpus.h"
 

@@ -3,9 +3,9 @@
 #include <cstdint>
 #include <limits>
 
+#include "base/number.h"
 #include "bvh/bvh_frames_internal.h"
 #include "motion/euler.h"
-#include "base/number.h"
 
 namespace mocapdb::bvh_internal {
 namespace {

@@ -2,9 +2,9 @@
 // committed state (spec/format.md section 4.4), reporting every problem.
 #include <set>
 
-#include "mocapdb/database.h"
 #include "engine/database_impl.h"
 #include "engine/fragment_reader.h"
+#include "mocapdb/database.h"
 
 namespace mocapdb {
 

@@ -27,7 +27,8 @@ class MetadataWriter {
     size_t at = bytes_.size();
     bytes_.resize(at + ref.length);
     std::memcpy(bytes_.data() + at, items.data(), ref.length);
-    if (checksummed) ref.checksum = Checksum64(bytes_.data() + at, ref.length, ChecksumSeed::kTable);
+    if (checksummed)
+      ref.checksum = Checksum64(bytes_.data() + at, ref.length, ChecksumSeed::kTable);
     return ref;
   }
   const std::vector<std::byte>& Finish() {
@@ -60,7 +61,8 @@ Result<ff::Superblock> WriteCommit(File& file, const Snapshot& committed, const 
   for (const auto& [key, entry] : batch.motions) {
     if (entry) entries.push_back(*entry);
   }
-  std::vector<ff::SkeletonDesc> skeletons(committed.skeletons().begin(), committed.skeletons().end());
+  std::vector<ff::SkeletonDesc> skeletons(committed.skeletons().begin(),
+                                          committed.skeletons().end());
   for (const PendingSkeleton& pending : batch.skeletons) skeletons.push_back(pending.desc);
 
   std::vector<std::pair<std::string, ff::SectionDesc>> named;

@@ -9,10 +9,10 @@
 #include <cstring>
 #include <map>
 
-#include "mocapdb/database.h"
 #include "engine/database_impl.h"
 #include "engine/fragment_writer.h"
 #include "engine/superblock.h"
+#include "mocapdb/database.h"
 #include "mocapdb/output_file.h"
 
 namespace mocapdb {

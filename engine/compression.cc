@@ -52,8 +52,8 @@ void UnshuffleChunk(const std::byte* planes, uint32_t frames, uint32_t element_b
     const uint8_t* p3 = p2 + frames;
     uint32_t value = 0;
     for (uint32_t i = 0; i < frames; ++i) {
-      uint32_t coded = uint32_t{p0[i]} | uint32_t{p1[i]} << 8 | uint32_t{p2[i]} << 16 |
-                       uint32_t{p3[i]} << 24;
+      uint32_t coded =
+          uint32_t{p0[i]} | uint32_t{p1[i]} << 8 | uint32_t{p2[i]} << 16 | uint32_t{p3[i]} << 24;
       value ^= coded;
       std::memcpy(chunk + size_t{i} * element_bytes + lane * 4, &value, 4);
     }
@@ -105,9 +105,9 @@ Status DecompressFragment(std::span<const std::byte> stored, const FragmentShape
   size_t got = ZSTD_decompressDCtx(context.get(), stream.data(), stream.size(), stored.data(),
                                    stored.size());
   if (ZSTD_isError(got) || got != expected) {
-    return Status::Corruption(where + ": zstd: " +
-                              (ZSTD_isError(got) ? std::string(ZSTD_getErrorName(got))
-                                                 : "short output"));
+    return Status::Corruption(
+        where +
+        ": zstd: " + (ZSTD_isError(got) ? std::string(ZSTD_getErrorName(got)) : "short output"));
   }
   uint64_t stream_at = 0;
   ForEachChunk(shape, [&](uint64_t chunk_at, uint32_t element_bytes) {

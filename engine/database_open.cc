@@ -4,9 +4,9 @@
 #include <utility>
 #include <vector>
 
-#include "mocapdb/database.h"
 #include "engine/database_impl.h"
 #include "engine/superblock.h"
+#include "mocapdb/database.h"
 
 namespace mocapdb {
 namespace internal {

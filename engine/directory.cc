@@ -21,8 +21,8 @@ std::vector<ff::DirectorySlot> BuildDirectory(std::span<const DirectoryItem> ite
     uint64_t index = item.key_hash & mask;
     while (slots[index].entry_plus_one != 0) index = (index + 1) & mask;
     uint32_t plus_one = item.entry_index + 1;
-    slots[index] = ff::DirectorySlot{item.key_hash, plus_one,
-                                     ff::SlotCheck(item.key_hash, plus_one, index)};
+    slots[index] =
+        ff::DirectorySlot{item.key_hash, plus_one, ff::SlotCheck(item.key_hash, plus_one, index)};
   }
   return slots;
 }

@@ -27,7 +27,10 @@ class DirectoryProbe {
  public:
   // REQUIRES: capacity is a power of two; slots points at `capacity` slots.
   DirectoryProbe(const std::byte* slots, uint64_t capacity, uint64_t key_hash)
-      : slots_(slots), mask_(capacity - 1), capacity_(capacity), key_hash_(key_hash),
+      : slots_(slots),
+        mask_(capacity - 1),
+        capacity_(capacity),
+        key_hash_(key_hash),
         index_(key_hash & (capacity - 1)) {}
 
   // Advances to the next occupied slot whose key_hash matches; false at an

@@ -178,7 +178,8 @@ Status SyncParentDirectory(const std::string& path) {
     return Status::IOError(parent.string() + ": fsync: " + ErrnoText(error));
   }
   int fd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return Status::IOError(parent.string() + ": cannot open directory: " + ErrnoText(errno));
+  if (fd < 0)
+    return Status::IOError(parent.string() + ": cannot open directory: " + ErrnoText(errno));
   int rc = ::fsync(fd);
   int error = errno;
   ::close(fd);

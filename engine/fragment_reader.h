@@ -14,8 +14,8 @@
 // steady stream of reads allocates nothing.
 #pragma once
 
-#include "mocapdb/database.h"
 #include "engine/motion_access.h"
+#include "mocapdb/database.h"
 
 namespace mocapdb::internal {
 

@@ -11,8 +11,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mocapdb/layout.h"
 #include "format/file_format.h"
+#include "mocapdb/layout.h"
 #include "mocapdb/motion.h"
 #include "mocapdb/status.h"
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <string_view>
 
+#include "format/file_format.h"
 #include "mocapdb/database.h"
 #include "mocapdb/layout.h"
-#include "format/file_format.h"
 #include "mocapdb/status.h"
 
 namespace mocapdb::internal {

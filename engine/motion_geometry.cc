@@ -10,10 +10,14 @@ uint32_t BlockFramesFor(AccessMode mode, uint32_t frames_per_block, uint32_t fra
 
 uint64_t FragmentCountFor(AccessMode mode, uint32_t joint_count, uint32_t block_count) {
   switch (mode) {
-    case AccessMode::kFullAccess: return 1;
-    case AccessMode::kByFrame: return block_count;
-    case AccessMode::kByJoint: return joint_count;
-    case AccessMode::kByJointAndFrame: return uint64_t{joint_count} * block_count;
+    case AccessMode::kFullAccess:
+      return 1;
+    case AccessMode::kByFrame:
+      return block_count;
+    case AccessMode::kByJoint:
+      return joint_count;
+    case AccessMode::kByJointAndFrame:
+      return uint64_t{joint_count} * block_count;
   }
   return 0;
 }

@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "mocapdb/database.h"
 #include "engine/motion_access.h"
 #include "format/checksum.h"
+#include "mocapdb/database.h"
 
 namespace mocapdb::internal {
 

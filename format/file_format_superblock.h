@@ -10,7 +10,7 @@ namespace mocapdb::file_format {
 // Where a metadata table lies and how many elements it holds (spec 3.1).
 struct TableRef {
   uint64_t offset = 0;
-  uint64_t length = 0;    // bytes; count * element size
+  uint64_t length = 0;  // bytes; count * element size
   uint64_t count = 0;
   uint64_t checksum = 0;  // H(table, kTable) for skeletons and sections; 0 otherwise
 };

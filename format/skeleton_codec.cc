@@ -58,7 +58,8 @@ class BlobReader {
   }
   size_t remaining() const { return blob_.size() - at_; }
   Status Fail(const std::string& what) const {
-    return Status::Corruption(where_ + ": byte " + std::to_string(at_) + " of the skeleton: " + what);
+    return Status::Corruption(where_ + ": byte " + std::to_string(at_) +
+                              " of the skeleton: " + what);
   }
 
  private:
@@ -115,7 +116,8 @@ Result<std::shared_ptr<const Skeleton>> DecodeSkeleton(std::span<const std::byte
     MOCAPDB_RETURN_IF_ERROR(in.Get(&parent));
     MOCAPDB_RETURN_IF_ERROR(in.GetVec3(&offset));
     MOCAPDB_RETURN_IF_ERROR(in.Get(&channel_count));
-    if (channel_count > 6) return in.Fail("a joint with " + std::to_string(channel_count) + " channels");
+    if (channel_count > 6)
+      return in.Fail("a joint with " + std::to_string(channel_count) + " channels");
     std::vector<Channel> channels(channel_count);
     for (Channel& channel : channels) {
       uint8_t code = 0;

@@ -5,8 +5,8 @@
 namespace mocapdb {
 
 std::string_view ChannelName(Channel channel) {
-  static constexpr std::array<std::string_view, 6> kNames = {
-      "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+  static constexpr std::array<std::string_view, 6> kNames = {"Xposition", "Yposition", "Zposition",
+                                                             "Xrotation", "Yrotation", "Zrotation"};
   return kNames[static_cast<size_t>(channel) % kNames.size()];
 }
 

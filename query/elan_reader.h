@@ -24,8 +24,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mocapdb/status.h"
 #include "mocapdb/annotation.h"
+#include "mocapdb/status.h"
 #include "query/xml_parser.h"
 
 namespace mocapdb {

@@ -3,9 +3,9 @@
 #include <cstring>
 #include <string>
 
-#include "query/crc32c.h"
-#include "mocapdb/phase_index.h"
 #include "format/phase_index_format.h"
+#include "mocapdb/phase_index.h"
+#include "query/crc32c.h"
 
 namespace mocapdb {
 

@@ -64,8 +64,8 @@ Status Selector::SetCurrent(const MotionRef& motion, std::optional<uint32_t> end
   FrameRange frames{end - std::min(end, options_.window), end};
   MOCAPDB_RETURN_IF_ERROR(store_->FillWindow(motion, frames, metric, &current_));
   if (!current_.AllFinite()) {
-    return Status::Corruption(std::string(motion.key()) + " frames " + std::to_string(frames.begin) +
-                              "-" + std::to_string(frames.end) +
+    return Status::Corruption(std::string(motion.key()) + " frames " +
+                              std::to_string(frames.begin) + "-" + std::to_string(frames.end) +
                               ": non-finite rotations in the current motion (damaged data)");
   }
   metric_ = std::move(metric);

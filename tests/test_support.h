@@ -51,9 +51,9 @@ CommandResult RunMocapdb(const std::vector<std::string>& args);
 
 // Skips the current test with a clear message when ../shared/data is absent;
 // otherwise declares `data_dir` (std::filesystem::path).
-#define MOCAPDB_REQUIRE_SHARED_DATA(data_dir)                                             \
-  auto data_dir##_optional = ::mocapdb::testing::SharedDataDir();                         \
-  if (!data_dir##_optional) {                                                             \
+#define MOCAPDB_REQUIRE_SHARED_DATA(data_dir)                                              \
+  auto data_dir##_optional = ::mocapdb::testing::SharedDataDir();                          \
+  if (!data_dir##_optional) {                                                              \
     GTEST_SKIP() << "../shared/data is absent (set MOCAPDB_DATA to point at it); skipped"; \
-  }                                                                                       \
+  }                                                                                        \
   const std::filesystem::path data_dir = *data_dir##_optional

@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "mocapdb/database.h"
 #include "mocapdb/bvh_writer.h"
+#include "mocapdb/database.h"
 #include "tools/args.h"
 #include "tools/command.h"
 

@@ -106,7 +106,7 @@ int RunSynth(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-MOCAPDB_COMMAND(generate, "generate", "write a generated corpus of BVH motions and ELAN annotations",
-                RunSynth);
+MOCAPDB_COMMAND(generate, "generate",
+                "write a generated corpus of BVH motions and ELAN annotations", RunSynth);
 
 }  // namespace mocapdb::cli

@@ -6,8 +6,8 @@
 #include <thread>
 #include <vector>
 
-#include "mocapdb/database.h"
 #include "mocapdb/bulk_importer.h"
+#include "mocapdb/database.h"
 #include "mocapdb/input_files.h"
 #include "select/feature_store.h"
 #include "tools/args.h"
@@ -160,7 +160,8 @@ int RunImport(const std::vector<std::string>& argv) {
     }
     if (!file.status.ok()) {
       std::fprintf(stderr, "mocapdb import: %s (%s skipped)\n",
-                   Printable(file.status.message()).c_str(), Printable(file.input->path.string()).c_str());
+                   Printable(file.status.message()).c_str(),
+                   Printable(file.input->path.string()).c_str());
     }
     progress.Update(files_done, bytes_done);
   };

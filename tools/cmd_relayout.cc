@@ -32,7 +32,8 @@ int RunRelayout(const std::vector<std::string>& argv) {
   if (args.positional().size() < 2) return UsageError("relayout", "expected DB and MODE", kUsage);
   auto layout = ParseAccessMode(args.positional()[1]);
   if (!layout.ok()) return UsageError("relayout", std::string(layout.status().message()), kUsage);
-  if (Status status = ParseCompression(args.Value("compress").value_or("none"), &*layout); !status.ok()) {
+  if (Status status = ParseCompression(args.Value("compress").value_or("none"), &*layout);
+      !status.ok()) {
     return UsageError("relayout", std::string(status.message()), kUsage);
   }
   auto db = Database::Open(args.positional()[0], {.read_only = false});
@@ -41,7 +42,8 @@ int RunRelayout(const std::vector<std::string>& argv) {
   if (keys.empty()) keys = (*db)->Keys();
   size_t staged = 0;
   for (const std::string& key : keys) {
-    if (Status status = (*db)->Relayout(key, *layout); !status.ok()) return Fail("relayout", status);
+    if (Status status = (*db)->Relayout(key, *layout); !status.ok())
+      return Fail("relayout", status);
     if (++staged % kBatch == 0) {
       if (Status status = (*db)->Commit(); !status.ok()) return Fail("relayout", status);
     }

@@ -27,7 +27,8 @@ int RunRm(const std::vector<std::string>& argv) {
   auto db = Database::Open(args.positional()[0], {.read_only = false});
   if (!db.ok()) return Fail("rm", db.status());
   for (size_t i = 1; i < args.positional().size(); ++i) {
-    if (Status status = (*db)->Delete(args.positional()[i]); !status.ok()) return Fail("rm", status);
+    if (Status status = (*db)->Delete(args.positional()[i]); !status.ok())
+      return Fail("rm", status);
     // Its pose features go in the same commit (spec/features.md section 4).
     if (Status status = DeleteMotionFeatures(db->get(), args.positional()[i]); !status.ok()) {
       return Fail("rm", status);

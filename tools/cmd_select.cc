@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "mocapdb/candidate_source.h"
 #include "mocapdb/database.h"
+#include "mocapdb/motion_store.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
-#include "mocapdb/candidate_source.h"
-#include "mocapdb/motion_store.h"
 #include "mocapdb/selector.h"
 #include "tools/args.h"
 #include "tools/command.h"

@@ -7,10 +7,10 @@
 #include <optional>
 #include <string_view>
 
-#include "mocapdb/skeleton.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
 #include "mocapdb/selector.h"
+#include "mocapdb/skeleton.h"
 #include "tools/json.h"
 
 namespace mocapdb {

@@ -2,8 +2,8 @@
 // give a file the same key (spec/keys.md).
 #pragma once
 
-#include "mocapdb/status.h"
 #include "mocapdb/motion_keys.h"
+#include "mocapdb/status.h"
 #include "tools/args.h"
 
 namespace mocapdb::cli {

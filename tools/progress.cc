@@ -36,12 +36,15 @@ void ProgressBar::Draw(uint64_t files, uint64_t bytes) {
   int filled = static_cast<int>(fraction * kWidth);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   double rate = seconds > 0 ? static_cast<double>(bytes) / 1e6 / seconds : 0.0;
-  double eta = rate > 0 ? static_cast<double>(total_bytes_ - std::min(bytes, total_bytes_)) / 1e6 / rate : 0.0;
+  double eta = rate > 0
+                   ? static_cast<double>(total_bytes_ - std::min(bytes, total_bytes_)) / 1e6 / rate
+                   : 0.0;
   std::string bar(filled, '#');
   bar.append(kWidth - filled, '.');
   std::fprintf(stderr, "\r[%s] %llu/%llu files, %s/%s, %.1f MB/s, ETA %.0fs   ", bar.c_str(),
-               static_cast<unsigned long long>(files), static_cast<unsigned long long>(total_files_),
-               Megabytes(bytes).c_str(), Megabytes(total_bytes_).c_str(), rate, eta);
+               static_cast<unsigned long long>(files),
+               static_cast<unsigned long long>(total_files_), Megabytes(bytes).c_str(),
+               Megabytes(total_bytes_).c_str(), rate, eta);
   std::fflush(stderr);
   drawn_ = true;
 }

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "mocapdb/database.h"
-#include "mocapdb/status.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb::cli {
 

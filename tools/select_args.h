@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "mocapdb/status.h"
 #include "mocapdb/selector.h"
+#include "mocapdb/status.h"
 #include "tools/args.h"
 
 namespace mocapdb::cli {

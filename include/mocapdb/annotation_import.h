@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "mocapdb/status.h"
 #include "mocapdb/annotation.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb {
 

@@ -25,9 +25,9 @@
 #include <vector>
 
 #include "mocapdb/database.h"
+#include "mocapdb/input_files.h"
 #include "mocapdb/layout.h"
 #include "mocapdb/status.h"
-#include "mocapdb/input_files.h"
 
 namespace mocapdb {
 

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "mocapdb/database.h"
-#include "mocapdb/motion.h"
-#include "mocapdb/status.h"
 #include "mocapdb/frame_distance.h"
+#include "mocapdb/motion.h"
 #include "mocapdb/motion_window.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb {
 

@@ -17,10 +17,10 @@
 #include <span>
 #include <vector>
 
-#include "mocapdb/motion_view.h"
-#include "mocapdb/motion.h"
-#include "mocapdb/quaternion.h"
 #include "mocapdb/frame_distance.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/motion_view.h"
+#include "mocapdb/quaternion.h"
 
 namespace mocapdb {
 

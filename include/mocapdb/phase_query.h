@@ -31,8 +31,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mocapdb/status.h"
 #include "mocapdb/phase_index.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb {
 
@@ -50,7 +50,7 @@ struct QueryHit {
   double end_ms = 0.0;
   std::optional<uint32_t> start_frame;  // [start_frame, end_frame), absent without raw data
   std::optional<uint32_t> end_frame;
-  bool raw_data_damaged = false;  // frames absent because the raw data is damaged (MotionTiming)
+  bool raw_data_damaged = false;     // frames absent because the raw data is damaged (MotionTiming)
   std::vector<MatchedPhase> phases;  // in the order of the query's conditions
 };
 

@@ -44,18 +44,18 @@ inline bool operator==(const Vec3& a, const Vec3& b) {
 
 // The Hamilton product a * b.
 inline Quat Multiply(const Quat& a, const Quat& b) {
-  return Quat{a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
-              a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-              a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-              a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return Quat{
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
 inline Quat Conjugate(const Quat& q) { return Quat{q.w, -q.x, -q.y, -q.z}; }
 
 // q or -q, whichever has w >= 0 (for w == 0 the first non-zero of x, y, z is made positive).
 inline Quat Canonical(const Quat& q) {
-  bool flip = q.w < 0.0f ||
-              (q.w == 0.0f && (q.x < 0.0f || (q.x == 0.0f && (q.y < 0.0f || (q.y == 0.0f && q.z < 0.0f)))));
+  bool flip =
+      q.w < 0.0f ||
+      (q.w == 0.0f && (q.x < 0.0f || (q.x == 0.0f && (q.y < 0.0f || (q.y == 0.0f && q.z < 0.0f)))));
   return flip ? Quat{-q.w, -q.x, -q.y, -q.z} : q;
 }
 
@@ -71,8 +71,7 @@ inline Vec3 Rotate(const Quat& q, const Vec3& v) {
   float tx = 2.0f * (q.y * v.z - q.z * v.y);
   float ty = 2.0f * (q.z * v.x - q.x * v.z);
   float tz = 2.0f * (q.x * v.y - q.y * v.x);
-  return Vec3{v.x + q.w * tx + (q.y * tz - q.z * ty),
-              v.y + q.w * ty + (q.z * tx - q.x * tz),
+  return Vec3{v.x + q.w * tx + (q.y * tz - q.z * ty), v.y + q.w * ty + (q.z * tx - q.x * tz),
               v.z + q.w * tz + (q.x * ty - q.y * tx)};
 }
 

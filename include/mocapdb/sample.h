@@ -66,9 +66,8 @@ Result<SamplePoint> LocateSample(uint32_t frame_count, double frame_time, double
 //
 // Lifetime: holds the motion's committed state as its MotionRef does (it
 // samples that state across Refresh, Commit and Compact) and borrows the
-// Database, which must stay open (compressed motions are read through it). Thread safety: one Sampler
-// per thread (Sample() updates the block cache); many Samplers may share a
-// Database.
+// Database, which must stay open (compressed motions are read through it). Thread safety: one
+// Sampler per thread (Sample() updates the block cache); many Samplers may share a Database.
 class Sampler {
  public:
   static Result<Sampler> Create(const Database& database, const MotionRef& motion);

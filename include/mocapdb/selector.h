@@ -34,13 +34,13 @@
 #include <string_view>
 #include <vector>
 
-#include "mocapdb/motion.h"
-#include "mocapdb/status.h"
 #include "mocapdb/candidate_source.h"
 #include "mocapdb/dtw.h"
 #include "mocapdb/frame_distance.h"
+#include "mocapdb/motion.h"
 #include "mocapdb/motion_store.h"
 #include "mocapdb/motion_window.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb {
 

@@ -37,8 +37,8 @@ inline int AxisOf(Channel c) { return static_cast<uint8_t>(c) % 3; }  // 0 x, 1 
 
 struct Joint {
   std::string name;
-  int32_t parent = -1;      // index of the parent joint; -1 for a root
-  Vec3 offset;              // OFFSET, in the parent's frame
+  int32_t parent = -1;            // index of the parent joint; -1 for a root
+  Vec3 offset;                    // OFFSET, in the parent's frame
   std::vector<Channel> channels;  // CHANNELS in file order, 0 to 6 entries
   // Index of this joint among the joints with at least one position channel
   // (the "translated joints"), or -1 if it has none.
@@ -48,7 +48,7 @@ struct Joint {
 struct EndSite {
   int32_t parent = 0;  // the joint it hangs from
   Vec3 offset;
-  std::string name;    // the optional name after "End Site"; often empty
+  std::string name;  // the optional name after "End Site"; often empty
 };
 
 class Skeleton {

@@ -26,7 +26,7 @@ class Status {
     kInvalidArgument,
     kIOError,
     kNotSupported,
-    kBusy,  // another writer holds the database lock
+    kBusy,               // another writer holds the database lock
     kResourceExhausted,  // a configured budget (memory, time) ran out
   };
 
@@ -79,7 +79,7 @@ class Status {
 template <typename T>
 class Result {
  public:
-  Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
+  Result(T value) : value_(std::move(value)) {}         // NOLINT: implicit by design
   Result(Status status) : status_(std::move(status)) {  // NOLINT: implicit by design
     if (status_.ok()) status_ = Status::InvalidArgument("Result built from an ok Status");
   }
@@ -104,17 +104,17 @@ class Result {
 }  // namespace mocapdb
 
 // Returns the Status of an expression from the enclosing function when it is not ok.
-#define MOCAPDB_RETURN_IF_ERROR(expr)             \
-  do {                                            \
-    ::mocapdb::Status mocapdb_status_ = (expr);   \
+#define MOCAPDB_RETURN_IF_ERROR(expr)                  \
+  do {                                                 \
+    ::mocapdb::Status mocapdb_status_ = (expr);        \
     if (!mocapdb_status_.ok()) return mocapdb_status_; \
   } while (0)
 
 #define MOCAPDB_CONCAT_INNER(a, b) a##b
 #define MOCAPDB_CONCAT(a, b) MOCAPDB_CONCAT_INNER(a, b)
 // MOCAPDB_ASSIGN_OR_RETURN(auto x, Foo()); declares x from an ok Result or returns its Status.
-#define MOCAPDB_ASSIGN_OR_RETURN(decl, expr)                                  \
-  auto MOCAPDB_CONCAT(mocapdb_result_, __LINE__) = (expr);                    \
-  if (!MOCAPDB_CONCAT(mocapdb_result_, __LINE__).ok())                        \
-    return MOCAPDB_CONCAT(mocapdb_result_, __LINE__).status();                \
+#define MOCAPDB_ASSIGN_OR_RETURN(decl, expr)                   \
+  auto MOCAPDB_CONCAT(mocapdb_result_, __LINE__) = (expr);     \
+  if (!MOCAPDB_CONCAT(mocapdb_result_, __LINE__).ok())         \
+    return MOCAPDB_CONCAT(mocapdb_result_, __LINE__).status(); \
   decl = std::move(MOCAPDB_CONCAT(mocapdb_result_, __LINE__)).value()

@@ -12,11 +12,11 @@
 #include <string_view>
 #include <vector>
 
-#include "mocapdb/motion.h"
-#include "mocapdb/status.h"
 #include "mocapdb/candidate_source.h"
+#include "mocapdb/motion.h"
 #include "mocapdb/motion_store.h"
 #include "mocapdb/selector.h"
+#include "mocapdb/status.h"
 
 namespace mocapdb {
 

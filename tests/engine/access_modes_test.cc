@@ -98,7 +98,8 @@ TEST_P(AccessModes, ViewsEqualTheSourceForEveryJointAndFrame) {
     ASSERT_TRUE(db->Commit().ok());
     auto ref = db->Find("m");
     ASSERT_TRUE(ref.ok());
-    EXPECT_TRUE(db->Rotations(*ref, 0, FrameRange{0, ref->frame_count()}).status().IsNotSupported());
+    EXPECT_TRUE(
+        db->Rotations(*ref, 0, FrameRange{0, ref->frame_count()}).status().IsNotSupported());
     EXPECT_TRUE(
         db->Translations(*ref, 0, FrameRange{0, ref->frame_count()}).status().IsNotSupported());
     return;

@@ -23,8 +23,9 @@ TEST(Concurrency, ThreadsShareOneDatabaseForFindViewsGetsAndSkeletons) {
     const char* modes[] = {"full", "frame:16", "joint", "joint-frame:8"};
     for (int i = 0; i < 8; ++i) {
       motions.push_back(RandomMotion(40 + i, RandomMotionOptions{3, 10, 50, 400, 0.2}));
-      ASSERT_TRUE(writer->Put(NumberedKey("m", i), motions.back(),
-                              MakeLayout(modes[i % 4], i % 3 == 0 ? "zstd:1" : "none"))
+      ASSERT_TRUE(writer
+                      ->Put(NumberedKey("m", i), motions.back(),
+                            MakeLayout(modes[i % 4], i % 3 == 0 ? "zstd:1" : "none"))
                       .ok());
     }
     ASSERT_TRUE(writer->Commit().ok());
@@ -102,7 +103,9 @@ TEST(Concurrency, ReaderProcessesReadWhileAWriterProcessRelayouts) {
     auto writer = OpenWriter(path);
     const char* modes[] = {"joint", "frame:10", "joint-frame:32", "full"};
     for (int round = 0; round < 12; ++round) {
-      ASSERT_TRUE(writer->Relayout("walk", MakeLayout(modes[round % 4], round % 2 ? "zstd:1" : "none")).ok());
+      ASSERT_TRUE(
+          writer->Relayout("walk", MakeLayout(modes[round % 4], round % 2 ? "zstd:1" : "none"))
+              .ok());
       ASSERT_TRUE(writer->Commit().ok());
     }
     ASSERT_TRUE(writer->Compact().ok());

@@ -19,7 +19,9 @@ namespace mocapdb::testing {
 namespace {
 
 // The motion every key "k<i>" must hold, whatever its layout.
-Motion MotionFor(uint64_t i) { return RandomMotion(9000 + i, RandomMotionOptions{3, 8, 20, 400, 0.3}); }
+Motion MotionFor(uint64_t i) {
+  return RandomMotion(9000 + i, RandomMotionOptions{3, 8, 20, 400, 0.3});
+}
 
 // The child: puts motions k0, k1, ... in small batches, relayouts them, deletes
 // some and puts them back, forever. Never returns.
@@ -87,7 +89,8 @@ TEST(Crash, KillMinusNineDuringImportAndRelayoutLeavesACommittedState) {
     kill(child, SIGKILL);
     int status = 0;
     ASSERT_EQ(waitpid(child, &status, 0), child);
-    ASSERT_TRUE(WIFSIGNALED(status)) << "the writer stopped by itself: exit " << WEXITSTATUS(status);
+    ASSERT_TRUE(WIFSIGNALED(status))
+        << "the writer stopped by itself: exit " << WEXITSTATUS(status);
     killed_mid_write++;
     size_t keys = 0;
     ExpectCommittedState(path, round, &keys);

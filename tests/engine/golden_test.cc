@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "mocapdb/database.h"
 #include "format/file_format.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 

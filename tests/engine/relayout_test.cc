@@ -105,7 +105,9 @@ TEST(Compact, KeepsEveryMotionAndSectionAndShrinksTheFile) {
     ASSERT_TRUE(db->Put(NumberedKey("m", i), motions.back(), MakeLayout("frame:10")).ok());
   }
   std::string payload = "the phase index";
-  ASSERT_TRUE(db->PutSection("phases", std::as_bytes(std::span<const char>(payload.data(), payload.size()))).ok());
+  ASSERT_TRUE(
+      db->PutSection("phases", std::as_bytes(std::span<const char>(payload.data(), payload.size())))
+          .ok());
   ASSERT_TRUE(db->Commit().ok());
   for (int round = 0; round < 4; ++round) {
     for (int i = 0; i < 8; ++i) {

@@ -2,8 +2,8 @@
 // reader, for every frame and joint of every shared BVH file.
 #include <gtest/gtest.h>
 
-#include "mocapdb/database.h"
 #include "mocapdb/bvh_reader.h"
+#include "mocapdb/database.h"
 #include "tests/engine/engine_test_support.h"
 #include "tests/test_support.h"
 

@@ -74,7 +74,8 @@ TEST(Writes, EqualSkeletonsAreStoredOnce) {
   TempDir dir;
   auto db = OpenWriter(dir / "db.mocap");
   Motion motion = RandomMotion(8);
-  for (int i = 0; i < 5; ++i) ASSERT_TRUE(db->Put(NumberedKey("m", i), motion, MakeLayout("full")).ok());
+  for (int i = 0; i < 5; ++i)
+    ASSERT_TRUE(db->Put(NumberedKey("m", i), motion, MakeLayout("full")).ok());
   ASSERT_TRUE(db->Put("other", RandomMotion(9), MakeLayout("full")).ok());
   ASSERT_TRUE(db->Commit().ok());
   ASSERT_TRUE(db->Put("m5", motion, MakeLayout("joint")).ok());

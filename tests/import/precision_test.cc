@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "mocapdb/database.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/bvh_writer.h"
+#include "mocapdb/database.h"
 #include "motion/euler.h"
 #include "tests/test_support.h"
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "mocapdb/phase_index.h"
-#include "query/phase_index_builder.h"
 #include "mocapdb/phase_query.h"
+#include "query/phase_index_builder.h"
 
 namespace mocapdb {
 namespace {

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "format/phase_index_format.h"
 #include "mocapdb/database.h"
 #include "query/crc32c.h"
-#include "tests/test_support.h"
 #include "query/phase_index_builder.h"
-#include "format/phase_index_format.h"
+#include "tests/test_support.h"
 
 namespace mocapdb {
 namespace {
@@ -25,7 +25,6 @@ std::vector<std::byte> SmallIndex() {
   builder.Add("006_01", "Notes", "", 0, 0);
   return builder.Build();
 }
-
 
 TEST(PhaseIndex, DictionaryIsSortedAndSearchable) {
   const std::vector<std::byte> bytes = SmallIndex();

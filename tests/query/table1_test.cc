@@ -5,8 +5,8 @@
 
 #include <utility>
 
-#include "mocapdb/database.h"
 #include "mocapdb/annotation_import.h"
+#include "mocapdb/database.h"
 #include "mocapdb/phase_query.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"

@@ -25,8 +25,8 @@
 #include <thread>
 #include <vector>
 
-#include "mocapdb/database.h"
 #include "mocapdb/annotation_import.h"
+#include "mocapdb/database.h"
 #include "tests/reliability/reliability_support.h"
 
 namespace mocapdb::testing {

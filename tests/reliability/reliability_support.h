@@ -20,10 +20,10 @@
 #include <tuple>
 #include <vector>
 
+#include "mocapdb/annotation.h"
 #include "mocapdb/database.h"
 #include "mocapdb/layout.h"
 #include "mocapdb/motion.h"
-#include "mocapdb/annotation.h"
 
 namespace mocapdb::testing {
 

@@ -7,11 +7,11 @@
 #include <memory>
 #include <vector>
 
-#include "mocapdb/database.h"
 #include "mocapdb/annotation_import.h"
-#include "mocapdb/phase_query.h"
 #include "mocapdb/candidate_source.h"
+#include "mocapdb/database.h"
 #include "mocapdb/motion_store.h"
+#include "mocapdb/phase_query.h"
 #include "mocapdb/selector.h"
 #include "tests/select/memory_store_support.h"
 #include "tests/test_support.h"

@@ -13,10 +13,9 @@ Result<MotionRef> InMemoryMotionStore::Find(std::string_view key) const {
   auto it = motions_.find(key);
   if (it == motions_.end()) return Status::NotFound("no motion '" + std::string(key) + "'");
   const Motion& motion = it->second.motion;
-  return MotionRef::Describe(it->first, motion.frame_count,
-                             static_cast<uint32_t>(motion.joint_count()),
-                             static_cast<uint32_t>(motion.translated_count()), motion.frame_time,
-                             it->second.skeleton_id);
+  return MotionRef::Describe(
+      it->first, motion.frame_count, static_cast<uint32_t>(motion.joint_count()),
+      static_cast<uint32_t>(motion.translated_count()), motion.frame_time, it->second.skeleton_id);
 }
 
 Status InMemoryMotionStore::FillWindow(const MotionRef& motion, FrameRange frames,

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "mocapdb/quaternion.h"
 #include "mocapdb/motion_window.h"
+#include "mocapdb/quaternion.h"
 #include "tools/synth/splitmix.h"
 
 namespace mocapdb::testing {

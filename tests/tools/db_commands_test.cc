@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "mocapdb/database.h"
-#include "mocapdb/sample.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/bvh_writer.h"
+#include "mocapdb/database.h"
+#include "mocapdb/sample.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
 

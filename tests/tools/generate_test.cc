@@ -16,8 +16,8 @@ using testing::TempDir;
 
 TEST(GenerateCommand, WritesABvhAndAnEafPerMotionPlusTheLongOne) {
   TempDir dir;
-  auto result = RunMocapdb({"generate", (dir / "corpus").string(), "--motions", "3", "--frames", "120",
-                            "--seed", "9", "--long-frames", "1500"});
+  auto result = RunMocapdb({"generate", (dir / "corpus").string(), "--motions", "3", "--frames",
+                            "120", "--seed", "9", "--long-frames", "1500"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   for (std::string stem : {"synth_0001", "synth_0002", "synth_0003", "synth_long"}) {
     auto bvh = dir / "corpus" / (stem + ".bvh");
