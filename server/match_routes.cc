@@ -12,6 +12,7 @@
 #include "server/route_handlers.h"
 #include "tools/args.h"
 #include "tools/json.h"
+#include "tools/json_shapes.h"
 #include "tools/select_args.h"
 
 namespace mocapdb::server::internal {
@@ -63,30 +64,6 @@ Status ParseMatchOptions(const Catalog& catalog, const ServerLimits& limits,
   return Status::Ok();
 }
 
-void WriteMatch(cli::JsonWriter& json, const PoseMatch& match) {
-  json.BeginObject();
-  json.Key("key");
-  json.String(match.key);
-  json.Key("frame");
-  json.Uint(match.frame);
-  json.Key("cost");
-  json.Float(match.cost);
-  json.Key("segment");
-  if (match.segment < 0) {
-    json.Null();
-  } else {
-    json.BeginObject();
-    json.Key("index");
-    json.Int(match.segment);
-    json.Key("start_frame");
-    json.Uint(match.segment_frames.begin);
-    json.Key("end_frame");
-    json.Uint(match.segment_frames.end);
-    json.EndObject();
-  }
-  json.EndObject();
-}
-
 }  // namespace
 
 Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget& target) {
@@ -122,19 +99,13 @@ Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget
   json.BeginObject();
   json.Key("matches");
   json.BeginArray();
-  for (const PoseMatch& match : result->matches) WriteMatch(json, match);
+  for (const PoseMatch& match : result->matches) {
+    json.BeginObject();
+    cli::WriteMatchFields(json, match);
+    json.EndObject();
+  }
   json.EndArray();
-  json.Key("time_us");
-  json.BeginObject();
-  json.Key("search");
-  json.Double(search_us);
-  json.EndObject();
-  json.Key("candidate_frames");
-  json.Uint(result->candidate_frames);
-  json.Key("evaluated_frames");
-  json.Uint(result->evaluated_frames);
-  json.Key("budget_exhausted");
-  json.Bool(result->budget_exhausted);
+  cli::WriteMatchTotals(json, *result, search_us, std::nullopt);
   json.EndObject();
   return JsonResponse(json.Take());
 }

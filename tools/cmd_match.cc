@@ -14,6 +14,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/json_shapes.h"
 #include "tools/select_args.h"
 
 namespace mocapdb::cli {
@@ -137,25 +138,7 @@ int RunMatch(const std::vector<std::string>& argv) {
     json.BeginArray();
     for (const RerankedMatch& r : ranked) {
       json.BeginObject();
-      json.Key("key");
-      json.String(r.match.key);
-      json.Key("frame");
-      json.Uint(r.match.frame);
-      json.Key("cost");
-      json.Float(r.match.cost);
-      json.Key("segment");
-      if (r.match.segment < 0) {
-        json.Null();
-      } else {
-        json.BeginObject();
-        json.Key("index");
-        json.Int(r.match.segment);
-        json.Key("start_frame");
-        json.Uint(r.match.segment_frames.begin);
-        json.Key("end_frame");
-        json.Uint(r.match.segment_frames.end);
-        json.EndObject();
-      }
+      WriteMatchFields(json, r.match);
       if (args.Has("rerank")) {
         json.Key("dtw");
         json.Double(r.dtw);
@@ -163,19 +146,7 @@ int RunMatch(const std::vector<std::string>& argv) {
       json.EndObject();
     }
     json.EndArray();
-    json.Key("time_us");
-    json.BeginObject();
-    json.Key("search");
-    json.Double(search_us);
-    json.Key("rerank");
-    json.Double(rerank_us);
-    json.EndObject();
-    json.Key("candidate_frames");
-    json.Uint(result->candidate_frames);
-    json.Key("evaluated_frames");
-    json.Uint(result->evaluated_frames);
-    json.Key("budget_exhausted");
-    json.Bool(result->budget_exhausted);
+    WriteMatchTotals(json, *result, search_us, rerank_us);
     json.EndObject();
     std::printf("%s\n", json.str().c_str());
   } else {

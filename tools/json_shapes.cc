@@ -194,4 +194,45 @@ void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
   json.EndObject();
 }
 
+void WriteMatchFields(JsonWriter& json, const PoseMatch& match) {
+  json.Key("key");
+  json.String(match.key);
+  json.Key("frame");
+  json.Uint(match.frame);
+  json.Key("cost");
+  json.Float(match.cost);
+  json.Key("segment");
+  if (match.segment < 0) {
+    json.Null();
+    return;
+  }
+  json.BeginObject();
+  json.Key("index");
+  json.Int(match.segment);
+  json.Key("start_frame");
+  json.Uint(match.segment_frames.begin);
+  json.Key("end_frame");
+  json.Uint(match.segment_frames.end);
+  json.EndObject();
+}
+
+void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double search_us,
+                      std::optional<double> rerank_us) {
+  json.Key("time_us");
+  json.BeginObject();
+  json.Key("search");
+  json.Double(search_us);
+  if (rerank_us) {
+    json.Key("rerank");
+    json.Double(*rerank_us);
+  }
+  json.EndObject();
+  json.Key("candidate_frames");
+  json.Uint(result.candidate_frames);
+  json.Key("evaluated_frames");
+  json.Uint(result.evaluated_frames);
+  json.Key("budget_exhausted");
+  json.Bool(result.budget_exhausted);
+}
+
 }  // namespace mocapdb::cli

@@ -9,6 +9,7 @@
 
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
+#include "mocapdb/pose_index.h"
 #include "mocapdb/selector.h"
 #include "mocapdb/skeleton.h"
 #include "tools/json.h"
@@ -48,5 +49,14 @@ void WriteJoints(JsonWriter& json, const Skeleton& skeleton);
 
 // {key, frame_count, joint_count, frame_time, layout}: one motion of the list.
 void WriteMotionSummary(JsonWriter& json, const MotionRef& motion);
+
+// The fields of one match of `match --json` and /api/match, inside an object
+// the caller opened (so that `--rerank` can add "dtw"): key, frame, cost,
+// segment ({index, start_frame, end_frame}, or null without a query).
+void WriteMatchFields(JsonWriter& json, const PoseMatch& match);
+// What follows the "matches" array: time_us {search[, rerank]},
+// candidate_frames, evaluated_frames, budget_exhausted.
+void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double search_us,
+                      std::optional<double> rerank_us);
 
 }  // namespace mocapdb::cli
