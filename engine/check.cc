@@ -3,7 +3,7 @@
 #include <set>
 
 #include "engine/database_impl.h"
-#include "engine/fragment_reader.h"
+#include "engine/motion_verify.h"
 #include "mocapdb/database.h"
 
 namespace mocapdb {

@@ -10,7 +10,7 @@
 #include <map>
 
 #include "engine/database_impl.h"
-#include "engine/fragment_writer.h"
+#include "engine/motion_encoder.h"
 #include "engine/superblock.h"
 #include "mocapdb/database.h"
 #include "mocapdb/output_file.h"

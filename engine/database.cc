@@ -6,9 +6,12 @@
 #include <new>
 
 #include "engine/database_impl.h"
-#include "engine/fragment_reader.h"
+#include "engine/compressed_read.h"
 #include "engine/motion_ref_access.h"
 #include "engine/motion_warnings.h"
+#include "engine/read_advice.h"
+#include "engine/read_plan.h"
+#include "engine/uncompressed_read.h"
 #include "format/checksum.h"
 
 namespace mocapdb {
@@ -198,7 +201,18 @@ Result<PositionView> Database::Translations(const MotionRef& motion, uint32_t sl
 Status Database::Get(const MotionRef& motion, const GetRequest& request,
                      const PoseBuffer& out) const {
   MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
-  return internal::ReadPoses(access, request, out);
+  MOCAPDB_RETURN_IF_ERROR(internal::CheckRead(access, request, out));
+  // A plan (which bytes of which stored units hold the asked frames and
+  // joints), then the executor of the motion's storage kind.
+  internal::ReadScratch& scratch = internal::ThreadReadScratch();
+  Status status = internal::PlanRead(access, request, out, &scratch.plan);
+  if (status.ok() && !scratch.plan.empty()) {
+    internal::AdviseColdRead(access, scratch);
+    status = access.compressed() ? internal::ReadCompressed(access, scratch)
+                                 : internal::ReadUncompressed(access, scratch);
+  }
+  if (!status.ok()) internal::PoisonOutput(out);
+  return status;
 }
 
 Result<Motion> Database::ReadMotion(const MotionRef& motion, FrameRange frames) const {

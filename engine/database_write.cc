@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "engine/database_impl.h"
-#include "engine/fragment_writer.h"
+#include "engine/motion_encoder.h"
 #include "engine/motion_geometry.h"
 #include "format/skeleton_codec.h"
 #include "mocapdb/database.h"

@@ -21,6 +21,11 @@ Result<std::shared_ptr<const MappedFile>> MappedFile::Map(const File& file, uint
     return Status::IOError(file.path() + ": mmap of " + std::to_string(reserve) +
                            " bytes: " + std::strerror(errno));
   }
+  // No read-around: a fault reads its own page, not the device's readahead
+  // window around it (8 MiB on some disks, all of it waited for). Reads that
+  // know their bytes ask for them (engine/read_advice.h; the directory is
+  // populated at open). Advice only: a refusal changes no result.
+  ::madvise(address, reserve, MADV_RANDOM);
   return std::shared_ptr<const MappedFile>(
       new MappedFile(static_cast<const std::byte*>(address), reserve, inode));
 }

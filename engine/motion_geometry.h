@@ -59,6 +59,32 @@ inline void ChecksumUnitFrames(const ChecksumUnits& units, uint32_t unit, uint32
   *hi = static_cast<uint32_t>(first + units.frames < valid ? first + units.frames : valid);
 }
 
+// The valid frames of block b of an n-frame motion: min(P, n - b P).
+inline uint32_t BlockValidFrames(uint32_t frame_count, uint32_t block_frames, uint32_t block) {
+  uint32_t left = frame_count - block * block_frames;
+  return left < block_frames ? left : block_frames;
+}
+
+// What a read of frames [begin, end) takes of block `block`: the block's first
+// frame, its valid frames, and the asked frames [copy_lo, copy_hi) counted
+// from the block's start. Blocks begin / P to (end - 1) / P hold the range.
+struct BlockSpan {
+  uint32_t first = 0;
+  uint32_t valid = 0;
+  uint32_t copy_lo = 0;
+  uint32_t copy_hi = 0;
+};
+inline BlockSpan BlockSpanOf(uint32_t frame_count, uint32_t block_frames, uint32_t block,
+                             uint32_t begin, uint32_t end) {
+  BlockSpan span;
+  span.first = block * block_frames;
+  span.valid = BlockValidFrames(frame_count, block_frames, block);
+  span.copy_lo = (begin > span.first ? begin : span.first) - span.first;
+  const uint32_t stop = span.first + span.valid;
+  span.copy_hi = (end < stop ? end : stop) - span.first;
+  return span;
+}
+
 // P: the frames per block a motion of n frames is stored with.
 uint32_t BlockFramesFor(AccessMode mode, uint32_t frames_per_block, uint32_t frame_count);
 // B = ceil(n / P).

@@ -37,6 +37,13 @@ __attribute__((target("avx2"))) void PairAvx2(const std::byte* a, const std::byt
 }
 #endif
 
+template <size_t kBytes>
+void FillFramesOf(const std::byte* value, uint32_t count, std::byte* destination, size_t stride) {
+  std::byte element[kBytes];
+  std::memcpy(element, value, kBytes);
+  for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, element, kBytes);
+}
+
 PairFn SelectPair() {
 #if defined(__x86_64__)
   if (Cpu().avx2) return PairAvx2;
@@ -45,6 +52,27 @@ PairFn SelectPair() {
 }
 
 }  // namespace
+
+void CopyFrames(const std::byte* source, uint32_t count, uint32_t element_bytes,
+                std::byte* destination, size_t stride) {
+  if (count == 0) return;
+  if (stride == element_bytes) {
+    std::memcpy(destination, source, size_t{count} * element_bytes);
+  } else if (element_bytes == 16) {
+    for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, source + i * 16, 16);
+  } else {
+    for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, source + i * 12, 12);
+  }
+}
+
+void FillFrames(const std::byte* value, uint32_t count, uint32_t element_bytes,
+                std::byte* destination, size_t stride) {
+  if (element_bytes == 16) {
+    FillFramesOf<16>(value, count, destination, stride);
+  } else {
+    FillFramesOf<12>(value, count, destination, stride);
+  }
+}
 
 void ScatterColumnPair16(const std::byte* a, const std::byte* b, uint32_t count, std::byte* out,
                          size_t stride) {

@@ -1,5 +1,7 @@
-// Row scatter: the transpose at the heart of a frame-major Get. Columns store
-// one joint's quaternions contiguously; a frame-major pose buffer wants them
+// The copy kernels of a read (the leaves the executors call): a column's
+// frames copied to a strided destination, a constant repeated, and the row
+// scatter, the transpose at the heart of a frame-major Get. Columns store one
+// joint's quaternions contiguously; a frame-major pose buffer wants them
 // `stride` bytes apart. Internal to engine/.
 //
 // The two-column form moves two joints at once: 32-byte loads of two frames
@@ -13,6 +15,15 @@
 #include <cstdint>
 
 namespace mocapdb::internal {
+
+// Copies `count` elements of `element_bytes` (16 or 12) from `source`
+// (contiguous) to `destination`, `stride` bytes apart.
+void CopyFrames(const std::byte* source, uint32_t count, uint32_t element_bytes,
+                std::byte* destination, size_t stride);
+
+// Writes the one element at `value` `count` times, `stride` bytes apart.
+void FillFrames(const std::byte* value, uint32_t count, uint32_t element_bytes,
+                std::byte* destination, size_t stride);
 
 // For i < count: a + 16 i goes to out + i stride and b + 16 i to out + i stride + 16.
 // REQUIRES: the sources do not overlap the destinations.

@@ -8,7 +8,7 @@
 
 #include "engine/database_impl.h"
 #include "engine/motion_access.h"
-#include "engine/read_jobs.h"
+#include "engine/read_plan.h"
 #include "engine/sample_kernel.h"
 
 namespace mocapdb {
@@ -90,7 +90,7 @@ Status SampleMapped(const MotionAccess& access, const SamplePoint& point,
         return at == nullptr ? &kNanVec : reinterpret_cast<const Vec3*>(at);
       });
   if (bad_column < 0) return Status::Ok();
-  Poison(out);
+  PoisonOutput(out);
   return ResolveColumn(access, static_cast<uint32_t>(bad_column)).status();
 }
 
@@ -124,7 +124,7 @@ Status SampleCompressed(const Database& database, const MotionRef& motion,
   Status status = read(point.frames[0], first_rows, 0);
   if (status.ok() && !adjacent) status = read(point.frames[1], 1, 1);
   if (!status.ok()) {
-    Poison(out);
+    PoisonOutput(out);
     return status;
   }
   const size_t row1 = point.frames[1] == point.frames[0] ? 0 : 1;
@@ -278,7 +278,7 @@ Status Sampler::Sample(double t, const SampleOptions& options, const PoseBuffer&
   Status status = LoadBlock(block[0], &cached[0]);
   if (status.ok()) status = LoadBlock(block[1], &cached[1]);
   if (!status.ok()) {
-    internal::Poison(out);
+    internal::PoisonOutput(out);
     return status;
   }
   internal::WritePose(

@@ -1,4 +1,4 @@
-#include "engine/fragment_writer.h"
+#include "engine/motion_encoder.h"
 
 #include <cstring>
 #include <string>

@@ -1,4 +1,4 @@
-#include "engine/chunk_read.h"
+#include "engine/uncompressed_read.h"
 
 #include <algorithm>
 #include <cstring>
@@ -20,86 +20,86 @@ constexpr uint32_t kTileFrames = 256;
 
 // Two rotation columns whose frame-major rows sit side by side: they are
 // moved together (row_scatter.h).
-bool AdjacentQuatRows(const Job& a, const Job& b) {
+bool AdjacentQuatRows(const ColumnRead& a, const ColumnRead& b) {
   return a.element_bytes == 16 && b.element_bytes == 16 &&
          a.destination_stride == b.destination_stride && b.destination == a.destination + 16;
 }
 
 // Checksums (when verifying) and copies frames [lo, hi) of one chunk for one
-// job, `copy_lo`..`copy_hi` of them into the output; one pass over the bytes.
-void StreamChunkPart(const Job& job, const std::byte* chunk, uint32_t lo, uint32_t hi,
+// read, `copy_lo`..`copy_hi` of them into the output; one pass over the bytes.
+void StreamChunkPart(const ColumnRead& read, const std::byte* chunk, uint32_t lo, uint32_t hi,
                      uint32_t copy_lo, uint32_t copy_hi, std::byte* block_destination,
                      ChecksumStream* stream) {
   const uint32_t a = std::max(lo, copy_lo);
   const uint32_t b = std::min(hi, copy_hi);
-  const std::byte* source = chunk + size_t{lo} * job.element_bytes;
-  const size_t bytes = size_t{hi - lo} * job.element_bytes;
-  std::byte* destination = block_destination + size_t{a} * job.destination_stride;
+  const std::byte* source = chunk + size_t{lo} * read.element_bytes;
+  const size_t bytes = size_t{hi - lo} * read.element_bytes;
+  std::byte* destination = block_destination + size_t{a} * read.destination_stride;
   if (stream != nullptr && a == lo && b == hi) {
-    if (job.destination_stride == job.element_bytes) {
+    if (read.destination_stride == read.element_bytes) {
       stream->UpdateAndCopy(source, bytes, destination);
       return;
     }
-    if (job.element_bytes == 16) {
-      stream->UpdateAndScatter16(source, bytes, destination, job.destination_stride);
+    if (read.element_bytes == 16) {
+      stream->UpdateAndScatter16(source, bytes, destination, read.destination_stride);
       return;
     }
   }
   if (stream != nullptr) stream->Update(source, bytes);
   if (a < b) {
-    CopyFrames(chunk + size_t{a} * job.element_bytes, b - a, job.element_bytes, destination,
-               job.destination_stride);
+    CopyFrames(chunk + size_t{a} * read.element_bytes, b - a, read.element_bytes, destination,
+               read.destination_stride);
   }
 }
 
-// Copies frames [lo, hi) of one block for every job (only those inside
-// [copy_lo, copy_hi) reach the output), feeding each job's stream when
-// verifying. Jobs with a contiguous destination (joint-major output) stream
+// Copies frames [lo, hi) of one block for every read (only those inside
+// [copy_lo, copy_hi) reach the output), feeding each read's stream when
+// verifying. Columns with a contiguous destination (joint-major output) stream
 // their span at once; strided ones (frame-major) go tile by tile across all
-// jobs so that the output rows being filled stay in cache, two adjacent
+// columns so that the output rows being filled stay in cache, two adjacent
 // rotation columns at a time.
-// With contiguous=false the contiguous jobs are skipped (the caller did them).
-void CopyBlockSpan(std::vector<Job>& jobs, ChecksumStream* streams, uint32_t block,
+// With contiguous=false the contiguous columns are skipped (the caller did them).
+void CopyBlockSpan(std::vector<ColumnRead>& columns, ChecksumStream* streams, uint32_t block,
                    std::ptrdiff_t first_offset, uint32_t lo, uint32_t hi, uint32_t copy_lo,
                    uint32_t copy_hi, bool contiguous = true) {
   auto stream_of = [&](size_t i) { return streams != nullptr ? &streams[i] : nullptr; };
-  // Frame `first` of this block would land at job.destination + first_offset *
+  // Frame `first` of this block would land at read.destination + first_offset *
   // stride (it may lie before the buffer when the range starts inside the
   // block; only frames >= copy_lo are written).
-  auto block_destination = [&](const Job& job) {
-    return job.destination + first_offset * std::ptrdiff_t(job.destination_stride);
+  auto block_destination = [&](const ColumnRead& read) {
+    return read.destination + first_offset * std::ptrdiff_t(read.destination_stride);
   };
   bool strided = false;
-  for (size_t i = 0; i < jobs.size(); ++i) {
-    const Job& job = jobs[i];
-    if (job.destination_stride != job.element_bytes) {
+  for (size_t i = 0; i < columns.size(); ++i) {
+    const ColumnRead& read = columns[i];
+    if (!read.contiguous()) {
       strided = true;
       continue;
     }
     if (!contiguous) continue;
-    StreamChunkPart(job, job.ref.base + uint64_t{block} * job.ref.block_stride, lo, hi, copy_lo,
-                    copy_hi, block_destination(job), stream_of(i));
+    StreamChunkPart(read, read.chunk(block), lo, hi, copy_lo,
+                    copy_hi, block_destination(read), stream_of(i));
   }
   for (uint32_t tile = lo; strided && tile < hi; tile += kTileFrames) {
     const uint32_t tile_end = std::min(hi, tile + kTileFrames);
-    for (size_t i = 0; i < jobs.size();) {
-      const Job& job = jobs[i];
-      if (job.destination_stride == job.element_bytes) {
+    for (size_t i = 0; i < columns.size();) {
+      const ColumnRead& read = columns[i];
+      if (read.contiguous()) {
         ++i;
         continue;
       }
-      const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
-      std::byte* destination = block_destination(job);
-      if (i + 1 < jobs.size() && AdjacentQuatRows(job, jobs[i + 1])) {
-        const Job& next = jobs[i + 1];
-        const std::byte* next_chunk = next.ref.base + uint64_t{block} * next.ref.block_stride;
+      const std::byte* chunk = read.chunk(block);
+      std::byte* destination = block_destination(read);
+      if (i + 1 < columns.size() && AdjacentQuatRows(read, columns[i + 1])) {
+        const ColumnRead& next = columns[i + 1];
+        const std::byte* next_chunk = next.chunk(block);
         const uint32_t a = std::max(tile, copy_lo);
         const uint32_t b = std::min(tile_end, copy_hi);
         const size_t bytes = size_t{tile_end - tile} * 16;
         if (streams != nullptr && a == tile && b == tile_end) {
           streams[i].UpdatePairAndInterleave16(
               streams[i + 1], chunk + size_t{tile} * 16, next_chunk + size_t{tile} * 16, bytes,
-              destination + size_t{tile} * job.destination_stride, job.destination_stride);
+              destination + size_t{tile} * read.destination_stride, read.destination_stride);
         } else {
           if (streams != nullptr) {
             streams[i].Update(chunk + size_t{tile} * 16, bytes);
@@ -107,14 +107,14 @@ void CopyBlockSpan(std::vector<Job>& jobs, ChecksumStream* streams, uint32_t blo
           }
           if (a < b) {
             ScatterColumnPair16(chunk + size_t{a} * 16, next_chunk + size_t{a} * 16, b - a,
-                                destination + size_t{a} * job.destination_stride,
-                                job.destination_stride);
+                                destination + size_t{a} * read.destination_stride,
+                                read.destination_stride);
           }
         }
         i += 2;
         continue;
       }
-      StreamChunkPart(job, chunk, tile, tile_end, copy_lo, copy_hi, destination, stream_of(i));
+      StreamChunkPart(read, chunk, tile, tile_end, copy_lo, copy_hi, destination, stream_of(i));
       ++i;
     }
   }
@@ -136,7 +136,9 @@ uint64_t StoredUnitChecksum(const MotionAccess& motion, const ChecksumUnits& uni
 Status UnitMismatch(const MotionAccess& motion, uint32_t column, const ColumnRef& ref,
                     uint32_t block, const ChecksumUnits& units, uint32_t unit) {
   uint32_t lo, hi;
-  ChecksumUnitFrames(units, unit, BlockValidFrames(motion.entry, block), &lo, &hi);
+  ChecksumUnitFrames(units, unit,
+                     BlockValidFrames(motion.entry.frame_count, motion.entry.block_frames, block),
+                     &lo, &hi);
   const std::byte* at =
       ref.base + uint64_t{block} * ref.block_stride + uint64_t{lo} * ref.element_bytes;
   std::string where = "column " + std::to_string(column) + " block " + std::to_string(block);
@@ -150,24 +152,23 @@ Status UnitMismatch(const MotionAccess& motion, uint32_t column, const ColumnRef
 // Uncompressed: block by block; when verifying, checksum unit by unit (the
 // whole chunk, or the 256-frame stripes that hold the requested frames), each
 // unit checked as soon as it has been copied.
-Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request,
-                        ReadScratch& scratch) {
+Status ReadUncompressed(const MotionAccess& motion, ReadScratch& scratch) {
   const ff::MotionEntry& e = motion.entry;
-  const uint32_t begin = request.frames.begin;
-  const uint32_t end = request.frames.end;
+  const uint32_t begin = scratch.plan.frames.begin;
+  const uint32_t end = scratch.plan.frames.end;
   const uint32_t p = e.block_frames;
-  const bool verify = request.verify_checksums;
+  const bool verify = scratch.plan.verify;
   const ChecksumUnits units = ChecksumUnitsOf(e.flags, p);
-  std::vector<Job>& jobs = scratch.jobs;
-  if (verify && scratch.streams.size() < jobs.size()) scratch.streams.resize(jobs.size());
+  std::vector<ColumnRead>& columns = scratch.plan.columns;
+  if (verify && scratch.streams.size() < columns.size()) scratch.streams.resize(columns.size());
   for (uint32_t block = begin / p; block <= (end - 1) / p; ++block) {
-    const uint32_t first = block * p;
-    const uint32_t valid = BlockValidFrames(e, block);
-    const uint32_t copy_lo = std::max(begin, first) - first;
-    const uint32_t copy_hi = std::min(end, first + valid) - first;
-    const std::ptrdiff_t first_offset = std::ptrdiff_t{first} - std::ptrdiff_t{begin};
+    const BlockSpan span = BlockSpanOf(e.frame_count, p, block, begin, end);
+    const uint32_t valid = span.valid;
+    const uint32_t copy_lo = span.copy_lo;
+    const uint32_t copy_hi = span.copy_hi;
+    const std::ptrdiff_t first_offset = std::ptrdiff_t{span.first} - std::ptrdiff_t{begin};
     if (!verify) {
-      CopyBlockSpan(jobs, nullptr, block, first_offset, copy_lo, copy_hi, copy_lo, copy_hi);
+      CopyBlockSpan(columns, nullptr, block, first_offset, copy_lo, copy_hi, copy_lo, copy_hi);
       continue;
     }
     // Verifying reads whole units; only the requested frames are copied.
@@ -178,20 +179,20 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request,
     // stream per column. Going unit by unit across the columns jumps to the
     // next column every 4 KiB, which the hardware prefetchers do not follow:
     // out of cache it cost 2.2x a copy of the same bytes (bench/python).
-    for (size_t i = 0; i < jobs.size(); ++i) {
-      const Job& job = jobs[i];
-      if (job.destination_stride != job.element_bytes) continue;
-      const std::byte* chunk = job.ref.base + uint64_t{block} * job.ref.block_stride;
+    for (size_t i = 0; i < columns.size(); ++i) {
+      const ColumnRead& read = columns[i];
+      if (!read.contiguous()) continue;
+      const std::byte* chunk = read.chunk(block);
       std::byte* destination =
-          job.destination + first_offset * std::ptrdiff_t(job.destination_stride);
+          read.destination + first_offset * std::ptrdiff_t(read.destination_stride);
       for (uint32_t unit = first_unit; unit <= last_unit; ++unit) {
         uint32_t lo, hi;
         ChecksumUnitFrames(units, unit, valid, &lo, &hi);
         ChecksumStream& stream = scratch.streams[i];
-        stream.Reset(ChecksumUnitSeed(units, job.column, block, unit));
-        StreamChunkPart(job, chunk, lo, hi, copy_lo, copy_hi, destination, &stream);
-        if (stream.Finish() != StoredUnitChecksum(motion, units, job.ref.ordinal, block, unit)) {
-          return UnitMismatch(motion, job.column, job.ref, block, units, unit);
+        stream.Reset(ChecksumUnitSeed(units, read.column, block, unit));
+        StreamChunkPart(read, chunk, lo, hi, copy_lo, copy_hi, destination, &stream);
+        if (stream.Finish() != StoredUnitChecksum(motion, units, read.ref.ordinal, block, unit)) {
+          return UnitMismatch(motion, read.column, read.ref, block, units, unit);
         }
       }
     }
@@ -200,16 +201,16 @@ Status ReadUncompressed(const MotionAccess& motion, const GetRequest& request,
     for (uint32_t unit = first_unit; unit <= last_unit; ++unit) {
       uint32_t lo, hi;
       ChecksumUnitFrames(units, unit, valid, &lo, &hi);
-      for (size_t i = 0; i < jobs.size(); ++i) {
-        scratch.streams[i].Reset(ChecksumUnitSeed(units, jobs[i].column, block, unit));
+      for (size_t i = 0; i < columns.size(); ++i) {
+        scratch.streams[i].Reset(ChecksumUnitSeed(units, columns[i].column, block, unit));
       }
-      CopyBlockSpan(jobs, scratch.streams.data(), block, first_offset, lo, hi, copy_lo, copy_hi,
+      CopyBlockSpan(columns, scratch.streams.data(), block, first_offset, lo, hi, copy_lo, copy_hi,
                     /*contiguous=*/false);
-      for (size_t i = 0; i < jobs.size(); ++i) {
-        if (jobs[i].destination_stride == jobs[i].element_bytes) continue;  // done above
+      for (size_t i = 0; i < columns.size(); ++i) {
+        if (columns[i].contiguous()) continue;  // done above
         if (scratch.streams[i].Finish() !=
-            StoredUnitChecksum(motion, units, jobs[i].ref.ordinal, block, unit)) {
-          return UnitMismatch(motion, jobs[i].column, jobs[i].ref, block, units, unit);
+            StoredUnitChecksum(motion, units, columns[i].ref.ordinal, block, unit)) {
+          return UnitMismatch(motion, columns[i].column, columns[i].ref, block, units, unit);
         }
       }
     }

@@ -1,57 +1,37 @@
-#include "engine/read_jobs.h"
+#include "engine/read_plan.h"
 
 #include <algorithm>
 #include <cstring>
 #include <limits>
 #include <string>
 
+#include "engine/row_scatter.h"
+
 namespace mocapdb::internal {
 namespace ff = file_format;
-namespace {
 
-template <size_t kBytes>
-void FillFramesOf(const std::byte* value, uint32_t count, std::byte* destination, size_t stride) {
-  std::byte element[kBytes];
-  std::memcpy(element, value, kBytes);
-  for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, element, kBytes);
-}
-
-void FillFrames(const std::byte* value, uint32_t count, uint32_t element_bytes,
-                std::byte* destination, size_t stride) {
-  if (element_bytes == 16) {
-    FillFramesOf<16>(value, count, destination, stride);
-  } else {
-    FillFramesOf<12>(value, count, destination, stride);
+Status VerifyHeaderRegion(const MotionAccess& motion) {
+  if (Checksum64(motion.extent, motion.entry.table_offset, ChecksumSeed::kHeader) !=
+      motion.entry.header_checksum) {
+    return Status::Corruption(motion.Where(motion.entry.extent_offset, "header") +
+                              "checksum mismatch");
   }
+  return Status::Ok();
 }
-
-}  // namespace
 
 ReadScratch& ThreadReadScratch() {
   thread_local ReadScratch scratch;
   return scratch;
 }
 
-void CopyFrames(const std::byte* source, uint32_t count, uint32_t element_bytes,
-                std::byte* destination, size_t stride) {
-  if (count == 0) return;
-  if (stride == element_bytes) {
-    std::memcpy(destination, source, size_t{count} * element_bytes);
-  } else if (element_bytes == 16) {
-    for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, source + i * 16, 16);
-  } else {
-    for (uint32_t i = 0; i < count; ++i) std::memcpy(destination + i * stride, source + i * 12, 12);
-  }
-}
-
-void Poison(const PoseBuffer& out) {
+void PoisonOutput(const PoseBuffer& out) {
   constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
   std::fill(out.rotations.begin(), out.rotations.end(), Quat{kNan, kNan, kNan, kNan});
   std::fill(out.root_positions.begin(), out.root_positions.end(), Vec3{kNan, kNan, kNan});
   std::fill(out.translations.begin(), out.translations.end(), Vec3{kNan, kNan, kNan});
 }
 
-Status CheckRequest(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out) {
+Status CheckRead(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out) {
   const ff::MotionEntry& e = motion.entry;
   auto what = [&] { return *motion.path + ": motion '" + std::string(motion.key) + "': "; };
   if (request.frames.begin > request.frames.end || request.frames.end > e.frame_count) {
@@ -78,18 +58,21 @@ Status CheckRequest(const MotionAccess& motion, const GetRequest& request, const
   return Status::Ok();
 }
 
-Status PlanJobs(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out,
-                std::vector<Job>* jobs) {
+Status PlanRead(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out,
+                ReadPlan* plan) {
   const ff::MotionEntry& e = motion.entry;
   const uint32_t frames = request.frames.size();
-  jobs->clear();
+  plan->frames = request.frames;
+  plan->verify = request.verify_checksums;
+  plan->columns.clear();
+  if (plan->verify) MOCAPDB_RETURN_IF_ERROR(VerifyHeaderRegion(motion));
   auto add = [&](uint32_t column, std::byte* destination, size_t stride) -> Status {
     MOCAPDB_ASSIGN_OR_RETURN(ColumnRef ref, ResolveColumn(motion, column));
     if (ref.constant) {
       FillFrames(ref.base, frames, ref.element_bytes, destination, stride);
       return Status::Ok();
     }
-    jobs->push_back(Job{column, ref.element_bytes, destination, stride, ref});
+    plan->columns.push_back(ColumnRead{column, ref.element_bytes, destination, stride, ref});
     return Status::Ok();
   };
   if (!out.rotations.empty()) {

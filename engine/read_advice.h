@@ -1,0 +1,26 @@
+// Cold reads (spec/format.md 6.2.2): a materializing read knows every byte
+// range it will touch before it touches one (the read plan), so when those
+// bytes are not in memory it tells the kernel all of them at once
+// (madvise MADV_WILLNEED on exactly those ranges: their reads are queued
+// together, and the copy then waits on them) instead of letting the copy's
+// page faults read them one after another. The map itself is MADV_RANDOM
+// (mapped_file.cc), so a fault reads its own page and no read-around of bytes
+// nobody asked for. Views are not advised: they stay a pointer into the map.
+//
+// Whether the bytes are in memory is told by timing the first touch of each
+// planned column (a load: nanoseconds when mapped, a few microseconds for a
+// minor fault, tens of microseconds or more for a read from the disk), so a
+// warm read makes no system call. A column whose first chunk is in memory
+// while its later ones are not is not advised: its faults read page by page.
+// Internal to engine/.
+#pragma once
+
+#include "engine/motion_access.h"
+#include "engine/read_plan.h"
+
+namespace mocapdb::internal {
+
+// REQUIRES: scratch.plan made by PlanRead for `motion`, not empty.
+void AdviseColdRead(const MotionAccess& motion, ReadScratch& scratch);
+
+}  // namespace mocapdb::internal

@@ -1,0 +1,82 @@
+// The plan of one materializing read (Database::Get), made before a byte of
+// motion data is read: the request checked against the motion, constant
+// columns written at once, and for every other output column where it goes
+// and where its chunks lie. The executor of the motion's storage kind then
+// runs the plan top to bottom: uncompressed_read.h (column chunks in the map)
+// or compressed_read.h (zstd fragments). Internal to engine/.
+//
+//   Database::Get -> CheckRead -> PlanRead -> AdviseColdRead -> ReadUncompressed
+//                                                            or ReadCompressed
+//
+// On a failed read the caller poisons the output (PoisonOutput), so no number
+// from a damaged chunk survives in it.
+//
+// Thread safety: reentrant; the plan lives in per-thread scratch (thread_local)
+// that reads reuse, so a steady stream of reads allocates nothing.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "engine/motion_access.h"
+#include "format/checksum.h"
+#include "mocapdb/database.h"
+
+namespace mocapdb::internal {
+
+// One output column of a read: stored column `column` goes to `destination`.
+struct ColumnRead {
+  uint32_t column = 0;
+  uint32_t element_bytes = 16;       // 16 rotation, 12 translation
+  std::byte* destination = nullptr;  // element of frame request.frames.begin
+  size_t destination_stride = 0;     // bytes between consecutive frames
+  ColumnRef ref;                     // where the stored column lies (checked)
+
+  // Joint-major output: the frames of a chunk land side by side.
+  bool contiguous() const { return destination_stride == element_bytes; }
+  // Uncompressed: the chunk of this column in block `block`.
+  const std::byte* chunk(uint32_t block) const { return ref.base + uint64_t{block} * ref.block_stride; }
+};
+
+struct ReadPlan {
+  FrameRange frames;
+  bool verify = false;
+  std::vector<ColumnRead> columns;  // varying columns only; constants are written
+  bool empty() const { return frames.size() == 0 || columns.empty(); }
+};
+
+// Stored bytes [begin, end) in the map.
+struct ByteRange {
+  const std::byte* begin = nullptr;
+  const std::byte* end = nullptr;
+};
+
+// The per-thread state reads reuse: the plan, the checksum streams of a
+// verifying uncompressed read, one decompressed fragment, the byte ranges of a
+// cold read (read_advice.h).
+struct ReadScratch {
+  ReadPlan plan;
+  std::vector<ByteRange> ranges;
+  std::vector<ChecksumStream> streams;
+  std::vector<std::byte> fragment;
+};
+ReadScratch& ThreadReadScratch();
+
+// InvalidArgument unless the frames, joints and buffer sizes fit the motion.
+Status CheckRead(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out);
+
+// Fills *plan (verifying the header region first when the request verifies);
+// constant columns and absent root positions are written into `out` now.
+// REQUIRES: CheckRead passed.
+Status PlanRead(const MotionAccess& motion, const GetRequest& request, const PoseBuffer& out,
+                ReadPlan* plan);
+
+// Corruption unless the header region (column table, constants, key,
+// warnings) matches its checksum.
+Status VerifyHeaderRegion(const MotionAccess& motion);
+
+// Overwrites every output buffer with NaN (after a failed read).
+void PoisonOutput(const PoseBuffer& out);
+
+}  // namespace mocapdb::internal
