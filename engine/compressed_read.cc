@@ -88,8 +88,8 @@ Status ReadCompressed(const MotionAccess& motion, ReadScratch& scratch) {
       uint32_t joint = JointFragments(mode) ? joint_of(read) : 0;
       uint32_t fragment = FragmentOf(mode, read.column, e.joint_count, block, e.block_count);
       if (fragment != loaded) {
-        MOCAPDB_RETURN_IF_ERROR(LoadFragment(motion, fragment, joint, counts,
-                                             scratch.plan.verify, &scratch.fragment));
+        MOCAPDB_RETURN_IF_ERROR(
+            LoadFragment(motion, fragment, joint, counts, scratch.plan.verify, &scratch.fragment));
         loaded = fragment;
       }
       uint64_t chunk_bytes = read.element_bytes == 16 ? QuatChunkBytes(p) : VecChunkBytes(p);
@@ -101,7 +101,8 @@ Status ReadCompressed(const MotionAccess& motion, ReadScratch& scratch) {
             "chunk outside its fragment");
       }
       const std::byte* chunk = scratch.fragment.data() + read.ref.offset;
-      CopyFrames(chunk + size_t{copy_lo} * read.element_bytes, copy_hi - copy_lo, read.element_bytes,
+      CopyFrames(chunk + size_t{copy_lo} * read.element_bytes, copy_hi - copy_lo,
+                 read.element_bytes,
                  read.destination + size_t{first + copy_lo - begin} * read.destination_stride,
                  read.destination_stride);
     }

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <new>
 
-#include "engine/database_impl.h"
 #include "engine/compressed_read.h"
+#include "engine/database_impl.h"
 #include "engine/motion_ref_access.h"
 #include "engine/motion_warnings.h"
 #include "engine/read_advice.h"

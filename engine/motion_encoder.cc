@@ -3,57 +3,14 @@
 #include <cstring>
 #include <string>
 
-#include "engine/compression.h"
+#include "engine/chunk_fill.h"
+#include "engine/compressed_write.h"
 #include "engine/motion_geometry.h"
 #include "engine/motion_warnings.h"
+#include "engine/uncompressed_write.h"
 
 namespace mocapdb::internal {
 namespace ff = file_format;
-namespace {
-
-// The element of column c at frame f, as bytes (16 for a rotation, 12 for a translation).
-const std::byte* Element(const Motion& motion, uint32_t column, uint32_t frame) {
-  uint32_t joints = static_cast<uint32_t>(motion.joint_count());
-  if (column < joints) {
-    return reinterpret_cast<const std::byte*>(&motion.rotation(frame, column));
-  }
-  return reinterpret_cast<const std::byte*>(&motion.translation(frame, column - joints));
-}
-
-bool ColumnIsConstant(const Motion& motion, uint32_t column, uint32_t element_bytes) {
-  if (motion.frame_count == 0) return false;
-  const std::byte* first = Element(motion, column, 0);
-  for (uint32_t f = 1; f < motion.frame_count; ++f) {
-    if (std::memcmp(Element(motion, column, f), first, element_bytes) != 0) return false;
-  }
-  return true;
-}
-
-// Writes block b of column c into `chunk`: the block's frames, then padding
-// (zeros, or copies of the last frame when `repeat_last`) up to P frames.
-void FillChunk(const Motion& motion, uint32_t column, uint32_t element_bytes, uint32_t block,
-               uint32_t block_frames, bool repeat_last, std::byte* chunk) {
-  uint32_t first = block * block_frames;
-  uint32_t valid =
-      motion.frame_count - first < block_frames ? motion.frame_count - first : block_frames;
-  for (uint32_t i = 0; i < valid; ++i) {
-    std::memcpy(chunk + size_t{i} * element_bytes, Element(motion, column, first + i),
-                element_bytes);
-  }
-  if (repeat_last && valid > 0) {
-    for (uint32_t i = valid; i < block_frames; ++i) {
-      std::memcpy(chunk + size_t{i} * element_bytes, Element(motion, column, first + valid - 1),
-                  element_bytes);
-    }
-  }
-}
-
-uint32_t ValidFrames(uint32_t frame_count, uint32_t block, uint32_t block_frames) {
-  uint32_t first = block * block_frames;
-  return frame_count - first < block_frames ? frame_count - first : block_frames;
-}
-
-}  // namespace
 
 Status ValidatePut(std::string_view key, const Motion& motion, const Layout& layout) {
   if (key.empty() || key.size() > ff::kMaxKeyLength) {
@@ -136,7 +93,7 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
     if (column.constant) {
       desc.offset = constant_at - constants_offset;
       desc.ordinal = ff::kConstantColumnBit | column.ordinal;
-      std::memcpy(extent.data() + constant_at, Element(motion, c, 0), element_bytes(c));
+      std::memcpy(extent.data() + constant_at, ColumnElement(motion, c, 0), element_bytes(c));
       constant_at += element_bytes(c);
     } else {
       desc.offset = compressed ? column.offset_in_fragment : column.data_offset;
@@ -151,63 +108,15 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
                 warnings_record.size());
   }
 
+  // One writer per storage kind.
   if (!compressed) {
-    std::byte* data = extent.data() + data_offset;
-    for (uint32_t c = 0; c < columns; ++c) {
-      const ColumnPlan& column = plan.columns[c];
-      if (column.constant) continue;
-      for (uint32_t b = 0; b < blocks; ++b) {
-        std::byte* chunk = data + column.data_offset + uint64_t{b} * column.block_stride;
-        FillChunk(motion, c, element_bytes(c), b, plan.block_frames, false, chunk);
-        const uint32_t valid = ValidFrames(frames, b, plan.block_frames);
-        for (uint32_t unit = 0; unit < units.per_block; ++unit) {
-          uint32_t lo, hi;
-          ChecksumUnitFrames(units, unit, valid, &lo, &hi);
-          uint64_t checksum =
-              Checksum64(chunk + uint64_t{lo} * element_bytes(c),
-                         uint64_t{hi - lo} * element_bytes(c), ChecksumUnitSeed(units, c, b, unit));
-          std::memcpy(
-              extent.data() + table_offset +
-                  ChecksumUnitIndex(units, column.ordinal, blocks, b, unit) * sizeof(uint64_t),
-              &checksum, sizeof(checksum));
-        }
-      }
-    }
+    WriteUncompressedChunks(motion, plan, units, extent.data() + data_offset,
+                            extent.data() + table_offset);
   } else {
-    std::vector<std::byte> raw;
+    std::vector<ff::FragmentDesc> fragments;
     std::vector<std::byte> stored;
-    std::vector<ff::FragmentDesc> fragments(plan.fragment_count);
-    for (uint64_t f = 0; f < plan.fragment_count; ++f) {
-      bool joint_fragments = JointFragments(layout.mode);
-      const auto [joint, block] = PlaceOfFragment(layout.mode, f, blocks);
-      FragmentShape shape = ShapeOfFragment(layout.mode, plan.block_frames, joint, !constant[joint],
-                                            plan.varying_quats, plan.varying_vecs);
-      if (blocks == 0) shape = FragmentShape{plan.block_frames, 0, 0};
-      if (shape.raw_size() > ff::kMaxRawFragmentBytes) {
-        return Status::InvalidArgument("motion '" + std::string(key) +
-                                       "': a compressed fragment of " +
-                                       std::to_string(shape.raw_size()) +
-                                       " bytes exceeds the 1 GiB limit; store it with "
-                                       "frame:P or joint-frame:P");
-      }
-      ff::FragmentDesc& desc = fragments[f];
-      desc.offset = stored.size();
-      if (shape.raw_size() > 0) {
-        raw.assign(shape.raw_size(), std::byte{0});
-        for (uint32_t c = 0; c < columns; ++c) {
-          if (constant[c]) continue;
-          bool in_fragment = !joint_fragments || c == joint || (joint == 0 && c >= joints);
-          if (!in_fragment) continue;
-          FillChunk(motion, c, element_bytes(c), block, plan.block_frames, true,
-                    raw.data() + plan.columns[c].offset_in_fragment);
-        }
-        MOCAPDB_RETURN_IF_ERROR(CompressFragment(raw, shape, layout.zstd_level, &stored));
-      }
-      desc.stored_length = static_cast<uint32_t>(stored.size() - desc.offset);
-      desc.raw_length = static_cast<uint32_t>(shape.raw_size());
-      desc.checksum = Checksum64(stored.data() + desc.offset, desc.stored_length,
-                                 ff::FragmentSeed(static_cast<uint32_t>(f), desc.raw_length));
-    }
+    MOCAPDB_RETURN_IF_ERROR(
+        WriteCompressedFragments(key, motion, layout, plan, constant, &fragments, &stored));
     // A motion of 0 frames has no fragments: fragments.data() may be null,
     // which memcpy may not be given even for 0 bytes.
     if (table_bytes > 0) std::memcpy(extent.data() + table_offset, fragments.data(), table_bytes);

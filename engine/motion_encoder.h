@@ -1,7 +1,9 @@
 // Encodes a Motion into a motion extent (spec/format.md sections 3.3 to 3.8
-// and 5): the column table, the constants, the key, the chunk checksum or
-// fragment table, and the column chunks, uncompressed or compressed per
-// fragment. Internal to engine/.
+// and 5), the write half of Database::Put: the plan of the stored units
+// (PlanMotion, motion_geometry.h), the header region (column table,
+// constants, key, warnings), then the writer of the storage kind:
+// uncompressed_write.h (chunks and their checksum table) or
+// compressed_write.h (fragments and the fragment table). Internal to engine/.
 #pragma once
 
 #include <cstddef>

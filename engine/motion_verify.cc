@@ -39,7 +39,8 @@ Status VerifyMotionData(const MotionAccess& motion, std::vector<std::string>* pr
       const std::byte* chunk = ref->base + uint64_t{b} * ref->block_stride;
       for (uint32_t unit = 0; unit < units.per_block; ++unit) {
         uint32_t lo, hi;
-        ChecksumUnitFrames(units, unit, BlockValidFrames(e.frame_count, e.block_frames, b), &lo, &hi);
+        ChecksumUnitFrames(units, unit, BlockValidFrames(e.frame_count, e.block_frames, b), &lo,
+                           &hi);
         uint64_t got =
             Checksum64(chunk + uint64_t{lo} * ref->element_bytes,
                        uint64_t{hi - lo} * ref->element_bytes, ChecksumUnitSeed(units, c, b, unit));

@@ -48,8 +48,8 @@ ByteRange RangeOf(const MotionAccess& motion, const ReadPlan& plan, const Column
   const ff::MotionEntry& e = motion.entry;
   if (motion.compressed()) {
     ff::FragmentDesc desc;
-    const uint32_t fragment = FragmentOf(motion.mode(), read.column, e.joint_count, block,
-                                         e.block_count);
+    const uint32_t fragment =
+        FragmentOf(motion.mode(), read.column, e.joint_count, block, e.block_count);
     std::memcpy(&desc, motion.table() + uint64_t{fragment} * sizeof(desc), sizeof(desc));
     if (desc.offset > e.data_length || desc.stored_length > e.data_length - desc.offset) return {};
     return {motion.data() + desc.offset, motion.data() + desc.offset + desc.stored_length};

@@ -1,4 +1,4 @@
-// Cold reads (spec/format.md 6.2.2): a materializing read knows every byte
+// Cold reads (spec/format.md 6.5): a materializing read knows every byte
 // range it will touch before it touches one (the read plan), so when those
 // bytes are not in memory it tells the kernel all of them at once
 // (madvise MADV_WILLNEED on exactly those ranges: their reads are queued

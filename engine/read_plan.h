@@ -36,7 +36,9 @@ struct ColumnRead {
   // Joint-major output: the frames of a chunk land side by side.
   bool contiguous() const { return destination_stride == element_bytes; }
   // Uncompressed: the chunk of this column in block `block`.
-  const std::byte* chunk(uint32_t block) const { return ref.base + uint64_t{block} * ref.block_stride; }
+  const std::byte* chunk(uint32_t block) const {
+    return ref.base + uint64_t{block} * ref.block_stride;
+  }
 };
 
 struct ReadPlan {

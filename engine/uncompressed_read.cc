@@ -77,8 +77,8 @@ void CopyBlockSpan(std::vector<ColumnRead>& columns, ChecksumStream* streams, ui
       continue;
     }
     if (!contiguous) continue;
-    StreamChunkPart(read, read.chunk(block), lo, hi, copy_lo,
-                    copy_hi, block_destination(read), stream_of(i));
+    StreamChunkPart(read, read.chunk(block), lo, hi, copy_lo, copy_hi, block_destination(read),
+                    stream_of(i));
   }
   for (uint32_t tile = lo; strided && tile < hi; tile += kTileFrames) {
     const uint32_t tile_end = std::min(hi, tile + kTileFrames);
