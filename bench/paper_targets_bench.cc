@@ -13,13 +13,24 @@
 //   BM_View/mocapdb/<layout>/4000x38/joint/warm              a zero-copy view of one joint
 //   BM_FindView/mocapdb/<layout>/4000x38/joint/warm          key lookup, then the view
 //   BM_ViewTouch/mocapdb/<layout>/4000x38/joint/warm         lookup, view, every quaternion read
+//   BM_ColdRead/disk-pread/floor/4000x38/<part>/cold         the disk's own speed for those bytes
+//   BM_ColdRead/disk-pread-64k/floor/4000x38/<part>/cold     the same bytes in 64 KiB preads
+//
+// Cold cases run kColdRepetitions repetitions of 5 gets each and report the
+// median repetition: other engineers' builds share the disk and the cores.
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <string>
 #include <vector>
 
 #include "bench/baselines/harness.h"
 #include "bench/baselines/mocapdb_store.h"
+#include "bench/baselines/page_cache.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::bench {
@@ -31,6 +42,13 @@ constexpr uint32_t kMotions = 8;
 constexpr uint32_t kRangeFrames = 400;
 constexpr uint32_t kProbes = 64;
 constexpr uint32_t kBlock = 200;
+constexpr int kColdRepetitions = 5;
+
+// Cold gets: several repetitions, the median reported (the warm ones keep the
+// harness's least of five).
+void ConfigureCold(benchmark::internal::Benchmark* benchmark) {
+  benchmark->Repetitions(kColdRepetitions)->ReportAggregatesOnly(true);
+}
 
 Dataset MakeMotions() {
   Dataset dataset;
@@ -168,6 +186,7 @@ void RegisterGets() {
                 RunGets(state, workload);
               });
           Configure(benchmark, cold);
+          if (cold) ConfigureCold(benchmark);
         }
       }
       if (engine.name != "mocapdb") continue;
@@ -198,6 +217,146 @@ void RegisterGets() {
   }
 }
 
+// The disk's own speed for the bytes of a get: a plain file holding every
+// motion twice, frame-major (poses, then root positions) and joint-major
+// (each joint's rotations over every frame), read with one pread per
+// contiguous run into the output after the file is dropped from the page
+// cache. `all` and `frames:400` read frame-major rows and their root
+// positions (two runs), `joint` one joint-major column (one run): the least a
+// cold get of those bytes can cost on this disk.
+class DiskFloor {
+ public:
+  static Result<const DiskFloor*> Get() {
+    static Result<DiskFloor*> made = Make();
+    MOCAPDB_RETURN_IF_ERROR(made.status());
+    return *made;
+  }
+  const std::string& path() const { return path_; }
+  int fd() const { return fd_; }
+  uint64_t FrameMajor(uint32_t motion) const { return uint64_t{motion} * kMotionBytes; }
+  uint64_t Roots(uint32_t motion) const { return FrameMajor(motion) + kRotationBytes; }
+  uint64_t JointMajor(uint32_t motion, uint32_t joint) const {
+    return Roots(motion) + kRootBytes + uint64_t{joint} * kFrames * sizeof(Quat);
+  }
+
+ private:
+  static constexpr uint64_t kRotationBytes = uint64_t{kFrames} * kJoints * sizeof(Quat);
+  static constexpr uint64_t kRootBytes = uint64_t{kFrames} * sizeof(Vec3);
+  static constexpr uint64_t kMotionBytes = 2 * kRotationBytes + kRootBytes;
+
+  static Result<DiskFloor*> Make() {
+    auto* floor = new DiskFloor;
+    floor->path_ = BenchDirectory() + "/disk-floor.bin";
+    floor->fd_ = ::open(floor->path_.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (floor->fd_ < 0) return Status::IOError(floor->path_ + ": " + std::strerror(errno));
+    std::vector<std::byte> bytes(kMotionBytes);
+    for (uint32_t m = 0; m < kMotions; ++m) {
+      const Motion& motion = Motions().motions[m].motion;
+      std::byte* at = bytes.data();
+      std::memcpy(at, motion.rotations.data(), kRotationBytes);
+      at += kRotationBytes;
+      for (uint32_t f = 0; f < kFrames; ++f, at += sizeof(Vec3)) {
+        Vec3 root = motion.RootPosition(f);
+        std::memcpy(at, &root, sizeof(Vec3));
+      }
+      for (uint32_t j = 0; j < kJoints; ++j) {
+        for (uint32_t f = 0; f < kFrames; ++f, at += sizeof(Quat)) {
+          std::memcpy(at, &motion.rotation(f, j), sizeof(Quat));
+        }
+      }
+      if (::pwrite(floor->fd_, bytes.data(), bytes.size(), floor->FrameMajor(m)) !=
+          ssize_t(bytes.size())) {
+        return Status::IOError(floor->path_ + ": pwrite: " + std::strerror(errno));
+      }
+    }
+    return floor;
+  }
+
+  std::string path_;
+  int fd_ = -1;
+};
+
+// One pread of `bytes`, or (piece > 0) preads of `piece` bytes in file order,
+// the way an engine with 64 KiB pages reads a value: on a virtio disk the
+// kernel's readahead then keeps several requests in flight.
+Status PreadAll(int fd, std::byte* into, uint64_t bytes, uint64_t offset, uint64_t piece) {
+  const uint64_t step = piece == 0 ? bytes : piece;
+  for (uint64_t done = 0; done < bytes; done += step) {
+    const uint64_t n = std::min(step, bytes - done);
+    if (::pread(fd, into + done, n, off_t(offset + done)) != ssize_t(n)) {
+      return Status::IOError(std::string("disk floor pread: ") + std::strerror(errno));
+    }
+  }
+  return Status::Ok();
+}
+
+void RunDiskFloor(benchmark::State& state, const Part& part, uint64_t piece) {
+  static const Status possible = CheckColdRunsPossible(BenchDirectory());
+  if (!possible.ok()) {
+    state.SkipWithError(("cold run impossible: " + std::string(possible.message())).c_str());
+    return;
+  }
+  Result<const DiskFloor*> floor = DiskFloor::Get();
+  if (!floor.ok()) {
+    state.SkipWithError(floor.status().ToString().c_str());
+    return;
+  }
+  const std::vector<Probe> probes = part.probes();
+  std::vector<std::byte> out(uint64_t{kFrames} * (kJoints * sizeof(Quat) + sizeof(Vec3)));
+  uint64_t bytes = 0;
+  size_t next = 0;
+  for (auto _ : state) {
+    const Probe& probe = probes[next];
+    next = next + 1 == probes.size() ? 0 : next + 1;
+    state.PauseTiming();
+    Status status = DropPageCache({(*floor)->path()});
+    state.ResumeTiming();
+    const uint32_t frames = probe.frames.size();
+    if (status.ok() && !probe.joints.empty()) {
+      status = PreadAll((*floor)->fd(), out.data(), uint64_t{frames} * sizeof(Quat),
+                        (*floor)->JointMajor(probe.motion, probe.joints[0]) +
+                            uint64_t{probe.frames.begin} * sizeof(Quat),
+                        piece);
+    } else if (status.ok()) {
+      const uint64_t rows = uint64_t{frames} * kJoints * sizeof(Quat);
+      status = PreadAll((*floor)->fd(), out.data(), rows,
+                        (*floor)->FrameMajor(probe.motion) +
+                            uint64_t{probe.frames.begin} * kJoints * sizeof(Quat),
+                        piece);
+      if (status.ok() && part.root_positions) {
+        status = PreadAll(
+            (*floor)->fd(), out.data() + rows, uint64_t{frames} * sizeof(Vec3),
+            (*floor)->Roots(probe.motion) + uint64_t{probe.frames.begin} * sizeof(Vec3), piece);
+      }
+    }
+    if (!status.ok()) {
+      state.SkipWithError(status.ToString().c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(out.data());
+    bytes += ProbeBytes(probe, kJoints, part.root_positions);
+  }
+  state.SetBytesProcessed(int64_t(bytes));
+}
+
+void RegisterDiskFloor() {
+  const std::vector<Part> parts = {{"all", true, WholeProbes},
+                                   {"joint", false, JointProbes},
+                                   {Numbered("frames:", kRangeFrames), true, RangeProbes}};
+  const std::pair<const char*, uint64_t> readers[] = {{"disk-pread", 0},
+                                                      {"disk-pread-64k", uint64_t{64} << 10}};
+  for (const auto& [reader, piece] : readers) {
+    for (const Part& part : parts) {
+      std::string name = "BM_ColdRead/" + std::string(reader) + "/floor/" +
+                         ShapeName(kFrames, kJoints) + "/" + part.name + "/cold";
+      auto* benchmark = benchmark::RegisterBenchmark(
+          name.c_str(), [=](benchmark::State& state) { RunDiskFloor(state, part, piece); });
+      Configure(benchmark, true);
+      ConfigureCold(benchmark);
+    }
+  }
+}
+
 void RegisterValueGets() {
   Layout full;
   std::vector<uint32_t> motions;
@@ -220,6 +379,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   mocapdb::bench::RegisterGets();
   mocapdb::bench::RegisterValueGets();
+  mocapdb::bench::RegisterDiskFloor();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

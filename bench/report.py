@@ -84,9 +84,13 @@ def load_results():
             # Warm benchmarks of the paper programs run a few repetitions and
             # report aggregates: the least ("min") is the one least disturbed by
             # the other work on the machine. Other aggregates are left out.
-            if run.get("run_type") == "aggregate" and run.get("aggregate_name") != "min":
-                continue
+            # Cold gets of paper_targets_bench run several repetitions too and
+            # report the median one: a cold get waits on a disk the other
+            # work shares, so its least is luck and its median the estimate.
             name = base_name(run.get("run_name", run["name"]))
+            wanted = "median" if name.endswith("/cold") else "min"
+            if run.get("run_type") == "aggregate" and run.get("aggregate_name") != wanted:
+                continue
             record = dict(run)
             record["program"] = program
             if run.get("error_occurred"):
@@ -432,6 +436,45 @@ def fig4_section(runs):
     return "".join(text)
 
 
+COLD_REPETITIONS = 5
+BASELINES = ("bdb-hash-4k", "bdb-hash-64k", "bdb-btree-4k", "bdb-btree-64k", "tc-hash", "lmdb")
+
+
+def cold_targets_text(runs, shape):
+    """Issue 14's cold-read targets, each beside the disk's own pread of the same bytes."""
+    get = lambda e, layout, part: us(runs, get_name("Get", e, layout, shape, part, "cold"))
+    disk = lambda part: us(runs, f"BM_ColdRead/disk-pread/floor/{shape}/{part}/cold")
+    if disk("all") is None and get("mocapdb", "FullAccess", "all") is None:
+        return ""
+    rows = []
+    layouts = ("FullAccess", "ByFrame:200", "ByJoint", "ByJointAndFrame:200")
+    for part in ("all", "joint", "frames:400"):
+        for layout in layouts:
+            mine = get("mocapdb", layout, part)
+            found = [(get(e, layout, part), e) for e in BASELINES if get(e, layout, part)]
+            best, engine = min(found) if found else (None, None)
+            ok = None if mine is None or best is None else mine <= best
+            rows.append((f"`{part}` cold, {layout}",
+                         f"no slower than the best baseline (`{engine}`, {fmt_us(best)})",
+                         fmt_us(mine), fmt_us(disk(part)), verdict(ok)))
+    mine = get("mocapdb", "ByJoint", "joint")
+    found = [(get(e, layout, "joint"), f"`{e}` {layout}") for e in BASELINES for layout in layouts
+             if get(e, layout, "joint")]
+    best, which = min(found) if found else (None, None)
+    rows.append(("`joint` cold, mocapdb ByJoint", f"faster than every baseline in every layout "
+                 f"(fastest: {which}, {fmt_us(best)})", fmt_us(mine), fmt_us(disk("joint")),
+                 verdict(None if mine is None or best is None else mine < best)))
+    return ("\n### Issue 14 targets: cold reads\n\n"
+            "Cold: the store reopened and its files dropped from the page cache before every get; "
+            f"median of {COLD_REPETITIONS} repetitions of 5 gets, wall-clock. The floor is the "
+            "disk's own speed for the same bytes: `BM_ColdRead/disk-pread`, one `pread` per "
+            "contiguous run of a plain file holding them (frame-major rows and root positions, or "
+            "one joint-major column), dropped from the page cache the same way, in the same run. "
+            "Other engineers' builds shared the disk and the two cores (load in the machine "
+            "table).\n\n" +
+            table(["workload", "target", "mocapdb", "disk floor", "verdict"], rows))
+
+
 def targets_section(runs):
     shape = "4000x38"
     if not any(k.startswith("BM_Get/") and f"/{shape}/" in k for k in runs):
@@ -502,6 +545,9 @@ def targets_section(runs):
     checks.append(("(issue 3) one joint, ByJoint vs FullAccess", ">= 20x faster", fmt_ratio(r),
                    verdict(None if r is None else r >= 20)))
     text.append(table(["workload", "target", "measured", "verdict"], checks))
+    text.append(cold_targets_text(runs, shape))
+    disk = {p: us(runs, f"BM_ColdRead/disk-pread/floor/{shape}/{p}/cold")
+            for p in ("all", "joint", "frames:400")}
     for cache in ("warm", "cold"):
         for part in ("all", "joint", "frames:400"):
             rows = []
@@ -515,7 +561,9 @@ def targets_section(runs):
                 rows.append(row)
             head = f"\n### `{part}`, {cache}" + (
                 f" (memcpy: {fmt_us(floor[part])})" if cache == "warm" else
-                " (store reopened and its pages dropped before each get)")
+                " (store reopened and its pages dropped before each get; median of "
+                f"{COLD_REPETITIONS} repetitions of 5 gets; the disk's own `pread` of the same "
+                f"bytes: {fmt_us(disk[part])})")
             text.append(head + "\n\n")
             text.append(table(["layout"] + [f"`{e}`" for e in ENGINES if e != "memcpy"], rows))
     value_rows = []

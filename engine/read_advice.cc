@@ -32,11 +32,9 @@ uint64_t Ticks() {
 }
 #endif
 
-bool TouchReadsDisk(const std::byte* at) {
-  const uint64_t start = Ticks();
+void Touch(const std::byte* at) {
   std::byte value = *static_cast<const volatile std::byte*>(at);
   static_cast<void>(value);
-  return Ticks() - start > kColdTouchTicks;
 }
 
 // The stored bytes block `block` of column `read` contributes to the read:
@@ -82,12 +80,17 @@ void AdviseColdRead(const MotionAccess& motion, ReadScratch& scratch) {
   const uint32_t first_block = plan.frames.begin / p;
   const uint32_t last_block = (plan.frames.end - 1) / p;
   bool cold = false;
+  uint64_t before = Ticks();
   for (const ColumnRead& read : plan.columns) {
     const ByteRange range = RangeOf(motion, plan, read, first_block);
-    if (range.begin != range.end && TouchReadsDisk(range.begin)) {
+    if (range.begin == range.end) continue;
+    Touch(range.begin);
+    const uint64_t after = Ticks();
+    if (after - before > kColdTouchTicks) {
       cold = true;
       break;
     }
+    before = after;
   }
   if (!cold) return;
   // Every range, in file order, neighbours less than a page apart merged: one
