@@ -431,13 +431,17 @@ bool PullNode(const PhaseIndex& index, WorkMeter* meter, QueryPlan::Node* node, 
 void ResetNode(QueryPlan::Node* node, WorkMeter* meter) {
   uint64_t bytes =
       node->out.hits.size() * sizeof(PlanHit) + node->out.phases.size() * sizeof(PhaseRef);
-  for (const ChainStage& stage : node->stages) bytes += stage.steps.size() * sizeof(Step);
-  meter->Release(bytes);
   node->out.hits.clear();
   node->out.phases.clear();
   node->ready = 0;
   node->exhausted = false;
-  node->stages.clear();
+  // The stages are emptied, not destroyed: their buffers keep their capacity
+  // for the next motion, so a motion's evaluation allocates only to grow.
+  for (ChainStage& stage : node->stages) {
+    bytes += stage.steps.size() * sizeof(Step);
+    stage.Clear();
+  }
+  meter->Release(bytes);
   node->materialized = 0;
   node->consumed.assign(node->consumed.size(), 0);
   for (const std::unique_ptr<QueryPlan::Node>& child : node->children) {

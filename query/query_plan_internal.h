@@ -39,6 +39,17 @@ struct ChainStage {
   size_t right = 0;                  // the next hit of operand i to take (`&`)
   std::vector<uint32_t> open_left;   // `&`: intervals of either side that may
   std::vector<uint32_t> open_right;  // still meet an interval to come
+
+  // Back to the start of a motion, keeping the buffers' capacity.
+  void Clear() {
+    steps.clear();
+    ready = 0;
+    exhausted = false;
+    left = 0;
+    right = 0;
+    open_left.clear();
+    open_right.clear();
+  }
 };
 
 struct QueryPlan::Node {
