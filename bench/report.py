@@ -440,7 +440,7 @@ COLD_REPETITIONS = 5
 BASELINES = ("bdb-hash-4k", "bdb-hash-64k", "bdb-btree-4k", "bdb-btree-64k", "tc-hash", "lmdb")
 
 
-def cold_targets_text(runs, shape):
+def cold_targets_text(runs, shape, contexts):
     """Issue 14's cold-read targets, each beside the disk's own pread of the same bytes."""
     get = lambda e, layout, part: us(runs, get_name("Get", e, layout, shape, part, "cold"))
     disk = lambda part: us(runs, f"BM_ColdRead/disk-pread/floor/{shape}/{part}/cold")
@@ -470,12 +470,17 @@ def cold_targets_text(runs, shape):
             "disk's own speed for the same bytes: `BM_ColdRead/disk-pread`, one `pread` per "
             "contiguous run of a plain file holding them (frame-major rows and root positions, or "
             "one joint-major column), dropped from the page cache the same way, in the same run. "
-            "Other engineers' builds shared the disk and the two cores (load in the machine "
-            "table).\n\n" +
+            "Other engineers' builds shared the disk and the two cores (load average at the "
+            f"program's start: {load_of(contexts, 'paper_targets_bench')}).\n\n" +
             table(["workload", "target", "mocapdb", "disk floor", "verdict"], rows))
 
 
-def targets_section(runs):
+def load_of(contexts, program):
+    load = contexts.get(program, {}).get("load_avg")
+    return ", ".join(f"{x:.2f}" for x in load) if load else "not recorded"
+
+
+def targets_section(runs, contexts):
     shape = "4000x38"
     if not any(k.startswith("BM_Get/") and f"/{shape}/" in k for k in runs):
         return ""
@@ -545,7 +550,7 @@ def targets_section(runs):
     checks.append(("(issue 3) one joint, ByJoint vs FullAccess", ">= 20x faster", fmt_ratio(r),
                    verdict(None if r is None else r >= 20)))
     text.append(table(["workload", "target", "measured", "verdict"], checks))
-    text.append(cold_targets_text(runs, shape))
+    text.append(cold_targets_text(runs, shape, contexts))
     disk = {p: us(runs, f"BM_ColdRead/disk-pread/floor/{shape}/{p}/cold")
             for p in ("all", "joint", "frames:400")}
     for cache in ("warm", "cold"):
@@ -1152,7 +1157,7 @@ def main():
         summary_section(runs),
         machine_section(contexts),
         engines_section(runs),
-        targets_section(runs),
+        targets_section(runs, contexts),
         fig4_section(runs),
         range_section(runs),
         table1_section(runs),

@@ -7,11 +7,13 @@
 // (mapped_file.cc), so a fault reads its own page and no read-around of bytes
 // nobody asked for. Views are not advised: they stay a pointer into the map.
 //
-// Whether the bytes are in memory is told by timing the first touch of each
-// planned column (a load: nanoseconds when mapped, a few microseconds for a
-// minor fault, tens of microseconds or more for a read from the disk), so a
-// warm read makes no system call. A column whose first chunk is in memory
-// while its later ones are not is not advised: its faults read page by page.
+// Whether the bytes are in memory is told by timing four touches of planned
+// bytes (the first, a third and two thirds of the way through the columns in
+// the first block, the last column in the last block; a load: nanoseconds
+// when mapped, a few microseconds for a minor fault, tens of microseconds or
+// more for a read from the disk), so a warm read makes no system call. A read
+// whose probed bytes are in memory while others are not is not advised: its
+// faults read those page by page.
 // Internal to engine/.
 #pragma once
 

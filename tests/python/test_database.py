@@ -69,7 +69,7 @@ def test_damaged_motion_raises_on_verified_get_and_others_stay_readable(db_path,
         with pytest.raises(mocapdb.CorruptionError) as error:
             db["chain"].get(verify=True)
         assert "damaged.mocap" in str(error.value)
-        # Joint-major reads verify column by column (engine/chunk_read.cc): the same damage
+        # Joint-major reads verify column by column (engine/uncompressed_read.cc): the same damage
         # is found, named by its column and frames, and a range without it reads clean.
         with pytest.raises(mocapdb.CorruptionError, match="column 3 block 0 frames 0:256"):
             db["chain"].get(order="joint", verify=True)
