@@ -471,7 +471,9 @@ def cold_targets_text(runs, shape, contexts):
             "contiguous run of a plain file holding them (frame-major rows and root positions, or "
             "one joint-major column), dropped from the page cache the same way, in the same run. "
             "Other engineers' builds shared the disk and the two cores (load average at the "
-            f"program's start: {load_of(contexts, 'paper_targets_bench')}).\n\n" +
+            f"program's start: {load_of(contexts, 'paper_targets_bench')}; run "
+            f"{contexts.get('paper_targets_bench', {}).get('date', 'at an unrecorded time')}, "
+            "`build/bench/paper_targets_bench --benchmark_min_time=0.01`).\n\n" +
             table(["workload", "target", "mocapdb", "disk floor", "verdict"], rows))
 
 

@@ -58,8 +58,9 @@ ByteRange RangeOf(const MotionAccess& motion, const ReadPlan& plan, const Column
   uint32_t hi = span.copy_hi;
   if (plan.verify) {
     const ChecksumUnits units = ChecksumUnitsOf(e.flags, e.block_frames);
-    lo = lo / units.frames * units.frames;
-    hi = std::min(span.valid, (hi + units.frames - 1) / units.frames * units.frames);
+    const uint64_t unit = units.frames;
+    lo = static_cast<uint32_t>(lo / unit * unit);
+    hi = static_cast<uint32_t>(std::min<uint64_t>(span.valid, (hi + unit - 1) / unit * unit));
   }
   const std::byte* chunk = read.chunk(block);
   return {chunk + uint64_t{lo} * read.element_bytes, chunk + uint64_t{hi} * read.element_bytes};
