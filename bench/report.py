@@ -443,8 +443,10 @@ BASELINES = ("bdb-hash-4k", "bdb-hash-64k", "bdb-btree-4k", "bdb-btree-64k", "tc
 def cold_targets_text(runs, shape, contexts):
     """Issue 14's cold-read targets, each beside the disk's own pread of the same bytes."""
     get = lambda e, layout, part: us(runs, get_name("Get", e, layout, shape, part, "cold"))
-    disk = lambda part: us(runs, f"BM_ColdRead/disk-pread/floor/{shape}/{part}/cold")
-    if disk("all") is None and get("mocapdb", "FullAccess", "all") is None:
+    disk_one = lambda part: us(runs, f"BM_ColdRead/disk-pread/floor/{shape}/{part}/cold")
+    disk_64k = lambda part: us(runs, f"BM_ColdRead/disk-pread-64k/floor/{shape}/{part}/cold")
+    disk = lambda part: f"{fmt_us(disk_one(part))} / {fmt_us(disk_64k(part))}"
+    if disk_one("all") is None and get("mocapdb", "FullAccess", "all") is None:
         return ""
     rows = []
     layouts = ("FullAccess", "ByFrame:200", "ByJoint", "ByJointAndFrame:200")
@@ -456,25 +458,29 @@ def cold_targets_text(runs, shape, contexts):
             ok = None if mine is None or best is None else mine <= best
             rows.append((f"`{part}` cold, {layout}",
                          f"no slower than the best baseline (`{engine}`, {fmt_us(best)})",
-                         fmt_us(mine), fmt_us(disk(part)), verdict(ok)))
+                         fmt_us(mine), disk(part), verdict(ok)))
     mine = get("mocapdb", "ByJoint", "joint")
     found = [(get(e, layout, "joint"), f"`{e}` {layout}") for e in BASELINES for layout in layouts
              if get(e, layout, "joint")]
     best, which = min(found) if found else (None, None)
     rows.append(("`joint` cold, mocapdb ByJoint", f"faster than every baseline in every layout "
-                 f"(fastest: {which}, {fmt_us(best)})", fmt_us(mine), fmt_us(disk("joint")),
+                 f"(fastest: {which}, {fmt_us(best)})", fmt_us(mine), disk("joint"),
                  verdict(None if mine is None or best is None else mine < best)))
     return ("\n### Issue 14 targets: cold reads\n\n"
             "Cold: the store reopened and its files dropped from the page cache before every get; "
             f"median of {COLD_REPETITIONS} repetitions of 5 gets, wall-clock. The floor is the "
             "disk's own speed for the same bytes: `BM_ColdRead/disk-pread`, one `pread` per "
             "contiguous run of a plain file holding them (frame-major rows and root positions, or "
-            "one joint-major column), dropped from the page cache the same way, in the same run. "
+            "one joint-major column), dropped from the page cache the same way, in the same run; "
+            "`disk-pread-64k` reads the same runs in 64 KiB preads, the way an engine with 64 KB "
+            "pages reads a value (on this virtio disk the kernel's readahead then keeps several "
+            "requests in flight, and it is often the faster). "
             "Other engineers' builds shared the disk and the two cores (load average at the "
             f"program's start: {load_of(contexts, 'paper_targets_bench')}; run "
             f"{contexts.get('paper_targets_bench', {}).get('date', 'at an unrecorded time')}, "
             "`build/bench/paper_targets_bench --benchmark_min_time=0.01`).\n\n" +
-            table(["workload", "target", "mocapdb", "disk floor", "verdict"], rows))
+            table(["workload", "target", "mocapdb", "disk: one pread / 64 KiB preads", "verdict"],
+                  rows))
 
 
 def load_of(contexts, program):
