@@ -21,15 +21,18 @@ Result<std::shared_ptr<const MappedFile>> MappedFile::Map(const File& file, uint
     return Status::IOError(file.path() + ": mmap of " + std::to_string(reserve) +
                            " bytes: " + std::strerror(errno));
   }
+  // No read-around on a fault: the kernel would read the device's whole
+  // read-ahead window around every cold page touched (8 MiB on this project's
+  // disks), so a Find over a large file read megabytes for one 16-byte slot
+  // and one 128-byte entry. The engine knows what it reads: small structures
+  // fault in one page each, and bulk reads announce their ranges
+  // (WillNeed). Best effort: without it reads are only slower when cold.
+  ::madvise(address, reserve, MADV_RANDOM);
   return std::shared_ptr<const MappedFile>(
       new MappedFile(static_cast<const std::byte*>(address), reserve, inode));
 }
 
 namespace {
-
-#ifndef MADV_POPULATE_READ
-constexpr int MADV_POPULATE_READ = 22;  // Linux 5.14
-#endif
 
 // madvise wants a page-aligned start.
 int Advise(const std::byte* data, uint64_t offset, uint64_t length, int advice) {
@@ -39,11 +42,6 @@ int Advise(const std::byte* data, uint64_t offset, uint64_t length, int advice) 
 }
 
 }  // namespace
-
-void MappedFile::Populate(uint64_t offset, uint64_t length) const {
-  if (length == 0) return;
-  if (Advise(data_, offset, length, MADV_POPULATE_READ) != 0) WillNeed(offset, length);
-}
 
 void MappedFile::WillNeed(uint64_t offset, uint64_t length) const {
   if (length > 0) Advise(data_, offset, length, MADV_WILLNEED);

@@ -8,6 +8,10 @@
 // file_end they checked against the size. The memory is read-only and stays
 // valid until the MappedFile is destroyed, even after the descriptor is closed
 // or the file renamed over. Thread-safe to read.
+//
+// The mapping does no read-around (MADV_RANDOM): a first touch of a page reads
+// that page alone. A reader of more than a few pages announces the range
+// first (WillNeed), so that it is read in one request.
 #pragma once
 
 #include <cstddef>
@@ -35,13 +39,10 @@ class MappedFile {
   uint64_t reserved() const { return reserved_; }
   uint64_t inode() const { return inode_; }
 
-  // Reads [offset, offset + length) from the disk now and maps it, so that
-  // later reads of it never wait on the disk (MADV_POPULATE_READ; where the
-  // kernel lacks it, asynchronous read-ahead instead). Best effort: a failure
-  // only means the pages are read when first touched.
+  // Starts reading [offset, offset + length) in one request in the
+  // background (MADV_WILLNEED): what a read of many pages calls first, as the
+  // mapping does no read-around. Best effort.
   // REQUIRES: the range lies below the file size.
-  void Populate(uint64_t offset, uint64_t length) const;
-  // Starts reading the range in the background (MADV_WILLNEED). Best effort.
   void WillNeed(uint64_t offset, uint64_t length) const;
 
  private:

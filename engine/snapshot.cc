@@ -23,10 +23,6 @@ Status ReadTable(const std::byte* base, const ff::TableRef& ref, const std::stri
   return Status::Ok();
 }
 
-// Up to this size the directory and entry table are read in when a snapshot
-// is made (about 100,000 motions); larger ones are only read ahead.
-constexpr uint64_t kPopulatedMetadataBytes = uint64_t{16} << 20;
-
 bool InsideFile(uint64_t offset, uint64_t length, uint64_t file_end) {
   return offset >= ff::kDataStart && offset <= file_end && length <= file_end - offset;
 }
@@ -70,16 +66,9 @@ Result<std::unique_ptr<Snapshot>> Snapshot::Create(const std::string& path,
           " (section table): section " + std::to_string(i) + " lies outside the committed file");
     }
   }
-  // Every Find reads the directory and the entry table: have them in memory
-  // from the start (when they are small enough to be worth holding).
-  const uint64_t metadata_bytes = sb.directory.length + sb.entries.length;
-  for (const ff::TableRef* table : {&sb.directory, &sb.entries}) {
-    if (metadata_bytes <= kPopulatedMetadataBytes) {
-      snapshot->map_->Populate(table->offset, table->length);
-    } else {
-      snapshot->map_->WillNeed(table->offset, table->length);
-    }
-  }
+  // The directory and the entry table are not read here: a Find reads the
+  // one slot page and the one entry page it needs (each checked on its own,
+  // spec 6.1), so an open costs the same at 100 motions as at 100,000.
   snapshot->skeleton_cache_.resize(snapshot->skeletons_.size());
   if (previous != nullptr && previous->map_->inode() == snapshot->map_->inode()) {
     std::lock_guard<std::mutex> lock(previous->skeleton_mutex_);

@@ -175,11 +175,11 @@ struct DatabaseStats {
 
 class Database {
  public:
-  // Opens (or with create_if_missing creates) the database at `path`. The
-  // directory and entry table are read into memory now when they are under
-  // 16 MB together (about 100,000 motions), so that Find does not wait on the
-  // disk for them later; larger ones are read ahead in the background. Each
-  // entry's checksum is verified the first time it is found.
+  // Opens (or with create_if_missing creates) the database at `path`. An open
+  // reads the superblocks and the skeleton and section tables, and nothing in
+  // proportion to the number of motions: a Find reads the one directory page
+  // and the one entry page it probes (a few pages when cold, at any size).
+  // Each entry's checksum is verified the first time it is found.
   static Result<std::unique_ptr<Database>> Open(const std::string& path,
                                                 const OpenOptions& options = {});
   // A writer refuses (Corruption) a file whose newer superblock is damaged:
