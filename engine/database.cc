@@ -90,13 +90,20 @@ DatabaseSnapshot Database::GetSnapshot() const {
 }
 
 Result<MotionRef> Database::Find(std::string_view key) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->current()->Find(key));
-  return MakeRef(access, impl_->current());
+  const internal::Snapshot* snapshot = impl_->current();
+  uint32_t index = 0;
+  MOCAPDB_RETURN_IF_ERROR(snapshot->FindIndex(key, &index));
+  internal::MotionAccess access;
+  snapshot->ResolveMappedEntry(index, &access);
+  return MakeRef(access, snapshot);
 }
 
 Result<MotionRef> Database::Find(std::string_view key, const DatabaseSnapshot& snapshot) const {
   MOCAPDB_ASSIGN_OR_RETURN(const internal::Snapshot* held, HeldState(snapshot, impl_->path));
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, held->Find(key));
+  uint32_t index = 0;
+  MOCAPDB_RETURN_IF_ERROR(held->FindIndex(key, &index));
+  internal::MotionAccess access;
+  held->ResolveMappedEntry(index, &access);
   return MakeRef(access, held);
 }
 

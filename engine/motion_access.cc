@@ -91,76 +91,21 @@ MotionAccess ResolveCheckedEntry(const ff::MotionEntry& entry, uint32_t entry_in
                                  const std::byte* base, const std::string& path) {
   MotionAccess access;
   access.entry = entry;
-  access.entry_index = entry_index;
-  access.extent = base + entry.extent_offset;
-  access.path = &path;
-  access.key = std::string_view(reinterpret_cast<const char*>(access.extent + entry.key_offset),
-                                entry.key_length);
+  ResolveCheckedEntryInPlace(entry_index, base, path, &access);
   return access;
 }
 
-ColumnSpace MotionAccess::space() const {
-  ColumnSpace space;
-  space.extent = extent;
-  space.data = data();
-  space.constants = constants();
-  space.data_length = entry.data_length;
-  space.constants_length = constants_length();
-  space.joint_count = entry.joint_count;
-  space.block_frames = entry.block_frames;
-  space.block_count = entry.block_count;
-  space.varying_count = entry.varying_count;
-  space.compressed = compressed();
-  return space;
-}
-
-const char* CheckColumn(const ColumnSpace& space, uint32_t column, ColumnRef* ref) {
-  ff::ColumnDesc desc;
-  std::memcpy(&desc, space.extent + uint64_t{column} * sizeof(desc), sizeof(desc));
-  *ref = ColumnRef();
-  ref->element_bytes = column < space.joint_count ? 16 : 12;
-  // Views hand out `const Quat&` / `const Vec3&` into the map: keep them aligned.
-  if (desc.offset % (ref->element_bytes == 16 ? alignof(Quat) : alignof(Vec3)) != 0) {
-    return "misaligned offset";
-  }
-  ref->offset = desc.offset;
-  if ((desc.ordinal & ff::kConstantColumnBit) != 0) {
-    ref->constant = true;
-    if (desc.offset > space.constants_length ||
-        space.constants_length - desc.offset < ref->element_bytes) {
-      return "constant outside the constants region";
-    }
-    ref->base = space.constants + desc.offset;
-    return nullptr;
-  }
-  ref->ordinal = desc.ordinal;
-  if (desc.ordinal >= space.varying_count) return "varying ordinal out of range";
-  if (space.compressed) {
-    // Checked against the fragment's raw size when the fragment is decoded.
-    return desc.offset > ff::kMaxRawFragmentBytes ? "offset beyond any fragment" : nullptr;
-  }
-  uint64_t chunk = ref->element_bytes == 16 ? QuatChunkBytes(space.block_frames)
-                                            : VecChunkBytes(space.block_frames);
-  ref->block_stride = uint64_t{desc.block_stride16} * 16;
-  if (space.block_count > 0) {
-    unsigned __int128 last =
-        static_cast<unsigned __int128>(space.block_count - 1) * ref->block_stride + desc.offset +
-        chunk;
-    if (last > space.data_length) return "chunks outside the data region";
-  }
-  ref->base = space.data + desc.offset;
-  return nullptr;
-}
-
 Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column) {
-  ColumnRef ref;
-  if (const char* why = CheckColumn(motion.space(), column, &ref)) {
-    return Status::Corruption(
+  // Filled in place (one named result on every path): a ColumnRef written
+  // field by field and then copied out whole stalls on the copy's loads.
+  Result<ColumnRef> resolved(std::in_place);
+  if (const char* why = CheckColumn(motion.space(), column, &*resolved)) {
+    resolved = Status::Corruption(
         motion.Where(motion.entry.extent_offset + uint64_t{column} * sizeof(ff::ColumnDesc),
                      "column " + std::to_string(column)) +
         why);
   }
-  return ref;
+  return resolved;
 }
 
 }  // namespace mocapdb::internal

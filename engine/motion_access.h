@@ -3,14 +3,18 @@
 // entry and its key and allocates nothing. Internal to engine/.
 #pragma once
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <string_view>
 
+#include "engine/motion_geometry.h"
 #include "format/file_format.h"
 #include "mocapdb/database.h"
 #include "mocapdb/layout.h"
+#include "mocapdb/quaternion.h"
 #include "mocapdb/status.h"
 
 namespace mocapdb::internal {
@@ -33,7 +37,20 @@ struct MotionAccess {
     return entry.extent_offset + static_cast<uint64_t>(p - extent);
   }
   Layout layout() const;
-  ColumnSpace space() const;
+  ColumnSpace space() const {
+    ColumnSpace space;
+    space.extent = extent;
+    space.data = data();
+    space.constants = constants();
+    space.data_length = entry.data_length;
+    space.constants_length = constants_length();
+    space.joint_count = entry.joint_count;
+    space.block_frames = entry.block_frames;
+    space.block_count = entry.block_count;
+    space.varying_count = entry.varying_count;
+    space.compressed = compressed();
+    return space;
+  }
   // "db.mocap: offset 9000 (motion 'walk', column 3 block 0): " and similar.
   std::string Where(uint64_t file_offset, const std::string& structure) const;
 };
@@ -56,6 +73,16 @@ Result<MotionAccess> CheckEntry(const file_format::MotionEntry& entry, uint32_t 
 // The access of an entry CheckEntry has already accepted (no checks).
 MotionAccess ResolveCheckedEntry(const file_format::MotionEntry& entry, uint32_t entry_index,
                                  const std::byte* base, const std::string& path);
+// The same for an access whose `entry` is already filled in.
+inline void ResolveCheckedEntryInPlace(uint32_t entry_index, const std::byte* base,
+                                       const std::string& path, MotionAccess* access) {
+  access->entry_index = entry_index;
+  access->extent = base + access->entry.extent_offset;
+  access->path = &path;
+  access->key =
+      std::string_view(reinterpret_cast<const char*>(access->extent + access->entry.key_offset),
+                       access->entry.key_length);
+}
 
 // One column of a motion, checked against its regions.
 struct ColumnRef {
@@ -68,9 +95,51 @@ struct ColumnRef {
 };
 
 // Checks column `column`'s descriptor against `space` and fills *ref; returns
-// why it is refused (nullptr when it is fine). Allocates nothing.
+// why it is refused (nullptr when it is fine). Allocates nothing. Inline: a
+// Get resolves every column it reads, and a view one.
 // REQUIRES: column < joint_count + translated columns of the motion.
-const char* CheckColumn(const ColumnSpace& space, uint32_t column, ColumnRef* ref);
+inline const char* CheckColumn(const ColumnSpace& space, uint32_t column, ColumnRef* ref) {
+  file_format::ColumnDesc desc;
+  std::memcpy(&desc, space.extent + uint64_t{column} * sizeof(desc), sizeof(desc));
+  *ref = ColumnRef();
+  ref->element_bytes = column < space.joint_count ? 16 : 12;
+  // Views hand out `const Quat&` / `const Vec3&` into the map: keep them
+  // aligned. (A mask, not %: the alignment is not a constant here, and a
+  // 64-bit division was a tenth of a small Get.)
+  static_assert(std::has_single_bit(alignof(Quat)) && std::has_single_bit(alignof(Vec3)));
+  const uint64_t misalignment = ref->element_bytes == 16 ? alignof(Quat) - 1 : alignof(Vec3) - 1;
+  if ((desc.offset & misalignment) != 0) {
+    return "misaligned offset";
+  }
+  ref->offset = desc.offset;
+  if ((desc.ordinal & file_format::kConstantColumnBit) != 0) {
+    ref->constant = true;
+    if (desc.offset > space.constants_length ||
+        space.constants_length - desc.offset < ref->element_bytes) {
+      return "constant outside the constants region";
+    }
+    ref->base = space.constants + desc.offset;
+    return nullptr;
+  }
+  ref->ordinal = desc.ordinal;
+  if (desc.ordinal >= space.varying_count) return "varying ordinal out of range";
+  if (space.compressed) {
+    // Checked against the fragment's raw size when the fragment is decoded.
+    return desc.offset > file_format::kMaxRawFragmentBytes ? "offset beyond any fragment" : nullptr;
+  }
+  uint64_t chunk = ref->element_bytes == 16 ? QuatChunkBytes(space.block_frames)
+                                            : VecChunkBytes(space.block_frames);
+  ref->block_stride = uint64_t{desc.block_stride16} * 16;
+  if (space.block_count > 0) {
+    unsigned __int128 last =
+        static_cast<unsigned __int128>(space.block_count - 1) * ref->block_stride + desc.offset +
+        chunk;
+    if (last > space.data_length) return "chunks outside the data region";
+  }
+  ref->base = space.data + desc.offset;
+  return nullptr;
+}
+
 // CheckColumn with the refusal as a Corruption naming the file offset.
 Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column);
 

@@ -1,6 +1,7 @@
 #include "engine/snapshot.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 
 #include "engine/directory.h"
@@ -103,14 +104,39 @@ Result<MotionAccess> Snapshot::Access(uint32_t index, bool verify_checksum) cons
                     verify_checksum);
 }
 
-Result<MotionAccess> Snapshot::ReaderAccess(uint32_t index) const {
-  if (EntryKnownGood(index)) return ResolveCheckedEntry(RawEntry(index), index, base(), path_);
+Result<MotionAccess> Snapshot::FirstReaderAccess(uint32_t index) const {
   MOCAPDB_ASSIGN_OR_RETURN(MotionAccess access, Access(index, /*verify_checksum=*/true));
   RememberEntryGood(index);
   return access;
 }
 
+Result<MotionAccess> Snapshot::ReaderAccess(uint32_t index) const {
+  if (!EntryKnownGood(index)) return FirstReaderAccess(index);
+  // Filled in place and returned by name: every Get runs this, and a
+  // MotionAccess built on the stack and copied into the Result stalled on the
+  // copy's loads.
+  Result<MotionAccess> known(std::in_place);
+  ResolveMappedEntry(index, &*known);
+  return known;
+}
+
 Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) const {
+  uint32_t index = 0;
+  MOCAPDB_RETURN_IF_ERROR(FindWith(key, verify_entries, &index));
+  if (EntryKnownGood(index)) {
+    Result<MotionAccess> known(std::in_place);
+    ResolveMappedEntry(index, &*known);
+    return known;
+  }
+  return CheckEntry(RawEntry(index), index, EntryFileOffset(index), base(), Limits(), path_,
+                    verify_entries, &key);
+}
+
+Status Snapshot::FindIndex(std::string_view key, uint32_t* index) const {
+  return FindWith(key, /*verify_entries=*/true, index);
+}
+
+Status Snapshot::FindWith(std::string_view key, bool verify_entries, uint32_t* found) const {
   if (sb_.entries.count == 0)
     return Status::NotFound(path_ + ": no motion '" + std::string(key) + "'");
   uint64_t hash = Checksum64(key.data(), key.size(), ChecksumSeed::kKey);
@@ -123,8 +149,14 @@ Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) c
                                    " of " + std::to_string(sb_.entries.count));
       continue;
     }
-    ff::MotionEntry entry = RawEntry(index);
-    if (entry.key_length != key.size() || entry.key_hash != hash) {
+    // Only the two fields that tell a match are read before the entry is
+    // known to be this key's (a probe may pass other keys' entries).
+    const std::byte* mapped = base() + EntryFileOffset(index);
+    uint32_t key_length = 0;
+    uint64_t key_hash = 0;
+    std::memcpy(&key_length, mapped + offsetof(ff::MotionEntry, key_length), sizeof(key_length));
+    std::memcpy(&key_hash, mapped + offsetof(ff::MotionEntry, key_hash), sizeof(key_hash));
+    if (key_length != key.size() || key_hash != hash) {
       // The slot (self-checked) carries this key's full 64-bit hash: an entry
       // that disagrees is damaged, not another key (damage is never absence).
       damaged = Status::Corruption(path_ + ": offset " + std::to_string(EntryFileOffset(index)) +
@@ -135,15 +167,16 @@ Result<MotionAccess> Snapshot::Find(std::string_view key, bool verify_entries) c
       continue;
     }
     if (EntryKnownGood(index)) {
-      MotionAccess access = ResolveCheckedEntry(entry, index, base(), path_);
-      if (access.key == key) return access;
-      continue;
+      if (KnownGoodKey(mapped) != key) continue;
+      *found = index;
+      return Status::Ok();
     }
-    auto access = CheckEntry(entry, index, EntryFileOffset(index), base(), Limits(), path_,
-                             verify_entries, &key);
+    auto access = CheckEntry(RawEntry(index), index, EntryFileOffset(index), base(), Limits(),
+                             path_, verify_entries, &key);
     if (access.ok()) {
       if (verify_entries) RememberEntryGood(index);
-      return access;
+      *found = index;
+      return Status::Ok();
     }
     // A damaged entry may still be this key's: report it rather than NotFound.
     if (!access.status().IsNotFound()) damaged = access.status();

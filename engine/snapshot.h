@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -58,6 +59,17 @@ class Snapshot : public SnapshotHolders {
   // or entry was in the way. Without verify_entries an entry whose checksum
   // fails but whose key is readable is still found (to let Delete remove it).
   Result<MotionAccess> Find(std::string_view key, bool verify_entries = true) const;
+  // Find for a reader, as the entry's index (Database::Find runs this on every
+  // lookup: nothing to copy out, and ResolveMappedEntry inlines into the
+  // caller). The entry is verified in full the first time, and known good
+  // after an Ok.
+  Status FindIndex(std::string_view key, uint32_t* index) const;
+  // *access for entry `index`, read from the map. REQUIRES: the entry is
+  // known good (ReaderAccess or FindIndex accepted it).
+  void ResolveMappedEntry(uint32_t index, MotionAccess* access) const {
+    std::memcpy(&access->entry, base() + EntryFileOffset(index), sizeof(access->entry));
+    ResolveCheckedEntryInPlace(index, base(), path_, access);
+  }
   // The checked motion at `index`; REQUIRES index < motion_count().
   Result<MotionAccess> Access(uint32_t index, bool verify_checksum) const;
   // The motion at `index` for a reader: checked in full (checksum included)
@@ -88,6 +100,20 @@ class Snapshot : public SnapshotHolders {
 
  private:
   Snapshot() = default;
+  Status FindWith(std::string_view key, bool verify_entries, uint32_t* found) const;
+  // ReaderAccess of an entry not yet known good: checked in full, remembered.
+  Result<MotionAccess> FirstReaderAccess(uint32_t index) const;
+  // The key of a known-good entry at `mapped` (its bytes in the map).
+  std::string_view KnownGoodKey(const std::byte* mapped) const {
+    uint64_t extent_offset = 0;
+    uint32_t key_offset = 0;
+    uint32_t key_length = 0;
+    std::memcpy(&extent_offset, mapped + offsetof(file_format::MotionEntry, extent_offset), 8);
+    std::memcpy(&key_offset, mapped + offsetof(file_format::MotionEntry, key_offset), 4);
+    std::memcpy(&key_length, mapped + offsetof(file_format::MotionEntry, key_length), 4);
+    return std::string_view(reinterpret_cast<const char*>(base() + extent_offset + key_offset),
+                            key_length);
+  }
   EntryLimits Limits() const {
     return EntryLimits{sb_.file_end, skeletons_.size(), skeletons_.data()};
   }

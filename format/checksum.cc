@@ -201,15 +201,38 @@ void InitLanes(uint64_t seed, uint64_t* acc, uint64_t* sum, uint64_t* wsum) {
 
 // A tree of three Mix levels (not a chain of eight), so that short inputs
 // such as keys and entries hash in a few tens of cycles.
-uint64_t Finalize(uint64_t seed, uint64_t length, const uint64_t* acc, const uint64_t* sum,
-                  const uint64_t* wsum) {
-  uint64_t v[8];
-  for (int i = 0; i < 8; ++i) v[i] = acc[i] + std::rotl(sum[i], 29) + std::rotl(wsum[i], 47);
+uint64_t MixLanes(uint64_t seed, uint64_t length, const uint64_t* v) {
   uint64_t a[4];
   for (int k = 0; k < 4; ++k) a[k] = Mix64(v[2 * k] + std::rotl(v[2 * k + 1], 31));
   uint64_t b0 = Mix64(a[0] ^ std::rotl(a[1], 17));
   uint64_t b1 = Mix64(a[2] ^ std::rotl(a[3], 17));
   return Mix64((b0 + std::rotl(b1, 23)) ^ seed ^ (length * kLengthPrime));
+}
+
+uint64_t Finalize(uint64_t seed, uint64_t length, const uint64_t* acc, const uint64_t* sum,
+                  const uint64_t* wsum) {
+  uint64_t v[8];
+  for (int i = 0; i < 8; ++i) v[i] = acc[i] + std::rotl(sum[i], 29) + std::rotl(wsum[i], 47);
+  return MixLanes(seed, length, v);
+}
+
+// The same value as ChecksumWith for 1 to 64 bytes (one zero-padded stripe
+// into fresh lanes, after which sum and wsum both equal the word), computed in
+// registers: keys and directory lookups hash a few bytes on every Find, where
+// the lane arrays, the dispatched call and their store-to-load round trips
+// cost more than the arithmetic.
+uint64_t ChecksumOneStripe(const void* data, size_t length, uint64_t seed) {
+  unsigned char stripe[64] = {};
+  std::memcpy(stripe, data, length);
+  uint64_t v[8];
+  for (int i = 0; i < 8; ++i) {
+    uint64_t d;
+    std::memcpy(&d, stripe + 8 * i, 8);
+    const uint64_t x = d ^ kLaneKeys[i];
+    v[i] =
+        kLaneKeys[i] + seed + (x & 0xFFFFFFFFull) * (x >> 32) + std::rotl(d, 29) + std::rotl(d, 47);
+  }
+  return MixLanes(seed, length, v);
 }
 
 uint64_t ChecksumWith(AccumulateFn accumulate, const void* data, size_t length, uint64_t seed) {
@@ -231,6 +254,7 @@ uint64_t ChecksumWith(AccumulateFn accumulate, const void* data, size_t length, 
 }  // namespace
 
 uint64_t Checksum64(const void* data, size_t length, uint64_t seed) {
+  if (length > 0 && length <= 64) return ChecksumOneStripe(data, length, seed);
   return ChecksumWith(Accumulate(), data, length, seed);
 }
 

@@ -30,6 +30,18 @@ TEST(Checksum, DispatchedImplementationEqualsScalarDefinition) {
   }
 }
 
+// Inputs of up to one stripe take a path of their own (keys, on every Find).
+TEST(Checksum, EveryShortLengthEqualsScalarDefinition) {
+  for (size_t length = 0; length <= 130; ++length) {
+    auto bytes = RandomBytes(length, 1000 + length);
+    for (uint64_t seed : {0ull, 3ull, 0x8000000000000000ull}) {
+      EXPECT_EQ(Checksum64(bytes.data(), length, seed),
+                internal::ChecksumScalarForTest(bytes.data(), length, seed))
+          << "length " << length;
+    }
+  }
+}
+
 TEST(Checksum, StreamInAnyPiecesEqualsOneShot) {
   auto bytes = RandomBytes(5000, 7);
   std::mt19937_64 rng(11);
