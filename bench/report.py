@@ -906,7 +906,7 @@ def import_breakdown_section(runs):
     return "".join(text)
 
 
-def scale_section(runs):
+def scale_section(runs, contexts):
     keys = [k for k in runs if k.startswith("BM_Scale/")]
     if not keys:
         return ""
@@ -932,11 +932,40 @@ def scale_section(runs):
         text.append(f"\n### {cache}\n\n")
         text.append(table(["motions"] + [f"`{e}`" for e in engines
                                          if not (cache == "cold" and e == "memcpy")], rows))
+    text.append(scale_targets(runs, counts, engines, name, contexts.get("paper_scale_bench", {})))
     series = [(e, [(n, us(runs, name(e, n, "warm"))) for n in counts
                    if us(runs, name(e, n, "warm"))], False) for e in engines]
     text.append("\n" + image(plot("scale.png", "Scale: random whole-motion get, warm", "motions",
                                   "microseconds per get", series), "Scale"))
     return "".join(text)
+
+
+def scale_targets(runs, counts, engines, name, context):
+    """Issue 14: a small get no slower than LMDB warm, and no slower than the best baseline
+    cold, at every scale."""
+    baselines = [e for e in engines if e not in ("memcpy", "mocapdb", "mocapdb-verify")]
+    rows = []
+    for n in counts:
+        ours_warm, lmdb_warm = us(runs, name("mocapdb", n, "warm")), us(runs, name("lmdb", n, "warm"))
+        cold = {e: us(runs, name(e, n, "cold")) for e in baselines}
+        cold = {e: v for e, v in cold.items() if v}
+        ours_cold = us(runs, name("mocapdb", n, "cold"))
+        best = min(cold, key=cold.get) if cold else None
+        warm_cell = (verdict(ours_warm <= lmdb_warm) + f" ({ours_warm / lmdb_warm:.2f}x)"
+                     if ours_warm and lmdb_warm else "-")
+        cold_cell = (verdict(ours_cold <= cold[best]) + f" ({ours_cold / cold[best]:.2f}x)"
+                     if ours_cold and best else "-")
+        rows.append([f"{n:,}", fmt_us(ours_warm), fmt_us(lmdb_warm), warm_cell, fmt_us(ours_cold),
+                     f"{fmt_us(cold[best])} (`{best}`)" if best else "-", cold_cell])
+    load = ", ".join(f"{x:.2f}" for x in context.get("load_avg", []))
+    return ("\n### Issue 14 targets: a small get no slower than LMDB (warm) and than the best "
+            "baseline (cold) at every scale\n\n" +
+            table(["motions", "mocapdb warm", "lmdb warm", "warm target", "mocapdb cold",
+                   "best baseline cold", "cold target"], rows) +
+            f"\nLoad average at the program's start: {load or '?'} (two cores shared with other "
+            "engineers' builds and benchmarks). Warm: CPU time, least of five repetitions; cold: "
+            "wall-clock, mean of five gets, each after a reopen and a page-cache drop, so a "
+            "loaded disk queue enters it directly.\n")
 
 
 def sampling_section(runs):
@@ -1112,7 +1141,7 @@ def main():
         basex_large_section(runs, contexts),
         import_section(runs),
         import_breakdown_section(runs),
-        scale_section(runs),
+        scale_section(runs, contexts),
         sampling_section(runs),
         others_section(runs),
         skipped_section(runs),
