@@ -89,6 +89,15 @@ Result<std::unique_ptr<Snapshot>> Snapshot::Create(const std::string& path,
   return snapshot;
 }
 
+void Snapshot::AnnounceExtent(const ff::MotionEntry& entry) const {
+  // Without read-around (MappedFile), a large motion read cold would fault in
+  // page by page. Once per entry and snapshot (the first, checking access),
+  // and never for a small motion, so warm reads make no system call.
+  if (entry.extent_length > kAnnouncedExtentBytes) {
+    map_->WillNeed(entry.extent_offset, entry.extent_length);
+  }
+}
+
 void DestroySnapshot(const SnapshotHolders* snapshot) noexcept {
   delete static_cast<const Snapshot*>(snapshot);
 }
@@ -107,6 +116,7 @@ Result<MotionAccess> Snapshot::Access(uint32_t index, bool verify_checksum) cons
 Result<MotionAccess> Snapshot::FirstReaderAccess(uint32_t index) const {
   MOCAPDB_ASSIGN_OR_RETURN(MotionAccess access, Access(index, /*verify_checksum=*/true));
   RememberEntryGood(index);
+  AnnounceExtent(access.entry);
   return access;
 }
 
@@ -175,6 +185,7 @@ Status Snapshot::FindWith(std::string_view key, bool verify_entries, uint32_t* f
                              path_, verify_entries, &key);
     if (access.ok()) {
       if (verify_entries) RememberEntryGood(index);
+      AnnounceExtent(access->entry);
       *found = index;
       return Status::Ok();
     }

@@ -103,6 +103,13 @@ class Snapshot : public SnapshotHolders {
   Status FindWith(std::string_view key, bool verify_entries, uint32_t* found) const;
   // ReaderAccess of an entry not yet known good: checked in full, remembered.
   Result<MotionAccess> FirstReaderAccess(uint32_t index) const;
+  // Extents larger than this are announced to the kernel (one read-ahead of
+  // the whole extent) when their entry is first checked.
+  static constexpr uint64_t kAnnouncedExtentBytes = 64 * 1024;
+  // Starts reading a large extent in one request (MappedFile::WillNeed).
+  // Until the read path announces the exact ranges a Get reads (issue 14),
+  // this keeps a cold read of a large motion from faulting in page by page.
+  void AnnounceExtent(const file_format::MotionEntry& entry) const;
   // The key of a known-good entry at `mapped` (its bytes in the map).
   std::string_view KnownGoodKey(const std::byte* mapped) const {
     uint64_t extent_offset = 0;
