@@ -1,7 +1,6 @@
 #include "engine/mapped_file.h"
 
 #include <sys/mman.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -21,37 +20,15 @@ Result<std::shared_ptr<const MappedFile>> MappedFile::Map(const File& file, uint
     return Status::IOError(file.path() + ": mmap of " + std::to_string(reserve) +
                            " bytes: " + std::strerror(errno));
   }
-  // No read-around: a fault reads its own page, not the device's readahead
-  // window around it (8 MiB on some disks, all of it waited for). Reads that
-  // know their bytes ask for them (engine/read_advice.h; the directory is
-  // populated at open). Advice only: a refusal changes no result.
+  // No read-around on a fault: the kernel would read the device's whole
+  // read-ahead window around every cold page touched (8 MiB on this project's
+  // disks), so a Find over a large file read megabytes for one 16-byte slot
+  // and one 128-byte entry. Small structures fault in one page each, and a Get
+  // announces the exact ranges it reads when they are cold
+  // (engine/read_advice.h). Advice only: a refusal changes no result.
   ::madvise(address, reserve, MADV_RANDOM);
   return std::shared_ptr<const MappedFile>(
       new MappedFile(static_cast<const std::byte*>(address), reserve, inode));
-}
-
-namespace {
-
-#ifndef MADV_POPULATE_READ
-constexpr int MADV_POPULATE_READ = 22;  // Linux 5.14
-#endif
-
-// madvise wants a page-aligned start.
-int Advise(const std::byte* data, uint64_t offset, uint64_t length, int advice) {
-  static const uint64_t page = uint64_t(::sysconf(_SC_PAGESIZE));
-  uint64_t start = offset / page * page;
-  return ::madvise(const_cast<std::byte*>(data) + start, length + (offset - start), advice);
-}
-
-}  // namespace
-
-void MappedFile::Populate(uint64_t offset, uint64_t length) const {
-  if (length == 0) return;
-  if (Advise(data_, offset, length, MADV_POPULATE_READ) != 0) WillNeed(offset, length);
-}
-
-void MappedFile::WillNeed(uint64_t offset, uint64_t length) const {
-  if (length > 0) Advise(data_, offset, length, MADV_WILLNEED);
 }
 
 MappedFile::~MappedFile() { ::munmap(const_cast<std::byte*>(data_), reserved_); }
