@@ -1,29 +1,27 @@
 #include "motion/euler.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 
 namespace mocapdb {
 namespace {
 
-constexpr double kDegreesToHalfRadians = std::numbers::pi / 360.0;
+constexpr double kDegreesToRadians = std::numbers::pi / 180.0;
 constexpr double kRadiansToDegrees = 180.0 / std::numbers::pi;
 // Below this cosine of the middle angle the 3-angle decomposition treats the
 // rotation as gimbal-locked. Either branch errs by about max(t, 1e-16 / t)
 // radians, so 1e-8 keeps both near 1e-8, far inside the 1e-5 round-trip budget.
 constexpr double kGimbalLockCosine = 1e-8;
 
-QuatD MultiplyD(const QuatD& a, const QuatD& b) {
-  return QuatD{
-      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
-}
-
-double Component(const QuatD& q, int axis) { return axis == 0 ? q.x : axis == 1 ? q.y : q.z; }
-
 // +1 when (a, b, the third axis) is a cyclic permutation of (x, y, z), else -1.
 double Parity(int a, int b) { return (b - a + 3) % 3 == 1 ? 1.0 : -1.0; }
 
+double Component(const QuatD& q, int axis) { return axis == 0 ? q.x : axis == 1 ? q.y : q.z; }
+
+// QuatToEulerD keeps this hand-written matrix rather than Eigen's toRotationMatrix:
+// with Eigen it measured 4% slower (build/bench/kinematics_bench BM_QuatToEuler,
+// 412 against 395 us per 4096 conversions, three alternating runs, load about 4).
 using Matrix3 = std::array<std::array<double, 3>, 3>;
 
 Matrix3 ToMatrix(const QuatD& q) {
@@ -34,6 +32,9 @@ Matrix3 ToMatrix(const QuatD& q) {
                   {2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx)},
                   {2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy)}}};
 }
+
+Eigen::Quaterniond ToEigen(const QuatD& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z); }
+QuatD FromEigen(const Eigen::Quaterniond& q) { return QuatD{q.w(), q.x(), q.y(), q.z()}; }
 
 }  // namespace
 
@@ -48,16 +49,12 @@ RotationOrder RotationOrder::Of(std::span<const Channel> channels) {
 }
 
 QuatD EulerToQuatD(const RotationOrder& order, const double* degrees) {
-  QuatD q;
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   for (int i = 0; i < order.count; ++i) {
-    double half = degrees[i] * kDegreesToHalfRadians;
-    QuatD axis{std::cos(half), 0.0, 0.0, 0.0};
-    double s = std::sin(half);
-    int a = order.axes[i];
-    (a == 0 ? axis.x : a == 1 ? axis.y : axis.z) = s;
-    q = MultiplyD(q, axis);
+    q *= Eigen::Quaterniond(
+        Eigen::AngleAxisd(degrees[i] * kDegreesToRadians, Eigen::Vector3d::Unit(order.axes[i])));
   }
-  return q;
+  return FromEigen(q);
 }
 
 Quat EulerToQuat(const RotationOrder& order, const double* degrees) {
@@ -120,8 +117,8 @@ void QuatToEulerD(const QuatD& input, const RotationOrder& order, double* degree
 }
 
 std::array<double, 3> RotateD(const QuatD& q, const std::array<double, 3>& v) {
-  QuatD p = MultiplyD(MultiplyD(q, QuatD{0.0, v[0], v[1], v[2]}), QuatD{q.w, -q.x, -q.y, -q.z});
-  return {p.x, p.y, p.z};
+  const Eigen::Vector3d rotated = ToEigen(q) * Eigen::Vector3d(v[0], v[1], v[2]);
+  return {rotated.x(), rotated.y(), rotated.z()};
 }
 
 }  // namespace mocapdb

@@ -1,12 +1,14 @@
 // BVH Euler angles <-> quaternions.
 //
-// Conventions (see also format/quaternion.h and spec/bvh.md section 4):
+// Conventions (see also include/mocapdb/quaternion.h and spec/bvh.md section 4):
 // - Angles are degrees. A joint's rotation channels, read in file order
 //   c1 c2 c3 (position channels interleaved anywhere are skipped), compose as
 //   R = R_c1 * R_c2 * R_c3 for column vectors: intrinsic rotations in the listed
 //   order, equivalently extrinsic in the reverse order.
 // - A joint has 0 to 3 rotation channels on distinct axes; 0 is the identity.
-// - Arithmetic is double; EulerToQuat rounds once to a canonical (w >= 0) float Quat.
+// - Arithmetic is double (composition with Eigen's Quaterniond and AngleAxisd; the
+//   decomposition reads its own 3x3 matrix, measured faster, see euler.cc);
+//   EulerToQuat rounds once to a canonical (w >= 0) float Quat.
 // - QuatToEuler inverts EulerToQuat. With 3 channels every rotation has an
 //   exact answer; the middle angle lies in [-90, 90] and the outer two in
 //   (-180, 180]. At gimbal lock (middle angle +-90 degrees) the last angle is 0

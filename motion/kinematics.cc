@@ -1,11 +1,10 @@
 #include "motion/kinematics.h"
 
+#include "motion/eigen_conversions.h"
+
+// The rotations and vector sums are Eigen's (Quaternionf product, q * v); the
+// stored Quat/Vec3 values are converted at the edge of each joint's step.
 namespace mocapdb {
-namespace {
-
-Vec3 Add(const Vec3& a, const Vec3& b) { return Vec3{a.x + b.x, a.y + b.y, a.z + b.z}; }
-
-}  // namespace
 
 Vec3 LocalTranslation(const Joint& joint, const Vec3& channel_values) {
   Vec3 t = joint.offset;
@@ -43,9 +42,9 @@ void GlobalPose(const Motion& motion, uint32_t frame, std::span<Vec3> positions,
       positions[j] = local;
       rotations[j] = own;
     } else {
-      const Quat& parent_rotation = rotations[joint.parent];
-      positions[j] = Add(positions[joint.parent], Rotate(parent_rotation, local));
-      rotations[j] = Multiply(parent_rotation, own);
+      const Eigen::Quaternionf parent_rotation = ToEigen(rotations[joint.parent]);
+      positions[j] = FromEigen(ToEigen(positions[joint.parent]) + parent_rotation * ToEigen(local));
+      rotations[j] = FromEigen(parent_rotation * ToEigen(own));
     }
   }
 }
@@ -54,7 +53,8 @@ void EndSitePositions(const Skeleton& skeleton, std::span<const Vec3> positions,
                       std::span<const Quat> rotations, std::span<Vec3> out) {
   for (size_t s = 0; s < skeleton.end_sites().size(); ++s) {
     const EndSite& site = skeleton.end_sites()[s];
-    out[s] = Add(positions[site.parent], Rotate(rotations[site.parent], site.offset));
+    out[s] = FromEigen(ToEigen(positions[site.parent]) +
+                       ToEigen(rotations[site.parent]) * ToEigen(site.offset));
   }
 }
 

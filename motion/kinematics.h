@@ -16,7 +16,8 @@
 //   global_position[j] = global_position[p] + Rotate(global_rotation[p], local_translation(j))
 // An End Site hangs from its joint like a child joint with no channels:
 //   position = global_position[j] + Rotate(global_rotation[j], site.offset).
-// Arithmetic is float32 (include/mocapdb/quaternion.h). All functions are pure and
+// Arithmetic is float32, Eigen's (Quaternionf, Vector3f) in the .cc; the values in
+// and out are mocapdb's Quat/Vec3 (include/mocapdb/quaternion.h). All functions are pure and
 // thread-safe; none allocates except GlobalPositions.
 #pragma once
 

@@ -3,7 +3,8 @@
 // Conventions (every module follows them):
 // - A Quat is a unit rotation quaternion stored as four float32 in the order
 //   w, x, y, z (16 bytes, 16-byte aligned). Eigen's Quaternionf stores x, y, z, w:
-//   convert with ToEigen/FromEigen, never by reinterpreting memory.
+//   inside the library, convert with ToEigen/FromEigen (motion/eigen_conversions.h,
+//   not installed), never by reinterpreting memory.
 // - Multiplication is the Hamilton product; a * b rotates by b first, then a,
 //   when applied to column vectors: v' = q v q*.
 // - q and -q are the same rotation. Stored quaternions are canonical: w >= 0
