@@ -16,7 +16,7 @@
 
 #include "format/file_format.h"
 #include "mocapdb/database.h"
-#include "tests/engine/engine_test_support.h"
+#include "tests/support/database_test_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {

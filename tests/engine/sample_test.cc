@@ -12,7 +12,7 @@
 
 #include "engine/pose_blend.h"
 #include "mocapdb/bvh_reader.h"
-#include "tests/engine/engine_test_support.h"
+#include "tests/support/database_test_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {

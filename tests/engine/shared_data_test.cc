@@ -4,7 +4,7 @@
 
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/database.h"
-#include "tests/engine/engine_test_support.h"
+#include "tests/support/database_test_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {

@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "mocapdb/database.h"
-#include "tests/engine/engine_test_support.h"
+#include "tests/support/database_test_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {

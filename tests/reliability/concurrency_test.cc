@@ -27,7 +27,7 @@
 
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
-#include "tests/reliability/reliability_support.h"
+#include "tests/support/reliability_support.h"
 
 namespace mocapdb::testing {
 namespace {
@@ -191,7 +191,7 @@ void Report(SharedState* shared, int who, const std::string& message) {
 }
 
 void CreateEmpty(const std::filesystem::path& path) {
-  std::unique_ptr<Database> db = MustOpenWriter(path);
+  std::unique_ptr<Database> db = OpenWriter(path);
   ASSERT_NE(db, nullptr);
   ASSERT_TRUE(db->Commit().ok());
 }
@@ -259,7 +259,7 @@ TEST(Concurrency, ReaderProcessesNeverSeeTornDataWhileAWriterWorks) {
 TEST(Concurrency, SecondWriterInTheSameProcessGetsBusyUntilTheFirstCloses) {
   ScratchDir scratch;
   const std::filesystem::path path = scratch / "one-writer.mocapdb";
-  std::unique_ptr<Database> first = MustOpenWriter(path);
+  std::unique_ptr<Database> first = OpenWriter(path);
   ASSERT_NE(first, nullptr);
   auto second = Database::Open(path.string(), {.read_only = false});
   ASSERT_FALSE(second.ok());
@@ -281,7 +281,7 @@ TEST(Concurrency, SecondWriterInTheSameProcessGetsBusyUntilTheFirstCloses) {
 TEST(Concurrency, OpenAndRefreshNeverFailWhileCommitsLand) {
   ScratchDir scratch;
   const std::filesystem::path path = scratch / "race.mocapdb";
-  std::unique_ptr<Database> writer_db = MustOpenWriter(path);
+  std::unique_ptr<Database> writer_db = OpenWriter(path);
   ASSERT_NE(writer_db, nullptr);
   ASSERT_TRUE(writer_db->Commit().ok());
   std::atomic<bool> stop{false};
@@ -333,7 +333,7 @@ TEST(Concurrency, OpenAndRefreshNeverFailWhileCommitsLand) {
 TEST(Concurrency, ReaderThreadsWhileAWriterThreadCommits) {
   ScratchDir scratch;
   const std::filesystem::path path = scratch / "threads.mocapdb";
-  std::unique_ptr<Database> writer_db = MustOpenWriter(path);
+  std::unique_ptr<Database> writer_db = OpenWriter(path);
   ASSERT_NE(writer_db, nullptr);
   ASSERT_TRUE(PutBatch(writer_db.get(), 0).ok());
   ASSERT_TRUE(writer_db->Commit().ok());

@@ -30,7 +30,7 @@
 #include "base/fault_injection.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
-#include "tests/reliability/reliability_support.h"
+#include "tests/support/reliability_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {

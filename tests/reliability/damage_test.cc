@@ -19,7 +19,7 @@
 
 #include "mocapdb/database.h"
 #include "mocapdb/phase_index.h"
-#include "tests/reliability/reliability_support.h"
+#include "tests/support/reliability_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {
@@ -48,7 +48,7 @@ class DamageTest : public ::testing::Test {
     scratch_ = new ScratchDir;
     path_ = new std::filesystem::path(*scratch_ / "pristine.mocapdb");
     {
-      std::unique_ptr<Database> db = MustOpenWriter(*path_);
+      std::unique_ptr<Database> db = OpenWriter(*path_);
       ASSERT_NE(db, nullptr);
       PutMotions(db.get(), 0, kMotions / 2, 48);             // generation 2 (1: empty)
       PutMotions(db.get(), kMotions / 2, kMotions / 2, 71);  // generation 3

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "query/anvil_reader.h"
-#include "tests/reliability/reliability_support.h"
+#include "tests/support/reliability_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {

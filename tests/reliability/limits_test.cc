@@ -27,7 +27,7 @@
 #include "mocapdb/phase_query.h"
 #include "query/elan_reader.h"
 #include "query/phase_index_builder.h"
-#include "tests/reliability/reliability_support.h"
+#include "tests/support/reliability_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {
@@ -290,7 +290,7 @@ TEST(Limits, QueriesBeyondLengthOrDepthAreRefused) {
 
 TEST(Limits, KeysOfOneTo4096Bytes) {
   ScratchDir scratch;
-  std::unique_ptr<Database> db = MustOpenWriter(scratch / "keys.mocapdb");
+  std::unique_ptr<Database> db = OpenWriter(scratch / "keys.mocapdb");
   ASSERT_NE(db, nullptr);
   const Motion motion = SourceMotion(1, 3);
   EXPECT_TRUE(db->Put(std::string(4096, 'k'), motion, Layout{}).ok());
@@ -327,7 +327,7 @@ TEST(Limits, TablesClaimingHugeCountsAreRefusedWithoutAllocating) {
   ScratchDir scratch;
   const std::filesystem::path pristine = scratch / "pristine.mocapdb";
   {
-    std::unique_ptr<Database> db = MustOpenWriter(pristine);
+    std::unique_ptr<Database> db = OpenWriter(pristine);
     ASSERT_NE(db, nullptr);
     PutMotions(db.get(), 0, 4, 10);
     AnnotateMotions(db.get(), 0, 4);

@@ -1,7 +1,7 @@
-// Issue 12 part A at the engine level: compaction's temporary and its two
-// superblocks, superblock damage that must not roll back silently, reads of
-// motions that declare far more frames than the file holds, 0-frame motions
-// under zstd, and address-space reservation in proportion to the file.
+// Issue 12 part A at the engine level (in the reliability suite): compaction's temporary and its
+// two superblocks, superblock damage that must not roll back silently, reads of motions that
+// declare far more frames than the file holds, 0-frame motions under zstd, and address-space
+// reservation in proportion to the file.
 #include <errno.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -19,7 +19,7 @@
 #include "format/checksum.h"
 #include "format/file_format.h"
 #include "mocapdb/database.h"
-#include "tests/engine/engine_test_support.h"
+#include "tests/support/database_test_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {

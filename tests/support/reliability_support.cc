@@ -1,4 +1,4 @@
-#include "tests/reliability/reliability_support.h"
+#include "tests/support/reliability_support.h"
 
 #include <stdlib.h>
 #include <unistd.h>
@@ -42,12 +42,6 @@ Motion SourceMotion(uint64_t i, uint32_t frames) {
   }();
   const auto& skeleton = i % 4 == 0 ? cmu : small[i % small.size()];
   return synth::GenerateMotion(skeleton, frames, 1000 + i);
-}
-
-std::string KeyOf(uint64_t i) {
-  std::string key = "m";
-  key += std::to_string(i);
-  return key;
 }
 
 Layout LayoutOf(uint64_t i) {
@@ -111,12 +105,6 @@ std::vector<PhaseTuple> PhaseTuples(const std::string& key, const Annotations& a
   }
   std::sort(phases.begin(), phases.end());
   return phases;
-}
-
-std::unique_ptr<Database> MustOpenWriter(const std::filesystem::path& path) {
-  auto db = Database::Open(path.string(), {.read_only = false, .create_if_missing = true});
-  EXPECT_TRUE(db.ok()) << db.status().ToString();
-  return db.ok() ? std::move(*db) : nullptr;
 }
 
 void PutMotions(Database* db, uint64_t first, uint64_t count, uint32_t frames) {

@@ -1,9 +1,9 @@
-// Helpers for the reliability tests: deterministic source motions and phases
-// to compare everything read against, a small multi-layout database, a map of
-// which bytes of a database file belong to which structure, and a scratch
-// directory on tmpfs (crash and concurrency tests commit thousands of times;
-// fdatasync on a disk would dominate their run time and prove nothing more:
-// SIGKILL loses no page cache).
+// Helpers for the reliability tests (with tests/support/database_test_support.h,
+// the one support library of tests/engine and tests/reliability): deterministic source motions and
+// phases to compare everything read against, a small multi-layout database, a map of which bytes of
+// a database file belong to which structure, and a scratch directory on tmpfs (crash and
+// concurrency tests commit thousands of times; fdatasync on a disk would dominate their run time
+// and prove nothing more: SIGKILL loses no page cache).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -24,6 +24,7 @@
 #include "mocapdb/database.h"
 #include "mocapdb/layout.h"
 #include "mocapdb/motion.h"
+#include "tests/support/database_test_support.h"
 
 namespace mocapdb::testing {
 
@@ -51,8 +52,8 @@ Motion SourceMotion(uint64_t i, uint32_t frames);
 // `version` changes them (a re-annotation).
 Annotations SourcePhases(uint64_t i, uint32_t version = 0);
 
-// "m" + decimal i.
-std::string KeyOf(uint64_t i);
+// "m" + decimal i: the key of SourceMotion(i, ...).
+inline std::string KeyOf(uint64_t i) { return NumberedKey("m", i); }
 
 // Layouts in rotation, half of them zstd-compressed.
 Layout LayoutOf(uint64_t i);
@@ -75,9 +76,6 @@ using PhaseTuple = std::tuple<std::string, std::string, std::string, int64_t, in
 std::optional<std::vector<PhaseTuple>> ReadAllPhases(const Database& db);
 // The tuples of `annotations` stored under `key`, sorted.
 std::vector<PhaseTuple> PhaseTuples(const std::string& key, const Annotations& annotations);
-
-// Opens for writing (creating), or fails the test.
-std::unique_ptr<Database> MustOpenWriter(const std::filesystem::path& path);
 
 // Commits motions [first, first + count) (key KeyOf(i), SourceMotion(i,
 // frames), LayoutOf(i)) in one commit.

@@ -1,4 +1,4 @@
-#include "tests/engine/engine_test_support.h"
+#include "tests/support/database_test_support.h"
 
 #include <cmath>
 #include <cstring>

@@ -1,4 +1,4 @@
-// Helpers for the engine tests: random motions with the features the format
+// Helpers for the engine and reliability tests: random motions with the features the format
 // must handle (constant columns, translated non-root joints, odd sizes), the
 // list of layouts every property is checked in, and bitwise comparisons.
 #pragma once

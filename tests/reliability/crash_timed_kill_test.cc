@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "mocapdb/database.h"
-#include "tests/engine/engine_test_support.h"
+#include "tests/support/database_test_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {
@@ -75,7 +75,7 @@ void ExpectCommittedState(const std::filesystem::path& path, int round, size_t* 
   EXPECT_TRUE(writer->Check().ok());
 }
 
-TEST(Crash, KillMinusNineDuringImportAndRelayoutLeavesACommittedState) {
+TEST(CrashTest, KillMinusNineDuringImportAndRelayoutLeavesACommittedState) {
   TempDir dir;
   std::filesystem::path path = dir / "db.mocap";
   std::mt19937_64 rng(2024);
