@@ -47,6 +47,7 @@
 #include "bench/baselines/phase_xquery.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
+#include "mocapdb/motion_keys.h"
 #include "mocapdb/phase_query.h"
 
 namespace {
@@ -162,7 +163,7 @@ Status LoadMocapdb(Corpus* corpus) {
     if (entry.path().extension() != ".eaf") continue;
     auto annotations = ReadAnnotationFile(entry.path());
     if (!annotations.ok()) return annotations.status();
-    motions.emplace_back(MotionKeyOf(entry.path()), std::move(*annotations));
+    motions.emplace_back(MotionKeyFor(entry.path(), {}, {}), std::move(*annotations));
   }
   {
     auto writer = Database::Open(path, {.read_only = false, .create_if_missing = true});

@@ -29,6 +29,7 @@
 #include "bench/baselines/generated_phases.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
+#include "mocapdb/motion_keys.h"
 #include "mocapdb/phase_query.h"
 #include "query/elan_reader.h"
 #include "query/phase_index_builder.h"
@@ -84,7 +85,7 @@ struct Cmu06 {
       if (entry.path().extension() != ".eaf") continue;
       auto annotations = ReadAnnotationFile(entry.path());
       if (!annotations.ok()) return;
-      motions.emplace_back(MotionKeyOf(entry.path()), std::move(*annotations));
+      motions.emplace_back(MotionKeyFor(entry.path(), {}, {}), std::move(*annotations));
     }
     {
       auto writer = Database::Open(path, {.read_only = false, .create_if_missing = true});

@@ -30,6 +30,7 @@
 #include "mocapdb/candidate_source.h"
 #include "mocapdb/database.h"
 #include "mocapdb/dtw.h"
+#include "mocapdb/motion_keys.h"
 #include "mocapdb/motion_store.h"
 #include "mocapdb/phase_query.h"
 #include "mocapdb/selector.h"
@@ -129,7 +130,7 @@ Status Import(Database* db, bool* real) {
     }
     for (const auto& entry : std::filesystem::directory_iterator(data / "annotations/cmu06/eaf")) {
       MOCAPDB_ASSIGN_OR_RETURN(Annotations annotations, ReadAnnotationFile(entry.path()));
-      phases.emplace_back(MotionKeyOf(entry.path()), std::move(annotations));
+      phases.emplace_back(MotionKeyFor(entry.path(), {}, {}), std::move(annotations));
     }
   } else {
     auto dir = std::filesystem::temp_directory_path();

@@ -12,6 +12,7 @@
 
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/bvh_reader.h"
+#include "mocapdb/motion_keys.h"
 #include "python/binding.h"
 // Not public yet: staging a motion's pose features beside it (as `mocapdb import` does).
 #include "select/feature_store.h"
@@ -22,6 +23,10 @@ namespace {
 // Motions are committed in batches so that memory stays bounded and an error
 // loses nothing committed before it.
 constexpr size_t kBatchFiles = 256;
+
+// The Python functions key every file by its stem, also one found under a
+// directory argument (spec/keys.md, --key-from stem; spec/python.md).
+const KeyRule kPythonKeys{.from = KeyFrom::kStem};
 
 // `paths` (a str or a list of them); directories contribute their files with
 // one of `extensions`, recursively and sorted.
@@ -128,7 +133,7 @@ std::vector<std::string> ImportBvh(const py::object& database, const py::object&
   std::vector<std::string> featureless;
   std::vector<std::string> keys;
   for (size_t i = 0; i < files.size(); ++i) {
-    std::string key = std::filesystem::path(files[i]).stem().string();
+    std::string key = MotionKeyFor(files[i], {}, kPythonKeys);
     Status status = [&] {
       py::gil_scoped_release release;
       Result<BvhDocument> parsed = ReadBvhFile(files[i]);
@@ -173,7 +178,8 @@ size_t Annotate(const py::object& database, const py::object& paths,
       py::gil_scoped_release release;
       return ReadAnnotationFile(files[i]);
     }();
-    motions.emplace_back(key.value_or(MotionKeyOf(files[i])), ValueOrThrow(std::move(read)));
+    motions.emplace_back(key.value_or(MotionKeyFor(files[i], {}, kPythonKeys)),
+                         ValueOrThrow(std::move(read)));
     Report(progress, i + 1, files.size(), files[i]);
   }
   py::gil_scoped_release release;

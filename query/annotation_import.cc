@@ -30,8 +30,6 @@ Result<Annotations> ReadAnnotationFile(const std::filesystem::path& path) {
                                  ": not an annotation file (expected .eaf or .anvil)");
 }
 
-std::string MotionKeyOf(const std::filesystem::path& path) { return path.stem().string(); }
-
 Status StagePhases(Database* db, const std::vector<std::pair<std::string, Annotations>>& motions) {
   std::set<std::string, std::less<>> keys;
   for (const auto& [key, annotations] : motions) {

@@ -40,16 +40,27 @@ set_source_files_properties(
   reliability/crash_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
+# The one support library of the database tests, tests/engine and tests/reliability:
+# random motions, layouts and bitwise comparisons (database_test_support), source
+# motions and phases and the file's region map (reliability_support).
+if(TARGET mocapdb_query AND TARGET mocapdb_synth)
+  add_library(mocapdb_database_test_support STATIC support/database_test_support.cc
+              support/reliability_support.cc)
+  mocapdb_warnings(mocapdb_database_test_support)
+  target_link_libraries(mocapdb_database_test_support PUBLIC mocapdb_engine mocapdb_query
+                        mocapdb_synth mocapdb_test_support)
+endif()
+
 mocapdb_test_dir(base mocapdb_base)
 mocapdb_test_dir(motion mocapdb_motion mocapdb_synth)
 mocapdb_test_dir(bvh mocapdb_bvh mocapdb_synth)
 mocapdb_test_dir(format mocapdb_format)
-mocapdb_test_dir(engine mocapdb_engine mocapdb_synth)
+mocapdb_test_dir(engine mocapdb_engine mocapdb_database_test_support)
 mocapdb_test_dir(import mocapdb_import mocapdb_synth)
-mocapdb_test_dir(query mocapdb_query mocapdb_synth)
+mocapdb_test_dir(query mocapdb_query mocapdb_import mocapdb_synth)
 mocapdb_test_dir(select mocapdb_select mocapdb_synth)
 mocapdb_test_dir(tools mocapdb mocapdb_synth)
-mocapdb_test_dir(reliability mocapdb mocapdb_synth)
+mocapdb_test_dir(reliability mocapdb mocapdb_database_test_support)
 mocapdb_test_dir(server mocapdb_server mocapdb_synth)
 # The baselines of bench/ (built only with MOCAPDB_BUILD_BENCH): the BaseX client and
 # PhaseXQuery against a real BaseX server, skipped with the reason when none can start.

@@ -4,7 +4,8 @@
 //   StagePhases(db, {{"006_02", *annotations}});               // replaces 006_02's phases
 //   db->Commit();
 //
-// Each file belongs to a motion key: by default its file stem (MotionKeyOf).
+// Each file belongs to a motion key, given by the one key rule of
+// mocapdb/motion_keys.h (MotionKeyFor; spec/keys.md).
 // The raw motion need not exist: phases are kept in milliseconds and turned
 // into frames at query time (spec/phase-index.md).
 #pragma once
@@ -24,9 +25,6 @@ class Database;
 // Reads a .eaf (ELAN) or .anvil (ANVIL) file, chosen by extension (case
 // insensitive); other extensions are InvalidArgument.
 Result<Annotations> ReadAnnotationFile(const std::filesystem::path& path);
-
-// The default motion key of an annotation file: its stem ("006_02").
-std::string MotionKeyOf(const std::filesystem::path& path);
 
 // Stages (PutSection) a phase index in which every motion named in `motions`
 // has exactly the phases given (several entries for one key add up), and

@@ -7,6 +7,7 @@
 
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
+#include "mocapdb/motion_keys.h"
 #include "mocapdb/phase_query.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
@@ -59,7 +60,7 @@ void Import(const std::filesystem::path& folder, const std::string& extension,
   for (const auto& file : files) {
     auto annotations = ReadAnnotationFile(file);
     ASSERT_TRUE(annotations.ok()) << annotations.status().ToString();
-    motions.emplace_back(MotionKeyOf(file), std::move(*annotations));
+    motions.emplace_back(MotionKeyFor(file, {}, {}), std::move(*annotations));
   }
   auto db = Database::Open(path, {.read_only = false, .create_if_missing = true});
   ASSERT_TRUE(db.ok()) << db.status().ToString();
