@@ -26,7 +26,7 @@ constexpr size_t kBatchFiles = 256;
 
 // The Python functions key every file by its stem, also one found under a
 // directory argument (spec/keys.md, --key-from stem; spec/python.md).
-const KeyRule kPythonKeys{.from = KeyFrom::kStem};
+const KeyRule kPythonKeys{.from = KeyFrom::kStem, .prefix = {}};
 
 // `paths` (a str or a list of them); directories contribute their files with
 // one of `extensions`, recursively and sorted.
