@@ -20,6 +20,7 @@
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
 #include "tests/test_support.h"
+#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::bench {
 namespace {
@@ -148,32 +149,6 @@ struct Phase {
   int end_ms;
 };
 
-std::string XmlEscaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 // An ELAN document of `phases`, its time slots listed in reverse (ELAN only
 // requires the ids to match; TIME_ORDER's order is not the time order).
 std::string ElanDocument(const std::vector<Phase>& phases) {
@@ -191,13 +166,15 @@ std::string ElanDocument(const std::vector<Phase>& phases) {
     }
   }
   for (const std::string& channel : channels) {
-    tiers += "<TIER LINGUISTIC_TYPE_REF=\"default\" TIER_ID=\"" + XmlEscaped(channel) + "\">\n";
+    tiers +=
+        "<TIER LINGUISTIC_TYPE_REF=\"default\" TIER_ID=\"" + synth::EscapeXml(channel) + "\">\n";
     for (size_t i = 0; i < phases.size(); ++i) {
       if (phases[i].channel != channel) continue;
       tiers += "<ANNOTATION><ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a" + std::to_string(i + 1) +
                "\" TIME_SLOT_REF1=\"ts" + std::to_string(2 * i + 1) + "\" TIME_SLOT_REF2=\"ts" +
-               std::to_string(2 * i + 2) + "\"><ANNOTATION_VALUE>" + XmlEscaped(phases[i].value) +
-               "</ANNOTATION_VALUE></ALIGNABLE_ANNOTATION>" + "</ANNOTATION>\n";
+               std::to_string(2 * i + 2) + "\"><ANNOTATION_VALUE>" +
+               synth::EscapeXml(phases[i].value) + "</ANNOTATION_VALUE></ALIGNABLE_ANNOTATION>" +
+               "</ANNOTATION>\n";
     }
     tiers += "</TIER>\n";
   }

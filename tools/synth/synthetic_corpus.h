@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "mocapdb/motion.h"
 #include "mocapdb/skeleton.h"
@@ -54,5 +55,10 @@ Motion GenerateMotion(const Skeleton& skeleton, uint32_t frames, uint64_t seed,
 // Times are whole milliseconds within [0, frames * frame_time]. `key` names the
 // media file (key + ".bvh").
 std::string GenerateElan(const std::string& key, uint32_t frames, double frame_time, uint64_t seed);
+
+// `text` as XML character data or an attribute value: & < > " ' become the
+// five predefined entities, every other byte is kept (UTF-8 passes through).
+// The one escape of the annotation writers, GenerateElan's and the tests'.
+std::string EscapeXml(std::string_view text);
 
 }  // namespace mocapdb::synth

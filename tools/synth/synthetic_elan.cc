@@ -50,32 +50,6 @@ std::vector<Segment> BackToBack(uint32_t begin, uint32_t end, double min_ms, dou
   return segments;
 }
 
-std::string EscapeXml(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 // Builds the document: time slots are numbered as annotations claim them and
 // listed in time order, as ELAN itself writes them.
 class EafWriter {
@@ -142,6 +116,32 @@ class EafWriter {
 };
 
 }  // namespace
+
+std::string EscapeXml(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
 
 std::string GenerateElan(const std::string& key, uint32_t frames, double frame_time,
                          uint64_t seed) {
