@@ -17,6 +17,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/json_shapes.h"
 #include "tools/terminal_text.h"
 #include "tools/transitions_sidecar.h"
 
@@ -112,30 +113,20 @@ struct Evaluation {
 std::string EvaluationJson(const Evaluation& e) {
   JsonWriter json;
   json.BeginObject();
-  json.Key("frame_count");
-  json.Uint(e.motion->frame_count);
-  json.Key("frame_time");
-  json.Double(e.motion->frame_time);
-  json.Key("leg_length");
-  json.Double(e.feet.leg_length);
-  json.Key("ground");
-  json.Double(e.feet.ground);
+  json.UintField("frame_count", e.motion->frame_count);
+  json.DoubleField("frame_time", e.motion->frame_time);
+  json.DoubleField("leg_length", e.feet.leg_length);
+  json.DoubleField("ground", e.feet.ground);
   json.Key("feet");
   json.BeginArray();
   for (const FootSliding& foot : e.feet.feet) {
     json.BeginObject();
-    json.Key("role");
-    json.String(foot.role);
-    json.Key("joint");
-    json.String(foot.joint);
-    json.Key("contact_frames");
-    json.Uint(foot.contact_frames);
-    json.Key("mean_speed");
-    json.Double(foot.mean_speed);
-    json.Key("max_speed");
-    json.Double(foot.max_speed);
-    json.Key("distance");
-    json.Double(foot.distance);
+    json.StringField("role", foot.role);
+    json.StringField("joint", foot.joint);
+    json.UintField("contact_frames", foot.contact_frames);
+    json.DoubleField("mean_speed", foot.mean_speed);
+    json.DoubleField("max_speed", foot.max_speed);
+    json.DoubleField("distance", foot.distance);
     json.EndObject();
   }
   json.EndArray();
@@ -148,12 +139,9 @@ std::string EvaluationJson(const Evaluation& e) {
     json.BeginArray();
     for (const TransitionJump& jump : e.transitions->transitions) {
       json.BeginObject();
-      json.Key("frame");
-      json.Uint(jump.frame);
-      json.Key("pose_jump");
-      json.Double(jump.pose_jump);
-      json.Key("velocity_jump");
-      json.Double(jump.velocity_jump);
+      json.UintField("frame", jump.frame);
+      json.DoubleField("pose_jump", jump.pose_jump);
+      json.DoubleField("velocity_jump", jump.velocity_jump);
       json.EndObject();
     }
     json.EndArray();
@@ -161,10 +149,8 @@ std::string EvaluationJson(const Evaluation& e) {
     json.BeginArray();
     for (uint32_t frame : e.transitions->unmeasured) json.Uint(frame);
     json.EndArray();
-    json.Key("median_pose_change");
-    json.Double(e.transitions->median_pose_change);
-    json.Key("median_velocity_change");
-    json.Double(e.transitions->median_velocity_change);
+    json.DoubleField("median_pose_change", e.transitions->median_pose_change);
+    json.DoubleField("median_velocity_change", e.transitions->median_velocity_change);
     json.EndObject();
   }
   json.Key("sources");
@@ -174,12 +160,9 @@ std::string EvaluationJson(const Evaluation& e) {
     json.BeginArray();
     for (const SourceShare& s : *e.sources) {
       json.BeginObject();
-      json.Key("key");
-      json.String(s.key);
-      json.Key("frames");
-      json.Uint(s.frames);
-      json.Key("share");
-      json.Double(s.share);
+      json.StringField("key", s.key);
+      json.UintField("frames", s.frames);
+      json.DoubleField("share", s.share);
       json.EndObject();
     }
     json.EndArray();
@@ -188,14 +171,7 @@ std::string EvaluationJson(const Evaluation& e) {
   if (!e.path_error) {
     json.Null();
   } else {
-    json.BeginObject();
-    json.Key("mean");
-    json.Double(e.path_error->mean);
-    json.Key("max");
-    json.Double(e.path_error->max);
-    json.Key("end");
-    json.Double(e.path_error->end);
-    json.EndObject();
+    WritePathError(json, *e.path_error);
   }
   json.EndObject();
   return json.Take();

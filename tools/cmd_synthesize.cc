@@ -18,6 +18,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/json_shapes.h"
 #include "tools/query_session.h"
 #include "tools/select_args.h"
 #include "tools/terminal_text.h"
@@ -88,32 +89,18 @@ constexpr char kUsage[] =
 std::string StepsJson(const SynthesisResult& result, const std::vector<std::string>& queries) {
   JsonWriter json;
   json.BeginObject();
-  json.Key("frame_count");
-  json.Uint(result.motion.frame_count);
+  json.UintField("frame_count", result.motion.frame_count);
   json.Key("steps");
   json.BeginArray();
   for (size_t i = 0; i < result.steps.size(); ++i) {
     const SynthesisStep& step = result.steps[i];
     json.BeginObject();
-    json.Key("query");
-    json.String(queries[i]);
-    json.Key("key");
-    json.String(step.choice.key);
-    json.Key("start_frame");
-    json.Uint(step.choice.start_frame);
-    json.Key("end_frame");
-    json.Uint(step.choice.end_frame);
-    json.Key("distance");
-    json.Double(step.choice.distance);
-    json.Key("iterations");
-    json.Uint(step.iterations);
-    json.Key("fell_back");
-    json.Bool(step.fell_back);
+    json.StringField("query", queries[i]);
+    WriteChoicePlace(json, step.choice);
+    json.UintField("iterations", step.iterations);
+    json.BoolField("fell_back", step.fell_back);
     json.Key("output");
-    json.BeginArray();
-    json.Uint(step.output.begin);
-    json.Uint(step.output.end);
-    json.EndArray();
+    WriteFrameSpan(json, step.output);
     json.EndObject();
   }
   json.EndArray();
@@ -134,41 +121,22 @@ Result<double> PositiveOption(const Args& args, const std::string& name, double 
 std::string PathJson(const PathSynthesisResult& result) {
   JsonWriter json;
   json.BeginObject();
-  json.Key("frame_count");
-  json.Uint(result.motion.frame_count);
-  json.Key("searches");
-  json.Uint(result.searches);
-  json.Key("switches");
-  json.Uint(result.switches);
-  json.Key("search_us");
-  json.Double(result.search_us);
-  json.Key("reached_end");
-  json.Bool(result.reached_end);
+  json.UintField("frame_count", result.motion.frame_count);
+  json.UintField("searches", result.searches);
+  json.UintField("switches", result.switches);
+  json.DoubleField("search_us", result.search_us);
+  json.BoolField("reached_end", result.reached_end);
   json.Key("path_error");
-  json.BeginObject();
-  json.Key("mean");
-  json.Double(result.path_error.mean);
-  json.Key("max");
-  json.Double(result.path_error.max);
-  json.Key("end");
-  json.Double(result.path_error.end);
-  json.EndObject();
+  WritePathError(json, result.path_error);
   json.Key("segments");
   json.BeginArray();
   for (const PathSegment& segment : result.segments) {
     json.BeginObject();
-    json.Key("key");
-    json.String(segment.key);
+    json.StringField("key", segment.key);
     json.Key("source");
-    json.BeginArray();
-    json.Uint(segment.source.begin);
-    json.Uint(segment.source.end);
-    json.EndArray();
+    WriteFrameSpan(json, segment.source);
     json.Key("output");
-    json.BeginArray();
-    json.Uint(segment.output.begin);
-    json.Uint(segment.output.end);
-    json.EndArray();
+    WriteFrameSpan(json, segment.output);
     json.Key("cost");
     segment.cost ? json.Float(*segment.cost) : json.Null();
     json.EndObject();

@@ -123,4 +123,29 @@ void JsonWriter::Null() {
   need_comma_ = true;
 }
 
+void JsonWriter::StringField(std::string_view key, std::string_view value) {
+  Key(key);
+  String(value);
+}
+void JsonWriter::FloatField(std::string_view key, float value) {
+  Key(key);
+  Float(value);
+}
+void JsonWriter::DoubleField(std::string_view key, double value) {
+  Key(key);
+  Double(value);
+}
+void JsonWriter::IntField(std::string_view key, int64_t value) {
+  Key(key);
+  Int(value);
+}
+void JsonWriter::UintField(std::string_view key, uint64_t value) {
+  Key(key);
+  Uint(value);
+}
+void JsonWriter::BoolField(std::string_view key, bool value) {
+  Key(key);
+  Bool(value);
+}
+
 }  // namespace mocapdb::cli

@@ -26,6 +26,15 @@ class JsonWriter {
   void Bool(bool value);
   void Null();
 
+  // An object member: Key(key), then the value. The shape writers
+  // (tools/json_shapes.h) and the commands name each field on one line.
+  void StringField(std::string_view key, std::string_view value);
+  void FloatField(std::string_view key, float value);
+  void DoubleField(std::string_view key, double value);
+  void IntField(std::string_view key, int64_t value);
+  void UintField(std::string_view key, uint64_t value);
+  void BoolField(std::string_view key, bool value);
+
   const std::string& str() const { return out_; }
   std::string Take() { return std::move(out_); }
 

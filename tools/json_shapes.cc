@@ -17,18 +17,9 @@ void WriteOptionalFrame(JsonWriter& json, const std::optional<uint32_t>& frame) 
 }
 
 void WriteChoiceFields(JsonWriter& json, const Choice& choice) {
-  json.Key("key");
-  json.String(choice.key);
-  json.Key("start_frame");
-  json.Uint(choice.start_frame);
-  json.Key("end_frame");
-  json.Uint(choice.end_frame);
-  json.Key("distance");
-  json.Double(choice.distance);
-  json.Key("under_threshold");
-  json.Bool(choice.under_threshold);
-  json.Key("iteration");
-  json.Uint(choice.iteration);
+  WriteChoicePlace(json, choice);
+  json.BoolField("under_threshold", choice.under_threshold);
+  json.UintField("iteration", choice.iteration);
 }
 
 }  // namespace
@@ -38,6 +29,28 @@ uint64_t PhaseCount(const PhaseIndex& index, uint32_t label, std::optional<uint3
   const uint32_t group = index.LowerBoundGroup(label, *motion);
   if (group == index.GroupCount(label) || index.GroupMotion(label, group) != *motion) return 0;
   return index.GroupIntervals(label, group).count;
+}
+
+void WriteChoicePlace(JsonWriter& json, const Choice& choice) {
+  json.StringField("key", choice.key);
+  json.UintField("start_frame", choice.start_frame);
+  json.UintField("end_frame", choice.end_frame);
+  json.DoubleField("distance", choice.distance);
+}
+
+void WriteFrameSpan(JsonWriter& json, const FrameRange& frames) {
+  json.BeginArray();
+  json.Uint(frames.begin);
+  json.Uint(frames.end);
+  json.EndArray();
+}
+
+void WritePathError(JsonWriter& json, const PathError& error) {
+  json.BeginObject();
+  json.DoubleField("mean", error.mean);
+  json.DoubleField("max", error.max);
+  json.DoubleField("end", error.end);
+  json.EndObject();
 }
 
 void WriteVec3(JsonWriter& json, const Vec3& v) {
@@ -50,30 +63,22 @@ void WriteVec3(JsonWriter& json, const Vec3& v) {
 
 void WriteQueryHit(JsonWriter& json, const QueryHit& hit) {
   json.BeginObject();
-  json.Key("key");
-  json.String(hit.key);
-  json.Key("start_ms");
-  json.Double(hit.start_ms);
-  json.Key("end_ms");
-  json.Double(hit.end_ms);
+  json.StringField("key", hit.key);
+  json.DoubleField("start_ms", hit.start_ms);
+  json.DoubleField("end_ms", hit.end_ms);
   json.Key("start_frame");
   WriteOptionalFrame(json, hit.start_frame);
   json.Key("end_frame");
   WriteOptionalFrame(json, hit.end_frame);
-  json.Key("damaged");
-  json.Bool(hit.raw_data_damaged);
+  json.BoolField("damaged", hit.raw_data_damaged);
   json.Key("phases");
   json.BeginArray();
   for (const MatchedPhase& phase : hit.phases) {
     json.BeginObject();
-    json.Key("channel");
-    json.String(phase.channel);
-    json.Key("value");
-    json.String(phase.value);
-    json.Key("start_ms");
-    json.Double(phase.start_ms);
-    json.Key("end_ms");
-    json.Double(phase.end_ms);
+    json.StringField("channel", phase.channel);
+    json.StringField("value", phase.value);
+    json.DoubleField("start_ms", phase.start_ms);
+    json.DoubleField("end_ms", phase.end_ms);
     json.EndObject();
   }
   json.EndArray();
@@ -89,28 +94,19 @@ void WriteSelectionReport(JsonWriter& json, const SelectionReport& report,
   } else {
     WriteChoiceFields(json, report.choices.front());
   }
-  json.Key("iterations");
-  json.Uint(report.iterations);
-  json.Key("abandoned");
-  json.Uint(report.abandoned);
-  json.Key("skipped");
-  json.Uint(report.skipped);
-  json.Key("budget_exhausted");
-  json.Bool(report.budget_exhausted);
-  json.Key("mode");
-  json.String(options.mode == SelectMode::kFirst  ? "first"
-              : options.mode == SelectMode::kBest ? "best"
-                                                  : "k-best");
-  json.Key("window");
-  json.Uint(options.window);
+  json.UintField("iterations", report.iterations);
+  json.UintField("abandoned", report.abandoned);
+  json.UintField("skipped", report.skipped);
+  json.BoolField("budget_exhausted", report.budget_exhausted);
+  json.StringField("mode", options.mode == SelectMode::kFirst  ? "first"
+                           : options.mode == SelectMode::kBest ? "best"
+                                                               : "k-best");
+  json.UintField("window", options.window);
   json.Key("time_us");
   json.BeginObject();
-  json.Key("query");
-  json.Double(report.times.query_us);
-  json.Key("dtw");
-  json.Double(report.times.dtw_us);
-  json.Key("get");
-  json.Double(report.times.get_us);
+  json.DoubleField("query", report.times.query_us);
+  json.DoubleField("dtw", report.times.dtw_us);
+  json.DoubleField("get", report.times.get_us);
   json.EndObject();
   if (options.mode == SelectMode::kKBest) {
     json.Key("choices");
@@ -139,10 +135,8 @@ void WritePhaseDictionary(JsonWriter& json, const PhaseIndex& index,
     }
     if (values.empty()) continue;
     json.BeginObject();
-    json.Key("name");
-    json.String(index.ChannelName(channel));
-    json.Key("query_name");
-    json.String(QueryName(index.ChannelName(channel)));
+    json.StringField("name", index.ChannelName(channel));
+    json.StringField("query_name", QueryName(index.ChannelName(channel)));
     json.Key("values");
     json.BeginObject();
     for (const auto& [value, count] : values) {
@@ -164,10 +158,8 @@ void WriteJoints(JsonWriter& json, const Skeleton& skeleton) {
   json.BeginArray();
   for (const Joint& joint : skeleton.joints()) {
     json.BeginObject();
-    json.Key("name");
-    json.String(joint.name);
-    json.Key("parent");
-    json.Int(joint.parent);
+    json.StringField("name", joint.name);
+    json.IntField("parent", joint.parent);
     json.Key("offset");
     WriteVec3(json, joint.offset);
     json.Key("channels");
@@ -181,38 +173,27 @@ void WriteJoints(JsonWriter& json, const Skeleton& skeleton) {
 
 void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
   json.BeginObject();
-  json.Key("key");
-  json.String(motion.key());
-  json.Key("frame_count");
-  json.Uint(motion.frame_count());
-  json.Key("joint_count");
-  json.Uint(motion.joint_count());
-  json.Key("frame_time");
-  json.Double(motion.frame_time());
-  json.Key("layout");
-  json.String(LayoutName(motion.layout()));
+  json.StringField("key", motion.key());
+  json.UintField("frame_count", motion.frame_count());
+  json.UintField("joint_count", motion.joint_count());
+  json.DoubleField("frame_time", motion.frame_time());
+  json.StringField("layout", LayoutName(motion.layout()));
   json.EndObject();
 }
 
 void WriteMatchFields(JsonWriter& json, const PoseMatch& match) {
-  json.Key("key");
-  json.String(match.key);
-  json.Key("frame");
-  json.Uint(match.frame);
-  json.Key("cost");
-  json.Float(match.cost);
+  json.StringField("key", match.key);
+  json.UintField("frame", match.frame);
+  json.FloatField("cost", match.cost);
   json.Key("segment");
   if (match.segment < 0) {
     json.Null();
     return;
   }
   json.BeginObject();
-  json.Key("index");
-  json.Int(match.segment);
-  json.Key("start_frame");
-  json.Uint(match.segment_frames.begin);
-  json.Key("end_frame");
-  json.Uint(match.segment_frames.end);
+  json.IntField("index", match.segment);
+  json.UintField("start_frame", match.segment_frames.begin);
+  json.UintField("end_frame", match.segment_frames.end);
   json.EndObject();
 }
 
@@ -220,19 +201,14 @@ void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double s
                       std::optional<double> rerank_us) {
   json.Key("time_us");
   json.BeginObject();
-  json.Key("search");
-  json.Double(search_us);
+  json.DoubleField("search", search_us);
   if (rerank_us) {
-    json.Key("rerank");
-    json.Double(*rerank_us);
+    json.DoubleField("rerank", *rerank_us);
   }
   json.EndObject();
-  json.Key("candidate_frames");
-  json.Uint(result.candidate_frames);
-  json.Key("evaluated_frames");
-  json.Uint(result.evaluated_frames);
-  json.Key("budget_exhausted");
-  json.Bool(result.budget_exhausted);
+  json.UintField("candidate_frames", result.candidate_frames);
+  json.UintField("evaluated_frames", result.evaluated_frames);
+  json.BoolField("budget_exhausted", result.budget_exhausted);
 }
 
 }  // namespace mocapdb::cli

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string_view>
 
+#include "mocapdb/ground_path.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
 #include "mocapdb/pose_index.h"
@@ -22,6 +23,18 @@ namespace mocapdb::cli {
 
 // [x, y, z]
 void WriteVec3(JsonWriter& json, const Vec3& v);
+
+// [begin, end]: a half-open frame range as `synthesize --json` prints its
+// steps' and segments' frames.
+void WriteFrameSpan(JsonWriter& json, const FrameRange& frames);
+
+// {mean, max, end}: a path error (`synthesize --path` and `evaluate --path`).
+void WritePathError(JsonWriter& json, const PathError& error);
+
+// The fields key, start_frame, end_frame, distance of a chosen window, inside an
+// object the caller opened: `select --json` adds under_threshold and iteration,
+// `synthesize --json` its step's fields.
+void WriteChoicePlace(JsonWriter& json, const Choice& choice);
 
 // {key, start_ms, end_ms, start_frame, end_frame (null without raw data),
 //  phases: [{channel, value, start_ms, end_ms}]}: one line of `query --json`.
