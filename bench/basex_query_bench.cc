@@ -57,11 +57,6 @@ using namespace mocapdb::bench;  // NOLINT
 
 bool result_mismatch = false;
 
-std::filesystem::path DataDir() {
-  if (const char* env = std::getenv("MOCAPDB_DATA")) return env;
-  return MOCAPDB_SHARED_DATA;
-}
-
 // --- The BaseX server, started on first use, stopped at exit ---------------
 
 struct BaseX {
@@ -132,7 +127,7 @@ Corpus& GetCorpus(const std::string& name) {
   if (!added) return corpus;
   corpus.name = name;
   if (name == "cmu06") {
-    corpus.folder = DataDir() / "annotations/cmu06/eaf";
+    corpus.folder = SharedDataDir() / "annotations/cmu06/eaf";
     CountFiles(&corpus);
     return corpus;
   }

@@ -19,20 +19,16 @@
 #include <string>
 #include <vector>
 
+#include "bench/baselines/harness.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/bvh_writer.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace {
 
-std::filesystem::path DataDir() {
-  if (const char* env = std::getenv("MOCAPDB_DATA")) return env;
-  return MOCAPDB_SHARED_DATA;
-}
-
 std::vector<std::string> LoadFiles(const std::string& folder) {
   std::vector<std::string> texts;
-  std::filesystem::path dir = DataDir() / "bvh" / folder;
+  std::filesystem::path dir = mocapdb::bench::SharedDataDir() / "bvh" / folder;
   std::error_code error;
   if (!std::filesystem::is_directory(dir, error)) return texts;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {

@@ -16,17 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "bench/baselines/harness.h"
 #include "mocapdb/bvh_reader.h"
 #include "motion/euler.h"
 #include "motion/kinematics.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace {
-
-std::filesystem::path DataDir() {
-  if (const char* env = std::getenv("MOCAPDB_DATA")) return env;
-  return MOCAPDB_SHARED_DATA;
-}
 
 std::vector<mocapdb::Motion> LoadMotions(const std::string& name) {
   std::vector<mocapdb::Motion> motions;
@@ -37,7 +33,7 @@ std::vector<mocapdb::Motion> LoadMotions(const std::string& name) {
     }
     return motions;
   }
-  std::filesystem::path dir = DataDir() / "bvh" / name;
+  std::filesystem::path dir = mocapdb::bench::SharedDataDir() / "bvh" / name;
   std::error_code error;
   if (!std::filesystem::is_directory(dir, error)) return motions;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "bench/baselines/generated_phases.h"
+#include "bench/baselines/harness.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
 #include "mocapdb/motion_keys.h"
@@ -38,11 +39,6 @@
 namespace {
 
 using namespace mocapdb;  // NOLINT: a benchmark program
-
-std::filesystem::path DataDir() {
-  if (const char* env = std::getenv("MOCAPDB_DATA")) return env;
-  return MOCAPDB_SHARED_DATA;
-}
 
 // Built by appending: "s" + std::to_string(n) trips a GCC 12 -Wrestrict false positive.
 std::string Numbered(const char* prefix, uint64_t n) {
@@ -79,7 +75,7 @@ struct Cmu06 {
     const std::string path = (folder / "cmu06.mocap").string();
     std::vector<std::pair<std::string, Annotations>> motions;
     std::error_code error;
-    const auto eaf = DataDir() / "annotations/cmu06/eaf";
+    const auto eaf = mocapdb::bench::SharedDataDir() / "annotations/cmu06/eaf";
     if (!std::filesystem::is_directory(eaf, error)) return;
     for (const auto& entry : std::filesystem::directory_iterator(eaf)) {
       if (entry.path().extension() != ".eaf") continue;
@@ -222,11 +218,12 @@ BENCHMARK(BM_OpenGeneratedIndex)->Unit(benchmark::kMillisecond);
 // EAF texts: "sample" is pympi's 3.0 sample (the largest real file), "cmu06"
 // the 14 small files, "synthetic" generated 120 s annotations.
 const std::vector<std::string>& ElanCorpus(int which) {
-  static const std::vector<std::string> sample = {Slurp(DataDir() / "eaf/sample_3.0.eaf")};
+  static const std::vector<std::string> sample = {
+      Slurp(mocapdb::bench::SharedDataDir() / "eaf/sample_3.0.eaf")};
   static const std::vector<std::string> cmu06 = [] {
     std::vector<std::string> texts;
     std::error_code error;
-    const auto dir = DataDir() / "annotations/cmu06/eaf";
+    const auto dir = mocapdb::bench::SharedDataDir() / "annotations/cmu06/eaf";
     if (!std::filesystem::is_directory(dir, error)) return texts;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
       if (entry.path().extension() == ".eaf") texts.push_back(Slurp(entry.path()));

@@ -107,6 +107,11 @@ const Dataset& GetDataset(const std::string& name, const std::function<Dataset()
   return *slot;
 }
 
+std::filesystem::path SharedDataDir() {
+  if (const char* env = std::getenv("MOCAPDB_DATA")) return env;
+  return MOCAPDB_SHARED_DATA;
+}
+
 const std::string& BenchDirectory() {
   static OwnedDirectory directory = [] {
     OwnedDirectory made;

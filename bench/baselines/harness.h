@@ -11,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -38,6 +39,9 @@ struct Dataset {
 // The dataset `name`, made by `make` the first time it is asked for and kept
 // for the life of the process.
 const Dataset& GetDataset(const std::string& name, const std::function<Dataset()>& make);
+
+// The shared data (../shared/data): $MOCAPDB_DATA, else the build's MOCAPDB_SHARED_DATA.
+std::filesystem::path SharedDataDir();
 
 // The directory the benchmark databases go to: $MOCAPDB_BENCH_DIR, or a fresh
 // directory under /var/tmp removed when the process exits.

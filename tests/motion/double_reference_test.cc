@@ -65,18 +65,25 @@ std::vector<double> RawChannelValues(const std::filesystem::path& path) {
   return values;
 }
 
-constexpr const char* kReferenceFiles[] = {"bvh/cmu-hahne/02_01.bvh",
-                                           "bvh/cmu-iclone/006/006_01.bvh"};
+// Two CMU files (31 and 99 joints) under `data`, read; a file that does not
+// read fails the test and is left out.
+std::vector<std::pair<std::filesystem::path, Motion>> ReadReferenceFiles(
+    const std::filesystem::path& data) {
+  std::vector<std::pair<std::filesystem::path, Motion>> files;
+  for (const char* name : {"bvh/cmu-hahne/02_01.bvh", "bvh/cmu-iclone/006/006_01.bvh"}) {
+    auto document = ReadBvhFile((data / name).string());
+    EXPECT_TRUE(document.ok()) << name << ": " << document.status().ToString();
+    if (document.ok()) files.emplace_back(data / name, std::move(document->motion));
+  }
+  return files;
+}
 
 TEST(DoubleReference, ImportedRotationsAreTheEulerAnglesRoundedOnceToFloat) {
   MOCAPDB_REQUIRE_SHARED_DATA(data);
-  for (const char* name : kReferenceFiles) {
-    SCOPED_TRACE(name);
-    auto document = ReadBvhFile((data / name).string());
-    ASSERT_TRUE(document.ok()) << document.status().ToString();
-    const Motion& motion = document->motion;
+  for (const auto& [path, motion] : ReadReferenceFiles(data)) {
+    SCOPED_TRACE(path.string());
     const Skeleton& skeleton = *motion.skeleton;
-    std::vector<double> values = RawChannelValues(data / name);
+    std::vector<double> values = RawChannelValues(path);
     size_t channels = 0;
     for (size_t j = 0; j < skeleton.joint_count(); ++j)
       channels += skeleton.joint(j).channels.size();
@@ -99,11 +106,8 @@ TEST(DoubleReference, ImportedRotationsAreTheEulerAnglesRoundedOnceToFloat) {
 
 TEST(DoubleReference, GlobalPositionsMatchALongDoubleForwardKinematics) {
   MOCAPDB_REQUIRE_SHARED_DATA(data);
-  for (const char* name : kReferenceFiles) {
-    SCOPED_TRACE(name);
-    auto document = ReadBvhFile((data / name).string());
-    ASSERT_TRUE(document.ok()) << document.status().ToString();
-    const Motion& motion = document->motion;
+  for (const auto& [path, motion] : ReadReferenceFiles(data)) {
+    SCOPED_TRACE(path.string());
     const Skeleton& skeleton = *motion.skeleton;
     const size_t joints = skeleton.joint_count();
     std::vector<Vec3> positions = GlobalPositions(motion, FrameRange{0, motion.frame_count});
