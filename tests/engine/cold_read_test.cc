@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "mocapdb/database.h"
-#include "tests/engine/engine_test_support.h"
+#include "tests/support/database_test_support.h"
 #include "tests/test_support.h"
 #include "tools/synth/synthetic_corpus.h"
 
