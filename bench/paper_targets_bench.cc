@@ -15,6 +15,10 @@
 //   BM_ViewTouch/mocapdb/<layout>/4000x38/joint/warm         lookup, view, every quaternion read
 //   BM_ColdRead/disk-pread/floor/4000x38/<part>/cold         the disk's own speed for those bytes
 //   BM_ColdRead/disk-pread-64k/floor/4000x38/<part>/cold     the same bytes in 64 KiB preads
+//   BM_Transpose/floor/4000x38/all/warm                       joint-major image -> frame-major
+//                                                            rows and root positions: the floor
+//                                                            of a frame-major get of a columnar
+//                                                            file
 //
 // Cold cases run kColdRepetitions repetitions of 5 gets each and report the
 // median repetition: other engineers' builds share the disk and the cores.
@@ -357,6 +361,59 @@ void RegisterDiskFloor() {
   }
 }
 
+// The bare transpose a frame-major get of joint-major columns must do: from a
+// joint-major image in memory (every joint's rotations over every frame) into
+// frame-major rows, in tiles of kTileFrames frames so each joint's source run
+// and the tile's rows stay in cache, and the root positions copied; the same
+// probes, bytes and output as `BM_Get/.../all/warm`.
+void RunTransposeFloor(benchmark::State& state) {
+  constexpr uint32_t kTileFrames = 16;
+  struct Image {
+    std::vector<Quat> joint_major;  // joint_major[j * kFrames + f]
+    std::vector<Vec3> roots;
+  };
+  static const std::vector<Image> images = [] {
+    std::vector<Image> made;
+    for (const auto& entry : Motions().motions) {
+      const Motion& motion = entry.motion;
+      Image& image = made.emplace_back();
+      image.joint_major.resize(size_t{kFrames} * kJoints);
+      for (uint32_t j = 0; j < kJoints; ++j) {
+        for (uint32_t f = 0; f < kFrames; ++f) {
+          image.joint_major[size_t{j} * kFrames + f] = motion.rotation(f, j);
+        }
+      }
+      for (uint32_t f = 0; f < kFrames; ++f) image.roots.push_back(motion.RootPosition(f));
+    }
+    return made;
+  }();
+  std::vector<Quat> rotations(size_t{kFrames} * kJoints);
+  std::vector<Vec3> roots(kFrames);
+  const std::vector<Probe> probes = WholeProbes();
+  uint64_t bytes = 0;
+  size_t next = 0;
+  for (auto _ : state) {
+    const Image& image = images[probes[next++ % probes.size()].motion];
+    for (uint32_t f0 = 0; f0 < kFrames; f0 += kTileFrames) {
+      const uint32_t f1 = std::min(kFrames, f0 + kTileFrames);
+      for (uint32_t j = 0; j < kJoints; ++j) {
+        const Quat* column = image.joint_major.data() + size_t{j} * kFrames;
+        for (uint32_t f = f0; f < f1; ++f) rotations[size_t{f} * kJoints + j] = column[f];
+      }
+    }
+    std::memcpy(roots.data(), image.roots.data(), kFrames * sizeof(Vec3));
+    benchmark::DoNotOptimize(rotations.data());
+    benchmark::DoNotOptimize(roots.data());
+    bytes += ProbeBytes(probes[0], kJoints, true);
+  }
+  state.SetBytesProcessed(int64_t(bytes));
+}
+
+void RegisterTransposeFloor() {
+  const std::string name = "BM_Transpose/floor/" + ShapeName(kFrames, kJoints) + "/all/warm";
+  Configure(benchmark::RegisterBenchmark(name.c_str(), RunTransposeFloor), false);
+}
+
 void RegisterValueGets() {
   Layout full;
   std::vector<uint32_t> motions;
@@ -380,6 +437,7 @@ int main(int argc, char** argv) {
   mocapdb::bench::RegisterGets();
   mocapdb::bench::RegisterValueGets();
   mocapdb::bench::RegisterDiskFloor();
+  mocapdb::bench::RegisterTransposeFloor();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -519,6 +519,14 @@ def targets_section(runs, contexts):
     checks.append(("whole motion, verification off",
                    "(for information) vs LMDB's bare copy of the value, no deserialization",
                    f"{fmt_ratio(r)} of it", "-"))
+    transpose = us(runs, f"BM_Transpose/floor/{shape}/all/warm")
+    for layout in ("FullAccess", "ByJoint"):
+        r = ratio(get("mocapdb", layout, "all"), transpose)
+        checks.append((f"whole motion, frame-major ({layout}), verification off",
+                       "(issue 14) within 5% of the bare transpose of the same bytes "
+                       f"(`BM_Transpose`, {fmt_us(transpose)}, "
+                       f"{fmt_ratio(ratio(transpose, floor['all']))} memcpy)",
+                       f"{fmt_ratio(r)} of it", verdict(None if r is None else r <= 1.05)))
     r = ratio(get("mocapdb", "FullAccess", "all:joint-major"), floor["all"])
     checks.append(("whole motion, joint-major output (mocapdb's column order), verification off",
                    "(for information) <= 1.2x memcpy", fmt_ratio(r),

@@ -12,7 +12,6 @@
 #include "engine/read_advice.h"
 #include "engine/read_plan.h"
 #include "engine/uncompressed_read.h"
-#include "format/checksum.h"
 
 namespace mocapdb {
 namespace {
@@ -266,11 +265,7 @@ Result<Motion> Database::ReadMotion(const MotionRef& motion, FrameRange frames) 
 
 Result<std::vector<std::string>> Database::Warnings(const MotionRef& motion) const {
   MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
-  if (Checksum64(access.extent, access.entry.table_offset, ChecksumSeed::kHeader) !=
-      access.entry.header_checksum) {
-    return Status::Corruption(access.Where(access.entry.extent_offset, "header") +
-                              "checksum mismatch");
-  }
+  MOCAPDB_RETURN_IF_ERROR(internal::VerifyHeaderRegion(access));
   return internal::DecodeWarnings(access);
 }
 

@@ -143,11 +143,4 @@ inline const char* CheckColumn(const ColumnSpace& space, uint32_t column, Column
 // CheckColumn with the refusal as a Corruption naming the file offset.
 Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column);
 
-// The valid frames of block b: min(P, n - b P).
-inline uint32_t BlockValidFrames(const file_format::MotionEntry& entry, uint32_t block) {
-  uint32_t first = block * entry.block_frames;
-  uint32_t left = entry.frame_count - first;
-  return left < entry.block_frames ? left : entry.block_frames;
-}
-
 }  // namespace mocapdb::internal
