@@ -9,7 +9,7 @@ namespace mocapdb {
 namespace {
 
 constexpr char kMagic[8] = {'M', 'C', 'D', 'B', 'F', 'E', 'A', 'T'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 1 (no content fingerprint) is still read
 constexpr size_t kHeaderBytes = 64;
 
 size_t Pad8(size_t n) { return (n + 7) & ~size_t{7}; }
@@ -43,7 +43,7 @@ std::string FeatureSectionName(std::string_view key) {
 }
 
 std::vector<std::byte> EncodeFeatureSection(std::string_view key, uint64_t schema_hash,
-                                            const MotionFeatures& f) {
+                                            uint64_t content_fingerprint, const MotionFeatures& f) {
   std::vector<std::byte> out(SectionLength(key.size(), f.frame_count, f.dimensions));
   std::byte* p = out.data();
   std::memcpy(p, kMagic, 8);
@@ -55,6 +55,7 @@ std::vector<std::byte> EncodeFeatureSection(std::string_view key, uint64_t schem
   Store<uint64_t>(p + 32, schema_hash);
   Store<uint32_t>(p + 40, f.complete_count);
   Store<uint32_t>(p + 44, f.first_complete);
+  Store<uint64_t>(p + 48, content_fingerprint);
   p += kHeaderBytes;
   std::memcpy(p, key.data(), key.size());
   p += Pad8(key.size());
@@ -67,48 +68,40 @@ std::vector<std::byte> EncodeFeatureSection(std::string_view key, uint64_t schem
 }
 
 Result<FeatureSectionView> DecodeFeatureSection(std::span<const std::byte> bytes,
-                                                const FeatureSectionExpectation& expect,
-                                                std::string_view where) {
+                                                std::string_view key, std::string_view where) {
   auto bad = [&](size_t offset, const std::string& what) {
     return Status::Corruption(std::string(where) + ": offset " + std::to_string(offset) +
-                              " (feature section of '" + std::string(expect.key) + "'): " + what);
+                              " (feature section of '" + std::string(key) + "'): " + what);
   };
   if (bytes.size() < kHeaderBytes) return bad(0, "shorter than its 64-byte header");
   const std::byte* p = bytes.data();
   if (std::memcmp(p, kMagic, 8) != 0) return bad(0, "bad magic (not a feature section)");
-  if (uint32_t v = Load<uint32_t>(p + 8); v != kVersion) {
-    return bad(8, "version " + std::to_string(v) + ", expected 1");
-  }
   FeatureSectionView view;
+  view.version = Load<uint32_t>(p + 8);
+  if (view.version != 1 && view.version != kVersion) {
+    return bad(8, "version " + std::to_string(view.version) + ", expected 1 or 2");
+  }
   view.dimensions = Load<uint32_t>(p + 12);
   view.frame_count = Load<uint32_t>(p + 16);
   uint32_t key_length = Load<uint32_t>(p + 20);
-  double frame_time = Load<double>(p + 24);
-  uint64_t schema_hash = Load<uint64_t>(p + 32);
+  view.frame_time = Load<double>(p + 24);
+  view.schema_hash = Load<uint64_t>(p + 32);
   view.complete_count = Load<uint32_t>(p + 40);
   view.first_complete = Load<uint32_t>(p + 44);
-  if (view.dimensions != expect.dimensions) {
-    return bad(12, std::to_string(view.dimensions) + " dimensions, the schema has " +
-                       std::to_string(expect.dimensions));
+  view.content_fingerprint = Load<uint64_t>(p + 48);
+  if (view.dimensions < 1 || view.dimensions > 256) {
+    return bad(12, std::to_string(view.dimensions) + " dimensions (1 to 256)");
   }
-  if (view.frame_count != expect.frame_count) {
-    return bad(16, std::to_string(view.frame_count) + " frames, the motion has " +
-                       std::to_string(expect.frame_count) +
-                       " (stale features: run mocapdb features)");
-  }
-  if (key_length != expect.key.size()) return bad(20, "key length differs from the motion's key");
-  if (std::memcmp(&frame_time, &expect.frame_time, sizeof frame_time) != 0) {
-    return bad(24, "frame time differs from the motion's (stale features: run mocapdb features)");
-  }
-  if (schema_hash != expect.schema_hash) {
-    return bad(32, "computed with another schema (run mocapdb features)");
+  if (key_length != key.size()) return bad(20, "key length differs from the motion's key");
+  if (view.version == 1 && view.content_fingerprint != 0) {
+    return bad(48, "reserved field of a version 1 section is not 0");
   }
   if (bytes.size() != SectionLength(key_length, view.frame_count, view.dimensions)) {
     return bad(0, "length " + std::to_string(bytes.size()) + ", expected " +
                       std::to_string(SectionLength(key_length, view.frame_count, view.dimensions)));
   }
   size_t at = kHeaderBytes;
-  if (std::memcmp(p + at, expect.key.data(), key_length) != 0) {
+  if (std::memcmp(p + at, key.data(), key_length) != 0) {
     return bad(at, "holds another key (two keys with one section name)");
   }
   at += Pad8(key_length);
@@ -154,6 +147,26 @@ Result<FeatureSectionView> DecodeFeatureSection(std::span<const std::byte> bytes
     }
   }
   return view;
+}
+
+std::string StaleHeaderReason(const FeatureSectionView& view,
+                              const FeatureSectionExpectation& expect) {
+  if (view.dimensions != expect.dimensions) {
+    return "offset 12: " + std::to_string(view.dimensions) + " dimensions, the schema has " +
+           std::to_string(expect.dimensions);
+  }
+  if (view.schema_hash != expect.schema_hash) return "offset 32: computed with another schema";
+  if (view.frame_count != expect.frame_count) {
+    return "offset 16: " + std::to_string(view.frame_count) + " frames, the motion has " +
+           std::to_string(expect.frame_count);
+  }
+  if (std::memcmp(&view.frame_time, &expect.frame_time, sizeof view.frame_time) != 0) {
+    return "offset 24: frame time differs from the motion's";
+  }
+  if (view.version == 1) {
+    return "offset 8: version 1 has no content fingerprint (whether it is current is unknown)";
+  }
+  return "";
 }
 
 }  // namespace mocapdb

@@ -22,7 +22,10 @@ inline constexpr std::string_view kFeatureSchemaSection = "features.schema";
 // "features/" + 16 lower-case hex digits of H(key, SEED_KEY).
 std::string FeatureSectionName(std::string_view key);
 
+// A version 2 section; `content_fingerprint` is MotionContentFingerprint of
+// the motion the features were computed from (section 4.2).
 std::vector<std::byte> EncodeFeatureSection(std::string_view key, uint64_t schema_hash,
+                                            uint64_t content_fingerprint,
                                             const MotionFeatures& features);
 
 // What a reader expects the section to say.
@@ -38,6 +41,10 @@ struct FeatureSectionExpectation {
 // Database, valid while the Database is open). Values may be unaligned to 16
 // but are aligned to 4.
 struct FeatureSectionView {
+  uint32_t version = 0;              // 1 or 2
+  uint64_t content_fingerprint = 0;  // 0 in version 1
+  double frame_time = 0.0;
+  uint64_t schema_hash = 0;
   uint32_t dimensions = 0;
   uint32_t frame_count = 0;
   uint32_t complete_count = 0;
@@ -47,9 +54,16 @@ struct FeatureSectionView {
   std::span<const uint8_t> flags;         // frame_count
 };
 
-// `where` names the section in errors (e.g. "db.mocap: section features/...").
+// Checks the bytes against themselves and the key (section 4.1): damage is
+// Corruption naming `where` (e.g. "db.mocap: section features/..."), the
+// offset and the field. A well-formed section may still be stale.
 Result<FeatureSectionView> DecodeFeatureSection(std::span<const std::byte> bytes,
-                                                const FeatureSectionExpectation& expect,
-                                                std::string_view where);
+                                                std::string_view key, std::string_view where);
+
+// Why a well-formed section does not describe the expected motion and schema
+// (section 4.2, the content fingerprint aside: the caller compares that), or
+// an empty string when its header agrees. Names the offset and the field.
+std::string StaleHeaderReason(const FeatureSectionView& view,
+                              const FeatureSectionExpectation& expect);
 
 }  // namespace mocapdb

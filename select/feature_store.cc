@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "select/motion_fingerprint.h"
+
 namespace mocapdb {
 
 Result<FeatureSchema> LoadFeatureSchema(const Database& db) {
@@ -25,7 +27,8 @@ Status StageFeatureSchema(Database* db, const FeatureSchema& schema) {
 Status StageMotionFeatures(Database* db, std::string_view key, const Motion& motion,
                            const FeatureSchema& schema) {
   MOCAPDB_ASSIGN_OR_RETURN(MotionFeatures features, ExtractFeatures(schema, motion, key));
-  std::vector<std::byte> bytes = EncodeFeatureSection(key, schema.Hash(), features);
+  std::vector<std::byte> bytes =
+      EncodeFeatureSection(key, schema.Hash(), MotionContentFingerprint(motion), features);
   return db->PutSection(FeatureSectionName(key), bytes);
 }
 
@@ -46,9 +49,21 @@ Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRe
     return bytes.status().WithContext("features of motion '" + std::string(motion.key()) +
                                       "' (section " + name + ")");
   }
+  const std::string where = db.path() + ": section " + name;
+  MOCAPDB_ASSIGN_OR_RETURN(FeatureSectionView view,
+                           DecodeFeatureSection(*bytes, motion.key(), where));
+  auto stale = [&](const std::string& why) {
+    return Status::NotFound(where + ": the features of motion '" + std::string(motion.key()) +
+                            "' are stale (" + why + "; run mocapdb features " + db.path() + ")");
+  };
   FeatureSectionExpectation expect{motion.key(), schema.dimensions(), motion.frame_count(),
                                    motion.frame_time(), schema.Hash()};
-  return DecodeFeatureSection(*bytes, expect, db.path() + ": section " + name);
+  if (std::string why = StaleHeaderReason(view, expect); !why.empty()) return stale(why);
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t fingerprint, StoredMotionFingerprint(db, motion));
+  if (fingerprint != view.content_fingerprint) {
+    return stale("offset 48: computed for other poses than the motion's (it was replaced since)");
+  }
+  return view;
 }
 
 }  // namespace mocapdb

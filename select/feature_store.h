@@ -34,9 +34,12 @@ Status StageMotionFeatures(Database* db, std::string_view key, const Motion& mot
 // Stages the deletion of the features of `key`; Ok when it has none.
 Status DeleteMotionFeatures(Database* db, std::string_view key);
 
-// The checked features of a stored motion (DecodeFeatureSection against the
-// motion and `schema`); NotFound (saying to run `mocapdb features`) when the
-// motion has none.
+// The checked, current features of a stored motion (spec/features.md 4.1 and
+// 4.2: the section decoded, its header compared with the motion and `schema`,
+// its content fingerprint with the stored motion's, which reads the motion's
+// poses once). NotFound naming the motion and saying to run `mocapdb
+// features` when it has none or they are stale; Corruption when they (or the
+// motion's poses) are damaged.
 Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
                                               const FeatureSchema& schema);
 

@@ -91,12 +91,18 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
                 db.path() + ": no features (run mocapdb features " + db.path() + ")"))
           : LoadFeatureSchema(db));
   std::vector<PoseIndexMotion> motions;
+  std::vector<LeftOutMotion> left_out;
   Status failure;
-  db.ForEachMotion([&](const MotionRef& ref) {
+  Status listed = db.ForEachMotion([&](const MotionRef& ref) {
     if (!failure.ok()) return;
     Result<FeatureSectionView> view = ReadMotionFeatures(db, ref, schema);
     if (!view.ok()) {
-      failure = view.status();
+      // Missing or stale features leave the motion out, said so; damage fails.
+      if (view.status().IsNotFound()) {
+        left_out.push_back({std::string(ref.key()), std::string(view.status().message())});
+      } else {
+        failure = view.status();
+      }
       return;
     }
     const size_t first = size_t{view->first_complete} * view->dimensions;
@@ -105,7 +111,11 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
                        view->stats});
   });
   if (!failure.ok()) return failure;
+  MOCAPDB_RETURN_IF_ERROR(listed);
   MOCAPDB_ASSIGN_OR_RETURN(std::unique_ptr<PoseIndex> index, Build(schema, std::move(motions)));
+  std::sort(left_out.begin(), left_out.end(),
+            [](const LeftOutMotion& a, const LeftOutMotion& b) { return a.key < b.key; });
+  index->impl_->left_out = std::move(left_out);
   Result<PhaseIndex> phases = PhaseIndex::Open(db);
   if (phases.ok()) {
     index->impl_->phases.emplace(std::move(*phases));
@@ -119,6 +129,7 @@ const FeatureSchema& PoseIndex::schema() const { return impl_->schema; }
 uint32_t PoseIndex::dimensions() const { return impl_->dims; }
 uint64_t PoseIndex::frame_count() const { return impl_->rows; }
 size_t PoseIndex::motion_count() const { return impl_->motions.size(); }
+const std::vector<LeftOutMotion>& PoseIndex::left_out() const { return impl_->left_out; }
 double PoseIndex::mean(uint32_t d) const { return impl_->mean[d]; }
 double PoseIndex::scale(uint32_t d) const { return impl_->scale[d]; }
 uint64_t PoseIndex::feature_bytes() const { return impl_->values.size() * sizeof(float); }
@@ -129,7 +140,12 @@ uint64_t PoseIndex::bound_bytes() const {
 
 Result<std::vector<float>> PoseIndex::StoredFeatures(std::string_view key, uint32_t frame) const {
   const internal::IndexedMotion* m = impl_->FindMotion(key);
-  if (m == nullptr) return Status::NotFound("pose index: no motion '" + std::string(key) + "'");
+  if (m == nullptr) {
+    for (const LeftOutMotion& left : impl_->left_out) {
+      if (left.key == key) return Status::NotFound("pose index: left out: " + left.reason);
+    }
+    return Status::NotFound("pose index: no motion '" + std::string(key) + "'");
+  }
   if (frame < m->first_frame || frame - m->first_frame >= m->rows) {
     return Status::InvalidArgument(
         "pose index: frame " + std::to_string(frame) + " of '" + std::string(key) +

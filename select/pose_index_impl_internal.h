@@ -27,6 +27,7 @@ struct PoseIndex::Impl {
   std::vector<float> values;  // rows * stride, normalised and weighted
   std::vector<float> lo16, hi16, lo64, hi64;
   std::optional<PhaseIndex> phases;
+  std::vector<LeftOutMotion> left_out;  // by key
 
   internal::ScanData scan_data() const {
     return {stride, values.data(), rows, lo16.data(), hi16.data(), lo64.data(), hi64.data()};

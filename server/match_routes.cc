@@ -105,7 +105,7 @@ Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget
     json.EndObject();
   }
   json.EndArray();
-  cli::WriteMatchTotals(json, *result, search_us, std::nullopt);
+  cli::WriteMatchTotals(json, *result, search_us, std::nullopt, (*index)->left_out());
   json.EndObject();
   return JsonResponse(json.Take());
 }

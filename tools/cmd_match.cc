@@ -146,7 +146,7 @@ int RunMatch(const std::vector<std::string>& argv) {
       json.EndObject();
     }
     json.EndArray();
-    WriteMatchTotals(json, *result, search_us, rerank_us);
+    WriteMatchTotals(json, *result, search_us, rerank_us, (*index)->left_out());
     json.EndObject();
     std::printf("%s\n", json.str().c_str());
   } else {
@@ -164,6 +164,10 @@ int RunMatch(const std::vector<std::string>& argv) {
                 static_cast<unsigned long long>(result->evaluated_frames),
                 static_cast<unsigned long long>(result->candidate_frames), search_us,
                 result->budget_exhausted ? " (budget exhausted: best so far)" : "");
+    for (const LeftOutMotion& motion : (*index)->left_out()) {
+      std::fprintf(stderr, "mocapdb match: left out %s: %s\n", motion.key.c_str(),
+                   motion.reason.c_str());
+    }
   }
   return ranked.empty() ? 1 : 0;
 }

@@ -217,7 +217,7 @@ void WriteMatchFields(JsonWriter& json, const PoseMatch& match) {
 }
 
 void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double search_us,
-                      std::optional<double> rerank_us) {
+                      std::optional<double> rerank_us, std::span<const LeftOutMotion> left_out) {
   json.Key("time_us");
   json.BeginObject();
   json.Key("search");
@@ -233,6 +233,17 @@ void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double s
   json.Uint(result.evaluated_frames);
   json.Key("budget_exhausted");
   json.Bool(result.budget_exhausted);
+  json.Key("left_out");
+  json.BeginArray();
+  for (const LeftOutMotion& motion : left_out) {
+    json.BeginObject();
+    json.Key("key");
+    json.String(motion.key);
+    json.Key("reason");
+    json.String(motion.reason);
+    json.EndObject();
+  }
+  json.EndArray();
 }
 
 }  // namespace mocapdb::cli

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string_view>
 
 #include "mocapdb/phase_index.h"
@@ -55,8 +56,9 @@ void WriteMotionSummary(JsonWriter& json, const MotionRef& motion);
 // segment ({index, start_frame, end_frame}, or null without a query).
 void WriteMatchFields(JsonWriter& json, const PoseMatch& match);
 // What follows the "matches" array: time_us {search[, rerank]},
-// candidate_frames, evaluated_frames, budget_exhausted.
+// candidate_frames, evaluated_frames, budget_exhausted, left_out [{key,
+// reason}] (the motions the index did not search: PoseIndex::left_out).
 void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double search_us,
-                      std::optional<double> rerank_us);
+                      std::optional<double> rerank_us, std::span<const LeftOutMotion> left_out);
 
 }  // namespace mocapdb::cli

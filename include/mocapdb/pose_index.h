@@ -7,7 +7,8 @@
 //
 // Build it from a Database (Open: reads and checks every motion's feature
 // section, combines their statistics exactly; a motion without features or with
-// damaged ones is an error naming it) or from features in memory (Build, for
+// stale ones is left out and listed in left_out(), damaged ones are an error
+// naming the motion) or from features in memory (Build, for
 // generated data and tests). The index owns its copy of the features; a
 // PoseIndex opened from a Database also keeps its phase index (for
 // PoseSearchOptions::filter) and borrows the Database, which must outlive it.
@@ -95,6 +96,13 @@ struct PoseIndexMotion {
   std::span<const DimensionStats> stats;  // as stored (section 4.1)
 };
 
+// A motion of the Database that Open did not index, and why (its features
+// are missing or stale: spec/features.md 4.2).
+struct LeftOutMotion {
+  std::string key;
+  std::string reason;
+};
+
 class PoseIndex {
  public:
   static constexpr uint32_t kSmallBlock = 16;
@@ -110,6 +118,8 @@ class PoseIndex {
   uint32_t dimensions() const;
   uint64_t frame_count() const;  // complete frames indexed
   size_t motion_count() const;
+  // The motions Open left out, by key (bytewise); empty for Build.
+  const std::vector<LeftOutMotion>& left_out() const;
   // The combined statistics of dimension d, and the divisor of its feature.
   double mean(uint32_t d) const;
   double scale(uint32_t d) const;

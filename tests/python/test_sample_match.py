@@ -300,8 +300,11 @@ def test_a_motion_without_features_is_named(tmp_path, corpus, chain_file):
         with pytest.warns(UserWarning, match="1 motion.*without pose features.*'chain'"):
             mocapdb.import_bvh(db, [corpus, chain_file])
     with mocapdb.open(path) as db:
-        with pytest.raises(mocapdb.NotFoundError, match="chain"):
-            db.match(after=("synth_0001", 10))
+        # The others stay searchable (spec/features.md 4.2); 'chain' is left out.
+        matches = list(db.match(after=("synth_0001", 10), k=10_000))
+        assert matches and all(m.key != "chain" for m in matches)
+        with pytest.raises(mocapdb.NotFoundError, match="left out.*'chain' has no features"):
+            db.match(after=("chain", 1))
     plain = tmp_path / "plain.mocap"
     with mocapdb.open(plain, writable=True) as db:
         mocapdb.import_bvh(db, corpus, features=False)

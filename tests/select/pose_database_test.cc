@@ -1,9 +1,11 @@
 // Features stored in a real Database: computed and committed with the motions,
 // combined exactly (adding a motion later gives the index built from scratch),
-// filtered by a real PhaseQuery, and every missing, stale or damaged feature
-// section is an error naming the motion, never a silently skipped frame.
+// filtered by a real PhaseQuery; a motion whose features are missing or stale
+// (even after a same-length replacement) is left out and named, and damaged
+// feature bytes are an error, never a silently skipped frame.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "mocapdb/annotation_import.h"
@@ -44,6 +46,9 @@ std::unique_ptr<PoseIndex> OpenIndex(const std::string& path, std::unique_ptr<Da
   EXPECT_TRUE(db.ok()) << db.status().ToString();
   auto index = PoseIndex::Open(**db);
   EXPECT_TRUE(index.ok()) << index.status().ToString();
+  if (index.ok()) {
+    EXPECT_TRUE((*index)->left_out().empty()) << (*index)->left_out()[0].reason;
+  }
   *db_out = std::move(*db);
   return index.ok() ? std::move(*index) : nullptr;
 }
@@ -147,32 +152,109 @@ TEST(PoseDatabase, APhaseQueryFilterKeepsOnlyFramesInsideItsHits) {
   }
 }
 
-TEST(PoseDatabase, MissingOrStaleFeaturesAreErrorsNamingTheMotion) {
+// The motions the index left out, as "key: reason" lines.
+std::vector<std::string> LeftOut(const PoseIndex& index) {
+  std::vector<std::string> lines;
+  for (const LeftOutMotion& m : index.left_out()) lines.push_back(m.key + ": " + m.reason);
+  return lines;
+}
+
+// Every match of a search from `from`, over the whole index.
+std::vector<std::string> MatchedKeys(const PoseIndex& index, const std::string& from) {
+  auto q = index.StoredFeatures(from, 100);
+  EXPECT_TRUE(q.ok()) << q.status().ToString();
+  PoseSearchOptions options;
+  options.k = index.frame_count();
+  auto result = index.Search(*q, options);
+  EXPECT_TRUE(result.ok());
+  std::vector<std::string> keys;
+  for (const PoseMatch& m : result->matches) {
+    if (keys.empty() || keys.back() != m.key) keys.emplace_back(m.key);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
+TEST(PoseDatabase, AMotionWithoutFeaturesIsLeftOutAndNamed) {
+  TempDir dir;
+  const std::string path = (dir / "bare.mocap").string();
+  PutWithFeatures(path, 0, 3);
+  auto db = Database::Open(path, {.read_only = false});
+  ASSERT_TRUE(db.ok());
+  ASSERT_TRUE((*db)->Put("bare", MotionOf(4), Layout{}).ok());
+  ASSERT_TRUE((*db)->Commit().ok());
+  auto index = PoseIndex::Open(**db);
+  ASSERT_TRUE(index.ok()) << index.status().ToString();
+  EXPECT_EQ((*index)->motion_count(), 3u);
+  ASSERT_EQ(LeftOut(**index).size(), 1u);
+  EXPECT_NE(LeftOut(**index)[0].find("bare: " + path +
+                                     ": motion 'bare' has no features (run mocapdb features"),
+            std::string::npos)
+      << LeftOut(**index)[0];
+  EXPECT_EQ(MatchedKeys(**index, Key(0)), (std::vector<std::string>{Key(0), Key(1), Key(2)}));
+  auto from_bare = (*index)->StoredFeatures("bare", 100);
+  ASSERT_FALSE(from_bare.ok());
+  EXPECT_NE(from_bare.status().message().find("left out: " + path + ": motion 'bare'"),
+            std::string_view::npos)
+      << from_bare.status().message();
+}
+
+TEST(PoseDatabase, AReplacedMotionsOldFeaturesAreStaleEvenAtTheSameLength) {
   TempDir dir;
   const std::string path = (dir / "stale.mocap").string();
   PutWithFeatures(path, 0, 3);
-  {
-    auto db = Database::Open(path, {.read_only = false});
-    ASSERT_TRUE(db.ok());
-    ASSERT_TRUE((*db)->Put("bare", MotionOf(4), Layout{}).ok());
-    ASSERT_TRUE((*db)->Commit().ok());
-    auto index = PoseIndex::Open(**db);
-    ASSERT_FALSE(index.ok());
-    EXPECT_TRUE(index.status().IsNotFound());
-    EXPECT_NE(index.status().message().find("motion 'bare' has no features (run mocapdb features"),
-              std::string_view::npos)
-        << index.status().message();
-    ASSERT_TRUE((*db)->Delete("bare").ok());
-    ASSERT_TRUE((*db)->Put(Key(1), MotionOf(7), Layout{}, /*replace=*/true).ok());
-    ASSERT_TRUE((*db)->Commit().ok());
-    index = PoseIndex::Open(**db);
-    ASSERT_FALSE(index.ok());
-    EXPECT_TRUE(index.status().IsCorruption());
-    EXPECT_NE(index.status().message().find("(feature section of 'walk_1'): 437 frames, the "
-                                            "motion has 659 (stale features"),
-              std::string_view::npos)
-        << index.status().message();
-  }
+  auto db = Database::Open(path, {.read_only = false});
+  ASSERT_TRUE(db.ok());
+  // Another length: the header says so.
+  ASSERT_TRUE((*db)->Put(Key(1), MotionOf(7), Layout{}, /*replace=*/true).ok());
+  // The same length and rate, other poses: only the content fingerprint sees it.
+  Motion same_length = synth::GenerateMotion(synth::CmuLikeSkeleton(), 400 + 37 * 2, 9002);
+  ASSERT_EQ(same_length.frame_count, MotionOf(2).frame_count);
+  ASSERT_EQ(same_length.frame_time, MotionOf(2).frame_time);
+  ASSERT_TRUE((*db)->Put(Key(2), same_length, Layout{}, /*replace=*/true).ok());
+  ASSERT_TRUE((*db)->Commit().ok());
+  auto index = PoseIndex::Open(**db);
+  ASSERT_TRUE(index.ok()) << index.status().ToString();
+  const std::vector<std::string> left = LeftOut(**index);
+  ASSERT_EQ(left.size(), 2u);
+  EXPECT_NE(left[0].find("walk_1: " + path + ": section features/"), std::string::npos) << left[0];
+  EXPECT_NE(left[0].find("the features of motion 'walk_1' are stale (offset 16: 437 frames, the "
+                         "motion has 659; run mocapdb features"),
+            std::string::npos)
+      << left[0];
+  EXPECT_NE(left[1].find("the features of motion 'walk_2' are stale (offset 48: computed for "
+                         "other poses than the motion's (it was replaced since); run mocapdb "
+                         "features"),
+            std::string::npos)
+      << left[1];
+  EXPECT_EQ(MatchedKeys(**index, Key(0)), (std::vector<std::string>{Key(0)}));
+
+  // Staging the features again in a replacing commit makes them current.
+  ASSERT_TRUE(StageMotionFeatures(db->get(), Key(2), same_length, FeatureSchema::Default()).ok());
+  ASSERT_TRUE((*db)->Commit().ok());
+  index = PoseIndex::Open(**db);
+  ASSERT_TRUE(index.ok()) << index.status().ToString();
+  ASSERT_EQ(LeftOut(**index).size(), 1u);
+  EXPECT_EQ(MatchedKeys(**index, Key(0)), (std::vector<std::string>{Key(0), Key(2)}));
+}
+
+TEST(PoseDatabase, RelayoutAndCompressionKeepTheFeaturesCurrent) {
+  TempDir dir;
+  const std::string path = (dir / "relayout.mocap").string();
+  PutWithFeatures(path, 0, 3);
+  auto db = Database::Open(path, {.read_only = false});
+  ASSERT_TRUE(db.ok());
+  ASSERT_TRUE((*db)->Relayout(Key(0), Layout{AccessMode::kByFrame, 64}).ok());
+  Layout zstd;
+  zstd.compression = Compression::kZstd;
+  ASSERT_TRUE((*db)->Relayout(Key(1), zstd).ok());
+  ASSERT_TRUE((*db)->Commit().ok());
+  ASSERT_TRUE((*db)->Compact().ok());
+  auto index = PoseIndex::Open(**db);
+  ASSERT_TRUE(index.ok()) << index.status().ToString();
+  EXPECT_TRUE(LeftOut(**index).empty()) << LeftOut(**index)[0];
+  EXPECT_EQ((*index)->motion_count(), 3u);
 }
 
 TEST(PoseDatabase, DamagedFeatureBytesInTheFileAreAnError) {

@@ -1,7 +1,8 @@
 // `mocapdb features` and `mocapdb match` end to end on a generated corpus:
 // import computes the features, `features` keeps valid ones and reports schema
 // errors with file and line, `match` finds frames inside a phase query's hits,
-// and `rm` takes a motion's features with it.
+// `rm` takes a motion's features with it, and a motion replaced without
+// features is left out of `match` and named in its --json.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -110,6 +111,29 @@ TEST_F(MatchCommands, SchemaErrorsNameTheFileAndRmTakesTheFeatures) {
   auto match_after = RunMocapdb({"match", db_, "--after", "synth_0001@200", "--k", "50"});
   ASSERT_EQ(match_after.exit_code, 0) << match_after.err;
   EXPECT_EQ(match_after.out.find("synth_0002"), std::string::npos);
+}
+
+TEST_F(MatchCommands, AMotionReplacedWithoutFeaturesIsLeftOutAndNamed) {
+  const std::string extra = (dir_ / "extra").string();
+  ASSERT_EQ(
+      RunMocapdb({"generate", extra, "--motions", "1", "--frames", "300", "--seed", "9"}).exit_code,
+      0);
+  auto bare = RunMocapdb({"import", db_, extra + "/synth_0001.bvh", "--replace", "--no-features"});
+  ASSERT_EQ(bare.exit_code, 0) << bare.err;
+  auto match = RunMocapdb({"match", db_, "--after", "synth_0002@200", "--k", "500", "--json"});
+  ASSERT_EQ(match.exit_code, 0) << match.err;
+  EXPECT_EQ(match.out.find("\"key\":\"synth_0001\",\"frame\""), std::string::npos) << match.out;
+  EXPECT_NE(match.out.find("\"left_out\":[{\"key\":\"synth_0001\",\"reason\":\""),
+            std::string::npos)
+      << match.out;
+  // --no-features left the replaced motion's old section: stale, never used.
+  EXPECT_NE(match.out.find("the features of motion 'synth_0001' are stale (offset 16: 700 frames, "
+                           "the motion has 300; run mocapdb features"),
+            std::string::npos)
+      << match.out;
+  auto text = RunMocapdb({"match", db_, "--after", "synth_0002@200"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.err.find("mocapdb match: left out synth_0001: "), std::string::npos) << text.err;
 }
 
 }  // namespace
