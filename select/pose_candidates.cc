@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <map>
 
 #include "select/pose_candidates_internal.h"
 
@@ -21,28 +20,57 @@ Interval RowsOf(const IndexedMotion& m, FrameRange frames, uint32_t end_margin) 
   return {m.first_row + begin, m.first_row + std::max(begin, end)};
 }
 
-// Appends `piece` minus the intervals of `taken` (disjoint, keyed by begin),
-// and adds what it appended to `taken`.
-void AddUncovered(RowPiece piece, std::map<uint64_t, uint64_t>* taken, std::vector<RowPiece>* out) {
-  uint64_t cursor = piece.begin;
-  auto it = taken->upper_bound(cursor);
-  if (it != taken->begin()) {
-    auto previous = std::prev(it);
-    if (previous->second > cursor) cursor = previous->second;
+// The rows of `segments` (priority order: a row covered by several belongs to
+// the first), as ascending disjoint pieces. One sweep over the sorted segment
+// ends with a min-heap of the open segments' priorities: O(S log S) for S
+// segments, whatever their overlap, and no allocation per segment.
+std::vector<RowPiece> OwnedPieces(const std::vector<IndexedMotion>& motions,
+                                  const std::vector<SegmentInput>& segments, uint32_t end_margin) {
+  struct Edge {
+    uint64_t row;
+    uint32_t priority;
+    bool opens;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(2 * segments.size());
+  for (size_t s = 0; s < segments.size(); ++s) {
+    Interval rows = RowsOf(motions[segments[s].motion], segments[s].frames, end_margin);
+    if (rows.end <= rows.begin) continue;
+    edges.push_back({rows.begin, static_cast<uint32_t>(s), true});
+    edges.push_back({rows.end, static_cast<uint32_t>(s), false});
   }
-  std::vector<Interval> added;
-  while (cursor < piece.end) {
-    uint64_t stop = piece.end;
-    if (it != taken->end() && it->first < stop) stop = it->first;
-    if (stop > cursor) added.push_back({cursor, stop});
-    if (it == taken->end() || it->first >= piece.end) break;
-    cursor = std::max(cursor, it->second);
-    ++it;
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& a, const Edge& b) { return a.row < b.row; });
+  std::vector<uint32_t> open;  // a min-heap of priorities; closed ones are popped lazily
+  std::vector<uint8_t> closed(segments.size(), 0);
+  auto lower = [](uint32_t a, uint32_t b) { return a > b; };
+  std::vector<RowPiece> pieces;
+  uint64_t from = 0;
+  for (size_t e = 0; e < edges.size();) {
+    const uint64_t row = edges[e].row;
+    while (!open.empty() && closed[open.front()]) {
+      std::pop_heap(open.begin(), open.end(), lower);
+      open.pop_back();
+    }
+    if (!open.empty() && row > from) {
+      const int64_t id = segments[open.front()].id;
+      if (!pieces.empty() && pieces.back().end == from && pieces.back().segment == id) {
+        pieces.back().end = row;
+      } else {
+        pieces.push_back({from, row, id});
+      }
+    }
+    for (; e < edges.size() && edges[e].row == row; ++e) {
+      if (edges[e].opens) {
+        open.push_back(edges[e].priority);
+        std::push_heap(open.begin(), open.end(), lower);
+      } else {
+        closed[edges[e].priority] = 1;
+      }
+    }
+    from = row;
   }
-  for (const Interval& a : added) {
-    out->push_back({a.begin, a.end, piece.segment});
-    (*taken)[a.begin] = a.end;
-  }
+  return pieces;
 }
 
 }  // namespace
@@ -53,16 +81,7 @@ std::vector<RowPiece> CandidatePieces(const std::vector<IndexedMotion>& motions,
                                       uint32_t end_margin, std::optional<uint64_t> skip_row) {
   std::vector<RowPiece> pieces;
   if (segments) {
-    std::map<uint64_t, uint64_t> taken;
-    for (size_t s = 0; s < segments->size(); ++s) {
-      const SegmentInput& segment = (*segments)[s];
-      Interval rows = RowsOf(motions[segment.motion], segment.frames, end_margin);
-      if (rows.end > rows.begin) {
-        AddUncovered({rows.begin, rows.end, segment.id}, &taken, &pieces);
-      }
-    }
-    std::sort(pieces.begin(), pieces.end(),
-              [](const RowPiece& a, const RowPiece& b) { return a.begin < b.begin; });
+    pieces = OwnedPieces(motions, *segments, end_margin);
   } else {
     for (const IndexedMotion& m : motions) {
       Interval rows = RowsOf(m, {m.first_frame, m.first_frame + m.rows}, end_margin);

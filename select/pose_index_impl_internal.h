@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <optional>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "mocapdb/feature_schema.h"
@@ -23,6 +24,9 @@ struct PoseIndex::Impl {
   std::vector<double> scale;
   std::vector<float> root_weight;                // sqrt(weight) of each dimension's feature
   std::vector<internal::IndexedMotion> motions;  // ascending key
+  // key -> index into motions (views of their keys: motions is not resized
+  // after Build), so that each of many segments is found in O(1).
+  std::unordered_map<std::string_view, size_t> motion_by_key;
   uint64_t rows = 0;
   std::vector<float> values;  // rows * stride, normalised and weighted
   std::vector<float> lo16, hi16, lo64, hi64;
@@ -34,11 +38,8 @@ struct PoseIndex::Impl {
   }
   // The motion of `key`, or nullptr.
   const internal::IndexedMotion* FindMotion(std::string_view key) const {
-    auto it = std::lower_bound(motions.begin(), motions.end(), key,
-                               [](const internal::IndexedMotion& m, std::string_view k) {
-                                 return std::string_view(m.key) < k;
-                               });
-    return it != motions.end() && it->key == key ? &*it : nullptr;
+    auto it = motion_by_key.find(key);
+    return it == motion_by_key.end() ? nullptr : &motions[it->second];
   }
   const internal::IndexedMotion& MotionOfRow(uint64_t row) const {
     auto it = std::upper_bound(

@@ -22,6 +22,33 @@ std::optional<int64_t> TakeRow(uint64_t row, std::vector<internal::RowPiece>* pi
   return piece.segment;
 }
 
+// The piece holding `row`, or nullptr. REQUIRES: pieces ascending, disjoint.
+const internal::RowPiece* PieceOf(uint64_t row, const std::vector<internal::RowPiece>& pieces) {
+  auto it = std::upper_bound(pieces.begin(), pieces.end(), row,
+                             [](uint64_t r, const internal::RowPiece& p) { return r < p.begin; });
+  if (it == pieces.begin() || row >= std::prev(it)->end) return nullptr;
+  return &*std::prev(it);
+}
+
+std::optional<int64_t> SegmentOf(uint64_t row, const std::vector<internal::RowPiece>& pieces) {
+  const internal::RowPiece* piece = PieceOf(row, pieces);
+  return piece ? std::optional<int64_t>(piece->segment) : std::nullopt;
+}
+
+// Adjacent pieces joined (segments dropped): the scan's cost then depends on
+// the rows that pass, not on how many segments they were cut into.
+std::vector<internal::RowPiece> Runs(const std::vector<internal::RowPiece>& pieces) {
+  std::vector<internal::RowPiece> runs;
+  for (const internal::RowPiece& p : pieces) {
+    if (!runs.empty() && runs.back().end == p.begin) {
+      runs.back().end = p.end;
+    } else {
+      runs.push_back({p.begin, p.end, -1});
+    }
+  }
+  return runs;
+}
+
 }  // namespace
 
 Result<PoseSearchResult> PoseIndex::Search(std::span<const float> query,
@@ -110,7 +137,7 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
   std::optional<std::chrono::steady_clock::time_point> deadline;
   if (options.budget) deadline = start + *options.budget;
   internal::ScanCounters counters;
-  internal::ScanPieces(index.scan_data(), q, pieces, use_bounds, deadline, &top, &counters);
+  internal::ScanPieces(index.scan_data(), q, Runs(pieces), use_bounds, deadline, &top, &counters);
   result.evaluated_frames += counters.evaluated;
   result.budget_exhausted = counters.budget_exhausted;
 
@@ -120,9 +147,12 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
     match.key = m.key;
     match.frame = m.first_frame + static_cast<uint32_t>(scored.row - m.first_row);
     match.cost = scored.cost;
-    if (scored.segment >= 0) {
-      match.segment = scored.segment;
-      match.segment_frames = segment_frames[scored.segment];
+    // The scan saw runs without segments; the pieces say whose a row is (the
+    // continuation row, taken out of them, was offered with its own).
+    const int64_t segment = segments ? SegmentOf(scored.row, pieces).value_or(scored.segment) : -1;
+    if (segment >= 0) {
+      match.segment = segment;
+      match.segment_frames = segment_frames[segment];
     }
     result.matches.push_back(match);
   }

@@ -230,6 +230,46 @@ TEST_P(PoseIndexRandom, SegmentsExclusionsMarginsAndContinuationAreHonoured) {
   }
 }
 
+// Many segments piled on few motions (the shape of a PhaseQuery whose hits
+// overlap): every frame belongs to the first segment holding it, and the
+// candidate count is that of the union.
+TEST_P(PoseIndexRandom, HeavilyOverlappingSegmentsGiveEachFrameToTheFirst) {
+  FeatureSchema schema = SchemaWith(GetParam());
+  auto motions = Generate(schema.dimensions(), 6, 31 + GetParam());
+  auto index = BuildIndex(schema, motions);
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 6; ++trial) {
+    std::vector<PoseSegment> segments;
+    for (int s = 0; s < 80; ++s) {
+      const GeneratedMotion& g = motions[rng() % 2];
+      uint32_t a = static_cast<uint32_t>(rng() % (g.first_complete + g.complete));
+      segments.push_back({g.key, {a, a + static_cast<uint32_t>(rng() % 60)}});  // some empty
+    }
+    PoseSearchOptions options;
+    options.k = 400;
+    options.segments = segments;
+    auto q = index->StoredFeatures(motions[2].key, motions[2].first_complete + 3);
+    ASSERT_TRUE(q.ok());
+    auto got = index->Search(*q, options);
+    ASSERT_TRUE(got.ok()) << got.status().ToString();
+    uint64_t union_frames = 0;
+    auto allowed = [&](const std::string& key, uint32_t f) -> int64_t {
+      for (size_t s = 0; s < segments.size(); ++s) {
+        if (segments[s].key == key && f >= segments[s].frames.begin && f < segments[s].frames.end)
+          return static_cast<int64_t>(s);
+      }
+      return -2;
+    };
+    for (const GeneratedMotion& g : motions) {
+      for (uint32_t f = g.first_complete; f < g.first_complete + g.complete; ++f) {
+        union_frames += allowed(g.key, f) >= 0;
+      }
+    }
+    EXPECT_EQ(got->candidate_frames, union_frames);
+    ExpectSame(*got, Reference(*index, motions, *q, options.k, allowed));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Dimensions, PoseIndexRandom, ::testing::Values(1, 4, 11));
 
 TEST(PoseIndex, StatisticsAreThoseOfAllFramesTogether) {
