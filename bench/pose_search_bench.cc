@@ -261,6 +261,7 @@ void BM_PoseSearchFiltered(benchmark::State& state) {
   }
   Report(state, c);
   state.counters["candidate_frames"] = static_cast<double>(candidates) / state.iterations();
+  state.counters["segments"] = static_cast<double>(segments.size());
 }
 
 void BM_Features(benchmark::State& state) {

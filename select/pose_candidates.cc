@@ -20,31 +20,21 @@ Interval RowsOf(const IndexedMotion& m, FrameRange frames, uint32_t end_margin) 
   return {m.first_row + begin, m.first_row + std::max(begin, end)};
 }
 
-// The rows of `segments` (priority order: a row covered by several belongs to
-// the first), as ascending disjoint pieces. One sweep over the sorted segment
-// ends with a min-heap of the open segments' priorities: O(S log S) for S
-// segments, whatever their overlap, and no allocation per segment.
-std::vector<RowPiece> OwnedPieces(const std::vector<IndexedMotion>& motions,
-                                  const std::vector<SegmentInput>& segments, uint32_t end_margin) {
-  struct Edge {
-    uint64_t row;
-    uint32_t priority;
-    bool opens;
-  };
-  std::vector<Edge> edges;
-  edges.reserve(2 * segments.size());
-  for (size_t s = 0; s < segments.size(); ++s) {
-    Interval rows = RowsOf(motions[segments[s].motion], segments[s].frames, end_margin);
-    if (rows.end <= rows.begin) continue;
-    edges.push_back({rows.begin, static_cast<uint32_t>(s), true});
-    edges.push_back({rows.end, static_cast<uint32_t>(s), false});
-  }
-  std::sort(edges.begin(), edges.end(),
-            [](const Edge& a, const Edge& b) { return a.row < b.row; });
-  std::vector<uint32_t> open;  // a min-heap of priorities; closed ones are popped lazily
-  std::vector<uint8_t> closed(segments.size(), 0);
+struct Edge {
+  uint64_t row;
+  uint32_t priority;
+  bool opens;
+};
+
+// Appends the pieces of one motion's segment edges (any order) to `pieces`:
+// a sweep with a min-heap of the open segments' priorities (closed ones are
+// popped lazily). `open` and `closed` are scratch space.
+void SweepMotion(std::vector<Edge>& edges, const std::vector<SegmentInput>& segments,
+                 std::vector<uint32_t>& open, std::vector<uint8_t>& closed,
+                 std::vector<RowPiece>* pieces) {
+  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.row < b.row; });
   auto lower = [](uint32_t a, uint32_t b) { return a > b; };
-  std::vector<RowPiece> pieces;
+  open.clear();
   uint64_t from = 0;
   for (size_t e = 0; e < edges.size();) {
     const uint64_t row = edges[e].row;
@@ -54,10 +44,10 @@ std::vector<RowPiece> OwnedPieces(const std::vector<IndexedMotion>& motions,
     }
     if (!open.empty() && row > from) {
       const int64_t id = segments[open.front()].id;
-      if (!pieces.empty() && pieces.back().end == from && pieces.back().segment == id) {
-        pieces.back().end = row;
+      if (!pieces->empty() && pieces->back().end == from && pieces->back().segment == id) {
+        pieces->back().end = row;
       } else {
-        pieces.push_back({from, row, id});
+        pieces->push_back({from, row, id});
       }
     }
     for (; e < edges.size() && edges[e].row == row; ++e) {
@@ -69,6 +59,42 @@ std::vector<RowPiece> OwnedPieces(const std::vector<IndexedMotion>& motions,
       }
     }
     from = row;
+  }
+}
+
+// The rows of `segments` (priority order: a row covered by several belongs to
+// the first), as ascending disjoint pieces. The segments are bucketed by
+// motion (a counting sort, O(S + M)) and each motion's few are swept on their
+// own, so the cost is linear in the segments, with no allocation per segment,
+// whatever their overlap (issue 15: one sort of all 2 S edges made 5,000
+// overlapping segments cost more than scanning their 131k frames).
+std::vector<RowPiece> OwnedPieces(const std::vector<IndexedMotion>& motions,
+                                  const std::vector<SegmentInput>& segments, uint32_t end_margin) {
+  std::vector<uint32_t> start(motions.size() + 1, 0);
+  for (const SegmentInput& s : segments) ++start[s.motion + 1];
+  for (size_t m = 0; m < motions.size(); ++m) start[m + 1] += start[m];
+  std::vector<uint32_t> by_motion(segments.size());
+  {
+    std::vector<uint32_t> next(start.begin(), start.end() - 1);
+    for (size_t s = 0; s < segments.size(); ++s) {
+      by_motion[next[segments[s].motion]++] = static_cast<uint32_t>(s);
+    }
+  }
+  std::vector<RowPiece> pieces;
+  std::vector<Edge> edges;
+  std::vector<uint32_t> open;
+  std::vector<uint8_t> closed(segments.size(), 0);
+  for (size_t m = 0; m < motions.size(); ++m) {
+    if (start[m] == start[m + 1]) continue;
+    edges.clear();
+    for (uint32_t i = start[m]; i < start[m + 1]; ++i) {
+      const uint32_t s = by_motion[i];
+      Interval rows = RowsOf(motions[m], segments[s].frames, end_margin);
+      if (rows.end <= rows.begin) continue;
+      edges.push_back({rows.begin, s, true});
+      edges.push_back({rows.end, s, false});
+    }
+    SweepMotion(edges, segments, open, closed, &pieces);
   }
   return pieces;
 }
