@@ -34,7 +34,7 @@ add_custom_command(OUTPUT ${assets_cc}
   VERBATIM)
 
 add_library(mocapdb_server STATIC catalog.cc http_server.cc match_routes.cc motion_routes.cc query_routes.cc
-            routes.cc url.cc ${assets_cc})
+            result_routes.cc routes.cc url.cc ${assets_cc})
 mocapdb_warnings(mocapdb_server)
 target_include_directories(mocapdb_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mocapdb_server PUBLIC mocapdb mocapdb_cli_common Boost::headers Threads::Threads)

@@ -1,5 +1,9 @@
 #include "server/catalog.h"
 
+#include <filesystem>
+
+#include "mocapdb/bvh_reader.h"
+
 namespace mocapdb::server {
 
 Result<std::unique_ptr<Catalog>> Catalog::Open(const std::string& path) {
@@ -18,6 +22,30 @@ Status Catalog::Follow() {
   poses_.reset();
   generation_ = generation;
   return Status::Ok();
+}
+
+Status Catalog::AddResult(const std::string& bvh_path) {
+  const std::string name = std::filesystem::path(bvh_path).filename().string();
+  if (FindResult(name) != nullptr) {
+    return Status::InvalidArgument(bvh_path + ": a result named '" + name + "' is already served");
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(BvhDocument bvh, ReadBvhFile(bvh_path));
+  const std::string sidecar_path = cli::SidecarPathFor(bvh_path);
+  MOCAPDB_ASSIGN_OR_RETURN(cli::TransitionsSidecar sidecar, cli::ReadSidecar(sidecar_path));
+  if (sidecar.frame_count != bvh.motion.frame_count) {
+    return Status::InvalidArgument(sidecar_path + ": frame_count " +
+                                   std::to_string(sidecar.frame_count) + ", but " + bvh_path +
+                                   " has " + std::to_string(bvh.motion.frame_count) + " frames");
+  }
+  results_.push_back({name, std::move(bvh.motion), std::move(sidecar)});
+  return Status::Ok();
+}
+
+const SynthesizedResult* Catalog::FindResult(std::string_view name) const {
+  for (const SynthesizedResult& result : results_) {
+    if (result.name == name) return &result;
+  }
+  return nullptr;
 }
 
 Result<const PoseIndex*> Catalog::Poses() {

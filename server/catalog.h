@@ -10,13 +10,24 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "mocapdb/database.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/pose_index.h"
 #include "mocapdb/status.h"
+#include "tools/transitions_sidecar.h"
 
 namespace mocapdb::server {
+
+// A synthesized motion shown beside the database (`serve --result`): its BVH
+// and its transitions sidecar, read once.
+struct SynthesizedResult {
+  std::string name;  // the BVH's file name
+  Motion motion;
+  cli::TransitionsSidecar sidecar;
+};
 
 class Catalog {
  public:
@@ -34,6 +45,14 @@ class Catalog {
   Result<const PoseIndex*> Poses();
   uint64_t generation() const { return generation_; }
 
+  // Reads `bvh_path` and its sidecar (spec/http.md, `--result`): InvalidArgument
+  // naming the file when either does not parse, they disagree, or a result of
+  // that file name is already there.
+  Status AddResult(const std::string& bvh_path);
+  const std::vector<SynthesizedResult>& results() const { return results_; }
+  // The result named `name`, or nullptr.
+  const SynthesizedResult* FindResult(std::string_view name) const;
+
  private:
   Catalog(std::unique_ptr<Database> db, PhaseIndex index, uint64_t generation)
       : db_(std::move(db)), index_(std::move(index)), generation_(generation) {}
@@ -42,6 +61,7 @@ class Catalog {
   PhaseIndex index_;
   std::unique_ptr<PoseIndex> poses_;  // borrows *db_
   uint64_t generation_ = 0;
+  std::vector<SynthesizedResult> results_;
 };
 
 }  // namespace mocapdb::server

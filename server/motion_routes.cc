@@ -53,24 +53,21 @@ Response MotionList(const Catalog& catalog) {
   return JsonResponse(json.Take());
 }
 
-Response MotionSkeleton(const Catalog& catalog, const RequestTarget& target) {
-  auto motion = FindKeyParam(catalog, target);
-  if (!motion.ok()) return ErrorResponse(motion.status());
-  auto skeleton = catalog.db().GetSkeleton(*motion);
-  if (!skeleton.ok()) return ErrorResponse(skeleton.status());
+Response SkeletonResponse(std::string_view key, uint32_t frame_count, double frame_time,
+                          const Skeleton& skeleton) {
   cli::JsonWriter json;
   json.BeginObject();
   json.Key("key");
-  json.String(motion->key());
+  json.String(key);
   json.Key("frame_count");
-  json.Uint(motion->frame_count());
+  json.Uint(frame_count);
   json.Key("frame_time");
-  json.Double(motion->frame_time());
+  json.Double(frame_time);
   json.Key("joints");
-  cli::WriteJoints(json, **skeleton);
+  cli::WriteJoints(json, skeleton);
   json.Key("end_sites");
   json.BeginArray();
-  for (const EndSite& site : (*skeleton)->end_sites()) {
+  for (const EndSite& site : skeleton.end_sites()) {
     json.BeginObject();
     json.Key("parent");
     json.Int(site.parent);
@@ -81,6 +78,14 @@ Response MotionSkeleton(const Catalog& catalog, const RequestTarget& target) {
   json.EndArray();
   json.EndObject();
   return JsonResponse(json.Take());
+}
+
+Response MotionSkeleton(const Catalog& catalog, const RequestTarget& target) {
+  auto motion = FindKeyParam(catalog, target);
+  if (!motion.ok()) return ErrorResponse(motion.status());
+  auto skeleton = catalog.db().GetSkeleton(*motion);
+  if (!skeleton.ok()) return ErrorResponse(skeleton.status());
+  return SkeletonResponse(motion->key(), motion->frame_count(), motion->frame_time(), **skeleton);
 }
 
 Response MotionPhases(const Catalog& catalog, const RequestTarget& target) {
@@ -137,38 +142,31 @@ Response MotionPhases(const Catalog& catalog, const RequestTarget& target) {
   return JsonResponse(json.Take());
 }
 
-Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
-                      const RequestTarget& target) {
-  auto motion = FindKeyParam(catalog, target);
-  if (!motion.ok()) return ErrorResponse(motion.status());
-  auto start = FrameParam(target, "start", 0);
-  if (!start.ok()) return ErrorResponse(start.status());
-  auto end = FrameParam(
-      target, "end",
-      std::min<uint64_t>(motion->frame_count(), uint64_t{*start} + limits.max_frames_per_request));
-  if (!end.ok()) return ErrorResponse(end.status());
-  if (*start > *end || *end > motion->frame_count()) {
-    return ErrorResponse(Status::InvalidArgument("frames [" + std::to_string(*start) + ", " +
-                                                 std::to_string(*end) + ") are not inside [0, " +
-                                                 std::to_string(motion->frame_count()) + ") of '" +
-                                                 std::string(motion->key()) + "'"));
+Result<FrameRange> RequestedFrames(const ServerLimits& limits, const RequestTarget& target,
+                                   uint32_t frame_count, std::string_view name) {
+  MOCAPDB_ASSIGN_OR_RETURN(uint32_t start, FrameParam(target, "start", 0));
+  MOCAPDB_ASSIGN_OR_RETURN(
+      uint32_t end,
+      FrameParam(target, "end",
+                 std::min<uint64_t>(frame_count, uint64_t{start} + limits.max_frames_per_request)));
+  if (start > end || end > frame_count) {
+    return Status::InvalidArgument("frames [" + std::to_string(start) + ", " + std::to_string(end) +
+                                   ") are not inside [0, " + std::to_string(frame_count) +
+                                   ") of '" + std::string(name) + "'");
   }
-  if (*end - *start > limits.max_frames_per_request) {
-    return ErrorResponse(Status::InvalidArgument(
-        "at most " + std::to_string(limits.max_frames_per_request) + " frames per request"));
+  if (end - start > limits.max_frames_per_request) {
+    return Status::InvalidArgument("at most " + std::to_string(limits.max_frames_per_request) +
+                                   " frames per request");
   }
-  const uint32_t frames = *end - *start;
-  const uint32_t joints = motion->joint_count();
-  std::vector<Quat> rotations(size_t{frames} * joints);
-  std::vector<Vec3> root(frames);
-  GetRequest request;
-  request.frames = {*start, *end};
-  if (Status status = catalog.db().Get(*motion, request, {rotations, root, {}}); !status.ok()) {
-    return ErrorResponse(status);
-  }
+  return FrameRange{start, end};
+}
+
+Response FramesResponse(FrameRange range, uint32_t joints, std::span<const Quat> rotations,
+                        std::span<const Vec3> root) {
   // Frame-major float32: per frame the root position (x, y, z), then each
   // joint's rotation (w, x, y, z). Host order is little-endian on every target.
   static_assert(std::endian::native == std::endian::little);
+  const uint32_t frames = range.end - range.begin;
   const size_t floats_per_frame = 3 + size_t{4} * joints;
   Response response;
   response.content_type = "application/octet-stream";
@@ -185,9 +183,26 @@ Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
     }
   }
   response.headers.emplace_back("X-Mocapdb-Frames",
-                                std::to_string(*start) + "-" + std::to_string(*end));
+                                std::to_string(range.begin) + "-" + std::to_string(range.end));
   response.headers.emplace_back("X-Mocapdb-Joints", std::to_string(joints));
   return response;
+}
+
+Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
+                      const RequestTarget& target) {
+  auto motion = FindKeyParam(catalog, target);
+  if (!motion.ok()) return ErrorResponse(motion.status());
+  auto range = RequestedFrames(limits, target, motion->frame_count(), motion->key());
+  if (!range.ok()) return ErrorResponse(range.status());
+  const uint32_t joints = motion->joint_count();
+  std::vector<Quat> rotations(size_t{range->size()} * joints);
+  std::vector<Vec3> root(range->size());
+  GetRequest request;
+  request.frames = *range;
+  if (Status status = catalog.db().Get(*motion, request, {rotations, root, {}}); !status.ok()) {
+    return ErrorResponse(status);
+  }
+  return FramesResponse(*range, joints, rotations, root);
 }
 
 }  // namespace mocapdb::server::internal

@@ -2,6 +2,12 @@
 // the error response they share.
 #pragma once
 
+#include <span>
+#include <string_view>
+
+#include "mocapdb/motion.h"
+#include "mocapdb/quaternion.h"
+#include "mocapdb/skeleton.h"
 #include "mocapdb/status.h"
 #include "server/catalog.h"
 #include "server/limits.h"
@@ -15,6 +21,16 @@ Response ErrorResponse(const Status& status);
 Response JsonResponse(std::string body);
 
 // motion_routes.cc
+// The /api/skeleton body of a skeleton named `key`.
+Response SkeletonResponse(std::string_view key, uint32_t frame_count, double frame_time,
+                          const Skeleton& skeleton);
+// The `start` and `end` parameters of /api/frames over `frame_count` frames of
+// `name`, checked against the limits.
+Result<FrameRange> RequestedFrames(const ServerLimits& limits, const RequestTarget& target,
+                                   uint32_t frame_count, std::string_view name);
+// The /api/frames body: `range.size()` frames of `joints` rotations and a root.
+Response FramesResponse(FrameRange range, uint32_t joints, std::span<const Quat> rotations,
+                        std::span<const Vec3> root);
 Response MotionList(const Catalog& catalog);
 Response MotionSkeleton(const Catalog& catalog, const RequestTarget& target);
 Response MotionPhases(const Catalog& catalog, const RequestTarget& target);
@@ -25,6 +41,12 @@ Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
 Response Channels(const Catalog& catalog, const RequestTarget& target);
 Response Query(const Catalog& catalog, const ServerLimits& limits, const RequestTarget& target);
 Response Select(const Catalog& catalog, const RequestTarget& target);
+
+// result_routes.cc: the synthesized results given to `serve --result`.
+Response ResultList(const Catalog& catalog);
+Response ResultSkeleton(const Catalog& catalog, const RequestTarget& target);
+Response ResultFrames(const Catalog& catalog, const ServerLimits& limits,
+                      const RequestTarget& target);
 
 // match_routes.cc (not const: the Catalog opens its pose index on first use)
 Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget& target);

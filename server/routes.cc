@@ -64,9 +64,19 @@ Response Route(Catalog& catalog, const ServerLimits& limits, std::string_view me
 
   if (Status followed = catalog.Follow(); !followed.ok()) return ErrorResponse(followed);
   if (path == "/api/motions") return MotionList(catalog);
-  if (path == "/api/skeleton") return MotionSkeleton(catalog, *target);
+  const bool of_result = target->Param("result").has_value();
+  if ((path == "/api/skeleton" || path == "/api/frames") && of_result && target->Param("key")) {
+    return ErrorResponse(Status::InvalidArgument("give 'key' or 'result', not both"));
+  }
+  if (path == "/api/results") return ResultList(catalog);
+  if (path == "/api/skeleton") {
+    return of_result ? ResultSkeleton(catalog, *target) : MotionSkeleton(catalog, *target);
+  }
   if (path == "/api/phases") return MotionPhases(catalog, *target);
-  if (path == "/api/frames") return MotionFrames(catalog, limits, *target);
+  if (path == "/api/frames") {
+    return of_result ? ResultFrames(catalog, limits, *target)
+                     : MotionFrames(catalog, limits, *target);
+  }
   if (path == "/api/channels") return Channels(catalog, *target);
   if (path == "/api/query") return Query(catalog, limits, *target);
   if (path == "/api/select") return Select(catalog, *target);

@@ -13,7 +13,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb serve DB [--port P] [--bind ADDR]\n"
+    "usage: mocapdb serve DB [--port P] [--bind ADDR] [--result OUT.bvh]...\n"
     "\n"
     "Serves DB read-only over HTTP: the page at http://ADDR:P/ (motion list,\n"
     "3D skeleton player, phase timeline, queries, selection) and the JSON and\n"
@@ -25,12 +25,15 @@ constexpr char kUsage[] =
     "  --port P     TCP port (default 8080; 0 lets the system choose one)\n"
     "  --bind ADDR  the address to listen on (default 127.0.0.1, loopback only;\n"
     "               0.0.0.0 serves every network the machine is on)\n"
+    "  --result OUT.bvh  also show a synthesized motion (mocapdb synthesize) with\n"
+    "               its transitions (OUT.bvh.transitions.json) on the timeline;\n"
+    "               may be given several times\n"
     "\n"
-    "Exit status: 0 after a signal, 1 if DB cannot be read or the address cannot\n"
-    "be bound, 2 on a usage error.\n";
+    "Exit status: 0 after a signal, 1 if DB or a result cannot be read or the\n"
+    "address cannot be bound, 2 on a usage error.\n";
 
 int RunServe(const std::vector<std::string>& argv) {
-  Args args({}, {"port", "bind"});
+  Args args({}, {"port", "bind", "result"});
   if (auto exit = ParseArgsOrExit("serve", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("serve", "expected DB", kUsage);
   server::ServerOptions options;
@@ -49,6 +52,9 @@ int RunServe(const std::vector<std::string>& argv) {
   const std::string& path = args.positional()[0];
   auto catalog = server::Catalog::Open(path);
   if (!catalog.ok()) return Fail("serve", catalog.status());
+  for (const std::string& result : args.Values("result")) {
+    if (Status added = (*catalog)->AddResult(result); !added.ok()) return Fail("serve", added);
+  }
   auto http = server::HttpServer::Listen(catalog->get(), options);
   if (!http.ok()) return Fail("serve", http.status());
   const bool v6 = options.bind.find(':') != std::string::npos;

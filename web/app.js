@@ -1,6 +1,8 @@
 // The page: the motion list, the player (3D skeleton at the motion's frame
 // rate with play, pause, scrub and speed), the phase timeline, the query box,
-// the selection view and the matches of the current frame. Everything comes from this server (spec/http.md).
+// the selection view and the matches of the current frame; synthesized results
+// (`serve --result`) with their source segments and transitions on the
+// timeline. Everything comes from this server (spec/http.md).
 import { getJson, getFrames } from "./api.js";
 import { MatchPanel } from "./matches.js";
 import { SkeletonPose } from "./pose.js";
@@ -12,7 +14,9 @@ import { Timeline } from "./timeline.js";
 const $ = (id) => document.getElementById(id);
 
 // What the page shows; also read by the browser test (tests/web/).
-const state = { motions: [], key: null, motion: null, frame: 0, time: 0, playing: true, speed: 1 };
+// `key` is the stored motion shown, `result` the synthesized result shown (one is null).
+const state = { motions: [], results: [], key: null, result: null, motion: null, frame: 0, time: 0,
+                playing: true, speed: 1 };
 window.mocapdbPage = state;
 
 const stage = new Stage($("viewport"));
@@ -48,10 +52,69 @@ function showList() {
   }
 }
 
+function showResults() {
+  const list = $("results");
+  list.replaceChildren();
+  $("results-title").hidden = state.results.length === 0;
+  for (const result of state.results) {
+    const li = document.createElement("li");
+    li.textContent = result.name;
+    li.title = `${result.frame_count} frames, ${result.segments.length} segments ` +
+               `(${result.mode} mode), ${result.transitions.length} transitions`;
+    li.dataset.result = result.name;
+    if (result.name === state.result) li.classList.add("current");
+    li.addEventListener("click", () => openResult(result.name));
+    list.append(li);
+  }
+}
+
 async function refreshList() {
-  const result = await getJson("/api/motions");
-  state.motions = result.motions;
+  const [motions, results] = await Promise.all([getJson("/api/motions"), getJson("/api/results")]);
+  state.motions = motions.motions;
+  state.results = results.results;
   showList();
+  showResults();
+}
+
+// Shows a skeleton and its frames: a stored motion ({key}) or a result ({result}).
+async function show(source, skeleton, data, phases, frame) {
+  const pose = new SkeletonPose(skeleton);
+  if (figure) figure.dispose(stage.scene);
+  figure = new Figure(stage.scene, pose.count, pose.bones, 0xd8dde8);
+  const height = stage.frame(pose.compute(data, 0));
+  figure.radius = height / 80;
+  state.key = source.key ?? null;
+  state.result = source.result ?? null;
+  state.motion = { skeleton, data, pose, frame_count: skeleton.frame_count,
+                   frame_time: skeleton.frame_time, phases };
+  timeline.show(phases, durationOf(state.motion));
+  $("scrub").max = Math.max(0, skeleton.frame_count - 1);
+  $("title").textContent = `${source.key ?? source.result}: ${skeleton.frame_count} frames at ` +
+                           `${(1 / skeleton.frame_time).toFixed(1)} fps, ${skeleton.joints.length} joints`;
+  $("status").textContent = "";
+  showList();
+  showResults();
+  seekFrame(frame);
+}
+
+async function openResult(name, frame = 0) {
+  $("status").textContent = `loading ${name}...`;
+  try {
+    const result = state.results.find((r) => r.name === name);
+    if (!result) throw new Error(`no result ${name}`);
+    const skeleton = await getJson("/api/skeleton", { result: name });
+    const data = await getFrames({ result: name }, skeleton.frame_count, skeleton.joints.length);
+    await show({ result: name }, skeleton, data, { channels: [] }, frame);
+    timeline.showSources(result, (key, sourceFrame) => {
+      pause();
+      open(key, sourceFrame);
+    });
+    $("match-status").textContent = "a synthesized result is not in the database: no matches";
+    $("matches").replaceChildren();
+  } catch (error) {
+    $("status").textContent = error.message;
+    $("status").classList.add("error");
+  }
 }
 
 async function open(key, frame = 0) {
@@ -59,25 +122,11 @@ async function open(key, frame = 0) {
   try {
     const skeleton = await getJson("/api/skeleton", { key });
     const [data, phases] = await Promise.all([
-      getFrames(key, skeleton.frame_count, skeleton.joints.length),
+      getFrames({ key }, skeleton.frame_count, skeleton.joints.length),
       getJson("/api/phases", { key }),
     ]);
-    const pose = new SkeletonPose(skeleton);
-    if (figure) figure.dispose(stage.scene);
-    figure = new Figure(stage.scene, pose.count, pose.bones, 0xd8dde8);
-    const height = stage.frame(pose.compute(data, 0));
-    figure.radius = height / 80;
-    state.key = key;
-    state.motion = { skeleton, data, pose, frame_count: skeleton.frame_count,
-                     frame_time: skeleton.frame_time, phases };
-    timeline.show(phases, durationOf(state.motion));
+    await show({ key }, skeleton, data, phases, frame);
     timeline.markHits(query.hitsOf(key));
-    $("scrub").max = Math.max(0, skeleton.frame_count - 1);
-    $("title").textContent = `${key}: ${skeleton.frame_count} frames at ` +
-                             `${(1 / skeleton.frame_time).toFixed(1)} fps, ${skeleton.joints.length} joints`;
-    $("status").textContent = "";
-    showList();
-    seekFrame(frame);
   } catch (error) {
     $("status").textContent = error.message;
     $("status").classList.add("error");
@@ -115,7 +164,7 @@ function draw() {
   $("clock").textContent = `frame ${state.frame} / ${motion.frame_count}  ` +
                            `${state.time.toFixed(2)} s`;
   document.body.dataset.frame = state.frame;
-  matches.follow(state.key, state.frame);
+  if (state.key !== null) matches.follow(state.key, state.frame);
 }
 
 // Plays at the motion's frame rate times the speed, from the wall clock.
@@ -158,7 +207,12 @@ $("select-form").addEventListener("submit", (event) => {
 });
 
 await refreshList();
-const first = new URLSearchParams(location.search).get("key") || state.motions[0]?.key;
-if (first) await open(first);
+const asked = new URLSearchParams(location.search);
+const first = asked.get("key") || state.motions[0]?.key;
+if (asked.get("result")) {
+  await openResult(asked.get("result"));
+} else if (first) {
+  await open(first);
+}
 state.ready = true;
 requestAnimationFrame(tick);

@@ -53,7 +53,7 @@ export class SelectionView {
   // The first `window` frames of [range) of a motion, with its skeleton.
   async load(key, range, window) {
     const skeleton = await getJson("/api/skeleton", { key });
-    const all = await getFrames(key, skeleton.frame_count, skeleton.joints.length);
+    const all = await getFrames({ key }, skeleton.frame_count, skeleton.joints.length);
     const pose = new SkeletonPose(skeleton);
     const count = Math.max(1, Math.min(window, range[1] - range[0]));
     return { pose, all, first: range[0], count };

@@ -80,6 +80,34 @@ export class Timeline {
     this.hitTrack = this.addLane("query hits", "hit-lane");
   }
 
+  // A synthesized result's sidecar (/api/results): a lane of its source
+  // segments (KEY@START-END, colored by source motion) and a lane of its
+  // transition marks. onOpenSource(key, frame) is called on a double click.
+  showSources(result, onOpenSource) {
+    const msOf = (frame) => frame * result.frame_time * 1000;
+    const sources = this.addLane("sources", "source-lane");
+    for (const s of result.segments) {
+      const label = `${s.key}@${s.source_start}-${s.source_end}`;
+      const segment = this.addSegment(sources, msOf(s.output_start), msOf(s.output_end), label,
+                                      colorOf(s.key, this.colors));
+      segment.dataset.key = s.key;
+      segment.dataset.sourceStart = s.source_start;
+      segment.addEventListener("dblclick", (event) => {
+        event.stopPropagation();
+        onOpenSource(s.key, s.source_start);
+      });
+    }
+    const marks = this.addLane("transitions", "transition-lane");
+    for (const frame of result.transitions) {
+      const mark = document.createElement("div");
+      mark.className = "transition";
+      mark.style.left = this.percent(msOf(frame));
+      mark.dataset.frame = frame;
+      mark.title = `transition at frame ${frame}`;
+      marks.append(mark);
+    }
+  }
+
   // Marks the hits (query.js) that fall in this motion.
   markHits(hits) {
     if (!this.hitTrack) return;

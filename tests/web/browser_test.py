@@ -7,7 +7,11 @@ differ from the background) and changes as frames advance; the timeline has one
 lane per annotated channel with the phases; a query shows the command's hit
 count; a click on a hit moves the playhead there; a selection shows its DTW
 distance; the matches of the current frame are `mocapdb match`'s, and a click
-on one shows that motion at that frame. Screenshots go to --out (the build directory).
+on one shows that motion at that frame; a result of `mocapdb synthesize` given
+to `serve --result` plays with one timeline segment per source segment of its
+transitions sidecar and a mark at each transition, and a double click on a
+segment opens its source motion at its source frame. Screenshots go to --out
+(the build directory).
 
 Exit status: 0 pass, 1 fail, 77 skipped (no chromium)."""
 
@@ -124,7 +128,14 @@ def main():
         channels = json.loads(run(args.mocapdb, "phases", db, first_key, "--json"))["channels"]
         expected_segments = sum(sum(c["values"].values()) for c in channels)
 
-        server = subprocess.Popen([args.mocapdb, "serve", db, "--port", "0"],
+        synthesized = os.path.join(work, "synth.bvh")
+        run(args.mocapdb, "synthesize", db, "--start", first_key, "--queries", QUERY, QUERY,
+            "--out", synthesized)
+        with open(synthesized + ".transitions.json") as sidecar_file:
+            sidecar = json.load(sidecar_file)
+
+        server = subprocess.Popen([args.mocapdb, "serve", db, "--port", "0",
+                                   "--result", synthesized],
                                   stdout=subprocess.PIPE, text=True)
         browser = None
         try:
@@ -264,6 +275,41 @@ def main():
                             "(document.getElementById('match-status').textContent)",
                             "the unmatchable frame's note", timeout=5)
             check("frames 0:480 are" in late, f"an incomplete frame is not asked for: {late}")
+
+            # A synthesized result: its source segments and transitions on the timeline.
+            devtools.call("Page.navigate", url=url + "?result=synth.bvh")
+            wait_for(devtools, "window.mocapdbPage && window.mocapdbPage.ready === true && "
+                     "window.mocapdbPage.result === 'synth.bvh'", "the result page")
+            labels = devtools.evaluate(
+                "[...document.querySelectorAll('.source-lane .segment')].map(e => e.textContent)")
+            want_labels = [f"{g['key']}@{g['source'][0]}-{g['source'][1]}" for g in sidecar["segments"]]
+            check(labels == want_labels and len(labels) >= 2,
+                  f"one source segment per sidecar segment: {labels} (want {want_labels})")
+            marks = devtools.evaluate(
+                "[...document.querySelectorAll('.transition-lane .transition')].map(e => Number(e.dataset.frame))")
+            check(marks == sidecar["transitions"] and len(marks) >= 1,
+                  f"a mark at each transition: {marks} (want {sidecar['transitions']})")
+            played = devtools.evaluate("window.mocapdbPage.motion.frame_count")
+            check(played == sidecar["frame_count"],
+                  f"the result plays its {sidecar['frame_count']} frames: {played}")
+            time.sleep(0.5)
+            result_pixels = canvas_pixels(devtools, "#viewport")
+            check(result_pixels["differing"] > 800,
+                  f"the result's skeleton is drawn: {result_pixels['differing']} pixels")
+            screenshot(devtools, os.path.join(args.out, "result.png"))
+            last = sidecar["segments"][-1]
+            rect = devtools.evaluate("""(() => { const r = [...document.querySelectorAll(
+                '.source-lane .segment')].pop().getBoundingClientRect();
+                return {x: r.x + r.width / 2, y: r.y + r.height / 2}; })()""")
+            for kind, count in (("mousePressed", 1), ("mouseReleased", 1),
+                                ("mousePressed", 2), ("mouseReleased", 2)):
+                devtools.call("Input.dispatchMouseEvent", type=kind, x=rect["x"], y=rect["y"],
+                              button="left", clickCount=count)
+            opened = wait_for(devtools, f"window.mocapdbPage.key === {json.dumps(last['key'])} && "
+                              f"window.mocapdbPage.frame === {last['source'][0]} && "
+                              "window.mocapdbPage.result === null",
+                              "the source motion of the last segment", timeout=10)
+            check(opened, f"a double click on the last segment opens {last['key']}@{last['source'][0]}")
 
             errors = console_errors(devtools.events)
             check(not errors, f"no console errors: {errors}")
