@@ -104,6 +104,43 @@ def console_errors(events):
     return errors
 
 
+class Chromium:
+    """Headless Chromium with a fresh profile in `work`, as a context manager
+    whose value is a DevTools client of its page (Runtime, Log and Page on)."""
+
+    def __init__(self, work, chromium=None):
+        self.work, self.chromium, self.process = work, chromium or shutil.which("chromium"), None
+
+    def __enter__(self):
+        profile = os.path.join(self.work, "profile")
+        self.process = subprocess.Popen(
+            [self.chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
+             "--enable-unsafe-swiftshader", "--window-size=1280,900",
+             "--remote-debugging-port=0", f"--user-data-dir={profile}", "--no-first-run",
+             "--no-default-browser-check", "--no-proxy-server", "about:blank"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        port_file = os.path.join(profile, "DevToolsActivePort")
+        deadline = time.time() + 20
+        while not os.path.exists(port_file) or not open(port_file).read().strip():
+            if time.time() > deadline:
+                sys.exit("FAIL: chromium did not open its DevTools port")
+            time.sleep(0.1)
+        devtools_port = open(port_file).read().split()[0]
+        # Straight to the loopback port, whatever proxy the environment names.
+        direct = urllib.request.build_opener(urllib.request.ProxyHandler({}))
+        targets = json.load(direct.open(f"http://127.0.0.1:{devtools_port}/json/list"))
+        page = next(t for t in targets if t["type"] == "page")
+        devtools = DevTools(page["webSocketDebuggerUrl"])
+        for domain in ("Runtime", "Log", "Page"):
+            devtools.call(f"{domain}.enable")
+        return devtools
+
+    def __exit__(self, *exc):
+        self.process.terminate()
+        self.process.wait(timeout=10)
+        return False
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--mocapdb", required=True)
@@ -143,27 +180,8 @@ def main():
             if "http://" not in line:
                 sys.exit(f"FAIL: the server did not say where it listens: {line!r}")
             url = line[line.index("http://"):].strip()
-            profile = os.path.join(work, "profile")
-            browser = subprocess.Popen(
-                [args.chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
-                 "--enable-unsafe-swiftshader", "--window-size=1280,900",
-                 "--remote-debugging-port=0", f"--user-data-dir={profile}", "--no-first-run",
-                 "--no-default-browser-check", "--no-proxy-server", "about:blank"],
-                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            port_file = os.path.join(profile, "DevToolsActivePort")
-            deadline = time.time() + 20
-            while not os.path.exists(port_file) or not open(port_file).read().strip():
-                if time.time() > deadline:
-                    sys.exit("FAIL: chromium did not open its DevTools port")
-                time.sleep(0.1)
-            devtools_port = open(port_file).read().split()[0]
-            # Straight to the loopback port, whatever proxy the environment names.
-            direct = urllib.request.build_opener(urllib.request.ProxyHandler({}))
-            targets = json.load(direct.open(f"http://127.0.0.1:{devtools_port}/json/list"))
-            page = next(t for t in targets if t["type"] == "page")
-            devtools = DevTools(page["webSocketDebuggerUrl"])
-            for domain in ("Runtime", "Log", "Page"):
-                devtools.call(f"{domain}.enable")
+            browser = Chromium(work, args.chromium)
+            devtools = browser.__enter__()
             print(f"[{time.time() - started:5.1f} s] database made, server and chromium started")
             devtools.call("Page.navigate", url=url)
             wait_for(devtools, "window.mocapdbPage && window.mocapdbPage.ready === true", "the page")
@@ -316,8 +334,7 @@ def main():
             return 1 if failures else 0
         finally:
             if browser:
-                browser.terminate()
-                browser.wait(timeout=10)
+                browser.__exit__(None, None, None)
             server.terminate()
             server.wait(timeout=10)
 
