@@ -109,10 +109,13 @@ float RowCost(const float* query, const float* row, uint32_t stride) {
 
 // Cloned for AVX2 (chosen at load time); the arithmetic is the same IEEE
 // operations in the same order in both clones (no FMA: -ffp-contract=off).
-// With bounds, every large block's bound is computed first and the blocks are
-// visited best first, so the threshold falls fast and the scan stops at the
-// first block whose bound exceeds it; which rows enter the k best does not
-// depend on the order (TopK orders by cost, then row).
+// With bounds, every large block's bound is computed first; the few blocks of
+// least bound are scanned first (a partial selection, not a heap of all), so
+// the threshold falls fast; then only the blocks whose bound does not exceed
+// it are kept, sorted and visited best first until a bound exceeds the
+// threshold. Which rows enter the k best does not depend on the order (TopK
+// orders by cost, then row), and a skipped block's bound exceeds a threshold
+// that only falls, so the result is exact.
 __attribute__((target_clones("avx2", "default"))) void ScanPieces(
     const ScanData& data, std::span<const float> query, std::span<const RowPiece> pieces,
     bool use_bounds, std::optional<std::chrono::steady_clock::time_point> deadline, TopK* top,
@@ -131,21 +134,44 @@ __attribute__((target_clones("avx2", "default"))) void ScanPieces(
       r = end;
     }
   }
-  auto later = [](const BlockTask& a, const BlockTask& b) { return a.bound > b.bound; };
-  if (use_bounds) std::make_heap(tasks.begin(), tasks.end(), later);
-  for (size_t done = 0; done < tasks.size(); ++done) {
-    if (deadline && (done & 15) == 0 && std::chrono::steady_clock::now() > *deadline) {
-      counters->budget_exhausted = true;
-      return;
+  size_t done = 0;
+  // Visits tasks [from, to) in order; false when the scan must stop (the
+  // deadline passed, or, with `sorted`, a bound above the threshold: every
+  // later one is larger).
+  auto visit = [&](size_t from, size_t to, bool sorted) {
+    for (size_t i = from; i < to; ++i, ++done) {
+      if (deadline && (done & 15) == 0 && std::chrono::steady_clock::now() > *deadline) {
+        counters->budget_exhausted = true;
+        return false;
+      }
+      if (sorted && top->full() && tasks[i].bound > top->threshold()) return false;
+      ScanTask(data, q, tasks[i], use_bounds, top, counters);
     }
-    BlockTask task = tasks[done];
-    if (use_bounds) {
-      std::pop_heap(tasks.begin(), tasks.end() - done, later);
-      task = tasks[tasks.size() - done - 1];
-      if (top->full() && task.bound > top->threshold()) return;  // every later bound is larger
-    }
-    ScanTask(data, q, task, use_bounds, top, counters);
+    return true;
+  };
+  if (!use_bounds) {
+    visit(0, tasks.size(), false);
+    return;
   }
+  auto by_bound = [](const BlockTask& a, const BlockTask& b) { return a.bound < b.bound; };
+  // Enough blocks to hold k rows twice over, and at least 16.
+  const size_t seed = std::min(tasks.size(), std::max<size_t>(16, 2 * (top->capacity() / 64 + 1)));
+  std::nth_element(tasks.begin(), tasks.begin() + seed, tasks.end(), by_bound);
+  std::sort(tasks.begin(), tasks.begin() + seed, by_bound);
+  // Every task after the seed has a bound >= the seed's largest.
+  if (!visit(0, seed, true)) return;
+  auto rest = tasks.begin() + seed;
+  if (top->full()) {
+    const float threshold = top->threshold();
+    rest = std::partition(rest, tasks.end(),
+                          [threshold](const BlockTask& t) { return t.bound <= threshold; });
+    std::sort(tasks.begin() + seed, rest, by_bound);
+    visit(seed, rest - tasks.begin(), true);
+    return;
+  }
+  // Fewer than k rows so far: every other block, best first.
+  std::sort(rest, tasks.end(), by_bound);
+  visit(seed, tasks.size(), true);
 }
 
 void BuildBounds(const float* rows, uint64_t row_count, uint32_t stride, uint32_t block,

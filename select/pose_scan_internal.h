@@ -33,6 +33,7 @@ class TopK {
  public:
   explicit TopK(size_t k) : k_(k) { best_.reserve(k + 1); }
   bool full() const { return best_.size() == k_; }
+  size_t capacity() const { return k_; }
   // The cost a row must not exceed to enter (infinity while not full).
   float threshold() const;
   void Offer(float cost, uint64_t row, int64_t segment);
