@@ -47,6 +47,7 @@
 #include "bench/baselines/phase_xquery.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
+#include "mocapdb/motion_keys.h"
 #include "mocapdb/phase_query.h"
 
 namespace {
@@ -55,11 +56,6 @@ using namespace mocapdb;         // NOLINT: a benchmark program
 using namespace mocapdb::bench;  // NOLINT
 
 bool result_mismatch = false;
-
-std::filesystem::path DataDir() {
-  if (const char* env = std::getenv("MOCAPDB_DATA")) return env;
-  return MOCAPDB_SHARED_DATA;
-}
 
 // --- The BaseX server, started on first use, stopped at exit ---------------
 
@@ -131,7 +127,7 @@ Corpus& GetCorpus(const std::string& name) {
   if (!added) return corpus;
   corpus.name = name;
   if (name == "cmu06") {
-    corpus.folder = DataDir() / "annotations/cmu06/eaf";
+    corpus.folder = SharedDataDir() / "annotations/cmu06/eaf";
     CountFiles(&corpus);
     return corpus;
   }
@@ -162,7 +158,7 @@ Status LoadMocapdb(Corpus* corpus) {
     if (entry.path().extension() != ".eaf") continue;
     auto annotations = ReadAnnotationFile(entry.path());
     if (!annotations.ok()) return annotations.status();
-    motions.emplace_back(MotionKeyOf(entry.path()), std::move(*annotations));
+    motions.emplace_back(MotionKeyFor(entry.path(), {}, {}), std::move(*annotations));
   }
   {
     auto writer = Database::Open(path, {.read_only = false, .create_if_missing = true});

@@ -8,6 +8,10 @@
 // file_end they checked against the size. The memory is read-only and stays
 // valid until the MappedFile is destroyed, even after the descriptor is closed
 // or the file renamed over. Thread-safe to read.
+//
+// The mapping does no read-around (MADV_RANDOM): a first touch of a page reads
+// that page alone. A Get whose bytes are cold announces the ranges it reads
+// first (engine/read_advice.h), so that they are read in few requests.
 #pragma once
 
 #include <cstddef>
@@ -34,15 +38,6 @@ class MappedFile {
   // Bytes of address space reserved; only bytes below the file size may be read.
   uint64_t reserved() const { return reserved_; }
   uint64_t inode() const { return inode_; }
-
-  // Reads [offset, offset + length) from the disk now and maps it, so that
-  // later reads of it never wait on the disk (MADV_POPULATE_READ; where the
-  // kernel lacks it, asynchronous read-ahead instead). Best effort: a failure
-  // only means the pages are read when first touched.
-  // REQUIRES: the range lies below the file size.
-  void Populate(uint64_t offset, uint64_t length) const;
-  // Starts reading the range in the background (MADV_WILLNEED). Best effort.
-  void WillNeed(uint64_t offset, uint64_t length) const;
 
  private:
   MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode)
