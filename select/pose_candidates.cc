@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <map>
 
 #include "select/pose_candidates_internal.h"
 
@@ -21,28 +20,83 @@ Interval RowsOf(const IndexedMotion& m, FrameRange frames, uint32_t end_margin) 
   return {m.first_row + begin, m.first_row + std::max(begin, end)};
 }
 
-// Appends `piece` minus the intervals of `taken` (disjoint, keyed by begin),
-// and adds what it appended to `taken`.
-void AddUncovered(RowPiece piece, std::map<uint64_t, uint64_t>* taken, std::vector<RowPiece>* out) {
-  uint64_t cursor = piece.begin;
-  auto it = taken->upper_bound(cursor);
-  if (it != taken->begin()) {
-    auto previous = std::prev(it);
-    if (previous->second > cursor) cursor = previous->second;
+struct Edge {
+  uint64_t row;
+  uint32_t priority;
+  bool opens;
+};
+
+// Appends the pieces of one motion's segment edges (any order) to `pieces`:
+// a sweep with a min-heap of the open segments' priorities (closed ones are
+// popped lazily). `open` and `closed` are scratch space.
+void SweepMotion(std::vector<Edge>& edges, const std::vector<SegmentInput>& segments,
+                 std::vector<uint32_t>& open, std::vector<uint8_t>& closed,
+                 std::vector<RowPiece>* pieces) {
+  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.row < b.row; });
+  auto lower = [](uint32_t a, uint32_t b) { return a > b; };
+  open.clear();
+  uint64_t from = 0;
+  for (size_t e = 0; e < edges.size();) {
+    const uint64_t row = edges[e].row;
+    while (!open.empty() && closed[open.front()]) {
+      std::pop_heap(open.begin(), open.end(), lower);
+      open.pop_back();
+    }
+    if (!open.empty() && row > from) {
+      const int64_t id = segments[open.front()].id;
+      if (!pieces->empty() && pieces->back().end == from && pieces->back().segment == id) {
+        pieces->back().end = row;
+      } else {
+        pieces->push_back({from, row, id});
+      }
+    }
+    for (; e < edges.size() && edges[e].row == row; ++e) {
+      if (edges[e].opens) {
+        open.push_back(edges[e].priority);
+        std::push_heap(open.begin(), open.end(), lower);
+      } else {
+        closed[edges[e].priority] = 1;
+      }
+    }
+    from = row;
   }
-  std::vector<Interval> added;
-  while (cursor < piece.end) {
-    uint64_t stop = piece.end;
-    if (it != taken->end() && it->first < stop) stop = it->first;
-    if (stop > cursor) added.push_back({cursor, stop});
-    if (it == taken->end() || it->first >= piece.end) break;
-    cursor = std::max(cursor, it->second);
-    ++it;
+}
+
+// The rows of `segments` (priority order: a row covered by several belongs to
+// the first), as ascending disjoint pieces. The segments are bucketed by
+// motion (a counting sort, O(S + M)) and each motion's few are swept on their
+// own, so the cost is linear in the segments, with no allocation per segment,
+// whatever their overlap (issue 15: one sort of all 2 S edges made 5,000
+// overlapping segments cost more than scanning their 131k frames).
+std::vector<RowPiece> OwnedPieces(const std::vector<IndexedMotion>& motions,
+                                  const std::vector<SegmentInput>& segments, uint32_t end_margin) {
+  std::vector<uint32_t> start(motions.size() + 1, 0);
+  for (const SegmentInput& s : segments) ++start[s.motion + 1];
+  for (size_t m = 0; m < motions.size(); ++m) start[m + 1] += start[m];
+  std::vector<uint32_t> by_motion(segments.size());
+  {
+    std::vector<uint32_t> next(start.begin(), start.end() - 1);
+    for (size_t s = 0; s < segments.size(); ++s) {
+      by_motion[next[segments[s].motion]++] = static_cast<uint32_t>(s);
+    }
   }
-  for (const Interval& a : added) {
-    out->push_back({a.begin, a.end, piece.segment});
-    (*taken)[a.begin] = a.end;
+  std::vector<RowPiece> pieces;
+  std::vector<Edge> edges;
+  std::vector<uint32_t> open;
+  std::vector<uint8_t> closed(segments.size(), 0);
+  for (size_t m = 0; m < motions.size(); ++m) {
+    if (start[m] == start[m + 1]) continue;
+    edges.clear();
+    for (uint32_t i = start[m]; i < start[m + 1]; ++i) {
+      const uint32_t s = by_motion[i];
+      Interval rows = RowsOf(motions[m], segments[s].frames, end_margin);
+      if (rows.end <= rows.begin) continue;
+      edges.push_back({rows.begin, s, true});
+      edges.push_back({rows.end, s, false});
+    }
+    SweepMotion(edges, segments, open, closed, &pieces);
   }
+  return pieces;
 }
 
 }  // namespace
@@ -53,16 +107,7 @@ std::vector<RowPiece> CandidatePieces(const std::vector<IndexedMotion>& motions,
                                       uint32_t end_margin, std::optional<uint64_t> skip_row) {
   std::vector<RowPiece> pieces;
   if (segments) {
-    std::map<uint64_t, uint64_t> taken;
-    for (size_t s = 0; s < segments->size(); ++s) {
-      const SegmentInput& segment = (*segments)[s];
-      Interval rows = RowsOf(motions[segment.motion], segment.frames, end_margin);
-      if (rows.end > rows.begin) {
-        AddUncovered({rows.begin, rows.end, segment.id}, &taken, &pieces);
-      }
-    }
-    std::sort(pieces.begin(), pieces.end(),
-              [](const RowPiece& a, const RowPiece& b) { return a.begin < b.begin; });
+    pieces = OwnedPieces(motions, *segments, end_margin);
   } else {
     for (const IndexedMotion& m : motions) {
       Interval rows = RowsOf(m, {m.first_frame, m.first_frame + m.rows}, end_margin);

@@ -198,7 +198,7 @@ void WriteMatchFields(JsonWriter& json, const PoseMatch& match) {
 }
 
 void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double search_us,
-                      std::optional<double> rerank_us) {
+                      std::optional<double> rerank_us, std::span<const LeftOutMotion> left_out) {
   json.Key("time_us");
   json.BeginObject();
   json.DoubleField("search", search_us);
@@ -209,6 +209,15 @@ void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double s
   json.UintField("candidate_frames", result.candidate_frames);
   json.UintField("evaluated_frames", result.evaluated_frames);
   json.BoolField("budget_exhausted", result.budget_exhausted);
+  json.Key("left_out");
+  json.BeginArray();
+  for (const LeftOutMotion& motion : left_out) {
+    json.BeginObject();
+    json.StringField("key", motion.key);
+    json.StringField("reason", motion.reason);
+    json.EndObject();
+  }
+  json.EndArray();
 }
 
 }  // namespace mocapdb::cli

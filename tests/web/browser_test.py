@@ -7,7 +7,11 @@ differ from the background) and changes as frames advance; the timeline has one
 lane per annotated channel with the phases; a query shows the command's hit
 count; a click on a hit moves the playhead there; a selection shows its DTW
 distance; the matches of the current frame are `mocapdb match`'s, and a click
-on one shows that motion at that frame. Screenshots go to --out (the build directory).
+on one shows that motion at that frame; a result of `mocapdb synthesize` given
+to `serve --result` plays with one timeline segment per source segment of its
+transitions sidecar and a mark at each transition, and a double click on a
+segment opens its source motion at its source frame. Screenshots go to --out
+(the build directory).
 
 Exit status: 0 pass, 1 fail, 77 skipped (no chromium)."""
 
@@ -100,6 +104,43 @@ def console_errors(events):
     return errors
 
 
+class Chromium:
+    """Headless Chromium with a fresh profile in `work`, as a context manager
+    whose value is a DevTools client of its page (Runtime, Log and Page on)."""
+
+    def __init__(self, work, chromium=None):
+        self.work, self.chromium, self.process = work, chromium or shutil.which("chromium"), None
+
+    def __enter__(self):
+        profile = os.path.join(self.work, "profile")
+        self.process = subprocess.Popen(
+            [self.chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
+             "--enable-unsafe-swiftshader", "--window-size=1280,900",
+             "--remote-debugging-port=0", f"--user-data-dir={profile}", "--no-first-run",
+             "--no-default-browser-check", "--no-proxy-server", "about:blank"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        port_file = os.path.join(profile, "DevToolsActivePort")
+        deadline = time.time() + 20
+        while not os.path.exists(port_file) or not open(port_file).read().strip():
+            if time.time() > deadline:
+                sys.exit("FAIL: chromium did not open its DevTools port")
+            time.sleep(0.1)
+        devtools_port = open(port_file).read().split()[0]
+        # Straight to the loopback port, whatever proxy the environment names.
+        direct = urllib.request.build_opener(urllib.request.ProxyHandler({}))
+        targets = json.load(direct.open(f"http://127.0.0.1:{devtools_port}/json/list"))
+        page = next(t for t in targets if t["type"] == "page")
+        devtools = DevTools(page["webSocketDebuggerUrl"])
+        for domain in ("Runtime", "Log", "Page"):
+            devtools.call(f"{domain}.enable")
+        return devtools
+
+    def __exit__(self, *exc):
+        self.process.terminate()
+        self.process.wait(timeout=10)
+        return False
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--mocapdb", required=True)
@@ -124,7 +165,14 @@ def main():
         channels = json.loads(run(args.mocapdb, "phases", db, first_key, "--json"))["channels"]
         expected_segments = sum(sum(c["values"].values()) for c in channels)
 
-        server = subprocess.Popen([args.mocapdb, "serve", db, "--port", "0"],
+        synthesized = os.path.join(work, "synth.bvh")
+        run(args.mocapdb, "synthesize", db, "--start", first_key, "--queries", QUERY, QUERY,
+            "--out", synthesized)
+        with open(synthesized + ".transitions.json") as sidecar_file:
+            sidecar = json.load(sidecar_file)
+
+        server = subprocess.Popen([args.mocapdb, "serve", db, "--port", "0",
+                                   "--result", synthesized],
                                   stdout=subprocess.PIPE, text=True)
         browser = None
         try:
@@ -132,27 +180,8 @@ def main():
             if "http://" not in line:
                 sys.exit(f"FAIL: the server did not say where it listens: {line!r}")
             url = line[line.index("http://"):].strip()
-            profile = os.path.join(work, "profile")
-            browser = subprocess.Popen(
-                [args.chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
-                 "--enable-unsafe-swiftshader", "--window-size=1280,900",
-                 "--remote-debugging-port=0", f"--user-data-dir={profile}", "--no-first-run",
-                 "--no-default-browser-check", "--no-proxy-server", "about:blank"],
-                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            port_file = os.path.join(profile, "DevToolsActivePort")
-            deadline = time.time() + 20
-            while not os.path.exists(port_file) or not open(port_file).read().strip():
-                if time.time() > deadline:
-                    sys.exit("FAIL: chromium did not open its DevTools port")
-                time.sleep(0.1)
-            devtools_port = open(port_file).read().split()[0]
-            # Straight to the loopback port, whatever proxy the environment names.
-            direct = urllib.request.build_opener(urllib.request.ProxyHandler({}))
-            targets = json.load(direct.open(f"http://127.0.0.1:{devtools_port}/json/list"))
-            page = next(t for t in targets if t["type"] == "page")
-            devtools = DevTools(page["webSocketDebuggerUrl"])
-            for domain in ("Runtime", "Log", "Page"):
-                devtools.call(f"{domain}.enable")
+            browser = Chromium(work, args.chromium)
+            devtools = browser.__enter__()
             print(f"[{time.time() - started:5.1f} s] database made, server and chromium started")
             devtools.call("Page.navigate", url=url)
             wait_for(devtools, "window.mocapdbPage && window.mocapdbPage.ready === true", "the page")
@@ -265,13 +294,47 @@ def main():
                             "the unmatchable frame's note", timeout=5)
             check("frames 0:480 are" in late, f"an incomplete frame is not asked for: {late}")
 
+            # A synthesized result: its source segments and transitions on the timeline.
+            devtools.call("Page.navigate", url=url + "?result=synth.bvh")
+            wait_for(devtools, "window.mocapdbPage && window.mocapdbPage.ready === true && "
+                     "window.mocapdbPage.result === 'synth.bvh'", "the result page")
+            labels = devtools.evaluate(
+                "[...document.querySelectorAll('.source-lane .segment')].map(e => e.textContent)")
+            want_labels = [f"{g['key']}@{g['source'][0]}-{g['source'][1]}" for g in sidecar["segments"]]
+            check(labels == want_labels and len(labels) >= 2,
+                  f"one source segment per sidecar segment: {labels} (want {want_labels})")
+            marks = devtools.evaluate(
+                "[...document.querySelectorAll('.transition-lane .transition')].map(e => Number(e.dataset.frame))")
+            check(marks == sidecar["transitions"] and len(marks) >= 1,
+                  f"a mark at each transition: {marks} (want {sidecar['transitions']})")
+            played = devtools.evaluate("window.mocapdbPage.motion.frame_count")
+            check(played == sidecar["frame_count"],
+                  f"the result plays its {sidecar['frame_count']} frames: {played}")
+            time.sleep(0.5)
+            result_pixels = canvas_pixels(devtools, "#viewport")
+            check(result_pixels["differing"] > 800,
+                  f"the result's skeleton is drawn: {result_pixels['differing']} pixels")
+            screenshot(devtools, os.path.join(args.out, "result.png"))
+            last = sidecar["segments"][-1]
+            rect = devtools.evaluate("""(() => { const r = [...document.querySelectorAll(
+                '.source-lane .segment')].pop().getBoundingClientRect();
+                return {x: r.x + r.width / 2, y: r.y + r.height / 2}; })()""")
+            for kind, count in (("mousePressed", 1), ("mouseReleased", 1),
+                                ("mousePressed", 2), ("mouseReleased", 2)):
+                devtools.call("Input.dispatchMouseEvent", type=kind, x=rect["x"], y=rect["y"],
+                              button="left", clickCount=count)
+            opened = wait_for(devtools, f"window.mocapdbPage.key === {json.dumps(last['key'])} && "
+                              f"window.mocapdbPage.frame === {last['source'][0]} && "
+                              "window.mocapdbPage.result === null",
+                              "the source motion of the last segment", timeout=10)
+            check(opened, f"a double click on the last segment opens {last['key']}@{last['source'][0]}")
+
             errors = console_errors(devtools.events)
             check(not errors, f"no console errors: {errors}")
             return 1 if failures else 0
         finally:
             if browser:
-                browser.terminate()
-                browser.wait(timeout=10)
+                browser.__exit__(None, None, None)
             server.terminate()
             server.wait(timeout=10)
 
