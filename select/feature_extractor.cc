@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "motion/eigen_conversions.h"
 #include "motion/kinematics.h"
 
 namespace mocapdb {
@@ -38,8 +39,6 @@ KinematicChain ChainOf(const Skeleton& skeleton, const FeatureBinding& binding) 
   return chain;
 }
 
-Eigen::Vector3f ToEigen(const Vec3& v) { return {v.x, v.y, v.z}; }
-
 // Global positions of the chain's joints for every frame: out[f * size + slot].
 void ChainPositions(const Motion& motion, const KinematicChain& chain,
                     std::vector<Eigen::Vector3f>* out) {
@@ -56,8 +55,7 @@ void ChainPositions(const Motion& motion, const KinematicChain& chain,
               ? joint.offset
               : LocalTranslation(
                     joint, motion.translation(f, static_cast<uint32_t>(joint.translation_slot))));
-      const Quat& q = motion.rotation(f, chain.joints[s]);
-      Eigen::Quaternionf own(q.w, q.x, q.y, q.z);
+      const Eigen::Quaternionf own = ToEigen(motion.rotation(f, chain.joints[s]));
       int32_t p = chain.parent_slot[s];
       if (p < 0) {
         positions[s] = local;
