@@ -363,11 +363,12 @@ void RegisterDiskFloor() {
 
 // The bare transpose a frame-major get of joint-major columns must do: from a
 // joint-major image in memory (every joint's rotations over every frame) into
-// frame-major rows, in tiles of kTileFrames frames so each joint's source run
-// and the tile's rows stay in cache, and the root positions copied; the same
-// probes, bytes and output as `BM_Get/.../all/warm`.
+// frame-major rows, two columns at a time over every frame (each row gets 32
+// contiguous bytes per step), and the root positions copied; the same probes,
+// bytes and output as `BM_Get/.../all/warm`. Of the plain loops tried (tiles of
+// 8 to 128 frames in either loop order, one, two or four columns at a time;
+// /tmp scratch program, 2026-12-18) this one was the fastest, 1.6-1.7x memcpy.
 void RunTransposeFloor(benchmark::State& state) {
-  constexpr uint32_t kTileFrames = 16;
   struct Image {
     std::vector<Quat> joint_major;  // joint_major[j * kFrames + f]
     std::vector<Vec3> roots;
@@ -394,12 +395,19 @@ void RunTransposeFloor(benchmark::State& state) {
   size_t next = 0;
   for (auto _ : state) {
     const Image& image = images[probes[next++ % probes.size()].motion];
-    for (uint32_t f0 = 0; f0 < kFrames; f0 += kTileFrames) {
-      const uint32_t f1 = std::min(kFrames, f0 + kTileFrames);
-      for (uint32_t j = 0; j < kJoints; ++j) {
-        const Quat* column = image.joint_major.data() + size_t{j} * kFrames;
-        for (uint32_t f = f0; f < f1; ++f) rotations[size_t{f} * kJoints + j] = column[f];
+    uint32_t j = 0;
+    for (; j + 1 < kJoints; j += 2) {
+      const Quat* a = image.joint_major.data() + size_t{j} * kFrames;
+      const Quat* b = a + kFrames;
+      for (uint32_t f = 0; f < kFrames; ++f) {
+        Quat* row = rotations.data() + size_t{f} * kJoints + j;
+        row[0] = a[f];
+        row[1] = b[f];
       }
+    }
+    for (; j < kJoints; ++j) {
+      const Quat* a = image.joint_major.data() + size_t{j} * kFrames;
+      for (uint32_t f = 0; f < kFrames; ++f) rotations[size_t{f} * kJoints + j] = a[f];
     }
     std::memcpy(roots.data(), image.roots.data(), kFrames * sizeof(Vec3));
     benchmark::DoNotOptimize(rotations.data());

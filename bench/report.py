@@ -475,7 +475,7 @@ def cold_targets_text(runs, shape, contexts):
             "`disk-pread-64k` reads the same runs in 64 KiB preads, the way an engine with 64 KB "
             "pages reads a value (on this virtio disk the kernel's readahead then keeps several "
             "requests in flight, and it is often the faster). "
-            "Other engineers' builds shared the disk and the two cores (load average at the "
+            "The disk and the two cores may be shared with other work (load average at the "
             f"program's start: {load_of(contexts, 'paper_targets_bench')}; run "
             f"{contexts.get('paper_targets_bench', {}).get('date', 'at an unrecorded time')}, "
             "`build/bench/paper_targets_bench --benchmark_min_time=0.01`).\n\n" +
