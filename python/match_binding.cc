@@ -35,6 +35,7 @@ struct MatchResult {
   bool budget_exhausted = false;
   uint64_t candidate_frames = 0;
   uint64_t evaluated_frames = 0;
+  std::vector<std::pair<std::string, std::string>> left_out;  // (key, reason), PoseIndex::left_out
 };
 
 // (key, frame) as a PoseLocation; TypeError otherwise.
@@ -88,10 +89,12 @@ MatchResult MatchFrames(const py::object& database, const py::object& after,
     raw.assign(array.data(), array.data() + array.shape(0));
   }
 
+  std::vector<std::pair<std::string, std::string>> left_out;
   PoseSearchResult result = [&] {
     py::gil_scoped_release release;
     std::shared_lock lock(handle->lock);
     const PoseIndex& index = handle->Poses();
+    for (const LeftOutMotion& left : index.left_out()) left_out.emplace_back(left.key, left.reason);
     if (query) options.filter = ValueOrThrow(PhaseQuery::Parse(*query, handle->Index()));
     std::vector<float> normalised;
     if (current) {
@@ -112,7 +115,11 @@ MatchResult MatchFrames(const py::object& database, const py::object& after,
     }
     return ValueOrThrow(index.Search(normalised, options));
   }();
-  MatchResult out{{}, result.budget_exhausted, result.candidate_frames, result.evaluated_frames};
+  MatchResult out{{},
+                  result.budget_exhausted,
+                  result.candidate_frames,
+                  result.evaluated_frames,
+                  std::move(left_out)};
   for (const PoseMatch& m : result.matches) {
     Match match{std::string(m.key), m.frame, m.cost, std::nullopt};
     if (m.segment >= 0) {
@@ -178,6 +185,9 @@ void BindMatch(py::module_& m) {
                     "Frames that passed the query and exclusions.")
       .def_readonly("evaluated_frames", &MatchResult::evaluated_frames,
                     "Frames whose cost was computed (the rest were bounded out).")
+      .def_readonly("left_out", &MatchResult::left_out,
+                    "(key, reason) of each motion not searched: its features are missing or "
+                    "stale (spec/features.md 4.2).")
       .def("__len__", [](const MatchResult& r) { return r.matches.size(); })
       .def("__getitem__",
            [](const MatchResult& r, py::ssize_t i) {

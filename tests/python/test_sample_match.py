@@ -301,8 +301,11 @@ def test_a_motion_without_features_is_named(tmp_path, corpus, chain_file):
             mocapdb.import_bvh(db, [corpus, chain_file])
     with mocapdb.open(path) as db:
         # The others stay searchable (spec/features.md 4.2); 'chain' is left out.
-        matches = list(db.match(after=("synth_0001", 10), k=10_000))
+        result = db.match(after=("synth_0001", 10), k=10_000)
+        matches = list(result)
         assert matches and all(m.key != "chain" for m in matches)
+        assert [key for key, _ in result.left_out] == ["chain"]
+        assert "no features" in result.left_out[0][1]
         with pytest.raises(mocapdb.NotFoundError, match="left out.*'chain' has no features"):
             db.match(after=("chain", 1))
     plain = tmp_path / "plain.mocap"
