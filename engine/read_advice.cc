@@ -17,6 +17,9 @@ namespace mocapdb::internal {
 namespace ff = file_format;
 namespace {
 
+// Motions with at most this much data are not advised (AdviseColdRead).
+constexpr uint64_t kUnadvisedDataBytes = 16 * 1024;
+
 // A first touch slower than this read the disk. A minor fault measures 1-3 us
 // on these machines, a 4 KiB read from the disk 100 us or more; the time
 // stamp counter runs at 1 to 4 GHz, so 50,000 ticks are 12 to 50 us.
@@ -76,6 +79,9 @@ void WillNeed(const std::byte* begin, const std::byte* end) {
 }  // namespace
 
 void AdviseColdRead(const MotionAccess& motion, ReadScratch& scratch) {
+  // Data of a few pages faults in in as few reads as advice would queue, and
+  // the probes' clock reads would be a large part of a small Get's cost.
+  if (motion.entry.data_length <= kUnadvisedDataBytes) return;
   const ReadPlan& plan = scratch.plan;
   const uint32_t p = motion.entry.block_frames;
   const uint32_t first_block = plan.frames.begin / p;
