@@ -68,7 +68,7 @@ Status ReadCompressed(const MotionAccess& motion, ReadScratch& scratch) {
   const uint32_t end = scratch.plan.frames.end;
   const uint32_t p = e.block_frames;
   const AccessMode mode = motion.mode();
-  std::vector<ColumnRead>& columns = scratch.plan.columns;
+  const std::span<ColumnRead> columns = scratch.plan.columns();
   auto joint_of = [&](const ColumnRead& read) {
     return read.column < e.joint_count ? read.column : 0u;
   };

@@ -78,13 +78,13 @@ Status Database::Impl::RequireWriter(const char* operation) const {
   return Status::Ok();
 }
 
-Result<internal::MotionAccess> Database::Impl::AccessOf(const MotionRef& motion) const {
+Status Database::Impl::AccessOf(const MotionRef& motion, internal::MotionAccess* access) const {
   const internal::Snapshot* snapshot = MotionRefAccess::snapshot(motion);
   const uint32_t entry = MotionRefAccess::entry_index(motion);
   if (snapshot == nullptr || entry >= snapshot->motion_count()) {
     return Status::InvalidArgument(path + ": a MotionRef that did not come from Find");
   }
-  return snapshot->ReaderAccess(entry);
+  return snapshot->ReaderAccess(entry, access);
 }
 
 DatabaseSnapshot Database::GetSnapshot() const {
@@ -206,7 +206,8 @@ Result<PositionView> Database::Translations(const MotionRef& motion, uint32_t sl
 
 Status Database::Get(const MotionRef& motion, const GetRequest& request,
                      const PoseBuffer& out) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
+  internal::MotionAccess access;
+  MOCAPDB_RETURN_IF_ERROR(impl_->AccessOf(motion, &access));
   MOCAPDB_RETURN_IF_ERROR(internal::CheckRead(access, request, out));
   // A plan (which bytes of which stored units hold the asked frames and
   // joints), then the executor of the motion's storage kind.
@@ -264,7 +265,8 @@ Result<Motion> Database::ReadMotion(const MotionRef& motion, FrameRange frames) 
 }
 
 Result<std::vector<std::string>> Database::Warnings(const MotionRef& motion) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
+  internal::MotionAccess access;
+  MOCAPDB_RETURN_IF_ERROR(impl_->AccessOf(motion, &access));
   MOCAPDB_RETURN_IF_ERROR(internal::VerifyHeaderRegion(access));
   return internal::DecodeWarnings(access);
 }

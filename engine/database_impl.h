@@ -85,8 +85,9 @@ struct Database::Impl {
     current_state = internal::SnapshotPin(snapshot.release());
   }
   Status RequireWriter(const char* operation) const;
-  // The checked entry behind a MotionRef (see Snapshot::ReaderAccess).
-  Result<internal::MotionAccess> AccessOf(const MotionRef& motion) const;
+  // The checked entry behind a MotionRef, into *access (see
+  // Snapshot::ReaderAccess).
+  Status AccessOf(const MotionRef& motion, internal::MotionAccess* access) const;
   // The checked column behind a view of joint `index` (or of translation
   // slot `index`) over `frames`.
   Status ViewColumn(const MotionRef& motion, uint32_t index, bool translation, FrameRange frames,

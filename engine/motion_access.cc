@@ -95,15 +95,19 @@ MotionAccess ResolveCheckedEntry(const ff::MotionEntry& entry, uint32_t entry_in
   return access;
 }
 
+Status ColumnRefused(const MotionAccess& motion, uint32_t column, const char* why) {
+  return Status::Corruption(
+      motion.Where(motion.entry.extent_offset + uint64_t{column} * sizeof(ff::ColumnDesc),
+                   "column " + std::to_string(column)) +
+      why);
+}
+
 Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column) {
   // Filled in place (one named result on every path): a ColumnRef written
   // field by field and then copied out whole stalls on the copy's loads.
   Result<ColumnRef> resolved(std::in_place);
   if (const char* why = CheckColumn(motion.space(), column, &*resolved)) {
-    resolved = Status::Corruption(
-        motion.Where(motion.entry.extent_offset + uint64_t{column} * sizeof(ff::ColumnDesc),
-                     "column " + std::to_string(column)) +
-        why);
+    resolved = ColumnRefused(motion, column, why);
   }
   return resolved;
 }

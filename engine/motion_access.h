@@ -95,25 +95,28 @@ struct ColumnRef {
 };
 
 // Checks column `column`'s descriptor against `space` and fills *ref; returns
-// why it is refused (nullptr when it is fine). Allocates nothing. Inline: a
-// Get resolves every column it reads, and a view one.
+// why it is refused (nullptr when it is fine; *ref is then filled in full).
+// Allocates nothing. Inline: a Get resolves every column it reads, and a view
+// one, so every field is written once and the bounds are 64-bit arithmetic
+// with overflow checks (a 128-bit product spilled to the stack, and a
+// zero-filled ColumnRef written over again, were a third of the check).
 // REQUIRES: column < joint_count + translated columns of the motion.
 inline const char* CheckColumn(const ColumnSpace& space, uint32_t column, ColumnRef* ref) {
   file_format::ColumnDesc desc;
   std::memcpy(&desc, space.extent + uint64_t{column} * sizeof(desc), sizeof(desc));
-  *ref = ColumnRef();
-  ref->element_bytes = column < space.joint_count ? 16 : 12;
+  const bool rotation = column < space.joint_count;
+  ref->element_bytes = rotation ? 16 : 12;
+  ref->offset = desc.offset;
   // Views hand out `const Quat&` / `const Vec3&` into the map: keep them
   // aligned. (A mask, not %: the alignment is not a constant here, and a
   // 64-bit division was a tenth of a small Get.)
   static_assert(std::has_single_bit(alignof(Quat)) && std::has_single_bit(alignof(Vec3)));
-  const uint64_t misalignment = ref->element_bytes == 16 ? alignof(Quat) - 1 : alignof(Vec3) - 1;
-  if ((desc.offset & misalignment) != 0) {
-    return "misaligned offset";
-  }
-  ref->offset = desc.offset;
+  const uint64_t misalignment = rotation ? alignof(Quat) - 1 : alignof(Vec3) - 1;
+  if ((desc.offset & misalignment) != 0) return "misaligned offset";
   if ((desc.ordinal & file_format::kConstantColumnBit) != 0) {
     ref->constant = true;
+    ref->ordinal = 0;
+    ref->block_stride = 0;
     if (desc.offset > space.constants_length ||
         space.constants_length - desc.offset < ref->element_bytes) {
       return "constant outside the constants region";
@@ -121,24 +124,35 @@ inline const char* CheckColumn(const ColumnSpace& space, uint32_t column, Column
     ref->base = space.constants + desc.offset;
     return nullptr;
   }
+  ref->constant = false;
   ref->ordinal = desc.ordinal;
   if (desc.ordinal >= space.varying_count) return "varying ordinal out of range";
   if (space.compressed) {
     // Checked against the fragment's raw size when the fragment is decoded.
+    ref->block_stride = 0;
+    ref->base = nullptr;
     return desc.offset > file_format::kMaxRawFragmentBytes ? "offset beyond any fragment" : nullptr;
   }
-  uint64_t chunk = ref->element_bytes == 16 ? QuatChunkBytes(space.block_frames)
-                                            : VecChunkBytes(space.block_frames);
+  const uint64_t chunk =
+      rotation ? QuatChunkBytes(space.block_frames) : VecChunkBytes(space.block_frames);
   ref->block_stride = uint64_t{desc.block_stride16} * 16;
   if (space.block_count > 0) {
-    unsigned __int128 last =
-        static_cast<unsigned __int128>(space.block_count - 1) * ref->block_stride + desc.offset +
-        chunk;
-    if (last > space.data_length) return "chunks outside the data region";
+    // The end of the last block's chunk, (B - 1) * stride + offset + chunk,
+    // inside the data region.
+    uint64_t last = 0;
+    if (__builtin_mul_overflow(uint64_t{space.block_count - 1}, ref->block_stride, &last) ||
+        __builtin_add_overflow(last, desc.offset, &last) ||
+        __builtin_add_overflow(last, chunk, &last) || last > space.data_length) {
+      return "chunks outside the data region";
+    }
   }
   ref->base = space.data + desc.offset;
   return nullptr;
 }
+
+// The Corruption for column `column`, refused by CheckColumn for `why`,
+// naming the descriptor's file offset. Out of line: only damage reaches it.
+Status ColumnRefused(const MotionAccess& motion, uint32_t column, const char* why);
 
 // CheckColumn with the refusal as a Corruption naming the file offset.
 Result<ColumnRef> ResolveColumn(const MotionAccess& motion, uint32_t column);

@@ -88,13 +88,13 @@ void AdviseColdRead(const MotionAccess& motion, ReadScratch& scratch) {
   const uint32_t last_block = (plan.frames.end - 1) / p;
   // A few probes, spread over the plan's columns and its first and last
   // blocks, keep a warm read's cost flat in the number of columns.
-  const size_t n = plan.columns.size();
+  const size_t n = plan.column_count;
   const std::pair<size_t, uint32_t> probes[] = {
       {0, first_block}, {n / 3, first_block}, {2 * n / 3, first_block}, {n - 1, last_block}};
   bool cold = false;
   uint64_t before = Ticks();
   for (const auto& [index, block] : probes) {
-    const ByteRange range = RangeOf(motion, plan, plan.columns[index], block);
+    const ByteRange range = RangeOf(motion, plan, plan.columns()[index], block);
     if (range.begin == range.end) continue;
     Touch(range.begin);
     const uint64_t after = Ticks();
@@ -110,7 +110,7 @@ void AdviseColdRead(const MotionAccess& motion, ReadScratch& scratch) {
   std::vector<ByteRange>& ranges = scratch.ranges;
   ranges.clear();
   for (uint32_t block = first_block; block <= last_block; ++block) {
-    for (const ColumnRead& read : plan.columns) {
+    for (const ColumnRead& read : plan.columns()) {
       const ByteRange range = RangeOf(motion, plan, read, block);
       if (range.begin != range.end) ranges.push_back(range);
     }

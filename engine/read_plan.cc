@@ -64,32 +64,51 @@ Status PlanRead(const MotionAccess& motion, const GetRequest& request, const Pos
   const uint32_t frames = request.frames.size();
   plan->frames = request.frames;
   plan->verify = request.verify_checksums;
-  plan->columns.clear();
+  plan->column_count = 0;
   if (plan->verify) MOCAPDB_RETURN_IF_ERROR(VerifyHeaderRegion(motion));
-  auto add = [&](uint32_t column, std::byte* destination, size_t stride) -> Status {
-    MOCAPDB_ASSIGN_OR_RETURN(ColumnRef ref, ResolveColumn(motion, column));
-    if (ref.constant) {
-      FillFrames(ref.base, frames, ref.element_bytes, destination, stride);
-      return Status::Ok();
+  const size_t joints = request.joints.empty() ? e.joint_count : request.joints.size();
+  const size_t most = (out.rotations.empty() ? 0 : joints) + (out.root_positions.empty() ? 0 : 1) +
+                      (out.translations.empty() ? 0 : e.translated_count);
+  if (plan->slots.size() < most) plan->slots.resize(most);
+  // Every column is checked straight into the next free slot (a small Get
+  // resolves nine: a Result per column, read back and copied into the plan,
+  // was a third of its cost). A constant column is written now and leaves
+  // its slot free. Returns why the column is refused, or nullptr.
+  const ColumnSpace space = motion.space();
+  ColumnRead* const slots = plan->slots.data();
+  uint32_t count = 0;
+  auto add = [&](uint32_t column, std::byte* destination, size_t stride) -> const char* {
+    ColumnRead& read = slots[count];
+    if (const char* why = CheckColumn(space, column, &read.ref)) return why;
+    if (read.ref.constant) {
+      FillFrames(read.ref.base, frames, read.ref.element_bytes, destination, stride);
+      return nullptr;
     }
-    plan->columns.push_back(ColumnRead{column, ref.element_bytes, destination, stride, ref});
-    return Status::Ok();
+    read.column = column;
+    read.element_bytes = read.ref.element_bytes;
+    read.destination = destination;
+    read.destination_stride = stride;
+    ++count;
+    return nullptr;
   };
   if (!out.rotations.empty()) {
-    size_t joints = request.joints.empty() ? e.joint_count : request.joints.size();
     auto* base = reinterpret_cast<std::byte*>(out.rotations.data());
-    bool frame_major = request.order == PoseOrder::kFrameMajor;
+    const bool frame_major = request.order == PoseOrder::kFrameMajor;
+    const size_t stride = frame_major ? joints * sizeof(Quat) : sizeof(Quat);
     for (size_t i = 0; i < joints; ++i) {
-      uint32_t joint = request.joints.empty() ? static_cast<uint32_t>(i) : request.joints[i];
+      const uint32_t joint = request.joints.empty() ? static_cast<uint32_t>(i) : request.joints[i];
       std::byte* destination = base + (frame_major ? i : i * frames) * sizeof(Quat);
-      MOCAPDB_RETURN_IF_ERROR(
-          add(joint, destination, frame_major ? joints * sizeof(Quat) : sizeof(Quat)));
+      if (const char* why = add(joint, destination, stride)) {
+        return ColumnRefused(motion, joint, why);
+      }
     }
   }
   if (!out.root_positions.empty()) {
     auto* base = reinterpret_cast<std::byte*>(out.root_positions.data());
     if ((e.flags & ff::kFlagRootTranslated) != 0) {
-      MOCAPDB_RETURN_IF_ERROR(add(e.joint_count, base, sizeof(Vec3)));
+      if (const char* why = add(e.joint_count, base, sizeof(Vec3))) {
+        return ColumnRefused(motion, e.joint_count, why);
+      }
     } else {
       std::fill(out.root_positions.begin(), out.root_positions.end(), Vec3{});
     }
@@ -97,10 +116,14 @@ Status PlanRead(const MotionAccess& motion, const GetRequest& request, const Pos
   if (!out.translations.empty()) {
     auto* base = reinterpret_cast<std::byte*>(out.translations.data());
     for (uint32_t slot = 0; slot < e.translated_count; ++slot) {
-      MOCAPDB_RETURN_IF_ERROR(
-          add(e.joint_count + slot, base + slot * sizeof(Vec3), e.translated_count * sizeof(Vec3)));
+      const uint32_t column = e.joint_count + slot;
+      if (const char* why =
+              add(column, base + slot * sizeof(Vec3), e.translated_count * sizeof(Vec3))) {
+        return ColumnRefused(motion, column, why);
+      }
     }
   }
+  plan->column_count = count;
   return Status::Ok();
 }
 

@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/motion_access.h"
@@ -44,8 +45,16 @@ struct ColumnRead {
 struct ReadPlan {
   FrameRange frames;
   bool verify = false;
-  std::vector<ColumnRead> columns;  // varying columns only; constants are written
-  bool empty() const { return frames.size() == 0 || columns.empty(); }
+  // Storage of columns(): grown to the most columns a read on this thread has
+  // planned and never shrunk, so that PlanRead checks each column straight
+  // into its slot and a steady stream of reads allocates nothing.
+  std::vector<ColumnRead> slots;
+  uint32_t column_count = 0;
+
+  // The varying columns, in request order; constants were written by PlanRead.
+  std::span<ColumnRead> columns() { return {slots.data(), column_count}; }
+  std::span<const ColumnRead> columns() const { return {slots.data(), column_count}; }
+  bool empty() const { return frames.size() == 0 || column_count == 0; }
 };
 
 // Stored bytes [begin, end) in the map.

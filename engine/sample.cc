@@ -144,7 +144,8 @@ Status SampleCompressed(const Database& database, const MotionRef& motion,
 
 Status Database::Sample(const MotionRef& motion, double t, const SampleOptions& options,
                         const PoseBuffer& out) const {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, impl_->AccessOf(motion));
+  internal::MotionAccess access;
+  MOCAPDB_RETURN_IF_ERROR(impl_->AccessOf(motion, &access));
   MOCAPDB_RETURN_IF_ERROR(internal::CheckSampleRequest(internal::ShapeOf(access), options, out,
                                                        impl_->path, access.key));
   MOCAPDB_ASSIGN_OR_RETURN(SamplePoint point,
@@ -176,7 +177,8 @@ Sampler& Sampler::operator=(Sampler&&) noexcept = default;
 Sampler::~Sampler() = default;
 
 Result<Sampler> Sampler::Create(const Database& database, const MotionRef& motion) {
-  MOCAPDB_ASSIGN_OR_RETURN(internal::MotionAccess access, database.impl_->AccessOf(motion));
+  internal::MotionAccess access;
+  MOCAPDB_RETURN_IF_ERROR(database.impl_->AccessOf(motion, &access));
   Sampler sampler;
   sampler.database_ = &database;
   sampler.motion_ = motion;

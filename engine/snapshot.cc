@@ -110,6 +110,11 @@ Result<MotionAccess> Snapshot::FirstReaderAccess(uint32_t index) const {
   return access;
 }
 
+Status Snapshot::FirstReaderAccess(uint32_t index, MotionAccess* access) const {
+  MOCAPDB_ASSIGN_OR_RETURN(*access, FirstReaderAccess(index));
+  return Status::Ok();
+}
+
 Result<MotionAccess> Snapshot::ReaderAccess(uint32_t index) const {
   if (!EntryKnownGood(index)) return FirstReaderAccess(index);
   // Filled in place and returned by name: every Get runs this, and a

@@ -77,6 +77,14 @@ class Snapshot : public SnapshotHolders {
   // (committed entries are never rewritten in place), so later reads of it
   // skip the checks. REQUIRES index < motion_count().
   Result<MotionAccess> ReaderAccess(uint32_t index) const;
+  // The same into *access, for the calls made per read (Get, Sample): a known
+  // good entry is copied from the map straight into place, no Result filled
+  // and copied out.
+  Status ReaderAccess(uint32_t index, MotionAccess* access) const {
+    if (!EntryKnownGood(index)) return FirstReaderAccess(index, access);
+    ResolveMappedEntry(index, access);
+    return Status::Ok();
+  }
   // The raw entry bytes at `index` (unchecked), for copying forward at commit.
   file_format::MotionEntry RawEntry(uint32_t index) const;
   uint64_t EntryFileOffset(uint32_t index) const {
@@ -103,6 +111,7 @@ class Snapshot : public SnapshotHolders {
   Status FindWith(std::string_view key, bool verify_entries, uint32_t* found) const;
   // ReaderAccess of an entry not yet known good: checked in full, remembered.
   Result<MotionAccess> FirstReaderAccess(uint32_t index) const;
+  Status FirstReaderAccess(uint32_t index, MotionAccess* access) const;
   // The key of a known-good entry at `mapped` (its bytes in the map).
   std::string_view KnownGoodKey(const std::byte* mapped) const {
     uint64_t extent_offset = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,7 @@ void StreamChunkPart(const ColumnRead& read, const std::byte* chunk, uint32_t lo
 // columns so that the output rows being filled stay in cache, two adjacent
 // rotation columns at a time.
 // With contiguous=false the contiguous columns are skipped (the caller did them).
-void CopyBlockSpan(std::vector<ColumnRead>& columns, ChecksumStream* streams, uint32_t block,
+void CopyBlockSpan(std::span<const ColumnRead> columns, ChecksumStream* streams, uint32_t block,
                    std::ptrdiff_t first_offset, uint32_t lo, uint32_t hi, uint32_t copy_lo,
                    uint32_t copy_hi, bool contiguous = true) {
   auto stream_of = [&](size_t i) { return streams != nullptr ? &streams[i] : nullptr; };
@@ -159,7 +160,7 @@ Status ReadUncompressed(const MotionAccess& motion, ReadScratch& scratch) {
   const uint32_t p = e.block_frames;
   const bool verify = scratch.plan.verify;
   const ChecksumUnits units = ChecksumUnitsOf(e.flags, p);
-  std::vector<ColumnRead>& columns = scratch.plan.columns;
+  const std::span<const ColumnRead> columns = scratch.plan.columns();
   if (verify && scratch.streams.size() < columns.size()) scratch.streams.resize(columns.size());
   for (uint32_t block = begin / p; block <= (end - 1) / p; ++block) {
     const BlockSpan span = BlockSpanOf(e.frame_count, p, block, begin, end);
