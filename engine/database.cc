@@ -32,6 +32,15 @@ Result<const internal::Snapshot*> HeldState(const DatabaseSnapshot& snapshot,
   return held;
 }
 
+// The ref of `key`, filled in place in the Result (MotionRefAccess::Point).
+Result<MotionRef> FindIn(const internal::Snapshot& snapshot, std::string_view key) {
+  uint32_t index = 0;
+  MOCAPDB_RETURN_IF_ERROR(snapshot.FindIndex(key, &index));
+  Result<MotionRef> found(std::in_place);
+  MotionRefAccess::Point(snapshot, index, &*found);
+  return found;
+}
+
 Status ForEachMotionIn(const internal::Snapshot* snapshot, const std::string& path,
                        const std::function<void(const MotionRef&)>& fn) {
   uint64_t damaged = 0;
@@ -92,21 +101,12 @@ DatabaseSnapshot Database::GetSnapshot() const {
 }
 
 Result<MotionRef> Database::Find(std::string_view key) const {
-  const internal::Snapshot* snapshot = impl_->current();
-  uint32_t index = 0;
-  MOCAPDB_RETURN_IF_ERROR(snapshot->FindIndex(key, &index));
-  internal::MotionAccess access;
-  snapshot->ResolveMappedEntry(index, &access);
-  return MakeRef(access, snapshot);
+  return FindIn(*impl_->current(), key);
 }
 
 Result<MotionRef> Database::Find(std::string_view key, const DatabaseSnapshot& snapshot) const {
   MOCAPDB_ASSIGN_OR_RETURN(const internal::Snapshot* held, HeldState(snapshot, impl_->path));
-  uint32_t index = 0;
-  MOCAPDB_RETURN_IF_ERROR(held->FindIndex(key, &index));
-  internal::MotionAccess access;
-  held->ResolveMappedEntry(index, &access);
-  return MakeRef(access, held);
+  return FindIn(*held, key);
 }
 
 Status Database::ForEachMotion(const std::function<void(const MotionRef&)>& fn) const {

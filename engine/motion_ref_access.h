@@ -18,6 +18,16 @@ struct MotionRefAccess {
     SetMotion(access, &ref);
     return ref;
   }
+  // Makes *ref (a default MotionRef) a ref to known-good entry `index` of
+  // `snapshot`, holding it: what Find returns, filled in place in its Result
+  // (a ref built on the stack and moved into the Result stalled on the move's
+  // loads).
+  static void Point(const Snapshot& snapshot, uint32_t index, MotionRef* ref) {
+    ref->snapshot_ = SnapshotPin(&snapshot);
+    MotionAccess access;
+    snapshot.ResolveMappedEntry(index, &access);
+    SetMotion(access, ref);
+  }
   // Points *ref at another motion of the snapshot it already holds, keeping
   // that hold (no atomic operation): ForEachMotion reuses one ref.
   static void SetMotion(const MotionAccess& access, MotionRef* ref) {

@@ -1,5 +1,6 @@
 #include "format/checksum.h"
 
+#include <array>
 #include <bit>
 #include <cstring>
 
@@ -19,6 +20,14 @@ alignas(32) constexpr uint64_t kLaneKeys[8] = {
     0x9E3779B185EBCA87ull, 0xC2B2AE3D27D4EB4Full, 0x165667B19E3779F9ull, 0x85EBCA77C2B2AE63ull,
     0x27D4EB2F165667C5ull, 0xD6E8FEB86659FD93ull, 0xFF51AFD7ED558CCDull, 0xC4CEB9FE1A85EC53ull};
 constexpr uint64_t kLengthPrime = 0x9FB21C651E98DF25ull;
+// What a lane of fresh lanes holds, less the seed, after one stripe whose
+// word i is zero (ChecksumOneStripe's padding).
+constexpr auto kZeroWordLanes = [] {
+  std::array<uint64_t, 8> lanes{};
+  for (int i = 0; i < 8; ++i)
+    lanes[i] = kLaneKeys[i] + (kLaneKeys[i] & 0xFFFFFFFFull) * (kLaneKeys[i] >> 32);
+  return lanes;
+}();
 
 struct Lanes {
   uint64_t* acc;
@@ -201,7 +210,7 @@ void InitLanes(uint64_t seed, uint64_t* acc, uint64_t* sum, uint64_t* wsum) {
 
 // A tree of three Mix levels (not a chain of eight), so that short inputs
 // such as keys and entries hash in a few tens of cycles.
-uint64_t MixLanes(uint64_t seed, uint64_t length, const uint64_t* v) {
+inline uint64_t MixLanes(uint64_t seed, uint64_t length, const uint64_t* v) {
   uint64_t a[4];
   for (int k = 0; k < 4; ++k) a[k] = Mix64(v[2 * k] + std::rotl(v[2 * k + 1], 31));
   uint64_t b0 = Mix64(a[0] ^ std::rotl(a[1], 17));
@@ -216,22 +225,43 @@ uint64_t Finalize(uint64_t seed, uint64_t length, const uint64_t* acc, const uin
   return MixLanes(seed, length, v);
 }
 
+// The n < 8 bytes at p as the low bytes of a little-endian word (zero above),
+// read without touching a byte past them: two overlapping loads of 4 bytes,
+// or of 1 byte, instead of a variable-length copy.
+inline uint64_t LoadTailWord(const unsigned char* p, size_t n) {
+  if (n >= 4) {
+    uint32_t low, high;
+    std::memcpy(&low, p, 4);
+    std::memcpy(&high, p + n - 4, 4);
+    return uint64_t{low} | uint64_t{high} << (8 * (n - 4));
+  }
+  if (n == 0) return 0;
+  return uint64_t{p[0]} | uint64_t{p[n / 2]} << (8 * (n / 2)) | uint64_t{p[n - 1]} << (8 * (n - 1));
+}
+
 // The same value as ChecksumWith for 1 to 64 bytes (one zero-padded stripe
 // into fresh lanes, after which sum and wsum both equal the word), computed in
 // registers: keys and directory lookups hash a few bytes on every Find, where
-// the lane arrays, the dispatched call and their store-to-load round trips
-// cost more than the arithmetic.
+// the lane arrays, the dispatched call, a padded copy of the input and their
+// store-to-load round trips cost more than the arithmetic. The words are read
+// in place, the last partial one by LoadTailWord; the lanes of the zero
+// padding words are constants (kZeroWordLanes).
 uint64_t ChecksumOneStripe(const void* data, size_t length, uint64_t seed) {
-  unsigned char stripe[64] = {};
-  std::memcpy(stripe, data, length);
-  uint64_t v[8];
-  for (int i = 0; i < 8; ++i) {
-    uint64_t d;
-    std::memcpy(&d, stripe + 8 * i, 8);
+  const auto* p = static_cast<const unsigned char*>(data);
+  auto lane = [seed](size_t i, uint64_t d) {
     const uint64_t x = d ^ kLaneKeys[i];
-    v[i] =
-        kLaneKeys[i] + seed + (x & 0xFFFFFFFFull) * (x >> 32) + std::rotl(d, 29) + std::rotl(d, 47);
+    return kLaneKeys[i] + seed + (x & 0xFFFFFFFFull) * (x >> 32) + std::rotl(d, 29) +
+           std::rotl(d, 47);
+  };
+  uint64_t v[8];
+  for (size_t i = 0; i < 8; ++i) v[i] = kZeroWordLanes[i] + seed;
+  const size_t whole = length / 8;
+  for (size_t i = 0; i < whole; ++i) {
+    uint64_t d;
+    std::memcpy(&d, p + 8 * i, 8);
+    v[i] = lane(i, d);
   }
+  if (length % 8 != 0) v[whole] = lane(whole, LoadTailWord(p + 8 * whole, length % 8));
   return MixLanes(seed, length, v);
 }
 
