@@ -8,15 +8,6 @@
 namespace mocapdb::internal {
 namespace ff = file_format;
 
-Layout MotionAccess::layout() const {
-  Layout layout;
-  layout.mode = mode();
-  layout.frames_per_block = entry.frames_per_block;
-  layout.compression = compressed() ? Compression::kZstd : Compression::kNone;
-  if (compressed()) layout.zstd_level = entry.zstd_level;
-  return layout;
-}
-
 std::string MotionAccess::Where(uint64_t file_offset, const std::string& structure) const {
   return *path + ": offset " + std::to_string(file_offset) + " (motion '" + std::string(key) +
          "', " + structure + "): ";

@@ -19,6 +19,32 @@
 
 namespace mocapdb::internal {
 
+// The layout an entry was stored with, and where its columns lie when its
+// extent is mapped at `extent`: what a MotionRef carries.
+inline Layout LayoutOf(const file_format::MotionEntry& entry) {
+  Layout layout;
+  layout.mode = static_cast<AccessMode>(entry.mode);
+  layout.frames_per_block = entry.frames_per_block;
+  const bool compressed = entry.compression != file_format::kCompressionNone;
+  layout.compression = compressed ? Compression::kZstd : Compression::kNone;
+  if (compressed) layout.zstd_level = entry.zstd_level;
+  return layout;
+}
+inline ColumnSpace SpaceOf(const file_format::MotionEntry& entry, const std::byte* extent) {
+  ColumnSpace space;
+  space.extent = extent;
+  space.data = extent + entry.data_offset;
+  space.constants = extent + entry.constants_offset;
+  space.data_length = entry.data_length;
+  space.constants_length = entry.key_offset - entry.constants_offset;
+  space.joint_count = entry.joint_count;
+  space.block_frames = entry.block_frames;
+  space.block_count = entry.block_count;
+  space.varying_count = entry.varying_count;
+  space.compressed = entry.compression != file_format::kCompressionNone;
+  return space;
+}
+
 struct MotionAccess {
   file_format::MotionEntry entry;  // a checked copy
   uint32_t entry_index = 0;
@@ -36,21 +62,8 @@ struct MotionAccess {
   uint64_t FileOffset(const std::byte* p) const {
     return entry.extent_offset + static_cast<uint64_t>(p - extent);
   }
-  Layout layout() const;
-  ColumnSpace space() const {
-    ColumnSpace space;
-    space.extent = extent;
-    space.data = data();
-    space.constants = constants();
-    space.data_length = entry.data_length;
-    space.constants_length = constants_length();
-    space.joint_count = entry.joint_count;
-    space.block_frames = entry.block_frames;
-    space.block_count = entry.block_count;
-    space.varying_count = entry.varying_count;
-    space.compressed = compressed();
-    return space;
-  }
+  Layout layout() const { return LayoutOf(entry); }
+  ColumnSpace space() const { return SpaceOf(entry, extent); }
   // "db.mocap: offset 9000 (motion 'walk', column 3 block 0): " and similar.
   std::string Where(uint64_t file_offset, const std::string& structure) const;
 };
@@ -94,60 +107,83 @@ struct ColumnRef {
   uint64_t block_stride = 0;        // uncompressed
 };
 
-// Checks column `column`'s descriptor against `space` and fills *ref; returns
-// why it is refused (nullptr when it is fine; *ref is then filled in full).
-// Allocates nothing. Inline: a Get resolves every column it reads, and a view
-// one, so every field is written once and the bounds are 64-bit arithmetic
-// with overflow checks (a 128-bit product spilled to the stack, and a
-// zero-filled ColumnRef written over again, were a third of the check).
-// REQUIRES: column < joint_count + translated columns of the motion.
-inline const char* CheckColumn(const ColumnSpace& space, uint32_t column, ColumnRef* ref) {
-  file_format::ColumnDesc desc;
-  std::memcpy(&desc, space.extent + uint64_t{column} * sizeof(desc), sizeof(desc));
-  const bool rotation = column < space.joint_count;
-  ref->element_bytes = rotation ? 16 : 12;
-  ref->offset = desc.offset;
-  // Views hand out `const Quat&` / `const Vec3&` into the map: keep them
-  // aligned. (A mask, not %: the alignment is not a constant here, and a
-  // 64-bit division was a tenth of a small Get.)
-  static_assert(std::has_single_bit(alignof(Quat)) && std::has_single_bit(alignof(Vec3)));
-  const uint64_t misalignment = rotation ? alignof(Quat) - 1 : alignof(Vec3) - 1;
-  if ((desc.offset & misalignment) != 0) return "misaligned offset";
-  if ((desc.ordinal & file_format::kConstantColumnBit) != 0) {
-    ref->constant = true;
-    ref->ordinal = 0;
-    ref->block_stride = 0;
-    if (desc.offset > space.constants_length ||
-        space.constants_length - desc.offset < ref->element_bytes) {
-      return "constant outside the constants region";
+// Checks column descriptors against one motion's regions (spec/format.md
+// 6.3): what does not depend on the column (the chunk sizes, the last block)
+// is worked out once, so a Get that checks every column it reads pays only
+// the per-column part. Allocates nothing.
+class ColumnChecker {
+ public:
+  explicit ColumnChecker(const ColumnSpace& space)
+      : space_(space),
+        quat_chunk_(QuatChunkBytes(space.block_frames)),
+        vec_chunk_(VecChunkBytes(space.block_frames)),
+        last_block_(space.block_count > 0 ? space.block_count - 1 : 0) {}
+
+  // Checks column `column`'s descriptor and fills *ref; returns why it is
+  // refused (nullptr when it is fine; *ref is then filled in full). Every
+  // field is written once and the bounds are 64-bit arithmetic with overflow
+  // checks (a 128-bit product spilled to the stack, and a zero-filled
+  // ColumnRef written over again, were a third of the check).
+  // REQUIRES: column < joint_count + translated columns of the motion.
+  const char* Check(uint32_t column, ColumnRef* ref) const {
+    file_format::ColumnDesc desc;
+    std::memcpy(&desc, space_.extent + uint64_t{column} * sizeof(desc), sizeof(desc));
+    const bool rotation = column < space_.joint_count;
+    ref->element_bytes = rotation ? 16 : 12;
+    ref->offset = desc.offset;
+    // Views hand out `const Quat&` / `const Vec3&` into the map: keep them
+    // aligned. (A mask, not %: the alignment is not a constant here, and a
+    // 64-bit division was a tenth of a small Get.)
+    static_assert(std::has_single_bit(alignof(Quat)) && std::has_single_bit(alignof(Vec3)));
+    const uint64_t misalignment = rotation ? alignof(Quat) - 1 : alignof(Vec3) - 1;
+    if ((desc.offset & misalignment) != 0) return "misaligned offset";
+    if ((desc.ordinal & file_format::kConstantColumnBit) != 0) {
+      ref->constant = true;
+      ref->ordinal = 0;
+      ref->block_stride = 0;
+      if (desc.offset > space_.constants_length ||
+          space_.constants_length - desc.offset < ref->element_bytes) {
+        return "constant outside the constants region";
+      }
+      ref->base = space_.constants + desc.offset;
+      return nullptr;
     }
-    ref->base = space.constants + desc.offset;
+    ref->constant = false;
+    ref->ordinal = desc.ordinal;
+    if (desc.ordinal >= space_.varying_count) return "varying ordinal out of range";
+    if (space_.compressed) {
+      // Checked against the fragment's raw size when the fragment is decoded.
+      ref->block_stride = 0;
+      ref->base = nullptr;
+      return desc.offset > file_format::kMaxRawFragmentBytes ? "offset beyond any fragment"
+                                                             : nullptr;
+    }
+    ref->block_stride = uint64_t{desc.block_stride16} * 16;
+    if (space_.block_count > 0) {
+      // The end of the last block's chunk, (B - 1) * stride + offset + chunk,
+      // inside the data region.
+      uint64_t end = 0;
+      if (__builtin_mul_overflow(last_block_, ref->block_stride, &end) ||
+          __builtin_add_overflow(end, desc.offset, &end) ||
+          __builtin_add_overflow(end, rotation ? quat_chunk_ : vec_chunk_, &end) ||
+          end > space_.data_length) {
+        return "chunks outside the data region";
+      }
+    }
+    ref->base = space_.data + desc.offset;
     return nullptr;
   }
-  ref->constant = false;
-  ref->ordinal = desc.ordinal;
-  if (desc.ordinal >= space.varying_count) return "varying ordinal out of range";
-  if (space.compressed) {
-    // Checked against the fragment's raw size when the fragment is decoded.
-    ref->block_stride = 0;
-    ref->base = nullptr;
-    return desc.offset > file_format::kMaxRawFragmentBytes ? "offset beyond any fragment" : nullptr;
-  }
-  const uint64_t chunk =
-      rotation ? QuatChunkBytes(space.block_frames) : VecChunkBytes(space.block_frames);
-  ref->block_stride = uint64_t{desc.block_stride16} * 16;
-  if (space.block_count > 0) {
-    // The end of the last block's chunk, (B - 1) * stride + offset + chunk,
-    // inside the data region.
-    uint64_t last = 0;
-    if (__builtin_mul_overflow(uint64_t{space.block_count - 1}, ref->block_stride, &last) ||
-        __builtin_add_overflow(last, desc.offset, &last) ||
-        __builtin_add_overflow(last, chunk, &last) || last > space.data_length) {
-      return "chunks outside the data region";
-    }
-  }
-  ref->base = space.data + desc.offset;
-  return nullptr;
+
+ private:
+  ColumnSpace space_;
+  uint64_t quat_chunk_;
+  uint64_t vec_chunk_;
+  uint64_t last_block_;
+};
+
+// One column checked on its own (a view, a Sampler's columns).
+inline const char* CheckColumn(const ColumnSpace& space, uint32_t column, ColumnRef* ref) {
+  return ColumnChecker(space).Check(column, ref);
 }
 
 // The Corruption for column `column`, refused by CheckColumn for `why`,

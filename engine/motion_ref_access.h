@@ -4,6 +4,8 @@
 // installed.
 #pragma once
 
+#include <cstring>
+
 #include "engine/motion_access.h"
 #include "engine/snapshot.h"
 #include "mocapdb/database.h"
@@ -19,27 +21,20 @@ struct MotionRefAccess {
     return ref;
   }
   // Makes *ref (a default MotionRef) a ref to known-good entry `index` of
-  // `snapshot`, holding it: what Find returns, filled in place in its Result
-  // (a ref built on the stack and moved into the Result stalled on the move's
-  // loads).
+  // `snapshot`, holding it: what Find returns, filled in place in its Result.
+  // The fields come straight from a copy of the mapped entry: a MotionAccess
+  // in between was zero-filled, then read back through stores of another
+  // width, and its stalls were half of Find's own time.
   static void Point(const Snapshot& snapshot, uint32_t index, MotionRef* ref) {
     ref->snapshot_ = SnapshotPin(&snapshot);
-    MotionAccess access;
-    snapshot.ResolveMappedEntry(index, &access);
-    SetMotion(access, ref);
+    file_format::MotionEntry entry;
+    std::memcpy(&entry, snapshot.base() + snapshot.EntryFileOffset(index), sizeof(entry));
+    SetEntry(entry, index, snapshot.base() + entry.extent_offset, ref);
   }
   // Points *ref at another motion of the snapshot it already holds, keeping
   // that hold (no atomic operation): ForEachMotion reuses one ref.
   static void SetMotion(const MotionAccess& access, MotionRef* ref) {
-    ref->key_ = access.key;
-    ref->frame_count_ = access.entry.frame_count;
-    ref->joint_count_ = access.entry.joint_count;
-    ref->translated_count_ = access.entry.translated_count;
-    ref->frame_time_ = access.entry.frame_time;
-    ref->layout_ = access.layout();
-    ref->skeleton_id_ = access.entry.skeleton_id;
-    ref->entry_index_ = access.entry_index;
-    ref->columns_ = access.space();
+    SetEntry(access.entry, access.entry_index, access.extent, ref);
   }
   static const Snapshot* snapshot(const MotionRef& ref) { return SnapshotOf(ref.snapshot_); }
   static const SnapshotPin& holder(const MotionRef& ref) { return ref.snapshot_; }
@@ -50,6 +45,22 @@ struct MotionRefAccess {
     return DatabaseSnapshot(SnapshotPin(snapshot));
   }
   static const Snapshot* snapshot(const DatabaseSnapshot& held) { return SnapshotOf(held.pin_); }
+
+ private:
+  // `entry` (checked, with index `index`) whose extent is mapped at `extent`.
+  static void SetEntry(const file_format::MotionEntry& entry, uint32_t index,
+                       const std::byte* extent, MotionRef* ref) {
+    ref->key_ = std::string_view(reinterpret_cast<const char*>(extent + entry.key_offset),
+                                 entry.key_length);
+    ref->frame_count_ = entry.frame_count;
+    ref->joint_count_ = entry.joint_count;
+    ref->translated_count_ = entry.translated_count;
+    ref->frame_time_ = entry.frame_time;
+    ref->layout_ = LayoutOf(entry);
+    ref->skeleton_id_ = entry.skeleton_id;
+    ref->entry_index_ = index;
+    ref->columns_ = SpaceOf(entry, extent);
+  }
 };
 
 }  // namespace mocapdb::internal

@@ -74,12 +74,12 @@ Status PlanRead(const MotionAccess& motion, const GetRequest& request, const Pos
   // resolves nine: a Result per column, read back and copied into the plan,
   // was a third of its cost). A constant column is written now and leaves
   // its slot free. Returns why the column is refused, or nullptr.
-  const ColumnSpace space = motion.space();
+  const ColumnChecker checker(motion.space());
   ColumnRead* const slots = plan->slots.data();
   uint32_t count = 0;
   auto add = [&](uint32_t column, std::byte* destination, size_t stride) -> const char* {
     ColumnRead& read = slots[count];
-    if (const char* why = CheckColumn(space, column, &read.ref)) return why;
+    if (const char* why = checker.Check(column, &read.ref)) return why;
     if (read.ref.constant) {
       FillFrames(read.ref.base, frames, read.ref.element_bytes, destination, stride);
       return nullptr;

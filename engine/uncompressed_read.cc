@@ -53,6 +53,28 @@ void StreamChunkPart(const ColumnRead& read, const std::byte* chunk, uint32_t lo
   }
 }
 
+// Copies frames [lo, hi) of one block for every read, not verifying, in one
+// pass over the columns, adjacent rotation rows two at a time: a read whose
+// asked frames fit one tile (a small Get) needs none of CopyBlockSpan's
+// passes, and their per-column tests were a fifth of a small Get's cost.
+void CopyTile(std::span<const ColumnRead> columns, uint32_t block, std::ptrdiff_t first_offset,
+              uint32_t lo, uint32_t hi) {
+  const uint32_t count = hi - lo;
+  for (size_t i = 0; i < columns.size(); ++i) {
+    const ColumnRead& read = columns[i];
+    const std::byte* source = read.chunk(block) + size_t{lo} * read.element_bytes;
+    std::byte* destination = read.destination + (first_offset + std::ptrdiff_t{lo}) *
+                                                    std::ptrdiff_t(read.destination_stride);
+    if (i + 1 < columns.size() && AdjacentQuatRows(read, columns[i + 1])) {
+      ScatterColumnPair16(source, columns[i + 1].chunk(block) + size_t{lo} * 16, count, destination,
+                          read.destination_stride);
+      ++i;
+      continue;
+    }
+    CopyFrames(source, count, read.element_bytes, destination, read.destination_stride);
+  }
+}
+
 // Copies frames [lo, hi) of one block for every read (only those inside
 // [copy_lo, copy_hi) reach the output), feeding each read's stream when
 // verifying. Columns with a contiguous destination (joint-major output) stream
@@ -169,7 +191,11 @@ Status ReadUncompressed(const MotionAccess& motion, ReadScratch& scratch) {
     const uint32_t copy_hi = span.copy_hi;
     const std::ptrdiff_t first_offset = std::ptrdiff_t{span.first} - std::ptrdiff_t{begin};
     if (!verify) {
-      CopyBlockSpan(columns, nullptr, block, first_offset, copy_lo, copy_hi, copy_lo, copy_hi);
+      if (copy_hi - copy_lo <= kTileFrames) {
+        CopyTile(columns, block, first_offset, copy_lo, copy_hi);
+      } else {
+        CopyBlockSpan(columns, nullptr, block, first_offset, copy_lo, copy_hi, copy_lo, copy_hi);
+      }
       continue;
     }
     // Verifying reads whole units; only the requested frames are copied.
