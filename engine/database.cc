@@ -206,12 +206,12 @@ Result<PositionView> Database::Translations(const MotionRef& motion, uint32_t sl
 
 Status Database::Get(const MotionRef& motion, const GetRequest& request,
                      const PoseBuffer& out) const {
-  internal::MotionAccess access;
+  internal::ReadScratch& scratch = internal::ThreadReadScratch();
+  internal::MotionAccess& access = scratch.motion;
   MOCAPDB_RETURN_IF_ERROR(impl_->AccessOf(motion, &access));
   MOCAPDB_RETURN_IF_ERROR(internal::CheckRead(access, request, out));
   // A plan (which bytes of which stored units hold the asked frames and
   // joints), then the executor of the motion's storage kind.
-  internal::ReadScratch& scratch = internal::ThreadReadScratch();
   Status status = internal::PlanRead(access, request, out, &scratch.plan);
   if (status.ok() && !scratch.plan.empty()) {
     internal::AdviseColdRead(access, scratch);

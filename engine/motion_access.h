@@ -21,7 +21,7 @@ namespace mocapdb::internal {
 
 // The layout an entry was stored with, and where its columns lie when its
 // extent is mapped at `extent`: what a MotionRef carries.
-inline Layout LayoutOf(const file_format::MotionEntry& entry) {
+inline Layout StoredLayoutOf(const file_format::MotionEntry& entry) {
   Layout layout;
   layout.mode = static_cast<AccessMode>(entry.mode);
   layout.frames_per_block = entry.frames_per_block;
@@ -62,7 +62,7 @@ struct MotionAccess {
   uint64_t FileOffset(const std::byte* p) const {
     return entry.extent_offset + static_cast<uint64_t>(p - extent);
   }
-  Layout layout() const { return LayoutOf(entry); }
+  Layout layout() const { return StoredLayoutOf(entry); }
   ColumnSpace space() const { return SpaceOf(entry, extent); }
   // "db.mocap: offset 9000 (motion 'walk', column 3 block 0): " and similar.
   std::string Where(uint64_t file_offset, const std::string& structure) const;

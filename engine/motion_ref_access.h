@@ -56,7 +56,7 @@ struct MotionRefAccess {
     ref->joint_count_ = entry.joint_count;
     ref->translated_count_ = entry.translated_count;
     ref->frame_time_ = entry.frame_time;
-    ref->layout_ = LayoutOf(entry);
+    ref->layout_ = StoredLayoutOf(entry);
     ref->skeleton_id_ = entry.skeleton_id;
     ref->entry_index_ = index;
     ref->columns_ = SpaceOf(entry, extent);

@@ -63,10 +63,13 @@ struct ByteRange {
   const std::byte* end = nullptr;
 };
 
-// The per-thread state reads reuse: the plan, the checksum streams of a
-// verifying uncompressed read, one decompressed fragment, the byte ranges of a
-// cold read (read_advice.h).
+// The per-thread state reads reuse: the motion being read, the plan, the
+// checksum streams of a verifying uncompressed read, one decompressed
+// fragment, the byte ranges of a cold read (read_advice.h). The motion is
+// here, not on Get's stack, because a fresh MotionAccess is zero-filled
+// (rep stos) before the entry is copied over it: 5% of a small Get.
 struct ReadScratch {
+  MotionAccess motion;
   ReadPlan plan;
   std::vector<ByteRange> ranges;
   std::vector<ChecksumStream> streams;

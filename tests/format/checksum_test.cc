@@ -4,6 +4,8 @@
 #include "format/checksum.h"
 
 #include <gtest/gtest.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <random>
@@ -40,6 +42,26 @@ TEST(Checksum, EveryShortLengthEqualsScalarDefinition) {
           << "length " << length;
     }
   }
+}
+
+// The one-stripe path reads its input in place, the last partial word by
+// overlapping loads: it must not touch a byte past the input. Each input here
+// ends where an unreadable page begins, so a read past it faults.
+TEST(Checksum, ShortInputsEndingAtAnUnreadablePageReadNothingPastThem) {
+  const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
+  void* mapped =
+      ::mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(mapped, MAP_FAILED);
+  auto* bytes = static_cast<unsigned char*>(mapped);
+  ASSERT_EQ(::mprotect(bytes + page, page, PROT_NONE), 0);
+  for (size_t length = 1; length <= 64; ++length) {
+    unsigned char* input = bytes + page - length;
+    auto random = RandomBytes(length, 2000 + length);
+    std::memcpy(input, random.data(), length);
+    EXPECT_EQ(Checksum64(input, length, 5), internal::ChecksumScalarForTest(input, length, 5))
+        << "length " << length;
+  }
+  ::munmap(mapped, 2 * page);
 }
 
 TEST(Checksum, StreamInAnyPiecesEqualsOneShot) {
