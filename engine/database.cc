@@ -33,11 +33,16 @@ Result<const internal::Snapshot*> HeldState(const DatabaseSnapshot& snapshot,
 }
 
 // The ref of `key`, filled in place in the Result (MotionRefAccess::Point).
+// One named result on every path, so that it is built in the caller's slot
+// (with a second return of the Status it was built on the stack and copied).
 Result<MotionRef> FindIn(const internal::Snapshot& snapshot, std::string_view key) {
-  uint32_t index = 0;
-  MOCAPDB_RETURN_IF_ERROR(snapshot.FindIndex(key, &index));
   Result<MotionRef> found(std::in_place);
-  MotionRefAccess::Point(snapshot, index, &*found);
+  uint32_t index = 0;
+  if (Status status = snapshot.FindIndex(key, &index); !status.ok()) {
+    found = std::move(status);
+  } else {
+    MotionRefAccess::Point(snapshot, index, &*found);
+  }
   return found;
 }
 

@@ -30,19 +30,20 @@ inline Layout StoredLayoutOf(const file_format::MotionEntry& entry) {
   if (compressed) layout.zstd_level = entry.zstd_level;
   return layout;
 }
-inline ColumnSpace SpaceOf(const file_format::MotionEntry& entry, const std::byte* extent) {
-  ColumnSpace space;
-  space.extent = extent;
-  space.data = extent + entry.data_offset;
-  space.constants = extent + entry.constants_offset;
-  space.data_length = entry.data_length;
-  space.constants_length = entry.key_offset - entry.constants_offset;
-  space.joint_count = entry.joint_count;
-  space.block_frames = entry.block_frames;
-  space.block_count = entry.block_count;
-  space.varying_count = entry.varying_count;
-  space.compressed = entry.compression != file_format::kCompressionNone;
-  return space;
+// Written field by field into *space, wherever it lives (a ColumnSpace built
+// on the stack and copied into place stalls on the copy's loads).
+inline void FillColumnSpace(const file_format::MotionEntry& entry, const std::byte* extent,
+                            ColumnSpace* space) {
+  space->extent = extent;
+  space->data = extent + entry.data_offset;
+  space->constants = extent + entry.constants_offset;
+  space->data_length = entry.data_length;
+  space->constants_length = entry.key_offset - entry.constants_offset;
+  space->joint_count = entry.joint_count;
+  space->block_frames = entry.block_frames;
+  space->block_count = entry.block_count;
+  space->varying_count = entry.varying_count;
+  space->compressed = entry.compression != file_format::kCompressionNone;
 }
 
 struct MotionAccess {
@@ -63,7 +64,11 @@ struct MotionAccess {
     return entry.extent_offset + static_cast<uint64_t>(p - extent);
   }
   Layout layout() const { return StoredLayoutOf(entry); }
-  ColumnSpace space() const { return SpaceOf(entry, extent); }
+  ColumnSpace space() const {
+    ColumnSpace space;
+    FillColumnSpace(entry, extent, &space);
+    return space;
+  }
   // "db.mocap: offset 9000 (motion 'walk', column 3 block 0): " and similar.
   std::string Where(uint64_t file_offset, const std::string& structure) const;
 };
@@ -113,11 +118,11 @@ struct ColumnRef {
 // the per-column part. Allocates nothing.
 class ColumnChecker {
  public:
-  explicit ColumnChecker(const ColumnSpace& space)
-      : space_(space),
-        quat_chunk_(QuatChunkBytes(space.block_frames)),
-        vec_chunk_(VecChunkBytes(space.block_frames)),
-        last_block_(space.block_count > 0 ? space.block_count - 1 : 0) {}
+  explicit ColumnChecker(const ColumnSpace& space) : space_(space) { Prepare(); }
+  explicit ColumnChecker(const MotionAccess& motion) {
+    FillColumnSpace(motion.entry, motion.extent, &space_);
+    Prepare();
+  }
 
   // Checks column `column`'s descriptor and fills *ref; returns why it is
   // refused (nullptr when it is fine; *ref is then filled in full). Every
@@ -175,10 +180,16 @@ class ColumnChecker {
   }
 
  private:
+  void Prepare() {
+    quat_chunk_ = QuatChunkBytes(space_.block_frames);
+    vec_chunk_ = VecChunkBytes(space_.block_frames);
+    last_block_ = space_.block_count > 0 ? space_.block_count - 1 : 0;
+  }
+
   ColumnSpace space_;
-  uint64_t quat_chunk_;
-  uint64_t vec_chunk_;
-  uint64_t last_block_;
+  uint64_t quat_chunk_ = 0;
+  uint64_t vec_chunk_ = 0;
+  uint64_t last_block_ = 0;
 };
 
 // One column checked on its own (a view, a Sampler's columns).

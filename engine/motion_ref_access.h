@@ -4,6 +4,8 @@
 // installed.
 #pragma once
 
+#include <array>
+#include <bit>
 #include <cstring>
 
 #include "engine/motion_access.h"
@@ -22,13 +24,17 @@ struct MotionRefAccess {
   }
   // Makes *ref (a default MotionRef) a ref to known-good entry `index` of
   // `snapshot`, holding it: what Find returns, filled in place in its Result.
-  // The fields come straight from a copy of the mapped entry: a MotionAccess
-  // in between was zero-filled, then read back through stores of another
-  // width, and its stalls were half of Find's own time.
+  // The fields come straight from a copy of the mapped entry and are written
+  // in place: a MotionAccess in between was zero-filled, then read back
+  // through stores of another width, and its stalls were half of Find's own
+  // time.
   static void Point(const Snapshot& snapshot, uint32_t index, MotionRef* ref) {
     ref->snapshot_ = SnapshotPin(&snapshot);
-    file_format::MotionEntry entry;
-    std::memcpy(&entry, snapshot.base() + snapshot.EntryFileOffset(index), sizeof(entry));
+    // Copied as raw bytes: a MotionEntry declared here would be zero-filled
+    // (rep stos) before the copy.
+    std::array<std::byte, sizeof(file_format::MotionEntry)> raw;
+    std::memcpy(raw.data(), snapshot.base() + snapshot.EntryFileOffset(index), raw.size());
+    const auto entry = std::bit_cast<file_format::MotionEntry>(raw);
     SetEntry(entry, index, snapshot.base() + entry.extent_offset, ref);
   }
   // Points *ref at another motion of the snapshot it already holds, keeping
@@ -59,7 +65,7 @@ struct MotionRefAccess {
     ref->layout_ = StoredLayoutOf(entry);
     ref->skeleton_id_ = entry.skeleton_id;
     ref->entry_index_ = index;
-    ref->columns_ = SpaceOf(entry, extent);
+    FillColumnSpace(entry, extent, &ref->columns_);
   }
 };
 

@@ -74,7 +74,7 @@ Status PlanRead(const MotionAccess& motion, const GetRequest& request, const Pos
   // resolves nine: a Result per column, read back and copied into the plan,
   // was a third of its cost). A constant column is written now and leaves
   // its slot free. Returns why the column is refused, or nullptr.
-  const ColumnChecker checker(motion.space());
+  const ColumnChecker checker(motion);
   ColumnRead* const slots = plan->slots.data();
   uint32_t count = 0;
   auto add = [&](uint32_t column, std::byte* destination, size_t stride) -> const char* {
