@@ -8,7 +8,8 @@ mocapdb_module(mocapdb_select SOURCES ${select_sources}
 # evaluate both sides (no floating-point traps are used anywhere).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dtw.cc PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
-# The pose scan's AVX2 clone and the brute force must round alike: no FMA contraction
+# The pose scan's and block tree's AVX2 clones and the brute force must round alike: no FMA contraction
 # (-Wno-psabi: its 8-lane vectors are passed only between inlined internal helpers).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/pose_scan.cc PROPERTIES
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/pose_scan.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/pose_block_tree.cc PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")

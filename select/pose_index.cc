@@ -79,10 +79,11 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
       in += impl->dims;
     }
   }
-  internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kSmallBlock, &impl->lo16,
-                        &impl->hi16);
+  std::vector<float> lo16, hi16;
+  internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kSmallBlock, &lo16, &hi16);
   internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kLargeBlock, &impl->lo64,
                         &impl->hi64);
+  impl->tree = internal::BuildBlockTree(std::move(lo16), std::move(hi16), impl->dims, impl->stride);
   return std::unique_ptr<PoseIndex>(new PoseIndex(std::move(impl)));
 }
 
@@ -137,8 +138,7 @@ double PoseIndex::mean(uint32_t d) const { return impl_->mean[d]; }
 double PoseIndex::scale(uint32_t d) const { return impl_->scale[d]; }
 uint64_t PoseIndex::feature_bytes() const { return impl_->values.size() * sizeof(float); }
 uint64_t PoseIndex::bound_bytes() const {
-  return (impl_->lo16.size() + impl_->hi16.size() + impl_->lo64.size() + impl_->hi64.size()) *
-         sizeof(float);
+  return (impl_->lo64.size() + impl_->hi64.size()) * sizeof(float) + impl_->tree.bytes();
 }
 
 Result<std::vector<float>> PoseIndex::StoredFeatures(std::string_view key, uint32_t frame) const {

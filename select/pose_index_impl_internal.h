@@ -11,6 +11,7 @@
 #include "mocapdb/feature_schema.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/pose_index.h"
+#include "select/pose_block_tree_internal.h"
 #include "select/pose_candidates_internal.h"
 #include "select/pose_scan_internal.h"
 
@@ -29,12 +30,21 @@ struct PoseIndex::Impl {
   std::unordered_map<std::string_view, size_t> motion_by_key;
   uint64_t rows = 0;
   std::vector<float> values;  // rows * stride, normalised and weighted
-  std::vector<float> lo16, hi16, lo64, hi64;
+  std::vector<float> lo64, hi64;
+  internal::BlockTree tree;  // over the 16-row blocks, with their boxes
   std::optional<PhaseIndex> phases;
   std::vector<LeftOutMotion> left_out;  // by key
 
   internal::ScanData scan_data() const {
-    return {stride, values.data(), rows, lo16.data(), hi16.data(), lo64.data(), hi64.data()};
+    return {.stride = stride,
+            .rows = values.data(),
+            .row_count = rows,
+            .lo16 = tree.leaf_lo.data(),
+            .hi16 = tree.leaf_hi.data(),
+            .slot16 = tree.leaf_slot.data(),
+            .lo64 = lo64.data(),
+            .hi64 = hi64.data(),
+            .tree = &tree};
   }
   // The motion of `key`, or nullptr.
   const internal::IndexedMotion* FindMotion(std::string_view key) const {

@@ -1,53 +1,15 @@
 #include <algorithm>
 #include <limits>
 
+#include "select/pose_block_tree_internal.h"
+#include "select/pose_kernels_internal.h"
 #include "select/pose_scan_internal.h"
 
 namespace mocapdb::internal {
 namespace {
 
-constexpr uint32_t kLanes = 8;
-
-// Eight float lanes as a GCC vector: one AVX register in the AVX2 clone, two
-// SSE registers in the default one, the same IEEE operations lane by lane.
-typedef float Lanes __attribute__((vector_size(32)));
-
-[[gnu::always_inline]] inline Lanes Load(const float* p) {
-  Lanes v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-
-// The fixed reduction of the eight lanes, shared by cost and bound.
-[[gnu::always_inline]] inline float Reduce(Lanes acc) {
-  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
-}
-
-[[gnu::always_inline]] inline float Cost(const float* q, const float* x, uint32_t stride) {
-  Lanes acc = {};
-  for (uint32_t d = 0; d < stride; d += kLanes) {
-    Lanes diff = Load(q + d) - Load(x + d);
-    acc += diff * diff;
-  }
-  return Reduce(acc);
-}
-
-// Each lane's term is at most the term of any row inside [lo, hi], and float
-// rounding is monotone, so the bound never exceeds a row's cost.
-[[gnu::always_inline]] inline float Bound(const float* q, const float* lo, const float* hi,
-                                          uint32_t stride) {
-  Lanes acc = {};
-  const Lanes zero = {};
-  for (uint32_t d = 0; d < stride; d += kLanes) {
-    Lanes qv = Load(q + d);
-    Lanes below = Load(lo + d) - qv;
-    Lanes above = qv - Load(hi + d);
-    Lanes diff = below > above ? below : above;
-    diff = diff > zero ? diff : zero;
-    acc += diff * diff;
-  }
-  return Reduce(acc);
-}
+using pose_kernels::Bound;
+using pose_kernels::Cost;
 
 // A piece of rows inside one large block, with that block's bound.
 struct BlockTask {
@@ -90,8 +52,8 @@ float RowCost(const float* query, const float* row, uint32_t stride) {
     const uint64_t small = r / 16;
     const uint64_t small_end = std::min(task.end, (small + 1) * 16);
     if (use_bounds && top->full() &&
-        Bound(q, data.lo16 + small * stride, data.hi16 + small * stride, stride) >
-            top->threshold()) {
+        Bound(q, data.lo16 + uint64_t{data.slot16[small]} * stride,
+              data.hi16 + uint64_t{data.slot16[small]} * stride, stride) > top->threshold()) {
       r = small_end;
       continue;
     }
@@ -120,6 +82,14 @@ __attribute__((target_clones("avx2", "default"))) void ScanPieces(
     const ScanData& data, std::span<const float> query, std::span<const RowPiece> pieces,
     bool use_bounds, std::optional<std::chrono::steady_clock::time_point> deadline, TopK* top,
     ScanCounters* counters) {
+  if (use_bounds && !data.tree->empty()) {
+    uint64_t candidates = 0;
+    for (const RowPiece& piece : pieces) candidates += piece.end - piece.begin;
+    if (candidates * kTreeShare >= data.row_count) {
+      SearchBlockTree(data, *data.tree, query, pieces, deadline, top, counters);
+      return;
+    }
+  }
   const float* q = query.data();
   const uint32_t stride = data.stride;
   std::vector<BlockTask> tasks;

@@ -44,14 +44,21 @@ class TopK {
   std::vector<ScoredRow> best_;
 };
 
+struct BlockTree;
+
 struct ScanData {
   uint32_t stride = 0;          // floats per row, a multiple of 8
   const float* rows = nullptr;  // row r at rows + r * stride
   uint64_t row_count = 0;
-  const float* lo16 = nullptr;  // block b (rows [16b, 16b + 16)) at lo16 + b * stride
+  // The box of block b (rows [16b, 16b + 16)) at lo16 + slot16[b] * stride
+  // (the block tree's order).
+  const float* lo16 = nullptr;
   const float* hi16 = nullptr;
+  const uint32_t* slot16 = nullptr;
   const float* lo64 = nullptr;
   const float* hi64 = nullptr;
+  // The tree over the 16-row blocks (pose_block_tree_internal.h).
+  const BlockTree* tree = nullptr;
 };
 
 struct ScanCounters {
@@ -62,7 +69,13 @@ struct ScanCounters {
 float RowCost(const float* query, const float* row, uint32_t stride);
 
 // Scans `pieces` (ascending, disjoint) into `top`. With `use_bounds`, skips
-// blocks whose bound exceeds the current threshold. Stops at `deadline`.
+// blocks whose bound exceeds the current threshold, and searches the block
+// tree instead when the pieces hold at least 1/kTreeShare of the rows (then
+// most blocks hold candidates, and the tree's bounds prune most of them; a
+// sparse filter's blocks are fewer than the tree's nodes it would open).
+// Stops at `deadline`.
+constexpr uint64_t kTreeShare = 8;
+
 void ScanPieces(const ScanData& data, std::span<const float> query,
                 std::span<const RowPiece> pieces, bool use_bounds,
                 std::optional<std::chrono::steady_clock::time_point> deadline, TopK* top,

@@ -1,0 +1,198 @@
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+#include "select/pose_block_tree_internal.h"
+#include "select/pose_kernels_internal.h"
+
+namespace mocapdb::internal {
+namespace {
+
+using pose_kernels::Bound;
+using pose_kernels::Cost;
+
+constexpr uint64_t kFanout = BlockTree::kFanout;
+
+// Orders `blocks` (a range of leaf_order) so that every aligned run of
+// kFanout^j blocks is a subtree of median splits: the range is cut along the
+// dimension where its blocks' centres spread most, the first part's size
+// rounded up to a multiple of the largest power of the fanout below the
+// range's size, so that the nodes formed later from consecutive blocks do not
+// straddle a cut.
+void OrderBlocks(std::span<uint32_t> blocks, const std::vector<float>& centres, uint32_t dims) {
+  const uint64_t n = blocks.size();
+  if (n <= kFanout) return;
+  uint64_t unit = kFanout;
+  while (unit * kFanout < n) unit *= kFanout;
+  const uint64_t first = (n / 2 + unit - 1) / unit * unit;
+  uint32_t widest = 0;
+  float widest_spread = -1.0f;
+  for (uint32_t d = 0; d < dims; ++d) {
+    float lo = std::numeric_limits<float>::infinity();
+    float hi = -lo;
+    for (uint32_t b : blocks) {
+      lo = std::min(lo, centres[size_t{b} * dims + d]);
+      hi = std::max(hi, centres[size_t{b} * dims + d]);
+    }
+    if (hi - lo > widest_spread) {
+      widest_spread = hi - lo;
+      widest = d;
+    }
+  }
+  std::nth_element(blocks.begin(), blocks.begin() + first, blocks.end(),
+                   [&](uint32_t a, uint32_t b) {
+                     return centres[size_t{a} * dims + widest] < centres[size_t{b} * dims + widest];
+                   });
+  OrderBlocks(blocks.first(first), centres, dims);
+  OrderBlocks(blocks.subspan(first), centres, dims);
+}
+
+// The union of the boxes of `count` children, child c's at lo(c)/hi(c).
+template <class ChildLo, class ChildHi>
+BlockTree::Level UnionLevel(uint64_t children, uint32_t stride, ChildLo child_lo,
+                            ChildHi child_hi) {
+  BlockTree::Level level;
+  level.count = (children + kFanout - 1) / kFanout;
+  level.lo.assign(level.count * stride, std::numeric_limits<float>::infinity());
+  level.hi.assign(level.count * stride, -std::numeric_limits<float>::infinity());
+  for (uint64_t c = 0; c < children; ++c) {
+    float* lo = level.lo.data() + (c / kFanout) * stride;
+    float* hi = level.hi.data() + (c / kFanout) * stride;
+    const float* l = child_lo(c);
+    const float* h = child_hi(c);
+    for (uint32_t d = 0; d < stride; ++d) {
+      lo[d] = std::min(lo[d], l[d]);
+      hi[d] = std::max(hi[d], h[d]);
+    }
+  }
+  return level;
+}
+
+// A node waiting to be opened, or a leaf to be scanned (depth 0).
+struct Pending {
+  float bound = 0.0f;
+  uint32_t depth = 0;  // 0: leaf position; d: node of levels[d - 1]
+  uint64_t index = 0;
+};
+
+struct LeastBoundFirst {
+  bool operator()(const Pending& a, const Pending& b) const { return a.bound > b.bound; }
+};
+
+// The candidate rows of block `block`: its rows inside `runs`.
+[[gnu::always_inline]] inline void ScanLeaf(const ScanData& data, const float* q, uint64_t block,
+                                            std::span<const RowPiece> runs, TopK* top,
+                                            ScanCounters* counters) {
+  const uint64_t begin = block * kFanout;
+  const uint64_t end = std::min(data.row_count, begin + kFanout);
+  auto run = std::upper_bound(runs.begin(), runs.end(), begin,
+                              [](uint64_t row, const RowPiece& p) { return row < p.end; });
+  float threshold = top->threshold();
+  for (; run != runs.end() && run->begin < end; ++run) {
+    const uint64_t to = std::min(end, run->end);
+    for (uint64_t r = std::max(begin, run->begin); r < to; ++r) {
+      const float cost = Cost(q, data.rows + r * data.stride, data.stride);
+      ++counters->evaluated;
+      if (cost <= threshold) {
+        top->Offer(cost, r, -1);
+        threshold = top->threshold();
+      }
+    }
+  }
+}
+
+}  // namespace
+
+uint64_t BlockTree::bytes() const {
+  uint64_t bytes = (leaf_order.size() + leaf_slot.size()) * sizeof(uint32_t) +
+                   (leaf_lo.size() + leaf_hi.size()) * sizeof(float);
+  for (const Level& level : levels) bytes += (level.lo.size() + level.hi.size()) * sizeof(float);
+  return bytes;
+}
+
+BlockTree BuildBlockTree(std::vector<float> lo16, std::vector<float> hi16, uint32_t dims,
+                         uint32_t stride) {
+  BlockTree tree;
+  tree.stride = stride;
+  const uint64_t blocks = stride == 0 ? 0 : lo16.size() / stride;
+  if (blocks == 0) return tree;
+  std::vector<float> centres(blocks * dims);
+  for (uint64_t b = 0; b < blocks; ++b) {
+    for (uint32_t d = 0; d < dims; ++d) {
+      centres[b * dims + d] = 0.5f * (lo16[b * stride + d] + hi16[b * stride + d]);
+    }
+  }
+  tree.leaf_order.resize(blocks);
+  std::iota(tree.leaf_order.begin(), tree.leaf_order.end(), 0u);
+  OrderBlocks(tree.leaf_order, centres, dims);
+  tree.leaf_slot.resize(blocks);
+  tree.leaf_lo.resize(lo16.size());
+  tree.leaf_hi.resize(hi16.size());
+  for (uint64_t slot = 0; slot < blocks; ++slot) {
+    const uint64_t block = tree.leaf_order[slot];
+    tree.leaf_slot[block] = static_cast<uint32_t>(slot);
+    std::copy_n(lo16.begin() + block * stride, stride, tree.leaf_lo.begin() + slot * stride);
+    std::copy_n(hi16.begin() + block * stride, stride, tree.leaf_hi.begin() + slot * stride);
+  }
+  tree.levels.push_back(UnionLevel(
+      blocks, stride, [&](uint64_t c) { return tree.leaf_lo.data() + c * stride; },
+      [&](uint64_t c) { return tree.leaf_hi.data() + c * stride; }));
+  while (tree.levels.back().count > 1) {
+    const BlockTree::Level& below = tree.levels.back();
+    BlockTree::Level level = UnionLevel(
+        below.count, stride, [&](uint64_t c) { return below.lo.data() + c * stride; },
+        [&](uint64_t c) { return below.hi.data() + c * stride; });
+    tree.levels.push_back(std::move(level));
+  }
+  return tree;
+}
+
+// Best-first: a heap of nodes and leaves by bound. A popped entry whose bound
+// exceeds the k-th best cost ends the search: every entry left has a bound at
+// least as large, and every row below it a cost at least its bound. Children
+// above the threshold are not pushed. Which rows enter the k best does not
+// depend on the visiting order (TopK orders by cost, then row). Cloned for
+// AVX2 like ScanPieces, with the same arithmetic (pose_kernels).
+__attribute__((target_clones("avx2", "default"))) void SearchBlockTree(
+    const ScanData& data, const BlockTree& tree, std::span<const float> query,
+    std::span<const RowPiece> runs, std::optional<std::chrono::steady_clock::time_point> deadline,
+    TopK* top, ScanCounters* counters) {
+  if (tree.empty() || runs.empty()) return;
+  const float* q = query.data();
+  const uint32_t stride = data.stride;
+  std::vector<Pending> heap;
+  heap.reserve(256);
+  heap.push_back({0.0f, static_cast<uint32_t>(tree.levels.size()), 0});
+  for (uint64_t popped = 0; !heap.empty(); ++popped) {
+    if (deadline && (popped & 15) == 0 && std::chrono::steady_clock::now() > *deadline) {
+      counters->budget_exhausted = true;
+      return;
+    }
+    std::pop_heap(heap.begin(), heap.end(), LeastBoundFirst{});
+    const Pending next = heap.back();
+    heap.pop_back();
+    if (top->full() && next.bound > top->threshold()) return;
+    if (next.depth == 0) {
+      ScanLeaf(data, q, tree.leaf_order[next.index], runs, top, counters);
+      continue;
+    }
+    const uint32_t child_depth = next.depth - 1;
+    const uint64_t children =
+        child_depth == 0 ? tree.leaf_order.size() : tree.levels[child_depth - 1].count;
+    const uint64_t to = std::min(children, (next.index + 1) * kFanout);
+    for (uint64_t c = next.index * kFanout; c < to; ++c) {
+      float bound;
+      if (child_depth == 0) {
+        bound = Bound(q, data.lo16 + c * stride, data.hi16 + c * stride, stride);
+      } else {
+        const BlockTree::Level& level = tree.levels[child_depth - 1];
+        bound = Bound(q, level.lo.data() + c * stride, level.hi.data() + c * stride, stride);
+      }
+      if (top->full() && bound > top->threshold()) continue;
+      heap.push_back({bound, child_depth, c});
+      std::push_heap(heap.begin(), heap.end(), LeastBoundFirst{});
+    }
+  }
+}
+
+}  // namespace mocapdb::internal
