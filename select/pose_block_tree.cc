@@ -26,16 +26,17 @@ void OrderBlocks(std::span<uint32_t> blocks, const std::vector<float>& centres, 
   while (unit * kFanout < n) unit *= kFanout;
   const uint64_t first = (n / 2 + unit - 1) / unit * unit;
   uint32_t widest = 0;
-  float widest_spread = -1.0f;
+  double widest_spread = -1.0;
   for (uint32_t d = 0; d < dims; ++d) {
-    float lo = std::numeric_limits<float>::infinity();
-    float hi = -lo;
+    double sum = 0, sum2 = 0;
     for (uint32_t b : blocks) {
-      lo = std::min(lo, centres[size_t{b} * dims + d]);
-      hi = std::max(hi, centres[size_t{b} * dims + d]);
+      const double c = centres[size_t{b} * dims + d];
+      sum += c;
+      sum2 += c * c;
     }
-    if (hi - lo > widest_spread) {
-      widest_spread = hi - lo;
+    const double spread = sum2 - sum * sum / n;
+    if (spread > widest_spread) {
+      widest_spread = spread;
       widest = d;
     }
   }
