@@ -173,22 +173,38 @@ __attribute__((target_clones("avx2", "default"))) void SearchBlockTree(
     const Pending next = heap.back();
     heap.pop_back();
     if (top->full() && next.bound > top->threshold()) return;
-    if (next.depth == 0) {
-      ScanLeaf(data, q, tree.leaf_order[next.index], runs, top, counters);
+    const uint32_t child_depth = next.depth - 1;
+    if (child_depth == 0) {
+      // The node's leaves, best bound first, scanned at once.
+      const uint64_t first = next.index * kFanout;
+      const uint64_t count = std::min<uint64_t>(kFanout, tree.leaf_order.size() - first);
+      float bounds[kFanout];
+      uint32_t order[kFanout];
+      uint32_t kept = 0;
+      for (uint32_t i = 0; i < count; ++i) {
+        const uint64_t c = first + i;
+        const float bound = Bound(q, data.lo16 + c * stride, data.hi16 + c * stride, stride);
+        if (top->full() && bound > top->threshold()) continue;
+        uint32_t at = kept++;
+        for (; at > 0 && bounds[at - 1] > bound; --at) {
+          bounds[at] = bounds[at - 1];
+          order[at] = order[at - 1];
+        }
+        bounds[at] = bound;
+        order[at] = i;
+      }
+      for (uint32_t i = 0; i < kept; ++i) {
+        if (top->full() && bounds[i] > top->threshold()) break;
+        ScanLeaf(data, q, tree.leaf_order[first + order[i]], runs, top, counters);
+      }
       continue;
     }
-    const uint32_t child_depth = next.depth - 1;
-    const uint64_t children =
-        child_depth == 0 ? tree.leaf_order.size() : tree.levels[child_depth - 1].count;
+    const uint64_t children = tree.levels[child_depth - 1].count;
     const uint64_t to = std::min(children, (next.index + 1) * kFanout);
     for (uint64_t c = next.index * kFanout; c < to; ++c) {
-      float bound;
-      if (child_depth == 0) {
-        bound = Bound(q, data.lo16 + c * stride, data.hi16 + c * stride, stride);
-      } else {
-        const BlockTree::Level& level = tree.levels[child_depth - 1];
-        bound = Bound(q, level.lo.data() + c * stride, level.hi.data() + c * stride, stride);
-      }
+      const BlockTree::Level& level = tree.levels[child_depth - 1];
+      const float bound =
+          Bound(q, level.lo.data() + c * stride, level.hi.data() + c * stride, stride);
       if (top->full() && bound > top->threshold()) continue;
       heap.push_back({bound, child_depth, c});
       std::push_heap(heap.begin(), heap.end(), LeastBoundFirst{});
