@@ -80,6 +80,16 @@ struct LeastBoundFirst {
   bool operator()(const Pending& a, const Pending& b) const { return a.bound > b.bound; }
 };
 
+// Asks for the rows of block `block` ahead of their use: the scan of a leaf
+// waits on memory, not on arithmetic.
+[[gnu::always_inline]] inline void PrefetchRows(const ScanData& data, uint64_t block) {
+  const char* at = reinterpret_cast<const char*>(data.rows + block * kFanout * data.stride);
+  const uint64_t rows = std::min<uint64_t>(kFanout, data.row_count - block * kFanout);
+  for (uint64_t offset = 0; offset < rows * data.stride * sizeof(float); offset += 64) {
+    __builtin_prefetch(at + offset);
+  }
+}
+
 // The candidate rows of block `block`: its rows inside `runs`.
 [[gnu::always_inline]] inline void ScanLeaf(const ScanData& data, const float* q, uint64_t block,
                                             std::span<const RowPiece> runs, TopK* top,
@@ -193,8 +203,10 @@ __attribute__((target_clones("avx2", "default"))) void SearchBlockTree(
         bounds[at] = bound;
         order[at] = i;
       }
+      if (kept > 0) PrefetchRows(data, tree.leaf_order[first + order[0]]);
       for (uint32_t i = 0; i < kept; ++i) {
         if (top->full() && bounds[i] > top->threshold()) break;
+        if (i + 1 < kept) PrefetchRows(data, tree.leaf_order[first + order[i + 1]]);
         ScanLeaf(data, q, tree.leaf_order[first + order[i]], runs, top, counters);
       }
       continue;
