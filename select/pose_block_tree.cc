@@ -90,6 +90,18 @@ struct LeastBoundFirst {
   }
 }
 
+// Asks for the boxes of the leaves of levels[0]'s node `node`.
+[[gnu::always_inline]] inline void PrefetchLeafBoxes(const BlockTree& tree, uint64_t node) {
+  const uint64_t first = node * kFanout * tree.stride;
+  const uint64_t floats = std::min<uint64_t>(kFanout * tree.stride, tree.leaf_lo.size() - first);
+  const char* lo = reinterpret_cast<const char*>(tree.leaf_lo.data() + first);
+  const char* hi = reinterpret_cast<const char*>(tree.leaf_hi.data() + first);
+  for (uint64_t offset = 0; offset < floats * sizeof(float); offset += 64) {
+    __builtin_prefetch(lo + offset);
+    __builtin_prefetch(hi + offset);
+  }
+}
+
 // The candidate rows of block `block`: its rows inside `runs`.
 [[gnu::always_inline]] inline void ScanLeaf(const ScanData& data, const float* q, uint64_t block,
                                             std::span<const RowPiece> runs, TopK* top,
@@ -183,6 +195,8 @@ __attribute__((target_clones("avx2", "default"))) void SearchBlockTree(
     const Pending next = heap.back();
     heap.pop_back();
     if (top->full() && next.bound > top->threshold()) return;
+    // The likely next node's children boxes, while this one is worked on.
+    if (!heap.empty() && heap.front().depth == 1) PrefetchLeafBoxes(tree, heap.front().index);
     const uint32_t child_depth = next.depth - 1;
     if (child_depth == 0) {
       // The node's leaves, best bound first, scanned at once.
