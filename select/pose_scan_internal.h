@@ -70,11 +70,12 @@ float RowCost(const float* query, const float* row, uint32_t stride);
 
 // Scans `pieces` (ascending, disjoint) into `top`. With `use_bounds`, skips
 // blocks whose bound exceeds the current threshold, and searches the block
-// tree instead when the pieces hold at least 1/kTreeShare of the rows (then
-// most blocks hold candidates, and the tree's bounds prune most of them; a
-// sparse filter's blocks are fewer than the tree's nodes it would open).
+// tree instead when the pieces hold at least 1/kTreeShare of the rows. The
+// tree's nodes know nothing of the candidates, so it opens nodes near the
+// query whose rows a filter left out: with 13% of 1M rows passing it measured
+// 319 us against the block scan's 277 us, with all of them 60 against 315 us.
 // Stops at `deadline`.
-constexpr uint64_t kTreeShare = 8;
+constexpr uint64_t kTreeShare = 2;
 
 void ScanPieces(const ScanData& data, std::span<const float> query,
                 std::span<const RowPiece> pieces, bool use_bounds,

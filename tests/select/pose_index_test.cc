@@ -11,6 +11,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
 
 namespace mocapdb {
 namespace {
@@ -267,6 +268,41 @@ TEST_P(PoseIndexRandom, HeavilyOverlappingSegmentsGiveEachFrameToTheFirst) {
     }
     EXPECT_EQ(got->candidate_frames, union_frames);
     ExpectSame(*got, Reference(*index, motions, *q, options.k, allowed));
+  }
+}
+
+// Search takes the block tree when at least half the rows are candidates and
+// the block scan below that (spec/features.md 6.1): both give the brute
+// force's result, on either side of the switch, on a tree of four levels
+// (about 26,000 rows: 1,600 leaves, 100 nodes, 7, the root).
+TEST_P(PoseIndexRandom, TheTreeAndTheBlockScanAreExactOnEitherSideOfTheSwitch) {
+  FeatureSchema schema = SchemaWith(GetParam());
+  auto motions = Generate(schema.dimensions(), 160, 61 + GetParam());
+  auto index = BuildIndex(schema, motions);
+  ASSERT_GT(index->frame_count(), 16u * 16 * 16 * 6);
+  std::mt19937_64 rng(17);
+  for (double excluded_share : {0.0, 0.3, 0.45, 0.55, 0.7, 0.95}) {
+    std::set<std::string> excluded;
+    for (size_t m = 0; m < motions.size() * excluded_share; ++m) excluded.insert(motions[m].key);
+    PoseSearchOptions options;
+    for (const std::string& key : excluded) options.excluded.push_back({key, {0, 1u << 30}});
+    for (int trial = 0; trial < 12; ++trial) {
+      const GeneratedMotion& from = motions[rng() % motions.size()];
+      auto q = index->StoredFeatures(
+          from.key, from.first_complete + static_cast<uint32_t>(rng() % from.complete));
+      ASSERT_TRUE(q.ok());
+      if (trial % 2 == 1) {
+        for (float& v : *q) v += 0.5f;
+      }
+      options.k = trial % 3 == 0 ? 1 : 7;
+      auto got = index->Search(*q, options);
+      ASSERT_TRUE(got.ok()) << got.status().ToString();
+      ExpectSame(*got, Reference(*index, motions, *q, options.k,
+                                 [&](const std::string& key, uint32_t) -> int64_t {
+                                   return excluded.count(key) ? -2 : -1;
+                                 }));
+      EXPECT_LT(got->evaluated_frames, got->candidate_frames) << excluded_share;  // it prunes
+    }
   }
 }
 
