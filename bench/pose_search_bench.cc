@@ -16,6 +16,7 @@
 // MOCAPDB_BENCH_LARGE=1 adds the big cases: BM_PoseSearch (bounds and plain scan) at 10M frames,
 // with features computed by the same pipeline (5,320 generated motions; about 2.5 GB while the
 // index is built), and BM_FaissHnsw at 1M frames (recall at 1 and 10 against the exact search).
+// MOCAPDB_BENCH_CACHE=DIR keeps the HNSW graphs in DIR between runs (BuiltHnsw).
 //
 // Queries are frames of 64 motions held out of the database (generated with
 // other seeds), normalised with the database's statistics; each iteration is
@@ -24,6 +25,7 @@
 #include <benchmark/benchmark.h>
 #include <faiss/IndexFlat.h>
 #include <faiss/IndexHNSW.h>
+#include <faiss/index_io.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -155,16 +157,48 @@ void BM_FaissFlat(benchmark::State& state) {
   Report(state, c);
 }
 
+// FNV-1a over the matrix's bytes: names the cached graph of these exact rows.
+uint64_t MatrixFingerprint(const std::vector<float>& matrix) {
+  uint64_t hash = 1469598103934665603ull;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(matrix.data());
+  for (size_t i = 0; i < matrix.size() * sizeof(float); ++i) {
+    hash = (hash ^ bytes[i]) * 1099511628211ull;
+  }
+  return hash;
+}
+
+// The HNSW graph over the corpus's rows. Building it at 1M rows takes minutes
+// on one thread, so with MOCAPDB_BENCH_CACHE=DIR it is written to DIR once,
+// named by the rows' fingerprint and the parameters, and read back after.
+std::unique_ptr<faiss::IndexHNSWFlat> BuiltHnsw(const Corpus& c) {
+  const std::vector<float>& matrix = MatrixOf(c);
+  std::string cached;
+  if (const char* dir = std::getenv("MOCAPDB_BENCH_CACHE"); dir && *dir) {
+    char name[96];
+    std::snprintf(name, sizeof name, "/hnsw-M32-efc64-%llu-%016llx.faiss",
+                  static_cast<unsigned long long>(c.index->frame_count()),
+                  static_cast<unsigned long long>(MatrixFingerprint(matrix)));
+    cached = std::string(dir) + name;
+    if (std::FILE* f = std::fopen(cached.c_str(), "rb")) {
+      std::fclose(f);
+      auto* read = dynamic_cast<faiss::IndexHNSWFlat*>(faiss::read_index(cached.c_str()));
+      if (read == nullptr) std::abort();
+      return std::unique_ptr<faiss::IndexHNSWFlat>(read);
+    }
+  }
+  auto index = std::make_unique<faiss::IndexHNSWFlat>(c.dims, 32);
+  index->hnsw.efConstruction = 64;
+  index->add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), matrix.data());
+  if (!cached.empty()) faiss::write_index(index.get(), cached.c_str());
+  return index;
+}
+
 void BM_FaissHnsw(benchmark::State& state) {
   const Corpus& c = CorpusOf(state.range(1));
   omp_set_num_threads(1);
   static std::map<uint64_t, std::unique_ptr<faiss::IndexHNSWFlat>> built;
   auto& index = built[state.range(1)];
-  if (!index) {
-    index = std::make_unique<faiss::IndexHNSWFlat>(c.dims, 32);
-    index->hnsw.efConstruction = 64;
-    index->add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), MatrixOf(c).data());
-  }
+  if (!index) index = BuiltHnsw(c);
   index->hnsw.efSearch = 64;
   const faiss::Index::idx_t k = state.range(0);
   std::vector<float> distances(k);
