@@ -12,6 +12,7 @@ using pose_kernels::Bound;
 using pose_kernels::Cost;
 
 constexpr uint64_t kFanout = BlockTree::kFanout;
+constexpr uint64_t kLeafRows = BlockTree::kLeafRows;
 
 // Orders `blocks` (a range of leaf_order) so that every aligned run of
 // kFanout^j blocks is a subtree of median splits: the range is cut along the
@@ -83,8 +84,8 @@ struct LeastBoundFirst {
 // Asks for the rows of block `block` ahead of their use: the scan of a leaf
 // waits on memory, not on arithmetic.
 [[gnu::always_inline]] inline void PrefetchRows(const ScanData& data, uint64_t block) {
-  const char* at = reinterpret_cast<const char*>(data.rows + block * kFanout * data.stride);
-  const uint64_t rows = std::min<uint64_t>(kFanout, data.row_count - block * kFanout);
+  const char* at = reinterpret_cast<const char*>(data.rows + block * kLeafRows * data.stride);
+  const uint64_t rows = std::min<uint64_t>(kLeafRows, data.row_count - block * kLeafRows);
   for (uint64_t offset = 0; offset < rows * data.stride * sizeof(float); offset += 64) {
     __builtin_prefetch(at + offset);
   }
@@ -106,8 +107,8 @@ struct LeastBoundFirst {
 [[gnu::always_inline]] inline void ScanLeaf(const ScanData& data, const float* q, uint64_t block,
                                             std::span<const RowPiece> runs, TopK* top,
                                             ScanCounters* counters) {
-  const uint64_t begin = block * kFanout;
-  const uint64_t end = std::min(data.row_count, begin + kFanout);
+  const uint64_t begin = block * kLeafRows;
+  const uint64_t end = std::min(data.row_count, begin + kLeafRows);
   auto run = std::upper_bound(runs.begin(), runs.end(), begin,
                               [](uint64_t row, const RowPiece& p) { return row < p.end; });
   float threshold = top->threshold();
