@@ -16,7 +16,7 @@ constexpr uint64_t kLeafRows = BlockTree::kLeafRows;
 
 // Orders `blocks` (a range of leaf_order) so that every aligned run of
 // kFanout^j blocks is a subtree of median splits: the range is cut along the
-// dimension where its blocks' centres spread most, the first part's size
+// dimension where its blocks' centres vary most, the first part's size
 // rounded up to a multiple of the largest power of the fanout below the
 // range's size, so that the nodes formed later from consecutive blocks do not
 // straddle a cut.
@@ -49,7 +49,8 @@ void OrderBlocks(std::span<uint32_t> blocks, const std::vector<float>& centres, 
   OrderBlocks(blocks.subspan(first), centres, dims);
 }
 
-// The union of the boxes of `count` children, child c's at lo(c)/hi(c).
+// The nodes over `children` children, each node's box the union of its
+// kFanout children's boxes (child c's at child_lo(c)/child_hi(c)).
 template <class ChildLo, class ChildHi>
 BlockTree::Level UnionLevel(uint64_t children, uint32_t stride, ChildLo child_lo,
                             ChildHi child_hi) {
@@ -70,10 +71,10 @@ BlockTree::Level UnionLevel(uint64_t children, uint32_t stride, ChildLo child_lo
   return level;
 }
 
-// A node waiting to be opened, or a leaf to be scanned (depth 0).
+// A node waiting to be opened: node `index` of levels[depth - 1].
 struct Pending {
   float bound = 0.0f;
-  uint32_t depth = 0;  // 0: leaf position; d: node of levels[d - 1]
+  uint32_t depth = 1;
   uint64_t index = 0;
 };
 
@@ -125,6 +126,38 @@ struct LeastBoundFirst {
   }
 }
 
+// The leaves of levels[0]'s node `node`: their bounds, then those not above
+// the threshold scanned best bound first (the next one's rows prefetched).
+[[gnu::always_inline]] inline void ScanLeavesOf(const ScanData& data, const BlockTree& tree,
+                                                const float* q, uint64_t node,
+                                                std::span<const RowPiece> runs, TopK* top,
+                                                ScanCounters* counters) {
+  const uint64_t first = node * kFanout;
+  const uint64_t count = std::min<uint64_t>(kFanout, tree.leaf_order.size() - first);
+  float bounds[kFanout];
+  uint32_t order[kFanout];
+  uint32_t kept = 0;
+  for (uint32_t i = 0; i < count; ++i) {
+    const uint64_t slot = first + i;
+    const float bound =
+        Bound(q, data.lo16 + slot * data.stride, data.hi16 + slot * data.stride, data.stride);
+    if (top->full() && bound > top->threshold()) continue;
+    uint32_t at = kept++;
+    for (; at > 0 && bounds[at - 1] > bound; --at) {
+      bounds[at] = bounds[at - 1];
+      order[at] = order[at - 1];
+    }
+    bounds[at] = bound;
+    order[at] = i;
+  }
+  if (kept > 0) PrefetchRows(data, tree.leaf_order[first + order[0]]);
+  for (uint32_t i = 0; i < kept; ++i) {
+    if (top->full() && bounds[i] > top->threshold()) break;
+    if (i + 1 < kept) PrefetchRows(data, tree.leaf_order[first + order[i + 1]]);
+    ScanLeaf(data, q, tree.leaf_order[first + order[i]], runs, top, counters);
+  }
+}
+
 }  // namespace
 
 uint64_t BlockTree::bytes() const {
@@ -171,12 +204,12 @@ BlockTree BuildBlockTree(std::vector<float> lo16, std::vector<float> hi16, uint3
   return tree;
 }
 
-// Best-first: a heap of nodes and leaves by bound. A popped entry whose bound
-// exceeds the k-th best cost ends the search: every entry left has a bound at
-// least as large, and every row below it a cost at least its bound. Children
-// above the threshold are not pushed. Which rows enter the k best does not
-// depend on the visiting order (TopK orders by cost, then row). Cloned for
-// AVX2 like ScanPieces, with the same arithmetic (pose_kernels).
+// Best-first: a heap of nodes by bound. A popped node whose bound exceeds the
+// k-th best cost ends the search: every node left has a bound at least as
+// large, and every row below it a cost at least its bound. Children above the
+// threshold are not pushed; a node over leaves scans them when it is opened. Which rows enter the k
+// best does not depend on the visiting order (TopK orders by cost, then row). Cloned for AVX2 like
+// ScanPieces, with the same arithmetic (pose_kernels).
 __attribute__((target_clones("avx2", "default"))) void SearchBlockTree(
     const ScanData& data, const BlockTree& tree, std::span<const float> query,
     std::span<const RowPiece> runs, std::optional<std::chrono::steady_clock::time_point> deadline,
@@ -200,36 +233,12 @@ __attribute__((target_clones("avx2", "default"))) void SearchBlockTree(
     if (!heap.empty() && heap.front().depth == 1) PrefetchLeafBoxes(tree, heap.front().index);
     const uint32_t child_depth = next.depth - 1;
     if (child_depth == 0) {
-      // The node's leaves, best bound first, scanned at once.
-      const uint64_t first = next.index * kFanout;
-      const uint64_t count = std::min<uint64_t>(kFanout, tree.leaf_order.size() - first);
-      float bounds[kFanout];
-      uint32_t order[kFanout];
-      uint32_t kept = 0;
-      for (uint32_t i = 0; i < count; ++i) {
-        const uint64_t c = first + i;
-        const float bound = Bound(q, data.lo16 + c * stride, data.hi16 + c * stride, stride);
-        if (top->full() && bound > top->threshold()) continue;
-        uint32_t at = kept++;
-        for (; at > 0 && bounds[at - 1] > bound; --at) {
-          bounds[at] = bounds[at - 1];
-          order[at] = order[at - 1];
-        }
-        bounds[at] = bound;
-        order[at] = i;
-      }
-      if (kept > 0) PrefetchRows(data, tree.leaf_order[first + order[0]]);
-      for (uint32_t i = 0; i < kept; ++i) {
-        if (top->full() && bounds[i] > top->threshold()) break;
-        if (i + 1 < kept) PrefetchRows(data, tree.leaf_order[first + order[i + 1]]);
-        ScanLeaf(data, q, tree.leaf_order[first + order[i]], runs, top, counters);
-      }
+      ScanLeavesOf(data, tree, q, next.index, runs, top, counters);
       continue;
     }
-    const uint64_t children = tree.levels[child_depth - 1].count;
-    const uint64_t to = std::min(children, (next.index + 1) * kFanout);
+    const BlockTree::Level& level = tree.levels[child_depth - 1];
+    const uint64_t to = std::min(level.count, (next.index + 1) * kFanout);
     for (uint64_t c = next.index * kFanout; c < to; ++c) {
-      const BlockTree::Level& level = tree.levels[child_depth - 1];
       const float bound =
           Bound(q, level.lo.data() + c * stride, level.hi.data() + c * stride, stride);
       if (top->full() && bound > top->threshold()) continue;
