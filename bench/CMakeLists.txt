@@ -60,6 +60,7 @@ find_package(OpenMP REQUIRED)
 add_executable(pose_search_bench ${CMAKE_CURRENT_SOURCE_DIR}/pose_search_bench.cc)
 mocapdb_warnings(pose_search_bench)
 target_include_directories(pose_search_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(pose_search_bench PRIVATE MOCAPDB_SHARED_DATA="${MOCAPDB_SHARED_DATA}")
 target_link_libraries(pose_search_bench PRIVATE mocapdb mocapdb_synth benchmark::benchmark faiss
                       nanoflann::nanoflann OpenMP::OpenMP_CXX)
 

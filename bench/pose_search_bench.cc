@@ -1,16 +1,21 @@
 // Pose search (motion matching, spec/features.md) against its baselines, in one
-// run, on features computed by the real pipeline from generated motions
-// (tools/synth: CMU-like skeleton, 120 fps, walking-like motion):
+// run, on features computed by the real pipeline (FK + features):
 //
 //   BM_Features                      feature extraction (frames/s; the target: >= 1M)
-//   BM_PoseSearch/k:K/frames:N       PoseIndex::Search, exact, block bounds
-//   BM_PlainScan/k:K/frames:N        the same candidates, every cost evaluated (the floor)
-//   BM_FaissFlat/k:K/frames:N        FAISS IndexFlatL2 (exact), one thread
-//   BM_FaissHnsw/k:K/frames:N        FAISS IndexHNSWFlat (M 32, efSearch 64), one thread;
+//   BM_PoseIndexBuild/frames:N       PoseIndex::Build over stored features (what Open adds)
+//   BM_PoseSearch/bounds/...         PoseIndex::Search, exact (the block tree, spec 6.1)
+//   BM_PoseSearch/plain_scan/...     the same candidates, every cost evaluated (the floor)
+//   BM_FaissFlat/...                 FAISS IndexFlatL2 (exact), one thread
+//   BM_FaissHnsw/...                 FAISS IndexHNSWFlat (M 32, efSearch 64), one thread;
 //                                    counters recall_at_1 / recall_at_10 against the exact result
-//   BM_Nanoflann/k:K/frames:N        nanoflann kd-tree (leaf 16), exact
+//   BM_Nanoflann/...                 nanoflann kd-tree (leaf 16), exact
 //   BM_PoseSearchFiltered/pass:P     frames restricted to segments covering P per mille of 1M
 //   frames
+//
+// Corpora: `frames:N`, generated motions (tools/synth: CMU-like skeleton, 120 fps, walking-like,
+// 2,000 frames each), queries from frames of 64 motions generated with other seeds;
+// `cmu_iclone:1`, the shared CMU iClone BVH files (../shared/data/bvh/cmu-iclone, 99 joints,
+// 60 fps), every eighth file by path held out for the queries (skipped without the folder).
 //
 // The default run stops at 1M frames (HNSW at 50k: its index build at 1M takes minutes).
 // MOCAPDB_BENCH_LARGE=1 adds the big cases: BM_PoseSearch (bounds and plain scan) at 10M frames,
@@ -18,10 +23,9 @@
 // index is built), and BM_FaissHnsw at 1M frames (recall at 1 and 10 against the exact search).
 // MOCAPDB_BENCH_CACHE=DIR keeps the HNSW graphs in DIR between runs (BuiltHnsw).
 //
-// Queries are frames of 64 motions held out of the database (generated with
-// other seeds), normalised with the database's statistics; each iteration is
-// one query, cycling through 256 of them. Every engine indexes the same
-// normalised, weighted vectors, so the squared L2 distance is the pose cost.
+// Each iteration is one query, cycling through 256 of them, normalised with the database's
+// statistics. Every engine indexes the same normalised, weighted vectors, so the squared L2
+// distance is the pose cost.
 #include <benchmark/benchmark.h>
 #include <faiss/IndexFlat.h>
 #include <faiss/IndexHNSW.h>
@@ -30,6 +34,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <nanoflann.hpp>
@@ -37,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "mocapdb/bvh_reader.h"
 #include "mocapdb/feature_extractor.h"
 #include "mocapdb/pose_index.h"
 #include "tools/synth/synthetic_corpus.h"
@@ -47,15 +53,30 @@ namespace {
 constexpr uint32_t kFramesPerMotion = 2000;
 constexpr size_t kQueries = 256;
 
+// The complete frames of one motion as rows of the index.
+struct IndexedSpan {
+  std::string key;
+  uint64_t first_row = 0;
+  uint32_t first_frame = 0;
+  uint32_t rows = 0;
+};
+
 struct Corpus {
   std::unique_ptr<PoseIndex> index;
   std::vector<std::vector<float>> queries;  // normalised
   // frame_count x dims, the index's rows, for the baselines (MatrixOf; not built for the 10M
   // case, which runs PoseIndex alone).
   mutable std::vector<float> matrix;
-  std::vector<std::pair<std::string, uint32_t>> row_frames;
-  std::vector<std::string> keys;
+  std::vector<IndexedSpan> motions;  // in index (key) order
   uint32_t dims = 0;
+
+  // The (key, frame) of index row `row`.
+  std::pair<std::string, uint32_t> Location(uint64_t row) const {
+    auto it = std::upper_bound(motions.begin(), motions.end(), row,
+                               [](uint64_t r, const IndexedSpan& m) { return r < m.first_row; });
+    --it;
+    return {it->key, it->first_frame + static_cast<uint32_t>(row - it->first_row)};
+  }
 };
 
 std::vector<MotionFeatures> Extract(uint32_t motions, uint64_t seed_base) {
@@ -71,44 +92,122 @@ std::vector<MotionFeatures> Extract(uint32_t motions, uint64_t seed_base) {
   return out;
 }
 
-const Corpus& CorpusOf(uint64_t frames) {
-  static std::map<uint64_t, std::unique_ptr<Corpus>> cache;
-  auto& slot = cache[frames];
-  if (slot) return *slot;
-  slot = std::make_unique<Corpus>();
-  Corpus& c = *slot;
-  // Complete frames per motion: 2000 - 120 (the 1 s trajectory sample).
-  const uint32_t motions = static_cast<uint32_t>((frames + 1879) / 1880);
-  std::vector<MotionFeatures> features = Extract(motions, 1000);
+// What PoseIndex::Build takes: the complete frames of each of `features`.
+std::vector<PoseIndexMotion> IndexInput(const std::vector<std::string>& keys,
+                                        const std::vector<MotionFeatures>& features) {
   std::vector<PoseIndexMotion> in;
-  for (uint32_t i = 0; i < motions; ++i) {
+  for (size_t i = 0; i < features.size(); ++i) {
     const MotionFeatures& f = features[i];
-    char key[32];
-    std::snprintf(key, sizeof key, "m%06u", i);
-    in.push_back({key, f.first_complete, f.complete_count,
-                  std::span<const float>(f.values).subspan(0, size_t{f.complete_count} * 27),
+    const size_t first = size_t{f.first_complete} * f.dimensions;
+    in.push_back({keys[i], f.first_complete, f.complete_count,
+                  std::span<const float>(f.values).subspan(first, size_t{f.complete_count} * 27),
                   f.stats});
   }
-  auto index = PoseIndex::Build(FeatureSchema::Default(), std::move(in));
-  if (!index.ok()) std::abort();
-  c.index = std::move(*index);
-  c.dims = c.index->dimensions();
-  std::vector<MotionFeatures> held_out = Extract(64, 900000);
-  for (size_t q = 0; q < kQueries; ++q) {
-    const MotionFeatures& f = held_out[q % 64];
-    c.queries.push_back(c.index->Normalise(f.frame(static_cast<uint32_t>((q * 131) % 1800))));
+  return in;
+}
+
+std::vector<std::string> GeneratedKeys(uint32_t motions) {
+  std::vector<std::string> keys;
+  for (uint32_t i = 0; i < motions; ++i) {
+    char key[32];
+    std::snprintf(key, sizeof key, "m%06u", i);
+    keys.push_back(key);
   }
+  return keys;
+}
+
+// Generated motions for about `frames` complete frames (2,000 - 120 each: the
+// 1 s trajectory sample).
+uint32_t MotionsFor(int64_t frames) { return static_cast<uint32_t>((frames + 1879) / 1880); }
+
+// The index over `features` (keyed by `keys`), and queries from `held_out`.
+std::unique_ptr<Corpus> IndexedCorpus(const std::vector<std::string>& keys,
+                                      const std::vector<MotionFeatures>& features,
+                                      const std::vector<MotionFeatures>& held_out) {
+  auto c = std::make_unique<Corpus>();
+  auto index = PoseIndex::Build(FeatureSchema::Default(), IndexInput(keys, features));
+  if (!index.ok()) std::abort();
+  c->index = std::move(*index);
+  c->dims = c->index->dimensions();
+  std::vector<size_t> order(keys.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return keys[a] < keys[b]; });
+  uint64_t row = 0;
+  for (size_t i : order) {
+    c->motions.push_back({keys[i], row, features[i].first_complete, features[i].complete_count});
+    row += features[i].complete_count;
+  }
+  for (size_t q = 0; q < kQueries; ++q) {
+    const MotionFeatures& f = held_out[q % held_out.size()];
+    const uint32_t frame = f.first_complete + static_cast<uint32_t>((q * 131) % f.complete_count);
+    c->queries.push_back(c->index->Normalise(f.frame(frame)));
+  }
+  return c;
+}
+
+// The shared CMU iClone files (99 joints, 60 fps): every eighth, by path, held
+// out for the queries; nullptr without ../shared/data.
+std::unique_ptr<Corpus> CmuIcloneCorpus() {
+  const std::filesystem::path dir = [] {
+    const char* env = std::getenv("MOCAPDB_DATA");
+    return std::filesystem::path(env ? env : MOCAPDB_SHARED_DATA) / "bvh" / "cmu-iclone";
+  }();
+  std::error_code error;
+  if (!std::filesystem::is_directory(dir, error)) return nullptr;
+  std::vector<std::filesystem::path> paths;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    if (entry.path().extension() == ".bvh") paths.push_back(entry.path());
+  }
+  std::sort(paths.begin(), paths.end());
+  const FeatureSchema schema = FeatureSchema::Default();
+  std::vector<std::string> keys;
+  std::vector<MotionFeatures> features, held_out;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    auto document = ReadBvhFile(paths[i].string());
+    if (!document.ok()) continue;
+    auto f = ExtractFeatures(schema, document->motion, paths[i].string());
+    if (!f.ok() || f->complete_count == 0) continue;
+    if (i % 8 == 7) {
+      held_out.push_back(std::move(*f));
+    } else {
+      keys.push_back(std::filesystem::relative(paths[i], dir).string());
+      features.push_back(std::move(*f));
+    }
+  }
+  if (features.empty() || held_out.empty()) return nullptr;
+  return IndexedCorpus(keys, features, held_out);
+}
+
+// Corpus `id`: kCmuIclone, or that many frames of generated motions.
+constexpr int64_t kCmuIclone = 1;
+
+const Corpus* CorpusOf(int64_t id) {
+  static std::map<int64_t, std::unique_ptr<Corpus>> cache;
+  if (auto it = cache.find(id); it != cache.end()) return it->second.get();
+  std::unique_ptr<Corpus>& slot = cache[id];
+  if (id == kCmuIclone) {
+    slot = CmuIcloneCorpus();
+    return slot.get();
+  }
+  const uint32_t motions = MotionsFor(id);
+  slot = IndexedCorpus(GeneratedKeys(motions), Extract(motions, 1000), Extract(64, 900000));
+  return slot.get();
+}
+
+// The corpus of the benchmark's second argument, or nullptr after skipping
+// the benchmark (no shared data).
+const Corpus* CorpusFor(benchmark::State& state) {
+  const Corpus* c = CorpusOf(state.range(1));
+  if (c == nullptr) state.SkipWithError("no BVH files under ../shared/data/bvh/cmu-iclone");
   return c;
 }
 
 const std::vector<float>& MatrixOf(const Corpus& c) {
   if (!c.matrix.empty()) return c.matrix;
-  for (size_t i = 0; i < c.index->motion_count(); ++i) {
-    char key[32];
-    std::snprintf(key, sizeof key, "m%06u", static_cast<uint32_t>(i));
-    for (uint32_t f = 0;; ++f) {
-      auto row = c.index->StoredFeatures(key, f);
-      if (!row.ok()) break;
+  for (const IndexedSpan& m : c.motions) {
+    for (uint32_t f = m.first_frame; f < m.first_frame + m.rows; ++f) {
+      auto row = c.index->StoredFeatures(m.key, f);
+      if (!row.ok()) std::abort();
       c.matrix.insert(c.matrix.end(), row->begin(), row->end());
     }
   }
@@ -121,7 +220,9 @@ void Report(benchmark::State& state, const Corpus& c) {
 }
 
 void BM_PoseSearch(benchmark::State& state, bool bounds) {
-  const Corpus& c = CorpusOf(state.range(1));
+  const Corpus* corpus = CorpusFor(state);
+  if (corpus == nullptr) return;
+  const Corpus& c = *corpus;
   PoseSearchOptions options;
   options.k = state.range(0);
   size_t q = 0;
@@ -142,7 +243,9 @@ void BM_PoseSearch(benchmark::State& state, bool bounds) {
 }
 
 void BM_FaissFlat(benchmark::State& state) {
-  const Corpus& c = CorpusOf(state.range(1));
+  const Corpus* corpus = CorpusFor(state);
+  if (corpus == nullptr) return;
+  const Corpus& c = *corpus;
   omp_set_num_threads(1);
   faiss::IndexFlatL2 index(c.dims);
   index.add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), MatrixOf(c).data());
@@ -194,7 +297,9 @@ std::unique_ptr<faiss::IndexHNSWFlat> BuiltHnsw(const Corpus& c) {
 }
 
 void BM_FaissHnsw(benchmark::State& state) {
-  const Corpus& c = CorpusOf(state.range(1));
+  const Corpus* corpus = CorpusFor(state);
+  if (corpus == nullptr) return;
+  const Corpus& c = *corpus;
   omp_set_num_threads(1);
   static std::map<uint64_t, std::unique_ptr<faiss::IndexHNSWFlat>> built;
   auto& index = built[state.range(1)];
@@ -214,12 +319,7 @@ void BM_FaissHnsw(benchmark::State& state) {
     auto exact = c.index->Search(c.queries[q], options);
     std::set<std::pair<std::string, uint32_t>> truth;
     for (const PoseMatch& m : exact->matches) truth.insert({std::string(m.key), m.frame});
-    auto location = [&](faiss::Index::idx_t row) {
-      uint64_t r = static_cast<uint64_t>(row);
-      char key[32];
-      std::snprintf(key, sizeof key, "m%06u", static_cast<uint32_t>(r / 1880));
-      return std::pair<std::string, uint32_t>{key, static_cast<uint32_t>(r % 1880)};
-    };
+    auto location = [&](faiss::Index::idx_t row) { return c.Location(static_cast<uint64_t>(row)); };
     hit1 += location(l10[0]) == std::pair<std::string, uint32_t>{std::string(exact->matches[0].key),
                                                                  exact->matches[0].frame};
     for (faiss::Index::idx_t row : l10) hit10 += truth.count(location(row)) / 10.0;
@@ -248,7 +348,9 @@ using KdTree =
                                         MatrixAdaptor, -1, size_t>;
 
 void BM_Nanoflann(benchmark::State& state) {
-  const Corpus& c = CorpusOf(state.range(1));
+  const Corpus* corpus = CorpusFor(state);
+  if (corpus == nullptr) return;
+  const Corpus& c = *corpus;
   static std::map<uint64_t, std::pair<std::unique_ptr<MatrixAdaptor>, std::unique_ptr<KdTree>>>
       built;
   auto& slot = built[state.range(1)];
@@ -272,7 +374,7 @@ void BM_Nanoflann(benchmark::State& state) {
 
 // Segments of 200 frames spread evenly, covering `per_mille` of the 1M frames.
 void BM_PoseSearchFiltered(benchmark::State& state) {
-  const Corpus& c = CorpusOf(1000000);
+  const Corpus& c = *CorpusOf(1000000);
   const uint64_t per_mille = state.range(0);
   std::vector<PoseSegment> segments;
   const uint32_t motions = static_cast<uint32_t>(c.index->motion_count());
@@ -310,6 +412,24 @@ void BM_Features(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * motion.frame_count);
 }
 
+// What opening a PoseIndex costs past reading the sections: normalising the
+// rows, the bounds, the block tree (PoseIndex::Build over stored features).
+void BM_PoseIndexBuild(benchmark::State& state) {
+  const uint32_t motions = MotionsFor(state.range(0));
+  static std::map<uint32_t, std::vector<MotionFeatures>> extracted;
+  std::vector<MotionFeatures>& features = extracted[motions];
+  if (features.empty()) features = Extract(motions, 1000);
+  const std::vector<std::string> keys = GeneratedKeys(motions);
+  uint64_t frames = 0;
+  for (auto _ : state) {
+    auto index = PoseIndex::Build(FeatureSchema::Default(), IndexInput(keys, features));
+    frames = (*index)->frame_count();
+    benchmark::DoNotOptimize(index->get());
+  }
+  state.counters["frames"] = static_cast<double>(frames);
+  state.SetItemsProcessed(state.iterations() * frames);
+}
+
 void Sizes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"k", "frames"});
   for (int64_t frames : {50000, 1000000}) {
@@ -322,17 +442,31 @@ void SmallSizes(benchmark::internal::Benchmark* b) {
   for (int64_t k : {1, 10}) b->Args({k, 50000});
 }
 
+// The shared CMU iClone motions (the second argument names the corpus, not a size).
+void CmuIclone(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"k", "cmu_iclone"});
+  for (int64_t k : {1, 10}) b->Args({k, kCmuIclone});
+}
+
 void LargeSizes(benchmark::internal::Benchmark* b, int64_t frames) {
   b->ArgNames({"k", "frames"});
   for (int64_t k : {1, 10}) b->Args({k, frames});
 }
 
 BENCHMARK(BM_Features)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoseIndexBuild)->ArgName("frames")->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PoseSearch, bounds, true)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PoseSearch, plain_scan, false)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FaissFlat)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FaissHnsw)->Apply(SmallSizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Nanoflann)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PoseSearch, bounds, true)->Apply(CmuIclone)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PoseSearch, plain_scan, false)
+    ->Apply(CmuIclone)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FaissFlat)->Apply(CmuIclone)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FaissHnsw)->Apply(CmuIclone)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Nanoflann)->Apply(CmuIclone)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PoseSearchFiltered)
     ->ArgName("pass_per_mille")
     ->Arg(10)
