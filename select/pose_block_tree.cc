@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -14,39 +15,76 @@ using pose_kernels::Cost;
 constexpr uint64_t kFanout = BlockTree::kFanout;
 constexpr uint64_t kLeafRows = BlockTree::kLeafRows;
 
+// The direction along which the centres of `blocks` vary most, estimated by
+// power iteration on at most kSample of them (evenly spaced), started from
+// the axis of largest variance.
+constexpr size_t kSample = 1024;
+constexpr int kIterations = 8;
+
+std::vector<double> PrincipalDirection(std::span<const uint32_t> blocks,
+                                       const std::vector<float>& centres, uint32_t dims,
+                                       std::vector<double>* mean) {
+  const size_t step = std::max<size_t>(1, blocks.size() / kSample);
+  std::vector<const float*> sample;
+  for (size_t i = 0; i < blocks.size(); i += step) {
+    sample.push_back(centres.data() + size_t{blocks[i]} * dims);
+  }
+  mean->assign(dims, 0.0);
+  for (const float* c : sample) {
+    for (uint32_t d = 0; d < dims; ++d) (*mean)[d] += c[d];
+  }
+  for (double& m : *mean) m /= static_cast<double>(sample.size());
+  std::vector<double> variance(dims, 0.0);
+  for (const float* c : sample) {
+    for (uint32_t d = 0; d < dims; ++d) variance[d] += (c[d] - (*mean)[d]) * (c[d] - (*mean)[d]);
+  }
+  std::vector<double> direction(dims, 0.0);
+  direction[std::max_element(variance.begin(), variance.end()) - variance.begin()] = 1.0;
+  std::vector<double> next(dims);
+  for (int iteration = 0; iteration < kIterations; ++iteration) {
+    std::fill(next.begin(), next.end(), 0.0);
+    for (const float* c : sample) {
+      double along = 0.0;
+      for (uint32_t d = 0; d < dims; ++d) along += (c[d] - (*mean)[d]) * direction[d];
+      for (uint32_t d = 0; d < dims; ++d) next[d] += along * (c[d] - (*mean)[d]);
+    }
+    double norm = 0.0;
+    for (double x : next) norm += x * x;
+    if (!(norm > 0.0)) break;  // all sampled centres equal: keep the axis
+    norm = std::sqrt(norm);
+    for (uint32_t d = 0; d < dims; ++d) direction[d] = next[d] / norm;
+  }
+  return direction;
+}
+
 // Orders `blocks` (a range of leaf_order) so that every aligned run of
-// kFanout^j blocks is a subtree of median splits: the range is cut along the
-// dimension where its blocks' centres vary most, the first part's size
-// rounded up to a multiple of the largest power of the fanout below the
-// range's size, so that the nodes formed later from consecutive blocks do not
-// straddle a cut.
-void OrderBlocks(std::span<uint32_t> blocks, const std::vector<float>& centres, uint32_t dims) {
+// kFanout^j blocks is a subtree of median splits: the range is cut across the
+// direction its blocks' centres vary most along (so that a node's blocks lie
+// close together in every dimension, not only in the few a split by axis
+// would have cut), the first part's size rounded up to a multiple of the
+// largest power of the fanout below the range's size, so that the nodes
+// formed later from consecutive blocks do not straddle a cut. `keyed` is
+// scratch space.
+void OrderBlocks(std::span<uint32_t> blocks, const std::vector<float>& centres, uint32_t dims,
+                 std::vector<std::pair<double, uint32_t>>* keyed) {
   const uint64_t n = blocks.size();
   if (n <= kFanout) return;
   uint64_t unit = kFanout;
   while (unit * kFanout < n) unit *= kFanout;
   const uint64_t first = (n / 2 + unit - 1) / unit * unit;
-  uint32_t widest = 0;
-  double widest_spread = -1.0;
-  for (uint32_t d = 0; d < dims; ++d) {
-    double sum = 0, sum2 = 0;
-    for (uint32_t b : blocks) {
-      const double c = centres[size_t{b} * dims + d];
-      sum += c;
-      sum2 += c * c;
-    }
-    const double spread = sum2 - sum * sum / n;
-    if (spread > widest_spread) {
-      widest_spread = spread;
-      widest = d;
-    }
+  std::vector<double> mean;
+  const std::vector<double> direction = PrincipalDirection(blocks, centres, dims, &mean);
+  keyed->clear();
+  for (uint32_t b : blocks) {
+    const float* c = centres.data() + size_t{b} * dims;
+    double along = 0.0;
+    for (uint32_t d = 0; d < dims; ++d) along += (c[d] - mean[d]) * direction[d];
+    keyed->push_back({along, b});
   }
-  std::nth_element(blocks.begin(), blocks.begin() + first, blocks.end(),
-                   [&](uint32_t a, uint32_t b) {
-                     return centres[size_t{a} * dims + widest] < centres[size_t{b} * dims + widest];
-                   });
-  OrderBlocks(blocks.first(first), centres, dims);
-  OrderBlocks(blocks.subspan(first), centres, dims);
+  std::nth_element(keyed->begin(), keyed->begin() + first, keyed->end());
+  for (uint64_t i = 0; i < n; ++i) blocks[i] = (*keyed)[i].second;
+  OrderBlocks(blocks.first(first), centres, dims, keyed);
+  OrderBlocks(blocks.subspan(first), centres, dims, keyed);
 }
 
 // The nodes over `children` children, each node's box the union of its
@@ -181,7 +219,8 @@ BlockTree BuildBlockTree(std::vector<float> lo16, std::vector<float> hi16, uint3
   }
   tree.leaf_order.resize(blocks);
   std::iota(tree.leaf_order.begin(), tree.leaf_order.end(), 0u);
-  OrderBlocks(tree.leaf_order, centres, dims);
+  std::vector<std::pair<double, uint32_t>> keyed;
+  OrderBlocks(tree.leaf_order, centres, dims, &keyed);
   tree.leaf_slot.resize(blocks);
   tree.leaf_lo.resize(lo16.size());
   tree.leaf_hi.resize(hi16.size());
