@@ -23,9 +23,9 @@
 // index is built), and BM_FaissHnsw at 1M frames (recall at 1 and 10 against the exact search).
 // MOCAPDB_BENCH_CACHE=DIR keeps the HNSW graphs in DIR between runs (BuiltHnsw).
 //
-// Each iteration is one query, cycling through 256 of them, normalised with the database's
-// statistics. Every engine indexes the same normalised, weighted vectors, so the squared L2
-// distance is the pose cost.
+// Each iteration is one query, cycling through 2,048 of them (HNSW's recall is measured over all
+// of them), normalised with the database's statistics. Every engine indexes the same normalised,
+// weighted vectors, so the squared L2 distance is the pose cost.
 #include <benchmark/benchmark.h>
 #include <faiss/IndexFlat.h>
 #include <faiss/IndexHNSW.h>
@@ -51,7 +51,7 @@ namespace mocapdb {
 namespace {
 
 constexpr uint32_t kFramesPerMotion = 2000;
-constexpr size_t kQueries = 256;
+constexpr size_t kQueries = 2048;
 
 // The complete frames of one motion as rows of the index.
 struct IndexedSpan {

@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """Writes bench/REPORT.md and bench/plots/*.png from bench/results/*.json.
 
+Sections of the existing REPORT.md that no generator writes (hand-written
+measurements) are kept, each after the section it followed.
 Python 3 standard library only; plots with gnuplot (pngcairo if present,
 else png). Run by bench/run after the benchmarks; can be rerun alone:
     python3 bench/report.py
+    python3 bench/report.py --pose-search-plot   # only bench/plots/pose_search.png
 Benchmark names follow bench/baselines/harness.h:
     BM_<workload>/<engine>/<layout>/<shape>/<part>[/<warm|cold>]
 """
@@ -1088,7 +1091,9 @@ def sampling_section(runs):
 
 
 def others_section(runs):
-    mine = ("paper_", "import_breakdown_bench", "sample_bench", "basex_query_bench")
+    # pose_search_*: the hand-written "Pose search" section and its plot.
+    mine = ("paper_", "import_breakdown_bench", "sample_bench", "basex_query_bench",
+            "pose_search_")
     programs = sorted({r["program"] for r in runs.values() if not r["program"].startswith(mine)})
     text = []
     for program in programs:
@@ -1186,7 +1191,78 @@ with a reason on tmpfs), `BENCH_MIN_TIME` for longer runs, `MOCAPDB_DATA` for th
 """
 
 
+def pose_search_plot():
+    """Issue 15: CPU time per 1-NN query against the frames indexed, every engine, from
+    pose_search_bench.json (the default run) and pose_search_large.json
+    (MOCAPDB_BENCH_LARGE=1: 10M frames, HNSW at 1M), generated corpora only. Returns the PNG
+    path or None."""
+    points = {}
+    for file in ("pose_search_bench.json", "pose_search_large.json"):
+        try:
+            with open(os.path.join(RESULTS, file)) as f:
+                data = json.load(f)
+        except (OSError, json.JSONDecodeError):
+            continue
+        for run in data.get("benchmarks", []):
+            match = re.match(r"BM_(PoseSearch/bounds|PoseSearch/plain_scan|FaissFlat|FaissHnsw|"
+                             r"Nanoflann)/k:1/frames:\d+$", run.get("name", ""))
+            if not match or run.get("run_type") == "aggregate" or "frames" not in run:
+                continue
+            cpu = run["cpu_time"] * {"ns": 1e-3, "us": 1.0, "ms": 1e3}[run["time_unit"]]
+            points.setdefault(match.group(1), {})[run["frames"]] = cpu
+    names = {"PoseSearch/bounds": "mocapdb PoseIndex (exact)",
+             "PoseSearch/plain_scan": "plain scan (exact, the floor without bounds)",
+             "FaissFlat": "FAISS IndexFlatL2 (exact)",
+             "FaissHnsw": "FAISS IndexHNSWFlat (approximate)",
+             "Nanoflann": "nanoflann kd-tree (exact)"}
+    series = [(names[key], sorted(points[key].items()), key == "FaissHnsw", i)
+              for i, key in enumerate(names) if key in points]
+    return plot("pose_search.png", "Pose search: one exact 1-NN query, CPU time",
+                "frames indexed", "us per query", series)
+
+
+def level2_chunks(text):
+    """[(heading or None, chunk)] split before each "## " line."""
+    chunks, heading, lines = [], None, []
+    for line in text.splitlines(keepends=True):
+        if line.startswith("## "):
+            chunks.append((heading, "".join(lines)))
+            heading, lines = line.strip(), []
+        lines.append(line)
+    chunks.append((heading, "".join(lines)))
+    return chunks
+
+
+def with_hand_written(generated, previous):
+    """`generated` with the "## " sections of `previous` that no generator writes (the
+    engineers' measurements and analyses, e.g. pose search), each kept after the generated
+    section it followed before."""
+    new = level2_chunks(generated)
+    written = {heading for heading, _ in new}
+    after, anchor = {}, None
+    for heading, chunk in level2_chunks(previous):
+        if heading in written:
+            anchor = heading
+        elif heading is not None:
+            after.setdefault(anchor, []).append(chunk)
+    out = []
+    for heading, chunk in new:
+        out.append(chunk)
+        if heading is None and None in after:
+            continue
+        out.extend(after.pop(heading, []))
+    preamble_extra = after.pop(None, [])
+    if preamble_extra:
+        out[1:1] = preamble_extra
+    for chunks in after.values():  # anchors no longer written: at the end
+        out.extend(chunks)
+    return "".join(out)
+
+
 def main():
+    if sys.argv[1:] == ["--pose-search-plot"]:
+        print(pose_search_plot() or "report.py: no pose search results to plot")
+        return
     runs, contexts = load_results()
     sections = [
         "# mocapdb benchmarks: the paper's experiments against Berkeley DB, Tokyo Cabinet and LMDB\n",
@@ -1218,8 +1294,13 @@ def main():
         COMPARABILITY,
         REPRODUCE,
     ]
+    text = "\n".join(s for s in sections if s)
+    if os.path.exists(REPORT):
+        with open(REPORT) as f:
+            text = with_hand_written(text, f.read())
+    pose_search_plot()
     with open(REPORT, "w") as f:
-        f.write("\n".join(s for s in sections if s))
+        f.write(text)
     print(f"report.py: wrote {REPORT} from {len(runs)} benchmark results")
 
 
