@@ -6,7 +6,6 @@ measurements) are kept, each after the section it followed.
 Python 3 standard library only; plots with gnuplot (pngcairo if present,
 else png). Run by bench/run after the benchmarks; can be rerun alone:
     python3 bench/report.py
-    python3 bench/report.py --pose-search-plot   # only bench/plots/pose_search.png
 Benchmark names follow bench/baselines/harness.h:
     BM_<workload>/<engine>/<layout>/<shape>/<part>[/<warm|cold>]
 """
@@ -1191,12 +1190,11 @@ with a reason on tmpfs), `BENCH_MIN_TIME` for longer runs, `MOCAPDB_DATA` for th
 """
 
 
-def pose_search_plot():
-    """Issue 15: CPU time per 1-NN query against the frames indexed, every engine, from
-    pose_search_bench.json (the default run) and pose_search_large.json
-    (MOCAPDB_BENCH_LARGE=1: 10M frames, HNSW at 1M), generated corpora only. Returns the PNG
-    path or None."""
-    points = {}
+def load_pose_search():
+    """Name -> run of pose_search_bench.json (the default run and the shared CMU set) and
+    pose_search_large.json (MOCAPDB_BENCH_LARGE=1: 10M frames, HNSW at 1M; it wins on a name in
+    both)."""
+    runs = {}
     for file in ("pose_search_bench.json", "pose_search_large.json"):
         try:
             with open(os.path.join(RESULTS, file)) as f:
@@ -1204,21 +1202,83 @@ def pose_search_plot():
         except (OSError, json.JSONDecodeError):
             continue
         for run in data.get("benchmarks", []):
-            match = re.match(r"BM_(PoseSearch/bounds|PoseSearch/plain_scan|FaissFlat|FaissHnsw|"
-                             r"Nanoflann)/k:1/frames:\d+$", run.get("name", ""))
-            if not match or run.get("run_type") == "aggregate" or "frames" not in run:
-                continue
-            cpu = run["cpu_time"] * {"ns": 1e-3, "us": 1.0, "ms": 1e3}[run["time_unit"]]
-            points.setdefault(match.group(1), {})[run["frames"]] = cpu
-    names = {"PoseSearch/bounds": "mocapdb PoseIndex (exact)",
-             "PoseSearch/plain_scan": "plain scan (exact, the floor without bounds)",
-             "FaissFlat": "FAISS IndexFlatL2 (exact)",
-             "FaissHnsw": "FAISS IndexHNSWFlat (approximate)",
-             "Nanoflann": "nanoflann kd-tree (exact)"}
-    series = [(names[key], sorted(points[key].items()), key == "FaissHnsw", i)
-              for i, key in enumerate(names) if key in points]
-    return plot("pose_search.png", "Pose search: one exact 1-NN query, CPU time",
-                "frames indexed", "us per query", series)
+            if run.get("run_type") != "aggregate":
+                runs[run["name"]] = run
+    return runs
+
+
+def cpu_us(run, key="cpu_time"):
+    return run[key] * {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[run["time_unit"]]
+
+
+POSE_ENGINES = [
+    ("PoseSearch/bounds", "mocapdb PoseIndex::Search (exact)"),
+    ("PoseSearch/plain_scan", "plain scan of the same rows (exact, the floor without bounds)"),
+    ("FaissFlat", "FAISS IndexFlatL2 (exact)"),
+    ("FaissHnsw", "FAISS IndexHNSWFlat, M 32, efConstruction 64, efSearch 64 (approximate)"),
+    ("Nanoflann", "nanoflann kd-tree, leaf 16 (exact)"),
+]
+POSE_CORPORA = [("cmu_iclone:1", "CMU iClone (real), 16,492 frames"),
+                ("frames:50000", "50,760 frames"), ("frames:1000000", "1,000,160 frames"),
+                ("frames:10000000", "10,001,600 frames")]
+
+
+def pose_search_plot(runs):
+    """Issue 15: CPU time per 1-NN query against the frames indexed, every engine, generated
+    corpora. Returns the PNG path or None."""
+    series = []
+    for i, (key, title) in enumerate(POSE_ENGINES):
+        points = sorted((r["frames"], cpu_us(r)) for name, r in runs.items()
+                        if re.fullmatch(rf"BM_{key}/k:1/frames:\d+", name) and "frames" in r)
+        series.append((title, points, key == "FaissHnsw", i))
+    return plot("pose_search.png", "Pose search: one 1-NN query, CPU time", "frames indexed",
+                "us per query", series)
+
+
+def pose_search_section():
+    """Issue 15: the table of every engine on every corpus, and the plot."""
+    runs = load_pose_search()
+    if not runs:
+        return ""
+    rows = []
+    for key, title in POSE_ENGINES:
+        for k in (1, 10):
+            cells = []
+            for corpus, _ in POSE_CORPORA:
+                r = runs.get(f"BM_{key}/k:{k}/{corpus}")
+                if r is None:
+                    cells.append("not run")
+                    continue
+                cell = f"{fmt_us(cpu_us(r))} ({fmt_us(cpu_us(r, 'real_time'))})"
+                if key == "FaissHnsw" and k == 1:
+                    cell += f", recall@1 {r['recall_at_1']:.4f}, @10 {r['recall_at_10']:.4f}"
+                if key == "PoseSearch/bounds":
+                    cell += f", {r['evaluated_share'] * 100:.3g}% of rows costed"
+                cells.append(cell)
+            rows.append([f"{title}, k={k}"] + cells)
+    text = ["## Pose search: every engine on every corpus (issue 15)\n\n",
+            "CPU time per query (wall-clock in brackets), from `bench/results/pose_search_bench.json` "
+            "(`build/bench/pose_search_bench`) and `pose_search_large.json` (the same with "
+            "`MOCAPDB_BENCH_LARGE=1`: 10M frames, HNSW at 1M); the runs' load average is in "
+            "Machine above, the analysis in the next section. Every engine indexes the same "
+            "normalised, weighted 27-value rows; queries are frames of motions held out of the "
+            "database.\n",
+            table(["engine"] + [title for _, title in POSE_CORPORA], rows)]
+    for name, what in (("BM_Features", "feature extraction (one 20,000-frame motion)"),
+                       ("BM_PoseIndexBuild/frames:1000000",
+                        "PoseIndex::Build over 1M frames of stored features (what Open adds)")):
+        r = runs.get(name)
+        if r:
+            text.append(f"- {what}: {fmt_us(cpu_us(r))} CPU, "
+                        f"{r['items_per_second'] / 1e6:.2f}M frames/s\n")
+    r = runs.get("BM_PoseSearch/bounds/k:1/frames:1000000")
+    if r:
+        share = r["index_bytes_per_frame"] / r["feature_bytes_per_frame"] * 100
+        text.append(f"- index memory: {r['index_bytes_per_frame']:.1f} bytes per frame of bounds "
+                    f"and tree against {r['feature_bytes_per_frame']:.0f} of normalised "
+                    f"features ({share:.1f}%)\n")
+    text.append("\n" + image(pose_search_plot(runs), "time per 1-NN query against frames"))
+    return "".join(text)
 
 
 def level2_chunks(text):
@@ -1260,9 +1320,6 @@ def with_hand_written(generated, previous):
 
 
 def main():
-    if sys.argv[1:] == ["--pose-search-plot"]:
-        print(pose_search_plot() or "report.py: no pose search results to plot")
-        return
     runs, contexts = load_results()
     sections = [
         "# mocapdb benchmarks: the paper's experiments against Berkeley DB, Tokyo Cabinet and LMDB\n",
@@ -1291,6 +1348,7 @@ def main():
         others_section(runs),
         skipped_section(runs),
         python_section(),
+        pose_search_section(),
         COMPARABILITY,
         REPRODUCE,
     ]
@@ -1298,7 +1356,6 @@ def main():
     if os.path.exists(REPORT):
         with open(REPORT) as f:
             text = with_hand_written(text, f.read())
-    pose_search_plot()
     with open(REPORT, "w") as f:
         f.write(text)
     print(f"report.py: wrote {REPORT} from {len(runs)} benchmark results")
