@@ -205,7 +205,7 @@ uint64_t BlockTree::bytes() const {
   return bytes;
 }
 
-BlockTree BuildBlockTree(std::vector<float> lo16, std::vector<float> hi16, uint32_t dims,
+BlockTree BuildBlockTree(const IndexFloats& lo16, const IndexFloats& hi16, uint32_t dims,
                          uint32_t stride) {
   BlockTree tree;
   tree.stride = stride;

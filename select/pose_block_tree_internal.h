@@ -15,6 +15,7 @@
 #include <span>
 #include <vector>
 
+#include "select/huge_page_allocator_internal.h"
 #include "select/pose_scan_internal.h"
 
 namespace mocapdb::internal {
@@ -23,8 +24,8 @@ struct BlockTree {
   static constexpr uint32_t kLeafRows = 16;  // PoseIndex::kSmallBlock
   static constexpr uint32_t kFanout = 16;
   struct Level {
-    uint64_t count = 0;         // nodes
-    std::vector<float> lo, hi;  // node n's box at n * stride
+    uint64_t count = 0;  // nodes
+    IndexFloats lo, hi;  // node n's box at n * stride
   };
   uint32_t stride = 0;
   // The leaves: blocks of 16 rows (block b: rows [16 b, 16 b + 16)) in tree
@@ -32,7 +33,7 @@ struct BlockTree {
   // contiguous; leaf_slot is the inverse of leaf_order.
   std::vector<uint32_t> leaf_order;  // block of each slot
   std::vector<uint32_t> leaf_slot;   // slot of each block
-  std::vector<float> leaf_lo, leaf_hi;
+  IndexFloats leaf_lo, leaf_hi;
   // levels[0]'s node n holds the leaves in slots [16 n, 16 n + 16);
   // levels[i]'s node n holds nodes [16 n, 16 n + 16) of levels[i - 1];
   // levels.back() is the root alone.
@@ -44,7 +45,7 @@ struct BlockTree {
 
 // Over the blocks of 16 rows whose boxes (block b's at b * stride) are lo16
 // and hi16; the first `dims` floats of each box order them.
-BlockTree BuildBlockTree(std::vector<float> lo16, std::vector<float> hi16, uint32_t dims,
+BlockTree BuildBlockTree(const IndexFloats& lo16, const IndexFloats& hi16, uint32_t dims,
                          uint32_t stride);
 
 // The k best of the rows inside `runs` (ascending, disjoint) into `top`: the

@@ -79,11 +79,11 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
       in += impl->dims;
     }
   }
-  std::vector<float> lo16, hi16;
+  internal::IndexFloats lo16, hi16;
   internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kSmallBlock, &lo16, &hi16);
   internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kLargeBlock, &impl->lo64,
                         &impl->hi64);
-  impl->tree = internal::BuildBlockTree(std::move(lo16), std::move(hi16), impl->dims, impl->stride);
+  impl->tree = internal::BuildBlockTree(lo16, hi16, impl->dims, impl->stride);
   return std::unique_ptr<PoseIndex>(new PoseIndex(std::move(impl)));
 }
 

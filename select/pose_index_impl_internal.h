@@ -29,8 +29,8 @@ struct PoseIndex::Impl {
   // after Build), so that each of many segments is found in O(1).
   std::unordered_map<std::string_view, size_t> motion_by_key;
   uint64_t rows = 0;
-  std::vector<float> values;  // rows * stride, normalised and weighted
-  std::vector<float> lo64, hi64;
+  internal::IndexFloats values;  // rows * stride, normalised and weighted
+  internal::IndexFloats lo64, hi64;
   internal::BlockTree tree;  // over the 16-row blocks, with their boxes
   std::optional<PhaseIndex> phases;
   std::vector<LeftOutMotion> left_out;  // by key

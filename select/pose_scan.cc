@@ -145,7 +145,7 @@ __attribute__((target_clones("avx2", "default"))) void ScanPieces(
 }
 
 void BuildBounds(const float* rows, uint64_t row_count, uint32_t stride, uint32_t block,
-                 std::vector<float>* lo, std::vector<float>* hi) {
+                 IndexFloats* lo, IndexFloats* hi) {
   const uint64_t blocks = (row_count + block - 1) / block;
   lo->assign(blocks * stride, std::numeric_limits<float>::infinity());
   hi->assign(blocks * stride, -std::numeric_limits<float>::infinity());

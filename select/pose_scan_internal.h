@@ -12,6 +12,8 @@
 #include <span>
 #include <vector>
 
+#include "select/huge_page_allocator_internal.h"
+
 namespace mocapdb::internal {
 
 // Rows [begin, end) of the index to scan, all belonging to one motion and one
@@ -84,6 +86,6 @@ void ScanPieces(const ScanData& data, std::span<const float> query,
 
 // Per-dimension minimum and maximum of each block of `block` rows.
 void BuildBounds(const float* rows, uint64_t row_count, uint32_t stride, uint32_t block,
-                 std::vector<float>* lo, std::vector<float>* hi);
+                 IndexFloats* lo, IndexFloats* hi);
 
 }  // namespace mocapdb::internal
