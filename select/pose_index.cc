@@ -74,6 +74,14 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
       for (uint32_t k = 0; k < impl->dims; ++k) {
         out[k] =
             static_cast<float>((in[k] - impl->mean[k]) / impl->scale[k]) * impl->root_weight[k];
+        // A NaN or infinity would make every bound and cost it touches meaningless.
+        if (!std::isfinite(out[k])) {
+          return Status::InvalidArgument("pose index: motion '" + motions[i].key + "' frame " +
+                                         std::to_string(uint64_t{motions[i].first_complete} + r) +
+                                         ": feature value " + std::to_string(k) +
+                                         " is not finite (" + std::to_string(in[k]) +
+                                         (std::isfinite(in[k]) ? ", normalised" : "") + ")");
+        }
       }
       out += impl->stride;
       in += impl->dims;

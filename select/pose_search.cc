@@ -1,6 +1,7 @@
 // PoseIndex::Search: candidates first (filter, exclusions, continuation), then
 // the bounded scan (spec/features.md section 6).
 #include <algorithm>
+#include <cmath>
 
 #include "select/pose_index_impl_internal.h"
 
@@ -68,6 +69,12 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
   if (query.size() != index.dims) {
     return Status::InvalidArgument("pose search: the query has " + std::to_string(query.size()) +
                                    " values, the schema " + std::to_string(index.dims));
+  }
+  for (size_t d = 0; d < query.size(); ++d) {
+    if (!std::isfinite(query[d])) {
+      return Status::InvalidArgument("pose search: query value " + std::to_string(d) +
+                                     " is not finite");
+    }
   }
   if (options.k == 0) return Status::InvalidArgument("pose search: k must be at least 1");
   if (options.filter && options.segments) {

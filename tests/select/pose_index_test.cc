@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -367,6 +368,24 @@ TEST(PoseIndex, BadQueriesAndOptionsAreErrors) {
   EXPECT_EQ(index->Search(q, options).status().message(), "pose search: no motion 'nope'");
   EXPECT_TRUE(index->StoredFeatures("nope", 0).status().IsNotFound());
   EXPECT_TRUE(index->StoredFeatures("m0", 1u << 30).status().IsInvalidArgument());
+  q[1] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(index->Search(q, {}).status().message(), "pose search: query value 1 is not finite");
+}
+
+TEST(PoseIndex, AFeatureThatIsNotFiniteIsAnErrorNamingItsPlace) {
+  FeatureSchema schema = SchemaWith(2);
+  auto motions = Generate(schema.dimensions(), 3, 2);
+  const uint32_t dims = schema.dimensions();
+  motions[1].values[size_t{4} * dims + 1] = std::numeric_limits<float>::infinity();
+  std::vector<PoseIndexMotion> in;
+  for (const GeneratedMotion& g : motions) {
+    in.push_back({g.key, g.first_complete, g.complete, g.values, g.stats});
+  }
+  auto index = PoseIndex::Build(schema, std::move(in));
+  ASSERT_TRUE(index.status().IsInvalidArgument());
+  EXPECT_EQ(index.status().message(), "pose index: motion '" + motions[1].key + "' frame " +
+                                          std::to_string(motions[1].first_complete + 4) +
+                                          ": feature value 1 is not finite (inf)");
 }
 
 }  // namespace
