@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Writes bench/REPORT.md and bench/plots/*.png from bench/results/*.json.
 
+Sections of the existing REPORT.md that no generator writes (hand-written
+measurements) are kept, each after the section it followed.
 Python 3 standard library only; plots with gnuplot (pngcairo if present,
 else png). Run by bench/run after the benchmarks; can be rerun alone:
     python3 bench/report.py
@@ -1088,7 +1090,9 @@ def sampling_section(runs):
 
 
 def others_section(runs):
-    mine = ("paper_", "import_breakdown_bench", "sample_bench", "basex_query_bench")
+    # pose_search_*: the hand-written "Pose search" section and its plot.
+    mine = ("paper_", "import_breakdown_bench", "sample_bench", "basex_query_bench",
+            "pose_search_")
     programs = sorted({r["program"] for r in runs.values() if not r["program"].startswith(mine)})
     text = []
     for program in programs:
@@ -1186,6 +1190,135 @@ with a reason on tmpfs), `BENCH_MIN_TIME` for longer runs, `MOCAPDB_DATA` for th
 """
 
 
+def load_pose_search():
+    """Name -> run of pose_search_bench.json (the default run and the shared CMU set) and
+    pose_search_large.json (MOCAPDB_BENCH_LARGE=1: 10M frames, HNSW at 1M; it wins on a name in
+    both)."""
+    runs = {}
+    for file in ("pose_search_bench.json", "pose_search_large.json"):
+        try:
+            with open(os.path.join(RESULTS, file)) as f:
+                data = json.load(f)
+        except (OSError, json.JSONDecodeError):
+            continue
+        for run in data.get("benchmarks", []):
+            if run.get("run_type") != "aggregate":
+                runs[run["name"]] = run
+    return runs
+
+
+def cpu_us(run, key="cpu_time"):
+    return run[key] * {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[run["time_unit"]]
+
+
+POSE_ENGINES = [
+    ("PoseSearch/bounds", "mocapdb PoseIndex::Search (exact)"),
+    ("PoseSearch/plain_scan", "plain scan of the same rows (exact, the floor without bounds)"),
+    ("FaissFlat", "FAISS IndexFlatL2 (exact)"),
+    ("FaissHnsw", "FAISS IndexHNSWFlat, M 32, efConstruction 64, efSearch 64 (approximate)"),
+    ("Nanoflann", "nanoflann kd-tree, leaf 16 (exact)"),
+]
+POSE_CORPORA = [("cmu_iclone:1", "CMU iClone (real), 16,492 frames"),
+                ("frames:50000", "50,760 frames"), ("frames:1000000", "1,000,160 frames"),
+                ("frames:10000000", "10,001,600 frames")]
+
+
+def pose_search_plot(runs):
+    """Issue 15: CPU time per 1-NN query against the frames indexed, every engine, generated
+    corpora. Returns the PNG path or None."""
+    series = []
+    for i, (key, title) in enumerate(POSE_ENGINES):
+        points = sorted((r["frames"], cpu_us(r)) for name, r in runs.items()
+                        if re.fullmatch(rf"BM_{key}/k:1/frames:\d+", name) and "frames" in r)
+        series.append((title, points, key == "FaissHnsw", i))
+    return plot("pose_search.png", "Pose search: one 1-NN query, CPU time", "frames indexed",
+                "us per query", series)
+
+
+def pose_search_section():
+    """Issue 15: the table of every engine on every corpus, and the plot."""
+    runs = load_pose_search()
+    if not runs:
+        return ""
+    rows = []
+    for key, title in POSE_ENGINES:
+        for k in (1, 10):
+            cells = []
+            for corpus, _ in POSE_CORPORA:
+                r = runs.get(f"BM_{key}/k:{k}/{corpus}")
+                if r is None:
+                    cells.append("not run")
+                    continue
+                cell = f"{fmt_us(cpu_us(r))} ({fmt_us(cpu_us(r, 'real_time'))})"
+                if key == "FaissHnsw" and k == 1:
+                    cell += f", recall@1 {r['recall_at_1']:.4f}, @10 {r['recall_at_10']:.4f}"
+                if key == "PoseSearch/bounds":
+                    cell += f", {r['evaluated_share'] * 100:.3g}% of rows costed"
+                cells.append(cell)
+            rows.append([f"{title}, k={k}"] + cells)
+    text = ["## Pose search: every engine on every corpus (issue 15)\n\n",
+            "CPU time per query (wall-clock in brackets), from `bench/results/pose_search_bench.json` "
+            "(`build/bench/pose_search_bench`) and `pose_search_large.json` (the same with "
+            "`MOCAPDB_BENCH_LARGE=1`: 10M frames, HNSW at 1M); the runs' load average is in "
+            "Machine above, the analysis in the next section. Every engine indexes the same "
+            "normalised, weighted 27-value rows; queries are frames of motions held out of the "
+            "database.\n",
+            table(["engine"] + [title for _, title in POSE_CORPORA], rows)]
+    for name, what in (("BM_Features", "feature extraction (one 20,000-frame motion)"),
+                       ("BM_PoseIndexBuild/frames:1000000",
+                        "PoseIndex::Build over 1M frames of stored features (what Open adds)")):
+        r = runs.get(name)
+        if r:
+            text.append(f"- {what}: {fmt_us(cpu_us(r))} CPU, "
+                        f"{r['items_per_second'] / 1e6:.2f}M frames/s\n")
+    r = runs.get("BM_PoseSearch/bounds/k:1/frames:1000000")
+    if r:
+        share = r["index_bytes_per_frame"] / r["feature_bytes_per_frame"] * 100
+        text.append(f"- index memory: {r['index_bytes_per_frame']:.1f} bytes per frame of bounds "
+                    f"and tree against {r['feature_bytes_per_frame']:.0f} of normalised "
+                    f"features ({share:.1f}%)\n")
+    text.append("\n" + image(pose_search_plot(runs), "time per 1-NN query against frames"))
+    return "".join(text)
+
+
+def level2_chunks(text):
+    """[(heading or None, chunk)] split before each "## " line."""
+    chunks, heading, lines = [], None, []
+    for line in text.splitlines(keepends=True):
+        if line.startswith("## "):
+            chunks.append((heading, "".join(lines)))
+            heading, lines = line.strip(), []
+        lines.append(line)
+    chunks.append((heading, "".join(lines)))
+    return chunks
+
+
+def with_hand_written(generated, previous):
+    """`generated` with the "## " sections of `previous` that no generator writes (the
+    engineers' measurements and analyses, e.g. pose search), each kept after the generated
+    section it followed before."""
+    new = level2_chunks(generated)
+    written = {heading for heading, _ in new}
+    after, anchor = {}, None
+    for heading, chunk in level2_chunks(previous):
+        if heading in written:
+            anchor = heading
+        elif heading is not None:
+            after.setdefault(anchor, []).append(chunk)
+    out = []
+    for heading, chunk in new:
+        out.append(chunk)
+        if heading is None and None in after:
+            continue
+        out.extend(after.pop(heading, []))
+    preamble_extra = after.pop(None, [])
+    if preamble_extra:
+        out[1:1] = preamble_extra
+    for chunks in after.values():  # anchors no longer written: at the end
+        out.extend(chunks)
+    return "".join(out)
+
+
 def main():
     runs, contexts = load_results()
     sections = [
@@ -1215,11 +1348,16 @@ def main():
         others_section(runs),
         skipped_section(runs),
         python_section(),
+        pose_search_section(),
         COMPARABILITY,
         REPRODUCE,
     ]
+    text = "\n".join(s for s in sections if s)
+    if os.path.exists(REPORT):
+        with open(REPORT) as f:
+            text = with_hand_written(text, f.read())
     with open(REPORT, "w") as f:
-        f.write("\n".join(s for s in sections if s))
+        f.write(text)
     print(f"report.py: wrote {REPORT} from {len(runs)} benchmark results")
 
 

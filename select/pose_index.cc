@@ -74,15 +74,24 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
       for (uint32_t k = 0; k < impl->dims; ++k) {
         out[k] =
             static_cast<float>((in[k] - impl->mean[k]) / impl->scale[k]) * impl->root_weight[k];
+        // A NaN or infinity would make every bound and cost it touches meaningless.
+        if (!std::isfinite(out[k])) {
+          return Status::InvalidArgument("pose index: motion '" + motions[i].key + "' frame " +
+                                         std::to_string(uint64_t{motions[i].first_complete} + r) +
+                                         ": feature value " + std::to_string(k) +
+                                         " is not finite (" + std::to_string(in[k]) +
+                                         (std::isfinite(in[k]) ? ", normalised" : "") + ")");
+        }
       }
       out += impl->stride;
       in += impl->dims;
     }
   }
-  internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kSmallBlock, &impl->lo16,
-                        &impl->hi16);
+  internal::IndexFloats lo16, hi16;
+  internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kSmallBlock, &lo16, &hi16);
   internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kLargeBlock, &impl->lo64,
                         &impl->hi64);
+  impl->tree = internal::BuildBlockTree(lo16, hi16, impl->dims, impl->stride);
   return std::unique_ptr<PoseIndex>(new PoseIndex(std::move(impl)));
 }
 
@@ -137,8 +146,7 @@ double PoseIndex::mean(uint32_t d) const { return impl_->mean[d]; }
 double PoseIndex::scale(uint32_t d) const { return impl_->scale[d]; }
 uint64_t PoseIndex::feature_bytes() const { return impl_->values.size() * sizeof(float); }
 uint64_t PoseIndex::bound_bytes() const {
-  return (impl_->lo16.size() + impl_->hi16.size() + impl_->lo64.size() + impl_->hi64.size()) *
-         sizeof(float);
+  return (impl_->lo64.size() + impl_->hi64.size()) * sizeof(float) + impl_->tree.bytes();
 }
 
 Result<std::vector<float>> PoseIndex::StoredFeatures(std::string_view key, uint32_t frame) const {
