@@ -19,8 +19,7 @@
 
 namespace mocapdb::internal {
 
-// The layout an entry was stored with, and where its columns lie when its
-// extent is mapped at `extent`: what a MotionRef carries.
+// The layout an entry was stored with (what a MotionRef carries).
 inline Layout StoredLayoutOf(const file_format::MotionEntry& entry) {
   Layout layout;
   layout.mode = static_cast<AccessMode>(entry.mode);
@@ -30,8 +29,9 @@ inline Layout StoredLayoutOf(const file_format::MotionEntry& entry) {
   if (compressed) layout.zstd_level = entry.zstd_level;
   return layout;
 }
-// Written field by field into *space, wherever it lives (a ColumnSpace built
-// on the stack and copied into place stalls on the copy's loads).
+// Where an entry's columns lie when its extent is mapped at `extent`, written
+// field by field into *space wherever it lives (a ColumnSpace built on the
+// stack and copied into place stalls on the copy's loads).
 inline void FillColumnSpace(const file_format::MotionEntry& entry, const std::byte* extent,
                             ColumnSpace* space) {
   space->extent = extent;
@@ -128,7 +128,8 @@ class ColumnChecker {
   // refused (nullptr when it is fine; *ref is then filled in full). Every
   // field is written once and the bounds are 64-bit arithmetic with overflow
   // checks (a 128-bit product spilled to the stack, and a zero-filled
-  // ColumnRef written over again, were a third of the check).
+  // ColumnRef written over again, cost about 50 instructions of a nine-column
+  // plan).
   // REQUIRES: column < joint_count + translated columns of the motion.
   const char* Check(uint32_t column, ColumnRef* ref) const {
     file_format::ColumnDesc desc;
@@ -197,7 +198,7 @@ inline const char* CheckColumn(const ColumnSpace& space, uint32_t column, Column
   return ColumnChecker(space).Check(column, ref);
 }
 
-// The Corruption for column `column`, refused by CheckColumn for `why`,
+// The Corruption for column `column`, refused by a ColumnChecker for `why`,
 // naming the descriptor's file offset. Out of line: only damage reaches it.
 Status ColumnRefused(const MotionAccess& motion, uint32_t column, const char* why);
 

@@ -1,6 +1,7 @@
 // MotionRefAccess: the engine's only door to the private state of a MotionRef
-// and of a DatabaseSnapshot. Database::Find builds refs with Make; the read
-// paths take the snapshot, entry and column space back out. Internal: not
+// and of a DatabaseSnapshot. Database::Find builds refs with Point,
+// ForEachMotion with Make and SetMotion; the read paths take the snapshot,
+// entry and column space back out. Internal: not
 // installed.
 #pragma once
 

@@ -56,7 +56,8 @@ void StreamChunkPart(const ColumnRead& read, const std::byte* chunk, uint32_t lo
 // Copies frames [lo, hi) of one block for every read, not verifying, in one
 // pass over the columns, adjacent rotation rows two at a time: a read whose
 // asked frames fit one tile (a small Get) needs none of CopyBlockSpan's
-// passes, and their per-column tests were a fifth of a small Get's cost.
+// passes, whose per-column tests were a quarter of the executor's
+// instructions for 8 frames x 8 joints.
 void CopyTile(std::span<const ColumnRead> columns, uint32_t block, std::ptrdiff_t first_offset,
               uint32_t lo, uint32_t hi) {
   const uint32_t count = hi - lo;
