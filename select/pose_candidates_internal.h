@@ -1,13 +1,16 @@
 // The candidate rows of one PoseIndex search (spec/features.md section 6): the
 // rows of the segments (or of every motion), minus exclusions, end margins and
-// the continuation row, as ascending disjoint pieces. Built before the scan so
-// that the scan's cost is proportional to the frames that pass. Internal.
+// the continuation row, as ascending disjoint pieces that remember their
+// segment, and the same rows joined into runs for the scan. Built before the
+// scan so that the scan's cost is proportional to the frames that pass. The
+// preparation costs O(1) per segment when each motion's segments come in
+// order of their first frame (a PhaseQuery's hits do), O(log n) for a motion
+// with n segments in any other order, plus the pieces it makes. Internal.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "mocapdb/motion.h"
@@ -25,22 +28,34 @@ struct IndexedMotion {
 };
 
 struct SegmentInput {
-  size_t motion = 0;  // index into the motions
+  uint32_t motion = 0;  // index into the motions
   FrameRange frames;
   int64_t id = 0;  // reported as the pieces' segment
 };
 
 struct ExclusionInput {
-  size_t motion = 0;
+  uint32_t motion = 0;
   FrameRange frames;
 };
 
-// `segments` (in priority order; a frame in several belongs to the first) or,
-// when absent, every motion; minus `exclusions`, the last `end_margin` rows of
+struct CandidateRows {
+  // Ascending and disjoint; each belongs to one motion and one segment (-1
+  // without segments). What a matched row's segment is looked up in.
+  std::vector<RowPiece> pieces;
+  // The pieces with adjacent ones joined (segment -1): what the scan visits,
+  // so its work does not depend on how many segments cut the rows.
+  std::vector<RowPiece> runs;
+  uint64_t rows = 0;  // in the pieces
+  // The segment of `skip_row` when it was a candidate (it is then in no piece).
+  std::optional<int64_t> skipped_segment;
+};
+
+// `segments` (in priority order: a row in several belongs to the first) or,
+// when null, every motion; minus `exclusions`, the last `end_margin` rows of
 // each motion and `skip_row`.
-std::vector<RowPiece> CandidatePieces(const std::vector<IndexedMotion>& motions,
-                                      const std::optional<std::vector<SegmentInput>>& segments,
-                                      const std::vector<ExclusionInput>& exclusions,
-                                      uint32_t end_margin, std::optional<uint64_t> skip_row);
+CandidateRows Candidates(const std::vector<IndexedMotion>& motions,
+                         const std::vector<SegmentInput>* segments,
+                         const std::vector<ExclusionInput>& exclusions, uint32_t end_margin,
+                         std::optional<uint64_t> skip_row);
 
 }  // namespace mocapdb::internal

@@ -7,46 +7,14 @@
 namespace mocapdb {
 namespace {
 
-// Splits the piece holding `row` around it; returns the piece's segment, or
-// nullopt if no piece holds the row.
-std::optional<int64_t> TakeRow(uint64_t row, std::vector<internal::RowPiece>* pieces) {
-  auto it = std::upper_bound(pieces->begin(), pieces->end(), row,
+// The segment a matched row was reported in: the piece holding it, or the
+// continuation row's own. REQUIRES: pieces ascending, disjoint.
+int64_t SegmentOf(const internal::ScoredRow& scored,
+                  const std::vector<internal::RowPiece>& pieces) {
+  auto it = std::upper_bound(pieces.begin(), pieces.end(), scored.row,
                              [](uint64_t r, const internal::RowPiece& p) { return r < p.begin; });
-  if (it == pieces->begin()) return std::nullopt;
-  --it;
-  if (row >= it->end) return std::nullopt;
-  internal::RowPiece piece = *it;
-  it = pieces->erase(it);
-  if (row + 1 < piece.end) it = pieces->insert(it, {row + 1, piece.end, piece.segment});
-  if (piece.begin < row) pieces->insert(it, {piece.begin, row, piece.segment});
-  return piece.segment;
-}
-
-// The piece holding `row`, or nullptr. REQUIRES: pieces ascending, disjoint.
-const internal::RowPiece* PieceOf(uint64_t row, const std::vector<internal::RowPiece>& pieces) {
-  auto it = std::upper_bound(pieces.begin(), pieces.end(), row,
-                             [](uint64_t r, const internal::RowPiece& p) { return r < p.begin; });
-  if (it == pieces.begin() || row >= std::prev(it)->end) return nullptr;
-  return &*std::prev(it);
-}
-
-std::optional<int64_t> SegmentOf(uint64_t row, const std::vector<internal::RowPiece>& pieces) {
-  const internal::RowPiece* piece = PieceOf(row, pieces);
-  return piece ? std::optional<int64_t>(piece->segment) : std::nullopt;
-}
-
-// Adjacent pieces joined (segments dropped): the scan's cost then depends on
-// the rows that pass, not on how many segments they were cut into.
-std::vector<internal::RowPiece> Runs(const std::vector<internal::RowPiece>& pieces) {
-  std::vector<internal::RowPiece> runs;
-  for (const internal::RowPiece& p : pieces) {
-    if (!runs.empty() && runs.back().end == p.begin) {
-      runs.back().end = p.end;
-    } else {
-      runs.push_back({p.begin, p.end, -1});
-    }
-  }
-  return runs;
+  if (it == pieces.begin() || scored.row >= std::prev(it)->end) return scored.segment;
+  return std::prev(it)->segment;
 }
 
 }  // namespace
@@ -73,71 +41,91 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
   if (options.filter && options.segments) {
     return Status::InvalidArgument("pose search: give a filter or segments, not both");
   }
-  auto motion_index = [&](std::string_view key) -> Result<size_t> {
-    const internal::IndexedMotion* m = index.FindMotion(key);
+  // A key is looked up only when it differs from the previous one: segments
+  // and hits usually come grouped by motion.
+  const internal::IndexedMotion* last = nullptr;
+  auto find_motion = [&](std::string_view key) -> const internal::IndexedMotion* {
+    if (last == nullptr || last->key != key) last = index.FindMotion(key);
+    return last;
+  };
+  auto motion_index = [&](std::string_view key) -> Result<uint32_t> {
+    const internal::IndexedMotion* m = find_motion(key);
     if (m == nullptr) return Status::NotFound("pose search: no motion '" + std::string(key) + "'");
-    return static_cast<size_t>(m - index.motions.data());
+    return static_cast<uint32_t>(m - index.motions.data());
   };
 
+  // segments[i].id indexes the hits (or options.segments): their frames are
+  // what a match reports.
   std::optional<std::vector<internal::SegmentInput>> segments;
-  std::vector<FrameRange> segment_frames;
+  std::vector<QueryHit> hits;
   if (options.filter) {
     if (!index.phases) {
       return Status::NotFound("pose search: the database has no phase index for the filter");
     }
-    MOCAPDB_ASSIGN_OR_RETURN(std::vector<QueryHit> hits, Evaluate(*index.phases, *options.filter));
+    MOCAPDB_ASSIGN_OR_RETURN(hits, Evaluate(*index.phases, *options.filter));
     segments.emplace();
-    for (const QueryHit& hit : hits) {
-      const internal::IndexedMotion* m = index.FindMotion(hit.key);
-      FrameRange frames{hit.start_frame.value_or(0), hit.end_frame.value_or(0)};
-      segment_frames.push_back(frames);
+    segments->reserve(hits.size());
+    for (size_t h = 0; h < hits.size(); ++h) {
+      const QueryHit& hit = hits[h];
       // A hit on a motion without raw data has no frames to search.
-      if (m == nullptr || !hit.start_frame || !hit.end_frame) continue;
-      segments->push_back({static_cast<size_t>(m - index.motions.data()), frames,
-                           static_cast<int64_t>(segment_frames.size() - 1)});
+      if (!hit.start_frame || !hit.end_frame) continue;
+      const internal::IndexedMotion* m = find_motion(hit.key);
+      if (m == nullptr) continue;
+      segments->push_back({static_cast<uint32_t>(m - index.motions.data()),
+                           {*hit.start_frame, *hit.end_frame},
+                           static_cast<int64_t>(h)});
     }
   } else if (options.segments) {
     segments.emplace();
-    for (const PoseSegment& s : *options.segments) {
-      MOCAPDB_ASSIGN_OR_RETURN(size_t m, motion_index(s.key));
-      segments->push_back({m, s.frames, static_cast<int64_t>(segment_frames.size())});
-      segment_frames.push_back(s.frames);
+    segments->reserve(options.segments->size());
+    for (size_t i = 0; i < options.segments->size(); ++i) {
+      const PoseSegment& s = (*options.segments)[i];
+      MOCAPDB_ASSIGN_OR_RETURN(uint32_t m, motion_index(s.key));
+      segments->push_back({m, s.frames, static_cast<int64_t>(i)});
     }
   }
+  auto segment_frames = [&](int64_t id) -> FrameRange {
+    if (options.filter) return {*hits[id].start_frame, *hits[id].end_frame};
+    return (*options.segments)[id].frames;
+  };
   std::vector<internal::ExclusionInput> exclusions;
   for (const ExcludedFrames& e : options.excluded) {
-    MOCAPDB_ASSIGN_OR_RETURN(size_t m, motion_index(e.key));
+    MOCAPDB_ASSIGN_OR_RETURN(uint32_t m, motion_index(e.key));
     exclusions.push_back({m, e.frames});
   }
-  std::vector<internal::RowPiece> pieces = internal::CandidatePieces(
-      index.motions, segments, exclusions, options.end_margin, std::nullopt);
+  // The continuation row, the frame after the current one if it is indexed.
+  std::optional<uint64_t> continuation;
+  if (options.current) {
+    MOCAPDB_ASSIGN_OR_RETURN(uint32_t m, motion_index(options.current->key));
+    const internal::IndexedMotion& motion = index.motions[m];
+    const uint64_t next = uint64_t{options.current->frame} + 1;
+    if (next >= motion.first_frame && next - motion.first_frame < motion.rows) {
+      continuation = motion.first_row + (next - motion.first_frame);
+    }
+  }
+  internal::CandidateRows candidates = internal::Candidates(
+      index.motions, segments ? &*segments : nullptr, exclusions, options.end_margin, continuation);
 
   std::vector<float> q(index.stride, 0.0f);
   std::copy(query.begin(), query.end(), q.begin());
   internal::TopK top(options.k);
   PoseSearchResult result;
-  if (options.current) {
-    MOCAPDB_ASSIGN_OR_RETURN(size_t m, motion_index(options.current->key));
-    const internal::IndexedMotion& motion = index.motions[m];
-    const uint64_t next = uint64_t{options.current->frame} + 1;
-    if (next >= motion.first_frame && next - motion.first_frame < motion.rows) {
-      const uint64_t row = motion.first_row + (next - motion.first_frame);
-      if (std::optional<int64_t> segment = TakeRow(row, &pieces)) {
-        float cost =
-            internal::RowCost(q.data(), index.values.data() + row * index.stride, index.stride) -
-            options.continuation_bias;
-        top.Offer(cost, row, *segment);
-        ++result.candidate_frames;
-        ++result.evaluated_frames;
-      }
-    }
+  result.candidate_frames = candidates.rows;
+  if (candidates.skipped_segment) {
+    const uint64_t row = *continuation;
+    float cost =
+        internal::RowCost(q.data(), index.values.data() + row * index.stride, index.stride) -
+        options.continuation_bias;
+    top.Offer(cost, row, *candidates.skipped_segment);
+    ++result.candidate_frames;
+    ++result.evaluated_frames;
   }
-  for (const internal::RowPiece& p : pieces) result.candidate_frames += p.end - p.begin;
 
   std::optional<std::chrono::steady_clock::time_point> deadline;
   if (options.budget) deadline = start + *options.budget;
   internal::ScanCounters counters;
-  internal::ScanPieces(index.scan_data(), q, Runs(pieces), use_bounds, deadline, &top, &counters);
+  internal::ScanPieces(index.scan_data(), q, candidates.runs, use_bounds, deadline, &top,
+                       &counters);
   result.evaluated_frames += counters.evaluated;
   result.budget_exhausted = counters.budget_exhausted;
 
@@ -149,10 +137,10 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
     match.cost = scored.cost;
     // The scan saw runs without segments; the pieces say whose a row is (the
     // continuation row, taken out of them, was offered with its own).
-    const int64_t segment = segments ? SegmentOf(scored.row, pieces).value_or(scored.segment) : -1;
+    const int64_t segment = segments ? SegmentOf(scored, candidates.pieces) : -1;
     if (segment >= 0) {
       match.segment = segment;
-      match.segment_frames = segment_frames[segment];
+      match.segment_frames = segment_frames(segment);
     }
     result.matches.push_back(match);
   }
