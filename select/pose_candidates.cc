@@ -1,8 +1,7 @@
 #include <algorithm>
-#include <functional>
-#include <limits>
 
 #include "select/pose_candidates_internal.h"
+#include "select/segment_owners_internal.h"
 
 namespace mocapdb::internal {
 namespace {
@@ -19,81 +18,6 @@ Interval LocalRowsOf(const IndexedMotion& m, FrameRange frames, uint32_t end_mar
   const uint64_t begin = frames.begin > m.first_frame ? frames.begin - m.first_frame : 0;
   const uint64_t end = frames.end > m.first_frame ? frames.end - m.first_frame : 0;
   return {std::min(begin, run_end), std::min(end, run_end)};
-}
-
-// One non-empty segment inside its motion: local rows and its position in the
-// query's order (the lower, the higher its priority).
-struct LocalSegment {
-  uint32_t begin = 0;
-  uint32_t end = 0;
-  uint32_t priority = 0;
-};
-
-// Appends the pieces of one motion to `pieces`, joining a piece to the one
-// before it when both are one segment's.
-class PieceWriter {
- public:
-  PieceWriter(const std::vector<SegmentInput>& segments, std::vector<RowPiece>* pieces)
-      : segments_(segments), pieces_(pieces) {}
-  void StartMotion(uint64_t first_row) { first_row_ = first_row; }
-  void Add(uint32_t begin, uint32_t end, uint32_t priority) {
-    const uint64_t b = first_row_ + begin, e = first_row_ + end;
-    const int64_t id = segments_[priority].id;
-    if (!pieces_->empty() && pieces_->back().end == b && pieces_->back().segment == id) {
-      pieces_->back().end = e;
-    } else {
-      pieces_->push_back({b, e, id});
-    }
-  }
-
- private:
-  const std::vector<SegmentInput>& segments_;
-  std::vector<RowPiece>* pieces_;
-  uint64_t first_row_ = 0;
-};
-
-bool ByBeginThenPriority(const LocalSegment& a, const LocalSegment& b) {
-  return a.begin < b.begin || (a.begin == b.begin && a.priority < b.priority);
-}
-
-// The rows each of one motion's segments owns. When the segments, in priority
-// order, also ascend by first row, a segment owns its rows past the furthest
-// end before it: O(1) each. Otherwise they are sorted by first row and swept
-// with a min-heap of the open segments' (priority, end), ended ones popped
-// when they reach the top. `local` is reordered; `open` is scratch space.
-void SweepMotion(std::vector<LocalSegment>& local, std::vector<uint64_t>& open, PieceWriter& out) {
-  if (std::is_sorted(local.begin(), local.end(), ByBeginThenPriority)) {
-    uint32_t covered = 0;
-    for (const LocalSegment& s : local) {
-      const uint32_t begin = std::max(s.begin, covered);
-      if (begin < s.end) out.Add(begin, s.end, s.priority);
-      covered = std::max(covered, s.end);
-    }
-    return;
-  }
-  std::sort(local.begin(), local.end(), ByBeginThenPriority);
-  const auto later = std::greater<uint64_t>();  // a min-heap
-  auto end_of = [](uint64_t entry) { return static_cast<uint32_t>(entry); };
-  open.clear();
-  uint32_t row = 0;
-  for (size_t next = 0;;) {
-    while (!open.empty() && end_of(open.front()) <= row) {
-      std::pop_heap(open.begin(), open.end(), later);
-      open.pop_back();
-    }
-    if (open.empty()) {
-      if (next == local.size()) return;
-      row = local[next].begin;
-    }
-    for (; next < local.size() && local[next].begin <= row; ++next) {
-      open.push_back(uint64_t{local[next].priority} << 32 | local[next].end);
-      std::push_heap(open.begin(), open.end(), later);
-    }
-    const uint32_t owner_end = end_of(open.front());
-    const uint32_t stop = next < local.size() ? std::min(owner_end, local[next].begin) : owner_end;
-    out.Add(row, stop, static_cast<uint32_t>(open.front() >> 32));
-    row = stop;
-  }
 }
 
 // The rows of `segments` as ascending disjoint pieces, each row given to the
@@ -115,21 +39,30 @@ std::vector<RowPiece> OwnedPieces(const std::vector<IndexedMotion>& motions,
     for (uint32_t s = 0; s < segments.size(); ++s) order[next[segments[s].motion]++] = s;
   }
   std::vector<RowPiece> pieces;
-  PieceWriter out(segments, &pieces);
-  std::vector<LocalSegment> local;
-  std::vector<uint64_t> open;
+  std::vector<LocalSegment> local, owned;
+  OwnerScratch scratch;
   for (size_t i = 0; i < order.size();) {
     const uint32_t m = segments[order[i]].motion;
+    const IndexedMotion& motion = motions[m];
     local.clear();
     for (; i < order.size() && segments[order[i]].motion == m; ++i) {
-      Interval rows = LocalRowsOf(motions[m], segments[order[i]].frames, end_margin);
+      Interval rows = LocalRowsOf(motion, segments[order[i]].frames, end_margin);
       if (rows.begin < rows.end) {
         local.push_back(
             {static_cast<uint32_t>(rows.begin), static_cast<uint32_t>(rows.end), order[i]});
       }
     }
-    out.StartMotion(motions[m].first_row);
-    SweepMotion(local, open, out);
+    owned.clear();
+    SegmentOwners(local, scratch, &owned);
+    for (const LocalSegment& o : owned) {
+      const uint64_t begin = motion.first_row + o.begin, end = motion.first_row + o.end;
+      const int64_t id = segments[o.priority].id;
+      if (!pieces.empty() && pieces.back().end == begin && pieces.back().segment == id) {
+        pieces.back().end = end;  // a run the sweep cut, or one segment's two pieces
+      } else {
+        pieces.push_back({begin, end, id});
+      }
+    }
   }
   return pieces;
 }

@@ -3,9 +3,10 @@
 // the continuation row, as ascending disjoint pieces that remember their
 // segment, and the same rows joined into runs for the scan. Built before the
 // scan so that the scan's cost is proportional to the frames that pass. The
-// preparation costs O(1) per segment when each motion's segments come in
-// order of their first frame (a PhaseQuery's hits do), O(log n) for a motion
-// with n segments in any other order, plus the pieces it makes. Internal.
+// preparation is linear in the segments: bucketed by motion unless they come
+// grouped by ascending motion, then each motion's owned rows found by
+// SegmentOwners (segment_owners_internal.h), O(1) per segment for a
+// PhaseQuery's hits. Internal.
 #pragma once
 
 #include <cstdint>

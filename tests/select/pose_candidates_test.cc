@@ -2,9 +2,10 @@
 // row-by-row reference written from spec/features.md section 6: each row goes
 // to the first segment in the query's order that holds it, inside the motion's
 // complete run less the end margin, minus exclusions and the continuation row.
-// Both ways of sweeping a motion are driven: segments in ascending order (as a
-// PhaseQuery's hits come) and scrambled, heavily overlapping ones across many
-// motions, grouped by motion or not.
+// Each way SegmentOwners takes a motion apart is driven: segments in ascending
+// order (as a PhaseQuery's hits come), scrambled, heavily overlapping ones
+// across many short motions (the bitmap), few scattered over long motions (the
+// heap sweep), grouped by motion or not.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,7 +17,8 @@
 namespace mocapdb::internal {
 namespace {
 
-std::vector<IndexedMotion> CandidateTestMotions(std::mt19937_64& rng, int count) {
+std::vector<IndexedMotion> CandidateTestMotions(std::mt19937_64& rng, int count,
+                                                uint32_t max_rows) {
   std::vector<IndexedMotion> motions;
   uint64_t row = 0;
   for (int i = 0; i < count; ++i) {
@@ -25,7 +27,7 @@ std::vector<IndexedMotion> CandidateTestMotions(std::mt19937_64& rng, int count)
     m.key.insert(m.key.begin(), 'm');
     m.first_row = row;
     m.first_frame = static_cast<uint32_t>(rng() % 4);
-    m.rows = 1 + static_cast<uint32_t>(rng() % 150);
+    m.rows = 1 + static_cast<uint32_t>(rng() % max_rows);
     row += m.rows;
     motions.push_back(m);
   }
@@ -111,10 +113,10 @@ void ExpectCandidatesAsRowByRow(const CandidateCase& c, bool with_segments) {
 // `per_motion` segments on each of `motions` motions; `ascending`: each
 // motion's in order of first frame and grouped by ascending motion (a
 // PhaseQuery's hits), otherwise scrambled.
-CandidateCase RandomCandidateCase(std::mt19937_64& rng, int motions, int per_motion,
-                                  bool ascending) {
+CandidateCase RandomCandidateCase(std::mt19937_64& rng, int motions, int per_motion, bool ascending,
+                                  uint32_t max_rows = 150) {
   CandidateCase c;
-  c.motions = CandidateTestMotions(rng, motions);
+  c.motions = CandidateTestMotions(rng, motions, max_rows);
   for (uint32_t m = 0; m < c.motions.size(); ++m) {
     const IndexedMotion& motion = c.motions[m];
     for (int s = 0; s < per_motion; ++s) {
@@ -160,6 +162,18 @@ TEST(PoseCandidates, SegmentsInAscendingOrderGiveEachRowToTheFirstHoldingIt) {
     CandidateCase c = RandomCandidateCase(rng, 25, 1 + trial % 12, /*ascending=*/true);
     const IndexedMotion& last = c.motions.back();
     if (trial % 3 != 0) c.skip_row = rng() % (last.first_row + last.rows);
+    ExpectCandidatesAsRowByRow(c, true);
+    if (HasFatalFailure()) return;
+  }
+}
+
+// Segments of at most 70 rows scattered over motions of up to 20,000: too
+// sparse to paint, swept with the heap.
+TEST(PoseCandidates, FewSegmentsScatteredOverLongMotionsAreSweptExactly) {
+  std::mt19937_64 rng(19);
+  for (int trial = 0; trial < 10; ++trial) {
+    CandidateCase c = RandomCandidateCase(rng, 6, 2 + trial % 5, /*ascending=*/false, 20000);
+    c.skip_row = rng() % (c.motions.back().first_row + c.motions.back().rows);
     ExpectCandidatesAsRowByRow(c, true);
     if (HasFatalFailure()) return;
   }
