@@ -10,7 +10,9 @@
 //                                    counters recall_at_1 / recall_at_10 against the exact result
 //   BM_Nanoflann/k:K/frames:N        nanoflann kd-tree (leaf 16), exact
 //   BM_PoseSearchFiltered/pass:P     frames restricted to segments covering P per mille of 1M
-//   frames
+//                                    frames (overlapping, scrambled)
+//   BM_PoseSearchCutSegments/L/S     the same 99.6k frames cut into segments of L frames, in
+//                                    order or scrambled (S); time_per_candidate_frame counter
 //
 // The default run stops at 1M frames (HNSW at 50k: its index build at 1M takes minutes).
 // MOCAPDB_BENCH_LARGE=1 adds the big cases: BM_PoseSearch (bounds and plain scan) at 10M frames,
@@ -31,6 +33,7 @@
 #include <map>
 #include <memory>
 #include <nanoflann.hpp>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -236,7 +239,27 @@ void BM_Nanoflann(benchmark::State& state) {
   Report(state, c);
 }
 
-// Segments of 200 frames spread evenly, covering `per_mille` of the 1M frames.
+// Searches `options` over the 1M frames, cycling through the queries, with the
+// candidate frames, the segments and the CPU time per candidate frame.
+void RunSegmentSearch(benchmark::State& state, const Corpus& c, const PoseSearchOptions& options,
+                      size_t segments) {
+  size_t q = 0;
+  uint64_t candidates = 0;
+  for (auto _ : state) {
+    auto result = c.index->Search(c.queries[q++ % kQueries], options);
+    candidates += result->candidate_frames;
+    benchmark::DoNotOptimize(result->matches.data());
+  }
+  Report(state, c);
+  state.counters["candidate_frames"] = static_cast<double>(candidates) / state.iterations();
+  state.counters["segments"] = static_cast<double>(segments);
+  state.counters["time_per_candidate_frame"] = benchmark::Counter(
+      static_cast<double>(candidates), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// Segments of 200 frames at scattered starts until they sum to `per_mille` of
+// the 1M frames. The motion is (i * 7) mod 532: only 76 motions, so at 1000 per
+// mille 5,000 segments pile about 66 on each and their union is 131k frames.
 void BM_PoseSearchFiltered(benchmark::State& state) {
   const Corpus& c = CorpusOf(1000000);
   const uint64_t per_mille = state.range(0);
@@ -252,16 +275,32 @@ void BM_PoseSearchFiltered(benchmark::State& state) {
   }
   PoseSearchOptions options;
   options.segments = segments;
-  size_t q = 0;
-  uint64_t candidates = 0;
-  for (auto _ : state) {
-    auto result = c.index->Search(c.queries[q++ % kQueries], options);
-    candidates += result->candidate_frames;
-    benchmark::DoNotOptimize(result->matches.data());
+  RunSegmentSearch(state, c, options, segments.size());
+}
+
+// The same 99.6k frames (every 10th motion's whole complete run) cut into
+// segments of `segment_frames`: 53 segments of 2000 frames, or 20, 100 or 500 a
+// motion; in ascending order (grouped by motion, as a PhaseQuery's hits come)
+// or `scrambled` (a fixed shuffle). The scan's work is the same in every case;
+// what changes is the preparation per segment.
+void BM_PoseSearchCutSegments(benchmark::State& state) {
+  const Corpus& c = CorpusOf(1000000);
+  const uint32_t length = static_cast<uint32_t>(state.range(0));
+  std::vector<PoseSegment> segments;
+  for (uint32_t m = 0; m < c.index->motion_count(); m += 10) {
+    char key[32];
+    std::snprintf(key, sizeof key, "m%06u", m);
+    for (uint32_t start = 0; start < kFramesPerMotion; start += length) {
+      segments.push_back({key, {start, std::min(start + length, kFramesPerMotion)}});
+    }
   }
-  Report(state, c);
-  state.counters["candidate_frames"] = static_cast<double>(candidates) / state.iterations();
-  state.counters["segments"] = static_cast<double>(segments.size());
+  if (state.range(1) != 0) {
+    std::mt19937_64 rng(15);
+    std::shuffle(segments.begin(), segments.end(), rng);
+  }
+  PoseSearchOptions options;
+  options.segments = segments;
+  RunSegmentSearch(state, c, options, segments.size());
 }
 
 void BM_Features(benchmark::State& state) {
@@ -304,6 +343,10 @@ BENCHMARK(BM_PoseSearchFiltered)
     ->Arg(10)
     ->Arg(100)
     ->Arg(1000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PoseSearchCutSegments)
+    ->ArgNames({"segment_frames", "scrambled"})
+    ->ArgsProduct({{2000, 100, 20, 4}, {0, 1}})
     ->Unit(benchmark::kMicrosecond);
 
 // The cases MOCAPDB_BENCH_LARGE=1 adds (see the top of the file).

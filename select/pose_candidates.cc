@@ -39,6 +39,7 @@ std::vector<RowPiece> OwnedPieces(const std::vector<IndexedMotion>& motions,
     for (uint32_t s = 0; s < segments.size(); ++s) order[next[segments[s].motion]++] = s;
   }
   std::vector<RowPiece> pieces;
+  pieces.reserve(segments.size());  // as many as segments, unless overlaps cut them
   std::vector<LocalSegment> local, owned;
   OwnerScratch scratch;
   for (size_t i = 0; i < order.size();) {
