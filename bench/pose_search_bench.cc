@@ -13,6 +13,8 @@
 //                                    frames (overlapping, scrambled)
 //   BM_PoseSearchCutSegments/L/S     the same 99.6k frames cut into segments of L frames, in
 //                                    order or scrambled (S); time_per_candidate_frame counter
+//   BM_PoseSearchPhaseFilter/Q       a real PhaseQuery filter on a Database with a phase index
+//                                    (32 generated motions, 60k frames), and its hits as segments
 //
 // Corpora: `frames:N`, generated motions (tools/synth: CMU-like skeleton, 120 fps, walking-like,
 // 2,000 frames each), queries from frames of 64 motions generated with other seeds;
@@ -45,9 +47,13 @@
 #include <string>
 #include <vector>
 
+#include "mocapdb/annotation_import.h"
 #include "mocapdb/bvh_reader.h"
+#include "mocapdb/database.h"
 #include "mocapdb/feature_extractor.h"
+#include "mocapdb/phase_query.h"
 #include "mocapdb/pose_index.h"
+#include "select/feature_store.h"
 #include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
@@ -420,7 +426,7 @@ void BM_PoseSearchFiltered(benchmark::State& state) {
 // or `scrambled` (a fixed shuffle). The scan's work is the same in every case;
 // what changes is the preparation per segment.
 void BM_PoseSearchCutSegments(benchmark::State& state) {
-  const Corpus& c = CorpusOf(1000000);
+  const Corpus& c = *CorpusOf(1000000);
   const uint32_t length = static_cast<uint32_t>(state.range(0));
   std::vector<PoseSegment> segments;
   for (uint32_t m = 0; m < c.index->motion_count(); m += 10) {
@@ -437,6 +443,100 @@ void BM_PoseSearchCutSegments(benchmark::State& state) {
   PoseSearchOptions options;
   options.segments = segments;
   RunSegmentSearch(state, c, options, segments.size());
+}
+
+// A real Database of 32 generated motions of 2,000 frames (60.2k complete
+// frames) with their features and generated ELAN phases (the CMU subject 6
+// tiers), in the temporary directory; the PoseIndex opened from it.
+struct PhaseCorpus {
+  std::unique_ptr<Database> db;
+  std::unique_ptr<PoseIndex> index;
+  std::optional<PhaseIndex> phases;
+  std::vector<std::vector<float>> queries;
+};
+
+Status BuildPhaseCorpus(PhaseCorpus* c) {
+  const auto dir = std::filesystem::temp_directory_path() / "mocapdb-pose-filter-bench";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "phases.mocap").string();
+  std::filesystem::remove(path);
+  {
+    MOCAPDB_ASSIGN_OR_RETURN(auto db,
+                             Database::Open(path, {.read_only = false, .create_if_missing = true}));
+    MOCAPDB_RETURN_IF_ERROR(StageFeatureSchema(db.get(), FeatureSchema::Default()));
+    std::vector<std::pair<std::string, Annotations>> phases;
+    auto skeleton = synth::CmuLikeSkeleton();
+    for (uint32_t i = 0; i < 32; ++i) {
+      char key[32];
+      std::snprintf(key, sizeof key, "m%06u", i);
+      Motion motion = synth::GenerateMotion(skeleton, kFramesPerMotion, 1000 + i);
+      MOCAPDB_RETURN_IF_ERROR(db->Put(key, motion, Layout{}));
+      MOCAPDB_RETURN_IF_ERROR(StageMotionFeatures(db.get(), key, motion, FeatureSchema::Default()));
+      const auto eaf = dir / (std::string(key) + ".eaf");
+      std::string text = synth::GenerateElan(key, kFramesPerMotion, motion.frame_time, i);
+      if (std::FILE* f = std::fopen(eaf.string().c_str(), "wb")) {
+        std::fwrite(text.data(), 1, text.size(), f);
+        std::fclose(f);
+      }
+      MOCAPDB_ASSIGN_OR_RETURN(Annotations annotations, ReadAnnotationFile(eaf));
+      std::filesystem::remove(eaf);
+      phases.emplace_back(key, std::move(annotations));
+    }
+    MOCAPDB_RETURN_IF_ERROR(StagePhases(db.get(), phases));
+    MOCAPDB_RETURN_IF_ERROR(db->Commit());
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(c->db, Database::Open(path));
+  MOCAPDB_ASSIGN_OR_RETURN(c->index, PoseIndex::Open(*c->db));
+  MOCAPDB_ASSIGN_OR_RETURN(PhaseIndex phases, PhaseIndex::Open(*c->db));
+  c->phases.emplace(std::move(phases));
+  for (const MotionFeatures& f : Extract(64, 900000)) {
+    c->queries.push_back(c->index->Normalise(f.frame(f.first_complete + f.complete_count / 2)));
+  }
+  return Status::Ok();
+}
+
+const PhaseCorpus& ThePhaseCorpus() {
+  static PhaseCorpus corpus;
+  if (!corpus.index) {
+    if (Status built = BuildPhaseCorpus(&corpus); !built.ok()) {
+      std::fprintf(stderr, "pose_search_bench: %s\n", built.ToString().c_str());
+      std::exit(1);
+    }
+  }
+  return corpus;
+}
+
+// A real PhaseQuery filter (options.filter: the query evaluated, its hits
+// made segments, then the scan) against the same hits given as segments
+// (`as_segments`: the search without the query's evaluation).
+void BM_PoseSearchPhaseFilter(benchmark::State& state, const char* text, bool as_segments) {
+  const PhaseCorpus& c = ThePhaseCorpus();
+  auto query = PhaseQuery::Parse(text, *c.phases);
+  if (!query.ok()) std::abort();
+  auto hits = Evaluate(*c.phases, *query);
+  if (!hits.ok()) std::abort();
+  PoseSearchOptions options;
+  if (as_segments) {
+    options.segments.emplace();
+    for (const QueryHit& hit : *hits) {
+      options.segments->push_back({std::string(hit.key), {*hit.start_frame, *hit.end_frame}});
+    }
+  } else {
+    options.filter = *query;
+  }
+  size_t q = 0;
+  uint64_t candidates = 0;
+  for (auto _ : state) {
+    auto result = c.index->Search(c.queries[q++ % c.queries.size()], options);
+    if (!result.ok()) std::abort();
+    candidates += result->candidate_frames;
+    benchmark::DoNotOptimize(result->matches.data());
+  }
+  state.counters["frames"] = static_cast<double>(c.index->frame_count());
+  state.counters["candidate_frames"] = static_cast<double>(candidates) / state.iterations();
+  state.counters["segments"] = static_cast<double>(hits->size());
+  state.counters["time_per_candidate_frame"] = benchmark::Counter(
+      static_cast<double>(candidates), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_Features(benchmark::State& state) {
@@ -515,6 +615,15 @@ BENCHMARK(BM_PoseSearchFiltered)
 BENCHMARK(BM_PoseSearchCutSegments)
     ->ArgNames({"segment_frames", "scrambled"})
     ->ArgsProduct({{2000, 100, 20, 4}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PoseSearchPhaseFilter, forward_rhand, "Dribble=ForwardD & Hand=Rhand", false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PoseSearchPhaseFilter, forward_rhand_as_segments,
+                  "Dribble=ForwardD & Hand=Rhand", true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PoseSearchPhaseFilter, action_walk, "Action=Walk", false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PoseSearchPhaseFilter, action_walk_as_segments, "Action=Walk", true)
     ->Unit(benchmark::kMicrosecond);
 
 // The cases MOCAPDB_BENCH_LARGE=1 adds (see the top of the file).
