@@ -306,6 +306,60 @@ TEST_P(PoseIndexRandom, TheTreeAndTheBlockScanAreExactOnEitherSideOfTheSwitch) {
   }
 }
 
+// Hundreds of overlapping segments in scrambled order over many motions (the
+// bitmap and heap ways of select/segment_owners.cc), with exclusions, an end
+// margin and the continuation row: the k best of the brute force that gives
+// each frame to its first segment.
+TEST_P(PoseIndexRandom, ScrambledOverlappingSegmentsOverManyMotionsAreExact) {
+  FeatureSchema schema = SchemaWith(GetParam());
+  auto motions = Generate(schema.dimensions(), 30, 61 + GetParam());
+  auto index = BuildIndex(schema, motions);
+  std::mt19937_64 rng(61);
+  for (int trial = 0; trial < 6; ++trial) {
+    std::vector<PoseSegment> segments;
+    for (int s = 0; s < 400; ++s) {
+      const GeneratedMotion& g = motions[rng() % motions.size()];
+      uint32_t a = static_cast<uint32_t>(rng() % (g.first_complete + g.complete));
+      segments.push_back({g.key, {a, a + static_cast<uint32_t>(rng() % (trial < 3 ? 80 : 8))}});
+    }
+    const GeneratedMotion& cur = motions[rng() % motions.size()];
+    const uint32_t cur_frame = cur.first_complete + static_cast<uint32_t>(rng() % cur.complete);
+    PoseSearchOptions options;
+    options.k = 50;
+    options.segments = segments;
+    options.end_margin = static_cast<uint32_t>(rng() % 10);
+    options.excluded.push_back({cur.key, {cur_frame > 5 ? cur_frame - 5 : 0, cur_frame + 5}});
+    options.current = PoseLocation{cur.key, cur_frame + 5};
+    options.continuation_bias = 0.5f;
+    auto q = index->StoredFeatures(cur.key, cur_frame);
+    ASSERT_TRUE(q.ok());
+    std::map<std::string, std::pair<uint32_t, uint32_t>> runs;
+    for (const GeneratedMotion& g : motions) runs[g.key] = {g.first_complete, g.complete};
+    auto allowed = [&](const std::string& key, uint32_t f) -> int64_t {
+      const ExcludedFrames& e = options.excluded[0];
+      if (e.key == key && f >= e.frames.begin && f < e.frames.end) return -2;
+      auto [first, count] = runs[key];
+      if (f + options.end_margin >= first + count) return -2;
+      for (size_t s = 0; s < segments.size(); ++s) {
+        if (segments[s].key == key && f >= segments[s].frames.begin && f < segments[s].frames.end)
+          return static_cast<int64_t>(s);
+      }
+      return -2;
+    };
+    uint64_t passing = 0;
+    for (const GeneratedMotion& g : motions) {
+      for (uint32_t f = g.first_complete; f < g.first_complete + g.complete; ++f) {
+        passing += allowed(g.key, f) >= 0;
+      }
+    }
+    auto got = index->Search(*q, options);
+    ASSERT_TRUE(got.ok()) << got.status().ToString();
+    EXPECT_EQ(got->candidate_frames, passing);
+    ExpectSame(*got, Reference(*index, motions, *q, options.k, allowed, options.current,
+                               options.continuation_bias));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Dimensions, PoseIndexRandom, ::testing::Values(1, 4, 11));
 
 TEST(PoseIndex, StatisticsAreThoseOfAllFramesTogether) {
