@@ -11,7 +11,7 @@
 //   BM_Nanoflann/...                 nanoflann kd-tree (leaf 16), exact
 //   BM_PoseSearchFiltered/pass:P     frames restricted to segments covering P per mille of 1M
 //                                    frames (overlapping, scrambled)
-//   BM_PoseSearchCutSegments/L/S     the same 99.6k frames cut into segments of L frames, in
+//   BM_PoseSearchCutSegments/L/S     the same 101.5k frames cut into segments of L frames, in
 //                                    order or scrambled (S); time_per_candidate_frame counter
 //   BM_PoseSearchPhaseFilter/Q       a real PhaseQuery filter on a Database with a phase index
 //                                    (32 generated motions, 60k frames), and its hits as segments
@@ -420,8 +420,8 @@ void BM_PoseSearchFiltered(benchmark::State& state) {
   RunSegmentSearch(state, c, options, segments.size());
 }
 
-// The same 99.6k frames (every 10th motion's whole complete run) cut into
-// segments of `segment_frames`: 53 segments of 2000 frames, or 20, 100 or 500 a
+// The same 101.5k frames (every 10th motion's whole complete run) cut into
+// segments of `segment_frames`: 54 segments of 2000 frames, or 20, 100 or 500 a
 // motion; in ascending order (grouped by motion, as a PhaseQuery's hits come)
 // or `scrambled` (a fixed shuffle). The scan's work is the same in every case;
 // what changes is the preparation per segment.
