@@ -31,9 +31,8 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
     impl->motions.push_back({m.key, impl->rows, m.first_complete, m.complete_count});
     impl->rows += m.complete_count;
   }
-  for (size_t i = 0; i < impl->motions.size(); ++i) {
-    impl->motion_by_key.emplace(impl->motions[i].key, i);
-  }
+  impl->motion_by_key.Build(impl->motions.size(),
+                            [&](size_t i) { return std::string_view(impl->motions[i].key); });
   // Exact combination of the per-motion statistics, in key order (section 5).
   std::vector<double> count(impl->dims, 0.0), mean(impl->dims, 0.0), m2(impl->dims, 0.0);
   for (const PoseIndexMotion& m : motions) {

@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <optional>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "mocapdb/feature_schema.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/pose_index.h"
+#include "select/motion_key_table_internal.h"
 #include "select/pose_block_tree_internal.h"
 #include "select/pose_candidates_internal.h"
 #include "select/pose_scan_internal.h"
@@ -27,7 +27,7 @@ struct PoseIndex::Impl {
   std::vector<internal::IndexedMotion> motions;  // ascending key
   // key -> index into motions (views of their keys: motions is not resized
   // after Build), so that each of many segments is found in O(1).
-  std::unordered_map<std::string_view, size_t> motion_by_key;
+  internal::MotionKeyTable motion_by_key;
   uint64_t rows = 0;
   internal::IndexFloats values;  // rows * stride, normalised and weighted
   internal::IndexFloats lo64, hi64;
@@ -48,8 +48,8 @@ struct PoseIndex::Impl {
   }
   // The motion of `key`, or nullptr.
   const internal::IndexedMotion* FindMotion(std::string_view key) const {
-    auto it = motion_by_key.find(key);
-    return it == motion_by_key.end() ? nullptr : &motions[it->second];
+    const int64_t m = motion_by_key.Find(key);
+    return m < 0 ? nullptr : &motions[m];
   }
   const internal::IndexedMotion& MotionOfRow(uint64_t row) const {
     auto it = std::upper_bound(
