@@ -1211,12 +1211,14 @@ def cpu_us(run, key="cpu_time"):
     return run[key] * {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[run["time_unit"]]
 
 
-POSE_ENGINES = [
-    ("PoseSearch/bounds", "mocapdb PoseIndex::Search (exact)"),
-    ("PoseSearch/plain_scan", "plain scan of the same rows (exact, the floor without bounds)"),
-    ("FaissFlat", "FAISS IndexFlatL2 (exact)"),
-    ("FaissHnsw", "FAISS IndexHNSWFlat, M 32, efConstruction 64, efSearch 64 (approximate)"),
-    ("Nanoflann", "nanoflann kd-tree, leaf 16 (exact)"),
+POSE_ENGINES = [  # (benchmark, table title, plot title)
+    ("PoseSearch/bounds", "mocapdb PoseIndex::Search (exact)", "mocapdb (exact)"),
+    ("PoseSearch/plain_scan", "plain scan of the same rows (exact, the floor without bounds)",
+     "plain scan (exact)"),
+    ("FaissFlat", "FAISS IndexFlatL2 (exact)", "FAISS flat (exact)"),
+    ("FaissHnsw", "FAISS IndexHNSWFlat, M 32, efConstruction 64, efSearch 64 (approximate)",
+     "FAISS HNSW (approximate)"),
+    ("Nanoflann", "nanoflann kd-tree, leaf 16 (exact)", "nanoflann kd-tree (exact)"),
 ]
 POSE_CORPORA = [("cmu_iclone:1", "CMU iClone (real), 16,492 frames"),
                 ("frames:50000", "50,760 frames"), ("frames:1000000", "1,000,160 frames"),
@@ -1227,7 +1229,7 @@ def pose_search_plot(runs):
     """Issue 15: CPU time per 1-NN query against the frames indexed, every engine, generated
     corpora. Returns the PNG path or None."""
     series = []
-    for i, (key, title) in enumerate(POSE_ENGINES):
+    for i, (key, _, title) in enumerate(POSE_ENGINES):
         points = sorted((r["frames"], cpu_us(r)) for name, r in runs.items()
                         if re.fullmatch(rf"BM_{key}/k:1/frames:\d+", name) and "frames" in r)
         series.append((title, points, key == "FaissHnsw", i))
@@ -1241,7 +1243,7 @@ def pose_search_section():
     if not runs:
         return ""
     rows = []
-    for key, title in POSE_ENGINES:
+    for key, title, _ in POSE_ENGINES:
         for k in (1, 10):
             cells = []
             for corpus, _ in POSE_CORPORA:
