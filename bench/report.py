@@ -1190,21 +1190,25 @@ with a reason on tmpfs), `BENCH_MIN_TIME` for longer runs, `MOCAPDB_DATA` for th
 """
 
 
+POSE_FILES = ("pose_search_bench.json", "pose_search_large.json")
+
+
 def load_pose_search():
-    """Name -> run of pose_search_bench.json (the default run and the shared CMU set) and
-    pose_search_large.json (MOCAPDB_BENCH_LARGE=1: 10M frames, HNSW at 1M; it wins on a name in
-    both)."""
-    runs = {}
-    for file in ("pose_search_bench.json", "pose_search_large.json"):
+    """(name -> run, file -> load average at its start) of pose_search_bench.json (the default
+    run and the shared CMU set) and pose_search_large.json (MOCAPDB_BENCH_LARGE=1: 10M frames,
+    HNSW at 1M; it wins on a name in both)."""
+    runs, loads = {}, {}
+    for file in POSE_FILES:
         try:
             with open(os.path.join(RESULTS, file)) as f:
                 data = json.load(f)
         except (OSError, json.JSONDecodeError):
             continue
+        loads[file] = data.get("context", {}).get("load_avg")
         for run in data.get("benchmarks", []):
             if run.get("run_type") != "aggregate":
                 runs[run["name"]] = run
-    return runs
+    return runs, loads
 
 
 def cpu_us(run, key="cpu_time"):
@@ -1239,9 +1243,11 @@ def pose_search_plot(runs):
 
 def pose_search_section():
     """Issue 15: the table of every engine on every corpus, and the plot."""
-    runs = load_pose_search()
+    runs, loads = load_pose_search()
     if not runs:
         return ""
+    load_text = "; ".join(f"`{file}` {', '.join(f'{x:.2f}' for x in load)}"
+                          for file, load in loads.items() if load)
     rows = []
     for key, title, _ in POSE_ENGINES:
         for k in (1, 10):
@@ -1261,8 +1267,9 @@ def pose_search_section():
     text = ["## Pose search: every engine on every corpus (issue 15)\n\n",
             "CPU time per query (wall-clock in brackets), from `bench/results/pose_search_bench.json` "
             "(`build/bench/pose_search_bench`) and `pose_search_large.json` (the same with "
-            "`MOCAPDB_BENCH_LARGE=1`: 10M frames, HNSW at 1M); the runs' load average is in "
-            "Machine above, the analysis in the next section. Every engine indexes the same "
+            "`MOCAPDB_BENCH_LARGE=1`: 10M frames, HNSW at 1M); load average at each run's "
+            f"start (1, 5, 15 min): {load_text}; the analysis is in the next section. "
+            "Every engine indexes the same "
             "normalised, weighted 27-value rows; queries are frames of motions held out of the "
             "database.\n",
             table(["engine"] + [title for _, title in POSE_CORPORA], rows)]
