@@ -11,6 +11,11 @@ namespace {
 using pose_kernels::Bound;
 using pose_kernels::Cost;
 
+// (cost, row) order: the order of the k best.
+bool Before(const ScoredRow& a, const ScoredRow& b) {
+  return a.cost < b.cost || (a.cost == b.cost && a.row < b.row);
+}
+
 // A piece of rows inside one large block, with that block's bound.
 struct BlockTask {
   float bound = 0.0f;
@@ -22,20 +27,24 @@ struct BlockTask {
 }  // namespace
 
 float TopK::threshold() const {
-  return full() ? best_.back().cost : std::numeric_limits<float>::infinity();
+  return full() ? best_.front().cost : std::numeric_limits<float>::infinity();
 }
 
 void TopK::Offer(float cost, uint64_t row, int64_t segment) {
+  const ScoredRow offered{cost, row, segment};
   if (full()) {
-    const ScoredRow& worst = best_.back();
-    if (cost > worst.cost || (cost == worst.cost && row > worst.row)) return;
+    if (!Before(offered, best_.front())) return;
+    std::pop_heap(best_.begin(), best_.end(), Before);
+    best_.back() = offered;
+  } else {
+    best_.push_back(offered);
   }
-  auto at = std::upper_bound(best_.begin(), best_.end(), ScoredRow{cost, row, segment},
-                             [](const ScoredRow& a, const ScoredRow& b) {
-                               return a.cost < b.cost || (a.cost == b.cost && a.row < b.row);
-                             });
-  best_.insert(at, ScoredRow{cost, row, segment});
-  if (best_.size() > k_) best_.pop_back();
+  std::push_heap(best_.begin(), best_.end(), Before);
+}
+
+std::vector<ScoredRow> TopK::TakeSorted() {
+  std::sort_heap(best_.begin(), best_.end(), Before);
+  return std::move(best_);
 }
 
 float RowCost(const float* query, const float* row, uint32_t stride) {

@@ -6,6 +6,7 @@
 // same bits. Internal to select/.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -30,20 +31,24 @@ struct ScoredRow {
   int64_t segment = -1;
 };
 
-// The k least (cost, row) seen so far, ascending.
+// The k least (cost, row) seen so far: a heap with the worst on top, so that
+// an offer costs O(log k) whatever k is (a k beyond the candidates, e.g. "all
+// of them in order", must not make the search quadratic), and memory grows
+// with the rows kept, not with k.
 class TopK {
  public:
-  explicit TopK(size_t k) : k_(k) { best_.reserve(k + 1); }
+  explicit TopK(size_t k) : k_(k) { best_.reserve(std::min<size_t>(k, 1024)); }
   bool full() const { return best_.size() == k_; }
   size_t capacity() const { return k_; }
   // The cost a row must not exceed to enter (infinity while not full).
   float threshold() const;
   void Offer(float cost, uint64_t row, int64_t segment);
-  const std::vector<ScoredRow>& rows() const { return best_; }
+  // The rows kept, ascending by (cost, row); leaves the TopK empty.
+  std::vector<ScoredRow> TakeSorted();
 
  private:
   size_t k_;
-  std::vector<ScoredRow> best_;
+  std::vector<ScoredRow> best_;  // a max-heap by (cost, row)
 };
 
 struct BlockTree;

@@ -136,7 +136,7 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
   result.evaluated_frames += counters.evaluated;
   result.budget_exhausted = counters.budget_exhausted;
 
-  for (const internal::ScoredRow& scored : top.rows()) {
+  for (const internal::ScoredRow& scored : top.TakeSorted()) {
     const internal::IndexedMotion& m = index.MotionOfRow(scored.row);
     PoseMatch match;
     match.key = m.key;

@@ -426,6 +426,23 @@ TEST(PoseIndex, BadQueriesAndOptionsAreErrors) {
   EXPECT_EQ(index->Search(q, {}).status().message(), "pose search: query value 1 is not finite");
 }
 
+// A k beyond the candidates (a caller asking for all of them in order) gives
+// every candidate, ordered, without reserving k rows or inserting in O(k).
+TEST(PoseIndex, AKBeyondTheCandidatesGivesThemAllInOrder) {
+  FeatureSchema schema = SchemaWith(3);
+  auto motions = Generate(schema.dimensions(), 12, 9);
+  auto index = BuildIndex(schema, motions);
+  auto q = index->StoredFeatures(motions[3].key, motions[3].first_complete + 7);
+  ASSERT_TRUE(q.ok());
+  PoseSearchOptions options;
+  options.k = size_t{1} << 40;
+  auto got = index->Search(*q, options);
+  ASSERT_TRUE(got.ok()) << got.status().ToString();
+  EXPECT_EQ(got->matches.size(), index->frame_count());
+  ExpectSame(*got, Reference(*index, motions, *q, index->frame_count(),
+                             [](const std::string&, uint32_t) { return -1; }));
+}
+
 TEST(PoseIndex, AFeatureThatIsNotFiniteIsAnErrorNamingItsPlace) {
   FeatureSchema schema = SchemaWith(2);
   auto motions = Generate(schema.dimensions(), 3, 2);
