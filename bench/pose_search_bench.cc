@@ -47,6 +47,7 @@
 #include <string>
 #include <vector>
 
+#include "format/checksum.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/database.h"
@@ -172,10 +173,19 @@ std::unique_ptr<Corpus> CmuIcloneCorpus() {
   std::vector<std::string> keys;
   std::vector<MotionFeatures> features, held_out;
   for (size_t i = 0; i < paths.size(); ++i) {
+    // A file that does not read or bind is left out of the corpus, said so.
     auto document = ReadBvhFile(paths[i].string());
-    if (!document.ok()) continue;
+    if (!document.ok()) {
+      std::fprintf(stderr, "pose_search_bench: left out: %s\n",
+                   document.status().ToString().c_str());
+      continue;
+    }
     auto f = ExtractFeatures(schema, document->motion, paths[i].string());
-    if (!f.ok() || f->complete_count == 0) continue;
+    if (!f.ok()) {
+      std::fprintf(stderr, "pose_search_bench: left out: %s\n", f.status().ToString().c_str());
+      continue;
+    }
+    if (f->complete_count == 0) continue;  // too short for the trajectory samples
     if (i % 8 == 7) {
       held_out.push_back(std::move(*f));
     } else {
@@ -269,14 +279,10 @@ void BM_FaissFlat(benchmark::State& state) {
   Report(state, c);
 }
 
-// FNV-1a over the matrix's bytes: names the cached graph of these exact rows.
+// The file format's checksum of the matrix's bytes: names the cached graph of
+// these exact rows.
 uint64_t MatrixFingerprint(const std::vector<float>& matrix) {
-  uint64_t hash = 1469598103934665603ull;
-  const auto* bytes = reinterpret_cast<const unsigned char*>(matrix.data());
-  for (size_t i = 0; i < matrix.size() * sizeof(float); ++i) {
-    hash = (hash ^ bytes[i]) * 1099511628211ull;
-  }
-  return hash;
+  return Checksum64(matrix.data(), matrix.size() * sizeof(float), ChecksumSeed::kSection);
 }
 
 // The HNSW graph over the corpus's rows. Building it at 1M rows takes minutes
@@ -291,17 +297,36 @@ std::unique_ptr<faiss::IndexHNSWFlat> BuiltHnsw(const Corpus& c) {
                   static_cast<unsigned long long>(c.index->frame_count()),
                   static_cast<unsigned long long>(MatrixFingerprint(matrix)));
     cached = std::string(dir) + name;
-    if (std::FILE* f = std::fopen(cached.c_str(), "rb")) {
-      std::fclose(f);
-      auto* read = dynamic_cast<faiss::IndexHNSWFlat*>(faiss::read_index(cached.c_str()));
-      if (read == nullptr) std::abort();
-      return std::unique_ptr<faiss::IndexHNSWFlat>(read);
+    std::error_code error;
+    if (std::filesystem::is_regular_file(cached, error)) {
+      // A damaged or foreign file is rebuilt over, said so.
+      try {
+        std::unique_ptr<faiss::Index> read(faiss::read_index(cached.c_str()));
+        if (auto* hnsw = dynamic_cast<faiss::IndexHNSWFlat*>(read.get());
+            hnsw != nullptr &&
+            hnsw->ntotal == static_cast<faiss::Index::idx_t>(matrix.size() / c.dims)) {
+          read.release();
+          return std::unique_ptr<faiss::IndexHNSWFlat>(hnsw);
+        }
+        std::fprintf(stderr, "%s: not this corpus's HNSW graph; rebuilding it\n", cached.c_str());
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: %s; rebuilding it\n", cached.c_str(), e.what());
+      }
     }
   }
   auto index = std::make_unique<faiss::IndexHNSWFlat>(c.dims, 32);
   index->hnsw.efConstruction = 64;
   index->add(static_cast<faiss::Index::idx_t>(c.index->frame_count()), matrix.data());
-  if (!cached.empty()) faiss::write_index(index.get(), cached.c_str());
+  if (!cached.empty()) {
+    // Written beside and renamed over, so that a run stopped mid-write leaves no torn graph.
+    const std::string partial = cached + ".partial";
+    try {
+      faiss::write_index(index.get(), partial.c_str());
+      std::filesystem::rename(partial, cached);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: not cached: %s\n", cached.c_str(), e.what());
+    }
+  }
   return index;
 }
 

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "format/checksum.h"
+
 namespace mocapdb::internal {
 
 class MotionKeyTable {
@@ -52,14 +54,10 @@ class MotionKeyTable {
     uint32_t motion_plus_one = 0;  // 0: empty
   };
 
-  // FNV-1a, then a multiply-xorshift finish so that the low bits (the slot)
-  // depend on every byte.
+  // The file format's key hash (spec/format.md 4), which the engine's
+  // directory probes with too: keys of up to 64 bytes hash in registers.
   static uint64_t Hash(std::string_view key) {
-    uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
-    h ^= h >> 32;
-    h *= 0xd6e8feb86659fd93ull;
-    return h ^ (h >> 32);
+    return Checksum64(key.data(), key.size(), ChecksumSeed::kKey);
   }
 
   size_t mask_ = 0;
