@@ -1,7 +1,7 @@
 // What the CPU can run, asked once: the one place the runtime-dispatched
 // kernels (the checksum, the row scatter, CRC-32C) learn whether their SIMD
 // version may run. Kernels the compiler dispatches itself (target_clones in
-// select/dtw.cc and select/pose_scan.cc) do not ask here.
+// select/dtw.cc and search/pose_scan.cc) do not ask here.
 #pragma once
 
 namespace mocapdb {

@@ -30,7 +30,7 @@ target_include_directories(mocapdb_baselines PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${BERKELEY_DB_INCLUDE_DIR})
 target_compile_definitions(mocapdb_baselines PUBLIC MOCAPDB_SHARED_DATA="${MOCAPDB_SHARED_DATA}")
 target_link_libraries(mocapdb_baselines
-  PUBLIC mocapdb mocapdb_synth benchmark::benchmark
+  PUBLIC mocapdb mocapdb_generated_corpus benchmark::benchmark
   PRIVATE ${BERKELEY_DB_CXX_LIBRARY} PkgConfig::TOKYOCABINET PkgConfig::LMDB)
 
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
@@ -61,7 +61,7 @@ add_executable(pose_search_bench ${CMAKE_CURRENT_SOURCE_DIR}/pose_search_bench.c
 mocapdb_warnings(pose_search_bench)
 target_include_directories(pose_search_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pose_search_bench PRIVATE MOCAPDB_SHARED_DATA="${MOCAPDB_SHARED_DATA}")
-target_link_libraries(pose_search_bench PRIVATE mocapdb mocapdb_synth benchmark::benchmark faiss
+target_link_libraries(pose_search_bench PRIVATE mocapdb mocapdb_generated_corpus benchmark::benchmark faiss
                       nanoflann::nanoflann OpenMP::OpenMP_CXX)
 
 # basex_query_bench runs a BaseX server (a JVM) at run time; it builds without

@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "bench/baselines/harness.h"
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/bvh_writer.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace {
 

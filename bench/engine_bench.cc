@@ -12,7 +12,7 @@
 //   BM_MemcpyFromMap           memcpy of the 2.43 MB from the map: the floor (Get within 1.5x)
 //   BM_GetOneJoint/<mode>      one joint over 4,000 frames, verified (ByJoint vs
 //                              FullAccess, uncompressed and zstd)
-// The motion is generated (tools/synth): a 38-joint skeleton, 4,000 frames at
+// The motion is generated (generated_corpus/): a 38-joint skeleton, 4,000 frames at
 // 120 fps, every joint moving (no constant columns), so Get copies all 2.43 MB.
 #include <benchmark/benchmark.h>
 
@@ -24,8 +24,8 @@
 #include <vector>
 
 #include "bench/baselines/scratch_database.h"
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/database.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {

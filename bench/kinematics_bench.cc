@@ -17,10 +17,10 @@
 #include <vector>
 
 #include "bench/baselines/harness.h"
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/bvh_reader.h"
 #include "motion/euler.h"
 #include "motion/kinematics.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace {
 

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "bench/baselines/harness.h"
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/bvh_reader.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::bench {
 namespace {

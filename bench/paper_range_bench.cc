@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bench/baselines/harness.h"
-#include "tools/synth/synthetic_corpus.h"
+#include "generated_corpus/synthetic_corpus.h"
 
 namespace mocapdb::bench {
 namespace {

@@ -35,7 +35,7 @@
 #include "bench/baselines/harness.h"
 #include "bench/baselines/mocapdb_store.h"
 #include "bench/baselines/page_cache.h"
-#include "tools/synth/synthetic_corpus.h"
+#include "generated_corpus/synthetic_corpus.h"
 
 namespace mocapdb::bench {
 namespace {

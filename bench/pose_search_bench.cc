@@ -16,8 +16,8 @@
 //   BM_PoseSearchPhaseFilter/Q       a real PhaseQuery filter on a Database with a phase index
 //                                    (32 generated motions, 60k frames), and its hits as segments
 //
-// Corpora: `frames:N`, generated motions (tools/synth: CMU-like skeleton, 120 fps, walking-like,
-// 2,000 frames each), queries from frames of 64 motions generated with other seeds;
+// Corpora: `frames:N`, generated motions (generated_corpus/: CMU-like skeleton, 120 fps,
+// walking-like, 2,000 frames each), queries from frames of 64 motions generated with other seeds;
 // `cmu_iclone:1`, the shared CMU iClone BVH files (../shared/data/bvh/cmu-iclone, 99 joints,
 // 60 fps), every eighth file by path held out for the queries (skipped without the folder).
 //
@@ -48,14 +48,14 @@
 #include <vector>
 
 #include "format/checksum.h"
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/database.h"
 #include "mocapdb/feature_extractor.h"
+#include "mocapdb/feature_store.h"
 #include "mocapdb/phase_query.h"
 #include "mocapdb/pose_index.h"
-#include "select/feature_store.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {

@@ -26,15 +26,15 @@
 #include <string>
 #include <vector>
 
+#include "annotation/elan_reader.h"
 #include "bench/baselines/generated_phases.h"
 #include "bench/baselines/harness.h"
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
 #include "mocapdb/motion_keys.h"
 #include "mocapdb/phase_query.h"
-#include "query/elan_reader.h"
 #include "query/phase_index_builder.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace {
 

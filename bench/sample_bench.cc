@@ -6,7 +6,7 @@
 //                                               reads, from a frame-major array
 // Skeletons: cmu31 (the CMU conversion's 31 joints), nodes38 (38 joints, the
 // paper's count), joints99 (the iClone CMU files' 99). 4,000 frames at 120 fps
-// (tools/synth), sampled at 60 fps times that fall between frames:
+// (generated_corpus/), sampled at 60 fps times that fall between frames:
 // forward (t += 1/60 s, wrapping), backward, random (a fixed random sequence).
 // Every layout is the same arithmetic uncompressed; zstd layouts show a seek's
 // cost: ByFrame:10 decodes a 10-frame block per block change, FullAccess
@@ -23,9 +23,9 @@
 #include <vector>
 
 #include "bench/baselines/scratch_database.h"
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/database.h"
 #include "mocapdb/sample.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {

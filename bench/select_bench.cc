@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/candidate_source.h"
@@ -34,7 +35,6 @@
 #include "mocapdb/motion_store.h"
 #include "mocapdb/phase_query.h"
 #include "mocapdb/selector.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {

@@ -15,7 +15,7 @@
 #include "mocapdb/motion_keys.h"
 #include "python/binding.h"
 // Not public yet: staging a motion's pose features beside it (as `mocapdb import` does).
-#include "select/feature_store.h"
+#include "mocapdb/feature_store.h"
 
 namespace mocapdb::python {
 namespace {

@@ -17,7 +17,7 @@
 #include "mocapdb/pose_index.h"
 #include "python/binding.h"
 // Not public yet: the reader of a motion's stored feature section (the raw values).
-#include "select/feature_store.h"
+#include "mocapdb/feature_store.h"
 
 namespace mocapdb::python {
 namespace {

@@ -37,4 +37,4 @@ add_library(mocapdb_server STATIC catalog.cc http_server.cc match_routes.cc moti
             result_routes.cc routes.cc url.cc ${assets_cc})
 mocapdb_warnings(mocapdb_server)
 target_include_directories(mocapdb_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mocapdb_server PUBLIC mocapdb mocapdb_cli_common Boost::headers Threads::Threads)
+target_link_libraries(mocapdb_server PUBLIC mocapdb mocapdb_presentation Boost::headers Threads::Threads)

@@ -17,7 +17,7 @@
 #include "mocapdb/phase_index.h"
 #include "mocapdb/pose_index.h"
 #include "mocapdb/status.h"
-#include "tools/transitions_sidecar.h"
+#include "presentation/transitions_sidecar.h"
 
 namespace mocapdb::server {
 

@@ -4,9 +4,9 @@
 #include <iterator>
 #include <optional>
 
+#include "presentation/json.h"
 #include "server/beast.h"
 #include "server/routes.h"
-#include "tools/json.h"
 
 namespace mocapdb::server {
 

@@ -6,14 +6,14 @@
 #include <chrono>
 #include <string>
 
+#include "mocapdb/feature_store.h"
 #include "mocapdb/phase_query.h"
 #include "mocapdb/pose_index.h"
-#include "select/feature_store.h"
+#include "presentation/args.h"
+#include "presentation/json.h"
+#include "presentation/json_shapes.h"
+#include "presentation/select_args.h"
 #include "server/route_handlers.h"
-#include "tools/args.h"
-#include "tools/json.h"
-#include "tools/json_shapes.h"
-#include "tools/select_args.h"
 
 namespace mocapdb::server::internal {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "presentation/json_shapes.h"
 #include "server/route_handlers.h"
-#include "tools/json_shapes.h"
 
 namespace mocapdb::server::internal {
 namespace {

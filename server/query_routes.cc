@@ -7,10 +7,10 @@
 #include "mocapdb/candidate_source.h"
 #include "mocapdb/motion_store.h"
 #include "mocapdb/selector.h"
+#include "presentation/args.h"
+#include "presentation/json_shapes.h"
+#include "presentation/select_args.h"
 #include "server/route_handlers.h"
-#include "tools/args.h"
-#include "tools/json_shapes.h"
-#include "tools/select_args.h"
 
 namespace mocapdb::server::internal {
 namespace {

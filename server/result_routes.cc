@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "presentation/json.h"
 #include "server/route_handlers.h"
-#include "tools/json.h"
 
 namespace mocapdb::server::internal {
 namespace {

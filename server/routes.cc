@@ -1,8 +1,8 @@
 #include "server/routes.h"
 
+#include "presentation/json.h"
 #include "server/assets.h"
 #include "server/route_handlers.h"
-#include "tools/json.h"
 
 namespace mocapdb::server {
 namespace internal {

@@ -35,33 +35,46 @@ target_link_libraries(mocapdb_test_support PUBLIC mocapdb_base GTest::gtest)
 # Under MOCAPDB_UNITY_BUILD these files compile alone: each has an anonymous-namespace
 # helper whose name another test file of its binary also defines.
 set_source_files_properties(
-  motion/kinematics_test.cc select/synthesis_test.cc tools/select_commands_test.cc
-  tools/import_keys_test.cc
+  motion/kinematics_test.cc synthesis/synthesis_test.cc cli/select_commands_test.cc
+  cli/import_keys_test.cc
   reliability/crash_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The one support library of the database tests, tests/engine and tests/reliability:
 # random motions, layouts and bitwise comparisons (database_test_support), source
 # motions and phases and the file's region map (reliability_support).
-if(TARGET mocapdb_query AND TARGET mocapdb_synth)
+if(TARGET mocapdb_query AND TARGET mocapdb_generated_corpus)
   add_library(mocapdb_database_test_support STATIC support/database_test_support.cc
               support/reliability_support.cc)
   mocapdb_warnings(mocapdb_database_test_support)
-  target_link_libraries(mocapdb_database_test_support PUBLIC mocapdb_engine mocapdb_query
-                        mocapdb_synth mocapdb_test_support)
+  target_link_libraries(mocapdb_database_test_support PUBLIC mocapdb_engine mocapdb_annotation
+                        mocapdb_generated_corpus mocapdb_test_support)
 endif()
 
+# Motions in memory behind the MotionStore interface, for the selection and synthesis tests.
+add_library(mocapdb_memory_store_test_support STATIC support/memory_store_support.cc)
+mocapdb_warnings(mocapdb_memory_store_test_support)
+target_link_libraries(mocapdb_memory_store_test_support PUBLIC mocapdb_select mocapdb_test_support)
+
 mocapdb_test_dir(base mocapdb_base)
-mocapdb_test_dir(motion mocapdb_motion mocapdb_synth)
-mocapdb_test_dir(bvh mocapdb_bvh mocapdb_synth)
+mocapdb_test_dir(motion mocapdb_motion mocapdb_generated_corpus)
+mocapdb_test_dir(bvh mocapdb_bvh mocapdb_generated_corpus)
 mocapdb_test_dir(format mocapdb_format)
 mocapdb_test_dir(engine mocapdb_engine mocapdb_database_test_support)
-mocapdb_test_dir(import mocapdb_import mocapdb_synth)
-mocapdb_test_dir(query mocapdb_query mocapdb_import mocapdb_synth)
-mocapdb_test_dir(select mocapdb_select mocapdb_synth)
-mocapdb_test_dir(tools mocapdb mocapdb_synth)
+mocapdb_test_dir(import mocapdb_import mocapdb_generated_corpus)
+mocapdb_test_dir(query mocapdb_annotation mocapdb_import mocapdb_generated_corpus)
+mocapdb_test_dir(annotation mocapdb_annotation)
+mocapdb_test_dir(select mocapdb_select mocapdb_annotation mocapdb_memory_store_test_support
+                 mocapdb_generated_corpus)
+mocapdb_test_dir(features mocapdb_features mocapdb_generated_corpus)
+mocapdb_test_dir(search mocapdb_search mocapdb_annotation mocapdb_generated_corpus)
+mocapdb_test_dir(synthesis mocapdb_synthesis mocapdb_memory_store_test_support
+                 mocapdb_generated_corpus)
+mocapdb_test_dir(evaluation mocapdb_evaluation mocapdb_generated_corpus)
+mocapdb_test_dir(generated_corpus mocapdb_generated_corpus)
+mocapdb_test_dir(cli mocapdb mocapdb_generated_corpus)
 mocapdb_test_dir(reliability mocapdb mocapdb_database_test_support)
-mocapdb_test_dir(server mocapdb_server mocapdb_synth)
+mocapdb_test_dir(server mocapdb_server mocapdb_generated_corpus)
 # The baselines of bench/ (built only with MOCAPDB_BUILD_BENCH): the BaseX client and
 # PhaseXQuery against a real BaseX server, skipped with the reason when none can start.
 mocapdb_test_dir(bench mocapdb_baselines)

@@ -1,7 +1,7 @@
 // The motion synthesis loop of the paper's Figure 1: from a start motion,
 // chain one chunk per query, each chosen by selection (select/selector.h)
 // against the end of what has been synthesised so far, and spliced on with
-// select/continuation.h (heading and root position carried on, rotations
+// synthesis/continuation.h (heading and root position carried on, rotations
 // crossfaded). The result is one Motion on the start motion's skeleton.
 #pragma once
 

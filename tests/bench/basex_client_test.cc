@@ -15,12 +15,12 @@
 #include "bench/baselines/basex_server.h"
 #include "bench/baselines/basex_session.h"
 #include "bench/baselines/phase_xquery.h"
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
 #include "tests/test_support.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::bench {
 namespace {

@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <random>
 
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/bvh_writer.h"
 #include "motion/euler.h"
 #include "tests/bvh/bvh_test_texts.h"
 #include "tests/test_support.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/database.h"
 #include "tests/test_support.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::testing {
 namespace {

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/database.h"
 #include "tests/support/database_test_support.h"
 #include "tests/test_support.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::testing {
 namespace {

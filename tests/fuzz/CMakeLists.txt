@@ -11,5 +11,5 @@ foreach(source ${fuzz_sources})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   # The read path only: nothing here needs select/ (keeps the fuzz build short).
-  target_link_libraries(${name} PRIVATE mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_query)
+  target_link_libraries(${name} PRIVATE mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_annotation)
 endforeach()

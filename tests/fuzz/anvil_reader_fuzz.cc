@@ -16,7 +16,7 @@
 #include <string>
 #include <string_view>
 
-#include "query/anvil_reader.h"
+#include "annotation/anvil_reader.h"
 
 namespace {
 

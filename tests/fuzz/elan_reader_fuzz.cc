@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <span>
 
-#include "query/elan_reader.h"
+#include "annotation/elan_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   auto result = mocapdb::ReadElan(std::span(reinterpret_cast<const char*>(data), size), "fuzz.eaf");

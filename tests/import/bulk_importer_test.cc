@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/bvh_writer.h"
 #include "tests/test_support.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::testing {
 namespace {

@@ -8,9 +8,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "mocapdb/database.h"
-#include "mocapdb/phase_query.h"
-#include "mocapdb/selector.h"
+#include "mocapdb/mocapdb.h"  // the umbrella header: the whole public API
 
 int main(int argc, char** argv) {
   if (argc != 4) {

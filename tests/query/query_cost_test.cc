@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "annotation/elan_reader.h"
 #include "mocapdb/phase_query.h"
-#include "query/elan_reader.h"
 #include "query/phase_index_builder.h"
 #include "query/query_parser.h"
 #include "tests/query/phase_test_support.h"

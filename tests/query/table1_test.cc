@@ -5,12 +5,12 @@
 
 #include <utility>
 
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/database.h"
 #include "mocapdb/motion_keys.h"
 #include "mocapdb/phase_query.h"
 #include "tests/test_support.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {

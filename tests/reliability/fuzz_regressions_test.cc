@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "query/anvil_reader.h"
+#include "annotation/anvil_reader.h"
 #include "tests/support/reliability_support.h"
 #include "tests/test_support.h"
 

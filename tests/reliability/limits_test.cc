@@ -20,12 +20,12 @@
 #include <string>
 #include <vector>
 
+#include "annotation/elan_reader.h"
 #include "format/checksum.h"
 #include "format/file_format.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/database.h"
 #include "mocapdb/phase_query.h"
-#include "query/elan_reader.h"
 #include "query/phase_index_builder.h"
 #include "tests/support/reliability_support.h"
 #include "tests/test_support.h"

@@ -7,15 +7,15 @@
 #include <memory>
 #include <vector>
 
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/candidate_source.h"
 #include "mocapdb/database.h"
 #include "mocapdb/motion_store.h"
 #include "mocapdb/phase_query.h"
 #include "mocapdb/selector.h"
-#include "tests/select/memory_store_support.h"
+#include "tests/support/memory_store_support.h"
 #include "tests/test_support.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {

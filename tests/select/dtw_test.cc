@@ -7,9 +7,9 @@
 #include <limits>
 #include <vector>
 
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/frame_distance.h"
 #include "tests/select/random_quat_support.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {

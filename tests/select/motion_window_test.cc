@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "tools/synth/synthetic_corpus.h"
+#include "generated_corpus/synthetic_corpus.h"
 
 namespace mocapdb {
 namespace {

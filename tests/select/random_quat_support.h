@@ -3,9 +3,9 @@
 
 #include <cmath>
 
+#include "generated_corpus/splitmix.h"
 #include "mocapdb/motion_window.h"
 #include "mocapdb/quaternion.h"
-#include "tools/synth/splitmix.h"
 
 namespace mocapdb::testing {
 

@@ -9,8 +9,8 @@
 #include <limits>
 #include <vector>
 
-#include "tests/select/memory_store_support.h"
-#include "tools/synth/synthetic_corpus.h"
+#include "generated_corpus/synthetic_corpus.h"
+#include "tests/support/memory_store_support.h"
 
 namespace mocapdb {
 namespace {

@@ -8,10 +8,10 @@
 
 #include "format/checksum.h"
 #include "format/file_format.h"
+#include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/annotation_import.h"
 #include "mocapdb/phase_index.h"
 #include "tests/test_support.h"
-#include "tools/synth/synthetic_corpus.h"
 
 namespace mocapdb::testing {
 

@@ -1,0 +1,201 @@
+// mocapdb import: BVH files into a database through the library's bulk
+// importer (mocapdb/bulk_importer.h): keys, warnings and errors printed here.
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli/command.h"
+#include "cli/progress.h"
+#include "mocapdb/bulk_importer.h"
+#include "mocapdb/database.h"
+#include "mocapdb/feature_store.h"
+#include "mocapdb/input_files.h"
+#include "presentation/args.h"
+#include "presentation/key_args.h"
+#include "presentation/terminal_text.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb import DB FILES_OR_DIRS... [--layout L] [--compress C] [--jobs N]\n"
+    "                      [--replace] [--key-from R] [--key-prefix P] [--stats]\n"
+    "                      [--no-features]\n"
+    "\n"
+    "Reads BVH files (directories are searched recursively for *.bvh; links to\n"
+    "directories are not followed) and stores each motion in DB (created if\n"
+    "missing). A file found under a directory is keyed by its path relative to\n"
+    "that directory without the extension (subject01/walk); a file named\n"
+    "directly by its stem (walk). Two files with one key are an error naming both,\n"
+    "before anything is written.\n"
+    "\n"
+    "  --layout L      the access mode: full (default), frame:P, joint or\n"
+    "                  joint-frame:P; the paper's FullAccess, ByFrame:P, ByJoint,\n"
+    "                  ByJointAndFrame:P work too (--mode: the old spelling)\n"
+    "  --compress C    none (default), zstd or zstd:LEVEL (1-22)\n"
+    "  --jobs N        parser threads (default: the number of CPUs)\n"
+    "  --replace       replace motions whose key is already stored (otherwise they\n"
+    "                  are reported and skipped)\n"
+    "%s"
+    "  --stats         print where the time went (read, parse, store, commit)\n"
+    "  --no-features   do not compute the motion-matching features (spec/features.md;\n"
+    "                  by default each motion's are computed with the database's\n"
+    "                  feature schema, or the default one, and committed with it; a\n"
+    "                  motion whose features cannot be computed is stored without\n"
+    "                  them, with a warning)\n"
+    "\n"
+    "Precision: rotations are stored as float32 quaternions and come back within\n"
+    "1e-5 rad of the file's Euler angles; positions and offsets are stored as\n"
+    "float32 (about 7 significant digits), so -880.362641 reads back as -880.3627.\n"
+    "\n"
+    "Every warning of the BVH reader (a Frames: count that disagrees with the data,\n"
+    "...) is printed with its file, counted in the summary and kept with the motion\n"
+    "(`mocapdb info DB KEY`). A progress bar is drawn when stderr is a terminal.\n"
+    "A path that cannot be read (missing, unreadable directory, broken link, a\n"
+    "device) or a file that does not parse is reported with its reason and\n"
+    "skipped; every other file is imported. Exit status: 0 if every file was\n"
+    "imported, 1 if any failed or the database cannot be written, 2 on a usage\n"
+    "error.\n";
+
+void PrintStats(const ImportReport& report) {
+  const ImportTimes& t = report.times;
+  std::printf("import stats (%u parser threads, %llu commits):\n", t.jobs,
+              static_cast<unsigned long long>(t.commits));
+  std::printf("  wall            %8.3f s\n", t.wall);
+  std::printf("  parser threads: read %.3f s, parse %.3f s (summed over threads)\n", t.read,
+              t.parse);
+  std::printf("  store thread:   waiting for parses %.3f s, put %.3f s, commit %.3f s\n", t.wait,
+              t.put, t.commit);
+  if (t.wall > 0) {
+    std::printf("  BVH in          %8.1f MB/s\n",
+                static_cast<double>(report.bytes_in) / 1e6 / t.wall);
+  }
+}
+
+int RunImport(const std::vector<std::string>& argv) {
+  static const std::string usage = [] {
+    std::string text(sizeof kUsage + sizeof kKeyOptionsHelp, '\0');
+    text.resize(std::snprintf(text.data(), text.size(), kUsage, kKeyOptionsHelp));
+    return text;
+  }();
+  Args args({"replace", "stats", "no-features"},
+            {"layout", "compress", "jobs", "key-from", "key-prefix"});
+  args.Rename("mode", "layout");
+  if (auto exit = ParseArgsOrExit("import", usage.c_str(), argv, &args)) return *exit;
+  if (args.positional().size() < 2) {
+    return UsageError("import", "expected DB and FILES_OR_DIRS", usage.c_str());
+  }
+  ImportOptions options;
+  auto layout = ParseAccessMode(args.Value("layout").value_or("full"));
+  if (!layout.ok())
+    return UsageError("import", std::string(layout.status().message()), usage.c_str());
+  options.layout = *layout;
+  if (Status status = ParseCompression(args.Value("compress").value_or("none"), &options.layout);
+      !status.ok()) {
+    return UsageError("import", std::string(status.message()), usage.c_str());
+  }
+  if (auto text = args.Value("jobs")) {
+    auto parsed = ParseUnsigned(*text, "--jobs");
+    if (!parsed.ok() || *parsed == 0 || *parsed > 256) {
+      return UsageError("import", "--jobs " + *text + ": expected 1 to 256", usage.c_str());
+    }
+    options.jobs = static_cast<unsigned>(*parsed);
+  }
+  options.replace = args.Has("replace");
+  auto rule = ParseKeyRule(args);
+  if (!rule.ok()) return UsageError("import", std::string(rule.status().message()), usage.c_str());
+
+  const std::string& db_path = args.positional()[0];
+  InputSet inputs = CollectInputFiles({args.positional().begin() + 1, args.positional().end()},
+                                      kBvhExtensions, *rule);
+  for (const InputProblem& problem : inputs.problems) {
+    std::fprintf(stderr, "mocapdb import: %s (skipped)\n", problem.Message().c_str());
+  }
+  if (std::vector<std::string> collisions = KeyCollisions(inputs.files); !collisions.empty()) {
+    for (const std::string& collision : collisions) {
+      std::fprintf(stderr, "mocapdb import: %s\n", collision.c_str());
+    }
+    std::fprintf(stderr,
+                 "mocapdb import: %zu key collisions, nothing imported (see --key-from, "
+                 "--key-prefix)\n",
+                 collisions.size());
+    return 1;
+  }
+
+  auto db = Database::Open(db_path, {.read_only = false, .create_if_missing = true});
+  if (!db.ok()) return Fail("import", db.status());
+  std::optional<FeatureSchema> schema;
+  if (!args.Has("no-features")) {
+    auto stored = LoadFeatureSchema(**db);
+    if (stored.ok()) {
+      schema = std::move(*stored);
+    } else if (stored.status().IsNotFound()) {
+      schema = FeatureSchema::Default();
+      if (Status s = StageFeatureSchema(db->get(), *schema); !s.ok()) return Fail("import", s);
+    } else {
+      return Fail("import", stored.status());
+    }
+  }
+  size_t featureless = 0;
+  if (schema) {
+    options.stage_with_motion = [&](Database* target, std::string_view key, const Motion& motion,
+                                    std::vector<std::string>* warnings) {
+      Status features = StageMotionFeatures(target, key, motion, *schema);
+      if (features.ok()) return Status::Ok();
+      warnings->push_back(std::string(features.message()) + "; stored without features");
+      ++featureless;
+      // A replaced motion must not keep the features of its old frames.
+      return DeleteMotionFeatures(target, key);
+    };
+  }
+  uint64_t total_bytes = 0;
+  for (const InputFile& input : inputs.files) total_bytes += input.bytes;
+  ProgressBar progress(inputs.files.size(), total_bytes);
+  auto on_file = [&](const ImportedFile& file, uint64_t files_done, uint64_t bytes_done) {
+    if (!file.warnings.empty() || !file.status.ok()) progress.Clear();
+    for (const std::string& warning : file.warnings) {
+      std::fprintf(stderr, "mocapdb import: warning: %s\n", Printable(warning).c_str());
+    }
+    if (!file.status.ok()) {
+      std::fprintf(stderr, "mocapdb import: %s (%s skipped)\n",
+                   Printable(file.status.message()).c_str(),
+                   Printable(file.input->path.string()).c_str());
+    }
+    progress.Update(files_done, bytes_done);
+  };
+  auto report = ImportFiles(db->get(), inputs.files, options, on_file);
+  progress.Clear();
+  if (!report.ok()) return Fail("import", report.status());
+
+  DatabaseStats stats = (*db)->Stats();
+  std::printf(
+      "imported %llu motions (%llu frames) from %zu files as %s: %s of BVH in, database %s "
+      "(%s, %.3f of the BVH text); %llu warnings in %llu files\n",
+      static_cast<unsigned long long>(report->motions),
+      static_cast<unsigned long long>(report->frames), inputs.files.size(),
+      LayoutName(options.layout).c_str(), Megabytes(report->bytes_in).c_str(), db_path.c_str(),
+      Megabytes(stats.file_bytes).c_str(),
+      report->bytes_in == 0 ? 0.0 : static_cast<double>(stats.file_bytes) / report->bytes_in,
+      static_cast<unsigned long long>(report->warnings),
+      static_cast<unsigned long long>(report->warned_files));
+  if (args.Has("stats")) PrintStats(*report);
+  if (featureless > 0) {
+    std::fprintf(stderr, "mocapdb import: %zu motions stored without features\n", featureless);
+  }
+  const size_t failed = report->failures.size() + inputs.problems.size();
+  if (failed > 0) {
+    std::fprintf(stderr, "mocapdb import: %zu of %zu files failed\n", failed,
+                 inputs.files.size() + inputs.problems.size());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(import, "import", "store BVH files in a database (parallel parse, batched commits)",
+                RunImport);
+
+}  // namespace mocapdb::cli

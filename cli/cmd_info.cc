@@ -1,0 +1,171 @@
+// mocapdb info: what a database holds, or one motion of it.
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cli/command.h"
+#include "cli/progress.h"
+#include "mocapdb/database.h"
+#include "presentation/args.h"
+#include "presentation/json.h"
+#include "presentation/terminal_text.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb info DB [KEY] [--json]\n"
+    "\n"
+    "Without KEY: the number of motions, skeletons and fragments, the file size,\n"
+    "the bytes still referenced (the rest is reclaimed by `mocapdb compact`), the\n"
+    "commit generation and how many motions use each layout. With --json, one\n"
+    "object: {database, motions, frames, damaged, skeletons, fragments,\n"
+    "file_bytes, live_bytes, generation, layouts: {layout: motions}}.\n"
+    "With KEY: that motion's frames, frame time, joints, layout (also in the\n"
+    "paper's terms), fragment count, the warnings the BVH reader gave when it was\n"
+    "imported, and its skeleton. With --json, one object: {key, frames,\n"
+    "frame_time, joints, translated_joints, layout, fragments, warnings: [text]}.\n"
+    "The shapes: spec/cli.md.\n"
+    "\n"
+    "Damaged motion entries are counted (\"damaged: N\") and reported on stderr.\n"
+    "\n"
+    "Exit status: 0 on success, 1 if DB cannot be read, KEY is absent or any\n"
+    "motion entry is damaged, 2 on a usage error.\n";
+
+int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnings) {
+  JsonWriter json;
+  json.BeginObject();
+  json.Key("key");
+  json.String(ref.key());
+  json.Key("frames");
+  json.Uint(ref.frame_count());
+  json.Key("frame_time");
+  json.Double(ref.frame_time());
+  json.Key("joints");
+  json.Uint(ref.joint_count());
+  json.Key("translated_joints");
+  json.Uint(ref.translated_count());
+  json.Key("layout");
+  json.String(LayoutName(ref.layout()));
+  json.Key("fragments");
+  json.Uint(FragmentCount(ref.layout(), ref.frame_count(), ref.joint_count()));
+  json.Key("warnings");
+  json.BeginArray();
+  for (const std::string& warning : warnings) json.String(warning);
+  json.EndArray();
+  json.EndObject();
+  std::printf("%s\n", json.str().c_str());
+  return 0;
+}
+
+// `info DB --json` (spec/cli.md).
+void PrintDatabaseJson(const Database& db, const DatabaseStats& stats, uint64_t frames,
+                       const std::map<std::string, uint64_t>& layouts) {
+  JsonWriter json;
+  json.BeginObject();
+  json.Key("database");
+  json.String(db.path());
+  json.Key("motions");
+  json.Uint(stats.motion_count);
+  json.Key("frames");
+  json.Uint(frames);
+  json.Key("damaged");
+  json.Uint(stats.damaged_motion_count);
+  json.Key("skeletons");
+  json.Uint(stats.skeleton_count);
+  json.Key("fragments");
+  json.Uint(stats.fragment_count);
+  json.Key("file_bytes");
+  json.Uint(stats.file_bytes);
+  json.Key("live_bytes");
+  json.Uint(stats.live_bytes);
+  json.Key("generation");
+  json.Uint(stats.generation);
+  json.Key("layouts");
+  json.BeginObject();
+  for (const auto& [layout, count] : layouts) {
+    json.Key(layout);
+    json.Uint(count);
+  }
+  json.EndObject();
+  json.EndObject();
+  std::printf("%s\n", json.str().c_str());
+}
+
+int PrintMotion(const Database& db, const std::string& key, bool as_json) {
+  auto ref = db.Find(key);
+  if (!ref.ok()) return Fail("info", ref.status());
+  auto warnings = db.Warnings(*ref);
+  if (!warnings.ok()) return Fail("info", warnings.status());
+  if (as_json) return PrintMotionJson(*ref, *warnings);
+  auto skeleton = db.GetSkeleton(*ref);
+  if (!skeleton.ok()) return Fail("info", skeleton.status());
+  std::printf("key: %s\n", Printable(ref->key()).c_str());
+  std::printf("frames: %u\n", ref->frame_count());
+  std::printf("frame time: %.9g s\n", ref->frame_time());
+  std::printf("joints: %u (%u with position channels)\n", ref->joint_count(),
+              ref->translated_count());
+  std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout()).c_str(),
+              PaperName(ref->layout()).c_str(),
+              ref->layout().compression == Compression::kZstd ? ", zstd" : "");
+  std::printf("fragments: %llu\n", static_cast<unsigned long long>(FragmentCount(
+                                       ref->layout(), ref->frame_count(), ref->joint_count())));
+  std::printf("warnings: %zu\n", warnings->size());
+  for (const std::string& warning : *warnings) std::printf("  %s\n", Printable(warning).c_str());
+  std::printf("skeleton: %u\n", ref->skeleton_id());
+  for (size_t j = 0; j < (*skeleton)->joint_count(); ++j) {
+    const Joint& joint = (*skeleton)->joint(j);
+    std::printf("  %4zu %4d  %s\n", j, joint.parent, Printable(joint.name).c_str());
+  }
+  return 0;
+}
+
+int RunInfo(const std::vector<std::string>& argv) {
+  Args args({"json"}, {});
+  if (auto exit = ParseArgsOrExit("info", kUsage, argv, &args)) return *exit;
+  if (args.positional().empty() || args.positional().size() > 2) {
+    return UsageError("info", "expected DB [KEY]", kUsage);
+  }
+  auto db = Database::Open(args.positional()[0]);
+  if (!db.ok()) return Fail("info", db.status());
+  if (args.positional().size() == 2) {
+    return PrintMotion(**db, args.positional()[1], args.Has("json"));
+  }
+  DatabaseStats stats = (*db)->Stats();
+  std::map<std::string, uint64_t> layouts;
+  uint64_t frames = 0;
+  Status damage = (*db)->ForEachMotion([&](const MotionRef& motion) {
+    ++layouts[LayoutName(motion.layout())];
+    frames += motion.frame_count();
+  });
+  if (args.Has("json")) {
+    PrintDatabaseJson(**db, stats, frames, layouts);
+    if (!damage.ok()) return Fail("info", damage);
+    return 0;
+  }
+  std::printf("database: %s\n", (*db)->path().c_str());
+  std::printf("motions: %llu (%llu frames)\n", static_cast<unsigned long long>(stats.motion_count),
+              static_cast<unsigned long long>(frames));
+  if (stats.damaged_motion_count > 0) {
+    std::printf("damaged: %llu (their frames are not counted)\n",
+                static_cast<unsigned long long>(stats.damaged_motion_count));
+  }
+  std::printf("skeletons: %llu\n", static_cast<unsigned long long>(stats.skeleton_count));
+  std::printf("fragments: %llu\n", static_cast<unsigned long long>(stats.fragment_count));
+  std::printf("file: %s, live %s\n", Megabytes(stats.file_bytes).c_str(),
+              Megabytes(stats.live_bytes).c_str());
+  std::printf("generation: %llu\n", static_cast<unsigned long long>(stats.generation));
+  for (const auto& [layout, count] : layouts) {
+    std::printf("layout %s: %llu motions\n", layout.c_str(),
+                static_cast<unsigned long long>(count));
+  }
+  if (!damage.ok()) return Fail("info", damage);
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(info, "info", "summarize a database or one of its motions", RunInfo);
+
+}  // namespace mocapdb::cli

@@ -1,0 +1,64 @@
+// mocapdb list: the keys of a database.
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cli/command.h"
+#include "mocapdb/database.h"
+#include "presentation/args.h"
+#include "presentation/json.h"
+#include "presentation/json_shapes.h"
+#include "presentation/terminal_text.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb list DB [--json]\n"
+    "\n"
+    "Prints every motion of DB sorted by key, one per line: key, frames, joints and\n"
+    "layout, separated by tabs. With --json, one object: {motions: [{key,\n"
+    "frame_count, joint_count, frame_time, layout}], damaged} (spec/cli.md; the\n"
+    "shape of the HTTP API's /api/motions).\n"
+    "\n"
+    "Damaged motion entries are reported on stderr (how many, the first one).\n"
+    "\n"
+    "Exit status: 0 on success, 1 if DB cannot be read or any entry is damaged\n"
+    "(the sound ones are still listed), 2 on a usage error.\n";
+
+int RunList(const std::vector<std::string>& argv) {
+  Args args({"json"}, {});
+  if (auto exit = ParseArgsOrExit("list", kUsage, argv, &args)) return *exit;
+  if (args.positional().size() != 1) return UsageError("list", "expected DB", kUsage);
+  auto db = Database::Open(args.positional()[0]);
+  if (!db.ok()) return Fail("list", db.status());
+  std::map<std::string, MotionRef> sorted;
+  Status damage = (*db)->ForEachMotion(
+      [&](const MotionRef& motion) { sorted.emplace(std::string(motion.key()), motion); });
+  if (args.Has("json")) {
+    JsonWriter json;
+    json.BeginObject();
+    json.Key("motions");
+    json.BeginArray();
+    for (const auto& [key, motion] : sorted) WriteMotionSummary(json, motion);
+    json.EndArray();
+    json.Key("damaged");
+    json.Uint((*db)->Stats().damaged_motion_count);
+    json.EndObject();
+    std::printf("%s\n", json.str().c_str());
+  } else {
+    for (const auto& [key, motion] : sorted) {
+      std::printf("%s\t%u\t%u\t%s\n", Printable(key).c_str(), motion.frame_count(),
+                  motion.joint_count(), LayoutName(motion.layout()).c_str());
+    }
+  }
+  if (!damage.ok()) return Fail("list", damage);
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(list, "list", "list the motions of a database", RunList);
+
+}  // namespace mocapdb::cli

@@ -1,0 +1,180 @@
+// mocapdb match: motion matching from the command line: the frames of the
+// database that best continue KEY@FRAME (spec/features.md section 6).
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli/command.h"
+#include "mocapdb/database.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/pose_index.h"
+#include "presentation/args.h"
+#include "presentation/json.h"
+#include "presentation/json_shapes.h"
+#include "presentation/select_args.h"
+#include "search/pose_rerank.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb match DB --after KEY@FRAME [--query EXPR] [--k K]\n"
+    "                        [--exclude-near N] [--end-margin N] [--bias X]\n"
+    "                        [--budget-us T] [--rerank dtw] [--window N] [--json]\n"
+    "\n"
+    "Searches every frame of DB for the K whose pose features (spec/features.md)\n"
+    "are nearest to those of frame FRAME of KEY: the weighted squared distance of\n"
+    "the normalised features, exact, ties by key then frame.\n"
+    "\n"
+    "  --after KEY@FRAME  the current frame (it must be complete: its future\n"
+    "                     samples lie inside the motion)\n"
+    "  --query EXPR       only frames inside the hits of this phase query; each\n"
+    "                     match reports its hit (segment)\n"
+    "  --k K              how many matches (default 5)\n"
+    "  --exclude-near N   leave out frames FRAME-N..FRAME+N of KEY (default 10)\n"
+    "  --end-margin N     leave out the last N complete frames of every motion\n"
+    "                     (default 0)\n"
+    "  --bias X           lower the cost of frame FRAME+1 of KEY (continuing) by X\n"
+    "  --budget-us T      stop after T microseconds with the best so far (flagged)\n"
+    "  --rerank dtw       order the K matches by the DTW distance of the WINDOW\n"
+    "                     frames before FRAME to the WINDOW frames from each match\n"
+    "  --window N         frames DTW compares (default 10)\n"
+    "  --json             print {matches: [{key, frame, cost, segment, dtw}],\n"
+    "                     time_us, candidate_frames, evaluated_frames,\n"
+    "                     budget_exhausted}\n"
+    "\n"
+    "Exit status: 0 when a match was found, 1 when none or on an error, 2 on a\n"
+    "usage error.\n";
+
+Result<uint32_t> UnsignedOption(const Args& args, const std::string& name, uint32_t fallback) {
+  auto text = args.Value(name);
+  if (!text) return fallback;
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t value, ParseUnsigned(*text, "--" + name));
+  if (value > UINT32_MAX) return Status::InvalidArgument("--" + name + " " + *text + ": too large");
+  return static_cast<uint32_t>(value);
+}
+
+int RunMatch(const std::vector<std::string>& argv) {
+  Args args({"json"}, {"after", "query", "k", "exclude-near", "end-margin", "bias", "budget-us",
+                       "rerank", "window"});
+  if (auto exit = ParseArgsOrExit("match", kUsage, argv, &args)) return *exit;
+  if (args.positional().size() != 1) return UsageError("match", "expected DB", kUsage);
+  if (!args.Has("after")) return UsageError("match", "--after KEY@FRAME is required", kUsage);
+  auto point = ParseMotionPoint(*args.Value("after"));
+  if (!point.ok() || !point->frame) {
+    return UsageError("match", "--after expects KEY@FRAME", kUsage);
+  }
+  if (args.Has("rerank") && *args.Value("rerank") != "dtw") {
+    return UsageError("match", "--rerank takes 'dtw'", kUsage);
+  }
+  PoseSearchOptions options;
+  auto k = UnsignedOption(args, "k", 5);
+  auto near = UnsignedOption(args, "exclude-near", 10);
+  auto margin = UnsignedOption(args, "end-margin", 0);
+  auto window = UnsignedOption(args, "window", 10);
+  for (const auto* r : {&k, &near, &margin, &window}) {
+    if (!r->ok()) return UsageError("match", std::string(r->status().message()), kUsage);
+  }
+  if (*k == 0 || *window == 0) return UsageError("match", "--k and --window must be >= 1", kUsage);
+  options.k = *k;
+  options.end_margin = *margin;
+  if (auto bias = args.Value("bias")) {
+    auto value = ParseDouble(*bias, "--bias");
+    if (!value.ok()) return UsageError("match", std::string(value.status().message()), kUsage);
+    options.continuation_bias = static_cast<float>(*value);
+  }
+  if (auto budget = args.Value("budget-us")) {
+    auto value = ParseUnsigned(*budget, "--budget-us");
+    if (!value.ok()) return UsageError("match", std::string(value.status().message()), kUsage);
+    options.budget = std::chrono::microseconds(*value);
+  }
+
+  auto db = Database::Open(args.positional()[0]);
+  if (!db.ok()) return Fail("match", db.status());
+  auto index = PoseIndex::Open(**db);
+  if (!index.ok()) return Fail("match", index.status());
+  const uint32_t frame = *point->frame;
+  if (auto query = args.Value("query")) {
+    auto phases = PhaseIndex::Open(**db);
+    if (!phases.ok()) return Fail("match", phases.status());
+    auto parsed = PhaseQuery::Parse(*query, *phases);
+    if (!parsed.ok()) return Fail("match", parsed.status());
+    options.filter = *parsed;
+  }
+  options.excluded.push_back({point->key, {frame > *near ? frame - *near : 0, frame + *near + 1}});
+  options.current = PoseLocation{point->key, frame};
+  auto features = (*index)->StoredFeatures(point->key, frame);
+  if (!features.ok()) return Fail("match", features.status());
+
+  const auto start = std::chrono::steady_clock::now();
+  auto result = (*index)->Search(*features, options);
+  const double search_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  if (!result.ok()) return Fail("match", result.status());
+
+  std::vector<RerankedMatch> ranked;
+  double rerank_us = 0;
+  if (args.Has("rerank")) {
+    auto current = (*db)->Find(point->key);
+    if (!current.ok()) return Fail("match", current.status());
+    DatabaseMotionStore store(**db);
+    const auto t = std::chrono::steady_clock::now();
+    auto reranked = RerankByDtw(&store, *current, frame, *window, result->matches);
+    rerank_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t).count();
+    if (!reranked.ok()) return Fail("match", reranked.status());
+    ranked = std::move(*reranked);
+  } else {
+    for (const PoseMatch& m : result->matches) ranked.push_back({m, 0.0});
+  }
+
+  if (args.Has("json")) {
+    JsonWriter json;
+    json.BeginObject();
+    json.Key("matches");
+    json.BeginArray();
+    for (const RerankedMatch& r : ranked) {
+      json.BeginObject();
+      WriteMatchFields(json, r.match);
+      if (args.Has("rerank")) {
+        json.Key("dtw");
+        json.Double(r.dtw);
+      }
+      json.EndObject();
+    }
+    json.EndArray();
+    WriteMatchTotals(json, *result, search_us, rerank_us, (*index)->left_out());
+    json.EndObject();
+    std::printf("%s\n", json.str().c_str());
+  } else {
+    for (const RerankedMatch& r : ranked) {
+      std::printf("%.*s@%u cost %.6g", static_cast<int>(r.match.key.size()), r.match.key.data(),
+                  r.match.frame, r.match.cost);
+      if (r.match.segment >= 0) {
+        std::printf(" segment %lld frames %u:%u", static_cast<long long>(r.match.segment),
+                    r.match.segment_frames.begin, r.match.segment_frames.end);
+      }
+      if (args.Has("rerank")) std::printf(" dtw %.6g", r.dtw);
+      std::printf("\n");
+    }
+    std::printf("%llu of %llu candidate frames evaluated in %.1f us%s\n",
+                static_cast<unsigned long long>(result->evaluated_frames),
+                static_cast<unsigned long long>(result->candidate_frames), search_us,
+                result->budget_exhausted ? " (budget exhausted: best so far)" : "");
+    for (const LeftOutMotion& motion : (*index)->left_out()) {
+      std::fprintf(stderr, "mocapdb match: left out %s: %s\n", motion.key.c_str(),
+                   motion.reason.c_str());
+    }
+  }
+  return ranked.empty() ? 1 : 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(match, "match", "motion matching: the frames that best continue KEY@FRAME",
+                RunMatch);
+
+}  // namespace mocapdb::cli

@@ -1,0 +1,137 @@
+// mocapdb select: the paper's Algorithm 1 from the command line.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli/command.h"
+#include "mocapdb/candidate_source.h"
+#include "mocapdb/database.h"
+#include "mocapdb/motion_store.h"
+#include "mocapdb/phase_index.h"
+#include "mocapdb/phase_query.h"
+#include "mocapdb/selector.h"
+#include "presentation/args.h"
+#include "presentation/json.h"
+#include "presentation/json_shapes.h"
+#include "presentation/query_session.h"
+#include "presentation/select_args.h"
+#include "presentation/terminal_text.h"
+
+namespace mocapdb::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: mocapdb select DB --after KEY[@FRAME] --query 'EXPR' [--threshold X]\n"
+    "                         [--window N] [--pick first|best|k=K] [--band R]\n"
+    "                         [--budget-us T] [--json]\n"
+    "\n"
+    "Chooses, among the segments the phase query EXPR returns (in query order), one\n"
+    "that continues the current motion well: the DTW distance between the last N\n"
+    "frames of the current motion and the first N frames of the candidate (from\n"
+    "its start frame), the frame distance being the sum over joints of the geodesic\n"
+    "angle between rotations (radians). The chosen segment's frames are then read\n"
+    "from the raw database.\n"
+    "\n"
+    "  --after KEY[@FRAME]  the current motion: the N frames before FRAME (0-based,\n"
+    "                       exclusive), or its last N frames without @FRAME\n"
+    "  --query EXPR         a phase query (spec/phase-query.md), e.g.\n"
+    "                       'Dribble=ForwardD & Hand=Rhand'\n"
+    "  --threshold X        first: accept the first candidate with distance < X\n"
+    "                       (default: no threshold, the first candidate)\n"
+    "  --window N           frames compared on each side (default 10)\n"
+    "  --pick P             first (the paper's algorithm, default), best (the\n"
+    "                       minimum over all candidates) or k=K (the K nearest);\n"
+    "                       --mode is the old spelling\n"
+    "  --band R             Sakoe-Chiba band radius in frames (default: none)\n"
+    "  --budget-us T        stop after T microseconds with the best found so far\n"
+    "  --json               print {key, start_frame, end_frame, distance, iterations,\n"
+    "                       time_us: {query, dtw, get}, ...} (with k=K also choices)\n"
+    "\n"
+    "Exit status: 0 when a candidate was chosen, 1 when none qualified or on an\n"
+    "error (bad database, unknown key, bad query), 2 on a usage error.\n";
+
+using Clock = std::chrono::steady_clock;
+
+std::string ReportJson(const SelectionReport& report, const SelectOptions& options) {
+  JsonWriter json;
+  WriteSelectionReport(json, report, options);
+  return json.Take();
+}
+
+void PrintText(const SelectionReport& report) {
+  for (const Choice& choice : report.choices) {
+    std::printf("%s frames %u:%u distance %.6g%s (candidate %llu)\n", Printable(choice.key).c_str(),
+                choice.start_frame, choice.end_frame, choice.distance,
+                choice.under_threshold ? "" : " (not under the threshold)",
+                static_cast<unsigned long long>(choice.iteration));
+  }
+  std::printf("%llu candidates compared (%llu abandoned early, %llu skipped)%s\n",
+              static_cast<unsigned long long>(report.iterations),
+              static_cast<unsigned long long>(report.abandoned),
+              static_cast<unsigned long long>(report.skipped),
+              report.budget_exhausted ? ", time budget exhausted" : "");
+  std::printf("time: query %.1f us, dtw %.1f us, get %.1f us\n", report.times.query_us,
+              report.times.dtw_us, report.times.get_us);
+}
+
+int RunSelect(const std::vector<std::string>& argv) {
+  Args args({"json"}, {"after", "query", "threshold", "window", "pick", "band", "budget-us"});
+  args.Rename("mode", "pick");
+  if (auto exit = ParseArgsOrExit("select", kUsage, argv, &args)) return *exit;
+  if (args.positional().size() != 1) return UsageError("select", "expected DB", kUsage);
+  if (!args.Has("after") || !args.Has("query")) {
+    return UsageError("select", "--after and --query are required", kUsage);
+  }
+  SelectOptions options;
+  if (Status status = ParseSelectOptions(args, &options); !status.ok()) {
+    return UsageError("select", std::string(status.message()), kUsage);
+  }
+  auto after = ParseMotionPoint(*args.Value("after"));
+  if (!after.ok()) return UsageError("select", std::string(after.status().message()), kUsage);
+
+  auto db = Database::Open(args.positional()[0]);
+  if (!db.ok()) return Fail("select", db.status());
+  auto current = (*db)->Find(after->key);
+  if (!current.ok()) return Fail("select", current.status());
+
+  Clock::time_point query_start = Clock::now();
+  auto session = QuerySession::Open(std::move(db).value());
+  if (!session.ok()) return Fail("select", session.status());
+  auto query = session->Parse(*args.Value("query"));
+  if (!query.ok()) return Fail("select", query.status());
+  auto cursor = QueryCursor::Open(session->index(), *query);
+  if (!cursor.ok()) return Fail("select", cursor.status());
+  QueryCandidateSource source(std::move(cursor).value());
+  double setup_us = std::chrono::duration<double, std::micro>(Clock::now() - query_start).count();
+
+  DatabaseMotionStore store(session->db());
+  auto selector = Selector::Create(&store, options);
+  if (!selector.ok()) return UsageError("select", std::string(selector.status().message()), kUsage);
+  Status set =
+      selector->SetCurrent(*current, after->frame, FrameMetric::AllJoints(current->joint_count()));
+  if (!set.ok()) return Fail("select", set);
+  auto report = selector->Select(&source);
+  if (!report.ok()) return Fail("select", report.status());
+  report->times.query_us += setup_us;
+
+  if (args.Has("json")) {
+    std::printf("%s\n", ReportJson(*report, options).c_str());
+  } else {
+    PrintText(*report);
+  }
+  if (report->choices.empty()) {
+    return Fail("select", Status::NotFound("no candidate qualified (" +
+                                           std::to_string(report->iterations) + " compared)"));
+  }
+  return 0;
+}
+
+}  // namespace
+
+MOCAPDB_COMMAND(select, "select",
+                "choose the query segment that continues a motion best (DTW, Algorithm 1)",
+                RunSelect);
+
+}  // namespace mocapdb::cli

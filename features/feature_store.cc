@@ -1,0 +1,70 @@
+#include "mocapdb/feature_store.h"
+
+#include <string>
+
+#include "features/feature_section.h"
+#include "features/motion_fingerprint.h"
+
+namespace mocapdb {
+
+Result<FeatureSchema> LoadFeatureSchema(const Database& db) {
+  MOCAPDB_ASSIGN_OR_RETURN(std::span<const std::byte> bytes, db.Section(kFeatureSchemaSection));
+  std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  return FeatureSchema::Parse(text, db.path() + ": section " + std::string(kFeatureSchemaSection));
+}
+
+Result<FeatureSchema> FeatureSchemaOrDefault(const Database& db) {
+  Result<FeatureSchema> stored = LoadFeatureSchema(db);
+  if (!stored.ok() && stored.status().IsNotFound()) return FeatureSchema::Default();
+  return stored;
+}
+
+Status StageFeatureSchema(Database* db, const FeatureSchema& schema) {
+  std::string text = schema.ToText();
+  return db->PutSection(kFeatureSchemaSection,
+                        {reinterpret_cast<const std::byte*>(text.data()), text.size()});
+}
+
+Status StageMotionFeatures(Database* db, std::string_view key, const Motion& motion,
+                           const FeatureSchema& schema) {
+  MOCAPDB_ASSIGN_OR_RETURN(MotionFeatures features, ExtractFeatures(schema, motion, key));
+  std::vector<std::byte> bytes =
+      EncodeFeatureSection(key, schema.Hash(), MotionContentFingerprint(motion), features);
+  return db->PutSection(FeatureSectionName(key), bytes);
+}
+
+Status DeleteMotionFeatures(Database* db, std::string_view key) {
+  Status status = db->DeleteSection(FeatureSectionName(key));
+  return status.IsNotFound() ? Status::Ok() : status;
+}
+
+Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
+                                              const FeatureSchema& schema) {
+  const std::string name = FeatureSectionName(motion.key());
+  Result<std::span<const std::byte>> bytes = db.Section(name);
+  if (!bytes.ok()) {
+    if (bytes.status().IsNotFound()) {
+      return Status::NotFound(db.path() + ": motion '" + std::string(motion.key()) +
+                              "' has no features (run mocapdb features " + db.path() + ")");
+    }
+    return bytes.status().WithContext("features of motion '" + std::string(motion.key()) +
+                                      "' (section " + name + ")");
+  }
+  const std::string where = db.path() + ": section " + name;
+  MOCAPDB_ASSIGN_OR_RETURN(FeatureSectionView view,
+                           DecodeFeatureSection(*bytes, motion.key(), where));
+  auto stale = [&](const std::string& why) {
+    return Status::NotFound(where + ": the features of motion '" + std::string(motion.key()) +
+                            "' are stale (" + why + "; run mocapdb features " + db.path() + ")");
+  };
+  FeatureSectionExpectation expect{motion.key(), schema.dimensions(), motion.frame_count(),
+                                   motion.frame_time(), schema.Hash()};
+  if (std::string why = StaleHeaderReason(view, expect); !why.empty()) return stale(why);
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t fingerprint, StoredMotionFingerprint(db, motion));
+  if (fingerprint != view.content_fingerprint) {
+    return stale("offset 48: computed for other poses than the motion's (it was replaced since)");
+  }
+  return view;
+}
+
+}  // namespace mocapdb

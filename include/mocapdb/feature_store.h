@@ -1,0 +1,65 @@
+// Pose features stored in a Database (spec/features.md section 4): the schema
+// section and one section per motion, staged with Database::PutSection so that
+// they are committed by the same crash-safe Commit as the motion itself.
+//
+// The staging functions need a writable Database; the readers borrow a
+// Database and return views valid while it is open.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include "mocapdb/database.h"
+#include "mocapdb/feature_extractor.h"
+#include "mocapdb/feature_schema.h"
+#include "mocapdb/motion.h"
+#include "mocapdb/status.h"
+
+namespace mocapdb {
+
+// A motion's stored features, decoded: spans borrow the section bytes (for a
+// section of a Database, valid while the Database is open; read-only). Values may be unaligned to
+// 16 but are aligned to 4.
+struct FeatureSectionView {
+  uint32_t version = 0;              // 1 or 2
+  uint64_t content_fingerprint = 0;  // 0 in version 1
+  double frame_time = 0.0;
+  uint64_t schema_hash = 0;
+  uint32_t dimensions = 0;
+  uint32_t frame_count = 0;
+  uint32_t complete_count = 0;
+  uint32_t first_complete = 0;
+  std::span<const DimensionStats> stats;  // dimensions
+  std::span<const float> values;          // frame_count * dimensions
+  std::span<const uint8_t> flags;         // frame_count
+};
+
+// The schema stored in `db`; NotFound when it has none, InvalidArgument (naming
+// the section) when its text does not parse.
+Result<FeatureSchema> LoadFeatureSchema(const Database& db);
+
+// The stored schema, or the default schema when there is none.
+Result<FeatureSchema> FeatureSchemaOrDefault(const Database& db);
+
+// Stages `schema` as the database's schema. Every motion's features must then
+// be staged again (their schema hash changes) before they can be read.
+Status StageFeatureSchema(Database* db, const FeatureSchema& schema);
+
+// Extracts the features of `motion` and stages them under `key`.
+Status StageMotionFeatures(Database* db, std::string_view key, const Motion& motion,
+                           const FeatureSchema& schema);
+
+// Stages the deletion of the features of `key`; Ok when it has none.
+Status DeleteMotionFeatures(Database* db, std::string_view key);
+
+// The checked, current features of a stored motion (spec/features.md 4.1 and
+// 4.2: the section decoded, its header compared with the motion and `schema`,
+// its content fingerprint with the stored motion's, which reads the motion's
+// poses once). NotFound naming the motion and saying to run `mocapdb
+// features` when it has none or they are stale; Corruption when they (or the
+// motion's poses) are damaged.
+Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
+                                              const FeatureSchema& schema);
+
+}  // namespace mocapdb

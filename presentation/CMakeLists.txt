@@ -1,0 +1,8 @@
+# presentation/: what the command and the server share: argument and option parsing, the
+# JSON writer and reader, the JSON shapes (one definition each, see json_shapes.h), the
+# query session, terminal text and the synthesis sidecar.
+file(GLOB presentation_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(mocapdb_presentation STATIC ${presentation_sources})
+mocapdb_warnings(mocapdb_presentation)
+target_include_directories(mocapdb_presentation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mocapdb_presentation PUBLIC mocapdb)
