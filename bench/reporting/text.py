@@ -1,0 +1,79 @@
+"""Formatting numbers and tables, and filling the prose templates of prose/*.md."""
+
+import os
+import tomllib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def prose(name, **fields):
+    """prose/<name>.md with its {fields} filled in, verbatim otherwise."""
+    with open(os.path.join(HERE, "prose", f"{name}.md")) as f:
+        return f.read().format(**fields)
+
+
+def data(name):
+    """<name>.toml beside this file: the engines, the paper's numbers, the targets."""
+    with open(os.path.join(HERE, f"{name}.toml"), "rb") as f:
+        return tomllib.load(f)
+
+
+def fmt_us(value):
+    if value is None:
+        return "-"
+    if value >= 10000:
+        return f"{value / 1000:.1f} ms"
+    if value >= 100:
+        return f"{value:.0f} us"
+    if value >= 1:
+        return f"{value:.2f} us"
+    return f"{value * 1000:.0f} ns"
+
+
+def fmt_ratio(value):
+    if value is None:
+        return "-"
+    return f"{value:.2f}x" if value < 100 else f"{value:.0f}x"
+
+
+def fmt_load(load, digits=2):
+    return ", ".join(f"{x:.{digits}f}" for x in load)
+
+
+def ratio(a, b):
+    return None if a is None or b is None or b == 0 else a / b
+
+
+def with_ratio(value, floor):
+    r = ratio(value, floor)
+    return fmt_us(value) + ("" if r is None else f" ({fmt_ratio(r)})")
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n" + "\n".join(lines) + "\n\n"
+
+
+def verdict(ok):
+    return "-" if ok is None else ("met" if ok else "**missed**")
+
+
+def meets(value, rule):
+    """Whether `value` keeps a target's rule (at_most, below or at_least: a number), None when
+    it was not measured or the row has no rule (for information)."""
+    if value is None:
+        return None
+    if "at_most" in rule:
+        return value <= rule["at_most"]
+    if "below" in rule:
+        return value < rule["below"]
+    if "at_least" in rule:
+        return value >= rule["at_least"]
+    return None
+
+
+def image(path, alt):
+    if path is None:
+        return "(plot not drawn: gnuplot or data missing)\n"
+    return f"![{alt}](plots/{os.path.basename(path)})\n"
