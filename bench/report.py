@@ -24,7 +24,7 @@ from reporting.text import prose
 def sections(runs, contexts):
     """Every generated section, in the report's order; an empty one is left out."""
     return [
-        prose("header"),
+        prose("overview/header"),
         overview.summary_section(runs),
         overview.machine_section(contexts),
         overview.engines_section(runs),
@@ -42,8 +42,8 @@ def sections(runs, contexts):
         others.skipped_section(runs),
         others.python_section(),
         pose_search.pose_search_section(),
-        prose("comparability"),
-        prose("reproduce"),
+        prose("others/comparability"),
+        prose("others/reproduce"),
     ]
 
 

@@ -17,11 +17,11 @@ def full_get(runs, engine, frames, joints, cache="warm"):
 def fig4_section(runs):
     present = [e for e in ENGINES if any(full_get(runs, e, f, j) for f in FRAMES for j in JOINTS)]
     if not present:
-        return prose("fig4-not-run")
-    return "".join([prose("fig4", one_joint_ms=QUOTED[1], all_joints_ms=QUOTED[38]), "\n",
+        return prose("figures/fig4-not-run")
+    return "".join([prose("figures/fig4", one_joint_ms=QUOTED[1], all_joints_ms=QUOTED[38]), "\n",
                     fig4_warm_table(runs, present),
-                    "\n", prose("fig4-paper"), "\n", fig4_paper_table(runs, present),
-                    "\n", prose("fig4-cold"), "\n", fig4_cold_table(runs, present),
+                    "\n", prose("figures/fig4-paper"), "\n", fig4_paper_table(runs, present),
+                    "\n", prose("figures/fig4-cold"), "\n", fig4_cold_table(runs, present),
                     "\n", fig4_plots(runs, present)])
 
 
@@ -79,7 +79,7 @@ def range_section(runs):
         return us(runs, get_name("Range", engine, layout, shape, f"frames:{n}", cache))
 
     frames, joints = shape.split("x")
-    text = [prose("range", frames=frames, joints=joints), "\n"]
+    text = [prose("figures/range", frames=frames, joints=joints), "\n"]
     for cache in ("warm", "cold"):
         rows = []
         for layout in LAYOUTS:
@@ -89,9 +89,9 @@ def range_section(runs):
                          fmt_us(get(e, layout, n, cache)) for e in STORED]
                 if any(c != "-" for c in cells):
                     rows.append([layout, n] + cells)
-        text += ["\n", prose(f"range-{cache}"), "\n"]
+        text += ["\n", prose(f"figures/range-{cache}"), "\n"]
         if cache == "warm":
-            text += [prose("range-memcpy", lengths=", ".join(
+            text += [prose("figures/range-memcpy", lengths=", ".join(
                 f"{n}: {fmt_us(get('memcpy', '', n, 'warm'))}" for n in lengths)), "\n"]
         text.append(table(["layout", "frames"] + [f"`{e}`" for e in STORED], rows))
     text += ["\n" + range_plot(engine, lengths, get) for engine in ("mocapdb", "bdb-hash-4k", "lmdb")]

@@ -15,7 +15,7 @@ def import_section(runs):
         return ""
     rows = [import_row(corpus, split(k)[1], runs[k])
             for corpus in ("cmu-files", "generated-2548") for k in keys if split(k)[1][2] == corpus]
-    return "".join([prose("import", **TARGETS["import"]), "\n",
+    return "".join([prose("imports/import", **TARGETS["import"]), "\n",
                     table(["corpus", "engine, layout", "motions", "input MB", "seconds", "MB/s",
                            "database MB", "database / input"], rows)])
 
@@ -49,7 +49,7 @@ def import_breakdown_section(runs):
             target = breakdown_target_text(imp, i_s / p_s, i_s)
     if not rows:
         return ""
-    return "".join([prose("import-breakdown"), "\n",
+    return "".join([prose("imports/breakdown"), "\n",
                     table(["jobs", "BVH MB", "parse only s", "MB/s", "import s", "MB/s",
                            "import / parse", "read s", "parse s", "wait s", "put s", "commit s"],
                           rows),
@@ -58,7 +58,7 @@ def import_breakdown_section(runs):
 
 def breakdown_target_text(imp, import_per_parse, import_s):
     stored = imp.get("put_s", 0) + imp.get("commit_s", 0)
-    return prose("import-breakdown-target", limit=BREAKDOWN_TARGET["at_most"],
+    return prose("imports/breakdown-target", limit=BREAKDOWN_TARGET["at_most"],
                  jobs=BREAKDOWN_TARGET["jobs"], ratio=f"{import_per_parse:.2f}x",
                  verdict=verdict(meets(import_per_parse, BREAKDOWN_TARGET)),
                  stored=f"{stored:.3f}", share=f"{100 * stored / import_s:.0f}",

@@ -57,4 +57,4 @@ def python_section():
     if not os.path.exists(path):
         return ""
     with open(path) as f:
-        return prose("python") + "\n" + f.read()
+        return prose("others/python") + "\n" + f.read()

@@ -15,7 +15,7 @@ PAPER = data("paper")
 def summary_section(runs):
     items = [item for item in (whole_motion_item(runs), one_joint_item(runs), cold_item(runs),
                                view_item(runs), size_item(runs), table1_item(runs)) if item]
-    return prose("summary", items="".join(items)) if items else ""
+    return prose("overview/summary", items="".join(items)) if items else ""
 
 
 def get(runs, engine, layout, part, cache="warm"):
@@ -29,7 +29,7 @@ def whole_motion_item(runs):
     engine, best = best_of(runs, {e: get_name("Get", e, "FullAccess", SHAPE, "all")
                                   for e in BASELINES})
     paper_ms = next(p["ms"] for p in PAPER["fig4_quoted"] if p["joints"] == 38)
-    return prose("summary-whole-motion", memcpy=fmt_us(floor), mocapdb=fmt_us(mine),
+    return prose("overview/summary-whole-motion", memcpy=fmt_us(floor), mocapdb=fmt_us(mine),
                  mocapdb_ratio=fmt_ratio(ratio(mine, floor)),
                  verify=fmt_us(get(runs, "mocapdb-verify", "FullAccess", "all")), engine=engine,
                  best=fmt_us(best), best_ratio=fmt_ratio(ratio(best, floor)), paper_ms=paper_ms)
@@ -43,7 +43,7 @@ def one_joint_item(runs):
     layout = min(joint, key=joint.get)
     engine, best = best_of(runs, {f"{e} {l}": get_name("Get", e, l, SHAPE, "joint")
                                   for e in BASELINES for l in TARGET_LAYOUTS})
-    return prose("summary-one-joint", mocapdb=fmt_us(joint[layout]), layout=layout,
+    return prose("overview/summary-one-joint", mocapdb=fmt_us(joint[layout]), layout=layout,
                  memcpy=fmt_us(get(runs, "memcpy", "floor", "joint")), engine=engine,
                  best=fmt_us(best), bdb_hash=fmt_us(get(runs, "bdb-hash-4k", "FullAccess", "joint")))
 
@@ -54,14 +54,14 @@ def cold_item(runs):
         return ""
     engine, best = best_of(runs, {e: get_name("Get", e, "FullAccess", SHAPE, "all", "cold")
                                   for e in BASELINES})
-    return prose("summary-cold", mocapdb=fmt_us(cold), engine=engine, best=fmt_us(best))
+    return prose("overview/summary-cold", mocapdb=fmt_us(cold), engine=engine, best=fmt_us(best))
 
 
 def view_item(runs):
     view = us(runs, f"BM_View/mocapdb/ByJoint/{SHAPE}/joint/warm")
     if not view:
         return ""
-    return prose("summary-view", view=fmt_us(view),
+    return prose("overview/summary-view", view=fmt_us(view),
                  find_view=fmt_us(us(runs, f"BM_FindView/mocapdb/ByJoint/{SHAPE}/joint/warm")))
 
 
@@ -72,7 +72,7 @@ def size_item(runs):
         return ""
     zstd = (f", {packed['db_per_input']:.2f} with zstd" if packed and packed.get("db_per_input")
             else "")
-    return prose("summary-size", plain=f"{plain['db_per_input']:.2f}", zstd=zstd)
+    return prose("overview/summary-size", plain=f"{plain['db_per_input']:.2f}", zstd=zstd)
 
 
 def table1_item(runs):
@@ -80,14 +80,14 @@ def table1_item(runs):
     if not totals:
         return ""
     paper = [row["total_ms"] for row in PAPER["table1"]]
-    return prose("summary-table1", fastest=fmt_us(min(totals)), slowest=fmt_us(max(totals)),
+    return prose("overview/summary-table1", fastest=fmt_us(min(totals)), slowest=fmt_us(max(totals)),
                  paper_fastest=f"{min(paper):,}", paper_slowest=f"{max(paper):,}")
 
 
 def machine_section(contexts):
     path = os.path.join(RESULTS, "machine.txt")
     raw = open(path).read() if os.path.exists(path) else ""
-    return prose("machine", table=table(["", ""], machine_rows(raw) + context_rows(contexts)))
+    return prose("overview/machine", table=table(["", ""], machine_rows(raw) + context_rows(contexts)))
 
 
 def machine_rows(raw):
@@ -133,7 +133,7 @@ def context_rows(contexts):
     if loads:
         rows.append(("Load average at each program's start", "; ".join(loads)))
     if any(c.get("library_build_type") == "debug" for c in contexts.values()):
-        rows.append(("Google Benchmark library", prose("machine-debug-library").rstrip("\n")))
+        rows.append(("Google Benchmark library", prose("overview/machine-debug-library").rstrip("\n")))
     return rows
 
 
@@ -148,5 +148,5 @@ def engines_section(runs):
         rows.append((f"`{engine}`", ENGINE_TEXT[engine],
                      f"{int(page.group(1)) // 1024} KB" if page else "-",
                      f"{cache.group(1)} MiB" if cache else "-"))
-    return prose("engines", table=table(
+    return prose("overview/engines", table=table(
         ["engine", "what", "page", "cache (effective, as the engine reports it)"], rows))

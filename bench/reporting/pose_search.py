@@ -23,10 +23,10 @@ def pose_search_section():
             [cell(runs.get(f"BM_{engine['benchmark']}/k:{k}/{corpus['name']}"),
                   engine["benchmark"], k) for corpus in CORPORA]
             for engine in POSE_ENGINES for k in (1, 10)]
-    text = [prose("pose-search", loads=load_text),
+    text = [prose("pose_search/pose-search", loads=load_text),
             table(["engine"] + [corpus["title"] for corpus in CORPORA], rows)]
-    for name, fragment in (("BM_Features", "pose-search-features"),
-                           ("BM_PoseIndexBuild/frames:1000000", "pose-search-build")):
+    for name, fragment in (("BM_Features", "pose_search/features"),
+                           ("BM_PoseIndexBuild/frames:1000000", "pose_search/build")):
         r = runs.get(name)
         if r:
             text.append(prose(fragment, cpu=fmt_us(cpu_us(r)),
@@ -34,7 +34,7 @@ def pose_search_section():
     r = runs.get(f"BM_{BOUNDED}/k:1/frames:1000000")
     if r:
         share = r["index_bytes_per_frame"] / r["feature_bytes_per_frame"] * 100
-        text.append(prose("pose-search-memory", index_bytes=f"{r['index_bytes_per_frame']:.1f}",
+        text.append(prose("pose_search/memory", index_bytes=f"{r['index_bytes_per_frame']:.1f}",
                           feature_bytes=f"{r['feature_bytes_per_frame']:.0f}",
                           share=f"{share:.1f}"))
     text.append("\n" + image(pose_search_plot(runs), "time per 1-NN query against frames"))

@@ -17,7 +17,7 @@ def sample_us(runs, rest):
 def sampling_section(runs):
     if not any(k.startswith("sample_bench:") for k in runs):
         return ""
-    text = [prose("sampling", target_ns=TARGET["at_most_ns"])]
+    text = [prose("sampling/sampling", target_ns=TARGET["at_most_ns"])]
     for skeleton, label in SKELETONS:
         rows = []
         for order in ORDERS:
@@ -29,9 +29,9 @@ def sampling_section(runs):
         text += [f"\n### {label} joints\n",
                  table(["order", "memcpy floor"] + [f"`{l}`" for l in LAYOUTS] +
                        ["`Database::Sample` full"], rows)]
-    text += ["\n", prose("sampling-target", target_ns=TARGET["at_most_ns"]),
+    text += ["\n", prose("sampling/target", target_ns=TARGET["at_most_ns"]),
              table(["layout, order", "mocapdb", "memcpy floor", "target"], target_rows(runs)),
-             prose("sampling-compressed"), "\n"]
+             prose("sampling/compressed"), "\n"]
     return "".join(text)
 
 

@@ -21,7 +21,7 @@ def scale_section(runs, contexts):
         return us(runs, get_name("Scale", engine, "FullAccess", f"motions:{n}", shape, cache))
 
     frames, joints = shape.split("x")
-    text = [prose("scale", frames=frames, joints=joints), "\n"]
+    text = [prose("scale/scale", frames=frames, joints=joints), "\n"]
     for cache in ("warm", "cold"):
         shown = [e for e in engines if not (cache == "cold" and e == FLOOR)]
         rows = [[f"{n:,}"] + [fmt_us(get(e, n, cache)) for e in shown] for n in counts]
@@ -50,10 +50,10 @@ def scale_targets(counts, engines, get, context):
                      f"{fmt_us(cold[best])} (`{best}`)" if best else "-",
                      target_cell(ours_cold, cold[best] if best else None, TARGETS["cold"])])
     return "".join([
-        "\n", prose("scale-targets"), "\n",
+        "\n", prose("scale/targets"), "\n",
         table(["motions", "mocapdb warm", "lmdb warm", "warm target", "mocapdb cold",
                "best baseline cold", "cold target"], rows),
-        "\n", prose("scale-targets-load", load=fmt_load(context.get("load_avg", [])) or "?")])
+        "\n", prose("scale/targets-load", load=fmt_load(context.get("load_avg", [])) or "?")])
 
 
 def target_cell(ours, other, rule):

@@ -30,7 +30,7 @@ def table1_section(runs):
     main = variants[0] if variants else None
     rows = [table1_row(row, select.get(condition(row), {}).get(main) if main else None, query)
             for row in TABLE1]
-    text = [prose("table1"), "\n",
+    text = [prose("table1/table1"), "\n",
             table(["condition", "results (paper / ours)", "eager query", "iterations",
                    "lazy query", "total", f"ours: query / DTW / get ({main or '-'})",
                    "dominant stage"], rows)]
@@ -38,10 +38,10 @@ def table1_section(runs):
         rows = [[short_condition(row)] +
                 [fmt_us(select.get(condition(row), {}).get(v, {}).get("us")) for v in variants]
                 for row in TABLE1]
-        text += ["\n", prose("table1-variants"),
+        text += ["\n", prose("table1/table1-variants"),
                  table(["condition"] + [f"`{v}`" for v in variants], rows)]
     if not select and not query:
-        text += ["\n", prose("table1-not-run")]
+        text += ["\n", prose("table1/table1-not-run")]
     return "".join(text)
 
 
@@ -99,18 +99,18 @@ def basex_section(runs, contexts):
                      for mode in ("eager", "first")] +
                     [f"{paper['eager_ms']} ms", f"{paper['lazy_ms']} ms"])
     generated = phases_corpora(mine, "PhaseQuery")
-    text = [prose("basex", round_trip=fmt_us(time_of(mine, "BM_RoundTrip/basex")),
+    text = [prose("table1/basex", round_trip=fmt_us(time_of(mine, "BM_RoundTrip/basex")),
                   date=context.get("date", "?"),
                   load=fmt_load(context.get("load_avg", []), 1) or "?"), "\n",
             table(["condition", "hits", "BaseX eager", "BaseX first", "BaseX eager, slots "
                    "in query", "BaseX first, slots in query", "mocapdb eager",
                    "mocapdb lazy (first)", "paper eager", "paper lazy"], rows)]
     if generated:
-        text += ["\n", prose("basex-generated"),
+        text += ["\n", prose("table1/basex-generated"),
                  table(["phases", "query", "hits", "BaseX eager", "BaseX first",
                         "mocapdb eager", "mocapdb lazy (first)"],
                        generated_rows(mine, generated))]
-    text += ["\n", prose("basex-load"), basex_load_table(mine, ["cmu06"] + generated)]
+    text += ["\n", prose("table1/basex-load"), basex_load_table(mine, ["cmu06"] + generated)]
     return "".join(text)
 
 
@@ -163,11 +163,11 @@ def basex_large_section(runs, contexts):
                       f"{m.get('input_bytes', 0) / 1e6:.1f}",
                       fmt_us(time_of(mine, f"BM_Load/basex/{corpus}")), fmt_us(m.get("us"))))
     return "".join([
-        "\n", prose("basex-large", date=context.get("date", "?"),
+        "\n", prose("table1/basex-large", date=context.get("date", "?"),
                     load=fmt_load(context.get("load_avg", []), 1) or "?"), "\n",
         table(["phases", "query", "hits", "BaseX eager", "BaseX first", "mocapdb eager",
                "mocapdb lazy (first)", "BaseX / mocapdb, eager"],
               generated_rows(mine, corpora, with_ratio=True)),
-        "\n", prose("basex-large-load"),
+        "\n", prose("table1/basex-large-load"),
         table(["phases", "documents", "input MB", "BaseX (slots resolved)", "mocapdb annotate"],
               loads)])

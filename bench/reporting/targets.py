@@ -20,7 +20,7 @@ def targets_section(runs, contexts):
         return ""
     floor = {p: get(runs, "memcpy", "", p) for p in PARTS}
     checks = [check_row(runs, check) for check in TARGETS["issue7"]]
-    return "".join([prose("targets"), "\n",
+    return "".join([prose("targets/intro"), "\n",
                     table(["workload", "target", "measured", "verdict"],
                           [row for row in checks if row]),
                     cold_targets_text(runs, contexts),
@@ -56,7 +56,7 @@ def cold_targets_text(runs, contexts):
                          get(runs, "mocapdb", "ByJoint", "joint", "cold"),
                          [(e, layout) for e in BASELINES for layout in TARGET_LAYOUTS]))
     date = contexts.get("paper_targets_bench", {}).get("date", "at an unrecorded time")
-    return "\n" + prose("targets-cold", repetitions=COLD["repetitions"],
+    return "\n" + prose("targets/cold", repetitions=COLD["repetitions"],
                         load=load_of(contexts, "paper_targets_bench"), date=date) + "\n" + table(
         ["workload", "target", "mocapdb", "disk: one pread / 64 KiB preads", "verdict"], rows)
 
@@ -85,9 +85,9 @@ def every_get_tables(runs, floor):
             rows = [[layout] + [with_ratio(get(runs, e, layout, part, cache), floor[part])
                                 if cache == "warm" else fmt_us(get(runs, e, layout, part, cache))
                                 for e in STORED] for layout in TARGET_LAYOUTS]
-            heading = (prose("targets-warm-part", part=part, memcpy=fmt_us(floor[part]))
+            heading = (prose("targets/warm-part", part=part, memcpy=fmt_us(floor[part]))
                        if cache == "warm" else
-                       prose("targets-cold-part", part=part, repetitions=COLD["repetitions"],
+                       prose("targets/cold-part", part=part, repetitions=COLD["repetitions"],
                              disk=fmt_us(disk_read(runs, part))))
             text += ["\n", heading, "\n", table(["layout"] + [f"`{e}`" for e in STORED], rows)]
     return "".join(text)
@@ -102,7 +102,7 @@ def value_copy_text(runs, floor):
                          fmt_us(get(runs, e, "FullAccess", "all"))))
     if not rows:
         return ""
-    return "\n" + prose("targets-value-copy") + "\n" + table(
+    return "\n" + prose("targets/value-copy") + "\n" + table(
         ["engine", "value copy", "x memcpy", "full get with deserialization"], rows)
 
 
@@ -115,7 +115,7 @@ def major_order_text(runs, floor):
                          with_ratio(joint_major, floor["all"])))
     if not rows:
         return ""
-    return "\n" + prose("targets-major-order") + "\n" + table(
+    return "\n" + prose("targets/major-order") + "\n" + table(
         ["layout", "frame-major", "joint-major"], rows)
 
 
@@ -131,6 +131,6 @@ def views_text(runs):
                          fmt_ratio(ratio(bdb, cells[0]))])
     if not rows:
         return ""
-    return "\n" + prose("targets-views") + "\n" + table(
+    return "\n" + prose("targets/views") + "\n" + table(
         ["layout", "View", "Find + View", "Find + View + read", "mocapdb Get", "bdb-hash-4k get",
          "BDB / View"], rows)

@@ -1,15 +1,29 @@
 """Formatting numbers and tables, and filling the prose templates of prose/*.md."""
 
+import functools
 import os
+import re
 import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+FRAGMENT_MARKER = re.compile(r"^<!-- ([a-z0-9-]+) -->\n", re.M)
 
 
 def prose(name, **fields):
-    """prose/<name>.md with its {fields} filled in, verbatim otherwise."""
-    with open(os.path.join(HERE, "prose", f"{name}.md")) as f:
-        return f.read().format(**fields)
+    """The fragment "file/fragment" of prose/<file>.md with its {fields} filled in."""
+    file, fragment = name.split("/")
+    return fragments(file)[fragment].format(**fields)
+
+
+@functools.cache
+def fragments(file):
+    """{name: text} of prose/<file>.md. A fragment is every line after its marker line
+    `<!-- name -->` up to the next marker, verbatim: its own blank lines are part of it."""
+    with open(os.path.join(HERE, "prose", f"{file}.md")) as f:
+        parts = FRAGMENT_MARKER.split(f.read())
+    if parts[0]:
+        raise ValueError(f"prose/{file}.md: text before the first <!-- fragment --> marker")
+    return dict(zip(parts[1::2], parts[2::2]))
 
 
 def data(name):
