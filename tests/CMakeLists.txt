@@ -86,6 +86,13 @@ if(Python3_Interpreter_FOUND)
             --mocapdb $<TARGET_FILE:mocapdb_cli> --out ${PROJECT_BINARY_DIR}/web-artifacts)
   set_tests_properties(Web.BrowserShowsSkeletonTimelineQueryAndSelection PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 240)
+  # bench/report.py on the committed results writes the committed REPORT.md sections again
+  # (standard library only; tomllib needs Python 3.11). About 3 s, no build needed.
+  if(Python3_VERSION VERSION_GREATER_EQUAL 3.11)
+    add_test(NAME Bench.ReportWritesTheCommittedSectionsAgain
+      COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/bench/report_test.py)
+    set_tests_properties(Bench.ReportWritesTheCommittedSectionsAgain PROPERTIES TIMEOUT 120)
+  endif()
 endif()
 
 # The Python module's pytest suite (tests/python), with the build's module first on the path

@@ -94,7 +94,8 @@ def range_section(runs):
             text += [prose("figures/range-memcpy", lengths=", ".join(
                 f"{n}: {fmt_us(get('memcpy', '', n, 'warm'))}" for n in lengths)), "\n"]
         text.append(table(["layout", "frames"] + [f"`{e}`" for e in STORED], rows))
-    text += ["\n" + range_plot(engine, lengths, get) for engine in ("mocapdb", "bdb-hash-4k", "lmdb")]
+    for engine in ("mocapdb", "bdb-hash-4k", "lmdb"):
+        text += ["\n", range_plot(engine, lengths, get)]
     return "".join(text)
 
 

@@ -25,10 +25,11 @@ def others_section(runs):
                  " ".join(x for x in (r.get("label", ""), counters_text(r)) if x))
                 for k, r in sorted(runs.items()) if r["program"] == program]
         if rows:
-            text += [f"\n### `{program}`\n\n", table(["benchmark", "time", "counters"], rows)]
+            text += ["\n", prose("others/program", program=program), "\n",
+                     table(["benchmark", "time", "counters"], rows)]
     if not text:
         return ""
-    return "## Other benchmark programs\n\n" + "".join(text)
+    return prose("others/others") + "\n" + "".join(text)
 
 
 def counters_text(record):
@@ -48,7 +49,7 @@ def skipped_section(runs):
             if r.get("error_occurred")]
     if not rows:
         return ""
-    return "## Skipped benchmarks\n\n" + table(["benchmark", "reason"], rows)
+    return prose("others/skipped") + "\n" + table(["benchmark", "reason"], rows)
 
 
 def python_section():

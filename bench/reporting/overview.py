@@ -5,10 +5,9 @@ import re
 
 from reporting.engines import BASELINES, ENGINE_TEXT, ENGINES, TARGET_LAYOUTS
 from reporting.paths import RESULTS
-from reporting.results import best_of, get_name, us
+from reporting.results import TARGET_SHAPE, best_of, get_name, target_get, us
 from reporting.text import data, fmt_load, fmt_ratio, fmt_us, prose, ratio, table
 
-SHAPE = "4000x38"
 PAPER = data("paper")
 
 
@@ -18,51 +17,54 @@ def summary_section(runs):
     return prose("overview/summary", items="".join(items)) if items else ""
 
 
-def get(runs, engine, layout, part, cache="warm"):
-    return us(runs, get_name("Get", engine, layout, SHAPE, part, cache))
+def fastest_baseline(runs, layouts, part, cache="warm"):
+    """(name, us) of the fastest baseline get of `part` among `layouts`; the name carries the
+    layout when there are several."""
+    return best_of(runs, {(f"{e} {layout}" if len(layouts) > 1 else e):
+                          get_name("Get", e, layout, TARGET_SHAPE, part, cache)
+                          for e in BASELINES for layout in layouts})
 
 
 def whole_motion_item(runs):
-    floor, mine = get(runs, "memcpy", "floor", "all"), get(runs, "mocapdb", "FullAccess", "all")
+    floor = target_get(runs, "memcpy", "floor", "all")
+    mine = target_get(runs, "mocapdb", "FullAccess", "all")
     if not (floor and mine):
         return ""
-    engine, best = best_of(runs, {e: get_name("Get", e, "FullAccess", SHAPE, "all")
-                                  for e in BASELINES})
-    paper_ms = next(p["ms"] for p in PAPER["fig4_quoted"] if p["joints"] == 38)
+    engine, best = fastest_baseline(runs, ["FullAccess"], "all")
     return prose("overview/summary-whole-motion", memcpy=fmt_us(floor), mocapdb=fmt_us(mine),
                  mocapdb_ratio=fmt_ratio(ratio(mine, floor)),
-                 verify=fmt_us(get(runs, "mocapdb-verify", "FullAccess", "all")), engine=engine,
-                 best=fmt_us(best), best_ratio=fmt_ratio(ratio(best, floor)), paper_ms=paper_ms)
+                 verify=fmt_us(target_get(runs, "mocapdb-verify", "FullAccess", "all")),
+                 engine=engine, best=fmt_us(best), best_ratio=fmt_ratio(ratio(best, floor)),
+                 paper_ms=next(p["ms"] for p in PAPER["fig4_quoted"] if p["joints"] == 38))
 
 
 def one_joint_item(runs):
-    joint = {layout: get(runs, "mocapdb", layout, "joint") for layout in TARGET_LAYOUTS}
+    joint = {layout: target_get(runs, "mocapdb", layout, "joint") for layout in TARGET_LAYOUTS}
     joint = {k: v for k, v in joint.items() if v is not None}
     if not joint:
         return ""
     layout = min(joint, key=joint.get)
-    engine, best = best_of(runs, {f"{e} {l}": get_name("Get", e, l, SHAPE, "joint")
-                                  for e in BASELINES for l in TARGET_LAYOUTS})
+    engine, best = fastest_baseline(runs, TARGET_LAYOUTS, "joint")
     return prose("overview/summary-one-joint", mocapdb=fmt_us(joint[layout]), layout=layout,
-                 memcpy=fmt_us(get(runs, "memcpy", "floor", "joint")), engine=engine,
-                 best=fmt_us(best), bdb_hash=fmt_us(get(runs, "bdb-hash-4k", "FullAccess", "joint")))
+                 memcpy=fmt_us(target_get(runs, "memcpy", "floor", "joint")), engine=engine,
+                 best=fmt_us(best),
+                 bdb_hash=fmt_us(target_get(runs, "bdb-hash-4k", "FullAccess", "joint")))
 
 
 def cold_item(runs):
-    cold = get(runs, "mocapdb", "FullAccess", "all", "cold")
+    cold = target_get(runs, "mocapdb", "FullAccess", "all", "cold")
     if not cold:
         return ""
-    engine, best = best_of(runs, {e: get_name("Get", e, "FullAccess", SHAPE, "all", "cold")
-                                  for e in BASELINES})
+    engine, best = fastest_baseline(runs, ["FullAccess"], "all", "cold")
     return prose("overview/summary-cold", mocapdb=fmt_us(cold), engine=engine, best=fmt_us(best))
 
 
 def view_item(runs):
-    view = us(runs, f"BM_View/mocapdb/ByJoint/{SHAPE}/joint/warm")
+    view = us(runs, f"BM_View/mocapdb/ByJoint/{TARGET_SHAPE}/joint/warm")
     if not view:
         return ""
-    return prose("overview/summary-view", view=fmt_us(view),
-                 find_view=fmt_us(us(runs, f"BM_FindView/mocapdb/ByJoint/{SHAPE}/joint/warm")))
+    find_view = us(runs, f"BM_FindView/mocapdb/ByJoint/{TARGET_SHAPE}/joint/warm")
+    return prose("overview/summary-view", view=fmt_us(view), find_view=fmt_us(find_view))
 
 
 def size_item(runs):
@@ -70,24 +72,28 @@ def size_item(runs):
     packed = runs.get("BM_Import/mocapdb/FullAccess+zstd/cmu-files/bvh")
     if not (plain and plain.get("db_per_input")):
         return ""
-    zstd = (f", {packed['db_per_input']:.2f} with zstd" if packed and packed.get("db_per_input")
-            else "")
-    return prose("overview/summary-size", plain=f"{plain['db_per_input']:.2f}", zstd=zstd)
+    if packed and packed.get("db_per_input"):
+        return prose("overview/summary-size-with-zstd", plain=f"{plain['db_per_input']:.2f}",
+                     zstd=f"{packed['db_per_input']:.2f}")
+    return prose("overview/summary-size", plain=f"{plain['db_per_input']:.2f}")
 
 
 def table1_item(runs):
-    totals = [r["us"] for k, r in runs.items() if k.startswith("select_bench:BM_Table1/") and r["us"]]
+    totals = [r["us"] for k, r in runs.items()
+              if k.startswith("select_bench:BM_Table1/") and r["us"]]
     if not totals:
         return ""
     paper = [row["total_ms"] for row in PAPER["table1"]]
-    return prose("overview/summary-table1", fastest=fmt_us(min(totals)), slowest=fmt_us(max(totals)),
-                 paper_fastest=f"{min(paper):,}", paper_slowest=f"{max(paper):,}")
+    return prose("overview/summary-table1", fastest=fmt_us(min(totals)),
+                 slowest=fmt_us(max(totals)), paper_fastest=f"{min(paper):,}",
+                 paper_slowest=f"{max(paper):,}")
 
 
 def machine_section(contexts):
     path = os.path.join(RESULTS, "machine.txt")
     raw = open(path).read() if os.path.exists(path) else ""
-    return prose("overview/machine", table=table(["", ""], machine_rows(raw) + context_rows(contexts)))
+    rows = machine_rows(raw) + context_rows(contexts)
+    return prose("overview/machine", table=table(["", ""], rows))
 
 
 def machine_rows(raw):
@@ -113,7 +119,8 @@ def machine_rows(raw):
                 f"{lscpu.get('Thread(s) per core', '?')} thread(s) per core"),
         ("Caches (as the CPU reports them)",
          f"L1d {cache('LEVEL1_DCACHE_SIZE', 'L1d cache')}, "
-         f"L2 {cache('LEVEL2_CACHE_SIZE', 'L2 cache')}, L3 {cache('LEVEL3_CACHE_SIZE', 'L3 cache')}"),
+         f"L2 {cache('LEVEL2_CACHE_SIZE', 'L2 cache')}, "
+         f"L3 {cache('LEVEL3_CACHE_SIZE', 'L3 cache')}"),
         ("Memory", mem.group(1) if mem else "?"),
         ("Kernel", info["kernel"]),
         ("Compiler", info["compiler"]),
@@ -133,7 +140,8 @@ def context_rows(contexts):
     if loads:
         rows.append(("Load average at each program's start", "; ".join(loads)))
     if any(c.get("library_build_type") == "debug" for c in contexts.values()):
-        rows.append(("Google Benchmark library", prose("overview/machine-debug-library").rstrip("\n")))
+        rows.append(("Google Benchmark library",
+                     prose("overview/machine-debug-library").rstrip("\n")))
     return rows
 
 
@@ -141,7 +149,7 @@ def engines_section(runs):
     rows = []
     for engine in ENGINES:
         label = next((record.get("label", "") for record in
-                      (runs.get(get_name("Get", engine, layout, SHAPE, "all"))
+                      (runs.get(get_name("Get", engine, layout, TARGET_SHAPE, "all"))
                        for layout in ("FullAccess", "floor")) if record), "")
         page = re.search(r"page=(\d+)B", label)
         cache = re.search(r"cache=(\d+)MiB", label)

@@ -11,6 +11,7 @@ import sys
 
 UNIT_TO_US = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
 POSE_SEARCH_FILES = ("pose_search_bench.json", "pose_search_large.json")
+TARGET_SHAPE = "4000x38"  # frames x joints
 
 
 def base_name(name):
@@ -113,6 +114,11 @@ def us(runs, name):
 def get_name(workload, engine, layout, shape, part, cache="warm"):
     layout = "floor" if engine == "memcpy" else layout
     return f"BM_{workload}/{engine}/{layout}/{shape}/{part}/{cache}"
+
+
+def target_get(runs, engine, layout, part, cache="warm"):
+    """The time of one get of the 4,000 x 38 motions the issue 7 and 14 targets are about."""
+    return us(runs, get_name("Get", engine, layout, TARGET_SHAPE, part, cache))
 
 
 def best_of(runs, names):

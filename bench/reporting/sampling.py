@@ -26,7 +26,7 @@ def sampling_section(runs):
                         [with_ratio(sample_us(runs, f"Sample/{skeleton}/{layout}/{order}"), floor)
                          for layout in LAYOUTS] +
                         [fmt_us(sample_us(runs, f"DatabaseSample/{skeleton}/full/{order}"))])
-        text += [f"\n### {label} joints\n",
+        text += ["\n", prose("sampling/skeleton", joints=label),
                  table(["order", "memcpy floor"] + [f"`{l}`" for l in LAYOUTS] +
                        ["`Database::Sample` full"], rows)]
     text += ["\n", prose("sampling/target", target_ns=TARGET["at_most_ns"]),

@@ -1,6 +1,6 @@
 """Scale: a small get from databases of 100 to 100,000 motions, and issue 14's targets there."""
 
-from reporting.engines import OURS, FLOOR, engine_order
+from reporting.engines import FLOOR, OURS, engine_order
 from reporting.plots import plot
 from reporting.results import get_name, split, us
 from reporting.text import data, fmt_load, fmt_us, image, meets, prose, table, verdict
@@ -25,7 +25,8 @@ def scale_section(runs, contexts):
     for cache in ("warm", "cold"):
         shown = [e for e in engines if not (cache == "cold" and e == FLOOR)]
         rows = [[f"{n:,}"] + [fmt_us(get(e, n, cache)) for e in shown] for n in counts]
-        text += [f"\n### {cache}\n\n", table(["motions"] + [f"`{e}`" for e in shown], rows)]
+        text += ["\n", prose("scale/cache", cache=cache), "\n",
+                 table(["motions"] + [f"`{e}`" for e in shown], rows)]
     text.append(scale_targets(counts, engines, get, contexts.get("paper_scale_bench", {})))
     series = [(e, [(n, get(e, n, "warm")) for n in counts if get(e, n, "warm")], False)
               for e in engines]

@@ -82,7 +82,8 @@ def phase_query(mine, engine, corpus, mode, q):
 def phases_corpora(mine, workload):
     """The generated corpora ("phases:N") among `workload`'s benchmarks, smallest first."""
     corpora = {k.split("/")[2] for k in mine if k.startswith(f"BM_{workload}/")}
-    return sorted((c for c in corpora if c.startswith("phases:")), key=lambda c: int(c.split(":")[1]))
+    return sorted((c for c in corpora if c.startswith("phases:")),
+                  key=lambda c: int(c.split(":")[1]))
 
 
 def basex_section(runs, contexts):
@@ -122,7 +123,8 @@ def generated_rows(mine, corpora, with_ratio=False):
             record = mine.get(f"BM_PhaseQuery/mocapdb/{corpus}/eager/{q}")
             if not record:
                 continue
-            basex_eager, mocapdb_eager = phase_query(mine, "basex", corpus, "eager", q), record.get("us")
+            basex_eager = phase_query(mine, "basex", corpus, "eager", q)
+            mocapdb_eager = record.get("us")
             row = [f"{int(corpus.split(':')[1]):,}", record.get("label", "").strip(),
                    f"{record.get('hits', 0):.0f}", fmt_us(basex_eager),
                    fmt_us(phase_query(mine, "basex", corpus, "first", q)), fmt_us(mocapdb_eager),
@@ -142,7 +144,8 @@ def basex_load_table(mine, corpora):
             rows.append((corpus, f"{m.get('documents', 0):.0f}", f"{m.get('phases', 0):.0f}",
                          f"{m.get('input_bytes', 0) / 1e6:.2f}",
                          fmt_us(time_of(mine, f"BM_Load/basex/{corpus}")),
-                         fmt_us(time_of(mine, f"BM_Load/basex-slots/{corpus}")), fmt_us(m.get("us"))))
+                         fmt_us(time_of(mine, f"BM_Load/basex-slots/{corpus}")),
+                         fmt_us(m.get("us"))))
     return table(["corpus", "documents", "phases", "input MB", "BaseX (slots resolved)",
                   "BaseX (as written)", "mocapdb annotate"], rows)
 

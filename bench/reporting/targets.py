@@ -1,24 +1,20 @@
 """Issue 7's and issue 14's targets on the 4,000 x 38 motions, and every get beside them."""
 
 from reporting.engines import BASELINES, ENGINES, STORED, TARGET_LAYOUTS
-from reporting.results import get_name, load_of, us
+from reporting.results import TARGET_SHAPE, load_of, target_get, us
 from reporting.text import (data, fmt_ratio, fmt_us, meets, prose, ratio, table, verdict,
                             with_ratio)
 
-SHAPE = "4000x38"
 TARGETS = data("targets")
 COLD = TARGETS["cold"]
 PARTS = COLD["parts"]
 
 
-def get(runs, engine, layout, part, cache="warm"):
-    return us(runs, get_name("Get", engine, layout, SHAPE, part, cache))
-
 
 def targets_section(runs, contexts):
-    if not any(k.startswith("BM_Get/") and f"/{SHAPE}/" in k for k in runs):
+    if not any(k.startswith("BM_Get/") and f"/{TARGET_SHAPE}/" in k for k in runs):
         return ""
-    floor = {p: get(runs, "memcpy", "", p) for p in PARTS}
+    floor = {p: target_get(runs, "memcpy", "", p) for p in PARTS}
     checks = [check_row(runs, check) for check in TARGETS["issue7"]]
     return "".join([prose("targets/intro"), "\n",
                     table(["workload", "target", "measured", "verdict"],
@@ -44,16 +40,17 @@ def check_row(runs, check):
 
 def cold_targets_text(runs, contexts):
     """Issue 14's cold-read targets, each beside the disk's own pread of the same bytes."""
-    if disk_read(runs, "all") is None and get(runs, "mocapdb", "FullAccess", "all", "cold") is None:
+    mine = target_get(runs, "mocapdb", "FullAccess", "all", "cold")
+    if disk_read(runs, "all") is None and mine is None:
         return ""
     rows = []
     for part in PARTS:
         for layout in TARGET_LAYOUTS:
             rows.append(cold_row(runs, f"`{part}` cold, {layout}", COLD["same_layout"], part,
-                                 get(runs, "mocapdb", layout, part, "cold"),
+                                 target_get(runs, "mocapdb", layout, part, "cold"),
                                  [(e, layout) for e in BASELINES]))
     rows.append(cold_row(runs, COLD["one_joint"]["workload"], COLD["one_joint"], "joint",
-                         get(runs, "mocapdb", "ByJoint", "joint", "cold"),
+                         target_get(runs, "mocapdb", "ByJoint", "joint", "cold"),
                          [(e, layout) for e in BASELINES for layout in TARGET_LAYOUTS]))
     date = contexts.get("paper_targets_bench", {}).get("date", "at an unrecorded time")
     return "\n" + prose("targets/cold", repetitions=COLD["repetitions"],
@@ -65,8 +62,8 @@ def cold_row(runs, workload, rule, part, mine, candidates):
     """mocapdb's cold get against the fastest of the (engine, layout) candidates; the engine is
     named with its layout when the candidates span layouts."""
     spans_layouts = len({layout for _, layout in candidates}) > 1
-    found = [(get(runs, e, layout, part, "cold"), f"`{e}` {layout}" if spans_layouts else e)
-             for e, layout in candidates if get(runs, e, layout, part, "cold")]
+    found = [(target_get(runs, e, layout, part, "cold"), f"`{e}` {layout}" if spans_layouts else e)
+             for e, layout in candidates if target_get(runs, e, layout, part, "cold")]
     best, engine = min(found) if found else (None, None)
     return (workload, rule["target"].format(engine=engine, best=fmt_us(best)), fmt_us(mine),
             f"{fmt_us(disk_read(runs, part))} / {fmt_us(disk_read(runs, part, '-64k'))}",
@@ -74,16 +71,16 @@ def cold_row(runs, workload, rule, part, mine, candidates):
 
 
 def disk_read(runs, part, reads=""):
-    return us(runs, f"BM_ColdRead/disk-pread{reads}/floor/{SHAPE}/{part}/cold")
+    return us(runs, f"BM_ColdRead/disk-pread{reads}/floor/{TARGET_SHAPE}/{part}/cold")
 
 
 def every_get_tables(runs, floor):
-    """One table per part and cache: every engine in every layout."""
+    """One table per part and cache: every engine in every layout, warm with its ratio to
+    memcpy of the same bytes."""
     text = []
     for cache in ("warm", "cold"):
         for part in PARTS:
-            rows = [[layout] + [with_ratio(get(runs, e, layout, part, cache), floor[part])
-                                if cache == "warm" else fmt_us(get(runs, e, layout, part, cache))
+            rows = [[layout] + [get_cell(runs, e, layout, part, cache, floor[part])
                                 for e in STORED] for layout in TARGET_LAYOUTS]
             heading = (prose("targets/warm-part", part=part, memcpy=fmt_us(floor[part]))
                        if cache == "warm" else
@@ -93,13 +90,18 @@ def every_get_tables(runs, floor):
     return "".join(text)
 
 
+def get_cell(runs, engine, layout, part, cache, floor):
+    value = target_get(runs, engine, layout, part, cache)
+    return with_ratio(value, floor) if cache == "warm" else fmt_us(value)
+
+
 def value_copy_text(runs, floor):
     rows = []
     for e in ENGINES:
-        v = us(runs, f"BM_GetValue/{e}/FullAccess/{SHAPE}/all/warm")
+        v = us(runs, f"BM_GetValue/{e}/FullAccess/{TARGET_SHAPE}/all/warm")
         if v is not None:
             rows.append((f"`{e}`", fmt_us(v), fmt_ratio(ratio(v, floor["all"])),
-                         fmt_us(get(runs, e, "FullAccess", "all"))))
+                         fmt_us(target_get(runs, e, "FullAccess", "all"))))
     if not rows:
         return ""
     return "\n" + prose("targets/value-copy") + "\n" + table(
@@ -109,9 +111,10 @@ def value_copy_text(runs, floor):
 def major_order_text(runs, floor):
     rows = []
     for layout in TARGET_LAYOUTS:
-        joint_major = get(runs, "mocapdb", layout, "all:joint-major")
+        joint_major = target_get(runs, "mocapdb", layout, "all:joint-major")
         if joint_major is not None:
-            rows.append((layout, with_ratio(get(runs, "mocapdb", layout, "all"), floor["all"]),
+            frame_major = target_get(runs, "mocapdb", layout, "all")
+            rows.append((layout, with_ratio(frame_major, floor["all"]),
                          with_ratio(joint_major, floor["all"])))
     if not rows:
         return ""
@@ -122,12 +125,12 @@ def major_order_text(runs, floor):
 def views_text(runs):
     rows = []
     for layout in TARGET_LAYOUTS:
-        cells = [us(runs, f"BM_{w}/mocapdb/{layout}/{SHAPE}/joint/warm")
+        cells = [us(runs, f"BM_{w}/mocapdb/{layout}/{TARGET_SHAPE}/joint/warm")
                  for w in ("View", "FindView", "ViewTouch")]
         if any(c is not None for c in cells):
-            bdb = get(runs, "bdb-hash-4k", layout, "joint")
+            bdb = target_get(runs, "bdb-hash-4k", layout, "joint")
             rows.append([layout] + [fmt_us(c) for c in cells] +
-                        [fmt_us(get(runs, "mocapdb", layout, "joint")), fmt_us(bdb),
+                        [fmt_us(target_get(runs, "mocapdb", layout, "joint")), fmt_us(bdb),
                          fmt_ratio(ratio(bdb, cells[0]))])
     if not rows:
         return ""

@@ -12,24 +12,39 @@ FRAGMENT_MARKER = re.compile(r"^<!-- ([a-z0-9-]+) -->\n", re.M)
 def prose(name, **fields):
     """The fragment "file/fragment" of prose/<file>.md with its {fields} filled in."""
     file, fragment = name.split("/")
-    return fragments(file)[fragment].format(**fields)
+    path = os.path.join(HERE, "prose", f"{file}.md")
+    texts = fragments(path)
+    if fragment not in texts:
+        raise KeyError(f"{path}: no fragment <!-- {fragment} -->")
+    try:
+        return texts[fragment].format(**fields)
+    except (KeyError, IndexError, ValueError) as error:
+        raise ValueError(f"{path}: fragment <!-- {fragment} -->: {error!r}") from error
 
 
 @functools.cache
-def fragments(file):
-    """{name: text} of prose/<file>.md. A fragment is every line after its marker line
+def fragments(path):
+    """{name: text} of a prose file. A fragment is every line after its marker line
     `<!-- name -->` up to the next marker, verbatim: its own blank lines are part of it."""
-    with open(os.path.join(HERE, "prose", f"{file}.md")) as f:
+    with open(path) as f:
         parts = FRAGMENT_MARKER.split(f.read())
     if parts[0]:
-        raise ValueError(f"prose/{file}.md: text before the first <!-- fragment --> marker")
-    return dict(zip(parts[1::2], parts[2::2]))
+        raise ValueError(f"{path}:1: text before the first <!-- fragment --> marker")
+    names = parts[1::2]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise ValueError(f"{path}: fragment <!-- {repeated[0]} --> marked twice")
+    return dict(zip(names, parts[2::2]))
 
 
 def data(name):
     """<name>.toml beside this file: the engines, the paper's numbers, the targets."""
-    with open(os.path.join(HERE, f"{name}.toml"), "rb") as f:
-        return tomllib.load(f)
+    path = os.path.join(HERE, f"{name}.toml")
+    with open(path, "rb") as f:
+        try:
+            return tomllib.load(f)
+        except tomllib.TOMLDecodeError as error:
+            raise ValueError(f"{path}: {error}") from error
 
 
 def fmt_us(value):
