@@ -115,8 +115,9 @@ def basex_section(runs, contexts):
     return "".join(text)
 
 
-def generated_rows(mine, corpora, with_ratio=False):
-    """Rows of the three generated-corpus queries per corpus; with_ratio adds BaseX / mocapdb."""
+def generated_rows(mine, corpora, basex_per_mocapdb=False):
+    """Rows of the three generated-corpus queries per corpus, optionally with BaseX's eager
+    time over mocapdb's."""
     rows = []
     for corpus in corpora:
         for q in range(3):
@@ -129,7 +130,7 @@ def generated_rows(mine, corpora, with_ratio=False):
                    f"{record.get('hits', 0):.0f}", fmt_us(basex_eager),
                    fmt_us(phase_query(mine, "basex", corpus, "first", q)), fmt_us(mocapdb_eager),
                    fmt_us(phase_query(mine, "mocapdb", corpus, "first", q))]
-            if with_ratio:
+            if basex_per_mocapdb:
                 row.append(f"{basex_eager / mocapdb_eager:,.0f}x" if basex_eager and mocapdb_eager
                            else "-")
             rows.append(row)
@@ -170,7 +171,7 @@ def basex_large_section(runs, contexts):
                     load=fmt_load(context.get("load_avg", []), 1) or "?"), "\n",
         table(["phases", "query", "hits", "BaseX eager", "BaseX first", "mocapdb eager",
                "mocapdb lazy (first)", "BaseX / mocapdb, eager"],
-              generated_rows(mine, corpora, with_ratio=True)),
+              generated_rows(mine, corpora, basex_per_mocapdb=True)),
         "\n", prose("table1/basex-large-load"),
         table(["phases", "documents", "input MB", "BaseX (slots resolved)", "mocapdb annotate"],
               loads)])

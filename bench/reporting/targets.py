@@ -10,7 +10,6 @@ COLD = TARGETS["cold"]
 PARTS = COLD["parts"]
 
 
-
 def targets_section(runs, contexts):
     if not any(k.startswith("BM_Get/") and f"/{TARGET_SHAPE}/" in k for k in runs):
         return ""
