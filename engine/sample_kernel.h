@@ -7,8 +7,8 @@
 #include <string>
 #include <string_view>
 
-#include "engine/pose_blend.h"
 #include "mocapdb/sample.h"
+#include "motion/rotation.h"
 
 namespace mocapdb::internal {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "mocapdb/motion_evaluation.h"
-#include "synthesis/inertialization.h"
+#include "motion/rotation.h"
 
 namespace mocapdb {
 namespace {

@@ -26,6 +26,7 @@
 
 #include "mocapdb/quaternion.h"
 #include "mocapdb/skeleton.h"
+#include "motion/rotation.h"
 
 namespace mocapdb {
 
@@ -37,15 +38,6 @@ struct RotationOrder {
   // The rotation channels of `channels`, in their order. REQUIRES: the
   // channels are distinct (SkeletonBuilder checks this).
   static RotationOrder Of(std::span<const Channel> channels);
-};
-
-// A double-precision quaternion, w first, for conversions and for tests that
-// compare within tolerances float cannot resolve.
-struct QuatD {
-  double w = 1.0;
-  double x = 0.0;
-  double y = 0.0;
-  double z = 0.0;
 };
 
 // R = R_axes[0](degrees[0]) * ... * R_axes[count-1](degrees[count-1]).
@@ -62,18 +54,6 @@ Quat JointRotation(std::span<const Channel> channels, std::span<const double> va
 // values. `q` need not be normalized (it is, in double, first).
 void QuatToEuler(const Quat& q, const RotationOrder& order, double* degrees);
 void QuatToEulerD(const QuatD& q, const RotationOrder& order, double* degrees);
-
-// The geodesic angle in radians between two rotations, computed in double
-// (2 * atan2(|vec(r)|, |w(r)|), r = a * conj(b)); q and -q are equal. Inline:
-// the reference DTW calls it for every cell and joint.
-inline double GeodesicAngleD(const QuatD& a, const QuatD& b) {
-  const double rw = a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;  // r = a * conj(b)
-  const double rx = -a.w * b.x + a.x * b.w - a.y * b.z + a.z * b.y;
-  const double ry = -a.w * b.y + a.x * b.z + a.y * b.w - a.z * b.x;
-  const double rz = -a.w * b.z - a.x * b.y + a.y * b.x + a.z * b.w;
-  return 2.0 * std::atan2(std::sqrt(rx * rx + ry * ry + rz * rz), std::fabs(rw));
-}
-inline QuatD ToQuatD(const Quat& q) { return QuatD{q.w, q.x, q.y, q.z}; }
 
 // v rotated by q (double), for tests and forward kinematics checks.
 std::array<double, 3> RotateD(const QuatD& q, const std::array<double, 3>& v);

@@ -21,7 +21,7 @@
 namespace mocapdb::internal {
 
 struct BlockTree {
-  static constexpr uint32_t kLeafRows = 16;  // PoseIndex::kSmallBlock
+  static constexpr uint32_t kLeafRows = kSmallBlockRows;
   static constexpr uint32_t kFanout = 16;
   struct Level {
     uint64_t count = 0;  // nodes

@@ -58,8 +58,8 @@ float RowCost(const float* query, const float* row, uint32_t stride) {
   const uint32_t stride = data.stride;
   uint64_t r = task.begin;
   while (r < task.end) {
-    const uint64_t small = r / 16;
-    const uint64_t small_end = std::min(task.end, (small + 1) * 16);
+    const uint64_t small = r / kSmallBlockRows;
+    const uint64_t small_end = std::min(task.end, (small + 1) * kSmallBlockRows);
     if (use_bounds && top->full() &&
         Bound(q, data.lo16 + uint64_t{data.slot16[small]} * stride,
               data.hi16 + uint64_t{data.slot16[small]} * stride, stride) > top->threshold()) {
@@ -104,8 +104,8 @@ __attribute__((target_clones("avx2", "default"))) void ScanPieces(
   std::vector<BlockTask> tasks;
   for (const RowPiece& piece : pieces) {
     for (uint64_t r = piece.begin; r < piece.end;) {
-      const uint64_t large = r / 64;
-      const uint64_t end = std::min(piece.end, (large + 1) * 64);
+      const uint64_t large = r / kLargeBlockRows;
+      const uint64_t end = std::min(piece.end, (large + 1) * kLargeBlockRows);
       float bound = use_bounds
                         ? Bound(q, data.lo64 + large * stride, data.hi64 + large * stride, stride)
                         : 0.0f;
@@ -134,7 +134,8 @@ __attribute__((target_clones("avx2", "default"))) void ScanPieces(
   }
   auto by_bound = [](const BlockTask& a, const BlockTask& b) { return a.bound < b.bound; };
   // Enough blocks to hold k rows twice over, and at least 16.
-  const size_t seed = std::min(tasks.size(), std::max<size_t>(16, 2 * (top->capacity() / 64 + 1)));
+  const size_t seed =
+      std::min(tasks.size(), std::max<size_t>(16, 2 * (top->capacity() / kLargeBlockRows + 1)));
   std::nth_element(tasks.begin(), tasks.begin() + seed, tasks.end(), by_bound);
   std::sort(tasks.begin(), tasks.begin() + seed, by_bound);
   // Every task after the seed has a bound >= the seed's largest.

@@ -13,9 +13,14 @@
 #include <span>
 #include <vector>
 
+#include "mocapdb/pose_index.h"
 #include "search/huge_page_allocator_internal.h"
 
 namespace mocapdb::internal {
+
+// The rows of the index's two block sizes (their bounding boxes: lo16/hi16, lo64/hi64).
+inline constexpr uint64_t kSmallBlockRows = PoseIndex::kSmallBlock;
+inline constexpr uint64_t kLargeBlockRows = PoseIndex::kLargeBlock;
 
 // Rows [begin, end) of the index to scan, all belonging to one motion and one
 // segment (or none: -1).

@@ -6,16 +6,6 @@
 
 namespace mocapdb {
 
-Quat SlerpFromIdentity(const Quat& q, double t) {
-  Quat c = Canonical(q);
-  double v = std::sqrt(double{c.x} * c.x + double{c.y} * c.y + double{c.z} * c.z);
-  if (v < 1e-12) return Quat::Identity();
-  double half = std::atan2(v, double{c.w});
-  double s = std::sin(t * half) / v;
-  return Quat{static_cast<float>(std::cos(t * half)), static_cast<float>(c.x * s),
-              static_cast<float>(c.y * s), static_cast<float>(c.z * s)};
-}
-
 double Heading(const Quat& q) {
   Vec3 forward = Rotate(q, Vec3{0.0f, 0.0f, 1.0f});
   if (std::hypot(forward.x, forward.z) < 1e-6) return 0.0;

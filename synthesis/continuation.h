@@ -24,16 +24,13 @@
 
 #include "mocapdb/motion.h"
 #include "mocapdb/quaternion.h"
+#include "motion/rotation.h"
 
 namespace mocapdb {
 
 // Appends `chunk` to `*output` as described above.
 // REQUIRES: both have structurally equal skeletons; output->frame_count >= 1.
 void AppendContinuation(const Motion& chunk, uint32_t crossfade_frames, Motion* output);
-
-// Spherical interpolation from the identity towards `q` (taken the short way):
-// the rotation about q's axis by fraction t of q's angle.
-Quat SlerpFromIdentity(const Quat& q, double t);
 
 // The heading of a rotation in radians, atan2(x, z) of its rotated +Z; 0 when
 // that vector is vertical.

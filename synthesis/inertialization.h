@@ -11,16 +11,9 @@
 #include <vector>
 
 #include "mocapdb/quaternion.h"
+#include "motion/rotation.h"
 
 namespace mocapdb::internal {
-
-// The rotation vector (axis times angle, radians) of q taken the short way,
-// and back.
-struct RotationVector {
-  double x = 0.0, y = 0.0, z = 0.0;
-};
-RotationVector LogRotation(const Quat& q);
-Quat ExpRotation(const RotationVector& v);
 
 class Inertializer {
  public:

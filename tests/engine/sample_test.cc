@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
-#include "engine/pose_blend.h"
 #include "mocapdb/bvh_reader.h"
+#include "motion/rotation.h"
 #include "tests/support/database_test_support.h"
 #include "tests/test_support.h"
 

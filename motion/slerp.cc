@@ -1,6 +1,6 @@
-#include "engine/pose_blend.h"
-
 #include <cmath>
+
+#include "motion/rotation.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -111,3 +111,17 @@ Quat Slerp(const Quat& from, const Quat& to, float t) {
 }
 
 }  // namespace mocapdb::internal
+
+namespace mocapdb {
+
+Quat SlerpFromIdentity(const Quat& q, double t) {
+  Quat c = Canonical(q);
+  double v = std::sqrt(double{c.x} * c.x + double{c.y} * c.y + double{c.z} * c.z);
+  if (v < 1e-12) return Quat::Identity();
+  double half = std::atan2(v, double{c.w});
+  double s = std::sin(t * half) / v;
+  return Quat{static_cast<float>(std::cos(t * half)), static_cast<float>(c.x * s),
+              static_cast<float>(c.y * s), static_cast<float>(c.z * s)};
+}
+
+}  // namespace mocapdb
