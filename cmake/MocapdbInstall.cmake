@@ -13,7 +13,7 @@ set(MOCAPDB_PUBLIC_HEADERS
   status.h output_file.h
   quaternion.h skeleton.h motion.h
   bvh_reader.h bvh_writer.h
-  layout.h motion_view.h database.h database_snapshot.h sample.h
+  layout.h motion_ref.h read_request.h motion_view.h database.h database_snapshot.h sample.h
   annotation.h annotation_import.h phase_index.h phase_query.h
   frame_distance.h motion_window.h dtw.h motion_store.h candidate_source.h selector.h synthesis.h
   motion_keys.h input_files.h bulk_importer.h

@@ -1,5 +1,7 @@
 // Database: the raw motion database of mocapdb, one memory-mapped file in the
-// format of spec/format.md.
+// format of spec/format.md. This header is the facade; the read vocabulary it takes and
+// gives is in motion_ref.h (MotionRef), read_request.h (GetRequest, PoseBuffer) and
+// motion_view.h (zero-copy views).
 //
 // Reading: Find() a motion by key (a hash probe in the mapped directory; no
 // allocation), then take zero-copy views (Rotations, Translations) or
@@ -48,7 +50,9 @@
 #include "mocapdb/database_snapshot.h"
 #include "mocapdb/layout.h"
 #include "mocapdb/motion.h"
+#include "mocapdb/motion_ref.h"
 #include "mocapdb/motion_view.h"
+#include "mocapdb/read_request.h"
 #include "mocapdb/skeleton.h"
 #include "mocapdb/status.h"
 
@@ -61,107 +65,6 @@ struct OpenOptions {
   bool read_only = true;
   bool create_if_missing = false;  // only with read_only = false
 };
-
-namespace internal {
-class Snapshot;
-struct MotionRefAccess;  // engine/motion_ref_access.h: the engine's door to a MotionRef
-
-// Where one found motion's columns lie in the map, copied from its checked entry
-// by Find so that a view reads only its column's 16-byte descriptor. Private to
-// MotionRef: no caller can build or change one.
-struct ColumnSpace {
-  const std::byte* extent = nullptr;     // the column descriptors start here
-  const std::byte* data = nullptr;       // the data region
-  const std::byte* constants = nullptr;  // the constants region
-  uint64_t data_length = 0;
-  uint64_t constants_length = 0;
-  uint32_t joint_count = 0;
-  uint32_t block_frames = 0;
-  uint32_t block_count = 0;
-  uint32_t varying_count = 0;
-  bool compressed = false;
-};
-
-}  // namespace internal
-
-// A stored motion as found in the directory: a small, copyable, opaque handle
-// (no allocation). Only Database::Find and ForEachMotion make valid ones; a
-// default-constructed MotionRef is refused by every Database call. Holds the
-// committed state it was found in (database_snapshot.h): valid, and naming
-// that stored version, for as long as it is held. Copying one is an atomic
-// increment; passing it by reference costs nothing.
-class MotionRef {
- public:
-  MotionRef() = default;
-
-  // A description of a motion held outside any Database, for a MotionStore of
-  // one's own (select/): it carries the counts and nothing else, and every
-  // Database call refuses it. `key` must outlive the ref.
-  static MotionRef Describe(std::string_view key, uint32_t frame_count, uint32_t joint_count,
-                            uint32_t translated_count, double frame_time,
-                            uint32_t skeleton_id = 0) {
-    MotionRef ref;
-    ref.key_ = key;
-    ref.frame_count_ = frame_count;
-    ref.joint_count_ = joint_count;
-    ref.translated_count_ = translated_count;
-    ref.frame_time_ = frame_time;
-    ref.skeleton_id_ = skeleton_id;
-    return ref;
-  }
-
-  std::string_view key() const { return key_; }
-  uint32_t frame_count() const { return frame_count_; }
-  uint32_t joint_count() const { return joint_count_; }
-  uint32_t translated_count() const { return translated_count_; }  // joints with position channels
-  double frame_time() const { return frame_time_; }                // seconds per frame
-  const Layout& layout() const { return layout_; }
-  uint32_t skeleton_id() const { return skeleton_id_; }      // equal ids: one shared skeleton
-  bool valid() const { return snapshot_.get() != nullptr; }  // made by a Database
-
-  // True when both name the same stored version of a motion (the same entry of
-  // the same committed state; a state's address is not reused while held).
-  bool SameEntry(const MotionRef& other) const {
-    return snapshot_.get() == other.snapshot_.get() && entry_index_ == other.entry_index_;
-  }
-
- private:
-  friend struct internal::MotionRefAccess;
-
-  std::string_view key_;
-  uint32_t frame_count_ = 0;
-  uint32_t joint_count_ = 0;
-  uint32_t translated_count_ = 0;
-  double frame_time_ = 0.0;
-  Layout layout_;
-  uint32_t skeleton_id_ = 0;
-  uint32_t entry_index_ = 0;
-  internal::SnapshotPin snapshot_;
-  internal::ColumnSpace columns_;
-};
-
-enum class PoseOrder : uint8_t {
-  kFrameMajor,  // rotations[f * joints + j]
-  kJointMajor,  // rotations[j * frames + f]
-};
-
-struct GetRequest {
-  FrameRange frames;                 // REQUIRES: frames.end <= frame_count
-  std::span<const uint32_t> joints;  // joint indices in the order wanted; empty = all
-  PoseOrder order = PoseOrder::kFrameMajor;
-  bool verify_checksums = true;
-};
-
-// Caller-owned output of Get. Each span may be empty to skip that part.
-struct PoseBuffer {
-  std::span<Quat> rotations;       // frames.size() * (joints.size() or joint_count)
-  std::span<Vec3> root_positions;  // frames.size(); (0,0,0) if joint 0 has no position channels
-  std::span<Vec3> translations;    // frames.size() * translated_count, always frame-major
-};
-
-// The most one ReadMotion (and so Relayout, which decodes a whole motion)
-// materializes: 1 GiB of rotations and translations (spec/limits.md 4).
-inline constexpr uint64_t kMaxReadMotionBytes = uint64_t{1} << 30;
 
 struct DatabaseStats {
   uint64_t motion_count = 0;          // entries in the committed state, damaged ones included

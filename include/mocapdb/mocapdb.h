@@ -18,7 +18,9 @@
 #include "mocapdb/database.h"
 #include "mocapdb/database_snapshot.h"
 #include "mocapdb/layout.h"
+#include "mocapdb/motion_ref.h"
 #include "mocapdb/motion_view.h"
+#include "mocapdb/read_request.h"
 #include "mocapdb/sample.h"
 
 // Files into a database
