@@ -131,6 +131,12 @@ std::vector<std::string> Database::Keys() const {
   return keys;
 }
 
+std::vector<std::string> Database::RejectedNewerState() const {
+  const internal::Snapshot* snapshot = impl_->current();
+  if (!snapshot->newer_state_rejected()) return {};
+  return snapshot->superblock_notes();
+}
+
 DatabaseStats Database::Stats() const {
   const internal::Snapshot* snapshot = impl_->current();
   DatabaseStats stats;

@@ -70,11 +70,14 @@ Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
   if (table_bytes > e.data_offset - e.table_offset) return fail("table larger than its region");
 
   MotionAccess access = ResolveCheckedEntry(e, entry_index, base, path);
-  if (wanted_key != nullptr) {
-    if (access.key != *wanted_key) return Status::NotFound("another key with the same hash");
-  } else if (Checksum64(access.key.data(), access.key.size(), ChecksumSeed::kKey) != e.key_hash) {
+  if (wanted_key != nullptr && access.key == *wanted_key) return access;
+  // The key bytes lie outside the checksummed entry: bytes that do not hash
+  // to the entry's key hash are damage, even when a lookup passes by (the
+  // slot that led here carries the wanted key's hash), never another key.
+  if (Checksum64(access.key.data(), access.key.size(), ChecksumSeed::kKey) != e.key_hash) {
     return fail("the key bytes do not match the key hash");
   }
+  if (wanted_key != nullptr) return Status::NotFound("another key with the same hash");
   return access;
 }
 

@@ -82,8 +82,9 @@ struct EntryLimits {
 
 // Checks `entry` (every field, spec 6.3; the checksum only if verify_checksum)
 // and resolves it in the map at `base`. `entry_file_offset` names the entry in
-// messages. The key bytes are checked against key_hash, or, when `wanted_key`
-// is given (a lookup whose key hashed to key_hash), compared with it.
+// messages. The key bytes are checked against key_hash (Corruption when they
+// do not hash to it); when `wanted_key` is given (a lookup whose key hashed to
+// key_hash), sound key bytes that differ from it are NotFound (another key).
 Result<MotionAccess> CheckEntry(const file_format::MotionEntry& entry, uint32_t entry_index,
                                 uint64_t entry_file_offset, const std::byte* base,
                                 const EntryLimits& limits, const std::string& path,

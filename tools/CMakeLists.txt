@@ -14,7 +14,7 @@ target_link_libraries(mocapdb_synth PUBLIC mocapdb_bvh)
 # What the command and the server share: argument parsing, the JSON writer and
 # the JSON shapes (one definition each, see json_shapes.h), the query session.
 add_library(mocapdb_cli_common STATIC args.cc json.cc json_shapes.cc key_args.cc
-            query_session.cc select_args.cc terminal_text.cc json_reader.cc
+            query_session.cc reader_open.cc select_args.cc terminal_text.cc json_reader.cc
             transitions_sidecar.cc)
 mocapdb_warnings(mocapdb_cli_common)
 target_include_directories(mocapdb_cli_common PUBLIC ${PROJECT_SOURCE_DIR})

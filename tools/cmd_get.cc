@@ -10,6 +10,7 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/reader_open.h"
 #include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -183,7 +184,7 @@ int RunGet(const std::vector<std::string>& argv) {
   if (Status frames = CheckFramesSyntax(args); !frames.ok()) {
     return UsageError("get", std::string(frames.message()), kUsage);
   }
-  auto db = Database::Open(args.positional()[0]);
+  auto db = OpenForReading("get", args.positional()[0]);
   if (!db.ok()) return Fail("get", db.status());
   auto ref = (*db)->Find(args.positional()[1]);
   if (!ref.ok()) return Fail("get", ref.status());
@@ -218,7 +219,7 @@ int RunGet(const std::vector<std::string>& argv) {
     for (uint32_t j = 0; j < ref->joint_count(); ++j) joints.push_back(j);
   }
   const Skeleton& bones = **skeleton;
-  if (at) return PrintSampledPose(**db, *ref, bones, joints, *at, args);
+  if (at) return ReadExit(**db, PrintSampledPose(**db, *ref, bones, joints, *at, args));
   const size_t width = joints.size();
   // Frames are read and printed in batches of at most 64 MiB, so that memory
   // follows the batch, never the frame count a (possibly hostile) file
@@ -252,7 +253,7 @@ int RunGet(const std::vector<std::string>& argv) {
     begin = end;
   }
   printer.Finish();
-  return 0;
+  return ReadExit(**db, 0);
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/json_shapes.h"
 #include "tools/progress.h"
+#include "tools/reader_open.h"
 #include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -89,6 +91,7 @@ void PrintDatabaseJson(const Database& db, const DatabaseStats& stats, uint64_t 
     json.Uint(count);
   }
   json.EndObject();
+  WriteRejectedNewerState(json, db);
   json.EndObject();
   std::printf("%s\n", json.str().c_str());
 }
@@ -127,10 +130,10 @@ int RunInfo(const std::vector<std::string>& argv) {
   if (args.positional().empty() || args.positional().size() > 2) {
     return UsageError("info", "expected DB [KEY]", kUsage);
   }
-  auto db = Database::Open(args.positional()[0]);
+  auto db = OpenForReading("info", args.positional()[0]);
   if (!db.ok()) return Fail("info", db.status());
   if (args.positional().size() == 2) {
-    return PrintMotion(**db, args.positional()[1], args.Has("json"));
+    return ReadExit(**db, PrintMotion(**db, args.positional()[1], args.Has("json")));
   }
   DatabaseStats stats = (*db)->Stats();
   std::map<std::string, uint64_t> layouts;
@@ -142,7 +145,7 @@ int RunInfo(const std::vector<std::string>& argv) {
   if (args.Has("json")) {
     PrintDatabaseJson(**db, stats, frames, layouts);
     if (!damage.ok()) return Fail("info", damage);
-    return 0;
+    return ReadExit(**db, 0);
   }
   std::printf("database: %s\n", (*db)->path().c_str());
   std::printf("motions: %llu (%llu frames)\n", static_cast<unsigned long long>(stats.motion_count),
@@ -161,7 +164,7 @@ int RunInfo(const std::vector<std::string>& argv) {
                 static_cast<unsigned long long>(count));
   }
   if (!damage.ok()) return Fail("info", damage);
-  return 0;
+  return ReadExit(**db, 0);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "tools/command.h"
 #include "tools/json.h"
 #include "tools/json_shapes.h"
+#include "tools/reader_open.h"
 #include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -31,7 +32,7 @@ int RunList(const std::vector<std::string>& argv) {
   Args args({"json"}, {});
   if (auto exit = ParseArgsOrExit("list", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("list", "expected DB", kUsage);
-  auto db = Database::Open(args.positional()[0]);
+  auto db = OpenForReading("list", args.positional()[0]);
   if (!db.ok()) return Fail("list", db.status());
   std::map<std::string, MotionRef> sorted;
   Status damage = (*db)->ForEachMotion(
@@ -45,6 +46,7 @@ int RunList(const std::vector<std::string>& argv) {
     json.EndArray();
     json.Key("damaged");
     json.Uint((*db)->Stats().damaged_motion_count);
+    WriteRejectedNewerState(json, **db);
     json.EndObject();
     std::printf("%s\n", json.str().c_str());
   } else {
@@ -54,7 +56,7 @@ int RunList(const std::vector<std::string>& argv) {
     }
   }
   if (!damage.ok()) return Fail("list", damage);
-  return 0;
+  return ReadExit(**db, 0);
 }
 
 }  // namespace

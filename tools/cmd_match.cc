@@ -15,6 +15,7 @@
 #include "tools/command.h"
 #include "tools/json.h"
 #include "tools/json_shapes.h"
+#include "tools/reader_open.h"
 #include "tools/select_args.h"
 
 namespace mocapdb::cli {
@@ -92,7 +93,7 @@ int RunMatch(const std::vector<std::string>& argv) {
     options.budget = std::chrono::microseconds(*value);
   }
 
-  auto db = Database::Open(args.positional()[0]);
+  auto db = OpenForReading("match", args.positional()[0]);
   if (!db.ok()) return Fail("match", db.status());
   auto index = PoseIndex::Open(**db);
   if (!index.ok()) return Fail("match", index.status());
@@ -169,7 +170,7 @@ int RunMatch(const std::vector<std::string>& argv) {
                    motion.reason.c_str());
     }
   }
-  return ranked.empty() ? 1 : 0;
+  return ReadExit(**db, ranked.empty() ? 1 : 0);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "tools/json.h"
 #include "tools/json_shapes.h"
 #include "tools/query_session.h"
+#include "tools/reader_open.h"
 #include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -36,7 +37,9 @@ int RunPhases(const std::vector<std::string>& argv) {
   if (args.positional().empty() || args.positional().size() > 2) {
     return UsageError("phases", "expected DB and an optional KEY", kUsage);
   }
-  auto session = QuerySession::Open(args.positional()[0]);
+  auto db = OpenForReading("phases", args.positional()[0]);
+  if (!db.ok()) return Fail("phases", db.status());
+  auto session = QuerySession::Open(std::move(db).value());
   if (!session.ok()) return Fail("phases", session.status());
   const PhaseIndex& index = session->index();
   std::optional<uint32_t> motion;
@@ -52,7 +55,7 @@ int RunPhases(const std::vector<std::string>& argv) {
     JsonWriter json;
     WritePhaseDictionary(json, index, motion);
     std::printf("%s\n", json.str().c_str());
-    return 0;
+    return ReadExit(session->db(), 0);
   }
   for (uint32_t channel = 0; channel < index.channel_count(); ++channel) {
     const PhaseIndex::LabelRange labels = index.ChannelLabels(channel);
@@ -70,7 +73,7 @@ int RunPhases(const std::vector<std::string>& argv) {
     }
     std::printf("\n");
   }
-  return 0;
+  return ReadExit(session->db(), 0);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "tools/json.h"
 #include "tools/json_shapes.h"
 #include "tools/query_session.h"
+#include "tools/reader_open.h"
 #include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -104,7 +105,9 @@ int RunQuery(const std::vector<std::string>& argv) {
   }
   auto budget = ParseBudget(args);
   if (!budget.ok()) return UsageError("query", std::string(budget.status().message()), kUsage);
-  auto session = QuerySession::Open(args.positional()[0]);
+  auto db = OpenForReading("query", args.positional()[0]);
+  if (!db.ok()) return Fail("query", db.status());
+  auto session = QuerySession::Open(std::move(db).value());
   if (!session.ok()) return Fail("query", session.status());
   auto query = session->Parse(args.positional()[1]);
   if (!query.ok()) return Fail("query", query.status());
@@ -142,7 +145,7 @@ int RunQuery(const std::vector<std::string>& argv) {
                  damaged, Printable(args.positional()[0]).c_str());
     return 1;
   }
-  return 0;
+  return ReadExit(session->db(), 0);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "tools/json.h"
 #include "tools/json_shapes.h"
 #include "tools/query_session.h"
+#include "tools/reader_open.h"
 #include "tools/select_args.h"
 #include "tools/terminal_text.h"
 
@@ -91,7 +92,7 @@ int RunSelect(const std::vector<std::string>& argv) {
   auto after = ParseMotionPoint(*args.Value("after"));
   if (!after.ok()) return UsageError("select", std::string(after.status().message()), kUsage);
 
-  auto db = Database::Open(args.positional()[0]);
+  auto db = OpenForReading("select", args.positional()[0]);
   if (!db.ok()) return Fail("select", db.status());
   auto current = (*db)->Find(after->key);
   if (!current.ok()) return Fail("select", current.status());
@@ -125,7 +126,7 @@ int RunSelect(const std::vector<std::string>& argv) {
     return Fail("select", Status::NotFound("no candidate qualified (" +
                                            std::to_string(report->iterations) + " compared)"));
   }
-  return 0;
+  return ReadExit(session->db(), 0);
 }
 
 }  // namespace

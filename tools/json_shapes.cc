@@ -181,6 +181,13 @@ void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
   json.EndObject();
 }
 
+void WriteRejectedNewerState(JsonWriter& json, const Database& db) {
+  json.Key("rejected_newer_state");
+  json.BeginArray();
+  for (const std::string& line : db.RejectedNewerState()) json.String(line);
+  json.EndArray();
+}
+
 void WriteMatchFields(JsonWriter& json, const PoseMatch& match) {
   json.StringField("key", match.key);
   json.UintField("frame", match.frame);

@@ -8,6 +8,7 @@
 #include <span>
 #include <string_view>
 
+#include "mocapdb/database.h"
 #include "mocapdb/ground_path.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
@@ -63,6 +64,10 @@ void WriteJoints(JsonWriter& json, const Skeleton& skeleton);
 
 // {key, frame_count, joint_count, frame_time, layout}: one motion of the list.
 void WriteMotionSummary(JsonWriter& json, const MotionRef& motion);
+// The member "rejected_newer_state": [text], inside an object the caller
+// opened: Database::RejectedNewerState(), empty unless the state shown is
+// older than the file may hold (`list`, `info` and /api/motions).
+void WriteRejectedNewerState(JsonWriter& json, const Database& db);
 
 // The fields of one match of `match --json` and /api/match, inside an object
 // the caller opened (so that `--rerank` can add "dtw"): key, frame, cost,

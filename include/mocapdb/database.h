@@ -218,6 +218,12 @@ class Database {
   // how many damaged ones there are besides).
   std::vector<std::string> Keys() const;
   DatabaseStats Stats() const;
+  // Empty when the state read is the newest the file holds. Otherwise this
+  // read-only Database shows an older state than the file may hold (a
+  // rollback): one line per superblock slot that held, or may have held, a
+  // newer commit and was rejected as damaged, naming its offset and the
+  // generation lost (spec/format.md 6.1). A reader reports this as damage.
+  std::vector<std::string> RejectedNewerState() const;
 
   // The skeleton of a stored motion, decoded once per distinct skeleton and cached.
   Result<std::shared_ptr<const Skeleton>> GetSkeleton(const MotionRef& motion) const;
