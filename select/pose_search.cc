@@ -2,6 +2,7 @@
 // the bounded scan (spec/features.md section 6).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "select/pose_index_impl_internal.h"
 
@@ -69,7 +70,8 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
     if (!index.phases) {
       return Status::NotFound("pose search: the database has no phase index for the filter");
     }
-    MOCAPDB_ASSIGN_OR_RETURN(hits, Evaluate(*index.phases, *options.filter));
+    MOCAPDB_ASSIGN_OR_RETURN(
+        hits, Evaluate(*index.phases, *options.filter, SIZE_MAX, options.filter_budget));
     segments.emplace();
     segments->reserve(hits.size());
     for (size_t h = 0; h < hits.size(); ++h) {

@@ -5,6 +5,10 @@
 #include <optional>
 
 #include "server/beast.h"
+#include "server/connection_registry.h"
+#include "server/host_check.h"
+#include "server/route_handlers.h"
+#include "server/route_workers.h"
 #include "server/routes.h"
 #include "tools/json.h"
 
@@ -16,37 +20,76 @@ namespace net = boost::asio;
 using tcp = boost::asio::ip::tcp;
 
 struct HttpServer::Impl {
-  Impl(Catalog* catalog, const ServerOptions& options) : catalog(catalog), limits(options.limits) {}
+  Impl(Catalog* catalog, const ServerOptions& options)
+      : catalog(catalog),
+        limits(options.limits),
+        bind(options.bind),
+        loopback_only(IsLoopbackAddress(options.bind)),
+        registry(options.limits) {}
   void Accept();
 
   // Declared before io: sessions still pending when the server is destroyed
-  // are destroyed with io and count themselves out of `connections`.
+  // are destroyed with io and take themselves out of `registry`.
   Catalog* catalog;
   ServerLimits limits;
-  size_t connections = 0;
+  std::string bind;
+  bool loopback_only;
+  uint16_t port = 0;
+  ConnectionRegistry registry;
   net::io_context io{1};
   tcp::acceptor acceptor{io};
   net::signal_set signals{io};
+  // Declared after io: destroyed first, so that the jobs it drops (each
+  // holding a session) go while io and the registry still exist.
+  std::unique_ptr<RouteWorkers> workers;
 };
 
 namespace {
 
-// One connection: read a request under the limits, route it, write the
-// response, and again while the client keeps the connection alive.
-class Session : public std::enable_shared_from_this<Session> {
+using State = ConnectionRegistry::State;
+
+// One connection: wait for a request, read it under the limits, route it
+// (here or on a worker), write the response, and again while the client
+// keeps the connection alive and the server has room.
+class Session : public std::enable_shared_from_this<Session>,
+                public ConnectionRegistry::Connection {
  public:
   Session(tcp::socket socket, HttpServer::Impl* server)
       : stream_(std::move(socket)),
         server_(server),
         // Larger than the header limit, so that the parser's limit, with its
         // clear error, is reached before the buffer's.
-        buffer_(2 * server->limits.max_header_bytes + server->limits.max_body_bytes) {
-    ++server_->connections;
+        buffer_(2 * server->limits.max_header_bytes + server->limits.max_body_bytes) {}
+  ~Session() { server_->registry.Remove(this); }
+
+  // The first wait of a new connection is bounded like a request's reading:
+  // a connection that never sends is a slow client, not an idle one.
+  void Start() { WaitForRequest(server_->limits.read_timeout); }
+
+  void Evict() override { Close(); }
+
+ private:
+  // Until the first byte of a request arrives the connection is idle (the
+  // first to give way when the server is full).
+  void WaitForRequest(std::chrono::milliseconds timeout) {
+    if (buffer_.size() > 0) return ReadRequest();  // the client sent it already
+    server_->registry.SetState(this, State::kWaiting);
+    stream_.expires_after(timeout);
+    constexpr size_t kFirstRead = 1024;
+    stream_.async_read_some(buffer_.prepare(std::min(kFirstRead, buffer_.max_size())),
+                            beast::bind_front_handler(&Session::OnFirstBytes, shared_from_this()));
   }
-  ~Session() { --server_->connections; }
+
+  void OnFirstBytes(beast::error_code ec, size_t bytes) {
+    if (closed_) return;
+    if (ec) return Close();
+    buffer_.commit(bytes);
+    ReadRequest();
+  }
 
   void ReadRequest() {
     const ServerLimits& limits = server_->limits;
+    server_->registry.SetState(this, State::kReading);
     parser_.emplace();
     parser_->header_limit(static_cast<uint32_t>(limits.max_header_bytes));
     parser_->body_limit(limits.max_body_bytes);
@@ -55,13 +98,14 @@ class Session : public std::enable_shared_from_this<Session> {
                      beast::bind_front_handler(&Session::OnRead, shared_from_this()));
   }
 
- private:
   void OnRead(beast::error_code ec, size_t) {
+    if (closed_) return;
     // The client went away or was too slow (the stream is closed already).
     if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
         ec == net::error::operation_aborted) {
       return Close();
     }
+    server_->registry.SetState(this, State::kAnswering);
     if (ec == http::error::header_limit || ec == http::error::buffer_overflow) {
       return ReplyAndClose(431, "the request header is larger than " +
                                     std::to_string(server_->limits.max_header_bytes) + " bytes");
@@ -79,13 +123,47 @@ class Session : public std::enable_shared_from_this<Session> {
                                     std::to_string(server_->limits.max_header_fields) +
                                     " header fields");
     }
-    const beast::string_view method = request.method_string();
-    const beast::string_view target = request.target();
-    Response routed =
-        Route(*server_->catalog, server_->limits, std::string_view(method.data(), method.size()),
-              std::string_view(target.data(), target.size()));
-    Write(std::move(routed), request.version(), request.keep_alive(),
-          request.method() == http::verb::head);
+    if (server_->loopback_only) {
+      const auto host = request.find(http::field::host);
+      const bool present = host != request.end();
+      const beast::string_view value = present ? host->value() : beast::string_view();
+      if (!LoopbackHostAllowed(std::string_view(value.data(), value.size()), present, server_->bind,
+                               server_->port)) {
+        return ReplyAndClose(421,
+                             "this server answers only Host 127.0.0.1, localhost or "
+                             "[::1] with port " +
+                                 std::to_string(server_->port) +
+                                 " (it is bound to loopback; see spec/http.md, Security)");
+      }
+    }
+    const beast::string_view method_view = request.method_string();
+    const beast::string_view target_view = request.target();
+    std::string method(method_view.data(), method_view.size());
+    std::string target(target_view.data(), target_view.size());
+    const unsigned version = request.version();
+    const bool keep_alive = request.keep_alive();
+    const bool head = request.method() == http::verb::head;
+    if (!RunsOnWorker(target)) {
+      return Write(Route(*server_->catalog, server_->limits, method, target), version, keep_alive,
+                   head);
+    }
+    // The response comes back to the I/O thread, which alone touches the
+    // stream. The worker hands its hold on the session over, so that the
+    // session is never destroyed on a worker thread.
+    auto done = [self = shared_from_this(), version, keep_alive, head](Response response) mutable {
+      net::io_context& io = self->server_->io;
+      net::post(io, [self = std::move(self), response = std::move(response), version, keep_alive,
+                     head]() mutable {
+        if (!self->closed_) self->Write(std::move(response), version, keep_alive, head);
+      });
+    };
+    if (!server_->workers->Submit(std::move(method), std::move(target), std::move(done))) {
+      Response busy = server::internal::ErrorResponse(Status::Busy(
+          "the server is busy with " + std::to_string(server_->limits.max_queued_requests) +
+          " queued queries; retry later"));
+      busy.headers.emplace_back("Retry-After", "1");
+      Write(std::move(busy), version, keep_alive, head);
+    }
   }
 
   void ReplyAndClose(unsigned status, const std::string& message) {
@@ -109,7 +187,9 @@ class Session : public std::enable_shared_from_this<Session> {
     response.set("X-Content-Type-Options", "nosniff");
     response.set("Content-Security-Policy", "default-src 'self'");
     for (const auto& [name, value] : routed.headers) response.set(name, value);
-    response.keep_alive(keep_alive);
+    // Near the connection limit, a response closes its connection: room for
+    // new clients without evicting anyone.
+    response.keep_alive(keep_alive && server_->registry.KeepAlive());
     if (head) {
       response.content_length(routed.body.size());
     } else {
@@ -122,13 +202,17 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void OnWrite(beast::error_code ec, size_t) {
+    if (closed_) return;
     if (ec) return Close();
     if (!response_->keep_alive()) return Close();
     response_.reset();
-    ReadRequest();
+    WaitForRequest(server_->limits.idle_timeout);
   }
 
   void Close() {
+    if (closed_) return;
+    closed_ = true;
+    server_->registry.Remove(this);
     beast::error_code ignored;
     stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
     stream_.close();
@@ -139,6 +223,7 @@ class Session : public std::enable_shared_from_this<Session> {
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   std::optional<http::response<http::string_body>> response_;
+  bool closed_ = false;
 };
 
 }  // namespace
@@ -147,11 +232,16 @@ void HttpServer::Impl::Accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (ec == net::error::operation_aborted || !acceptor.is_open()) return;
     if (!ec) {
-      if (connections < limits.max_connections) {
-        std::make_shared<Session>(std::move(socket), this)->ReadRequest();
+      beast::error_code peer_error;
+      const tcp::endpoint peer = socket.remote_endpoint(peer_error);
+      const std::string address = peer_error ? std::string() : peer.address().to_string();
+      if (!peer_error && registry.MakeRoom(address)) {
+        auto session = std::make_shared<Session>(std::move(socket), this);
+        registry.Add(session.get(), address);
+        session->Start();
       } else {
         beast::error_code ignored;
-        socket.close(ignored);  // over the limit: the client may retry
+        socket.close(ignored);  // over a limit: the client may retry
       }
     }
     Accept();
@@ -171,6 +261,9 @@ Result<std::unique_ptr<HttpServer>> HttpServer::Listen(Catalog* catalog,
   if (!ec) impl->acceptor.bind(endpoint, ec);
   if (!ec) impl->acceptor.listen(net::socket_base::max_listen_connections, ec);
   if (ec) return Status::IOError("cannot listen on " + where + ": " + ec.message());
+  impl->port = impl->acceptor.local_endpoint().port();
+  MOCAPDB_ASSIGN_OR_RETURN(impl->workers,
+                           RouteWorkers::Start(catalog->db().path(), options.limits));
   if (options.stop_on_signals) {
     impl->signals.add(SIGINT);
     impl->signals.add(SIGTERM);
@@ -185,7 +278,7 @@ Result<std::unique_ptr<HttpServer>> HttpServer::Listen(Catalog* catalog,
 HttpServer::HttpServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 HttpServer::~HttpServer() = default;
 
-uint16_t HttpServer::port() const { return impl_->acceptor.local_endpoint().port(); }
+uint16_t HttpServer::port() const { return impl_->port; }
 
 void HttpServer::Run() {
   impl_->Accept();

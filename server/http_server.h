@@ -1,12 +1,16 @@
 // HttpServer: the HTTP/1.1 transport of `mocapdb serve`, on Boost.Beast.
 //
-// One I/O thread (Run()) accepts connections and runs every request to
-// completion in turn, so the Catalog is never used from two threads and the
-// database may be refreshed between any two requests. Every connection is held
-// to ServerLimits: header bytes and fields, body bytes, and a deadline for
-// reading each request and writing each response (a slow client is dropped,
-// the others are not held up by it, since all reads and writes are
-// asynchronous). Connections are kept alive as the client asks.
+// One I/O thread (Run()) accepts connections, reads every request and writes
+// every response, all asynchronously. Light routes run on it, to completion
+// in turn, with the I/O thread's Catalog; the routes that evaluate queries or
+// search run on RouteWorkers (each worker with a Catalog of its own), so that
+// a heavy request never holds the others. Every connection is held to
+// ServerLimits: header bytes and fields, body bytes, a deadline for receiving
+// each request, for waiting between kept-alive requests and for writing each
+// response, and a ConnectionRegistry that caps connections per client address
+// and evicts idle and slow ones first when the server is full. A server bound
+// to a loopback address answers only a Host naming the loopback (421
+// otherwise: DNS rebinding, host_check.h).
 #pragma once
 
 #include <cstdint>
@@ -28,9 +32,10 @@ struct ServerOptions {
 
 class HttpServer {
  public:
-  // Binds and listens (requests are served once Run() is called).
-  // InvalidArgument for an address that does not parse, IOError when the
-  // address cannot be bound. REQUIRES: catalog outlives the server.
+  // Binds and listens (requests are served once Run() is called) and opens
+  // the workers' readers of the catalog's database. InvalidArgument for an
+  // address that does not parse, IOError when the address cannot be bound.
+  // REQUIRES: catalog outlives the server.
   static Result<std::unique_ptr<HttpServer>> Listen(Catalog* catalog, const ServerOptions& options);
   ~HttpServer();
 

@@ -4,6 +4,7 @@
 // ServerLimits; every parameter error is a 400 naming the parameter.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include "mocapdb/phase_query.h"
@@ -17,6 +18,10 @@
 
 namespace mocapdb::server::internal {
 namespace {
+
+// The largest |bias|: far beyond any cost of normalised features, and well
+// inside float32.
+constexpr double kMaxBias = 1e6;
 
 // The parameter `name` as an unsigned number no larger than `max`, or
 // `fallback` when absent.
@@ -49,11 +54,17 @@ Status ParseMatchOptions(const Catalog& catalog, const ServerLimits& limits,
   options->budget = std::chrono::microseconds(std::min(budget_us, limit_us));
   if (const std::optional<std::string> bias = target.Param("bias")) {
     MOCAPDB_ASSIGN_OR_RETURN(double value, cli::ParseDouble(*bias, "bias"));
+    // NaN or a bias far past any cost gave costs of null or -1e30.
+    if (!std::isfinite(value) || std::abs(value) > kMaxBias) {
+      return Status::InvalidArgument("bias " + *bias +
+                                     ": must be a finite number from -1e6 to 1e6");
+    }
     options->continuation_bias = static_cast<float>(value);
   }
   if (const std::optional<std::string> query = target.Param("query")) {
     MOCAPDB_ASSIGN_OR_RETURN(PhaseQuery parsed, PhaseQuery::Parse(*query, catalog.index()));
     options->filter = std::move(parsed);
+    options->filter_budget = ServerQueryBudget(limits);
   }
   const uint32_t frame = *after.frame;
   const uint32_t first = frame > near ? frame - static_cast<uint32_t>(near) : 0;

@@ -1,5 +1,6 @@
 // /api/channels, /api/query and /api/select (spec/http.md): the phase index,
 // PhaseQuery and Algorithm 1, with the command's parsing, errors and shapes.
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <vector>
@@ -61,7 +62,7 @@ Response Query(const Catalog& catalog, const ServerLimits& limits, const Request
     limit = std::min<uint64_t>(*parsed, limit);
   }
   // One more than asked for, to say whether the list was cut.
-  auto hits = Evaluate(catalog.index(), *query, limit + 1);
+  auto hits = Evaluate(catalog.index(), *query, limit + 1, ServerQueryBudget(limits));
   if (!hits.ok()) return ErrorResponse(hits.status());
   const bool truncated = hits->size() > limit;
   if (truncated) hits->pop_back();
@@ -79,7 +80,7 @@ Response Query(const Catalog& catalog, const ServerLimits& limits, const Request
   return JsonResponse(json.Take());
 }
 
-Response Select(const Catalog& catalog, const RequestTarget& target) {
+Response Select(const Catalog& catalog, const ServerLimits& limits, const RequestTarget& target) {
   cli::Args args({}, {"after", "query", "threshold", "window", "pick", "band", "budget-us"});
   if (Status parsed = args.Parse(SelectArguments(target)); !parsed.ok()) {
     return ErrorResponse(parsed);
@@ -91,6 +92,9 @@ Response Select(const Catalog& catalog, const RequestTarget& target) {
   if (Status status = cli::ParseSelectOptions(args, &options); !status.ok()) {
     return ErrorResponse(status);
   }
+  // Never longer than the server allows: a bigger budget is cut, not refused.
+  const uint64_t limit_us = static_cast<uint64_t>(limits.max_select_time.count());
+  options.budget_us = std::min(options.budget_us.value_or(limit_us), limit_us);
   auto after = cli::ParseMotionPoint(*args.Value("after"));
   if (!after.ok()) return ErrorResponse(after.status());
   auto current = catalog.db().Find(after->key);
@@ -99,7 +103,7 @@ Response Select(const Catalog& catalog, const RequestTarget& target) {
   const auto query_start = std::chrono::steady_clock::now();
   auto query = PhaseQuery::Parse(*args.Value("query"), catalog.index());
   if (!query.ok()) return ErrorResponse(query.status());
-  auto cursor = QueryCursor::Open(catalog.index(), *query);
+  auto cursor = QueryCursor::Open(catalog.index(), *query, ServerQueryBudget(limits));
   if (!cursor.ok()) return ErrorResponse(cursor.status());
   QueryCandidateSource source(std::move(cursor).value());
   const double setup_us =

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "mocapdb/motion.h"
+#include "mocapdb/phase_query.h"
 #include "mocapdb/quaternion.h"
 #include "mocapdb/skeleton.h"
 #include "mocapdb/status.h"
@@ -19,6 +20,8 @@ namespace mocapdb::server::internal {
 // {"error": message} with the HTTP status for the Status code.
 Response ErrorResponse(const Status& status);
 Response JsonResponse(std::string body);
+// The budget of every phase query the server evaluates (ServerLimits).
+QueryBudget ServerQueryBudget(const ServerLimits& limits);
 
 // motion_routes.cc
 // The /api/skeleton body of a skeleton named `key`.
@@ -40,7 +43,7 @@ Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
 // query_routes.cc
 Response Channels(const Catalog& catalog, const RequestTarget& target);
 Response Query(const Catalog& catalog, const ServerLimits& limits, const RequestTarget& target);
-Response Select(const Catalog& catalog, const RequestTarget& target);
+Response Select(const Catalog& catalog, const ServerLimits& limits, const RequestTarget& target);
 
 // result_routes.cc: the synthesized results given to `serve --result`.
 Response ResultList(const Catalog& catalog);

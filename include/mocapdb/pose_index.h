@@ -56,6 +56,8 @@ struct PoseSearchOptions {
   // Only frames inside the hits of this query (needs an index opened from a
   // Database with a phase index). Mutually exclusive with `segments`.
   std::optional<PhaseQuery> filter;
+  // The filter's evaluation stops at this budget (ResourceExhausted).
+  QueryBudget filter_budget;
   // Only frames inside these segments; a frame in several belongs to the first.
   std::optional<std::vector<PoseSegment>> segments;
   std::vector<ExcludedFrames> excluded;

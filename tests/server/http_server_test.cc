@@ -390,7 +390,7 @@ TEST_F(ServerTest, NoPathReachesTheFileSystem) {
   EXPECT_EQ(HttpGet(port(), "/%zz").status, 400u);
   bool closed = false;
   const std::string reply =
-      RawExchange(port(), "GET ../../etc/passwd HTTP/1.1\r\nHost: x\r\n\r\n", 2s, &closed);
+      RawExchange(port(), "GET ../../etc/passwd HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", 2s, &closed);
   EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 400") << reply;
   EXPECT_EQ(reply.find("root:"), std::string::npos);
 }
@@ -402,7 +402,7 @@ TEST_F(ServerTest, OnlyGetAndHeadAreServed) {
   EXPECT_EQ(HttpGet(port(), "/api/motions", "DELETE").status, 405u);
   bool closed = false;
   const std::string reply =
-      RawExchange(port(), "POST /api/motions HTTP/1.1\r\nHost: x\r\nContent-Length: 100000\r\n\r\n",
+      RawExchange(port(), "POST /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 100000\r\n\r\n",
                   2s, &closed);
   EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 413") << reply;
   EXPECT_TRUE(closed);
@@ -411,12 +411,12 @@ TEST_F(ServerTest, OnlyGetAndHeadAreServed) {
 TEST_F(ServerTest, HugeOrManyHeadersAre431AndClose) {
   bool closed = false;
   std::string huge =
-      "GET /api/motions HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(20000, 'a') + "\r\n\r\n";
+      "GET /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + std::string(20000, 'a') + "\r\n\r\n";
   std::string reply = RawExchange(port(), huge, 2s, &closed);
   EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 431") << reply.substr(0, 200);
   EXPECT_TRUE(closed);
 
-  std::string many = "GET /api/motions HTTP/1.1\r\nHost: x\r\n";
+  std::string many = "GET /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\n";
   for (int i = 0; i < 100; ++i) many += "X-H" + std::to_string(i) + ": 1\r\n";
   many += "\r\n";
   reply = RawExchange(port(), many, 2s, &closed);
@@ -457,7 +457,7 @@ TEST_F(ServerTest, KeepAliveServesSeveralRequestsOnOneConnection) {
   bool closed = false;
   const std::string reply = RawExchange(
       port(),
-      "GET /api/motions HTTP/1.1\r\nHost: x\r\n\r\nGET /api/channels HTTP/1.1\r\nHost: x\r\n\r\n",
+      "GET /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\nGET /api/channels HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n",
       2s, &closed);
   size_t responses = 0;
   for (size_t at = 0; (at = reply.find("HTTP/1.1 200", at)) != std::string::npos; ++at) ++responses;
