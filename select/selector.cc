@@ -62,6 +62,12 @@ Status Selector::SetCurrent(const MotionRef& motion, std::optional<uint32_t> end
     return Status::InvalidArgument(std::string(motion.key()) + " has fewer joints than the metric");
   }
   FrameRange frames{end - std::min(end, options_.window), end};
+  // The window is read through views, which verify nothing: its checksums are
+  // verified once here, as a chosen candidate's are when its frames are
+  // fetched, so that damage is an error and never a changed distance.
+  if (Result<Motion> verified = store_->Fetch(motion, frames); !verified.ok()) {
+    return verified.status().WithContext("the current motion " + std::string(motion.key()));
+  }
   MOCAPDB_RETURN_IF_ERROR(store_->FillWindow(motion, frames, metric, &current_));
   if (!current_.AllFinite()) {
     return Status::Corruption(std::string(motion.key()) + " frames " +

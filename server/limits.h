@@ -45,7 +45,7 @@ struct ServerLimits {
   // Every phase query the server evaluates (/api/query, the candidates of
   // /api/select, the filter of /api/match) stops at these (422).
   std::chrono::milliseconds max_query_time{2'000};
-  size_t max_query_memory_bytes = size_t{64} << 20;
+  size_t max_query_memory_bytes = size_t{32} << 20;
 
   // Frames of one /api/frames response (longer motions are read in ranges).
   uint32_t max_frames_per_request = 4096;

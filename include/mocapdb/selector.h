@@ -98,7 +98,8 @@ class Selector {
   static Result<Selector> Create(MotionStore* store, const SelectOptions& options);
 
   // The current motion is stored: compares the `window` frames before
-  // end_frame (its end when nullopt) over `metric`.
+  // end_frame (its end when nullopt) over `metric`. Their checksums are
+  // verified (MotionStore::Fetch): damage is Corruption, never a distance.
   Status SetCurrent(const MotionRef& motion, std::optional<uint32_t> end_frame, FrameMetric metric);
   // The current motion is in memory (the synthesis loop's output) and has the
   // skeleton the store calls skeleton_id; compares its last `window` frames.

@@ -31,6 +31,49 @@ HttpReply HttpGet(uint16_t port, const std::string& target, const std::string& m
   return reply;
 }
 
+TriedReply TryHttpGet(uint16_t port, const std::string& target, const ClientOptions& options) {
+  TriedReply reply;
+  net::io_context io;
+  beast::tcp_stream stream(io);
+  beast::error_code ec;
+  stream.socket().open(tcp::v4(), ec);
+  if (!ec) stream.socket().bind(tcp::endpoint(net::ip::make_address(options.source), 0), ec);
+  if (ec) {
+    reply.error = "bind " + options.source + ": " + ec.message();
+    return reply;
+  }
+  http::request<http::empty_body> request(http::verb::get, target, 11);
+  request.set(http::field::host, options.host);
+  beast::flat_buffer buffer;
+  http::response_parser<http::string_body> parser;
+  parser.body_limit(64 * 1024 * 1024);
+  // One deadline over the exchange; any failure ends it with its error.
+  stream.expires_after(options.deadline);
+  stream.async_connect(
+      tcp::endpoint(net::ip::make_address("127.0.0.1"), port), [&](beast::error_code error) {
+        if (error) {
+          reply.error = "connect: " + error.message();
+          return;
+        }
+        http::async_write(stream, request, [&](beast::error_code error, size_t) {
+          if (error) {
+            reply.error = "write: " + error.message();
+            return;
+          }
+          http::async_read(stream, buffer, parser, [&](beast::error_code error, size_t) {
+            if (error) {
+              reply.error = "read: " + error.message();
+              return;
+            }
+            reply.status = parser.get().result_int();
+            reply.body = parser.get().body();
+          });
+        });
+      });
+  io.run();
+  return reply;
+}
+
 std::string RawExchange(uint16_t port, const std::string& bytes, std::chrono::milliseconds wait,
                         bool* closed) {
   net::io_context io;

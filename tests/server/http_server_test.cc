@@ -17,53 +17,13 @@
 #include "server/assets.h"
 #include "server/catalog.h"
 #include "tests/server/http_client_support.h"
+#include "tests/server/running_server_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb::testing {
 namespace {
 
 using namespace std::chrono_literals;
-
-// A server on its own thread for as long as the object lives.
-class RunningServer {
- public:
-  explicit RunningServer(const std::filesystem::path& db) {
-    auto catalog = server::Catalog::Open(db.string());
-    EXPECT_TRUE(catalog.ok()) << catalog.status().ToString();
-    catalog_ = std::move(catalog).value();
-    server::ServerOptions options;
-    options.limits.read_timeout = 400ms;  // short, for the slow-client tests
-    auto http = server::HttpServer::Listen(catalog_.get(), options);
-    EXPECT_TRUE(http.ok()) << http.status().ToString();
-    http_ = std::move(http).value();
-    thread_ = std::thread([this] { http_->Run(); });
-  }
-  ~RunningServer() {
-    http_->Stop();
-    thread_.join();
-  }
-  uint16_t port() const { return http_->port(); }
-
- private:
-  std::unique_ptr<server::Catalog> catalog_;
-  std::unique_ptr<server::HttpServer> http_;
-  std::thread thread_;
-};
-
-void RunOrFail(const std::vector<std::string>& args) {
-  CommandResult result = RunMocapdb(args);
-  ASSERT_EQ(result.exit_code, 0) << args[0] << ": " << result.err;
-}
-
-// synth + import + annotate: four motions of 240 frames, keys synth_0001 to synth_0004
-void MakeDatabase(const std::filesystem::path& dir, const std::filesystem::path& db) {
-  const std::filesystem::path corpus = dir / "corpus";
-  RunOrFail({"generate", corpus.string(), "--motions", "4", "--frames", "240", "--seed", "3"});
-  RunOrFail({"import", db.string(), corpus.string()});
-  std::vector<std::string> annotate = {"annotate", db.string()};
-  for (const auto& eaf : FilesUnder(corpus, ".eaf")) annotate.push_back(eaf.string());
-  RunOrFail(annotate);
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -401,9 +361,9 @@ TEST_F(ServerTest, OnlyGetAndHeadAreServed) {
   EXPECT_EQ(post.message["Allow"], "GET, HEAD");
   EXPECT_EQ(HttpGet(port(), "/api/motions", "DELETE").status, 405u);
   bool closed = false;
-  const std::string reply =
-      RawExchange(port(), "POST /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 100000\r\n\r\n",
-                  2s, &closed);
+  const std::string reply = RawExchange(
+      port(), "POST /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 100000\r\n\r\n", 2s,
+      &closed);
   EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 413") << reply;
   EXPECT_TRUE(closed);
 }
@@ -411,7 +371,8 @@ TEST_F(ServerTest, OnlyGetAndHeadAreServed) {
 TEST_F(ServerTest, HugeOrManyHeadersAre431AndClose) {
   bool closed = false;
   std::string huge =
-      "GET /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + std::string(20000, 'a') + "\r\n\r\n";
+      "GET /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + std::string(20000, 'a') +
+      "\r\n\r\n";
   std::string reply = RawExchange(port(), huge, 2s, &closed);
   EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 431") << reply.substr(0, 200);
   EXPECT_TRUE(closed);
@@ -455,10 +416,10 @@ TEST_F(ServerTest, SlowClientsAreDisconnectedAndDoNotHoldOthers) {
 
 TEST_F(ServerTest, KeepAliveServesSeveralRequestsOnOneConnection) {
   bool closed = false;
-  const std::string reply = RawExchange(
-      port(),
-      "GET /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\nGET /api/channels HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n",
-      2s, &closed);
+  const std::string reply = RawExchange(port(),
+                                        "GET /api/motions HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\nGET "
+                                        "/api/channels HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n",
+                                        2s, &closed);
   size_t responses = 0;
   for (size_t at = 0; (at = reply.find("HTTP/1.1 200", at)) != std::string::npos; ++at) ++responses;
   EXPECT_EQ(responses, 2u) << reply;
