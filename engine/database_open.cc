@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "engine/database_impl.h"
+#include "engine/stale_temporaries.h"
 #include "engine/superblock.h"
 #include "mocapdb/database.h"
 
@@ -103,6 +104,9 @@ Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
     MOCAPDB_ASSIGN_OR_RETURN(impl->file, internal::File::Open(path, false, false));
   } else {
     MOCAPDB_ASSIGN_OR_RETURN(impl->file, internal::OpenLocked(path, options.create_if_missing));
+    // Under the write lock no compaction of this file is running: what one
+    // left behind is stale (a killed compaction leaves a file the database's size).
+    internal::RemoveStaleTemporaries(path);
     MOCAPDB_ASSIGN_OR_RETURN(bool never_initialized, internal::NeverInitialized(impl->file));
     if (never_initialized && options.create_if_missing) {
       MOCAPDB_RETURN_IF_ERROR(internal::InitializeDatabase(impl->file));

@@ -49,6 +49,7 @@ Response MotionList(const Catalog& catalog) {
   json.EndArray();
   json.Key("damaged");
   json.Uint(listed.ok() ? 0 : std::max<uint64_t>(1, catalog.db().Stats().damaged_motion_count));
+  cli::WriteRejectedNewerState(json, catalog.db());
   json.EndObject();
   return JsonResponse(json.Take());
 }
@@ -93,6 +94,10 @@ Response MotionPhases(const Catalog& catalog, const RequestTarget& target) {
   if (!key) return ErrorResponse(Status::InvalidArgument("the parameter 'key' is required"));
   const PhaseIndex& index = catalog.index();
   const std::optional<uint32_t> motion = index.FindMotion(*key);
+  // A key with neither phases nor raw data is unknown, as on every other route.
+  if (!motion) {
+    if (auto stored = catalog.db().Find(*key); !stored.ok()) return ErrorResponse(stored.status());
+  }
   cli::JsonWriter json;
   json.BeginObject();
   json.Key("key");

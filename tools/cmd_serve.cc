@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "server/catalog.h"
+#include "server/host_check.h"
 #include "server/http_server.h"
 #include "tools/args.h"
 #include "tools/command.h"
@@ -19,12 +20,15 @@ constexpr char kUsage[] =
     "3D skeleton player, phase timeline, queries, selection) and the JSON and\n"
     "binary API of spec/http.md. The database is followed: motions imported or\n"
     "annotated by another process are served from the next request on.\n"
+    "Bound to a loopback address, it answers only requests whose Host is\n"
+    "127.0.0.1, localhost or [::1] (421 otherwise: DNS rebinding).\n"
     "Prints \"serving DB at http://ADDR:P/\" once it listens; runs until\n"
     "interrupted (SIGINT or SIGTERM).\n"
     "\n"
     "  --port P     TCP port (default 8080; 0 lets the system choose one)\n"
     "  --bind ADDR  the address to listen on (default 127.0.0.1, loopback only;\n"
-    "               0.0.0.0 serves every network the machine is on)\n"
+    "               0.0.0.0 serves every network the machine is on, with no\n"
+    "               authentication: a warning says so)\n"
     "  --result OUT.bvh  also show a synthesized motion (mocapdb synthesize) with\n"
     "               its transitions (OUT.bvh.transitions.json) on the timeline;\n"
     "               may be given several times\n"
@@ -57,6 +61,12 @@ int RunServe(const std::vector<std::string>& argv) {
   }
   auto http = server::HttpServer::Listen(catalog->get(), options);
   if (!http.ok()) return Fail("serve", http.status());
+  if (!server::IsLoopbackAddress(options.bind)) {
+    std::fprintf(stderr,
+                 "mocapdb serve: warning: %s is not a loopback address: there is no "
+                 "authentication, every client that can reach it reads the whole database\n",
+                 options.bind.c_str());
+  }
   const bool v6 = options.bind.find(':') != std::string::npos;
   std::printf("serving %s at http://%s%s%s:%u/\n", path.c_str(), v6 ? "[" : "",
               options.bind.c_str(), v6 ? "]" : "", static_cast<unsigned>((*http)->port()));

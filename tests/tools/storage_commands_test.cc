@@ -1,10 +1,14 @@
 // Issue 12 part A through the real `mocapdb` binary: output paths (export,
 // rewrite, synthesize --out), inputs that are not regular files, superblock
-// damage reported by check (and --repair), and damage that list, info, query
-// and select must report instead of presenting it as absence.
+// damage reported by check (and --repair), damage that list, info, query
+// and select must report instead of presenting it as absence, and the stale
+// temporaries of killed compactions.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -190,6 +194,29 @@ TEST_F(StorageCommands, AZeroedEntryTableIsReportedByListInfoQueryAndSelect) {
   EXPECT_TRUE(Has(json.out, "\"damaged\":true")) << json.out;
   CommandResult select = RunMocapdb({"select", db, "--after", key_, "--query", "Dribble=ForwardD"});
   EXPECT_EQ(select.exit_code, 1) << select.out;
+}
+
+TEST_F(StorageCommands, TheNextWriterRemovesWhatKilledCompactionsLeftAndNothingElse) {
+  TempDir dir;
+  const std::string db = CopyOfDatabase(dir);
+  const std::string stale = (dir / ".copy.mocap.tmp-123456789").string();
+  const std::string in_use = (dir / ".copy.mocap.tmp-42").string();
+  const std::string other = (dir / ".copy.mocap.tmp-notdigits").string();
+  const std::string another_file = (dir / ".other.mocap.tmp-1").string();
+  for (const std::string& path : {stale, in_use, other, another_file}) {
+    WriteFileOrDie(path, std::string(4096, '\0'));
+  }
+  // A compaction still running holds its temporary's lock.
+  const int held = ::open(in_use.c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX), 0);
+  CommandResult rm = RunMocapdb({"rm", db, key_});
+  ::close(held);
+  ASSERT_EQ(rm.exit_code, 0) << rm.err;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(in_use));
+  EXPECT_TRUE(fs::exists(other));
+  EXPECT_TRUE(fs::exists(another_file));
 }
 
 }  // namespace
