@@ -110,6 +110,12 @@ TEST_F(ServerTest, PhasesOfAMotionAreItsSegmentsPerChannel) {
   EXPECT_EQ(segments, counted);
 }
 
+TEST_F(ServerTest, PhasesOfAnUnknownKeyAre404AsOnEveryOtherRoute) {
+  HttpReply unknown = HttpGet(port(), "/api/phases?key=NOSUCH");
+  EXPECT_EQ(unknown.status, 404u) << unknown.body;
+  EXPECT_NE(unknown.body.find("NOSUCH"), std::string::npos) << unknown.body;
+}
+
 TEST_F(ServerTest, ChannelsAreThePhasesCommandsJson) {
   CommandResult phases = RunMocapdb({"phases", db_->string(), "--json"});
   ASSERT_EQ(phases.exit_code, 0) << phases.err;
@@ -240,6 +246,10 @@ TEST_F(ServerTest, BadMatchParametersAre4xxNamingTheParameter) {
       {"/api/match?after=synth_0001%4010&k=101", 400, "k 101: at most 100"},
       {"/api/match?after=synth_0001%4010&k=x", 400, "k"},
       {"/api/match?after=synth_0001%4010&bias=nan%3F", 400, "bias"},
+      // Parsed, but not a cost: null or -1e30 costs before.
+      {"/api/match?after=synth_0001%4010&bias=nan", 400, "bias nan: must be a finite number"},
+      {"/api/match?after=synth_0001%4010&bias=inf", 400, "bias inf: must be a finite number"},
+      {"/api/match?after=synth_0001%4010&bias=-1e30", 400, "from -1e6 to 1e6"},
       {"/api/match?after=synth_0001%4010&query=Nope%3DX", 400, "Nope"},
       {"/api/match?after=synth_0001%4010&query=%28", 400, "query:1:"},
       // 240 frames at 120 fps: frames whose future samples lie past the end are incomplete.
