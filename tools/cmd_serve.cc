@@ -59,14 +59,14 @@ int RunServe(const std::vector<std::string>& argv) {
   for (const std::string& result : args.Values("result")) {
     if (Status added = (*catalog)->AddResult(result); !added.ok()) return Fail("serve", added);
   }
-  auto http = server::HttpServer::Listen(catalog->get(), options);
-  if (!http.ok()) return Fail("serve", http.status());
   if (!server::IsLoopbackAddress(options.bind)) {
     std::fprintf(stderr,
                  "mocapdb serve: warning: %s is not a loopback address: there is no "
                  "authentication, every client that can reach it reads the whole database\n",
                  options.bind.c_str());
   }
+  auto http = server::HttpServer::Listen(catalog->get(), options);
+  if (!http.ok()) return Fail("serve", http.status());
   const bool v6 = options.bind.find(':') != std::string::npos;
   std::printf("serving %s at http://%s%s%s:%u/\n", path.c_str(), v6 ? "[" : "",
               options.bind.c_str(), v6 ? "]" : "", static_cast<unsigned>((*http)->port()));
