@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -174,6 +175,67 @@ TEST(ServerResilience, IdleAndSlowConnectionsGiveWayToANewClientAtTheLimit) {
   }
   EXPECT_GT(slow.closed_by_server(), 0u) << "a slow connection should have given way";
   PrintLatencies("a new client at the limit", latencies);
+}
+
+// A kept-alive connection from `source` that has had one response and now
+// waits idle (until the object goes).
+class IdleConnection {
+ public:
+  IdleConnection(uint16_t port, const std::string& source) : stream_(io_) {
+    namespace net = boost::asio;
+    namespace http = boost::beast::http;
+    stream_.socket().open(net::ip::tcp::v4());
+    stream_.socket().bind({net::ip::make_address(source), 0});
+    stream_.connect({net::ip::make_address("127.0.0.1"), port});
+    http::request<http::empty_body> request(http::verb::get, "/api/motions", 11);
+    request.set(http::field::host, "127.0.0.1");
+    http::write(stream_, request);
+    boost::beast::flat_buffer buffer;
+    http::response<http::string_body> response;
+    http::read(stream_, buffer, response);
+    status_ = response.result_int();
+    kept_alive_ = response.keep_alive();
+  }
+  unsigned status() const { return status_; }
+  bool kept_alive() const { return kept_alive_; }
+
+ private:
+  boost::asio::io_context io_;
+  boost::beast::tcp_stream stream_;
+  unsigned status_ = 0;
+  bool kept_alive_ = false;
+};
+
+TEST(ServerResilience, IdleKeptAliveConnectionsGiveWayAndAreNotKeptNearTheLimit) {
+  TempDir dir;
+  const std::filesystem::path db = dir / "motions.mocap";
+  MakeDatabase(dir.path(), db);
+  server::ServerOptions options;
+  options.limits.max_connections = 8;
+  options.limits.max_connections_per_client = 8;
+  options.limits.keep_alive_below = 9;  // never closed early: they fill the server
+  {
+    RunningServer server(db, options);
+    std::vector<std::unique_ptr<IdleConnection>> idle;
+    for (int i = 0; i < 8; ++i) {
+      idle.push_back(std::make_unique<IdleConnection>(server.port(), "127.0.0.2"));
+      ASSERT_EQ(idle.back()->status(), 200u);
+      ASSERT_TRUE(idle.back()->kept_alive());
+    }
+    for (int i = 0; i < 10; ++i) {
+      TriedReply reply = TryHttpGet(server.port(), "/api/motions");
+      EXPECT_EQ(reply.status, 200u) << reply.error;
+    }
+  }
+  // From keep_alive_below connections on, a response closes its connection.
+  options.limits.keep_alive_below = 7;
+  RunningServer server(db, options);
+  std::vector<std::unique_ptr<IdleConnection>> idle;
+  for (int i = 0; i < 8; ++i) {
+    idle.push_back(std::make_unique<IdleConnection>(server.port(), "127.0.0.2"));
+    EXPECT_EQ(idle.back()->status(), 200u);
+    EXPECT_EQ(idle.back()->kept_alive(), i < 6) << i;
+  }
 }
 
 TEST(ServerSecurity, ALoopbackServerAnswersOnlyLoopbackHostNames) {
