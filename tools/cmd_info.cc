@@ -133,7 +133,11 @@ int RunInfo(const std::vector<std::string>& argv) {
   auto db = OpenForReading("info", args.positional()[0]);
   if (!db.ok()) return Fail("info", db.status());
   if (args.positional().size() == 2) {
-    return ReadExit(**db, PrintMotion(**db, args.positional()[1], args.Has("json")));
+    const int exit = PrintMotion(**db, args.positional()[1], args.Has("json"));
+    // Damaged entries elsewhere are reported as `list` reports them.
+    const Status damage = (*db)->ForEachMotion([](const MotionRef&) {});
+    if (exit == 0 && !damage.ok()) return Fail("info", damage);
+    return ReadExit(**db, exit);
   }
   DatabaseStats stats = (*db)->Stats();
   std::map<std::string, uint64_t> layouts;

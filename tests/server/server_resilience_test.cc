@@ -84,10 +84,13 @@ TEST(ServerResilience, ANormalClientIsAnsweredWhile200SlowConnectionsAndAHeavyQu
     ClientOptions options;
     options.source = "127.0.0.20";
     options.deadline = 30s;
+    // /api/select and /api/match?query= both evaluate the query (issue 29: 8-16 s, then 500).
+    const std::string heavy_targets[] = {
+        "/api/select?after=synth_0002@120&q=" + UrlEncode(kHeavyQuery),
+        "/api/match?after=synth_0002%4060&query=" + UrlEncode(kHeavyQuery)};
     for (int i = 0; i < 20 && !normal_done; ++i) {
       heavy_started = true;
-      Exchange e =
-          Timed(port, "/api/select?after=synth_0002@120&q=" + UrlEncode(kHeavyQuery), options);
+      Exchange e = Timed(port, heavy_targets[i % 2], options);
       std::lock_guard<std::mutex> lock(heavy_mutex);
       heavy.push_back(std::move(e));
     }
@@ -101,8 +104,15 @@ TEST(ServerResilience, ANormalClientIsAnsweredWhile200SlowConnectionsAndAHeavyQu
                                             "/api/phases?key=synth_0003",
                                             "/api/query?q=ForwardD",
                                             "/"};
+  // At least 60 requests, and on until two heavy queries have ended (at most 2,000).
   std::vector<Exchange> normal;
-  for (int i = 0; i < 60; ++i) normal.push_back(Timed(port, targets[i % targets.size()]));
+  const auto heavy_ended = [&] {
+    std::lock_guard<std::mutex> lock(heavy_mutex);
+    return heavy.size();
+  };
+  for (size_t i = 0; i < 2000 && (i < 60 || heavy_ended() < 2); ++i) {
+    normal.push_back(Timed(port, targets[i % targets.size()]));
+  }
   normal_done = true;
   heavy_client.join();
 

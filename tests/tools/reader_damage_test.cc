@@ -119,6 +119,13 @@ TEST_F(ReaderDamage, OneFlippedBitInAStoredKeyIsCorruptionNamingTheEntryNotAbsen
   EXPECT_EQ(get.exit_code, 1);
   EXPECT_TRUE(Has(get.err, "motion entry") && Has(get.err, "key bytes")) << get.err;
   EXPECT_FALSE(Has(get.err, "no motion")) << get.err;
+  // Another motion's info is printed, and the damage beside it reported as list does.
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"info", db, "synth_0001"}, {"info", db}, {"list", db}}) {
+    CommandResult result = RunMocapdb(args);
+    EXPECT_EQ(result.exit_code, 1) << args[0] << " " << args.size();
+    EXPECT_TRUE(Has(result.err, "1 of 3 motion entries are damaged")) << result.err;
+  }
   CommandResult query = RunMocapdb({"query", db, kQuery, "--json"});
   EXPECT_EQ(query.exit_code, 1) << query.err;
   size_t hits = 0;
