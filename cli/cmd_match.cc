@@ -14,6 +14,7 @@
 #include "presentation/args.h"
 #include "presentation/json.h"
 #include "presentation/json_shapes.h"
+#include "presentation/reader_open.h"
 #include "presentation/select_args.h"
 #include "search/pose_rerank.h"
 
@@ -92,7 +93,7 @@ int RunMatch(const std::vector<std::string>& argv) {
     options.budget = std::chrono::microseconds(*value);
   }
 
-  auto db = Database::Open(args.positional()[0]);
+  auto db = OpenForReading("match", args.positional()[0]);
   if (!db.ok()) return Fail("match", db.status());
   auto index = PoseIndex::Open(**db);
   if (!index.ok()) return Fail("match", index.status());
@@ -169,7 +170,7 @@ int RunMatch(const std::vector<std::string>& argv) {
                    motion.reason.c_str());
     }
   }
-  return ranked.empty() ? 1 : 0;
+  return ReadExit(**db, ranked.empty() ? 1 : 0);
 }
 
 }  // namespace
