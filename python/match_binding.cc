@@ -65,6 +65,24 @@ std::vector<ExcludedFrames> ExclusionsOf(const py::object& exclude) {
   return out;
 }
 
+// The result with every field owned. PoseMatch::key borrows `index`, which a refresh on
+// another thread drops as soon as the lock is released: REQUIRES the lock held.
+MatchResult OwnedResult(const PoseSearchResult& result, const PoseIndex& index) {
+  MatchResult out{
+      {}, result.budget_exhausted, result.candidate_frames, result.evaluated_frames, {}};
+  for (const LeftOutMotion& left : index.left_out())
+    out.left_out.emplace_back(left.key, left.reason);
+  out.matches.reserve(result.matches.size());
+  for (const PoseMatch& m : result.matches) {
+    Match match{std::string(m.key), m.frame, m.cost, std::nullopt};
+    if (m.segment >= 0) {
+      match.segment = std::make_tuple(m.segment, m.segment_frames.begin, m.segment_frames.end);
+    }
+    out.matches.push_back(std::move(match));
+  }
+  return out;
+}
+
 MatchResult MatchFrames(const py::object& database, const py::object& after,
                         const py::object& features, size_t k,
                         const std::optional<std::string>& query, uint32_t exclude_near,
@@ -89,45 +107,28 @@ MatchResult MatchFrames(const py::object& database, const py::object& after,
     raw.assign(array.data(), array.data() + array.shape(0));
   }
 
-  std::vector<std::pair<std::string, std::string>> left_out;
-  PoseSearchResult result = [&] {
-    py::gil_scoped_release release;
-    std::shared_lock lock(handle->lock);
-    const PoseIndex& index = handle->Poses();
-    for (const LeftOutMotion& left : index.left_out()) left_out.emplace_back(left.key, left.reason);
-    if (query) options.filter = ValueOrThrow(PhaseQuery::Parse(*query, handle->Index()));
-    std::vector<float> normalised;
-    if (current) {
-      const uint32_t frame = current->frame;
-      options.excluded.push_back(
-          {current->key,
-           {frame > exclude_near ? frame - exclude_near : 0, frame + exclude_near + 1}});
-      options.current = current;
-      options.continuation_bias = bias;
-      normalised = ValueOrThrow(index.StoredFeatures(current->key, frame));
-    } else {
-      if (raw.size() != index.dimensions()) {
-        throw StatusError(Status::InvalidArgument("features: " + std::to_string(raw.size()) +
-                                                  " values given, the schema has " +
-                                                  std::to_string(index.dimensions())));
-      }
-      normalised = index.Normalise(raw);
+  py::gil_scoped_release release;
+  std::shared_lock lock(handle->lock);
+  const PoseIndex& index = handle->Poses();
+  if (query) options.filter = ValueOrThrow(PhaseQuery::Parse(*query, handle->Index()));
+  std::vector<float> normalised;
+  if (current) {
+    const uint32_t frame = current->frame;
+    options.excluded.push_back(
+        {current->key,
+         {frame > exclude_near ? frame - exclude_near : 0, frame + exclude_near + 1}});
+    options.current = current;
+    options.continuation_bias = bias;
+    normalised = ValueOrThrow(index.StoredFeatures(current->key, frame));
+  } else {
+    if (raw.size() != index.dimensions()) {
+      throw StatusError(Status::InvalidArgument("features: " + std::to_string(raw.size()) +
+                                                " values given, the schema has " +
+                                                std::to_string(index.dimensions())));
     }
-    return ValueOrThrow(index.Search(normalised, options));
-  }();
-  MatchResult out{{},
-                  result.budget_exhausted,
-                  result.candidate_frames,
-                  result.evaluated_frames,
-                  std::move(left_out)};
-  for (const PoseMatch& m : result.matches) {
-    Match match{std::string(m.key), m.frame, m.cost, std::nullopt};
-    if (m.segment >= 0) {
-      match.segment = std::make_tuple(m.segment, m.segment_frames.begin, m.segment_frames.end);
-    }
-    out.matches.push_back(std::move(match));
+    normalised = index.Normalise(raw);
   }
-  return out;
+  return OwnedResult(ValueOrThrow(index.Search(normalised, options)), index);
 }
 
 // (frames, dimensions) float32: the stored features of every frame of `key`,

@@ -5,6 +5,10 @@
 
 PYBIND11_MODULE(mocapdb, m) {
   namespace python = mocapdb::python;
+  // numpy's C API table is a function-local static of pybind11, filled on first use by
+  // importing numpy. Filled from two threads at once, the second waits on the static's guard
+  // holding the GIL that the first needs to finish the import: fill it here, under the GIL.
+  pybind11::detail::npy_api::get();
   m.doc() =
       "mocapdb: a memory-mapped motion-capture database. Motions as numpy arrays read straight "
       "from the map, PhaseQuery over ELAN/ANVIL annotations, DTW selection.";
