@@ -109,6 +109,10 @@ py::array_t<float> NewFloatArray(std::vector<py::ssize_t> shape);
 // TypeError/ValueError naming the argument.
 py::array_t<float> CheckedFloatOut(const py::object& out, const std::vector<py::ssize_t>& shape,
                                    const char* name = "out");
+// The value of an integer argument: a Python int or anything with __index__
+// (numpy's integers). TypeError naming `name` for anything else (1.5, "3");
+// nullopt when it does not fit a long long (2**64), for the caller's range error.
+std::optional<long long> IntegerArgument(py::handle value, const std::string& name);
 // Clears the array's WRITEABLE flag (for arrays over memory that must not change).
 void MakeReadOnly(py::array& array);
 // The database of a handle that close() may have emptied: Error if closed.

@@ -38,6 +38,15 @@ struct MatchResult {
   std::vector<std::pair<std::string, std::string>> left_out;  // (key, reason), PoseIndex::left_out
 };
 
+// A frame number: TypeError when not an int, ValueError outside [0, 2^32 - 1].
+uint32_t FrameArgument(py::handle value, const std::string& name) {
+  const std::optional<long long> frame = IntegerArgument(value, name);
+  if (!frame || *frame < 0 || *frame > std::numeric_limits<uint32_t>::max()) {
+    throw py::value_error(name + " " + std::string(py::str(value)) + " out of range");
+  }
+  return static_cast<uint32_t>(*frame);
+}
+
 // (key, frame) as a PoseLocation; TypeError otherwise.
 PoseLocation LocationOf(const py::object& after) {
   if (!py::isinstance<py::tuple>(after) || py::len(after) != 2) {
@@ -47,18 +56,21 @@ PoseLocation LocationOf(const py::object& after) {
   if (!py::isinstance<py::str>(pair[0]) || !py::isinstance<py::int_>(pair[1])) {
     throw py::type_error("after: expected a (key, frame) tuple of a str and an int");
   }
-  long long frame = pair[1].cast<long long>();
-  if (frame < 0 || frame > std::numeric_limits<uint32_t>::max()) {
-    throw py::value_error("after: frame " + std::to_string(frame) + " out of range");
-  }
-  return PoseLocation{pair[0].cast<std::string>(), static_cast<uint32_t>(frame)};
+  return PoseLocation{pair[0].cast<std::string>(), FrameArgument(pair[1], "after: frame")};
 }
 
 std::vector<ExcludedFrames> ExclusionsOf(const py::object& exclude) {
   std::vector<ExcludedFrames> out;
   if (exclude.is_none()) return out;
   for (py::handle item : exclude) {
-    auto [key, begin, end] = item.cast<std::tuple<std::string, uint32_t, uint32_t>>();
+    if (!py::isinstance<py::tuple>(item) || py::len(item) != 3 ||
+        !py::isinstance<py::str>(py::reinterpret_borrow<py::tuple>(item)[0])) {
+      throw py::type_error("exclude: expected (key, start, end) tuples of a str and two ints");
+    }
+    py::tuple range = py::reinterpret_borrow<py::tuple>(item);
+    const std::string key = range[0].cast<std::string>();
+    const uint32_t begin = FrameArgument(range[1], "exclude: start");
+    const uint32_t end = FrameArgument(range[2], "exclude: end");
     if (end < begin) throw py::value_error("exclude: end before start for '" + key + "'");
     out.push_back(ExcludedFrames{key, {begin, end}});
   }
@@ -86,7 +98,7 @@ MatchResult OwnedResult(const PoseSearchResult& result, const PoseIndex& index) 
 MatchResult MatchFrames(const py::object& database, const py::object& after,
                         const py::object& features, size_t k,
                         const std::optional<std::string>& query, uint32_t exclude_near,
-                        const py::object& exclude, uint32_t end_margin, float bias,
+                        const py::object& exclude, uint32_t end_margin, double bias,
                         std::optional<uint64_t> budget_us) {
   if (after.is_none() == features.is_none()) {
     throw py::type_error("match: give exactly one of after=(key, frame) and features=");
@@ -97,7 +109,10 @@ MatchResult MatchFrames(const py::object& database, const py::object& after,
   options.k = k;
   options.end_margin = end_margin;
   options.excluded = ExclusionsOf(exclude);
-  if (budget_us) options.budget = std::chrono::microseconds(*budget_us);
+  ThrowIfError(CheckContinuationBias(bias, "bias"));
+  // Saturated: above 2^63 - 1 the signed count would turn negative.
+  if (budget_us)
+    options.budget = std::chrono::microseconds(std::min<uint64_t>(*budget_us, INT64_MAX));
   std::optional<PoseLocation> current;
   if (!after.is_none()) current = LocationOf(after);
   std::vector<float> raw;
@@ -118,7 +133,7 @@ MatchResult MatchFrames(const py::object& database, const py::object& after,
         {current->key,
          {frame > exclude_near ? frame - exclude_near : 0, frame + exclude_near + 1}});
     options.current = current;
-    options.continuation_bias = bias;
+    options.continuation_bias = static_cast<float>(bias);
     normalised = ValueOrThrow(index.StoredFeatures(current->key, frame));
   } else {
     if (raw.size() != index.dimensions()) {
@@ -208,7 +223,7 @@ void BindMatch(py::module_& m) {
       &MatchFrames, py::name("match"), py::is_method(database), py::kw_only(),
       py::arg("after") = py::none(), py::arg("features") = py::none(), py::arg("k") = 5,
       py::arg("query") = py::none(), py::arg("exclude_near") = 10, py::arg("exclude") = py::none(),
-      py::arg("end_margin") = 0, py::arg("bias") = 0.0f, py::arg("budget_us") = py::none(),
+      py::arg("end_margin") = 0, py::arg("bias") = 0.0, py::arg("budget_us") = py::none(),
       "Motion matching: the k frames of the database whose pose features are nearest "
       "(weighted squared distance of normalised features, exact; ties by key, then frame). "
       "The query is after=(key, frame), a stored complete frame (frames key[frame - "

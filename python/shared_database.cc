@@ -84,6 +84,20 @@ py::array_t<float> CheckedFloatOut(const py::object& out, const std::vector<py::
   return array;
 }
 
+std::optional<long long> IntegerArgument(py::handle value, const std::string& name) {
+  if (py::isinstance<py::str>(value) || !PyIndex_Check(value.ptr())) {
+    throw py::type_error(name + ": expected an int, not " +
+                         std::string(py::str(py::type::handle_of(value).attr("__name__"))));
+  }
+  py::object integer = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!integer) throw py::error_already_set();
+  int overflow = 0;
+  const long long result = PyLong_AsLongLongAndOverflow(integer.ptr(), &overflow);
+  if (overflow != 0) return std::nullopt;
+  if (result == -1 && PyErr_Occurred()) throw py::error_already_set();
+  return result;
+}
+
 const Database& Open(const DatabaseHandle& handle) {
   if (!handle || !handle->db) throw StatusError(Status::InvalidArgument("the database is closed"));
   return *handle->db;

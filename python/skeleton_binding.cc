@@ -23,12 +23,13 @@ std::vector<uint32_t> JointIndices(const Skeleton& skeleton, const py::object& j
       if (index < 0) throw StatusError(Status::NotFound("no joint named '" + name + "'"));
       indices.push_back(static_cast<uint32_t>(index));
     } else {
-      long long index = item.cast<long long>();
-      if (index < 0 || static_cast<unsigned long long>(index) >= skeleton.joint_count()) {
-        throw py::index_error("joint " + std::to_string(index) + " out of range (" +
+      const std::optional<long long> index = IntegerArgument(item, "joints");
+      if (!index || *index < 0 ||
+          static_cast<unsigned long long>(*index) >= skeleton.joint_count()) {
+        throw py::index_error("joint " + std::string(py::str(item)) + " out of range (" +
                               std::to_string(skeleton.joint_count()) + " joints)");
       }
-      indices.push_back(static_cast<uint32_t>(index));
+      indices.push_back(static_cast<uint32_t>(*index));
     }
   }
   return indices;

@@ -154,7 +154,10 @@ Result<FeatureSchema> FeatureSchema::Parse(std::string_view text, std::string_vi
       if (ec != std::errc() || ptr != number.data() + number.size() || !std::isfinite(value)) {
         return error(fields[i], "expected a finite number, not '" + std::string(number) + "'");
       }
-      if (i == 5 && value < 0) return error(fields[i], "a weight must be >= 0");
+      if (i == 5 && !(value >= 0 && value <= kMaxWeight)) {
+        return error(fields[i],
+                     "a weight must be between 0 and 1e6, not '" + std::string(number) + "'");
+      }
       (i == 4 ? spec.offset_seconds : spec.weight) = value;
     }
     if (schema.features_.size() == kMaxFeatures) {

@@ -34,6 +34,10 @@ Result<GroundPath> GroundPath::FromPoints(std::vector<GroundPoint> points,
       return Status::InvalidArgument(std::string(source) + ": point " + std::to_string(i + 1) +
                                      " is not finite");
     }
+    if (std::abs(p.x) > kMaxGroundCoordinate || std::abs(p.z) > kMaxGroundCoordinate) {
+      return Status::InvalidArgument(std::string(source) + ": point " + std::to_string(i + 1) +
+                                     " is farther than 1e9 units from the origin on an axis");
+    }
     if (!path.points_.empty() && GroundDistance(path.points_.back(), p) < kMergeDistance) continue;
     path.points_.push_back(p);
   }
@@ -147,16 +151,36 @@ double GroundPath::DistanceTo(GroundPoint p) const {
 }
 
 PathError MeasurePathError(const Motion& motion, const GroundPath& path) {
+  const std::vector<GroundPoint>& points = path.points();
+  auto distance_to = [&](size_t segment, GroundPoint p) {
+    const GroundPoint a = points[segment], b = points[segment + 1];
+    const double t = NearestOnSegment(a, b, p);
+    return GroundDistance({a.x + t * (b.x - a.x), a.z + t * (b.z - a.z)}, p);
+  };
+  // The segment of the motion's progress only moves forward, so the frames and
+  // the segments are each walked once: O(frames + points). (The nearest point of
+  // the whole path per frame was O(frames x points): minutes for a hostile path.)
   PathError error;
+  size_t segment = 0;
   for (uint32_t f = 0; f < motion.frame_count; ++f) {
     const Vec3 root = motion.RootPosition(f);
-    const double d = path.DistanceTo({root.x, root.z});
-    error.mean += d;
-    error.max = std::max(error.max, d);
+    const GroundPoint p{root.x, root.z};
+    double here = distance_to(segment, p);
+    while (segment + 2 < points.size()) {
+      const GroundPoint a = points[segment], b = points[segment + 1];
+      const double along = (p.x - a.x) * (b.x - a.x) + (p.z - a.z) * (b.z - a.z);
+      const double squared = (b.x - a.x) * (b.x - a.x) + (b.z - a.z) * (b.z - a.z);
+      const double next = distance_to(segment + 1, p);
+      if (along < squared && next > here) break;  // not past this segment, the next is farther
+      ++segment;
+      here = next;
+    }
+    error.mean += here;
+    error.max = std::max(error.max, here);
   }
   error.mean /= motion.frame_count;
   const Vec3 last = motion.RootPosition(motion.frame_count - 1);
-  error.end = GroundDistance({last.x, last.z}, path.points().back());
+  error.end = GroundDistance({last.x, last.z}, points.back());
   return error;
 }
 

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "motion/kinematics.h"
 #include "select/continuation.h"
@@ -110,19 +112,41 @@ Result<std::vector<float>> BuildQuery(const PoseIndex& index, std::string_view k
   return query;
 }
 
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+std::string FrameCount(double frames) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f", frames);
+  return text;
+}
+
 }  // namespace
+
+Status PathSynthesisOptions::Validate() const {
+  if (!(search_interval_seconds > 0 && search_interval_seconds <= 60)) {
+    return Status::InvalidArgument(
+        "path synthesis: the search interval must be in (0, 60] s, not " +
+        Number(search_interval_seconds));
+  }
+  if (!(blend_halflife_seconds >= 0.001 && blend_halflife_seconds <= 60)) {
+    return Status::InvalidArgument(
+        "path synthesis: the blend half-life must be in [0.001, 60] s, not " +
+        Number(blend_halflife_seconds));
+  }
+  if (speed && !(*speed > 0 && std::isfinite(*speed))) {
+    return Status::InvalidArgument("path synthesis: the speed must be a positive number");
+  }
+  return CheckContinuationBias(continuation_bias, "path synthesis");
+}
 
 Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* store,
                                            const PoseLocation& start, const GroundPath& path,
                                            const PathSynthesisOptions& options) {
-  if (!(options.search_interval_seconds > 0) || !(options.blend_halflife_seconds > 0)) {
-    return Status::InvalidArgument(
-        "path synthesis: the search interval and the blend half-life"
-        " must be positive");
-  }
-  if (options.speed && !(*options.speed > 0 && std::isfinite(*options.speed))) {
-    return Status::InvalidArgument("path synthesis: the speed must be a positive number");
-  }
+  MOCAPDB_RETURN_IF_ERROR(options.Validate());
   MOCAPDB_ASSIGN_OR_RETURN(MotionRef start_ref, store->Find(start.key));
   const double dt = start_ref.frame_time();
   if (!(dt > 0)) {
@@ -145,10 +169,17 @@ Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* 
                                    ": the start motion does not move on the ground; give a speed");
   }
   MOCAPDB_ASSIGN_OR_RETURN(FeatureBinding binding, index.schema().Bind(*whole.skeleton, start.key));
+  // In double: for a long path or a slow speed the count passes 2^32.
+  const double default_frames = std::ceil(2.0 * path.length() / speed / dt) + std::round(1.0 / dt);
+  if (options.max_frames == 0 && !(default_frames <= kDefaultMaxPathFrames)) {
+    return Status::InvalidArgument(
+        "path synthesis: following this path takes " + FrameCount(default_frames) +
+        " frames by default (2 L / speed + 1 s), more than the " +
+        std::to_string(kDefaultMaxPathFrames) +
+        " made without a frame limit; give max_frames (--max-frames) for more");
+  }
   const uint32_t max_frames =
-      options.max_frames > 0 ? options.max_frames
-                             : static_cast<uint32_t>(std::ceil(2.0 * path.length() / speed / dt) +
-                                                     std::lround(1.0 / dt));
+      options.max_frames > 0 ? options.max_frames : static_cast<uint32_t>(default_frames);
 
   PathDimensions dimensions;
   for (const FeatureSpec& feature : index.schema().features()) {

@@ -1,7 +1,10 @@
 // PoseIndex::Search: candidates first (filter, exclusions, continuation), then
 // the bounded scan (spec/features.md section 6).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "select/pose_index_impl_internal.h"
 
@@ -18,7 +21,29 @@ int64_t SegmentOf(const internal::ScoredRow& scored,
   return std::prev(it)->segment;
 }
 
+// The deadline `budget` after `start`, saturated: start + budget would wrap
+// the clock for a budget near its maximum (and so end the scan at once).
+std::chrono::steady_clock::time_point DeadlineAfter(std::chrono::steady_clock::time_point start,
+                                                    std::chrono::microseconds budget) {
+  using Clock = std::chrono::steady_clock;
+  if (budget <= std::chrono::microseconds::zero()) return start;
+  const auto room =
+      std::chrono::duration_cast<std::chrono::microseconds>(Clock::time_point::max() - start);
+  if (budget >= room) return Clock::time_point::max();
+  return start + std::chrono::duration_cast<Clock::duration>(budget);
+}
+
 }  // namespace
+
+Status CheckContinuationBias(double bias, std::string_view name) {
+  if (std::isfinite(bias) && std::abs(bias) <= kMaxContinuationBias) return Status::Ok();
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", bias);
+  return Status::InvalidArgument(std::string(name) +
+                                 ": the continuation bias must be a finite number from -1e6 to "
+                                 "1e6, not " +
+                                 text);
+}
 
 Result<PoseSearchResult> PoseIndex::Search(std::span<const float> query,
                                            const PoseSearchOptions& options) const {
@@ -45,6 +70,7 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
     }
   }
   if (options.k == 0) return Status::InvalidArgument("pose search: k must be at least 1");
+  MOCAPDB_RETURN_IF_ERROR(CheckContinuationBias(options.continuation_bias, "pose search"));
   if (options.filter && options.segments) {
     return Status::InvalidArgument("pose search: give a filter or segments, not both");
   }
@@ -129,7 +155,7 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
   }
 
   std::optional<std::chrono::steady_clock::time_point> deadline;
-  if (options.budget) deadline = start + *options.budget;
+  if (options.budget) deadline = DeadlineAfter(start, *options.budget);
   internal::ScanCounters counters;
   internal::ScanPieces(index.scan_data(), q, candidates.runs, use_bounds, deadline, &top,
                        &counters);

@@ -17,7 +17,10 @@ double MicrosecondsBetween(Clock::time_point from, Clock::time_point to) {
 }  // namespace
 
 Status SelectOptions::Validate() const {
-  if (window == 0) return Status::InvalidArgument("the DTW window must be at least 1 frame");
+  if (window == 0 || window > kMaxWindow) {
+    return Status::InvalidArgument("the DTW window must be between 1 and 1000 frames, not " +
+                                   std::to_string(window));
+  }
   if (mode == SelectMode::kKBest && k == 0) return Status::InvalidArgument("k-best needs k >= 1");
   if (std::isnan(threshold) || threshold < 0) {
     return Status::InvalidArgument("the threshold must be a number >= 0");

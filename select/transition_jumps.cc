@@ -2,6 +2,7 @@
 // section 3), with the medians of the same measures over the other frames.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "mocapdb/motion_evaluation.h"
 #include "select/inertialization.h"
@@ -48,7 +49,9 @@ TransitionReport MeasureTransitions(const Motion& motion, std::span<const uint32
   const uint32_t n = motion.frame_count;
   std::vector<bool> near_transition(n, false);
   for (uint32_t t : transitions) {
-    if (t < 2 || t + 2 > n) {
+    // In 64 bits: t + 2 wraps for a t near 2^32 (a frame given by hand), which would then read
+    // and write outside the motion.
+    if (t < 2 || uint64_t{t} + 2 > n) {
       report.unmeasured.push_back(t);
       continue;
     }

@@ -71,7 +71,7 @@ std::string Slurp(const std::filesystem::path& path) {
 
 }  // namespace
 
-CommandResult RunMocapdb(const std::vector<std::string>& args) {
+CommandResult RunMocapdb(const std::vector<std::string>& args, unsigned timeout_seconds) {
   CommandResult result;
   const char* bin = std::getenv("MOCAPDB_BIN");
   EXPECT_NE(bin, nullptr) << "MOCAPDB_BIN is not set (run the tests through ctest)";
@@ -84,6 +84,7 @@ CommandResult RunMocapdb(const std::vector<std::string>& args) {
     FILE* out = std::freopen(out_path.c_str(), "w", stdout);
     FILE* err = std::freopen(err_path.c_str(), "w", stderr);
     if (out == nullptr || err == nullptr) _exit(127);
+    if (timeout_seconds > 0) alarm(timeout_seconds);  // survives execv
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(bin));
     for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));

@@ -45,7 +45,10 @@ struct CommandResult {
   std::string out;
   std::string err;
 };
-CommandResult RunMocapdb(const std::vector<std::string>& args);
+// With `timeout_seconds` > 0 the command is killed by SIGALRM after that long
+// (exit_code 128 + SIGALRM): a test of something that must not block fails
+// instead of hanging.
+CommandResult RunMocapdb(const std::vector<std::string>& args, unsigned timeout_seconds = 0);
 
 }  // namespace mocapdb::testing
 

@@ -13,12 +13,15 @@ target_link_libraries(mocapdb_synth PUBLIC mocapdb_bvh)
 
 # What the command and the server share: argument parsing, the JSON writer and
 # the JSON shapes (one definition each, see json_shapes.h), the query session.
+# nlohmann-json (Debian nlohmann-json3-dev) reads the transitions sidecar through its SAX
+# interface (sidecar_reader.cc); it stays private to this library.
+find_package(nlohmann_json 3.11 REQUIRED)
 add_library(mocapdb_cli_common STATIC args.cc json.cc json_shapes.cc key_args.cc
-            query_session.cc select_args.cc terminal_text.cc json_reader.cc
+            query_session.cc select_args.cc terminal_text.cc sidecar_reader.cc
             transitions_sidecar.cc)
 mocapdb_warnings(mocapdb_cli_common)
 target_include_directories(mocapdb_cli_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mocapdb_cli_common PUBLIC mocapdb)
+target_link_libraries(mocapdb_cli_common PUBLIC mocapdb PRIVATE nlohmann_json::nlohmann_json)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
 add_executable(mocapdb_cli main.cc progress.cc ${cli_sources})

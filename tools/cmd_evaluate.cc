@@ -193,7 +193,8 @@ void PrintEvaluation(const Evaluation& e) {
                   jump.pose_jump, jump.velocity_jump);
     }
     for (uint32_t frame : e.transitions->unmeasured) {
-      std::printf("transition at %u: not measurable (too near an end)\n", frame);
+      std::printf("transition at %u: not measurable (%s)\n", frame,
+                  frame >= e.motion->frame_count ? "past the last frame" : "too near an end");
     }
     std::printf("other frames: median pose change %.4g rad, median velocity change %.4g rad/s\n",
                 e.transitions->median_pose_change, e.transitions->median_velocity_change);

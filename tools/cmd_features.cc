@@ -5,12 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "base/input_file.h"
 #include "mocapdb/database.h"
 #include "mocapdb/pose_index.h"
 #include "select/feature_store.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -110,13 +112,9 @@ int Compute(Database* db, const Args& args) {
   if (!stored.ok() && !stored.status().IsNotFound()) return Fail("features", stored.status());
   FeatureSchema schema = stored.ok() ? *stored : FeatureSchema::Default();
   if (auto file = args.Value("schema")) {
-    std::FILE* in = std::fopen(file->c_str(), "rb");
-    if (in == nullptr) return Fail("features", Status::IOError(*file + ": cannot open"));
-    std::string text;
-    char buffer[4096];
-    for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, in)) > 0;) text.append(buffer, n);
-    std::fclose(in);
-    auto parsed = FeatureSchema::Parse(text, *file);
+    auto text = ReadInputFile(*file, FeatureSchema::kMaxTextBytes);
+    if (!text.ok()) return Fail("features", text.status());
+    auto parsed = FeatureSchema::Parse(*text, *file);
     if (!parsed.ok()) return Fail("features", parsed.status());
     schema = std::move(*parsed);
   }
@@ -136,7 +134,7 @@ int Compute(Database* db, const Args& args) {
     auto motion = db->ReadMotion(*ref, {0, ref->frame_count()});
     Status status = motion.ok() ? StageMotionFeatures(db, key, *motion, schema) : motion.status();
     if (!status.ok()) {
-      std::fprintf(stderr, "mocapdb features: %s\n", std::string(status.message()).c_str());
+      std::fprintf(stderr, "mocapdb features: %s\n", PrintableLines(status.message()).c_str());
       // Features of another schema must not stay behind looking valid.
       if (Status d = DeleteMotionFeatures(db, key); !d.ok()) return Fail("features", d);
       ++failed;

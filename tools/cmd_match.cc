@@ -1,6 +1,8 @@
 // mocapdb match: motion matching from the command line: the frames of the
 // database that best continue KEY@FRAME (spec/features.md section 6).
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -16,6 +18,7 @@
 #include "tools/json.h"
 #include "tools/json_shapes.h"
 #include "tools/select_args.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -83,13 +86,15 @@ int RunMatch(const std::vector<std::string>& argv) {
   options.end_margin = *margin;
   if (auto bias = args.Value("bias")) {
     auto value = ParseDouble(*bias, "--bias");
-    if (!value.ok()) return UsageError("match", std::string(value.status().message()), kUsage);
+    Status checked = value.ok() ? CheckContinuationBias(*value, "--bias") : value.status();
+    if (!checked.ok()) return UsageError("match", std::string(checked.message()), kUsage);
     options.continuation_bias = static_cast<float>(*value);
   }
   if (auto budget = args.Value("budget-us")) {
     auto value = ParseUnsigned(*budget, "--budget-us");
     if (!value.ok()) return UsageError("match", std::string(value.status().message()), kUsage);
-    options.budget = std::chrono::microseconds(*value);
+    // Saturated: above 2^63 - 1 the signed count would turn negative.
+    options.budget = std::chrono::microseconds(std::min<uint64_t>(*value, INT64_MAX));
   }
 
   auto db = Database::Open(args.positional()[0]);
@@ -151,8 +156,7 @@ int RunMatch(const std::vector<std::string>& argv) {
     std::printf("%s\n", json.str().c_str());
   } else {
     for (const RerankedMatch& r : ranked) {
-      std::printf("%.*s@%u cost %.6g", static_cast<int>(r.match.key.size()), r.match.key.data(),
-                  r.match.frame, r.match.cost);
+      std::printf("%s@%u cost %.6g", Printable(r.match.key).c_str(), r.match.frame, r.match.cost);
       if (r.match.segment >= 0) {
         std::printf(" segment %lld frames %u:%u", static_cast<long long>(r.match.segment),
                     r.match.segment_frames.begin, r.match.segment_frames.end);
@@ -165,11 +169,19 @@ int RunMatch(const std::vector<std::string>& argv) {
                 static_cast<unsigned long long>(result->candidate_frames), search_us,
                 result->budget_exhausted ? " (budget exhausted: best so far)" : "");
     for (const LeftOutMotion& motion : (*index)->left_out()) {
-      std::fprintf(stderr, "mocapdb match: left out %s: %s\n", motion.key.c_str(),
-                   motion.reason.c_str());
+      std::fprintf(stderr, "mocapdb match: left out %s: %s\n", Printable(motion.key).c_str(),
+                   PrintableLines(motion.reason).c_str());
     }
   }
-  return ranked.empty() ? 1 : 0;
+  if (ranked.empty()) {
+    std::fprintf(stderr, "mocapdb match: no frame found: %s\n",
+                 result->budget_exhausted ? "--budget-us ran out before any frame was evaluated"
+                 : result->candidate_frames == 0
+                     ? "no candidate frame is left after the query, --exclude-near and --end-margin"
+                     : "no candidate frame could be scored");
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace

@@ -76,7 +76,8 @@ constexpr char kUsage[] =
     "  --search-every S   seconds between searches (default 0.1)\n"
     "  --blend-halflife S the inertialization's half-life (default 0.1)\n"
     "  --bias X           lower the cost of continuing the clip playing by X\n"
-    "  --max-frames N     stop after N frames (default: twice the path's time)\n"
+    "  --max-frames N     stop after N frames (default: twice the path's time, and\n"
+    "                     a path longer than 500000 frames is refused without it)\n"
     "  --json             print {frame_count, searches, switches, search_us,\n"
     "                     reached_end, path_error: {mean, max, end}, segments}\n"
     "\n"
@@ -177,7 +178,8 @@ int RunPathMode(const Args& args, const OutputFileOptions& output) {
   }
   if (auto bias = args.Value("bias")) {
     auto value = ParseDouble(*bias, "--bias");
-    if (!value.ok()) return UsageError("synthesize", std::string(value.status().message()), kUsage);
+    Status checked = value.ok() ? CheckContinuationBias(*value, "--bias") : value.status();
+    if (!checked.ok()) return UsageError("synthesize", std::string(checked.message()), kUsage);
     options.continuation_bias = static_cast<float>(*value);
   }
   if (auto frames = args.Value("max-frames")) {
@@ -186,6 +188,9 @@ int RunPathMode(const Args& args, const OutputFileOptions& output) {
       return UsageError("synthesize", "--max-frames must be 1 to 4294967295", kUsage);
     }
     options.max_frames = static_cast<uint32_t>(*value);
+  }
+  if (Status valid = options.Validate(); !valid.ok()) {
+    return UsageError("synthesize", std::string(valid.message()), kUsage);
   }
   auto start = ParseMotionPoint(*args.Value("start"));
   if (!start.ok()) return UsageError("synthesize", "--start expects KEY or KEY@FRAME", kUsage);

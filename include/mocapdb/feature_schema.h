@@ -51,6 +51,10 @@ class FeatureSchema {
  public:
   static constexpr size_t kMaxFeatures = 64;
   static constexpr size_t kMaxDimensions = 256;
+  // A schema file is read only up to this size (64 features take a few KiB).
+  static constexpr uint64_t kMaxTextBytes = uint64_t{1} << 20;
+  // Above it a weighted value sqrt(w) x' or a cost leaves float32's range.
+  static constexpr double kMaxWeight = 1e6;
 
   // Holden et al.'s 27 values (spec/features.md section 2.2).
   static FeatureSchema Default();

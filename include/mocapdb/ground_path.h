@@ -16,10 +16,16 @@ struct GroundPoint {
   double z = 0.0;
 };
 
+// The largest |x| or |z| of a path point: 10,000 km in centimetres. Distances
+// and their sums over any number of frames then stay finite (a point at 1e308
+// gave a mean path error of inf).
+inline constexpr double kMaxGroundCoordinate = 1e9;
+
 class GroundPath {
  public:
   // Consecutive points closer than 1e-9 are merged. InvalidArgument when a
-  // value is not finite or fewer than two distinct points remain; `source`
+  // value is not finite or beyond kMaxGroundCoordinate, or fewer than two
+  // distinct points remain; `source`
   // names the path in errors ("--path", a motion key).
   static Result<GroundPath> FromPoints(std::vector<GroundPoint> points, std::string_view source);
   // The text form "x,z x,z ...": points separated by white space.
@@ -47,7 +53,8 @@ class GroundPath {
 };
 
 // The path error of spec/path-synthesis.md section 1: per frame, the ground
-// distance of the root joint to the path.
+// distance of the root joint to the path at the motion's progress along it
+// (a segment index that only moves forward). O(frames + points).
 struct PathError {
   double mean = 0.0;
   double max = 0.0;

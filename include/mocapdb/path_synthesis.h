@@ -19,6 +19,12 @@
 
 namespace mocapdb {
 
+// Without PathSynthesisOptions::max_frames, a path whose default length
+// (2 L / speed / frame time + 1 s of frames) passes this many frames is refused:
+// a path of 10^8 units at a walking speed would otherwise fill memory. 500,000
+// frames are 69 minutes at 120 fps, about 440 MB of BVH text for 31 joints.
+inline constexpr uint32_t kDefaultMaxPathFrames = 500'000;
+
 struct PathSynthesisOptions {
   double search_interval_seconds = 0.1;  // N = max(1, round(this / frame time))
   double blend_halflife_seconds = 0.1;   // the inertialization's half-life
@@ -28,8 +34,14 @@ struct PathSynthesisOptions {
   // Only frames inside these segments (a PhaseQuery's hits, evaluated once).
   std::optional<std::vector<PoseSegment>> segments;
   float continuation_bias = 0.0f;  // PoseSearchOptions::continuation_bias
-  // The most output frames; 0: 2 L / speed / frame time + 1 s of frames.
+  // The most output frames; 0: 2 L / speed / frame time + 1 s of frames, at
+  // most kDefaultMaxPathFrames.
   uint32_t max_frames = 0;
+
+  // InvalidArgument unless the search interval is in (0, 60] s, the blend
+  // half-life in [0.001, 60] s (shorter, the spring's rate is not finite), the
+  // speed (if given) finite and positive, and the bias as CheckContinuationBias.
+  Status Validate() const;
 };
 
 // Consecutive output frames played from one clip.

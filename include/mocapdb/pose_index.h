@@ -65,9 +65,21 @@ struct PoseSearchOptions {
   // by continuation_bias (continuing the motion is preferred).
   std::optional<PoseLocation> current;
   float continuation_bias = 0.0f;
-  // Stop after this long and return the best found so far, flagged.
+  // Stop after this long and return the best found so far, flagged. A budget
+  // past the clock's range is no limit; a negative one is no time at all.
   std::optional<std::chrono::microseconds> budget;
 };
+
+// The largest continuation bias, either sign: costs are weighted squared
+// distances of normalised features, and a bias beyond every cost would only
+// make the reported costs meaningless (a bias of 1e30 gave costs of -1e30).
+inline constexpr double kMaxContinuationBias = 1e6;
+
+// Ok for a finite bias in [-kMaxContinuationBias, kMaxContinuationBias];
+// otherwise InvalidArgument "NAME: ...". Every caller that takes a bias from
+// outside (the command's --bias, HTTP's bias=, Python's bias=) checks it here
+// before narrowing it to float.
+Status CheckContinuationBias(double bias, std::string_view name);
 
 struct PoseMatch {
   std::string_view key;  // borrowed from the index

@@ -52,12 +52,16 @@ struct SelectOptions {
   // kFirst accepts the first distance < threshold; every mode reports whether
   // each choice is under it.
   double threshold = std::numeric_limits<double>::infinity();
-  uint32_t window = 10;  // N, frames compared on each side
+  // N, frames compared on each side; at most kMaxWindow (a DTW is O(N^2) in
+  // time and memory per candidate).
+  static constexpr uint32_t kMaxWindow = 1000;
+  uint32_t window = 10;
   DtwOptions dtw;
   std::optional<uint64_t> budget_us;  // stop after this many microseconds
   bool fetch_frames = true;           // get the chosen frames (timed as "get")
 
-  // InvalidArgument for window 0, k 0 in kKBest, or a NaN or negative threshold.
+  // InvalidArgument for a window of 0 or beyond kMaxWindow, k 0 in kKBest, or a
+  // NaN or negative threshold.
   Status Validate() const;
 };
 

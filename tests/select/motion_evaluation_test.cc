@@ -137,6 +137,17 @@ TEST(Transitions, MeasuresTheJumpAgainstTheOrdinarySteps) {
   EXPECT_NEAR(report.median_velocity_change, 0.0, 1e-4);
 }
 
+TEST(Transitions, FramesNearTwoToThe32AreUnmeasuredNotReadOutsideTheMotion) {
+  std::string frames;
+  for (int f = 0; f < 12; ++f) frames += FrameLine(0, 2.0 * f, 0);
+  Motion motion = Parse(frames, 12);
+  const uint32_t transitions[] = {4294967294u, 4294967295u, 12, 5};
+  TransitionReport report = MeasureTransitions(motion, transitions);
+  ASSERT_EQ(report.transitions.size(), 1u);
+  EXPECT_EQ(report.transitions[0].frame, 5u);
+  EXPECT_EQ(report.unmeasured, (std::vector<uint32_t>{4294967294u, 4294967295u, 12}));
+}
+
 TEST(PathErrorMeasure, IsTheRootsDistanceToThePath) {
   std::string frames;
   for (int f = 0; f <= 10; ++f) frames += FrameLine(0.5 * f, 0, 0);

@@ -113,7 +113,9 @@ TEST_F(PathCommands, BadPathsKeysAndSidecarsAreClearErrors) {
   std::ofstream(out_ + ".transitions.json") << "{\"version\":1,\"mode\":\"path\",";
   auto broken = RunMocapdb({"evaluate", out_});
   EXPECT_EQ(broken.exit_code, 1);
-  EXPECT_NE(broken.err.find(".transitions.json: offset"), std::string::npos) << broken.err;
+  EXPECT_NE(broken.err.find(".transitions.json: parse error at line 1, column 28"),
+            std::string::npos)
+      << broken.err;
   EXPECT_EQ(RunMocapdb({"evaluate", out_, "--transitions", "3,x"}).exit_code, 2);
   auto given = RunMocapdb({"evaluate", out_, "--transitions", "3,40"});
   EXPECT_EQ(given.exit_code, 0) << given.err;
