@@ -1,5 +1,6 @@
 #include "tests/test_support.h"
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -71,7 +72,7 @@ std::string Slurp(const std::filesystem::path& path) {
 
 }  // namespace
 
-CommandResult RunMocapdb(const std::vector<std::string>& args, unsigned timeout_seconds) {
+CommandResult RunMocapdb(const std::vector<std::string>& args, const RunLimits& limits) {
   CommandResult result;
   const char* bin = std::getenv("MOCAPDB_BIN");
   EXPECT_NE(bin, nullptr) << "MOCAPDB_BIN is not set (run the tests through ctest)";
@@ -84,7 +85,11 @@ CommandResult RunMocapdb(const std::vector<std::string>& args, unsigned timeout_
     FILE* out = std::freopen(out_path.c_str(), "w", stdout);
     FILE* err = std::freopen(err_path.c_str(), "w", stderr);
     if (out == nullptr || err == nullptr) _exit(127);
-    if (timeout_seconds > 0) alarm(timeout_seconds);  // survives execv
+    if (limits.address_space_bytes > 0) {
+      const rlimit bytes{limits.address_space_bytes, limits.address_space_bytes};
+      if (setrlimit(RLIMIT_AS, &bytes) != 0) _exit(127);
+    }
+    if (limits.seconds > 0) alarm(limits.seconds);  // both survive execv
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(bin));
     for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));

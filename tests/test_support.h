@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -45,10 +46,15 @@ struct CommandResult {
   std::string out;
   std::string err;
 };
-// With `timeout_seconds` > 0 the command is killed by SIGALRM after that long
-// (exit_code 128 + SIGALRM): a test of something that must not block fails
-// instead of hanging.
-CommandResult RunMocapdb(const std::vector<std::string>& args, unsigned timeout_seconds = 0);
+// Limits on one run of the command; 0 is none.
+struct RunLimits {
+  // Killed by SIGALRM after this long (exit_code 128 + SIGALRM): a test of
+  // something that must not block fails instead of hanging.
+  unsigned seconds = 0;
+  // RLIMIT_AS: allocations beyond it fail (std::bad_alloc in the command).
+  uint64_t address_space_bytes = 0;
+};
+CommandResult RunMocapdb(const std::vector<std::string>& args, const RunLimits& limits = {});
 
 }  // namespace mocapdb::testing
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tools/command.h"
+#include "tools/terminal_text.h"
 
 namespace mocapdb::cli {
 
@@ -72,7 +73,13 @@ int main(int argc, char** argv) {
       std::vector<std::string> args(argv + 2, argv + argc);
       return command.run(args);
     } catch (const std::bad_alloc&) {
-      std::fprintf(stderr, "mocapdb %s: out of memory\n", name.c_str());
+      // The command did not say what it was reading or making: its arguments do (the files).
+      std::string command_line = name;
+      for (int i = 2; i < argc; ++i) command_line += std::string(" ") + argv[i];
+      constexpr size_t kShown = 400;
+      if (command_line.size() > kShown) command_line = command_line.substr(0, kShown) + " ...";
+      std::fprintf(stderr, "mocapdb %s: out of memory running `mocapdb %s`\n", name.c_str(),
+                   Printable(command_line).c_str());
     } catch (const std::exception& error) {
       std::fprintf(stderr, "mocapdb %s: internal error: %s\n", name.c_str(), error.what());
     } catch (...) {

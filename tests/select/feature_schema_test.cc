@@ -63,7 +63,13 @@ TEST(FeatureSchema, TextErrorsNameTheFileLineAndColumn) {
                "walk.schema:3:11: unknown quantity 'speed' (expected position, velocity, "
                "trajectory or direction)");
   expect_error("feature a position hips zero 1\n", "walk.schema:1:25: expected a finite number");
-  expect_error("feature a position hips 0 -1\n", "walk.schema:1:27: a weight must be >= 0");
+  expect_error("feature a position hips 0 -1\n",
+               "walk.schema:1:27: a weight must be between 0 and 1e6, not '-1'");
+  // Beyond float32 (and far below it) the stored weighted values and costs overflow.
+  expect_error("feature a position hips 0 1\nfeature b velocity hips 0 1e300\n",
+               "walk.schema:2:27: a weight must be between 0 and 1e6, not '1e300'");
+  expect_error("feature a position hips 0 1000001\n", "walk.schema:1:27: a weight must be");
+  EXPECT_TRUE(FeatureSchema::Parse("feature a position hips 0 1e6\n", "walk.schema").ok());
   expect_error("feature a position hips 0 1\nfeature a velocity hips 0 1\n",
                "walk.schema:2:9: feature 'a' is defined twice");
   expect_error("feature d direction hips 0 1\n", "walk.schema:1:21: a direction feature takes");

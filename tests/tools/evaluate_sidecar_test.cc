@@ -43,7 +43,7 @@ class EvaluateSidecar : public ::testing::Test {
   // evaluate with `text` as the sidecar.
   testing::CommandResult Evaluate(const std::string& text) {
     WriteFileOrDie(sidecar_, text);
-    return RunMocapdb({"evaluate", bvh_, "--sidecar", sidecar_, "--json"}, 120);
+    return RunMocapdb({"evaluate", bvh_, "--sidecar", sidecar_, "--json"}, {.seconds = 120});
   }
 
   void ExpectRefused(const std::string& text, const std::string& message) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -46,14 +47,14 @@ class HostileOptions : public ::testing::Test {
 };
 
 TEST_F(HostileOptions, ASchemaThatIsADeviceOrAFifoIsRefusedUnread) {
-  auto zero = RunMocapdb({"features", db_, "--schema", "/dev/zero"}, 60);
+  auto zero = RunMocapdb({"features", db_, "--schema", "/dev/zero"}, {.seconds = 60});
   EXPECT_EQ(zero.exit_code, 1);
   EXPECT_NE(zero.err.find("/dev/zero: is a character device, not a regular file"),
             std::string::npos)
       << zero.err;
   const std::string fifo = (dir_ / "schema.fifo").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  auto blocked = RunMocapdb({"features", db_, "--schema", fifo}, 60);
+  auto blocked = RunMocapdb({"features", db_, "--schema", fifo}, {.seconds = 60});
   EXPECT_EQ(blocked.exit_code, 1);  // 142 (SIGALRM) if it blocked on the FIFO
   EXPECT_NE(blocked.err.find("schema.fifo: is a FIFO, not a regular file"), std::string::npos)
       << blocked.err;
@@ -129,6 +130,19 @@ TEST_F(HostileOptions, APathLongerThanTheDefaultLimitAsksForMaxFrames) {
   EXPECT_EQ(far.exit_code, 1);
   EXPECT_NE(far.err.find("--path: point 2 is farther than 1e9 units"), std::string::npos)
       << far.err;
+}
+
+TEST_F(HostileOptions, OutOfMemoryNamesTheCommandAndItsFiles) {
+  // Asked for: --max-frames beyond the default limit, under a 1 GiB address space.
+  auto result = RunMocapdb({"synthesize", db_, "--start", "synth_0001", "--path", "0,0 100000000,0",
+                            "--max-frames", "4000000000", "--out", out_},
+                           {.seconds = 300, .address_space_bytes = uint64_t{1} << 30});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("mocapdb synthesize: out of memory running `mocapdb synthesize " + db_ +
+                            " --start synth_0001"),
+            std::string::npos)
+      << result.err;
+  EXPECT_FALSE(std::filesystem::exists(out_));
 }
 
 TEST_F(HostileOptions, HalfLivesAndSearchIntervalsWhoseArithmeticOverflowsAreUsageErrors) {
