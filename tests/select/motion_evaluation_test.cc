@@ -161,5 +161,24 @@ TEST(PathErrorMeasure, IsTheRootsDistanceToThePath) {
   EXPECT_NEAR(error.end, std::hypot(3.0, 3.0), 1e-6);  // (5, 0) to (8, 3)
 }
 
+TEST(PathErrorMeasure, IsTakenAtTheMotionsProgressNotAtALaterPass) {
+  std::string frames;
+  for (int f = 0; f <= 8; ++f) frames += FrameLine(0.5 * f, 0, 0);
+  Motion motion = Parse(frames, 9);
+  // Out along z = 3 to x = 8, then back along z = 0: the root (x = 0 .. 4 at z = 0) lies on the
+  // way back, but has not made the way out, so it is 3 from the path at its progress.
+  auto path = GroundPath::Parse("0,3 8,3 8,0 0,0", "test");
+  ASSERT_TRUE(path.ok());
+  PathError error = MeasurePathError(motion, *path);
+  EXPECT_NEAR(error.mean, 3.0, 1e-6);
+  EXPECT_NEAR(error.max, 3.0, 1e-6);
+  // Walking the path, the progress follows it round the corners: no error.
+  std::string walked;
+  for (int f = 0; f <= 16; ++f) walked += FrameLine(0.5 * f, 0, 0);
+  auto along = GroundPath::Parse("0,0 4,0 4,0.5 4,-0.5 4,0 8,0", "test");
+  ASSERT_TRUE(along.ok());
+  EXPECT_NEAR(MeasurePathError(Parse(walked, 17), *along).max, 0.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace mocapdb
