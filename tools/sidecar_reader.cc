@@ -202,10 +202,11 @@ bool SidecarSax::Open(bool object) {
       sidecar.path.push_back({std::nan(""), std::nan("")});
       return Nest(Place::kPoint);
     case Place::kRange:
+      return Fail(SegmentName() + ": " + member_, "expected [begin, end]");
     case Place::kPoint:
+      return Fail(PointName(), "expected [x, z]");
     case Place::kFrames:
-      return Fail(stack_.back().place == Place::kFrames ? "transitions" : "top",
-                  "expected a number, not a container");
+      return Fail("transitions", "expected frame numbers");
   }
   return false;
 }
