@@ -1,8 +1,11 @@
 # presentation/: what the command and the server share: argument and option parsing, the
 # JSON writer and reader, the JSON shapes (one definition each, see json_shapes.h), the
-# query session, terminal text and the synthesis sidecar.
+# query session, terminal text and the synthesis sidecar. nlohmann-json (Debian
+# nlohmann-json3-dev) reads the sidecar through its SAX interface (sidecar_reader.cc); it
+# stays private to this library.
+find_package(nlohmann_json 3.11 REQUIRED)
 file(GLOB presentation_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(mocapdb_presentation STATIC ${presentation_sources})
 mocapdb_warnings(mocapdb_presentation)
 target_include_directories(mocapdb_presentation PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mocapdb_presentation PUBLIC mocapdb)
+target_link_libraries(mocapdb_presentation PUBLIC mocapdb PRIVATE nlohmann_json::nlohmann_json)

@@ -137,6 +137,17 @@ TEST(Transitions, MeasuresTheJumpAgainstTheOrdinarySteps) {
   EXPECT_NEAR(report.median_velocity_change, 0.0, 1e-4);
 }
 
+TEST(Transitions, FramesNearTwoToThe32AreUnmeasuredNotReadOutsideTheMotion) {
+  std::string frames;
+  for (int f = 0; f < 12; ++f) frames += FrameLine(0, 2.0 * f, 0);
+  Motion motion = Parse(frames, 12);
+  const uint32_t transitions[] = {4294967294u, 4294967295u, 12, 5};
+  TransitionReport report = MeasureTransitions(motion, transitions);
+  ASSERT_EQ(report.transitions.size(), 1u);
+  EXPECT_EQ(report.transitions[0].frame, 5u);
+  EXPECT_EQ(report.unmeasured, (std::vector<uint32_t>{4294967294u, 4294967295u, 12}));
+}
+
 TEST(PathErrorMeasure, IsTheRootsDistanceToThePath) {
   std::string frames;
   for (int f = 0; f <= 10; ++f) frames += FrameLine(0.5 * f, 0, 0);
@@ -148,6 +159,25 @@ TEST(PathErrorMeasure, IsTheRootsDistanceToThePath) {
   EXPECT_NEAR(error.mean, 3.0, 1e-6);
   EXPECT_NEAR(error.max, 3.0, 1e-6);
   EXPECT_NEAR(error.end, std::hypot(3.0, 3.0), 1e-6);  // (5, 0) to (8, 3)
+}
+
+TEST(PathErrorMeasure, IsTakenAtTheMotionsProgressNotAtALaterPass) {
+  std::string frames;
+  for (int f = 0; f <= 8; ++f) frames += FrameLine(0.5 * f, 0, 0);
+  Motion motion = Parse(frames, 9);
+  // Out along z = 3 to x = 8, then back along z = 0: the root (x = 0 .. 4 at z = 0) lies on the
+  // way back, but has not made the way out, so it is 3 from the path at its progress.
+  auto path = GroundPath::Parse("0,3 8,3 8,0 0,0", "test");
+  ASSERT_TRUE(path.ok());
+  PathError error = MeasurePathError(motion, *path);
+  EXPECT_NEAR(error.mean, 3.0, 1e-6);
+  EXPECT_NEAR(error.max, 3.0, 1e-6);
+  // Walking the path, the progress follows it round the corners: no error.
+  std::string walked;
+  for (int f = 0; f <= 16; ++f) walked += FrameLine(0.5 * f, 0, 0);
+  auto along = GroundPath::Parse("0,0 4,0 4,0.5 4,-0.5 4,0 8,0", "test");
+  ASSERT_TRUE(along.ok());
+  EXPECT_NEAR(MeasurePathError(Parse(walked, 17), *along).max, 0.0, 1e-9);
 }
 
 }  // namespace
