@@ -11,60 +11,28 @@
 namespace mocapdb {
 namespace {
 
-// The joints whose global positions the features need, and their ancestors,
-// ascending (parents precede children in a Skeleton, so one pass suffices).
-struct KinematicChain {
-  std::vector<uint32_t> joints;      // ascending joint indices
-  std::vector<int32_t> parent_slot;  // index into `joints` of each one's parent, -1 for a root
-  std::vector<int32_t> slot_of;      // joint index -> slot, -1 if not needed
-};
-
-KinematicChain ChainOf(const Skeleton& skeleton, const FeatureBinding& binding) {
-  std::vector<bool> needed(skeleton.joint_count(), false);
-  for (const auto& [role, joint] : binding.joints) {
-    for (int32_t j = static_cast<int32_t>(joint); j >= 0 && !needed[j];
-         j = skeleton.joint(j).parent) {
-      needed[j] = true;
-    }
-  }
-  KinematicChain chain;
-  chain.slot_of.assign(skeleton.joint_count(), -1);
-  for (uint32_t j = 0; j < skeleton.joint_count(); ++j) {
-    if (!needed[j]) continue;
-    chain.slot_of[j] = static_cast<int32_t>(chain.joints.size());
-    chain.joints.push_back(j);
-    int32_t parent = skeleton.joint(j).parent;
-    chain.parent_slot.push_back(parent < 0 ? -1 : chain.slot_of[parent]);
-  }
-  return chain;
+// The joints the features need: every role's joint (and, in the chain, their ancestors).
+std::vector<uint32_t> RoleJoints(const FeatureBinding& binding) {
+  std::vector<uint32_t> joints;
+  for (const auto& [role, joint] : binding.joints) joints.push_back(joint);
+  return joints;
 }
 
-// Global positions of the chain's joints for every frame: out[f * size + slot].
+// World positions of the chain's joints for every frame: out[f * size + slot],
+// by the shared forward kinematics (motion/kinematics.h).
 void ChainPositions(const Motion& motion, const KinematicChain& chain,
                     std::vector<Eigen::Vector3f>* out) {
-  const Skeleton& skeleton = *motion.skeleton;
-  const size_t size = chain.joints.size();
+  const size_t size = chain.size();
   out->resize(size_t{motion.frame_count} * size);
-  std::vector<Eigen::Quaternionf> rotations(size);
+  std::vector<Quat> local(size), rotations(size);
+  std::vector<Vec3> positions(size);
   for (uint32_t f = 0; f < motion.frame_count; ++f) {
-    Eigen::Vector3f* positions = out->data() + size_t{f} * size;
-    for (size_t s = 0; s < size; ++s) {
-      const Joint& joint = skeleton.joint(chain.joints[s]);
-      Eigen::Vector3f local = ToEigen(
-          joint.translation_slot < 0
-              ? joint.offset
-              : LocalTranslation(
-                    joint, motion.translation(f, static_cast<uint32_t>(joint.translation_slot))));
-      const Eigen::Quaternionf own = ToEigen(motion.rotation(f, chain.joints[s]));
-      int32_t p = chain.parent_slot[s];
-      if (p < 0) {
-        positions[s] = local;
-        rotations[s] = own;
-      } else {
-        positions[s] = positions[p] + rotations[p] * local;
-        rotations[s] = rotations[p] * own;
-      }
-    }
+    for (size_t s = 0; s < size; ++s) local[s] = motion.rotation(f, chain.joints()[s]);
+    const std::span<const Vec3> translations(
+        motion.translations.data() + size_t{f} * motion.translated_count(),
+        motion.translated_count());
+    chain.Pose(local, translations, positions, rotations);
+    for (size_t s = 0; s < size; ++s) (*out)[size_t{f} * size + s] = ToEigen(positions[s]);
   }
 }
 
@@ -93,22 +61,23 @@ Result<MotionFeatures> ExtractFeatures(const FeatureSchema& schema, const Featur
                                    " s is not positive; features need time offsets in frames");
   }
   const Skeleton& skeleton = *motion.skeleton;
-  KinematicChain chain = ChainOf(skeleton, binding);
+  const std::vector<uint32_t> role_joints = RoleJoints(binding);
+  const KinematicChain chain(skeleton, role_joints);
   std::vector<Eigen::Vector3f> positions;
   ChainPositions(motion, chain, &positions);
-  const size_t stride = chain.joints.size();
+  const size_t stride = chain.size();
 
   std::vector<SampledFeature> sampled;
   for (const FeatureSpec& spec : schema.features()) {
     double frames = std::round(spec.offset_seconds / motion.frame_time);
     // Offsets beyond any motion's length make every frame incomplete.
     frames = std::clamp(frames, -double{1ll << 40}, double{1ll << 40});
-    int32_t slot = spec.role.empty() ? -1 : chain.slot_of[binding.joint(spec.role)];
+    int32_t slot = spec.role.empty() ? -1 : chain.SlotOf(binding.joint(spec.role));
     sampled.push_back({spec.quantity, slot, static_cast<int64_t>(frames)});
   }
-  const int32_t hips = chain.slot_of[binding.joint(kHipsRole)];
-  const int32_t left = chain.slot_of[binding.joint(kLeftUplegRole)];
-  const int32_t right = chain.slot_of[binding.joint(kRightUplegRole)];
+  const int32_t hips = chain.SlotOf(binding.joint(kHipsRole));
+  const int32_t left = chain.SlotOf(binding.joint(kLeftUplegRole));
+  const int32_t right = chain.SlotOf(binding.joint(kRightUplegRole));
 
   MotionFeatures out;
   out.dimensions = schema.dimensions();
