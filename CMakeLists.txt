@@ -54,11 +54,12 @@ add_subdirectory(engine)
 add_subdirectory(import)
 add_subdirectory(query)
 add_subdirectory(select)
+add_subdirectory(interchange)
 
 add_library(mocapdb INTERFACE)
 add_library(mocapdb::mocapdb ALIAS mocapdb)
 foreach(module mocapdb_base mocapdb_motion mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_import mocapdb_query
-               mocapdb_select)
+               mocapdb_select mocapdb_interchange)
   if(TARGET ${module})
     target_link_libraries(mocapdb INTERFACE ${module})
   endif()

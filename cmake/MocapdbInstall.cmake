@@ -18,7 +18,7 @@ set(MOCAPDB_PUBLIC_HEADERS
   frame_distance.h motion_window.h dtw.h motion_store.h candidate_source.h selector.h synthesis.h
   motion_keys.h input_files.h bulk_importer.h
   feature_schema.h feature_extractor.h pose_index.h ground_path.h path_synthesis.h
-  motion_evaluation.h)
+  motion_evaluation.h kinematics.h motion_files.h)
 list(TRANSFORM MOCAPDB_PUBLIC_HEADERS PREPEND ${PROJECT_SOURCE_DIR}/include/mocapdb/)
 file(GLOB present_headers ${PROJECT_SOURCE_DIR}/include/mocapdb/*.h)
 foreach(header ${present_headers})

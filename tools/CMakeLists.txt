@@ -15,7 +15,7 @@ target_link_libraries(mocapdb_synth PUBLIC mocapdb_bvh)
 # the JSON shapes (one definition each, see json_shapes.h), the query session.
 add_library(mocapdb_cli_common STATIC args.cc json.cc json_shapes.cc key_args.cc
             query_session.cc select_args.cc terminal_text.cc json_reader.cc
-            transitions_sidecar.cc)
+            transitions_sidecar.cc writer_args.cc)
 mocapdb_warnings(mocapdb_cli_common)
 target_include_directories(mocapdb_cli_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mocapdb_cli_common PUBLIC mocapdb)

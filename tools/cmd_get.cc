@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mocapdb/database.h"
+#include "mocapdb/kinematics.h"
 #include "mocapdb/sample.h"
 #include "tools/args.h"
 #include "tools/command.h"
@@ -17,7 +18,7 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: mocapdb get DB KEY [--frames A:B | --at T [--interpolate] [--wrap]]\n"
-    "                  [--joints NAME,NAME...] [--json]\n"
+    "                  [--joints NAME,NAME...] [--positions] [--json]\n"
     "\n"
     "Reads frames A to B-1 (default: all) of motion KEY, verifying checksums, and\n"
     "prints per frame the rotation quaternion w x y z of each selected joint (in the\n"
@@ -30,9 +31,12 @@ constexpr char kUsage[] =
     "  --interpolate       with --at: slerp/lerp between the frames around T\n"
     "  --wrap              with --at: loop the motion (the last frame joins the first)\n"
     "  --joints NAME,...   joint names, comma-separated\n"
+    "  --positions         also each selected joint's world position (forward\n"
+    "                      kinematics, spec/interchange.md 1), in the skeleton's units\n"
     "  --json              one JSON object: {key, frame_time, joints: [names],\n"
     "                      frames: [{index, rotations: [[w,x,y,z]...],\n"
     "                      translations: {name: [x,y,z]}}]}, as inspect --json;\n"
+    "                      with --positions each frame has positions: [[x,y,z]...]\n"
     "                      with --at one frame, plus \"time\": T, whose index is\n"
     "                      the frame used (--interpolate: the one at or before T)\n"
     "\n"
@@ -81,9 +85,10 @@ class FramePrinter {
   }
 
   // Frame `index` (sampled at `time` seconds for --at): the rotations of the
-  // selected joints and the motion's translations for that frame.
+  // selected joints and the motion's translations for that frame, and with
+  // --positions (`positions` not null) the selected joints' world positions.
   void Print(uint32_t index, std::optional<double> time, const Quat* rotations,
-             const Vec3* translations) {
+             const Vec3* translations, const Vec3* positions) {
     if (json_) {
       JsonWriter frame;
       frame.BeginObject();
@@ -109,6 +114,14 @@ class FramePrinter {
         JsonFloats(frame, {t.x, t.y, t.z});
       }
       frame.EndObject();
+      if (positions != nullptr) {
+        frame.Key("positions");
+        frame.BeginArray();
+        for (size_t i = 0; i < joints_.size(); ++i) {
+          JsonFloats(frame, {positions[i].x, positions[i].y, positions[i].z});
+        }
+        frame.EndArray();
+      }
       frame.EndObject();
       std::fputs(frames_ == 0 ? "[" : ",", stdout);
       std::fputs(frame.str().c_str(), stdout);
@@ -126,6 +139,9 @@ class FramePrinter {
         if (joint.translation_slot >= 0) {
           const Vec3& t = translations[joint.translation_slot];
           std::printf("  t = (%g, %g, %g)", t.x, t.y, t.z);
+        }
+        if (positions != nullptr) {
+          std::printf("  p = (%.9g, %.9g, %.9g)", positions[i].x, positions[i].y, positions[i].z);
         }
         std::printf("\n");
       }
@@ -149,6 +165,26 @@ class FramePrinter {
   uint64_t frames_ = 0;
 };
 
+// World positions of `joints` in the pose sampled at `at` seconds: every joint
+// sampled as `options` says, then forward kinematics of that one pose.
+Result<std::vector<Vec3>> SampledWorldPositions(const Database& db, const MotionRef& ref, double at,
+                                                SampleOptions options,
+                                                const std::vector<uint32_t>& joints) {
+  MOCAPDB_ASSIGN_OR_RETURN(auto skeleton, db.GetSkeleton(ref));
+  options.joints = {};
+  Motion pose;
+  pose.skeleton = skeleton;
+  pose.frame_time = ref.frame_time();
+  pose.frame_count = 1;
+  pose.rotations.resize(ref.joint_count());
+  pose.translations.resize(ref.translated_count());
+  MOCAPDB_RETURN_IF_ERROR(
+      db.Sample(ref, at, options, PoseBuffer{pose.rotations, {}, pose.translations}));
+  std::vector<Vec3> positions(joints.size());
+  MOCAPDB_RETURN_IF_ERROR(ComputeWorldPoses(pose, {{0, 1}, joints}, {positions, {}}));
+  return positions;
+}
+
 // The pose at `at` seconds (--at), as one frame of text or JSON.
 int PrintSampledPose(const Database& db, const MotionRef& ref, const Skeleton& bones,
                      const std::vector<uint32_t>& joints, double at, const Args& args) {
@@ -170,14 +206,21 @@ int PrintSampledPose(const Database& db, const MotionRef& ref, const Skeleton& b
       !status.ok()) {
     return Fail("get", status);
   }
+  std::vector<Vec3> positions;
+  if (args.Has("positions")) {
+    auto world = SampledWorldPositions(db, ref, at, options, joints);
+    if (!world.ok()) return Fail("get", world.status());
+    positions = std::move(*world);
+  }
   FramePrinter printer(ref, bones, joints, args.Has("json"));
-  printer.Print(point->frames[0], at, rotations.data(), translations.data());
+  printer.Print(point->frames[0], at, rotations.data(), translations.data(),
+                positions.empty() ? nullptr : positions.data());
   printer.Finish();
   return 0;
 }
 
 int RunGet(const std::vector<std::string>& argv) {
-  Args args({"json", "interpolate", "wrap"}, {"frames", "joints", "at"});
+  Args args({"json", "interpolate", "wrap", "positions"}, {"frames", "joints", "at"});
   if (auto exit = ParseArgsOrExit("get", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) return UsageError("get", "expected DB and KEY", kUsage);
   if (Status frames = CheckFramesSyntax(args); !frames.ok()) {
@@ -225,11 +268,12 @@ int RunGet(const std::vector<std::string>& argv) {
   // declares. A motion that fits one batch is verified whole before anything
   // is printed; a larger one may print some batches before a damaged one.
   const uint64_t frame_bytes =
-      width * sizeof(Quat) + uint64_t{ref->translated_count()} * sizeof(Vec3) + 1;
+      width * (sizeof(Quat) + sizeof(Vec3)) + uint64_t{ref->translated_count()} * sizeof(Vec3) + 1;
   const uint32_t batch_frames = static_cast<uint32_t>(
       std::clamp<uint64_t>((uint64_t{64} << 20) / frame_bytes, 1, range.size() + 1));
   std::vector<Quat> rotations;
-  std::vector<Vec3> translations;
+  std::vector<Vec3> translations, positions;
+  const bool with_positions = args.Has("positions");
   FramePrinter printer(*ref, bones, joints, args.Has("json"));
   const uint32_t translated = ref->translated_count();
   for (uint32_t begin = range.begin; begin < range.end;) {
@@ -245,9 +289,18 @@ int RunGet(const std::vector<std::string>& argv) {
       printer.Abandon();
       return Fail("get", status);
     }
+    if (with_positions) {
+      positions.resize(size_t{count} * width);
+      if (Status status = ComputeWorldPoses(**db, *ref, {{begin, end}, joints}, {positions, {}});
+          !status.ok()) {
+        printer.Abandon();
+        return Fail("get", status);
+      }
+    }
     for (uint32_t f = 0; f < count; ++f) {
       printer.Print(begin + f, std::nullopt, rotations.data() + size_t{f} * width,
-                    translations.data() + size_t{f} * translated);
+                    translations.data() + size_t{f} * translated,
+                    with_positions ? positions.data() + size_t{f} * width : nullptr);
     }
     begin = end;
   }

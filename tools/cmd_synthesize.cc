@@ -3,13 +3,14 @@
 // spec/path-synthesis.md). Both write the transitions sidecar beside the BVH.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "mocapdb/bvh_writer.h"
 #include "mocapdb/candidate_source.h"
 #include "mocapdb/ground_path.h"
+#include "mocapdb/motion_files.h"
 #include "mocapdb/motion_store.h"
 #include "mocapdb/path_synthesis.h"
 #include "mocapdb/phase_query.h"
@@ -23,16 +24,17 @@
 #include "tools/select_args.h"
 #include "tools/terminal_text.h"
 #include "tools/transitions_sidecar.h"
+#include "tools/writer_args.h"
 
 namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb synthesize DB --start KEY --queries Q1 Q2 ... --out OUT.bvh\n"
+    "usage: mocapdb synthesize DB --start KEY --queries Q1 Q2 ... --out OUT\n"
     "                             [--threshold X] [--window N] [--pick first|best]\n"
     "                             [--band R] [--crossfade F] [--json] [--force]\n"
-    "       mocapdb synthesize DB --start KEY[@FRAME] --path \"x,z x,z ...\" --out OUT.bvh\n"
-    "       mocapdb synthesize DB --start KEY[@FRAME] --path-from KEY2 --out OUT.bvh\n"
+    "       mocapdb synthesize DB --start KEY[@FRAME] --path \"x,z x,z ...\" --out OUT\n"
+    "       mocapdb synthesize DB --start KEY[@FRAME] --path-from KEY2 --out OUT\n"
     "                             [--query EXPR] [--speed V] [--search-every S]\n"
     "                             [--blend-halflife S] [--bias X] [--max-frames N]\n"
     "                             [--json] [--force]\n"
@@ -41,10 +43,12 @@ constexpr char kUsage[] =
     "segment that continues what has been made so far (as `mocapdb select` does,\n"
     "against its last N frames) and appends it: the segment is turned to the current\n"
     "heading, its root path continues from the current root position, and every\n"
-    "joint's rotation is crossfaded (slerp) over its first F frames. Writes one BVH\n"
-    "on the start motion's skeleton and frame time to OUT.bvh (a regular file,\n"
+    "joint's rotation is crossfaded (slerp) over its first F frames. Writes one motion\n"
+    "on the start motion's skeleton and frame time to OUT (a regular file,\n"
     "written through a temporary and an atomic rename; an existing one is\n"
-    "replaced only with --force; never a device, FIFO, directory or DB itself).\n"
+    "replaced only with --force; never a device, FIFO, directory or DB itself),\n"
+    "in the format of OUT's extension (.bvh .gltf .glb .npz .csv) or --format F,\n"
+    "with export's writer options (--unit, --scale, --positions, --csv, --mesh).\n"
     "\n"
     "  --queries Q1 Q2 ...  one phase query per chunk (quote each)\n"
     "  --threshold X        first mode accepts the first candidate under X; when none\n"
@@ -57,7 +61,7 @@ constexpr char kUsage[] =
     "  --crossfade F        frames blended at each join (default 8)\n"
     "  --json               print the steps as JSON: [{query, key, start_frame,\n"
     "                       end_frame, distance, iterations, fell_back, output}]\n"
-    "  --force              replace an existing OUT.bvh\n"
+    "  --force              replace an existing OUT\n"
     "\n"
     "Motion matching along a path (spec/path-synthesis.md): from frame FRAME of\n"
     "KEY (default its first complete frame), placed on the path's first point and\n"
@@ -80,7 +84,7 @@ constexpr char kUsage[] =
     "  --json             print {frame_count, searches, switches, search_us,\n"
     "                     reached_end, path_error: {mean, max, end}, segments}\n"
     "\n"
-    "Both modes also write OUT.bvh.transitions.json (spec/path-synthesis.md\n"
+    "Both modes also write OUT.transitions.json (spec/path-synthesis.md\n"
     "section 3): the segments of the output and where they came from.\n"
     "\n"
     "Exit status: 0 on success, 1 on an error (bad database, unknown key, a query\n"
@@ -153,6 +157,16 @@ Result<uint32_t> FirstCompleteFrame(const PoseIndex& index, const MotionRef& mot
   }
   return Status::InvalidArgument(std::string(motion.key()) +
                                  ": no frame has complete features (the motion is too short)");
+}
+
+// The synthesized motion to `out`, the writer chosen by --format or out's
+// extension (checked before the work began), with the writer options.
+Status WriteSynthesized(const Motion& motion, const Args& args, const std::string& out,
+                        const OutputFileOptions& output) {
+  MOCAPDB_ASSIGN_OR_RETURN(MotionFileFormat format, OutputFormatOf(args, out));
+  MOCAPDB_ASSIGN_OR_RETURN(MotionFileOptions writer, WriterOptionsOf(args));
+  writer.source = std::filesystem::path(out).stem().string();
+  return WriteMotionFile(motion, format, out, writer, output);
 }
 
 int RunPathMode(const Args& args, const OutputFileOptions& output) {
@@ -246,7 +260,7 @@ int RunPathMode(const Args& args, const OutputFileOptions& output) {
                                 segment.cost ? std::optional<double>(*segment.cost) : std::nullopt,
                                 args.Value("query")});
   }
-  if (Status status = WriteBvhFile(result->motion, out, output); !status.ok()) {
+  if (Status status = WriteSynthesized(result->motion, args, out, output); !status.ok()) {
     return Fail("synthesize", status);
   }
   if (Status status = WriteSidecar(sidecar, SidecarPathFor(out), output); !status.ok()) {
@@ -276,9 +290,14 @@ int RunPathMode(const Args& args, const OutputFileOptions& output) {
 }
 
 int RunSynthesize(const std::vector<std::string>& argv) {
-  Args args({"json", "force"}, {"start", "queries", "out", "threshold", "window", "pick", "band",
-                                "crossfade", "path", "path-from", "query", "speed", "search-every",
-                                "blend-halflife", "bias", "max-frames"});
+  std::set<std::string> flags = {"json", "force"};
+  std::set<std::string> names = {"start",        "queries",        "out",   "threshold",
+                                 "window",       "pick",           "band",  "crossfade",
+                                 "path",         "path-from",      "query", "speed",
+                                 "search-every", "blend-halflife", "bias",  "max-frames"};
+  flags.insert(kWriterFlags.begin(), kWriterFlags.end());
+  names.insert(kWriterOptions.begin(), kWriterOptions.end());
+  Args args(flags, names);
   args.Rename("mode", "pick");
   args.AllowMulti("queries");
   if (auto exit = ParseArgsOrExit("synthesize", kUsage, argv, &args)) return *exit;
@@ -288,8 +307,15 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   }
   const OutputFileOptions output{.overwrite = args.Has("force"),
                                  .protected_files = {args.positional()[0]}};
+  auto format = OutputFormatOf(args, *args.Value("out"));
+  if (!format.ok()) return UsageError("synthesize", std::string(format.status().message()), kUsage);
+  if (auto writer = WriterOptionsOf(args); !writer.ok()) {
+    return UsageError("synthesize", std::string(writer.status().message()), kUsage);
+  }
   // Checked before the work too, so that a refused path costs nothing.
-  for (const std::string& target : {*args.Value("out"), SidecarPathFor(*args.Value("out"))}) {
+  std::vector<std::string> targets = OutputPathsOf(*format, *args.Value("out"));
+  targets.push_back(SidecarPathFor(*args.Value("out")));
+  for (const std::string& target : targets) {
     if (auto checked = CheckOutputPath(target, output); !checked.ok()) {
       return Fail("synthesize", checked.status());
     }
@@ -329,7 +355,8 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   DatabaseMotionStore store(session->db());
   auto result = Synthesize(&store, *args.Value("start"), parsed->size(), sources, options);
   if (!result.ok()) return Fail("synthesize", result.status());
-  if (Status status = WriteBvhFile(result->motion, *args.Value("out"), output); !status.ok()) {
+  if (Status status = WriteSynthesized(result->motion, args, *args.Value("out"), output);
+      !status.ok()) {
     return Fail("synthesize", status);
   }
   TransitionsSidecar sidecar{
