@@ -258,9 +258,15 @@ Result<GltfDocument> EncodeGltf(const Motion& motion, const MotionFileOptions& o
     nodes.push_back(std::move(node));
     nodes[site.parent]["children"].push_back(joints + s);
   }
+  Json scene_nodes = roots;
+  if (roots.size() > 1) {
+    // A skin's joints need a common root: a forest's roots get one, with no transform.
+    nodes.push_back({{"name", "mocapdb_roots"}, {"children", roots}});
+    scene_nodes = Json::array({nodes.size() - 1});
+  }
   document["nodes"] = std::move(nodes);
   document["scene"] = 0;
-  document["scenes"] = Json::array({{{"name", options.source}, {"nodes", roots}}});
+  document["scenes"] = Json::array({{{"name", options.source}, {"nodes", scene_nodes}}});
 
   const std::vector<Vec3> bind = BindWorldPositions(motion, unit.scale);
   std::vector<float> inverse_bind(joints * 16, 0.0f);
@@ -275,7 +281,7 @@ Result<GltfDocument> EncodeGltf(const Motion& motion, const MotionFileOptions& o
   for (size_t j = 0; j < joints; ++j) skin_joints.push_back(j);
   Json skin = {{"joints", std::move(skin_joints)},
                {"inverseBindMatrices", buffer.Add(inverse_bind, kFloat, joints, "MAT4")}};
-  if (roots.size() == 1) skin["skeleton"] = roots[0];
+  skin["skeleton"] = scene_nodes[0];
   document["skins"] = Json::array({std::move(skin)});
 
   if (options.mesh) MOCAPDB_RETURN_IF_ERROR(AddMesh(motion, bind, unit.scale, &buffer, &document));

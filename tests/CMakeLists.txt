@@ -62,6 +62,11 @@ mocapdb_test_dir(select mocapdb_select mocapdb_synth)
 mocapdb_test_dir(tools mocapdb mocapdb_synth)
 mocapdb_test_dir(reliability mocapdb mocapdb_database_test_support)
 mocapdb_test_dir(server mocapdb_server mocapdb_synth)
+mocapdb_test_dir(interchange mocapdb mocapdb_synth)
+if(TARGET interchange_tests)
+  # The validator script and .tools/ are found from the source tree.
+  target_compile_definitions(interchange_tests PRIVATE MOCAPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 # The baselines of bench/ (built only with MOCAPDB_BUILD_BENCH): the BaseX client and
 # PhaseXQuery against a real BaseX server, skipped with the reason when none can start.
 mocapdb_test_dir(bench mocapdb_baselines)
