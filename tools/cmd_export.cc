@@ -47,6 +47,12 @@ int RunExport(const std::vector<std::string>& argv) {
     return UsageError("export", std::string(frames.message()), kUsage.c_str());
   }
   const std::string& out = args.positional()[2];
+  const OutputFileOptions output{.overwrite = args.Has("force"),
+                                 .protected_files = {args.positional()[0]}};
+  // A path that can never be written (a FIFO, a directory, the database) is
+  // refused as such before its name is asked for a format.
+  if (auto target = CheckOutputPath(out, output); !target.ok())
+    return Fail("export", target.status());
   auto format = OutputFormatOf(args, out);
   if (!format.ok())
     return UsageError("export", std::string(format.status().message()), kUsage.c_str());
@@ -54,8 +60,6 @@ int RunExport(const std::vector<std::string>& argv) {
   if (!writer.ok())
     return UsageError("export", std::string(writer.status().message()), kUsage.c_str());
   writer->source = args.positional()[1];
-  const OutputFileOptions output{.overwrite = args.Has("force"),
-                                 .protected_files = {args.positional()[0]}};
   for (const std::string& path : OutputPathsOf(*format, out)) {
     if (auto target = CheckOutputPath(path, output); !target.ok()) {
       return Fail("export", target.status());

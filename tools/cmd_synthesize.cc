@@ -307,15 +307,21 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   }
   const OutputFileOptions output{.overwrite = args.Has("force"),
                                  .protected_files = {args.positional()[0]}};
-  auto format = OutputFormatOf(args, *args.Value("out"));
+  // Checked before the work too, so that a refused path costs nothing; a path
+  // that can never be written is refused as such before its name is asked for
+  // a format.
+  const std::string out = *args.Value("out");
+  for (const std::string& target : {out, SidecarPathFor(out)}) {
+    if (auto checked = CheckOutputPath(target, output); !checked.ok()) {
+      return Fail("synthesize", checked.status());
+    }
+  }
+  auto format = OutputFormatOf(args, out);
   if (!format.ok()) return UsageError("synthesize", std::string(format.status().message()), kUsage);
   if (auto writer = WriterOptionsOf(args); !writer.ok()) {
     return UsageError("synthesize", std::string(writer.status().message()), kUsage);
   }
-  // Checked before the work too, so that a refused path costs nothing.
-  std::vector<std::string> targets = OutputPathsOf(*format, *args.Value("out"));
-  targets.push_back(SidecarPathFor(*args.Value("out")));
-  for (const std::string& target : targets) {
+  for (const std::string& target : OutputPathsOf(*format, out)) {
     if (auto checked = CheckOutputPath(target, output); !checked.ok()) {
       return Fail("synthesize", checked.status());
     }
