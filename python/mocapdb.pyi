@@ -79,6 +79,22 @@ class MotionData:
         """(frames, 3) root positions (a copy)."""
     @property
     def warnings(self) -> list[str]: ...
+    def positions(self, frames: Optional[slice] = None, joints: _Joints = None) -> npt.NDArray[np.float32]:
+        """(frames, joints, 3) world joint positions (forward kinematics), skeleton units."""
+    def export(
+        self,
+        path: _Path,
+        *,
+        frames: Optional[slice] = None,
+        format: Optional[str] = None,
+        unit: Optional[str] = None,
+        scale: Optional[float] = None,
+        positions: bool = False,
+        csv: Optional[str] = None,
+        mesh: bool = False,
+        force: bool = False,
+    ) -> None:
+        """Writes .bvh, .gltf (+ .bin), .glb, .npz or .csv by extension or `format`."""
     def __len__(self) -> int: ...
 
 class Motion:
@@ -117,6 +133,22 @@ class Motion:
         """A writable verified copy (into `out` when given): (frames, joints, 4), or (joints, frames, 4) for order='joint'."""
     def get_root(self, frames: Optional[slice] = None, verify: bool = True) -> npt.NDArray[np.float32]: ...
     def read(self, frames: Optional[slice] = None) -> MotionData: ...
+    def positions(self, frames: Optional[slice] = None, joints: _Joints = None) -> npt.NDArray[np.float32]:
+        """(frames, joints, 3) world joint positions (forward kinematics), skeleton units."""
+    def export(
+        self,
+        path: _Path,
+        *,
+        frames: Optional[slice] = None,
+        format: Optional[str] = None,
+        unit: Optional[str] = None,
+        scale: Optional[float] = None,
+        positions: bool = False,
+        csv: Optional[str] = None,
+        mesh: bool = False,
+        force: bool = False,
+    ) -> None:
+        """Writes .bvh, .gltf (+ .bin), .glb, .npz or .csv by extension or `format`."""
     def __len__(self) -> int: ...
 
 class Phase:
@@ -280,6 +312,24 @@ def open(path: _Path, writable: bool = False) -> Database:
 
 def read_bvh(path: _Path) -> MotionData:
     """Reads and parses a BVH file."""
+
+def read(path: _Path, name: Optional[str] = None) -> MotionData:
+    """Reads a motion file, the reader chosen by its extension (.bvh)."""
+
+def write(
+    path: _Path,
+    motion: Union[MotionData, Motion],
+    *,
+    frames: Optional[slice] = None,
+    format: Optional[str] = None,
+    unit: Optional[str] = None,
+    scale: Optional[float] = None,
+    positions: bool = False,
+    csv: Optional[str] = None,
+    mesh: bool = False,
+    force: bool = False,
+) -> None:
+    """motion.export(path, ...) for a Motion or MotionData."""
 
 def write_bvh(path: _Path, motion: Union[MotionData, Motion], frames: Optional[slice] = None) -> None:
     """Writes a motion (or a frame slice of it) as BVH."""

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "python/interchange_binding.h"
 #include "python/skeleton_binding.h"
 
 namespace mocapdb::python {
@@ -294,6 +295,8 @@ void BindMotion(py::module_& m) {
                " frames x " + std::to_string(s.ref.joint_count()) + " joints, " +
                LayoutName(s.ref.layout()) + ">";
       });
+  // Files out and world positions, on Motion and MotionData (bound by BindBvh before this).
+  BindInterchange(m);
 }
 
 }  // namespace mocapdb::python
