@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mocapdb/kinematics.h"
 #include "server/route_handlers.h"
 #include "tools/json_shapes.h"
 
@@ -29,6 +30,30 @@ Result<uint32_t> FrameParam(const RequestTarget& target, std::string_view name, 
                                    "' must be a frame number, not '" + *text + "'");
   }
   return value;
+}
+
+// positions=1 (or 0, the default) of /api/frames.
+Result<bool> PositionsParam(const RequestTarget& target) {
+  const std::optional<std::string> text = target.Param("positions");
+  if (!text || *text == "0") return false;
+  if (*text == "1") return true;
+  return Status::InvalidArgument("the parameter 'positions' must be 0 or 1, not '" + *text + "'");
+}
+
+// The frames body with each frame's world joint positions (x, y, z per joint)
+// after its root position and rotations.
+void AppendPositions(uint32_t joints, std::span<const Vec3> positions, Response* response) {
+  const size_t frame_bytes = (3 + size_t{4} * joints) * sizeof(float);
+  const size_t frames = response->body.size() / frame_bytes;
+  std::string body;
+  body.reserve(response->body.size() + positions.size_bytes());
+  for (size_t f = 0; f < frames; ++f) {
+    body.append(response->body, f * frame_bytes, frame_bytes);
+    body.append(reinterpret_cast<const char*>(positions.data() + f * joints),
+                joints * sizeof(Vec3));
+  }
+  response->body = std::move(body);
+  response->headers.emplace_back("X-Mocapdb-Positions", "1");
 }
 
 }  // namespace
@@ -194,6 +219,8 @@ Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
   if (!motion.ok()) return ErrorResponse(motion.status());
   auto range = RequestedFrames(limits, target, motion->frame_count(), motion->key());
   if (!range.ok()) return ErrorResponse(range.status());
+  auto with_positions = PositionsParam(target);
+  if (!with_positions.ok()) return ErrorResponse(with_positions.status());
   const uint32_t joints = motion->joint_count();
   std::vector<Quat> rotations(size_t{range->size()} * joints);
   std::vector<Vec3> root(range->size());
@@ -202,7 +229,16 @@ Response MotionFrames(const Catalog& catalog, const ServerLimits& limits,
   if (Status status = catalog.db().Get(*motion, request, {rotations, root, {}}); !status.ok()) {
     return ErrorResponse(status);
   }
-  return FramesResponse(*range, joints, rotations, root);
+  Response response = FramesResponse(*range, joints, rotations, root);
+  if (*with_positions) {
+    std::vector<Vec3> positions(rotations.size());
+    if (Status status = ComputeWorldPoses(catalog.db(), *motion, {*range, {}}, {positions, {}});
+        !status.ok()) {
+      return ErrorResponse(status);
+    }
+    AppendPositions(joints, positions, &response);
+  }
+  return response;
 }
 
 }  // namespace mocapdb::server::internal

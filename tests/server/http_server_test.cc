@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "mocapdb/database.h"
+#include "mocapdb/kinematics.h"
 #include "server/assets.h"
 #include "server/catalog.h"
 #include "tests/server/http_client_support.h"
@@ -354,6 +355,31 @@ TEST_F(ServerTest, FramesAreFloat32RootThenQuaternionsPerFrame) {
   EXPECT_EQ(HttpGet(port(), "/api/frames?key=synth_0004&start=-1").status, 400u);
   EXPECT_EQ(HttpGet(port(), "/api/frames?key=nope").status, 404u);
   EXPECT_EQ(HttpGet(port(), "/api/frames").status, 400u);
+}
+
+TEST_F(ServerTest, FramesWithPositionsAppendEachJointsWorldPosition) {
+  HttpReply reply = HttpGet(port(), "/api/frames?key=synth_0004&start=5&end=9&positions=1");
+  ASSERT_EQ(reply.status, 200u) << reply.body;
+  EXPECT_EQ(reply.message["X-Mocapdb-Positions"], "1");
+  const size_t floats_per_frame = 3 + 7 * 31;
+  ASSERT_EQ(reply.body.size(), 4 * floats_per_frame * sizeof(float));
+  HttpReply plain = HttpGet(port(), "/api/frames?key=synth_0004&start=5&end=9");
+  auto db = Database::Open(db_->string());
+  ASSERT_TRUE(db.ok());
+  auto motion = (*db)->Find("synth_0004");
+  ASSERT_TRUE(motion.ok());
+  std::vector<Vec3> positions(4 * 31);
+  ASSERT_TRUE(ComputeWorldPoses(**db, *motion, {{5, 9}, {}}, {positions, {}}).ok());
+  for (size_t f = 0; f < 4; ++f) {
+    const char* frame = reply.body.data() + f * floats_per_frame * sizeof(float);
+    const size_t rotation_bytes = (3 + 4 * 31) * sizeof(float);
+    EXPECT_EQ(std::string(frame, rotation_bytes),
+              plain.body.substr(f * rotation_bytes, rotation_bytes));
+    std::vector<Vec3> world(31);
+    std::memcpy(world.data(), frame + rotation_bytes, 31 * sizeof(Vec3));
+    for (size_t j = 0; j < 31; ++j) ASSERT_EQ(world[j], positions[f * 31 + j]) << f << " " << j;
+  }
+  EXPECT_EQ(HttpGet(port(), "/api/frames?key=synth_0004&positions=yes").status, 400u);
 }
 
 TEST_F(ServerTest, EveryAssetIsServedWithItsTypeAndTheRootIsThePage) {
