@@ -91,6 +91,12 @@ if(Python3_Interpreter_FOUND)
             --mocapdb $<TARGET_FILE:mocapdb_cli> --out ${PROJECT_BINARY_DIR}/web-artifacts)
   set_tests_properties(Web.BrowserShowsSkeletonTimelineQueryAndSelection PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 240)
+  # An exported .glb played by three.js (Debian's libjs-three GLTFLoader) in the same browser.
+  add_test(NAME Interchange.ThreeJsPlaysTheGlbAsMocapdbComputesIt
+    COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/interchange/threejs_test.py
+            --mocapdb $<TARGET_FILE:mocapdb_cli> --data ${MOCAPDB_SHARED_DATA})
+  set_tests_properties(Interchange.ThreeJsPlaysTheGlbAsMocapdbComputesIt PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
 
 # The Python module's pytest suite (tests/python), with the build's module first on the path
