@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -118,6 +119,18 @@ int RunConvert(const std::vector<std::string>& argv) {
     if (auto dir = args.Value("out")) output = std::filesystem::path(*dir) / input.key;
     output.replace_extension(FormatExtension(*format));
     work.push_back({input, output});
+  }
+  // Two inputs writing one output (a/walk.bvh and b/walk.bvh named with --out)
+  // would replace each other: refused, naming both, before anything is written.
+  std::map<std::string, const Job*> owners;
+  for (const Job& job : work) {
+    auto [found, inserted] = owners.emplace(job.output.lexically_normal().string(), &job);
+    if (!inserted) {
+      return Fail("convert", Status::InvalidArgument(job.input.path.string() + " and " +
+                                                     found->second->input.path.string() +
+                                                     " would both write " + job.output.string() +
+                                                     "; convert them with different --out"));
+    }
   }
   const OutputFileOptions output{.overwrite = args.Has("force"), .protected_files = {}};
   std::atomic<size_t> next{0}, failed{0}, motions{0};

@@ -138,6 +138,45 @@ TEST(ConvertCommand, BesideTheInputByDefaultAndAnUnknownFormatIsAUsageError) {
   EXPECT_EQ(again.exit_code, 1) << "an existing output needs --force";
 }
 
+TEST(ConvertCommand, TwoInputsOfOneOutputAreRefusedBeforeAnythingIsWritten) {
+  TempDir dir;
+  const Motion motion = synth::GenerateMotion(synth::CmuLikeSkeleton(), 10, 3);
+  std::filesystem::create_directories(dir / "a");
+  std::filesystem::create_directories(dir / "b");
+  ASSERT_TRUE(WriteBvhFile(motion, (dir / "a/walk.bvh").string()).ok());
+  ASSERT_TRUE(WriteBvhFile(motion, (dir / "b/walk.bvh").string()).ok());
+  CommandResult result =
+      RunMocapdb({"convert", (dir / "a/walk.bvh").string(), (dir / "b/walk.bvh").string(), "--to",
+                  "csv", "--out", (dir / "out").string(), "--force"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_TRUE(Contains(result.err, "would both write")) << result.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/walk.csv"));
+}
+
+TEST(SynthesizeCommand, TheOutChoosesTheWriterAndAnUnknownExtensionWritesNothing) {
+  TempDir dir;
+  const std::string corpus = (dir / "corpus").string(), db = (dir / "db.mocap").string();
+  ASSERT_EQ(RunMocapdb({"generate", corpus, "--motions", "3", "--frames", "200", "--seed", "3"})
+                .exit_code,
+            0);
+  ASSERT_EQ(RunMocapdb({"import", db, corpus, "--no-features"}).exit_code, 0);
+  ASSERT_EQ(RunMocapdb({"annotate", db, corpus}).exit_code, 0);
+  const std::string fbx = (dir / "out.fbx").string();
+  CommandResult refused = RunMocapdb(
+      {"synthesize", db, "--start", "synth_0001", "--queries", "Dribble=ForwardD", "--out", fbx});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_TRUE(Contains(refused.err, "bvh, gltf, glb, npz, csv")) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(fbx));
+  const std::filesystem::path glb = dir / "out.glb";
+  CommandResult result =
+      RunMocapdb({"synthesize", db, "--start", "synth_0001", "--queries", "Dribble=ForwardD",
+                  "--out", glb.string(), "--unit", "cmu", "--threshold", "20"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(ReadFileOrDie(glb).substr(0, 4), "glTF");
+  EXPECT_TRUE(std::filesystem::exists(dir / "out.glb.transitions.json"));
+  MOCAPDB_EXPECT_VALID_GLTF((std::vector<std::filesystem::path>{glb}));
+}
+
 TEST(GetCommand, PositionsAreTheForwardKinematicsOfTheStoredMotion) {
   Fixture f;
   CommandResult result = RunMocapdb(
