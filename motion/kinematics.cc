@@ -30,22 +30,24 @@ Vec3 LocalTranslation(const Joint& joint, const Vec3& channel_values) {
 
 namespace {
 
-// The one step of forward kinematics: a joint's pose relative to its root
-// from its parent's (`parent` < 0: the joint is a root, at the origin) and
-// its own local rotation and position channels.
+// The one step of forward kinematics. A root (`parent` < 0) gets its true
+// position; any other joint its position relative to its root, summed from
+// its parent's relative one (`parent_is_root`: the parent's relative position
+// is the origin). Its world rotation is exact either way.
 void RootRelativeStep(const Joint& joint, const Quat& own, std::span<const Vec3> translations,
-                      int32_t parent, std::span<Vec3> positions, std::span<Quat> rotations,
-                      size_t index) {
-  if (parent < 0) {
-    positions[index] = Vec3{};
-    rotations[index] = own;
-    return;
-  }
+                      int32_t parent, bool parent_is_root, std::span<Vec3> positions,
+                      std::span<Quat> rotations, size_t index) {
   const Vec3 local = joint.translation_slot < 0
                          ? joint.offset
                          : LocalTranslation(joint, translations[joint.translation_slot]);
+  if (parent < 0) {
+    positions[index] = local;
+    rotations[index] = own;
+    return;
+  }
   const Eigen::Quaternionf parent_rotation = ToEigen(rotations[parent]);
-  positions[index] = FromEigen(ToEigen(positions[parent]) + parent_rotation * ToEigen(local));
+  const Eigen::Vector3f moved = parent_rotation * ToEigen(local);
+  positions[index] = FromEigen(parent_is_root ? moved : ToEigen(positions[parent]) + moved);
   rotations[index] = FromEigen(parent_rotation * ToEigen(own));
 }
 
@@ -79,15 +81,13 @@ void KinematicChain::Pose(std::span<const Quat> local_rotations, std::span<const
   // would otherwise round every addition down the chain at its own magnitude
   // (1.7e-4 cm on the iClone CMU rigs against 0.6e-4 this way).
   for (size_t s = 0; s < joints_.size(); ++s) {
-    RootRelativeStep(skeleton_->joint(joints_[s]), local_rotations[s], translations,
-                     parent_slot_[s], positions, rotations, s);
+    const int32_t parent = parent_slot_[s];
+    RootRelativeStep(skeleton_->joint(joints_[s]), local_rotations[s], translations, parent,
+                     parent >= 0 && parent_slot_[parent] < 0, positions, rotations, s);
   }
   for (size_t s = 0; s < joints_.size(); ++s) {
-    const Joint& root = skeleton_->joint(joints_[root_slot_[s]]);
-    const Vec3 base = root.translation_slot < 0
-                          ? root.offset
-                          : LocalTranslation(root, translations[root.translation_slot]);
-    positions[s] = FromEigen(ToEigen(base) + ToEigen(positions[s]));
+    if (parent_slot_[s] < 0) continue;
+    positions[s] = FromEigen(ToEigen(positions[root_slot_[s]]) + ToEigen(positions[s]));
   }
 }
 
@@ -160,13 +160,23 @@ Status ComputeWorldPoses(const Motion& motion, const WorldPoseRequest& request,
     return checked.status();
   }
   const KinematicChain chain(*motion.skeleton, request.joints);
-  std::vector<Quat> local(chain.size()), rotations(chain.size());
-  std::vector<Vec3> positions(chain.size());
+  const size_t size = chain.size();
+  std::vector<Quat> local(size), rotations(size);
+  std::vector<Vec3> positions(size);
   for (uint32_t f = request.frames.begin; f < request.frames.end; ++f) {
-    for (size_t s = 0; s < chain.size(); ++s) local[s] = motion.rotation(f, chain.joints()[s]);
     const std::span<const Vec3> translations(
         motion.translations.data() + size_t{f} * motion.translated_count(),
         motion.translated_count());
+    const size_t row = size_t{f - request.frames.begin} * size;
+    if (request.joints.empty()) {
+      // Every joint in joint order: the motion's rotations are the chain's, and
+      // the output rows are its slots (no gather, no scatter).
+      chain.Pose(std::span<const Quat>(motion.rotations).subspan(size_t{f} * size, size),
+                 translations, out.positions.empty() ? positions : out.positions.subspan(row, size),
+                 out.rotations.empty() ? rotations : out.rotations.subspan(row, size));
+      continue;
+    }
+    for (size_t s = 0; s < size; ++s) local[s] = motion.rotation(f, chain.joints()[s]);
     chain.Pose(local, translations, positions, rotations);
     ScatterWorldPose(chain, request.joints, positions, rotations, f - request.frames.begin, out);
   }
