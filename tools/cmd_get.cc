@@ -36,7 +36,7 @@ constexpr char kUsage[] =
     "  --json              one JSON object: {key, frame_time, joints: [names],\n"
     "                      frames: [{index, rotations: [[w,x,y,z]...],\n"
     "                      translations: {name: [x,y,z]}}]}, as inspect --json;\n"
-    "                      with --positions each frame has positions: [[x,y,z]...]\n"
+    "                      with --positions each frame has positions: [[x,y,z]...];\n"
     "                      with --at one frame, plus \"time\": T, whose index is\n"
     "                      the frame used (--interpolate: the one at or before T)\n"
     "\n"
