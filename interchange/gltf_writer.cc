@@ -152,17 +152,13 @@ void AddAnimation(const Motion& motion, double scale, BufferBuilder* buffer, Jso
       Json::array({{{"samplers", std::move(samplers)}, {"channels", std::move(channels)}}});
 }
 
-// The bind pose: identity rotations, each joint at its local translation of
-// frame 0 (the OFFSET for joints without position channels), scaled.
+// The bind pose: identity rotations and frame 0's position channels (the
+// OFFSETs alone for joints without them), by the shared forward kinematics, scaled.
 std::vector<Vec3> BindWorldPositions(const Motion& motion, double scale) {
-  const Skeleton& skeleton = *motion.skeleton;
-  std::vector<Vec3> world(skeleton.joint_count());
-  for (size_t j = 0; j < skeleton.joint_count(); ++j) {
-    const Vec3 local = Scaled(LocalTranslationAt(motion, j, 0), scale);
-    const int32_t parent = skeleton.joint(j).parent;
-    const Vec3 base = parent < 0 ? Vec3{} : world[parent];
-    world[j] = Vec3{base.x + local.x, base.y + local.y, base.z + local.z};
-  }
+  std::vector<Vec3> world(motion.joint_count());
+  std::vector<Quat> rotations(motion.joint_count());
+  GlobalPose(RestPose(motion, 0), 0, world, rotations);
+  for (Vec3& p : world) p = Scaled(p, scale);
   return world;
 }
 

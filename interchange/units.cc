@@ -5,6 +5,8 @@
 #include <limits>
 #include <vector>
 
+#include "motion/kinematics.h"
+
 namespace mocapdb::interchange {
 namespace {
 
@@ -37,18 +39,34 @@ std::string UnitNames() {
 
 }  // namespace
 
-double RestPoseHeight(const Skeleton& skeleton) {
-  std::vector<double> y(skeleton.joint_count());
-  double low = std::numeric_limits<double>::infinity(), high = -low;
-  for (size_t j = 0; j < skeleton.joint_count(); ++j) {
-    const Joint& joint = skeleton.joint(j);
-    y[j] = (joint.parent < 0 ? 0.0 : y[joint.parent]) + joint.offset.y;
-    low = std::min(low, y[j]);
-    high = std::max(high, y[j]);
+Motion RestPose(const Motion& motion, uint32_t frame) {
+  Motion rest;
+  rest.skeleton = motion.skeleton;
+  rest.frame_time = motion.frame_time;
+  rest.frame_count = 1;
+  rest.rotations.assign(motion.joint_count(), Quat::Identity());
+  if (frame < motion.frame_count) {
+    const auto first = motion.translations.begin() + size_t{frame} * motion.translated_count();
+    rest.translations.assign(first, first + motion.translated_count());
+  } else {
+    rest.translations.assign(motion.translated_count(), Vec3{});
   }
-  for (const EndSite& site : skeleton.end_sites()) {
-    low = std::min(low, y[site.parent] + site.offset.y);
-    high = std::max(high, y[site.parent] + site.offset.y);
+  return rest;
+}
+
+double RestPoseHeight(const Motion& motion) {
+  const Skeleton& skeleton = *motion.skeleton;
+  const Motion rest = RestPose(motion, motion.frame_count);  // no such frame: channels 0
+  std::vector<Vec3> positions(skeleton.joint_count()), sites(skeleton.end_sites().size());
+  std::vector<Quat> rotations(skeleton.joint_count());
+  GlobalPose(rest, 0, positions, rotations);
+  EndSitePositions(skeleton, positions, rotations, sites);
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (const std::vector<Vec3>* points : {&positions, &sites}) {
+    for (const Vec3& p : *points) {
+      low = std::min(low, double{p.y});
+      high = std::max(high, double{p.y});
+    }
   }
   return high - low;
 }
@@ -76,7 +94,7 @@ Result<AppliedUnit> ResolveUnit(const Motion& motion, MotionFileFormat format,
     }
     return Status::InvalidArgument("--unit '" + options.unit + "' is not one of " + UnitNames());
   }
-  const double height = RestPoseHeight(*motion.skeleton);
+  const double height = RestPoseHeight(motion);
   const NamedUnit* detected = DetectedUnit(height);
   if (format == MotionFileFormat::kGltf || format == MotionFileFormat::kGlb) {
     if (detected == nullptr) {

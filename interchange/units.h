@@ -19,9 +19,15 @@ struct AppliedUnit {
   double metres_per_unit = 1.0;
 };
 
-// The height of the rest pose (every rotation the identity, position channels
-// 0): the largest minus the smallest y of the joints and End Sites.
-double RestPoseHeight(const Skeleton& skeleton);
+// One frame of `motion`'s skeleton with every rotation the identity and the
+// position channels of frame `frame` (0 when the motion has no such frame):
+// the rest pose whose world positions are the forward kinematics of
+// include/mocapdb/kinematics.h, like every other pose.
+Motion RestPose(const Motion& motion, uint32_t frame);
+
+// The height of the rest pose with position channels 0: the largest minus the
+// smallest y of the joints and End Sites.
+double RestPoseHeight(const Motion& motion);
 
 // The scale and unit for writing `motion` as `format` (`source` names it in errors).
 Result<AppliedUnit> ResolveUnit(const Motion& motion, MotionFileFormat format,
