@@ -1,6 +1,9 @@
 """Motion files out and world positions from Python (spec/interchange.md): motion.positions,
 motion.export / mocapdb.write, mocapdb.read, and the BVH -> npz -> numpy round trip."""
 
+import os
+import pathlib
+import shutil
 import subprocess
 
 import numpy as np
@@ -21,6 +24,19 @@ def geodesic(a, b):
     ry = -aw * by + ax * bz + ay * bw - az * bx
     rz = -aw * bz - ax * by + ay * bx + az * bw
     return 2 * np.arctan2(np.sqrt(rx * rx + ry * ry + rz * rz), np.abs(rw))
+
+
+def validate_gltf(path):
+    """The Khronos glTF Validator (tests/interchange/gltf_validate.js): no error, no warning;
+    skips the calling test when node or the validator is absent."""
+    script = pathlib.Path(os.environ.get("MOCAPDB_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
+    script = script / "tests" / "interchange" / "gltf_validate.js"
+    if shutil.which("node") is None:
+        pytest.skip("node is not installed: glTF validation skipped")
+    run = subprocess.run(["node", str(script), str(path)], capture_output=True, text=True)
+    if run.returncode == 77:
+        pytest.skip(run.stderr.strip())
+    assert run.returncode == 0, run.stdout + run.stderr
 
 
 def test_positions_of_a_subset_and_range_equal_the_whole(db):
@@ -89,6 +105,7 @@ def test_write_chooses_the_format_and_refuses_unknown_extensions(db, tmp_path):
     with pytest.raises(mocapdb.Error, match="--force"):
         db["chain"].export(tmp_path / "c.glb", unit="cm")
     db["chain"].export(tmp_path / "c.glb", unit="cm", force=True)
+    validate_gltf(tmp_path / "c.glb")
 
 
 def test_read_names_the_file_of_an_unreadable_extension(tmp_path):
