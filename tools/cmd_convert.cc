@@ -97,7 +97,7 @@ int RunConvert(const std::vector<std::string>& argv) {
   if (!format.ok()) {
     return UsageError("convert", std::string(format.status().message()), kUsage.c_str());
   }
-  auto writer = WriterOptionsOf(args);
+  auto writer = WriterOptionsOf(args, *format);
   if (!writer.ok()) {
     return UsageError("convert", std::string(writer.status().message()), kUsage.c_str());
   }

@@ -56,7 +56,7 @@ int RunExport(const std::vector<std::string>& argv) {
   auto format = OutputFormatOf(args, out);
   if (!format.ok())
     return UsageError("export", std::string(format.status().message()), kUsage.c_str());
-  auto writer = WriterOptionsOf(args);
+  auto writer = WriterOptionsOf(args, *format);
   if (!writer.ok())
     return UsageError("export", std::string(writer.status().message()), kUsage.c_str());
   writer->source = args.positional()[1];

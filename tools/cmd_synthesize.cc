@@ -164,7 +164,7 @@ Result<uint32_t> FirstCompleteFrame(const PoseIndex& index, const MotionRef& mot
 Status WriteSynthesized(const Motion& motion, const Args& args, const std::string& out,
                         const OutputFileOptions& output) {
   MOCAPDB_ASSIGN_OR_RETURN(MotionFileFormat format, OutputFormatOf(args, out));
-  MOCAPDB_ASSIGN_OR_RETURN(MotionFileOptions writer, WriterOptionsOf(args));
+  MOCAPDB_ASSIGN_OR_RETURN(MotionFileOptions writer, WriterOptionsOf(args, format));
   writer.source = std::filesystem::path(out).stem().string();
   return WriteMotionFile(motion, format, out, writer, output);
 }
@@ -318,7 +318,7 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   }
   auto format = OutputFormatOf(args, out);
   if (!format.ok()) return UsageError("synthesize", std::string(format.status().message()), kUsage);
-  if (auto writer = WriterOptionsOf(args); !writer.ok()) {
+  if (auto writer = WriterOptionsOf(args, *format); !writer.ok()) {
     return UsageError("synthesize", std::string(writer.status().message()), kUsage);
   }
   for (const std::string& target : OutputPathsOf(*format, out)) {

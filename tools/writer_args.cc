@@ -20,7 +20,29 @@ Result<MotionFileFormat> OutputFormatOf(const Args& args, const std::string& pat
   return FormatOfPath(path);
 }
 
-Result<MotionFileOptions> WriterOptionsOf(const Args& args) {
+namespace {
+
+// Each option that only one kind of file takes, and that kind.
+Status CheckOptionsApply(const Args& args, MotionFileFormat format) {
+  const bool gltf = format == MotionFileFormat::kGltf || format == MotionFileFormat::kGlb;
+  if (args.Has("mesh") && !gltf) return Status::InvalidArgument("--mesh is for gltf and glb");
+  if (args.Has("positions") && format != MotionFileFormat::kNpz) {
+    return Status::InvalidArgument("--positions is for npz (csv has --csv positions)");
+  }
+  if (args.Has("csv") && format != MotionFileFormat::kCsv) {
+    return Status::InvalidArgument("--csv is for csv");
+  }
+  if ((args.Has("unit") || args.Has("scale")) && format == MotionFileFormat::kBvh) {
+    return Status::InvalidArgument(
+        "--unit and --scale are for gltf, glb, npz and csv (BVH keeps the source's units)");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<MotionFileOptions> WriterOptionsOf(const Args& args, MotionFileFormat format) {
+  MOCAPDB_RETURN_IF_ERROR(CheckOptionsApply(args, format));
   MotionFileOptions options;
   if (auto unit = args.Value("unit")) options.unit = *unit;
   if (auto scale = args.Value("scale")) {

@@ -22,7 +22,8 @@ extern const char kWriterOptionsUsage[];
 // the formats (a usage error for the caller: exit 2).
 Result<MotionFileFormat> OutputFormatOf(const Args& args, const std::string& path);
 
-// The writer options given in `args` (errors are usage errors).
-Result<MotionFileOptions> WriterOptionsOf(const Args& args);
+// The writer options given in `args`, checked against the format they are
+// for (--mesh with csv, --unit with bvh, ...: errors are usage errors).
+Result<MotionFileOptions> WriterOptionsOf(const Args& args, MotionFileFormat format);
 
 }  // namespace mocapdb::cli

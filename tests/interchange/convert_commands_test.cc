@@ -48,6 +48,20 @@ TEST(ExportCommand, AnUnknownExtensionIsAUsageErrorListingTheFormatsAndWritesNot
   EXPECT_EQ(ReadFileOrDie(out).substr(0, 9), "HIERARCHY");
 }
 
+TEST(ExportCommand, AnOptionForAnotherFormatIsAUsageError) {
+  Fixture f;
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"w.bvh", "--unit", "cm"},
+                                                {"w.csv", "--mesh"},
+                                                {"w.glb", "--csv", "rotations", "--unit", "cmu"},
+                                                {"w.csv", "--positions"}}) {
+    std::vector<std::string> argv = {"export", f.db, "walk", (f.dir / extra[0]).string()};
+    argv.insert(argv.end(), extra.begin() + 1, extra.end());
+    CommandResult result = RunMocapdb(argv);
+    EXPECT_EQ(result.exit_code, 2) << extra[0] << " " << extra[1] << ": " << result.err;
+    EXPECT_FALSE(std::filesystem::exists(f.dir / extra[0]));
+  }
+}
+
 TEST(ExportCommand, EachExtensionGetsItsWriter) {
   Fixture f;
   for (const char* name : {"w.bvh", "w.gltf", "w.glb", "w.npz", "w.CSV"}) {
