@@ -75,6 +75,11 @@ mocapdb_test_dir(generated_corpus mocapdb_generated_corpus)
 mocapdb_test_dir(cli mocapdb mocapdb_generated_corpus)
 mocapdb_test_dir(reliability mocapdb mocapdb_database_test_support)
 mocapdb_test_dir(server mocapdb_server mocapdb_generated_corpus)
+mocapdb_test_dir(interchange mocapdb mocapdb_generated_corpus)
+if(TARGET interchange_tests)
+  # The validator script and .tools/ are found from the source tree.
+  target_compile_definitions(interchange_tests PRIVATE MOCAPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 # The baselines of bench/ (built only with MOCAPDB_BUILD_BENCH): the BaseX client and
 # PhaseXQuery against a real BaseX server, skipped with the reason when none can start.
 mocapdb_test_dir(bench mocapdb_baselines)
@@ -106,6 +111,12 @@ if(Python3_Interpreter_FOUND)
       COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/bench/report_test.py)
     set_tests_properties(Bench.ReportWritesTheCommittedSectionsAgain PROPERTIES TIMEOUT 120)
   endif()
+  # An exported .glb played by three.js (Debian's libjs-three GLTFLoader) in the same browser.
+  add_test(NAME Interchange.ThreeJsPlaysTheGlbAsMocapdbComputesIt
+    COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/interchange/threejs_test.py
+            --mocapdb $<TARGET_FILE:mocapdb_cli> --data ${MOCAPDB_SHARED_DATA})
+  set_tests_properties(Interchange.ThreeJsPlaysTheGlbAsMocapdbComputesIt PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
 
 # The Python module's pytest suite (tests/python), with the build's module first on the path

@@ -48,6 +48,10 @@
 #include "mocapdb/feature_store.h"
 #include "mocapdb/pose_index.h"
 
+// Forward kinematics and motion files in other formats
+#include "mocapdb/kinematics.h"
+#include "mocapdb/motion_files.h"
+
 // Synthesis and its evaluation
 #include "mocapdb/ground_path.h"
 #include "mocapdb/motion_evaluation.h"
