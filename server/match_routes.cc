@@ -19,10 +19,6 @@
 namespace mocapdb::server::internal {
 namespace {
 
-// The largest |bias|: far beyond any cost of normalised features, and well
-// inside float32.
-constexpr double kMaxBias = 1e6;
-
 // The parameter `name` as an unsigned number no larger than `max`, or
 // `fallback` when absent.
 Result<uint64_t> UnsignedParam(const RequestTarget& target, const char* name, uint64_t fallback,
@@ -54,11 +50,7 @@ Status ParseMatchOptions(const Catalog& catalog, const ServerLimits& limits,
   options->budget = std::chrono::microseconds(std::min(budget_us, limit_us));
   if (const std::optional<std::string> bias = target.Param("bias")) {
     MOCAPDB_ASSIGN_OR_RETURN(double value, cli::ParseDouble(*bias, "bias"));
-    // NaN or a bias far past any cost gave costs of null or -1e30.
-    if (!std::isfinite(value) || std::abs(value) > kMaxBias) {
-      return Status::InvalidArgument("bias " + *bias +
-                                     ": must be a finite number from -1e6 to 1e6");
-    }
+    MOCAPDB_RETURN_IF_ERROR(CheckContinuationBias(value, "bias"));
     options->continuation_bias = static_cast<float>(value);
   }
   if (const std::optional<std::string> query = target.Param("query")) {

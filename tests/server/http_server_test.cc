@@ -248,8 +248,8 @@ TEST_F(ServerTest, BadMatchParametersAre4xxNamingTheParameter) {
       {"/api/match?after=synth_0001%4010&k=x", 400, "k"},
       {"/api/match?after=synth_0001%4010&bias=nan%3F", 400, "bias"},
       // Parsed, but not a cost: null or -1e30 costs before.
-      {"/api/match?after=synth_0001%4010&bias=nan", 400, "bias nan: must be a finite number"},
-      {"/api/match?after=synth_0001%4010&bias=inf", 400, "bias inf: must be a finite number"},
+      {"/api/match?after=synth_0001%4010&bias=nan", 400, "finite number from -1e6 to 1e6, not nan"},
+      {"/api/match?after=synth_0001%4010&bias=inf", 400, "finite number from -1e6 to 1e6, not inf"},
       {"/api/match?after=synth_0001%4010&bias=-1e30", 400, "from -1e6 to 1e6"},
       {"/api/match?after=synth_0001%4010&query=Nope%3DX", 400, "Nope"},
       {"/api/match?after=synth_0001%4010&query=%28", 400, "query:1:"},
