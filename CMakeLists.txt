@@ -32,6 +32,9 @@ find_package(XercesC REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# FBX, glTF and Collada in (scene_import/ only): Debian's assimp CMake package names targets it
+# does not define (draco::draco), so it is found through its pkg-config file.
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 
 if(MOCAPDB_SANITIZE)
   add_compile_options(-fsanitize=${MOCAPDB_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -52,6 +55,7 @@ add_subdirectory(bvh)
 add_subdirectory(format)
 add_subdirectory(engine)
 add_subdirectory(import)
+add_subdirectory(scene_import)
 add_subdirectory(query)
 add_subdirectory(select)
 

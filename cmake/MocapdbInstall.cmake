@@ -12,7 +12,7 @@ install(TARGETS mocapdb ${modules} EXPORT mocapdbTargets
 set(MOCAPDB_PUBLIC_HEADERS
   status.h output_file.h
   quaternion.h skeleton.h motion.h
-  bvh_reader.h bvh_writer.h
+  bvh_reader.h bvh_writer.h scene_reader.h
   layout.h motion_view.h database.h database_snapshot.h sample.h
   annotation.h annotation_import.h phase_index.h phase_query.h
   frame_distance.h motion_window.h dtw.h motion_store.h candidate_source.h selector.h synthesis.h

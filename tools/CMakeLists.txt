@@ -24,4 +24,5 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
 add_executable(mocapdb_cli main.cc progress.cc ${cli_sources})
 set_target_properties(mocapdb_cli PROPERTIES OUTPUT_NAME mocapdb)
 mocapdb_warnings(mocapdb_cli)
-target_link_libraries(mocapdb_cli PRIVATE mocapdb mocapdb_cli_common mocapdb_server mocapdb_synth)
+target_link_libraries(mocapdb_cli PRIVATE mocapdb mocapdb_cli_common mocapdb_server mocapdb_synth
+                      mocapdb_scene_import)
