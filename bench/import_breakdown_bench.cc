@@ -50,9 +50,9 @@ void BM_ParseOnly(benchmark::State& state) {
   for (auto _ : state) {
     internal::ParallelParser parser(files, jobs);
     for (size_t i = 0; i < files.size(); ++i) {
-      Result<BvhDocument> parsed = parser.Take(i);
+      Result<std::vector<FileMotion>> parsed = parser.Take(i);
       if (!parsed.ok()) return state.SkipWithError(parsed.status().ToString().c_str());
-      benchmark::DoNotOptimize(parsed->motion.rotations.data());
+      benchmark::DoNotOptimize(parsed->front().motion.rotations.data());
     }
   }
   state.SetBytesProcessed(static_cast<int64_t>(TotalBytes(files) * state.iterations()));

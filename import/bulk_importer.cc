@@ -49,12 +49,12 @@ Result<ImportReport> ImportFiles(Database* db, const std::vector<InputFile>& inp
 
   const uint64_t stored_before = db->Stats().motion_count;
   uint64_t done_bytes = 0, batch_bytes = 0, batch_files = 0;
-  internal::ParallelParser parser(inputs, jobs);
+  internal::ParallelParser parser(inputs, jobs, options.formats);
   for (size_t i = 0; i < inputs.size(); ++i) {
     const InputFile& input = inputs[i];
     ImportedFile outcome;
     outcome.input = &input;
-    Result<BvhDocument> parsed = [&] {
+    Result<std::vector<FileMotion>> parsed = [&] {
       Stopwatch wait(&report.times.wait);
       return parser.Take(i);
     }();
@@ -62,21 +62,34 @@ Result<ImportReport> ImportFiles(Database* db, const std::vector<InputFile>& inp
     if (!parsed.ok()) {
       outcome.status = parsed.status();
     } else {
-      outcome.warnings = std::move(parsed->warnings);
-      outcome.frames = parsed->motion.frame_count;
+      for (FileMotion& motion : *parsed) {
+        outcome.warnings.insert(outcome.warnings.end(),
+                                std::make_move_iterator(motion.warnings.begin()),
+                                std::make_move_iterator(motion.warnings.end()));
+        outcome.frames += motion.motion.frame_count;
+      }
       report.warnings += outcome.warnings.size();
       report.warned_files += outcome.warnings.empty() ? 0 : 1;
       Stopwatch put(&report.times.put);
-      outcome.status =
-          db->Put(input.key, parsed->motion, options.layout, options.replace, outcome.warnings);
-      if (outcome.status.ok() && options.stage_with_motion) {
-        MOCAPDB_RETURN_IF_ERROR(
-            options.stage_with_motion(db, input.key, parsed->motion, &outcome.warnings));
+      // Every motion of the file is tried; the file's status is its first failure.
+      for (FileMotion& motion : *parsed) {
+        const std::string key = input.key + motion.key_suffix;
+        Status stored =
+            db->Put(key, motion.motion, options.layout, options.replace, outcome.warnings);
+        if (stored.ok() && options.stage_with_motion) {
+          MOCAPDB_RETURN_IF_ERROR(
+              options.stage_with_motion(db, key, motion.motion, &outcome.warnings));
+        }
+        if (stored.ok()) {
+          ++outcome.motions;
+          report.frames += motion.motion.frame_count;
+        } else if (outcome.status.ok()) {
+          outcome.status = parsed->size() == 1 ? stored : stored.WithContext(key);
+        }
       }
     }
-    if (outcome.status.ok()) {
-      ++report.motions;
-      report.frames += outcome.frames;
+    if (outcome.motions > 0) {
+      report.motions += outcome.motions;
       report.bytes_in += input.bytes;
       batch_bytes += input.bytes;
       ++batch_files;

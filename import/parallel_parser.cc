@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -64,8 +66,32 @@ Result<BvhDocument> ReadAndParseBvh(const InputFile& input, ParseTimes* times) {
   return parsed;
 }
 
-ParallelParser::ParallelParser(const std::vector<InputFile>& inputs, unsigned jobs)
-    : inputs_(inputs), results_(inputs.size()), window_(2 * size_t{jobs} + 2) {
+Result<std::vector<FileMotion>> ReadMotionFile(const InputFile& input,
+                                               const std::vector<MotionFileFormat>& formats,
+                                               ParseTimes* times) {
+  std::string extension = input.path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const MotionFileFormat& format : formats) {
+    if (format.extension != extension) continue;
+    const auto start = std::chrono::steady_clock::now();
+    Result<std::vector<FileMotion>> motions = format.read(input.path.string());
+    times->parse_seconds += SecondsSince(start);
+    return motions;
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(BvhDocument parsed, ReadAndParseBvh(input, times));
+  std::vector<FileMotion> motions(1);
+  motions[0].motion = std::move(parsed.motion);
+  motions[0].warnings = std::move(parsed.warnings);
+  return motions;
+}
+
+ParallelParser::ParallelParser(const std::vector<InputFile>& inputs, unsigned jobs,
+                               std::vector<MotionFileFormat> formats)
+    : inputs_(inputs),
+      formats_(std::move(formats)),
+      results_(inputs.size()),
+      window_(2 * size_t{jobs} + 2) {
   for (unsigned i = 0; i < jobs; ++i) threads_.emplace_back([this] { Work(); });
 }
 
@@ -78,10 +104,10 @@ ParallelParser::~ParallelParser() {
   for (std::thread& thread : threads_) thread.join();
 }
 
-Result<BvhDocument> ParallelParser::Take(size_t i) {
+Result<std::vector<FileMotion>> ParallelParser::Take(size_t i) {
   std::unique_lock<std::mutex> lock(mutex_);
   ready_.wait(lock, [&] { return results_[i].has_value(); });
-  Result<BvhDocument> result = std::move(*results_[i]);
+  Result<std::vector<FileMotion>> result = std::move(*results_[i]);
   results_[i].reset();
   consumed_ = i + 1;
   ready_.notify_all();
@@ -104,7 +130,7 @@ void ParallelParser::Work() {
       i = next_++;
     }
     ParseTimes spent;
-    Result<BvhDocument> parsed = ReadAndParseBvh(inputs_[i], &spent);
+    Result<std::vector<FileMotion>> parsed = ReadMotionFile(inputs_[i], formats_, &spent);
     std::lock_guard<std::mutex> lock(mutex_);
     times_.read_seconds += spent.read_seconds;
     times_.parse_seconds += spent.parse_seconds;

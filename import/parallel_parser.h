@@ -1,6 +1,7 @@
-// Reads and parses BVH files on a pool of threads, at most a window of files
-// ahead of the consumer, handing the results out in input order. Internal to
-// import/ (the bulk importer's producer side).
+// Reads and parses input files on a pool of threads, at most a window of files
+// ahead of the consumer, handing the results out in input order: BVH by the BVH
+// reader, other extensions by the reader ImportOptions::formats gives for them.
+// Internal to import/ (the bulk importer's producer side).
 #pragma once
 
 #include <condition_variable>
@@ -10,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "mocapdb/bulk_importer.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/input_files.h"
 
@@ -19,19 +21,21 @@ namespace mocapdb::internal {
 // each call, so waiting for the disk counts as reading).
 struct ParseTimes {
   double read_seconds = 0;   // open, fstat, read the whole file
-  double parse_seconds = 0;  // ReadBvh: text to skeleton, quaternions, warnings
+  double parse_seconds = 0;  // ReadBvh: text to skeleton, quaternions, warnings;
+                             // other formats: their whole reader (read included)
 };
 
 class ParallelParser {
  public:
   // REQUIRES: jobs >= 1; `inputs` outlives the parser.
-  ParallelParser(const std::vector<InputFile>& inputs, unsigned jobs);
+  ParallelParser(const std::vector<InputFile>& inputs, unsigned jobs,
+                 std::vector<MotionFileFormat> formats = {});
   ~ParallelParser();
   ParallelParser(const ParallelParser&) = delete;
   ParallelParser& operator=(const ParallelParser&) = delete;
 
-  // The parse of input i. REQUIRES: i = 0, 1, 2, ... in turn.
-  Result<BvhDocument> Take(size_t i);
+  // The motions of input i. REQUIRES: i = 0, 1, 2, ... in turn.
+  Result<std::vector<FileMotion>> Take(size_t i);
   // Totals so far (complete once every input has been taken).
   ParseTimes times() const;
 
@@ -39,7 +43,8 @@ class ParallelParser {
   void Work();
 
   const std::vector<InputFile>& inputs_;
-  std::vector<std::optional<Result<BvhDocument>>> results_;
+  const std::vector<MotionFileFormat> formats_;
+  std::vector<std::optional<Result<std::vector<FileMotion>>>> results_;
   size_t window_;
   size_t next_ = 0;
   size_t consumed_ = 0;
@@ -53,5 +58,11 @@ class ParallelParser {
 // Reads a regular file whole (refusing devices, FIFOs and files above
 // 4 GiB), then parses it. Exposed for the benchmark of parse alone.
 Result<BvhDocument> ReadAndParseBvh(const InputFile& input, ParseTimes* times);
+
+// The motions of one input: through the format's reader for its extension, else
+// ReadAndParseBvh.
+Result<std::vector<FileMotion>> ReadMotionFile(const InputFile& input,
+                                               const std::vector<MotionFileFormat>& formats,
+                                               ParseTimes* times);
 
 }  // namespace mocapdb::internal

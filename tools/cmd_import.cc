@@ -1,5 +1,7 @@
-// mocapdb import: BVH files into a database through the library's bulk
-// importer (mocapdb/bulk_importer.h): keys, warnings and errors printed here.
+// mocapdb import: BVH, FBX, glTF and Collada files into a database through the
+// library's bulk importer (mocapdb/bulk_importer.h), which is handed the scene
+// reader (mocapdb/scene_reader.h) for the formats other than BVH: keys, warnings
+// and errors printed here.
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -9,6 +11,7 @@
 #include "mocapdb/bulk_importer.h"
 #include "mocapdb/database.h"
 #include "mocapdb/input_files.h"
+#include "mocapdb/scene_reader.h"
 #include "select/feature_store.h"
 #include "tools/args.h"
 #include "tools/command.h"
@@ -22,14 +25,16 @@ namespace {
 constexpr char kUsage[] =
     "usage: mocapdb import DB FILES_OR_DIRS... [--layout L] [--compress C] [--jobs N]\n"
     "                      [--replace] [--key-from R] [--key-prefix P] [--stats]\n"
-    "                      [--no-features]\n"
+    "                      [--no-features] [--unit U]\n"
     "\n"
-    "Reads BVH files (directories are searched recursively for *.bvh; links to\n"
+    "Reads BVH, FBX, glTF (.gltf with its buffers, .glb) and Collada (.dae) files\n"
+    "(directories are searched recursively for those extensions; links to\n"
     "directories are not followed) and stores each motion in DB (created if\n"
     "missing). A file found under a directory is keyed by its path relative to\n"
     "that directory without the extension (subject01/walk); a file named\n"
-    "directly by its stem (walk). Two files with one key are an error naming both,\n"
-    "before anything is written.\n"
+    "directly by its stem (walk). A scene file of several animations gives one\n"
+    "motion per animation, keyed KEY#NAME (spec/scene-import.md). Two files with\n"
+    "one key are an error naming both, before anything is written.\n"
     "\n"
     "  --layout L      the access mode: full (default), frame:P, joint or\n"
     "                  joint-frame:P; the paper's FullAccess, ByFrame:P, ByJoint,\n"
@@ -40,6 +45,9 @@ constexpr char kUsage[] =
     "                  are reported and skipped)\n"
     "%s"
     "  --stats         print where the time went (read, parse, store, commit)\n"
+    "  --unit U        the unit of FBX, glTF and Collada motions' positions: m\n"
+    "                  (default), cm, mm or in, converted from the file's own unit\n"
+    "                  (BVH is stored in its file's units, whatever they are)\n"
     "  --no-features   do not compute the motion-matching features (spec/features.md;\n"
     "                  by default each motion's are computed with the database's\n"
     "                  feature schema, or the default one, and committed with it; a\n"
@@ -59,6 +67,14 @@ constexpr char kUsage[] =
     "imported, 1 if any failed or the database cannot be written, 2 on a usage\n"
     "error.\n";
 
+std::optional<double> MetresPerUnit(const std::string& unit) {
+  if (unit == "m") return 1.0;
+  if (unit == "cm") return 0.01;
+  if (unit == "mm") return 0.001;
+  if (unit == "in") return 0.0254;
+  return std::nullopt;
+}
+
 void PrintStats(const ImportReport& report) {
   const ImportTimes& t = report.times;
   std::printf("import stats (%u parser threads, %llu commits):\n", t.jobs,
@@ -69,7 +85,7 @@ void PrintStats(const ImportReport& report) {
   std::printf("  store thread:   waiting for parses %.3f s, put %.3f s, commit %.3f s\n", t.wait,
               t.put, t.commit);
   if (t.wall > 0) {
-    std::printf("  BVH in          %8.1f MB/s\n",
+    std::printf("  files in        %8.1f MB/s\n",
                 static_cast<double>(report.bytes_in) / 1e6 / t.wall);
   }
 }
@@ -81,7 +97,7 @@ int RunImport(const std::vector<std::string>& argv) {
     return text;
   }();
   Args args({"replace", "stats", "no-features"},
-            {"layout", "compress", "jobs", "key-from", "key-prefix"});
+            {"layout", "compress", "jobs", "key-from", "key-prefix", "unit"});
   args.Rename("mode", "layout");
   if (auto exit = ParseArgsOrExit("import", usage.c_str(), argv, &args)) return *exit;
   if (args.positional().size() < 2) {
@@ -104,12 +120,35 @@ int RunImport(const std::vector<std::string>& argv) {
     options.jobs = static_cast<unsigned>(*parsed);
   }
   options.replace = args.Has("replace");
+  SceneReadOptions scene_options;
+  if (auto unit = args.Value("unit")) {
+    auto metres = MetresPerUnit(*unit);
+    if (!metres)
+      return UsageError("import", "--unit " + *unit + ": expected m, cm, mm or in", usage.c_str());
+    scene_options.metres_per_unit = *metres;
+  }
+  for (std::string_view extension : kSceneExtensions) {
+    options.formats.push_back(
+        {std::string(extension),
+         [scene_options](const std::string& path) -> Result<std::vector<FileMotion>> {
+           MOCAPDB_ASSIGN_OR_RETURN(std::vector<SceneMotion> read,
+                                    ReadSceneFile(path, scene_options));
+           std::vector<FileMotion> motions;
+           for (SceneMotion& scene : read) {
+             motions.push_back(
+                 {std::move(scene.key_suffix), std::move(scene.motion), std::move(scene.warnings)});
+           }
+           return motions;
+         }});
+  }
   auto rule = ParseKeyRule(args);
   if (!rule.ok()) return UsageError("import", std::string(rule.status().message()), usage.c_str());
 
   const std::string& db_path = args.positional()[0];
+  std::vector<std::string_view> extensions(kBvhExtensions.begin(), kBvhExtensions.end());
+  extensions.insert(extensions.end(), kSceneExtensions.begin(), kSceneExtensions.end());
   InputSet inputs = CollectInputFiles({args.positional().begin() + 1, args.positional().end()},
-                                      kBvhExtensions, *rule);
+                                      extensions, *rule);
   for (const InputProblem& problem : inputs.problems) {
     std::fprintf(stderr, "mocapdb import: %s (skipped)\n", problem.Message().c_str());
   }
@@ -171,8 +210,8 @@ int RunImport(const std::vector<std::string>& argv) {
 
   DatabaseStats stats = (*db)->Stats();
   std::printf(
-      "imported %llu motions (%llu frames) from %zu files as %s: %s of BVH in, database %s "
-      "(%s, %.3f of the BVH text); %llu warnings in %llu files\n",
+      "imported %llu motions (%llu frames) from %zu files as %s: %s of files in, database %s "
+      "(%s, %.3f of the input); %llu warnings in %llu files\n",
       static_cast<unsigned long long>(report->motions),
       static_cast<unsigned long long>(report->frames), inputs.files.size(),
       LayoutName(options.layout).c_str(), Megabytes(report->bytes_in).c_str(), db_path.c_str(),
@@ -195,7 +234,9 @@ int RunImport(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-MOCAPDB_COMMAND(import, "import", "store BVH files in a database (parallel parse, batched commits)",
-                RunImport);
+MOCAPDB_COMMAND(
+    import, "import",
+    "store BVH, FBX, glTF and Collada files in a database (parallel parse, batched commits)",
+    RunImport);
 
 }  // namespace mocapdb::cli

@@ -1,5 +1,8 @@
 // ImportFiles: many BVH files into a Database, the way `mocapdb import` does
 // it (spec/keys.md for the keys, spec/limits.md section 4 for the batches).
+// Other file formats come in through ImportOptions::formats, a reader per
+// extension (`mocapdb import` hands it mocapdb/scene_reader.h for FBX, glTF and
+// Collada), so this library itself reads BVH only and links no importer.
 //
 //   auto inputs = mocapdb::CollectInputFiles({"data/cmu"}, mocapdb::kBvhExtensions, {});
 //   auto report = mocapdb::ImportFiles(db.get(), inputs.files, {.layout = layout});
@@ -34,10 +37,30 @@ namespace mocapdb {
 inline constexpr std::string_view kBvhExtensionList[] = {".bvh"};
 inline constexpr std::span<const std::string_view> kBvhExtensions = kBvhExtensionList;
 
+// One motion of an input file: a BVH file holds one; a scene file one per
+// animation, each keyed by the file's key plus its suffix ("#Take 001").
+struct FileMotion {
+  std::string key_suffix;
+  Motion motion;
+  std::vector<std::string> warnings;
+};
+
+// Reads every motion of the file at `path`; an error names the path. Called on
+// the parser threads, several at once: it must be thread-safe.
+using MotionFileReader = std::function<Result<std::vector<FileMotion>>(const std::string& path)>;
+
+struct MotionFileFormat {
+  std::string extension;  // lower case with the dot: ".fbx"
+  MotionFileReader read;
+};
+
 struct ImportOptions {
   Layout layout;
   unsigned jobs = 0;     // parser threads; 0 = the number of CPUs
   bool replace = false;  // replace motions already stored under a key
+  // Readers for files whose extension (case-insensitive) is listed; every other
+  // file is read as BVH.
+  std::vector<MotionFileFormat> formats;
   // Called on the storing thread right after each motion is staged, so that what
   // it stages (such as the motion's pose-search features) lands in the same
   // commit. What it appends to *warnings is reported with the file's warnings;
@@ -50,9 +73,12 @@ struct ImportOptions {
 // One file's outcome, passed to the callback as it is stored (in input order).
 struct ImportedFile {
   const InputFile* input = nullptr;
-  Status status;                      // ok, or why the file was skipped
-  std::vector<std::string> warnings;  // the BVH reader's, "path:line:col: message"
-  uint32_t frames = 0;
+  // ok, or why the file (or, in a file of several motions, the first of them
+  // that failed, named by its key) was skipped
+  Status status;
+  std::vector<std::string> warnings;  // the reader's, "path:line:col: message"
+  uint32_t motions = 0;               // stored from this file
+  uint64_t frames = 0;                // of the motions read
 };
 
 // Where the import's time went (seconds). The parser columns are summed over
@@ -72,7 +98,7 @@ struct ImportReport {
   uint64_t files = 0;
   uint64_t motions = 0;   // stored
   uint64_t frames = 0;    // of the stored motions
-  uint64_t bytes_in = 0;  // BVH bytes of the stored motions
+  uint64_t bytes_in = 0;  // input bytes of the files with a stored motion
   uint64_t warnings = 0;  // over all files read
   uint64_t warned_files = 0;
   std::vector<ImportedFile> failures;  // files skipped, with their status

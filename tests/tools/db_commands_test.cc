@@ -53,7 +53,7 @@ TEST(DbCommands, ImportReportsABadFileImportsTheRestAndSummarizes) {
   EXPECT_TRUE(Contains(result.err, "broken.bvh")) << result.err;
   EXPECT_TRUE(Contains(result.err, "1 of 4 files failed")) << result.err;
   EXPECT_TRUE(Contains(result.out, "imported 3 motions (180 frames)")) << result.out;
-  EXPECT_TRUE(Contains(result.out, "of BVH in")) << result.out;
+  EXPECT_TRUE(Contains(result.out, "of files in")) << result.out;
   EXPECT_FALSE(Contains(result.err, "\r")) << "no progress bar when stderr is not a terminal";
   CommandResult list = RunMocapdb({"list", db});
   EXPECT_EQ(list.exit_code, 0);
