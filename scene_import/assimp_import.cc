@@ -8,7 +8,31 @@
 #include <filesystem>
 #include <memory>
 #include <new>
+#include <stdexcept>
+#include <string>
 #include <system_error>
+
+namespace mocapdb::scene_internal {
+namespace {
+// The last internal check of Assimp that failed on this thread (see below).
+thread_local std::string failed_check;
+}  // namespace
+}  // namespace mocapdb::scene_internal
+
+// Debian's Assimp 5.2.5 is built with ASSIMP_BUILD_DEBUG: its internal checks (ai_assert)
+// call this function, whose own definition prints and aborts the process, and a crafted file
+// reaches them (a truncated .dae: "ai_assert failure in ColladaLoader.cpp(1743): pos <
+// pData.mValues.size()"). Assimp calls it through the dynamic linker, so this definition in
+// the program replaces it: the check throws, and Assimp's own exception region around
+// ReadFile turns that into a failed import ("Unknown exception"; the message is kept here).
+namespace Assimp {
+void aiAssertViolation(const char* expression, const char* file, int line);
+void aiAssertViolation(const char* expression, const char* file, int line) {
+  mocapdb::scene_internal::failed_check = std::string("an internal check failed: ") + expression +
+                                          " (" + file + ":" + std::to_string(line) + ")";
+  throw std::runtime_error(mocapdb::scene_internal::failed_check);
+}
+}  // namespace Assimp
 
 namespace mocapdb::scene_internal {
 namespace {
@@ -66,10 +90,13 @@ constexpr unsigned kPostProcessing = aiProcess_ValidateDataStructure;
 template <typename Read>
 Result<const aiScene*> Guarded(Assimp::Importer& importer, const std::string& source_name,
                                Read read) {
+  failed_check.clear();
   try {
     const aiScene* scene = read();
     if (scene == nullptr) {
-      return Status::InvalidArgument(source_name + ": Assimp: " + importer.GetErrorString());
+      return Status::InvalidArgument(
+          source_name + ": Assimp: " +
+          (failed_check.empty() ? std::string(importer.GetErrorString()) : failed_check));
     }
     if (scene->mRootNode == nullptr) {
       return Status::InvalidArgument(source_name + ": Assimp: the scene has no root node");

@@ -43,8 +43,8 @@ Result<Channels> ReadChannels(const SceneContext& context, const aiAnimation& an
   return channels;
 }
 
-// Section 2: the skin's joints, or the animated nodes with their constant single root
-// peeled off.
+// Section 2: the skin's joints, or the animated nodes and what hangs below them, with a
+// constant single root peeled off.
 std::vector<int32_t> ChooseJoints(const SceneContext& context, const Channels& channels) {
   const size_t count = context.nodes.nodes.size();
   std::vector<bool> marked(count, false);
@@ -54,22 +54,23 @@ std::vector<int32_t> ChooseJoints(const SceneContext& context, const Channels& c
   }
   marked = channels.animated;
   for (;;) {
-    std::vector<int32_t> joints = JointsBetween(context.nodes, marked);
-    if (joints.size() < 2) return joints;
+    std::vector<int32_t> joints = JointsBelow(context.nodes, marked);
+    if (joints.empty()) return joints;
+    const auto top = static_cast<size_t>(joints.front());
+    // Every joint hangs below the first unless a later one is a root too.
     std::vector<bool> is_joint(count, false);
     for (int32_t j : joints) is_joint[static_cast<size_t>(j)] = true;
-    // The topmost joint is the first; it is the only root if no later joint lacks a joint
-    // ancestor.
-    size_t roots = 0;
-    for (int32_t j : joints) {
-      int32_t up = context.nodes.nodes[static_cast<size_t>(j)].parent;
-      while (up >= 0 && !is_joint[static_cast<size_t>(up)]) {
-        up = context.nodes.nodes[static_cast<size_t>(up)].parent;
-      }
-      roots += up < 0 ? 1 : 0;
+    bool single_root = true;
+    for (size_t k = 1; k < joints.size() && single_root; ++k) {
+      const int32_t parent = context.nodes.nodes[static_cast<size_t>(joints[k])].parent;
+      single_root = parent >= 0 && is_joint[static_cast<size_t>(parent)];
     }
-    const auto top = static_cast<size_t>(joints.front());
-    if (roots != 1 || !marked[top] || !channels.tracks[top].HoldsOneValue()) return joints;
+    const bool another_animated = std::any_of(joints.begin() + 1, joints.end(), [&](int32_t j) {
+      return marked[static_cast<size_t>(j)];
+    });
+    if (!single_root || !another_animated || !channels.tracks[top].HoldsOneValue()) {
+      return joints;
+    }
     marked[top] = false;
   }
 }

@@ -1,6 +1,9 @@
 #include "scene_import/scene_nodes.h"
 
+#include <assimp/material.h>
+
 #include <algorithm>
+#include <string_view>
 #include <utility>
 
 namespace mocapdb::scene_internal {
@@ -28,11 +31,24 @@ SceneNodes FlattenNodes(const aiNode& root) {
   return flat;
 }
 
+namespace {
+
+bool IsPlaceholder(const aiScene& scene, const aiMesh& mesh) {
+  if (mesh.mMaterialIndex >= scene.mNumMaterials) return false;
+  const aiMaterial* material = scene.mMaterials[mesh.mMaterialIndex];
+  aiString name;
+  return material != nullptr && material->Get(AI_MATKEY_NAME, name) == aiReturn_SUCCESS &&
+         std::string_view(name.C_Str()) == "SkeletonMaterial";
+}
+
+}  // namespace
+
 std::vector<int32_t> SkinNodes(const aiScene& scene, const SceneNodes& nodes,
                                std::vector<std::string>* missing) {
   std::vector<bool> seen(nodes.nodes.size(), false);
   for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
     const aiMesh* mesh = scene.mMeshes[m];
+    if (mesh == nullptr || IsPlaceholder(scene, *mesh)) continue;
     for (unsigned b = 0; mesh != nullptr && b < mesh->mNumBones; ++b) {
       const int32_t node = nodes.Find(mesh->mBones[b]->mName);
       if (node < 0) {
@@ -67,6 +83,18 @@ std::vector<int32_t> JointsBetween(const SceneNodes& nodes, const std::vector<bo
     const bool parent_above = parent >= 0 && above[static_cast<size_t>(parent)];
     if (parent_above) above[i] = true;
     if (marked[i] || (parent_above && child_below[i])) joints.push_back(static_cast<int32_t>(i));
+  }
+  return joints;
+}
+
+std::vector<int32_t> JointsBelow(const SceneNodes& nodes, const std::vector<bool>& marked) {
+  std::vector<bool> joint(nodes.nodes.size(), false);
+  std::vector<int32_t> joints;
+  for (size_t i = 0; i < nodes.nodes.size(); ++i) {
+    const int32_t parent = nodes.nodes[i].parent;
+    const bool below_joint = parent >= 0 && joint[static_cast<size_t>(parent)];
+    joint[i] = marked[i] || (below_joint && nodes.nodes[i].node->mNumMeshes == 0);
+    if (joint[i]) joints.push_back(static_cast<int32_t>(i));
   }
   return joints;
 }

@@ -25,12 +25,19 @@ struct SceneNodes {
 SceneNodes FlattenNodes(const aiNode& root);
 
 // Node indices of the bones of every mesh (the skin's joints), in node order, without
-// repeats; a bone naming no node is reported in *missing.
+// repeats; a bone naming no node is reported in *missing. The placeholder mesh Assimp makes
+// for a file with motion but no geometry (SkeletonMeshBuilder, material "SkeletonMaterial",
+// a bone per node) is not a skin.
 std::vector<int32_t> SkinNodes(const aiScene& scene, const SceneNodes& nodes,
                                std::vector<std::string>* missing);
 
-// The joints for the `marked` nodes: the marked ones and every node on a path between two of
-// them, in node order.
+// The joints of a skin: the `marked` nodes and every node on a path between two of them, in
+// node order.
 std::vector<int32_t> JointsBetween(const SceneNodes& nodes, const std::vector<bool>& marked);
+
+// The joints without a skin: the `marked` (animated) nodes and every node below one of them,
+// except a node that carries a mesh and is not marked itself (with what hangs below it), in
+// node order.
+std::vector<int32_t> JointsBelow(const SceneNodes& nodes, const std::vector<bool>& marked);
 
 }  // namespace mocapdb::scene_internal
