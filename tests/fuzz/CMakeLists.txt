@@ -10,6 +10,10 @@ foreach(source ${fuzz_sources})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-  # The read path only: nothing here needs select/ (keeps the fuzz build short).
+  # The read path only: nothing here needs select/ (keeps the fuzz build short); the scene
+  # reader (and so Assimp) only for its own target.
   target_link_libraries(${name} PRIVATE mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_query)
+  if(name STREQUAL "scene_reader_fuzz")
+    target_link_libraries(${name} PRIVATE mocapdb_scene_import)
+  endif()
 endforeach()

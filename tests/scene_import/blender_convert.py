@@ -1,19 +1,22 @@
 # Turns BVH files into FBX and glTF binary (.glb) with Blender's own BVH importer and FBX and
 # glTF exporters, as an animator's pipeline would. Run headless:
-#   blender -b --factory-startup --python-exit-code 1 -P blender_convert.py -- [--z-up] OUT_DIR IN.bvh...
+#   blender -b --factory-startup --python-exit-code 1 -P blender_convert.py -- [--z-up] [--glb-only]
+#       OUT_DIR IN.bvh...
 # For each IN.bvh it writes OUT_DIR/STEM.fbx and OUT_DIR/STEM.glb (with --z-up also
-# OUT_DIR/STEM-zup.fbx, exported Z-up with +Y forward, to test the FBX axis rule) and prints one line
+# OUT_DIR/STEM-zup.fbx, exported Z-up with +Y forward, to test the FBX axis rule; with
+# --glb-only the .glb alone, for timing Blender's BVH to glb conversion) and prints one line
 #   converted STEM SECONDS
-# with the seconds spent in Blender's import and both exports for that file (Blender's start is
-# not included; time the whole command for that).
+# with the seconds spent in Blender's import and exports for that file (Blender's start is not
+# included; time the whole command for that).
 #
 # The settings are the ones that keep the motion comparable frame by frame with the BVH:
 # - BVH import at scale 1 (one BVH unit becomes one Blender unit, a metre), Blender's default
 #   axes (BVH Y-up to Blender Z-up), the scene's frame rate set from the BVH's Frame Time, so
 #   frame i of the BVH is scene frame 1 + i, and the scene ends at the BVH's last frame.
 # - FBX export of the armature only, Y-up (-Z forward, Blender's default), unit scale applied
-#   (Blender writes UnitScaleFactor 100: one file unit is a metre), no leaf bones, every frame
-#   baked, no key simplification (a simplified curve would move the joints by up to its error).
+#   (Blender writes UnitScaleFactor 1, centimetres, and scales the armature by 100), no leaf
+#   bones, every frame baked, no key simplification (a simplified curve would move the joints
+#   by up to its error).
 # - glb export Y-up (the glTF rule), every frame sampled, no animation optimisation.
 import os
 import sys
@@ -41,7 +44,7 @@ def export_fbx(path, axis_forward, axis_up):
                              axis_forward=axis_forward, axis_up=axis_up)
 
 
-def convert(bvh_path, out_dir, z_up):
+def convert(bvh_path, out_dir, z_up, glb_only):
     stem = os.path.splitext(os.path.basename(bvh_path))[0]
     clear_scene()
     start = time.perf_counter()
@@ -51,8 +54,9 @@ def convert(bvh_path, out_dir, z_up):
     # the FBX exporter bakes the scene's range, so end it at the action's last frame.
     scene = bpy.context.scene
     scene.frame_end = int(bpy.context.object.animation_data.action.frame_range[1])
-    export_fbx(os.path.join(out_dir, stem + ".fbx"), axis_forward='-Z', axis_up='Y')
-    if z_up:
+    if not glb_only:
+        export_fbx(os.path.join(out_dir, stem + ".fbx"), axis_forward='-Z', axis_up='Y')
+    if z_up and not glb_only:
         export_fbx(os.path.join(out_dir, stem + "-zup.fbx"), axis_forward='Y', axis_up='Z')
     bpy.ops.export_scene.gltf(filepath=os.path.join(out_dir, stem + ".glb"), export_format='GLB',
                               export_yup=True, export_animations=True,
@@ -65,14 +69,14 @@ def main():
     args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     if len(args) < 2:
         raise SystemExit("usage: blender -b --factory-startup --python-exit-code 1 -P "
-                         "blender_convert.py -- [--z-up] OUT_DIR IN.bvh...")
-    z_up = args[0] == "--z-up"
-    if z_up:
-        args = args[1:]
+                         "blender_convert.py -- [--z-up] [--glb-only] OUT_DIR IN.bvh...")
+    z_up = "--z-up" in args
+    glb_only = "--glb-only" in args
+    args = [arg for arg in args if arg not in ("--z-up", "--glb-only")]
     out_dir = args[0]
     os.makedirs(out_dir, exist_ok=True)
     for bvh_path in args[1:]:
-        convert(bvh_path, out_dir, z_up)
+        convert(bvh_path, out_dir, z_up, glb_only)
 
 
 main()
