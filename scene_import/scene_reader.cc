@@ -14,6 +14,7 @@
 
 #include "base/file_kind.h"
 #include "scene_import/assimp_import.h"
+#include "scene_import/isolated_read.h"
 #include "scene_import/scene_motion.h"
 #include "scene_import/scene_space.h"
 
@@ -130,6 +131,9 @@ Status CheckOptions(const SceneReadOptions& options, const std::string& source_n
     return Status::InvalidArgument(source_name + ": the unit must be a positive length (" +
                                    std::to_string(options.metres_per_unit) + " m)");
   }
+  if (!(options.timeout_seconds > 0)) {
+    return Status::InvalidArgument(source_name + ": the timeout must be positive");
+  }
   return Status::Ok();
 }
 
@@ -145,11 +149,16 @@ Result<std::vector<SceneMotion>> ReadSceneFile(const std::string& path, SceneRea
   if (options.source_name.empty()) options.source_name = path;
   MOCAPDB_RETURN_IF_ERROR(CheckOptions(options, options.source_name));
   MOCAPDB_RETURN_IF_ERROR(CheckInputFile(path, options.max_file_bytes));
-  Assimp::Importer importer;
-  MOCAPDB_ASSIGN_OR_RETURN(
-      const aiScene* scene,
-      scene_internal::ImportFile(importer, path, options.source_name, options.max_file_bytes));
-  return MotionsOf(*scene, LowerExtension(path), options, options.source_name);
+  const std::string extension = LowerExtension(path);
+  auto read = [&]() -> Result<std::vector<SceneMotion>> {
+    Assimp::Importer importer;
+    MOCAPDB_ASSIGN_OR_RETURN(
+        const aiScene* scene,
+        scene_internal::ImportFile(importer, path, options.source_name, options.max_file_bytes));
+    return MotionsOf(*scene, extension, options, options.source_name);
+  };
+  if (!options.isolate) return read();
+  return scene_internal::ReadInChild(read, options.source_name, options.timeout_seconds);
 }
 
 Result<std::vector<SceneMotion>> ReadScene(std::span<const uint8_t> bytes,
@@ -158,11 +167,15 @@ Result<std::vector<SceneMotion>> ReadScene(std::span<const uint8_t> bytes,
   std::string source_name = options.source_name;
   if (source_name.empty()) source_name.append("<scene").append(extension).append(">");
   MOCAPDB_RETURN_IF_ERROR(CheckOptions(options, source_name));
-  Assimp::Importer importer;
-  MOCAPDB_ASSIGN_OR_RETURN(const aiScene* scene,
-                           scene_internal::ImportMemory(importer, bytes, extension, source_name));
-  return MotionsOf(*scene, LowerExtension(std::string("x").append(extension)), options,
-                   source_name);
+  const std::string lower = LowerExtension(std::string("x").append(extension));
+  auto read = [&]() -> Result<std::vector<SceneMotion>> {
+    Assimp::Importer importer;
+    MOCAPDB_ASSIGN_OR_RETURN(const aiScene* scene,
+                             scene_internal::ImportMemory(importer, bytes, extension, source_name));
+    return MotionsOf(*scene, lower, options, source_name);
+  };
+  if (!options.isolate) return read();
+  return scene_internal::ReadInChild(read, source_name, options.timeout_seconds);
 }
 
 }  // namespace mocapdb

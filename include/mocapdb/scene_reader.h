@@ -11,8 +11,9 @@
 //
 // Errors are InvalidArgument (or NotFound / IOError for the path) whose message starts with the
 // source name; Assimp's own message is part of it ("walk.fbx: Assimp: ..."). A file without an
-// animation is an error, never an empty result. Nothing here throws, whatever the bytes.
-// Thread-safe: each call uses its own Assimp importer.
+// animation is an error, never an empty result. Nothing here throws, whatever the bytes, and by
+// default (SceneReadOptions::isolate) Assimp runs in a child process, so that its crashes on
+// crafted files are errors too. Thread-safe: each call uses its own Assimp importer.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +42,11 @@ struct SceneReadOptions {
   uint32_t max_frames = 10'000'000;
   uint64_t max_rotations = uint64_t{1} << 28;  // frames times joints, per motion
   uint64_t max_file_bytes = uint64_t{4} << 30;
+  // Read in a forked child process: a crash or abort inside Assimp (Debian's 5.2.5 has such
+  // bugs on crafted files) is an error, and a read past timeout_seconds is killed. Off only to
+  // fuzz Assimp in process.
+  bool isolate = true;
+  double timeout_seconds = 600;
 };
 
 struct SceneMotion {

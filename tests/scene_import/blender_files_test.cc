@@ -131,5 +131,36 @@ TEST_F(BlenderFiles, OnlyTheRootIsTranslatedAndTheArmatureIsNotAJoint) {
   EXPECT_EQ(skeleton.translated_joints()[0], 0u);
 }
 
+// Real files cut and damaged: an error naming the file, or motions that hold together.
+TEST_F(BlenderFiles, CutAndFlippedFilesAreNamedErrorsNotCrashes) {
+  for (const char* name : {"02_01.fbx", "02_01.glb"}) {
+    const std::string bytes = ReadFileOrDie(out_->path() / name);
+    const std::string extension = fs::path(name).extension().string();
+    for (int i = 1; i <= 24; ++i) {
+      std::string cut = bytes.substr(0, bytes.size() * i / 25);
+      std::string flipped = bytes;
+      flipped[bytes.size() * i / 25] ^= 0x5A;
+      for (const std::string* damaged : {&cut, &flipped}) {
+        SceneReadOptions options;
+        options.source_name = "damaged-" + std::string(name);
+        auto read = ReadScene({reinterpret_cast<const uint8_t*>(damaged->data()), damaged->size()},
+                              extension, options);
+        if (read.ok()) {
+          for (const SceneMotion& motion : *read) {
+            ASSERT_EQ(motion.motion.rotations.size(),
+                      size_t{motion.motion.frame_count} * motion.motion.joint_count());
+          }
+          continue;
+        }
+        EXPECT_TRUE(read.status().message().starts_with(options.source_name + ": "))
+            << read.status().ToString();
+      }
+      EXPECT_FALSE(
+          ReadScene({reinterpret_cast<const uint8_t*>(cut.data()), cut.size()}, extension).ok())
+          << name << " cut to " << cut.size() << " bytes was read";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mocapdb::testing

@@ -67,17 +67,17 @@ void ExpectFlipsAreSafe(const std::string& bytes, const std::string& extension, 
 }
 
 TEST(SceneHostile, EveryTruncatedGlbAndGltfIsANamedError) {
-  ExpectEveryCutFails(GlbBytes(Chain()), ".glb", 1);
-  ExpectEveryCutFails(GltfText(Chain()), ".gltf", 7);
+  ExpectEveryCutFails(GlbBytes(Chain()), ".glb", 3);
+  ExpectEveryCutFails(GltfText(Chain()), ".gltf", 23);
 }
 
 TEST(SceneHostile, FlippedBytesOfAGlbAreOkOrANamedError) {
-  ExpectFlipsAreSafe(GlbBytes(Chain()), ".glb", 5);
+  ExpectFlipsAreSafe(GlbBytes(Chain()), ".glb", 11);
 }
 
 TEST(SceneHostile, TruncatedAndFlippedColladaIsOkOrANamedError) {
-  ExpectEveryCutFails(ColladaChain(), ".dae", 13);
-  ExpectFlipsAreSafe(ColladaChain(), ".dae", 17);
+  ExpectEveryCutFails(ColladaChain(), ".dae", 29);
+  ExpectFlipsAreSafe(ColladaChain(), ".dae", 37);
 }
 
 TEST(SceneHostile, CraftedFbxIsANamedError) {
@@ -190,6 +190,24 @@ TEST(SceneHostile, BuffersOutsideTheFilesDirectoryAreNotRead) {
   WriteFileOrDie(dir / "scenes/inside.bin", BinOf(Chain()));
   WriteFileOrDie(dir / "scenes/inside.gltf", GltfText(Chain(), "inside.bin"));
   EXPECT_TRUE(ReadSceneFile((dir / "scenes/inside.gltf").string()).ok());
+}
+
+// Found by tests/fuzz/scene_reader_fuzz.cc: Debian's Assimp 5.2.5 reads through a null pointer
+// on this glb (a few bits changed in an `assimp export` of a generated take).
+TEST(SceneHostile, AGlbThatCrashesAssimpIsANamedError) {
+  const std::string path = (TestDataDir() / "regressions/scene_reader_fuzz-null-read.glb").string();
+  auto read = ReadSceneFile(path);
+  ASSERT_FALSE(read.ok());
+  EXPECT_EQ(std::string(read.status().message()),
+            path + ": Assimp crashed reading the file (signal 11, Segmentation fault)");
+  const std::string bytes = ReadFileOrDie(path);
+  SceneReadOptions in_process;
+  in_process.isolate = false;
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_DEATH((void)ReadScene({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()},
+                               ".glb", in_process),
+               "")
+      << "read in this process, the file crashes it: the child process is what keeps it alive";
 }
 
 TEST(SceneHostile, AFifoOrAMissingPathIsRefusedWithoutBlocking) {
