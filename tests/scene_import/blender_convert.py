@@ -1,10 +1,10 @@
-# Turns BVH files into FBX and glTF binary (.glb) with Blender's own BVH importer and FBX and
-# glTF exporters, as an animator's pipeline would. Run headless:
+# Turns BVH files into FBX, Collada and glTF binary (.glb) with Blender's own BVH importer and
+# its FBX, Collada and glTF exporters, as an animator's pipeline would. Run headless:
 #   blender -b --factory-startup --python-exit-code 1 -P blender_convert.py -- [--z-up] [--glb-only]
 #       OUT_DIR IN.bvh...
-# For each IN.bvh it writes OUT_DIR/STEM.fbx and OUT_DIR/STEM.glb (with --z-up also
-# OUT_DIR/STEM-zup.fbx, exported Z-up with +Y forward, to test the FBX axis rule; with
-# --glb-only the .glb alone, for timing Blender's BVH to glb conversion) and prints one line
+# For each IN.bvh it writes OUT_DIR/STEM.fbx, OUT_DIR/STEM.dae and OUT_DIR/STEM.glb (with
+# --z-up also OUT_DIR/STEM-zup.fbx, exported Z-up with +Y forward, to test the FBX axis rule;
+# with --glb-only the .glb alone, for timing Blender's BVH to glb conversion) and prints a line
 #   converted STEM SECONDS
 # with the seconds spent in Blender's import and exports for that file (Blender's start is not
 # included; time the whole command for that).
@@ -56,6 +56,11 @@ def convert(bvh_path, out_dir, z_up, glb_only):
     scene.frame_end = int(bpy.context.object.animation_data.action.frame_range[1])
     if not glb_only:
         export_fbx(os.path.join(out_dir, stem + ".fbx"), axis_forward='-Z', axis_up='Y')
+        # Collada: Blender's own exporter, the armature's animation as a matrix per bone and
+        # frame, Z-up as Blender is (the file says so in <up_axis>).
+        bpy.ops.wm.collada_export(filepath=os.path.join(out_dir, stem + ".dae"),
+                                  include_animations=True, sampling_rate=1,
+                                  keep_keyframes=False)
     if z_up and not glb_only:
         export_fbx(os.path.join(out_dir, stem + "-zup.fbx"), axis_forward='Y', axis_up='Z')
     bpy.ops.export_scene.gltf(filepath=os.path.join(out_dir, stem + ".glb"), export_format='GLB',

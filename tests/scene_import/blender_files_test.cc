@@ -115,6 +115,11 @@ TEST_F(BlenderFiles, GlbMatchesTheBvh) {
   for (const char* take : kTakes) ExpectSamePositions(take, ".glb");
 }
 
+// Blender's own Collada exporter: Z-up in the file, Assimp turns it Y-up at its root node.
+TEST_F(BlenderFiles, ColladaMatchesTheBvh) {
+  for (const char* take : kTakes) ExpectSamePositions(take, ".dae");
+}
+
 // Exported Z-up (+Y forward): the FBX axis metadata brings it back to Y-up.
 TEST_F(BlenderFiles, ZUpFbxMatchesTheBvh) {
   for (const char* take : kTakes) ExpectSamePositions(take, "-zup.fbx");
