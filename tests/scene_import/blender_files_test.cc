@@ -2,8 +2,11 @@
 // importer and writes them with its own FBX and glTF exporters (blender_convert.py); the scene
 // reader gives back the BVH's world joint positions (spec/scene-import.md section 4: Blender
 // takes one BVH unit as a metre, and the reader's default unit is the metre).
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,25 +33,38 @@ bool HaveBlender() { return std::system("command -v blender >/dev/null 2>&1") ==
 
 class BlenderFiles : public ::testing::Test {
  protected:
-  // Blender runs once for the whole suite (about 2 s a take plus its start).
+  // Blender's files are made once per content of blender_convert.py and kept in the temporary
+  // directory: ctest runs every test in a process of its own, and Blender takes about 10 s
+  // for the two takes. A run writes into a directory of its own and renames it into place, so
+  // two test processes at once never see half a set.
   static void SetUpTestSuite() {
     auto data = SharedDataDir();
     if (!data || !HaveBlender()) return;
-    out_ = new TempDir;
-    std::string command =
-        "blender -b --factory-startup --python-exit-code 1 -P " +
-        Quote((TestDataDir().parent_path() / "scene_import" / "blender_convert.py").string()) +
-        " -- --z-up " + Quote(out_->path().string());
+    const fs::path script = TestDataDir().parent_path() / "scene_import" / "blender_convert.py";
+    const size_t version = std::hash<std::string>{}(ReadFileOrDie(script));
+    out_ = fs::temp_directory_path() / ("mocapdb-blender-files-" + std::to_string(version));
+    if (fs::exists(out_ / "done")) {
+      blender_status_ = 0;
+      return;
+    }
+    const fs::path work = out_.string() + ".tmp-" + std::to_string(::getpid());
+    fs::create_directories(work);
+    std::string command = "blender -b --factory-startup --python-exit-code 1 -P " +
+                          Quote(script.string()) + " -- --z-up " + Quote(work.string());
     for (const char* take : kTakes) {
       command.append(" ").append(
           Quote((*data / "bvh/cmu-hahne" / (std::string(take) + ".bvh")).string()));
     }
-    command.append(" >").append(Quote((out_->path() / "blender.log").string())).append(" 2>&1");
+    command.append(" >").append(Quote((work / "blender.log").string())).append(" 2>&1");
     blender_status_ = std::system(command.c_str());
-  }
-  static void TearDownTestSuite() {
-    delete out_;
-    out_ = nullptr;
+    if (blender_status_ != 0) {
+      out_ = work;  // kept for its log
+      return;
+    }
+    WriteFileOrDie(work / "done", "");
+    std::error_code error;
+    fs::rename(work, out_, error);
+    if (error) fs::remove_all(work);  // another process put its set in place first
   }
 
   void SetUp() override {
@@ -59,7 +75,7 @@ class BlenderFiles : public ::testing::Test {
     MOCAPDB_REQUIRE_SHARED_DATA(data);
     data_ = data;
     ASSERT_EQ(blender_status_, 0) << "blender_convert.py failed:\n"
-                                  << ReadFileOrDie(out_->path() / "blender.log");
+                                  << ReadFileOrDie(out_ / "blender.log");
   }
 
   // Every frame's world position of every BVH joint, against the joint of that name in the
@@ -68,7 +84,7 @@ class BlenderFiles : public ::testing::Test {
     SCOPED_TRACE(std::string(take) + suffix);
     auto bvh = ReadBvhFile((data_ / "bvh/cmu-hahne" / (std::string(take) + ".bvh")).string());
     ASSERT_TRUE(bvh.ok()) << bvh.status().ToString();
-    auto scene = ReadSceneFile((out_->path() / (std::string(take) + suffix)).string());
+    auto scene = ReadSceneFile((out_ / (std::string(take) + suffix)).string());
     ASSERT_TRUE(scene.ok()) << scene.status().ToString();
     ASSERT_EQ(scene->size(), 1u);
     const SceneMotion& read = scene->front();
@@ -99,12 +115,12 @@ class BlenderFiles : public ::testing::Test {
     RecordProperty("worst_error_" + std::string(take) + suffix, std::to_string(worst));
   }
 
-  static TempDir* out_;
+  static fs::path out_;
   static int blender_status_;
   fs::path data_;
 };
 
-TempDir* BlenderFiles::out_ = nullptr;
+fs::path BlenderFiles::out_;
 int BlenderFiles::blender_status_ = -1;
 
 TEST_F(BlenderFiles, FbxMatchesTheBvh) {
@@ -127,7 +143,7 @@ TEST_F(BlenderFiles, ZUpFbxMatchesTheBvh) {
 
 // Only the joints move: the root carries the position, the other joints rotations alone.
 TEST_F(BlenderFiles, OnlyTheRootIsTranslatedAndTheArmatureIsNotAJoint) {
-  auto scene = ReadSceneFile((out_->path() / "02_01.fbx").string());
+  auto scene = ReadSceneFile((out_ / "02_01.fbx").string());
   ASSERT_TRUE(scene.ok()) << scene.status().ToString();
   const Skeleton& skeleton = *scene->front().motion.skeleton;
   EXPECT_EQ(skeleton.joint(0).name, "Hips");
@@ -139,7 +155,7 @@ TEST_F(BlenderFiles, OnlyTheRootIsTranslatedAndTheArmatureIsNotAJoint) {
 // Real files cut and damaged: an error naming the file, or motions that hold together.
 TEST_F(BlenderFiles, CutAndFlippedFilesAreNamedErrorsNotCrashes) {
   for (const char* name : {"02_01.fbx", "02_01.glb"}) {
-    const std::string bytes = ReadFileOrDie(out_->path() / name);
+    const std::string bytes = ReadFileOrDie(out_ / name);
     const std::string extension = fs::path(name).extension().string();
     for (int i = 1; i <= 24; ++i) {
       std::string cut = bytes.substr(0, bytes.size() * i / 25);
