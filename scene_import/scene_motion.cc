@@ -257,7 +257,15 @@ Result<SceneMotion> BuildMotion(const SceneContext& context, const aiAnimation& 
         locals(&rotations, &translations, "at frame index " + std::to_string(f)));
     for (size_t j = 0; j < joints.size(); ++j) {
       motion.rotations[f * joints.size() + j] = ToQuat(rotations[j]);
-      local_translations[f * joints.size() + j] = ToVec3(translations[j]);
+      const Vec3 translation = ToVec3(translations[j]);
+      if (!std::isfinite(translation.x) || !std::isfinite(translation.y) ||
+          !std::isfinite(translation.z)) {
+        return Status::InvalidArgument(
+            label + ": node '" +
+            context.nodes.nodes[static_cast<size_t>(joints[j])].node->mName.C_Str() +
+            "' is beyond float32 range at frame index " + std::to_string(f));
+      }
+      local_translations[f * joints.size() + j] = translation;
       if (parents[j] < 0 || (translations[j] - offsets[j]).norm() > tolerance) moves[j] = true;
     }
   }

@@ -130,6 +130,12 @@ TEST(SceneHostile, CraftedGltfIsANamedError) {
   }
   {
     GltfScene scene = Chain();
+    scene.nodes[0].scale = {1e20, 1e20, 1e20};  // float32 each, 3e39 m together at the head
+    scene.nodes[1].scale = {1e20, 1e20, 1e20};
+    cases.push_back({"beyond float32", scene});
+  }
+  {
+    GltfScene scene = Chain();
     scene.skin_joints = {0, 1, 12};
     cases.push_back({"skin joint out of range", scene});
   }
