@@ -37,6 +37,8 @@ target_link_libraries(mocapdb_test_support PUBLIC mocapdb_base GTest::gtest)
 set_source_files_properties(
   motion/kinematics_test.cc select/synthesis_test.cc tools/select_commands_test.cc
   tools/import_keys_test.cc
+  scene_import/gltf_reader_test.cc scene_import/collada_reader_test.cc
+  scene_import/scene_hostile_test.cc
   reliability/crash_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
