@@ -46,7 +46,8 @@ constexpr char kUsage[] =
     "%s"
     "  --stats         print where the time went (read, parse, store, commit)\n"
     "  --unit U        the unit of FBX, glTF and Collada motions' positions: m\n"
-    "                  (default), cm, mm or in, converted from the file's own unit\n"
+    "                  (default), cm, mm, in, ft or cmu (CMU's inches times 0.45),\n"
+    "                  converted from the file's own unit\n"
     "                  (BVH is stored in its file's units, whatever they are)\n"
     "  --no-features   do not compute the motion-matching features (spec/features.md;\n"
     "                  by default each motion's are computed with the database's\n"
@@ -72,6 +73,8 @@ std::optional<double> MetresPerUnit(const std::string& unit) {
   if (unit == "cm") return 0.01;
   if (unit == "mm") return 0.001;
   if (unit == "in") return 0.0254;
+  if (unit == "ft") return 0.3048;
+  if (unit == "cmu") return 0.0254 / 0.45;  // CMU's ASF lengths: inches times 0.45
   return std::nullopt;
 }
 
@@ -124,7 +127,8 @@ int RunImport(const std::vector<std::string>& argv) {
   if (auto unit = args.Value("unit")) {
     auto metres = MetresPerUnit(*unit);
     if (!metres)
-      return UsageError("import", "--unit " + *unit + ": expected m, cm, mm or in", usage.c_str());
+      return UsageError("import", "--unit " + *unit + ": expected m, cm, mm, in, ft or cmu",
+                        usage.c_str());
     scene_options.metres_per_unit = *metres;
   }
   for (std::string_view extension : kSceneExtensions) {

@@ -91,7 +91,7 @@ TEST(SceneImportCommand, UnitChoosesTheStoredPositionsUnit) {
   EXPECT_NEAR(bvh->motion.skeleton->joint(1).offset.y, 50.0f, 1e-3);
   CommandResult bad = RunMocapdb({"import", db, (dir / "chain.glb").string(), "--unit", "ly"});
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_TRUE(Contains(bad.err, "--unit ly: expected m, cm, mm or in")) << bad.err;
+  EXPECT_TRUE(Contains(bad.err, "--unit ly: expected m, cm, mm, in, ft or cmu")) << bad.err;
 }
 
 TEST(SceneImportCommand, ASceneFileAndABvhFileOfOneKeyCollide) {
