@@ -3,7 +3,8 @@
 #   blender -b --factory-startup --python-exit-code 1 -P blender_convert.py -- [--z-up] [--glb-only]
 #       OUT_DIR IN.bvh...
 # For each IN.bvh it writes OUT_DIR/STEM.fbx, OUT_DIR/STEM.dae and OUT_DIR/STEM.glb (with
-# --z-up also OUT_DIR/STEM-zup.fbx, exported Z-up with +Y forward, to test the FBX axis rule;
+# --z-up also OUT_DIR/STEM-zup.fbx, exported Z-up with +Y forward, to test the FBX axis rule,
+# and OUT_DIR/STEM-units.fbx, whose UnitScaleFactor says a metre, to test the unit rule;
 # with --glb-only the .glb alone, for timing Blender's BVH to glb conversion) and prints a line
 #   converted STEM SECONDS
 # with the seconds spent in Blender's import and exports for that file (Blender's start is not
@@ -36,8 +37,9 @@ def clear_scene():
     bpy.ops.wm.read_factory_settings(use_empty=True)
 
 
-def export_fbx(path, axis_forward, axis_up):
+def export_fbx(path, axis_forward, axis_up, scale_options='FBX_SCALE_NONE'):
     bpy.ops.export_scene.fbx(filepath=path, object_types={'ARMATURE'}, add_leaf_bones=False,
+                             apply_scale_options=scale_options,
                              bake_anim=True, bake_anim_use_all_actions=False,
                              bake_anim_use_nla_strips=False, bake_anim_force_startend_keying=True,
                              bake_anim_simplify_factor=0.0, apply_unit_scale=True,
@@ -63,6 +65,9 @@ def convert(bvh_path, out_dir, z_up, glb_only):
                                   keep_keyframes=False)
     if z_up and not glb_only:
         export_fbx(os.path.join(out_dir, stem + "-zup.fbx"), axis_forward='Y', axis_up='Z')
+        # The unit in the file's UnitScaleFactor (100: a metre) instead of the armature's scale.
+        export_fbx(os.path.join(out_dir, stem + "-units.fbx"), axis_forward='-Z', axis_up='Y',
+                   scale_options='FBX_SCALE_UNITS')
     bpy.ops.export_scene.gltf(filepath=os.path.join(out_dir, stem + ".glb"), export_format='GLB',
                               export_yup=True, export_animations=True,
                               export_force_sampling=True, export_optimize_animation_size=False,

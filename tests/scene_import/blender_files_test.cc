@@ -141,6 +141,12 @@ TEST_F(BlenderFiles, ZUpFbxMatchesTheBvh) {
   for (const char* take : kTakes) ExpectSamePositions(take, "-zup.fbx");
 }
 
+// The unit in the file's UnitScaleFactor (100 centimetres) instead of an armature scale of 100:
+// the FBX unit rule gives the same metres.
+TEST_F(BlenderFiles, UnitScaleFactorFbxMatchesTheBvh) {
+  for (const char* take : kTakes) ExpectSamePositions(take, "-units.fbx");
+}
+
 // Only the joints move: the root carries the position, the other joints rotations alone.
 TEST_F(BlenderFiles, OnlyTheRootIsTranslatedAndTheArmatureIsNotAJoint) {
   auto scene = ReadSceneFile((out_ / "02_01.fbx").string());
