@@ -38,7 +38,7 @@ set_source_files_properties(
   motion/kinematics_test.cc select/synthesis_test.cc tools/select_commands_test.cc
   tools/import_keys_test.cc
   scene_import/gltf_reader_test.cc scene_import/collada_reader_test.cc
-  scene_import/scene_hostile_test.cc
+  scene_import/scene_hostile_test.cc scene_import/inspect_command_test.cc
   reliability/crash_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 

@@ -1,10 +1,13 @@
-// mocapdb inspect: what a BVH file holds, as text or as one JSON object.
+// mocapdb inspect: what a BVH file (or an FBX, glTF or Collada file, through the scene
+// reader) holds, as text or as one JSON object.
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mocapdb/bvh_reader.h"
+#include "mocapdb/scene_reader.h"
 #include "tools/args.h"
 #include "tools/command.h"
 #include "tools/json.h"
@@ -15,10 +18,12 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb inspect FILE.bvh [--frames A:B] [--json]\n"
+    "usage: mocapdb inspect FILE [--frames A:B] [--json] [--animation NAME]\n"
     "\n"
-    "Reads FILE.bvh and prints its skeleton (joints, parents, offsets, channel\n"
-    "layouts and rotation orders), frame count, frame time and any warnings.\n"
+    "Reads FILE (.bvh, or .fbx, .gltf, .glb, .dae as `import` reads them,\n"
+    "spec/scene-import.md) and prints its skeleton (joints, parents, offsets,\n"
+    "channel layouts and rotation orders), frame count, frame time and any\n"
+    "warnings; a scene file's every animation in turn, headed FILE#NAME.\n"
     "\n"
     "  --frames A:B   also print frames A to B-1 (0-based, half-open; \"A:\" to the\n"
     "                 end, \":B\" from 0): per joint the rotation quaternion w x y z,\n"
@@ -27,7 +32,9 @@ constexpr char kUsage[] =
     "                 joints [{name, parent, offset, channels}] in declaration order\n"
     "                 (End Sites not listed) and, with --frames, frames [{index,\n"
     "                 rotations [[w,x,y,z] per joint], translations {name: [x,y,z]}}].\n"
-    "                 Warnings then go to stderr.\n"
+    "                 Warnings then go to stderr. A scene file of several\n"
+    "                 animations needs --animation.\n"
+    "  --animation N  only the animation named N (as in FILE#N) of a scene file\n"
     "\n"
     "Exit status: 0 on success, 1 if the file cannot be read or parsed (the message\n"
     "names file:line:column), 2 on a usage error.\n";
@@ -96,8 +103,8 @@ std::string RotationOrderText(const Joint& joint) {
   return out.empty() ? "-" : out;
 }
 
-void PrintText(const std::string& path, const BvhDocument& document, const FrameRange* range) {
-  const Motion& motion = document.motion;
+void PrintText(const std::string& path, const Motion& motion,
+               const std::vector<std::string>& warnings, const FrameRange* range) {
   const Skeleton& skeleton = *motion.skeleton;
   std::printf("%s\n", Printable(path).c_str());
   std::printf("frames: %u\n", motion.frame_count);
@@ -140,38 +147,84 @@ void PrintText(const std::string& path, const BvhDocument& document, const Frame
       }
     }
   }
-  std::printf("\nwarnings: %zu\n", document.warnings.size());
-  for (const std::string& warning : document.warnings) {
+  std::printf("\nwarnings: %zu\n", warnings.size());
+  for (const std::string& warning : warnings) {
     std::printf("  %s\n", Printable(warning).c_str());
   }
 }
 
-int RunInspect(const std::vector<std::string>& argv) {
-  Args args({"json"}, {"frames"});
-  if (auto exit = ParseArgsOrExit("inspect", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("inspect", "expected FILE.bvh", kUsage);
-  const std::string& path = args.positional()[0];
-  auto document = ReadBvhFile(path);
-  if (!document.ok()) return Fail("inspect", document.status());
-  auto range = ParseFramesOption(args, document->motion.frame_count);
-  if (!range.ok()) return UsageError("inspect", std::string(range.status().message()), kUsage);
-  const FrameRange* selected = args.Has("frames") ? &*range : nullptr;
-  if (args.Has("json")) {
-    for (const std::string& warning : document->warnings) {
-      std::fprintf(stderr, "mocapdb inspect: warning: %s\n", Printable(warning).c_str());
+// One motion of the file: its label in the text output, its motion and warnings.
+struct Inspected {
+  std::string label;
+  Motion motion;
+  std::vector<std::string> warnings;
+};
+
+Result<std::vector<Inspected>> ReadInspected(const std::string& path,
+                                             const std::optional<std::string>& animation) {
+  std::vector<Inspected> out;
+  if (!IsSceneFile(path)) {
+    MOCAPDB_ASSIGN_OR_RETURN(BvhDocument document, ReadBvhFile(path));
+    out.push_back({path, std::move(document.motion), std::move(document.warnings)});
+    return out;
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(std::vector<SceneMotion> scene, ReadSceneFile(path));
+  std::string names;
+  for (SceneMotion& motion : scene) {
+    names.append(names.empty() ? "" : ", ")
+        .append(motion.key_suffix.empty() ? motion.name : motion.key_suffix.substr(1));
+    if (!animation || motion.key_suffix == "#" + *animation ||
+        (scene.size() == 1 && motion.name == *animation)) {
+      out.push_back(
+          {path + motion.key_suffix, std::move(motion.motion), std::move(motion.warnings)});
     }
-    std::string json = PrintJson(document->motion, selected);
-    std::fwrite(json.data(), 1, json.size(), stdout);
-    std::fputc('\n', stdout);
-  } else {
-    PrintText(path, *document, selected);
+  }
+  if (out.empty()) {
+    return Status::NotFound(path + ": no animation '" + *animation + "' (the file holds " + names +
+                            ")");
+  }
+  return out;
+}
+
+int RunInspect(const std::vector<std::string>& argv) {
+  Args args({"json"}, {"frames", "animation"});
+  if (auto exit = ParseArgsOrExit("inspect", kUsage, argv, &args)) return *exit;
+  if (args.positional().size() != 1) return UsageError("inspect", "expected FILE", kUsage);
+  const std::string& path = args.positional()[0];
+  if (args.Has("animation") && !IsSceneFile(path)) {
+    return UsageError("inspect", "--animation is for FBX, glTF and Collada files", kUsage);
+  }
+  auto inspected = ReadInspected(path, args.Value("animation"));
+  if (!inspected.ok()) return Fail("inspect", inspected.status());
+  if (args.Has("json") && inspected->size() > 1) {
+    return UsageError("inspect",
+                      path + " holds " + std::to_string(inspected->size()) +
+                          " animations; choose one with --animation NAME",
+                      kUsage);
+  }
+  for (const Inspected& one : *inspected) {
+    auto range = ParseFramesOption(args, one.motion.frame_count);
+    if (!range.ok()) return UsageError("inspect", std::string(range.status().message()), kUsage);
+    const FrameRange* selected = args.Has("frames") ? &*range : nullptr;
+    if (args.Has("json")) {
+      for (const std::string& warning : one.warnings) {
+        std::fprintf(stderr, "mocapdb inspect: warning: %s\n", Printable(warning).c_str());
+      }
+      std::string json = PrintJson(one.motion, selected);
+      std::fwrite(json.data(), 1, json.size(), stdout);
+      std::fputc('\n', stdout);
+    } else {
+      if (&one != &inspected->front()) std::printf("\n");
+      PrintText(one.label, one.motion, one.warnings, selected);
+    }
   }
   return 0;
 }
 
 }  // namespace
 
-MOCAPDB_COMMAND(inspect, "inspect", "show the skeleton, frames and warnings of a BVH file",
+MOCAPDB_COMMAND(inspect, "inspect",
+                "show the skeleton, frames and warnings of a BVH, FBX, glTF or Collada file",
                 RunInspect);
 
 }  // namespace mocapdb::cli

@@ -32,7 +32,7 @@ class InspectTest : public ::testing::Test {
 TEST_F(InspectTest, HelpDescribesTheCommands) {
   auto inspect = RunMocapdb({"inspect", "--help"});
   EXPECT_EQ(inspect.exit_code, 0);
-  EXPECT_TRUE(Contains(inspect.out, "usage: mocapdb inspect FILE.bvh [--frames A:B] [--json]"));
+  EXPECT_TRUE(Contains(inspect.out, "usage: mocapdb inspect FILE [--frames A:B] [--json]"));
   auto rewrite = RunMocapdb({"rewrite", "--help"});
   EXPECT_EQ(rewrite.exit_code, 0);
   EXPECT_TRUE(Contains(rewrite.out, "usage: mocapdb rewrite IN.bvh OUT.bvh"));
