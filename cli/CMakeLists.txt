@@ -5,4 +5,4 @@ add_executable(mocapdb_cli ${cli_sources})
 set_target_properties(mocapdb_cli PROPERTIES OUTPUT_NAME mocapdb)
 mocapdb_warnings(mocapdb_cli)
 target_link_libraries(mocapdb_cli PRIVATE mocapdb mocapdb_presentation mocapdb_server
-  mocapdb_generated_corpus)
+  mocapdb_generated_corpus mocapdb_scene_import)
