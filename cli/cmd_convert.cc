@@ -1,6 +1,7 @@
 // mocapdb convert: motion files straight to another format, no database
 // (spec/interchange.md section 7). The reader is chosen by each input's
-// extension (ReadMotionFile), the writer by --to.
+// extension (ReadMotionFile; FBX, glTF and Collada through the scene reader), the writer
+// by --to.
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "cli/command.h"
 #include "mocapdb/input_files.h"
 #include "mocapdb/motion_files.h"
+#include "mocapdb/scene_reader.h"
 #include "presentation/args.h"
 #include "presentation/terminal_text.h"
 #include "presentation/writer_args.h"
@@ -27,7 +29,8 @@ const std::string kUsage =
         "                       [--csv positions|rotations] [--mesh]\n"
         "\n"
         "Converts each IN (a file, or a directory walked recursively for readable\n"
-        "files: .bvh) to FORMAT (bvh, gltf, glb, npz, csv), one output per motion.\n"
+        "files: .bvh, .fbx, .gltf, .glb, .dae) to FORMAT (bvh, gltf, glb, npz, csv), one\n"
+        "output per motion (a scene file of several animations: one per animation).\n"
         "An output is named as its input with FORMAT's extension: beside the input,\n"
         "or with --out under DIR at the input's path relative to its directory\n"
         "argument (a file argument: its file name), directories created as needed.\n"
@@ -61,10 +64,30 @@ std::string OutputPathFor(const std::filesystem::path& base, const std::string& 
   return path.replace_extension().string() + "#" + safe + extension;
 }
 
+// Every motion of one input file: FBX, glTF and Collada through the scene reader (Assimp,
+// linked by the command, not by interchange/), every other extension through ReadMotionFile.
+Result<std::vector<LoadedMotion>> ReadInput(const std::string& path) {
+  if (!IsSceneFile(path)) return ReadMotionFile(path);
+  MOCAPDB_ASSIGN_OR_RETURN(std::vector<SceneMotion> scene, ReadSceneFile(path));
+  std::vector<LoadedMotion> motions;
+  for (SceneMotion& read : scene) {
+    const std::string name = read.key_suffix.empty() ? "" : read.key_suffix.substr(1);
+    motions.push_back({name, std::move(read.motion), std::move(read.warnings)});
+  }
+  return motions;
+}
+
+// The extensions convert reads: ReadMotionFile's and the scene reader's.
+std::vector<std::string_view> ReadableExtensions() {
+  std::vector<std::string_view> extensions(InputExtensions().begin(), InputExtensions().end());
+  extensions.insert(extensions.end(), kSceneExtensions.begin(), kSceneExtensions.end());
+  return extensions;
+}
+
 // Converts one file; returns the error message, empty on success.
 std::string ConvertOne(const Job& job, MotionFileFormat format, const MotionFileOptions& writer,
                        const OutputFileOptions& output, size_t* motions) {
-  auto loaded = ReadMotionFile(job.input.path.string());
+  auto loaded = ReadInput(job.input.path.string());
   if (!loaded.ok()) return std::string(loaded.status().message());
   std::error_code error;
   if (job.output.has_parent_path()) {
@@ -109,7 +132,7 @@ int RunConvert(const std::vector<std::string>& argv) {
     }
     jobs = static_cast<unsigned>(*parsed);
   }
-  const InputSet inputs = CollectInputFiles(args.positional(), InputExtensions(), KeyRule{});
+  const InputSet inputs = CollectInputFiles(args.positional(), ReadableExtensions(), KeyRule{});
   for (const InputProblem& problem : inputs.problems) {
     std::fprintf(stderr, "mocapdb convert: %s\n", Printable(problem.Message()).c_str());
   }

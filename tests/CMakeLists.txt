@@ -37,6 +37,8 @@ target_link_libraries(mocapdb_test_support PUBLIC mocapdb_base GTest::gtest)
 set_source_files_properties(
   motion/kinematics_test.cc synthesis/synthesis_test.cc cli/select_commands_test.cc
   cli/import_keys_test.cc
+  scene_import/gltf_reader_test.cc scene_import/collada_reader_test.cc
+  scene_import/scene_hostile_test.cc scene_import/inspect_command_test.cc
   reliability/crash_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
@@ -62,6 +64,7 @@ mocapdb_test_dir(bvh mocapdb_bvh mocapdb_generated_corpus)
 mocapdb_test_dir(format mocapdb_format)
 mocapdb_test_dir(engine mocapdb_engine mocapdb_database_test_support)
 mocapdb_test_dir(import mocapdb_import mocapdb_generated_corpus)
+mocapdb_test_dir(scene_import mocapdb_scene_import mocapdb_import)
 mocapdb_test_dir(query mocapdb_annotation mocapdb_import mocapdb_generated_corpus)
 mocapdb_test_dir(annotation mocapdb_annotation)
 mocapdb_test_dir(select mocapdb_select mocapdb_annotation mocapdb_memory_store_test_support
