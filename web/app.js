@@ -4,12 +4,14 @@
 // (`serve --result`) with their source segments and transitions on the
 // timeline. Everything comes from this server (spec/http.md).
 import { getJson, getFrames } from "./api.js";
+import { bindKeys, nextMark } from "./keys.js";
 import { MatchPanel } from "./matches.js";
 import { SkeletonPose } from "./pose.js";
 import { QueryPanel } from "./query.js";
 import { SelectionView } from "./selection.js";
 import { Figure, Stage } from "./stage.js";
 import { Timeline } from "./timeline.js";
+import { INPUTS, ViewUrl } from "./view_url.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -19,11 +21,15 @@ const state = { motions: [], results: [], key: null, result: null, motion: null,
                 playing: true, speed: 1 };
 window.mocapdbPage = state;
 
+const url = new ViewUrl();
 const stage = new Stage($("viewport"));
 let figure = null;
 const timeline = new Timeline($("timeline"), (seconds) => seek(seconds));
 const query = new QueryPanel($("query-form"), $("query-status"), $("hits"), jump);
-query.onHits = () => timeline.markHits(query.hitsOf(state.key));
+query.onHits = () => {
+  timeline.markHits(query.hitsOf(state.key));
+  url.set({ q: query.input.value });
+};
 const selection = new SelectionView($("select-form"), $("select-status"), $("select-view"));
 const matches = new MatchPanel($("match-form"), $("match-status"), $("matches"), (key, frame) => {
   pause();
@@ -92,6 +98,7 @@ async function show(source, skeleton, data, phases, frame) {
   $("title").textContent = `${source.key ?? source.result}: ${skeleton.frame_count} frames at ` +
                            `${(1 / skeleton.frame_time).toFixed(1)} fps, ${skeleton.joints.length} joints`;
   $("status").textContent = "";
+  url.set({ key: state.key, result: state.result });
   showList();
   showResults();
   seekFrame(frame);
@@ -164,6 +171,7 @@ function draw() {
   $("clock").textContent = `frame ${state.frame} / ${motion.frame_count}  ` +
                            `${state.time.toFixed(2)} s`;
   document.body.dataset.frame = state.frame;
+  url.set({ frame: state.frame });
   if (state.key !== null) matches.follow(state.key, state.frame);
 }
 
@@ -184,15 +192,57 @@ function tick(now) {
   requestAnimationFrame(tick);
 }
 
-function pause() {
-  state.playing = false;
-  $("play").textContent = "Play";
+function setPlaying(playing) {
+  state.playing = playing;
+  $("play").textContent = playing ? "Pause" : "Play";
 }
 
-$("play").addEventListener("click", () => {
-  state.playing = !state.playing;
-  $("play").textContent = state.playing ? "Pause" : "Play";
+function pause() {
+  setPlaying(false);
+}
+
+// The frames Shift+Left/Right jump between: phase boundaries, the current
+// query's hits in this motion, a result's transitions.
+function marks() {
+  const motion = state.motion;
+  const frameOf = (ms) => Math.round(ms / 1000 / motion.frame_time);
+  const frames = [];
+  for (const channel of motion.phases.channels) {
+    for (const s of channel.segments) frames.push(frameOf(s.start_ms), frameOf(s.end_ms));
+  }
+  for (const hit of query.hitsOf(state.key)) {
+    if (hit.start_frame !== null) frames.push(hit.start_frame, hit.end_frame);
+  }
+  const result = state.results.find((r) => r.name === state.result);
+  if (result) frames.push(...result.transitions);
+  return frames;
+}
+
+function changeSpeed(direction) {
+  const speeds = [...$("speed").options].map((option) => Number(option.value));
+  const at = speeds.indexOf(state.speed);
+  const next = speeds[Math.max(0, Math.min(speeds.length - 1, at + direction))];
+  state.speed = next;
+  $("speed").value = String(next);
+}
+
+bindKeys(document, {
+  toggle: () => setPlaying(!state.playing),
+  step: (frames) => {
+    pause();
+    seekFrame(state.frame + frames);
+  },
+  mark: (direction) => {
+    if (!state.motion) return;
+    pause();
+    seekFrame(nextMark(marks(), state.frame, direction));
+  },
+  home: () => seekFrame(0),
+  end: () => seekFrame(state.motion ? state.motion.frame_count - 1 : 0),
+  speed: changeSpeed,
 });
+
+$("play").addEventListener("click", () => setPlaying(!state.playing));
 $("scrub").addEventListener("input", (event) => {
   pause();
   seekFrame(Number(event.target.value));
@@ -206,13 +256,22 @@ $("select-form").addEventListener("submit", (event) => {
   selection.run({ key: state.key, frame: state.frame }, $("select-query").value, $("select-mode").value);
 });
 
+for (const [name, id] of Object.entries(INPUTS)) {
+  const input = $(id);
+  if (url.get(name) !== null) input.value = url.get(name);
+  input.addEventListener("change", () => url.set({ [name]: input.value }));
+}
+
+// A shared view opens paused at its frame, with its query run.
 await refreshList();
-const asked = new URLSearchParams(location.search);
-const first = asked.get("key") || state.motions[0]?.key;
-if (asked.get("result")) {
-  await openResult(asked.get("result"));
+const frameAsked = url.get("frame") === null ? 0 : Number(url.get("frame")) || 0;
+if (url.get("frame") !== null) pause();
+if (url.get("q")) await query.run(url.get("q"));
+const first = url.get("key") || state.motions[0]?.key;
+if (url.get("result")) {
+  await openResult(url.get("result"), frameAsked);
 } else if (first) {
-  await open(first);
+  await open(first, frameAsked);
 }
 state.ready = true;
 requestAnimationFrame(tick);

@@ -28,6 +28,7 @@ import urllib.request
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from cdp import DevTools  # noqa: E402
+import animator_checks  # noqa: E402
 
 BACKGROUND = (0x1D, 0x22, 0x30)  # web/stage.js BACKGROUND
 QUERY = "Dribble=ForwardD"
@@ -258,6 +259,15 @@ def main():
                   f"the selection view shows both skeletons: {chosen['differing']} pixels")
             screenshot(devtools, os.path.join(args.out, "selection.png"))
 
+            # The keys, on the first motion: its phase boundaries and the query's hits are the marks.
+            phases = json.load(urllib.request.build_opener(urllib.request.ProxyHandler({})).open(
+                f"{url}api/phases?key={first_key}"))
+            frame_time = devtools.evaluate("window.mocapdbPage.motion.frame_time")
+            marks = [round(ms / 1000 / frame_time) for c in phases["channels"]
+                     for s in c["segments"] for ms in (s["start_ms"], s["end_ms"])]
+            marks += [f for h in in_motion for f in (h["start_frame"], h["end_frame"])]
+            animator_checks.check_keys(devtools, check, marks)
+
             # The matches of the current frame are listed as the command finds them, and a
             # click on one shows that motion at that frame.
             match_frame = 100
@@ -328,6 +338,8 @@ def main():
                               "window.mocapdbPage.result === null",
                               "the source motion of the last segment", timeout=10)
             check(opened, f"a double click on the last segment opens {last['key']}@{last['source'][0]}")
+
+            animator_checks.check_url(devtools, url, check, first_key, 123, QUERY, args.out)
 
             errors = console_errors(devtools.events)
             check(not errors, f"no console errors: {errors}")

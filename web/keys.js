@@ -1,0 +1,69 @@
+// The keys of Blender's timeline and of video players: Space plays or pauses,
+// Left/Right (and `,`/`.`) step one frame, Shift+Left/Right jump to the
+// previous/next mark (a phase boundary, a query hit, a transition), Home/End
+// go to the first/last frame, `[`/`]` step the speed down/up. Keys typed into
+// a text field are the field's.
+
+const TYPING = new Set(["INPUT", "SELECT", "TEXTAREA"]);
+
+// actions: {toggle(), step(frames), mark(direction), home(), end(), speed(direction)}.
+export function bindKeys(target, actions) {
+  target.addEventListener("keydown", (event) => {
+    if (event.ctrlKey || event.metaKey || event.altKey) return;
+    const element = event.target;
+    if (element && TYPING.has(element.tagName) && element.type !== "range") return;
+    const handled = dispatch(event, actions);
+    if (handled) event.preventDefault();
+  });
+  // A focused button would also take Space as a click (on key up).
+  target.addEventListener("keyup", (event) => {
+    if (event.key === " " && event.target && event.target.tagName === "BUTTON") event.preventDefault();
+  });
+}
+
+function dispatch(event, actions) {
+  switch (event.key) {
+    case " ":
+      actions.toggle();
+      return true;
+    case "ArrowLeft":
+      if (event.shiftKey) actions.mark(-1); else actions.step(-1);
+      return true;
+    case "ArrowRight":
+      if (event.shiftKey) actions.mark(1); else actions.step(1);
+      return true;
+    case ",":
+      actions.step(-1);
+      return true;
+    case ".":
+      actions.step(1);
+      return true;
+    case "Home":
+      actions.home();
+      return true;
+    case "End":
+      actions.end();
+      return true;
+    case "[":
+      actions.speed(-1);
+      return true;
+    case "]":
+      actions.speed(1);
+      return true;
+    default:
+      return false;
+  }
+}
+
+// The nearest mark strictly before (direction -1) or after (+1) `frame`, or
+// `frame` itself when there is none that way.
+export function nextMark(marks, frame, direction) {
+  let best = frame;
+  for (const mark of marks) {
+    if (direction > 0 ? mark > frame && (best === frame || mark < best)
+                      : mark < frame && (best === frame || mark > best)) {
+      best = mark;
+    }
+  }
+  return best;
+}
