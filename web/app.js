@@ -3,9 +3,13 @@
 // the selection view and the matches of the current frame; synthesized results
 // (`serve --result`) with their source segments and transitions on the
 // timeline. Everything comes from this server (spec/http.md).
+import * as THREE from "/vendor/three/build/three.module.js";
 import { getJson, getFrames } from "./api.js";
+import { GroundMarks } from "./ground_marks.js";
+import { JointHover, pointNames } from "./joint_hover.js";
 import { bindKeys, nextMark } from "./keys.js";
 import { MatchPanel } from "./matches.js";
+import { MotionTrack } from "./motion_track.js";
 import { SkeletonPose } from "./pose.js";
 import { QueryPanel } from "./query.js";
 import { SelectionView } from "./selection.js";
@@ -18,12 +22,14 @@ const $ = (id) => document.getElementById(id);
 // What the page shows; also read by the browser test (tests/web/).
 // `key` is the stored motion shown, `result` the synthesized result shown (one is null).
 const state = { motions: [], results: [], key: null, result: null, motion: null, frame: 0, time: 0,
-                playing: true, speed: 1 };
+                playing: true, speed: 1, follow: true };
 window.mocapdbPage = state;
 
 const url = new ViewUrl();
 const stage = new Stage($("viewport"));
+const ground = new GroundMarks(stage.scene);
 let figure = null;
+const hover = new JointHover(stage, $("joint-label"), () => figure, () => state.motion?.names ?? []);
 const timeline = new Timeline($("timeline"), (seconds) => seek(seconds));
 const query = new QueryPanel($("query-form"), $("query-status"), $("hits"), jump);
 query.onHits = () => {
@@ -36,6 +42,14 @@ const matches = new MatchPanel($("match-form"), $("match-status"), $("matches"),
   jump(key, frame);
 });
 window.mocapdbMatches = matches;  // read by the browser test
+// Test hooks: where a point of the figure is on the screen, what is under the pointer.
+window.mocapdbView = {
+  pointOnScreen: (index) => stage.toClient(figure.jointMeshes[index].getWorldPosition(new THREE.Vector3())),
+  hovered: () => hover.hovered,
+  camera: () => stage.camera.position.toArray(),
+  gridHeight: () => stage.grid.position.y,
+  trail: () => ground.trailPoints(),
+};
 
 function durationOf(motion) {
   return motion.frame_count * motion.frame_time;
@@ -87,12 +101,14 @@ async function show(source, skeleton, data, phases, frame) {
   const pose = new SkeletonPose(skeleton);
   if (figure) figure.dispose(stage.scene);
   figure = new Figure(stage.scene, pose.count, pose.bones, 0xd8dde8);
-  const height = stage.frame(pose.compute(data, 0));
+  const track = new MotionTrack(pose, data, skeleton.frame_count, skeleton.frame_time);
+  const height = stage.frame(pose.compute(data, 0), track.floor);
   figure.radius = height / 80;
+  ground.show(track, height);
   state.key = source.key ?? null;
   state.result = source.result ?? null;
-  state.motion = { skeleton, data, pose, frame_count: skeleton.frame_count,
-                   frame_time: skeleton.frame_time, phases };
+  state.motion = { skeleton, data, pose, track, names: pointNames(skeleton),
+                   frame_count: skeleton.frame_count, frame_time: skeleton.frame_time, phases };
   timeline.show(phases, durationOf(state.motion));
   $("scrub").max = Math.max(0, skeleton.frame_count - 1);
   $("title").textContent = `${source.key ?? source.result}: ${skeleton.frame_count} frames at ` +
@@ -164,6 +180,8 @@ function draw() {
   const motion = state.motion;
   const positions = motion.pose.compute(motion.data, state.frame);
   figure.pose(positions);
+  ground.update(state.frame);
+  state.planted = ground.plantedAt(state.frame);
   stage.follow(positions[0]);
   stage.render();
   timeline.setTime(state.time);
@@ -218,6 +236,14 @@ function marks() {
   return frames;
 }
 
+function setFollow(follow) {
+  state.follow = follow;
+  $("follow").checked = follow;
+  if (state.motion) stage.setFollowing(follow, state.motion.pose.compute(state.motion.data, state.frame)[0]);
+  url.set({ follow: follow ? null : 0 });
+  if (state.motion) draw();
+}
+
 function changeSpeed(direction) {
   const speeds = [...$("speed").options].map((option) => Number(option.value));
   const at = speeds.indexOf(state.speed);
@@ -240,7 +266,9 @@ bindKeys(document, {
   home: () => seekFrame(0),
   end: () => seekFrame(state.motion ? state.motion.frame_count - 1 : 0),
   speed: changeSpeed,
+  follow: () => setFollow(!state.follow),
 });
+$("follow").addEventListener("change", (event) => setFollow(event.target.checked));
 
 $("play").addEventListener("click", () => setPlaying(!state.playing));
 $("scrub").addEventListener("input", (event) => {
@@ -261,6 +289,8 @@ for (const [name, id] of Object.entries(INPUTS)) {
   if (url.get(name) !== null) input.value = url.get(name);
   input.addEventListener("change", () => url.set({ [name]: input.value }));
 }
+
+if (url.get("follow") === "0") setFollow(false);
 
 // A shared view opens paused at its frame, with its query run.
 await refreshList();

@@ -1,17 +1,19 @@
 // The keys of Blender's timeline and of video players: Space plays or pauses,
 // Left/Right (and `,`/`.`) step one frame, Shift+Left/Right jump to the
 // previous/next mark (a phase boundary, a query hit, a transition), Home/End
-// go to the first/last frame, `[`/`]` step the speed down/up. Keys typed into
+// go to the first/last frame, `[`/`]` step the speed down/up, `f` turns the
+// camera's following on or off. Keys typed into
 // a text field are the field's.
 
 const TYPING = new Set(["INPUT", "SELECT", "TEXTAREA"]);
+const NOT_TYPED = new Set(["range", "checkbox", "button", "submit"]);
 
-// actions: {toggle(), step(frames), mark(direction), home(), end(), speed(direction)}.
+// actions: {toggle(), step(frames), mark(direction), home(), end(), speed(direction), follow()}.
 export function bindKeys(target, actions) {
   target.addEventListener("keydown", (event) => {
     if (event.ctrlKey || event.metaKey || event.altKey) return;
     const element = event.target;
-    if (element && TYPING.has(element.tagName) && element.type !== "range") return;
+    if (element && TYPING.has(element.tagName) && !NOT_TYPED.has(element.type)) return;
     const handled = dispatch(event, actions);
     if (handled) event.preventDefault();
   });
@@ -49,6 +51,9 @@ function dispatch(event, actions) {
       return true;
     case "]":
       actions.speed(1);
+      return true;
+    case "f":
+      actions.follow();
       return true;
     default:
       return false;

@@ -1,16 +1,20 @@
 // A three.js scene for skeletons: a ground grid, lights, an orbit camera
-// (OrbitControls from Debian's libjs-three) and figures whose bones are
-// capsule-like cylinders between joint spheres. Renders on demand.
+// (OrbitControls from Debian's libjs-three) that can follow the figure or stay
+// where it is put, and figures whose bones are capsule-like cylinders between
+// joint spheres, found under the pointer by raycasting. Renders on demand.
 import * as THREE from "/vendor/three/build/three.module.js";
 import { OrbitControls } from "/vendor/three/examples/jsm/controls/OrbitControls.js";
 
 export const BACKGROUND = 0x1d2230;
 
 export class Figure {
-  constructor(scene, pointCount, bones, color) {
+  // options.opacity below 1 draws a ghost (see-through, not hiding the figure behind).
+  constructor(scene, pointCount, bones, color, options = {}) {
     this.bones = bones;
     this.group = new THREE.Group();
-    const material = new THREE.MeshLambertMaterial({ color });
+    const opacity = options.opacity ?? 1;
+    const material = new THREE.MeshLambertMaterial({ color, transparent: opacity < 1, opacity,
+                                                      depthWrite: opacity === 1 });
     this.cylinder = new THREE.CylinderBufferGeometry(1, 1, 1, 8);
     this.cylinder.translate(0, 0.5, 0);
     this.sphere = new THREE.SphereBufferGeometry(1, 10, 8);
@@ -51,6 +55,32 @@ export class Figure {
   }
 }
 
+const raycaster = new THREE.Raycaster();
+
+// A ground grid of `divisions` cells of `cell` a side, centred on the origin,
+// its lines cut at every crossing: Chromium's software GL (SwiftShader) drops a
+// whole line when one end is behind the camera, so long lines would vanish
+// under the figure's feet.
+function groundGrid(cell, divisions, centerColor, color) {
+  const half = (cell * divisions) / 2;
+  const points = [];
+  const colors = [];
+  const [center, other] = [new THREE.Color(centerColor), new THREE.Color(color)];
+  for (let i = 0; i <= divisions; ++i) {
+    const along = -half + i * cell;
+    const tint = i === divisions / 2 ? center : other;
+    for (let j = 0; j < divisions; ++j) {
+      const a = -half + j * cell;
+      points.push(along, 0, a, along, 0, a + cell, a, 0, along, a + cell, 0, along);
+      for (let k = 0; k < 4; ++k) colors.push(tint.r, tint.g, tint.b);
+    }
+  }
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute("position", new THREE.Float32BufferAttribute(points, 3));
+  geometry.setAttribute("color", new THREE.Float32BufferAttribute(colors, 3));
+  return new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ vertexColors: THREE.VertexColors }));
+}
+
 export class Stage {
   constructor(container) {
     this.container = container;
@@ -68,6 +98,7 @@ export class Stage {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.addEventListener("change", () => this.render());
     this.grid = null;
+    this.following = true;
     new ResizeObserver(() => this.resize()).observe(container);
     this.resize();
   }
@@ -81,17 +112,18 @@ export class Stage {
     this.render();
   }
 
-  // Puts the grid under the figure's feet and the camera in front of it, from
-  // the bounding box of `positions` (one frame's points).
-  frame(positions) {
+  // Puts the grid at height `floor` (the lowest point, default this frame's)
+  // and the camera in front of the figure, from the bounding box of
+  // `positions` (one frame's points).
+  frame(positions, floor = null) {
     const box = new THREE.Box3().setFromPoints(positions);
     const size = box.getSize(new THREE.Vector3());
     const height = Math.max(size.y, size.x, size.z, 1e-3);
     const center = box.getCenter(new THREE.Vector3());
     if (this.grid) this.scene.remove(this.grid);
     this.gridCell = height / 2;
-    this.grid = new THREE.GridHelper(this.gridCell * 24, 24, 0x6a7390, 0x3a4052);
-    this.grid.position.set(center.x, box.min.y, center.z);
+    this.grid = groundGrid(this.gridCell, 48, 0x8a93b0, 0x4a5470);
+    this.grid.position.set(center.x, floor ?? box.min.y, center.z);
     this.scene.add(this.grid);
     this.followed = positions[0].clone();
     this.camera.near = height / 100;
@@ -103,11 +135,12 @@ export class Stage {
     return height;
   }
 
-  // Keeps the camera on a walking figure: moves camera and target by the
-  // ground-plane motion of `point` (the root) since the last call, and the grid
-  // by whole cells, so that it looks fixed to the ground.
+  // While following, keeps the camera on a walking figure: moves camera and
+  // target by the ground-plane motion of `point` (the root) since the last
+  // call, and the grid by whole cells, so that it looks fixed to the ground.
+  // Not following, the camera stays where the orbit controls put it.
   follow(point) {
-    if (!this.followed) return;
+    if (!this.followed || !this.following) return;
     const delta = new THREE.Vector3(point.x - this.followed.x, 0, point.z - this.followed.z);
     this.followed.copy(point);
     this.camera.position.add(delta);
@@ -116,6 +149,28 @@ export class Stage {
     const cell = this.gridCell;
     this.grid.position.x = Math.round(point.x / cell) * cell;
     this.grid.position.z = Math.round(point.z / cell) * cell;
+  }
+
+  setFollowing(following, point) {
+    this.following = following;
+    if (following && this.followed) this.followed.copy(point);
+  }
+
+  // The index of the first of `meshes` under the client point (x, y), or -1.
+  pick(x, y, meshes) {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((x - rect.left) / rect.width) * 2 - 1,
+                                  -((y - rect.top) / rect.height) * 2 + 1);
+    raycaster.setFromCamera(ndc, this.camera);
+    const hits = raycaster.intersectObjects(meshes);
+    return hits.length ? meshes.indexOf(hits[0].object) : -1;
+  }
+
+  // The client coordinates of a world point (for the test hooks and labels).
+  toClient(point) {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const p = point.clone().project(this.camera);
+    return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
   }
 
   render() {

@@ -89,3 +89,95 @@ def check_url(devtools, url, check, key, frame, query_text, out):
           and restored["q"] == query_text and restored["hits"] > 0,
           f"loading the URL restores {key}@{frame} paused with the query's hits: {restored}")
     screenshot(devtools, os.path.join(out, "shared-url.png"))
+
+
+def color_pixels(devtools, rgb, tolerance=40):
+    """How many pixels of the main view are within `tolerance` of `rgb`."""
+    return devtools.evaluate("""(() => {
+      const canvas = document.querySelector('#viewport canvas');
+      const copy = document.createElement('canvas');
+      copy.width = canvas.width; copy.height = canvas.height;
+      const context = copy.getContext('2d');
+      context.drawImage(canvas, 0, 0);
+      const data = context.getImageData(0, 0, copy.width, copy.height).data;
+      let n = 0;
+      for (let i = 0; i < data.length; i += 4) {
+        if (Math.abs(data[i] - %d) + Math.abs(data[i + 1] - %d) + Math.abs(data[i + 2] - %d) <= %d) n++;
+      }
+      return n; })()""" % (*rgb, tolerance))
+
+
+def seek(devtools, frame):
+    devtools.evaluate(f"""(() => {{ const scrub = document.getElementById('scrub');
+        scrub.value = {frame}; scrub.dispatchEvent(new Event('input')); return true; }})()""")
+
+
+TRAIL = (0x59, 0xD6, 0x5F)  # web/ground_marks.js TRAIL_COLOR
+LEFT_FOOT = (0x4E, 0xA7, 0xFF)  # FOOT_COLORS[0]
+
+
+def bvh_root_positions(path):
+    """The first three channel values of every frame of a BVH whose root's
+    channels start Xposition Yposition Zposition (as `mocapdb` writes them)."""
+    with open(path) as bvh:
+        lines = bvh.read().split("MOTION", 1)[1].strip().splitlines()[2:]
+    return [[float(v) for v in line.split()[:3]] for line in lines]
+
+
+def check_ground(devtools, check, evaluation, bvh, out):
+    """On a result shown (from `bvh`): the floor, the feet's contacts as
+    `mocapdb evaluate` counts them, the root's trail, the follow toggle and
+    joint names on hover."""
+    devtools.evaluate("window.mocapdbPage.playing && document.getElementById('play').click(); true")
+    feet = devtools.evaluate("""window.mocapdbPage.motion.track.feet.map(f => ({role: f.role,
+        contacts: f.contact.reduce((a, b) => a + b, 0)}))""")
+    want = {f["role"]: f["contact_frames"] for f in evaluation["feet"]}
+    check(len(feet) == 2 and all(abs(f["contacts"] - want[f["role"]]) <= 2 for f in feet),
+          f"the contact frames per foot are `mocapdb evaluate`'s (within 2 frames of float32): "
+          f"{feet} vs {want}")
+    floor = devtools.evaluate("window.mocapdbPage.motion.track.floor")
+    grid = devtools.evaluate("window.mocapdbView.gridHeight()")
+    check(floor <= evaluation["ground"] + 1e-3 and abs(grid - floor) < 1e-6,
+          f"the floor ({grid}) is at the lowest point {floor}, at or below the feet's lowest "
+          f"height {evaluation['ground']}")
+    planted = devtools.evaluate("""window.mocapdbPage.motion.track.feet[0].contact.indexOf(1)""")
+    seek(devtools, planted)
+    disc = color_pixels(devtools, LEFT_FOOT)
+    state = devtools.evaluate("window.mocapdbPage.planted")
+    check("left_foot" in state and disc > 30,
+          f"at frame {planted} the left foot is planted and its disc is drawn: {state}, {disc} px")
+    trail = devtools.evaluate("window.mocapdbView.trail()")
+    roots = bvh_root_positions(bvh)
+    far = max(abs(t[0] - r[0]) + abs(t[2] - r[2]) for t, r in zip(trail, roots))
+    check(len(trail) == len(roots) and far < 1e-3 and all(abs(t[1] - floor) < 1 for t in trail),
+          f"the trail has the root's ground position at every frame of the BVH, on the floor: "
+          f"{len(trail)} points of {len(roots)}, largest difference {far:.2g}")
+    screenshot(devtools, os.path.join(out, "ground.png"))
+
+    devtools.evaluate("document.activeElement && document.activeElement.blur(); true")
+    camera = devtools.evaluate("window.mocapdbView.camera()")
+    press_char(devtools, "f")
+    frame_after(devtools, "End")
+    still = devtools.evaluate("window.mocapdbView.camera()")
+    follow = page(devtools, "follow")
+    check(not follow and still == camera, f"f stops following: the camera stays at {still}")
+    press_char(devtools, "f")
+    frame_after(devtools, "Home")
+    moved = devtools.evaluate("window.mocapdbView.camera()")
+    check(page(devtools, "follow") and moved != still,
+          f"f follows again: the camera moves with the root ({still} -> {moved})")
+
+    head = devtools.evaluate("window.mocapdbPage.motion.names.indexOf('Head')")
+    at = devtools.evaluate(f"window.mocapdbView.pointOnScreen({head})")
+    devtools.call("Input.dispatchMouseEvent", type="mouseMoved", x=at["x"], y=at["y"])
+    label = wait_for(devtools, "(e => !e.hidden && e.textContent)(document.getElementById('joint-label'))",
+                     "the joint label", timeout=5)
+    check(label == "Head", f"hovering the head's sphere names it: {label}")
+    screenshot(devtools, os.path.join(out, "hover.png"))
+
+
+def press_char(devtools, char):
+    devtools.call("Input.dispatchKeyEvent", type="keyDown", key=char, text=char,
+                  code=f"Key{char.upper()}", windowsVirtualKeyCode=ord(char.upper()))
+    devtools.call("Input.dispatchKeyEvent", type="keyUp", key=char, code=f"Key{char.upper()}",
+                  windowsVirtualKeyCode=ord(char.upper()))

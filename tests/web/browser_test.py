@@ -28,7 +28,6 @@ import urllib.request
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from cdp import DevTools  # noqa: E402
-import animator_checks  # noqa: E402
 
 BACKGROUND = (0x1D, 0x22, 0x30)  # web/stage.js BACKGROUND
 QUERY = "Dribble=ForwardD"
@@ -143,6 +142,7 @@ class Chromium:
 
 
 def main():
+    import animator_checks  # here: it imports this module's helpers
     parser = argparse.ArgumentParser()
     parser.add_argument("--mocapdb", required=True)
     parser.add_argument("--out", required=True)
@@ -325,6 +325,8 @@ def main():
             check(result_pixels["differing"] > 800,
                   f"the result's skeleton is drawn: {result_pixels['differing']} pixels")
             screenshot(devtools, os.path.join(args.out, "result.png"))
+            evaluation = json.loads(run(args.mocapdb, "evaluate", synthesized, "--json"))
+            animator_checks.check_ground(devtools, check, evaluation, synthesized, args.out)
             last = sidecar["segments"][-1]
             rect = devtools.evaluate("""(() => { const r = [...document.querySelectorAll(
                 '.source-lane .segment')].pop().getBoundingClientRect();
