@@ -37,7 +37,14 @@ Status Catalog::AddResult(const std::string& bvh_path) {
                                    std::to_string(sidecar.frame_count) + ", but " + bvh_path +
                                    " has " + std::to_string(bvh.motion.frame_count) + " frames");
   }
-  results_.push_back({name, std::move(bvh.motion), std::move(sidecar)});
+  SynthesizedResult result{name, std::move(bvh.motion), std::move(sidecar), std::nullopt, {}};
+  if (!result.sidecar.path.empty()) {
+    MOCAPDB_ASSIGN_OR_RETURN(GroundPath path,
+                             GroundPath::FromPoints(result.sidecar.path, sidecar_path + ": path"));
+    if (result.motion.frame_count > 0) result.path_error = MeasurePathError(result.motion, path);
+    result.path = std::move(path);
+  }
+  results_.push_back(std::move(result));
   return Status::Ok();
 }
 

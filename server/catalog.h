@@ -9,11 +9,13 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "mocapdb/database.h"
+#include "mocapdb/ground_path.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/pose_index.h"
 #include "mocapdb/status.h"
@@ -27,6 +29,8 @@ struct SynthesizedResult {
   std::string name;  // the BVH's file name
   Motion motion;
   cli::TransitionsSidecar sidecar;
+  std::optional<GroundPath> path;  // the sidecar's path (path mode)
+  PathError path_error;            // of the root to `path`, when there is one
 };
 
 class Catalog {

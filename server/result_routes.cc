@@ -1,10 +1,13 @@
 // /api/results and the skeleton and frames of a result (spec/http.md): the
 // synthesized motions given to `serve --result`, each with its transitions
-// sidecar, so that the page can mark where each source motion plays.
+// sidecar, so that the page can mark where each source motion plays and, for
+// a path-mode result, draw the path asked for beside the root's and say how far
+// the root strayed from it.
 #include <string>
 #include <vector>
 
 #include "presentation/json.h"
+#include "presentation/json_shapes.h"
 #include "server/route_handlers.h"
 
 namespace mocapdb::server::internal {
@@ -17,6 +20,28 @@ Result<const SynthesizedResult*> FindResultParam(const Catalog& catalog,
   const SynthesizedResult* result = catalog.FindResult(*name);
   if (result == nullptr) return Status::NotFound("no result '" + *name + "' is served");
   return result;
+}
+
+// "path": the sidecar's path as [[x, z]...] and "path_error": the root's
+// (spec/path-synthesis.md section 1); both null in queries mode.
+void WritePath(cli::JsonWriter& json, const SynthesizedResult& result) {
+  json.Key("path");
+  if (!result.path) {
+    json.Null();
+    json.Key("path_error");
+    json.Null();
+    return;
+  }
+  json.BeginArray();
+  for (const GroundPoint& point : result.path->points()) {
+    json.BeginArray();
+    json.Double(point.x);
+    json.Double(point.z);
+    json.EndArray();
+  }
+  json.EndArray();
+  json.Key("path_error");
+  cli::WritePathError(json, result.path_error);
 }
 
 }  // namespace
@@ -59,6 +84,7 @@ Response ResultList(const Catalog& catalog) {
     json.BeginArray();
     for (uint32_t frame : result.sidecar.Transitions()) json.Uint(frame);
     json.EndArray();
+    WritePath(json, result);
     json.EndObject();
   }
   json.EndArray();

@@ -114,6 +114,7 @@ async function show(source, skeleton, data, phases, frame) {
   $("title").textContent = `${source.key ?? source.result}: ${skeleton.frame_count} frames at ` +
                            `${(1 / skeleton.frame_time).toFixed(1)} fps, ${skeleton.joints.length} joints`;
   $("status").textContent = "";
+  $("status").classList.remove("error");
   url.set({ key: state.key, result: state.result });
   showList();
   showResults();
@@ -128,6 +129,13 @@ async function openResult(name, frame = 0) {
     const skeleton = await getJson("/api/skeleton", { result: name });
     const data = await getFrames({ result: name }, skeleton.frame_count, skeleton.joints.length);
     await show({ result: name }, skeleton, data, { channels: [] }, frame);
+    if (result.path) {
+      ground.showPath(result.path);
+      const e = result.path_error;
+      $("status").textContent = `path asked (yellow) and the root's (green): error mean ${e.mean.toFixed(3)}, ` +
+                                `max ${e.max.toFixed(3)}, end ${e.end.toFixed(3)}`;
+      stage.render();
+    }
     timeline.showSources(result, (key, sourceFrame) => {
       pause();
       open(key, sourceFrame);

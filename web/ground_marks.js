@@ -1,10 +1,12 @@
 // What the main view draws on the floor of a motion (motion_track.js): a
 // floor plane at its height, the root's trail over the whole motion, a
-// footprint at every frame a foot is planted, and a disc under each foot
-// planted at the frame shown.
+// footprint at every frame a foot is planted, a disc under each foot
+// planted at the frame shown, and the path a path-synthesis result was asked
+// to follow.
 import * as THREE from "/vendor/three/build/three.module.js";
 
 export const TRAIL_COLOR = 0x59d65f;
+export const PATH_COLOR = 0xffd84d;
 export const FOOT_COLORS = [0x4ea7ff, 0xff6a5c];  // left, right
 const FLOOR_COLOR = 0x242a3a;
 
@@ -21,7 +23,9 @@ export class GroundMarks {
     this.dispose();
     this.track = track;
     this.group = new THREE.Group();
-    const lift = size / 500;  // above the floor plane, so that the marks are not z-fighting it
+    const lift = size / 500;
+    this.lift = lift;
+    this.size = size;  // above the floor plane, so that the marks are not z-fighting it
     const floor = track.floor;
     const plane = new THREE.Mesh(new THREE.PlaneBufferGeometry(size * 400, size * 400),
                                  new THREE.MeshBasicMaterial({ color: FLOOR_COLOR, depthWrite: false }));
@@ -53,6 +57,26 @@ export class GroundMarks {
       return disc;
     });
     this.scene.add(this.group);
+  }
+
+  // The requested ground path [[x, z]...] of a path-synthesis result, on the floor.
+  // A ribbon, not a line: WebGL draws lines one pixel wide.
+  showPath(points) {
+    const y = this.track.floor + this.lift;
+    const half = this.size / 80;
+    const corners = [];
+    for (let i = 0; i + 1 < points.length; ++i) {
+      const [ax, az] = points[i];
+      const [bx, bz] = points[i + 1];
+      const length = Math.hypot(bx - ax, bz - az) || 1;
+      const [nx, nz] = [(-(bz - az) / length) * half, ((bx - ax) / length) * half];
+      corners.push(ax + nx, y, az + nz, ax - nx, y, az - nz, bx + nx, y, bz + nz,
+                   ax - nx, y, az - nz, bx - nx, y, bz - nz, bx + nx, y, bz + nz);
+    }
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute("position", new THREE.Float32BufferAttribute(corners, 3));
+    this.group.add(new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ color: PATH_COLOR,
+                                                                          side: THREE.DoubleSide })));
   }
 
   // The trail's points as [x, y, z] (a test hook).

@@ -22,13 +22,16 @@ class ResultRoutes : public ::testing::Test {
     const std::string corpus = (*dir_ / "corpus").string();
     db_ = (*dir_ / "m.mocap").string();
     bvh_ = (*dir_ / "out.bvh").string();
+    path_bvh_ = (*dir_ / "path.bvh").string();
     std::vector<std::vector<std::string>> steps = {
         {"generate", corpus, "--motions", "3", "--frames", "400", "--seed", "4"},
         {"import", db_, corpus},
         {"annotate", db_, corpus + "/synth_0001.eaf", corpus + "/synth_0002.eaf",
          corpus + "/synth_0003.eaf"},
         {"synthesize", db_, "--start", "synth_0001", "--queries", "Dribble=ForwardD",
-         "Dribble=ForwardD", "--out", bvh_}};
+         "Dribble=ForwardD", "--out", bvh_},
+        {"synthesize", db_, "--start", "synth_0001", "--path", "0,0 30,0 30,20", "--max-frames",
+         "500", "--out", path_bvh_}};
     for (const auto& step : steps) {
       CommandResult result = RunMocapdb(step);
       ASSERT_EQ(result.exit_code, 0) << step[0] << ": " << result.err;
@@ -37,10 +40,10 @@ class ResultRoutes : public ::testing::Test {
   static void TearDownTestSuite() { delete dir_; }
 
   static TempDir* dir_;
-  static std::string db_, bvh_;
+  static std::string db_, bvh_, path_bvh_;
 };
 TempDir* ResultRoutes::dir_ = nullptr;
-std::string ResultRoutes::db_, ResultRoutes::bvh_;
+std::string ResultRoutes::db_, ResultRoutes::bvh_, ResultRoutes::path_bvh_;
 
 TEST_F(ResultRoutes, TheSidecarsSegmentsAndTheBvhsFramesAreServed) {
   auto catalog = server::Catalog::Open(db_);
@@ -84,6 +87,25 @@ TEST_F(ResultRoutes, TheSidecarsSegmentsAndTheBvhsFramesAreServed) {
             400u);
 }
 
+TEST_F(ResultRoutes, APathResultHasItsPathAndTheRootsErrorAsEvaluateMeasuresIt) {
+  auto catalog = server::Catalog::Open(db_);
+  ASSERT_TRUE(catalog.ok()) << catalog.status().ToString();
+  ASSERT_TRUE((*catalog)->AddResult(bvh_).ok());
+  ASSERT_TRUE((*catalog)->AddResult(path_bvh_).ok());
+  server::Response list = server::Route(**catalog, server::ServerLimits{}, "GET", "/api/results");
+  ASSERT_EQ(list.status, 200u) << list.body;
+  CommandResult evaluated = RunMocapdb({"evaluate", path_bvh_, "--json"});
+  ASSERT_EQ(evaluated.exit_code, 0) << evaluated.err;
+  const size_t error_at = evaluated.out.find("\"path_error\":");
+  ASSERT_NE(error_at, std::string::npos) << evaluated.out;
+  const std::string error =
+      evaluated.out.substr(error_at, evaluated.out.find('}', error_at) - error_at + 1);
+  EXPECT_NE(list.body.find("\"path\":[[0,0],[30,0],[30,20]]," + error), std::string::npos)
+      << list.body << "\nwant " << error;
+  // The queries-mode result has neither.
+  EXPECT_NE(list.body.find("\"path\":null,\"path_error\":null"), std::string::npos) << list.body;
+}
+
 TEST_F(ResultRoutes, AResultThatCannotBeShownIsRefusedNamingTheFile) {
   auto catalog = server::Catalog::Open(db_);
   ASSERT_TRUE(catalog.ok());
@@ -109,6 +131,18 @@ TEST_F(ResultRoutes, AResultThatCannotBeShownIsRefusedNamingTheFile) {
       << disagrees.message();
   EXPECT_NE(disagrees.message().find("bare.bvh has 400 frames"), std::string_view::npos)
       << disagrees.message();
+
+  // A path that is no path (one point).
+  const std::string pointless = (*dir_ / "pointless.bvh").string();
+  WriteFileOrDie(pointless, ReadFileOrDie(path_bvh_));
+  std::string sidecar = ReadFileOrDie(path_bvh_ + ".transitions.json");
+  const size_t path_at = sidecar.find("\"path\":");
+  ASSERT_NE(path_at, std::string::npos) << sidecar;
+  sidecar = sidecar.substr(0, path_at) + "\"path\": [[1, 2]]}\n";
+  WriteFileOrDie(pointless + ".transitions.json", sidecar);
+  Status no_path = (*catalog)->AddResult(pointless);
+  EXPECT_NE(no_path.message().find("pointless.bvh.transitions.json: path"), std::string_view::npos)
+      << no_path.message();
 
   const std::string broken = (*dir_ / "broken.bvh").string();
   WriteFileOrDie(broken, "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");

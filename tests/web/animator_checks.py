@@ -70,6 +70,8 @@ def check_keys(devtools, check, phase_frames):
 
 def check_url(devtools, url, check, key, frame, query_text, out):
     """The URL follows the view, and loading it restores the view."""
+    devtools.call("Page.navigate", url=f"{url}?key={key}")
+    wait_for(devtools, "window.mocapdbPage && window.mocapdbPage.ready === true", "the page")
     devtools.evaluate("window.mocapdbPage.playing && document.getElementById('play').click(); true")
     devtools.evaluate(f"""(() => {{ const scrub = document.getElementById('scrub');
         scrub.value = {frame}; scrub.dispatchEvent(new Event('input')); return true; }})()""")
@@ -181,3 +183,20 @@ def press_char(devtools, char):
                   code=f"Key{char.upper()}", windowsVirtualKeyCode=ord(char.upper()))
     devtools.call("Input.dispatchKeyEvent", type="keyUp", key=char, code=f"Key{char.upper()}",
                   windowsVirtualKeyCode=ord(char.upper()))
+
+
+PATH_COLOR = (0xFF, 0xD8, 0x4D)  # web/ground_marks.js PATH_COLOR
+
+
+def check_path_result(devtools, url, check, evaluation, out):
+    """A path-synthesis result: its path drawn, and its error as `mocapdb evaluate` gives it."""
+    devtools.call("Page.navigate", url=url + "?result=path.bvh&frame=0")
+    wait_for(devtools, "window.mocapdbPage && window.mocapdbPage.ready === true && "
+             "window.mocapdbPage.result === 'path.bvh'", "the path result")
+    status = devtools.evaluate("document.getElementById('status').textContent")
+    error = evaluation["path_error"]
+    want = f"error mean {error['mean']:.3f}, max {error['max']:.3f}, end {error['end']:.3f}"
+    check(want in status, f"the path result says its path error as `mocapdb evaluate`: '{status}' (want '{want}')")
+    drawn = color_pixels(devtools, PATH_COLOR)
+    check(drawn > 100, f"the requested path is drawn: {drawn} pixels of its color")
+    screenshot(devtools, os.path.join(out, "path-result.png"))

@@ -31,6 +31,7 @@ from cdp import DevTools  # noqa: E402
 
 BACKGROUND = (0x1D, 0x22, 0x30)  # web/stage.js BACKGROUND
 QUERY = "Dribble=ForwardD"
+PATH = "0,0 30,0 30,20"
 
 
 def run(*args):
@@ -171,9 +172,12 @@ def main():
             "--out", synthesized)
         with open(synthesized + ".transitions.json") as sidecar_file:
             sidecar = json.load(sidecar_file)
+        path_result = os.path.join(work, "path.bvh")
+        run(args.mocapdb, "synthesize", db, "--start", first_key, "--path", PATH,
+            "--max-frames", "600", "--out", path_result)
 
         server = subprocess.Popen([args.mocapdb, "serve", db, "--port", "0",
-                                   "--result", synthesized],
+                                   "--result", synthesized, "--result", path_result],
                                   stdout=subprocess.PIPE, text=True)
         browser = None
         try:
@@ -341,6 +345,8 @@ def main():
                               "the source motion of the last segment", timeout=10)
             check(opened, f"a double click on the last segment opens {last['key']}@{last['source'][0]}")
 
+            path_evaluation = json.loads(run(args.mocapdb, "evaluate", path_result, "--json"))
+            animator_checks.check_path_result(devtools, url, check, path_evaluation, args.out)
             animator_checks.check_url(devtools, url, check, first_key, 123, QUERY, args.out)
 
             errors = console_errors(devtools.events)
