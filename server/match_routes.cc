@@ -1,7 +1,8 @@
 // /api/match (spec/http.md): motion matching, the frames of the database whose
 // pose features best continue KEY@FRAME, through the Catalog's PoseIndex, with
 // `mocapdb match --json`'s shape. k and the search time are bounded by
-// ServerLimits; every parameter error is a 400 naming the parameter.
+// ServerLimits; every parameter error is a 400 naming the parameter. With
+// `group`, runs of neighbouring frames of one motion count once.
 #include <algorithm>
 #include <chrono>
 #include <string>
@@ -13,6 +14,7 @@
 #include "presentation/json.h"
 #include "presentation/json_shapes.h"
 #include "presentation/select_args.h"
+#include "server/match_grouping.h"
 #include "server/route_handlers.h"
 
 namespace mocapdb::server::internal {
@@ -64,6 +66,9 @@ Status ParseMatchOptions(const Catalog& catalog, const ServerLimits& limits,
   return Status::Ok();
 }
 
+// The most frames apart `group` may ask to count as one run.
+constexpr uint64_t kMaxGroupWindow = 100;
+
 }  // namespace
 
 Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget& target) {
@@ -84,6 +89,11 @@ Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget
   if (Status parsed = ParseMatchOptions(catalog, limits, target, *after, &options); !parsed.ok()) {
     return ErrorResponse(parsed);
   }
+  auto group = UnsignedParam(target, "group", 0, kMaxGroupWindow);
+  if (!group.ok()) return ErrorResponse(group.status());
+  const size_t k = options.k;
+  const uint32_t window = static_cast<uint32_t>(*group);
+  if (window > 0) options.k = MatchesToGroup(k, window);
   auto index = catalog.Poses();
   if (!index.ok()) return ErrorResponse(index.status());
   auto features = (*index)->StoredFeatures(after->key, *after->frame);
@@ -94,6 +104,7 @@ Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget
   const double search_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   if (!result.ok()) return ErrorResponse(result.status());
+  if (window > 0) result->matches = GroupNeighbours(result->matches, window, k);
 
   cli::JsonWriter json;
   json.BeginObject();
@@ -106,6 +117,8 @@ Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget
   }
   json.EndArray();
   cli::WriteMatchTotals(json, *result, search_us, std::nullopt, (*index)->left_out());
+  json.Key("group");
+  json.Uint(window);
   json.EndObject();
   return JsonResponse(json.Take());
 }

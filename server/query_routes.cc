@@ -1,5 +1,6 @@
 // /api/channels, /api/query and /api/select (spec/http.md): the phase index,
-// PhaseQuery and Algorithm 1, with the command's parsing, errors and shapes.
+// PhaseQuery and Algorithm 1, with the command's parsing, errors and shapes;
+// /api/select leaves out the current motion's own segment unless asked.
 #include <chrono>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "presentation/args.h"
 #include "presentation/json_shapes.h"
 #include "presentation/select_args.h"
+#include "server/own_segment_filter.h"
 #include "server/route_handlers.h"
 
 namespace mocapdb::server::internal {
@@ -84,6 +86,11 @@ Response Select(const Catalog& catalog, const RequestTarget& target) {
   if (Status parsed = args.Parse(SelectArguments(target)); !parsed.ok()) {
     return ErrorResponse(parsed);
   }
+  const std::optional<std::string> include_own = target.Param("include_own");
+  if (include_own && *include_own != "0" && *include_own != "1") {
+    return ErrorResponse(
+        Status::InvalidArgument("include_own '" + *include_own + "': expected 0 or 1"));
+  }
   if (!args.Has("after") || !args.Has("query")) {
     return ErrorResponse(Status::InvalidArgument("the parameters 'after' and 'q' are required"));
   }
@@ -101,7 +108,10 @@ Response Select(const Catalog& catalog, const RequestTarget& target) {
   if (!query.ok()) return ErrorResponse(query.status());
   auto cursor = QueryCursor::Open(catalog.index(), *query);
   if (!cursor.ok()) return ErrorResponse(cursor.status());
-  QueryCandidateSource source(std::move(cursor).value());
+  QueryCandidateSource hits(std::move(cursor).value());
+  OwnSegmentFilter others(&hits, after->key, after->frame.value_or(current->frame_count()),
+                          options.window);
+  CandidateSource& source = include_own == "1" ? static_cast<CandidateSource&>(hits) : others;
   const double setup_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - query_start)
           .count();

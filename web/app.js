@@ -289,7 +289,8 @@ $("reload").addEventListener("click", refreshList);
 $("select-form").addEventListener("submit", (event) => {
   event.preventDefault();
   if (!state.key) return;
-  selection.run({ key: state.key, frame: state.frame }, $("select-query").value, $("select-mode").value);
+  selection.run({ key: state.key, frame: state.frame }, $("select-query").value, $("select-mode").value,
+                $("select-own").checked);
 });
 
 for (const [name, id] of Object.entries(INPUTS)) {

@@ -9,6 +9,9 @@ import { getJson } from "./api.js";
 // changes frame 120 times a second, the list need not. Only frames whose
 // features are complete are asked for (/api/features): the last second or so
 // of a motion cannot be matched, and asking would be a 400 each time.
+// Matches are asked grouped (`group`, the panel's "runs" input): a frame within
+// that many frames of a better match of the same motion is not listed, so
+// that a run of neighbouring frames counts once.
 const kInterval = 250;
 
 export class MatchPanel {
@@ -16,6 +19,7 @@ export class MatchPanel {
   constructor(form, status, list, onJump) {
     this.query = form.querySelector("#match-query");
     this.k = form.querySelector("#match-k");
+    this.group = form.querySelector("#match-group");
     this.status = status;
     this.list = list;
     this.onJump = onJump;
@@ -58,7 +62,8 @@ export class MatchPanel {
 
   pump() {
     if (!this.wanted || this.busy || !this.matchable.get(this.wanted.key)) return;
-    const want = { ...this.wanted, query: this.query.value.trim(), k: this.k.value };
+    const want = { ...this.wanted, query: this.query.value.trim(), k: this.k.value,
+                   group: this.group.value };
     const same = this.shown && Object.keys(want).every((name) => want[name] === this.shown[name]);
     if (same) return;
     const why = this.unmatchable(want);
@@ -82,7 +87,7 @@ export class MatchPanel {
     this.busy = true;
     this.shown = want;
     this.last = performance.now();
-    const params = { after: `${want.key}@${want.frame}`, k: want.k };
+    const params = { after: `${want.key}@${want.frame}`, k: want.k, group: want.group };
     if (want.query) params.query = want.query;
     try {
       const result = await getJson("/api/match", params);

@@ -1,7 +1,8 @@
 // The selection view: asks /api/select which query segment continues the
 // current motion at the playhead best, then shows the current motion's last
 // `window` frames (blue) beside the chosen candidate's first `window` frames
-// (orange), looping in step, with the DTW distance.
+// (orange), looping in step, with the DTW distance. The current motion's own
+// segment at the playhead is left out unless `includeOwn` (spec/http.md).
 import * as THREE from "/vendor/three/build/three.module.js";
 import { getJson, getFrames } from "./api.js";
 import { SkeletonPose } from "./pose.js";
@@ -19,12 +20,13 @@ export class SelectionView {
   }
 
   // current: {key, frame} of the page's motion and playhead.
-  async run(current, queryText, mode) {
+  async run(current, queryText, mode, includeOwn = false) {
     this.status.classList.remove("error");
     this.status.textContent = "selecting...";
     try {
       const after = `${current.key}@${Math.max(1, current.frame)}`;
-      const report = await getJson("/api/select", { after, q: queryText, mode });
+      const report = await getJson("/api/select", { after, q: queryText, mode,
+                                                      include_own: includeOwn ? 1 : 0 });
       if (report.key === null) {
         this.status.textContent = `no candidate qualified (${report.iterations} compared)`;
         return report;

@@ -6,7 +6,7 @@
 
 // Parameter -> the id of the input it mirrors.
 export const INPUTS = { q: "query-input", sq: "select-query", mode: "select-mode",
-                        mq: "match-query", k: "match-k" };
+                        mq: "match-query", k: "match-k", g: "match-group" };
 
 // Writes at most once per `kInterval` ms: playing changes the frame 120 times
 // a second, and browsers throttle replaceState.

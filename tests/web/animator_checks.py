@@ -200,3 +200,28 @@ def check_path_result(devtools, url, check, evaluation, out):
     drawn = color_pixels(devtools, PATH_COLOR)
     check(drawn > 100, f"the requested path is drawn: {drawn} pixels of its color")
     screenshot(devtools, os.path.join(out, "path-result.png"))
+
+
+def grouped(ranked, window, k):
+    """spec/http.md's `group` over a ranked match list: each match farther than
+    `window` frames from every better one kept of its motion, at most k."""
+    kept = []
+    for match in ranked:
+        if len(kept) == k:
+            break
+        if not any(m["key"] == match["key"] and abs(m["frame"] - match["frame"]) <= window
+                   for m in kept):
+            kept.append(match)
+    return kept
+
+
+def check_not_own(check, status, key):
+    """The selection status 'KEY [a, b) -> CHOSEN [c, d) ...' chose no segment of
+    KEY overlapping [b - (b - a), b + (b - a)), the current motion's own."""
+    before, after = status.split(" -> ")
+    current = before.split(" [")[1].rstrip(")").split(", ")
+    a, b = int(current[0]), int(current[1])
+    chosen_key, chosen = after.split(" [")[0], after.split(" [")[1].split(")")[0].split(", ")
+    c, d = int(chosen[0]), int(chosen[1])
+    own = chosen_key == key and c < b + (b - a) and d > a
+    check(not own, f"the selection is not the motion's own segment: {chosen_key} [{c}, {d})")

@@ -32,6 +32,7 @@ from cdp import DevTools  # noqa: E402
 BACKGROUND = (0x1D, 0x22, 0x30)  # web/stage.js BACKGROUND
 QUERY = "Dribble=ForwardD"
 PATH = "0,0 30,0 30,20"
+GROUP = 15  # web/index.html #match-group
 
 
 def run(*args):
@@ -257,6 +258,7 @@ def main():
                                 " ? t : '')(document.getElementById('select-status').textContent)",
                                 "the selection")
             check("DTW distance" in selected, f"the selection names its distance: {selected}")
+            animator_checks.check_not_own(check, selected, first_key)
             time.sleep(0.3)
             chosen = canvas_pixels(devtools, "#select-view")
             check(chosen["differing"] > 300,
@@ -275,9 +277,10 @@ def main():
             # The matches of the current frame are listed as the command finds them, and a
             # click on one shows that motion at that frame.
             match_frame = 100
-            expected_matches = json.loads(run(args.mocapdb, "match", db, "--after",
-                                              f"{first_key}@{match_frame}", "--k", "5",
-                                              "--json"))["matches"]
+            ranked = json.loads(run(args.mocapdb, "match", db, "--after",
+                                    f"{first_key}@{match_frame}", "--k", "100",
+                                    "--json"))["matches"]
+            expected_matches = animator_checks.grouped(ranked, GROUP, 5)
             devtools.evaluate(f"""(() => {{ const scrub = document.getElementById('scrub');
                 scrub.value = {match_frame}; scrub.dispatchEvent(new Event('input')); return true; }})()""")
             wait_for(devtools, f"document.getElementById('match-status').textContent"
@@ -285,7 +288,8 @@ def main():
             listed_matches = devtools.evaluate(
                 "[...document.querySelectorAll('#matches li')].map(e => [e.dataset.key, Number(e.dataset.frame)])")
             check(listed_matches == [[m["key"], m["frame"]] for m in expected_matches],
-                  f"the matches of {first_key}@{match_frame} are the command's: {listed_matches}")
+                  f"the matches of {first_key}@{match_frame} are the command's, runs within "
+                  f"{GROUP} frames counted once: {listed_matches}")
             others = [i for i, m in enumerate(expected_matches) if m["key"] != first_key]
             pick = others[0] if others else len(expected_matches) - 1
             chosen_match = expected_matches[pick]

@@ -1,0 +1,147 @@
+// What the viewer's animator tools ask of the API (issue 28): /api/match with
+// `group` counts a run of neighbouring frames of one motion once, and
+// /api/select leaves out the current motion's own segment unless asked.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "presentation/json_reader.h"
+#include "server/catalog.h"
+#include "server/match_grouping.h"
+#include "server/routes.h"
+#include "tests/test_support.h"
+
+namespace mocapdb::testing {
+namespace {
+
+TEST(MatchGrouping, KeepsTheBestOfEachRunAndCountsRunsOfOtherMotionsApart) {
+  const auto at = [](std::string_view key, uint32_t frame, float cost) {
+    PoseMatch match;
+    match.key = key;
+    match.frame = frame;
+    match.cost = cost;
+    return match;
+  };
+  const std::vector<PoseMatch> ranked = {at("a", 100, 1.0f), at("a", 101, 1.1f), at("b", 101, 1.2f),
+                                         at("a", 99, 1.3f),  at("a", 111, 1.4f), at("a", 112, 1.5f),
+                                         at("b", 300, 1.6f)};
+  const std::vector<PoseMatch> grouped = server::internal::GroupNeighbours(ranked, 10, 3);
+  ASSERT_EQ(grouped.size(), 3u);
+  EXPECT_EQ(grouped[0].key, "a");
+  EXPECT_EQ(grouped[0].frame, 100u);
+  EXPECT_EQ(grouped[1].key, "b");
+  EXPECT_EQ(grouped[1].frame, 101u);
+  EXPECT_EQ(grouped[2].key, "a");  // 11 frames from a@100: a run of its own
+  EXPECT_EQ(grouped[2].frame, 111u);
+  EXPECT_EQ(server::internal::GroupNeighbours(ranked, 0, 10).size(), ranked.size());
+}
+
+class ViewerRoutes : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    const std::string corpus = (*dir_ / "corpus").string();
+    db_ = (*dir_ / "m.mocap").string();
+    std::vector<std::vector<std::string>> steps = {
+        {"generate", corpus, "--motions", "3", "--frames", "600", "--seed", "5"},
+        {"import", db_, corpus},
+        {"annotate", db_, corpus + "/synth_0001.eaf", corpus + "/synth_0002.eaf",
+         corpus + "/synth_0003.eaf"}};
+    for (const auto& step : steps) {
+      CommandResult result = RunMocapdb(step);
+      ASSERT_EQ(result.exit_code, 0) << step[0] << ": " << result.err;
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  // The JSON body of a GET that must succeed.
+  static cli::JsonValue Get(server::Catalog& catalog, const std::string& target) {
+    server::Response response = server::Route(catalog, server::ServerLimits{}, "GET", target);
+    EXPECT_EQ(response.status, 200u) << target << ": " << response.body;
+    auto json = cli::ParseJson(response.body, target);
+    EXPECT_TRUE(json.ok()) << json.status().ToString();
+    return json.ok() ? *json : cli::JsonValue{};
+  }
+
+  static TempDir* dir_;
+  static std::string db_;
+};
+TempDir* ViewerRoutes::dir_ = nullptr;
+std::string ViewerRoutes::db_;
+
+struct Place {
+  std::string key;
+  double frame;
+  double cost;
+};
+
+std::vector<Place> MatchesOf(const cli::JsonValue& body) {
+  std::vector<Place> places;
+  for (const cli::JsonValue& match : body.Find("matches")->array) {
+    places.push_back(
+        {match.Find("key")->string, match.Find("frame")->number, match.Find("cost")->number});
+  }
+  return places;
+}
+
+TEST_F(ViewerRoutes, GroupedMatchesAreTheBestOfEachRunOfNeighbouringFrames) {
+  auto catalog = server::Catalog::Open(db_);
+  ASSERT_TRUE(catalog.ok()) << catalog.status().ToString();
+  const std::vector<Place> all =
+      MatchesOf(Get(**catalog, "/api/match?after=synth_0001%40100&k=100"));
+  const cli::JsonValue body = Get(**catalog, "/api/match?after=synth_0001%40100&k=5&group=15");
+  const std::vector<Place> grouped = MatchesOf(body);
+  ASSERT_EQ(grouped.size(), 5u);
+  ASSERT_NE(body.Find("group"), nullptr);
+  EXPECT_EQ(body.Find("group")->number, 15);
+  EXPECT_EQ(grouped[0].key, all[0].key);
+  EXPECT_EQ(grouped[0].frame, all[0].frame);
+  for (size_t i = 0; i < grouped.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      EXPECT_FALSE(grouped[i].key == grouped[j].key &&
+                   std::fabs(grouped[i].frame - grouped[j].frame) <= 15)
+          << grouped[i].key << "@" << grouped[i].frame << " is in the run of @" << grouped[j].frame;
+    }
+  }
+  // Every ungrouped match as good as the last group's is a group or in the run of a better one.
+  for (const Place& match : all) {
+    if (match.cost > grouped.back().cost) break;
+    bool counted = false;
+    for (const Place& group : grouped) {
+      counted |= group.key == match.key && std::fabs(group.frame - match.frame) <= 15 &&
+                 group.cost <= match.cost;
+    }
+    EXPECT_TRUE(counted) << match.key << "@" << match.frame << " is neither a group nor in one";
+  }
+  server::Response too_wide = server::Route(**catalog, server::ServerLimits{}, "GET",
+                                            "/api/match?after=synth_0001%40100&group=101");
+  EXPECT_EQ(too_wide.status, 400u);
+  EXPECT_NE(too_wide.body.find("group 101: at most 100"), std::string::npos) << too_wide.body;
+}
+
+TEST_F(ViewerRoutes, SelectionLeavesOutTheMotionsOwnSegmentUnlessAsked) {
+  auto catalog = server::Catalog::Open(db_);
+  ASSERT_TRUE(catalog.ok()) << catalog.status().ToString();
+  const std::string select = "/api/select?after=synth_0001%40204&mode=best&q=Dribble%3DForwardD";
+  const cli::JsonValue own = Get(**catalog, select + "&include_own=1");
+  ASSERT_EQ(own.Find("key")->string, "synth_0001");
+  // The motion continuing itself: a hit overlapping [194, 214).
+  ASSERT_LT(own.Find("start_frame")->number, 214);
+  ASSERT_GT(own.Find("end_frame")->number, 194);
+  const cli::JsonValue other = Get(**catalog, select);
+  ASSERT_TRUE(other.Find("key")->kind == cli::JsonValue::Kind::kString);
+  EXPECT_FALSE(other.Find("key")->string == "synth_0001" &&
+               other.Find("start_frame")->number < 214 && other.Find("end_frame")->number > 194)
+      << other.Find("key")->string << " [" << other.Find("start_frame")->number << ", "
+      << other.Find("end_frame")->number << ")";
+  EXPECT_GT(other.Find("distance")->number, own.Find("distance")->number);
+  server::Response bad =
+      server::Route(**catalog, server::ServerLimits{}, "GET", select + "&include_own=yes");
+  EXPECT_EQ(bad.status, 400u);
+  EXPECT_NE(bad.body.find("include_own 'yes': expected 0 or 1"), std::string::npos) << bad.body;
+}
+
+}  // namespace
+}  // namespace mocapdb::testing
