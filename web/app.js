@@ -5,6 +5,7 @@
 // timeline. Everything comes from this server (spec/http.md).
 import * as THREE from "/vendor/three/build/three.module.js";
 import { getJson, getFrames } from "./api.js";
+import { Compare } from "./compare.js";
 import { GroundMarks } from "./ground_marks.js";
 import { JointHover, pointNames } from "./joint_hover.js";
 import { bindKeys, nextMark } from "./keys.js";
@@ -40,7 +41,8 @@ const selection = new SelectionView($("select-form"), $("select-status"), $("sel
 const matches = new MatchPanel($("match-form"), $("match-status"), $("matches"), (key, frame) => {
   pause();
   jump(key, frame);
-});
+}, (match) => setCompare(match.key, match.frame - state.frame));
+const compare = new Compare(stage.scene);
 window.mocapdbMatches = matches;  // read by the browser test
 // Test hooks: where a point of the figure is on the screen, what is under the pointer.
 window.mocapdbView = {
@@ -92,6 +94,8 @@ async function refreshList() {
   const [motions, results] = await Promise.all([getJson("/api/motions"), getJson("/api/results")]);
   state.motions = motions.motions;
   state.results = results.results;
+  const none = new Option("compare with...", "");
+  $("compare-key").replaceChildren(none, ...state.motions.map((m) => new Option(m.key, m.key)));
   showList();
   showResults();
 }
@@ -107,7 +111,10 @@ async function show(source, skeleton, data, phases, frame) {
   ground.show(track, height);
   state.key = source.key ?? null;
   state.result = source.result ?? null;
-  state.motion = { skeleton, data, pose, track, names: pointNames(skeleton),
+  compare.clear();
+  state.compare = null;
+  $("compare-key").value = "";
+  state.motion = { skeleton, data, pose, track, height, names: pointNames(skeleton),
                    frame_count: skeleton.frame_count, frame_time: skeleton.frame_time, phases };
   timeline.show(phases, durationOf(state.motion));
   $("scrub").max = Math.max(0, skeleton.frame_count - 1);
@@ -189,6 +196,8 @@ function draw() {
   const positions = motion.pose.compute(motion.data, state.frame);
   figure.pose(positions);
   ground.update(state.frame);
+  compare.update(state.frame);
+  state.compare = compare.shown;
   state.planted = ground.plantedAt(state.frame);
   stage.follow(positions[0]);
   stage.render();
@@ -244,6 +253,25 @@ function marks() {
   return frames;
 }
 
+// Shows `key` (null: none) beside the current motion, its frame the page's plus `shift`.
+async function setCompare(key, shift = 0) {
+  const motion = state.motion;
+  if (!motion) return;
+  const mode = $("compare-mode").value;
+  try {
+    await compare.show(key, shift, mode, state.frame, motion.pose.compute(motion.data, state.frame),
+                       motion.height);
+  } catch (error) {
+    $("status").textContent = error.message;
+    $("status").classList.add("error");
+  }
+  $("compare-key").value = compare.shown?.key ?? "";
+  timeline.showCompare(compare.shown, motion.frame_time);
+  url.set({ ck: compare.shown?.key, cs: compare.shown?.shift || null,
+            cm: compare.shown && mode !== "offset" ? mode : null });
+  draw();
+}
+
 function setFollow(follow) {
   state.follow = follow;
   $("follow").checked = follow;
@@ -277,6 +305,10 @@ bindKeys(document, {
   follow: () => setFollow(!state.follow),
 });
 $("follow").addEventListener("change", (event) => setFollow(event.target.checked));
+$("compare-key").addEventListener("change", (event) => setCompare(event.target.value || null));
+$("compare-mode").addEventListener("change", () => {
+  if (compare.shown) setCompare(compare.shown.key, compare.shown.shift);
+});
 
 $("play").addEventListener("click", () => setPlaying(!state.playing));
 $("scrub").addEventListener("input", (event) => {
@@ -300,6 +332,7 @@ for (const [name, id] of Object.entries(INPUTS)) {
 }
 
 if (url.get("follow") === "0") setFollow(false);
+if (url.get("cm")) $("compare-mode").value = url.get("cm");
 
 // A shared view opens paused at its frame, with its query run.
 await refreshList();
@@ -312,5 +345,6 @@ if (url.get("result")) {
 } else if (first) {
   await open(first, frameAsked);
 }
+if (url.get("ck") && state.motion) await setCompare(url.get("ck"), Number(url.get("cs")) || 0);
 state.ready = true;
 requestAnimationFrame(tick);

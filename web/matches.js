@@ -15,14 +15,16 @@ import { getJson } from "./api.js";
 const kInterval = 250;
 
 export class MatchPanel {
-  // onJump(key, frame, match) is called when a match is clicked.
-  constructor(form, status, list, onJump) {
+  // onJump(key, frame, match) is called when a match is clicked, onCompare(match)
+  // when its compare button is.
+  constructor(form, status, list, onJump, onCompare) {
     this.query = form.querySelector("#match-query");
     this.k = form.querySelector("#match-k");
     this.group = form.querySelector("#match-group");
     this.status = status;
     this.list = list;
     this.onJump = onJump;
+    this.onCompare = onCompare;
     this.matches = [];
     this.wanted = null;   // {key, frame} the list should show
     this.matchable = new Map();  // key -> {first, end} of complete frames, or {reason}
@@ -116,6 +118,15 @@ export class MatchPanel {
     li.dataset.key = match.key;
     li.dataset.frame = match.frame;
     li.addEventListener("click", () => this.onJump(match.key, match.frame, match));
+    const button = document.createElement("button");
+    button.className = "compare";
+    button.textContent = "compare";
+    button.title = "show this match beside the current motion, in step";
+    button.addEventListener("click", (event) => {
+      event.stopPropagation();
+      this.onCompare(match);
+    });
+    li.append(" ", button);
     return li;
   }
 }

@@ -108,6 +108,19 @@ export class Timeline {
     }
   }
 
+  // The compared motion's lane (compare.js `shown`, or null to remove it): the
+  // span of the page's frames over which it has frames, labelled KEY@FIRST.
+  showCompare(shown, frameTime) {
+    this.lanes.querySelector(".compare-lane")?.remove();
+    if (!shown) return;
+    const first = Math.max(0, -shown.shift);
+    const end = shown.frame_count - shown.shift;
+    const track = this.addLane(`compare ${shown.key}`, "compare-lane");
+    const segment = this.addSegment(track, first * frameTime * 1000, end * frameTime * 1000,
+                                    `${shown.key}@${first + shown.shift}`, "#f28e2b");
+    segment.dataset.key = shown.key;
+  }
+
   // Marks the hits (query.js) that fall in this motion.
   markHits(hits) {
     if (!this.hitTrack) return;

@@ -225,3 +225,35 @@ def check_not_own(check, status, key):
     c, d = int(chosen[0]), int(chosen[1])
     own = chosen_key == key and c < b + (b - a) and d > a
     check(not own, f"the selection is not the motion's own segment: {chosen_key} [{c}, {d})")
+
+
+COMPARE = (0xF2, 0x8E, 0x2B)  # web/compare.js COMPARE_COLOR
+
+
+def check_compare(devtools, check, other_key, first_match, out):
+    """A second motion in the view, in step; then a match of the current frame."""
+    frame = page(devtools, "frame")
+    devtools.evaluate(f"""(() => {{ const s = document.getElementById('compare-key');
+        s.value = {json.dumps(other_key)}; s.dispatchEvent(new Event('change')); return true; }})()""")
+    shown = wait_for(devtools, f"(c => c && c.key === {json.dumps(other_key)} ? c : null)"
+                     "(window.mocapdbPage.compare)", "the compared motion")
+    check(shown["frame"] == frame, f"{other_key} is compared at the page's frame {frame}: {shown}")
+    devtools.evaluate("document.activeElement && document.activeElement.blur(); true")
+    press(devtools, "ArrowRight")
+    stepped = page(devtools, "compare.frame")
+    check(stepped == frame + 1, f"the compared motion steps with the page: {stepped}")
+    drawn = color_pixels(devtools, COMPARE)
+    lane = devtools.evaluate("(e => e && e.textContent)(document.querySelector('.compare-lane .lane-label'))")
+    check(drawn > 300 and lane == f"compare {other_key}",
+          f"the compared figure is drawn ({drawn} pixels of its color) with its lane '{lane}'")
+    screenshot(devtools, os.path.join(out, "compare.png"))
+    press(devtools, "ArrowLeft")
+    here = f"{page(devtools, 'key')}@{frame}:"
+    wait_for(devtools, f"document.getElementById('match-status').textContent.startsWith({json.dumps(here)})"
+             " && !window.mocapdbMatches.busy", "the matches of the frame again")
+    devtools.evaluate("document.querySelector('#matches li button.compare').click(); true")
+    candidate = wait_for(devtools, f"(c => c && c.key === {json.dumps(first_match['key'])} && "
+                         f"c.frame === {first_match['frame']} ? c : null)(window.mocapdbPage.compare)",
+                         "the compared match", timeout=10)
+    check(bool(candidate), f"a match's compare button shows {first_match['key']}@{first_match['frame']} "
+          f"in step with frame {frame}: {candidate}")

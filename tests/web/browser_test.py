@@ -290,6 +290,8 @@ def main():
             check(listed_matches == [[m["key"], m["frame"]] for m in expected_matches],
                   f"the matches of {first_key}@{match_frame} are the command's, runs within "
                   f"{GROUP} frames counted once: {listed_matches}")
+            other_key = sorted(f[:-4] for f in os.listdir(corpus) if f.endswith(".bvh"))[1]
+            animator_checks.check_compare(devtools, check, other_key, expected_matches[0], args.out)
             others = [i for i, m in enumerate(expected_matches) if m["key"] != first_key]
             pick = others[0] if others else len(expected_matches) - 1
             chosen_match = expected_matches[pick]
