@@ -33,7 +33,7 @@ add_custom_command(OUTPUT ${assets_cc}
   COMMENT "Embedding the page's assets"
   VERBATIM)
 
-add_library(mocapdb_server STATIC catalog.cc http_server.cc match_grouping.cc match_routes.cc motion_routes.cc
+add_library(mocapdb_server STATIC catalog.cc export_routes.cc http_server.cc match_grouping.cc match_routes.cc motion_routes.cc
             own_segment_filter.cc query_routes.cc
             result_routes.cc routes.cc url.cc ${assets_cc})
 mocapdb_warnings(mocapdb_server)

@@ -53,4 +53,7 @@ Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget
 // Which frames of a motion /api/match can start from (its complete feature frames).
 Response MatchableFrames(Catalog& catalog, const RequestTarget& target);
 
+// export_routes.cc: a motion or result as a file to download, by `format`.
+Response Export(const Catalog& catalog, const RequestTarget& target);
+
 }  // namespace mocapdb::server::internal

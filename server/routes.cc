@@ -82,6 +82,7 @@ Response Route(Catalog& catalog, const ServerLimits& limits, std::string_view me
   if (path == "/api/select") return Select(catalog, *target);
   if (path == "/api/match") return Match(catalog, limits, *target);
   if (path == "/api/features") return MatchableFrames(catalog, *target);
+  if (path == "/api/export") return Export(catalog, *target);
   return ErrorResponse(Status::NotFound("no API route " + path));
 }
 

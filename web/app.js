@@ -9,6 +9,7 @@ import { Compare } from "./compare.js";
 import { GroundMarks } from "./ground_marks.js";
 import { JointHover, pointNames } from "./joint_hover.js";
 import { bindKeys, nextMark } from "./keys.js";
+import { MatchDebugger } from "./match_debugger.js";
 import { MatchPanel } from "./matches.js";
 import { MotionTrack } from "./motion_track.js";
 import { SkeletonPose } from "./pose.js";
@@ -43,6 +44,19 @@ const matches = new MatchPanel($("match-form"), $("match-status"), $("matches"),
   jump(key, frame);
 }, (match) => setCompare(match.key, match.frame - state.frame));
 const compare = new Compare(stage.scene);
+const debug = new MatchDebugger(stage.scene);
+window.mocapdbDebugger = debug;  // read by the browser test
+matches.onMatches = (want, found) => {
+  const motion = state.motion;
+  if (!$("match-debug").checked || !motion || want.key !== state.key) {
+    debug.clear();
+  } else {
+    const loaded = { pose: motion.pose, data: motion.data, track: motion.track,
+                     frameTime: motion.frame_time, height: motion.height };
+    debug.show({ key: state.key, loaded }, want.frame, found).then(() => stage.render());
+  }
+  stage.render();
+};
 window.mocapdbMatches = matches;  // read by the browser test
 // Test hooks: where a point of the figure is on the screen, what is under the pointer.
 window.mocapdbView = {
@@ -112,6 +126,7 @@ async function show(source, skeleton, data, phases, frame) {
   state.key = source.key ?? null;
   state.result = source.result ?? null;
   compare.clear();
+  debug.clear();
   state.compare = null;
   $("compare-key").value = "";
   state.motion = { skeleton, data, pose, track, height, names: pointNames(skeleton),
@@ -123,6 +138,8 @@ async function show(source, skeleton, data, phases, frame) {
   $("status").textContent = "";
   $("status").classList.remove("error");
   url.set({ key: state.key, result: state.result });
+  const exported = new URLSearchParams(source.key ? { key: source.key } : { result: source.result });
+  $("download").href = `/api/export?${exported}&format=bvh`;
   showList();
   showResults();
   seekFrame(frame);
@@ -305,6 +322,11 @@ bindKeys(document, {
   follow: () => setFollow(!state.follow),
 });
 $("follow").addEventListener("change", (event) => setFollow(event.target.checked));
+$("match-debug").addEventListener("change", (event) => {
+  url.set({ dbg: event.target.checked ? 1 : null });
+  matches.shown = null;  // ask again, so that the debugger draws or clears
+  matches.pump();
+});
 $("compare-key").addEventListener("change", (event) => setCompare(event.target.value || null));
 $("compare-mode").addEventListener("change", () => {
   if (compare.shown) setCompare(compare.shown.key, compare.shown.shift);
@@ -333,6 +355,7 @@ for (const [name, id] of Object.entries(INPUTS)) {
 
 if (url.get("follow") === "0") setFollow(false);
 if (url.get("cm")) $("compare-mode").value = url.get("cm");
+if (url.get("dbg") === "1") $("match-debug").checked = true;
 
 // A shared view opens paused at its frame, with its query run.
 await refreshList();

@@ -4,6 +4,7 @@
 // at that frame. A frame the index cannot match (incomplete, or a database
 // without features) shows the server's message instead.
 import { getJson } from "./api.js";
+import { costBars } from "./match_debugger.js";
 
 // At most one request in flight and one every `kInterval` ms: a playing motion
 // changes frame 120 times a second, the list need not. Only frames whose
@@ -75,6 +76,7 @@ export class MatchPanel {
       this.list.replaceChildren();
       this.status.classList.remove("error");
       this.status.textContent = why;
+      this.onMatches(want, []);
       return;
     }
     const wait = this.last + kInterval - performance.now();
@@ -100,8 +102,10 @@ export class MatchPanel {
           `${result.matches.length === 1 ? "" : "es"} of ${result.candidate_frames} frames in ` +
           `${result.time_us.search.toFixed(0)} us${result.budget_exhausted ? " (budget cut)" : ""}`;
       this.list.replaceChildren(...result.matches.map((match) => this.item(match)));
+      this.onMatches(want, result.matches);
     } catch (error) {
       this.matches = [];
+      this.onMatches(want, []);
       this.list.replaceChildren();
       this.status.classList.add("error");
       this.status.textContent = error.message;
@@ -127,6 +131,10 @@ export class MatchPanel {
       this.onCompare(match);
     });
     li.append(" ", button);
+    const bars = costBars(match);
+    if (bars) li.append(" ", bars);
     return li;
   }
+
+  onMatches() {}  // replaced by the page: (want {key, frame}, matches) after each answer
 }

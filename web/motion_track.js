@@ -18,6 +18,7 @@ export const CONTACT_HEIGHT = 0.05;
 export const CONTACT_SPEED = 1.0;
 
 const ROLE_NAMES = {
+  hips: ["Hips", "CC_Base_Hip", "Hip", "pelvis", "Pelvis", "root"],
   left_foot: ["LeftFoot", "CC_Base_L_Foot", "Foot_L", "LeftAnkle", "l_foot", "lFoot"],
   right_foot: ["RightFoot", "CC_Base_R_Foot", "Foot_R", "RightAnkle", "r_foot", "rFoot"],
   left_upleg: ["LeftUpLeg", "CC_Base_L_Thigh", "UpperLeg_L", "LeftHip", "l_thigh", "lThigh"],
@@ -59,6 +60,28 @@ export class MotionTrack {
     }
     if (!Number.isFinite(this.floor)) this.floor = 0;
     this.feet = this.findContacts(pose.joints, frameTime);
+    this.hips = Math.max(0, jointOf(pose.joints, "hips"));
+    this.uplegs = [jointOf(pose.joints, "left_upleg"), jointOf(pose.joints, "right_upleg")];
+  }
+
+  // The character's facing at `frame` as spec/features.md section 3 defines it:
+  // the ground perpendicular to the hip line (+z without upper legs, or when
+  // the hip line is vertical).
+  facing(frame) {
+    if (this.uplegs.includes(-1)) return { x: 0, z: 1 };
+    const left = this.point(frame, this.uplegs[0]);
+    const right = this.point(frame, this.uplegs[1]);
+    const [ax, az] = [left.x - right.x, left.z - right.z];
+    const length = Math.hypot(ax, az);
+    return length < 1e-6 ? { x: 0, z: 1 } : { x: -az / length, z: ax / length };
+  }
+
+  // The reference frame of `frame` (spec/features.md section 3): origin under
+  // the hips, forward the facing, left = (F.z, -F.x).
+  reference(frame) {
+    const hips = this.point(frame, this.hips);
+    const forward = this.facing(frame);
+    return { x: hips.x, z: hips.z, forward, left: { x: forward.z, z: -forward.x } };
   }
 
   point(frame, index, target = new THREE.Vector3()) {

@@ -143,5 +143,40 @@ TEST_F(ViewerRoutes, SelectionLeavesOutTheMotionsOwnSegmentUnlessAsked) {
   EXPECT_NE(bad.body.find("include_own 'yes': expected 0 or 1"), std::string::npos) << bad.body;
 }
 
+TEST_F(ViewerRoutes, ExportIsTheExportCommandsBvhAndOtherFormatsAreRefusedNamingThem) {
+  auto catalog = server::Catalog::Open(db_);
+  ASSERT_TRUE(catalog.ok()) << catalog.status().ToString();
+  const server::ServerLimits limits;
+  const std::string whole = (*dir_ / "whole.bvh").string();
+  const std::string part = (*dir_ / "part.bvh").string();
+  ASSERT_EQ(RunMocapdb({"export", db_, "synth_0002", whole}).exit_code, 0);
+  ASSERT_EQ(RunMocapdb({"export", db_, "synth_0002", part, "--frames", "10:70"}).exit_code, 0);
+
+  server::Response all = server::Route(**catalog, limits, "GET", "/api/export?key=synth_0002");
+  ASSERT_EQ(all.status, 200u) << all.body;
+  EXPECT_EQ(all.body, ReadFileOrDie(whole));
+  bool named = false;
+  for (const auto& [name, value] : all.headers) {
+    named |= name == "Content-Disposition" && value == "attachment; filename=\"synth_0002.bvh\"";
+  }
+  EXPECT_TRUE(named);
+  server::Response some = server::Route(**catalog, limits, "GET",
+                                        "/api/export?key=synth_0002&format=bvh&start=10&end=70");
+  ASSERT_EQ(some.status, 200u) << some.body;
+  EXPECT_EQ(some.body, ReadFileOrDie(part));
+
+  server::Response gltf =
+      server::Route(**catalog, limits, "GET", "/api/export?key=synth_0002&format=gltf");
+  EXPECT_EQ(gltf.status, 400u);
+  EXPECT_NE(gltf.body.find("format 'gltf': expected one of bvh"), std::string::npos) << gltf.body;
+  server::Response past =
+      server::Route(**catalog, limits, "GET", "/api/export?key=synth_0002&start=10&end=601");
+  EXPECT_EQ(past.status, 400u);
+  EXPECT_NE(past.body.find("frames 10:601 of synth_0002: it has 600 frames"), std::string::npos)
+      << past.body;
+  EXPECT_EQ(server::Route(**catalog, limits, "GET", "/api/export?key=nope").status, 404u);
+  EXPECT_EQ(server::Route(**catalog, limits, "GET", "/api/export").status, 400u);
+}
+
 }  // namespace
 }  // namespace mocapdb::testing

@@ -3,6 +3,7 @@ Chromium: keys, the view in the URL. Each function takes the DevTools client,
 the page's URL and `check(condition, message)`; screenshots go to `out`."""
 
 import json
+import urllib.request
 import os
 
 from browser_test import screenshot, wait_for  # noqa: E402
@@ -257,3 +258,47 @@ def check_compare(devtools, check, other_key, first_match, out):
                          "the compared match", timeout=10)
     check(bool(candidate), f"a match's compare button shows {first_match['key']}@{first_match['frame']} "
           f"in step with frame {frame}: {candidate}")
+
+
+SNAPSHOT = """(() => {
+  const canvas = document.querySelector('#viewport canvas');
+  const copy = document.createElement('canvas');
+  copy.width = canvas.width; copy.height = canvas.height;
+  const context = copy.getContext('2d');
+  context.drawImage(canvas, 0, 0);
+  const data = context.getImageData(0, 0, copy.width, copy.height).data;
+  const before = window.__snapshot;
+  window.__snapshot = data;
+  if (!before) return 0;
+  let changed = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    if (Math.abs(data[i] - before[i]) + Math.abs(data[i + 1] - before[i + 1]) +
+        Math.abs(data[i + 2] - before[i + 2]) > 30) changed++;
+  }
+  return changed; })()"""
+
+
+def check_debugger(devtools, check, listed, out):
+    """The debug box draws the top matches (the best as a ghost) in the main view."""
+    devtools.evaluate("window.__snapshot = null; true")
+    devtools.evaluate(SNAPSHOT)
+    devtools.evaluate("document.getElementById('match-debug').click(); true")
+    want = [{"key": k, "frame": f} for k, f in listed[:3]]
+    shown = wait_for(devtools, f"(s => JSON.stringify(s) === {json.dumps(json.dumps(want, separators=(',', ':')))}"
+                     " ? s : null)(window.mocapdbDebugger.shown)", "the debugger's candidates", timeout=10)
+    changed = devtools.evaluate(SNAPSHOT)
+    check(bool(shown) and changed > 200,
+          f"the debugger draws the top 3 matches {want} over the figure: {changed} pixels changed")
+    screenshot(devtools, os.path.join(out, "debugger.png"))
+    devtools.evaluate("document.getElementById('match-debug').click(); true")
+    wait_for(devtools, "window.mocapdbDebugger.shown.length === 0", "the debugger cleared", timeout=10)
+    check(devtools.evaluate(SNAPSHOT) > 200, "unticking debug removes the candidates")
+
+
+def check_download(devtools, check, mocapdb_export):
+    """The BVH link downloads what `mocapdb export` writes for the motion shown."""
+    href = devtools.evaluate("document.getElementById('download').href")
+    direct = urllib.request.build_opener(urllib.request.ProxyHandler({}))
+    body = direct.open(href).read()
+    want = mocapdb_export(page(devtools, "key"))
+    check(body == want, f"the BVH link ({href}) is `mocapdb export`'s file: {len(body)} of {len(want)} bytes")

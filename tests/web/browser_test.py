@@ -290,6 +290,14 @@ def main():
             check(listed_matches == [[m["key"], m["frame"]] for m in expected_matches],
                   f"the matches of {first_key}@{match_frame} are the command's, runs within "
                   f"{GROUP} frames counted once: {listed_matches}")
+            animator_checks.check_debugger(devtools, check, listed_matches, args.out)
+
+            def export(key):
+                exported = os.path.join(work, f"{key}.export.bvh")
+                run(args.mocapdb, "export", db, key, exported, "--force")
+                with open(exported, "rb") as file:
+                    return file.read()
+            animator_checks.check_download(devtools, check, export)
             other_key = sorted(f[:-4] for f in os.listdir(corpus) if f.endswith(".bvh"))[1]
             animator_checks.check_compare(devtools, check, other_key, expected_matches[0], args.out)
             others = [i for i, m in enumerate(expected_matches) if m["key"] != first_key]
