@@ -1,16 +1,19 @@
 // The page: the motion list, the player (3D skeleton at the motion's frame
-// rate with play, pause, scrub and speed), the phase timeline, the query box,
-// the selection view and the matches of the current frame; synthesized results
-// (`serve --result`) with their source segments and transitions on the
-// timeline. Everything comes from this server (spec/http.md).
+// rate with play, pause, scrub, speed and the keys of keys.js) on a floor with
+// the root's trail and foot contacts, the phase timeline, the query box, the
+// selection view, the matches of the current frame with their debugger, a
+// compared second motion, and the view in the URL; synthesized results
+// (`serve --result`) with their source segments, transitions and path.
+// Everything comes from this server (spec/http.md).
 import * as THREE from "/vendor/three/build/three.module.js";
 import { getJson, getFrames } from "./api.js";
 import { Compare } from "./compare.js";
 import { GroundMarks } from "./ground_marks.js";
 import { JointHover, pointNames } from "./joint_hover.js";
-import { bindKeys, nextMark } from "./keys.js";
+import { bindKeys, marksOf, nextMark, nextSpeed } from "./keys.js";
 import { MatchDebugger } from "./match_debugger.js";
 import { MatchPanel } from "./matches.js";
+import { showMotions, showResultList } from "./motion_list.js";
 import { MotionTrack } from "./motion_track.js";
 import { SkeletonPose } from "./pose.js";
 import { QueryPanel } from "./query.js";
@@ -72,36 +75,12 @@ function durationOf(motion) {
 }
 
 function showList() {
-  const filter = $("search").value.toLowerCase();
-  const list = $("motions");
-  list.replaceChildren();
-  for (const motion of state.motions) {
-    if (filter && !motion.key.toLowerCase().includes(filter)) continue;
-    const li = document.createElement("li");
-    li.textContent = motion.key;
-    li.title = `${motion.frame_count} frames, ${motion.joint_count} joints, ` +
-               `${(1 / motion.frame_time).toFixed(1)} fps, ${motion.layout}`;
-    li.dataset.key = motion.key;
-    if (motion.key === state.key) li.classList.add("current");
-    li.addEventListener("click", () => open(motion.key));
-    list.append(li);
-  }
+  showMotions($("motions"), state.motions, $("search").value, state.key, open);
 }
 
 function showResults() {
-  const list = $("results");
-  list.replaceChildren();
   $("results-title").hidden = state.results.length === 0;
-  for (const result of state.results) {
-    const li = document.createElement("li");
-    li.textContent = result.name;
-    li.title = `${result.frame_count} frames, ${result.segments.length} segments ` +
-               `(${result.mode} mode), ${result.transitions.length} transitions`;
-    li.dataset.result = result.name;
-    if (result.name === state.result) li.classList.add("current");
-    li.addEventListener("click", () => openResult(result.name));
-    list.append(li);
-  }
+  showResultList($("results"), state.results, state.result, openResult);
 }
 
 async function refreshList() {
@@ -253,23 +232,6 @@ function pause() {
   setPlaying(false);
 }
 
-// The frames Shift+Left/Right jump between: phase boundaries, the current
-// query's hits in this motion, a result's transitions.
-function marks() {
-  const motion = state.motion;
-  const frameOf = (ms) => Math.round(ms / 1000 / motion.frame_time);
-  const frames = [];
-  for (const channel of motion.phases.channels) {
-    for (const s of channel.segments) frames.push(frameOf(s.start_ms), frameOf(s.end_ms));
-  }
-  for (const hit of query.hitsOf(state.key)) {
-    if (hit.start_frame !== null) frames.push(hit.start_frame, hit.end_frame);
-  }
-  const result = state.results.find((r) => r.name === state.result);
-  if (result) frames.push(...result.transitions);
-  return frames;
-}
-
 // Shows `key` (null: none) beside the current motion, its frame the page's plus `shift`.
 async function setCompare(key, shift = 0) {
   const motion = state.motion;
@@ -298,11 +260,9 @@ function setFollow(follow) {
 }
 
 function changeSpeed(direction) {
-  const speeds = [...$("speed").options].map((option) => Number(option.value));
-  const at = speeds.indexOf(state.speed);
-  const next = speeds[Math.max(0, Math.min(speeds.length - 1, at + direction))];
-  state.speed = next;
-  $("speed").value = String(next);
+  state.speed = nextSpeed([...$("speed").options].map((option) => Number(option.value)), state.speed,
+                          direction);
+  $("speed").value = String(state.speed);
 }
 
 bindKeys(document, {
@@ -314,7 +274,9 @@ bindKeys(document, {
   mark: (direction) => {
     if (!state.motion) return;
     pause();
-    seekFrame(nextMark(marks(), state.frame, direction));
+    const result = state.results.find((r) => r.name === state.result);
+    const frames = marksOf(state.motion, query.hitsOf(state.key), result);
+    seekFrame(nextMark(frames, state.frame, direction));
   },
   home: () => seekFrame(0),
   end: () => seekFrame(state.motion ? state.motion.frame_count - 1 : 0),

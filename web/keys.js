@@ -72,3 +72,25 @@ export function nextMark(marks, frame, direction) {
   }
   return best;
 }
+
+// The frames Shift+Left/Right jump between: the phase boundaries of `motion`
+// (the page's state.motion), the starts and ends of `hits` (query.js) and a
+// result's transitions.
+export function marksOf(motion, hits, result) {
+  const frameOf = (ms) => Math.round(ms / 1000 / motion.frame_time);
+  const frames = [];
+  for (const channel of motion.phases.channels) {
+    for (const s of channel.segments) frames.push(frameOf(s.start_ms), frameOf(s.end_ms));
+  }
+  for (const hit of hits) {
+    if (hit.start_frame !== null) frames.push(hit.start_frame, hit.end_frame);
+  }
+  if (result) frames.push(...result.transitions);
+  return frames;
+}
+
+// The speed one step from `current` among `speeds` (ascending), kept at the ends.
+export function nextSpeed(speeds, current, direction) {
+  const at = speeds.indexOf(current);
+  return speeds[Math.max(0, Math.min(speeds.length - 1, at + direction))];
+}
