@@ -203,8 +203,10 @@ TEST_F(ServerTest, SelectIsTheSelectCommandsJson) {
   CommandResult command = RunMocapdb({"select", db_->string(), "--after", "synth_0001@120",
                                       "--query", "Dribble=ForwardD", "--pick", "best", "--json"});
   ASSERT_EQ(command.exit_code, 0) << command.err;
-  HttpReply reply = HttpGet(
-      port(), "/api/select?after=synth_0001%40120&mode=best&q=" + UrlEncode("Dribble=ForwardD"));
+  // include_own=1: the command, unlike the page's default, keeps the motion's own segment.
+  HttpReply reply =
+      HttpGet(port(), "/api/select?after=synth_0001%40120&mode=best&include_own=1&q=" +
+                          UrlEncode("Dribble=ForwardD"));
   ASSERT_EQ(reply.status, 200u) << reply.body;
   // Identical up to the measured times.
   const size_t times = command.out.find("\"time_us\"");
