@@ -1,5 +1,6 @@
 """The animator's tools of the page (issue 28), checked in the browser test's
-Chromium: keys, the view in the URL. Each function takes the DevTools client,
+Chromium: keys, the view in the URL, the floor, contacts, trail, follow and
+hover, a path result, compare, the matching debugger and the BVH download. Each function takes the DevTools client,
 the page's URL and `check(condition, message)`; screenshots go to `out`."""
 
 import json
@@ -92,6 +93,19 @@ def check_url(devtools, url, check, key, frame, query_text, out):
           and restored["q"] == query_text and restored["hits"] > 0,
           f"loading the URL restores {key}@{frame} paused with the query's hits: {restored}")
     screenshot(devtools, os.path.join(out, "shared-url.png"))
+
+
+def check_url_toggles(devtools, url, check, key, other_key):
+    """A URL with the compared motion, the camera's following and the debugger restores them."""
+    devtools.call("Page.navigate", url=f"{url}?key={key}&frame=100&follow=0&ck={other_key}&cs=5&dbg=1")
+    wait_for(devtools, "window.mocapdbPage && window.mocapdbPage.ready === true", "the page")
+    restored = devtools.evaluate("""({follow: window.mocapdbPage.follow,
+        compare: window.mocapdbPage.compare && [window.mocapdbPage.compare.key, window.mocapdbPage.compare.frame],
+        debug: document.getElementById('match-debug').checked})""")
+    check(restored == {"follow": False, "compare": [other_key, 105], "debug": True},
+          f"the URL restores follow off, {other_key} compared 5 frames ahead and the debugger: {restored}")
+    drawn = wait_for(devtools, "window.mocapdbDebugger.shown.length", "the debugger from the URL", timeout=10)
+    check(drawn == 3, f"the debugger from the URL draws the top 3 matches: {drawn}")
 
 
 def color_pixels(devtools, rgb, tolerance=40):

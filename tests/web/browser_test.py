@@ -10,8 +10,12 @@ distance; the matches of the current frame are `mocapdb match`'s, and a click
 on one shows that motion at that frame; a result of `mocapdb synthesize` given
 to `serve --result` plays with one timeline segment per source segment of its
 transitions sidecar and a mark at each transition, and a double click on a
-segment opens its source motion at its source frame. Screenshots go to --out
-(the build directory).
+segment opens its source motion at its source frame. Then the animator's
+tools (animator_checks.py): the keys, the view in the URL, the floor, foot
+contacts as `mocapdb evaluate` counts them, the root's trail, follow and joint
+names on hover, a path result's path and error, matches grouped and the
+selection without its own segment, compare, the matching debugger and the BVH
+download. Screenshots go to --out (the build directory).
 
 Exit status: 0 pass, 1 fail, 77 skipped (no chromium)."""
 
@@ -362,6 +366,7 @@ def main():
             path_evaluation = json.loads(run(args.mocapdb, "evaluate", path_result, "--json"))
             animator_checks.check_path_result(devtools, url, check, path_evaluation, args.out)
             animator_checks.check_url(devtools, url, check, first_key, 123, QUERY, args.out)
+            animator_checks.check_url_toggles(devtools, url, check, first_key, other_key)
 
             errors = console_errors(devtools.events)
             check(not errors, f"no console errors: {errors}")
