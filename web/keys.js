@@ -17,9 +17,15 @@ export function bindKeys(target, actions) {
     const handled = dispatch(event, actions);
     if (handled) event.preventDefault();
   });
-  // A focused button would also take Space as a click (on key up).
+  // A focused button or check box would also take Space as a click (on key up).
   target.addEventListener("keyup", (event) => {
-    if (event.key === " " && event.target && event.target.tagName === "BUTTON") event.preventDefault();
+    const element = event.target;
+    const clickable = element && (element.tagName === "BUTTON" || element.type === "checkbox");
+    if (event.key === " " && clickable) event.preventDefault();
+  });
+  // A menu keeps the arrows while focused: once a value is picked, the keys are the player's again.
+  target.addEventListener("change", (event) => {
+    if (event.target && event.target.tagName === "SELECT") event.target.blur();
   });
 }
 
