@@ -74,6 +74,7 @@ Response RouteApi(Catalog& catalog, const ServerLimits& limits, const RequestTar
   if (path == "/api/select") return Select(catalog, limits, target);
   if (path == "/api/match") return Match(catalog, limits, target);
   if (path == "/api/features") return MatchableFrames(catalog, target);
+  if (path == "/api/export") return Export(catalog, target);
   return ErrorResponse(Status::NotFound("no API route " + path));
 }
 
@@ -115,7 +116,7 @@ bool RunsOnWorker(std::string_view target_text) {
   if (!target.ok()) return false;
   const std::string& path = target->path;
   return path == "/api/query" || path == "/api/select" || path == "/api/match" ||
-         path == "/api/features";
+         path == "/api/features" || path == "/api/export";
 }
 
 }  // namespace mocapdb::server

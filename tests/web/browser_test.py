@@ -10,8 +10,12 @@ distance; the matches of the current frame are `mocapdb match`'s, and a click
 on one shows that motion at that frame; a result of `mocapdb synthesize` given
 to `serve --result` plays with one timeline segment per source segment of its
 transitions sidecar and a mark at each transition, and a double click on a
-segment opens its source motion at its source frame. Screenshots go to --out
-(the build directory).
+segment opens its source motion at its source frame. Then the animator's
+tools (animator_checks.py): the keys, the view in the URL, the floor, foot
+contacts as `mocapdb evaluate` counts them, the root's trail, follow and joint
+names on hover, a path result's path and error, matches grouped and the
+selection without its own segment, compare, the matching debugger and the BVH
+download. Screenshots go to --out (the build directory).
 
 Exit status: 0 pass, 1 fail, 77 skipped (no chromium)."""
 
@@ -31,6 +35,8 @@ from cdp import DevTools  # noqa: E402
 
 BACKGROUND = (0x1D, 0x22, 0x30)  # web/stage.js BACKGROUND
 QUERY = "Dribble=ForwardD"
+PATH = "0,0 30,0 30,20"
+GROUP = 15  # web/index.html #match-group
 
 
 def run(*args):
@@ -142,6 +148,7 @@ class Chromium:
 
 
 def main():
+    import animator_checks  # here: it imports this module's helpers
     parser = argparse.ArgumentParser()
     parser.add_argument("--mocapdb", required=True)
     parser.add_argument("--out", required=True)
@@ -170,9 +177,12 @@ def main():
             "--out", synthesized)
         with open(synthesized + ".transitions.json") as sidecar_file:
             sidecar = json.load(sidecar_file)
+        path_result = os.path.join(work, "path.bvh")
+        run(args.mocapdb, "synthesize", db, "--start", first_key, "--path", PATH,
+            "--max-frames", "600", "--out", path_result)
 
         server = subprocess.Popen([args.mocapdb, "serve", db, "--port", "0",
-                                   "--result", synthesized],
+                                   "--result", synthesized, "--result", path_result],
                                   stdout=subprocess.PIPE, text=True)
         browser = None
         try:
@@ -252,18 +262,29 @@ def main():
                                 " ? t : '')(document.getElementById('select-status').textContent)",
                                 "the selection")
             check("DTW distance" in selected, f"the selection names its distance: {selected}")
+            animator_checks.check_not_own(check, selected, first_key)
             time.sleep(0.3)
             chosen = canvas_pixels(devtools, "#select-view")
             check(chosen["differing"] > 300,
                   f"the selection view shows both skeletons: {chosen['differing']} pixels")
             screenshot(devtools, os.path.join(args.out, "selection.png"))
 
+            # The keys, on the first motion: its phase boundaries and the query's hits are the marks.
+            phases = json.load(urllib.request.build_opener(urllib.request.ProxyHandler({})).open(
+                f"{url}api/phases?key={first_key}"))
+            frame_time = devtools.evaluate("window.mocapdbPage.motion.frame_time")
+            marks = [round(ms / 1000 / frame_time) for c in phases["channels"]
+                     for s in c["segments"] for ms in (s["start_ms"], s["end_ms"])]
+            marks += [f for h in in_motion for f in (h["start_frame"], h["end_frame"])]
+            animator_checks.check_keys(devtools, check, marks)
+
             # The matches of the current frame are listed as the command finds them, and a
             # click on one shows that motion at that frame.
             match_frame = 100
-            expected_matches = json.loads(run(args.mocapdb, "match", db, "--after",
-                                              f"{first_key}@{match_frame}", "--k", "5",
-                                              "--json"))["matches"]
+            ranked = json.loads(run(args.mocapdb, "match", db, "--after",
+                                    f"{first_key}@{match_frame}", "--k", "100",
+                                    "--json"))["matches"]
+            expected_matches = animator_checks.grouped(ranked, GROUP, 5)
             devtools.evaluate(f"""(() => {{ const scrub = document.getElementById('scrub');
                 scrub.value = {match_frame}; scrub.dispatchEvent(new Event('input')); return true; }})()""")
             wait_for(devtools, f"document.getElementById('match-status').textContent"
@@ -271,7 +292,18 @@ def main():
             listed_matches = devtools.evaluate(
                 "[...document.querySelectorAll('#matches li')].map(e => [e.dataset.key, Number(e.dataset.frame)])")
             check(listed_matches == [[m["key"], m["frame"]] for m in expected_matches],
-                  f"the matches of {first_key}@{match_frame} are the command's: {listed_matches}")
+                  f"the matches of {first_key}@{match_frame} are the command's, runs within "
+                  f"{GROUP} frames counted once: {listed_matches}")
+            animator_checks.check_debugger(devtools, check, listed_matches, args.out)
+
+            def export(key):
+                exported = os.path.join(work, f"{key}.export.bvh")
+                run(args.mocapdb, "export", db, key, exported, "--force")
+                with open(exported, "rb") as file:
+                    return file.read()
+            animator_checks.check_download(devtools, check, export)
+            other_key = sorted(f[:-4] for f in os.listdir(corpus) if f.endswith(".bvh"))[1]
+            animator_checks.check_compare(devtools, check, other_key, expected_matches[0], args.out)
             others = [i for i, m in enumerate(expected_matches) if m["key"] != first_key]
             pick = others[0] if others else len(expected_matches) - 1
             chosen_match = expected_matches[pick]
@@ -315,6 +347,8 @@ def main():
             check(result_pixels["differing"] > 800,
                   f"the result's skeleton is drawn: {result_pixels['differing']} pixels")
             screenshot(devtools, os.path.join(args.out, "result.png"))
+            evaluation = json.loads(run(args.mocapdb, "evaluate", synthesized, "--json"))
+            animator_checks.check_ground(devtools, check, evaluation, synthesized, args.out)
             last = sidecar["segments"][-1]
             rect = devtools.evaluate("""(() => { const r = [...document.querySelectorAll(
                 '.source-lane .segment')].pop().getBoundingClientRect();
@@ -328,6 +362,11 @@ def main():
                               "window.mocapdbPage.result === null",
                               "the source motion of the last segment", timeout=10)
             check(opened, f"a double click on the last segment opens {last['key']}@{last['source'][0]}")
+
+            path_evaluation = json.loads(run(args.mocapdb, "evaluate", path_result, "--json"))
+            animator_checks.check_path_result(devtools, url, check, path_evaluation, args.out)
+            animator_checks.check_url(devtools, url, check, first_key, 123, QUERY, args.out)
+            animator_checks.check_url_toggles(devtools, url, check, first_key, other_key)
 
             errors = console_errors(devtools.events)
             check(not errors, f"no console errors: {errors}")
