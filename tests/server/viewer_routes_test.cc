@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "presentation/json_reader.h"
 #include "server/catalog.h"
 #include "server/match_grouping.h"
 #include "server/routes.h"
@@ -57,12 +57,12 @@ class ViewerRoutes : public ::testing::Test {
   static void TearDownTestSuite() { delete dir_; }
 
   // The JSON body of a GET that must succeed.
-  static cli::JsonValue Get(server::Catalog& catalog, const std::string& target) {
+  static nlohmann::json Get(server::Catalog& catalog, const std::string& target) {
     server::Response response = server::Route(catalog, server::ServerLimits{}, "GET", target);
     EXPECT_EQ(response.status, 200u) << target << ": " << response.body;
-    auto json = cli::ParseJson(response.body, target);
-    EXPECT_TRUE(json.ok()) << json.status().ToString();
-    return json.ok() ? *json : cli::JsonValue{};
+    nlohmann::json json = nlohmann::json::parse(response.body, nullptr, /*allow_exceptions=*/false);
+    EXPECT_FALSE(json.is_discarded()) << target << ": not JSON: " << response.body;
+    return json;
   }
 
   static TempDir* dir_;
@@ -77,11 +77,11 @@ struct Place {
   double cost;
 };
 
-std::vector<Place> MatchesOf(const cli::JsonValue& body) {
+std::vector<Place> MatchesOf(const nlohmann::json& body) {
   std::vector<Place> places;
-  for (const cli::JsonValue& match : body.Find("matches")->array) {
-    places.push_back(
-        {match.Find("key")->string, match.Find("frame")->number, match.Find("cost")->number});
+  for (const nlohmann::json& match : body.at("matches")) {
+    places.push_back({match.at("key").get<std::string>(), match.at("frame").get<double>(),
+                      match.at("cost").get<double>()});
   }
   return places;
 }
@@ -91,11 +91,11 @@ TEST_F(ViewerRoutes, GroupedMatchesAreTheBestOfEachRunOfNeighbouringFrames) {
   ASSERT_TRUE(catalog.ok()) << catalog.status().ToString();
   const std::vector<Place> all =
       MatchesOf(Get(**catalog, "/api/match?after=synth_0001%40100&k=100"));
-  const cli::JsonValue body = Get(**catalog, "/api/match?after=synth_0001%40100&k=5&group=15");
+  const nlohmann::json body = Get(**catalog, "/api/match?after=synth_0001%40100&k=5&group=15");
   const std::vector<Place> grouped = MatchesOf(body);
   ASSERT_EQ(grouped.size(), 5u);
-  ASSERT_NE(body.Find("group"), nullptr);
-  EXPECT_EQ(body.Find("group")->number, 15);
+  ASSERT_TRUE(body.contains("group"));
+  EXPECT_EQ(body.at("group").get<double>(), 15);
   EXPECT_EQ(grouped[0].key, all[0].key);
   EXPECT_EQ(grouped[0].frame, all[0].frame);
   for (size_t i = 0; i < grouped.size(); ++i) {
@@ -125,18 +125,19 @@ TEST_F(ViewerRoutes, SelectionLeavesOutTheMotionsOwnSegmentUnlessAsked) {
   auto catalog = server::Catalog::Open(db_);
   ASSERT_TRUE(catalog.ok()) << catalog.status().ToString();
   const std::string select = "/api/select?after=synth_0001%40204&mode=best&q=Dribble%3DForwardD";
-  const cli::JsonValue own = Get(**catalog, select + "&include_own=1");
-  ASSERT_EQ(own.Find("key")->string, "synth_0001");
+  const nlohmann::json own = Get(**catalog, select + "&include_own=1");
+  ASSERT_EQ(own.at("key").get<std::string>(), "synth_0001");
   // The motion continuing itself: a hit overlapping [194, 214).
-  ASSERT_LT(own.Find("start_frame")->number, 214);
-  ASSERT_GT(own.Find("end_frame")->number, 194);
-  const cli::JsonValue other = Get(**catalog, select);
-  ASSERT_TRUE(other.Find("key")->kind == cli::JsonValue::Kind::kString);
-  EXPECT_FALSE(other.Find("key")->string == "synth_0001" &&
-               other.Find("start_frame")->number < 214 && other.Find("end_frame")->number > 194)
-      << other.Find("key")->string << " [" << other.Find("start_frame")->number << ", "
-      << other.Find("end_frame")->number << ")";
-  EXPECT_GT(other.Find("distance")->number, own.Find("distance")->number);
+  ASSERT_LT(own.at("start_frame").get<double>(), 214);
+  ASSERT_GT(own.at("end_frame").get<double>(), 194);
+  const nlohmann::json other = Get(**catalog, select);
+  ASSERT_TRUE(other.at("key").is_string());
+  EXPECT_FALSE(other.at("key").get<std::string>() == "synth_0001" &&
+               other.at("start_frame").get<double>() < 214 &&
+               other.at("end_frame").get<double>() > 194)
+      << other.at("key").get<std::string>() << " [" << other.at("start_frame").get<double>() << ", "
+      << other.at("end_frame").get<double>() << ")";
+  EXPECT_GT(other.at("distance").get<double>(), own.at("distance").get<double>());
   server::Response bad =
       server::Route(**catalog, server::ServerLimits{}, "GET", select + "&include_own=yes");
   EXPECT_EQ(bad.status, 400u);
