@@ -92,34 +92,41 @@ std::vector<std::string> OutputPathsOf(MotionFileFormat format, const std::strin
   return {path};
 }
 
+Result<std::string> EncodeMotionFile(const Motion& motion, MotionFileFormat format,
+                                     const MotionFileOptions& options, const std::string& name) {
+  MOCAPDB_ASSIGN_OR_RETURN(interchange::AppliedUnit unit,
+                           interchange::ResolveUnit(motion, format, options, name));
+  std::string bytes;
+  switch (format) {
+    case MotionFileFormat::kBvh:
+      MOCAPDB_RETURN_IF_ERROR(WriteBvh(motion, {0, motion.frame_count}, &bytes));
+      return bytes;
+    case MotionFileFormat::kGltf:
+      return Status::InvalidArgument(name + ": .gltf is two files (.gltf and .bin); use glb");
+    case MotionFileFormat::kGlb: {
+      MOCAPDB_ASSIGN_OR_RETURN(interchange::GltfDocument document,
+                               interchange::EncodeGltf(motion, options, unit, ""));
+      return interchange::PackGlb(document);
+    }
+    case MotionFileFormat::kNpz:
+      return interchange::EncodeNpz(motion, options, unit);
+    case MotionFileFormat::kCsv:
+      return interchange::EncodeCsv(motion, options, unit);
+  }
+  return Status::InvalidArgument("unknown output format");
+}
+
 Status WriteMotionFile(const Motion& motion, MotionFileFormat format, const std::string& path,
                        const MotionFileOptions& options, const OutputFileOptions& output) {
   MOCAPDB_ASSIGN_OR_RETURN(interchange::AppliedUnit unit,
                            interchange::ResolveUnit(motion, format, options, path));
-  switch (format) {
-    case MotionFileFormat::kBvh:
-      return WriteBvhFile(motion, path, output);
-    case MotionFileFormat::kGltf:
-      return WriteGltfPair(motion, path, options, unit, output);
-    case MotionFileFormat::kGlb: {
-      MOCAPDB_RETURN_IF_ERROR(CheckOutputPath(path, output).status());
-      MOCAPDB_ASSIGN_OR_RETURN(interchange::GltfDocument document,
-                               interchange::EncodeGltf(motion, options, unit, ""));
-      MOCAPDB_ASSIGN_OR_RETURN(std::string glb, interchange::PackGlb(document));
-      return WriteOutputFile(path, glb, output);
-    }
-    case MotionFileFormat::kNpz: {
-      MOCAPDB_RETURN_IF_ERROR(CheckOutputPath(path, output).status());
-      MOCAPDB_ASSIGN_OR_RETURN(std::string npz, interchange::EncodeNpz(motion, options, unit));
-      return WriteOutputFile(path, npz, output);
-    }
-    case MotionFileFormat::kCsv: {
-      MOCAPDB_RETURN_IF_ERROR(CheckOutputPath(path, output).status());
-      MOCAPDB_ASSIGN_OR_RETURN(std::string csv, interchange::EncodeCsv(motion, options, unit));
-      return WriteOutputFile(path, csv, output);
-    }
+  if (format == MotionFileFormat::kBvh) return WriteBvhFile(motion, path, output);
+  if (format == MotionFileFormat::kGltf) {
+    return WriteGltfPair(motion, path, options, unit, output);
   }
-  return Status::InvalidArgument("unknown output format");
+  MOCAPDB_RETURN_IF_ERROR(CheckOutputPath(path, output).status());
+  MOCAPDB_ASSIGN_OR_RETURN(std::string bytes, EncodeMotionFile(motion, format, options, path));
+  return WriteOutputFile(path, bytes, output);
 }
 
 std::span<const std::string_view> InputExtensions() {

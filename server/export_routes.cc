@@ -1,10 +1,10 @@
 // /api/export (spec/http.md): what the page shows, a stored motion or a
 // synthesized result, or frames [start, end) of it, as a file to download.
-// The writer is chosen by `format`; BVH is served now, and another writer
-// (glTF, from the conversion work) is one more entry in kWriters.
+// The writer is chosen by `format` (bvh, glb, npz, csv: the one-file formats of
+// mocapdb/motion_files.h), with `unit` for glb, npz and csv as `mocapdb export --unit`.
 #include <string>
 
-#include "mocapdb/bvh_writer.h"
+#include "mocapdb/motion_files.h"
 #include "presentation/args.h"
 #include "server/route_handlers.h"
 
@@ -12,20 +12,23 @@ namespace mocapdb::server::internal {
 namespace {
 
 struct Writer {
-  const char* format;
-  const char* extension;
-  const char* content_type;
-  Status (*write)(const Motion& motion, FrameRange range, std::string* out);
+  MotionFileFormat format;
+  MotionFileOptions options;
 };
 
-constexpr Writer kWriters[] = {{"bvh", ".bvh", "application/octet-stream", WriteBvh}};
+constexpr MotionFileFormat kServed[] = {MotionFileFormat::kBvh, MotionFileFormat::kGlb,
+                                        MotionFileFormat::kNpz, MotionFileFormat::kCsv};
 
-Result<const Writer*> FindWriter(const RequestTarget& target) {
+Result<Writer> FindWriter(const RequestTarget& target) {
   const std::string format = target.Param("format").value_or("bvh");
   std::string known;
-  for (const Writer& writer : kWriters) {
-    if (format == writer.format) return &writer;
-    known += known.empty() ? writer.format : std::string(", ") + writer.format;
+  for (MotionFileFormat served : kServed) {
+    if (format == FormatName(served)) {
+      Writer writer{served, {}};
+      if (auto unit = target.Param("unit")) writer.options.unit = *unit;
+      return writer;
+    }
+    known += (known.empty() ? "" : ", ") + std::string(FormatName(served));
   }
   return Status::InvalidArgument("format '" + format + "': expected one of " + known);
 }
@@ -51,26 +54,32 @@ Result<FrameRange> ExportedFrames(const RequestTarget& target, uint32_t frame_co
 }
 
 // A download name from a key that may hold any character.
-std::string FileName(const std::string& name, const char* extension) {
+std::string FileName(const std::string& name, std::string_view extension) {
   std::string safe;
   for (char c : name) {
     const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                        c == '-' || c == '_' || c == '.';
     safe += plain ? c : '_';
   }
-  if (safe.ends_with(extension)) safe.resize(safe.size() - std::string(extension).size());
-  return safe + extension;
+  if (safe.ends_with(extension)) safe.resize(safe.size() - extension.size());
+  return safe + std::string(extension);
 }
 
 Response Download(const Writer& writer, const Motion& motion, FrameRange range,
                   const std::string& name) {
+  Motion part = motion;
+  if (range.begin != 0 || range.end != motion.frame_count) part = motion.Slice(range);
+  MotionFileOptions options = writer.options;
+  options.source = name;
+  auto bytes = EncodeMotionFile(part, writer.format, options, name);
+  if (!bytes.ok()) return ErrorResponse(bytes.status());
   Response response;
-  if (Status written = writer.write(motion, range, &response.body); !written.ok()) {
-    return ErrorResponse(written);
-  }
-  response.content_type = writer.content_type;
+  response.body = std::move(*bytes);
+  response.content_type =
+      writer.format == MotionFileFormat::kCsv ? "text/csv" : "application/octet-stream";
   response.headers.emplace_back(
-      "Content-Disposition", "attachment; filename=\"" + FileName(name, writer.extension) + "\"");
+      "Content-Disposition",
+      "attachment; filename=\"" + FileName(name, FormatExtension(writer.format)) + "\"");
   return response;
 }
 
@@ -90,7 +99,7 @@ Response Export(const Catalog& catalog, const RequestTarget& target) {
       return ErrorResponse(Status::NotFound("no result '" + *result_name + "' is served"));
     auto range = ExportedFrames(target, result->motion.frame_count, result->name);
     if (!range.ok()) return ErrorResponse(range.status());
-    return Download(**writer, result->motion, *range, result->name);
+    return Download(*writer, result->motion, *range, result->name);
   }
   auto motion = catalog.db().Find(*key);
   if (!motion.ok()) return ErrorResponse(motion.status());
@@ -98,7 +107,7 @@ Response Export(const Catalog& catalog, const RequestTarget& target) {
   if (!range.ok()) return ErrorResponse(range.status());
   auto frames = catalog.db().ReadMotion(*motion, *range);
   if (!frames.ok()) return ErrorResponse(frames.status());
-  return Download(**writer, *frames, {0, frames->frame_count}, *key);
+  return Download(*writer, *frames, {0, frames->frame_count}, *key);
 }
 
 }  // namespace mocapdb::server::internal

@@ -119,6 +119,7 @@ async function show(source, skeleton, data, phases, frame) {
   url.set({ key: state.key, result: state.result });
   const exported = new URLSearchParams(source.key ? { key: source.key } : { result: source.result });
   $("download").href = `/api/export?${exported}&format=bvh`;
+  $("download-glb").href = `/api/export?${exported}&format=glb`;
   showList();
   showResults();
   seekFrame(frame);

@@ -46,6 +46,12 @@ struct MotionFileOptions {
 // .gltf also its .bin beside it.
 std::vector<std::string> OutputPathsOf(MotionFileFormat format, const std::string& path);
 
+// The bytes of `motion` in a one-file format (bvh, glb, npz, csv), as
+// WriteMotionFile would write them; InvalidArgument for .gltf (two files) and for
+// the unit errors below. `name` names the motion in messages.
+Result<std::string> EncodeMotionFile(const Motion& motion, MotionFileFormat format,
+                                     const MotionFileOptions& options, const std::string& name);
+
 // Writes all frames of `motion` to `path` in `format`. InvalidArgument for a
 // unit that is unknown, undetectable (glTF) or given for BVH; the output-file
 // errors of output_file.h otherwise. Nothing is written on any error.

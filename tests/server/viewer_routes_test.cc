@@ -143,6 +143,25 @@ TEST_F(ViewerRoutes, SelectionLeavesOutTheMotionsOwnSegmentUnlessAsked) {
   EXPECT_NE(bad.body.find("include_own 'yes': expected 0 or 1"), std::string::npos) << bad.body;
 }
 
+TEST_F(ViewerRoutes, ExportOfAOneFileFormatIsTheExportCommandsFile) {
+  auto catalog = server::Catalog::Open(db_);
+  ASSERT_TRUE(catalog.ok()) << catalog.status().ToString();
+  const server::ServerLimits limits;
+  for (const char* format : {"glb", "npz", "csv"}) {
+    const std::string file = (*dir_ / (std::string("whole.") + format)).string();
+    ASSERT_EQ(RunMocapdb({"export", db_, "synth_0002", file, "--unit", "cm"}).exit_code, 0)
+        << format;
+    server::Response served =
+        server::Route(**catalog, limits, "GET",
+                      std::string("/api/export?key=synth_0002&unit=cm&format=") + format);
+    ASSERT_EQ(served.status, 200u) << format << ": " << served.body;
+    EXPECT_EQ(served.body, ReadFileOrDie(file)) << format;
+  }
+  server::Response bad_unit =
+      server::Route(**catalog, limits, "GET", "/api/export?key=synth_0002&format=glb&unit=parsec");
+  EXPECT_EQ(bad_unit.status, 400u) << bad_unit.body;
+}
+
 TEST_F(ViewerRoutes, ExportIsTheExportCommandsBvhAndOtherFormatsAreRefusedNamingThem) {
   auto catalog = server::Catalog::Open(db_);
   ASSERT_TRUE(catalog.ok()) << catalog.status().ToString();
@@ -168,7 +187,8 @@ TEST_F(ViewerRoutes, ExportIsTheExportCommandsBvhAndOtherFormatsAreRefusedNaming
   server::Response gltf =
       server::Route(**catalog, limits, "GET", "/api/export?key=synth_0002&format=gltf");
   EXPECT_EQ(gltf.status, 400u);
-  EXPECT_NE(gltf.body.find("format 'gltf': expected one of bvh"), std::string::npos) << gltf.body;
+  EXPECT_NE(gltf.body.find("format 'gltf': expected one of bvh, glb, npz, csv"), std::string::npos)
+      << gltf.body;
   server::Response past =
       server::Route(**catalog, limits, "GET", "/api/export?key=synth_0002&start=10&end=601");
   EXPECT_EQ(past.status, 400u);
