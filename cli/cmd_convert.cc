@@ -1,7 +1,7 @@
 // mocapdb convert: motion files straight to another format, no database
 // (spec/interchange.md section 7). The reader is chosen by each input's
-// extension (ReadMotionFile; FBX, glTF and Collada through the scene reader), the writer
-// by --to.
+// extension (ReadAnyMotionFile: BVH, and FBX, glTF and Collada through the scene reader),
+// the writer by --to.
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -64,30 +64,10 @@ std::string OutputPathFor(const std::filesystem::path& base, const std::string& 
   return path.replace_extension().string() + "#" + safe + extension;
 }
 
-// Every motion of one input file: FBX, glTF and Collada through the scene reader (Assimp,
-// linked by the command, not by interchange/), every other extension through ReadMotionFile.
-Result<std::vector<LoadedMotion>> ReadInput(const std::string& path) {
-  if (!IsSceneFile(path)) return ReadMotionFile(path);
-  MOCAPDB_ASSIGN_OR_RETURN(std::vector<SceneMotion> scene, ReadSceneFile(path));
-  std::vector<LoadedMotion> motions;
-  for (SceneMotion& read : scene) {
-    const std::string name = read.key_suffix.empty() ? "" : read.key_suffix.substr(1);
-    motions.push_back({name, std::move(read.motion), std::move(read.warnings)});
-  }
-  return motions;
-}
-
-// The extensions convert reads: ReadMotionFile's and the scene reader's.
-std::vector<std::string_view> ReadableExtensions() {
-  std::vector<std::string_view> extensions(InputExtensions().begin(), InputExtensions().end());
-  extensions.insert(extensions.end(), kSceneExtensions.begin(), kSceneExtensions.end());
-  return extensions;
-}
-
 // Converts one file; returns the error message, empty on success.
 std::string ConvertOne(const Job& job, MotionFileFormat format, const MotionFileOptions& writer,
                        const OutputFileOptions& output, size_t* motions) {
-  auto loaded = ReadInput(job.input.path.string());
+  auto loaded = ReadAnyMotionFile(job.input.path.string());
   if (!loaded.ok()) return std::string(loaded.status().message());
   std::error_code error;
   if (job.output.has_parent_path()) {
@@ -132,7 +112,8 @@ int RunConvert(const std::vector<std::string>& argv) {
     }
     jobs = static_cast<unsigned>(*parsed);
   }
-  const InputSet inputs = CollectInputFiles(args.positional(), ReadableExtensions(), KeyRule{});
+  const InputSet inputs =
+      CollectInputFiles(args.positional(), ReadableMotionExtensions(), KeyRule{});
   for (const InputProblem& problem : inputs.problems) {
     std::fprintf(stderr, "mocapdb convert: %s\n", Printable(problem.Message()).c_str());
   }

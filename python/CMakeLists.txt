@@ -42,7 +42,8 @@ set_target_properties(mocapdb_python PROPERTIES OUTPUT_NAME mocapdb
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 mocapdb_warnings(mocapdb_python)
 target_include_directories(mocapdb_python PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(mocapdb_python PRIVATE mocapdb)
+# mocapdb.read reads FBX, glTF and Collada through the scene reader (Assimp) too.
+target_link_libraries(mocapdb_python PRIVATE mocapdb mocapdb_scene_import)
 configure_file(mocapdb.pyi ${CMAKE_CURRENT_BINARY_DIR}/mocapdb.pyi COPYONLY)
 set(MOCAPDB_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "The interpreter of the module")
 

@@ -10,6 +10,7 @@
 
 #include "mocapdb/kinematics.h"
 #include "mocapdb/motion_files.h"
+#include "mocapdb/scene_reader.h"
 #include "python/motion_binding.h"
 #include "python/skeleton_binding.h"
 
@@ -107,7 +108,7 @@ void Export(const std::variant<StoredMotion, MotionData>& source, const std::fil
 MotionData Read(const std::filesystem::path& path, const std::optional<std::string>& name) {
   std::vector<LoadedMotion> motions = [&] {
     py::gil_scoped_release release;
-    return ValueOrThrow(ReadMotionFile(path.string()));
+    return ValueOrThrow(ReadAnyMotionFile(path.string()));
   }();
   std::string names;
   for (LoadedMotion& loaded : motions) {

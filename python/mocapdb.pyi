@@ -314,7 +314,7 @@ def read_bvh(path: _Path) -> MotionData:
     """Reads and parses a BVH file."""
 
 def read(path: _Path, name: Optional[str] = None) -> MotionData:
-    """Reads a motion file, the reader chosen by its extension (.bvh)."""
+    """Reads a motion file, the reader chosen by its extension (.bvh, .fbx, .gltf, .glb, .dae)."""
 
 def write(
     path: _Path,

@@ -64,7 +64,7 @@ mocapdb_test_dir(bvh mocapdb_bvh mocapdb_generated_corpus)
 mocapdb_test_dir(format mocapdb_format)
 mocapdb_test_dir(engine mocapdb_engine mocapdb_database_test_support)
 mocapdb_test_dir(import mocapdb_import mocapdb_generated_corpus)
-mocapdb_test_dir(scene_import mocapdb_scene_import mocapdb_import)
+mocapdb_test_dir(scene_import mocapdb_scene_import mocapdb_import mocapdb_generated_corpus)
 mocapdb_test_dir(query mocapdb_annotation mocapdb_import mocapdb_generated_corpus)
 mocapdb_test_dir(annotation mocapdb_annotation)
 mocapdb_test_dir(select mocapdb_select mocapdb_annotation mocapdb_memory_store_test_support

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "mocapdb/motion.h"
+#include "mocapdb/motion_files.h"
 #include "mocapdb/status.h"
 
 namespace mocapdb {
@@ -69,5 +70,12 @@ Result<std::vector<SceneMotion>> ReadScene(std::span<const uint8_t> bytes,
 
 // True if `path` ends in one of kSceneExtensions (case-insensitive).
 bool IsSceneFile(std::string_view path);
+
+// Every motion of a motion file of any readable format: FBX, glTF and Collada through
+// ReadSceneFile (in metres), every other extension through ReadMotionFile
+// (mocapdb/motion_files.h). What `mocapdb convert` and Python's mocapdb.read use.
+Result<std::vector<LoadedMotion>> ReadAnyMotionFile(const std::string& path);
+// The extensions ReadAnyMotionFile reads, lower case with the dot.
+std::vector<std::string_view> ReadableMotionExtensions();
 
 }  // namespace mocapdb
