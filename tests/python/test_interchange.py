@@ -113,3 +113,13 @@ def test_read_names_the_file_of_an_unreadable_extension(tmp_path):
     path.write_text("nothing")
     with pytest.raises(mocapdb.InvalidArgumentError, match="walk.xyz"):
         mocapdb.read(path)
+
+
+def test_read_takes_a_glb_through_the_scene_reader(db, tmp_path):
+    stored = db["chain"]
+    stored.export(tmp_path / "c.glb", unit="cm")
+    read = mocapdb.read(tmp_path / "c.glb")
+    assert read.frame_count == stored.frame_count
+    # The scene reader gives metres; the glb was written from centimetres.
+    np.testing.assert_allclose(read.positions()[:, 0, :] * 100.0,
+                               stored.positions()[:, 0, :], atol=1e-3)
