@@ -44,7 +44,8 @@ RoundTripError CompareRoundTrip(const Motion& expected, const Motion& got) {
       }
       const Vec3& a = want_p[j];
       const Vec3& b = have_p[static_cast<size_t>(g)];
-      worst.position = std::max(worst.position, std::hypot(a.x - b.x, a.y - b.y, a.z - b.z));
+      worst.position = std::max(
+          worst.position, std::hypot(double{a.x} - b.x, double{a.y} - b.y, double{a.z} - b.z));
       worst.rotation =
           std::max(worst.rotation,
                    static_cast<double>(GeodesicAngle(want_q[j], have_q[static_cast<size_t>(g)])));
@@ -73,12 +74,13 @@ Motion ThroughGlb(const Motion& motion, const std::string& name) {
 double RoundTripPositionBound(const Motion& motion) {
   const std::vector<Vec3> all = GlobalPositions(motion, {0, motion.frame_count});
   double size = 1.0;
-  for (const Vec3& p : all) size = std::max({size, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  for (const Vec3& p : all)
+    size = std::max({size, std::abs(double{p.x}), std::abs(double{p.y}), std::abs(double{p.z})});
   return 64 * size * 1.2e-7;  // a few ulps per joint along a chain
 }
 
 TEST(GlbRoundTrip, AGeneratedMotionComesBackFromTheScene) {
-  const Motion motion = GenerateMotion(CmuLikeSkeleton(), 240, 7);
+  const Motion motion = synth::GenerateMotion(synth::CmuLikeSkeleton(), 240, 7);
   const Motion back = ThroughGlb(motion, "generated");
   const RoundTripError error = CompareRoundTrip(motion, back);
   EXPECT_LT(error.position, RoundTripPositionBound(motion));
