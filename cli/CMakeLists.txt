@@ -6,3 +6,5 @@ set_target_properties(mocapdb_cli PROPERTIES OUTPUT_NAME mocapdb)
 mocapdb_warnings(mocapdb_cli)
 target_link_libraries(mocapdb_cli PRIVATE mocapdb mocapdb_presentation mocapdb_server
   mocapdb_generated_corpus)
+# `mocapdb --version`: the one version, CMake's project VERSION (python/ uses it too).
+target_compile_definitions(mocapdb_cli PRIVATE MOCAPDB_VERSION="${PROJECT_VERSION}")

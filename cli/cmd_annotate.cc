@@ -14,7 +14,9 @@
 #include "mocapdb/database.h"
 #include "mocapdb/input_files.h"
 #include "presentation/args.h"
+#include "presentation/did_you_mean.h"
 #include "presentation/key_args.h"
+#include "presentation/plural.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -42,6 +44,32 @@ constexpr char kUsage[] =
 
 constexpr std::string_view kAnnotationExtensionList[] = {".eaf", ".anvil"};
 
+std::vector<std::string> DistinctKeys(
+    const std::vector<std::pair<std::string, Annotations>>& motions) {
+  std::vector<std::string> keys;
+  for (const auto& [key, annotations] : motions) keys.push_back(key);
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
+// Phases may come before their motion (spec/keys.md), but a key without one is
+// more often a typo or a missing BVH: each is named, with the nearest stored key.
+size_t WarnKeysWithoutMotion(const Database& db,
+                             const std::vector<std::pair<std::string, Annotations>>& motions) {
+  size_t count = 0;
+  const std::vector<std::string> stored = db.Keys();
+  for (const std::string& key : DistinctKeys(motions)) {
+    if (std::binary_search(stored.begin(), stored.end(), key)) continue;
+    std::fprintf(stderr,
+                 "mocapdb annotate: warning: no motion '%s' in %s%s: its phases are stored, but "
+                 "its query hits have no frames until a motion is imported under that key\n",
+                 key.c_str(), db.path().c_str(), DidYouMean(key, stored).c_str());
+    ++count;
+  }
+  return count;
+}
+
 int RunAnnotate(const std::vector<std::string>& argv) {
   static const std::string usage = [] {
     std::string text(sizeof kUsage + sizeof kKeyOptionsHelp, '\0');
@@ -68,6 +96,8 @@ int RunAnnotate(const std::vector<std::string>& argv) {
   for (size_t i = 1; i < args.positional().size(); ++i) {
     const std::filesystem::path named = args.positional()[i];
     std::error_code error;
+    // A missing path is CollectInputFiles' to report, with its reason.
+    if (!std::filesystem::exists(std::filesystem::symlink_status(named, error))) continue;
     if (std::filesystem::is_directory(named, error)) continue;
     std::string extension = named.extension().string();
     std::transform(extension.begin(), extension.end(), extension.begin(),
@@ -93,17 +123,31 @@ int RunAnnotate(const std::vector<std::string>& argv) {
     if (!annotations.ok()) return Fail("annotate", annotations.status());
     motions.emplace_back(key ? *key : file.key, std::move(*annotations));
   }
-  auto db = Database::Open(args.positional()[0], {.read_only = false, .create_if_missing = true});
+  const std::string& db_path = args.positional()[0];
+  std::error_code error;
+  const bool creating = !std::filesystem::exists(db_path, error);
+  auto db = Database::Open(db_path, {.read_only = false, .create_if_missing = true});
   if (!db.ok()) return Fail("annotate", db.status());
   if (Status status = StagePhases(db->get(), motions); !status.ok()) {
     return Fail("annotate", status);
   }
   if (Status status = (*db)->Commit(); !status.ok()) return Fail("annotate", status);
+  if (creating) std::printf("created new database %s\n", db_path.c_str());
+  size_t phase_count = 0;
   for (size_t i = 0; i < motions.size(); ++i) {
-    std::printf("%s: %zu phases on %zu channels -> %s\n", inputs.files[i].path.c_str(),
-                motions[i].second.phases.size(), motions[i].second.channels.size(),
+    std::printf("%s: %s on %s -> %s\n", inputs.files[i].path.c_str(),
+                Counted(motions[i].second.phases.size(), "phase").c_str(),
+                Counted(motions[i].second.channels.size(), "channel").c_str(),
                 motions[i].first.c_str());
+    phase_count += motions[i].second.phases.size();
   }
+  const size_t without_motion = WarnKeysWithoutMotion(**db, motions);
+  std::printf(
+      "annotated %s (%s) from %s%s\n", Counted(DistinctKeys(motions).size(), "motion").c_str(),
+      Counted(phase_count, "phase").c_str(), Counted(motions.size(), "file").c_str(),
+      without_motion == 0
+          ? ""
+          : ("; " + Counted(without_motion, "key has", "keys have") + " no motion").c_str());
   return 0;
 }
 

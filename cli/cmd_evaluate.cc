@@ -188,15 +188,22 @@ void PrintEvaluation(const Evaluation& e) {
         foot.max_speed, foot.distance);
   }
   if (e.transitions) {
+    // A pose jump is a sum over joints: it means something only beside the same
+    // sum between two ordinary frames, so the two are printed together.
     for (const TransitionJump& jump : e.transitions->transitions) {
-      std::printf("transition at %u: pose jump %.4g rad, velocity jump %.4g rad/s\n", jump.frame,
-                  jump.pose_jump, jump.velocity_jump);
+      std::printf(
+          "transition at %u: pose jump %.4g rad (summed over %zu joints; ordinary frames: "
+          "median %.4g), velocity jump %.4g rad/s (median %.4g)\n",
+          jump.frame, jump.pose_jump, e.motion->joint_count(), e.transitions->median_pose_change,
+          jump.velocity_jump, e.transitions->median_velocity_change);
     }
     for (uint32_t frame : e.transitions->unmeasured) {
       std::printf("transition at %u: not measurable (too near an end)\n", frame);
     }
-    std::printf("other frames: median pose change %.4g rad, median velocity change %.4g rad/s\n",
-                e.transitions->median_pose_change, e.transitions->median_velocity_change);
+    std::printf(
+        "other frames: median pose change %.4g rad (summed over joints), median velocity change "
+        "%.4g rad/s\n",
+        e.transitions->median_pose_change, e.transitions->median_velocity_change);
   } else {
     std::printf("transitions: unknown (no sidecar; give --sidecar or --transitions)\n");
   }

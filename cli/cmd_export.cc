@@ -7,6 +7,7 @@
 #include "mocapdb/bvh_writer.h"
 #include "mocapdb/database.h"
 #include "presentation/args.h"
+#include "presentation/did_you_mean.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -38,7 +39,7 @@ int RunExport(const std::vector<std::string>& argv) {
   }
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("export", db.status());
-  auto ref = (*db)->Find(args.positional()[1]);
+  auto ref = FindMotion(**db, args.positional()[1]);
   if (!ref.ok()) return Fail("export", ref.status());
   auto frames = ParseFramesOption(args, ref->frame_count());
   if (!frames.ok()) return Fail("export", frames.status());

@@ -9,6 +9,7 @@
 #include "mocapdb/database.h"
 #include "mocapdb/sample.h"
 #include "presentation/args.h"
+#include "presentation/did_you_mean.h"
 #include "presentation/json.h"
 #include "presentation/terminal_text.h"
 
@@ -185,7 +186,7 @@ int RunGet(const std::vector<std::string>& argv) {
   }
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("get", db.status());
-  auto ref = (*db)->Find(args.positional()[1]);
+  auto ref = FindMotion(**db, args.positional()[1]);
   if (!ref.ok()) return Fail("get", ref.status());
   auto skeleton = (*db)->GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("get", skeleton.status());

@@ -1,6 +1,7 @@
 // mocapdb import: BVH files into a database through the library's bulk
 // importer (mocapdb/bulk_importer.h): keys, warnings and errors printed here.
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <thread>
@@ -14,6 +15,7 @@
 #include "mocapdb/input_files.h"
 #include "presentation/args.h"
 #include "presentation/key_args.h"
+#include "presentation/plural.h"
 #include "presentation/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -124,8 +126,11 @@ int RunImport(const std::vector<std::string>& argv) {
     return 1;
   }
 
+  std::error_code exists_error;
+  const bool creating = !std::filesystem::exists(db_path, exists_error);
   auto db = Database::Open(db_path, {.read_only = false, .create_if_missing = true});
   if (!db.ok()) return Fail("import", db.status());
+  if (creating) std::printf("created new database %s\n", db_path.c_str());
   std::optional<FeatureSchema> schema;
   if (!args.Has("no-features")) {
     auto stored = LoadFeatureSchema(**db);
@@ -159,9 +164,14 @@ int RunImport(const std::vector<std::string>& argv) {
       std::fprintf(stderr, "mocapdb import: warning: %s\n", Printable(warning).c_str());
     }
     if (!file.status.ok()) {
-      std::fprintf(stderr, "mocapdb import: %s (%s skipped)\n",
+      // The one failure the user fixes with an option: say which.
+      const bool stored_before =
+          !options.replace && file.status.message().find("already exists") != std::string::npos &&
+          (*db)->Find(file.input->key).ok();
+      std::fprintf(stderr, "mocapdb import: %s (%s skipped%s)\n",
                    Printable(file.status.message()).c_str(),
-                   Printable(file.input->path.string()).c_str());
+                   Printable(file.input->path.string()).c_str(),
+                   stored_before ? ": `mocapdb import --replace` replaces it" : "");
     }
     progress.Update(files_done, bytes_done);
   };
@@ -171,15 +181,13 @@ int RunImport(const std::vector<std::string>& argv) {
 
   DatabaseStats stats = (*db)->Stats();
   std::printf(
-      "imported %llu motions (%llu frames) from %zu files as %s: %s of BVH in, database %s "
-      "(%s, %.3f of the BVH text); %llu warnings in %llu files\n",
-      static_cast<unsigned long long>(report->motions),
-      static_cast<unsigned long long>(report->frames), inputs.files.size(),
-      LayoutName(options.layout).c_str(), Megabytes(report->bytes_in).c_str(), db_path.c_str(),
-      Megabytes(stats.file_bytes).c_str(),
+      "imported %s (%s) from %s as %s: %s of BVH in, database %s (%s, %.3f of the BVH text); "
+      "%s in %s\n",
+      Counted(report->motions, "motion").c_str(), Counted(report->frames, "frame").c_str(),
+      Counted(inputs.files.size(), "file").c_str(), LayoutName(options.layout).c_str(),
+      Megabytes(report->bytes_in).c_str(), db_path.c_str(), Megabytes(stats.file_bytes).c_str(),
       report->bytes_in == 0 ? 0.0 : static_cast<double>(stats.file_bytes) / report->bytes_in,
-      static_cast<unsigned long long>(report->warnings),
-      static_cast<unsigned long long>(report->warned_files));
+      Counted(report->warnings, "warning").c_str(), Counted(report->warned_files, "file").c_str());
   if (args.Has("stats")) PrintStats(*report);
   if (featureless > 0) {
     std::fprintf(stderr, "mocapdb import: %zu motions stored without features\n", featureless);

@@ -8,7 +8,9 @@
 #include "cli/progress.h"
 #include "mocapdb/database.h"
 #include "presentation/args.h"
+#include "presentation/did_you_mean.h"
 #include "presentation/json.h"
+#include "presentation/plural.h"
 #include "presentation/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -94,7 +96,7 @@ void PrintDatabaseJson(const Database& db, const DatabaseStats& stats, uint64_t 
 }
 
 int PrintMotion(const Database& db, const std::string& key, bool as_json) {
-  auto ref = db.Find(key);
+  auto ref = FindMotion(db, key);
   if (!ref.ok()) return Fail("info", ref.status());
   auto warnings = db.Warnings(*ref);
   if (!warnings.ok()) return Fail("info", warnings.status());
@@ -157,8 +159,7 @@ int RunInfo(const std::vector<std::string>& argv) {
               Megabytes(stats.live_bytes).c_str());
   std::printf("generation: %llu\n", static_cast<unsigned long long>(stats.generation));
   for (const auto& [layout, count] : layouts) {
-    std::printf("layout %s: %llu motions\n", layout.c_str(),
-                static_cast<unsigned long long>(count));
+    std::printf("layout %s: %s\n", layout.c_str(), Counted(count, "motion").c_str());
   }
   if (!damage.ok()) return Fail("info", damage);
   return 0;

@@ -63,9 +63,9 @@ int RunPhases(const std::vector<std::string>& argv) {
     }
     if (values.empty()) continue;
     const std::string_view name = index.ChannelName(channel);
-    std::printf("%s:", Printable(QueryName(name)).c_str());
+    std::printf("%s:", PrintableQueryName(name).c_str());
     for (const auto& [value, count] : values) {
-      std::printf("  %s %llu", Printable(QueryName(value)).c_str(),
+      std::printf("  %s %llu", PrintableQueryName(value).c_str(),
                   static_cast<unsigned long long>(count));
     }
     std::printf("\n");

@@ -10,6 +10,7 @@
 #include "presentation/args.h"
 #include "presentation/json.h"
 #include "presentation/json_shapes.h"
+#include "presentation/plural.h"
 #include "presentation/query_session.h"
 #include "presentation/terminal_text.h"
 
@@ -67,8 +68,8 @@ void PrintText(const QueryHit& hit) {
   }
   for (const MatchedPhase& phase : hit.phases) {
     // As a query writes them, so a phase shown can be pasted into the next query.
-    std::printf("  %s=%s", Printable(QueryName(phase.channel)).c_str(),
-                Printable(QueryName(phase.value)).c_str());
+    std::printf("  %s=%s", PrintableQueryName(phase.channel).c_str(),
+                PrintableQueryName(phase.value).c_str());
   }
   std::printf("\n");
 }
@@ -113,10 +114,12 @@ int RunQuery(const std::vector<std::string>& argv) {
   const bool json = args.Has("json");
   size_t count = 0;
   size_t damaged = 0;
+  size_t without_raw_data = 0;
   auto print = [&](const QueryHit& hit) {
     json ? PrintJson(hit) : PrintText(hit);
     ++count;
     damaged += hit.raw_data_damaged ? 1 : 0;
+    without_raw_data += !hit.start_frame && !hit.raw_data_damaged ? 1 : 0;
   };
   if (args.Has("lazy")) {
     auto cursor = QueryCursor::Open(index, *query, *budget);
@@ -131,9 +134,15 @@ int RunQuery(const std::vector<std::string>& argv) {
     for (const QueryHit& hit : *hits) print(hit);
   }
   if (!json) {
-    std::printf("%zu hits", count);
+    std::printf("%s", Counted(count, "hit").c_str());
     if (damaged > 0) std::printf(" (%zu damaged)", damaged);
     std::printf("\n");
+  }
+  if (without_raw_data > 0) {
+    std::fprintf(stderr,
+                 "mocapdb query: note: %s no raw data (`frames -`: annotated keys with no "
+                 "motion imported)\n",
+                 Counted(without_raw_data, "hit has", "hits have").c_str());
   }
   if (damaged > 0) {
     std::fprintf(stderr,

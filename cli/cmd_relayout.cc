@@ -6,6 +6,7 @@
 #include "cli/command.h"
 #include "mocapdb/database.h"
 #include "presentation/args.h"
+#include "presentation/plural.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -49,7 +50,7 @@ int RunRelayout(const std::vector<std::string>& argv) {
     }
   }
   if (Status status = (*db)->Commit(); !status.ok()) return Fail("relayout", status);
-  std::printf("%zu motions now %s\n", keys.size(), LayoutName(*layout).c_str());
+  std::printf("%s now %s\n", Counted(keys.size(), "motion").c_str(), LayoutName(*layout).c_str());
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include "mocapdb/database.h"
 #include "mocapdb/feature_store.h"
 #include "presentation/args.h"
+#include "presentation/plural.h"
 
 namespace mocapdb::cli {
 namespace {
@@ -35,7 +36,7 @@ int RunRm(const std::vector<std::string>& argv) {
     }
   }
   if (Status status = (*db)->Commit(); !status.ok()) return Fail("rm", status);
-  std::printf("deleted %zu motions\n", args.positional().size() - 1);
+  std::printf("deleted %s\n", Counted(args.positional().size() - 1, "motion").c_str());
   return 0;
 }
 

@@ -13,8 +13,10 @@
 #include "mocapdb/phase_query.h"
 #include "mocapdb/selector.h"
 #include "presentation/args.h"
+#include "presentation/did_you_mean.h"
 #include "presentation/json.h"
 #include "presentation/json_shapes.h"
+#include "presentation/plural.h"
 #include "presentation/query_session.h"
 #include "presentation/select_args.h"
 #include "presentation/terminal_text.h"
@@ -39,11 +41,13 @@ constexpr char kUsage[] =
     "  --query EXPR         a phase query (spec/phase-query.md), e.g.\n"
     "                       'Dribble=ForwardD & Hand=Rhand'\n"
     "  --threshold X        first: accept the first candidate with distance < X\n"
-    "                       (default: no threshold, the first candidate)\n"
+    "                       (default: no threshold)\n"
     "  --window N           frames compared on each side (default 10)\n"
-    "  --pick P             first (the paper's algorithm, default), best (the\n"
-    "                       minimum over all candidates) or k=K (the K nearest);\n"
-    "                       --mode is the old spelling\n"
+    "  --pick P             first (the paper's algorithm: the first candidate under\n"
+    "                       the threshold), best (the minimum over all candidates) or\n"
+    "                       k=K (the K nearest). Default: first with --threshold,\n"
+    "                       best without (as synthesize, the HTTP API and Python);\n"
+    "                       the text output says which. --mode is the old spelling\n"
     "  --band R             Sakoe-Chiba band radius in frames (default: none)\n"
     "  --budget-us T        stop after T microseconds with the best found so far\n"
     "  --json               print {key, start_frame, end_frame, distance, iterations,\n"
@@ -60,20 +64,48 @@ std::string ReportJson(const SelectionReport& report, const SelectOptions& optio
   return json.Take();
 }
 
-void PrintText(const SelectionReport& report) {
+// ": 79 of another skeleton, 2 without raw data", or "" when nothing was skipped.
+std::string SkipReasons(const SelectionReport& report) {
+  std::string reasons;
+  auto add = [&](uint64_t count, const char* why) {
+    if (count == 0) return;
+    reasons += (reasons.empty() ? ": " : ", ") + std::to_string(count) + " " + why;
+  };
+  add(report.skipped_other_skeleton, "of another skeleton");
+  add(report.skipped_no_motion, "without raw data (annotated, never imported)");
+  add(report.skipped_no_frames, "starting past their motion's end");
+  return reasons;
+}
+
+// Which rule chose, and whether it was asked for: the default differs with
+// --threshold, and "first" and "best" can be far apart on the same query.
+std::string PickLine(const SelectOptions& options, bool asked) {
+  std::string line = "pick ";
+  line += options.mode == SelectMode::kFirst  ? "first"
+          : options.mode == SelectMode::kBest ? "best"
+                                              : "k=" + std::to_string(options.k);
+  if (asked) return line + " (--pick)";
+  return line + (options.mode == SelectMode::kFirst
+                     ? " (the default with --threshold: the paper's first candidate under it)"
+                     : " (the default without --threshold: the nearest candidate; --pick first "
+                       "takes the query's first hit)");
+}
+
+void PrintText(const SelectionReport& report, const SelectOptions& options, bool pick_asked) {
   for (const Choice& choice : report.choices) {
     std::printf("%s frames %u:%u distance %.6g%s (candidate %llu)\n", Printable(choice.key).c_str(),
                 choice.start_frame, choice.end_frame, choice.distance,
                 choice.under_threshold ? "" : " (not under the threshold)",
                 static_cast<unsigned long long>(choice.iteration));
   }
-  std::printf("%llu candidates compared (%llu abandoned early, %llu skipped)%s\n",
-              static_cast<unsigned long long>(report.iterations),
+  std::printf("%s compared (%llu abandoned early, %llu skipped%s)%s\n",
+              Counted(report.iterations, "candidate").c_str(),
               static_cast<unsigned long long>(report.abandoned),
-              static_cast<unsigned long long>(report.skipped),
+              static_cast<unsigned long long>(report.skipped), SkipReasons(report).c_str(),
               report.budget_exhausted ? ", time budget exhausted" : "");
   std::printf("time: query %.1f us, dtw %.1f us, get %.1f us\n", report.times.query_us,
               report.times.dtw_us, report.times.get_us);
+  std::printf("%s\n", PickLine(options, pick_asked).c_str());
 }
 
 int RunSelect(const std::vector<std::string>& argv) {
@@ -93,7 +125,7 @@ int RunSelect(const std::vector<std::string>& argv) {
 
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("select", db.status());
-  auto current = (*db)->Find(after->key);
+  auto current = FindMotion(**db, after->key);
   if (!current.ok()) return Fail("select", current.status());
 
   Clock::time_point query_start = Clock::now();
@@ -115,11 +147,15 @@ int RunSelect(const std::vector<std::string>& argv) {
   auto report = selector->Select(&source);
   if (!report.ok()) return Fail("select", report.status());
   report->times.query_us += setup_us;
+  // The source passes over hits without raw data (annotated keys never
+  // imported); to the user they are candidates skipped, for that reason.
+  report->skipped_no_motion += source.hits_without_frames();
+  report->skipped += source.hits_without_frames();
 
   if (args.Has("json")) {
     std::printf("%s\n", ReportJson(*report, options).c_str());
   } else {
-    PrintText(*report);
+    PrintText(*report, options, args.Has("pick"));
   }
   if (report->choices.empty()) {
     return Fail("select", Status::NotFound("no candidate qualified (" +

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "presentation/did_you_mean.h"
 
 namespace mocapdb::cli {
 
@@ -31,7 +32,7 @@ const std::vector<Command>& Commands() {
 namespace {
 
 void PrintUsage(FILE* out) {
-  std::fprintf(out, "usage: mocapdb SUBCOMMAND [ARGS...]\n\nSubcommands:\n");
+  std::fprintf(out, "usage: mocapdb SUBCOMMAND [ARGS...] | --version\n\nSubcommands:\n");
   for (const Command& command : Commands()) {
     std::fprintf(out, "  %-11.*s %.*s\n", static_cast<int>(command.name.size()),
                  command.name.data(), static_cast<int>(command.summary.size()),
@@ -52,6 +53,10 @@ int main(int argc, char** argv) {
   std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     PrintUsage(stdout);
+    return 0;
+  }
+  if (name == "--version" || name == "version") {
+    std::printf("mocapdb %s\n", MOCAPDB_VERSION);  // CMake's project VERSION
     return 0;
   }
   // Renamed subcommands (spec/cli.md, "Renamed"): the old name still runs the new one.
@@ -80,7 +85,9 @@ int main(int argc, char** argv) {
     }
     return 1;
   }
-  std::fprintf(stderr, "mocapdb: unknown subcommand '%s'\n\n", name.c_str());
-  PrintUsage(stderr);
+  std::vector<std::string> names;
+  for (const Command& command : Commands()) names.emplace_back(command.name);
+  std::fprintf(stderr, "mocapdb: unknown subcommand '%s'%s\nsee 'mocapdb --help'\n", name.c_str(),
+               DidYouMean(name, names).c_str());
   return 2;
 }

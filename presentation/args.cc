@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cstdio>
 
+#include "presentation/did_you_mean.h"
 #include "presentation/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -32,7 +33,12 @@ Status Args::Parse(const std::vector<std::string>& args) {
         values_[name];
         continue;
       }
-      if (!options_.count(name)) return Status::InvalidArgument("unknown option --" + name);
+      if (!options_.count(name)) {
+        std::vector<std::string> known(flags_.begin(), flags_.end());
+        known.insert(known.end(), options_.begin(), options_.end());
+        known.push_back("help");
+        return Status::InvalidArgument("unknown option --" + name + DidYouMean(name, known, "--"));
+      }
       if (inline_value) {
         values_[name].push_back(*inline_value);
       } else if (i + 1 < args.size()) {
@@ -127,9 +133,9 @@ int Fail(const std::string& command, const Status& status) {
   return 1;
 }
 
-int UsageError(const std::string& command, const std::string& message, const char* usage) {
-  std::fprintf(stderr, "mocapdb %s: %s\n%s", command.c_str(), PrintableLines(message).c_str(),
-               usage);
+int UsageError(const std::string& command, const std::string& message, const char*) {
+  std::fprintf(stderr, "mocapdb %s: %s\nsee 'mocapdb %s --help'\n", command.c_str(),
+               PrintableLines(message).c_str(), command.c_str());
   return 2;
 }
 

@@ -66,7 +66,9 @@ Result<double> ParseDouble(const std::string& text, const std::string& what);
 
 // Prints "mocapdb <command>: <status message>" to stderr and returns 1.
 int Fail(const std::string& command, const Status& status);
-// Prints "mocapdb <command>: <message>\n<usage>" to stderr and returns 2.
+// Prints "mocapdb <command>: <message>" and "see 'mocapdb <command> --help'" to
+// stderr and returns 2: the cause stays on screen, the help is one command away.
+// The third parameter, the subcommand's help text, is no longer printed.
 int UsageError(const std::string& command, const std::string& message, const char* usage);
 
 // The start every subcommand shares: parses `argv` into *args. Returns the exit

@@ -135,6 +135,10 @@ void JsonWriter::DoubleField(std::string_view key, double value) {
   Key(key);
   Double(value);
 }
+void JsonWriter::MicrosecondsField(std::string_view key, double microseconds) {
+  Key(key);
+  Double(std::round(microseconds * 1000.0) / 1000.0);
+}
 void JsonWriter::IntField(std::string_view key, int64_t value) {
   Key(key);
   Int(value);

@@ -31,6 +31,9 @@ class JsonWriter {
   void StringField(std::string_view key, std::string_view value);
   void FloatField(std::string_view key, float value);
   void DoubleField(std::string_view key, double value);
+  // A measured time in microseconds, to the nanosecond: a sum of clock readings
+  // in double carries noise past it (528.6579999999999 is written 528.658).
+  void MicrosecondsField(std::string_view key, double microseconds);
   void IntField(std::string_view key, int64_t value);
   void UintField(std::string_view key, uint64_t value);
   void BoolField(std::string_view key, bool value);

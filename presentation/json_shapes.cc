@@ -97,6 +97,12 @@ void WriteSelectionReport(JsonWriter& json, const SelectionReport& report,
   json.UintField("iterations", report.iterations);
   json.UintField("abandoned", report.abandoned);
   json.UintField("skipped", report.skipped);
+  json.Key("skipped_because");
+  json.BeginObject();
+  json.UintField("no_motion", report.skipped_no_motion);
+  json.UintField("other_skeleton", report.skipped_other_skeleton);
+  json.UintField("no_frames", report.skipped_no_frames);
+  json.EndObject();
   json.BoolField("budget_exhausted", report.budget_exhausted);
   json.StringField("mode", options.mode == SelectMode::kFirst  ? "first"
                            : options.mode == SelectMode::kBest ? "best"
@@ -104,9 +110,9 @@ void WriteSelectionReport(JsonWriter& json, const SelectionReport& report,
   json.UintField("window", options.window);
   json.Key("time_us");
   json.BeginObject();
-  json.DoubleField("query", report.times.query_us);
-  json.DoubleField("dtw", report.times.dtw_us);
-  json.DoubleField("get", report.times.get_us);
+  json.MicrosecondsField("query", report.times.query_us);
+  json.MicrosecondsField("dtw", report.times.dtw_us);
+  json.MicrosecondsField("get", report.times.get_us);
   json.EndObject();
   if (options.mode == SelectMode::kKBest) {
     json.Key("choices");
@@ -201,9 +207,9 @@ void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double s
                       std::optional<double> rerank_us, std::span<const LeftOutMotion> left_out) {
   json.Key("time_us");
   json.BeginObject();
-  json.DoubleField("search", search_us);
+  json.MicrosecondsField("search", search_us);
   if (rerank_us) {
-    json.DoubleField("rerank", *rerank_us);
+    json.MicrosecondsField("rerank", *rerank_us);
   }
   json.EndObject();
   json.UintField("candidate_frames", result.candidate_frames);

@@ -17,7 +17,11 @@ Status ParseSelectOptions(const Args& args, SelectOptions* options) {
     }
     options->window = static_cast<uint32_t>(window);
   }
-  if (auto text = args.Value("pick")) MOCAPDB_RETURN_IF_ERROR(ParseSelectMode(*text, options));
+  if (auto text = args.Value("pick")) {
+    MOCAPDB_RETURN_IF_ERROR(ParseSelectMode(*text, options));
+  } else {
+    options->mode = DefaultSelectMode(options->threshold);
+  }
   if (auto text = args.Value("band")) {
     MOCAPDB_ASSIGN_OR_RETURN(uint64_t band, ParseUnsigned(*text, "--band"));
     if (band > std::numeric_limits<uint32_t>::max()) {

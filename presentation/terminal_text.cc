@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "mocapdb/phase_query.h"
 #include "presentation/utf8.h"
 
 namespace mocapdb::cli {
@@ -16,7 +17,7 @@ void AppendHex(std::string_view bytes, std::string* out) {
   }
 }
 
-std::string Escape(std::string_view text, bool keep_line_breaks) {
+std::string Escape(std::string_view text, bool keep_line_breaks, bool double_backslashes) {
   std::string out;
   out.reserve(text.size());
   while (!text.empty()) {
@@ -27,7 +28,7 @@ std::string Escape(std::string_view text, bool keep_line_breaks) {
       out += '\n';
     } else if (length == 0 || code_point < 0x20 || (code_point >= 0x7F && code_point <= 0x9F)) {
       AppendHex(sequence, &out);
-    } else if (code_point == '\\' && !keep_line_breaks) {
+    } else if (code_point == '\\' && double_backslashes) {
       out += "\\\\";
     } else {
       out += sequence;
@@ -39,7 +40,10 @@ std::string Escape(std::string_view text, bool keep_line_breaks) {
 
 }  // namespace
 
-std::string Printable(std::string_view text) { return Escape(text, false); }
-std::string PrintableLines(std::string_view text) { return Escape(text, true); }
+std::string Printable(std::string_view text) { return Escape(text, false, true); }
+std::string PrintableLines(std::string_view text) { return Escape(text, true, false); }
+std::string PrintableQueryName(std::string_view name) {
+  return Escape(QueryName(name), false, false);
+}
 
 }  // namespace mocapdb::cli

@@ -18,5 +18,9 @@ std::string Printable(std::string_view text);
 // The same for our own messages: line breaks ('\n') pass (a query error's
 // caret line) and backslashes are not doubled (paths, quoted query text).
 std::string PrintableLines(std::string_view text);
+// A phase channel, value or motion key as a query writes it (QueryName: bare, or
+// quoted with \" and \\), so that it can be pasted into a query; a control byte
+// or broken UTF-8 still shows as \xNN (a query cannot hold one anyway).
+std::string PrintableQueryName(std::string_view name);
 
 }  // namespace mocapdb::cli

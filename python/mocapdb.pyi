@@ -231,7 +231,7 @@ class Database:
         query: str,
         *,
         end_frame: Optional[int] = None,
-        mode: str = "first",
+        mode: Optional[str] = None,
         threshold: float = ...,
         window: int = 10,
         budget_us: Optional[int] = None,

@@ -45,11 +45,15 @@ py::object RotationsOf(const Motion& frames) {
   return array;
 }
 
-SelectOptions OptionsOf(const std::string& mode, double threshold, uint32_t window,
+SelectOptions OptionsOf(const std::optional<std::string>& mode, double threshold, uint32_t window,
                         std::optional<uint64_t> budget_us, std::optional<uint32_t> band,
                         bool fetch) {
   SelectOptions options;
-  ThrowIfError(ParseSelectMode(mode, &options));
+  if (mode) {
+    ThrowIfError(ParseSelectMode(*mode, &options));
+  } else {
+    options.mode = DefaultSelectMode(threshold);
+  }
   options.threshold = threshold;
   options.window = window;
   options.budget_us = budget_us;
@@ -60,9 +64,9 @@ SelectOptions OptionsOf(const std::string& mode, double threshold, uint32_t wind
 }
 
 PyReport Select(const py::object& database, const std::string& after, const std::string& text,
-                std::optional<uint32_t> end_frame, const std::string& mode, double threshold,
-                uint32_t window, std::optional<uint64_t> budget_us, std::optional<uint32_t> band,
-                const py::object& joints, bool fetch) {
+                std::optional<uint32_t> end_frame, const std::optional<std::string>& mode,
+                double threshold, uint32_t window, std::optional<uint64_t> budget_us,
+                std::optional<uint32_t> band, const py::object& joints, bool fetch) {
   DatabaseHandle handle = HandleOf(database);
   SelectOptions options = OptionsOf(mode, threshold, window, budget_us, band, fetch);
   std::vector<uint32_t> metric_joints;
@@ -135,14 +139,15 @@ void BindSelect(py::module_& m) {
   py::object database = m.attr("Database");
   database.attr("select") = py::cpp_function(
       &Select, py::name("select"), py::is_method(database), py::arg("after"), py::arg("query"),
-      py::kw_only(), py::arg("end_frame") = py::none(), py::arg("mode") = "first",
+      py::kw_only(), py::arg("end_frame") = py::none(), py::arg("mode") = py::none(),
       py::arg("threshold") = std::numeric_limits<double>::infinity(), py::arg("window") = 10,
       py::arg("budget_us") = py::none(), py::arg("band") = py::none(),
       py::arg("joints") = py::none(), py::arg("fetch") = true,
       "Algorithm 1: the candidate of PhaseQuery `query` that best continues motion `after` "
       "(its last `window` frames before `end_frame`, default its end), by DTW over the "
       "quaternions of `joints` (default all). mode: 'first' (the paper: the first under "
-      "`threshold`), 'best', or 'k=K'. budget_us stops after that many microseconds; band is a "
+      "`threshold`), 'best', or 'k=K'; by default first with a threshold, best without, as "
+      "`mocapdb select`. budget_us stops after that many microseconds; band is a "
       "Sakoe-Chiba radius. fetch=True copies the chosen frames into Choice.rotations. "
       "Releases the GIL.");
 }

@@ -25,6 +25,10 @@ Status SelectOptions::Validate() const {
   return Status::Ok();
 }
 
+SelectMode DefaultSelectMode(double threshold) {
+  return std::isinf(threshold) ? SelectMode::kBest : SelectMode::kFirst;
+}
+
 Status ParseSelectMode(std::string_view text, SelectOptions* options) {
   if (text == "first" || text == "best") {
     options->mode = text == "first" ? SelectMode::kFirst : SelectMode::kBest;
@@ -120,8 +124,14 @@ Result<SelectionReport> Selector::Select(CandidateSource* source) {
     }
     uint32_t frame_count = motion.ok() ? motion->frame_count() : 0;
     uint32_t end = std::min(candidate.end_frame.value_or(frame_count), frame_count);
-    if (!motion.ok() || motion->skeleton_id() != skeleton_id_ ||
-        motion->joint_count() != joint_count_ || candidate.start_frame >= end) {
+    uint64_t* skip_reason =
+        !motion.ok() ? &report.skipped_no_motion
+        : motion->skeleton_id() != skeleton_id_ || motion->joint_count() != joint_count_
+            ? &report.skipped_other_skeleton
+        : candidate.start_frame >= end ? &report.skipped_no_frames
+                                       : nullptr;
+    if (skip_reason != nullptr) {
+      ++*skip_reason;
       ++report.skipped;
       report.times.dtw_us += MicrosecondsBetween(after_query, Clock::now());
       continue;

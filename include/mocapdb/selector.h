@@ -61,6 +61,13 @@ struct SelectOptions {
   Status Validate() const;
 };
 
+// The mode of every front end (`mocapdb select` and `synthesize`, the HTTP API,
+// Python) when none is asked for: first, the paper's rule, when there is a
+// threshold to be under; best otherwise, since "first" without a threshold is
+// the query's first hit whatever its distance. SelectOptions' own default stays
+// first, the paper's Algorithm 1.
+SelectMode DefaultSelectMode(double threshold);
+
 // Parses "first", "best" or "k=K" (K >= 1) into options->mode and options->k.
 Status ParseSelectMode(std::string_view text, SelectOptions* options);
 
@@ -85,9 +92,12 @@ struct SelectionReport {
   // candidate qualified (first: none under the threshold before the end or the
   // budget, unless some was fully compared, then the nearest of those).
   std::vector<Choice> choices;
-  uint64_t iterations = 0;  // candidates compared (the paper's "iterations")
-  uint64_t abandoned = 0;   // of those, stopped early by a bound
-  uint64_t skipped = 0;     // not comparable: unknown key, other skeleton, no frames
+  uint64_t iterations = 0;              // candidates compared (the paper's "iterations")
+  uint64_t abandoned = 0;               // of those, stopped early by a bound
+  uint64_t skipped = 0;                 // not comparable: the sum of the three reasons below
+  uint64_t skipped_no_motion = 0;       // the hit's key has no raw data (annotated only)
+  uint64_t skipped_other_skeleton = 0;  // not the current motion's skeleton
+  uint64_t skipped_no_frames = 0;       // the hit starts at or past its motion's end
   bool budget_exhausted = false;
   SelectionTimes times;
 };

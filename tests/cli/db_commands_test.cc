@@ -144,7 +144,7 @@ TEST(DbCommands, GetJsonHoldsTheSelectedJointsInOrderWithTheReaderNumbers) {
   for (const char* bad : {"abc", "1", "a:5", "5:3"}) {
     CommandResult usage = RunMocapdb({"get", db, "walk1", "--frames", bad});
     EXPECT_EQ(usage.exit_code, 2) << bad << ": " << usage.err;
-    EXPECT_TRUE(Contains(usage.err, "usage: mocapdb get")) << usage.err;
+    EXPECT_TRUE(Contains(usage.err, "see 'mocapdb get --help'")) << usage.err;
     EXPECT_EQ(
         RunMocapdb({"export", db, "walk1", (dir / "x.bvh").string(), "--frames", bad}).exit_code, 2)
         << bad;

@@ -143,7 +143,7 @@ TEST(ImportKeys, ReaderWarningsArePrintedCountedAndKeptWithTheMotion) {
   ASSERT_EQ(import.exit_code, 0) << import.err;
   EXPECT_TRUE(Contains(import.err, "mocapdb import: warning: " + file.string() + ":"))
       << import.err;
-  EXPECT_TRUE(Contains(import.out, "; 1 warnings in 1 files")) << import.out;
+  EXPECT_TRUE(Contains(import.out, "; 1 warning in 1 file")) << import.out;
   CommandResult info = RunMocapdb({"info", db, "short"});
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_TRUE(Contains(info.out, "frames: 1\n")) << info.out;

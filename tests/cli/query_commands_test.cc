@@ -136,6 +136,7 @@ TEST(QueryCommands, ABadFileStoresNothingAndFails) {
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.err.find("broken.eaf:1:"), std::string::npos) << result.err;
   EXPECT_FALSE(std::filesystem::exists(db));
+  WriteFileOrDie(dir / "notes.txt", "not annotations");
   const auto other = RunMocapdb({"annotate", db, (dir / "notes.txt").string()});
   EXPECT_EQ(other.exit_code, 1);
   EXPECT_NE(other.err.find("expected .eaf or .anvil"), std::string::npos);
