@@ -24,7 +24,7 @@ Result<SamplePoint> LocateSample(uint32_t frame_count, double frame_time, double
     return Status::InvalidArgument("cannot sample a motion whose frame time is " +
                                    std::to_string(frame_time) + " s");
   }
-  double u = t / frame_time;
+  double u = t / NominalFrameTime(frame_time);
   const double last = static_cast<double>(frame_count - 1);
   if (looping == SampleLooping::kWrap) {
     if (!std::isfinite(u)) {

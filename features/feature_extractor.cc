@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "mocapdb/sample.h"
 #include "motion/eigen_conversions.h"
 #include "motion/kinematics.h"
 
@@ -100,7 +101,7 @@ Result<MotionFeatures> ExtractFeatures(const FeatureSchema& schema, const Featur
 
   std::vector<SampledFeature> sampled;
   for (const FeatureSpec& spec : schema.features()) {
-    double frames = std::round(spec.offset_seconds / motion.frame_time);
+    double frames = std::round(spec.offset_seconds / NominalFrameTime(motion.frame_time));
     // Offsets beyond any motion's length make every frame incomplete.
     frames = std::clamp(frames, -double{1ll << 40}, double{1ll << 40});
     int32_t slot = spec.role.empty() ? -1 : chain.slot_of[binding.joint(spec.role)];

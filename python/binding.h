@@ -50,6 +50,20 @@ class StatusError : public std::exception {
   std::string text_;
 };
 
+// A file the caller named does not exist: raised as mocapdb.FileNotFoundError,
+// a mocapdb.Error that is also Python's FileNotFoundError (errno ENOENT,
+// `filename` set), as open() would raise.
+class MissingFileError : public StatusError {
+ public:
+  explicit MissingFileError(std::string path)
+      : StatusError(Status::NotFound(path + ": no such file or directory")),
+        path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 inline void ThrowIfError(const Status& status) {
   if (!status.ok()) throw StatusError(status);
 }

@@ -22,6 +22,8 @@ py::capsule KeepMotion(const std::shared_ptr<const Motion>& motion) {
 }
 
 MotionData ReadBvh(const std::filesystem::path& path) {
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) throw MissingFileError(path.string());
   Result<BvhDocument> document = [&] {
     py::gil_scoped_release release;
     return ReadBvhFile(path.string());

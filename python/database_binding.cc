@@ -23,6 +23,8 @@ struct PyDatabase {
 };
 
 PyDatabase OpenDatabase(const std::filesystem::path& path, bool writable) {
+  std::error_code error;
+  if (!writable && !std::filesystem::exists(path, error)) throw MissingFileError(path.string());
   OpenOptions options;
   options.read_only = !writable;
   options.create_if_missing = writable;

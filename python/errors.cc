@@ -2,6 +2,7 @@
 //
 //   mocapdb.Error                 every failure of the C++ API
 //     NotFoundError               also a KeyError (db["missing"])
+//     FileNotFoundError           also the builtin FileNotFoundError (a missing file)
 //     CorruptionError             a damaged file: message names offset and structure
 //     InvalidArgumentError        also a ValueError (bad query text, bad range)
 //     IOError                     also an OSError
@@ -12,6 +13,8 @@
 // The message is the C++ Status message unchanged ("006_02.bvh:41:17: ...").
 #include <Python.h>
 
+#include <cerrno>
+
 #include "python/binding.h"
 
 namespace mocapdb::python {
@@ -20,6 +23,7 @@ namespace {
 struct ErrorClasses {
   PyObject* base = nullptr;
   PyObject* not_found = nullptr;
+  PyObject* file_not_found = nullptr;
   PyObject* corruption = nullptr;
   PyObject* invalid_argument = nullptr;
   PyObject* io = nullptr;
@@ -75,6 +79,8 @@ void RegisterErrors(py::module_& m) {
   m.attr("Error") = py::handle(classes.base);
   classes.not_found = NewError(m, "NotFoundError", classes.base, PyExc_KeyError,
                                "No motion, section or file of that name.");
+  classes.file_not_found = NewError(m, "FileNotFoundError", classes.base, PyExc_FileNotFoundError,
+                                    "A file named does not exist (errno ENOENT, `filename` set).");
   classes.corruption = NewError(m, "CorruptionError", classes.base, nullptr,
                                 "The database is damaged; the message names offset and structure.");
   classes.invalid_argument = NewError(m, "InvalidArgumentError", classes.base, PyExc_ValueError,
@@ -93,6 +99,12 @@ void RegisterErrors(py::module_& m) {
   py::register_exception_translator([](std::exception_ptr thrown) {
     try {
       if (thrown) std::rethrow_exception(thrown);
+    } catch (const MissingFileError& error) {
+      PyObject* arguments =
+          Py_BuildValue("(iss)", ENOENT, "No such file or directory", error.path().c_str());
+      if (arguments == nullptr) return;
+      PyErr_SetObject(classes.file_not_found, arguments);
+      Py_DECREF(arguments);
     } catch (const StatusError& error) {
       std::string message(error.status().message());
       PyErr_SetString(ClassOf(error.status().code()), message.c_str());

@@ -292,9 +292,20 @@ def import_bvh(
     compress: str = "none",
     replace: bool = False,
     features: bool = True,
+    key_from: str = "auto",
+    key_prefix: str = "",
     progress: _Progress = None,
 ) -> list[str]:
-    """BVH files into a writable database; returns the keys stored."""
+    """BVH files into a writable database, keyed as `mocapdb import` keys them; returns the keys
+    stored. The reader's warnings are stored with each motion and raised as UserWarning."""
 
-def annotate(db: Database, paths: _Paths, *, key: Optional[str] = None, progress: _Progress = None) -> int:
+def annotate(
+    db: Database,
+    paths: _Paths,
+    *,
+    key: Optional[str] = None,
+    key_from: str = "auto",
+    key_prefix: str = "",
+    progress: _Progress = None,
+) -> int:
     """ELAN/ANVIL files into the phase index; returns the number of files."""

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "mocapdb/sample.h"
 #include "query/query_node.h"
 #include "query/query_parser.h"
 #include "query/query_plan.h"
@@ -41,7 +42,7 @@ void SetFrames(const std::optional<MotionTiming>& timing, QueryHit* hit) {
   hit->end_frame.reset();
   hit->raw_data_damaged = timing && timing->damaged;
   if (!timing || !(timing->frame_time > 0) || timing->frame_count == 0) return;
-  const double frames_per_ms = 1.0 / (1000.0 * timing->frame_time);
+  const double frames_per_ms = 1.0 / (1000.0 * NominalFrameTime(timing->frame_time));
   const double start = std::round(hit->start_ms * frames_per_ms);
   if (!(start < timing->frame_count)) return;
   const double end = std::round(hit->end_ms * frames_per_ms);

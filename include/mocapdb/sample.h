@@ -54,6 +54,13 @@ struct SamplePoint {
   double alpha = 0.0;
 };
 
+// The frame time a time axis uses (spec/sampling.md 1.1): 1/N exactly when
+// `frame_time` is within the rounding of its last written decimal of 1/N for
+// exactly one integer N (0.016667 is 1/60), else of one NTSC rate N * 1000/1001
+// frames per second; `frame_time` itself otherwise. The stored frame time is
+// kept as the file wrote it; every time-to-frame conversion goes through here.
+double NominalFrameTime(double frame_time);
+
 // The frames and blend weight of time t for a motion of frame_count frames of
 // frame_time seconds. Pure arithmetic; InvalidArgument as described above.
 Result<SamplePoint> LocateSample(uint32_t frame_count, double frame_time, double t,

@@ -54,7 +54,9 @@ struct ReferencePoint {
 };
 ReferencePoint ReferenceLocate(uint32_t n, double dt, double t, SampleRounding rounding,
                                SampleLooping looping) {
-  double u = t / dt;
+  // The time axis is the nominal one (spec/sampling.md 1.1; its own test is
+  // nominal_frame_time_test.cc).
+  double u = t / NominalFrameTime(dt);
   if (looping == SampleLooping::kWrap) {
     u -= std::floor(u / n) * n;
   } else {
