@@ -43,6 +43,7 @@ set_target_properties(mocapdb_python PROPERTIES OUTPUT_NAME mocapdb
 mocapdb_warnings(mocapdb_python)
 target_include_directories(mocapdb_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mocapdb_python PRIVATE mocapdb)
+target_compile_definitions(mocapdb_python PRIVATE MOCAPDB_VERSION="${PROJECT_VERSION}")
 configure_file(mocapdb.pyi ${CMAKE_CURRENT_BINARY_DIR}/mocapdb.pyi COPYONLY)
 set(MOCAPDB_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "The interpreter of the module")
 

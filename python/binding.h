@@ -141,5 +141,7 @@ void BindSelect(py::module_& m);
 void BindSample(py::module_& m);
 void BindMatch(py::module_& m);
 void BindImport(py::module_& m);
+void BindPhases(py::module_& m);
+void BindSlice(py::module_& m);
 
 }  // namespace mocapdb::python

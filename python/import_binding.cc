@@ -61,7 +61,7 @@ std::vector<InputFile> CollectFiles(const py::object& paths,
     std::string message;
     for (const std::string& collision : collisions) message += collision + "; ";
     throw StatusError(Status::InvalidArgument(
-        message + "nothing imported (key_from='path' or key_prefix= tell them apart)"));
+        message + "nothing imported (key_from='path' keys files by their path)"));
   }
   return std::move(inputs.files);
 }
@@ -104,8 +104,8 @@ std::optional<FeatureSchema> SchemaForImport(Database* db, bool features) {
 // without the features of a motion it replaces), as `mocapdb import` does.
 Status PutWithFeatures(Database* db, const std::string& key, const Motion& motion,
                        const Layout& layout, bool replace,
-                       const std::optional<FeatureSchema>& schema,
                        std::span<const std::string> warnings,
+                       const std::optional<FeatureSchema>& schema,
                        std::vector<std::string>* featureless) {
   MOCAPDB_RETURN_IF_ERROR(db->Put(key, motion, layout, replace, warnings));
   if (!schema) return Status::Ok();

@@ -162,6 +162,18 @@ py::array Features(const py::object& database, const std::string& key, bool norm
   return array;
 }
 
+std::string Repr(const MatchResult& r) {
+  std::string text = "<mocapdb.MatchResult " + std::to_string(r.matches.size()) + " matches";
+  if (!r.matches.empty()) {
+    text += ", best '" + r.matches.front().key + "'@" + std::to_string(r.matches.front().frame) +
+            " cost " + std::to_string(r.matches.front().cost);
+  }
+  text += "; " + std::to_string(r.evaluated_frames) + " of " + std::to_string(r.candidate_frames) +
+          " candidate frames evaluated";
+  if (!r.left_out.empty()) text += ", " + std::to_string(r.left_out.size()) + " motions left out";
+  return text + (r.budget_exhausted ? ", budget exhausted>" : ">");
+}
+
 }  // namespace
 
 void BindMatch(py::module_& m) {
@@ -189,6 +201,7 @@ void BindMatch(py::module_& m) {
                     "(key, reason) of each motion not searched: its features are missing or "
                     "stale (spec/features.md 4.2).")
       .def("__len__", [](const MatchResult& r) { return r.matches.size(); })
+      .def("__repr__", [](const MatchResult& r) { return Repr(r); })
       .def("__getitem__",
            [](const MatchResult& r, py::ssize_t i) {
              if (i < 0) i += static_cast<py::ssize_t>(r.matches.size());

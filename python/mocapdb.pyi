@@ -1,5 +1,6 @@
 """Type stubs for the mocapdb extension module (python/*.cc). Keep in step with the bindings."""
 
+import builtins
 import os
 from typing import Callable, Iterator, Optional, Sequence, Union
 
@@ -11,11 +12,16 @@ _Paths = Union[_Path, Sequence[_Path]]
 _Progress = Optional[Callable[[int, int, str], object]]
 _Joints = Optional[Sequence[Union[int, str]]]
 
+__version__: str  # CMake's project VERSION, as `mocapdb --version`
+
 class Error(Exception):
     """Base class of every error reported by the mocapdb library."""
 
 class NotFoundError(Error, KeyError):
     """No motion, section or file of that name."""
+
+class FileNotFoundError(Error, builtins.FileNotFoundError):
+    """A file named does not exist (errno ENOENT, `filename` set)."""
 
 class CorruptionError(Error):
     """The database is damaged; the message names offset and structure."""
@@ -118,6 +124,33 @@ class Motion:
     def get_root(self, frames: Optional[slice] = None, verify: bool = True) -> npt.NDArray[np.float32]: ...
     def read(self, frames: Optional[slice] = None) -> MotionData: ...
     def __len__(self) -> int: ...
+    def __getitem__(self, frames: slice) -> MotionSlice:
+        """motion[a:b]: frames a to b-1 (step 1)."""
+
+class MotionSlice:
+    """Frames [start_frame, end_frame) of a Motion; arrays are views of the motion's where the
+    layout allows."""
+    @property
+    def key(self) -> str: ...
+    @property
+    def start_frame(self) -> int: ...
+    @property
+    def end_frame(self) -> int: ...
+    @property
+    def frame_count(self) -> int: ...
+    @property
+    def joint_count(self) -> int: ...
+    @property
+    def frame_time(self) -> float: ...
+    @property
+    def skeleton(self) -> Skeleton: ...
+    @property
+    def rotations(self) -> npt.NDArray[np.float32]: ...
+    def joint_rotations(self, joint: int) -> npt.NDArray[np.float32]: ...
+    @property
+    def root(self) -> npt.NDArray[np.float32]: ...
+    def read(self) -> MotionData: ...
+    def __len__(self) -> int: ...
 
 class Phase:
     """One phase that contributed to a hit."""
@@ -169,6 +202,9 @@ class Sampler:
     def frame_count(self) -> int: ...
     @property
     def frame_time(self) -> float: ...
+    @property
+    def nominal_frame_time(self) -> float:
+        """The time axis's seconds per frame (spec/sampling.md 1.1)."""
     def sample(
         self,
         t: float,
@@ -209,6 +245,10 @@ class Database:
     def writable(self) -> bool: ...
     def keys(self) -> list[str]:
         """Every key, sorted."""
+    def channels(self) -> dict[str, dict[str, int]]:
+        """{channel: {value: number of phases}}, as `mocapdb phases DB`."""
+    def phases(self, key: str) -> list[tuple[str, str, float, float]]:
+        """(channel, value, start_ms, end_ms) of each phase of `key`, by start time."""
     def __iter__(self) -> Iterator[str]: ...
     def __len__(self) -> int: ...
     def __contains__(self, key: object) -> bool: ...
@@ -274,6 +314,9 @@ class Database:
         """(frames, dimensions) stored pose features; NaN rows for incomplete frames."""
     def feature_names(self) -> list[str]:
         """The name of each feature dimension."""
+
+def nominal_frame_time(frame_time: float) -> float:
+    """1/N for a frame time written as 1/N rounded (0.016667 -> 1/60), else frame_time."""
 
 def open(path: _Path, writable: bool = False) -> Database:
     """Opens a database, mapped read-only; writable=True for import (created if missing)."""

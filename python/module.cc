@@ -18,4 +18,7 @@ PYBIND11_MODULE(mocapdb, m) {
   python::BindSample(m);
   python::BindMatch(m);
   python::BindImport(m);
+  python::BindPhases(m);
+  python::BindSlice(m);
+  m.attr("__version__") = MOCAPDB_VERSION;  // CMake's project VERSION, as `mocapdb --version`
 }

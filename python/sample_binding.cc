@@ -148,6 +148,10 @@ py::array SampleOnce(const py::object& database, const std::string& key, double 
 }  // namespace
 
 void BindSample(py::module_& m) {
+  m.def("nominal_frame_time", &NominalFrameTime, py::arg("frame_time"),
+        "The frame time the time axis uses (spec/sampling.md 1.1): 1/N exactly when "
+        "`frame_time` is 1/N (or an NTSC rate) rounded to its decimals (0.016667 -> 1/60), "
+        "else `frame_time`.");
   py::class_<PySampler, std::shared_ptr<PySampler>>(
       m, "Sampler",
       "Samples one stored motion many times (Database.sampler). Rounding, looping and joints "
@@ -163,7 +167,12 @@ void BindSample(py::module_& m) {
           "Frames of the motion.")
       .def_property_readonly(
           "frame_time", [](const PySampler& s) { return s.setup->ref.frame_time(); },
-          "Seconds per frame.")
+          "Seconds per frame, as the file wrote it.")
+      .def_property_readonly(
+          "nominal_frame_time",
+          [](const PySampler& s) { return NominalFrameTime(s.setup->ref.frame_time()); },
+          "The time axis's seconds per frame: 1/N for a frame time written rounded "
+          "(spec/sampling.md 1.1); frame i is at i * nominal_frame_time.")
       .def("sample", &PySampler::Sample, py::arg("t"), py::arg("out") = py::none(),
            py::arg("root_out") = py::none(),
            "float32 (joints, 4): the rotations (w, x, y, z) at `t` seconds. out: an existing "

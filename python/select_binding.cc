@@ -134,7 +134,21 @@ void BindSelect(py::module_& m) {
       .def_readonly("budget_exhausted", &PyReport::budget_exhausted,
                     "True when the time budget stopped the loop.")
       .def_readonly("times", &PyReport::times,
-                    "Microseconds spent: {'query_us', 'dtw_us', 'get_us'} (Figure 5).");
+                    "Microseconds spent: {'query_us', 'dtw_us', 'get_us'} (Figure 5).")
+      .def("__repr__", [](const PyReport& r) {
+        std::string chosen = r.choices.empty()
+                                 ? "no choice"
+                                 : "'" + r.choices.front().key + "' " +
+                                       std::to_string(r.choices.front().start_frame) + ":" +
+                                       std::to_string(r.choices.front().end_frame) + " distance " +
+                                       std::to_string(r.choices.front().distance);
+        if (r.choices.size() > 1)
+          chosen += " and " + std::to_string(r.choices.size() - 1) + " more";
+        return "<mocapdb.SelectionReport " + chosen + " of " + std::to_string(r.iterations) +
+               " compared (" + std::to_string(r.abandoned) + " abandoned, " +
+               std::to_string(r.skipped) + " skipped" +
+               (r.budget_exhausted ? ", budget exhausted" : "") + ")>";
+      });
 
   py::object database = m.attr("Database");
   database.attr("select") = py::cpp_function(

@@ -88,7 +88,7 @@ def test_import_errors_keep_what_came_before(tmp_path, corpus, chain_file):
             mocapdb.import_bvh(db, chain_file, layout="diagonal")
         with pytest.raises(mocapdb.InvalidArgumentError):
             mocapdb.import_bvh(db, chain_file, compress="lz4")
-        with pytest.raises(mocapdb.NotFoundError):
+        with pytest.raises(mocapdb.FileNotFoundError):
             mocapdb.import_bvh(db, tmp_path / "absent")
         bad_eaf = tmp_path / "x.eaf"
         bad_eaf.write_text("<ANNOTATION_DOCUMENT><TIER")

@@ -45,7 +45,7 @@ def test_sample_at_frame_times_is_the_stored_frame_in_every_layout(layout_db):
     with mocapdb.open(path) as db:
         motion = db["chain"]
         stored = motion.get()
-        ft = motion.frame_time
+        ft = mocapdb.nominal_frame_time(motion.frame_time)
         sampler = db.sampler("chain", rounding="floor")
         for f in (0, 1, 17, 250, motion.frame_count - 1):
             for rounding in ("floor", "nearest", "interpolate"):
@@ -64,7 +64,7 @@ def test_interpolate_is_slerp_and_root_is_lerp(db):
     motion = db["chain"]
     stored = motion.get()
     root = motion.get_root()
-    ft = motion.frame_time
+    ft = mocapdb.nominal_frame_time(motion.frame_time)
     for f, alpha in ((10, 0.25), (123, 0.5), (400, 0.9)):
         root_out = np.full(3, np.nan, dtype=np.float32)
         pose = db.sample("chain", (f + alpha) * ft, root_out=root_out)
@@ -76,7 +76,7 @@ def test_interpolate_is_slerp_and_root_is_lerp(db):
 def test_clamp_and_wrap(db):
     motion = db["chain"]
     stored = motion.get()
-    n, ft = motion.frame_count, motion.frame_time
+    n, ft = motion.frame_count, mocapdb.nominal_frame_time(motion.frame_time)
     np.testing.assert_array_equal(db.sample("chain", -1.0), stored[0])
     np.testing.assert_array_equal(db.sample("chain", n * ft + 5.0), stored[n - 1])
     np.testing.assert_array_equal(db.sample("chain", (n + 7) * ft, looping="wrap"), stored[7])
@@ -88,18 +88,18 @@ def test_clamp_and_wrap(db):
 
 def test_joint_subset_by_index_and_name(db):
     stored = db["chain"].get()
-    ft = db["chain"].frame_time
+    ft = mocapdb.nominal_frame_time(db["chain"].frame_time)
     np.testing.assert_array_equal(db.sample("chain", 30 * ft, joints=[3, 0]), stored[30][[3, 0]])
     sampler = db.sampler("chain", joints=["J3", "Hips"])
     assert sampler.joints == [3, 0]
-    assert sampler.frame_count == 500 and sampler.frame_time == pytest.approx(ft)
+    assert sampler.frame_count == 500 and sampler.nominal_frame_time == ft
     np.testing.assert_array_equal(sampler.sample(30 * ft), stored[30][[3, 0]])
     assert "Sampler 'chain': 2 joints" in repr(sampler)
 
 
 def test_out_buffers_are_filled_in_place(db):
     stored = db["chain"].get()
-    ft = db["chain"].frame_time
+    ft = mocapdb.nominal_frame_time(db["chain"].frame_time)
     sampler = db.sampler("chain", rounding="floor")
     out = np.zeros((8, 4), dtype=np.float32)
     root = np.zeros(3, dtype=np.float32)
@@ -121,7 +121,7 @@ def test_sampler_agrees_with_database_sample_in_every_layout(layout_db):
     with mocapdb.open(path) as db:
         key = "synth_0002"
         sampler = db.sampler(key, looping="wrap")
-        ft = db[key].frame_time
+        ft = mocapdb.nominal_frame_time(db[key].frame_time)
         times = np.array([0.0, 3.3 * ft, 150.5 * ft, 299.9 * ft, 1000.25 * ft, -2.5 * ft])
         many = sampler.sample_many(times)
         for i, t in enumerate(times):
@@ -134,7 +134,7 @@ def test_sampler_outlives_del_db(db_path):
     db = mocapdb.open(db_path)
     expected = db["chain"].get()[42]
     sampler = db.sampler("chain", rounding="floor")
-    ft = db["chain"].frame_time
+    ft = mocapdb.nominal_frame_time(db["chain"].frame_time)
     del db
     np.testing.assert_array_equal(sampler.sample(42 * ft), expected)
 
