@@ -107,7 +107,7 @@ void ExpectReferencePose(const Motion& motion, double t, const SampleOptions& op
 // Times that cover every case: frame times, between, before 0, past the end,
 // the loop seam, then random ones in random order.
 std::vector<double> TimesFor(const Motion& motion, uint64_t seed) {
-  const double dt = motion.frame_time;
+  const double dt = NominalFrameTime(motion.frame_time);
   const uint32_t n = motion.frame_count;
   std::vector<double> times = {0.0,
                                dt,
@@ -182,9 +182,11 @@ TEST(Slerp, MatchesTheDoubleReferenceAtEveryAngleAndWeight) {
 }
 
 TEST(LocateSample, FrameTimesBetweenBeforeAfterAndTheSeam) {
-  const double dt = 0.0083333;
+  // Frame i is at i * the nominal frame time (spec/sampling.md 1.1): 1/120 here.
+  const double stored = 0.0083333;
+  const double dt = NominalFrameTime(stored);
   auto at = [&](double t, SampleRounding r, SampleLooping l) {
-    auto point = LocateSample(10, dt, t, r, l);
+    auto point = LocateSample(10, stored, t, r, l);
     EXPECT_TRUE(point.ok()) << point.status().ToString();
     return point.ok() ? *point : SamplePoint{};
   };
