@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,11 @@ TEST_F(PathCommands, BadPathsKeysAndSidecarsAreClearErrors) {
   auto given = RunMocapdb({"evaluate", out_, "--transitions", "3,40"});
   EXPECT_EQ(given.exit_code, 0) << given.err;
   EXPECT_NE(given.out.find("transition at 40: pose jump"), std::string::npos) << given.out;
+  // A pose jump is a sum over joints: the line says so and gives the ordinary frames' median.
+  EXPECT_TRUE(std::regex_search(
+      given.out, std::regex("transition at 40: pose jump [0-9.e+-]+ rad \\(summed "
+                            "over [0-9]+ joints; ordinary frames: median [0-9.e+-]+\\)")))
+      << given.out;
 }
 
 }  // namespace
