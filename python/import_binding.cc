@@ -103,8 +103,7 @@ std::optional<FeatureSchema> SchemaForImport(Database* db, bool features) {
 // motion whose features cannot be computed is stored without them (and
 // without the features of a motion it replaces), as `mocapdb import` does.
 Status PutWithFeatures(Database* db, const std::string& key, const Motion& motion,
-                       const Layout& layout, bool replace,
-                       std::span<const std::string> warnings,
+                       const Layout& layout, bool replace, std::span<const std::string> warnings,
                        const std::optional<FeatureSchema>& schema,
                        std::vector<std::string>* featureless) {
   MOCAPDB_RETURN_IF_ERROR(db->Put(key, motion, layout, replace, warnings));
