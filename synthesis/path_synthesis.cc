@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "mocapdb/sample.h"
 #include "motion/kinematics.h"
 #include "synthesis/continuation.h"
 #include "synthesis/inertialization.h"
@@ -129,10 +128,8 @@ Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* 
   if (!(dt > 0)) {
     return Status::InvalidArgument(start.key + ": the start motion's frame time is not positive");
   }
-  // Seconds become frames on the nominal time axis (spec/sampling.md 1.1).
-  const double nominal_dt = NominalFrameTime(dt);
   const uint32_t interval = std::max<uint32_t>(
-      1, static_cast<uint32_t>(std::lround(options.search_interval_seconds / nominal_dt)));
+      1, static_cast<uint32_t>(std::lround(options.search_interval_seconds / dt)));
   if (uint64_t{start.frame} + interval + 1 > start_ref.frame_count()) {
     return Status::InvalidArgument(start.key + "@" + std::to_string(start.frame) +
                                    ": the start frame leaves fewer than " +
@@ -149,10 +146,9 @@ Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* 
   }
   MOCAPDB_ASSIGN_OR_RETURN(FeatureBinding binding, index.schema().Bind(*whole.skeleton, start.key));
   const uint32_t max_frames =
-      options.max_frames > 0
-          ? options.max_frames
-          : static_cast<uint32_t>(std::ceil(2.0 * path.length() / speed / nominal_dt) +
-                                  std::lround(1.0 / nominal_dt));
+      options.max_frames > 0 ? options.max_frames
+                             : static_cast<uint32_t>(std::ceil(2.0 * path.length() / speed / dt) +
+                                                     std::lround(1.0 / dt));
 
   PathDimensions dimensions;
   for (const FeatureSpec& feature : index.schema().features()) {
