@@ -7,6 +7,7 @@
 #include "mocapdb/database.h"
 #include "presentation/args.h"
 #include "presentation/json.h"
+#include "presentation/plural.h"
 #include "presentation/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -86,10 +87,10 @@ int RunCheck(const std::vector<std::string>& argv) {
     return 1;
   }
   if (!json) {
-    std::printf("ok: %llu motions, %llu fragments, %llu skeletons verified (generation %llu)\n",
-                static_cast<unsigned long long>(stats.motion_count),
-                static_cast<unsigned long long>(stats.fragment_count),
-                static_cast<unsigned long long>(stats.skeleton_count),
+    std::printf("ok: %s, %s, %s verified (generation %llu)\n",
+                Counted(stats.motion_count, "motion").c_str(),
+                Counted(stats.fragment_count, "fragment").c_str(),
+                Counted(stats.skeleton_count, "skeleton").c_str(),
                 static_cast<unsigned long long>(stats.generation));
   }
   return 0;

@@ -151,6 +151,7 @@ TEST(FirstContact, MessagesNameTheirCauseAndTheOptionThatFixesIt) {
   const CommandResult created = RunMocapdb({"annotate", fresh, eaf});
   EXPECT_TRUE(Contains(created.out, "created new database " + fresh)) << created.out;
   EXPECT_FALSE(Contains(RunMocapdb({"annotate", fresh, eaf}).out, "created new database"));
+  EXPECT_TRUE(Contains(RunMocapdb({"check", imported.db}).out, " fragments, 1 skeleton verified"));
   EXPECT_EQ(RunMocapdb({"rm", imported.db, imported.keys.front()}).out, "deleted 1 motion\n");
 }
 
