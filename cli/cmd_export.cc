@@ -9,6 +9,7 @@
 #include "mocapdb/database.h"
 #include "mocapdb/motion_files.h"
 #include "presentation/args.h"
+#include "presentation/did_you_mean.h"
 #include "presentation/writer_args.h"
 
 namespace mocapdb::cli {
@@ -68,7 +69,7 @@ int RunExport(const std::vector<std::string>& argv) {
   }
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("export", db.status());
-  auto ref = (*db)->Find(args.positional()[1]);
+  auto ref = FindMotion(**db, args.positional()[1]);
   if (!ref.ok()) return Fail("export", ref.status());
   auto frames = ParseFramesOption(args, ref->frame_count());
   if (!frames.ok()) return Fail("export", frames.status());

@@ -10,6 +10,7 @@
 #include "mocapdb/kinematics.h"
 #include "mocapdb/sample.h"
 #include "presentation/args.h"
+#include "presentation/did_you_mean.h"
 #include "presentation/json.h"
 #include "presentation/reader_open.h"
 #include "presentation/terminal_text.h"
@@ -229,7 +230,7 @@ int RunGet(const std::vector<std::string>& argv) {
   }
   auto db = OpenForReading("get", args.positional()[0]);
   if (!db.ok()) return Fail("get", db.status());
-  auto ref = (*db)->Find(args.positional()[1]);
+  auto ref = FindMotion(**db, args.positional()[1]);
   if (!ref.ok()) return Fail("get", ref.status());
   auto skeleton = (*db)->GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("get", skeleton.status());

@@ -3,6 +3,7 @@
 // reader (mocapdb/scene_reader.h) for the formats other than BVH: keys, warnings
 // and errors printed here.
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <thread>
@@ -17,6 +18,7 @@
 #include "mocapdb/scene_reader.h"
 #include "presentation/args.h"
 #include "presentation/key_args.h"
+#include "presentation/plural.h"
 #include "presentation/terminal_text.h"
 
 namespace mocapdb::cli {
@@ -167,8 +169,11 @@ int RunImport(const std::vector<std::string>& argv) {
     return 1;
   }
 
+  std::error_code exists_error;
+  const bool creating = !std::filesystem::exists(db_path, exists_error);
   auto db = Database::Open(db_path, {.read_only = false, .create_if_missing = true});
   if (!db.ok()) return Fail("import", db.status());
+  if (creating) std::printf("created new database %s\n", db_path.c_str());
   std::optional<FeatureSchema> schema;
   if (!args.Has("no-features")) {
     auto stored = LoadFeatureSchema(**db);
@@ -202,9 +207,14 @@ int RunImport(const std::vector<std::string>& argv) {
       std::fprintf(stderr, "mocapdb import: warning: %s\n", Printable(warning).c_str());
     }
     if (!file.status.ok()) {
-      std::fprintf(stderr, "mocapdb import: %s (%s skipped)\n",
+      // The one failure the user fixes with an option: say which.
+      const bool stored_before =
+          !options.replace && file.status.message().find("already exists") != std::string::npos &&
+          (*db)->Find(file.input->key).ok();
+      std::fprintf(stderr, "mocapdb import: %s (%s skipped%s)\n",
                    Printable(file.status.message()).c_str(),
-                   Printable(file.input->path.string()).c_str());
+                   Printable(file.input->path.string()).c_str(),
+                   stored_before ? ": `mocapdb import --replace` replaces it" : "");
     }
     progress.Update(files_done, bytes_done);
   };
@@ -214,15 +224,13 @@ int RunImport(const std::vector<std::string>& argv) {
 
   DatabaseStats stats = (*db)->Stats();
   std::printf(
-      "imported %llu motions (%llu frames) from %zu files as %s: %s of files in, database %s "
-      "(%s, %.3f of the input); %llu warnings in %llu files\n",
-      static_cast<unsigned long long>(report->motions),
-      static_cast<unsigned long long>(report->frames), inputs.files.size(),
-      LayoutName(options.layout).c_str(), Megabytes(report->bytes_in).c_str(), db_path.c_str(),
-      Megabytes(stats.file_bytes).c_str(),
+      "imported %s (%s) from %s as %s: %s of files in, database %s (%s, %.3f of the input); "
+      "%s in %s\n",
+      Counted(report->motions, "motion").c_str(), Counted(report->frames, "frame").c_str(),
+      Counted(inputs.files.size(), "file").c_str(), LayoutName(options.layout).c_str(),
+      Megabytes(report->bytes_in).c_str(), db_path.c_str(), Megabytes(stats.file_bytes).c_str(),
       report->bytes_in == 0 ? 0.0 : static_cast<double>(stats.file_bytes) / report->bytes_in,
-      static_cast<unsigned long long>(report->warnings),
-      static_cast<unsigned long long>(report->warned_files));
+      Counted(report->warnings, "warning").c_str(), Counted(report->warned_files, "file").c_str());
   if (args.Has("stats")) PrintStats(*report);
   if (featureless > 0) {
     std::fprintf(stderr, "mocapdb import: %zu motions stored without features\n", featureless);

@@ -44,6 +44,7 @@ mocapdb_warnings(mocapdb_python)
 target_include_directories(mocapdb_python PRIVATE ${PROJECT_SOURCE_DIR})
 # mocapdb.read reads FBX, glTF and Collada through the scene reader (Assimp) too.
 target_link_libraries(mocapdb_python PRIVATE mocapdb mocapdb_scene_import)
+target_compile_definitions(mocapdb_python PRIVATE MOCAPDB_VERSION="${PROJECT_VERSION}")
 configure_file(mocapdb.pyi ${CMAKE_CURRENT_BINARY_DIR}/mocapdb.pyi COPYONLY)
 set(MOCAPDB_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "The interpreter of the module")
 
