@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "mocapdb/kinematics.h"
+#include "mocapdb/sample.h"
 
 namespace mocapdb::interchange {
 namespace {
@@ -55,7 +56,7 @@ Result<std::string> EncodeCsv(const Motion& motion, const MotionFileOptions& opt
   }
   for (uint32_t f = 0; f < motion.frame_count; ++f) {
     out += std::to_string(f);
-    Number(f * motion.frame_time, &out);
+    Number(f * NominalFrameTime(motion.frame_time), &out);
     if (positions) {
       for (size_t j = 0; j < joints; ++j) {
         const Vec3& p = world[size_t{f} * joints + j];

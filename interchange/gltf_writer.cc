@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "interchange/gltf_mesh.h"
+#include "mocapdb/sample.h"
 #include "motion/kinematics.h"
 
 namespace mocapdb::interchange {
@@ -98,7 +99,9 @@ std::string EndSiteName(const Skeleton& skeleton, const EndSite& site) {
 // translation per translated joint whose local translation changes.
 void AddAnimation(const Motion& motion, double scale, BufferBuilder* buffer, Json* document) {
   const size_t joints = motion.joint_count();
-  const double frame_time = motion.frame_time > 0 ? motion.frame_time : kFallbackFrameTime;
+  // The nominal frame time (spec/sampling.md 1.1): 0.016667 is 1/60 s, as engines read it.
+  const double frame_time =
+      motion.frame_time > 0 ? NominalFrameTime(motion.frame_time) : kFallbackFrameTime;
   Json samplers = Json::array(), channels = Json::array();
   int input = -1;
   auto add_channel = [&](int output, size_t node, const char* path) {

@@ -72,6 +72,19 @@ def serve(directory):
     return server
 
 
+def nominal_frame_time(frame_time):
+    """spec/sampling.md 1.1, written again here: 1/N (or an NTSC 1001/(1000 k)) when exactly one
+    lies within half a unit of the frame time's last decimal; the frame time itself otherwise."""
+    decimals = len(repr(frame_time).split(".")[1]) if "." in repr(frame_time) else 0
+    r = 0.5 * 10.0 ** -decimals * (1 + 1e-9)
+    for candidates in ([1.0 / n for n in range(1, 100001)],
+                       [1001.0 / (1000 * k) for k in range(1, 100001)]):
+        near = [c for c in candidates if abs(c - frame_time) <= r]
+        if len(near) == 1:
+            return near[0]
+    return frame_time
+
+
 def reference(mocapdb, db, key, frames, mids, frame_time, scale):
     """mocapdb's world positions in metres: frames exactly, and mid-frame times interpolated."""
     out = []
@@ -120,7 +133,9 @@ def main():
                 key = path.stem
                 run(args.mocapdb, "export", db, key, str(site / f"{key}.glb"), "--unit", unit)
                 info = json.loads(run(args.mocapdb, "get", db, key, "--frames", "0:1", "--json"))
-                joints, frame_time = len(info["joints"]), info["frame_time"]
+                # The glb's key times and `get --at` both use the nominal frame time.
+                joints = len(info["joints"])
+                frame_time = nominal_frame_time(info["frame_time"])
                 count = int(run(args.mocapdb, "list", db).split(key + "\t")[1].split("\t")[0])
                 frames = sorted({0, 1, count // 3, count // 2, count - 2})
                 mids = sorted({0, count // 4, count - 3})

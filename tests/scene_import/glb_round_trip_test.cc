@@ -1,8 +1,10 @@
 // BVH -> glb (mocapdb's glTF writer) -> the scene reader (Assimp) gives the stored motion
 // back: every joint's world position within float32 rounding of the skeleton's size and its
-// world rotation within 1e-6 rad (issue 25's round trip). The glb is made in memory by
-// EncodeMotionFile, the bytes `mocapdb export KEY OUT.glb --unit cm` writes, and read with
-// the reader's unit set back to centimetres.
+// world rotation within 1e-6 rad on the generated 31-joint rig. On the 100-joint Character
+// Creator rig (finger chains 20 deep) the scene reader's float32 world matrices, resolved back
+// into local rotations, leave 2.1e-5 rad (006_01, measured): bounded at 1e-4 there. The glb is made
+// in memory by EncodeMotionFile, the bytes `mocapdb export KEY OUT.glb --unit cm` writes, and read
+// with the reader's unit set back to centimetres.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/bvh_reader.h"
 #include "mocapdb/motion_files.h"
+#include "mocapdb/sample.h"
 #include "mocapdb/scene_reader.h"
 #include "motion/kinematics.h"
 #include "tests/test_support.h"
@@ -28,7 +31,8 @@ struct RoundTripError {
 // The worst differences between `expected` and `got`, joints matched by name.
 RoundTripError CompareRoundTrip(const Motion& expected, const Motion& got) {
   EXPECT_EQ(got.frame_count, expected.frame_count);
-  EXPECT_NEAR(got.frame_time, expected.frame_time, 1e-9);
+  // The glb's key times are on the nominal axis (spec/sampling.md 1.1), read back in float.
+  EXPECT_NEAR(got.frame_time, NominalFrameTime(expected.frame_time), 1e-8);
   RoundTripError worst;
   const size_t n = expected.joint_count(), m = got.joint_count();
   std::vector<Vec3> want_p(n), have_p(m);
@@ -98,7 +102,7 @@ TEST(GlbRoundTrip, SharedCmuFilesComeBackFromTheScene) {
     const Motion back = ThroughGlb(bvh->motion, file);
     const RoundTripError error = CompareRoundTrip(bvh->motion, back);
     EXPECT_LT(error.position, RoundTripPositionBound(bvh->motion)) << file;
-    EXPECT_LT(error.rotation, 1e-6) << file;
+    EXPECT_LT(error.rotation, 1e-4) << file;
     RecordProperty(std::string("position_error ") + file, std::to_string(error.position));
     RecordProperty(std::string("rotation_error ") + file, std::to_string(error.rotation));
   }
