@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/features_explain.h"
 #include "mocapdb/database.h"
 #include "mocapdb/feature_store.h"
 #include "mocapdb/pose_index.h"
@@ -18,11 +19,14 @@ namespace {
 constexpr char kUsage[] =
     "usage: mocapdb features DB [--schema FILE] [--all]\n"
     "       mocapdb features DB --show KEY [--frames A:B] [--json]\n"
+    "       mocapdb features DB --explain KEY [--json]\n"
     "\n"
     "Computes the motion-matching features of every motion of DB that lacks them\n"
     "or whose features are stale (spec/features.md), and commits them in one\n"
     "commit. Motions with valid features are not recomputed. `mocapdb import`\n"
-    "computes them for the motions it imports.\n"
+    "computes them for the motions it imports. Then lists every motion that\n"
+    "cannot be searched and why (a role no rule binds, too short for the\n"
+    "schema's offsets, a frame time that is not positive).\n"
     "\n"
     "  --schema FILE  use this schema (spec/features.md section 2); a schema other\n"
     "                 than the stored one recomputes every motion. Default: the\n"
@@ -32,7 +36,12 @@ constexpr char kUsage[] =
     "                 with the statistics of the whole database, with their names\n"
     "  --frames A:B   with --show: these frames (0-based, half-open; default all)\n"
     "  --json         with --show: {key, names, frames: [{frame, complete, raw,\n"
-    "                 normalised}]} (incomplete frames have null vectors)\n"
+    "                 normalised}]} (incomplete frames have null vectors);\n"
+    "                 with --explain: {key, skeleton_hash, bound, roles: [{role,\n"
+    "                 joint, index, rule, detail}]}\n"
+    "  --explain KEY  how the schema's roles bind to KEY's skeleton: the joint and\n"
+    "                 the rule (explicit, name, structure) of each role, or what\n"
+    "                 was tried (spec/features.md section 2.4); exit 1 if unbound\n"
     "\n"
     "Exit status: 0 on success, 1 if a motion's features cannot be computed (the\n"
     "others are still stored) or on an error, 2 on a usage error.\n";
@@ -147,21 +156,32 @@ int Compute(Database* db, const Args& args) {
   if (Status s = db->Commit(); !s.ok()) return Fail("features", s);
   std::printf("features of %zu motions computed, %zu kept, %zu failed (%u values per frame)\n",
               computed, kept, failed, schema.dimensions());
+  auto left_out = MotionsWithoutFeatures(*db);
+  if (!left_out.ok()) return Fail("features", left_out.status());
+  for (const FeaturelessMotion& motion : *left_out) {
+    std::printf("left out: %s: %s\n", motion.key.c_str(), motion.reason.c_str());
+  }
   return failed == 0 ? 0 : 1;
 }
 
 int RunFeatures(const std::vector<std::string>& argv) {
-  Args args({"all", "json"}, {"schema", "show", "frames"});
+  Args args({"all", "json"}, {"schema", "show", "frames", "explain"});
   if (auto exit = ParseArgsOrExit("features", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("features", "expected DB", kUsage);
   if (args.Has("show") && (args.Has("schema") || args.Has("all"))) {
     return UsageError("features", "--show does not combine with --schema or --all", kUsage);
   }
-  if (!args.Has("show") && (args.Has("frames") || args.Has("json"))) {
-    return UsageError("features", "--frames and --json go with --show", kUsage);
+  const bool reads = args.Has("show") || args.Has("explain");
+  if (args.Has("explain") &&
+      (args.Has("show") || args.Has("schema") || args.Has("all") || args.Has("frames"))) {
+    return UsageError("features", "--explain takes only --json", kUsage);
   }
-  auto db = Database::Open(args.positional()[0], {.read_only = !!args.Has("show")});
+  if (!reads && (args.Has("frames") || args.Has("json"))) {
+    return UsageError("features", "--frames and --json go with --show or --explain", kUsage);
+  }
+  auto db = Database::Open(args.positional()[0], {.read_only = reads});
   if (!db.ok()) return Fail("features", db.status());
+  if (auto key = args.Value("explain")) return ExplainBinding(**db, *key, args.Has("json"));
   return args.Has("show") ? Show(**db, args) : Compute(db->get(), args);
 }
 

@@ -16,6 +16,7 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: mocapdb generate OUTDIR [--motions N] [--frames F] [--seed S] [--long-frames L]\n"
+    "                        [--rigs]\n"
     "\n"
     "Writes a generated corpus to OUTDIR (created if missing): N motions on a\n"
     "CMU-like 31-joint skeleton (38 nodes with End Sites) at 120 fps, each F frames\n"
@@ -28,7 +29,11 @@ constexpr char kUsage[] =
     "  --frames F        frames per motion (default 600, at most 200000)\n"
     "  --seed S          corpus seed (default 1)\n"
     "  --long-frames L   also write synth_long.bvh/.eaf, one motion of L frames\n"
-    "                    (like the paper's 18,000-frame tai chi file; at most 200000)\n";
+    "                    (like the paper's 18,000-frame tai chi file; at most 200000)\n"
+    "  --rigs            also write rig_STYLE.bvh, one motion of F frames on the\n"
+    "                    same skeleton named in each style of spec/features.md\n"
+    "                    section 2.1.1 (cmu, mixamo_numbered, ..., unnamed), and\n"
+    "                    rig_quadruped.bvh on a four-legged rig (section 2.5)\n";
 
 constexpr uint64_t kMaxMotions = 100000;
 constexpr uint64_t kMaxFrames = 200000;
@@ -49,8 +54,9 @@ Status WriteTextFile(const std::filesystem::path& path, const std::string& text)
 }
 
 Status WriteOne(const std::filesystem::path& dir, const std::string& stem, uint32_t frames,
-                uint64_t seed) {
-  Motion motion = synth::GenerateMotion(synth::CmuLikeSkeleton(), frames, seed, kFrameTime);
+                uint64_t seed,
+                std::shared_ptr<const Skeleton> skeleton = synth::CmuLikeSkeleton()) {
+  Motion motion = synth::GenerateMotion(std::move(skeleton), frames, seed, kFrameTime);
   MOCAPDB_RETURN_IF_ERROR(WriteBvhFile(motion, (dir / (stem + ".bvh")).string()));
   return WriteTextFile(dir / (stem + ".eaf"), synth::GenerateElan(stem, frames, kFrameTime, seed));
 }
@@ -67,7 +73,7 @@ Result<uint64_t> Bounded(const Args& args, const std::string& name, uint64_t fal
 }
 
 int RunSynth(const std::vector<std::string>& argv) {
-  Args args({}, {"motions", "frames", "seed", "long-frames"});
+  Args args({"rigs"}, {"motions", "frames", "seed", "long-frames"});
   if (auto exit = ParseArgsOrExit("generate", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("generate", "expected OUTDIR", kUsage);
   auto motions = Bounded(args, "motions", 10, kMaxMotions);
@@ -97,6 +103,18 @@ int RunSynth(const std::vector<std::string>& argv) {
     Status status = WriteOne(dir, "synth_long", static_cast<uint32_t>(*long_frames),
                              synth::DeriveSeed(*seed, UINT64_MAX));
     if (!status.ok()) return Fail("generate", status);
+  }
+  if (args.Has("rigs")) {
+    std::vector<std::pair<std::string, std::shared_ptr<const Skeleton>>> rigs;
+    for (synth::RigNaming naming : synth::kAllRigNamings) {
+      rigs.emplace_back(synth::RigNamingName(naming), synth::NamedRigSkeleton(naming));
+    }
+    rigs.emplace_back("quadruped", synth::QuadrupedSkeleton());
+    for (size_t i = 0; i < rigs.size(); ++i) {
+      Status status = WriteOne(dir, "rig_" + rigs[i].first, static_cast<uint32_t>(*frames),
+                               synth::DeriveSeed(*seed, UINT64_MAX - 1 - i), rigs[i].second);
+      if (!status.ok()) return Fail("generate", status);
+    }
   }
   std::printf("wrote %llu motions of %llu frames%s to %s\n",
               static_cast<unsigned long long>(*motions), static_cast<unsigned long long>(*frames),

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "format/checksum.h"
@@ -41,6 +42,30 @@ std::string FormatNumber(double value) {
   char buffer[64];
   auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, end);
+}
+
+// A `skeleton` line (section 2.3); nullopt for `skeleton any`.
+Result<std::optional<SkeletonScope>> ParseScope(const std::vector<Field>& fields) {
+  constexpr char kForm[] = "expected 'skeleton hash HEX', 'skeleton key KEY' or 'skeleton any'";
+  if (fields.size() == 2 && fields[1].text == "any") return std::optional<SkeletonScope>();
+  if (fields.size() != 3) return Status::InvalidArgument(kForm);
+  SkeletonScope scope;
+  const std::string_view value = fields[2].text;
+  if (fields[1].text == "key") {
+    scope.key = std::string(value);
+  } else if (fields[1].text == "hash") {
+    uint64_t hash = 0;
+    auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), hash, 16);
+    const bool lower_hex = value.find_first_not_of("0123456789abcdef") == std::string_view::npos;
+    if (value.size() != 16 || !lower_hex || ec != std::errc() || ptr != value.data() + 16) {
+      return Status::InvalidArgument("a skeleton hash is 16 lower-case hex digits, not '" +
+                                     std::string(value) + "'");
+    }
+    scope.skeleton_hash = hash;
+  } else {
+    return Status::InvalidArgument(kForm);
+  }
+  return std::optional<SkeletonScope>(std::move(scope));
 }
 
 }  // namespace
@@ -92,6 +117,7 @@ Result<FeatureSchema> FeatureSchema::Parse(std::string_view text, std::string_vi
   uint32_t dims = 0;
   size_t line_number = 0;
   size_t pos = 0;
+  bool in_scope = false;
   while (pos <= text.size()) {
     size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
@@ -109,13 +135,21 @@ Result<FeatureSchema> FeatureSchema::Parse(std::string_view text, std::string_vi
     if (head.text == "joint") {
       if (fields.size() != 3) return error(head, "expected 'joint ROLE JOINT_NAME'");
       if (!ValidName(fields[1].text)) return error(fields[1], "a role is 1 to 64 of [A-Za-z0-9_.]");
-      schema.explicit_joints_.insert_or_assign(std::string(fields[1].text),
-                                               std::string(fields[2].text));
+      auto& joints = in_scope ? schema.scopes_.back().joints : schema.explicit_joints_;
+      joints.insert_or_assign(std::string(fields[1].text), std::string(fields[2].text));
+      continue;
+    }
+    if (head.text == "skeleton") {
+      Result<std::optional<SkeletonScope>> scope = ParseScope(fields);
+      if (!scope.ok())
+        return error(fields.size() > 1 ? fields[1] : head, std::string(scope.status().message()));
+      in_scope = scope->has_value();
+      if (in_scope) schema.scopes_.push_back(std::move(**scope));
       continue;
     }
     if (head.text != "feature") {
-      return error(head,
-                   "unknown line '" + std::string(head.text) + "' (expected 'joint' or 'feature')");
+      return error(head, "unknown line '" + std::string(head.text) +
+                             "' (expected 'joint', 'skeleton' or 'feature')");
     }
     if (fields.size() != 6) {
       return error(head, "expected 'feature NAME QUANTITY ROLE OFFSET_S WEIGHT'");
@@ -203,6 +237,17 @@ std::vector<std::string> FeatureSchema::Roles() const {
 std::string FeatureSchema::ToText() const {
   std::string text;
   for (const auto& [role, joint] : explicit_joints_) text += "joint " + role + " " + joint + "\n";
+  for (const SkeletonScope& scope : scopes_) {
+    char hex[17];
+    if (scope.skeleton_hash) {
+      std::snprintf(hex, sizeof hex, "%016llx",
+                    static_cast<unsigned long long>(*scope.skeleton_hash));
+    }
+    text += scope.skeleton_hash ? "skeleton hash " + std::string(hex) + "\n"
+                                : "skeleton key " + scope.key + "\n";
+    for (const auto& [role, joint] : scope.joints) text += "joint " + role + " " + joint + "\n";
+  }
+  if (!scopes_.empty()) text += "skeleton any\n";
   for (const FeatureSpec& f : features_) {
     text += "feature " + f.name + " " + std::string(QuantityName(f.quantity)) + " " +
             (f.role.empty() ? std::string("-") : f.role) + " " + FormatNumber(f.offset_seconds) +

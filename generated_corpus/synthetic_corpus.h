@@ -27,6 +27,41 @@ namespace mocapdb::synth {
 // "38 joints"), with the offsets of CMU subject 02.
 std::shared_ptr<const Skeleton> CmuLikeSkeleton();
 
+// The naming styles of real rigs (spec/features.md section 2.1.1), each
+// renaming the CMU-like skeleton's joints: kCmu keeps them (LeftUpLeg), the
+// others spell hips, thighs, shins, feet and toes their way (section comments
+// in synthetic_rigs.cc); kUnnamed names every joint "joint_<index>", so only the
+// structure can bind it.
+enum class RigNaming {
+  kCmu,               // Hips, LeftUpLeg, LeftFoot
+  kMixamoNumbered,    // mixamorig7:Hips, mixamorig7:LeftUpLeg
+  kCharacterCreator,  // CC_Base_Hip, CC_Base_L_Thigh, CC_Base_L_Foot
+  kSuffix,            // Hips, Thigh_L, Foot_L (Bandai-Namco, Unreal)
+  kBlender,           // hips, thigh.L, foot.L
+  kLowerPrefix,       // hip, lThigh, lShin, lFoot (lower-case root)
+  kSnakeCase,         // pelvis, l_hip, l_knee, l_ankle
+  kSpacedNamespace,   // Bip01 Pelvis, Bip01 L Thigh, Bip01 L Foot (3ds Max biped)
+  kSideLast,          // SpineBase... HipLeft, KneeLeft, FootLeft (Kinect), root Hips
+  kUpperCase,         // HIPS, LEFT_UPLEG, LEFT_FOOT
+  kUnnamed,           // joint_0, joint_1, ...
+};
+inline constexpr RigNaming kAllRigNamings[] = {
+    RigNaming::kCmu,       RigNaming::kMixamoNumbered,  RigNaming::kCharacterCreator,
+    RigNaming::kSuffix,    RigNaming::kBlender,         RigNaming::kLowerPrefix,
+    RigNaming::kSnakeCase, RigNaming::kSpacedNamespace, RigNaming::kSideLast,
+    RigNaming::kUpperCase, RigNaming::kUnnamed};
+const char* RigNamingName(RigNaming naming);
+
+// The CMU-like skeleton (same parents and offsets) with its joints named in
+// `naming`'s style.
+std::shared_ptr<const Skeleton> NamedRigSkeleton(RigNaming naming);
+
+// A four-legged rig named like the MANN dog: Hips (root, six channels), hind
+// legs LeftUpLeg/LeftLeg/LeftFoot/LeftToeBase, a spine forward along +z, front
+// legs LeftShoulder/LeftArm/LeftForeArm/LeftHand/LeftHandToe, a neck, a head and
+// a tail; every paw's toe ends on the ground (y = 0) in the bind pose.
+std::shared_ptr<const Skeleton> QuadrupedSkeleton();
+
 // A skeleton of `joints` joints for scale benchmarks: a Hips root with six
 // channels and five limb chains that grow in turn, every other joint with
 // three rotation channels Z Y X, an End Site on every chain tip.

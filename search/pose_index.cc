@@ -107,13 +107,14 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
   Status listed = db.ForEachMotion([&](const MotionRef& ref) {
     if (!failure.ok()) return;
     Result<FeatureSectionView> view = ReadMotionFeatures(db, ref, schema);
-    if (!view.ok()) {
-      // Missing or stale features leave the motion out, said so; damage fails.
-      if (view.status().IsNotFound()) {
-        left_out.push_back({std::string(ref.key()), std::string(view.status().message())});
-      } else {
-        failure = view.status();
-      }
+    // Missing, stale or frameless features leave the motion out, said why; damage fails.
+    Result<std::optional<std::string>> why = WhyNotSearchable(db, ref, schema, view);
+    if (!why.ok()) {
+      failure = why.status();
+      return;
+    }
+    if (*why) {
+      left_out.push_back({std::string(ref.key()), std::move(**why)});
       return;
     }
     const size_t first = size_t{view->first_complete} * view->dimensions;

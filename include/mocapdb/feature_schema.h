@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,11 +42,36 @@ inline constexpr std::string_view kHipsRole = "hips";
 inline constexpr std::string_view kLeftUplegRole = "left_upleg";
 inline constexpr std::string_view kRightUplegRole = "right_upleg";
 
-// A schema bound to one skeleton: a joint index per role.
+// The rule that bound a role (spec/features.md section 2.1).
+enum class BindRule : uint8_t { kExplicit, kName, kStructure };
+std::string_view BindRuleName(BindRule rule);  // "explicit", "name", "structure"
+
+// How one role is bound to a skeleton, or why it is not.
+struct RoleBinding {
+  std::string role;
+  std::optional<uint32_t> joint;  // nullopt: no rule binds it
+  BindRule rule = BindRule::kName;
+  std::string detail;  // what bound it ("word 'thigh' (left)"), or everything tried
+};
+
+// A schema bound to one skeleton: a joint index per role, and how.
 struct FeatureBinding {
   std::map<std::string, uint32_t, std::less<>> joints;
+  std::vector<RoleBinding> roles;  // in role order
   uint32_t joint(std::string_view role) const { return joints.find(role)->second; }
 };
+
+// `joint` lines that apply to the skeletons a `skeleton` line selects
+// (section 2.3): by the rig hash (RigHash), or by a motion's key.
+struct SkeletonScope {
+  std::optional<uint64_t> skeleton_hash;  // else by key
+  std::string key;
+  std::map<std::string, std::string, std::less<>> joints;
+};
+
+// The rig hash of spec/features.md section 2.3 (every joint's parent, offset
+// and name), which `skeleton hash` scopes select by.
+uint64_t RigHash(const Skeleton& skeleton);
 
 class FeatureSchema {
  public:
@@ -59,10 +85,11 @@ class FeatureSchema {
   static Result<FeatureSchema> Parse(std::string_view text, std::string_view source);
 
   const std::vector<FeatureSpec>& features() const { return features_; }
-  // Explicit role -> joint name bindings (`joint` lines).
+  // Explicit role -> joint name bindings (`joint` lines outside any scope).
   const std::map<std::string, std::string, std::less<>>& explicit_joints() const {
     return explicit_joints_;
   }
+  const std::vector<SkeletonScope>& scopes() const { return scopes_; }
   uint32_t dimensions() const;
   // "left_foot_position.x", ... one per dimension, in vector order.
   std::vector<std::string> DimensionNames() const;
@@ -74,13 +101,19 @@ class FeatureSchema {
   // H(ToText(), SEED_SECTION).
   uint64_t Hash() const;
 
-  // Binds every role to a joint of `skeleton`: explicit bindings first, then
-  // the name patterns of section 2.1. `motion` names the motion in errors.
+  // How each role binds to `skeleton` by the rules of section 2.1 (explicit,
+  // name, structure), unbound roles included; `key` is the motion's key (for
+  // `skeleton key` scopes). InvalidArgument for an explicit binding to a joint
+  // the skeleton lacks.
+  Result<std::vector<RoleBinding>> Explain(const Skeleton& skeleton, std::string_view key) const;
+  // Binds every role, or InvalidArgument naming the first unbound role and what
+  // was tried. `motion` is the motion's key (it names it in errors).
   Result<FeatureBinding> Bind(const Skeleton& skeleton, std::string_view motion) const;
 
  private:
   std::vector<FeatureSpec> features_;
   std::map<std::string, std::string, std::less<>> explicit_joints_;
+  std::vector<SkeletonScope> scopes_;
 };
 
 }  // namespace mocapdb

@@ -7,8 +7,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "mocapdb/database.h"
 #include "mocapdb/feature_extractor.h"
@@ -61,5 +64,26 @@ Status DeleteMotionFeatures(Database* db, std::string_view key);
 // motion's poses) are damaged.
 Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
                                               const FeatureSchema& schema);
+
+// Why a motion cannot be searched (spec/features.md section 4.3), given what
+// ReadMotionFeatures returned for it; nullopt when it can. Too short for the
+// schema's offsets (no complete frame); or, without current features, what
+// `mocapdb features` fails with (a role no rule binds, a frame time that is not
+// positive), else the read's message (run mocapdb features). A read that is
+// neither Ok nor NotFound (damage) is returned as the error.
+Result<std::optional<std::string>> WhyNotSearchable(const Database& db, const MotionRef& motion,
+                                                    const FeatureSchema& schema,
+                                                    const Result<FeatureSectionView>& read);
+
+// A motion without searchable features, and why.
+struct FeaturelessMotion {
+  std::string key;
+  std::string reason;
+};
+
+// Every motion of `db` that cannot be searched under its stored schema, by key
+// (bytewise). Reads every motion's features (and its poses, for the content
+// fingerprint). Without a stored schema, every motion (no features).
+Result<std::vector<FeaturelessMotion>> MotionsWithoutFeatures(const Database& db);
 
 }  // namespace mocapdb

@@ -28,6 +28,7 @@
 #include "mocapdb/database.h"
 #include "mocapdb/feature_extractor.h"
 #include "mocapdb/feature_schema.h"
+#include "mocapdb/feature_store.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
 #include "mocapdb/status.h"
@@ -96,12 +97,9 @@ struct PoseIndexMotion {
   std::span<const DimensionStats> stats;  // as stored (section 4.1)
 };
 
-// A motion of the Database that Open did not index, and why (its features
-// are missing or stale: spec/features.md 4.2).
-struct LeftOutMotion {
-  std::string key;
-  std::string reason;
-};
+// A motion of the Database that Open did not index, and why (spec/features.md
+// 4.3: no features, stale, unbindable, too short).
+using LeftOutMotion = FeaturelessMotion;
 
 class PoseIndex {
  public:

@@ -117,9 +117,9 @@ TEST(FeatureSchema, AMissingRoleIsAnErrorNamingItAndThePatternsTried) {
   auto binding = FeatureSchema::Default().Bind(*skeleton, "006_01");
   ASSERT_FALSE(binding.ok());
   EXPECT_EQ(binding.status().message(),
-            "006_01: no joint for role 'left_foot' (tried LeftFoot, CC_Base_L_Foot, Foot_L, "
-            "LeftAnkle, l_foot, lFoot); bind one with a line 'joint left_foot NAME' in a schema "
-            "file");
+            "006_01: no joint for role 'left_foot' (tried names foot, ankle (left); structure: "
+            "no chain below the hips has a downward bone); bind one with a line 'joint "
+            "left_foot NAME' in a schema file");
 }
 
 TEST(FeatureSchema, AnExplicitBindingWinsAndMustNameAJointOfTheSkeleton) {
