@@ -7,6 +7,7 @@
 #include "cli/command.h"
 #include "cli/progress.h"
 #include "mocapdb/database.h"
+#include "mocapdb/feature_store.h"
 #include "presentation/args.h"
 #include "presentation/json.h"
 #include "presentation/terminal_text.h"
@@ -25,7 +26,8 @@ constexpr char kUsage[] =
     "With KEY: that motion's frames, frame time, joints, layout (also in the\n"
     "paper's terms), fragment count, the warnings the BVH reader gave when it was\n"
     "imported, and its skeleton. With --json, one object: {key, frames,\n"
-    "frame_time, joints, translated_joints, layout, fragments, warnings: [text]}.\n"
+    "frame_time, joints, translated_joints, layout, fragments, warnings: [text],\n"
+    "left_out: why the pose search leaves it out, or null}.\n"
     "The shapes: spec/cli.md.\n"
     "\n"
     "Damaged motion entries are counted (\"damaged: N\") and reported on stderr.\n"
@@ -33,7 +35,8 @@ constexpr char kUsage[] =
     "Exit status: 0 on success, 1 if DB cannot be read, KEY is absent or any\n"
     "motion entry is damaged, 2 on a usage error.\n";
 
-int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnings) {
+int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnings,
+                    const std::optional<std::string>& left_out) {
   JsonWriter json;
   json.BeginObject();
   json.Key("key");
@@ -54,6 +57,8 @@ int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnin
   json.BeginArray();
   for (const std::string& warning : warnings) json.String(warning);
   json.EndArray();
+  json.Key("left_out");
+  left_out ? json.String(*left_out) : json.Null();
   json.EndObject();
   std::printf("%s\n", json.str().c_str());
   return 0;
@@ -98,7 +103,9 @@ int PrintMotion(const Database& db, const std::string& key, bool as_json) {
   if (!ref.ok()) return Fail("info", ref.status());
   auto warnings = db.Warnings(*ref);
   if (!warnings.ok()) return Fail("info", warnings.status());
-  if (as_json) return PrintMotionJson(*ref, *warnings);
+  auto left_out = WhyNotSearchable(db, *ref);
+  if (!left_out.ok()) return Fail("info", left_out.status());
+  if (as_json) return PrintMotionJson(*ref, *warnings, *left_out);
   auto skeleton = db.GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("info", skeleton.status());
   std::printf("key: %s\n", Printable(ref->key()).c_str());
@@ -113,6 +120,8 @@ int PrintMotion(const Database& db, const std::string& key, bool as_json) {
                                        ref->layout(), ref->frame_count(), ref->joint_count())));
   std::printf("warnings: %zu\n", warnings->size());
   for (const std::string& warning : *warnings) std::printf("  %s\n", Printable(warning).c_str());
+  std::printf("pose search: %s\n",
+              *left_out ? ("left out: " + Printable(**left_out)).c_str() : "searchable");
   std::printf("skeleton: %u\n", ref->skeleton_id());
   for (size_t j = 0; j < (*skeleton)->joint_count(); ++j) {
     const Joint& joint = (*skeleton)->joint(j);

@@ -6,6 +6,7 @@
 
 #include "cli/command.h"
 #include "mocapdb/database.h"
+#include "mocapdb/feature_store.h"
 #include "presentation/args.h"
 #include "presentation/json.h"
 #include "presentation/json_shapes.h"
@@ -19,8 +20,9 @@ constexpr char kUsage[] =
     "\n"
     "Prints every motion of DB sorted by key, one per line: key, frames, joints and\n"
     "layout, separated by tabs. With --json, one object: {motions: [{key,\n"
-    "frame_count, joint_count, frame_time, layout}], damaged} (spec/cli.md; the\n"
-    "shape of the HTTP API's /api/motions).\n"
+    "frame_count, joint_count, frame_time, layout}], damaged, left_out: [{key,\n"
+    "reason}]} (spec/cli.md; the shape of the HTTP API's /api/motions; left_out:\n"
+    "the motions the pose search cannot search, and why).\n"
     "\n"
     "Damaged motion entries are reported on stderr (how many, the first one).\n"
     "\n"
@@ -45,6 +47,10 @@ int RunList(const std::vector<std::string>& argv) {
     json.EndArray();
     json.Key("damaged");
     json.Uint((*db)->Stats().damaged_motion_count);
+    auto left_out = MotionsWithoutFeatures(**db);
+    if (!left_out.ok()) return Fail("list", left_out.status());
+    json.Key("left_out");
+    WriteLeftOut(json, *left_out);
     json.EndObject();
     std::printf("%s\n", json.str().c_str());
   } else {

@@ -60,26 +60,27 @@ Result<std::optional<std::string>> WhyNotSearchable(const Database& db, const Mo
   return std::optional<std::string>(std::string(read.status().message()));
 }
 
-Result<std::vector<FeaturelessMotion>> MotionsWithoutFeatures(const Database& db) {
+Result<std::optional<std::string>> WhyNotSearchable(const Database& db, const MotionRef& motion) {
   Result<FeatureSchema> schema = LoadFeatureSchema(db);
+  if (!schema.ok()) {
+    if (!schema.status().IsNotFound()) return schema.status();
+    return std::optional<std::string>("no features (run mocapdb features " + db.path() + ")");
+  }
+  return WhyNotSearchable(db, motion, *schema, ReadMotionFeatures(db, motion, *schema));
+}
+
+Result<std::vector<FeaturelessMotion>> MotionsWithoutFeatures(const Database& db) {
   std::vector<FeaturelessMotion> left_out;
   Status failure;
   Status listed = db.ForEachMotion([&](const MotionRef& ref) {
     if (!failure.ok()) return;
-    if (!schema.ok()) {
-      left_out.push_back(
-          {std::string(ref.key()), "no features (run mocapdb features " + db.path() + ")"});
-      return;
-    }
-    Result<std::optional<std::string>> why =
-        WhyNotSearchable(db, ref, *schema, ReadMotionFeatures(db, ref, *schema));
+    Result<std::optional<std::string>> why = WhyNotSearchable(db, ref);
     if (!why.ok()) {
       failure = why.status();
     } else if (*why) {
       left_out.push_back({std::string(ref.key()), std::move(**why)});
     }
   });
-  if (!schema.ok() && !schema.status().IsNotFound()) return schema.status();
   MOCAPDB_RETURN_IF_ERROR(failure);
   MOCAPDB_RETURN_IF_ERROR(listed);
   std::sort(left_out.begin(), left_out.end(),

@@ -210,6 +210,10 @@ void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double s
   json.UintField("evaluated_frames", result.evaluated_frames);
   json.BoolField("budget_exhausted", result.budget_exhausted);
   json.Key("left_out");
+  WriteLeftOut(json, left_out);
+}
+
+void WriteLeftOut(JsonWriter& json, std::span<const LeftOutMotion> left_out) {
   json.BeginArray();
   for (const LeftOutMotion& motion : left_out) {
     json.BeginObject();

@@ -68,6 +68,10 @@ void WriteMotionSummary(JsonWriter& json, const MotionRef& motion);
 // the caller opened (so that `--rerank` can add "dtw"): key, frame, cost,
 // segment ({index, start_frame, end_frame}, or null without a query).
 void WriteMatchFields(JsonWriter& json, const PoseMatch& match);
+// [{key, reason}]: motions that cannot be searched (match's and list's
+// "left_out", spec/features.md section 4.3).
+void WriteLeftOut(JsonWriter& json, std::span<const LeftOutMotion> left_out);
+
 // What follows the "matches" array: time_us {search[, rerank]},
 // candidate_frames, evaluated_frames, budget_exhausted, left_out [{key,
 // reason}] (the motions the index did not search: PoseIndex::left_out).

@@ -75,6 +75,10 @@ Result<std::optional<std::string>> WhyNotSearchable(const Database& db, const Mo
                                                     const FeatureSchema& schema,
                                                     const Result<FeatureSectionView>& read);
 
+// The same under `db`'s stored schema, reading the motion's features: "no
+// features (run mocapdb features DB)" when the database has no schema.
+Result<std::optional<std::string>> WhyNotSearchable(const Database& db, const MotionRef& motion);
+
 // A motion without searchable features, and why.
 struct FeaturelessMotion {
   std::string key;
