@@ -10,6 +10,7 @@
 #include "mocapdb/motion_store.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
+#include "mocapdb/pose_cost.h"
 #include "mocapdb/pose_index.h"
 #include "presentation/args.h"
 #include "presentation/json.h"
@@ -24,6 +25,7 @@ constexpr char kUsage[] =
     "usage: mocapdb match DB --after KEY@FRAME [--query EXPR] [--k K]\n"
     "                        [--exclude-near N] [--end-margin N] [--bias X]\n"
     "                        [--budget-us T] [--rerank dtw] [--window N] [--json]\n"
+    "                        [--explain]\n"
     "\n"
     "Searches every frame of DB for the K whose pose features (spec/features.md)\n"
     "are nearest to those of frame FRAME of KEY: the weighted squared distance of\n"
@@ -42,9 +44,13 @@ constexpr char kUsage[] =
     "  --rerank dtw       order the K matches by the DTW distance of the WINDOW\n"
     "                     frames before FRAME to the WINDOW frames from each match\n"
     "  --window N         frames DTW compares (default 10)\n"
-    "  --json             print {matches: [{key, frame, cost, segment, dtw}],\n"
-    "                     time_us, candidate_frames, evaluated_frames,\n"
-    "                     budget_exhausted}\n"
+    "  --json             print {matches: [{key, frame, cost, segment, dtw,\n"
+    "                     cost_parts: {features: [{feature, cost}],\n"
+    "                     continuation_bias, total}}], time_us, candidate_frames,\n"
+    "                     evaluated_frames, budget_exhausted, left_out}\n"
+    "  --explain          below each match, its cost per feature and the bias,\n"
+    "                     with their shares; they sum to the cost (spec/features.md\n"
+    "                     section 6.2)\n"
     "\n"
     "Exit status: 0 when a match was found, 1 when none or on an error, 2 on a\n"
     "usage error.\n";
@@ -57,9 +63,21 @@ Result<uint32_t> UnsignedOption(const Args& args, const std::string& name, uint3
   return static_cast<uint32_t>(value);
 }
 
+// The parts of a match's cost, one line each (--explain), shares of the total.
+void PrintCostTable(const CostBreakdown& parts) {
+  const double total = parts.total;
+  auto line = [&](const std::string& name, double cost) {
+    std::printf("  %-36s %12.6g %6.1f%%\n", name.c_str(), cost,
+                total != 0 ? 100.0 * cost / total : 0.0);
+  };
+  for (const FeatureCost& feature : parts.features) line(feature.feature, feature.cost);
+  if (parts.continuation_bias != 0) line("continuation_bias", parts.continuation_bias);
+  std::printf("  %-36s %12.6g\n", "total", total);
+}
+
 int RunMatch(const std::vector<std::string>& argv) {
-  Args args({"json"}, {"after", "query", "k", "exclude-near", "end-margin", "bias", "budget-us",
-                       "rerank", "window"});
+  Args args({"json", "explain"}, {"after", "query", "k", "exclude-near", "end-margin", "bias",
+                                  "budget-us", "rerank", "window"});
   if (auto exit = ParseArgsOrExit("match", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("match", "expected DB", kUsage);
   if (!args.Has("after")) return UsageError("match", "--after KEY@FRAME is required", kUsage);
@@ -139,6 +157,8 @@ int RunMatch(const std::vector<std::string>& argv) {
     for (const RerankedMatch& r : ranked) {
       json.BeginObject();
       WriteMatchFields(json, r.match);
+      Status parts = WriteCostParts(json, **index, *features, r.match, options);
+      if (!parts.ok()) return Fail("match", parts);
       if (args.Has("rerank")) {
         json.Key("dtw");
         json.Double(r.dtw);
@@ -159,6 +179,11 @@ int RunMatch(const std::vector<std::string>& argv) {
       }
       if (args.Has("rerank")) std::printf(" dtw %.6g", r.dtw);
       std::printf("\n");
+      if (args.Has("explain")) {
+        auto parts = ExplainCost(**index, *features, r.match, options);
+        if (!parts.ok()) return Fail("match", parts.status());
+        PrintCostTable(*parts);
+      }
     }
     std::printf("%llu of %llu candidate frames evaluated in %.1f us%s\n",
                 static_cast<unsigned long long>(result->evaluated_frames),

@@ -213,6 +213,26 @@ void WriteMatchTotals(JsonWriter& json, const PoseSearchResult& result, double s
   WriteLeftOut(json, left_out);
 }
 
+Status WriteCostParts(JsonWriter& json, const PoseIndex& index, std::span<const float> query,
+                      const PoseMatch& match, const PoseSearchOptions& options) {
+  MOCAPDB_ASSIGN_OR_RETURN(CostBreakdown parts, ExplainCost(index, query, match, options));
+  json.Key("cost_parts");
+  json.BeginObject();
+  json.Key("features");
+  json.BeginArray();
+  for (const FeatureCost& feature : parts.features) {
+    json.BeginObject();
+    json.StringField("feature", feature.feature);
+    json.DoubleField("cost", feature.cost);
+    json.EndObject();
+  }
+  json.EndArray();
+  json.DoubleField("continuation_bias", parts.continuation_bias);
+  json.DoubleField("total", parts.total);
+  json.EndObject();
+  return Status::Ok();
+}
+
 void WriteLeftOut(JsonWriter& json, std::span<const LeftOutMotion> left_out) {
   json.BeginArray();
   for (const LeftOutMotion& motion : left_out) {

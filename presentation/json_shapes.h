@@ -11,6 +11,7 @@
 #include "mocapdb/ground_path.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
+#include "mocapdb/pose_cost.h"
 #include "mocapdb/pose_index.h"
 #include "mocapdb/selector.h"
 #include "mocapdb/skeleton.h"
@@ -71,6 +72,13 @@ void WriteMatchFields(JsonWriter& json, const PoseMatch& match);
 // [{key, reason}]: motions that cannot be searched (match's and list's
 // "left_out", spec/features.md section 4.3).
 void WriteLeftOut(JsonWriter& json, std::span<const LeftOutMotion> left_out);
+
+// "cost_parts": {features: [{feature, cost}], continuation_bias, total}, inside
+// a match's object (`match --json`, /api/match): its cost per feature and the
+// bias, which sum to total, the cost up to float rounding (spec/features.md 6.2).
+// `query` and `options` are the search's.
+Status WriteCostParts(JsonWriter& json, const PoseIndex& index, std::span<const float> query,
+                      const PoseMatch& match, const PoseSearchOptions& options);
 
 // What follows the "matches" array: time_us {search[, rerank]},
 // candidate_frames, evaluated_frames, budget_exhausted, left_out [{key,

@@ -102,6 +102,8 @@ Response Match(Catalog& catalog, const ServerLimits& limits, const RequestTarget
   for (const PoseMatch& match : result->matches) {
     json.BeginObject();
     cli::WriteMatchFields(json, match);
+    Status parts = cli::WriteCostParts(json, **index, *features, match, options);
+    if (!parts.ok()) return ErrorResponse(parts);
     json.EndObject();
   }
   json.EndArray();

@@ -44,6 +44,7 @@
 #include "mocapdb/feature_extractor.h"
 #include "mocapdb/feature_schema.h"
 #include "mocapdb/feature_store.h"
+#include "mocapdb/pose_cost.h"
 #include "mocapdb/pose_index.h"
 
 // Synthesis and its evaluation
