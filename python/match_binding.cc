@@ -18,6 +18,7 @@
 #include "python/binding.h"
 // Not public yet: the reader of a motion's stored feature section (the raw values).
 #include "mocapdb/feature_store.h"
+#include "mocapdb/pose_cost.h"
 
 namespace mocapdb::python {
 namespace {
@@ -28,6 +29,8 @@ struct Match {
   uint32_t frame = 0;
   float cost = 0.0f;
   std::optional<std::tuple<int64_t, uint32_t, uint32_t>> segment;  // index, start, end
+  std::vector<std::pair<std::string, double>> cost_parts;  // (feature, cost): ExplainCost
+  double continuation_bias = 0.0;
 };
 
 struct MatchResult {
@@ -90,6 +93,7 @@ MatchResult MatchFrames(const py::object& database, const py::object& after,
   }
 
   std::vector<std::pair<std::string, std::string>> left_out;
+  std::vector<CostBreakdown> parts;
   PoseSearchResult result = [&] {
     py::gil_scoped_release release;
     std::shared_lock lock(handle->lock);
@@ -113,15 +117,23 @@ MatchResult MatchFrames(const py::object& database, const py::object& after,
       }
       normalised = index.Normalise(raw);
     }
-    return ValueOrThrow(index.Search(normalised, options));
+    PoseSearchResult found = ValueOrThrow(index.Search(normalised, options));
+    for (const PoseMatch& m : found.matches) {
+      parts.push_back(ValueOrThrow(ExplainCost(index, normalised, m, options)));
+    }
+    return found;
   }();
   MatchResult out{{},
                   result.budget_exhausted,
                   result.candidate_frames,
                   result.evaluated_frames,
                   std::move(left_out)};
-  for (const PoseMatch& m : result.matches) {
-    Match match{std::string(m.key), m.frame, m.cost, std::nullopt};
+  for (size_t i = 0; i < result.matches.size(); ++i) {
+    const PoseMatch& m = result.matches[i];
+    Match match{std::string(m.key), m.frame, m.cost, std::nullopt, {}, parts[i].continuation_bias};
+    for (const FeatureCost& feature : parts[i].features) {
+      match.cost_parts.emplace_back(feature.feature, feature.cost);
+    }
     if (m.segment >= 0) {
       match.segment = std::make_tuple(m.segment, m.segment_frames.begin, m.segment_frames.end);
     }
@@ -172,6 +184,11 @@ void BindMatch(py::module_& m) {
       .def_readonly("segment", &Match::segment,
                     "With query=: (hit index, start frame, end frame) of the hit the frame lies "
                     "in; None otherwise.")
+      .def_readonly("cost_parts", &Match::cost_parts,
+                    "(feature, cost) per feature of the schema: with continuation_bias they "
+                    "sum to cost up to float rounding (spec/features.md 6.2).")
+      .def_readonly("continuation_bias", &Match::continuation_bias,
+                    "-bias for the frame that continues after=, else 0.")
       .def("__repr__", [](const Match& match) {
         return "<mocapdb.Match '" + match.key + "'@" + std::to_string(match.frame) + " cost " +
                std::to_string(match.cost) + ">";
@@ -186,8 +203,8 @@ void BindMatch(py::module_& m) {
       .def_readonly("evaluated_frames", &MatchResult::evaluated_frames,
                     "Frames whose cost was computed (the rest were bounded out).")
       .def_readonly("left_out", &MatchResult::left_out,
-                    "(key, reason) of each motion not searched: its features are missing or "
-                    "stale (spec/features.md 4.2).")
+                    "(key, reason) of each motion not searched and why: no features, stale, a "
+                    "role unbound, too short (spec/features.md 4.3).")
       .def("__len__", [](const MatchResult& r) { return r.matches.size(); })
       .def("__getitem__",
            [](const MatchResult& r, py::ssize_t i) {

@@ -190,6 +190,8 @@ class Match:
     frame: int
     cost: float
     segment: Optional[tuple[int, int, int]]  # (hit index, start frame, end frame) with query=
+    cost_parts: list[tuple[str, float]]  # (feature, cost): with continuation_bias, sum to cost
+    continuation_bias: float  # -bias for the frame continuing after=, else 0
 
 class MatchResult:
     """Database.match's matches (ascending cost) and counts; iterable, len, indexable."""

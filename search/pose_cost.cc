@@ -22,7 +22,7 @@ Result<CostBreakdown> ExplainCost(const PoseIndex& index, std::span<const float>
   }
   if (options.current && options.current->key == match.key &&
       options.current->frame + 1 == match.frame) {
-    breakdown.continuation_bias = -static_cast<double>(options.continuation_bias);
+    breakdown.continuation_bias = 0.0 - static_cast<double>(options.continuation_bias);  // never -0
     breakdown.total += breakdown.continuation_bias;
   }
   return breakdown;

@@ -96,7 +96,11 @@ TEST_F(MatchCommands, SchemaErrorsNameTheFileAndRmTakesTheFeatures) {
       << unbound.err;
   auto match = RunMocapdb({"match", db_, "--after", "synth_0001@200"});
   EXPECT_EQ(match.exit_code, 1);
-  EXPECT_NE(match.err.find("has no features"), std::string::npos) << match.err;
+  // The reason is the binding's, not only "no features" (spec/features.md 4.3).
+  EXPECT_NE(match.err.find("left out: synth_0001: the schema binds role 'left_foot' to joint "
+                           "'NoSuchToe'"),
+            std::string::npos)
+      << match.err;
 
   testing::WriteFileOrDie(dir_ / "toes.schema",
                           "joint left_foot LeftToeBase\nfeature lf position left_foot 0 1\n");

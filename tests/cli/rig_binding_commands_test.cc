@@ -56,8 +56,8 @@ TEST_F(RigBindingCommands, AMixedRigDatabaseSearchesEveryMotion) {
     auto match = RunMocapdb(
         {"match", db_, "--after", key + "@50", "--k", "1", "--exclude-near", "0", "--json"});
     ASSERT_EQ(match.exit_code, 0) << key << ": " << match.err;
-    EXPECT_NE(match.out.find("{\"key\":\"" + key + "\",\"frame\":50,\"cost\":0"), std::string::npos)
-        << match.out;
+    // Frame 50 itself is left out; its nearest pose is a neighbour in the same motion.
+    EXPECT_EQ(match.out.find("{\"matches\":[{\"key\":\"" + key + "\",\"frame\":"), 0u) << match.out;
     EXPECT_NE(match.out.find("\"left_out\":[]"), std::string::npos) << match.out;
   }
 }

@@ -300,13 +300,13 @@ def test_a_motion_without_features_is_named(tmp_path, corpus, chain_file):
         with pytest.warns(UserWarning, match="1 motion.*without pose features.*'chain'"):
             mocapdb.import_bvh(db, [corpus, chain_file])
     with mocapdb.open(path) as db:
-        # The others stay searchable (spec/features.md 4.2); 'chain' is left out.
+        # The others stay searchable; 'chain' is left out, saying why (spec/features.md 4.3).
         result = db.match(after=("synth_0001", 10), k=10_000)
         matches = list(result)
         assert matches and all(m.key != "chain" for m in matches)
         assert [key for key, _ in result.left_out] == ["chain"]
-        assert "no features" in result.left_out[0][1]
-        with pytest.raises(mocapdb.NotFoundError, match="left out.*'chain' has no features"):
+        assert "chain: no joint for role 'left_foot'" in result.left_out[0][1]
+        with pytest.raises(mocapdb.NotFoundError, match="left out: chain: no joint for role"):
             db.match(after=("chain", 1))
     plain = tmp_path / "plain.mocap"
     with mocapdb.open(plain, writable=True) as db:
@@ -330,3 +330,19 @@ def test_match_sees_a_refresh(tmp_path, corpus):
         reader.close()
     assert keys_before <= {bvhs[0].stem, bvhs[1].stem}
     assert keys_after & {b.stem for b in bvhs[2:]}
+
+
+def test_match_cost_parts_sum_to_the_cost_as_the_command_gives_them(mdb, match_db_path):
+    result = mdb.match(after=("synth_0002", 60), k=3, exclude_near=0, bias=0.25)
+    expected = command_matches(match_db_path, "--after", "synth_0002@60", "--k", "3",
+                               "--exclude-near", "0", "--bias", "0.25")
+    for match, shown in zip(result, expected["matches"]):
+        parts = shown["cost_parts"]
+        assert [name for name, _ in match.cost_parts] == [f["feature"] for f in parts["features"]]
+        np.testing.assert_allclose([cost for _, cost in match.cost_parts],
+                                   [f["cost"] for f in parts["features"]], rtol=1e-12)
+        assert match.continuation_bias == parts["continuation_bias"]
+        total = sum(cost for _, cost in match.cost_parts) + match.continuation_bias
+        np.testing.assert_allclose(total, match.cost, rtol=1e-5, atol=1e-5)
+    continuing = [m for m in result if m.key == "synth_0002" and m.frame == 61]
+    assert continuing and continuing[0].continuation_bias == -0.25
