@@ -29,7 +29,7 @@ struct Match {
   uint32_t frame = 0;
   float cost = 0.0f;
   std::optional<std::tuple<int64_t, uint32_t, uint32_t>> segment;  // index, start, end
-  std::vector<std::pair<std::string, double>> cost_parts;  // (feature, cost): ExplainCost
+  std::vector<std::pair<std::string, double>> cost_parts;          // (feature, cost): ExplainCost
   double continuation_bias = 0.0;
 };
 
