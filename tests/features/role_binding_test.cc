@@ -5,8 +5,10 @@
 
 #include "features/role_names.h"
 #include "generated_corpus/synthetic_corpus.h"
+#include "mocapdb/bvh_reader.h"
 #include "mocapdb/feature_extractor.h"
 #include "mocapdb/feature_schema.h"
+#include "tests/test_support.h"
 
 namespace mocapdb {
 namespace {
@@ -40,6 +42,23 @@ TEST(RoleBinding, EveryNamingStyleBindsTheSameJoints) {
       EXPECT_EQ(role.rule, expected) << role.role << ": " << role.detail;
     }
   }
+}
+
+TEST(RoleBinding, EverySharedRealRigBindsByName) {
+  MOCAPDB_REQUIRE_SHARED_DATA(data);
+  size_t files = 0;
+  for (const auto& file : testing::FilesUnder(data / "bvh", ".bvh")) {
+    SCOPED_TRACE(file.string());
+    auto document = ReadBvhFile(file.string());
+    ASSERT_TRUE(document.ok()) << document.status().ToString();
+    auto binding = FeatureSchema::Default().Bind(*document->motion.skeleton, file.string());
+    ASSERT_TRUE(binding.ok()) << binding.status().ToString();
+    for (const RoleBinding& role : binding->roles) {
+      EXPECT_EQ(role.rule, BindRule::kName) << role.role << ": " << role.detail;
+    }
+    ++files;
+  }
+  EXPECT_EQ(files, 64u);  // data/README.md: 5 + 56 + 3 BVH files
 }
 
 TEST(RoleBinding, JointNamesAreReadPastNamespacesWithTheirSide) {
