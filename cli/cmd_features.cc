@@ -127,7 +127,7 @@ int Compute(Database* db, const Args& args) {
     std::fclose(in);
     auto parsed = FeatureSchema::Parse(text, *file);
     if (!parsed.ok()) return Fail("features", parsed.status());
-    schema = std::move(*parsed);
+    schema = ResolveKeyScopes(*db, *parsed);
   }
   const bool new_schema = !stored.ok() || stored->Hash() != schema.Hash();
   if (new_schema) {

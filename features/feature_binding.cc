@@ -20,7 +20,8 @@ std::string Hex(uint64_t value) {
 }
 
 bool Selects(const SkeletonScope& scope, uint64_t skeleton_hash, std::string_view key) {
-  return scope.skeleton_hash ? *scope.skeleton_hash == skeleton_hash : scope.key == key;
+  if (scope.skeleton_hash) return *scope.skeleton_hash == skeleton_hash;
+  return scope.key == key || (scope.key_rig_hash && *scope.key_rig_hash == skeleton_hash);
 }
 
 // The structural answer for the five roles it can bind, computed once per Explain.
@@ -78,6 +79,15 @@ std::string_view BindRuleName(BindRule rule) {
       return "structure";
   }
   return "?";
+}
+
+FeatureSchema FeatureSchema::WithKeyRigs(
+    const std::function<std::optional<uint64_t>(std::string_view key)>& rig_of) const {
+  FeatureSchema resolved = *this;
+  for (SkeletonScope& scope : resolved.scopes_) {
+    if (!scope.skeleton_hash) scope.key_rig_hash = rig_of(scope.key);
+  }
+  return resolved;
 }
 
 Result<std::vector<RoleBinding>> FeatureSchema::Explain(const Skeleton& skeleton,

@@ -10,7 +10,22 @@ namespace mocapdb {
 Result<FeatureSchema> LoadFeatureSchema(const Database& db) {
   MOCAPDB_ASSIGN_OR_RETURN(std::span<const std::byte> bytes, db.Section(kFeatureSchemaSection));
   std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  return FeatureSchema::Parse(text, db.path() + ": section " + std::string(kFeatureSchemaSection));
+  MOCAPDB_ASSIGN_OR_RETURN(
+      FeatureSchema schema,
+      FeatureSchema::Parse(text, db.path() + ": section " + std::string(kFeatureSchemaSection)));
+  return ResolveKeyScopes(db, schema);
+}
+
+FeatureSchema ResolveKeyScopes(const Database& db, const FeatureSchema& schema) {
+  return schema.WithKeyRigs([&](std::string_view key) -> std::optional<uint64_t> {
+    // A key the database lacks, or a skeleton it cannot read (an error where the
+    // motion itself is read), leaves the scope selecting that key only.
+    Result<MotionRef> motion = db.Find(key);
+    if (!motion.ok()) return std::nullopt;
+    Result<std::shared_ptr<const Skeleton>> skeleton = db.GetSkeleton(*motion);
+    if (!skeleton.ok()) return std::nullopt;
+    return RigHash(**skeleton);
+  });
 }
 
 Result<FeatureSchema> FeatureSchemaOrDefault(const Database& db) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -66,6 +67,10 @@ struct FeatureBinding {
 struct SkeletonScope {
   std::optional<uint64_t> skeleton_hash;  // else by key
   std::string key;
+  // With a key: the rig hash of that motion's skeleton, when resolved against
+  // a database (ResolveKeyScopes), so that the scope selects every motion of
+  // that rig. Not part of the text.
+  std::optional<uint64_t> key_rig_hash;
   std::map<std::string, std::string, std::less<>> joints;
 };
 
@@ -100,6 +105,12 @@ class FeatureSchema {
   std::string ToText() const;
   // H(ToText(), SEED_SECTION).
   uint64_t Hash() const;
+
+  // This schema with each `skeleton key` scope resolved to the rig of that
+  // key's motion (`rig_of` returns its rig hash, or nullopt when there is no
+  // such motion: the scope then selects that key only).
+  FeatureSchema WithKeyRigs(
+      const std::function<std::optional<uint64_t>(std::string_view key)>& rig_of) const;
 
   // How each role binds to `skeleton` by the rules of section 2.1 (explicit,
   // name, structure), unbound roles included; `key` is the motion's key (for

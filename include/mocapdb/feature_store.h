@@ -42,6 +42,10 @@ struct FeatureSectionView {
 // the section) when its text does not parse.
 Result<FeatureSchema> LoadFeatureSchema(const Database& db);
 
+// `schema` with its `skeleton key` scopes resolved to the rigs of those
+// motions of `db` (FeatureSchema::WithKeyRigs). LoadFeatureSchema does it.
+FeatureSchema ResolveKeyScopes(const Database& db, const FeatureSchema& schema);
+
 // The stored schema, or the default schema when there is none.
 Result<FeatureSchema> FeatureSchemaOrDefault(const Database& db);
 

@@ -6,8 +6,10 @@
 #include "features/role_names.h"
 #include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/bvh_reader.h"
+#include "mocapdb/database.h"
 #include "mocapdb/feature_extractor.h"
 #include "mocapdb/feature_schema.h"
+#include "mocapdb/feature_store.h"
 #include "tests/test_support.h"
 
 namespace mocapdb {
@@ -164,6 +166,36 @@ TEST(RoleBinding, SkeletonScopesBindEachRigItsOwnWay) {
   EXPECT_EQ(run->joint("left_foot"), kLeftFoot);
   EXPECT_EQ(RoleOf(*run, "left_foot").rule, BindRule::kName);
   EXPECT_EQ(RoleOf(*run, "right_foot").rule, BindRule::kExplicit);
+}
+
+TEST(RoleBinding, AKeyScopeSelectsEveryMotionOfThatMotionsRig) {
+  testing::TempDir dir;
+  const std::string path = (dir / "rigs.mocap").string();
+  auto unnamed = synth::NamedRigSkeleton(synth::RigNaming::kUnnamed);
+  {
+    auto db = Database::Open(path, {.read_only = false, .create_if_missing = true});
+    ASSERT_TRUE(db.ok()) << db.status().ToString();
+    ASSERT_TRUE((*db)->Put("a", synth::GenerateMotion(unnamed, 200, 1), Layout{}).ok());
+    ASSERT_TRUE((*db)->Put("b", synth::GenerateMotion(unnamed, 200, 2), Layout{}).ok());
+    ASSERT_TRUE(
+        (*db)->Put("c", synth::GenerateMotion(synth::CmuLikeSkeleton(), 200, 3), Layout{}).ok());
+    auto schema = FeatureSchema::Parse(
+        "skeleton key a\njoint left_foot joint_5\n" + FeatureSchema::Default().ToText(), "s");
+    ASSERT_TRUE(schema.ok()) << schema.status().ToString();
+    ASSERT_TRUE(StageFeatureSchema(db->get(), *schema).ok());
+    ASSERT_TRUE((*db)->Commit().ok());
+  }
+  auto db = Database::Open(path);
+  ASSERT_TRUE(db.ok());
+  auto schema = LoadFeatureSchema(**db);
+  ASSERT_TRUE(schema.ok()) << schema.status().ToString();
+  auto b = schema->Bind(*unnamed, "b");  // b has a's rig
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  EXPECT_EQ(b->joint("left_foot"), kLeftToe);
+  EXPECT_EQ(RoleOf(*b, "left_foot").detail, "joint line (scope skeleton key a)");
+  auto c = schema->Bind(*synth::CmuLikeSkeleton(), "c");
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->joint("left_foot"), kLeftFoot);
 }
 
 TEST(RoleBinding, ABadSkeletonLineIsAnErrorWithItsPlace) {
