@@ -57,7 +57,8 @@ std::vector<Candidate> LegCandidates(const Skeleton& skeleton, uint32_t hips,
         found = true;
       }
     }
-    if (!found) continue;
+    // A leg ends below the hips; a rig that does not stand in its bind pose has none.
+    if (!found || !(at[leaf].y < at[hips].y)) continue;
     c.end_height = at[leaf].y;
     candidates.push_back(std::move(c));
   }
@@ -116,7 +117,7 @@ StructuralLegs FindStructuralLegs(const Skeleton& skeleton, uint32_t hips) {
   const std::vector<Vec3> at = BindPose(skeleton);
   const std::vector<Candidate> candidates = LegCandidates(skeleton, hips, at);
   if (candidates.empty()) {
-    legs.failure = "no chain below the hips has a downward bone";
+    legs.failure = "no chain from the hips ends below them with a downward bone";
     return legs;
   }
   const Candidate& first = candidates.front();
@@ -136,6 +137,10 @@ StructuralLegs FindStructuralLegs(const Skeleton& skeleton, uint32_t hips) {
   std::optional<uint32_t> up2 = Upleg(skeleton, *second, parting);
   if (!up1 || !up2) {
     legs.failure = "a leg has no bone of non-zero length";
+    return legs;
+  }
+  if (!(at[first.foot].y < at[*up1].y) || !(at[second->foot].y < at[*up2].y)) {
+    legs.failure = "a foot is not below its upleg in the bind pose";
     return legs;
   }
   Vec3 forward{};

@@ -82,7 +82,7 @@ TEST_F(RigBindingCommands, ExplainSaysWhichRuleBoundEachJoint) {
   EXPECT_NE(pole.out.find("\"bound\":false"), std::string::npos) << pole.out;
   EXPECT_NE(pole.out.find("{\"role\":\"left_foot\",\"joint\":null,\"index\":null,\"rule\":null,"
                           "\"detail\":\"tried names foot, ankle (left); structure: no chain "
-                          "below the hips has a downward bone\"}"),
+                          "from the hips ends below them with a downward bone\"}"),
             std::string::npos)
       << pole.out;
 }
@@ -94,8 +94,8 @@ TEST_F(RigBindingCommands, EveryMotionLeftOutSaysWhy) {
   ASSERT_EQ(RunMocapdb({"import", db_, (dir_ / "pole.bvh").string(), short_dir}).exit_code, 0);
   const std::string unbound =
       "pole: no joint for role 'left_foot' (tried names foot, ankle (left); structure: no chain "
-      "below the hips has a downward bone); bind one with a line 'joint left_foot NAME' in a "
-      "schema file";
+      "from the hips ends below them with a downward bone); bind one with a line 'joint "
+      "left_foot NAME' in a schema file";
   const std::string too_short =
       "too short for the schema's offsets: 30 frames, a complete frame needs at least 121 "
       "(offsets 0 to 120 frames at frame time 0.00833333 s)";

@@ -118,8 +118,8 @@ TEST(FeatureSchema, AMissingRoleIsAnErrorNamingItAndThePatternsTried) {
   ASSERT_FALSE(binding.ok());
   EXPECT_EQ(binding.status().message(),
             "006_01: no joint for role 'left_foot' (tried names foot, ankle (left); structure: "
-            "no chain below the hips has a downward bone); bind one with a line 'joint "
-            "left_foot NAME' in a schema file");
+            "no chain from the hips ends below them with a downward bone); bind one with a line "
+            "'joint left_foot NAME' in a schema file");
 }
 
 TEST(FeatureSchema, AnExplicitBindingWinsAndMustNameAJointOfTheSkeleton) {

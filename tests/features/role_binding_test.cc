@@ -131,6 +131,25 @@ TEST(RoleBinding, TheStructureTellsLeftFromRightByTheToes) {
   EXPECT_EQ(binding->joint("right_upleg"), kRightUpleg);
 }
 
+TEST(RoleBinding, TheStructureRefusesARigThatDoesNotStandInItsBindPose) {
+  // The unnamed rig lying on its back (y and z swapped), as the Character
+  // Creator rig's bind pose lies: nothing ends below the hips.
+  auto rig = synth::NamedRigSkeleton(synth::RigNaming::kUnnamed);
+  SkeletonBuilder builder;
+  for (const Joint& joint : rig->joints()) {
+    builder.AddJoint(joint.name, joint.parent, {joint.offset.x, joint.offset.z, joint.offset.y},
+                     joint.channels);
+  }
+  auto lying = builder.Build();
+  ASSERT_TRUE(lying.ok());
+  auto binding = FeatureSchema::Default().Bind(**lying, "m");
+  ASSERT_FALSE(binding.ok());
+  EXPECT_NE(binding.status().message().find(
+                "structure: no chain from the hips ends below them with a downward bone"),
+            std::string_view::npos)
+      << binding.status().message();
+}
+
 TEST(RoleBinding, SkeletonScopesBindEachRigItsOwnWay) {
   auto unnamed = synth::NamedRigSkeleton(synth::RigNaming::kUnnamed);
   char hash[17];
