@@ -18,6 +18,7 @@
 #include "python/binding.h"
 // Not public yet: the reader of a motion's stored feature section (the raw values).
 #include "mocapdb/feature_store.h"
+#include "mocapdb/pose_cost.h"
 
 namespace mocapdb::python {
 namespace {
@@ -28,6 +29,8 @@ struct Match {
   uint32_t frame = 0;
   float cost = 0.0f;
   std::optional<std::tuple<int64_t, uint32_t, uint32_t>> segment;  // index, start, end
+  std::vector<std::pair<std::string, double>> cost_parts;          // (feature, cost): ExplainCost
+  double continuation_bias = 0.0;
 };
 
 struct MatchResult {
@@ -77,16 +80,22 @@ std::vector<ExcludedFrames> ExclusionsOf(const py::object& exclude) {
   return out;
 }
 
-// The result with every field owned. PoseMatch::key borrows `index`, which a refresh on
-// another thread drops as soon as the lock is released: REQUIRES the lock held.
-MatchResult OwnedResult(const PoseSearchResult& result, const PoseIndex& index) {
+// The result with every field owned, each match's cost explained (ExplainCost). PoseMatch::key
+// borrows `index`, which a refresh on another thread drops as soon as the lock is released:
+// REQUIRES the lock held.
+MatchResult OwnedResult(const PoseSearchResult& result, const PoseIndex& index,
+                        std::span<const float> query, const PoseSearchOptions& options) {
   MatchResult out{
       {}, result.budget_exhausted, result.candidate_frames, result.evaluated_frames, {}};
   for (const LeftOutMotion& left : index.left_out())
     out.left_out.emplace_back(left.key, left.reason);
   out.matches.reserve(result.matches.size());
   for (const PoseMatch& m : result.matches) {
-    Match match{std::string(m.key), m.frame, m.cost, std::nullopt};
+    const CostBreakdown parts = ValueOrThrow(ExplainCost(index, query, m, options));
+    Match match{std::string(m.key), m.frame, m.cost, std::nullopt, {}, parts.continuation_bias};
+    for (const FeatureCost& feature : parts.features) {
+      match.cost_parts.emplace_back(feature.feature, feature.cost);
+    }
     if (m.segment >= 0) {
       match.segment = std::make_tuple(m.segment, m.segment_frames.begin, m.segment_frames.end);
     }
@@ -143,7 +152,7 @@ MatchResult MatchFrames(const py::object& database, const py::object& after,
     }
     normalised = index.Normalise(raw);
   }
-  return OwnedResult(ValueOrThrow(index.Search(normalised, options)), index);
+  return OwnedResult(ValueOrThrow(index.Search(normalised, options)), index, normalised, options);
 }
 
 // (frames, dimensions) float32: the stored features of every frame of `key`,
@@ -200,6 +209,11 @@ void BindMatch(py::module_& m) {
       .def_readonly("segment", &Match::segment,
                     "With query=: (hit index, start frame, end frame) of the hit the frame lies "
                     "in; None otherwise.")
+      .def_readonly("cost_parts", &Match::cost_parts,
+                    "(feature, cost) per feature of the schema: with continuation_bias they "
+                    "sum to cost up to float rounding (spec/features.md 6.2).")
+      .def_readonly("continuation_bias", &Match::continuation_bias,
+                    "-bias for the frame that continues after=, else 0.")
       .def("__repr__", [](const Match& match) {
         return "<mocapdb.Match '" + match.key + "'@" + std::to_string(match.frame) + " cost " +
                std::to_string(match.cost) + ">";
@@ -214,8 +228,8 @@ void BindMatch(py::module_& m) {
       .def_readonly("evaluated_frames", &MatchResult::evaluated_frames,
                     "Frames whose cost was computed (the rest were bounded out).")
       .def_readonly("left_out", &MatchResult::left_out,
-                    "(key, reason) of each motion not searched: its features are missing or "
-                    "stale (spec/features.md 4.2).")
+                    "(key, reason) of each motion not searched and why: no features, stale, a "
+                    "role unbound, too short (spec/features.md 4.3).")
       .def("__len__", [](const MatchResult& r) { return r.matches.size(); })
       .def("__repr__", [](const MatchResult& r) { return Repr(r); })
       .def("__getitem__",

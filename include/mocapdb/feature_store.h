@@ -7,8 +7,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "mocapdb/database.h"
 #include "mocapdb/feature_extractor.h"
@@ -39,6 +42,10 @@ struct FeatureSectionView {
 // the section) when its text does not parse.
 Result<FeatureSchema> LoadFeatureSchema(const Database& db);
 
+// `schema` with its `skeleton key` scopes resolved to the rigs of those
+// motions of `db` (FeatureSchema::WithKeyRigs). LoadFeatureSchema does it.
+FeatureSchema ResolveKeyScopes(const Database& db, const FeatureSchema& schema);
+
 // The stored schema, or the default schema when there is none.
 Result<FeatureSchema> FeatureSchemaOrDefault(const Database& db);
 
@@ -61,5 +68,30 @@ Status DeleteMotionFeatures(Database* db, std::string_view key);
 // motion's poses) are damaged.
 Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
                                               const FeatureSchema& schema);
+
+// Why a motion cannot be searched (spec/features.md section 4.3), given what
+// ReadMotionFeatures returned for it; nullopt when it can. Too short for the
+// schema's offsets (no complete frame); or, without current features, what
+// `mocapdb features` fails with (a role no rule binds, a frame time that is not
+// positive), else the read's message (run mocapdb features). A read that is
+// neither Ok nor NotFound (damage) is returned as the error.
+Result<std::optional<std::string>> WhyNotSearchable(const Database& db, const MotionRef& motion,
+                                                    const FeatureSchema& schema,
+                                                    const Result<FeatureSectionView>& read);
+
+// The same under `db`'s stored schema, reading the motion's features: "no
+// features (run mocapdb features DB)" when the database has no schema.
+Result<std::optional<std::string>> WhyNotSearchable(const Database& db, const MotionRef& motion);
+
+// A motion without searchable features, and why.
+struct FeaturelessMotion {
+  std::string key;
+  std::string reason;
+};
+
+// Every motion of `db` that cannot be searched under its stored schema, by key
+// (bytewise). Reads every motion's features (and its poses, for the content
+// fingerprint). Without a stored schema, every motion (no features).
+Result<std::vector<FeaturelessMotion>> MotionsWithoutFeatures(const Database& db);
 
 }  // namespace mocapdb

@@ -46,6 +46,7 @@
 #include "mocapdb/feature_extractor.h"
 #include "mocapdb/feature_schema.h"
 #include "mocapdb/feature_store.h"
+#include "mocapdb/pose_cost.h"
 #include "mocapdb/pose_index.h"
 
 // Forward kinematics and motion files in other formats
