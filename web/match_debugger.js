@@ -5,8 +5,8 @@
 // each top candidate's, and the candidates' poses, all carried into the query
 // character's reference frame (spec/features.md section 3) so that they stand
 // where the character stands. The best match is a ghost figure, the others
-// fainter. Cost per feature group is not in /api/match yet (issue 26): when a
-// match carries `cost_parts` ([{name, cost}]), costBars draws them.
+// fainter. Each match's cost per feature and its continuation bias (/api/match's
+// cost_parts, spec/http.md) are bars beside it (costBars).
 import * as THREE from "/vendor/three/build/three.module.js";
 import { getFrames, getJson } from "./api.js";
 import { MotionTrack } from "./motion_track.js";
@@ -117,15 +117,22 @@ export class MatchDebugger {
   }
 }
 
-// Bars of a match's cost per feature group, when the API gives them (issue 26).
+// Bars of a match's cost per feature and its continuation bias, as /api/match gives them
+// (cost_parts: {features: [{feature, cost}], continuation_bias, total}; spec/http.md), the
+// way UE5's Pose Search debugger shows a candidate's channels.
 export function costBars(match) {
-  if (!Array.isArray(match.cost_parts)) return null;
+  const parts = match.cost_parts;
+  if (!parts || !Array.isArray(parts.features)) return null;
   const bars = document.createElement("span");
   bars.className = "cost-bars";
-  for (const part of match.cost_parts) {
+  const total = Math.max(Math.abs(parts.total), 1e-9);
+  const entries = parts.features.map((part) => [part.feature, part.cost]);
+  if (parts.continuation_bias !== 0) entries.push(["continuation bias", parts.continuation_bias]);
+  for (const [name, cost] of entries) {
     const bar = document.createElement("span");
-    bar.style.width = `${Math.max(1, Math.round((60 * part.cost) / Math.max(match.cost, 1e-9)))}px`;
-    bar.title = `${part.name}: ${part.cost.toPrecision(3)}`;
+    bar.style.width = `${Math.max(1, Math.round((60 * Math.abs(cost)) / total))}px`;
+    if (cost < 0) bar.classList.add("negative");
+    bar.title = `${name}: ${cost.toPrecision(3)}`;
     bars.append(bar);
   }
   return bars;

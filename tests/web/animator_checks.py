@@ -303,6 +303,10 @@ def check_debugger(devtools, check, listed, out):
     changed = devtools.evaluate(SNAPSHOT)
     check(bool(shown) and changed > 200,
           f"the debugger draws the top 3 matches {want} over the figure: {changed} pixels changed")
+    bars = devtools.evaluate("[...document.querySelectorAll('#matches li .cost-bars')]"
+                             ".map(b => b.children.length)")
+    check(bool(bars) and all(n >= 1 for n in bars),
+          f"each listed match shows its cost per feature as bars: {bars}")
     screenshot(devtools, os.path.join(out, "debugger.png"))
     devtools.evaluate("document.getElementById('match-debug').click(); true")
     wait_for(devtools, "window.mocapdbDebugger.shown.length === 0", "the debugger cleared", timeout=10)
