@@ -15,11 +15,19 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "mocapdb/motion.h"
 #include "mocapdb/skeleton.h"
 
 namespace mocapdb::synth {
+
+// The channels of the generated rigs, CMU's layout: the root's six, every other joint's three.
+inline const std::vector<Channel> kRootChannels = {Channel::kXposition, Channel::kYposition,
+                                                   Channel::kZposition, Channel::kZrotation,
+                                                   Channel::kYrotation, Channel::kXrotation};
+inline const std::vector<Channel> kJointChannels = {Channel::kZrotation, Channel::kYrotation,
+                                                    Channel::kXrotation};
 
 // The CMU skeleton of the classic BVH conversion: 31 joints (Hips with
 // Xposition Yposition Zposition Zrotation Yrotation Xrotation, every other joint

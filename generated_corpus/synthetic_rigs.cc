@@ -8,12 +8,6 @@
 namespace mocapdb::synth {
 namespace {
 
-const std::vector<Channel> kRootChannels = {Channel::kXposition, Channel::kYposition,
-                                            Channel::kZposition, Channel::kZrotation,
-                                            Channel::kYrotation, Channel::kXrotation};
-const std::vector<Channel> kJointChannels = {Channel::kZrotation, Channel::kYrotation,
-                                             Channel::kXrotation};
-
 // The new names of the CMU joints a style spells its own way (hips, legs); the
 // other joints keep their CMU names behind the style's namespace.
 struct Style {

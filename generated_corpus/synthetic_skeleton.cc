@@ -8,12 +8,6 @@
 namespace mocapdb::synth {
 namespace {
 
-const std::vector<Channel> kRootChannels = {Channel::kXposition, Channel::kYposition,
-                                            Channel::kZposition, Channel::kZrotation,
-                                            Channel::kYrotation, Channel::kXrotation};
-const std::vector<Channel> kJointChannels = {Channel::kZrotation, Channel::kYrotation,
-                                             Channel::kXrotation};
-
 struct CmuJoint {
   const char* name;
   int32_t parent;
