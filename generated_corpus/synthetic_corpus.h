@@ -26,6 +26,12 @@ namespace mocapdb::synth {
 inline const std::vector<Channel> kRootChannels = {Channel::kXposition, Channel::kYposition,
                                                    Channel::kZposition, Channel::kZrotation,
                                                    Channel::kYrotation, Channel::kXrotation};
+// A skeleton the generators built; they build valid ones by construction, so a failure is a
+// bug and gives nullptr.
+inline std::shared_ptr<const Skeleton> BuildOrDie(SkeletonBuilder& builder) {
+  auto built = builder.Build();
+  return built.ok() ? std::move(built).value() : nullptr;
+}
 inline const std::vector<Channel> kJointChannels = {Channel::kZrotation, Channel::kYrotation,
                                                     Channel::kXrotation};
 

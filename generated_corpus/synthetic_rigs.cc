@@ -66,12 +66,6 @@ Style StyleOf(RigNaming naming) {
   return {};
 }
 
-std::shared_ptr<const Skeleton> BuildOrDie(SkeletonBuilder& builder) {
-  // The structures built here are valid by construction; a failure is a bug.
-  auto built = builder.Build();
-  return built.ok() ? std::move(built).value() : nullptr;
-}
-
 }  // namespace
 
 const char* RigNamingName(RigNaming naming) {

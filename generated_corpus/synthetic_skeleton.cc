@@ -50,12 +50,6 @@ constexpr std::array<CmuJoint, 31> kCmuJoints = {{
     {"RThumb", 27, {0, 0, 0}, true},
 }};
 
-std::shared_ptr<const Skeleton> BuildOrDie(SkeletonBuilder& builder) {
-  // The structures built here are valid by construction; a failure is a bug.
-  auto built = builder.Build();
-  return built.ok() ? std::move(built).value() : nullptr;
-}
-
 }  // namespace
 
 std::shared_ptr<const Skeleton> CmuLikeSkeleton() {

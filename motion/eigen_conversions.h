@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "mocapdb/quaternion.h"
+#include "motion/rotation.h"
 
 namespace mocapdb {
 
@@ -17,5 +18,8 @@ inline Quat FromEigen(const Eigen::Quaternionf& q) { return Quat{q.w(), q.x(), q
 
 inline Eigen::Vector3f ToEigen(const Vec3& v) { return Eigen::Vector3f(v.x, v.y, v.z); }
 inline Vec3 FromEigen(const Eigen::Vector3f& v) { return Vec3{v.x(), v.y(), v.z()}; }
+
+inline Eigen::Quaterniond ToEigen(const QuatD& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z); }
+inline QuatD FromEigen(const Eigen::Quaterniond& q) { return QuatD{q.w(), q.x(), q.y(), q.z()}; }
 
 }  // namespace mocapdb

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "motion/eigen_conversions.h"
+
 namespace mocapdb {
 namespace {
 
@@ -32,9 +34,6 @@ Matrix3 ToMatrix(const QuatD& q) {
                   {2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx)},
                   {2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy)}}};
 }
-
-Eigen::Quaterniond ToEigen(const QuatD& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z); }
-QuatD FromEigen(const Eigen::Quaterniond& q) { return QuatD{q.w(), q.x(), q.y(), q.z()}; }
 
 }  // namespace
 

@@ -39,7 +39,7 @@ set_source_files_properties(
   cli/import_keys_test.cc
   scene_import/gltf_reader_test.cc scene_import/collada_reader_test.cc
   scene_import/scene_hostile_test.cc scene_import/inspect_command_test.cc
-  reliability/crash_test.cc
+  reliability/crash_test.cc cli/reader_damage_test.cc cli/first_contact_test.cc
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The one support library of the database tests, tests/engine and tests/reliability:
