@@ -128,7 +128,11 @@ int RunMatch(const std::vector<std::string>& argv) {
     if (!parsed.ok()) return Fail("match", parsed.status());
     options.filter = *parsed;
   }
-  options.excluded.push_back({point->key, {frame > *near ? frame - *near : 0, frame + *near + 1}});
+  // In 64 bits, saturated: FRAME + N + 1 past 2^32 - 1 wrapped to the frames before FRAME.
+  const uint32_t last =
+      static_cast<uint32_t>(std::min<uint64_t>(uint64_t{frame} + *near + 1, UINT32_MAX));
+  options.excluded.push_back(
+      {point->key, {frame > *near ? frame - static_cast<uint32_t>(*near) : 0, last}});
   options.current = PoseLocation{point->key, frame};
   auto features = (*index)->StoredFeatures(point->key, frame);
   if (!features.ok()) return Fail("match", features.status());

@@ -138,9 +138,10 @@ MatchResult MatchFrames(const py::object& database, const py::object& after,
   std::vector<float> normalised;
   if (current) {
     const uint32_t frame = current->frame;
-    options.excluded.push_back(
-        {current->key,
-         {frame > exclude_near ? frame - exclude_near : 0, frame + exclude_near + 1}});
+    options.excluded.push_back({current->key,
+                                {frame > exclude_near ? frame - exclude_near : 0,
+                                 static_cast<uint32_t>(std::min<uint64_t>(
+                                     uint64_t{frame} + exclude_near + 1, UINT32_MAX))}});
     options.current = current;
     options.continuation_bias = static_cast<float>(bias);
     normalised = ValueOrThrow(index.StoredFeatures(current->key, frame));

@@ -56,6 +56,15 @@ TEST_F(MatchCommands, ImportComputesTheFeaturesAndFeaturesKeepsThem) {
   EXPECT_EQ(Count(show.out, "\"complete\":false,\"raw\":null,\"normalised\":null"), 2u);
 }
 
+TEST_F(MatchCommands, AnExclusionPastTheLastFrameLeavesOutTheWholeMotion) {
+  // FRAME + N + 1 wrapped in 32 bits: 2^32 - 1 left out frames [0, 200) only, and the frame
+  // searched from came back as its own best match at cost 0.
+  auto wide = RunMocapdb({"match", db_, "--after", "synth_0001@200", "--exclude-near", "4294967295",
+                          "--k", "20", "--json"});
+  ASSERT_EQ(wide.exit_code, 0) << wide.err;
+  EXPECT_EQ(wide.out.find("\"synth_0001\""), std::string::npos) << wide.out;
+}
+
 TEST_F(MatchCommands, MatchFindsFramesInsideTheQuerysHits) {
   auto all = RunMocapdb({"match", db_, "--after", "synth_0001@200", "--k", "4", "--json"});
   ASSERT_EQ(all.exit_code, 0) << all.err;
