@@ -346,3 +346,10 @@ def test_match_cost_parts_sum_to_the_cost_as_the_command_gives_them(mdb, match_d
         np.testing.assert_allclose(total, match.cost, rtol=1e-5, atol=1e-5)
     continuing = [m for m in result if m.key == "synth_0002" and m.frame == 61]
     assert continuing and continuing[0].continuation_bias == -0.25
+
+
+def test_an_exclusion_past_the_last_frame_leaves_out_the_whole_motion(mdb):
+    # frame + exclude_near + 1 wrapped in 32 bits: the frame searched from was its own best match.
+    result = mdb.match(after=("synth_0001", 60), k=20, exclude_near=2**32 - 1)
+    assert result.matches
+    assert all(m.key != "synth_0001" for m in result.matches)
