@@ -133,6 +133,11 @@ TEST_F(HostileOptions, APathLongerThanTheDefaultLimitAsksForMaxFrames) {
 }
 
 TEST_F(HostileOptions, OutOfMemoryNamesTheCommandAndItsFiles) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer maps terabytes of shadow memory at start: under a 1 GiB address space the
+  // instrumented command cannot start at all. The Release build runs this test.
+  GTEST_SKIP() << "not under AddressSanitizer: it cannot run under an address-space limit";
+#endif
   // Asked for: --max-frames beyond the default limit, under a 1 GiB address space.
   auto result = RunMocapdb({"synthesize", db_, "--start", "synth_0001", "--path", "0,0 100000000,0",
                             "--max-frames", "4000000000", "--out", out_},

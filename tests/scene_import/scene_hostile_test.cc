@@ -204,8 +204,14 @@ TEST(SceneHostile, AGlbThatCrashesAssimpIsANamedError) {
   const std::string path = (TestDataDir() / "regressions/scene_reader_fuzz-null-read.glb").string();
   auto read = ReadSceneFile(path);
   ASSERT_FALSE(read.ok());
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer's own SEGV handler reports the crash in the child and exits with status 1.
+  EXPECT_EQ(std::string(read.status().message()),
+            path + ": the reading process failed (exit status 1)");
+#else
   EXPECT_EQ(std::string(read.status().message()),
             path + ": Assimp crashed reading the file (signal 11, Segmentation fault)");
+#endif
   const std::string bytes = ReadFileOrDie(path);
   SceneReadOptions in_process;
   in_process.isolate = false;
