@@ -79,19 +79,16 @@ int RunAnnotate(const std::vector<std::string>& argv) {
   Args args({}, {"key", "key-from", "key-prefix"});
   if (auto exit = ParseArgsOrExit("annotate", usage.c_str(), argv, &args)) return *exit;
   if (args.positional().size() < 2) {
-    return UsageError("annotate", "expected DB and at least one FILE", usage.c_str());
+    return UsageError("annotate", "expected DB and at least one FILE");
   }
   const std::optional<std::string> key = args.Value("key");
   if (key && (key->empty() || key->size() > file_format::kMaxKeyLength)) {
-    return UsageError("annotate",
-                      "--key must have 1 to " + std::to_string(file_format::kMaxKeyLength) +
-                          " bytes (the database's key limit); it has " +
-                          std::to_string(key->size()),
-                      usage.c_str());
+    return UsageError(
+        "annotate", "--key must have 1 to " + std::to_string(file_format::kMaxKeyLength) +
+                        " bytes (the database's key limit); it has " + std::to_string(key->size()));
   }
   auto rule = ParseKeyRule(args);
-  if (!rule.ok())
-    return UsageError("annotate", std::string(rule.status().message()), usage.c_str());
+  if (!rule.ok()) return UsageError("annotate", std::string(rule.status().message()));
 
   for (size_t i = 1; i < args.positional().size(); ++i) {
     const std::filesystem::path named = args.positional()[i];

@@ -59,7 +59,7 @@ void PrintJson(const std::vector<std::string>& problems, const std::vector<std::
 int RunCheck(const std::vector<std::string>& argv) {
   Args args({"repair", "json"}, {});
   if (auto exit = ParseArgsOrExit("check", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("check", "expected DB", kUsage);
+  if (args.positional().size() != 1) return UsageError("check", "expected DB");
   const bool json = args.Has("json");
   std::vector<std::string> repaired;
   if (args.Has("repair")) {

@@ -25,7 +25,7 @@ constexpr char kUsage[] =
 int RunCompact(const std::vector<std::string>& argv) {
   Args args({}, {});
   if (auto exit = ParseArgsOrExit("compact", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("compact", "expected DB", kUsage);
+  if (args.positional().size() != 1) return UsageError("compact", "expected DB");
   auto db = Database::Open(args.positional()[0], {.read_only = false});
   if (!db.ok()) return Fail("compact", db.status());
   uint64_t before = (*db)->Stats().file_bytes;

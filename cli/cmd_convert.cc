@@ -94,21 +94,21 @@ int RunConvert(const std::vector<std::string>& argv) {
   options.erase("format");
   Args args(flags, options);
   if (auto exit = ParseArgsOrExit("convert", kUsage.c_str(), argv, &args)) return *exit;
-  if (args.positional().empty()) return UsageError("convert", "expected IN...", kUsage.c_str());
-  if (!args.Has("to")) return UsageError("convert", "--to FORMAT is required", kUsage.c_str());
+  if (args.positional().empty()) return UsageError("convert", "expected IN...");
+  if (!args.Has("to")) return UsageError("convert", "--to FORMAT is required");
   auto format = ParseFormatName(*args.Value("to"));
   if (!format.ok()) {
-    return UsageError("convert", std::string(format.status().message()), kUsage.c_str());
+    return UsageError("convert", std::string(format.status().message()));
   }
   auto writer = WriterOptionsOf(args, *format);
   if (!writer.ok()) {
-    return UsageError("convert", std::string(writer.status().message()), kUsage.c_str());
+    return UsageError("convert", std::string(writer.status().message()));
   }
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   if (auto text = args.Value("jobs")) {
     auto parsed = ParseUnsigned(*text, "--jobs");
     if (!parsed.ok() || *parsed < 1 || *parsed > 256) {
-      return UsageError("convert", "--jobs " + *text + ": expected 1 to 256", kUsage.c_str());
+      return UsageError("convert", "--jobs " + *text + ": expected 1 to 256");
     }
     jobs = static_cast<unsigned>(*parsed);
   }

@@ -224,27 +224,27 @@ int RunEvaluate(const std::vector<std::string>& argv) {
   Args args({"json"}, {"db", "path", "path-from", "transitions", "sidecar", "contact-height",
                        "contact-speed"});
   if (auto exit = ParseArgsOrExit("evaluate", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("evaluate", "expected OUT.bvh", kUsage);
+  if (args.positional().size() != 1) return UsageError("evaluate", "expected OUT.bvh");
   if (args.Has("path") && args.Has("path-from")) {
-    return UsageError("evaluate", "give --path or --path-from, not both", kUsage);
+    return UsageError("evaluate", "give --path or --path-from, not both");
   }
   if (args.Has("path-from") && !args.Has("db")) {
-    return UsageError("evaluate", "--path-from needs --db", kUsage);
+    return UsageError("evaluate", "--path-from needs --db");
   }
   if (args.Has("transitions") && args.Has("sidecar")) {
-    return UsageError("evaluate", "give --transitions or --sidecar, not both", kUsage);
+    return UsageError("evaluate", "give --transitions or --sidecar, not both");
   }
   ContactRule rule;
   auto height = Fraction(args, "contact-height", rule.height_fraction);
   auto speed = Fraction(args, "contact-speed", rule.speed_fraction);
   for (const auto* r : {&height, &speed}) {
-    if (!r->ok()) return UsageError("evaluate", std::string(r->status().message()), kUsage);
+    if (!r->ok()) return UsageError("evaluate", std::string(r->status().message()));
   }
   rule = {*height, *speed};
   std::optional<std::vector<uint32_t>> frames;
   if (auto text = args.Value("transitions")) {
     auto parsed = ParseFrames(*text);
-    if (!parsed.ok()) return UsageError("evaluate", std::string(parsed.status().message()), kUsage);
+    if (!parsed.ok()) return UsageError("evaluate", std::string(parsed.status().message()));
     frames = std::move(*parsed);
   }
 

@@ -43,10 +43,10 @@ int RunExport(const std::vector<std::string>& argv) {
   Args args(flags, options);
   if (auto exit = ParseArgsOrExit("export", kUsage.c_str(), argv, &args)) return *exit;
   if (args.positional().size() != 3) {
-    return UsageError("export", "expected DB, KEY and OUT", kUsage.c_str());
+    return UsageError("export", "expected DB, KEY and OUT");
   }
   if (Status frames = CheckFramesSyntax(args); !frames.ok()) {
-    return UsageError("export", std::string(frames.message()), kUsage.c_str());
+    return UsageError("export", std::string(frames.message()));
   }
   const std::string& out = args.positional()[2];
   const OutputFileOptions output{.overwrite = args.Has("force"),
@@ -56,11 +56,9 @@ int RunExport(const std::vector<std::string>& argv) {
   if (auto target = CheckOutputPath(out, output); !target.ok())
     return Fail("export", target.status());
   auto format = OutputFormatOf(args, out);
-  if (!format.ok())
-    return UsageError("export", std::string(format.status().message()), kUsage.c_str());
+  if (!format.ok()) return UsageError("export", std::string(format.status().message()));
   auto writer = WriterOptionsOf(args, *format);
-  if (!writer.ok())
-    return UsageError("export", std::string(writer.status().message()), kUsage.c_str());
+  if (!writer.ok()) return UsageError("export", std::string(writer.status().message()));
   writer->source = args.positional()[1];
   for (const std::string& path : OutputPathsOf(*format, out)) {
     if (auto target = CheckOutputPath(path, output); !target.ok()) {

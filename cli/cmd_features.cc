@@ -165,17 +165,17 @@ int Compute(Database* db, const Args& args) {
 int RunFeatures(const std::vector<std::string>& argv) {
   Args args({"all", "json"}, {"schema", "show", "frames", "explain"});
   if (auto exit = ParseArgsOrExit("features", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("features", "expected DB", kUsage);
+  if (args.positional().size() != 1) return UsageError("features", "expected DB");
   if (args.Has("show") && (args.Has("schema") || args.Has("all"))) {
-    return UsageError("features", "--show does not combine with --schema or --all", kUsage);
+    return UsageError("features", "--show does not combine with --schema or --all");
   }
   const bool reads = args.Has("show") || args.Has("explain");
   if (args.Has("explain") &&
       (args.Has("show") || args.Has("schema") || args.Has("all") || args.Has("frames"))) {
-    return UsageError("features", "--explain takes only --json", kUsage);
+    return UsageError("features", "--explain takes only --json");
   }
   if (!reads && (args.Has("frames") || args.Has("json"))) {
-    return UsageError("features", "--frames and --json go with --show or --explain", kUsage);
+    return UsageError("features", "--frames and --json go with --show or --explain");
   }
   auto db = Database::Open(args.positional()[0], {.read_only = reads});
   if (!db.ok()) return Fail("features", db.status());

@@ -75,14 +75,14 @@ Result<uint64_t> Bounded(const Args& args, const std::string& name, uint64_t fal
 int RunSynth(const std::vector<std::string>& argv) {
   Args args({"rigs"}, {"motions", "frames", "seed", "long-frames"});
   if (auto exit = ParseArgsOrExit("generate", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("generate", "expected OUTDIR", kUsage);
+  if (args.positional().size() != 1) return UsageError("generate", "expected OUTDIR");
   auto motions = Bounded(args, "motions", 10, kMaxMotions);
   auto frames = Bounded(args, "frames", 600, kMaxFrames);
   auto seed = Bounded(args, "seed", 1, UINT64_MAX);
   auto long_frames = Bounded(args, "long-frames", 0, kMaxFrames);
   for (const Status* status :
        {&motions.status(), &frames.status(), &seed.status(), &long_frames.status()}) {
-    if (!status->ok()) return UsageError("generate", std::string(status->message()), kUsage);
+    if (!status->ok()) return UsageError("generate", std::string(status->message()));
   }
 
   std::filesystem::path dir = args.positional()[0];

@@ -224,9 +224,9 @@ int PrintSampledPose(const Database& db, const MotionRef& ref, const Skeleton& b
 int RunGet(const std::vector<std::string>& argv) {
   Args args({"json", "interpolate", "wrap", "positions"}, {"frames", "joints", "at"});
   if (auto exit = ParseArgsOrExit("get", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 2) return UsageError("get", "expected DB and KEY", kUsage);
+  if (args.positional().size() != 2) return UsageError("get", "expected DB and KEY");
   if (Status frames = CheckFramesSyntax(args); !frames.ok()) {
-    return UsageError("get", std::string(frames.message()), kUsage);
+    return UsageError("get", std::string(frames.message()));
   }
   auto db = OpenForReading("get", args.positional()[0]);
   if (!db.ok()) return Fail("get", db.status());
@@ -235,15 +235,15 @@ int RunGet(const std::vector<std::string>& argv) {
   auto skeleton = (*db)->GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("get", skeleton.status());
   if (args.Has("at") && args.Has("frames")) {
-    return UsageError("get", "--at and --frames exclude each other", kUsage);
+    return UsageError("get", "--at and --frames exclude each other");
   }
   if ((args.Has("interpolate") || args.Has("wrap")) && !args.Has("at")) {
-    return UsageError("get", "--interpolate and --wrap need --at", kUsage);
+    return UsageError("get", "--interpolate and --wrap need --at");
   }
   std::optional<double> at;
   if (auto text = args.Value("at")) {
     auto seconds = ParseDouble(*text, "--at");
-    if (!seconds.ok()) return UsageError("get", std::string(seconds.status().message()), kUsage);
+    if (!seconds.ok()) return UsageError("get", std::string(seconds.status().message()));
     at = *seconds;
   }
   auto frames = ParseFramesOption(args, ref->frame_count());

@@ -106,21 +106,20 @@ int RunImport(const std::vector<std::string>& argv) {
   args.Rename("mode", "layout");
   if (auto exit = ParseArgsOrExit("import", usage.c_str(), argv, &args)) return *exit;
   if (args.positional().size() < 2) {
-    return UsageError("import", "expected DB and FILES_OR_DIRS", usage.c_str());
+    return UsageError("import", "expected DB and FILES_OR_DIRS");
   }
   ImportOptions options;
   auto layout = ParseAccessMode(args.Value("layout").value_or("full"));
-  if (!layout.ok())
-    return UsageError("import", std::string(layout.status().message()), usage.c_str());
+  if (!layout.ok()) return UsageError("import", std::string(layout.status().message()));
   options.layout = *layout;
   if (Status status = ParseCompression(args.Value("compress").value_or("none"), &options.layout);
       !status.ok()) {
-    return UsageError("import", std::string(status.message()), usage.c_str());
+    return UsageError("import", std::string(status.message()));
   }
   if (auto text = args.Value("jobs")) {
     auto parsed = ParseUnsigned(*text, "--jobs");
     if (!parsed.ok() || *parsed == 0 || *parsed > 256) {
-      return UsageError("import", "--jobs " + *text + ": expected 1 to 256", usage.c_str());
+      return UsageError("import", "--jobs " + *text + ": expected 1 to 256");
     }
     options.jobs = static_cast<unsigned>(*parsed);
   }
@@ -129,8 +128,7 @@ int RunImport(const std::vector<std::string>& argv) {
   if (auto unit = args.Value("unit")) {
     auto metres = MetresPerUnit(*unit);
     if (!metres)
-      return UsageError("import", "--unit " + *unit + ": expected m, cm, mm, in, ft or cmu",
-                        usage.c_str());
+      return UsageError("import", "--unit " + *unit + ": expected m, cm, mm, in, ft or cmu");
     scene_options.metres_per_unit = *metres;
   }
   for (std::string_view extension : kSceneExtensions) {
@@ -148,7 +146,7 @@ int RunImport(const std::vector<std::string>& argv) {
          }});
   }
   auto rule = ParseKeyRule(args);
-  if (!rule.ok()) return UsageError("import", std::string(rule.status().message()), usage.c_str());
+  if (!rule.ok()) return UsageError("import", std::string(rule.status().message()));
 
   const std::string& db_path = args.positional()[0];
   std::vector<std::string_view> extensions(kBvhExtensions.begin(), kBvhExtensions.end());

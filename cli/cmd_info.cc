@@ -139,7 +139,7 @@ int RunInfo(const std::vector<std::string>& argv) {
   Args args({"json"}, {});
   if (auto exit = ParseArgsOrExit("info", kUsage, argv, &args)) return *exit;
   if (args.positional().empty() || args.positional().size() > 2) {
-    return UsageError("info", "expected DB [KEY]", kUsage);
+    return UsageError("info", "expected DB [KEY]");
   }
   auto db = OpenForReading("info", args.positional()[0]);
   if (!db.ok()) return Fail("info", db.status());

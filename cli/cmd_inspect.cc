@@ -189,22 +189,20 @@ Result<std::vector<Inspected>> ReadInspected(const std::string& path,
 int RunInspect(const std::vector<std::string>& argv) {
   Args args({"json"}, {"frames", "animation"});
   if (auto exit = ParseArgsOrExit("inspect", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("inspect", "expected FILE", kUsage);
+  if (args.positional().size() != 1) return UsageError("inspect", "expected FILE");
   const std::string& path = args.positional()[0];
   if (args.Has("animation") && !IsSceneFile(path)) {
-    return UsageError("inspect", "--animation is for FBX, glTF and Collada files", kUsage);
+    return UsageError("inspect", "--animation is for FBX, glTF and Collada files");
   }
   auto inspected = ReadInspected(path, args.Value("animation"));
   if (!inspected.ok()) return Fail("inspect", inspected.status());
   if (args.Has("json") && inspected->size() > 1) {
-    return UsageError("inspect",
-                      path + " holds " + std::to_string(inspected->size()) +
-                          " animations; choose one with --animation NAME",
-                      kUsage);
+    return UsageError("inspect", path + " holds " + std::to_string(inspected->size()) +
+                                     " animations; choose one with --animation NAME");
   }
   for (const Inspected& one : *inspected) {
     auto range = ParseFramesOption(args, one.motion.frame_count);
-    if (!range.ok()) return UsageError("inspect", std::string(range.status().message()), kUsage);
+    if (!range.ok()) return UsageError("inspect", std::string(range.status().message()));
     const FrameRange* selected = args.Has("frames") ? &*range : nullptr;
     if (args.Has("json")) {
       for (const std::string& warning : one.warnings) {

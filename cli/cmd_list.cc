@@ -33,7 +33,7 @@ constexpr char kUsage[] =
 int RunList(const std::vector<std::string>& argv) {
   Args args({"json"}, {});
   if (auto exit = ParseArgsOrExit("list", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("list", "expected DB", kUsage);
+  if (args.positional().size() != 1) return UsageError("list", "expected DB");
   auto db = OpenForReading("list", args.positional()[0]);
   if (!db.ok()) return Fail("list", db.status());
   std::map<std::string, MotionRef> sorted;

@@ -83,14 +83,14 @@ int RunMatch(const std::vector<std::string>& argv) {
   Args args({"json", "explain"}, {"after", "query", "k", "exclude-near", "end-margin", "bias",
                                   "budget-us", "rerank", "window"});
   if (auto exit = ParseArgsOrExit("match", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("match", "expected DB", kUsage);
-  if (!args.Has("after")) return UsageError("match", "--after KEY@FRAME is required", kUsage);
+  if (args.positional().size() != 1) return UsageError("match", "expected DB");
+  if (!args.Has("after")) return UsageError("match", "--after KEY@FRAME is required");
   auto point = ParseMotionPoint(*args.Value("after"));
   if (!point.ok() || !point->frame) {
-    return UsageError("match", "--after expects KEY@FRAME", kUsage);
+    return UsageError("match", "--after expects KEY@FRAME");
   }
   if (args.Has("rerank") && *args.Value("rerank") != "dtw") {
-    return UsageError("match", "--rerank takes 'dtw'", kUsage);
+    return UsageError("match", "--rerank takes 'dtw'");
   }
   PoseSearchOptions options;
   auto k = UnsignedOption(args, "k", 5);
@@ -98,20 +98,20 @@ int RunMatch(const std::vector<std::string>& argv) {
   auto margin = UnsignedOption(args, "end-margin", 0);
   auto window = UnsignedOption(args, "window", 10);
   for (const auto* r : {&k, &near, &margin, &window}) {
-    if (!r->ok()) return UsageError("match", std::string(r->status().message()), kUsage);
+    if (!r->ok()) return UsageError("match", std::string(r->status().message()));
   }
-  if (*k == 0 || *window == 0) return UsageError("match", "--k and --window must be >= 1", kUsage);
+  if (*k == 0 || *window == 0) return UsageError("match", "--k and --window must be >= 1");
   options.k = *k;
   options.end_margin = *margin;
   if (auto bias = args.Value("bias")) {
     auto value = ParseDouble(*bias, "--bias");
     Status checked = value.ok() ? CheckContinuationBias(*value, "--bias") : value.status();
-    if (!checked.ok()) return UsageError("match", std::string(checked.message()), kUsage);
+    if (!checked.ok()) return UsageError("match", std::string(checked.message()));
     options.continuation_bias = static_cast<float>(*value);
   }
   if (auto budget = args.Value("budget-us")) {
     auto value = ParseUnsigned(*budget, "--budget-us");
-    if (!value.ok()) return UsageError("match", std::string(value.status().message()), kUsage);
+    if (!value.ok()) return UsageError("match", std::string(value.status().message()));
     // Saturated: above 2^63 - 1 the signed count would turn negative.
     options.budget = std::chrono::microseconds(std::min<uint64_t>(*value, INT64_MAX));
   }

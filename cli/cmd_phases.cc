@@ -35,7 +35,7 @@ int RunPhases(const std::vector<std::string>& argv) {
   Args args({"json"}, {});
   if (auto exit = ParseArgsOrExit("phases", kUsage, argv, &args)) return *exit;
   if (args.positional().empty() || args.positional().size() > 2) {
-    return UsageError("phases", "expected DB and an optional KEY", kUsage);
+    return UsageError("phases", "expected DB and an optional KEY");
   }
   auto db = OpenForReading("phases", args.positional()[0]);
   if (!db.ok()) return Fail("phases", db.status());

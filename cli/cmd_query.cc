@@ -97,15 +97,15 @@ Result<QueryBudget> ParseBudget(const Args& args) {
 int RunQuery(const std::vector<std::string>& argv) {
   Args args({"lazy", "json"}, {"limit", "max-memory", "timeout"});
   if (auto exit = ParseArgsOrExit("query", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 2) return UsageError("query", "expected DB and EXPR", kUsage);
+  if (args.positional().size() != 2) return UsageError("query", "expected DB and EXPR");
   size_t limit = SIZE_MAX;
   if (const auto text = args.Value("limit")) {
     auto parsed = ParseUnsigned(*text, "--limit");
-    if (!parsed.ok()) return UsageError("query", std::string(parsed.status().message()), kUsage);
+    if (!parsed.ok()) return UsageError("query", std::string(parsed.status().message()));
     limit = *parsed;
   }
   auto budget = ParseBudget(args);
-  if (!budget.ok()) return UsageError("query", std::string(budget.status().message()), kUsage);
+  if (!budget.ok()) return UsageError("query", std::string(budget.status().message()));
   auto db = OpenForReading("query", args.positional()[0]);
   if (!db.ok()) return Fail("query", db.status());
   auto session = QuerySession::Open(std::move(db).value());

@@ -30,12 +30,12 @@ constexpr size_t kBatch = 64;
 int RunRelayout(const std::vector<std::string>& argv) {
   Args args({}, {"compress"});
   if (auto exit = ParseArgsOrExit("relayout", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() < 2) return UsageError("relayout", "expected DB and MODE", kUsage);
+  if (args.positional().size() < 2) return UsageError("relayout", "expected DB and MODE");
   auto layout = ParseAccessMode(args.positional()[1]);
-  if (!layout.ok()) return UsageError("relayout", std::string(layout.status().message()), kUsage);
+  if (!layout.ok()) return UsageError("relayout", std::string(layout.status().message()));
   if (Status status = ParseCompression(args.Value("compress").value_or("none"), &*layout);
       !status.ok()) {
-    return UsageError("relayout", std::string(status.message()), kUsage);
+    return UsageError("relayout", std::string(status.message()));
   }
   auto db = Database::Open(args.positional()[0], {.read_only = false});
   if (!db.ok()) return Fail("relayout", db.status());

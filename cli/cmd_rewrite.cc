@@ -35,7 +35,7 @@ int RunRewrite(const std::vector<std::string>& argv) {
   Args args({"force"}, {"frames"});
   if (auto exit = ParseArgsOrExit("rewrite", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) {
-    return UsageError("rewrite", "expected IN.bvh and OUT.bvh", kUsage);
+    return UsageError("rewrite", "expected IN.bvh and OUT.bvh");
   }
   const std::string& in = args.positional()[0];
   const std::string& out = args.positional()[1];
@@ -46,7 +46,7 @@ int RunRewrite(const std::vector<std::string>& argv) {
   }
   const Motion& motion = document->motion;
   auto frames = ParseFramesOption(args, motion.frame_count);
-  if (!frames.ok()) return UsageError("rewrite", std::string(frames.status().message()), kUsage);
+  if (!frames.ok()) return UsageError("rewrite", std::string(frames.status().message()));
   const FrameRange range = *frames;
   const OutputFileOptions output{.overwrite = args.Has("force"), .protected_files = {}};
   if (Status status = WriteBvhFile(motion, range, out, output); !status.ok()) {

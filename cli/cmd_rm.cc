@@ -24,7 +24,7 @@ constexpr char kUsage[] =
 int RunRm(const std::vector<std::string>& argv) {
   Args args({}, {});
   if (auto exit = ParseArgsOrExit("rm", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() < 2) return UsageError("rm", "expected DB and KEY", kUsage);
+  if (args.positional().size() < 2) return UsageError("rm", "expected DB and KEY");
   auto db = Database::Open(args.positional()[0], {.read_only = false});
   if (!db.ok()) return Fail("rm", db.status());
   for (size_t i = 1; i < args.positional().size(); ++i) {

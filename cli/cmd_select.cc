@@ -113,16 +113,16 @@ int RunSelect(const std::vector<std::string>& argv) {
   Args args({"json"}, {"after", "query", "threshold", "window", "pick", "band", "budget-us"});
   args.Rename("mode", "pick");
   if (auto exit = ParseArgsOrExit("select", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("select", "expected DB", kUsage);
+  if (args.positional().size() != 1) return UsageError("select", "expected DB");
   if (!args.Has("after") || !args.Has("query")) {
-    return UsageError("select", "--after and --query are required", kUsage);
+    return UsageError("select", "--after and --query are required");
   }
   SelectOptions options;
   if (Status status = ParseSelectOptions(args, &options); !status.ok()) {
-    return UsageError("select", std::string(status.message()), kUsage);
+    return UsageError("select", std::string(status.message()));
   }
   auto after = ParseMotionPoint(*args.Value("after"));
-  if (!after.ok()) return UsageError("select", std::string(after.status().message()), kUsage);
+  if (!after.ok()) return UsageError("select", std::string(after.status().message()));
 
   auto db = OpenForReading("select", args.positional()[0]);
   if (!db.ok()) return Fail("select", db.status());
@@ -141,7 +141,7 @@ int RunSelect(const std::vector<std::string>& argv) {
 
   DatabaseMotionStore store(session->db());
   auto selector = Selector::Create(&store, options);
-  if (!selector.ok()) return UsageError("select", std::string(selector.status().message()), kUsage);
+  if (!selector.ok()) return UsageError("select", std::string(selector.status().message()));
   Status set =
       selector->SetCurrent(*current, after->frame, FrameMetric::AllJoints(current->joint_count()));
   if (!set.ok()) return Fail("select", set);

@@ -39,15 +39,15 @@ constexpr char kUsage[] =
 int RunServe(const std::vector<std::string>& argv) {
   Args args({}, {"port", "bind", "result"});
   if (auto exit = ParseArgsOrExit("serve", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("serve", "expected DB", kUsage);
+  if (args.positional().size() != 1) return UsageError("serve", "expected DB");
   server::ServerOptions options;
   options.port = 8080;
   options.stop_on_signals = true;
   if (auto text = args.Value("port")) {
     auto port = ParseUnsigned(*text, "--port");
-    if (!port.ok()) return UsageError("serve", std::string(port.status().message()), kUsage);
+    if (!port.ok()) return UsageError("serve", std::string(port.status().message()));
     if (*port > std::numeric_limits<uint16_t>::max()) {
-      return UsageError("serve", "--port must be at most 65535", kUsage);
+      return UsageError("serve", "--port must be at most 65535");
     }
     options.port = static_cast<uint16_t>(*port);
   }

@@ -173,42 +173,42 @@ Status WriteSynthesized(const Motion& motion, const Args& args, const std::strin
 
 int RunPathMode(const Args& args, const OutputFileOptions& output) {
   if (args.Has("queries")) {
-    return UsageError("synthesize", "give --queries or a path, not both", kUsage);
+    return UsageError("synthesize", "give --queries or a path, not both");
   }
   if (args.Has("path") == args.Has("path-from")) {
-    return UsageError("synthesize", "give one of --path and --path-from", kUsage);
+    return UsageError("synthesize", "give one of --path and --path-from");
   }
   PathSynthesisOptions options;
   auto interval = PositiveOption(args, "search-every", options.search_interval_seconds);
   auto halflife = PositiveOption(args, "blend-halflife", options.blend_halflife_seconds);
   for (const auto* r : {&interval, &halflife}) {
-    if (!r->ok()) return UsageError("synthesize", std::string(r->status().message()), kUsage);
+    if (!r->ok()) return UsageError("synthesize", std::string(r->status().message()));
   }
   options.search_interval_seconds = *interval;
   options.blend_halflife_seconds = *halflife;
   if (args.Has("speed")) {
     auto speed = PositiveOption(args, "speed", 0.0);
-    if (!speed.ok()) return UsageError("synthesize", std::string(speed.status().message()), kUsage);
+    if (!speed.ok()) return UsageError("synthesize", std::string(speed.status().message()));
     options.speed = *speed;
   }
   if (auto bias = args.Value("bias")) {
     auto value = ParseDouble(*bias, "--bias");
     Status checked = value.ok() ? CheckContinuationBias(*value, "--bias") : value.status();
-    if (!checked.ok()) return UsageError("synthesize", std::string(checked.message()), kUsage);
+    if (!checked.ok()) return UsageError("synthesize", std::string(checked.message()));
     options.continuation_bias = static_cast<float>(*value);
   }
   if (auto frames = args.Value("max-frames")) {
     auto value = ParseUnsigned(*frames, "--max-frames");
     if (!value.ok() || *value == 0 || *value > UINT32_MAX) {
-      return UsageError("synthesize", "--max-frames must be 1 to 4294967295", kUsage);
+      return UsageError("synthesize", "--max-frames must be 1 to 4294967295");
     }
     options.max_frames = static_cast<uint32_t>(*value);
   }
   if (Status valid = options.Validate(); !valid.ok()) {
-    return UsageError("synthesize", std::string(valid.message()), kUsage);
+    return UsageError("synthesize", std::string(valid.message()));
   }
   auto start = ParseMotionPoint(*args.Value("start"));
-  if (!start.ok()) return UsageError("synthesize", "--start expects KEY or KEY@FRAME", kUsage);
+  if (!start.ok()) return UsageError("synthesize", "--start expects KEY or KEY@FRAME");
 
   auto db = Database::Open(args.positional()[0]);
   if (!db.ok()) return Fail("synthesize", db.status());
@@ -307,9 +307,9 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   args.Rename("mode", "pick");
   args.AllowMulti("queries");
   if (auto exit = ParseArgsOrExit("synthesize", kUsage, argv, &args)) return *exit;
-  if (args.positional().size() != 1) return UsageError("synthesize", "expected DB", kUsage);
+  if (args.positional().size() != 1) return UsageError("synthesize", "expected DB");
   if (!args.Has("start") || !args.Has("out")) {
-    return UsageError("synthesize", "--start and --out are required", kUsage);
+    return UsageError("synthesize", "--start and --out are required");
   }
   const OutputFileOptions output{.overwrite = args.Has("force"),
                                  .protected_files = {args.positional()[0]}};
@@ -323,9 +323,9 @@ int RunSynthesize(const std::vector<std::string>& argv) {
     }
   }
   auto format = OutputFormatOf(args, out);
-  if (!format.ok()) return UsageError("synthesize", std::string(format.status().message()), kUsage);
+  if (!format.ok()) return UsageError("synthesize", std::string(format.status().message()));
   if (auto writer = WriterOptionsOf(args, *format); !writer.ok()) {
-    return UsageError("synthesize", std::string(writer.status().message()), kUsage);
+    return UsageError("synthesize", std::string(writer.status().message()));
   }
   for (const std::string& target : OutputPathsOf(*format, out)) {
     if (auto checked = CheckOutputPath(target, output); !checked.ok()) {
@@ -335,22 +335,22 @@ int RunSynthesize(const std::vector<std::string>& argv) {
   if (args.Has("path") || args.Has("path-from")) return RunPathMode(args, output);
   std::vector<std::string> queries = args.Values("queries");
   if (queries.empty()) {
-    return UsageError("synthesize", "--queries, --path or --path-from is required", kUsage);
+    return UsageError("synthesize", "--queries, --path or --path-from is required");
   }
   SynthesisOptions options;
   if (Status status = ParseSelectOptions(args, &options.select); !status.ok()) {
-    return UsageError("synthesize", std::string(status.message()), kUsage);
+    return UsageError("synthesize", std::string(status.message()));
   }
   // Without a threshold `first` would take every query's first hit; the
   // nearest is what a caller without a threshold wants.
   if (!args.Has("pick") && !args.Has("threshold")) options.select.mode = SelectMode::kBest;
   if (options.select.mode == SelectMode::kKBest) {
-    return UsageError("synthesize", "--pick must be first or best", kUsage);
+    return UsageError("synthesize", "--pick must be first or best");
   }
   if (auto text = args.Value("crossfade")) {
     auto frames = ParseUnsigned(*text, "--crossfade");
     if (!frames.ok() || *frames > 10000) {
-      return UsageError("synthesize", "--crossfade must be 0 to 10000 frames", kUsage);
+      return UsageError("synthesize", "--crossfade must be 0 to 10000 frames");
     }
     options.crossfade_frames = static_cast<uint32_t>(*frames);
   }

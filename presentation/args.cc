@@ -133,7 +133,7 @@ int Fail(const std::string& command, const Status& status) {
   return 1;
 }
 
-int UsageError(const std::string& command, const std::string& message, const char*) {
+int UsageError(const std::string& command, const std::string& message) {
   std::fprintf(stderr, "mocapdb %s: %s\nsee 'mocapdb %s --help'\n", command.c_str(),
                PrintableLines(message).c_str(), command.c_str());
   return 2;
@@ -142,7 +142,7 @@ int UsageError(const std::string& command, const std::string& message, const cha
 std::optional<int> ParseArgsOrExit(const std::string& command, const char* usage,
                                    const std::vector<std::string>& argv, Args* args) {
   if (Status status = args->Parse(argv); !status.ok()) {
-    return UsageError(command, std::string(status.message()), usage);
+    return UsageError(command, std::string(status.message()));
   }
   if (args->help()) {
     std::fputs(usage, stdout);

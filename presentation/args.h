@@ -68,8 +68,7 @@ Result<double> ParseDouble(const std::string& text, const std::string& what);
 int Fail(const std::string& command, const Status& status);
 // Prints "mocapdb <command>: <message>" and "see 'mocapdb <command> --help'" to
 // stderr and returns 2: the cause stays on screen, the help is one command away.
-// The third parameter, the subcommand's help text, is no longer printed.
-int UsageError(const std::string& command, const std::string& message, const char* usage);
+int UsageError(const std::string& command, const std::string& message);
 
 // The start every subcommand shares: parses `argv` into *args. Returns the exit
 // status when the subcommand ends here: UsageError's 2 for arguments that do

@@ -67,11 +67,13 @@ std::string FileName(const std::string& name, std::string_view extension) {
 
 Response Download(const Writer& writer, const Motion& motion, FrameRange range,
                   const std::string& name) {
-  Motion part = motion;
-  if (range.begin != 0 || range.end != motion.frame_count) part = motion.Slice(range);
+  // A copy only for a part of the motion: a whole one (every stored motion, read already as
+  // its range) is encoded as it is.
+  const bool whole = range.begin == 0 && range.end == motion.frame_count;
+  const Motion part = whole ? Motion{} : motion.Slice(range);
   MotionFileOptions options = writer.options;
   options.source = name;
-  auto bytes = EncodeMotionFile(part, writer.format, options, name);
+  auto bytes = EncodeMotionFile(whole ? motion : part, writer.format, options, name);
   if (!bytes.ok()) return ErrorResponse(bytes.status());
   Response response;
   response.body = std::move(*bytes);
