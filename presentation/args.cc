@@ -1,6 +1,7 @@
 #include "presentation/args.h"
 
-#include <charconv>
+#include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 
 #include "presentation/did_you_mean.h"
@@ -8,54 +9,126 @@
 
 namespace mocapdb::cli {
 
+namespace {
+
+// CLI11 reads "--name=" as "--name" followed by its value in the next
+// argument; here an empty value is meant, as "--name ''" says.
+std::vector<std::string> EmptyValuesSplit(const std::vector<std::string>& args) {
+  std::vector<std::string> split;
+  for (const std::string& arg : args) {
+    if (arg.size() > 3 && arg.compare(0, 2, "--") == 0 && arg.back() == '=') {
+      split.push_back(arg.substr(0, arg.size() - 1));
+      split.emplace_back();
+    } else {
+      split.push_back(arg);
+    }
+  }
+  return split;
+}
+
+// The option name of "--name" or "--name=value"; "" for anything else.
+std::string OptionName(const std::string& arg) {
+  if (arg.size() <= 2 || arg.compare(0, 2, "--") != 0) return "";
+  return arg.substr(2, arg.find('=') - 2);
+}
+
+}  // namespace
+
+bool Args::IsFlag(const std::string& name) const {
+  auto renamed = renamed_.find(name);
+  return flags_.count(renamed == renamed_.end() ? name : renamed->second.name) > 0;
+}
+
 Status Args::Parse(const std::vector<std::string>& args) {
-  std::string pending_multi;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    if (arg == "--help" || arg == "-h") {
-      help_ = true;
+  CLI::App app;
+  app.set_help_flag();  // --help prints the subcommand's own usage text (ParseArgsOrExit)
+  app.allow_extras();   // positional arguments, and unknown options named below
+  CLI::Option* help = app.add_flag("-h,--help");
+  std::map<const CLI::Option*, std::string> name_of;
+  auto declare = [&](const std::string& name) {
+    CLI::Option* option = nullptr;
+    if (IsFlag(name)) {
+      option = app.add_flag("--" + name)->disable_flag_override();
+    } else {
+      option = app.add_option("--" + name)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      const auto renamed = renamed_.find(name);
+      if (multi_.count(renamed == renamed_.end() ? name : renamed->second.name)) {
+        option->expected(-1);  // one or more, up to the next option
+      }
+    }
+    name_of[option] = name;
+  };
+  for (const std::string& name : flags_) declare(name);
+  for (const std::string& name : options_) declare(name);
+  for (const auto& [old_name, renamed] : renamed_) declare(old_name);
+
+  std::vector<std::string> reversed = EmptyValuesSplit(args);
+  std::reverse(reversed.begin(), reversed.end());  // CLI11 takes its arguments from the back
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& error) {
+    return Status::InvalidArgument(MismatchMessage(args, error.what()));
+  }
+  help_ = help->count() > 0;
+
+  // parse_order() lists an option once per value, in the order given: each
+  // value, the old spellings' included, lands in its option's list in order.
+  std::map<const CLI::Option*, size_t> taken;
+  for (const CLI::Option* option : app.parse_order()) {
+    auto named = name_of.find(option);
+    if (named == name_of.end()) continue;  // --help
+    std::string name = named->second;
+    const std::vector<std::string>& results = option->results();
+    const size_t index = taken[option]++;
+    std::string value = index < results.size() ? results[index] : "";
+    if (auto renamed = renamed_.find(name); renamed != renamed_.end()) {
+      const std::string& unit = renamed->second.unit;
+      deprecated_.push_back(unit.empty() ? "--" + name + " is now --" + renamed->second.name
+                                         : "--" + name + " " + value + " is now --" +
+                                               renamed->second.name + " " + value + unit);
+      name = renamed->second.name;
+      value += unit;
+    }
+    std::vector<std::string>& values = values_[name];
+    if (!IsFlag(name)) values.push_back(std::move(value));
+  }
+  return TakePositional(app.remaining());
+}
+
+Status Args::TakePositional(const std::vector<std::string>& remaining) {
+  bool options_ended = false;
+  for (const std::string& arg : remaining) {
+    if (arg == "--" && !options_ended) {
+      options_ended = true;
       continue;
     }
-    if (arg.size() > 2 && arg.compare(0, 2, "--") == 0) {
-      pending_multi.clear();
-      std::string name = arg.substr(2);
-      std::optional<std::string> inline_value;
-      if (size_t eq = name.find('='); eq != std::string::npos) {
-        inline_value = name.substr(eq + 1);
-        name = name.substr(0, eq);
-      }
-      if (auto renamed = renamed_.find(name); renamed != renamed_.end()) {
-        deprecated_.push_back("--" + name + " is now --" + renamed->second);
-        name = renamed->second;
-      }
-      if (flags_.count(name)) {
-        if (inline_value) return Status::InvalidArgument("--" + name + " takes no value");
-        values_[name];
-        continue;
-      }
-      if (!options_.count(name)) {
-        std::vector<std::string> known(flags_.begin(), flags_.end());
-        known.insert(known.end(), options_.begin(), options_.end());
-        known.push_back("help");
-        return Status::InvalidArgument("unknown option --" + name + DidYouMean(name, known, "--"));
-      }
-      if (inline_value) {
-        values_[name].push_back(*inline_value);
-      } else if (i + 1 < args.size()) {
-        values_[name].push_back(args[++i]);
-      } else {
-        return Status::InvalidArgument("--" + name + " needs a value");
-      }
-      if (multi_.count(name)) pending_multi = name;
-      continue;
-    }
-    if (!pending_multi.empty()) {
-      values_[pending_multi].push_back(arg);
-      continue;
+    const std::string name = options_ended ? "" : OptionName(arg);
+    if (!name.empty()) {
+      std::vector<std::string> known(flags_.begin(), flags_.end());
+      known.insert(known.end(), options_.begin(), options_.end());
+      known.push_back("help");
+      return Status::InvalidArgument("unknown option --" + name + DidYouMean(name, known, "--"));
     }
     positional_.push_back(arg);
   }
   return Status::Ok();
+}
+
+std::string Args::MismatchMessage(const std::vector<std::string>& args,
+                                  const std::string& fallback) const {
+  // CLI11 refuses two things here: a flag given a value, and an option
+  // whose value is missing (the arguments ran out after it).
+  for (const std::string& arg : args) {
+    const std::string name = OptionName(arg);
+    if (!name.empty() && IsFlag(name) && arg.find('=') != std::string::npos) {
+      return "--" + name + " takes no value";
+    }
+  }
+  if (!args.empty()) {
+    const std::string name = OptionName(args.back());
+    if (!name.empty() && !IsFlag(name)) return "--" + name + " needs a value";
+  }
+  return fallback;
 }
 
 bool Args::Has(const std::string& name) const { return values_.count(name) > 0; }
@@ -69,48 +142,6 @@ std::optional<std::string> Args::Value(const std::string& name) const {
 std::vector<std::string> Args::Values(const std::string& name) const {
   auto it = values_.find(name);
   return it == values_.end() ? std::vector<std::string>{} : it->second;
-}
-
-Result<uint64_t> ParseUnsigned(const std::string& text, const std::string& what) {
-  uint64_t value = 0;
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) {
-    return Status::InvalidArgument(what + ": '" + text + "' is not a non-negative integer");
-  }
-  return value;
-}
-
-Result<double> ParseDouble(const std::string& text, const std::string& what) {
-  double value = 0;
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) {
-    return Status::InvalidArgument(what + ": '" + text + "' is not a number");
-  }
-  return value;
-}
-
-Result<FrameRange> ParseFrameRange(const std::string& text, uint32_t frame_count) {
-  size_t colon = text.find(':');
-  if (colon == std::string::npos) {
-    return Status::InvalidArgument("--frames '" + text + "': expected A:B (0-based, half-open)");
-  }
-  FrameRange range{0, frame_count};
-  std::string first = text.substr(0, colon);
-  std::string second = text.substr(colon + 1);
-  if (!first.empty()) {
-    MOCAPDB_ASSIGN_OR_RETURN(uint64_t begin, ParseUnsigned(first, "--frames start"));
-    if (begin > frame_count) begin = frame_count + uint64_t{1};
-    range.begin = static_cast<uint32_t>(std::min<uint64_t>(begin, UINT32_MAX));
-  }
-  if (!second.empty()) {
-    MOCAPDB_ASSIGN_OR_RETURN(uint64_t end, ParseUnsigned(second, "--frames end"));
-    range.end = static_cast<uint32_t>(std::min<uint64_t>(end, UINT32_MAX));
-  }
-  if (range.begin > range.end || range.end > frame_count) {
-    return Status::InvalidArgument("--frames " + text + ": out of range for a motion of " +
-                                   std::to_string(frame_count) + " frames");
-  }
-  return range;
 }
 
 Result<FrameRange> ParseFramesOption(const Args& args, uint32_t frame_count) {
