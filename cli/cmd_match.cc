@@ -28,7 +28,7 @@ namespace {
 constexpr char kUsage[] =
     "usage: mocapdb match DB --after KEY@FRAME [--query EXPR] [--k K]\n"
     "                        [--exclude-near N] [--end-margin N] [--bias X]\n"
-    "                        [--budget-us T] [--rerank dtw] [--window N] [--json]\n"
+    "                        [--budget T] [--rerank dtw]   [--window N] [--json]\n"
     "                        [--explain]\n"
     "\n"
     "Searches every frame of DB for the K whose pose features (spec/features.md)\n"
@@ -44,7 +44,8 @@ constexpr char kUsage[] =
     "  --end-margin N     leave out the last N complete frames of every motion\n"
     "                     (default 0)\n"
     "  --bias X           lower the cost of frame FRAME+1 of KEY (continuing) by X\n"
-    "  --budget-us T      stop after T microseconds with the best so far (flagged)\n"
+    "  --budget T         stop after T (500us, 2ms, 1.5s) with the best so far\n"
+    "                     (flagged); --budget-us T is the old spelling\n"
     "  --rerank dtw       order the K matches by the DTW distance of the WINDOW\n"
     "                     frames before FRAME to the WINDOW frames from each match\n"
     "  --window N         frames DTW compares (default 10)\n"
@@ -81,7 +82,8 @@ void PrintCostTable(const CostBreakdown& parts) {
 
 int RunMatch(const std::vector<std::string>& argv) {
   Args args({"json", "explain"}, {"after", "query", "k", "exclude-near", "end-margin", "bias",
-                                  "budget-us", "rerank", "window"});
+                                  "budget", "rerank", "window"});
+  args.Rename("budget-us", "budget", "us");
   if (auto exit = ParseArgsOrExit("match", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("match", "expected DB");
   if (!args.Has("after")) return UsageError("match", "--after KEY@FRAME is required");
@@ -109,11 +111,11 @@ int RunMatch(const std::vector<std::string>& argv) {
     if (!checked.ok()) return UsageError("match", std::string(checked.message()));
     options.continuation_bias = static_cast<float>(*value);
   }
-  if (auto budget = args.Value("budget-us")) {
-    auto value = ParseUnsigned(*budget, "--budget-us");
+  if (auto budget = args.Value("budget")) {
+    auto value = ParseDuration(*budget, "--budget");
     if (!value.ok()) return UsageError("match", std::string(value.status().message()));
     // Saturated: above 2^63 - 1 the signed count would turn negative.
-    options.budget = std::chrono::microseconds(std::min<uint64_t>(*value, INT64_MAX));
+    options.budget = std::chrono::microseconds(WholeMicroseconds(*value));
   }
 
   auto db = OpenForReading("match", args.positional()[0]);
@@ -205,7 +207,7 @@ int RunMatch(const std::vector<std::string>& argv) {
   }
   if (ranked.empty()) {
     std::fprintf(stderr, "mocapdb match: no frame found: %s\n",
-                 result->budget_exhausted ? "--budget-us ran out before any frame was evaluated"
+                 result->budget_exhausted ? "--budget ran out before any frame was evaluated"
                  : result->candidate_frames == 0
                      ? "no candidate frame is left after the query, --exclude-near and --end-margin"
                      : "no candidate frame could be scored");

@@ -20,7 +20,7 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: mocapdb query DB 'EXPR' [--lazy] [--limit N] [--json] [--max-memory MIB]\n"
-    "                     [--timeout SECONDS]\n"
+    "                     [--budget T]\n"
     "\n"
     "Prints the segments of annotated motions where EXPR holds (spec/phase-query.md),\n"
     "ordered by motion key, then start time. Examples:\n"
@@ -39,7 +39,8 @@ constexpr char kUsage[] =
     "             motion or after it\n"
     "  --max-memory MIB  the most memory the hits of one motion may take while they\n"
     "             are computed (default 512); a query that needs more fails\n"
-    "  --timeout SECONDS  the most time evaluation may take (default: no limit)\n"
+    "  --budget T the most time evaluation may take: 500us, 2ms, 1.5s (default:\n"
+    "             no limit); --timeout SECONDS is the old spelling\n"
     "  --json     one JSON object per line: key, start_ms, end_ms, start_frame,\n"
     "             end_frame (null without raw data), damaged (true when the\n"
     "             motion's raw data is damaged: frames unknown), phases\n"
@@ -50,7 +51,7 @@ constexpr char kUsage[] =
     "Exit status: 0 on success (also with no hits), 1 if the database cannot be read,\n"
     "EXPR is wrong (the message points at the column and suggests the nearest\n"
     "name), a hit's raw data is damaged, or evaluation passes --max-memory or\n"
-    "--timeout (the hits printed before stay valid), 2 on a usage error.\n";
+    "--budget (the hits printed before stay valid), 2 on a usage error.\n";
 
 void PrintJson(const QueryHit& hit) {
   JsonWriter json;
@@ -84,18 +85,19 @@ Result<QueryBudget> ParseBudget(const Args& args) {
     }
     budget.max_memory_bytes = static_cast<size_t>(mib << 20);
   }
-  if (const auto text = args.Value("timeout")) {
-    MOCAPDB_ASSIGN_OR_RETURN(const double seconds, ParseDouble(*text, "--timeout"));
-    if (!(seconds > 0) || seconds > 1e6) {
-      return Status::InvalidArgument("--timeout: expected more than 0 and at most 1e6 seconds");
+  if (const auto text = args.Value("budget")) {
+    MOCAPDB_ASSIGN_OR_RETURN(const Microseconds time, ParseDuration(*text, "--budget"));
+    if (!(time.count() > 0) || time.count() > 1e12) {
+      return Status::InvalidArgument("--budget: expected more than 0 and at most 1e6 s");
     }
-    budget.max_time = std::chrono::nanoseconds(static_cast<int64_t>(seconds * 1e9));
+    budget.max_time = std::chrono::nanoseconds(static_cast<int64_t>(time.count() * 1e3));
   }
   return budget;
 }
 
 int RunQuery(const std::vector<std::string>& argv) {
-  Args args({"lazy", "json"}, {"limit", "max-memory", "timeout"});
+  Args args({"lazy", "json"}, {"limit", "max-memory", "budget"});
+  args.Rename("timeout", "budget", "s");
   if (auto exit = ParseArgsOrExit("query", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 2) return UsageError("query", "expected DB and EXPR");
   size_t limit = SIZE_MAX;

@@ -27,8 +27,8 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: mocapdb select DB --after KEY[@FRAME] --query 'EXPR' [--threshold X]\n"
-    "                         [--window N] [--pick first|best|k=K] [--band R]\n"
-    "                         [--budget-us T] [--json]\n"
+    "                         [--window N] [--pick first|best] [--k K] [--band R]\n"
+    "                         [--budget T] [--json]\n"
     "\n"
     "Chooses, among the segments the phase query EXPR returns (in query order), one\n"
     "that continues the current motion well: the DTW distance between the last N\n"
@@ -45,14 +45,17 @@ constexpr char kUsage[] =
     "                       (default: no threshold)\n"
     "  --window N           frames compared on each side (default 10)\n"
     "  --pick P             first (the paper's algorithm: the first candidate under\n"
-    "                       the threshold), best (the minimum over all candidates) or\n"
-    "                       k=K (the K nearest). Default: first with --threshold,\n"
-    "                       best without (as synthesize, the HTTP API and Python);\n"
-    "                       the text output says which. --mode is the old spelling\n"
+    "                       the threshold) or best (the minimum over all candidates).\n"
+    "                       Default: first with --threshold, best without (as\n"
+    "                       synthesize, the HTTP API and Python); the text output\n"
+    "                       says which. --mode is the old spelling\n"
+    "  --k K                the K nearest (best is K = 1); --pick k=K is the old\n"
+    "                       spelling\n"
     "  --band R             Sakoe-Chiba band radius in frames (default: none)\n"
-    "  --budget-us T        stop after T microseconds with the best found so far\n"
+    "  --budget T           stop after T (500us, 2ms, 1.5s) with the best found so\n"
+    "                       far; --budget-us T is the old spelling\n"
     "  --json               print {key, start_frame, end_frame, distance, iterations,\n"
-    "                       time_us: {query, dtw, get}, ...} (with k=K also choices)\n"
+    "                       time_us: {query, dtw, get}, ...} (with --k also choices)\n"
     "\n"
     "Exit status: 0 when a candidate was chosen, 1 when none qualified or on an\n"
     "error (bad database, unknown key, bad query), 2 on a usage error.\n";
@@ -80,19 +83,21 @@ std::string SkipReasons(const SelectionReport& report) {
 
 // Which rule chose, and whether it was asked for: the default differs with
 // --threshold, and "first" and "best" can be far apart on the same query.
-std::string PickLine(const SelectOptions& options, bool asked) {
+std::string PickLine(const SelectOptions& options, const char* asked) {
   std::string line = "pick ";
   line += options.mode == SelectMode::kFirst  ? "first"
           : options.mode == SelectMode::kBest ? "best"
                                               : "k=" + std::to_string(options.k);
-  if (asked) return line + " (--pick)";
+  if (asked) return line + " (" + asked + ")";
   return line + (options.mode == SelectMode::kFirst
                      ? " (the default with --threshold: the paper's first candidate under it)"
                      : " (the default without --threshold: the nearest candidate; --pick first "
                        "takes the query's first hit)");
 }
 
-void PrintText(const SelectionReport& report, const SelectOptions& options, bool pick_asked) {
+// `pick_asked` is the option that asked for the rule, or nullptr for the default.
+void PrintText(const SelectionReport& report, const SelectOptions& options,
+               const char* pick_asked) {
   for (const Choice& choice : report.choices) {
     std::printf("%s frames %u:%u distance %.6g%s (candidate %llu)\n", Printable(choice.key).c_str(),
                 choice.start_frame, choice.end_frame, choice.distance,
@@ -110,9 +115,14 @@ void PrintText(const SelectionReport& report, const SelectOptions& options, bool
 }
 
 int RunSelect(const std::vector<std::string>& argv) {
-  Args args({"json"}, {"after", "query", "threshold", "window", "pick", "band", "budget-us"});
-  args.Rename("mode", "pick");
+  Args args({"json"}, {"after", "query", "threshold", "window", "pick", "k", "band", "budget"});
+  DeclareSelectRenames(&args);
   if (auto exit = ParseArgsOrExit("select", kUsage, argv, &args)) return *exit;
+  if (args.Value("pick").value_or("").starts_with("k=")) {
+    std::fprintf(stderr,
+                 "mocapdb select: warning: --pick k=K is now --k K (the old spelling will be "
+                 "removed)\n");
+  }
   if (args.positional().size() != 1) return UsageError("select", "expected DB");
   if (!args.Has("after") || !args.Has("query")) {
     return UsageError("select", "--after and --query are required");
@@ -156,7 +166,7 @@ int RunSelect(const std::vector<std::string>& argv) {
   if (args.Has("json")) {
     std::printf("%s\n", ReportJson(*report, options).c_str());
   } else {
-    PrintText(*report, options, args.Has("pick"));
+    PrintText(*report, options, args.Has("k") ? "--k" : args.Has("pick") ? "--pick" : nullptr);
   }
   if (report->choices.empty()) {
     return Fail("select", Status::NotFound("no candidate qualified (" +

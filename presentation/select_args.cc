@@ -22,6 +22,18 @@ Status ParseSelectOptions(const Args& args, SelectOptions* options) {
   } else {
     options->mode = DefaultSelectMode(options->threshold);
   }
+  if (auto text = args.Value("k")) {
+    // The K nearest: `best` is K = 1, and `first` stops at one.
+    if (args.Value("pick").value_or("best") != "best") {
+      return Status::InvalidArgument("--k goes with --pick best (the K nearest) or alone");
+    }
+    MOCAPDB_ASSIGN_OR_RETURN(uint64_t k, ParseUnsigned(*text, "--k"));
+    if (k == 0 || k > std::numeric_limits<uint32_t>::max()) {
+      return Status::InvalidArgument("--k must be between 1 and 2^32 - 1");
+    }
+    options->mode = SelectMode::kKBest;
+    options->k = static_cast<uint32_t>(k);
+  }
   if (auto text = args.Value("band")) {
     MOCAPDB_ASSIGN_OR_RETURN(uint64_t band, ParseUnsigned(*text, "--band"));
     if (band > std::numeric_limits<uint32_t>::max()) {
@@ -29,11 +41,16 @@ Status ParseSelectOptions(const Args& args, SelectOptions* options) {
     }
     options->dtw.band_radius = static_cast<uint32_t>(band);
   }
-  if (auto text = args.Value("budget-us")) {
-    MOCAPDB_ASSIGN_OR_RETURN(uint64_t budget, ParseUnsigned(*text, "--budget-us"));
-    options->budget_us = budget;
+  if (auto text = args.Value("budget")) {
+    MOCAPDB_ASSIGN_OR_RETURN(Microseconds budget, ParseDuration(*text, "--budget"));
+    options->budget_us = WholeMicroseconds(budget);
   }
   return options->Validate();
+}
+
+void DeclareSelectRenames(Args* args) {
+  args->Rename("mode", "pick");
+  args->Rename("budget-us", "budget", "us");
 }
 
 Result<MotionPoint> ParseMotionPoint(const std::string& text) {

@@ -11,9 +11,12 @@
 
 namespace mocapdb::cli {
 
-// Reads --threshold, --window, --pick, --band and --budget-us (those present)
-// into *options; errors name the option.
+// Reads --threshold, --window, --pick, --k, --band and --budget (those
+// present) into *options; errors name the option. The caller declares the old
+// spellings with DeclareSelectRenames.
 Status ParseSelectOptions(const Args& args, SelectOptions* options);
+// --mode for --pick and --budget-us T for --budget Tus (spec/cli.md, "Renamed").
+void DeclareSelectRenames(Args* args);
 
 // "KEY" or "KEY@FRAME" (the last '@' followed by digits only marks the frame).
 struct MotionPoint {

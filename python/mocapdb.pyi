@@ -305,13 +305,15 @@ class Database:
         query: str,
         *,
         end_frame: Optional[int] = None,
-        mode: Optional[str] = None,
+        pick: Optional[str] = None,
+        k: Optional[int] = None,
         threshold: float = ...,
         window: int = 10,
         budget_us: Optional[int] = None,
         band: Optional[int] = None,
         joints: _Joints = None,
         fetch: bool = True,
+        mode: Optional[str] = None,
     ) -> SelectionReport:
         """Algorithm 1: the candidate of `query` that best continues motion `after`."""
     def sampler(

@@ -63,12 +63,35 @@ SelectOptions OptionsOf(const std::optional<std::string>& mode, double threshold
   return options;
 }
 
+// The rule `pick` and `k` ask for as ParseSelectMode's text ("first", "best",
+// "k=K"), with `mode`, the old spelling of `pick` (spec/python.md, "Renamed"),
+// still read after a DeprecationWarning; nullopt for the default.
+std::optional<std::string> PickOf(std::optional<std::string> pick,
+                                  const std::optional<std::string>& mode,
+                                  std::optional<uint32_t> k) {
+  if (mode) {
+    if (pick) throw py::value_error("give pick= alone (mode= is its old spelling)");
+    if (PyErr_WarnEx(PyExc_DeprecationWarning, "mode= is now pick= (and mode='k=K' is k=K)", 1) !=
+        0) {
+      throw py::error_already_set();
+    }
+    pick = mode;
+  }
+  if (!k) return pick;
+  if (pick.value_or("best") != "best") {
+    throw py::value_error("k= goes with pick='best' (the k nearest) or alone");
+  }
+  return "k=" + std::to_string(*k);
+}
+
 PyReport Select(const py::object& database, const std::string& after, const std::string& text,
-                std::optional<uint32_t> end_frame, const std::optional<std::string>& mode,
-                double threshold, uint32_t window, std::optional<uint64_t> budget_us,
-                std::optional<uint32_t> band, const py::object& joints, bool fetch) {
+                std::optional<uint32_t> end_frame, const std::optional<std::string>& pick,
+                std::optional<uint32_t> k, double threshold, uint32_t window,
+                std::optional<uint64_t> budget_us, std::optional<uint32_t> band,
+                const py::object& joints, bool fetch, const std::optional<std::string>& mode) {
   DatabaseHandle handle = HandleOf(database);
-  SelectOptions options = OptionsOf(mode, threshold, window, budget_us, band, fetch);
+  SelectOptions options =
+      OptionsOf(PickOf(pick, mode, k), threshold, window, budget_us, band, fetch);
   std::vector<uint32_t> metric_joints;
   if (!joints.is_none()) {
     std::shared_lock lock(handle->lock);
@@ -153,15 +176,16 @@ void BindSelect(py::module_& m) {
   py::object database = m.attr("Database");
   database.attr("select") = py::cpp_function(
       &Select, py::name("select"), py::is_method(database), py::arg("after"), py::arg("query"),
-      py::kw_only(), py::arg("end_frame") = py::none(), py::arg("mode") = py::none(),
-      py::arg("threshold") = std::numeric_limits<double>::infinity(), py::arg("window") = 10,
-      py::arg("budget_us") = py::none(), py::arg("band") = py::none(),
-      py::arg("joints") = py::none(), py::arg("fetch") = true,
+      py::kw_only(), py::arg("end_frame") = py::none(), py::arg("pick") = py::none(),
+      py::arg("k") = py::none(), py::arg("threshold") = std::numeric_limits<double>::infinity(),
+      py::arg("window") = 10, py::arg("budget_us") = py::none(), py::arg("band") = py::none(),
+      py::arg("joints") = py::none(), py::arg("fetch") = true, py::arg("mode") = py::none(),
       "Algorithm 1: the candidate of PhaseQuery `query` that best continues motion `after` "
       "(its last `window` frames before `end_frame`, default its end), by DTW over the "
-      "quaternions of `joints` (default all). mode: 'first' (the paper: the first under "
-      "`threshold`), 'best', or 'k=K'; by default first with a threshold, best without, as "
-      "`mocapdb select`. budget_us stops after that many microseconds; band is a "
+      "quaternions of `joints` (default all). pick: 'first' (the paper: the first under "
+      "`threshold`) or 'best'; k=K the K nearest; by default first with a threshold, best "
+      "without, as `mocapdb select`. mode= is the old spelling of pick= (mode='k=K' of k=K). "
+      "budget_us stops after that many microseconds; band is a "
       "Sakoe-Chiba radius. fetch=True copies the chosen frames into Choice.rotations. "
       "Releases the GIL.");
 }

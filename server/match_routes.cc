@@ -35,6 +35,16 @@ Result<uint64_t> UnsignedParam(const RequestTarget& target, const char* name, ui
   return value;
 }
 
+// The search's time budget in microseconds: `budget` (500us, 2ms, 1.5s), or
+// `budget_us`, its old spelling, or `fallback` without either.
+Result<uint64_t> BudgetParam(const RequestTarget& target, uint64_t fallback) {
+  if (const std::optional<std::string> text = target.Param("budget")) {
+    MOCAPDB_ASSIGN_OR_RETURN(cli::Microseconds budget, cli::ParseDuration(*text, "budget"));
+    return cli::WholeMicroseconds(budget);
+  }
+  return UnsignedParam(target, "budget_us", fallback, UINT64_MAX);
+}
+
 // PoseSearchOptions from the request, except the query vector.
 Status ParseMatchOptions(const Catalog& catalog, const ServerLimits& limits,
                          const RequestTarget& target, const cli::MotionPoint& after,
@@ -44,8 +54,7 @@ Status ParseMatchOptions(const Catalog& catalog, const ServerLimits& limits,
   MOCAPDB_ASSIGN_OR_RETURN(uint64_t near, UnsignedParam(target, "exclude_near", 10, UINT32_MAX));
   MOCAPDB_ASSIGN_OR_RETURN(uint64_t margin, UnsignedParam(target, "end_margin", 0, UINT32_MAX));
   const uint64_t limit_us = static_cast<uint64_t>(limits.max_match_time.count());
-  MOCAPDB_ASSIGN_OR_RETURN(uint64_t budget_us,
-                           UnsignedParam(target, "budget_us", limit_us, UINT64_MAX));
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t budget_us, BudgetParam(target, limit_us));
   options->k = k;
   options->end_margin = static_cast<uint32_t>(margin);
   // Never longer than the server allows: a bigger budget is cut, not refused.

@@ -18,19 +18,27 @@
 namespace mocapdb::server::internal {
 namespace {
 
+// `query`, or `q`, its old spelling (spec/http.md, "Renamed").
+std::optional<std::string> QueryParam(const RequestTarget& target) {
+  std::optional<std::string> text = target.Param("query");
+  return text ? text : target.Param("q");
+}
+
 Result<PhaseQuery> ParseQueryParam(const Catalog& catalog, const RequestTarget& target) {
-  const std::optional<std::string> text = target.Param("q");
-  if (!text) return Status::InvalidArgument("the parameter 'q' (a phase query) is required");
+  const std::optional<std::string> text = QueryParam(target);
+  if (!text) return Status::InvalidArgument("the parameter 'query' (a phase query) is required");
   return PhaseQuery::Parse(*text, catalog.index());
 }
 
 // The parameters of /api/select as `mocapdb select` options, so that the same
-// parser checks them and its errors name the same options.
+// parser checks them and its errors name the same options. The old spellings
+// (q, mode, budget_us) come first, so that the new ones win when both are given.
 std::vector<std::string> SelectArguments(const RequestTarget& target) {
   static constexpr std::pair<const char*, const char*> kNames[] = {
-      {"after", "--after"},        {"q", "--query"},   {"threshold", "--threshold"},
-      {"window", "--window"},      {"mode", "--pick"}, {"band", "--band"},
-      {"budget_us", "--budget-us"}};
+      {"q", "--query"},       {"mode", "--pick"},    {"budget_us", "--budget-us"},
+      {"after", "--after"},   {"query", "--query"},  {"threshold", "--threshold"},
+      {"window", "--window"}, {"pick", "--pick"},    {"k", "--k"},
+      {"band", "--band"},     {"budget", "--budget"}};
   std::vector<std::string> argv;
   for (const auto& [param, option] : kNames) {
     if (auto value = target.Param(param)) {
@@ -83,7 +91,8 @@ Response Query(const Catalog& catalog, const ServerLimits& limits, const Request
 }
 
 Response Select(const Catalog& catalog, const ServerLimits& limits, const RequestTarget& target) {
-  cli::Args args({}, {"after", "query", "threshold", "window", "pick", "band", "budget-us"});
+  cli::Args args({}, {"after", "query", "threshold", "window", "pick", "k", "band", "budget"});
+  cli::DeclareSelectRenames(&args);
   if (Status parsed = args.Parse(SelectArguments(target)); !parsed.ok()) {
     return ErrorResponse(parsed);
   }
@@ -93,7 +102,8 @@ Response Select(const Catalog& catalog, const ServerLimits& limits, const Reques
         Status::InvalidArgument("include_own '" + *include_own + "': expected 0 or 1"));
   }
   if (!args.Has("after") || !args.Has("query")) {
-    return ErrorResponse(Status::InvalidArgument("the parameters 'after' and 'q' are required"));
+    return ErrorResponse(
+        Status::InvalidArgument("the parameters 'after' and 'query' are required"));
   }
   SelectOptions options;
   if (Status status = cli::ParseSelectOptions(args, &options); !status.ok()) {

@@ -75,7 +75,7 @@ mocapdb_test_dir(synthesis mocapdb_synthesis mocapdb_memory_store_test_support
                  mocapdb_generated_corpus)
 mocapdb_test_dir(evaluation mocapdb_evaluation mocapdb_generated_corpus)
 mocapdb_test_dir(generated_corpus mocapdb_generated_corpus)
-mocapdb_test_dir(cli mocapdb mocapdb_generated_corpus)
+mocapdb_test_dir(cli mocapdb mocapdb_presentation mocapdb_generated_corpus)
 mocapdb_test_dir(reliability mocapdb mocapdb_database_test_support)
 mocapdb_test_dir(server mocapdb_server mocapdb_generated_corpus)
 mocapdb_test_dir(interchange mocapdb mocapdb_generated_corpus)

@@ -22,7 +22,7 @@ export class QueryPanel {
     this.status.classList.remove("error");
     this.status.textContent = "querying...";
     try {
-      const result = await getJson("/api/query", { q: text });
+      const result = await getJson("/api/query", { query: text });
       this.hits = result.hits;
       this.status.textContent =
           `${result.count} hit${result.count === 1 ? "" : "s"}${result.truncated ? " (cut)" : ""}`;
@@ -37,7 +37,7 @@ export class QueryPanel {
 
   item(hit) {
     const li = document.createElement("li");
-    const frames = hit.start_frame === null ? "no frames" : `frames ${hit.start_frame}-${hit.end_frame}`;
+    const frames = hit.start_frame === null ? "no frames" : `frames ${hit.start_frame}:${hit.end_frame}`;
     const phases = hit.phases.map((p) => `${p.channel}=${p.value}`).join(" ");
     li.textContent = `${hit.key}  ${(hit.start_ms / 1000).toFixed(2)}-${(hit.end_ms / 1000).toFixed(2)} s  ${frames}  ${phases}`;
     li.addEventListener("click", () => this.onJump(hit.key, hit.start_frame ?? 0, hit));

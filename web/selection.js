@@ -25,7 +25,7 @@ export class SelectionView {
     this.status.textContent = "selecting...";
     try {
       const after = `${current.key}@${Math.max(1, current.frame)}`;
-      const report = await getJson("/api/select", { after, q: queryText, mode,
+      const report = await getJson("/api/select", { after, query: queryText, pick: mode,
                                                       include_own: includeOwn ? 1 : 0 });
       if (report.key === null) {
         this.status.textContent = `no candidate qualified (${report.iterations} compared)`;
@@ -41,8 +41,8 @@ export class SelectionView {
       ]);
       this.show(a, b, window);
       this.status.textContent =
-          `${current.key} [${currentRange[0]}, ${currentRange[1]}) -> ${report.key} ` +
-          `[${report.start_frame}, ${report.end_frame})  DTW distance ${report.distance.toFixed(4)}` +
+          `${current.key} frames ${currentRange[0]}:${currentRange[1]} -> ${report.key} ` +
+          `frames ${report.start_frame}:${report.end_frame}  DTW distance ${report.distance.toFixed(4)}` +
           `  (${report.iterations} candidate${report.iterations === 1 ? "" : "s"}, ${report.mode})`;
       return report;
     } catch (error) {

@@ -81,13 +81,13 @@ export class Timeline {
   }
 
   // A synthesized result's sidecar (/api/results): a lane of its source
-  // segments (KEY@START-END, colored by source motion) and a lane of its
+  // segments (KEY frames START:END, colored by source motion) and a lane of its
   // transition marks. onOpenSource(key, frame) is called on a double click.
   showSources(result, onOpenSource) {
     const msOf = (frame) => frame * result.frame_time * 1000;
     const sources = this.addLane("sources", "source-lane");
     for (const s of result.segments) {
-      const label = `${s.key}@${s.source_start}-${s.source_end}`;
+      const label = `${s.key} frames ${s.source_start}:${s.source_end}`;
       const segment = this.addSegment(sources, msOf(s.output_start), msOf(s.output_end), label,
                                       colorOf(s.key, this.colors));
       segment.dataset.key = s.key;

@@ -231,15 +231,15 @@ def grouped(ranked, window, k):
 
 
 def check_not_own(check, status, key):
-    """The selection status 'KEY [a, b) -> CHOSEN [c, d) ...' chose no segment of
-    KEY overlapping [b - (b - a), b + (b - a)), the current motion's own."""
+    """The selection status 'KEY frames a:b -> CHOSEN frames c:d ...' chose no
+    segment of KEY overlapping frames b - (b - a) to b + (b - a), the current
+    motion's own."""
     before, after = status.split(" -> ")
-    current = before.split(" [")[1].rstrip(")").split(", ")
-    a, b = int(current[0]), int(current[1])
-    chosen_key, chosen = after.split(" [")[0], after.split(" [")[1].split(")")[0].split(", ")
-    c, d = int(chosen[0]), int(chosen[1])
+    a, b = (int(f) for f in before.split(" frames ")[1].split(":"))
+    chosen_key, chosen = after.split(" frames ", 1)
+    c, d = (int(f) for f in chosen.split()[0].split(":"))
     own = chosen_key == key and c < b + (b - a) and d > a
-    check(not own, f"the selection is not the motion's own segment: {chosen_key} [{c}, {d})")
+    check(not own, f"the selection is not the motion's own segment: {chosen_key} frames {c}:{d}")
 
 
 COMPARE = (0xF2, 0x8E, 0x2B)  # web/compare.js COMPARE_COLOR

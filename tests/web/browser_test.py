@@ -332,7 +332,7 @@ def main():
                      "window.mocapdbPage.result === 'synth.bvh'", "the result page")
             labels = devtools.evaluate(
                 "[...document.querySelectorAll('.source-lane .segment')].map(e => e.textContent)")
-            want_labels = [f"{g['key']}@{g['source'][0]}-{g['source'][1]}" for g in sidecar["segments"]]
+            want_labels = [f"{g['key']} frames {g['source'][0]}:{g['source'][1]}" for g in sidecar["segments"]]
             check(labels == want_labels and len(labels) >= 2,
                   f"one source segment per sidecar segment: {labels} (want {want_labels})")
             marks = devtools.evaluate(
