@@ -213,7 +213,7 @@ Response FramesResponse(FrameRange range, uint32_t joints, std::span<const Quat>
     }
   }
   response.headers.emplace_back("X-Mocapdb-Frames",
-                                std::to_string(range.begin) + "-" + std::to_string(range.end));
+                                std::to_string(range.begin) + ":" + std::to_string(range.end));
   response.headers.emplace_back("X-Mocapdb-Joints", std::to_string(joints));
   return response;
 }

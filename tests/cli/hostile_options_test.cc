@@ -97,15 +97,20 @@ TEST_F(HostileOptions, BiasesThatAreNotFiniteOrHugeAreUsageErrors) {
 }
 
 TEST_F(HostileOptions, TheLargestBudgetIsNoLimitAndEmptyResultsSayWhy) {
-  auto unlimited = Match({"--budget-us", "18446744073709551615", "--k", "2"});
-  EXPECT_EQ(unlimited.exit_code, 0) << unlimited.err;
-  EXPECT_NE(unlimited.out.find("synth_000"), std::string::npos) << unlimited.out;
-  EXPECT_EQ(unlimited.out.find("budget exhausted"), std::string::npos) << unlimited.out;
+  // The old spelling in microseconds and the new one with its unit, each at its largest.
+  for (std::vector<std::string> largest :
+       {std::vector<std::string>{"--budget-us", "18446744073709551615"},
+        std::vector<std::string>{"--budget", "1e300s"}}) {
+    largest.insert(largest.end(), {"--k", "2"});
+    auto unlimited = Match(largest);
+    EXPECT_EQ(unlimited.exit_code, 0) << unlimited.err;
+    EXPECT_NE(unlimited.out.find("synth_000"), std::string::npos) << unlimited.out;
+    EXPECT_EQ(unlimited.out.find("budget exhausted"), std::string::npos) << unlimited.out;
+  }
 
-  auto no_time = Match({"--budget-us", "0"});
+  auto no_time = Match({"--budget", "0us"});
   EXPECT_EQ(no_time.exit_code, 1);
-  EXPECT_NE(no_time.err.find("no frame found: --budget-us ran out"), std::string::npos)
-      << no_time.err;
+  EXPECT_NE(no_time.err.find("no frame found: --budget ran out"), std::string::npos) << no_time.err;
   auto no_candidate = Match({"--end-margin", "4294967295", "--json"});
   EXPECT_EQ(no_candidate.exit_code, 1);
   EXPECT_NE(no_candidate.err.find("no frame found: no candidate frame is left"), std::string::npos)

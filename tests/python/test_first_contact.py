@@ -44,7 +44,7 @@ def test_reports_print_what_they_found(tmp_path, corpus, corpus_keys):
 
 def test_select_defaults_to_best_without_a_threshold_and_first_with_one(db, corpus_keys):
     query = "Dribble=ForwardD"
-    best = db.select(corpus_keys[0], query, mode="best").choices[0]
+    best = db.select(corpus_keys[0], query, pick="best").choices[0]
     assert db.select(corpus_keys[0], query).choices[0].distance == best.distance
     huge = db.select(corpus_keys[0], query, threshold=1e9)
     assert huge.choices[0].iteration == 1 and huge.iterations == 1

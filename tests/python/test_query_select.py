@@ -68,14 +68,14 @@ def test_select_modes(db, corpus_keys):
     assert choice.rotations.shape == (choice.end_frame - choice.start_frame, 38, 4) or \
         choice.rotations.shape[0] == choice.end_frame - choice.start_frame
     assert set(first.times) == {"query_us", "dtw_us", "get_us"}
-    best = db.select(after, QUERY, mode="best", fetch=False)
+    best = db.select(after, QUERY, pick="best", fetch=False)
     assert best.choices[0].rotations is None
     assert best.choices[0].distance <= choice.distance
     assert best.iterations == len(db.query(QUERY))
-    kbest = db.select(after, QUERY, mode="k=3", fetch=False)
+    kbest = db.select(after, QUERY, k=3, fetch=False)
     distances = [c.distance for c in kbest.choices]
     assert distances == sorted(distances) and distances[0] == best.choices[0].distance
-    subset = db.select(after, QUERY, mode="best", joints=[0, 1, 2], window=5, band=2)
+    subset = db.select(after, QUERY, pick="best", joints=[0, 1, 2], window=5, band=2)
     assert len(subset.choices) == 1
     strict = db.select(after, QUERY, threshold=0.0)
     assert all(not c.under_threshold for c in strict.choices)
@@ -83,7 +83,7 @@ def test_select_modes(db, corpus_keys):
 
 def test_select_bad_arguments_raise(db, corpus_keys):
     with pytest.raises(mocapdb.InvalidArgumentError):
-        db.select(corpus_keys[0], QUERY, mode="worst")
+        db.select(corpus_keys[0], QUERY, pick="worst")
     with pytest.raises(mocapdb.InvalidArgumentError):
         db.select(corpus_keys[0], QUERY, window=0)
     with pytest.raises(mocapdb.NotFoundError):
@@ -92,3 +92,17 @@ def test_select_bad_arguments_raise(db, corpus_keys):
         db.select(corpus_keys[0], "Nope=Nothing")
     with pytest.raises(IndexError):
         db.select(corpus_keys[0], QUERY, joints=[99])
+
+
+def test_select_reads_the_old_mode_spelling_after_a_warning(db, corpus_keys):
+    """spec/python.md: mode= is the old spelling of pick= (and mode='k=K' of k=K)."""
+    after = corpus_keys[0]
+    with pytest.warns(DeprecationWarning, match="mode= is now pick="):
+        old = db.select(after, QUERY, mode="k=3", fetch=False)
+    new = db.select(after, QUERY, k=3, fetch=False)
+    assert [(c.key, c.start_frame, c.distance) for c in old.choices] == \
+        [(c.key, c.start_frame, c.distance) for c in new.choices]
+    with pytest.raises(ValueError):
+        db.select(after, QUERY, pick="best", mode="best")
+    with pytest.raises(ValueError):
+        db.select(after, QUERY, pick="first", k=2)

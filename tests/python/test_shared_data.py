@@ -40,5 +40,5 @@ def test_subject_6_query_and_select(cmu_db):
     with mocapdb.open(cmu_db) as db:
         hits = db.query("Dribble=ForwardD & Hand=Rhand")
         assert hits and all(h.key.startswith("006_") and h.start_frame is not None for h in hits)
-        report = db.select("006_01", "Dribble=ForwardD & Hand=Rhand", mode="best", fetch=False)
+        report = db.select("006_01", "Dribble=ForwardD & Hand=Rhand", pick="best", fetch=False)
         assert report.choices and report.iterations == len(hits)

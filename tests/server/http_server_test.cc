@@ -189,6 +189,50 @@ TEST_F(ServerTest, SelectIsTheSelectCommandsJson) {
   EXPECT_EQ(HttpGet(port(), "/api/select?after=synth_0001&q=Nope%3DX").status, 400u);
 }
 
+// spec/http.md, "Renamed": query=, pick= and budget= are the command's names;
+// q=, mode= and budget_us= still read the same.
+TEST_F(ServerTest, TheOldParameterNamesReadAsTheNewOnes) {
+  const std::string query = UrlEncode("Dribble=ForwardD");
+  HttpReply hits = HttpGet(port(), "/api/query?query=" + query);
+  ASSERT_EQ(hits.status, 200u) << hits.body;
+  EXPECT_EQ(HttpGet(port(), "/api/query?q=" + query).body, hits.body);
+  EXPECT_NE(HttpGet(port(), "/api/query").body.find("the parameter 'query'"), std::string::npos);
+
+  const std::string select = "/api/select?after=synth_0001%40120&include_own=1&query=" + query;
+  HttpReply picked = HttpGet(port(), select + "&pick=best");
+  ASSERT_EQ(picked.status, 200u) << picked.body;
+  HttpReply old =
+      HttpGet(port(), "/api/select?after=synth_0001%40120&include_own=1&mode=best&q=" + query +
+                          "&budget_us=1000000000");
+  ASSERT_EQ(old.status, 200u) << old.body;
+  const size_t times = picked.body.find("\"time_us\"");
+  EXPECT_EQ(old.body.substr(0, times), picked.body.substr(0, times));
+
+  CommandResult command = RunMocapdb({"select", db_->string(), "--after", "synth_0001@120",
+                                      "--query", "Dribble=ForwardD", "--k", "3", "--json"});
+  ASSERT_EQ(command.exit_code, 0) << command.err;
+  HttpReply three = HttpGet(port(), select + "&k=3&budget=1000s");
+  ASSERT_EQ(three.status, 200u) << three.body;
+  const size_t command_times = command.out.find("\"time_us\"");
+  EXPECT_EQ(three.body.substr(0, command_times), command.out.substr(0, command_times));
+  HttpReply no_unit = HttpGet(port(), select + "&budget=5");
+  EXPECT_EQ(no_unit.status, 400u);
+  EXPECT_NE(no_unit.body.find("--budget '5': expected a duration with its unit"), std::string::npos)
+      << no_unit.body;
+}
+
+TEST_F(ServerTest, MatchTakesABudgetWithItsUnit) {
+  HttpReply ample = HttpGet(port(), "/api/match?after=synth_0001%4060&k=2&budget=1.5s");
+  ASSERT_EQ(ample.status, 200u) << ample.body;
+  EXPECT_NE(ample.body.find("\"budget_exhausted\":false"), std::string::npos) << ample.body;
+  HttpReply none = HttpGet(port(), "/api/match?after=synth_0001%4060&k=2&budget=0us");
+  EXPECT_NE(none.body.find("\"budget_exhausted\":true"), std::string::npos) << none.body;
+  HttpReply no_unit = HttpGet(port(), "/api/match?after=synth_0001%4060&budget=500");
+  EXPECT_EQ(no_unit.status, 400u);
+  EXPECT_NE(no_unit.body.find("budget '500': expected a duration"), std::string::npos)
+      << no_unit.body;
+}
+
 TEST_F(ServerTest, MatchIsTheMatchCommandsJson) {
   CommandResult command = RunMocapdb({"match", db_->string(), "--after", "synth_0001@60", "--query",
                                       "Dribble=ForwardD", "--k", "4", "--json"});
@@ -291,7 +335,7 @@ TEST_F(ServerTest, FramesAreFloat32RootThenQuaternionsPerFrame) {
   HttpReply reply = HttpGet(port(), "/api/frames?key=synth_0004&start=10&end=30");
   ASSERT_EQ(reply.status, 200u) << reply.body;
   EXPECT_EQ(reply.content_type, "application/octet-stream");
-  EXPECT_EQ(reply.message["X-Mocapdb-Frames"], "10-30");
+  EXPECT_EQ(reply.message["X-Mocapdb-Frames"], "10:30");
   EXPECT_EQ(reply.message["X-Mocapdb-Joints"], "31");
   const size_t floats_per_frame = 3 + 4 * 31;
   ASSERT_EQ(reply.body.size(), 20 * floats_per_frame * sizeof(float));
