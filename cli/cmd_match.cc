@@ -28,7 +28,7 @@ namespace {
 constexpr char kUsage[] =
     "usage: mocapdb match DB --after KEY@FRAME [--query EXPR] [--k K]\n"
     "                        [--exclude-near N] [--end-margin N] [--bias X]\n"
-    "                        [--budget T] [--rerank dtw]   [--window N] [--json]\n"
+    "                        [--budget T] [--rerank dtw] [--window N] [--json]\n"
     "                        [--explain]\n"
     "\n"
     "Searches every frame of DB for the K whose pose features (spec/features.md)\n"
