@@ -20,7 +20,7 @@ using testing::ParseJson;
 using testing::RunMocapdb;
 using testing::TempDir;
 
-bool Contains(const std::string& text, const std::string& part) {
+bool Mentions(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
@@ -75,11 +75,11 @@ std::string OptionSpelling::db_;
 TEST_F(OptionSpelling, MatchTakesABudgetWithItsUnitAndTheOldMicroseconds) {
   CommandResult none = Run("match", {"--budget", "0us"});
   EXPECT_EQ(none.exit_code, 1);
-  EXPECT_TRUE(Contains(none.err, "no frame found: --budget ran out")) << none.err;
+  EXPECT_TRUE(Mentions(none.err, "no frame found: --budget ran out")) << none.err;
   CommandResult old = Run("match", {"--budget-us", "0"});
   EXPECT_EQ(old.exit_code, 1);
-  EXPECT_TRUE(Contains(old.err, "warning: --budget-us 0 is now --budget 0us")) << old.err;
-  EXPECT_TRUE(Contains(old.err, "no frame found: --budget ran out")) << old.err;
+  EXPECT_TRUE(Mentions(old.err, "warning: --budget-us 0 is now --budget 0us")) << old.err;
+  EXPECT_TRUE(Mentions(old.err, "no frame found: --budget ran out")) << old.err;
   CommandResult ample = Run("match", {"--budget", "1.5s", "--k", "2", "--json"});
   EXPECT_EQ(ample.exit_code, 0) << ample.err;
   EXPECT_EQ(ParseJson(ample.out)["matches"].size(), 2u);
@@ -91,7 +91,7 @@ TEST_F(OptionSpelling, ABudgetWithoutAUnitIsAUsageErrorNamingTheOption) {
     if (command == "query") extra.insert(extra.begin(), "Dribble=ForwardD");
     CommandResult result = Run(command, extra);
     EXPECT_EQ(result.exit_code, 2) << command;
-    EXPECT_TRUE(Contains(result.err, "--budget '500': expected a duration with its unit"))
+    EXPECT_TRUE(Mentions(result.err, "--budget '500': expected a duration with its unit"))
         << command << ": " << result.err;
   }
 }
@@ -102,24 +102,24 @@ TEST_F(OptionSpelling, QueryTakesABudgetWhereItTookTimeoutSeconds) {
   EXPECT_EQ(budget.exit_code, 0) << budget.err;
   EXPECT_EQ(budget.out, timeout.out);
   EXPECT_EQ(budget.err, "");
-  EXPECT_TRUE(Contains(timeout.err, "warning: --timeout 2 is now --budget 2s")) << timeout.err;
+  EXPECT_TRUE(Mentions(timeout.err, "warning: --timeout 2 is now --budget 2s")) << timeout.err;
 }
 
 TEST_F(OptionSpelling, SelectTakesKAsMatchDoesAndTheOldPickKStillRuns) {
   const std::string k = Choices(Run("select", {"--k", "3", "--json"}));
   CommandResult old = Run("select", {"--pick", "k=3", "--json"});
   EXPECT_EQ(Choices(old), k);
-  EXPECT_TRUE(Contains(old.err, "warning: --pick k=K is now --k K")) << old.err;
+  EXPECT_TRUE(Mentions(old.err, "warning: --pick k=K is now --k K")) << old.err;
   EXPECT_EQ(std::count(k.begin(), k.end(), '\n'), 3);
   EXPECT_EQ(Choices(Run("select", {"--pick", "best", "--k", "3", "--json"})), k);
   CommandResult text = Run("select", {"--k", "3"});
-  EXPECT_TRUE(Contains(text.out, "pick k=3 (--k)\n")) << text.out;
+  EXPECT_TRUE(Mentions(text.out, "pick k=3 (--k)\n")) << text.out;
 }
 
 TEST_F(OptionSpelling, SelectRefusesKWithFirst) {
   CommandResult result = Run("select", {"--pick", "first", "--k", "2"});
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_TRUE(Contains(result.err, "--k goes with --pick best")) << result.err;
+  EXPECT_TRUE(Mentions(result.err, "--k goes with --pick best")) << result.err;
   EXPECT_EQ(Run("select", {"--k", "0"}).exit_code, 2);
 }
 
@@ -128,7 +128,7 @@ TEST_F(OptionSpelling, SelectsBudgetReadsAsTheOldMicroseconds) {
       Choices(Run("select", {"--pick", "best", "--budget", "100s", "--json"}));
   CommandResult old = Run("select", {"--pick", "best", "--budget-us", "100000000", "--json"});
   EXPECT_EQ(Choices(old), budget);
-  EXPECT_TRUE(Contains(old.err, "--budget-us 100000000 is now --budget 100000000us")) << old.err;
+  EXPECT_TRUE(Mentions(old.err, "--budget-us 100000000 is now --budget 100000000us")) << old.err;
 }
 
 TEST_F(OptionSpelling, FrameRangesInTheOldOutputSpellingsReadAsAColonRange) {
