@@ -43,9 +43,17 @@ set_target_properties(mocapdb_python PROPERTIES OUTPUT_NAME mocapdb
 mocapdb_warnings(mocapdb_python)
 target_include_directories(mocapdb_python PRIVATE ${PROJECT_SOURCE_DIR})
 # mocapdb.read reads FBX, glTF and Collada through the scene reader (Assimp) too.
-target_link_libraries(mocapdb_python PRIVATE mocapdb mocapdb_scene_import)
+target_link_libraries(mocapdb_python PRIVATE mocapdb mocapdb_scene_import ${CMAKE_DL_LIBS})
 target_compile_definitions(mocapdb_python PRIVATE MOCAPDB_VERSION="${PROJECT_VERSION}")
 configure_file(mocapdb.pyi ${CMAKE_CURRENT_BINARY_DIR}/mocapdb.pyi COPYONLY)
+# The pure-Python submodules (mocapdb.torch): python/mocapdb/*.py, found through the module's
+# __path__ (module.cc), the folder mocapdb/ beside it. It has no __init__.py, so it never shadows
+# the extension module of the same name.
+file(GLOB python_submodules CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mocapdb/*.py)
+foreach(submodule ${python_submodules})
+  get_filename_component(submodule_name ${submodule} NAME)
+  configure_file(${submodule} ${CMAKE_CURRENT_BINARY_DIR}/mocapdb/${submodule_name} COPYONLY)
+endforeach()
 set(MOCAPDB_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "The interpreter of the module")
 
 # Where `cmake --install` puts the module: a directory the interpreter searches for that
@@ -65,3 +73,4 @@ set(MOCAPDB_PYTHON_INSTALL_DIR ${mocapdb_python_dir_default} CACHE STRING
     "Where the Python module is installed, relative to the install prefix")
 install(TARGETS mocapdb_python LIBRARY DESTINATION ${MOCAPDB_PYTHON_INSTALL_DIR})
 install(FILES mocapdb.pyi DESTINATION ${MOCAPDB_PYTHON_INSTALL_DIR})
+install(FILES ${python_submodules} DESTINATION ${MOCAPDB_PYTHON_INSTALL_DIR}/mocapdb)

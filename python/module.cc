@@ -1,7 +1,29 @@
 // The `mocapdb` Python module: a thin pybind11 layer over the public C++ API
 // (include/mocapdb). No logic of its own: every call is one or a few C++ calls,
 // Status becomes an exception (errors.cc), arrays borrow from the map.
+#include <dlfcn.h>
+
+#include <filesystem>
+#include <string>
+
 #include "python/binding.h"
+
+namespace {
+
+// The folder of the module's pure-Python submodules (mocapdb.torch): mocapdb/ beside this shared
+// object, in the build tree as where it is installed. The importer sets __file__ only after
+// PYBIND11_MODULE returns, so the dynamic loader says where the object is.
+pybind11::list SubmoduleSearchPath() {
+  static const char kAnchor = 0;
+  pybind11::list path;
+  Dl_info info{};
+  if (dladdr(&kAnchor, &info) != 0 && info.dli_fname != nullptr) {
+    path.append((std::filesystem::path(info.dli_fname).parent_path() / "mocapdb").string());
+  }
+  return path;
+}
+
+}  // namespace
 
 PYBIND11_MODULE(mocapdb, m) {
   namespace python = mocapdb::python;
@@ -24,5 +46,8 @@ PYBIND11_MODULE(mocapdb, m) {
   python::BindImport(m);
   python::BindPhases(m);
   python::BindSlice(m);
+  // A __path__ makes the extension module a package too: `import mocapdb.torch` finds the
+  // submodule in SubmoduleSearchPath() without importing torch for every `import mocapdb`.
+  m.attr("__path__") = SubmoduleSearchPath();
   m.attr("__version__") = MOCAPDB_VERSION;  // CMake's project VERSION, as `mocapdb --version`
 }
