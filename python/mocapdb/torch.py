@@ -23,7 +23,6 @@ import collections
 import math
 import operator
 import os
-import warnings
 from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
@@ -33,12 +32,6 @@ import torch.utils.data
 import mocapdb
 
 FIELDS = ("rotations", "root", "positions", "features")
-
-# Window tensors view the map's read-only bytes where the layout allows; torch has no read-only
-# tensors and warns about each such array. The dataset's contract (spec/python.md) says instead
-# that its window tensors must not be written.
-warnings.filterwarnings("ignore", message="The given NumPy array is not writable",
-                        category=UserWarning, module=__name__)
 
 # Per process: a motion's whole stored features are read at once (Database.features), so the
 # last few motions' are kept for the next windows of the same motion.
@@ -148,7 +141,7 @@ class WindowDataset(torch.utils.data.Dataset):
         frames = slice(start, start + self.window)
         try:
             motion = self.database[key]
-            item = {field: torch.from_numpy(self._read(field, key, motion, frames))
+            item = {field: _tensor(self._read(field, key, motion, frames))
                     for field in self.fields}
         except mocapdb.Error as error:
             raise type(error)(f"{self.source}: window {index} ({key} frames {start} to "
@@ -240,6 +233,25 @@ class WindowDataset(torch.utils.data.Dataset):
         # start_frame is -1 for a hit in a motion without raw data: it has no frames to window.
         return [(number_of[str(hit["key"])], int(hit["start_frame"]), int(hit["end_frame"]))
                 for hit in hits if hit["start_frame"] >= 0]
+
+
+class _ReadOnlyBytes:
+    """A read-only array presented as writable to torch.from_numpy. Torch has no read-only
+    tensors: given a read-only array it warns once per process, which would spend the one
+    warning the caller's own code may need. The window's contract says instead that its tensors
+    are not written. Holds the array, so the tensor keeps the mapping alive."""
+
+    def __init__(self, array: np.ndarray):
+        interface = dict(array.__array_interface__)
+        interface["data"] = (interface["data"][0], False)
+        self.__array_interface__ = interface
+        self.array = array
+
+
+def _tensor(array: np.ndarray) -> torch.Tensor:
+    if not array.flags.writeable:
+        array = np.asarray(_ReadOnlyBytes(array))
+    return torch.from_numpy(array)
 
 
 def _positive(source: str, name: str, value) -> int:

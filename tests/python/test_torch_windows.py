@@ -1,0 +1,165 @@
+"""mocapdb.torch.WindowDataset, one process: what a window holds (the motion's own frames, for
+every field), which windows there are (stride, PhaseQuery hits), the errors naming the source,
+and which tensors view the map. Skipped where torch is not installed (python3-torch)."""
+
+import pathlib
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+
+import mocapdb  # noqa: E402
+from mocapdb.torch import WindowDataset, collate  # noqa: E402
+
+QUERY = "Dribble=ForwardD"
+NO_HITS = "Action=Walk & Action=Crossover"  # valid, but the corpus never does both at once
+
+
+@pytest.fixture(scope="module")
+def feature_db(tmp_path_factory, corpus) -> str:
+    """The generated corpus (one skeleton, features stored), annotated."""
+    path = tmp_path_factory.mktemp("windows") / "corpus.mocap"
+    with mocapdb.open(path, writable=True) as db:
+        mocapdb.import_bvh(db, corpus)
+        mocapdb.annotate(db, corpus)
+    return str(path)
+
+
+@pytest.fixture(scope="module")
+def chain_db(tmp_path_factory, chain_file) -> str:
+    """The motion in which every joint moves: its rotations are one view of the map."""
+    path = tmp_path_factory.mktemp("chain") / "chain.mocap"
+    with mocapdb.open(path, writable=True) as db:
+        mocapdb.import_bvh(db, chain_file, features=False)
+    return str(path)
+
+
+def expected_starts(frames, window, stride, first=0):
+    return list(range(first, first + frames - window + 1, stride))
+
+
+def test_every_field_of_every_window_equals_the_motions_frames(feature_db):
+    dataset = WindowDataset(feature_db, window=24, stride=37, fields=list(mocapdb.torch.FIELDS))
+    with mocapdb.open(feature_db) as db:
+        whole = {key: (db[key].get(), db[key].get_root(), db[key].positions(), db.features(key))
+                 for key in db.keys()}
+        for index in range(len(dataset)):
+            window = dataset[index]
+            key = dataset.keys[int(window["motion"])]
+            start = int(window["start"])
+            assert dataset.location(index) == (key, start)
+            frames = slice(start, start + 24)
+            rotations, root, positions, features = whole[key]
+            np.testing.assert_array_equal(window["rotations"].numpy(), rotations[frames])
+            np.testing.assert_array_equal(window["root"].numpy(), root[frames])
+            np.testing.assert_array_equal(window["positions"].numpy(), positions[frames])
+            np.testing.assert_array_equal(window["features"].numpy(), features[frames])
+            assert window["rotations"].shape == (24, db[key].joint_count, 4)
+    assert not np.isnan(whole[key][3]).all(), "the corpus stores features"
+
+
+def test_windows_start_every_stride_frames_and_end_inside_the_motion(feature_db):
+    with mocapdb.open(feature_db) as db:
+        frames = {key: db[key].frame_count for key in db.keys()}
+    for window, stride in ((24, 37), (16, 1), (50, 50), (300, 7), (299, 1)):
+        dataset = WindowDataset(feature_db, window=window, stride=stride, fields="root")
+        expected = [(key, start) for key in sorted(frames)
+                    for start in expected_starts(frames[key], window, stride)]
+        assert [dataset.location(i) for i in range(len(dataset))] == expected
+        assert len(dataset) == len(expected) > 0
+    assert set(frames.values()) == {300}, "the corpus fixture's motions are 300 frames"
+
+
+def test_query_windows_are_the_windows_of_each_hit(feature_db):
+    with mocapdb.open(feature_db) as db:
+        hits = db.query(QUERY)
+    window, stride = 70, 4
+    expected = [(hit.key, start) for hit in hits
+                for start in expected_starts(hit.end_frame - hit.start_frame, window, stride,
+                                             hit.start_frame)]
+    dataset = WindowDataset(feature_db, window=window, stride=stride, query=QUERY)
+    assert [dataset.location(i) for i in range(len(dataset))] == expected
+    assert 0 < len(dataset) < len(WindowDataset(feature_db, window=window, stride=stride))
+    assert any(hit.end_frame - hit.start_frame < window for hit in hits), \
+        "some hit is too short for a window, so filtering is exercised"
+
+
+def test_errors_name_the_source(feature_db, tmp_path):
+    with pytest.raises(ValueError, match=f"{feature_db}: window of 301 frames is longer than "
+                       "every motion of 4 .the longest has 300 frames."):
+        WindowDataset(feature_db, window=301)
+    with pytest.raises(ValueError, match=f"{feature_db}: fields .'rotations', 'speed'.: "
+                       "choose one or more of rotations, root, positions, features"):
+        WindowDataset(feature_db, window=8, fields=("rotations", "speed"))
+    with pytest.raises(ValueError, match=f"{feature_db}: fields"):
+        WindowDataset(feature_db, window=8, fields=())
+    with pytest.raises(mocapdb.InvalidArgumentError, match=f"{feature_db}: query 'Dribble=': "):
+        WindowDataset(feature_db, window=8, query="Dribble=")
+    with pytest.raises(ValueError, match=f"{feature_db}: no windows: query '{NO_HITS}' has no "
+                       "hits"):
+        WindowDataset(feature_db, window=8, query=NO_HITS)
+    with pytest.raises(ValueError, match=f"{feature_db}: window of 300 frames is longer than "
+                       "every hit of the .* of query 'Dribble=ForwardD'"):
+        WindowDataset(feature_db, window=300, query=QUERY)
+    for name, value in (("window", 0), ("window", 2.5), ("stride", -1), ("stride", True)):
+        with pytest.raises(ValueError, match=f"{feature_db}: {name} {value!r}: expected a whole"):
+            WindowDataset(feature_db, **{"window": 8, name: value})
+    missing = tmp_path / "missing.mocap"
+    with pytest.raises(FileNotFoundError, match=str(missing)):
+        WindowDataset(missing, window=8)
+    dataset = WindowDataset(feature_db, window=8)
+    with pytest.raises(IndexError, match=f"{feature_db}: window {len(dataset)} of {len(dataset)}"):
+        dataset[len(dataset)]
+
+
+def test_features_of_a_motion_without_them_name_source_and_window(chain_db):
+    dataset = WindowDataset(chain_db, window=8, fields="features")
+    with pytest.raises(mocapdb.NotFoundError, match=f"{chain_db}: window 0 .chain frames 0 to 7."):
+        dataset[0]
+
+
+def mapped_file(address: int) -> str:
+    """The file mapped at `address` in this process ('' when the memory is not a file's)."""
+    for line in pathlib.Path("/proc/self/maps").read_text().splitlines():
+        fields = line.split(maxsplit=5)
+        low, high = (int(bound, 16) for bound in fields[0].split("-"))
+        if low <= address < high:
+            return fields[5] if len(fields) == 6 else ""
+    return ""
+
+
+def test_a_window_of_a_viewable_motion_is_the_mapped_bytes(chain_db):
+    dataset = WindowDataset(chain_db, window=64, stride=100, fields=("rotations", "root"))
+    motion = dataset.database["chain"]
+    assert motion.rotations_is_view
+    window = dataset[3]
+    assert int(window["start"]) == 300
+    for field, view in (("rotations", motion.rotations[300:364]), ("root", motion.root[300:364])):
+        address = window[field].data_ptr()
+        assert address == view.__array_interface__["data"][0]
+        assert mapped_file(address) == chain_db, field
+        np.testing.assert_array_equal(window[field].numpy(), view)
+
+
+def test_a_batch_is_one_new_writable_copy(chain_db, feature_db):
+    for source in (chain_db, feature_db):
+        dataset = WindowDataset(source, window=32, stride=50, fields=("rotations", "root"))
+        windows = [dataset[i] for i in range(3)]
+        batch = collate(windows)
+        for field in ("rotations", "root", "motion", "start"):
+            np.testing.assert_array_equal(batch[field].numpy(),
+                                          np.stack([w[field].numpy() for w in windows]))
+        assert mapped_file(batch["rotations"].data_ptr()) != source
+        batch["rotations"] += 1.0  # the batch is the caller's: writing it is safe
+
+
+def test_collate_refuses_windows_of_two_skeletons(tmp_path, corpus, chain_file):
+    path = tmp_path / "mixed.mocap"
+    with mocapdb.open(path, writable=True) as db:
+        mocapdb.import_bvh(db, [sorted(corpus.glob("*.bvh"))[0], chain_file], features=False)
+    dataset = WindowDataset(path, window=100, stride=1000)
+    assert len(dataset) == 2
+    with pytest.raises(ValueError, match=r"collate: rotations of window 1 \(motion 1\) has shape "
+                       r"\(100, 31, 4\), of window 0 \(motion 0\) \(100, 8, 4\)"):
+        collate([dataset[0], dataset[1]])
