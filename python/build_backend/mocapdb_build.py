@@ -1,7 +1,8 @@
 """The PEP 517 build backend of `pip install --no-build-isolation .`: builds the module with the
-project's own CMake build and packs it, with its stub, into a wheel. No build requirement beyond
-what scripts/install-deps installs (CMake, a compiler, pybind11-dev, python3-dev), so it works
-offline with Debian's packages.
+project's own CMake build and packs it, with its stub and its pure-Python submodules
+(python/mocapdb/*.py, as mocapdb/ beside it), into a wheel. No build requirement beyond what
+scripts/install-deps installs (CMake, a compiler, pybind11-dev, python3-dev), so it works offline
+with Debian's packages.
 
 MOCAPDB_BUILD_DIR picks the CMake build tree (default: build/pip under the source); it is
 configured when it has no CMakeCache.txt, and only the mocapdb_python target is built. The
@@ -50,6 +51,11 @@ def _build_module() -> list:
     return [module, build / "python" / f"{NAME}.pyi"]
 
 
+def _submodules() -> dict:
+    """The pure-Python submodules (mocapdb.torch), from the source: {name in the wheel: path}."""
+    return {f"{NAME}/{path.name}": path for path in sorted((SOURCE / "python" / NAME).glob("*.py"))}
+
+
 def _record_line(name: str, data: bytes) -> str:
     digest = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
     return f"{name},sha256={digest},{len(data)}"
@@ -75,6 +81,7 @@ def prepare_metadata_for_build_wheel(metadata_directory, config_settings=None):
 def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     version, tag = _version(), _tag()
     files = {path.name: path.read_bytes() for path in _build_module()}
+    files.update({name: path.read_bytes() for name, path in _submodules().items()})
     info = f"{NAME}-{version}.dist-info"
     files[f"{info}/METADATA"] = _metadata(version).encode()
     files[f"{info}/WHEEL"] = (f"Wheel-Version: 1.0\nGenerator: mocapdb_build\n"

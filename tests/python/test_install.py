@@ -21,7 +21,9 @@ def test_installed_module_imports(tmp_path, chain_file):
     assert (site / "mocapdb.pyi").is_file()
     environment = dict(os.environ, PYTHONPATH=str(site))
     program = ("import mocapdb; print(mocapdb.__file__); "
-               f"print(mocapdb.read_bvh({str(chain_file)!r}).frame_count)")
+               f"print(mocapdb.read_bvh({str(chain_file)!r}).frame_count); "
+               "import importlib.util; print(importlib.util.find_spec('mocapdb.torch').origin)")
     out = subprocess.run([sys.executable, "-c", program], env=environment, check=True,
                          capture_output=True, text=True, cwd=tmp_path).stdout.split()
     assert pathlib.Path(out[0]).parent == site and out[1] == "500"
+    assert out[2] == str(site / "mocapdb" / "torch.py"), "the submodule installed beside it"

@@ -1,7 +1,8 @@
 """`pip install --no-build-isolation .` (pyproject.toml, python/build_backend/): offline, with
-Debian's packages, into a venv that sees the system's numpy; the module and its stub installed,
-its __version__ the command's. The backend builds in the ctest build tree (MOCAPDB_BUILD_DIR),
-where the module is already built, so this test does not compile the project again."""
+Debian's packages, into a venv that sees the system's numpy; the module, its stub and its
+pure-Python submodule mocapdb.torch installed, its __version__ the command's. The backend builds
+in the ctest build tree (MOCAPDB_BUILD_DIR), where the module is already built, so this test does
+not compile the project again."""
 
 import os
 import pathlib
@@ -24,9 +25,11 @@ def test_pip_installs_the_module_and_its_stub(tmp_path):
     shown = subprocess.run(
         [str(python), "-c", "import mocapdb, pathlib; p = pathlib.Path(mocapdb.__file__); "
          "print(mocapdb.__version__, p.parent == pathlib.Path(__import__('sysconfig')"
-         ".get_paths()['platlib']), (p.parent / 'mocapdb.pyi').is_file())"],
+         ".get_paths()['platlib']), (p.parent / 'mocapdb.pyi').is_file()); "
+         "import importlib.util; print(pathlib.Path(importlib.util.find_spec('mocapdb.torch')"
+         ".origin) == p.parent / 'mocapdb' / 'torch.py')"],
         env=environment, cwd=tmp_path, capture_output=True, text=True, check=True)
     command = subprocess.run([os.environ["MOCAPDB_BIN"], "--version"], capture_output=True,
                              text=True, check=True)
     version = command.stdout.split()[1]
-    assert shown.stdout.split() == [version, "True", "True"], shown.stdout
+    assert shown.stdout.split() == [version, "True", "True", "True"], shown.stdout
