@@ -5,7 +5,7 @@
     from mocapdb.torch import WindowDataset, collate
 
     dataset = WindowDataset("library.mocap", window=64, stride=16,
-                            fields=("rotations", "root"), query="gait = walk")
+                            fields=("rotations", "root"), query="Dribble=ForwardD")
     loader = torch.utils.data.DataLoader(dataset, batch_size=32, shuffle=True,
                                          num_workers=2, collate_fn=collate)
 
@@ -23,83 +23,84 @@ import collections
 import math
 import operator
 import os
-from typing import Dict, Optional, Sequence, Tuple
+from typing import Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import torch
 import torch.utils.data
 
 import mocapdb
+from mocapdb._window_index import WindowIndex, build_window_index
 
 FIELDS = ("rotations", "root", "positions", "features")
 
-# Per process: a motion's whole stored features are read at once (Database.features), so the
-# last few motions' are kept for the next windows of the same motion.
+# Per process, the motions last read: their Motion objects and their views as tensors.
+_READER_CACHE_MOTIONS = 4096
+# Per process: a motion's features are read whole (Database.features), so the last few motions'
+# are kept for the next windows of the same motion.
 _FEATURE_CACHE_MOTIONS = 16
-# Per process: whether a motion's root is a view of the map, decided once per key.
-_ROOT_VIEW_CACHE_KEYS = 65536
+
+# Counts the forks of this process in the child: a handle opened before a fork is not reused
+# after it (reading the count costs less per window than a getpid system call).
+_forks = 0
 
 
-class _WindowIndex:
-    """The windows of a source: segments (a motion, or a query hit of one) of whole windows, and
-    the running count of windows that maps a window number to its segment."""
-
-    def __init__(self, keys, motions, starts, counts, stride):
-        self.keys = keys
-        self.motions = np.asarray(motions, dtype=np.int64)
-        self.starts = np.asarray(starts, dtype=np.int64)
-        self.ends = np.cumsum(np.asarray(counts, dtype=np.int64))
-        self.stride = stride
-
-    def __len__(self) -> int:
-        return int(self.ends[-1]) if len(self.ends) else 0
-
-    def locate(self, window: int) -> Tuple[int, int]:
-        """(motion number, first frame) of window number `window` (0 <= window < len)."""
-        segment = int(np.searchsorted(self.ends, window, side="right"))
-        first_window = int(self.ends[segment - 1]) if segment else 0
-        return (int(self.motions[segment]),
-                int(self.starts[segment]) + (window - first_window) * self.stride)
+def _count_fork() -> None:
+    global _forks
+    _forks += 1
 
 
-def _windows_in(frames: int, window: int, stride: int) -> int:
-    return (frames - window) // stride + 1 if frames >= window else 0
+os.register_at_fork(after_in_child=_count_fork)
+
+
+class _MotionReader:
+    """One motion's windows: its Motion, and its rotations and root as tensors over all its
+    frames where they view the map (slicing a tensor costs less than converting each window's
+    array). Deciding whether the root is a view reads Motion.root once: a copy of every frame's
+    root (12 bytes a frame) where it is not."""
+
+    __slots__ = ("motion", "rotations", "root")
+
+    def __init__(self, motion):
+        self.motion = motion
+        self.rotations = _tensor(motion.rotations) if motion.rotations_is_view else None
+        root = motion.root
+        self.root = _tensor(root) if root.base is not None else None
 
 
 class WindowDataset(torch.utils.data.Dataset):
     """Windows of `window` frames every `stride` frames over every motion of `source`, or only
-    inside the hits of the PhaseQuery `query`. Item i is a dict of tensors: the `fields` chosen,
+    inside the hits of the PhaseQuery `query`. Item i is a dict: the `fields` chosen, as tensors,
 
       rotations (W, joints, 4) float32, w x y z unit quaternions;
       root      (W, 3) float32, the root's position channels (zeros without them);
       positions (W, joints, 3) float32, world joint positions (forward kinematics);
       features  (W, dimensions) float32, the stored pose features (NaN rows where incomplete);
 
-    and `motion` (the index into `keys`) and `start` (the first frame), int64 scalars.
+    and, as ints, `motion` (the index into `keys`) and `start` (the first frame).
 
     rotations and root view the map where the motion's layout allows (Motion.rotations_is_view;
     a root with one uncompressed frame block): such tensors share the database's read-only
     mapping and MUST NOT be written (torch has no read-only tensors; writing one faults).
-    `collate` stacks windows into new, writable batch tensors.
+    Elsewhere they are verified copies of the window. `collate` stacks windows into new,
+    writable batch tensors.
 
     Raises ValueError naming the source for a window or stride below 1, an unknown field, a
     window longer than every motion (or hit), or a query with no hits; the module's
     InvalidArgumentError (a ValueError) naming the source for a query that does not parse."""
 
-    def __init__(self, source, window: int, stride: int = 1,
-                 fields: Sequence[str] = ("rotations",), query: Optional[str] = None):
+    def __init__(self, source: Union[str, os.PathLike], window: int, stride: int = 1,
+                 fields: Union[str, Sequence[str]] = ("rotations",), query: Optional[str] = None):
         self.source = os.fspath(source)
         self.window = _positive(self.source, "window", window)
         self.stride = _positive(self.source, "stride", stride)
-        if isinstance(fields, str):
-            fields = (fields,)
-        self.fields = tuple(fields)
-        unknown = [field for field in self.fields if field not in FIELDS]
-        if unknown or not self.fields:
+        self.fields = (fields,) if isinstance(fields, str) else tuple(fields)
+        if not self.fields or any(field not in FIELDS for field in self.fields):
             raise ValueError(f"{self.source}: fields {list(self.fields)!r}: choose one or more "
                              f"of {', '.join(FIELDS)}")
         self.query = query
         self._reset_process_state()
+        self._length = None
         self._length = len(self._windows())
 
     def __getstate__(self) -> dict:
@@ -116,11 +117,11 @@ class WindowDataset(torch.utils.data.Dataset):
 
     @property
     def database(self) -> "mocapdb.Database":
-        """This process's handle on the source, opened on first use (again after a fork)."""
-        if self._database is None or self._opened_in != os.getpid():
+        """This process's handle on the source, opened on first use (and again after a fork)."""
+        if self._database is None or self._opened_after_forks != _forks:
             self._reset_process_state()
             self._database = mocapdb.open(self.source)
-            self._opened_in = os.getpid()
+            self._opened_in, self._opened_after_forks = os.getpid(), _forks
         return self._database
 
     @property
@@ -130,53 +131,55 @@ class WindowDataset(torch.utils.data.Dataset):
 
     def location(self, index: int) -> Tuple[str, int]:
         """(key, first frame) of window `index`."""
-        motion, start = self._windows().locate(self._checked(index))
-        return self._windows().keys[motion], start
-
-    def __getitem__(self, index: int) -> Dict[str, torch.Tensor]:
-        index = self._checked(index)
         windows = self._windows()
+        motion, start = windows.locate(self._checked(index))
+        return windows.keys[motion], start
+
+    def __getitem__(self, index: int) -> Dict[str, Union[torch.Tensor, int]]:
+        windows = self._windows()
+        index = self._checked(index)
         motion_number, start = windows.locate(index)
         key = windows.keys[motion_number]
         frames = slice(start, start + self.window)
         try:
-            motion = self.database[key]
-            item = {field: _tensor(self._read(field, key, motion, frames))
-                    for field in self.fields}
+            reader = self._reader(key)
+            item = {field: self._read(field, key, reader, frames) for field in self.fields}
         except mocapdb.Error as error:
             raise type(error)(f"{self.source}: window {index} ({key} frames {start} to "
                               f"{start + self.window - 1}): {error}") from error
-        item["motion"] = torch.tensor(motion_number, dtype=torch.int64)
-        item["start"] = torch.tensor(start, dtype=torch.int64)
+        item["motion"] = motion_number
+        item["start"] = start
         return item
 
-    def _read(self, field: str, key: str, motion, frames: slice) -> np.ndarray:
+    def _read(self, field: str, key: str, reader: _MotionReader, frames: slice) -> torch.Tensor:
         if field == "rotations":
-            return motion.rotations[frames] if motion.rotations_is_view else motion.get(frames)
+            if reader.rotations is not None:
+                return reader.rotations[frames]
+            return torch.from_numpy(reader.motion.get(frames))
         if field == "root":
-            return motion.root[frames] if self._root_is_view(key, motion) else \
-                motion.get_root(frames)
+            if reader.root is not None:
+                return reader.root[frames]
+            return torch.from_numpy(reader.motion.get_root(frames))
         if field == "positions":
-            return motion.positions(frames)
+            return torch.from_numpy(reader.motion.positions(frames))
         features = self._features.get(key)
         if features is None:
-            features = self.database.features(key)
-            self._features[key] = features
+            features = self._features[key] = self.database.features(key)
             if len(self._features) > _FEATURE_CACHE_MOTIONS:
                 self._features.popitem(last=False)
         else:
             self._features.move_to_end(key)
-        return features[frames]
+        return torch.from_numpy(features[frames])
 
-    def _root_is_view(self, key: str, motion) -> bool:
-        # Motion.root is a view or a copy of every frame; a copy per window would cost the
-        # motion's length, so Motion.root is asked once per key and get_root reads the others.
-        is_view = self._root_views.get(key)
-        if is_view is None:
-            if len(self._root_views) >= _ROOT_VIEW_CACHE_KEYS:
-                self._root_views.clear()
-            is_view = self._root_views[key] = motion.root.base is not None
-        return is_view
+    def _reader(self, key: str) -> _MotionReader:
+        reader = self._readers.get(key)
+        if reader is None:
+            reader = self._readers[key] = _MotionReader(self.database[key])
+            if len(self._readers) > _READER_CACHE_MOTIONS:
+                self._readers.popitem(last=False)
+        else:
+            self._readers.move_to_end(key)
+        return reader
 
     def _checked(self, index) -> int:
         index = operator.index(index)
@@ -188,51 +191,21 @@ class WindowDataset(torch.utils.data.Dataset):
 
     def _reset_process_state(self) -> None:
         self._database = None
-        self._opened_in = None
+        self._opened_in = self._opened_after_forks = None
         self._index = None
+        self._readers = collections.OrderedDict()
         self._features = collections.OrderedDict()
-        self._root_views = {}
 
-    def _windows(self) -> _WindowIndex:
+    def _windows(self) -> WindowIndex:
         database = self.database
         if self._index is None:
-            index = self._build_index(database)
-            if hasattr(self, "_length") and len(index) != self._length:
+            index = build_window_index(database, self.source, self.window, self.stride,
+                                       self.query)
+            if self._length is not None and len(index) != self._length:
                 raise RuntimeError(f"{self.source}: changed since the dataset was made: "
                                    f"{self._length} windows then, {len(index)} now")
             self._index = index
         return self._index
-
-    def _build_index(self, database) -> _WindowIndex:
-        keys = database.keys()
-        if self.query is None:
-            segments = [(number, 0, database[key].frame_count) for number, key in enumerate(keys)]
-            what = f"motion of {len(keys)}"
-        else:
-            segments = self._hit_segments(database, keys)
-            what = f"hit of the {len(segments)} of query {self.query!r}"
-        counts = [_windows_in(end - start, self.window, self.stride)
-                  for _, start, end in segments]
-        if not any(counts):
-            if not segments:
-                raise ValueError(f"{self.source}: no windows: " +
-                                 ("no motions" if self.query is None else
-                                  f"query {self.query!r} has no hits with frames"))
-            longest = max(end - start for _, start, end in segments)
-            raise ValueError(f"{self.source}: window of {self.window} frames is longer than "
-                             f"every {what} (the longest has {longest} frames)")
-        return _WindowIndex(keys, [m for m, _, _ in segments], [s for _, s, _ in segments],
-                            counts, self.stride)
-
-    def _hit_segments(self, database, keys):
-        try:
-            hits = database.query(self.query, as_array=True)
-        except mocapdb.Error as error:
-            raise type(error)(f"{self.source}: query {self.query!r}: {error}") from error
-        number_of = {key: number for number, key in enumerate(keys)}
-        # start_frame is -1 for a hit in a motion without raw data: it has no frames to window.
-        return [(number_of[str(hit["key"])], int(hit["start_frame"]), int(hit["end_frame"]))
-                for hit in hits if hit["start_frame"] >= 0]
 
 
 class _ReadOnlyBytes:
@@ -260,24 +233,47 @@ def _positive(source: str, name: str, value) -> int:
     return int(value)
 
 
-def collate(windows: Sequence[Dict[str, torch.Tensor]]) -> Dict[str, torch.Tensor]:
+def collate(windows: Sequence[Dict[str, Union[torch.Tensor, int]]]) -> Dict[str, torch.Tensor]:
     """Stacks windows (WindowDataset items) into a batch: one copy per field, into new writable
-    tensors (B, ...). In a DataLoader worker the batch is made in shared memory, so it reaches
-    the main process without another copy (as torch's default_collate does). Windows of
-    different shapes (motions of different skeletons) are a ValueError naming two of them."""
+    tensors (B, ...), and `motion` and `start` as int64 (B,). In a DataLoader worker the batch is
+    made in shared memory, so it reaches the main process without another copy (as torch's
+    default_collate does). Windows of different shapes (motions of different skeletons) are a
+    ValueError naming two of them."""
     if not windows:
         raise ValueError("collate: no windows")
     batch = {}
     for name, first in windows[0].items():
         parts = [window[name] for window in windows]
+        if not isinstance(first, torch.Tensor):
+            batch[name] = torch.tensor(parts, dtype=torch.int64)
+            continue
         for number, part in enumerate(parts):
             if part.shape != first.shape:
                 raise ValueError(
-                    f"collate: {name} of window {number} (motion {int(windows[number]['motion'])}"
-                    f") has shape {tuple(part.shape)}, of window 0 (motion "
-                    f"{int(windows[0]['motion'])}) {tuple(first.shape)}")
-        batch[name] = torch.stack(parts, out=_batch_tensor(first, len(parts)))
+                    f"collate: {name} of window {number} (motion {windows[number]['motion']}) "
+                    f"has shape {tuple(part.shape)}, of window 0 (motion "
+                    f"{windows[0]['motion']}) {tuple(first.shape)}")
+        out = _batch_tensor(first, len(parts))
+        quaternions = [_as_16_byte_elements(part) for part in parts]
+        if all(part is not None for part in quaternions):
+            # A window viewing the map is joint-major; copied into the frame-major batch as
+            # 4-float elements, torch's strided copy moves 4 bytes at a time, as one 16-byte
+            # element (a bit-exact move, no arithmetic) it runs about 3.5x faster.
+            torch.stack(quaternions, out=_as_16_byte_elements(out))
+        else:
+            torch.stack(parts, out=out)
+        batch[name] = out
     return batch
+
+
+def _as_16_byte_elements(tensor: torch.Tensor) -> Optional[torch.Tensor]:
+    """The float32 tensor (..., 4) as complex128 (...), when its quadruples are contiguous and
+    16-byte aligned; else None."""
+    if tensor.dtype != torch.float32 or tensor.dim() == 0 or tensor.shape[-1] != 4 or \
+            tensor.stride(-1) != 1 or tensor.data_ptr() % 16 or \
+            any(stride % 4 for stride in tensor.stride()[:-1]):
+        return None
+    return tensor.view(torch.complex128).squeeze(-1)
 
 
 def _batch_tensor(first: torch.Tensor, count: int) -> torch.Tensor:

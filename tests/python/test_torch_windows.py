@@ -149,7 +149,7 @@ def test_a_batch_is_one_new_writable_copy(chain_db, feature_db):
         batch = collate(windows)
         for field in ("rotations", "root", "motion", "start"):
             np.testing.assert_array_equal(batch[field].numpy(),
-                                          np.stack([w[field].numpy() for w in windows]))
+                                          np.stack([np.asarray(w[field]) for w in windows]))
         assert mapped_file(batch["rotations"].data_ptr()) != source
         batch["rotations"] += 1.0  # the batch is the caller's: writing it is safe
 
