@@ -41,6 +41,7 @@ def sections(runs, contexts):
         others.others_section(runs),
         others.skipped_section(runs),
         others.python_section(),
+        others.training_section(),
         pose_search.pose_search_section(),
         prose("others/comparability"),
         prose("others/reproduce"),

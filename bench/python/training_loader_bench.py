@@ -21,9 +21,10 @@ Loaders, on the same motions and windows (the .npy files hold the database's own
 
 Every loader's windows become tensors without a copy and are stacked by mocapdb.torch.collate,
 so the batch is the one copy. An epoch is timed with time.perf_counter (wall clock: the workers'
-CPU is not this process's); each round runs every loader once, in turn, so the loaders share the
-machine's load, and the report gives the median over rounds and each loader's median ratio to
-`npy mmap, once` in the same round. `--dir` keeps the databases there (serve that folder to give
+CPU is not this process's) and with time.process_time (this process's CPU: with 0 workers all
+the work, with 2 the receiving of batches); each round runs every loader once, in turn, so the
+loaders share the machine's load, and the report gives medians over rounds, the ratio being each
+round's windows/s over `npy mmap, once` with as many workers in the same round. `--dir` keeps the databases there (serve that folder to give
 `--url-base`); without URL support in mocapdb.open the URL rows say why they were skipped."""
 
 import argparse
@@ -154,27 +155,30 @@ def measure(name, database_path, url_base, directory, rounds):
         generator.manual_seed(0)
         assert epoch(batches) == len(locations)
     rates = {case: [] for case in loaders}
+    cpu = {case: [] for case in loaders}
     for round_number in range(1, rounds + 1):
         for case, batches in loaders.items():
             generator.manual_seed(round_number)
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             epoch(batches)
             rates[case].append(len(locations) / (time.perf_counter() - start))
+            cpu[case].append((time.process_time() - start_cpu) / len(locations))
     window_bytes = WINDOW * (joints * 16 + 12)
     print(f"\n{name}: {len(keys)} motions, {frames:,} frames, {joints} joints; "
           f"{len(locations):,} windows of {WINDOW} frames every {STRIDE} "
           f"({window_bytes / 1e3:.1f} kB each); rotations a view of the map: "
           f"{reference.database[keys[0]].rotations_is_view}\n")
-    print("| loader | workers | windows/s (median) | MB/s | x `npy mmap, once` (median of rounds) |")
-    print("|---|---|---|---|---|")
+    print("| loader | workers | windows/s | MB/s | x `npy mmap, once` | main process CPU per "
+          "window |")
+    print("|---|---|---|---|---|---|")
     for (label, workers), values in rates.items():
         base = rates[("npy mmap, once", workers)]
         ratio = statistics.median(v / b for v, b in zip(values, base))
         median = statistics.median(values)
         print(f"| {label} | {workers} | {median:,.0f} | {median * window_bytes / 1e6:,.0f} | "
-              f"{ratio:.2f} |")
+              f"{ratio:.2f} | {statistics.median(cpu[(label, workers)]) * 1e6:,.1f} us |")
     for label, reason in skipped.items():
-        print(f"| {label} | 0, 2 | skipped: {reason.splitlines()[0]} | | |")
+        print(f"| {label} | 0, 2 | skipped: {reason.splitlines()[0]} | | | |")
 
 
 def main():

@@ -1,5 +1,6 @@
 """The sections without targets: the other programs' results, the skipped benchmarks, the
-Python module's benchmarks, what is comparable with the paper and how to reproduce."""
+Python module's benchmarks and its training loader's, what is comparable with the paper and how
+to reproduce."""
 
 import os
 
@@ -50,6 +51,15 @@ def skipped_section(runs):
     if not rows:
         return ""
     return prose("others/skipped") + "\n" + table(["benchmark", "reason"], rows)
+
+
+def training_section():
+    """Training windows through a DataLoader (bench/python/training_loader_bench.py)."""
+    path = os.path.join(RESULTS, "training_loader_bench.md")
+    if not os.path.exists(path):
+        return ""
+    with open(path) as f:
+        return prose("others/training") + "\n" + f.read()
 
 
 def python_section():
