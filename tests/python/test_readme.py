@@ -97,8 +97,10 @@ def _check_python_output(stdout: str, directory: pathlib.Path) -> None:
     assert re.match(r"continue with 006_\d+ \d+ at DTW distance [\d.]+$", lines[2]), lines
     assert re.match(r"pose at 5 s \(wrapped\): \(\d+, 4\) root \[.+\]$", lines[3]), lines
     assert re.match(r"frames that continue frame 60: (006_\d+@\d+(, )?){3}$", lines[4]), lines
+    assert re.match(r"\d+ windows of 60 frames; a batch of rotations: \(8, 60, \d+, 4\)$",
+                    lines[5]), lines
     try:
         import matplotlib  # noqa: F401
         assert (directory / "knee.png").stat().st_size > 0
     except ImportError:
-        assert lines[5] == "knee.png not written: matplotlib is not installed", lines
+        assert lines[6] == "knee.png not written: matplotlib is not installed", lines
