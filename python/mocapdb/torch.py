@@ -254,12 +254,12 @@ def collate(windows: Sequence[Dict[str, Union[torch.Tensor, int]]]) -> Dict[str,
                     f"has shape {tuple(part.shape)}, of window 0 (motion "
                     f"{windows[0]['motion']}) {tuple(first.shape)}")
         out = _batch_tensor(first, len(parts))
-        quaternions = [_as_16_byte_elements(part) for part in parts]
+        quaternions = [_as_16_byte_elements(part) for part in parts + [out]]
         if all(part is not None for part in quaternions):
-            # A window viewing the map is joint-major; copied into the frame-major batch as
-            # 4-float elements, torch's strided copy moves 4 bytes at a time, as one 16-byte
-            # element (a bit-exact move, no arithmetic) it runs about 3.5x faster.
-            torch.stack(quaternions, out=_as_16_byte_elements(out))
+            # A window viewing the map is joint-major, so copying it into the frame-major batch
+            # is a gather: by 4-byte floats torch's strided copy spends several times the CPU it
+            # does by 16-byte elements (a bit-exact move, no arithmetic).
+            torch.stack(quaternions[:-1], out=quaternions[-1])
         else:
             torch.stack(parts, out=out)
         batch[name] = out
@@ -280,5 +280,6 @@ def _batch_tensor(first: torch.Tensor, count: int) -> torch.Tensor:
     shape = (count, *first.shape)
     if torch.utils.data.get_worker_info() is None:
         return torch.empty(shape, dtype=first.dtype)
+    # torch 1.13's default_collate does the same (later versions name it _typed_storage()).
     storage = first.storage()._new_shared(math.prod(shape))
     return first.new(storage).view(shape)
