@@ -5,8 +5,9 @@ mocapdb.torch.WindowDataset against the usual loader of the field, one .npy per 
       [--data ../shared/data] [--dir DIR --url-base URL]
 
 Workload: windows of 64 frames every 8 frames, fields rotations (64, joints, 4) and root (64, 3),
-batches of 64 in a shuffled order (the same order for every loader in a round), with 0 and 2
-worker processes (persistent, started and warmed by one epoch before timing). Sources:
+batches of 64 in a shuffled order (an epoch: `--windows` windows drawn without replacement, the
+same for every loader in a round), with 0 and 2 worker processes (persistent, started and warmed
+by one epoch before timing). Sources:
 
   cmu06: CMU subject 6 (shared data, 100-joint skeleton) imported `--copies` times under key
          prefixes: constant joints, so a window's rotations are a verified copy (Motion.get);
@@ -20,12 +21,14 @@ Loaders, on the same motions and windows (the .npy files hold the database's own
   npy load, each    np.load for every window (reads the whole motion), then sliced.
 
 Every loader's windows become tensors without a copy and are stacked by mocapdb.torch.collate,
-so the batch is the one copy. An epoch is timed with time.perf_counter (wall clock: the workers'
+so the batch is the one copy (WindowDataset's batched read, __getitems__, writes the windows
+into the batch's rows itself, a verified Motion.get for a copied window). An epoch is timed with time.perf_counter (wall clock: the workers'
 CPU is not this process's) and with time.process_time (this process's CPU: with 0 workers all
 the work, with 2 the receiving of batches); each round runs every loader once, in turn, so the
 loaders share the machine's load, and the report gives medians over rounds, the ratio being each
-round's windows/s over `npy mmap, once` with as many workers in the same round. `--dir` keeps the databases there (serve that folder to give
-`--url-base`); without URL support in mocapdb.open the URL rows say why they were skipped."""
+round's windows/s over `npy mmap, once` with as many workers in the same round. `--dir` keeps
+the databases there (serve that folder to give `--url-base`); without URL support in
+mocapdb.open the URL rows say why they were skipped."""
 
 import argparse
 import os
@@ -115,9 +118,10 @@ def chain_database(directory, motions=24, frames=1200):
     return path
 
 
-def loader(dataset, workers, generator):
-    return DataLoader(dataset, batch_size=BATCH,
-                      sampler=RandomSampler(dataset, generator=generator), num_workers=workers, persistent_workers=workers > 0, collate_fn=collate,
+def loader(dataset, workers, generator, samples):
+    sampler = RandomSampler(dataset, num_samples=min(samples, len(dataset)), generator=generator)
+    return DataLoader(dataset, batch_size=BATCH, sampler=sampler, num_workers=workers,
+                      persistent_workers=workers > 0, collate_fn=collate,
                       multiprocessing_context="fork" if workers else None)
 
 
@@ -128,7 +132,7 @@ def epoch(batches):
     return count
 
 
-def measure(name, database_path, url_base, directory, rounds):
+def measure(name, database_path, url_base, directory, rounds, samples):
     reference = WindowDataset(database_path, WINDOW, STRIDE, FIELDS)
     keys = reference.keys
     locations = [reference.location(i) for i in range(len(reference))]
@@ -149,11 +153,12 @@ def measure(name, database_path, url_base, directory, rounds):
     for how, label in (("mmap-once", "npy mmap, once"), ("mmap-each", "npy mmap, each"),
                        ("load", "npy load, each")):
         sources[label] = lambda how=how: NpyWindows(npy, keys, locations, how)
-    loaders = {(label, workers): loader(make(), workers, generator)
+    samples = min(samples, len(locations))
+    loaders = {(label, workers): loader(make(), workers, generator, samples)
                for label, make in sources.items() for workers in (0, 2)}
     for batches in loaders.values():  # starts the workers, opens the files, fills the cache
         generator.manual_seed(0)
-        assert epoch(batches) == len(locations)
+        assert epoch(batches) == samples
     rates = {case: [] for case in loaders}
     cpu = {case: [] for case in loaders}
     for round_number in range(1, rounds + 1):
@@ -161,12 +166,12 @@ def measure(name, database_path, url_base, directory, rounds):
             generator.manual_seed(round_number)
             start, start_cpu = time.perf_counter(), time.process_time()
             epoch(batches)
-            rates[case].append(len(locations) / (time.perf_counter() - start))
-            cpu[case].append((time.process_time() - start_cpu) / len(locations))
+            rates[case].append(samples / (time.perf_counter() - start))
+            cpu[case].append((time.process_time() - start_cpu) / samples)
     window_bytes = WINDOW * (joints * 16 + 12)
     print(f"\n{name}: {len(keys)} motions, {frames:,} frames, {joints} joints; "
-          f"{len(locations):,} windows of {WINDOW} frames every {STRIDE} "
-          f"({window_bytes / 1e3:.1f} kB each); rotations a view of the map: "
+          f"{len(locations):,} windows of {WINDOW} frames ({window_bytes / 1e3:.1f} kB) every "
+          f"{STRIDE}, {samples:,} an epoch; rotations a view of the map: "
           f"{reference.database[keys[0]].rotations_is_view}\n")
     print("| loader | workers | windows/s | MB/s | x `npy mmap, once` | main process CPU per "
           "window |")
@@ -187,7 +192,8 @@ def main():
     parser.add_argument("--dir", type=pathlib.Path, help="where the databases go (kept)")
     parser.add_argument("--url-base", help="the URL of --dir on an HTTP server")
     parser.add_argument("--copies", type=int, default=4, help="copies of CMU subject 6")
-    parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--windows", type=int, default=1024, help="windows an epoch")
     args = parser.parse_args()
     if args.url_base and not args.dir:
         parser.error("--url-base needs --dir, the folder it serves")
@@ -195,6 +201,7 @@ def main():
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
     print(f"torch {torch.__version__}, numpy {np.__version__}, {os.cpu_count()} CPUs, "
           f"load average before: {load}; {args.rounds} rounds, batches of {BATCH}, shuffled")
+    started = time.perf_counter()
     with tempfile.TemporaryDirectory(dir="/var/tmp") as scratch:
         directory = args.dir or pathlib.Path(scratch)
         directory.mkdir(parents=True, exist_ok=True)
@@ -202,10 +209,11 @@ def main():
         if cmu is None:
             print(f"\n(CMU subject 6 absent under {args.data}: cmu06 skipped)")
         else:
-            measure("cmu06", cmu, args.url_base, directory, args.rounds)
-        measure("chain", chain_database(directory), args.url_base, directory, args.rounds)
+            measure("cmu06", cmu, args.url_base, directory, args.rounds, args.windows)
+        measure("chain", chain_database(directory), args.url_base, directory, args.rounds,
+                args.windows)
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    print(f"\nload average after: {load}")
+    print(f"\nload average after: {load}; {time.perf_counter() - started:.0f} s")
 
 
 if __name__ == "__main__":

@@ -20,16 +20,16 @@ It reads the source through the Python Database interface only: `mocapdb.open(so
 `get(frames=)`, `root`, `get_root(frames=)` and `positions(frames=)`."""
 
 import collections
-import math
 import operator
 import os
-from typing import Dict, Optional, Sequence, Tuple, Union
+from typing import Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import torch
 import torch.utils.data
 
 import mocapdb
+from mocapdb._tensors import batch_tensor, copy_window, stack, tensor_of, whole_batch
 from mocapdb._window_index import WindowIndex, build_window_index
 
 FIELDS = ("rotations", "root", "positions", "features")
@@ -63,9 +63,9 @@ class _MotionReader:
 
     def __init__(self, motion):
         self.motion = motion
-        self.rotations = _tensor(motion.rotations) if motion.rotations_is_view else None
+        self.rotations = tensor_of(motion.rotations) if motion.rotations_is_view else None
         root = motion.root
-        self.root = _tensor(root) if root.base is not None else None
+        self.root = tensor_of(root) if root.base is not None else None
 
 
 class WindowDataset(torch.utils.data.Dataset):
@@ -151,6 +151,55 @@ class WindowDataset(torch.utils.data.Dataset):
         item["start"] = start
         return item
 
+    def __getitems__(self, indices: Sequence[int]) -> List[Dict[str, Union[torch.Tensor, int]]]:
+        """[self[i] for i in indices], each field's windows read straight into the rows of one
+        batch tensor (a DataLoader's batch fetch): a window that is a copy is copied once, into
+        the batch (`Motion.get(frames, out=row)`), and `collate` hands the rows on as the batch.
+        Windows of different shapes are read one by one, for `collate` to name them."""
+        windows = self._windows()
+        located = [(index, *windows.locate(index)) for index in map(self._checked, indices)]
+        try:
+            readers = [self._reader(windows.keys[motion]) for _, motion, _ in located]
+            shapes = {field: {self._shape(field, reader) for reader in readers}
+                      for field in self.fields}
+        except mocapdb.Error as error:
+            raise type(error)(f"{self.source}: {error}") from error
+        if any(len(field_shapes) > 1 for field_shapes in shapes.values()):
+            return [self[index] for index, _, _ in located]
+        rows = {field: batch_tensor((len(located), *shapes[field].pop()), torch.float32)
+                for field in self.fields}
+        items = []
+        for row, ((index, motion, start), reader) in enumerate(zip(located, readers)):
+            key = windows.keys[motion]
+            frames = slice(start, start + self.window)
+            try:
+                for field in self.fields:
+                    self._read_into(rows[field][row], field, key, reader, frames)
+            except mocapdb.Error as error:
+                raise type(error)(f"{self.source}: window {index} ({key} frames {start} to "
+                                  f"{start + self.window - 1}): {error}") from error
+            item = {field: rows[field][row] for field in self.fields}
+            item["motion"] = motion
+            item["start"] = start
+            items.append(item)
+        return items
+
+    def _shape(self, field: str, reader: _MotionReader) -> Tuple[int, ...]:
+        if field == "rotations":
+            return (self.window, reader.motion.joint_count, 4)
+        if field == "positions":
+            return (self.window, reader.motion.joint_count, 3)
+        if field == "root":
+            return (self.window, 3)
+        return (self.window, len(self.database.feature_names()))
+
+    def _read_into(self, row: torch.Tensor, field: str, key: str, reader: _MotionReader,
+                   frames: slice) -> None:
+        if field == "rotations" and reader.rotations is None:
+            reader.motion.get(frames, out=row.numpy())
+        else:
+            copy_window(row, self._read(field, key, reader, frames))
+
     def _read(self, field: str, key: str, reader: _MotionReader, frames: slice) -> torch.Tensor:
         if field == "rotations":
             if reader.rotations is not None:
@@ -208,25 +257,6 @@ class WindowDataset(torch.utils.data.Dataset):
         return self._index
 
 
-class _ReadOnlyBytes:
-    """A read-only array presented as writable to torch.from_numpy. Torch has no read-only
-    tensors: given a read-only array it warns once per process, which would spend the one
-    warning the caller's own code may need. The window's contract says instead that its tensors
-    are not written. Holds the array, so the tensor keeps the mapping alive."""
-
-    def __init__(self, array: np.ndarray):
-        interface = dict(array.__array_interface__)
-        interface["data"] = (interface["data"][0], False)
-        self.__array_interface__ = interface
-        self.array = array
-
-
-def _tensor(array: np.ndarray) -> torch.Tensor:
-    if not array.flags.writeable:
-        array = np.asarray(_ReadOnlyBytes(array))
-    return torch.from_numpy(array)
-
-
 def _positive(source: str, name: str, value) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
         raise ValueError(f"{source}: {name} {value!r}: expected a whole number of frames >= 1")
@@ -234,9 +264,11 @@ def _positive(source: str, name: str, value) -> int:
 
 
 def collate(windows: Sequence[Dict[str, Union[torch.Tensor, int]]]) -> Dict[str, torch.Tensor]:
-    """Stacks windows (WindowDataset items) into a batch: one copy per field, into new writable
-    tensors (B, ...), and `motion` and `start` as int64 (B,). In a DataLoader worker the batch is
-    made in shared memory, so it reaches the main process without another copy (as torch's
+    """Stacks windows (WindowDataset items) into a batch: each field one new writable tensor
+    (B, ...), `motion` and `start` int64 (B,). Windows that are the rows of one batch, in order
+    (as WindowDataset.__getitems__, and so a DataLoader, reads them), are handed on as that batch
+    without a copy; other windows are stacked, one copy. In a DataLoader worker the batch is in
+    shared memory, so it reaches the main process without another copy (as torch's
     default_collate does). Windows of different shapes (motions of different skeletons) are a
     ValueError naming two of them."""
     if not windows:
@@ -253,33 +285,6 @@ def collate(windows: Sequence[Dict[str, Union[torch.Tensor, int]]]) -> Dict[str,
                     f"collate: {name} of window {number} (motion {windows[number]['motion']}) "
                     f"has shape {tuple(part.shape)}, of window 0 (motion "
                     f"{windows[0]['motion']}) {tuple(first.shape)}")
-        out = _batch_tensor(first, len(parts))
-        quaternions = [_as_16_byte_elements(part) for part in parts + [out]]
-        if all(part is not None for part in quaternions):
-            # A window viewing the map is joint-major, so copying it into the frame-major batch
-            # is a gather: by 4-byte floats torch's strided copy spends several times the CPU it
-            # does by 16-byte elements (a bit-exact move, no arithmetic).
-            torch.stack(quaternions[:-1], out=quaternions[-1])
-        else:
-            torch.stack(parts, out=out)
-        batch[name] = out
+        whole = whole_batch(parts)
+        batch[name] = whole if whole is not None else stack(parts)
     return batch
-
-
-def _as_16_byte_elements(tensor: torch.Tensor) -> Optional[torch.Tensor]:
-    """The float32 tensor (..., 4) as complex128 (...), when its quadruples are contiguous and
-    16-byte aligned; else None."""
-    if tensor.dtype != torch.float32 or tensor.dim() == 0 or tensor.shape[-1] != 4 or \
-            tensor.stride(-1) != 1 or tensor.data_ptr() % 16 or \
-            any(stride % 4 for stride in tensor.stride()[:-1]):
-        return None
-    return tensor.view(torch.complex128).squeeze(-1)
-
-
-def _batch_tensor(first: torch.Tensor, count: int) -> torch.Tensor:
-    shape = (count, *first.shape)
-    if torch.utils.data.get_worker_info() is None:
-        return torch.empty(shape, dtype=first.dtype)
-    # torch 1.13's default_collate does the same (later versions name it _typed_storage()).
-    storage = first.storage()._new_shared(math.prod(shape))
-    return first.new(storage).view(shape)

@@ -154,6 +154,27 @@ def test_a_batch_is_one_new_writable_copy(chain_db, feature_db):
         batch["rotations"] += 1.0  # the batch is the caller's: writing it is safe
 
 
+def test_a_batched_read_gives_the_same_windows_as_rows_of_one_batch(chain_db, feature_db):
+    for source in (chain_db, feature_db):
+        fields = mocapdb.torch.FIELDS if source == feature_db else ("rotations", "root")
+        dataset = WindowDataset(source, window=32, stride=20, fields=fields)
+        indices = [len(dataset) - 1, 0, 5, 2]
+        rows = dataset.__getitems__(indices)
+        singles = [dataset[i] for i in indices]
+        for row, single in zip(rows, singles):
+            assert (row["motion"], row["start"]) == (single["motion"], single["start"])
+            for field in fields:
+                np.testing.assert_array_equal(row[field].numpy(), single[field].numpy())
+        batch = collate(rows)
+        for field in fields:
+            assert batch[field].data_ptr() == rows[0][field].data_ptr(), "handed on, no copy"
+            np.testing.assert_array_equal(batch[field].numpy(), collate(singles)[field].numpy())
+        shuffled = collate(rows[::-1])
+        assert shuffled["rotations"].data_ptr() != rows[0]["rotations"].data_ptr()
+        np.testing.assert_array_equal(shuffled["rotations"].numpy(),
+                                      batch["rotations"].numpy()[::-1])
+
+
 def test_collate_refuses_windows_of_two_skeletons(tmp_path, corpus, chain_file):
     path = tmp_path / "mixed.mocap"
     with mocapdb.open(path, writable=True) as db:
@@ -163,3 +184,5 @@ def test_collate_refuses_windows_of_two_skeletons(tmp_path, corpus, chain_file):
     with pytest.raises(ValueError, match=r"collate: rotations of window 1 \(motion 1\) has shape "
                        r"\(100, 31, 4\), of window 0 \(motion 0\) \(100, 8, 4\)"):
         collate([dataset[0], dataset[1]])
+    with pytest.raises(ValueError, match=r"collate: rotations of window 1 \(motion 1\)"):
+        collate(dataset.__getitems__([0, 1]))
