@@ -38,18 +38,10 @@ def batch_tensor(shape: Sequence[int], dtype: torch.dtype) -> torch.Tensor:
     return torch.empty(0, dtype=dtype).new(storage).view(tuple(shape))
 
 
-def copy_window(destination: torch.Tensor, source: torch.Tensor) -> None:
-    """destination[...] = source, the same shape."""
-    quaternions = _as_16_byte_elements(destination), _as_16_byte_elements(source)
-    if quaternions[0] is not None and quaternions[1] is not None:
-        quaternions[0].copy_(quaternions[1])
-    else:
-        destination.copy_(source)
-
-
-def stack(parts: Sequence[torch.Tensor]) -> torch.Tensor:
-    """The parts (one shape) stacked into a new batch tensor."""
-    out = batch_tensor((len(parts), *parts[0].shape), parts[0].dtype)
+def stack(parts: Sequence[torch.Tensor], out: Optional[torch.Tensor] = None) -> torch.Tensor:
+    """The parts (one shape) stacked into `out`, or into a new batch tensor."""
+    if out is None:
+        out = batch_tensor((len(parts), *parts[0].shape), parts[0].dtype)
     quaternions = [_as_16_byte_elements(part) for part in [*parts, out]]
     if all(part is not None for part in quaternions):
         torch.stack(quaternions[:-1], out=quaternions[-1])

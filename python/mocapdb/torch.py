@@ -29,7 +29,7 @@ import torch
 import torch.utils.data
 
 import mocapdb
-from mocapdb._tensors import batch_tensor, copy_window, stack, tensor_of, whole_batch
+from mocapdb._tensors import batch_tensor, stack, tensor_of, whole_batch
 from mocapdb._window_index import WindowIndex, build_window_index
 
 FIELDS = ("rotations", "root", "positions", "features")
@@ -168,21 +168,30 @@ class WindowDataset(torch.utils.data.Dataset):
             return [self[index] for index, _, _ in located]
         rows = {field: batch_tensor((len(located), *shapes[field].pop()), torch.float32)
                 for field in self.fields}
-        items = []
+        # A copied window is read into its row; the others are stacked into theirs at once (one
+        # torch call per field costs less than one per window).
+        stacked = {field: [] for field in self.fields}
         for row, ((index, motion, start), reader) in enumerate(zip(located, readers)):
             key = windows.keys[motion]
             frames = slice(start, start + self.window)
             try:
                 for field in self.fields:
-                    self._read_into(rows[field][row], field, key, reader, frames)
+                    if field == "rotations" and reader.rotations is None:
+                        reader.motion.get(frames, out=rows[field][row].numpy())
+                    else:
+                        stacked[field].append((row, self._read(field, key, reader, frames)))
             except mocapdb.Error as error:
                 raise type(error)(f"{self.source}: window {index} ({key} frames {start} to "
                                   f"{start + self.window - 1}): {error}") from error
-            item = {field: rows[field][row] for field in self.fields}
-            item["motion"] = motion
-            item["start"] = start
-            items.append(item)
-        return items
+        for field, parts in stacked.items():
+            if len(parts) == len(located):
+                stack([part for _, part in parts], out=rows[field])
+            else:
+                for row, part in parts:
+                    stack([part], out=rows[field][row].unsqueeze(0))
+        views = {field: rows[field].unbind(0) for field in self.fields}
+        return [dict({field: views[field][row] for field in self.fields}, motion=motion,
+                     start=start) for row, (_, motion, start) in enumerate(located)]
 
     def _shape(self, field: str, reader: _MotionReader) -> Tuple[int, ...]:
         if field == "rotations":
@@ -192,13 +201,6 @@ class WindowDataset(torch.utils.data.Dataset):
         if field == "root":
             return (self.window, 3)
         return (self.window, len(self.database.feature_names()))
-
-    def _read_into(self, row: torch.Tensor, field: str, key: str, reader: _MotionReader,
-                   frames: slice) -> None:
-        if field == "rotations" and reader.rotations is None:
-            reader.motion.get(frames, out=row.numpy())
-        else:
-            copy_window(row, self._read(field, key, reader, frames))
 
     def _read(self, field: str, key: str, reader: _MotionReader, frames: slice) -> torch.Tensor:
         if field == "rotations":

@@ -175,6 +175,21 @@ def test_a_batched_read_gives_the_same_windows_as_rows_of_one_batch(chain_db, fe
                                       batch["rotations"].numpy()[::-1])
 
 
+def test_a_batched_read_of_viewed_and_copied_windows_of_one_skeleton(tmp_path, chain_file):
+    path = tmp_path / "two_layouts.mocap"
+    with mocapdb.open(path, writable=True) as db:
+        mocapdb.import_bvh(db, chain_file, features=False, key_prefix="full/")
+        mocapdb.import_bvh(db, chain_file, features=False, layout="frame:64", key_prefix="p64/")
+        assert db["full/chain"].rotations_is_view and not db["p64/chain"].rotations_is_view
+    dataset = WindowDataset(path, window=40, stride=100, fields=("rotations", "root"))
+    indices = list(range(0, len(dataset), 2))
+    assert {dataset.location(i)[0] for i in indices} == {"full/chain", "p64/chain"}
+    batch = collate(dataset.__getitems__(indices))
+    expected = collate([dataset[i] for i in indices])
+    for field in ("rotations", "root", "motion", "start"):
+        np.testing.assert_array_equal(batch[field].numpy(), expected[field].numpy())
+
+
 def test_collate_refuses_windows_of_two_skeletons(tmp_path, corpus, chain_file):
     path = tmp_path / "mixed.mocap"
     with mocapdb.open(path, writable=True) as db:
