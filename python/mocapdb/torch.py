@@ -160,14 +160,15 @@ class WindowDataset(torch.utils.data.Dataset):
         located = [(index, *windows.locate(index)) for index in map(self._checked, indices)]
         try:
             readers = [self._reader(windows.keys[motion]) for _, motion, _ in located]
-            shapes = {field: {self._shape(field, reader) for reader in readers}
-                      for field in self.fields}
         except mocapdb.Error as error:
             raise type(error)(f"{self.source}: {error}") from error
+        # Features have one schema in a database: their batch is made by stacking, below.
+        shapes = {field: {self._shape(field, reader) for reader in readers}
+                  for field in self.fields if field != "features"}
         if any(len(field_shapes) > 1 for field_shapes in shapes.values()):
             return [self[index] for index, _, _ in located]
-        rows = {field: batch_tensor((len(located), *shapes[field].pop()), torch.float32)
-                for field in self.fields}
+        rows = {field: batch_tensor((len(located), *shape.pop()), torch.float32)
+                for field, shape in shapes.items()}
         # A copied window is read into its row; the others are stacked into theirs at once (one
         # torch call per field costs less than one per window).
         stacked = {field: [] for field in self.fields}
@@ -184,7 +185,9 @@ class WindowDataset(torch.utils.data.Dataset):
                 raise type(error)(f"{self.source}: window {index} ({key} frames {start} to "
                                   f"{start + self.window - 1}): {error}") from error
         for field, parts in stacked.items():
-            if len(parts) == len(located):
+            if field not in rows:
+                rows[field] = stack([part for _, part in parts])
+            elif len(parts) == len(located):
                 stack([part for _, part in parts], out=rows[field])
             else:
                 for row, part in parts:
@@ -198,9 +201,7 @@ class WindowDataset(torch.utils.data.Dataset):
             return (self.window, reader.motion.joint_count, 4)
         if field == "positions":
             return (self.window, reader.motion.joint_count, 3)
-        if field == "root":
-            return (self.window, 3)
-        return (self.window, len(self.database.feature_names()))
+        return (self.window, 3)
 
     def _read(self, field: str, key: str, reader: _MotionReader, frames: slice) -> torch.Tensor:
         if field == "rotations":

@@ -115,8 +115,10 @@ def test_errors_name_the_source(feature_db, tmp_path):
 
 def test_features_of_a_motion_without_them_name_source_and_window(chain_db):
     dataset = WindowDataset(chain_db, window=8, fields="features")
-    with pytest.raises(mocapdb.NotFoundError, match=f"{chain_db}: window 0 .chain frames 0 to 7."):
-        dataset[0]
+    for read in (lambda: dataset[0], lambda: dataset.__getitems__([0, 1])):
+        with pytest.raises(mocapdb.NotFoundError,
+                           match=f"{chain_db}: window 0 .chain frames 0 to 7."):
+            read()
 
 
 def mapped_file(address: int) -> str:
