@@ -16,8 +16,8 @@ process: pickled for a worker process it carries the source and its parameters o
 
 It reads the source through the Python Database interface only: `mocapdb.open(source)`,
 `Database.keys()`, `Database[key]`, `Database.query(expr, as_array=True)` and
-`Database.features(key)`; of a Motion, `frame_count`, `rotations`, `rotations_is_view`,
-`get(frames=)`, `root`, `get_root(frames=)` and `positions(frames=)`."""
+`Database.features(key)`; of a Motion, `frame_count`, `joint_count`, `rotations`,
+`rotations_is_view`, `get(frames, out=)`, `root`, `get_root(frames)` and `positions(frames)`."""
 
 import collections
 import operator

@@ -39,11 +39,13 @@ def expected_starts(frames, window, stride, first=0):
     return list(range(first, first + frames - window + 1, stride))
 
 
-def test_every_field_of_every_window_equals_the_motions_frames(feature_db):
+def test_every_field_of_every_window_equals_the_motions_frames(feature_db, corpus):
     dataset = WindowDataset(feature_db, window=24, stride=37, fields=list(mocapdb.torch.FIELDS))
     with mocapdb.open(feature_db) as db:
-        whole = {key: (db[key].get(), db[key].get_root(), db[key].positions(), db.features(key))
-                 for key in db.keys()}
+        # Rotations and root as the BVH reader gives them (uncompressed, so bit-identical).
+        parsed = {key: mocapdb.read_bvh(corpus / f"{key}.bvh") for key in db.keys()}
+        whole = {key: (parsed[key].rotations, parsed[key].root, db[key].positions(),
+                       db.features(key)) for key in db.keys()}
         for index in range(len(dataset)):
             window = dataset[index]
             key = dataset.keys[int(window["motion"])]
@@ -131,17 +133,19 @@ def mapped_file(address: int) -> str:
     return ""
 
 
-def test_a_window_of_a_viewable_motion_is_the_mapped_bytes(chain_db):
+def test_a_window_of_a_viewable_motion_is_the_mapped_bytes(chain_db, chain_file):
     dataset = WindowDataset(chain_db, window=64, stride=100, fields=("rotations", "root"))
     motion = dataset.database["chain"]
     assert motion.rotations_is_view
     window = dataset[3]
     assert int(window["start"]) == 300
-    for field, view in (("rotations", motion.rotations[300:364]), ("root", motion.root[300:364])):
+    parsed = mocapdb.read_bvh(chain_file)
+    for field, view, frames in (("rotations", motion.rotations, parsed.rotations),
+                                ("root", motion.root, parsed.root)):
         address = window[field].data_ptr()
-        assert address == view.__array_interface__["data"][0]
+        assert address == view[300:364].__array_interface__["data"][0]
         assert mapped_file(address) == chain_db, field
-        np.testing.assert_array_equal(window[field].numpy(), view)
+        np.testing.assert_array_equal(window[field].numpy(), frames[300:364])
 
 
 def test_a_batch_is_one_new_writable_copy(chain_db, feature_db):
