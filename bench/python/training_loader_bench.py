@@ -7,7 +7,8 @@ mocapdb.torch.WindowDataset against the usual loader of the field, one .npy per 
 Workload: windows of 64 frames every 8 frames, fields rotations (64, joints, 4) and root (64, 3),
 batches of 64 in a shuffled order (an epoch: `--windows` windows drawn without replacement, the
 same for every loader in a round), with 0 and 2 worker processes (persistent, started and warmed
-by one epoch before timing). Sources:
+by one epoch before timing; that first epoch, which starts the workers, opens the files and
+fills the caches, is reported apart). Sources:
 
   cmu06: CMU subject 6 (shared data, 100-joint skeleton) imported `--copies` times under key
          prefixes: constant joints, so a window's rotations are a verified copy (Motion.get);
@@ -22,13 +23,15 @@ Loaders, on the same motions and windows (the .npy files hold the database's own
 
 Every loader's windows become tensors without a copy and are stacked by mocapdb.torch.collate,
 so the batch is the one copy (WindowDataset's batched read, __getitems__, writes the windows
-into the batch's rows itself, a verified Motion.get for a copied window). An epoch is timed with time.perf_counter (wall clock: the workers'
-CPU is not this process's) and with time.process_time (this process's CPU: with 0 workers all
-the work, with 2 the receiving of batches); each round runs every loader once, in turn, so the
-loaders share the machine's load, and the report gives medians over rounds, the ratio being each
-round's windows/s over `npy mmap, once` with as many workers in the same round. `--dir` keeps
-the databases there (serve that folder to give `--url-base`); without URL support in
-mocapdb.open the URL rows say why they were skipped."""
+into the batch's rows itself, a verified Motion.get for a copied window). An epoch is timed
+with time.perf_counter (wall clock: the workers' CPU is not this process's) and with
+time.process_time (this process's CPU: with 0 workers all the work, with 2 the receiving of
+batches); each round runs every loader once, in turn, so the loaders share the machine's load,
+and the report gives medians over rounds, the ratio being each round's windows/s over
+`npy mmap, once` with as many workers in the same round. `--dir` keeps the databases there
+(serve that folder to give `--url-base`, e.g. with nginx, and put bench/python/delaying_proxy.py
+in front of it for added latency); without URL support in mocapdb.open the URL rows say why
+they were skipped."""
 
 import argparse
 import os
@@ -156,9 +159,12 @@ def measure(name, database_path, url_base, directory, rounds, samples):
     samples = min(samples, len(locations))
     loaders = {(label, workers): loader(make(), workers, generator, samples)
                for label, make in sources.items() for workers in (0, 2)}
-    for batches in loaders.values():  # starts the workers, opens the files, fills the cache
+    first = {}
+    for case, batches in loaders.items():  # starts the workers, opens the files, fills caches
         generator.manual_seed(0)
+        start = time.perf_counter()
         assert epoch(batches) == samples
+        first[case] = samples / (time.perf_counter() - start)
     rates = {case: [] for case in loaders}
     cpu = {case: [] for case in loaders}
     for round_number in range(1, rounds + 1):
@@ -174,16 +180,17 @@ def measure(name, database_path, url_base, directory, rounds, samples):
           f"{STRIDE}, {samples:,} an epoch; rotations a view of the map: "
           f"{reference.database[keys[0]].rotations_is_view}\n")
     print("| loader | workers | windows/s | MB/s | x `npy mmap, once` | main process CPU per "
-          "window |")
-    print("|---|---|---|---|---|---|")
+          "window | first epoch, windows/s |")
+    print("|---|---|---|---|---|---|---|")
     for (label, workers), values in rates.items():
         base = rates[("npy mmap, once", workers)]
         ratio = statistics.median(v / b for v, b in zip(values, base))
         median = statistics.median(values)
         print(f"| {label} | {workers} | {median:,.0f} | {median * window_bytes / 1e6:,.0f} | "
-              f"{ratio:.2f} | {statistics.median(cpu[(label, workers)]) * 1e6:,.1f} us |")
+              f"{ratio:.2f} | {statistics.median(cpu[(label, workers)]) * 1e6:,.1f} us | "
+              f"{first[(label, workers)]:,.0f} |")
     for label, reason in skipped.items():
-        print(f"| {label} | 0, 2 | skipped: {reason.splitlines()[0]} | | | |")
+        print(f"| {label} | 0, 2 | skipped: {reason.splitlines()[0]} | | | | |")
 
 
 def main():
