@@ -67,6 +67,11 @@ class _MotionReader:
         root = motion.root
         self.root = tensor_of(root) if root.base is not None else None
 
+    def views(self, field: str) -> bool:
+        """Whether this motion's windows of `field` view the map."""
+        return (field == "rotations" and self.rotations is not None) or \
+            (field == "root" and self.root is not None)
+
 
 class WindowDataset(torch.utils.data.Dataset):
     """Windows of `window` frames every `stride` frames over every motion of `source`, or only
@@ -79,19 +84,22 @@ class WindowDataset(torch.utils.data.Dataset):
 
     and, as ints, `motion` (the index into `keys`) and `start` (the first frame).
 
-    rotations and root view the map where the motion's layout allows (Motion.rotations_is_view;
-    a root with one uncompressed frame block): such tensors share the database's read-only
-    mapping and MUST NOT be written (torch has no read-only tensors; writing one faults).
-    Elsewhere they are verified copies of the window. `collate` stacks windows into new,
-    writable batch tensors.
+    An item's tensors are the caller's: writable copies of the window. With `views=True`,
+    rotations and root view the map instead where the motion's layout allows
+    (Motion.rotations_is_view; a root with one uncompressed frame block): no copy at all, but
+    such tensors share the database's read-only mapping and MUST NOT be written (torch has no
+    read-only tensors; writing one faults). A DataLoader's batch (`__getitems__`, `collate`)
+    is one new writable tensor per field either way, each window copied into it once.
 
     Raises ValueError naming the source for a window or stride below 1, an unknown field, a
     window longer than every motion (or hit), or a query with no hits; the module's
     InvalidArgumentError (a ValueError) naming the source for a query that does not parse."""
 
     def __init__(self, source: Union[str, os.PathLike], window: int, stride: int = 1,
-                 fields: Union[str, Sequence[str]] = ("rotations",), query: Optional[str] = None):
+                 fields: Union[str, Sequence[str]] = ("rotations",), query: Optional[str] = None,
+                 views: bool = False):
         self.source = os.fspath(source)
+        self.views = bool(views)
         self.window = _positive(self.source, "window", window)
         self.stride = _positive(self.source, "stride", stride)
         self.fields = (fields,) if isinstance(fields, str) else tuple(fields)
@@ -105,11 +113,13 @@ class WindowDataset(torch.utils.data.Dataset):
 
     def __getstate__(self) -> dict:
         return {"source": self.source, "window": self.window, "stride": self.stride,
-                "fields": self.fields, "query": self.query, "length": self._length}
+                "fields": self.fields, "query": self.query, "views": self.views,
+                "length": self._length}
 
     def __setstate__(self, state: dict) -> None:
         self.source, self.window, self.stride = state["source"], state["window"], state["stride"]
         self.fields, self.query, self._length = state["fields"], state["query"], state["length"]
+        self.views = state["views"]
         self._reset_process_state()
 
     def __len__(self) -> int:
@@ -144,6 +154,9 @@ class WindowDataset(torch.utils.data.Dataset):
         try:
             reader = self._reader(key)
             item = {field: self._read(field, key, reader, frames) for field in self.fields}
+            if not self.views:
+                item = {field: tensor.clone() if reader.views(field) else tensor
+                        for field, tensor in item.items()}
         except mocapdb.Error as error:
             raise type(error)(f"{self.source}: window {index} ({key} frames {start} to "
                               f"{start + self.window - 1}): {error}") from error

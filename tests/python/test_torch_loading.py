@@ -37,7 +37,8 @@ def collate_in_worker(windows):
 def test_a_pickle_carries_the_source_and_parameters_only(corpus_db):
     dataset = WindowDataset(corpus_db, window=20, stride=9, fields=FIELDS, query=None)
     assert dataset.__getstate__() == {"source": corpus_db, "window": 20, "stride": 9,
-                                      "fields": FIELDS, "query": None, "length": len(dataset)}
+                                      "fields": FIELDS, "query": None, "views": False,
+                                      "length": len(dataset)}
     copy = pickle.loads(pickle.dumps(dataset))
     assert copy._database is None and copy._index is None, "opened on first use"
     assert len(copy) == len(dataset)

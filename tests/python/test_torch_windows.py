@@ -2,7 +2,10 @@
 every field), which windows there are (stride, PhaseQuery hits), the errors naming the source,
 and which tensors view the map. Skipped where torch is not installed (python3-torch)."""
 
+import os
 import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -134,7 +137,8 @@ def mapped_file(address: int) -> str:
 
 
 def test_a_window_of_a_viewable_motion_is_the_mapped_bytes(chain_db, chain_file):
-    dataset = WindowDataset(chain_db, window=64, stride=100, fields=("rotations", "root"))
+    dataset = WindowDataset(chain_db, window=64, stride=100, fields=("rotations", "root"),
+                            views=True)
     motion = dataset.database["chain"]
     assert motion.rotations_is_view
     window = dataset[3]
@@ -146,6 +150,26 @@ def test_a_window_of_a_viewable_motion_is_the_mapped_bytes(chain_db, chain_file)
         assert address == view[300:364].__array_interface__["data"][0]
         assert mapped_file(address) == chain_db, field
         np.testing.assert_array_equal(window[field].numpy(), frames[300:364])
+
+
+def test_an_item_is_the_callers_to_write_unless_views_are_asked_for(chain_db):
+    # Written in a child interpreter: writing a tensor over the read-only map kills the process.
+    script = (
+        "import sys, mocapdb.torch as t\n"
+        "item = t.WindowDataset(sys.argv[1], window=64, stride=100, fields=('rotations', "
+        "'root'))[3]\n"
+        "item['rotations'] += 1.0\n"
+        "item['root'] += 1.0\n"
+        "print(float(item['rotations'][0, 0, 0]))\n")
+    child = subprocess.run([sys.executable, "-c", script, chain_db], capture_output=True,
+                           text=True, env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)),
+                           timeout=120)
+    assert child.returncode == 0, child.stderr
+    parsed = WindowDataset(chain_db, window=64, stride=100, fields=("rotations",))[3]
+    assert float(child.stdout) == pytest.approx(float(parsed["rotations"][0, 0, 0]) + 1.0)
+    # The database still holds what it held.
+    with mocapdb.open(chain_db) as db:
+        np.testing.assert_array_equal(parsed["rotations"].numpy(), db["chain"].rotations[300:364])
 
 
 def test_a_batch_is_one_new_writable_copy(chain_db, feature_db):
