@@ -64,12 +64,13 @@ add_subdirectory(search)
 add_subdirectory(synthesis)
 add_subdirectory(evaluation)
 add_subdirectory(interchange)
+add_subdirectory(catalog)
 
 add_library(mocapdb INTERFACE)
 add_library(mocapdb::mocapdb ALIAS mocapdb)
 foreach(module mocapdb_base mocapdb_motion mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_import mocapdb_query
                mocapdb_annotation mocapdb_select mocapdb_features mocapdb_search mocapdb_synthesis
-               mocapdb_evaluation mocapdb_interchange)
+               mocapdb_evaluation mocapdb_interchange mocapdb_catalog)
   if(TARGET ${module})
     target_link_libraries(mocapdb INTERFACE ${module})
   endif()

@@ -6,10 +6,12 @@
 
 #include "cli/command.h"
 #include "mocapdb/bvh_writer.h"
+#include "mocapdb/catalog.h"
 #include "mocapdb/database.h"
 #include "mocapdb/motion_files.h"
 #include "presentation/args.h"
 #include "presentation/did_you_mean.h"
+#include "presentation/reader_open.h"
 #include "presentation/writer_args.h"
 
 namespace mocapdb::cli {
@@ -17,7 +19,7 @@ namespace {
 
 const std::string kUsage =
     std::string(
-        "usage: mocapdb export DB KEY OUT [--frames A:B] [--force] [--format F]\n"
+        "usage: mocapdb export DB|CATALOG KEY OUT [--frames A:B] [--force] [--format F]\n"
         "                      [--unit U | --scale S] [--positions]\n"
         "                      [--csv positions|rotations] [--mesh]\n"
         "\n"
@@ -65,14 +67,14 @@ int RunExport(const std::vector<std::string>& argv) {
       return Fail("export", target.status());
     }
   }
-  auto db = Database::Open(args.positional()[0]);
+  auto db = Catalog::OpenDatabaseOrCatalog(args.positional()[0]);
   if (!db.ok()) return Fail("export", db.status());
   auto ref = FindMotion(**db, args.positional()[1]);
   if (!ref.ok()) return Fail("export", ref.status());
   auto frames = ParseFramesOption(args, ref->frame_count());
   if (!frames.ok()) return Fail("export", frames.status());
   const FrameRange range = *frames;
-  auto motion = (*db)->ReadMotion(*ref, range);
+  auto motion = (*db)->DatabaseOf(*ref).ReadMotion(*ref, range);
   if (!motion.ok()) return Fail("export", motion.status());
   if (Status status = WriteMotionFile(*motion, *format, out, *writer, output); !status.ok()) {
     return Fail("export", status);

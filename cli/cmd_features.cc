@@ -8,6 +8,7 @@
 #include "base/input_file.h"
 #include "cli/command.h"
 #include "cli/features_explain.h"
+#include "mocapdb/catalog.h"
 #include "mocapdb/database.h"
 #include "mocapdb/feature_store.h"
 #include "mocapdb/pose_index.h"
@@ -20,7 +21,7 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: mocapdb features DB [--schema FILE] [--all]\n"
-    "       mocapdb features DB --show KEY [--frames A:B] [--json]\n"
+    "       mocapdb features DB|CATALOG --show KEY [--frames A:B] [--json]\n"
     "       mocapdb features DB --explain KEY [--json]\n"
     "\n"
     "Computes the motion-matching features of every motion of DB that lacks them\n"
@@ -48,15 +49,17 @@ constexpr char kUsage[] =
     "Exit status: 0 on success, 1 if a motion's features cannot be computed (the\n"
     "others are still stored) or on an error, 2 on a usage error.\n";
 
-int Show(const Database& db, const Args& args) {
+// Normalised with the statistics of the whole library when `library` is a catalog.
+int Show(const Catalog& library, const Args& args) {
   const std::string key = *args.Value("show");
-  auto motion = db.Find(key);
+  auto motion = library.Find(key);
   if (!motion.ok()) return Fail("features", motion.status());
+  const Database& db = library.DatabaseOf(*motion);
   auto schema = LoadFeatureSchema(db);
   if (!schema.ok()) return Fail("features", schema.status());
   auto view = ReadMotionFeatures(db, *motion, *schema);
   if (!view.ok()) return Fail("features", view.status());
-  auto index = PoseIndex::Open(db);
+  auto index = library.OpenPoseIndex();
   if (!index.ok()) return Fail("features", index.status());
   auto frames = ParseFramesOption(args, motion->frame_count());
   if (!frames.ok()) return Fail("features", frames.status());
@@ -177,10 +180,15 @@ int RunFeatures(const std::vector<std::string>& argv) {
   if (!reads && (args.Has("frames") || args.Has("json"))) {
     return UsageError("features", "--frames and --json go with --show or --explain");
   }
+  if (args.Has("show")) {
+    auto library = Catalog::OpenDatabaseOrCatalog(args.positional()[0]);
+    if (!library.ok()) return Fail("features", library.status());
+    return Show(**library, args);
+  }
   auto db = Database::Open(args.positional()[0], {.read_only = reads});
   if (!db.ok()) return Fail("features", db.status());
   if (auto key = args.Value("explain")) return ExplainBinding(**db, *key, args.Has("json"));
-  return args.Has("show") ? Show(**db, args) : Compute(db->get(), args);
+  return Compute(db->get(), args);
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb get DB KEY [--frames A:B | --at T [--interpolate] [--wrap]]\n"
+    "usage: mocapdb get DB|CATALOG KEY [--frames A:B | --at T [--interpolate] [--wrap]]\n"
     "                  [--joints NAME,NAME...] [--positions] [--json]\n"
     "\n"
     "Reads frames A to B-1 (default: all) of motion KEY, verifying checksums, and\n"
@@ -228,7 +228,7 @@ int RunGet(const std::vector<std::string>& argv) {
   if (Status frames = CheckFramesSyntax(args); !frames.ok()) {
     return UsageError("get", std::string(frames.message()));
   }
-  auto db = OpenForReading("get", args.positional()[0]);
+  auto db = OpenForReadingKey("get", args.positional()[0], args.positional()[1]);
   if (!db.ok()) return Fail("get", db.status());
   auto ref = FindMotion(**db, args.positional()[1]);
   if (!ref.ok()) return Fail("get", ref.status());

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/catalog_info.h"
 #include "cli/command.h"
 #include "cli/progress.h"
 #include "mocapdb/database.h"
@@ -20,7 +21,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb info DB [KEY] [--json]\n"
+    "usage: mocapdb info DB|CATALOG [KEY] [--json]\n"
     "\n"
     "Without KEY: the number of motions, skeletons and fragments, the file size,\n"
     "the bytes still referenced (the rest is reclaimed by `mocapdb compact`), the\n"
@@ -141,7 +142,12 @@ int RunInfo(const std::vector<std::string>& argv) {
   if (args.positional().empty() || args.positional().size() > 2) {
     return UsageError("info", "expected DB [KEY]");
   }
-  auto db = OpenForReading("info", args.positional()[0]);
+  if (IsCatalogFile(args.positional()[0]) && args.positional().size() == 1) {
+    return PrintCatalogInfo(args.positional()[0], args.Has("json"));
+  }
+  // Without KEY this is a database: the key is then not looked up.
+  auto db = OpenForReadingKey("info", args.positional()[0],
+                              args.positional().size() == 2 ? args.positional()[1] : "");
   if (!db.ok()) return Fail("info", db.status());
   if (args.positional().size() == 2) {
     const int exit = PrintMotion(**db, args.positional()[1], args.Has("json"));

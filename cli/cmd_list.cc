@@ -1,4 +1,4 @@
-// mocapdb list: the keys of a database.
+// mocapdb list: the keys of a database or a catalog.
 #include <cstdio>
 #include <map>
 #include <string>
@@ -17,7 +17,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb list DB [--json]\n"
+    "usage: mocapdb list DB|CATALOG [--json]\n"
     "\n"
     "Prints every motion of DB sorted by key, one per line: key, frames, joints and\n"
     "layout, separated by tabs. With --json, one object: {motions: [{key,\n"
@@ -34,7 +34,7 @@ int RunList(const std::vector<std::string>& argv) {
   Args args({"json"}, {});
   if (auto exit = ParseArgsOrExit("list", kUsage, argv, &args)) return *exit;
   if (args.positional().size() != 1) return UsageError("list", "expected DB");
-  auto db = OpenForReading("list", args.positional()[0]);
+  auto db = OpenLibraryForReading("list", args.positional()[0]);
   if (!db.ok()) return Fail("list", db.status());
   std::map<std::string, MotionRef> sorted;
   Status damage = (*db)->ForEachMotion(
@@ -48,7 +48,7 @@ int RunList(const std::vector<std::string>& argv) {
     json.EndArray();
     json.Key("damaged");
     json.Uint((*db)->Stats().damaged_motion_count);
-    WriteRejectedNewerState(json, **db);
+    WriteRejectedNewerState(json, (*db)->RejectedNewerState());
     auto left_out = MotionsWithoutFeatures(**db);
     if (!left_out.ok()) return Fail("list", left_out.status());
     json.Key("left_out");

@@ -26,7 +26,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb match DB --after KEY@FRAME [--query EXPR] [--k K]\n"
+    "usage: mocapdb match DB|CATALOG --after KEY@FRAME [--query EXPR] [--k K]\n"
     "                        [--exclude-near N] [--end-margin N] [--bias X]\n"
     "                        [--budget-us T] [--rerank dtw] [--window N] [--json]\n"
     "                        [--explain]\n"
@@ -116,13 +116,13 @@ int RunMatch(const std::vector<std::string>& argv) {
     options.budget = std::chrono::microseconds(std::min<uint64_t>(*value, INT64_MAX));
   }
 
-  auto db = OpenForReading("match", args.positional()[0]);
+  auto db = OpenLibraryForReading("match", args.positional()[0]);
   if (!db.ok()) return Fail("match", db.status());
-  auto index = PoseIndex::Open(**db);
+  auto index = (*db)->OpenPoseIndex();
   if (!index.ok()) return Fail("match", index.status());
   const uint32_t frame = *point->frame;
   if (auto query = args.Value("query")) {
-    auto phases = PhaseIndex::Open(**db);
+    auto phases = (*db)->OpenPhaseIndex();
     if (!phases.ok()) return Fail("match", phases.status());
     auto parsed = PhaseQuery::Parse(*query, *phases);
     if (!parsed.ok()) return Fail("match", parsed.status());
@@ -146,9 +146,9 @@ int RunMatch(const std::vector<std::string>& argv) {
   std::vector<RerankedMatch> ranked;
   double rerank_us = 0;
   if (args.Has("rerank")) {
-    auto current = (*db)->Find(point->key);
+    CatalogMotionStore store(**db);
+    auto current = store.Find(point->key);
     if (!current.ok()) return Fail("match", current.status());
-    DatabaseMotionStore store(**db);
     const auto t = std::chrono::steady_clock::now();
     auto reranked = RerankByDtw(&store, *current, frame, *window, result->matches);
     rerank_us =

@@ -19,7 +19,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb query DB 'EXPR' [--lazy] [--limit N] [--json] [--max-memory MIB]\n"
+    "usage: mocapdb query DB|CATALOG 'EXPR' [--lazy] [--limit N] [--json] [--max-memory MIB]\n"
     "                     [--timeout SECONDS]\n"
     "\n"
     "Prints the segments of annotated motions where EXPR holds (spec/phase-query.md),\n"
@@ -106,7 +106,7 @@ int RunQuery(const std::vector<std::string>& argv) {
   }
   auto budget = ParseBudget(args);
   if (!budget.ok()) return UsageError("query", std::string(budget.status().message()));
-  auto db = OpenForReading("query", args.positional()[0]);
+  auto db = OpenLibraryForReading("query", args.positional()[0]);
   if (!db.ok()) return Fail("query", db.status());
   auto session = QuerySession::Open(std::move(db).value());
   if (!session.ok()) return Fail("query", session.status());
@@ -154,7 +154,7 @@ int RunQuery(const std::vector<std::string>& argv) {
                  damaged, Printable(args.positional()[0]).c_str());
     return 1;
   }
-  return ReadExit(session->db(), 0);
+  return ReadExit(session->catalog(), 0);
 }
 
 }  // namespace

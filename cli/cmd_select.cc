@@ -26,7 +26,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb select DB --after KEY[@FRAME] --query 'EXPR' [--threshold X]\n"
+    "usage: mocapdb select DB|CATALOG --after KEY[@FRAME] --query 'EXPR' [--threshold X]\n"
     "                         [--window N] [--pick first|best|k=K] [--band R]\n"
     "                         [--budget-us T] [--json]\n"
     "\n"
@@ -124,10 +124,9 @@ int RunSelect(const std::vector<std::string>& argv) {
   auto after = ParseMotionPoint(*args.Value("after"));
   if (!after.ok()) return UsageError("select", std::string(after.status().message()));
 
-  auto db = OpenForReading("select", args.positional()[0]);
+  auto db = OpenLibraryForReading("select", args.positional()[0]);
   if (!db.ok()) return Fail("select", db.status());
-  auto current = FindMotion(**db, after->key);
-  if (!current.ok()) return Fail("select", current.status());
+  if (auto found = FindMotion(**db, after->key); !found.ok()) return Fail("select", found.status());
 
   Clock::time_point query_start = Clock::now();
   auto session = QuerySession::Open(std::move(db).value());
@@ -139,9 +138,12 @@ int RunSelect(const std::vector<std::string>& argv) {
   QueryCandidateSource source(std::move(cursor).value());
   double setup_us = std::chrono::duration<double, std::micro>(Clock::now() - query_start).count();
 
-  DatabaseMotionStore store(session->db());
+  CatalogMotionStore store(session->catalog());
   auto selector = Selector::Create(&store, options);
   if (!selector.ok()) return UsageError("select", std::string(selector.status().message()));
+  // The store's ref: its skeleton id is comparable with every shard's candidates.
+  auto current = store.Find(after->key);
+  if (!current.ok()) return Fail("select", current.status());
   Status set =
       selector->SetCurrent(*current, after->frame, FrameMetric::AllJoints(current->joint_count()));
   if (!set.ok()) return Fail("select", set);
@@ -162,7 +164,7 @@ int RunSelect(const std::vector<std::string>& argv) {
     return Fail("select", Status::NotFound("no candidate qualified (" +
                                            std::to_string(report->iterations) + " compared)"));
   }
-  return ReadExit(session->db(), 0);
+  return ReadExit(session->catalog(), 0);
 }
 
 }  // namespace

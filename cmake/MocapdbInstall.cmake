@@ -19,6 +19,7 @@ set(MOCAPDB_PUBLIC_HEADERS
   motion_keys.h input_files.h bulk_importer.h
   feature_schema.h feature_extractor.h feature_store.h pose_index.h pose_cost.h ground_path.h
   path_synthesis.h motion_evaluation.h kinematics.h motion_files.h
+  catalog.h shard_writer.h
   mocapdb.h)
 list(TRANSFORM MOCAPDB_PUBLIC_HEADERS PREPEND ${PROJECT_SOURCE_DIR}/include/mocapdb/)
 file(GLOB present_headers ${PROJECT_SOURCE_DIR}/include/mocapdb/*.h)

@@ -188,9 +188,13 @@ void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
 }
 
 void WriteRejectedNewerState(JsonWriter& json, const Database& db) {
+  WriteRejectedNewerState(json, db.RejectedNewerState());
+}
+
+void WriteRejectedNewerState(JsonWriter& json, const std::vector<std::string>& lines) {
   json.Key("rejected_newer_state");
   json.BeginArray();
-  for (const std::string& line : db.RejectedNewerState()) json.String(line);
+  for (const std::string& line : lines) json.String(line);
   json.EndArray();
 }
 

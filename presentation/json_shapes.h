@@ -69,6 +69,7 @@ void WriteMotionSummary(JsonWriter& json, const MotionRef& motion);
 // opened: Database::RejectedNewerState(), empty unless the state shown is
 // older than the file may hold (`list`, `info` and /api/motions).
 void WriteRejectedNewerState(JsonWriter& json, const Database& db);
+void WriteRejectedNewerState(JsonWriter& json, const std::vector<std::string>& lines);
 
 // The fields of one match of `match --json` and /api/match, inside an object
 // the caller opened (so that `--rerank` can add "dtw"): key, frame, cost,

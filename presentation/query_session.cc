@@ -8,8 +8,12 @@ Result<QuerySession> QuerySession::Open(const std::string& path) {
 }
 
 Result<QuerySession> QuerySession::Open(std::unique_ptr<Database> db) {
-  MOCAPDB_ASSIGN_OR_RETURN(PhaseIndex index, PhaseIndex::Open(*db));
-  return QuerySession(std::move(db), std::move(index));
+  return Open(Catalog::OfDatabase(std::move(db)));
+}
+
+Result<QuerySession> QuerySession::Open(std::unique_ptr<Catalog> catalog) {
+  MOCAPDB_ASSIGN_OR_RETURN(PhaseIndex index, catalog->OpenPhaseIndex());
+  return QuerySession(std::move(catalog), std::move(index));
 }
 
 Result<PhaseQuery> QuerySession::Parse(std::string_view text) const {

@@ -1,10 +1,12 @@
 // QuerySession: what the phase-query subcommands (query, phases, select,
-// synthesize) open before they run: a database, read-only, and its compiled
-// phase index, against which they parse their queries.
+// synthesize) open before they run: a database or a catalog (spec/catalog.md),
+// read-only, and its compiled phase index, against which they parse their
+// queries.
 //
-// The session owns the database; the index and every query parsed here borrow
-// from it, so they are valid while the session lives (moving the session keeps
-// them valid: the database stays where it is).
+// The session owns the catalog (a database is a catalog of one); the index
+// and every query parsed here borrow from it, so they are valid while the
+// session lives (moving the session keeps them valid: the catalog stays where
+// it is).
 #pragma once
 
 #include <memory>
@@ -12,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "mocapdb/catalog.h"
 #include "mocapdb/database.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/phase_query.h"
@@ -26,8 +29,13 @@ class QuerySession {
   static Result<QuerySession> Open(const std::string& path);
   // Opens the phase index of `db`, already open. REQUIRES: db != nullptr.
   static Result<QuerySession> Open(std::unique_ptr<Database> db);
+  // Opens the phase index of `catalog`, already open. REQUIRES: catalog != nullptr.
+  static Result<QuerySession> Open(std::unique_ptr<Catalog> catalog);
 
-  Database& db() const { return *db_; }
+  const Catalog& catalog() const { return *catalog_; }
+  // The one database of a session opened from a database.
+  // REQUIRES: !catalog().is_catalog_file().
+  const Database& db() const { return catalog_->shard(0); }
   const PhaseIndex& index() const { return index_; }
 
   // `text` parsed against the index (PhaseQuery::Parse's errors).
@@ -36,10 +44,10 @@ class QuerySession {
   Result<std::vector<PhaseQuery>> ParseAll(const std::vector<std::string>& texts) const;
 
  private:
-  QuerySession(std::unique_ptr<Database> db, PhaseIndex index)
-      : db_(std::move(db)), index_(std::move(index)) {}
+  QuerySession(std::unique_ptr<Catalog> catalog, PhaseIndex index)
+      : catalog_(std::move(catalog)), index_(std::move(index)) {}
 
-  std::unique_ptr<Database> db_;
+  std::unique_ptr<Catalog> catalog_;
   PhaseIndex index_;
 };
 

@@ -103,6 +103,20 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
           : LoadFeatureSchema(db));
   std::vector<PoseIndexMotion> motions;
   std::vector<LeftOutMotion> left_out;
+  MOCAPDB_RETURN_IF_ERROR(CollectMotions(db, schema, &motions, &left_out));
+  std::optional<PhaseIndex> phases;
+  Result<PhaseIndex> opened = PhaseIndex::Open(db);
+  if (opened.ok()) {
+    phases.emplace(std::move(*opened));
+  } else if (!opened.status().IsNotFound()) {
+    return opened.status();
+  }
+  return Build(schema, std::move(motions), std::move(left_out), std::move(phases));
+}
+
+Status PoseIndex::CollectMotions(const Database& db, const FeatureSchema& schema,
+                                 std::vector<PoseIndexMotion>* motions,
+                                 std::vector<LeftOutMotion>* left_out) {
   Status failure;
   Status listed = db.ForEachMotion([&](const MotionRef& ref) {
     if (!failure.ok()) return;
@@ -114,26 +128,28 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
       return;
     }
     if (*why) {
-      left_out.push_back({std::string(ref.key()), std::move(**why)});
+      left_out->push_back({std::string(ref.key()), std::move(**why)});
       return;
     }
     const size_t first = size_t{view->first_complete} * view->dimensions;
-    motions.push_back({std::string(ref.key()), view->first_complete, view->complete_count,
-                       view->values.subspan(first, size_t{view->complete_count} * view->dimensions),
-                       view->stats});
+    motions->push_back(
+        {std::string(ref.key()), view->first_complete, view->complete_count,
+         view->values.subspan(first, size_t{view->complete_count} * view->dimensions),
+         view->stats});
   });
   if (!failure.ok()) return failure;
-  MOCAPDB_RETURN_IF_ERROR(listed);
+  return listed;
+}
+
+Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
+                                                    std::vector<PoseIndexMotion> motions,
+                                                    std::vector<LeftOutMotion> left_out,
+                                                    std::optional<PhaseIndex> phases) {
   MOCAPDB_ASSIGN_OR_RETURN(std::unique_ptr<PoseIndex> index, Build(schema, std::move(motions)));
   std::sort(left_out.begin(), left_out.end(),
             [](const LeftOutMotion& a, const LeftOutMotion& b) { return a.key < b.key; });
   index->impl_->left_out = std::move(left_out);
-  Result<PhaseIndex> phases = PhaseIndex::Open(db);
-  if (phases.ok()) {
-    index->impl_->phases.emplace(std::move(*phases));
-  } else if (!phases.status().IsNotFound()) {
-    return phases.status();
-  }
+  index->impl_->phases = std::move(phases);
   return index;
 }
 

@@ -58,3 +58,7 @@
 #include "mocapdb/motion_evaluation.h"
 #include "mocapdb/path_synthesis.h"
 #include "mocapdb/synthesis.h"
+
+// Many database files as one library
+#include "mocapdb/catalog.h"
+#include "mocapdb/shard_writer.h"

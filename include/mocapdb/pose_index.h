@@ -124,6 +124,18 @@ class PoseIndex {
   // REQUIRES: every motion's spans have the schema's dimensions; keys unique.
   static Result<std::unique_ptr<PoseIndex>> Build(const FeatureSchema& schema,
                                                   std::vector<PoseIndexMotion> motions);
+  // Build, with what Open adds: the motions left out and the phase index a
+  // filter evaluates (its bytes must outlive the index). For an index over
+  // several databases (catalog.h), whose parts CollectMotions reads.
+  static Result<std::unique_ptr<PoseIndex>> Build(const FeatureSchema& schema,
+                                                  std::vector<PoseIndexMotion> motions,
+                                                  std::vector<LeftOutMotion> left_out,
+                                                  std::optional<PhaseIndex> phases);
+  // Appends the searchable motions of `db` under `schema` (their spans borrow
+  // db's map) and the ones left out, as Open reads them; damage is an error.
+  static Status CollectMotions(const Database& db, const FeatureSchema& schema,
+                               std::vector<PoseIndexMotion>* motions,
+                               std::vector<LeftOutMotion>* left_out);
   ~PoseIndex();
 
   const FeatureSchema& schema() const;
