@@ -116,10 +116,11 @@ std::vector<uint32_t> AssignShards(const std::vector<std::string>& sorted_keys,
   std::map<std::string_view, uint64_t> per_prefix;
   for (const std::string& key : sorted_keys) ++per_prefix[KeyPrefix(key)];
   std::map<std::string_view, uint32_t> shard_of_prefix;
+  // A prefix goes where its middle key falls: floor((before + count / 2) * N / all).
   uint64_t before = 0;
   for (const auto& [prefix, count] : per_prefix) {
-    shard_of_prefix[prefix] = static_cast<uint32_t>(
-        std::min<uint64_t>(options.count - 1, before * options.count / sorted_keys.size()));
+    shard_of_prefix[prefix] = static_cast<uint32_t>(std::min<uint64_t>(
+        options.count - 1, (2 * before + count) * options.count / (2 * sorted_keys.size())));
     before += count;
   }
   for (size_t i = 0; i < sorted_keys.size(); ++i) {
