@@ -43,14 +43,14 @@ Result<std::vector<CatalogEntry>> ParseCatalogText(std::string_view text, const 
     std::string_view row = text.substr(0, end);
     text = end == std::string_view::npos ? std::string_view() : text.substr(end + 1);
     if (row.ends_with('\r')) row.remove_suffix(1);
-    if (row.size() > kMaxCatalogLineBytes) {
+    if (row.size() > kMaxCatalogLineBytes && line > 1) {
       return Status::InvalidArgument(Where(path, line) + "line longer than " +
                                      std::to_string(kMaxCatalogLineBytes) + " bytes");
     }
     if (line == 1) {
       if (row == kCatalogHeader) continue;
       if (row.starts_with(kCatalogMagic) && row.size() > kCatalogMagic.size() &&
-          row[kCatalogMagic.size()] == ' ') {
+          row[kCatalogMagic.size()] == ' ' && row.size() <= kMaxCatalogLineBytes) {
         return Status::InvalidArgument(Where(path, line) + "unsupported catalog version '" +
                                        std::string(row.substr(kCatalogMagic.size() + 1)) +
                                        "' (this reader knows 1)");
@@ -82,6 +82,11 @@ Result<std::vector<CatalogEntry>> ReadCatalogFile(const std::string& path) {
   std::error_code error;
   const uintmax_t size = std::filesystem::file_size(path, error);
   if (error) return Status::IOError(path + ": " + error.message());
+  // A database (or any large file) given as a catalog is named as what it is not.
+  if (!IsCatalogFile(path)) {
+    return Status::InvalidArgument(path + ":1: not a catalog: expected '" +
+                                   std::string(kCatalogHeader) + "'");
+  }
   if (size > kMaxCatalogBytes) {
     return Status::InvalidArgument(path + ": a catalog is at most " +
                                    std::to_string(kMaxCatalogBytes) + " bytes");

@@ -10,6 +10,11 @@
 // holds that MotionRef, and a phase index (so a lazy iterator's cursor) holds
 // its own; refresh() frees states that none of them holds.
 //
+// A catalog (spec/catalog.md) is opened by the same mocapdb.open into a
+// SharedDatabase whose `catalog` is set and `db` empty: the phase and pose
+// indexes are the catalog's, and everything read from one motion goes through
+// the handle of the shard holding it (HandleFor), which keeps the catalog.
+//
 // Locking: the C++ Database allows any number of concurrent reads but no read
 // during a write (Put, Commit). Calls that release the GIL take `lock` (shared
 // for reads, exclusive for writes) only after releasing the GIL, so a thread
@@ -28,7 +33,9 @@
 #include <utility>
 #include <vector>
 
+#include "mocapdb/catalog.h"
 #include "mocapdb/database.h"
+#include "mocapdb/motion_store.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/pose_index.h"
 #include "mocapdb/status.h"
@@ -74,7 +81,12 @@ T ValueOrThrow(Result<T> result) {
 }
 
 struct SharedDatabase {
-  std::unique_ptr<Database> db;
+  std::unique_ptr<Database> db;  // a database mocapdb.open opened; empty for a catalog
+  // A catalog, or (with `shard`) one of its shards: read-only, never refreshed.
+  std::shared_ptr<const Catalog> catalog;
+  std::shared_ptr<const Database> shard;
+  // The handle of each shard of `catalog`, made on first use under `derived_lock`.
+  mutable std::vector<std::shared_ptr<SharedDatabase>> shard_handles;
   mutable std::shared_mutex lock;
   // The phase index and the pose index, each opened on first use and dropped
   // by every commit and refresh (they borrow sections of the committed state).
@@ -105,6 +117,10 @@ struct SharedDatabase {
   const PoseIndex& Poses() const;
   // Drops what was derived from the committed state. REQUIRES: `lock` held exclusively.
   void ForgetCommittedState() const;
+  // The database that holds `key`: this one, or the catalog's shard (NotFoundError if none).
+  const Database& DatabaseOf(std::string_view key) const;
+  // A MotionStore reading from this database or, for a catalog, from every shard.
+  std::unique_ptr<MotionStore> NewMotionStore() const;
 };
 using DatabaseHandle = std::shared_ptr<SharedDatabase>;
 
@@ -129,8 +145,12 @@ py::array_t<float> CheckedFloatOut(const py::object& out, const std::vector<py::
 std::optional<long long> IntegerArgument(py::handle value, const std::string& name);
 // Clears the array's WRITEABLE flag (for arrays over memory that must not change).
 void MakeReadOnly(py::array& array);
-// The database of a handle that close() may have emptied: Error if closed.
+// The database of a handle that close() may have emptied: Error if closed,
+// InvalidArgument for a catalog's own handle (read a motion through HandleFor).
 const Database& Open(const DatabaseHandle& handle);
+// The handle to read motion `key` through: `handle` itself for a database, the
+// handle of the shard holding `key` for a catalog. Error if closed.
+DatabaseHandle HandleFor(const DatabaseHandle& handle, std::string_view key);
 
 // The live handle of a mocapdb.Database object (Error when closed).
 DatabaseHandle HandleOf(const py::object& database);

@@ -118,7 +118,7 @@ std::vector<std::string> ImportBvh(const py::object& database, const py::object&
                                    bool replace, bool features, const std::string& key_from,
                                    const std::string& key_prefix, const py::object& progress) {
   DatabaseHandle handle = HandleOf(database);
-  if (handle->db->read_only()) {
+  if (!handle->db || handle->db->read_only()) {
     throw StatusError(
         Status::InvalidArgument("import_bvh: the database is read-only; open it "
                                 "with writable=True"));
@@ -176,7 +176,7 @@ size_t Annotate(const py::object& database, const py::object& paths,
                 const std::optional<std::string>& key, const std::string& key_from,
                 const std::string& key_prefix, const py::object& progress) {
   DatabaseHandle handle = HandleOf(database);
-  if (handle->db->read_only()) {
+  if (!handle->db || handle->db->read_only()) {
     throw StatusError(
         Status::InvalidArgument("annotate: the database is read-only; open it "
                                 "with writable=True"));

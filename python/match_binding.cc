@@ -167,11 +167,12 @@ py::array Features(const py::object& database, const std::string& key, bool norm
     py::gil_scoped_release release;
     std::shared_lock lock(handle->lock);
     const PoseIndex& index = handle->Poses();
-    MotionRef ref = ValueOrThrow(handle->db->Find(key));
+    const Database& db = handle->DatabaseOf(key);
+    MotionRef ref = ValueOrThrow(db.Find(key));
     frames = ref.frame_count();
     dims = index.dimensions();
     values.assign(size_t(frames) * size_t(dims), std::numeric_limits<float>::quiet_NaN());
-    FeatureSectionView stored = ValueOrThrow(ReadMotionFeatures(*handle->db, ref, index.schema()));
+    FeatureSectionView stored = ValueOrThrow(ReadMotionFeatures(db, ref, index.schema()));
     for (uint32_t f = 0; f < ref.frame_count(); ++f) {
       if (stored.flags[f] == 0) continue;  // incomplete: samples outside the motion
       std::span<const float> row = stored.values.subspan(size_t(f) * size_t(dims), size_t(dims));

@@ -272,11 +272,14 @@ class MatchResult:
     def __iter__(self) -> Iterator[Match]: ...
 
 class Database:
-    """An open database: a mapping from key to Motion."""
+    """An open database, or a catalog of databases read as one: a mapping from key to Motion."""
     @property
     def path(self) -> str: ...
     @property
     def writable(self) -> bool: ...
+    @property
+    def shards(self) -> list[str]:
+        """A catalog's locations, in its order; empty for a database."""
     def keys(self) -> list[str]:
         """Every key, sorted."""
     def channels(self) -> dict[str, dict[str, int]]:
@@ -353,7 +356,11 @@ def nominal_frame_time(frame_time: float) -> float:
     """1/N for a frame time written as 1/N rounded (0.016667 -> 1/60), else frame_time."""
 
 def open(path: _Path, writable: bool = False) -> Database:
-    """Opens a database, mapped read-only; writable=True for import (created if missing)."""
+    """Opens a database, mapped read-only; writable=True for import (created if missing).
+    A catalog file opens read-only as one Database over all its shards."""
+
+def open_catalog(path: _Path) -> Database:
+    """Opens a catalog file (spec/catalog.md); refuses anything else."""
 
 def read_bvh(path: _Path) -> MotionData:
     """Reads and parses a BVH file."""

@@ -181,7 +181,8 @@ py::object Root(const StoredMotion& motion) {
 
 }  // namespace
 
-StoredMotion FindMotion(const DatabaseHandle& owner, const std::string& key) {
+StoredMotion FindMotion(const DatabaseHandle& handle, const std::string& key) {
+  const DatabaseHandle owner = HandleFor(handle, key);
   std::shared_lock lock(owner->lock);
   MotionRef ref = ValueOrThrow(Open(owner).Find(key));
   return StoredMotion{owner, ref, key};

@@ -122,7 +122,7 @@ std::shared_ptr<PySampler> MakeSampler(const py::object& database, const std::st
                                        const std::string& rounding, const std::string& looping,
                                        const py::object& joints) {
   auto made = std::make_shared<PySampler>();
-  made->owner = HandleOf(database);
+  made->owner = HandleFor(HandleOf(database), key);
   made->key = key;
   made->setup = std::make_unique<SampleSetup>(made->owner, key, rounding, looping, joints);
   std::shared_lock lock(made->owner->lock);
@@ -134,7 +134,7 @@ std::shared_ptr<PySampler> MakeSampler(const py::object& database, const std::st
 py::array SampleOnce(const py::object& database, const std::string& key, double t,
                      const std::string& rounding, const std::string& looping,
                      const py::object& joints, const py::object& out, const py::object& root_out) {
-  DatabaseHandle owner = HandleOf(database);
+  DatabaseHandle owner = HandleFor(HandleOf(database), key);
   SampleSetup setup(owner, key, rounding, looping, joints);
   py::array_t<float> rotations = Destination(out, {setup.joint_count(), 4}, "out");
   std::optional<py::array_t<float>> root;

@@ -72,14 +72,16 @@ PyReport Select(const py::object& database, const std::string& after, const std:
   std::vector<uint32_t> metric_joints;
   if (!joints.is_none()) {
     std::shared_lock lock(handle->lock);
-    MotionRef current = ValueOrThrow(handle->db->Find(after));
-    metric_joints = JointIndices(*ValueOrThrow(handle->db->GetSkeleton(current)), joints);
+    const Database& db = handle->DatabaseOf(after);
+    MotionRef current = ValueOrThrow(db.Find(after));
+    metric_joints = JointIndices(*ValueOrThrow(db.GetSkeleton(current)), joints);
   }
   SelectionReport report = [&] {
     py::gil_scoped_release release;
     std::shared_lock lock(handle->lock);
-    const Database& db = *handle->db;
-    MotionRef current = ValueOrThrow(db.Find(after));
+    // A catalog's store gives the current motion a skeleton id its shards' candidates share.
+    std::unique_ptr<MotionStore> store = handle->NewMotionStore();
+    MotionRef current = ValueOrThrow(store->Find(after));
     FrameMetric metric = FrameMetric::AllJoints(current.joint_count());
     if (!metric_joints.empty()) {
       std::vector<JointWeight> weights;
@@ -88,8 +90,7 @@ PyReport Select(const py::object& database, const std::string& after, const std:
     }
     const PhaseIndex& index = handle->Index();
     PhaseQuery query = ValueOrThrow(PhaseQuery::Parse(text, index));
-    DatabaseMotionStore store(db);
-    Selector selector = ValueOrThrow(Selector::Create(&store, options));
+    Selector selector = ValueOrThrow(Selector::Create(store.get(), options));
     ThrowIfError(selector.SetCurrent(current, end_frame, metric));
     QueryCandidateSource candidates(ValueOrThrow(QueryCursor::Open(index, query)));
     return ValueOrThrow(selector.Select(&candidates));

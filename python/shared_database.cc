@@ -9,13 +9,17 @@ namespace mocapdb::python {
 
 const PhaseIndex& SharedDatabase::Index() const {
   std::lock_guard guard(derived_lock);
-  if (!phase_index) phase_index = ValueOrThrow(PhaseIndex::Open(*db));
+  if (!phase_index) {
+    phase_index = ValueOrThrow(catalog ? catalog->OpenPhaseIndex() : PhaseIndex::Open(*db));
+  }
   return *phase_index;
 }
 
 const PoseIndex& SharedDatabase::Poses() const {
   std::lock_guard guard(derived_lock);
-  if (!pose_index) pose_index = ValueOrThrow(PoseIndex::Open(*db));
+  if (!pose_index) {
+    pose_index = ValueOrThrow(catalog ? catalog->OpenPoseIndex() : PoseIndex::Open(*db));
+  }
   return *pose_index;
 }
 
@@ -27,6 +31,31 @@ void SharedDatabase::ForgetCommittedState() const {
   }
   std::lock_guard guard(strided_lock);
   strided.clear();
+}
+
+const Database& SharedDatabase::DatabaseOf(std::string_view key) const {
+  if (!catalog) return *db;
+  return catalog->shard(ValueOrThrow(catalog->ShardOf(key)));
+}
+
+std::unique_ptr<MotionStore> SharedDatabase::NewMotionStore() const {
+  if (catalog) return std::make_unique<CatalogMotionStore>(*catalog);
+  return std::make_unique<DatabaseMotionStore>(*db);
+}
+
+DatabaseHandle HandleFor(const DatabaseHandle& handle, std::string_view key) {
+  if (!handle) throw StatusError(Status::InvalidArgument("the database is closed"));
+  if (!handle->catalog || handle->shard) return handle;
+  const size_t shard = ValueOrThrow(handle->catalog->ShardOf(key));
+  std::lock_guard guard(handle->derived_lock);
+  if (handle->shard_handles.empty()) handle->shard_handles.resize(handle->catalog->shard_count());
+  DatabaseHandle& made = handle->shard_handles[shard];
+  if (!made) {
+    made = std::make_shared<SharedDatabase>();
+    made->catalog = handle->catalog;
+    made->shard = handle->catalog->shared_shard(shard);
+  }
+  return made;
 }
 
 namespace {
@@ -99,7 +128,12 @@ std::optional<long long> IntegerArgument(py::handle value, const std::string& na
 }
 
 const Database& Open(const DatabaseHandle& handle) {
-  if (!handle || !handle->db) throw StatusError(Status::InvalidArgument("the database is closed"));
+  if (!handle) throw StatusError(Status::InvalidArgument("the database is closed"));
+  if (handle->shard) return *handle->shard;
+  if (!handle->db) {
+    throw StatusError(Status::InvalidArgument(handle->catalog->path() +
+                                              ": a catalog; read a motion through its key"));
+  }
   return *handle->db;
 }
 

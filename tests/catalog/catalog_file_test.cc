@@ -54,6 +54,12 @@ TEST(CatalogFile, RefusesALocationListedTwiceNamingBothLines) {
             "/lib/music.catalog:4: './a.mocapdb' is listed twice (also on line 2)");
 }
 
+TEST(CatalogFile, CallsAFileWithoutTheMagicNotACatalogWhateverItsFirstLine) {
+  // A database file given as a catalog: binary, its first "line" thousands of bytes long.
+  EXPECT_EQ(Error(std::string(kMaxCatalogLineBytes + 100, '\x01')),
+            "/lib/music.catalog:1: not a catalog: expected 'mocapdb-catalog 1'");
+}
+
 TEST(CatalogFile, RefusesAnOverlongLine) {
   const std::string text = "mocapdb-catalog 1\n" + std::string(kMaxCatalogLineBytes + 1, 'a');
   EXPECT_EQ(Error(text), "/lib/music.catalog:2: line longer than 4096 bytes");
