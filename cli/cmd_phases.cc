@@ -17,7 +17,7 @@ namespace mocapdb::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: mocapdb phases DB [KEY] [--json]\n"
+    "usage: mocapdb phases DB|CATALOG [KEY] [--json]\n"
     "\n"
     "Lists the channels (ELAN tiers, ANVIL tracks) of the phase index of DB and,\n"
     "per channel, its values with the number of phases of each, over every motion\n"
@@ -37,7 +37,7 @@ int RunPhases(const std::vector<std::string>& argv) {
   if (args.positional().empty() || args.positional().size() > 2) {
     return UsageError("phases", "expected DB and an optional KEY");
   }
-  auto db = OpenForReading("phases", args.positional()[0]);
+  auto db = OpenLibraryForReading("phases", args.positional()[0]);
   if (!db.ok()) return Fail("phases", db.status());
   auto session = QuerySession::Open(std::move(db).value());
   if (!session.ok()) return Fail("phases", session.status());
@@ -55,7 +55,7 @@ int RunPhases(const std::vector<std::string>& argv) {
     JsonWriter json;
     WritePhaseDictionary(json, index, motion);
     std::printf("%s\n", json.str().c_str());
-    return ReadExit(session->db(), 0);
+    return ReadExit(session->catalog(), 0);
   }
   for (uint32_t channel = 0; channel < index.channel_count(); ++channel) {
     const PhaseIndex::LabelRange labels = index.ChannelLabels(channel);
@@ -73,7 +73,7 @@ int RunPhases(const std::vector<std::string>& argv) {
     }
     std::printf("\n");
   }
-  return ReadExit(session->db(), 0);
+  return ReadExit(session->catalog(), 0);
 }
 
 }  // namespace

@@ -82,6 +82,8 @@ TEST(CatalogCommands, FourShardsPrintWhatTheWholeGeneratedDatabasePrints) {
            {"query", "Dribble=ForwardD & Hand=Rhand", "--json"},
            {"query", "ForwardD | StillD", "--lazy", "--limit", "9"},
            {"query", "ForwardX"},
+           {"phases"},
+           {"phases", "synth_0004", "--json"},
            {"select", "--after", "synth_0001", "--query", "ForwardD", "--pick", "k=3", "--json"},
            {"select", "--after", "synth_0002@200", "--query", "ForwardD", "--threshold", "40"},
            {"select", "--after", "synth_0004", "--query", "StillD | BackwardD"},
