@@ -79,7 +79,7 @@ mocapdb_test_dir(cli mocapdb mocapdb_generated_corpus)
 mocapdb_test_dir(reliability mocapdb mocapdb_database_test_support)
 mocapdb_test_dir(server mocapdb_server mocapdb_generated_corpus)
 mocapdb_test_dir(interchange mocapdb mocapdb_generated_corpus)
-mocapdb_test_dir(catalog mocapdb mocapdb_generated_corpus)
+mocapdb_test_dir(catalog mocapdb mocapdb_generated_corpus mocapdb_database_test_support)
 if(TARGET interchange_tests)
   # The validator script and .tools/ are found from the source tree.
   target_compile_definitions(interchange_tests PRIVATE MOCAPDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "mocapdb/catalog.h"
+#include "tests/support/reliability_support.h"
 #include "tests/test_support.h"
 
 namespace mocapdb {
@@ -70,6 +72,37 @@ TEST_F(HostileCatalog, ADamagedShardIsNamedWithItsLine) {
     EXPECT_EQ(error.rfind((dir_ / "lib.catalog").string() + ":3: ", 0), 0u) << error;
     EXPECT_NE(error.find(shard), std::string::npos) << error;
   }
+}
+
+TEST_F(HostileCatalog, ADamagedMotionInAShardIsDamageNamingTheShardNeverAbsence) {
+  const std::filesystem::path damaged = dir_ / "damaged-a.mocap";
+  std::filesystem::copy_file(dir_ / "a.mocap", damaged);
+  bool flipped = false;
+  for (const testing::FileRegion& region : testing::MapRegions(damaged)) {
+    if (region.what != "entry of synth_0002") continue;
+    std::fstream file(damaged, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekg(static_cast<std::streamoff>((region.begin + region.end) / 2));
+    const char byte = static_cast<char>(file.get() ^ 0x5a);
+    file.seekp(static_cast<std::streamoff>((region.begin + region.end) / 2));
+    file.put(byte);
+    flipped = true;
+  }
+  ASSERT_TRUE(flipped);
+  auto catalog = Catalog::Open(Catalog("c.mocap\ndamaged-a.mocap\n"));
+  ASSERT_TRUE(catalog.ok()) << catalog.status().ToString();
+  const std::string where = (dir_ / "lib.catalog").string() + ":3: ";
+  size_t visited = 0;
+  Status listed = (*catalog)->ForEachMotion([&](const MotionRef&) { ++visited; });
+  EXPECT_TRUE(listed.IsCorruption()) << listed.ToString();
+  EXPECT_EQ(std::string(listed.message()).rfind(where, 0), 0u) << listed.ToString();
+  EXPECT_EQ(visited, 2u);  // other_synth_0002 and synth_0001 are still read
+  auto found = (*catalog)->Find("synth_0002");
+  ASSERT_FALSE(found.ok());
+  EXPECT_FALSE(found.status().IsNotFound()) << found.status().ToString();
+  auto list = RunMocapdb({"list", Catalog("c.mocap\ndamaged-a.mocap\n")});
+  EXPECT_EQ(list.exit_code, 1);
+  EXPECT_NE(list.err.find(where), std::string::npos) << list.err;
+  EXPECT_NE(list.out.find("synth_0001"), std::string::npos) << list.out;
 }
 
 TEST_F(HostileCatalog, ACatalogMayNotIncludeACatalog) {
