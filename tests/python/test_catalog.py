@@ -78,10 +78,9 @@ def test_a_catalog_answers_queries_selections_and_matches_as_the_whole_database(
             assert hits(catalog, expr) == hits(whole, expr), expr
         lazy = [(h.key, h.start_ms) for h in catalog.query("ForwardD", lazy=True)]
         assert lazy == [(h.key, h.start_ms) for h in whole.query("ForwardD")]
-        for mode in ["first", "best", "k=3"]:
-            kwargs = {"mode": mode, "threshold": 40.0 if mode == "first" else float("inf")}
-            assert (report(catalog.select(corpus_keys[0], "ForwardD", **kwargs))
-                    == report(whole.select(corpus_keys[0], "ForwardD", **kwargs))), mode
+        for pick in [{"pick": "first", "threshold": 40.0}, {"pick": "best"}, {"k": 3}]:
+            assert (report(catalog.select(corpus_keys[0], "ForwardD", **pick))
+                    == report(whole.select(corpus_keys[0], "ForwardD", **pick))), pick
         for query in [None, "Dribble=ForwardD"]:
             after = (corpus_keys[2], 120)
             assert (matches(catalog.match(after=after, k=8, query=query))
@@ -107,3 +106,21 @@ def test_open_catalog_refuses_what_a_catalog_refuses(library, tmp_path):
             catalog.refresh()
         with pytest.raises(mocapdb.Error, match="read-only"):
             mocapdb.import_bvh(catalog, [pathlib.Path(whole_path)])
+
+
+@pytest.mark.parametrize("query", [None, "Dribble=ForwardD"])
+def test_training_windows_over_a_catalog_equal_the_whole_databases(library, query):
+    torch = pytest.importorskip("torch")
+    from mocapdb.torch import WindowDataset
+    whole, catalog = library
+    fields = ("rotations", "root", "positions", "features")
+    over_whole = WindowDataset(str(whole), window=16, stride=8, fields=fields, query=query)
+    over_shards = WindowDataset(str(catalog), window=16, stride=8, fields=fields, query=query)
+    assert len(over_whole) == len(over_shards) > 0
+    for index in range(len(over_whole)):
+        a, b = over_whole[index], over_shards[index]
+        assert over_whole.location(index) == over_shards.location(index)
+        for field in fields:  # features have NaN rows where a frame is incomplete
+            assert torch.equal(a[field].nan_to_num(nan=7.0), b[field].nan_to_num(nan=7.0)), \
+                (index, field)
+            assert torch.equal(a[field].isnan(), b[field].isnan()), (index, field)
