@@ -25,7 +25,7 @@ bool ColumnIsConstant(const Motion& motion, uint32_t column, uint32_t element_by
 
 void FillChunk(const Motion& motion, uint32_t column, uint32_t element_bytes, uint32_t block,
                uint32_t block_frames, bool repeat_last, std::byte* chunk) {
-  const uint32_t first = block * block_frames;
+  const uint32_t first = FirstFrameOfBlock(block, block_frames);
   const uint32_t valid = BlockValidFrames(motion.frame_count, block_frames, block);
   for (uint32_t i = 0; i < valid; ++i) {
     std::memcpy(chunk + size_t{i} * element_bytes, ColumnElement(motion, column, first + i),

@@ -78,7 +78,8 @@ Status ReadCompressed(const MotionAccess& motion, ReadScratch& scratch) {
     });
   }
   VaryingCounts counts = CountVarying(motion);
-  for (uint32_t block = begin / p; block <= (end - 1) / p; ++block) {
+  const BlockRange blocks = BlocksHolding(scratch.plan.frames, p);
+  for (uint32_t block = blocks.first; block <= blocks.last; ++block) {
     const BlockSpan span = BlockSpanOf(e.frame_count, p, block, begin, end);
     const uint32_t first = span.first;
     const uint32_t copy_lo = span.copy_lo;

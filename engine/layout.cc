@@ -126,19 +126,10 @@ std::string PaperName(const Layout& layout) {
 }
 
 uint64_t FragmentCount(const Layout& layout, uint32_t frame_count, uint32_t joint_count) {
-  uint64_t p = layout.frames_per_block == 0 ? 1 : layout.frames_per_block;
-  uint64_t blocks = (uint64_t{frame_count} + p - 1) / p;
-  switch (layout.mode) {
-    case AccessMode::kFullAccess:
-      return 1;
-    case AccessMode::kByFrame:
-      return blocks;
-    case AccessMode::kByJoint:
-      return joint_count;
-    case AccessMode::kByJointAndFrame:
-      return uint64_t{joint_count} * blocks;
-  }
-  return 0;
+  const uint32_t block_frames =
+      internal::BlockFramesFor(layout.mode, layout.frames_per_block, frame_count);
+  return internal::FragmentCountFor(layout.mode, joint_count,
+                                    internal::BlockCountFor(frame_count, block_frames));
 }
 
 }  // namespace mocapdb

@@ -5,6 +5,7 @@ namespace mocapdb::internal {
 uint32_t BlockFramesFor(AccessMode mode, uint32_t frames_per_block, uint32_t frame_count) {
   uint32_t whole = frame_count == 0 ? 1 : frame_count;
   if (mode == AccessMode::kFullAccess || mode == AccessMode::kByJoint) return whole;
+  if (frames_per_block == 0) return 1;
   return frames_per_block < whole ? frames_per_block : whole;
 }
 

@@ -9,6 +9,7 @@
 
 #include "format/file_format.h"
 #include "mocapdb/layout.h"
+#include "mocapdb/motion.h"
 
 namespace mocapdb::internal {
 
@@ -51,23 +52,45 @@ inline uint64_t ChecksumUnitIndex(const ChecksumUnits& units, uint32_t ordinal,
                                   uint32_t block_count, uint32_t block, uint32_t unit) {
   return (uint64_t{ordinal} * block_count + block) * units.per_block + unit;
 }
-// The frames [*lo, *hi) of `unit` in a block of `valid` frames (empty past them).
-inline void ChecksumUnitFrames(const ChecksumUnits& units, uint32_t unit, uint32_t valid,
-                               uint32_t* lo, uint32_t* hi) {
-  uint64_t first = uint64_t{unit} * units.frames;
-  *lo = static_cast<uint32_t>(first < valid ? first : valid);
-  *hi = static_cast<uint32_t>(first + units.frames < valid ? first + units.frames : valid);
+// Frames [lo, hi) counted from a block's first frame.
+struct FrameSpan {
+  uint32_t lo = 0;
+  uint32_t hi = 0;
+};
+// The frames of `unit` in a block of `valid` frames (empty past them).
+inline FrameSpan ChecksumUnitFrames(const ChecksumUnits& units, uint32_t unit, uint32_t valid) {
+  const uint64_t first = uint64_t{unit} * units.frames;
+  return {static_cast<uint32_t>(first < valid ? first : valid),
+          static_cast<uint32_t>(first + units.frames < valid ? first + units.frames : valid)};
+}
+
+// Frame f of a motion stored in blocks of P frames lies in block f / P at
+// offset f % P (mocapdb/layout.h: LocateFrame, which views ask too); block b
+// starts at frame b P.
+inline uint32_t FirstFrameOfBlock(uint32_t block, uint32_t block_frames) {
+  return block * block_frames;
 }
 
 // The valid frames of block b of an n-frame motion: min(P, n - b P).
 inline uint32_t BlockValidFrames(uint32_t frame_count, uint32_t block_frames, uint32_t block) {
-  uint32_t left = frame_count - block * block_frames;
+  uint32_t left = frame_count - FirstFrameOfBlock(block, block_frames);
   return left < block_frames ? left : block_frames;
+}
+
+// The blocks [first, last] that hold frames [begin, end): begin / P to
+// (end - 1) / P. REQUIRES: begin < end.
+struct BlockRange {
+  uint32_t first = 0;
+  uint32_t last = 0;
+};
+inline BlockRange BlocksHolding(FrameRange frames, uint32_t block_frames) {
+  return {LocateFrame(frames.begin, block_frames).block,
+          LocateFrame(frames.end - 1, block_frames).block};
 }
 
 // What a read of frames [begin, end) takes of block `block`: the block's first
 // frame, its valid frames, and the asked frames [copy_lo, copy_hi) counted
-// from the block's start. Blocks begin / P to (end - 1) / P hold the range.
+// from the block's start.
 struct BlockSpan {
   uint32_t first = 0;
   uint32_t valid = 0;
@@ -77,7 +100,7 @@ struct BlockSpan {
 inline BlockSpan BlockSpanOf(uint32_t frame_count, uint32_t block_frames, uint32_t block,
                              uint32_t begin, uint32_t end) {
   BlockSpan span;
-  span.first = block * block_frames;
+  span.first = FirstFrameOfBlock(block, block_frames);
   span.valid = BlockValidFrames(frame_count, block_frames, block);
   span.copy_lo = (begin > span.first ? begin : span.first) - span.first;
   const uint32_t stop = span.first + span.valid;
@@ -85,7 +108,18 @@ inline BlockSpan BlockSpanOf(uint32_t frame_count, uint32_t block_frames, uint32
   return span;
 }
 
-// P: the frames per block a motion of n frames is stored with.
+// The checksum units [first, last] that hold a block's asked frames.
+// REQUIRES: span.copy_lo < span.copy_hi.
+struct UnitRange {
+  uint32_t first = 0;
+  uint32_t last = 0;
+};
+inline UnitRange UnitsHolding(const ChecksumUnits& units, const BlockSpan& span) {
+  return {span.copy_lo / units.frames, (span.copy_hi - 1) / units.frames};
+}
+
+// P: the frames per block a motion of n frames is stored with (1 for a
+// blocked layout that names none, which no writer accepts).
 uint32_t BlockFramesFor(AccessMode mode, uint32_t frames_per_block, uint32_t frame_count);
 // B = ceil(n / P).
 inline uint32_t BlockCountFor(uint32_t frame_count, uint32_t block_frames) {

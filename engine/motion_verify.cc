@@ -38,14 +38,13 @@ Status VerifyMotionData(const MotionAccess& motion, std::vector<std::string>* pr
     for (uint32_t b = 0; b < e.block_count; ++b) {
       const std::byte* chunk = ref->base + uint64_t{b} * ref->block_stride;
       for (uint32_t unit = 0; unit < units.per_block; ++unit) {
-        uint32_t lo, hi;
-        ChecksumUnitFrames(units, unit, BlockValidFrames(e.frame_count, e.block_frames, b), &lo,
-                           &hi);
-        uint64_t got =
-            Checksum64(chunk + uint64_t{lo} * ref->element_bytes,
-                       uint64_t{hi - lo} * ref->element_bytes, ChecksumUnitSeed(units, c, b, unit));
+        const FrameSpan frames =
+            ChecksumUnitFrames(units, unit, BlockValidFrames(e.frame_count, e.block_frames, b));
+        uint64_t got = Checksum64(chunk + uint64_t{frames.lo} * ref->element_bytes,
+                                  uint64_t{frames.hi - frames.lo} * ref->element_bytes,
+                                  ChecksumUnitSeed(units, c, b, unit));
         if (got != StoredUnitChecksum(motion, units, ref->ordinal, b, unit)) {
-          note(UnitMismatch(motion, c, *ref, b, units, unit));
+          note(UnitMismatch(motion, *ref, units, {c, b, unit}));
         }
       }
     }

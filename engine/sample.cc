@@ -64,9 +64,8 @@ Status SampleMapped(const MotionAccess& access, const SamplePoint& point,
                     const SampleOptions& options, const PoseBuffer& out) {
   const SampleShape shape = ShapeOf(access);
   const ColumnSpace space = access.space();
-  const uint32_t p = space.block_frames;
-  const uint32_t block[2] = {point.frames[0] / p, point.frames[1] / p};
-  const uint32_t offset[2] = {point.frames[0] % p, point.frames[1] % p};
+  const FrameInBlock place[2] = {LocateFrame(point.frames[0], space.block_frames),
+                                 LocateFrame(point.frames[1], space.block_frames)};
   static const Quat kNanQuat{std::numeric_limits<float>::quiet_NaN()};
   static const Vec3 kNanVec{std::numeric_limits<float>::quiet_NaN()};
   int64_t bad_column = -1;
@@ -77,7 +76,8 @@ Status SampleMapped(const MotionAccess& access, const SamplePoint& point,
       return nullptr;
     }
     if (ref.constant) return ref.base;
-    return ref.base + uint64_t{block[k]} * ref.block_stride + uint64_t{offset[k]} * bytes;
+    return ref.base + uint64_t{place[k].block} * ref.block_stride +
+           uint64_t{place[k].offset} * bytes;
   };
   WritePose(
       shape, point, options, out,
@@ -216,7 +216,7 @@ Status Sampler::LoadBlock(uint32_t block, const CachedBlock** loaded) {
   }
   CachedBlock& cached = blocks_[next_victim_];
   next_victim_ ^= 1;
-  const uint32_t first = block * block_frames_;
+  const uint32_t first = internal::FirstFrameOfBlock(block, block_frames_);
   cached.block = UINT32_MAX;
   cached.frames = std::min(block_frames_, frame_count_ - first);
   GetRequest request;
@@ -242,14 +242,13 @@ void Sampler::PrefetchPredicted(uint32_t frame, const SampleOptions& options) {
   if (step == 0 || step > kMaxPredictedStep || step < -kMaxPredictedStep) return;
   const int64_t next = int64_t{frame} + step;
   if (next < 0 || next + 1 >= int64_t{frame_count_}) return;
-  const uint32_t block = static_cast<uint32_t>(next) / block_frames_;
-  const uint32_t offset = static_cast<uint32_t>(next) % block_frames_;
+  const FrameInBlock place = LocateFrame(static_cast<uint32_t>(next), block_frames_);
   const uint32_t joints =
       options.joints.empty() ? joint_count_ : static_cast<uint32_t>(options.joints.size());
   for (uint32_t i = 0; i < joints; ++i) {
     const Column& c = columns_[options.joints.empty() ? i : options.joints[i]];
-    __builtin_prefetch(c.base + uint64_t{block} * c.block_stride +
-                       uint64_t{offset} * c.element_stride);
+    __builtin_prefetch(c.base + uint64_t{place.block} * c.block_stride +
+                       uint64_t{place.offset} * c.element_stride);
   }
 }
 
@@ -258,12 +257,13 @@ Status Sampler::Sample(double t, const SampleOptions& options, const PoseBuffer&
   MOCAPDB_RETURN_IF_ERROR(internal::CheckSampleRequest(shape, options, out, *path_, motion_.key()));
   MOCAPDB_ASSIGN_OR_RETURN(SamplePoint point, internal::Locate(frame_count_, frame_time_, t,
                                                                options, *path_, motion_.key()));
-  const uint32_t block[2] = {point.frames[0] / block_frames_, point.frames[1] / block_frames_};
-  const uint32_t offset[2] = {point.frames[0] % block_frames_, point.frames[1] % block_frames_};
+  const FrameInBlock place[2] = {LocateFrame(point.frames[0], block_frames_),
+                                 LocateFrame(point.frames[1], block_frames_)};
   if (!compressed_) {
     auto element = [&](uint32_t column, int k) {
       const Column& c = columns_[column];
-      return c.base + uint64_t{block[k]} * c.block_stride + uint64_t{offset[k]} * c.element_stride;
+      return c.base + uint64_t{place[k].block} * c.block_stride +
+             uint64_t{place[k].offset} * c.element_stride;
     };
     internal::WritePose(
         shape, point, options, out,
@@ -277,8 +277,8 @@ Status Sampler::Sample(double t, const SampleOptions& options, const PoseBuffer&
     return Status::Ok();
   }
   const CachedBlock* cached[2] = {nullptr, nullptr};
-  Status status = LoadBlock(block[0], &cached[0]);
-  if (status.ok()) status = LoadBlock(block[1], &cached[1]);
+  Status status = LoadBlock(place[0].block, &cached[0]);
+  if (status.ok()) status = LoadBlock(place[1].block, &cached[1]);
   if (!status.ok()) {
     internal::PoisonOutput(out);
     return status;
@@ -286,10 +286,10 @@ Status Sampler::Sample(double t, const SampleOptions& options, const PoseBuffer&
   internal::WritePose(
       shape, point, options, out,
       [&](uint32_t, uint32_t joint, int k) {
-        return &cached[k]->rotations[size_t{joint} * cached[k]->frames + offset[k]];
+        return &cached[k]->rotations[size_t{joint} * cached[k]->frames + place[k].offset];
       },
       [&](uint32_t slot, int k) {
-        return &cached[k]->translations[size_t{offset[k]} * translated_count_ + slot];
+        return &cached[k]->translations[size_t{place[k].offset} * translated_count_ + slot];
       });
   return Status::Ok();
 }

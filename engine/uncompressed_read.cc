@@ -9,140 +9,199 @@
 #include "engine/row_scatter.h"
 
 namespace mocapdb::internal {
-namespace ff = file_format;
 namespace {
 
-// Frames per tile of the frame-major verify-and-copy loop: a multiple of 16
-// frames keeps every tile a whole number of 64-byte checksum stripes for
-// Quats (16 B) and Vec3s (12 B), so the streams advance in place; 256 frames
-// (4 KiB per column) measured best for 38 joints: smaller tiles pay the
-// per-call cost of the streams, larger ones spill the output rows from L2.
+// Frames per tile of the frame-major loops: a multiple of 16 frames keeps
+// every tile a whole number of 64-byte checksum stripes for Quats (16 B) and
+// Vec3s (12 B), so the streams advance in place; 256 frames (4 KiB per
+// column) measured best for 38 joints: smaller tiles pay the per-call cost of
+// the streams, larger ones spill the output rows from L2.
 constexpr uint32_t kTileFrames = 256;
 
-// Two rotation columns whose frame-major rows sit side by side: they are
-// moved together (row_scatter.h).
-bool AdjacentQuatRows(const ColumnRead& a, const ColumnRead& b) {
-  return a.element_bytes == 16 && b.element_bytes == 16 &&
-         a.destination_stride == b.destination_stride && b.destination == a.destination + 16;
+// The frames [lo, hi) of a block that one step reads (and hashes, when
+// verifying); only the asked ones among them reach the output.
+struct FrameWindow {
+  uint32_t lo = 0;
+  uint32_t hi = 0;
+  uint32_t asked_lo = 0;
+  uint32_t asked_hi = 0;
+  uint32_t copy_lo() const { return std::max(lo, asked_lo); }
+  uint32_t copy_hi() const { return std::min(hi, asked_hi); }
+  bool all_asked() const { return asked_lo <= lo && hi <= asked_hi; }
+};
+
+// One column of the plan, or two rotation columns whose frame-major rows sit
+// side by side (moved together, row_scatter.h), in one block: its chunks,
+// where the block's frame 0 lands (before the buffer when the read starts
+// inside the block: only asked frames are written) and, when verifying, the
+// streams its bytes are hashed into.
+struct Lane {
+  uint32_t width = 1;
+  uint32_t element_bytes = 16;
+  size_t stride = 0;
+  const std::byte* chunk[2] = {};
+  std::byte* destination = nullptr;
+  ChecksumStream* stream[2] = {};
+
+  size_t Bytes(uint32_t frames) const { return size_t{frames} * element_bytes; }
+  std::byte* Row(uint32_t frame) const { return destination + size_t{frame} * stride; }
+};
+
+// Hashes and copies in one pass over the bytes where a fused kernel exists:
+// a contiguous destination, a rotation column, or a pair of them.
+bool HashAndMoveFused(const Lane& lane, const FrameWindow& window) {
+  const std::byte* a = lane.chunk[0] + lane.Bytes(window.lo);
+  const size_t bytes = lane.Bytes(window.hi - window.lo);
+  std::byte* out = lane.Row(window.lo);
+  if (lane.width == 2) {
+    lane.stream[0]->UpdatePairAndInterleave16(
+        *lane.stream[1], a, lane.chunk[1] + lane.Bytes(window.lo), bytes, out, lane.stride);
+  } else if (lane.stride == lane.element_bytes) {
+    lane.stream[0]->UpdateAndCopy(a, bytes, out);
+  } else if (lane.element_bytes == 16) {
+    lane.stream[0]->UpdateAndScatter16(a, bytes, out, lane.stride);
+  } else {
+    return false;
+  }
+  return true;
 }
 
-// Checksums (when verifying) and copies frames [lo, hi) of one chunk for one
-// read, `copy_lo`..`copy_hi` of them into the output; one pass over the bytes.
-void StreamChunkPart(const ColumnRead& read, const std::byte* chunk, uint32_t lo, uint32_t hi,
-                     uint32_t copy_lo, uint32_t copy_hi, std::byte* block_destination,
-                     ChecksumStream* stream) {
-  const uint32_t a = std::max(lo, copy_lo);
-  const uint32_t b = std::min(hi, copy_hi);
-  const std::byte* source = chunk + size_t{lo} * read.element_bytes;
-  const size_t bytes = size_t{hi - lo} * read.element_bytes;
-  std::byte* destination = block_destination + size_t{a} * read.destination_stride;
-  if (stream != nullptr && a == lo && b == hi) {
-    if (read.destination_stride == read.element_bytes) {
-      stream->UpdateAndCopy(source, bytes, destination);
-      return;
-    }
-    if (read.element_bytes == 16) {
-      stream->UpdateAndScatter16(source, bytes, destination, read.destination_stride);
-      return;
+// Frames window.lo..hi of the lane: hashed when verifying, the asked ones
+// copied out.
+void Move(const Lane& lane, const FrameWindow& window) {
+  if (lane.stream[0] != nullptr) {
+    if (window.all_asked() && HashAndMoveFused(lane, window)) return;
+    for (uint32_t k = 0; k < lane.width; ++k) {
+      lane.stream[k]->Update(lane.chunk[k] + lane.Bytes(window.lo),
+                             lane.Bytes(window.hi - window.lo));
     }
   }
-  if (stream != nullptr) stream->Update(source, bytes);
-  if (a < b) {
-    CopyFrames(chunk + size_t{a} * read.element_bytes, b - a, read.element_bytes, destination,
-               read.destination_stride);
+  const uint32_t lo = window.copy_lo();
+  const uint32_t hi = window.copy_hi();
+  if (lo >= hi) return;
+  if (lane.width == 2) {
+    ScatterColumnPair16(lane.chunk[0] + lane.Bytes(lo), lane.chunk[1] + lane.Bytes(lo), hi - lo,
+                        lane.Row(lo), lane.stride);
+  } else {
+    CopyFrames(lane.chunk[0] + lane.Bytes(lo), hi - lo, lane.element_bytes, lane.Row(lo),
+               lane.stride);
   }
 }
 
-// Copies frames [lo, hi) of one block for every read, not verifying, in one
-// pass over the columns, adjacent rotation rows two at a time: a read whose
-// asked frames fit one tile (a small Get) needs none of CopyBlockSpan's
-// passes, whose per-column tests were a quarter of the executor's
-// instructions for 8 frames x 8 joints.
-void CopyTile(std::span<const ColumnRead> columns, uint32_t block, std::ptrdiff_t first_offset,
-              uint32_t lo, uint32_t hi) {
-  const uint32_t count = hi - lo;
-  for (size_t i = 0; i < columns.size(); ++i) {
-    const ColumnRead& read = columns[i];
-    const std::byte* source = read.chunk(block) + size_t{lo} * read.element_bytes;
-    std::byte* destination = read.destination + (first_offset + std::ptrdiff_t{lo}) *
-                                                    std::ptrdiff_t(read.destination_stride);
-    if (i + 1 < columns.size() && AdjacentQuatRows(read, columns[i + 1])) {
-      ScatterColumnPair16(source, columns[i + 1].chunk(block) + size_t{lo} * 16, count, destination,
-                          read.destination_stride);
-      ++i;
-      continue;
-    }
-    CopyFrames(source, count, read.element_bytes, destination, read.destination_stride);
-  }
-}
+// The columns one pass of a block moves together: one contiguous
+// (joint-major) column, or every strided (frame-major) one.
+struct Pass {
+  size_t first = 0;
+  size_t end = 0;
+  bool contiguous = false;
+};
 
-// Copies frames [lo, hi) of one block for every read (only those inside
-// [copy_lo, copy_hi) reach the output), feeding each read's stream when
-// verifying. Columns with a contiguous destination (joint-major output) stream
-// their span at once; strided ones (frame-major) go tile by tile across all
-// columns so that the output rows being filled stay in cache, two adjacent
-// rotation columns at a time.
-// With contiguous=false the contiguous columns are skipped (the caller did them).
-void CopyBlockSpan(std::span<const ColumnRead> columns, ChecksumStream* streams, uint32_t block,
-                   std::ptrdiff_t first_offset, uint32_t lo, uint32_t hi, uint32_t copy_lo,
-                   uint32_t copy_hi, bool contiguous = true) {
-  auto stream_of = [&](size_t i) { return streams != nullptr ? &streams[i] : nullptr; };
-  // Frame `first` of this block would land at read.destination + first_offset *
-  // stride (it may lie before the buffer when the range starts inside the
-  // block; only frames >= copy_lo are written).
-  auto block_destination = [&](const ColumnRead& read) {
-    return read.destination + first_offset * std::ptrdiff_t(read.destination_stride);
-  };
-  bool strided = false;
-  for (size_t i = 0; i < columns.size(); ++i) {
-    const ColumnRead& read = columns[i];
-    if (!read.contiguous()) {
-      strided = true;
-      continue;
+// The executor of one plan, block by block. In each block every contiguous
+// column is a pass of its own, through its frames in file order: one
+// sequential stream per column (going across the columns every 4 KiB defeats
+// the hardware prefetchers: out of cache that cost 2.2x a copy of the same
+// bytes, bench/python). The strided columns then make one pass, tile by tile
+// across all of them, so that the output rows being filled stay in cache.
+// When verifying, a pass walks the checksum units that hold the asked frames
+// (spec 3.7), each unit checked as soon as it has been copied; only the asked
+// frames are written.
+class BlockWalk {
+ public:
+  BlockWalk(const MotionAccess& motion, ReadScratch& scratch)
+      : motion_(motion),
+        columns_(scratch.plan.columns()),
+        frames_(scratch.plan.frames),
+        units_(ChecksumUnitsOf(motion.entry.flags, motion.entry.block_frames)),
+        streams_(scratch.plan.verify ? scratch.streams.data() : nullptr) {}
+
+  Status ReadBlock(uint32_t block) {
+    const BlockSpan span = BlockSpanOf(motion_.entry.frame_count, motion_.entry.block_frames, block,
+                                       frames_.begin, frames_.end);
+    for (size_t i = 0; i < columns_.size(); ++i) {
+      if (!columns_[i].contiguous()) continue;
+      const Status status = ReadPass({i, i + 1, true}, block, span);
+      if (!status.ok()) return status;
     }
-    if (!contiguous) continue;
-    StreamChunkPart(read, read.chunk(block), lo, hi, copy_lo, copy_hi, block_destination(read),
-                    stream_of(i));
+    return ReadPass({0, columns_.size(), false}, block, span);
   }
-  for (uint32_t tile = lo; strided && tile < hi; tile += kTileFrames) {
-    const uint32_t tile_end = std::min(hi, tile + kTileFrames);
-    for (size_t i = 0; i < columns.size();) {
-      const ColumnRead& read = columns[i];
-      if (read.contiguous()) {
-        ++i;
-        continue;
-      }
-      const std::byte* chunk = read.chunk(block);
-      std::byte* destination = block_destination(read);
-      if (i + 1 < columns.size() && AdjacentQuatRows(read, columns[i + 1])) {
-        const ColumnRead& next = columns[i + 1];
-        const std::byte* next_chunk = next.chunk(block);
-        const uint32_t a = std::max(tile, copy_lo);
-        const uint32_t b = std::min(tile_end, copy_hi);
-        const size_t bytes = size_t{tile_end - tile} * 16;
-        if (streams != nullptr && a == tile && b == tile_end) {
-          streams[i].UpdatePairAndInterleave16(
-              streams[i + 1], chunk + size_t{tile} * 16, next_chunk + size_t{tile} * 16, bytes,
-              destination + size_t{tile} * read.destination_stride, read.destination_stride);
-        } else {
-          if (streams != nullptr) {
-            streams[i].Update(chunk + size_t{tile} * 16, bytes);
-            streams[i + 1].Update(next_chunk + size_t{tile} * 16, bytes);
-          }
-          if (a < b) {
-            ScatterColumnPair16(chunk + size_t{a} * 16, next_chunk + size_t{a} * 16, b - a,
-                                destination + size_t{a} * read.destination_stride,
-                                read.destination_stride);
-          }
+
+ private:
+  Status ReadPass(const Pass& pass, uint32_t block, const BlockSpan& span) {
+    if (streams_ == nullptr) {
+      MoveTiles(pass, block, span, {span.copy_lo, span.copy_hi, span.copy_lo, span.copy_hi});
+      return Status::Ok();
+    }
+    const UnitRange units = UnitsHolding(units_, span);
+    for (uint32_t unit = units.first; unit <= units.last; ++unit) {
+      const FrameSpan frames = ChecksumUnitFrames(units_, unit, span.valid);
+      for (size_t i = pass.first; i < pass.end; ++i) {
+        if (columns_[i].contiguous() == pass.contiguous) {
+          streams_[i].Reset(ChecksumUnitSeed(units_, columns_[i].column, block, unit));
         }
-        i += 2;
-        continue;
       }
-      StreamChunkPart(read, chunk, tile, tile_end, copy_lo, copy_hi, destination, stream_of(i));
-      ++i;
+      MoveTiles(pass, block, span, {frames.lo, frames.hi, span.copy_lo, span.copy_hi});
+      for (size_t i = pass.first; i < pass.end; ++i) {
+        const ColumnRead& read = columns_[i];
+        if (read.contiguous() == pass.contiguous &&
+            streams_[i].Finish() !=
+                StoredUnitChecksum(motion_, units_, read.ref.ordinal, block, unit)) {
+          return UnitMismatch(motion_, read.ref, units_, {read.column, block, unit});
+        }
+      }
+    }
+    return Status::Ok();
+  }
+
+  // The pass's columns over `window`: a contiguous column at once, strided
+  // ones kTileFrames at a time, adjacent rotation rows two at a time.
+  void MoveTiles(const Pass& pass, uint32_t block, const BlockSpan& span,
+                 const FrameWindow& window) {
+    const uint32_t tile_frames = pass.contiguous ? window.hi - window.lo : kTileFrames;
+    for (uint32_t tile = window.lo; tile < window.hi; tile += tile_frames) {
+      const FrameWindow part{tile, std::min(window.hi, tile + tile_frames), window.asked_lo,
+                             window.asked_hi};
+      for (size_t i = pass.first; i < pass.end;) {
+        if (columns_[i].contiguous() != pass.contiguous) {
+          ++i;
+          continue;
+        }
+        const uint32_t width = PairsWithNext(i, pass) ? 2 : 1;
+        Move(LaneOf(i, width, block, span), part);
+        i += width;
+      }
     }
   }
-}
+
+  // Two strided rotation columns whose frame-major rows sit side by side.
+  bool PairsWithNext(size_t i, const Pass& pass) const {
+    if (pass.contiguous || i + 1 >= pass.end) return false;
+    const ColumnRead& a = columns_[i];
+    const ColumnRead& b = columns_[i + 1];
+    return a.element_bytes == 16 && b.element_bytes == 16 &&
+           a.destination_stride == b.destination_stride && b.destination == a.destination + 16;
+  }
+
+  Lane LaneOf(size_t i, uint32_t width, uint32_t block, const BlockSpan& span) const {
+    const ColumnRead& read = columns_[i];
+    Lane lane;
+    lane.width = width;
+    lane.element_bytes = read.element_bytes;
+    lane.stride = read.destination_stride;
+    lane.destination = read.destination + (std::ptrdiff_t{span.first} - frames_.begin) *
+                                              std::ptrdiff_t(read.destination_stride);
+    for (uint32_t k = 0; k < width; ++k) {
+      lane.chunk[k] = columns_[i + k].chunk(block);
+      lane.stream[k] = streams_ != nullptr ? &streams_[i + k] : nullptr;
+    }
+    return lane;
+  }
+
+  const MotionAccess& motion_;
+  const std::span<const ColumnRead> columns_;
+  const FrameRange frames_;
+  const ChecksumUnits units_;
+  ChecksumStream* const streams_;  // one per column; null unless verifying
+};
 
 }  // namespace
 
@@ -157,91 +216,32 @@ uint64_t StoredUnitChecksum(const MotionAccess& motion, const ChecksumUnits& uni
   return value;
 }
 
-Status UnitMismatch(const MotionAccess& motion, uint32_t column, const ColumnRef& ref,
-                    uint32_t block, const ChecksumUnits& units, uint32_t unit) {
-  uint32_t lo, hi;
-  ChecksumUnitFrames(units, unit,
-                     BlockValidFrames(motion.entry.frame_count, motion.entry.block_frames, block),
-                     &lo, &hi);
+Status UnitMismatch(const MotionAccess& motion, const ColumnRef& ref, const ChecksumUnits& units,
+                    const UnitPlace& place) {
+  const auto [column, block, unit] = place;
+  const uint32_t block_frames = motion.entry.block_frames;
+  const FrameSpan frames = ChecksumUnitFrames(
+      units, unit, BlockValidFrames(motion.entry.frame_count, block_frames, block));
   const std::byte* at =
-      ref.base + uint64_t{block} * ref.block_stride + uint64_t{lo} * ref.element_bytes;
+      ref.base + uint64_t{block} * ref.block_stride + uint64_t{frames.lo} * ref.element_bytes;
   std::string where = "column " + std::to_string(column) + " block " + std::to_string(block);
   if (units.striped) {
-    const uint64_t first = uint64_t{block} * motion.entry.block_frames;
-    where += " frames " + std::to_string(first + lo) + ":" + std::to_string(first + hi);
+    const uint64_t first = FirstFrameOfBlock(block, block_frames);
+    where +=
+        " frames " + std::to_string(first + frames.lo) + ":" + std::to_string(first + frames.hi);
   }
   return Status::Corruption(motion.Where(motion.FileOffset(at), where) + "checksum mismatch");
 }
 
-// Uncompressed: block by block; when verifying, checksum unit by unit (the
-// whole chunk, or the 256-frame stripes that hold the requested frames), each
-// unit checked as soon as it has been copied.
 Status ReadUncompressed(const MotionAccess& motion, ReadScratch& scratch) {
-  const ff::MotionEntry& e = motion.entry;
-  const uint32_t begin = scratch.plan.frames.begin;
-  const uint32_t end = scratch.plan.frames.end;
-  const uint32_t p = e.block_frames;
-  const bool verify = scratch.plan.verify;
-  const ChecksumUnits units = ChecksumUnitsOf(e.flags, p);
-  const std::span<const ColumnRead> columns = scratch.plan.columns();
-  if (verify && scratch.streams.size() < columns.size()) scratch.streams.resize(columns.size());
-  for (uint32_t block = begin / p; block <= (end - 1) / p; ++block) {
-    const BlockSpan span = BlockSpanOf(e.frame_count, p, block, begin, end);
-    const uint32_t valid = span.valid;
-    const uint32_t copy_lo = span.copy_lo;
-    const uint32_t copy_hi = span.copy_hi;
-    const std::ptrdiff_t first_offset = std::ptrdiff_t{span.first} - std::ptrdiff_t{begin};
-    if (!verify) {
-      if (copy_hi - copy_lo <= kTileFrames) {
-        CopyTile(columns, block, first_offset, copy_lo, copy_hi);
-      } else {
-        CopyBlockSpan(columns, nullptr, block, first_offset, copy_lo, copy_hi, copy_lo, copy_hi);
-      }
-      continue;
-    }
-    // Verifying reads whole units; only the requested frames are copied.
-    const uint32_t first_unit = copy_lo / units.frames;
-    const uint32_t last_unit = (copy_hi - 1) / units.frames;
-    // Contiguous (joint-major) destinations: column by column, each through
-    // its units in file order, so that the bytes read are one sequential
-    // stream per column. Going unit by unit across the columns jumps to the
-    // next column every 4 KiB, which the hardware prefetchers do not follow:
-    // out of cache it cost 2.2x a copy of the same bytes (bench/python).
-    for (size_t i = 0; i < columns.size(); ++i) {
-      const ColumnRead& read = columns[i];
-      if (!read.contiguous()) continue;
-      const std::byte* chunk = read.chunk(block);
-      std::byte* destination =
-          read.destination + first_offset * std::ptrdiff_t(read.destination_stride);
-      for (uint32_t unit = first_unit; unit <= last_unit; ++unit) {
-        uint32_t lo, hi;
-        ChecksumUnitFrames(units, unit, valid, &lo, &hi);
-        ChecksumStream& stream = scratch.streams[i];
-        stream.Reset(ChecksumUnitSeed(units, read.column, block, unit));
-        StreamChunkPart(read, chunk, lo, hi, copy_lo, copy_hi, destination, &stream);
-        if (stream.Finish() != StoredUnitChecksum(motion, units, read.ref.ordinal, block, unit)) {
-          return UnitMismatch(motion, read.column, read.ref, block, units, unit);
-        }
-      }
-    }
-    // Strided (frame-major) destinations: unit by unit across the columns, so
-    // that the output rows being filled stay in cache.
-    for (uint32_t unit = first_unit; unit <= last_unit; ++unit) {
-      uint32_t lo, hi;
-      ChecksumUnitFrames(units, unit, valid, &lo, &hi);
-      for (size_t i = 0; i < columns.size(); ++i) {
-        scratch.streams[i].Reset(ChecksumUnitSeed(units, columns[i].column, block, unit));
-      }
-      CopyBlockSpan(columns, scratch.streams.data(), block, first_offset, lo, hi, copy_lo, copy_hi,
-                    /*contiguous=*/false);
-      for (size_t i = 0; i < columns.size(); ++i) {
-        if (columns[i].contiguous()) continue;  // done above
-        if (scratch.streams[i].Finish() !=
-            StoredUnitChecksum(motion, units, columns[i].ref.ordinal, block, unit)) {
-          return UnitMismatch(motion, columns[i].column, columns[i].ref, block, units, unit);
-        }
-      }
-    }
+  if (scratch.plan.verify && scratch.streams.size() < scratch.plan.column_count) {
+    scratch.streams.resize(scratch.plan.column_count);
+  }
+  BlockWalk walk(motion, scratch);
+  const BlockRange blocks = BlocksHolding(scratch.plan.frames, motion.entry.block_frames);
+  for (uint32_t block = blocks.first; block <= blocks.last; ++block) {
+    const Status status = walk.ReadBlock(block);
+    if (!status.ok()) return status;
   }
   return Status::Ok();
 }

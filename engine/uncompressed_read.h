@@ -20,9 +20,15 @@ Status ReadUncompressed(const MotionAccess& motion, ReadScratch& scratch);
 // The stored checksum of (varying ordinal, block, unit).
 uint64_t StoredUnitChecksum(const MotionAccess& motion, const ChecksumUnits& units,
                             uint32_t ordinal, uint32_t block, uint32_t unit);
+// Checksum unit `unit` of stored column `column` in block `block`.
+struct UnitPlace {
+  uint32_t column = 0;
+  uint32_t block = 0;
+  uint32_t unit = 0;
+};
 // The Corruption for a unit whose bytes do not match: file offset, motion,
 // column, block and (striped) frames.
-Status UnitMismatch(const MotionAccess& motion, uint32_t column, const ColumnRef& ref,
-                    uint32_t block, const ChecksumUnits& units, uint32_t unit);
+Status UnitMismatch(const MotionAccess& motion, const ColumnRef& ref, const ChecksumUnits& units,
+                    const UnitPlace& place);
 
 }  // namespace mocapdb::internal

@@ -19,11 +19,10 @@ void WriteUncompressedChunks(const Motion& motion, const MotionPlan& plan,
       FillChunk(motion, c, element_bytes, b, plan.block_frames, false, chunk);
       const uint32_t valid = BlockValidFrames(motion.frame_count, plan.block_frames, b);
       for (uint32_t unit = 0; unit < units.per_block; ++unit) {
-        uint32_t lo, hi;
-        ChecksumUnitFrames(units, unit, valid, &lo, &hi);
-        uint64_t checksum =
-            Checksum64(chunk + uint64_t{lo} * element_bytes, uint64_t{hi - lo} * element_bytes,
-                       ChecksumUnitSeed(units, c, b, unit));
+        const FrameSpan frames = ChecksumUnitFrames(units, unit, valid);
+        uint64_t checksum = Checksum64(chunk + uint64_t{frames.lo} * element_bytes,
+                                       uint64_t{frames.hi - frames.lo} * element_bytes,
+                                       ChecksumUnitSeed(units, c, b, unit));
         std::memcpy(table + ChecksumUnitIndex(units, column.ordinal, plan.block_count, b, unit) *
                                 sizeof(uint64_t),
                     &checksum, sizeof(checksum));

@@ -53,6 +53,17 @@ std::string LayoutName(const Layout& layout);
 // The paper's name: "FullAccess", "ByFrame:10", "ByJoint", "ByJointAndFrame:10".
 std::string PaperName(const Layout& layout);
 
+// Where frame `frame` lies in a motion stored in blocks of `block_frames`
+// frames (P: p, or the whole motion for FullAccess and ByJoint): block f / P,
+// at frame f % P of it. Views (motion_view.h) and the engine ask this one rule.
+struct FrameInBlock {
+  uint32_t block = 0;
+  uint32_t offset = 0;
+};
+constexpr FrameInBlock LocateFrame(uint32_t frame, uint32_t block_frames) {
+  return {frame / block_frames, frame % block_frames};
+}
+
 // The number of fragments (database entries in the paper's terms).
 uint64_t FragmentCount(const Layout& layout, uint32_t frame_count, uint32_t joint_count);
 

@@ -24,6 +24,7 @@
 #include <utility>
 
 #include "mocapdb/database_snapshot.h"
+#include "mocapdb/layout.h"
 #include "mocapdb/quaternion.h"
 
 namespace mocapdb {
@@ -49,16 +50,15 @@ class ColumnView {
   // The element for frame first + i. REQUIRES: i < size().
   const T& operator[](uint32_t i) const { return *Pointer(i); }
   const T* Pointer(uint32_t i) const {
-    uint32_t f = first_ + i;
-    return reinterpret_cast<const T*>(base_ + size_t{f / frames_per_block_} * block_stride_ +
-                                      size_t{f % frames_per_block_} * element_stride_);
+    const FrameInBlock place = LocateFrame(first_ + i, frames_per_block_);
+    return reinterpret_cast<const T*>(base_ + size_t{place.block} * block_stride_ +
+                                      size_t{place.offset} * element_stride_);
   }
 
   // The number of elements from i on that are contiguous in memory with stride
   // element_stride() (up to the end of i's frame block or of the view).
   uint32_t ContiguousFrom(uint32_t i) const {
-    uint32_t f = first_ + i;
-    uint32_t in_block = frames_per_block_ - f % frames_per_block_;
+    const uint32_t in_block = frames_per_block_ - LocateFrame(first_ + i, frames_per_block_).offset;
     return in_block < count_ - i ? in_block : count_ - i;
   }
   // Bytes between consecutive elements inside a block: sizeof(T), or 0 for a
