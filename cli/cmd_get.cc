@@ -12,6 +12,7 @@
 #include "presentation/args.h"
 #include "presentation/did_you_mean.h"
 #include "presentation/json.h"
+#include "presentation/json_shapes.h"
 #include "presentation/reader_open.h"
 #include "presentation/terminal_text.h"
 
@@ -74,10 +75,7 @@ class FramePrinter {
     if (!json_) return;
     JsonWriter head;
     head.BeginObject();
-    head.Key("key");
-    head.String(ref.key());
-    head.Key("frame_time");
-    head.Double(ref.frame_time());
+    WriteMotionHeader(head, ref);
     head.Key("joints");
     head.BeginArray();
     for (uint32_t joint : joints_) head.String(bones_.joint(joint).name);

@@ -29,9 +29,9 @@ constexpr char kUsage[] =
     "file_bytes, live_bytes, generation, layouts: {layout: motions}}.\n"
     "With KEY: that motion's frames, frame time, joints, layout (also in the\n"
     "paper's terms), fragment count, the warnings the BVH reader gave when it was\n"
-    "imported, and its skeleton. With --json, one object: {key, frames,\n"
-    "frame_time, joints, translated_joints, layout, fragments, warnings: [text],\n"
-    "left_out: why the pose search leaves it out, or null}.\n"
+    "imported, and its skeleton. With --json, one object: {key, frame_count,\n"
+    "joint_count, frame_time, layout, translated_joints, fragments, warnings:\n"
+    "[text], left_out: why the pose search leaves it out, or null}.\n"
     "The shapes: spec/cli.md.\n"
     "\n"
     "Damaged motion entries are counted (\"damaged: N\") and reported on stderr.\n"
@@ -43,20 +43,10 @@ int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnin
                     const std::optional<std::string>& left_out) {
   JsonWriter json;
   json.BeginObject();
-  json.Key("key");
-  json.String(ref.key());
-  json.Key("frames");
-  json.Uint(ref.frame_count());
-  json.Key("frame_time");
-  json.Double(ref.frame_time());
-  json.Key("joints");
-  json.Uint(ref.joint_count());
-  json.Key("translated_joints");
-  json.Uint(ref.translated_count());
-  json.Key("layout");
-  json.String(LayoutName(ref.layout()));
-  json.Key("fragments");
-  json.Uint(FragmentCount(ref.layout(), ref.frame_count(), ref.joint_count()));
+  WriteMotionHeader(json, ref);
+  json.StringField("layout", LayoutName(ref.layout()));
+  json.UintField("translated_joints", ref.translated_count());
+  json.UintField("fragments", FragmentCount(ref.layout(), ref.frame_count(), ref.joint_count()));
   json.Key("warnings");
   json.BeginArray();
   for (const std::string& warning : warnings) json.String(warning);

@@ -177,12 +177,16 @@ void WriteJoints(JsonWriter& json, const Skeleton& skeleton) {
   json.EndArray();
 }
 
-void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
-  json.BeginObject();
+void WriteMotionHeader(JsonWriter& json, const MotionRef& motion) {
   json.StringField("key", motion.key());
   json.UintField("frame_count", motion.frame_count());
   json.UintField("joint_count", motion.joint_count());
   json.DoubleField("frame_time", motion.frame_time());
+}
+
+void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
+  json.BeginObject();
+  WriteMotionHeader(json, motion);
   json.StringField("layout", LayoutName(motion.layout()));
   json.EndObject();
 }

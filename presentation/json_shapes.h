@@ -63,6 +63,11 @@ uint64_t PhaseCount(const PhaseIndex& index, uint32_t label, std::optional<uint3
 // "joints".
 void WriteJoints(JsonWriter& json, const Skeleton& skeleton);
 
+// The fields key, frame_count, joint_count, frame_time of a stored motion,
+// inside an object the caller opened: the list and `info DB KEY --json` add
+// its layout (and info its counts, warnings and left_out), `get --json` the
+// joints and frames it prints (not the layout: a relayout changes no data).
+void WriteMotionHeader(JsonWriter& json, const MotionRef& motion);
 // {key, frame_count, joint_count, frame_time, layout}: one motion of the list.
 void WriteMotionSummary(JsonWriter& json, const MotionRef& motion);
 // The member "rejected_newer_state": [text], inside an object the caller

@@ -124,7 +124,9 @@ TEST(DbCommands, GetJsonHoldsTheSelectedJointsInOrderWithTheReaderNumbers) {
   const Motion& motion = document->motion;
   int32_t left = motion.skeleton->FindJoint("LeftUpLeg");
   ASSERT_GE(left, 0);
-  EXPECT_TRUE(Contains(result.out, "{\"key\":\"walk1\",\"frame_time\":")) << result.out;
+  EXPECT_TRUE(Contains(result.out,
+                       "{\"key\":\"walk1\",\"frame_count\":60,\"joint_count\":31,\"frame_time\":"))
+      << result.out;
   EXPECT_TRUE(Contains(result.out, "\"joints\":[\"LeftUpLeg\",\"Hips\"]")) << result.out;
   const Quat& q = motion.rotation(3, static_cast<uint32_t>(left));
   std::string first = "{\"index\":3,\"rotations\":[[" + Shortest(q.w) + "," + Shortest(q.x) + "," +
