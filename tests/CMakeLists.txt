@@ -76,6 +76,11 @@ mocapdb_test_dir(synthesis mocapdb_synthesis mocapdb_memory_store_test_support
 mocapdb_test_dir(evaluation mocapdb_evaluation mocapdb_generated_corpus)
 mocapdb_test_dir(generated_corpus mocapdb_generated_corpus)
 mocapdb_test_dir(cli mocapdb mocapdb_generated_corpus)
+if(TARGET cli_tests)
+  # The commands' --json output is read with nlohmann-json (tests/cli/strict_json.h).
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
+endif()
 mocapdb_test_dir(reliability mocapdb mocapdb_database_test_support)
 mocapdb_test_dir(server mocapdb_server mocapdb_generated_corpus)
 mocapdb_test_dir(interchange mocapdb mocapdb_generated_corpus)

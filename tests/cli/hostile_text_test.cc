@@ -16,8 +16,8 @@ namespace mocapdb {
 namespace {
 
 using testing::CommandResult;
+using testing::IsStrictJson;
 using testing::RunMocapdb;
-using testing::StrictJson;
 using testing::TempDir;
 using testing::WriteFileOrDie;
 
@@ -48,7 +48,7 @@ void ExpectJsonLines(const std::string& out, const std::string& what) {
     const size_t end = out.find('\n', begin);
     const std::string line = out.substr(begin, end - begin);
     std::string error;
-    EXPECT_TRUE(StrictJson::Valid(line, &error)) << what << ": " << error;
+    EXPECT_TRUE(IsStrictJson(line, &error)) << what << ": " << error;
     if (end == std::string::npos) break;
     begin = end + 1;
   }

@@ -7,7 +7,6 @@
 
 #include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/bvh_writer.h"
-#include "tests/cli/json_value.h"
 #include "tests/cli/strict_json.h"
 #include "tests/test_support.h"
 
@@ -19,7 +18,6 @@ using testing::Json;
 using testing::ParseJson;
 using testing::ReadFileOrDie;
 using testing::RunMocapdb;
-using testing::StrictJson;
 using testing::TempDir;
 using testing::WriteFileOrDie;
 
@@ -39,31 +37,49 @@ std::string TwoMotions(const TempDir& dir) {
   return db;
 }
 
-Json ValidJson(const CommandResult& result) {
-  std::string error;
-  EXPECT_TRUE(StrictJson::Valid(result.out, &error)) << error << "\n" << result.out;
-  return ParseJson(result.out);
-}
-
 TEST(JsonOutput, ListHasEveryMotionSortedWithItsShape) {
   TempDir dir;
   const std::string db = TwoMotions(dir);
   const CommandResult list = RunMocapdb({"list", db, "--json"});
   ASSERT_EQ(list.exit_code, 0) << list.err;
-  const Json json = ValidJson(list);
-  ASSERT_EQ(json["motions"].size(), 2u);
-  EXPECT_EQ(json["motions"][0]["key"].str(), "m0");
-  EXPECT_EQ(json["motions"][0]["frame_count"].number(), 60);
-  EXPECT_EQ(json["motions"][0]["joint_count"].number(), 31);
-  EXPECT_EQ(json["motions"][0]["layout"].str(), "full");
-  EXPECT_EQ(json["motions"][1]["key"].str(), "m1");
-  EXPECT_EQ(json["motions"][1]["frame_count"].number(), 80);
-  EXPECT_EQ(json["motions"][1]["layout"].str(), "frame:10");
-  EXPECT_NEAR(json["motions"][1]["frame_time"].number(), 1.0 / 120, 1e-9);
-  EXPECT_EQ(json["damaged"].number(), 0);
+  const Json json = ParseJson(list.out);
+  ASSERT_EQ(json.at("motions").size(), 2u);
+  EXPECT_EQ(json.at("motions").at(0).at("key").get<std::string>(), "m0");
+  EXPECT_EQ(json.at("motions").at(0).at("frame_count").get<double>(), 60);
+  EXPECT_EQ(json.at("motions").at(0).at("joint_count").get<double>(), 31);
+  EXPECT_EQ(json.at("motions").at(0).at("layout").get<std::string>(), "full");
+  EXPECT_EQ(json.at("motions").at(1).at("key").get<std::string>(), "m1");
+  EXPECT_EQ(json.at("motions").at(1).at("frame_count").get<double>(), 80);
+  EXPECT_EQ(json.at("motions").at(1).at("layout").get<std::string>(), "frame:10");
+  EXPECT_NEAR(json.at("motions").at(1).at("frame_time").get<double>(), 1.0 / 120, 1e-9);
+  EXPECT_EQ(json.at("damaged").get<double>(), 0);
   // The text form lists the same motions.
   const CommandResult text = RunMocapdb({"list", db});
   EXPECT_EQ(text.out, "m0\t60\t31\tfull\nm1\t80\t31\tframe:10\n");
+}
+
+// One motion's header (spec/cli.md) is the same in `list`, `info DB KEY` and
+// `get`: each only adds its own fields after it (the layout in list and info).
+TEST(JsonOutput, ListInfoAndGetShareTheMotionHeader) {
+  TempDir dir;
+  const std::string db = TwoMotions(dir);
+  const Json list = ParseJson(RunMocapdb({"list", db, "--json"}).out);
+  const Json info = ParseJson(RunMocapdb({"info", db, "m1", "--json"}).out);
+  const Json get = ParseJson(RunMocapdb({"get", db, "m1", "--frames", "2:4", "--json"}).out);
+  const Json& listed = list.at("motions").at(1);
+  ASSERT_EQ(listed.size(), 5u) << listed;
+  for (const Json* shown : {&info, &get}) {
+    for (const char* name : {"key", "frame_count", "joint_count", "frame_time"}) {
+      EXPECT_EQ(shown->at(name), listed.at(name)) << name << " in " << *shown;
+    }
+  }
+  EXPECT_EQ(info.at("layout"), listed.at("layout"));
+  EXPECT_FALSE(get.contains("layout")) << "a relayout changes no data get prints";
+  EXPECT_EQ(info.at("frame_count"), 80);
+  EXPECT_EQ(info.at("translated_joints"), 1);
+  EXPECT_EQ(info.at("fragments"), 8);
+  EXPECT_EQ(get.at("joints").size(), 31u);
+  EXPECT_EQ(get.at("frames").size(), 2u);
 }
 
 TEST(JsonOutput, InfoOfTheDatabaseCountsMotionsFramesAndLayouts) {
@@ -71,22 +87,23 @@ TEST(JsonOutput, InfoOfTheDatabaseCountsMotionsFramesAndLayouts) {
   const std::string db = TwoMotions(dir);
   const CommandResult info = RunMocapdb({"info", db, "--json"});
   ASSERT_EQ(info.exit_code, 0) << info.err;
-  const Json json = ValidJson(info);
-  EXPECT_EQ(json["database"].str(), db);
-  EXPECT_EQ(json["motions"].number(), 2);
-  EXPECT_EQ(json["frames"].number(), 140);
-  EXPECT_EQ(json["damaged"].number(), 0);
+  const Json json = ParseJson(info.out);
+  EXPECT_EQ(json.at("database").get<std::string>(), db);
+  EXPECT_EQ(json.at("motions").get<double>(), 2);
+  EXPECT_EQ(json.at("frames").get<double>(), 140);
+  EXPECT_EQ(json.at("damaged").get<double>(), 0);
   // As the text form says it.
   const CommandResult text = RunMocapdb({"info", db});
-  EXPECT_NE(text.out.find("generation: " +
-                          std::to_string(static_cast<int>(json["generation"].number())) + "\n"),
-            std::string::npos)
+  EXPECT_NE(
+      text.out.find("generation: " +
+                    std::to_string(static_cast<int>(json.at("generation").get<double>())) + "\n"),
+      std::string::npos)
       << text.out;
   EXPECT_NE(text.out.find("motions: 2 (140 frames)"), std::string::npos) << text.out;
-  EXPECT_EQ(json["layouts"]["full"].number(), 1);
-  EXPECT_EQ(json["layouts"]["frame:10"].number(), 1);
-  EXPECT_GE(json["file_bytes"].number(), json["live_bytes"].number());
-  EXPECT_GT(json["live_bytes"].number(), 0);
+  EXPECT_EQ(json.at("layouts").at("full").get<double>(), 1);
+  EXPECT_EQ(json.at("layouts").at("frame:10").get<double>(), 1);
+  EXPECT_GE(json.at("file_bytes").get<double>(), json.at("live_bytes").get<double>());
+  EXPECT_GT(json.at("live_bytes").get<double>(), 0);
 }
 
 TEST(JsonOutput, CheckSaysOkOrListsEachProblemWithItsOffset) {
@@ -94,20 +111,21 @@ TEST(JsonOutput, CheckSaysOkOrListsEachProblemWithItsOffset) {
   const std::string db = TwoMotions(dir);
   const CommandResult sound = RunMocapdb({"check", db, "--json"});
   ASSERT_EQ(sound.exit_code, 0) << sound.err;
-  const Json ok = ValidJson(sound);
-  EXPECT_TRUE(ok["ok"].boolean());
-  EXPECT_EQ(ok["problems"].size(), 0u);
-  EXPECT_EQ(ok["motions"].number(), 2);
+  const Json ok = ParseJson(sound.out);
+  EXPECT_TRUE(ok.at("ok").get<bool>());
+  EXPECT_EQ(ok.at("problems").size(), 0u);
+  EXPECT_EQ(ok.at("motions").get<double>(), 2);
 
   std::string bytes = ReadFileOrDie(db);
   bytes[10000] = static_cast<char>(bytes[10000] ^ 0x55);
   WriteFileOrDie(db, bytes);
   const CommandResult damaged = RunMocapdb({"check", db, "--json"});
   EXPECT_EQ(damaged.exit_code, 1);
-  const Json bad = ValidJson(damaged);
-  EXPECT_FALSE(bad["ok"].boolean());
-  ASSERT_GE(bad["problems"].size(), 1u);
-  EXPECT_NE(bad["problems"][0].str().find("offset"), std::string::npos) << bad["problems"][0].str();
+  const Json bad = ParseJson(damaged.out);
+  EXPECT_FALSE(bad.at("ok").get<bool>());
+  ASSERT_GE(bad.at("problems").size(), 1u);
+  EXPECT_NE(bad.at("problems").at(0).get<std::string>().find("offset"), std::string::npos)
+      << bad.at("problems").at(0).get<std::string>();
   EXPECT_NE(damaged.err.find("problems in"), std::string::npos) << damaged.err;
 }
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "mocapdb/bvh_reader.h"
-#include "tests/cli/json_value.h"
+#include "tests/cli/strict_json.h"
 #include "tests/test_support.h"
 
 namespace mocapdb {
@@ -106,13 +106,13 @@ class SelectCommands : public ::testing::Test {
     EXPECT_EQ(get.exit_code, 0) << get.err;
     Json json = ParseJson(get.out);
     std::vector<Pose> poses;
-    const Json& frames = json["frames"];
+    const Json& frames = json.at("frames");
     for (size_t f = 0; f < frames.size(); ++f) {
       Pose pose;
-      const Json& rotations = frames[f]["rotations"];
+      const Json& rotations = frames.at(f).at("rotations");
       for (size_t j = 0; j < rotations.size(); ++j) {
-        pose.push_back({rotations[j][0].number(), rotations[j][1].number(),
-                        rotations[j][2].number(), rotations[j][3].number()});
+        pose.push_back({rotations.at(j).at(0).get<double>(), rotations.at(j).at(1).get<double>(),
+                        rotations.at(j).at(2).get<double>(), rotations.at(j).at(3).get<double>()});
       }
       poses.push_back(std::move(pose));
     }
@@ -125,8 +125,9 @@ class SelectCommands : public ::testing::Test {
     std::vector<Hit> hits;
     for (const std::string& line : Lines(result.out)) {
       Json hit = ParseJson(line);
-      hits.push_back({hit["key"].str(), static_cast<uint32_t>(hit["start_frame"].number()),
-                      static_cast<uint32_t>(hit["end_frame"].number())});
+      hits.push_back({hit.at("key").get<std::string>(),
+                      static_cast<uint32_t>(hit.at("start_frame").get<double>()),
+                      static_cast<uint32_t>(hit.at("end_frame").get<double>())});
     }
     return hits;
   }
@@ -172,13 +173,14 @@ TEST_F(SelectCommands, FirstIsTheFirstCandidateInQueryOrderUnderTheThreshold) {
     size_t expected = 0;
     while (!(distances[expected] < threshold)) ++expected;
     Json chosen = Select({"--threshold", std::to_string(threshold)});
-    EXPECT_EQ(chosen["key"].str(), hits[expected].key) << "threshold " << threshold;
-    EXPECT_EQ(chosen["start_frame"].number(), hits[expected].start_frame);
-    EXPECT_EQ(chosen["end_frame"].number(), hits[expected].end_frame);
-    EXPECT_NEAR(chosen["distance"].number(), distances[expected], distances[expected] * 1e-5);
-    EXPECT_EQ(chosen["iterations"].number(), expected + 1);
+    EXPECT_EQ(chosen.at("key").get<std::string>(), hits[expected].key) << "threshold " << threshold;
+    EXPECT_EQ(chosen.at("start_frame").get<double>(), hits[expected].start_frame);
+    EXPECT_EQ(chosen.at("end_frame").get<double>(), hits[expected].end_frame);
+    EXPECT_NEAR(chosen.at("distance").get<double>(), distances[expected],
+                distances[expected] * 1e-5);
+    EXPECT_EQ(chosen.at("iterations").get<double>(), expected + 1);
     for (const char* part : {"query", "dtw", "get"}) {
-      EXPECT_GE(chosen["time_us"][part].number(), 0.0) << part;
+      EXPECT_GE(chosen.at("time_us").at(part).get<double>(), 0.0) << part;
     }
   }
 }
@@ -188,34 +190,36 @@ TEST_F(SelectCommands, BestReturnsTheTrueMinimum) {
   const std::vector<double>& distances = Distances();
   size_t argmin = std::min_element(distances.begin(), distances.end()) - distances.begin();
   Json best = Select({"--pick", "best"});
-  EXPECT_EQ(best["key"].str(), hits[argmin].key);
-  EXPECT_EQ(best["start_frame"].number(), hits[argmin].start_frame);
-  EXPECT_NEAR(best["distance"].number(), distances[argmin], distances[argmin] * 1e-5);
-  EXPECT_EQ(best["iterations"].number(), hits.size());
+  EXPECT_EQ(best.at("key").get<std::string>(), hits[argmin].key);
+  EXPECT_EQ(best.at("start_frame").get<double>(), hits[argmin].start_frame);
+  EXPECT_NEAR(best.at("distance").get<double>(), distances[argmin], distances[argmin] * 1e-5);
+  EXPECT_EQ(best.at("iterations").get<double>(), hits.size());
 }
 
 TEST_F(SelectCommands, KBestListsTheKNearestInOrder) {
   std::vector<double> sorted = Distances();
   std::sort(sorted.begin(), sorted.end());
   Json three = Select({"--pick", "k=3"});
-  ASSERT_EQ(three["choices"].size(), 3u);
+  ASSERT_EQ(three.at("choices").size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
-    EXPECT_NEAR(three["choices"][i]["distance"].number(), sorted[i], sorted[i] * 1e-5);
+    EXPECT_NEAR(three.at("choices").at(i).at("distance").get<double>(), sorted[i],
+                sorted[i] * 1e-5);
   }
 }
 
 TEST_F(SelectCommands, ABandAndABudgetAreAccepted) {
   Json banded = Select({"--pick", "best", "--band", "2"});
-  EXPECT_GE(banded["distance"].number(), Select({"--pick", "best"})["distance"].number());
+  EXPECT_GE(banded.at("distance").get<double>(),
+            Select({"--pick", "best"}).at("distance").get<double>());
   Json hurried = Select({"--pick", "best", "--budget-us", "100000000"});
-  EXPECT_FALSE(std::get<bool>(hurried["budget_exhausted"].value));
+  EXPECT_FALSE(hurried.at("budget_exhausted").get<bool>());
 }
 
 TEST_F(SelectCommands, NoCandidateUnderTheThresholdExitsOne) {
   CommandResult result = RunMocapdb(
       {"select", db_, "--after", "synth_0001", "--query", kQuery, "--threshold", "0", "--json"});
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_TRUE(ParseJson(result.out)["key"].is_null());
+  EXPECT_TRUE(ParseJson(result.out).at("key").is_null());
 }
 
 TEST_F(SelectCommands, BadInputGetsAClearMessage) {
@@ -247,11 +251,11 @@ TEST_F(SelectCommands, SynthesizeWritesAValidBvhWithContinuousRootMotion) {
                   "Action=Walk", "Dribble=StillD", "--out", out, "--threshold", "20", "--json"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   Json report = ParseJson(result.out);
-  ASSERT_EQ(report["steps"].size(), 3u);
+  ASSERT_EQ(report.at("steps").size(), 3u);
   auto document = ReadBvhFile(out);
   ASSERT_TRUE(document.ok()) << document.status().ToString();
   const Motion& motion = document->motion;
-  EXPECT_EQ(motion.frame_count, report["frame_count"].number());
+  EXPECT_EQ(motion.frame_count, report.at("frame_count").get<double>());
   EXPECT_EQ(motion.joint_count(), 31u);
   auto step = [&](uint32_t f) {
     Vec3 a = motion.RootPosition(f - 1), b = motion.RootPosition(f);
@@ -260,7 +264,8 @@ TEST_F(SelectCommands, SynthesizeWritesAValidBvhWithContinuousRootMotion) {
   double largest_inside = 0.0;
   for (uint32_t f = 1; f < kFrames; ++f) largest_inside = std::max(largest_inside, step(f));
   for (size_t i = 0; i < 3; ++i) {
-    uint32_t join = static_cast<uint32_t>(report["steps"][i]["output"][0].number());
+    uint32_t join =
+        static_cast<uint32_t>(report.at("steps").at(i).at("output").at(0).get<double>());
     EXPECT_LE(step(join), 1.5 * largest_inside + 1e-3) << "a jump at the join at frame " << join;
   }
 }
