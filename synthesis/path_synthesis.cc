@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <span>
 #include <string>
 
 #include "motion/kinematics.h"
@@ -124,6 +126,266 @@ std::string FrameCount(double frames) {
   return text;
 }
 
+// What a run derives from its inputs before its first frame
+// (spec/path-synthesis.md section 2): the search interval N, the speed, the
+// frame limit and which query dimensions the path supplies.
+struct PathRun {
+  const PoseIndex* index = nullptr;
+  MotionStore* store = nullptr;
+  const GroundPath* path = nullptr;
+  const PathSynthesisOptions* options = nullptr;
+  std::string start_key;
+  MotionRef start;
+  std::shared_ptr<const Skeleton> skeleton;
+  double dt = 0.0;
+  uint32_t interval = 0;  // N
+  double speed = 0.0;
+  uint32_t max_frames = 0;
+  FeatureBinding binding;
+  PathDimensions dimensions;
+};
+
+PathDimensions PathDimensionsOf(const FeatureSchema& schema) {
+  PathDimensions dimensions;
+  for (const FeatureSpec& feature : schema.features()) {
+    const bool from_path = (feature.quantity == FeatureQuantity::kTrajectory ||
+                            feature.quantity == FeatureQuantity::kDirection) &&
+                           feature.offset_seconds > 0;
+    dimensions.from_path.insert(dimensions.from_path.end(), ValueCount(feature.quantity),
+                                from_path);
+  }
+  return dimensions;
+}
+
+// The output frames a run makes: max_frames, or by default 2 L / speed + 1 s.
+Result<uint32_t> MaxFramesOf(const PathRun& run) {
+  if (run.options->max_frames > 0) return run.options->max_frames;
+  // In double: for a long path or a slow speed the count passes 2^32.
+  const double frames =
+      std::ceil(2.0 * run.path->length() / run.speed / run.dt) + std::round(1.0 / run.dt);
+  if (!(frames <= kDefaultMaxPathFrames)) {
+    return Status::InvalidArgument(
+        "path synthesis: following this path takes " + FrameCount(frames) +
+        " frames by default (2 L / speed + 1 s), more than the " +
+        std::to_string(kDefaultMaxPathFrames) +
+        " made without a frame limit; give max_frames (--max-frames) for more");
+  }
+  return static_cast<uint32_t>(frames);
+}
+
+Result<PathRun> PrepareRun(const PoseIndex& index, MotionStore* store, const PoseLocation& start,
+                           const GroundPath& path, const PathSynthesisOptions& options) {
+  MOCAPDB_RETURN_IF_ERROR(options.Validate());
+  PathRun run;
+  run.index = &index;
+  run.store = store;
+  run.path = &path;
+  run.options = &options;
+  run.start_key = start.key;
+  MOCAPDB_ASSIGN_OR_RETURN(run.start, store->Find(start.key));
+  run.dt = run.start.frame_time();
+  if (!(run.dt > 0)) {
+    return Status::InvalidArgument(start.key + ": the start motion's frame time is not positive");
+  }
+  run.interval = std::max<uint32_t>(
+      1, static_cast<uint32_t>(std::lround(options.search_interval_seconds / run.dt)));
+  if (uint64_t{start.frame} + run.interval + 1 > run.start.frame_count()) {
+    return Status::InvalidArgument(start.key + "@" + std::to_string(start.frame) +
+                                   ": the start frame leaves fewer than " +
+                                   std::to_string(run.interval + 1) + " frames to play");
+  }
+  if (auto stored = index.StoredFeatures(start.key, start.frame); !stored.ok()) {
+    return stored.status();
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(Motion whole, store->Fetch(run.start, {0, run.start.frame_count()}));
+  run.speed = options.speed.value_or(MeanGroundSpeed(whole));
+  if (!(run.speed > 1e-6)) {
+    return Status::InvalidArgument(start.key +
+                                   ": the start motion does not move on the ground; give a speed");
+  }
+  MOCAPDB_ASSIGN_OR_RETURN(run.binding, index.schema().Bind(*whole.skeleton, start.key));
+  MOCAPDB_ASSIGN_OR_RETURN(run.max_frames, MaxFramesOf(run));
+  run.skeleton = whole.skeleton;
+  run.dimensions = PathDimensionsOf(index.schema());
+  return run;
+}
+
+// The loop of spec/path-synthesis.md section 2 over one prepared run: the
+// clip playing (its window of N + 1 frames from `cur_`), where it is placed,
+// the inertialization, and the output made so far.
+class PathFollower {
+ public:
+  explicit PathFollower(const PathRun& run)
+      : run_(run), inertializer_(run.skeleton->joint_count(), run.options->blend_halflife_seconds) {
+    Motion& out = result_.motion;
+    out.skeleton = run.skeleton;
+    out.frame_time = run.dt;
+    positions_.resize(out.joint_count());
+    rotations_.resize(out.joint_count());
+  }
+
+  // Fetches the start's window and places it at the path's start, facing along it.
+  Status Start(const PoseLocation& start) {
+    key_ = start.key;
+    clip_ = run_.start;
+    cur_ = start.frame;
+    MOCAPDB_ASSIGN_OR_RETURN(window_, run_.store->Fetch(clip_, {cur_, cur_ + run_.interval + 1}));
+    const GroundFrame first = ReferenceFrameOf(window_, 0, run_.binding, &positions_, &rotations_);
+    placement_ = {HeadingOfDirection(run_.path->TangentAt(0)) - HeadingOfDirection(first.forward),
+                  first.origin, run_.path->points().front()};
+    result_.segments.push_back({key_, {cur_, cur_}, {0, 0}, std::nullopt});
+    return Status::Ok();
+  }
+
+  // The turns until the path's end or the frame limit.
+  Result<PathSynthesisResult> Run() {
+    const double step_length = run_.speed * run_.interval * run_.dt;
+    Motion& out = result_.motion;
+    while (out.frame_count < run_.max_frames) {
+      GroundFrame here = ReferenceFrameOf(window_, 0, run_.binding, &positions_, &rotations_);
+      here = {placement_.Apply(here.origin), placement_.Turn(here.forward)};
+      progress_ = run_.path->Project(here.origin, progress_, progress_ + 3 * step_length);
+      if (run_.path->length() - progress_ <= step_length) {
+        result_.reached_end = true;
+        break;
+      }
+      MOCAPDB_ASSIGN_OR_RETURN(std::vector<float> query,
+                               BuildQuery(*run_.index, key_, cur_, here, *run_.path, progress_,
+                                          run_.speed, run_.dimensions));
+      MOCAPDB_ASSIGN_OR_RETURN(const SkeletonMatch found, SearchSameSkeleton(query));
+      const bool can_go_on = window_.frame_count == run_.interval + 1 &&
+                             run_.index->StoredFeatures(key_, cur_ + run_.interval).ok();
+      const bool near_here = found.match.key == key_ && found.match.frame + run_.interval > cur_ &&
+                             found.match.frame < cur_ + run_.interval;
+      if (!(can_go_on && near_here)) MOCAPDB_RETURN_IF_ERROR(SwitchTo(found));
+      const uint32_t frames = std::min(run_.interval, run_.max_frames - out.frame_count);
+      EmitFrames(frames);
+      result_.segments.back().source.end += frames;
+      result_.segments.back().output.end += frames;
+      cur_ += frames;
+      if (out.frame_count >= run_.max_frames) break;
+      MOCAPDB_ASSIGN_OR_RETURN(
+          window_, run_.store->Fetch(
+                       clip_, {cur_, std::min(cur_ + run_.interval + 1, clip_.frame_count())}));
+    }
+    if (out.frame_count == 0) {
+      return Status::InvalidArgument("path synthesis: the start is already at the path's end");
+    }
+    result_.path_error = MeasurePathError(out, *run_.path);
+    return std::move(result_);
+  }
+
+ private:
+  // The best match, and its motion, of the start's skeleton and frame time.
+  struct SkeletonMatch {
+    PoseMatch match;
+    MotionRef ref;
+  };
+
+  // Searches until the best match is of the start's skeleton and frame time,
+  // leaving out every motion found of another one for the rest of the run.
+  Result<SkeletonMatch> SearchSameSkeleton(std::span<const float> query) {
+    PoseSearchOptions search;
+    search.k = 1;
+    search.segments = run_.options->segments;
+    search.end_margin = run_.interval;
+    search.excluded = other_skeletons_;
+    if (cur_ > 0) search.current = PoseLocation{key_, cur_ - 1};
+    search.continuation_bias = run_.options->continuation_bias;
+    while (true) {
+      const auto began = std::chrono::steady_clock::now();
+      MOCAPDB_ASSIGN_OR_RETURN(PoseSearchResult found, run_.index->Search(query, search));
+      result_.search_us +=
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - began)
+              .count();
+      ++result_.searches;
+      if (found.matches.empty()) {
+        return Status::NotFound("path synthesis: the search at output frame " +
+                                std::to_string(result_.motion.frame_count) +
+                                " found no frame of the skeleton of " + run_.start_key +
+                                " to continue with");
+      }
+      SkeletonMatch best{found.matches.front(), {}};
+      MOCAPDB_ASSIGN_OR_RETURN(best.ref, run_.store->Find(best.match.key));
+      if (best.ref.skeleton_id() == run_.start.skeleton_id() && best.ref.frame_time() == run_.dt) {
+        return best;
+      }
+      other_skeletons_.push_back({std::string(best.match.key), {0, best.ref.frame_count()}});
+      search.excluded = other_skeletons_;
+    }
+  }
+
+  // Plays the match from its frame on: placed where the old clip is, the
+  // difference of the two poses blended away by the inertialization.
+  Status SwitchTo(const SkeletonMatch& found) {
+    const PoseMatch& match = found.match;
+    MOCAPDB_ASSIGN_OR_RETURN(
+        Motion next, run_.store->Fetch(found.ref, {match.frame, match.frame + run_.interval + 1}));
+    const Vec3 old_root = window_.RootPosition(0);
+    const uint32_t after = window_.frame_count > 1 ? 1 : 0;  // the clip's last frame: no velocity
+    const Vec3 old_after = window_.RootPosition(after);
+    const Vec3 new_root = next.RootPosition(0);
+    const Vec3 new_after = next.RootPosition(1);
+    Placement moved{placement_.yaw + Heading(window_.rotation(0, 0)) - Heading(next.rotation(0, 0)),
+                    {new_root.x, new_root.z},
+                    placement_.Apply({old_root.x, old_root.z})};
+    const double heights[4] = {old_root.y, old_after.y, new_root.y, new_after.y};
+    inertializer_.Switch(TurnedPose(window_, 0, placement_.yaw),
+                         TurnedPose(window_, after, placement_.yaw), TurnedPose(next, 0, moved.yaw),
+                         TurnedPose(next, 1, moved.yaw), heights, run_.dt);
+    placement_ = moved;
+    window_ = std::move(next);
+    key_ = std::string(match.key);
+    clip_ = found.ref;
+    cur_ = match.frame;
+    const uint32_t made = result_.motion.frame_count;
+    // A switch before the first frame replaces the start: no transition.
+    if (made == 0) result_.segments.pop_back();
+    if (made > 0) ++result_.switches;
+    result_.segments.push_back({key_, {cur_, cur_}, {made, made}, match.cost});
+    return Status::Ok();
+  }
+
+  // The window's first `frames` frames, placed and blended, onto the output.
+  void EmitFrames(uint32_t frames) {
+    Motion& out = result_.motion;
+    const size_t joints = out.joint_count();
+    const size_t translated = out.translated_count();
+    const int32_t root_slot = out.skeleton->joint(0).translation_slot;
+    for (uint32_t f = 0; f < frames; ++f) {
+      for (size_t j = 0; j < joints; ++j) {
+        Quat q = window_.rotation(f, static_cast<uint32_t>(j));
+        if (j == 0) q = Multiply(RotationAboutY(placement_.yaw), q);
+        out.rotations.push_back(inertializer_.Apply(j, q));
+      }
+      for (size_t s = 0; s < translated; ++s) {
+        Vec3 p = window_.translation(f, static_cast<uint32_t>(s));
+        if (static_cast<int32_t>(s) == root_slot) {
+          const GroundPoint g = placement_.Apply({p.x, p.z});
+          p = Vec3{static_cast<float>(g.x), static_cast<float>(inertializer_.ApplyHeight(p.y)),
+                   static_cast<float>(g.z)};
+        }
+        out.translations.push_back(p);
+      }
+      inertializer_.Advance(run_.dt);
+      ++out.frame_count;
+    }
+  }
+
+  const PathRun& run_;
+  internal::Inertializer inertializer_;
+  PathSynthesisResult result_;
+  std::vector<Vec3> positions_;
+  std::vector<Quat> rotations_;
+  std::vector<ExcludedFrames> other_skeletons_;
+  std::string key_;
+  MotionRef clip_;
+  uint32_t cur_ = 0;
+  Motion window_;  // frames [cur_, cur_ + N] of clip_
+  Placement placement_;
+  double progress_ = 0.0;
+};
+
 }  // namespace
 
 Status PathSynthesisOptions::Validate() const {
@@ -146,171 +408,10 @@ Status PathSynthesisOptions::Validate() const {
 Result<PathSynthesisResult> SynthesizePath(const PoseIndex& index, MotionStore* store,
                                            const PoseLocation& start, const GroundPath& path,
                                            const PathSynthesisOptions& options) {
-  MOCAPDB_RETURN_IF_ERROR(options.Validate());
-  MOCAPDB_ASSIGN_OR_RETURN(MotionRef start_ref, store->Find(start.key));
-  const double dt = start_ref.frame_time();
-  if (!(dt > 0)) {
-    return Status::InvalidArgument(start.key + ": the start motion's frame time is not positive");
-  }
-  const uint32_t interval = std::max<uint32_t>(
-      1, static_cast<uint32_t>(std::lround(options.search_interval_seconds / dt)));
-  if (uint64_t{start.frame} + interval + 1 > start_ref.frame_count()) {
-    return Status::InvalidArgument(start.key + "@" + std::to_string(start.frame) +
-                                   ": the start frame leaves fewer than " +
-                                   std::to_string(interval + 1) + " frames to play");
-  }
-  if (auto stored = index.StoredFeatures(start.key, start.frame); !stored.ok()) {
-    return stored.status();
-  }
-  MOCAPDB_ASSIGN_OR_RETURN(Motion whole, store->Fetch(start_ref, {0, start_ref.frame_count()}));
-  const double speed = options.speed.value_or(MeanGroundSpeed(whole));
-  if (!(speed > 1e-6)) {
-    return Status::InvalidArgument(start.key +
-                                   ": the start motion does not move on the ground; give a speed");
-  }
-  MOCAPDB_ASSIGN_OR_RETURN(FeatureBinding binding, index.schema().Bind(*whole.skeleton, start.key));
-  // In double: for a long path or a slow speed the count passes 2^32.
-  const double default_frames = std::ceil(2.0 * path.length() / speed / dt) + std::round(1.0 / dt);
-  if (options.max_frames == 0 && !(default_frames <= kDefaultMaxPathFrames)) {
-    return Status::InvalidArgument(
-        "path synthesis: following this path takes " + FrameCount(default_frames) +
-        " frames by default (2 L / speed + 1 s), more than the " +
-        std::to_string(kDefaultMaxPathFrames) +
-        " made without a frame limit; give max_frames (--max-frames) for more");
-  }
-  const uint32_t max_frames =
-      options.max_frames > 0 ? options.max_frames : static_cast<uint32_t>(default_frames);
-
-  PathDimensions dimensions;
-  for (const FeatureSpec& feature : index.schema().features()) {
-    const bool from_path = (feature.quantity == FeatureQuantity::kTrajectory ||
-                            feature.quantity == FeatureQuantity::kDirection) &&
-                           feature.offset_seconds > 0;
-    dimensions.from_path.insert(dimensions.from_path.end(), ValueCount(feature.quantity),
-                                from_path);
-  }
-
-  PathSynthesisResult result;
-  Motion& out = result.motion;
-  out.skeleton = whole.skeleton;
-  out.frame_time = dt;
-  const size_t joints = out.joint_count();
-  const size_t translated = out.translated_count();
-  const int32_t root_slot = out.skeleton->joint(0).translation_slot;
-  std::vector<Vec3> positions(joints);
-  std::vector<Quat> rotations(joints);
-  internal::Inertializer inertializer(joints, options.blend_halflife_seconds);
-
-  std::string key = start.key;
-  MotionRef clip = start_ref;
-  uint32_t cur = start.frame;
-  MOCAPDB_ASSIGN_OR_RETURN(Motion window, store->Fetch(clip, {cur, cur + interval + 1}));
-  const GroundFrame first = ReferenceFrameOf(window, 0, binding, &positions, &rotations);
-  Placement placement{HeadingOfDirection(path.TangentAt(0)) - HeadingOfDirection(first.forward),
-                      first.origin, path.points().front()};
-  result.segments.push_back({key, {cur, cur}, {0, 0}, std::nullopt});
-  std::vector<ExcludedFrames> other_skeletons;
-  double progress = 0.0;
-  const double step_length = speed * interval * dt;
-
-  while (out.frame_count < max_frames) {
-    GroundFrame here = ReferenceFrameOf(window, 0, binding, &positions, &rotations);
-    here = {placement.Apply(here.origin), placement.Turn(here.forward)};
-    progress = path.Project(here.origin, progress, progress + 3 * step_length);
-    if (path.length() - progress <= step_length) {
-      result.reached_end = true;
-      break;
-    }
-    MOCAPDB_ASSIGN_OR_RETURN(std::vector<float> query,
-                             BuildQuery(index, key, cur, here, path, progress, speed, dimensions));
-    PoseSearchOptions search;
-    search.k = 1;
-    search.segments = options.segments;
-    search.end_margin = interval;
-    search.excluded = other_skeletons;
-    if (cur > 0) search.current = PoseLocation{key, cur - 1};
-    search.continuation_bias = options.continuation_bias;
-    PoseMatch match;
-    MotionRef match_ref;
-    while (true) {
-      const auto began = std::chrono::steady_clock::now();
-      MOCAPDB_ASSIGN_OR_RETURN(PoseSearchResult found, index.Search(query, search));
-      result.search_us +=
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - began)
-              .count();
-      ++result.searches;
-      if (found.matches.empty()) {
-        return Status::NotFound("path synthesis: the search at output frame " +
-                                std::to_string(out.frame_count) + " found no frame of the " +
-                                "skeleton of " + start.key + " to continue with");
-      }
-      match = found.matches.front();
-      MOCAPDB_ASSIGN_OR_RETURN(match_ref, store->Find(match.key));
-      if (match_ref.skeleton_id() == start_ref.skeleton_id() && match_ref.frame_time() == dt) break;
-      other_skeletons.push_back({std::string(match.key), {0, match_ref.frame_count()}});
-      search.excluded = other_skeletons;
-    }
-    const bool can_go_on =
-        window.frame_count == interval + 1 && index.StoredFeatures(key, cur + interval).ok();
-    const bool near_here =
-        match.key == key && match.frame + interval > cur && match.frame < cur + interval;
-    if (!(can_go_on && near_here)) {
-      MOCAPDB_ASSIGN_OR_RETURN(Motion next,
-                               store->Fetch(match_ref, {match.frame, match.frame + interval + 1}));
-      const Vec3 old_root = window.RootPosition(0);
-      const uint32_t after = window.frame_count > 1 ? 1 : 0;  // the clip's last frame: no velocity
-      const Vec3 old_after = window.RootPosition(after);
-      const Vec3 new_root = next.RootPosition(0);
-      const Vec3 new_after = next.RootPosition(1);
-      Placement moved{placement.yaw + Heading(window.rotation(0, 0)) - Heading(next.rotation(0, 0)),
-                      {new_root.x, new_root.z},
-                      placement.Apply({old_root.x, old_root.z})};
-      const double heights[4] = {old_root.y, old_after.y, new_root.y, new_after.y};
-      inertializer.Switch(TurnedPose(window, 0, placement.yaw),
-                          TurnedPose(window, after, placement.yaw), TurnedPose(next, 0, moved.yaw),
-                          TurnedPose(next, 1, moved.yaw), heights, dt);
-      placement = moved;
-      window = std::move(next);
-      key = std::string(match.key);
-      clip = match_ref;
-      cur = match.frame;
-      // A switch before the first frame replaces the start: no transition.
-      if (out.frame_count == 0) result.segments.pop_back();
-      if (out.frame_count > 0) ++result.switches;
-      result.segments.push_back({key, {cur, cur}, {out.frame_count, out.frame_count}, match.cost});
-    }
-
-    const uint32_t frames = std::min(interval, max_frames - out.frame_count);
-    for (uint32_t f = 0; f < frames; ++f) {
-      for (size_t j = 0; j < joints; ++j) {
-        Quat q = window.rotation(f, static_cast<uint32_t>(j));
-        if (j == 0) q = Multiply(RotationAboutY(placement.yaw), q);
-        out.rotations.push_back(inertializer.Apply(j, q));
-      }
-      for (size_t s = 0; s < translated; ++s) {
-        Vec3 p = window.translation(f, static_cast<uint32_t>(s));
-        if (static_cast<int32_t>(s) == root_slot) {
-          const GroundPoint g = placement.Apply({p.x, p.z});
-          p = Vec3{static_cast<float>(g.x), static_cast<float>(inertializer.ApplyHeight(p.y)),
-                   static_cast<float>(g.z)};
-        }
-        out.translations.push_back(p);
-      }
-      inertializer.Advance(dt);
-      ++out.frame_count;
-    }
-    result.segments.back().source.end += frames;
-    result.segments.back().output.end += frames;
-    cur += frames;
-    if (out.frame_count >= max_frames) break;
-    MOCAPDB_ASSIGN_OR_RETURN(
-        window, store->Fetch(clip, {cur, std::min(cur + interval + 1, clip.frame_count())}));
-  }
-  if (out.frame_count == 0) {
-    return Status::InvalidArgument("path synthesis: the start is already at the path's end");
-  }
-  result.path_error = MeasurePathError(out, path);
-  return result;
+  MOCAPDB_ASSIGN_OR_RETURN(const PathRun run, PrepareRun(index, store, start, path, options));
+  PathFollower follower(run);
+  MOCAPDB_RETURN_IF_ERROR(follower.Start(start));
+  return follower.Run();
 }
 
 }  // namespace mocapdb
