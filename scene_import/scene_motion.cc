@@ -150,31 +150,15 @@ Vec3 ToVec3(const Eigen::Vector3d& v) {
   return Vec3{static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
-}  // namespace
-
-Result<SceneMotion> BuildMotion(const SceneContext& context, const aiAnimation& animation,
-                                const std::string& label) {
-  const SceneReadOptions& options = *context.options;
-  SceneMotion out;
-  out.name = animation.mName.C_Str();
-  MOCAPDB_ASSIGN_OR_RETURN(Channels channels,
-                           ReadChannels(context, animation, label, &out.warnings));
-  std::vector<const NodeTrack*> keyed;
-  for (const NodeTrack& track : channels.tracks) {
-    if (!track.positions.empty() || !track.rotations.empty() || !track.scales.empty()) {
-      keyed.push_back(&track);
-    }
-  }
-  if (keyed.empty()) return Status::InvalidArgument(label + ": the animation has no node channel");
-
-  const std::vector<int32_t> joints = ChooseJoints(context, channels);
+// InvalidArgument when the joints or the frames sampled pass the options' limits.
+Status CheckSize(const std::vector<int32_t>& joints, const FrameGrid& grid,
+                 const SceneReadOptions& options, const std::string& label) {
   if (joints.empty()) return Status::InvalidArgument(label + ": the animation moves no joint");
   if (joints.size() > options.max_joints) {
     return Status::InvalidArgument(label + ": " + std::to_string(joints.size()) +
                                    " joints, above the limit of " +
                                    std::to_string(options.max_joints));
   }
-  const FrameGrid grid = GridOf(keyed);
   if (grid.count > options.max_frames || grid.count > options.max_rotations / joints.size()) {
     return Status::InvalidArgument(label + ": sampling at the keys' dominant interval gives " +
                                    std::to_string(grid.count) + " frames of " +
@@ -182,19 +166,11 @@ Result<SceneMotion> BuildMotion(const SceneContext& context, const aiAnimation& 
                                    std::to_string(options.max_frames) + " frames and " +
                                    std::to_string(options.max_rotations) + " rotations");
   }
-  const double ticks_per_second =
-      animation.mTicksPerSecond > 0 ? animation.mTicksPerSecond : kDefaultTicksPerSecond;
-  if (!(animation.mTicksPerSecond > 0)) {
-    out.warnings.push_back(label + ": the file gives no ticks per second; taken as 25 (Assimp's)");
-  }
-  if (grid.off_grid > 0) {
-    out.warnings.push_back(label + ": keys are not uniform (" + std::to_string(grid.off_grid) +
-                           " of " + std::to_string(grid.key_times) + " key times off the " +
-                           std::to_string(grid.interval / ticks_per_second) +
-                           " s grid); resampled at the dominant interval");
-  }
+  return Status::Ok();
+}
 
-  // Joint parents: the nearest ancestor that is a joint.
+// Each joint's parent: the nearest ancestor node that is a joint (-1: a root).
+std::vector<int32_t> JointParents(const SceneContext& context, const std::vector<int32_t>& joints) {
   std::vector<int32_t> joint_of(context.nodes.nodes.size(), -1);
   std::vector<int32_t> parents(joints.size(), -1);
   for (size_t j = 0; j < joints.size(); ++j) {
@@ -207,41 +183,121 @@ Result<SceneMotion> BuildMotion(const SceneContext& context, const aiAnimation& 
       }
     }
   }
+  return parents;
+}
 
-  WorldResolver resolver(context, channels, joints);
-  std::vector<Pose> poses(joints.size());
-  bool sheared = false;
-  // Local rotation and translation of every joint from the last resolved poses.
-  auto locals = [&](std::vector<Eigen::Quaterniond>* rotations,
-                    std::vector<Eigen::Vector3d>* translations, const std::string& when) {
-    for (size_t j = 0; j < joints.size(); ++j) {
-      if (!resolver.PoseOf(joints[j], &poses[j], &sheared)) {
-        return Status::InvalidArgument(
-            label + ": node '" +
-            context.nodes.nodes[static_cast<size_t>(joints[j])].node->mName.C_Str() +
-            "' has a world transform that is not finite, singular or a mirror " + when);
+// The joints' local rotations and translations, relative to their parent
+// joints, in the rest pose or at a time.
+class LocalPoses {
+ public:
+  LocalPoses(const SceneContext& context, const Channels& channels,
+             const std::vector<int32_t>& joints, const std::string& label)
+      : context_(context),
+        joints_(joints),
+        label_(label),
+        parents_(JointParents(context, joints)),
+        resolver_(context, channels, joints),
+        poses_(joints.size()),
+        rotations_(joints.size()),
+        translations_(joints.size()) {}
+
+  // Resolves the pose at `time` (the rest pose without one); `when` names it in an error.
+  Status Resolve(const double* time, const std::string& when) {
+    resolver_.Resolve(time);
+    for (size_t j = 0; j < joints_.size(); ++j) {
+      if (!resolver_.PoseOf(joints_[j], &poses_[j], &sheared_)) {
+        return Status::InvalidArgument(label_ + ": node '" + NodeName(j) +
+                                       "' has a world transform that is not finite, singular or "
+                                       "a mirror " +
+                                       when);
       }
-      const int32_t p = parents[j];
+      const int32_t p = parents_[j];
       if (p < 0) {
-        (*rotations)[j] = poses[j].rotation;
-        (*translations)[j] = poses[j].position;
+        rotations_[j] = poses_[j].rotation;
+        translations_[j] = poses_[j].position;
       } else {
-        const Eigen::Quaterniond inverse = poses[static_cast<size_t>(p)].rotation.conjugate();
-        (*rotations)[j] = inverse * poses[j].rotation;
-        (*translations)[j] = inverse * (poses[j].position - poses[static_cast<size_t>(p)].position);
+        const Eigen::Quaterniond inverse = poses_[static_cast<size_t>(p)].rotation.conjugate();
+        rotations_[j] = inverse * poses_[j].rotation;
+        translations_[j] = inverse * (poses_[j].position - poses_[static_cast<size_t>(p)].position);
       }
     }
     return Status::Ok();
-  };
+  }
 
-  std::vector<Eigen::Quaterniond> rotations(joints.size());
-  std::vector<Eigen::Vector3d> offsets(joints.size());
-  resolver.Resolve(nullptr);
-  MOCAPDB_RETURN_IF_ERROR(locals(&rotations, &offsets, "in the rest pose"));
-  double extent = 1e-9;
-  for (const Pose& pose : poses)
-    extent = std::max(extent, (pose.position - poses[0].position).norm());
-  const double tolerance = 1e-6 * extent;
+  // The largest distance of a joint from the first in the last pose (at least 1e-9).
+  double Extent() const {
+    double extent = 1e-9;
+    for (const Pose& pose : poses_) {
+      extent = std::max(extent, (pose.position - poses_[0].position).norm());
+    }
+    return extent;
+  }
+
+  std::string NodeName(size_t joint) const {
+    return context_.nodes.nodes[static_cast<size_t>(joints_[joint])].node->mName.C_Str();
+  }
+  const std::vector<int32_t>& parents() const { return parents_; }
+  const std::vector<Eigen::Quaterniond>& rotations() const { return rotations_; }
+  const std::vector<Eigen::Vector3d>& translations() const { return translations_; }
+  bool sheared() const { return sheared_; }
+
+ private:
+  const SceneContext& context_;
+  const std::vector<int32_t>& joints_;
+  const std::string& label_;
+  std::vector<int32_t> parents_;
+  WorldResolver resolver_;
+  std::vector<Pose> poses_;
+  std::vector<Eigen::Quaterniond> rotations_;
+  std::vector<Eigen::Vector3d> translations_;
+  bool sheared_ = false;
+};
+
+// A joint's channels: positions when it moves away from its rest offset,
+// then the rotation.
+std::vector<Channel> ChannelsOf(bool moves) {
+  using enum Channel;
+  std::vector<Channel> channels;
+  if (moves) channels = {kXposition, kYposition, kZposition};
+  channels.insert(channels.end(), {kZrotation, kYrotation, kXrotation});
+  return channels;
+}
+
+}  // namespace
+
+Result<SceneMotion> BuildMotion(const SceneContext& context, const aiAnimation& animation,
+                                const std::string& label) {
+  SceneMotion out;
+  out.name = animation.mName.C_Str();
+  MOCAPDB_ASSIGN_OR_RETURN(Channels channels,
+                           ReadChannels(context, animation, label, &out.warnings));
+  std::vector<const NodeTrack*> keyed;
+  for (const NodeTrack& track : channels.tracks) {
+    if (!track.positions.empty() || !track.rotations.empty() || !track.scales.empty()) {
+      keyed.push_back(&track);
+    }
+  }
+  if (keyed.empty()) return Status::InvalidArgument(label + ": the animation has no node channel");
+  const std::vector<int32_t> joints = ChooseJoints(context, channels);
+  const FrameGrid grid = joints.empty() ? FrameGrid{} : GridOf(keyed);
+  MOCAPDB_RETURN_IF_ERROR(CheckSize(joints, grid, *context.options, label));
+  const double ticks_per_second =
+      animation.mTicksPerSecond > 0 ? animation.mTicksPerSecond : kDefaultTicksPerSecond;
+  if (!(animation.mTicksPerSecond > 0)) {
+    out.warnings.push_back(label + ": the file gives no ticks per second; taken as 25 (Assimp's)");
+  }
+  if (grid.off_grid > 0) {
+    out.warnings.push_back(label + ": keys are not uniform (" + std::to_string(grid.off_grid) +
+                           " of " + std::to_string(grid.key_times) + " key times off the " +
+                           std::to_string(grid.interval / ticks_per_second) +
+                           " s grid); resampled at the dominant interval");
+  }
+
+  LocalPoses locals(context, channels, joints, label);
+  MOCAPDB_RETURN_IF_ERROR(locals.Resolve(nullptr, "in the rest pose"));
+  const std::vector<Eigen::Vector3d> offsets = locals.translations();
+  const double tolerance = 1e-6 * locals.Extent();
+  const std::vector<int32_t>& parents = locals.parents();
 
   Motion& motion = out.motion;
   motion.frame_count = static_cast<uint32_t>(grid.count);
@@ -249,42 +305,35 @@ Result<SceneMotion> BuildMotion(const SceneContext& context, const aiAnimation& 
   motion.rotations.resize(grid.count * joints.size());
   std::vector<Vec3> local_translations(grid.count * joints.size());
   std::vector<bool> moves(joints.size(), false);
-  std::vector<Eigen::Vector3d> translations(joints.size());
   for (uint64_t f = 0; f < grid.count; ++f) {
     const double time = grid.Time(f);
-    resolver.Resolve(&time);
-    MOCAPDB_RETURN_IF_ERROR(
-        locals(&rotations, &translations, "at frame index " + std::to_string(f)));
+    MOCAPDB_RETURN_IF_ERROR(locals.Resolve(&time, "at frame index " + std::to_string(f)));
     for (size_t j = 0; j < joints.size(); ++j) {
-      motion.rotations[f * joints.size() + j] = ToQuat(rotations[j]);
-      const Vec3 translation = ToVec3(translations[j]);
+      motion.rotations[f * joints.size() + j] = ToQuat(locals.rotations()[j]);
+      const Vec3 translation = ToVec3(locals.translations()[j]);
       if (!std::isfinite(translation.x) || !std::isfinite(translation.y) ||
           !std::isfinite(translation.z)) {
-        return Status::InvalidArgument(
-            label + ": node '" +
-            context.nodes.nodes[static_cast<size_t>(joints[j])].node->mName.C_Str() +
-            "' is beyond float32 range at frame index " + std::to_string(f));
+        return Status::InvalidArgument(label + ": node '" + locals.NodeName(j) +
+                                       "' is beyond float32 range at frame index " +
+                                       std::to_string(f));
       }
       local_translations[f * joints.size() + j] = translation;
-      if (parents[j] < 0 || (translations[j] - offsets[j]).norm() > tolerance) moves[j] = true;
+      if (parents[j] < 0 || (locals.translations()[j] - offsets[j]).norm() > tolerance) {
+        moves[j] = true;
+      }
     }
   }
-  if (sheared) {
+  if (locals.sheared()) {
     out.warnings.push_back(label +
                            ": a non-uniform scale above a joint; its rotation part is kept");
   }
 
-  using enum Channel;
   SkeletonBuilder builder;
   std::vector<uint32_t> slots;
   for (size_t j = 0; j < joints.size(); ++j) {
-    const bool root = parents[j] < 0;
-    std::vector<Channel> channel_list;
-    if (moves[j]) channel_list = {kXposition, kYposition, kZposition};
-    channel_list.insert(channel_list.end(), {kZrotation, kYrotation, kXrotation});
     if (moves[j]) slots.push_back(static_cast<uint32_t>(j));
-    builder.AddJoint(context.nodes.nodes[static_cast<size_t>(joints[j])].node->mName.C_Str(),
-                     parents[j], root ? Vec3{} : ToVec3(offsets[j]), std::move(channel_list));
+    builder.AddJoint(locals.NodeName(j), parents[j], parents[j] < 0 ? Vec3{} : ToVec3(offsets[j]),
+                     ChannelsOf(moves[j]));
   }
   auto skeleton = builder.Build();
   if (!skeleton.ok()) {
