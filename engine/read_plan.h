@@ -42,6 +42,13 @@ struct ColumnRead {
   }
 };
 
+// Columns of a plan an uncompressed read moves together (uncompressed_read.cc):
+// one column, or two rotation columns whose frame-major rows sit side by side.
+struct ColumnLane {
+  uint32_t first = 0;  // the first column's index in ReadPlan::columns()
+  uint32_t width = 1;  // 1 or 2 columns
+};
+
 struct ReadPlan {
   FrameRange frames;
   bool verify = false;
@@ -64,7 +71,7 @@ struct ByteRange {
 };
 
 // The per-thread state reads reuse: the motion being read, the plan, the
-// checksum streams of a verifying uncompressed read, one decompressed
+// lanes and checksum streams of an uncompressed read, one decompressed
 // fragment, the byte ranges of a cold read (read_advice.h). The motion is
 // here, not on Get's stack, because a fresh MotionAccess is zero-filled
 // (rep stos) before the entry is copied over it: 5% of a small Get.
@@ -72,6 +79,7 @@ struct ReadScratch {
   MotionAccess motion;
   ReadPlan plan;
   std::vector<ByteRange> ranges;
+  std::vector<ColumnLane> lanes;
   std::vector<ChecksumStream> streams;
   std::vector<std::byte> fragment;
 };

@@ -39,9 +39,9 @@ struct Lane {
   uint32_t width = 1;
   uint32_t element_bytes = 16;
   size_t stride = 0;
-  const std::byte* chunk[2] = {};
+  const std::byte* chunk[2] = {};  // both the one column's when width is 1
   std::byte* destination = nullptr;
-  ChecksumStream* stream[2] = {};
+  ChecksumStream* streams = nullptr;  // width of them; null unless verifying
 
   size_t Bytes(uint32_t frames) const { return size_t{frames} * element_bytes; }
   std::byte* Row(uint32_t frame) const { return destination + size_t{frame} * stride; }
@@ -54,12 +54,12 @@ bool HashAndMoveFused(const Lane& lane, const FrameWindow& window) {
   const size_t bytes = lane.Bytes(window.hi - window.lo);
   std::byte* out = lane.Row(window.lo);
   if (lane.width == 2) {
-    lane.stream[0]->UpdatePairAndInterleave16(
-        *lane.stream[1], a, lane.chunk[1] + lane.Bytes(window.lo), bytes, out, lane.stride);
+    lane.streams[0].UpdatePairAndInterleave16(
+        lane.streams[1], a, lane.chunk[1] + lane.Bytes(window.lo), bytes, out, lane.stride);
   } else if (lane.stride == lane.element_bytes) {
-    lane.stream[0]->UpdateAndCopy(a, bytes, out);
+    lane.streams[0].UpdateAndCopy(a, bytes, out);
   } else if (lane.element_bytes == 16) {
-    lane.stream[0]->UpdateAndScatter16(a, bytes, out, lane.stride);
+    lane.streams[0].UpdateAndScatter16(a, bytes, out, lane.stride);
   } else {
     return false;
   }
@@ -69,10 +69,10 @@ bool HashAndMoveFused(const Lane& lane, const FrameWindow& window) {
 // Frames window.lo..hi of the lane: hashed when verifying, the asked ones
 // copied out.
 void Move(const Lane& lane, const FrameWindow& window) {
-  if (lane.stream[0] != nullptr) {
+  if (lane.streams != nullptr) {
     if (window.all_asked() && HashAndMoveFused(lane, window)) return;
     for (uint32_t k = 0; k < lane.width; ++k) {
-      lane.stream[k]->Update(lane.chunk[k] + lane.Bytes(window.lo),
+      lane.streams[k].Update(lane.chunk[k] + lane.Bytes(window.lo),
                              lane.Bytes(window.hi - window.lo));
     }
   }
@@ -88,13 +88,41 @@ void Move(const Lane& lane, const FrameWindow& window) {
   }
 }
 
-// The columns one pass of a block moves together: one contiguous
-// (joint-major) column, or every strided (frame-major) one.
+// The lanes one pass of a block moves together: one contiguous (joint-major)
+// column, or every strided (frame-major) lane.
 struct Pass {
   size_t first = 0;
   size_t end = 0;
   bool contiguous = false;
 };
+
+// Two strided rotation columns whose frame-major rows sit side by side.
+bool AdjacentRows(const ColumnRead& a, const ColumnRead& b) {
+  return !a.contiguous() && a.element_bytes == 16 && b.element_bytes == 16 &&
+         a.destination_stride == b.destination_stride && b.destination == a.destination + 16;
+}
+
+// The plan's columns as lanes into *lanes: the contiguous columns one lane
+// each, then the strided ones, adjacent rotation rows paired. Returns how many
+// lanes are contiguous.
+size_t PlanLanes(std::span<const ColumnRead> columns, std::vector<ColumnLane>* lanes) {
+  lanes->clear();
+  for (size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i].contiguous()) lanes->push_back({static_cast<uint32_t>(i), 1});
+  }
+  const size_t contiguous = lanes->size();
+  for (size_t i = 0; i < columns.size();) {
+    if (columns[i].contiguous()) {
+      ++i;
+      continue;
+    }
+    const uint32_t width =
+        i + 1 < columns.size() && AdjacentRows(columns[i], columns[i + 1]) ? 2 : 1;
+    lanes->push_back({static_cast<uint32_t>(i), width});
+    i += width;
+  }
+  return contiguous;
+}
 
 // The executor of one plan, block by block. In each block every contiguous
 // column is a pass of its own, through its frames in file order: one
@@ -112,17 +140,19 @@ class BlockWalk {
         columns_(scratch.plan.columns()),
         frames_(scratch.plan.frames),
         units_(ChecksumUnitsOf(motion.entry.flags, motion.entry.block_frames)),
-        streams_(scratch.plan.verify ? scratch.streams.data() : nullptr) {}
+        streams_(scratch.plan.verify ? scratch.streams.data() : nullptr),
+        contiguous_lanes_(PlanLanes(columns_, &scratch.lanes)),
+        lanes_(scratch.lanes) {}
 
   Status ReadBlock(uint32_t block) {
     const BlockSpan span = BlockSpanOf(motion_.entry.frame_count, motion_.entry.block_frames, block,
                                        frames_.begin, frames_.end);
-    for (size_t i = 0; i < columns_.size(); ++i) {
-      if (!columns_[i].contiguous()) continue;
-      const Status status = ReadPass({i, i + 1, true}, block, span);
+    for (size_t k = 0; k < contiguous_lanes_; ++k) {
+      const Status status = ReadPass({k, k + 1, true}, block, span);
       if (!status.ok()) return status;
     }
-    return ReadPass({0, columns_.size(), false}, block, span);
+    if (contiguous_lanes_ == lanes_.size()) return Status::Ok();
+    return ReadPass({contiguous_lanes_, lanes_.size(), false}, block, span);
   }
 
  private:
@@ -132,15 +162,17 @@ class BlockWalk {
       return Status::Ok();
     }
     const UnitRange units = UnitsHolding(units_, span);
+    const size_t first_column = lanes_[pass.first].first;
+    const size_t end_column = lanes_[pass.end - 1].first + lanes_[pass.end - 1].width;
     for (uint32_t unit = units.first; unit <= units.last; ++unit) {
       const FrameSpan frames = ChecksumUnitFrames(units_, unit, span.valid);
-      for (size_t i = pass.first; i < pass.end; ++i) {
+      for (size_t i = first_column; i < end_column; ++i) {
         if (columns_[i].contiguous() == pass.contiguous) {
           streams_[i].Reset(ChecksumUnitSeed(units_, columns_[i].column, block, unit));
         }
       }
       MoveTiles(pass, block, span, {frames.lo, frames.hi, span.copy_lo, span.copy_hi});
-      for (size_t i = pass.first; i < pass.end; ++i) {
+      for (size_t i = first_column; i < end_column; ++i) {
         const ColumnRead& read = columns_[i];
         if (read.contiguous() == pass.contiguous &&
             streams_[i].Finish() !=
@@ -152,47 +184,29 @@ class BlockWalk {
     return Status::Ok();
   }
 
-  // The pass's columns over `window`: a contiguous column at once, strided
-  // ones kTileFrames at a time, adjacent rotation rows two at a time.
+  // The pass's lanes over `window`: a contiguous column at once, strided
+  // lanes kTileFrames at a time.
   void MoveTiles(const Pass& pass, uint32_t block, const BlockSpan& span,
                  const FrameWindow& window) {
     const uint32_t tile_frames = pass.contiguous ? window.hi - window.lo : kTileFrames;
     for (uint32_t tile = window.lo; tile < window.hi; tile += tile_frames) {
       const FrameWindow part{tile, std::min(window.hi, tile + tile_frames), window.asked_lo,
                              window.asked_hi};
-      for (size_t i = pass.first; i < pass.end;) {
-        if (columns_[i].contiguous() != pass.contiguous) {
-          ++i;
-          continue;
-        }
-        const uint32_t width = PairsWithNext(i, pass) ? 2 : 1;
-        Move(LaneOf(i, width, block, span), part);
-        i += width;
-      }
+      for (size_t k = pass.first; k < pass.end; ++k) Move(LaneOf(lanes_[k], block, span), part);
     }
   }
 
-  // Two strided rotation columns whose frame-major rows sit side by side.
-  bool PairsWithNext(size_t i, const Pass& pass) const {
-    if (pass.contiguous || i + 1 >= pass.end) return false;
-    const ColumnRead& a = columns_[i];
-    const ColumnRead& b = columns_[i + 1];
-    return a.element_bytes == 16 && b.element_bytes == 16 &&
-           a.destination_stride == b.destination_stride && b.destination == a.destination + 16;
-  }
-
-  Lane LaneOf(size_t i, uint32_t width, uint32_t block, const BlockSpan& span) const {
-    const ColumnRead& read = columns_[i];
+  Lane LaneOf(const ColumnLane& columns, uint32_t block, const BlockSpan& span) const {
+    const ColumnRead& read = columns_[columns.first];
     Lane lane;
-    lane.width = width;
+    lane.width = columns.width;
     lane.element_bytes = read.element_bytes;
     lane.stride = read.destination_stride;
     lane.destination = read.destination + (std::ptrdiff_t{span.first} - frames_.begin) *
                                               std::ptrdiff_t(read.destination_stride);
-    for (uint32_t k = 0; k < width; ++k) {
-      lane.chunk[k] = columns_[i + k].chunk(block);
-      lane.stream[k] = streams_ != nullptr ? &streams_[i + k] : nullptr;
-    }
+    lane.chunk[0] = read.chunk(block);
+    lane.chunk[1] = columns_[columns.first + columns.width - 1].chunk(block);
+    lane.streams = streams_ != nullptr ? streams_ + columns.first : nullptr;
     return lane;
   }
 
@@ -201,6 +215,8 @@ class BlockWalk {
   const FrameRange frames_;
   const ChecksumUnits units_;
   ChecksumStream* const streams_;  // one per column; null unless verifying
+  const size_t contiguous_lanes_;  // the first lanes_
+  const std::span<const ColumnLane> lanes_;
 };
 
 }  // namespace
