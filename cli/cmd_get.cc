@@ -58,12 +58,6 @@ std::vector<std::string> SplitNames(const std::string& text) {
   return names;
 }
 
-void JsonFloats(JsonWriter& json, std::initializer_list<float> values) {
-  json.BeginArray();
-  for (float value : values) json.Float(value);
-  json.EndArray();
-}
-
 // Prints the frames of one motion, one at a time, as text or as the JSON
 // object of --json (written by hand around the frames, so that memory follows
 // a batch of frames, never the motion).
@@ -101,7 +95,7 @@ class FramePrinter {
       frame.Key("rotations");
       frame.BeginArray();
       for (size_t i = 0; i < joints_.size(); ++i) {
-        JsonFloats(frame, {rotations[i].w, rotations[i].x, rotations[i].y, rotations[i].z});
+        WriteQuat(frame, rotations[i]);
       }
       frame.EndArray();
       frame.Key("translations");
@@ -109,17 +103,14 @@ class FramePrinter {
       for (uint32_t joint : joints_) {
         const int32_t slot = bones_.joint(joint).translation_slot;
         if (slot < 0) continue;
-        const Vec3& t = translations[slot];
         frame.Key(bones_.joint(joint).name);
-        JsonFloats(frame, {t.x, t.y, t.z});
+        WriteVec3(frame, translations[slot]);
       }
       frame.EndObject();
       if (positions != nullptr) {
         frame.Key("positions");
         frame.BeginArray();
-        for (size_t i = 0; i < joints_.size(); ++i) {
-          JsonFloats(frame, {positions[i].x, positions[i].y, positions[i].z});
-        }
+        for (size_t i = 0; i < joints_.size(); ++i) WriteVec3(frame, positions[i]);
         frame.EndArray();
       }
       frame.EndObject();

@@ -61,6 +61,15 @@ void WriteVec3(JsonWriter& json, const Vec3& v) {
   json.EndArray();
 }
 
+void WriteQuat(JsonWriter& json, const Quat& q) {
+  json.BeginArray();
+  json.Float(q.w);
+  json.Float(q.x);
+  json.Float(q.y);
+  json.Float(q.z);
+  json.EndArray();
+}
+
 void WriteQueryHit(JsonWriter& json, const QueryHit& hit) {
   json.BeginObject();
   json.StringField("key", hit.key);

@@ -26,6 +26,8 @@ namespace mocapdb::cli {
 
 // [x, y, z]
 void WriteVec3(JsonWriter& json, const Vec3& v);
+// [w, x, y, z]
+void WriteQuat(JsonWriter& json, const Quat& q);
 
 // [begin, end]: a half-open frame range as `synthesize --json` prints its
 // steps' and segments' frames.
