@@ -12,6 +12,7 @@
 #include "presentation/args.h"
 #include "presentation/did_you_mean.h"
 #include "presentation/json.h"
+#include "presentation/json_shapes.h"
 #include "presentation/reader_open.h"
 #include "presentation/terminal_text.h"
 
@@ -57,12 +58,6 @@ std::vector<std::string> SplitNames(const std::string& text) {
   return names;
 }
 
-void JsonFloats(JsonWriter& json, std::initializer_list<float> values) {
-  json.BeginArray();
-  for (float value : values) json.Float(value);
-  json.EndArray();
-}
-
 // Prints the frames of one motion, one at a time, as text or as the JSON
 // object of --json (written by hand around the frames, so that memory follows
 // a batch of frames, never the motion).
@@ -74,10 +69,7 @@ class FramePrinter {
     if (!json_) return;
     JsonWriter head;
     head.BeginObject();
-    head.Key("key");
-    head.String(ref.key());
-    head.Key("frame_time");
-    head.Double(ref.frame_time());
+    WriteMotionHeader(head, ref);
     head.Key("joints");
     head.BeginArray();
     for (uint32_t joint : joints_) head.String(bones_.joint(joint).name);
@@ -103,7 +95,7 @@ class FramePrinter {
       frame.Key("rotations");
       frame.BeginArray();
       for (size_t i = 0; i < joints_.size(); ++i) {
-        JsonFloats(frame, {rotations[i].w, rotations[i].x, rotations[i].y, rotations[i].z});
+        WriteQuat(frame, rotations[i]);
       }
       frame.EndArray();
       frame.Key("translations");
@@ -111,17 +103,14 @@ class FramePrinter {
       for (uint32_t joint : joints_) {
         const int32_t slot = bones_.joint(joint).translation_slot;
         if (slot < 0) continue;
-        const Vec3& t = translations[slot];
         frame.Key(bones_.joint(joint).name);
-        JsonFloats(frame, {t.x, t.y, t.z});
+        WriteVec3(frame, translations[slot]);
       }
       frame.EndObject();
       if (positions != nullptr) {
         frame.Key("positions");
         frame.BeginArray();
-        for (size_t i = 0; i < joints_.size(); ++i) {
-          JsonFloats(frame, {positions[i].x, positions[i].y, positions[i].z});
-        }
+        for (size_t i = 0; i < joints_.size(); ++i) WriteVec3(frame, positions[i]);
         frame.EndArray();
       }
       frame.EndObject();

@@ -61,6 +61,15 @@ void WriteVec3(JsonWriter& json, const Vec3& v) {
   json.EndArray();
 }
 
+void WriteQuat(JsonWriter& json, const Quat& q) {
+  json.BeginArray();
+  json.Float(q.w);
+  json.Float(q.x);
+  json.Float(q.y);
+  json.Float(q.z);
+  json.EndArray();
+}
+
 void WriteQueryHit(JsonWriter& json, const QueryHit& hit) {
   json.BeginObject();
   json.StringField("key", hit.key);
@@ -177,12 +186,16 @@ void WriteJoints(JsonWriter& json, const Skeleton& skeleton) {
   json.EndArray();
 }
 
-void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
-  json.BeginObject();
+void WriteMotionHeader(JsonWriter& json, const MotionRef& motion) {
   json.StringField("key", motion.key());
   json.UintField("frame_count", motion.frame_count());
   json.UintField("joint_count", motion.joint_count());
   json.DoubleField("frame_time", motion.frame_time());
+}
+
+void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
+  json.BeginObject();
+  WriteMotionHeader(json, motion);
   json.StringField("layout", LayoutName(motion.layout()));
   json.EndObject();
 }
