@@ -53,6 +53,7 @@ add_subdirectory(base)
 add_subdirectory(motion)
 add_subdirectory(bvh)
 add_subdirectory(format)
+add_subdirectory(lossy)
 add_subdirectory(engine)
 add_subdirectory(import)
 add_subdirectory(scene_import)
@@ -67,7 +68,7 @@ add_subdirectory(interchange)
 
 add_library(mocapdb INTERFACE)
 add_library(mocapdb::mocapdb ALIAS mocapdb)
-foreach(module mocapdb_base mocapdb_motion mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_import mocapdb_query
+foreach(module mocapdb_base mocapdb_motion mocapdb_bvh mocapdb_format mocapdb_lossy mocapdb_engine mocapdb_import mocapdb_query
                mocapdb_annotation mocapdb_select mocapdb_features mocapdb_search mocapdb_synthesis
                mocapdb_evaluation mocapdb_interchange)
   if(TARGET ${module})

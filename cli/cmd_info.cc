@@ -1,4 +1,5 @@
 // mocapdb info: what a database holds, or one motion of it.
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -29,9 +30,11 @@ constexpr char kUsage[] =
     "file_bytes, live_bytes, generation, layouts: {layout: motions}}.\n"
     "With KEY: that motion's frames, frame time, joints, layout (also in the\n"
     "paper's terms), fragment count, the warnings the BVH reader gave when it was\n"
-    "imported, and its skeleton. With --json, one object: {key, frames,\n"
-    "frame_time, joints, translated_joints, layout, fragments, warnings: [text],\n"
-    "left_out: why the pose search leaves it out, or null}.\n"
+    "imported, its skeleton and, for a lossy motion, its error bound and the\n"
+    "error measured (max and 99th percentile). With --json, one object: {key,\n"
+    "frames, frame_time, joints, translated_joints, layout, fragments, lossy:\n"
+    "{bound, shell, max_error, p99_error, metres_per_unit, inherited} or null,\n"
+    "warnings: [text], left_out: why the pose search leaves it out, or null}.\n"
     "The shapes: spec/cli.md.\n"
     "\n"
     "Damaged motion entries are counted (\"damaged: N\") and reported on stderr.\n"
@@ -40,7 +43,8 @@ constexpr char kUsage[] =
     "motion entry is damaged, 2 on a usage error.\n";
 
 int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnings,
-                    const std::optional<std::string>& left_out) {
+                    const std::optional<std::string>& left_out,
+                    const std::optional<LossyErrorInfo>& lossy) {
   JsonWriter json;
   json.BeginObject();
   json.Key("key");
@@ -57,6 +61,7 @@ int PrintMotionJson(const MotionRef& ref, const std::vector<std::string>& warnin
   json.String(LayoutName(ref.layout()));
   json.Key("fragments");
   json.Uint(FragmentCount(ref.layout(), ref.frame_count(), ref.joint_count()));
+  WriteLossyField(json, lossy);
   json.Key("warnings");
   json.BeginArray();
   for (const std::string& warning : warnings) json.String(warning);
@@ -103,6 +108,26 @@ void PrintDatabaseJson(const Database& db, const DatabaseStats& stats, uint64_t 
   std::printf("%s\n", json.str().c_str());
 }
 
+// "lossy: error at most 0.01 cm (0.000492 units) at 3 cm, measured max ..., p99 ...".
+void PrintLossy(const LossyErrorInfo& lossy) {
+  auto length = [&](double units) {
+    char text[64];
+    if (std::isnan(lossy.metres_per_unit)) {
+      std::snprintf(text, sizeof text, "%.3g units", units);
+    } else {
+      std::snprintf(text, sizeof text, "%.3g cm (%.3g units)", units * lossy.metres_per_unit * 100,
+                    units);
+    }
+    return std::string(text);
+  };
+  std::printf(
+      "lossy: virtual vertices at %s from every joint move at most %s%s; measured max %s, "
+      "p99 %s\n",
+      length(lossy.shell).c_str(), length(lossy.bound).c_str(),
+      lossy.inherited ? " (re-encoded from a lossy motion: errors summed)" : "",
+      length(lossy.max_error).c_str(), length(lossy.p99_error).c_str());
+}
+
 int PrintMotion(const Database& db, const std::string& key, bool as_json) {
   auto ref = FindMotion(db, key);
   if (!ref.ok()) return Fail("info", ref.status());
@@ -110,7 +135,9 @@ int PrintMotion(const Database& db, const std::string& key, bool as_json) {
   if (!warnings.ok()) return Fail("info", warnings.status());
   auto left_out = WhyNotSearchable(db, *ref);
   if (!left_out.ok()) return Fail("info", left_out.status());
-  if (as_json) return PrintMotionJson(*ref, *warnings, *left_out);
+  auto lossy = db.LossyError(*ref);
+  if (!lossy.ok()) return Fail("info", lossy.status());
+  if (as_json) return PrintMotionJson(*ref, *warnings, *left_out, *lossy);
   auto skeleton = db.GetSkeleton(*ref);
   if (!skeleton.ok()) return Fail("info", skeleton.status());
   std::printf("key: %s\n", Printable(ref->key()).c_str());
@@ -120,7 +147,10 @@ int PrintMotion(const Database& db, const std::string& key, bool as_json) {
               ref->translated_count());
   std::printf("layout: %s (%s%s)\n", LayoutName(ref->layout()).c_str(),
               PaperName(ref->layout()).c_str(),
-              ref->layout().compression == Compression::kZstd ? ", zstd" : "");
+              ref->layout().compression == Compression::kZstd    ? ", zstd"
+              : ref->layout().compression == Compression::kLossy ? ", lossy"
+                                                                 : "");
+  if (*lossy) PrintLossy(**lossy);
   std::printf("fragments: %llu\n", static_cast<unsigned long long>(FragmentCount(
                                        ref->layout(), ref->frame_count(), ref->joint_count())));
   std::printf("warnings: %zu\n", warnings->size());

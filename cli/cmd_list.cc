@@ -44,7 +44,11 @@ int RunList(const std::vector<std::string>& argv) {
     json.BeginObject();
     json.Key("motions");
     json.BeginArray();
-    for (const auto& [key, motion] : sorted) WriteMotionSummary(json, motion);
+    for (const auto& [key, motion] : sorted) {
+      // A damaged lossy record leaves the numbers out; the layout still says lossy.
+      auto lossy = (*db)->LossyError(motion);
+      WriteMotionSummary(json, motion, lossy.ok() ? *lossy : std::nullopt);
+    }
     json.EndArray();
     json.Key("damaged");
     json.Uint((*db)->Stats().damaged_motion_count);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "engine/compression.h"
+#include "engine/lossy_read.h"
 #include "engine/motion_geometry.h"
 #include "engine/row_scatter.h"
 #include "format/checksum.h"
@@ -32,24 +33,43 @@ VaryingCounts CountVarying(const MotionAccess& motion) {
   return counts;
 }
 
-Status LoadFragment(const MotionAccess& motion, uint32_t index, uint32_t joint,
-                    const VaryingCounts& counts, bool verify, std::vector<std::byte>* raw) {
+FragmentShape ShapeOfStoredFragment(const MotionAccess& motion, uint32_t joint,
+                                    const VaryingCounts& counts) {
   const ff::MotionEntry& e = motion.entry;
-  ff::FragmentDesc desc;
-  const std::byte* at = motion.table() + uint64_t{index} * sizeof(desc);
-  std::memcpy(&desc, at, sizeof(desc));
-  std::string where = motion.Where(motion.FileOffset(at), "fragment " + std::to_string(index));
-  FragmentShape shape = ShapeOfFragment(motion.mode(), e.block_frames, joint,
-                                        JointVarying(motion, joint), counts.quats, counts.vecs);
-  if (e.block_count == 0) shape = FragmentShape{e.block_frames, 0, 0};
-  if (shape.raw_size() > ff::kMaxRawFragmentBytes || desc.raw_length != shape.raw_size()) {
-    return Status::Corruption(where + "its size " + std::to_string(desc.raw_length) +
+  if (e.block_count == 0) return FragmentShape{e.block_frames, 0, 0};
+  return ShapeOfFragment(motion.mode(), e.block_frames, joint, JointVarying(motion, joint),
+                         counts.quats, counts.vecs);
+}
+
+Status LocateFragment(const MotionAccess& motion, uint32_t index, const FragmentShape& shape,
+                      ff::FragmentDesc* desc, std::span<const std::byte>* stored) {
+  const ff::MotionEntry& e = motion.entry;
+  const std::byte* at = motion.table() + uint64_t{index} * sizeof(*desc);
+  std::memcpy(desc, at, sizeof(*desc));
+  auto where = [&] {
+    return motion.Where(motion.FileOffset(at), "fragment " + std::to_string(index));
+  };
+  if (shape.raw_size() > ff::kMaxRawFragmentBytes || desc->raw_length != shape.raw_size()) {
+    return Status::Corruption(where() + "its size " + std::to_string(desc->raw_length) +
                               " does not follow from the layout");
   }
-  if (desc.offset > e.data_length || desc.stored_length > e.data_length - desc.offset) {
-    return Status::Corruption(where + "compressed bytes outside the data region");
+  if (desc->offset > e.data_length || desc->stored_length > e.data_length - desc->offset) {
+    return Status::Corruption(where() + "compressed bytes outside the data region");
   }
-  std::span<const std::byte> stored(motion.data() + desc.offset, desc.stored_length);
+  *stored = std::span<const std::byte>(motion.data() + desc->offset, desc->stored_length);
+  return Status::Ok();
+}
+
+Status LoadFragment(const MotionAccess& motion, uint32_t index, uint32_t joint,
+                    const VaryingCounts& counts, bool verify, std::vector<std::byte>* raw) {
+  if (motion.lossy()) return LoadLossyFragment(motion, index, joint, counts, verify, raw);
+  const FragmentShape shape = ShapeOfStoredFragment(motion, joint, counts);
+  ff::FragmentDesc desc;
+  std::span<const std::byte> stored;
+  MOCAPDB_RETURN_IF_ERROR(LocateFragment(motion, index, shape, &desc, &stored));
+  std::string where =
+      motion.Where(motion.FileOffset(motion.table() + uint64_t{index} * sizeof(desc)),
+                   "fragment " + std::to_string(index));
   if (verify && Checksum64(stored.data(), stored.size(),
                            ff::FragmentSeed(index, desc.raw_length)) != desc.checksum) {
     return Status::Corruption(where + "checksum mismatch");

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/motion_access.h"
@@ -24,9 +25,20 @@ struct VaryingCounts {
 };
 VaryingCounts CountVarying(const MotionAccess& motion);
 
+// The shape of the fragment of joint `joint` (any joint when fragments are
+// not one joint's) of a checked motion.
+FragmentShape ShapeOfStoredFragment(const MotionAccess& motion, uint32_t joint,
+                                    const VaryingCounts& counts);
+
+// Reads fragment `index`'s descriptor into *desc and its stored bytes into
+// *stored, both checked: its size against `shape`, its bytes against the data
+// region (not its checksum).
+Status LocateFragment(const MotionAccess& motion, uint32_t index, const FragmentShape& shape,
+                      file_format::FragmentDesc* desc, std::span<const std::byte>* stored);
+
 // Loads fragment `index` (of joint `joint`) into *raw: its size checked
 // against the layout, its stored bytes against the data region and (when
-// `verify`) its checksum, then decompressed.
+// `verify`) its checksum, then decompressed (or, lossy, decoded whole).
 Status LoadFragment(const MotionAccess& motion, uint32_t index, uint32_t joint,
                     const VaryingCounts& counts, bool verify, std::vector<std::byte>* raw);
 

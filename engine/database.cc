@@ -7,6 +7,7 @@
 
 #include "engine/compressed_read.h"
 #include "engine/database_impl.h"
+#include "engine/lossy_read.h"
 #include "engine/motion_ref_access.h"
 #include "engine/motion_warnings.h"
 #include "engine/read_advice.h"
@@ -173,8 +174,10 @@ Status Database::Impl::ViewColumn(const MotionRef& motion, uint32_t index, bool 
     return Status::InvalidArgument(path + ": a MotionRef that did not come from Find");
   }
   if (space.compressed) {
-    return Status::NotSupported(path + ": motion '" + std::string(motion.key()) +
-                                "' is compressed: use Get (views need uncompressed fragments)");
+    const bool lossy = motion.layout().compression == Compression::kLossy;
+    return Status::NotSupported(path + ": motion '" + std::string(motion.key()) + "' is " +
+                                (lossy ? "lossy-coded" : "compressed") +
+                                ": use Get (views need uncompressed fragments)");
   }
   const uint32_t count = translation ? motion.translated_count() : motion.joint_count();
   const char* what = translation ? "translation slot" : "joint";
@@ -226,8 +229,9 @@ Status Database::Get(const MotionRef& motion, const GetRequest& request,
   Status status = internal::PlanRead(access, request, out, &scratch.plan);
   if (status.ok() && !scratch.plan.empty()) {
     internal::AdviseColdRead(access, scratch);
-    status = access.compressed() ? internal::ReadCompressed(access, scratch)
-                                 : internal::ReadUncompressed(access, scratch);
+    status = access.lossy()        ? internal::ReadLossy(access, scratch)
+             : access.compressed() ? internal::ReadCompressed(access, scratch)
+                                   : internal::ReadUncompressed(access, scratch);
   }
   if (!status.ok()) internal::PoisonOutput(out);
   return status;
@@ -280,6 +284,22 @@ Result<std::vector<std::string>> Database::Warnings(const MotionRef& motion) con
   MOCAPDB_RETURN_IF_ERROR(impl_->AccessOf(motion, &access));
   MOCAPDB_RETURN_IF_ERROR(internal::VerifyHeaderRegion(access));
   return internal::DecodeWarnings(access);
+}
+
+Result<std::optional<LossyErrorInfo>> Database::LossyError(const MotionRef& motion) const {
+  internal::MotionAccess access;
+  MOCAPDB_RETURN_IF_ERROR(impl_->AccessOf(motion, &access));
+  if (!access.lossy()) return std::optional<LossyErrorInfo>();
+  MOCAPDB_RETURN_IF_ERROR(internal::VerifyHeaderRegion(access));
+  MOCAPDB_ASSIGN_OR_RETURN(file_format::LossyRecord record, internal::ReadLossyRecord(access));
+  LossyErrorInfo info;
+  info.bound = record.bound;
+  info.shell = record.shell;
+  info.max_error = record.max_error;
+  info.p99_error = record.p99_error;
+  info.metres_per_unit = record.metres_per_unit;
+  info.inherited = record.inherited != 0;
+  return std::optional<LossyErrorInfo>(info);
 }
 
 Result<std::span<const std::byte>> Database::Section(std::string_view name) const {

@@ -92,6 +92,11 @@ struct Database::Impl {
   // slot `index`) over `frames`.
   Status ViewColumn(const MotionRef& motion, uint32_t index, bool translation, FrameRange frames,
                     internal::ColumnRef* ref) const;
+  // Put, with the record of the lossy motion `motion` was decoded from when a
+  // relayout encodes it lossy again (else null).
+  Status StageMotion(std::string_view key, const Motion& motion, const Layout& layout, bool replace,
+                     std::span<const std::string> warnings,
+                     const file_format::LossyRecord* inherited);
 };
 
 }  // namespace mocapdb

@@ -2,6 +2,7 @@
 // Commit. Staged extents go to the end of the file at once; Commit makes them
 // reachable (spec/format.md section 7).
 #include <cstring>
+#include <optional>
 
 #include "engine/database_impl.h"
 #include "engine/motion_encoder.h"
@@ -78,24 +79,32 @@ bool SectionExists(const internal::Snapshot& committed, std::string_view name) {
 
 }  // namespace
 
-Status Database::Put(std::string_view key, const Motion& motion, const Layout& layout, bool replace,
-                     std::span<const std::string> warnings) {
-  MOCAPDB_RETURN_IF_ERROR(impl_->RequireWriter("Put"));
+Status Database::Impl::StageMotion(std::string_view key, const Motion& motion, const Layout& layout,
+                                   bool replace, std::span<const std::string> warnings,
+                                   const ff::LossyRecord* inherited) {
+  Impl& impl = *this;
+  MOCAPDB_RETURN_IF_ERROR(impl.RequireWriter("Put"));
   MOCAPDB_RETURN_IF_ERROR(internal::ValidatePut(key, motion, layout));
-  internal::WriteBatch& batch = *impl_->batch;
-  if (!replace && KeyExists(*impl_->current(), batch, key)) {
-    return Status::InvalidArgument(impl_->path + ": motion '" + std::string(key) +
+  internal::WriteBatch& batch = *impl.batch;
+  if (!replace && KeyExists(*impl.current(), batch, key)) {
+    return Status::InvalidArgument(impl.path + ": motion '" + std::string(key) +
                                    "' already exists (replace it explicitly)");
   }
   MOCAPDB_ASSIGN_OR_RETURN(uint32_t skeleton_id,
-                           SkeletonId(*impl_->current(), impl_->file, batch, *motion.skeleton));
-  MOCAPDB_ASSIGN_OR_RETURN(internal::EncodedMotion encoded,
-                           internal::EncodeMotion(key, motion, layout, skeleton_id, warnings));
+                           SkeletonId(*impl.current(), impl.file, batch, *motion.skeleton));
+  MOCAPDB_ASSIGN_OR_RETURN(
+      internal::EncodedMotion encoded,
+      internal::EncodeMotion(key, motion, layout, skeleton_id, warnings, inherited));
   uint64_t offset = 0;
-  MOCAPDB_RETURN_IF_ERROR(AppendExtent(impl_->file, batch, encoded.extent, &offset));
+  MOCAPDB_RETURN_IF_ERROR(AppendExtent(impl.file, batch, encoded.extent, &offset));
   internal::PlaceEntry(&encoded.entry, offset);
   batch.motions.insert_or_assign(std::string(key), encoded.entry);
   return Status::Ok();
+}
+
+Status Database::Put(std::string_view key, const Motion& motion, const Layout& layout, bool replace,
+                     std::span<const std::string> warnings) {
+  return impl_->StageMotion(key, motion, layout, replace, warnings, nullptr);
 }
 
 Status Database::Delete(std::string_view key) {
@@ -114,10 +123,25 @@ Status Database::Relayout(std::string_view key, const Layout& layout) {
                                    "' has uncommitted changes; Commit before Relayout");
   }
   MOCAPDB_ASSIGN_OR_RETURN(MotionRef ref, Find(key));
-  if (Normalized(ref.layout()) == Normalized(layout)) return Status::Ok();
+  // A lossy layout is always encoded again: its bound may differ (spec 7.3).
+  const bool from_lossy = ref.layout().compression == Compression::kLossy;
+  const bool to_lossy = layout.compression == Compression::kLossy;
+  if (!from_lossy && !to_lossy && Normalized(ref.layout()) == Normalized(layout)) {
+    return Status::Ok();
+  }
   MOCAPDB_ASSIGN_OR_RETURN(Motion motion, ReadMotion(ref, FrameRange{0, ref.frame_count()}));
   MOCAPDB_ASSIGN_OR_RETURN(std::vector<std::string> warnings, Warnings(ref));
-  return Put(key, motion, layout, /*replace=*/true, warnings);
+  std::optional<ff::LossyRecord> inherited;
+  if (from_lossy && to_lossy) {
+    MOCAPDB_ASSIGN_OR_RETURN(std::optional<LossyErrorInfo> old, LossyError(ref));
+    if (old) {
+      inherited.emplace();
+      inherited->max_error = static_cast<float>(old->max_error);
+      inherited->p99_error = static_cast<float>(old->p99_error);
+    }
+  }
+  return impl_->StageMotion(key, motion, layout, /*replace=*/true, warnings,
+                            inherited ? &*inherited : nullptr);
 }
 
 Status Database::PutSection(std::string_view name, std::span<const std::byte> bytes) {

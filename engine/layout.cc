@@ -26,6 +26,50 @@ Result<uint32_t> ParseBlockSize(std::string_view text, std::string_view whole) {
   return value;
 }
 
+// "0.01cm", "3u": a positive finite number and one of the unit names of
+// spec/interchange.md section 2, or u (the skeleton's units).
+Result<Length> ParseLength(std::string_view text, std::string_view whole) {
+  static constexpr struct {
+    const char* name;
+    double metres;
+  } kUnits[] = {{"cmu", 0.0254 / 0.45}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254},
+                {"ft", 0.3048},         {"m", 1.0},   {"u", 0.0}};
+  for (const auto& unit : kUnits) {
+    std::string_view name(unit.name);
+    if (text.size() <= name.size() || text.substr(text.size() - name.size()) != name) continue;
+    std::string_view number = text.substr(0, text.size() - name.size());
+    double value = 0.0;
+    auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), value);
+    if (ec == std::errc() && end == number.data() + number.size() && value > 0.0 && value < 1e30) {
+      return Length{value, unit.metres};
+    }
+    break;
+  }
+  return Status::InvalidArgument("compression '" + std::string(whole) + "': '" + std::string(text) +
+                                 "' is not a positive length with a unit (m, cm, mm, in, ft, cmu, "
+                                 "or u for the skeleton's units), e.g. 0.01cm");
+}
+
+Status ParseLossy(std::string_view lower, std::string_view whole, Layout* layout) {
+  LossyOptions options;
+  options.skeleton_metres_per_unit = layout->lossy.skeleton_metres_per_unit;
+  std::string_view rest = lower.substr(5);  // past "lossy"
+  if (!rest.empty()) {
+    if (rest.front() != ':') {
+      return Status::InvalidArgument("unknown compression '" + std::string(whole) + "'");
+    }
+    rest.remove_prefix(1);
+    const size_t colon = rest.find(':');
+    MOCAPDB_ASSIGN_OR_RETURN(options.error, ParseLength(rest.substr(0, colon), whole));
+    if (colon != std::string_view::npos) {
+      MOCAPDB_ASSIGN_OR_RETURN(options.shell, ParseLength(rest.substr(colon + 1), whole));
+    }
+  }
+  layout->compression = Compression::kLossy;
+  layout->lossy = options;
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<Layout> ParseAccessMode(std::string_view text) {
@@ -86,8 +130,9 @@ Status ParseCompression(std::string_view text, Layout* layout) {
     layout->zstd_level = level;
     return Status::Ok();
   }
+  if (lower.rfind("lossy", 0) == 0) return ParseLossy(lower, text, layout);
   return Status::InvalidArgument("unknown compression '" + std::string(text) +
-                                 "' (expected none, zstd or zstd:LEVEL)");
+                                 "' (expected none, zstd, zstd:LEVEL or lossy[:ERROR[:SHELL]])");
 }
 
 std::string LayoutName(const Layout& layout) {
@@ -108,6 +153,7 @@ std::string LayoutName(const Layout& layout) {
   }
   if (layout.compression == Compression::kZstd)
     name += "+zstd:" + std::to_string(layout.zstd_level);
+  if (layout.compression == Compression::kLossy) name += "+lossy";
   return name;
 }
 

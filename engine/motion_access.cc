@@ -33,7 +33,7 @@ Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
   uint64_t columns = uint64_t{e.joint_count} + e.translated_count;
   if (e.joint_count == 0 || e.constants_offset != columns * sizeof(ff::ColumnDesc) ||
       e.key_offset < e.constants_offset || e.key_length == 0 || e.key_length > ff::kMaxKeyLength ||
-      uint64_t{e.key_offset} + e.key_length > e.table_offset ||
+      uint64_t{e.key_offset} + e.key_length + LossyRecordBytes(e) > e.table_offset ||
       e.table_offset % ff::kAlignment != 0 || e.table_offset > e.data_offset ||
       e.data_offset % ff::kAlignment != 0 || e.data_offset > e.extent_length ||
       e.data_length > e.extent_length - e.data_offset) {
@@ -46,8 +46,10 @@ Result<MotionAccess> CheckEntry(const ff::MotionEntry& e, uint32_t entry_index,
     return fail("joint counts disagree with the skeleton");
   }
   // Layout arithmetic.
-  if (!KnownAccessMode(e.mode) || e.compression > ff::kCompressionZstdDeltaShuffle ||
+  if (!KnownAccessMode(e.mode) || e.compression > ff::kCompressionLossy ||
       (e.flags & ~ff::kKnownEntryFlags) != 0 ||
+      ((e.flags & ff::kFlagLossy) != 0) != (e.compression == ff::kCompressionLossy) ||
+      (e.compression == ff::kCompressionLossy && e.zstd_level != 0) ||
       ((e.flags & ff::kFlagRootTranslated) != 0 && e.translated_count == 0) ||
       ((e.flags & ff::kFlagChecksumStripes) != 0 && e.compression != ff::kCompressionNone)) {
     return fail("unknown mode, compression or flags");

@@ -24,10 +24,18 @@ inline Layout StoredLayoutOf(const file_format::MotionEntry& entry) {
   Layout layout;
   layout.mode = static_cast<AccessMode>(entry.mode);
   layout.frames_per_block = entry.frames_per_block;
-  const bool compressed = entry.compression != file_format::kCompressionNone;
-  layout.compression = compressed ? Compression::kZstd : Compression::kNone;
-  if (compressed) layout.zstd_level = entry.zstd_level;
+  if (entry.compression == file_format::kCompressionZstdDeltaShuffle) {
+    layout.compression = Compression::kZstd;
+    layout.zstd_level = entry.zstd_level;
+  } else if (entry.compression == file_format::kCompressionLossy) {
+    layout.compression = Compression::kLossy;
+  }
   return layout;
+}
+// The bytes of the lossy record at the end of an entry's header region (spec
+// 3.4.2): its size with kFlagLossy, else 0.
+inline uint64_t LossyRecordBytes(const file_format::MotionEntry& entry) {
+  return (entry.flags & file_format::kFlagLossy) != 0 ? sizeof(file_format::LossyRecord) : 0;
 }
 // Where an entry's columns lie when its extent is mapped at `extent`, written
 // field by field into *space wherever it lives (a ColumnSpace built on the
@@ -55,6 +63,7 @@ struct MotionAccess {
 
   AccessMode mode() const { return static_cast<AccessMode>(entry.mode); }
   bool compressed() const { return entry.compression != file_format::kCompressionNone; }
+  bool lossy() const { return entry.compression == file_format::kCompressionLossy; }
   uint32_t columns() const { return entry.joint_count + entry.translated_count; }
   const std::byte* data() const { return extent + entry.data_offset; }
   const std::byte* table() const { return extent + entry.table_offset; }

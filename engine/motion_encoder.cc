@@ -5,6 +5,7 @@
 
 #include "engine/chunk_fill.h"
 #include "engine/compressed_write.h"
+#include "engine/lossy_write.h"
 #include "engine/motion_geometry.h"
 #include "engine/motion_warnings.h"
 #include "engine/uncompressed_write.h"
@@ -37,19 +38,21 @@ Status ValidatePut(std::string_view key, const Motion& motion, const Layout& lay
       (layout.zstd_level < 1 || layout.zstd_level > 22)) {
     return Status::InvalidArgument(what + "the zstd level must be 1 to 22");
   }
-  if (static_cast<uint8_t>(layout.compression) > 1) {
+  if (static_cast<uint8_t>(layout.compression) > static_cast<uint8_t>(Compression::kLossy)) {
     return Status::InvalidArgument(what + "unknown compression");
   }
   return Status::Ok();
 }
 
 Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, const Layout& layout,
-                                   uint32_t skeleton_id, std::span<const std::string> warnings) {
+                                   uint32_t skeleton_id, std::span<const std::string> warnings,
+                                   const ff::LossyRecord* inherited) {
   const uint32_t joints = static_cast<uint32_t>(motion.joint_count());
   const uint32_t translated = static_cast<uint32_t>(motion.translated_count());
   const uint32_t columns = joints + translated;
   const uint32_t frames = motion.frame_count;
-  const bool compressed = layout.compression == Compression::kZstd;
+  const bool lossy = layout.compression == Compression::kLossy;
+  const bool compressed = layout.compression == Compression::kZstd || lossy;
   auto element_bytes = [&](uint32_t c) { return c < joints ? 16u : 12u; };
 
   std::vector<bool> constant(columns);
@@ -67,16 +70,19 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
   const uint32_t blocks = plan.block_count;
   const uint8_t flags =
       (motion.skeleton->joint(0).translation_slot == 0 ? ff::kFlagRootTranslated : 0) |
-      (compressed ? 0 : ff::kFlagChecksumStripes) | (warnings.empty() ? 0 : ff::kFlagWarnings);
+      (compressed ? 0 : ff::kFlagChecksumStripes) | (warnings.empty() ? 0 : ff::kFlagWarnings) |
+      (lossy ? ff::kFlagLossy : 0);
   const std::vector<std::byte> warnings_record = EncodeWarnings(warnings);
   const ChecksumUnits units = ChecksumUnitsOf(flags, plan.block_frames);
 
-  // The header region: column table, constants, key, warnings record.
+  // The header region: column table, constants, key, warnings record, lossy record.
   uint64_t constants_offset = uint64_t{columns} * sizeof(ff::ColumnDesc);
   uint64_t constants_bytes = 0;
   for (uint32_t c = 0; c < columns; ++c) constants_bytes += constant[c] ? element_bytes(c) : 0;
   uint64_t key_offset = constants_offset + constants_bytes;
-  uint64_t table_offset = ff::RoundUp64(key_offset + key.size() + warnings_record.size());
+  const uint64_t lossy_bytes = lossy ? sizeof(ff::LossyRecord) : 0;
+  uint64_t table_offset =
+      ff::RoundUp64(key_offset + key.size() + warnings_record.size() + lossy_bytes);
   uint64_t table_bytes = compressed
                              ? plan.fragment_count * sizeof(ff::FragmentDesc)
                              : uint64_t{varying} * blocks * units.per_block * sizeof(uint64_t);
@@ -115,8 +121,15 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
   } else {
     std::vector<ff::FragmentDesc> fragments;
     std::vector<std::byte> stored;
-    MOCAPDB_RETURN_IF_ERROR(
-        WriteCompressedFragments(key, motion, layout, plan, constant, &fragments, &stored));
+    if (lossy) {
+      ff::LossyRecord record;
+      MOCAPDB_RETURN_IF_ERROR(WriteLossyFragments(key, motion, layout, plan, constant, inherited,
+                                                  &fragments, &stored, &record));
+      std::memcpy(extent.data() + table_offset - lossy_bytes, &record, sizeof record);
+    } else {
+      MOCAPDB_RETURN_IF_ERROR(
+          WriteCompressedFragments(key, motion, layout, plan, constant, &fragments, &stored));
+    }
     // A motion of 0 frames has no fragments: fragments.data() may be null,
     // which memcpy may not be given even for 0 bytes.
     if (table_bytes > 0) std::memcpy(extent.data() + table_offset, fragments.data(), table_bytes);
@@ -138,8 +151,10 @@ Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, c
   entry.block_frames = plan.block_frames;
   entry.frame_time = motion.frame_time;
   entry.mode = static_cast<uint8_t>(layout.mode);
-  entry.compression = compressed ? ff::kCompressionZstdDeltaShuffle : ff::kCompressionNone;
-  entry.zstd_level = compressed ? static_cast<uint8_t>(layout.zstd_level) : 0;
+  entry.compression = lossy        ? ff::kCompressionLossy
+                      : compressed ? ff::kCompressionZstdDeltaShuffle
+                                   : ff::kCompressionNone;
+  entry.zstd_level = compressed && !lossy ? static_cast<uint8_t>(layout.zstd_level) : 0;
   entry.flags = flags;
   entry.block_count = blocks;
   entry.varying_count = varying;

@@ -30,9 +30,11 @@ Status ValidatePut(std::string_view key, const Motion& motion, const Layout& lay
 
 // REQUIRES: ValidatePut(key, motion, layout) is ok. `warnings` are kept in the
 // header region (motion_warnings.h); none leaves the entry as version 2 wrote it.
+// A lossy layout measures its error against `motion`; `inherited` (the record
+// of the lossy motion `motion` was decoded from, on a relayout) is added to it.
 Result<EncodedMotion> EncodeMotion(std::string_view key, const Motion& motion, const Layout& layout,
-                                   uint32_t skeleton_id,
-                                   std::span<const std::string> warnings = {});
+                                   uint32_t skeleton_id, std::span<const std::string> warnings = {},
+                                   const file_format::LossyRecord* inherited = nullptr);
 
 // Sets extent_offset and the entry checksum.
 void PlaceEntry(file_format::MotionEntry* entry, uint64_t extent_offset);

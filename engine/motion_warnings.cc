@@ -48,7 +48,8 @@ Result<std::vector<std::string>> DecodeWarnings(const MotionAccess& motion) {
   std::vector<std::string> warnings;
   if ((motion.entry.flags & ff::kFlagWarnings) == 0) return warnings;
   const uint64_t begin = uint64_t{motion.entry.key_offset} + motion.entry.key_length;
-  const uint64_t end = motion.entry.table_offset;  // CheckEntry: begin <= end
+  // CheckEntry: begin <= end; a lossy record ends the region.
+  const uint64_t end = motion.entry.table_offset - LossyRecordBytes(motion.entry);
   uint64_t at = begin;
   auto fail = [&](const std::string& what) {
     return Status::Corruption(motion.Where(motion.entry.extent_offset + at, "warnings record") +

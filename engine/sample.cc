@@ -190,11 +190,16 @@ Result<Sampler> Sampler::Create(const Database& database, const MotionRef& motio
   sampler.root_translated_ = (access.entry.flags & file_format::kFlagRootTranslated) != 0;
   sampler.compressed_ = access.compressed();
   sampler.block_frames_ = access.entry.block_frames;
+  // A lossy motion decodes by 16-frame segments (spec/format.md 5.3.3): its
+  // cache holds segments, not whole blocks.
+  sampler.cached_frames_ = access.lossy()
+                               ? std::min(sampler.block_frames_, file_format::kLossySegmentFrames)
+                               : sampler.block_frames_;
   if (sampler.compressed_) {
     sampler.blocks_.resize(2);
     for (CachedBlock& cached : sampler.blocks_) {
-      cached.rotations.resize(size_t{sampler.block_frames_} * sampler.joint_count_);
-      cached.translations.resize(size_t{sampler.block_frames_} * sampler.translated_count_);
+      cached.rotations.resize(size_t{sampler.cached_frames_} * sampler.joint_count_);
+      cached.translations.resize(size_t{sampler.cached_frames_} * sampler.translated_count_);
     }
     return sampler;
   }
@@ -206,9 +211,19 @@ Result<Sampler> Sampler::Create(const Database& database, const MotionRef& motio
   return sampler;
 }
 
-Status Sampler::LoadBlock(uint32_t block, const CachedBlock** loaded) {
+// Unit u of the cache: part u % per_block (cached_frames_ frames) of block
+// u / per_block.
+Sampler::CacheUnit Sampler::UnitOf(uint32_t frame) const {
+  const uint32_t per_block = (block_frames_ + cached_frames_ - 1) / cached_frames_;
+  const uint32_t part = frame % block_frames_ / cached_frames_;
+  const uint32_t block = frame / block_frames_;
+  return CacheUnit{block * per_block + part, block * block_frames_ + part * cached_frames_};
+}
+
+Status Sampler::LoadBlock(uint32_t frame, const CachedBlock** loaded) {
+  const CacheUnit unit = UnitOf(frame);
   for (uint32_t slot = 0; slot < blocks_.size(); ++slot) {
-    if (blocks_[slot].block == block) {
+    if (blocks_[slot].block == unit.index) {
       next_victim_ = slot ^ 1;
       *loaded = &blocks_[slot];
       return Status::Ok();
@@ -216,9 +231,10 @@ Status Sampler::LoadBlock(uint32_t block, const CachedBlock** loaded) {
   }
   CachedBlock& cached = blocks_[next_victim_];
   next_victim_ ^= 1;
-  const uint32_t first = block * block_frames_;
+  const uint32_t first = unit.first_frame;
+  const uint32_t block_end = std::min(frame_count_, (first / block_frames_ + 1) * block_frames_);
   cached.block = UINT32_MAX;
-  cached.frames = std::min(block_frames_, frame_count_ - first);
+  cached.frames = std::min(cached_frames_, block_end - first);
   GetRequest request;
   request.frames = {first, first + cached.frames};
   request.order = PoseOrder::kJointMajor;
@@ -227,7 +243,7 @@ Status Sampler::LoadBlock(uint32_t block, const CachedBlock** loaded) {
   buffer.translations =
       std::span<Vec3>(cached.translations).first(size_t{cached.frames} * translated_count_);
   MOCAPDB_RETURN_IF_ERROR(database_->Get(motion_, request, buffer));
-  cached.block = block;
+  cached.block = unit.index;
   *loaded = &cached;
   return Status::Ok();
 }
@@ -277,19 +293,21 @@ Status Sampler::Sample(double t, const SampleOptions& options, const PoseBuffer&
     return Status::Ok();
   }
   const CachedBlock* cached[2] = {nullptr, nullptr};
-  Status status = LoadBlock(block[0], &cached[0]);
-  if (status.ok()) status = LoadBlock(block[1], &cached[1]);
+  Status status = LoadBlock(point.frames[0], &cached[0]);
+  if (status.ok()) status = LoadBlock(point.frames[1], &cached[1]);
   if (!status.ok()) {
     internal::PoisonOutput(out);
     return status;
   }
+  const uint32_t in_unit[2] = {point.frames[0] - UnitOf(point.frames[0]).first_frame,
+                               point.frames[1] - UnitOf(point.frames[1]).first_frame};
   internal::WritePose(
       shape, point, options, out,
       [&](uint32_t, uint32_t joint, int k) {
-        return &cached[k]->rotations[size_t{joint} * cached[k]->frames + offset[k]];
+        return &cached[k]->rotations[size_t{joint} * cached[k]->frames + in_unit[k]];
       },
       [&](uint32_t slot, int k) {
-        return &cached[k]->translations[size_t{offset[k]} * translated_count_ + slot];
+        return &cached[k]->translations[size_t{in_unit[k]} * translated_count_ + slot];
       });
   return Status::Ok();
 }

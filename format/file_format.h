@@ -9,6 +9,7 @@
 //   file_format_directory.h   DirectorySlot                 (spec 3.2)
 //   file_format_entry.h       MotionEntry, ColumnDesc, FragmentDesc (spec 3.3-3.7)
 //   file_format_tables.h      SkeletonDesc, SectionDesc     (spec 3.9, 3.10)
+//   file_format_lossy.h       LossyRecord, lossy fragments  (spec 3.4.2, 5.3)
 #pragma once
 
 #include <array>
@@ -26,9 +27,10 @@ enum class FormatVersion : uint32_t {
   kV1 = 1,  // spec/format.md as first released
   kV2 = 2,  // entries may checksum their chunks per stripe (kFlagChecksumStripes)
   kV3 = 3,  // entries may keep the BVH reader's warnings after the key (kFlagWarnings)
+  kV4 = 4,  // entries may be lossy (kCompressionLossy) with their record (kFlagLossy)
 };
 inline constexpr FormatVersion kFirstSupported = FormatVersion::kV1;
-inline constexpr FormatVersion kLatest = FormatVersion::kV3;
+inline constexpr FormatVersion kLatest = FormatVersion::kV4;
 
 // "MOCAPDB" and 0x1A (stops `type` on old systems, catches text-mode damage).
 inline constexpr std::array<uint8_t, 8> kMagic = {0x4D, 0x4F, 0x43, 0x41, 0x50, 0x44, 0x42, 0x1A};
@@ -51,8 +53,11 @@ inline constexpr uint8_t kFlagChecksumStripes = 2;
 // Version 3: a warnings record follows the key bytes in the header region
 // (spec 3.4.1).
 inline constexpr uint8_t kFlagWarnings = 4;
+// Version 4: the lossy record follows the warnings record (or the key), spec
+// 3.4.2; set exactly on lossy entries.
+inline constexpr uint8_t kFlagLossy = 8;
 inline constexpr uint8_t kKnownEntryFlags =
-    kFlagRootTranslated | kFlagChecksumStripes | kFlagWarnings;
+    kFlagRootTranslated | kFlagChecksumStripes | kFlagWarnings | kFlagLossy;
 // What a writer keeps of a motion's warnings (spec 3.4.1).
 inline constexpr uint32_t kMaxStoredWarnings = 64;
 inline constexpr uint32_t kMaxWarningLength = 1024;
@@ -64,6 +69,7 @@ inline constexpr uint32_t kConstantColumnBit = 0x80000000u;
 // Compression codes (MotionEntry::compression).
 inline constexpr uint8_t kCompressionNone = 0;
 inline constexpr uint8_t kCompressionZstdDeltaShuffle = 1;  // spec 5.2
+inline constexpr uint8_t kCompressionLossy = 2;             // spec 5.3 (version 4)
 
 inline constexpr uint64_t RoundUp64(uint64_t x) { return (x + 63) & ~uint64_t{63}; }
 
@@ -71,5 +77,6 @@ inline constexpr uint64_t RoundUp64(uint64_t x) { return (x + 63) & ~uint64_t{63
 
 #include "format/file_format_directory.h"
 #include "format/file_format_entry.h"
+#include "format/file_format_lossy.h"
 #include "format/file_format_superblock.h"
 #include "format/file_format_tables.h"

@@ -1,5 +1,6 @@
 #include "presentation/json_shapes.h"
 
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -177,13 +178,32 @@ void WriteJoints(JsonWriter& json, const Skeleton& skeleton) {
   json.EndArray();
 }
 
-void WriteMotionSummary(JsonWriter& json, const MotionRef& motion) {
+void WriteMotionSummary(JsonWriter& json, const MotionRef& motion,
+                        const std::optional<LossyErrorInfo>& lossy) {
   json.BeginObject();
   json.StringField("key", motion.key());
   json.UintField("frame_count", motion.frame_count());
   json.UintField("joint_count", motion.joint_count());
   json.DoubleField("frame_time", motion.frame_time());
   json.StringField("layout", LayoutName(motion.layout()));
+  WriteLossyField(json, lossy);
+  json.EndObject();
+}
+
+void WriteLossyField(JsonWriter& json, const std::optional<LossyErrorInfo>& lossy) {
+  json.Key("lossy");
+  if (!lossy) {
+    json.Null();
+    return;
+  }
+  json.BeginObject();
+  json.DoubleField("bound", lossy->bound);
+  json.DoubleField("shell", lossy->shell);
+  json.DoubleField("max_error", lossy->max_error);
+  json.DoubleField("p99_error", lossy->p99_error);
+  json.Key("metres_per_unit");
+  std::isnan(lossy->metres_per_unit) ? json.Null() : json.Double(lossy->metres_per_unit);
+  json.BoolField("inherited", lossy->inherited);
   json.EndObject();
 }
 

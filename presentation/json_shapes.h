@@ -63,8 +63,13 @@ uint64_t PhaseCount(const PhaseIndex& index, uint32_t label, std::optional<uint3
 // "joints".
 void WriteJoints(JsonWriter& json, const Skeleton& skeleton);
 
-// {key, frame_count, joint_count, frame_time, layout}: one motion of the list.
-void WriteMotionSummary(JsonWriter& json, const MotionRef& motion);
+// {key, frame_count, joint_count, frame_time, layout, lossy}: one motion of the
+// list; `lossy` is Database::LossyError's (null when not lossy).
+void WriteMotionSummary(JsonWriter& json, const MotionRef& motion,
+                        const std::optional<LossyErrorInfo>& lossy);
+// The member "lossy": null, or {bound, shell, max_error, p99_error (skeleton
+// units), metres_per_unit (null when unknown), inherited} (spec/format.md 3.4.2).
+void WriteLossyField(JsonWriter& json, const std::optional<LossyErrorInfo>& lossy);
 // The member "rejected_newer_state": [text], inside an object the caller
 // opened: Database::RejectedNewerState(), empty unless the state shown is
 // older than the file may hold (`list`, `info` and /api/motions).

@@ -70,7 +70,11 @@ Response MotionList(const Catalog& catalog) {
   json.Uint(catalog.generation());
   json.Key("motions");
   json.BeginArray();
-  for (const auto& [key, motion] : sorted) cli::WriteMotionSummary(json, motion);
+  for (const auto& [key, motion] : sorted) {
+    // A damaged lossy record leaves the numbers out; the layout still says lossy.
+    auto lossy = catalog.db().LossyError(motion);
+    cli::WriteMotionSummary(json, motion, lossy.ok() ? *lossy : std::nullopt);
+  }
   json.EndArray();
   json.Key("damaged");
   json.Uint(listed.ok() ? 0 : std::max<uint64_t>(1, catalog.db().Stats().damaged_motion_count));

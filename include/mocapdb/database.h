@@ -42,6 +42,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -149,6 +150,11 @@ class Database {
   // The warnings stored with a motion by Put, in order; empty if none. Verifies
   // the motion's header checksum (Corruption on damage).
   Result<std::vector<std::string>> Warnings(const MotionRef& motion) const;
+
+  // The bound and measured error of a lossy motion (spec/format.md 3.4.2);
+  // nullopt for a motion that is not lossy. Verifies the motion's header
+  // checksum (Corruption on damage).
+  Result<std::optional<LossyErrorInfo>> LossyError(const MotionRef& motion) const;
 
   // The pose at time t seconds (between frames, before 0, past the end, looped:
   // see sample.h, which declares SampleOptions) into `out`, sized for one

@@ -25,7 +25,10 @@
 // sample first decodes, verifies and caches the frame block that holds each
 // frame it needs (a Sampler keeps two blocks; Database::Sample keeps none and
 // decodes per call): inside a cached block a seek is as cheap as uncompressed,
-// a seek into another block costs one block's decode (all its fragments).
+// a seek into another block costs one block's decode (all its fragments). A
+// lossy motion (spec/format.md 5.3) decodes by segments of 16 frames: a
+// Sampler caches two segments, Database::Sample decodes only the one or two
+// frames it needs.
 #pragma once
 
 #include <cstdint>
@@ -91,8 +94,13 @@ class Sampler {
  private:
   struct Column;
   struct CachedBlock;
+  struct CacheUnit {
+    uint32_t index = 0;
+    uint32_t first_frame = 0;
+  };
   Sampler() = default;
-  Status LoadBlock(uint32_t block, const CachedBlock** loaded);
+  CacheUnit UnitOf(uint32_t frame) const;
+  Status LoadBlock(uint32_t frame, const CachedBlock** loaded);
   void PrefetchPredicted(uint32_t frame, const SampleOptions& options);
   static constexpr int64_t kMaxPredictedStep = 16;  // frames
 
@@ -107,7 +115,8 @@ class Sampler {
   bool root_translated_ = false;
   bool compressed_ = false;
   uint32_t block_frames_ = 1;
-  std::vector<Column> columns_;      // uncompressed: joints, then translation slots
+  uint32_t cached_frames_ = 1;   // compressed: frames per cached unit (a block, or a lossy segment)
+  std::vector<Column> columns_;  // uncompressed: joints, then translation slots
   std::vector<CachedBlock> blocks_;  // compressed: two slots
   uint32_t next_victim_ = 0;
   uint32_t last_frame_ = 0;  // uncompressed: frames[0] of the last sample
