@@ -41,7 +41,12 @@ constexpr char kUsage[] =
     "  --layout L      the access mode: full (default), frame:P, joint or\n"
     "                  joint-frame:P; the paper's FullAccess, ByFrame:P, ByJoint,\n"
     "                  ByJointAndFrame:P work too (--mode: the old spelling)\n"
-    "  --compress C    none (default), zstd or zstd:LEVEL (1-22)\n"
+    "  --compress C    none (default), zstd, zstd:LEVEL (1-22) or\n"
+    "                  lossy[:ERROR[:SHELL]]: no virtual vertex SHELL (default 3cm)\n"
+    "                  from any joint moves farther than ERROR (default 0.01cm) in\n"
+    "                  any frame; lengths in m, cm, mm, in, ft, cmu or u (the\n"
+    "                  skeleton's units), converted by --unit or the rest pose's\n"
+    "                  height (spec/format.md 5.3)\n"
     "  --jobs N        parser threads (default: the number of CPUs)\n"
     "  --replace       replace motions whose key is already stored (otherwise they\n"
     "                  are reported and skipped)\n"
@@ -50,7 +55,8 @@ constexpr char kUsage[] =
     "  --unit U        the unit of FBX, glTF and Collada motions' positions: m\n"
     "                  (default), cm, mm, in, ft or cmu (CMU's inches times 0.45),\n"
     "                  converted from the file's own unit\n"
-    "                  (BVH is stored in its file's units, whatever they are)\n"
+    "                  (BVH is stored in its file's units, whatever they are;\n"
+    "                  --unit then names them for a lossy bound)\n"
     "  --no-features   do not compute the motion-matching features (spec/features.md;\n"
     "                  by default each motion's are computed with the database's\n"
     "                  feature schema, or the default one, and committed with it; a\n"
@@ -130,6 +136,7 @@ int RunImport(const std::vector<std::string>& argv) {
     if (!metres)
       return UsageError("import", "--unit " + *unit + ": expected m, cm, mm, in, ft or cmu");
     scene_options.metres_per_unit = *metres;
+    options.layout.lossy.skeleton_metres_per_unit = *metres;
   }
   for (std::string_view extension : kSceneExtensions) {
     options.formats.push_back(

@@ -56,8 +56,9 @@ Result<ResolvedBound> ResolveLossyBound(const Motion& motion, const LossyOptions
           "': a lossy bound in metric units needs the skeleton's "
           "unit, and its rest pose is " +
           std::to_string(height) +
-          " units tall, which names none (spec/interchange.md 2.3); give --unit (cmu for the "
-          "classic CMU rig) or the bound in skeleton units (lossy:0.0005u:0.15u)");
+          " units tall, which names none (spec/interchange.md 2.3); give the skeleton's unit "
+          "(import --unit; cmu for the classic CMU rig) or the bound in skeleton units "
+          "(lossy:0.0005u:0.15u)");
     }
   }
   auto in_units = [&](const Length& length) {

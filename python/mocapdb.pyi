@@ -2,7 +2,7 @@
 
 import builtins
 import os
-from typing import Callable, Iterator, Optional, Sequence, Union
+from typing import Any, Callable, Dict, Iterator, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -115,6 +115,11 @@ class Motion:
     def frame_time(self) -> float: ...
     @property
     def layout(self) -> str: ...
+    @property
+    def lossy(self) -> Optional[Dict[str, Any]]:
+        """None when stored exactly; for a lossy motion: bound, shell, max_error, p99_error
+        (skeleton units), metres_per_unit (or None), inherited."""
+        ...
     @property
     def skeleton(self) -> Skeleton: ...
     @property

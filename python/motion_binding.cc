@@ -14,9 +14,11 @@
 
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -224,7 +226,27 @@ void BindMotion(py::module_& m) {
       .def_property_readonly(
           "layout", [](const StoredMotion& s) { return LayoutName(s.ref.layout()); },
           "The storage layout: 'full', 'frame:P', 'joint', 'joint-frame:P', with '+zstd:L' "
-          "when compressed.")
+          "when compressed or '+lossy' when lossy-coded.")
+      .def_property_readonly(
+          "lossy",
+          [](const StoredMotion& s) -> py::object {
+            std::optional<LossyErrorInfo> info = ValueOrThrow(Open(s.owner).LossyError(s.ref));
+            if (!info) return py::none();
+            py::dict out;
+            out["bound"] = info->bound;
+            out["shell"] = info->shell;
+            out["max_error"] = info->max_error;
+            out["p99_error"] = info->p99_error;
+            out["metres_per_unit"] = std::isnan(info->metres_per_unit)
+                                         ? py::object(py::none())
+                                         : py::object(py::float_(info->metres_per_unit));
+            out["inherited"] = info->inherited;
+            return out;
+          },
+          "None for a motion stored exactly; for a lossy one (spec/format.md 3.4.2) a dict: "
+          "bound, shell, max_error, p99_error (skeleton units: no virtual vertex at `shell` "
+          "from a joint moved farther than max_error), metres_per_unit (None when unknown), "
+          "inherited. Its arrays are then decoded copies, never views.")
       .def_property_readonly(
           "skeleton", [](const StoredMotion& s) { return PySkeleton{SkeletonOf(s)}; },
           "The motion's Skeleton (shared by every motion with an equal one).")

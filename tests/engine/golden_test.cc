@@ -2,7 +2,8 @@
 // with these exact numbers, by every future mocapdb. Never regenerate one for
 // a later version; add golden-v<N+1> beside it. golden-v1 was written by
 // version 1 of the writer, which no longer exists; golden-v2 adds motions long
-// enough to carry several checksum stripes per chunk.
+// enough to carry several checksum stripes per chunk; golden-v3 adds warnings,
+// golden-v4 lossy motions.
 //
 // To create the file of the latest version, once:
 //   engine_tests --gtest_also_run_disabled_tests --gtest_filter='Golden.DISABLED_Write*'
@@ -73,15 +74,23 @@ uint32_t FormatVersionOf(const std::filesystem::path& path) {
   return version;
 }
 
+// Version 4's lossy motions, each stored beside its decoded numbers as they
+// were when the file was written (KEY.decoded, uncompressed): a later decoder
+// must give those numbers bit for bit.
+constexpr GoldenMotionSpec kV4LossyMotions[] = {
+    {"golden-lossy-full", "full", "lossy:0.0005u:0.5u"},
+    {"golden-lossy-frame", "frame:5", "lossy:0.002u:0.5u"},
+    {"golden-lossy-joint", "joint", "lossy:0.01u:2u"}};
+
 // Reads every motion of a golden file and checks its exact numbers.
 template <size_t kCount>
 void ExpectGolden(const std::filesystem::path& path, const GoldenMotionSpec (&motions)[kCount],
-                  uint32_t frames, int version) {
+                  uint32_t frames, int version, std::vector<std::string> other_keys = {}) {
   auto db = OpenReader(path);
   ASSERT_NE(db, nullptr) << "missing " << path;
   EXPECT_EQ(FormatVersionOf(path), static_cast<uint32_t>(version));
   EXPECT_TRUE(db->Check().ok());
-  std::vector<std::string> keys;
+  std::vector<std::string> keys = std::move(other_keys);
   for (const GoldenMotionSpec& spec : motions) keys.push_back(spec.key);
   std::sort(keys.begin(), keys.end());
   EXPECT_EQ(db->Keys(), keys);
@@ -146,6 +155,64 @@ TEST(Golden, DISABLED_WriteGoldenV3) {
   ASSERT_TRUE(db->Commit().ok());
 }
 
+TEST(Golden, DISABLED_WriteGoldenV4) {
+  const std::filesystem::path path = TestDataDir() / "golden-v4.mocapdb";
+  std::filesystem::remove(path);
+  auto db = OpenWriter(path);
+  ASSERT_NE(db, nullptr);
+  Motion motion = GoldenMotion(kFramesV2);
+  for (const GoldenMotionSpec& spec : kV2Motions) {
+    ASSERT_TRUE(
+        db->Put(spec.key, motion, MakeLayout(spec.mode, spec.compression), false, kV3Warnings)
+            .ok());
+  }
+  for (const GoldenMotionSpec& spec : kV4LossyMotions) {
+    ASSERT_TRUE(db->Put(spec.key, motion, MakeLayout(spec.mode, spec.compression)).ok());
+  }
+  std::string notes = NotesOf(4);
+  ASSERT_TRUE(
+      db->PutSection("notes", std::as_bytes(std::span<const char>(notes.data(), notes.size())))
+          .ok());
+  ASSERT_TRUE(db->Commit().ok());
+  for (const GoldenMotionSpec& spec : kV4LossyMotions) {
+    auto decoded = db->ReadMotion(*db->Find(spec.key), FrameRange{0, kFramesV2});
+    ASSERT_TRUE(decoded.ok());
+    ASSERT_TRUE(db->Put(std::string(spec.key) + ".decoded", *decoded, MakeLayout("full")).ok());
+  }
+  ASSERT_TRUE(db->Commit().ok());
+}
+
+TEST(Golden, VersionFourLossyMotionsDecodeToTheirNumbersBitForBit) {
+  const std::filesystem::path path = TestDataDir() / "golden-v4.mocapdb";
+  std::vector<std::string> lossy_keys;
+  for (const GoldenMotionSpec& spec : kV4LossyMotions) {
+    lossy_keys.push_back(spec.key);
+    lossy_keys.push_back(std::string(spec.key) + ".decoded");
+  }
+  ExpectGolden(path, kV2Motions, kFramesV2, 4, lossy_keys);
+  auto db = OpenReader(path);
+  ASSERT_NE(db, nullptr);
+  for (const GoldenMotionSpec& spec : kV4LossyMotions) {
+    auto ref = db->Find(spec.key);
+    ASSERT_TRUE(ref.ok()) << ref.status().ToString();
+    EXPECT_EQ(LayoutName(ref->layout()), LayoutName(MakeLayout(spec.mode, spec.compression)));
+    auto expected =
+        db->ReadMotion(*db->Find(std::string(spec.key) + ".decoded"), FrameRange{0, kFramesV2});
+    ASSERT_TRUE(expected.ok());
+    auto motion = db->ReadMotion(*ref, FrameRange{0, kFramesV2});
+    ASSERT_TRUE(motion.ok()) << motion.status().ToString();
+    ExpectSameFrames(*expected, FrameRange{0, kFramesV2}, *motion);
+    FrameRange some{kFramesV2 / 2, kFramesV2 / 2 + 3};
+    auto part = db->ReadMotion(*ref, some);
+    ASSERT_TRUE(part.ok()) << part.status().ToString();
+    ExpectSameFrames(*expected, some, *part);
+    auto info = db->LossyError(*ref);
+    ASSERT_TRUE(info.ok() && info->has_value()) << spec.key;
+    EXPECT_LE((*info)->max_error, (*info)->bound);
+    EXPECT_FALSE((*info)->inherited);
+  }
+}
+
 TEST(Golden, VersionThreeDatabaseReadsWithItsExactNumbersAndWarnings) {
   const std::filesystem::path path = TestDataDir() / "golden-v3.mocapdb";
   ExpectGolden(path, kV2Motions, kFramesV2, 3);
@@ -155,6 +222,18 @@ TEST(Golden, VersionThreeDatabaseReadsWithItsExactNumbersAndWarnings) {
     auto warnings = db->Warnings(*db->Find(spec.key));
     ASSERT_TRUE(warnings.ok()) << warnings.status().ToString();
     EXPECT_EQ(*warnings, kV3Warnings) << spec.key;
+  }
+}
+
+TEST(Golden, OlderVersionsHaveNoLossyMotions) {
+  for (const char* name : {"golden-v1.mocapdb", "golden-v2.mocapdb", "golden-v3.mocapdb"}) {
+    auto db = OpenReader(TestDataDir() / name);
+    ASSERT_NE(db, nullptr);
+    for (const std::string& key : db->Keys()) {
+      auto info = db->LossyError(*db->Find(key));
+      ASSERT_TRUE(info.ok()) << info.status().ToString();
+      EXPECT_FALSE(info->has_value()) << name << " " << key;
+    }
   }
 }
 

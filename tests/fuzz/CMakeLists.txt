@@ -12,7 +12,7 @@ foreach(source ${fuzz_sources})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   # The read path only: nothing here needs select/ (keeps the fuzz build short); the scene
   # reader (and so Assimp) only for its own target.
-  target_link_libraries(${name} PRIVATE mocapdb_bvh mocapdb_format mocapdb_engine mocapdb_annotation)
+  target_link_libraries(${name} PRIVATE mocapdb_bvh mocapdb_format mocapdb_lossy mocapdb_engine mocapdb_annotation)
   if(name STREQUAL "scene_reader_fuzz")
     target_link_libraries(${name} PRIVATE mocapdb_scene_import)
   endif()
