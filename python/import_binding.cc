@@ -214,7 +214,7 @@ void BindImport(py::module_& m) {
         "otherwise. A missing path raises FileNotFoundError and two files with one key raise "
         "InvalidArgumentError naming both, before anything is written. Commits every 256 files "
         "and at the end. layout: 'full', 'frame:P', 'joint', 'joint-frame:P' (or the paper's "
-        "names); compress: 'none', 'zstd', 'zstd:L'. features=True (the default, as `mocapdb "
+        "names); compress: 'none', 'zstd', 'zstd:L' or 'lossy[:ERROR[:SHELL]]' (spec/format.md 5.3). features=True (the default, as `mocapdb "
         "import`) also stores each motion's pose features (spec/features.md) in the same "
         "commit, for Database.match; a motion whose features cannot be computed is stored "
         "without them. The BVH reader's warnings are stored with the motion and raised as "
