@@ -57,6 +57,12 @@ void OrDie(const Status& status, const char* what) {
   }
 }
 
+std::string KeyOf(size_t i) {
+  std::string key = "m";
+  key += std::to_string(i);
+  return key;
+}
+
 struct RigSet {
   std::string name;
   std::vector<Motion> motions;
@@ -71,7 +77,7 @@ std::vector<Motion> ReadAll(const std::filesystem::path& dir) {
   std::sort(files.begin(), files.end());
   std::vector<Motion> motions;
   for (const auto& file : files)
-    motions.push_back(OrDie(ReadBvhFile(file.string()), "read")->motion);
+    motions.push_back(OrDie(ReadBvhFile(file.string()), "read").motion);
   return motions;
 }
 
@@ -117,7 +123,7 @@ void SizeAndErrorRow(const std::string& name, const std::vector<Motion>& motions
     const Motion& motion = motions[i];
     const uint64_t before = db->Stats().live_bytes;
     const double start = CpuSeconds();
-    OrDie(db->Put("m" + std::to_string(i), motion, layout), "put");
+    OrDie(db->Put(KeyOf(i), motion, layout), "put");
     OrDie(db->Commit(), "commit");
     cpu += CpuSeconds() - start;
     stored += db->Stats().live_bytes - before;
@@ -125,7 +131,7 @@ void SizeAndErrorRow(const std::string& name, const std::vector<Motion>& motions
     samples += n;
     acl_raw += n * 40;
     float_raw += n * 16 + uint64_t{motion.frame_count} * motion.translated_count() * 12;
-    auto info = OrDie(db->LossyError(OrDie(db->Find("m" + std::to_string(i)), "find")), "info");
+    auto info = OrDie(db->LossyError(OrDie(db->Find(KeyOf(i)), "find")), "info");
     if (info) {
       max_error = std::max(max_error, info->max_error);
       p99_worst = std::max(p99_worst, info->p99_error);

@@ -68,13 +68,12 @@ void CodeSegment(const ff::LossyClipRange& clip, const ColumnSource& source, uin
     return;
   }
   if (code == 0) return;
+  ComponentMap maps[3];
+  MapsOf(clip, out->range, code, maps);
   for (uint32_t f = begin; f < end; ++f) {
     float v[3];
     source.Components(f, v);
-    for (int c = 0; c < 3; ++c) {
-      out->samples.push_back(
-          Encode(v[c], clip.min[c], clip.extent[c], out->range.qmin[c], out->range.qext[c], code));
-    }
+    for (int c = 0; c < 3; ++c) out->samples.push_back(Encode(v[c], maps[c], code));
   }
 }
 
@@ -94,12 +93,14 @@ void DecodeSegment(const ff::LossyClipRange& clip, const ColumnSegmentCode& segm
     return;
   }
   static constexpr uint32_t kZero[3] = {0, 0, 0};
+  ComponentMap maps[3];
+  MapsOf(clip, segment.range, segment.code, maps);
   for (uint32_t i = 0; i < frames; ++i) {
     const uint32_t* k = segment.code == 0 ? kZero : &segment.samples[size_t{i} * 3];
     if (rotation) {
-      quats[i * stride] = DecodeRotation(clip, segment.range, k, segment.code);
+      quats[i * stride] = DecodeRotation(maps, k);
     } else {
-      vecs[i * stride] = DecodeTranslation(clip, segment.range, k, segment.code);
+      vecs[i * stride] = DecodeTranslation(maps, k);
     }
   }
 }

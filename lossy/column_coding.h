@@ -61,19 +61,19 @@ SegmentRange SegmentRangeOf(const file_format::LossyClipRange& clip, const Colum
 void CodeSegment(const file_format::LossyClipRange& clip, const ColumnSource& source,
                  uint32_t begin, uint32_t end, uint8_t code, ColumnSegmentCode* out);
 
-inline Quat DecodeRotation(const file_format::LossyClipRange& clip, const SegmentRange& range,
-                           const uint32_t k[3], uint32_t bits) {
-  float v[3];
-  for (int c = 0; c < 3; ++c)
-    v[c] = Decode(clip.min[c], clip.extent[c], range.qmin[c], range.qext[c], k[c], bits);
-  return RebuildW(v[0], v[1], v[2]);
+// The maps of a column's three components in a segment coded at `bits`.
+inline void MapsOf(const file_format::LossyClipRange& clip, const SegmentRange& range,
+                   uint32_t bits, ComponentMap maps[3]) {
+  for (int c = 0; c < 3; ++c) {
+    maps[c] = MapOf(clip.min[c], clip.extent[c], range.qmin[c], range.qext[c], bits);
+  }
 }
-inline Vec3 DecodeTranslation(const file_format::LossyClipRange& clip, const SegmentRange& range,
-                              const uint32_t k[3], uint32_t bits) {
-  float v[3];
-  for (int c = 0; c < 3; ++c)
-    v[c] = Decode(clip.min[c], clip.extent[c], range.qmin[c], range.qext[c], k[c], bits);
-  return Vec3{v[0], v[1], v[2]};
+
+inline Quat DecodeRotation(const ComponentMap maps[3], const uint32_t k[3]) {
+  return RebuildW(Decode(maps[0], k[0]), Decode(maps[1], k[1]), Decode(maps[2], k[2]));
+}
+inline Vec3 DecodeTranslation(const ComponentMap maps[3], const uint32_t k[3]) {
+  return Vec3{Decode(maps[0], k[0]), Decode(maps[1], k[1]), Decode(maps[2], k[2])};
 }
 
 // The decoded frames of a coded segment: frame i goes to quats[i * stride] or

@@ -35,12 +35,15 @@ class BitWriter {
   uint32_t used_ = 0;
 };
 
-// REQUIRES: the bits [at, at + bits) lie inside `bytes`.
-uint32_t ReadBits(const std::byte* bytes, uint64_t at, uint32_t bits) {
+// REQUIRES: the bits [at, at + bits) lie inside the `size` bytes at `bytes`.
+inline uint32_t ReadBits(const std::byte* bytes, uint64_t size, uint64_t at, uint32_t bits) {
   uint64_t window = 0;
   const uint64_t first = at / 8;
-  const uint64_t last = (at + bits + 7) / 8;
-  std::memcpy(&window, bytes + first, last - first);
+  if (first + sizeof(window) <= size) {
+    std::memcpy(&window, bytes + first, sizeof(window));  // one load, no call
+  } else {
+    std::memcpy(&window, bytes + first, (at + bits + 7) / 8 - first);
+  }
   return static_cast<uint32_t>((window >> (at % 8)) & ((uint64_t{1} << bits) - 1));
 }
 
@@ -187,17 +190,21 @@ Status LossyFragmentReader::Decode(uint32_t begin, uint32_t end,
       if (destination != nullptr) {
         ff::LossyClipRange clip;
         std::memcpy(&clip, clips + uint64_t{c} * sizeof(clip), sizeof(clip));
+        ComponentMap maps[3];
+        MapsOf(clip, range, code, maps);
         std::byte* at = destination + uint64_t{s * ff::kLossySegmentFrames} * element;
+        const std::byte* stream = bytes + bits_at;
+        const uint64_t stream_bytes = desc.length - bits_at;
         for (uint32_t f = lo; f < hi; ++f) {
           uint32_t k[3] = {0, 0, 0};
           for (int i = 0; i < 3 && code > 0; ++i) {
-            k[i] = ReadBits(bytes + bits_at, bit + (uint64_t{f} * 3 + i) * code, code);
+            k[i] = ReadBits(stream, stream_bytes, bit + (uint64_t{f} * 3 + i) * code, code);
           }
           if (element == 16) {
-            const Quat q = DecodeRotation(clip, range, k, code);
+            const Quat q = DecodeRotation(maps, k);
             std::memcpy(at + uint64_t{f} * 16, &q, 16);
           } else {
-            const Vec3 v = DecodeTranslation(clip, range, k, code);
+            const Vec3 v = DecodeTranslation(maps, k);
             std::memcpy(at + uint64_t{f} * 12, &v, 12);
           }
         }

@@ -24,26 +24,33 @@ inline float Normalize(float value, float cmin, float cext) {
   return cext > 0.0f ? (value - cmin) / cext : 0.0f;
 }
 
-inline float Decode(float cmin, float cext, uint8_t qmin, uint8_t qext, uint32_t k, uint32_t bits) {
+// The affine map of one component in one segment (spec 5.3.2), computed once
+// per column and segment so that a sample costs a multiply and an add:
+// v = base + step * k.
+struct ComponentMap {
+  float base = 0.0f;
+  float step = 0.0f;
+};
+
+inline ComponentMap MapOf(float cmin, float cext, uint8_t qmin, uint8_t qext, uint32_t bits) {
   const float smin = static_cast<float>(qmin) / 255.0f;
   const float sext = static_cast<float>(qext) / 255.0f;
-  const float u =
-      bits == 0 ? 0.5f : static_cast<float>(k) / static_cast<float>((uint32_t{1} << bits) - 1);
-  const float n = smin + sext * u;
-  return cmin + cext * n;
+  const float low = cmin + cext * smin;
+  const float span = cext * sext;
+  if (bits == 0) return ComponentMap{low + span * 0.5f, 0.0f};
+  return ComponentMap{low, span / static_cast<float>((uint32_t{1} << bits) - 1)};
 }
 
-// The k of `bits` bits nearest to `value` inside its segment range.
-inline uint32_t Encode(float value, float cmin, float cext, uint8_t qmin, uint8_t qext,
-                       uint32_t bits) {
-  if (bits == 0) return 0;
-  const float sext = static_cast<float>(qext) / 255.0f;
-  if (!(sext > 0.0f)) return 0;
-  const float smin = static_cast<float>(qmin) / 255.0f;
-  const double u = (static_cast<double>(Normalize(value, cmin, cext)) - smin) / sext;
+inline float Decode(const ComponentMap& map, uint32_t k) {
+  return map.base + map.step * static_cast<float>(k);
+}
+
+// The k of `bits` bits whose decoded value is nearest to `value`.
+inline uint32_t Encode(float value, const ComponentMap& map, uint32_t bits) {
+  if (bits == 0 || !(map.step > 0.0f)) return 0;
   const double top = static_cast<double>((uint32_t{1} << bits) - 1);
-  const double k = std::nearbyint(std::fmin(std::fmax(u, 0.0), 1.0) * top);
-  return static_cast<uint32_t>(k);
+  const double k = std::nearbyint((static_cast<double>(value) - map.base) / map.step);
+  return static_cast<uint32_t>(std::fmin(std::fmax(k, 0.0), top));
 }
 
 // x, y, z of the rotation with w >= 0 (q and -q are one rotation).
