@@ -12,7 +12,9 @@
 //   3. Whole-motion cold Get, lossy 0.01 cm against bdb-btree-64k and
 //      uncompressed mocapdb, median of 5 (page cache dropped before each).
 // Usage: lossy_bench [DATA_DIR] [SCRATCH_DIR on a real disk]
+#include <fcntl.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -222,10 +224,31 @@ void ColdRows(const Motion& motion, const std::filesystem::path& dir) {
       times.push_back(WallSeconds() - start);
     }
     std::sort(times.begin(), times.end());
+    double warm = 1e30;
+    for (int i = 0; i < 5; ++i) {
+      const double start = WallSeconds();
+      OrDie(store->Get("m", request, out), "get");
+      warm = std::min(warm, WallSeconds() - start);
+    }
+    // The disk's floor for the whole files: one cold pread of each.
     uint64_t bytes = 0;
-    for (const std::string& file : store->Files()) bytes += std::filesystem::file_size(file);
-    std::printf("| %s | %.0f | %llu |\n", c.name, times[2] * 1e6,
-                static_cast<unsigned long long>(bytes));
+    OrDie(store->Reopen(), "reopen");
+    OrDie(DropPageCache(store->Files()), "drop");
+    const double start = WallSeconds();
+    for (const std::string& file : store->Files()) {
+      const uint64_t size = std::filesystem::file_size(file);
+      std::vector<char> buffer(size);
+      const int fd = open(file.c_str(), O_RDONLY);
+      if (fd < 0 || pread(fd, buffer.data(), size, 0) != static_cast<ssize_t>(size)) {
+        std::fprintf(stderr, "lossy_bench: cannot read %s\n", file.c_str());
+        std::exit(1);
+      }
+      close(fd);
+      bytes += size;
+    }
+    const double floor = WallSeconds() - start;
+    std::printf("| %s | %.0f | %.0f | %.0f | %llu |\n", c.name, times[2] * 1e6, warm * 1e6,
+                floor * 1e6, static_cast<unsigned long long>(bytes));
   }
 }
 
@@ -271,13 +294,15 @@ int main(int argc, char** argv) {
   SampleRows(classic, scratch / "sample.mocapdb");
   Motion cold = classic;
   if (cold.frame_count > 4000) cold = cold.Slice(FrameRange{0, 4000});
-  std::printf("\n| whole-motion cold Get (%u x %zu) | median us | file bytes |\n|---|---|---|\n",
-              cold.frame_count, cold.joint_count());
+  std::printf(
+      "\n| whole-motion Get (%u x %zu) | cold median us | warm us (least) | one cold pread "
+      "of the file us | file bytes |\n|---|---|---|---|---|\n",
+      cold.frame_count, cold.joint_count());
   Status possible = CheckColdRunsPossible(scratch.string());
   if (possible.ok()) {
     ColdRows(cold, scratch / "cold");
   } else {
-    std::printf("| not measured: %s | | |\n", std::string(possible.message()).c_str());
+    std::printf("| not measured: %s | | | | |\n", std::string(possible.message()).c_str());
   }
   return 0;
 }

@@ -17,7 +17,7 @@ for kind in none "$compression"; do
 done
 same=0
 total=0
-for after in 006_01@100 006_02@100 006_03@100 006_04@100 006_05@100 006_06@100 006_07@100 006_08@100 006_09@100 006_10@100 006_11@100 006_12@100 006_14@100 006_15@100; do
+for after in 006_01@100 006_02@100 006_03@100 006_04@100 006_05@100 006_06@100 006_07@100 006_08@100 006_09@50 006_10@100 006_11@100 006_12@100 006_14@100 006_15@100; do
   for command in "match --k 1" "select --query Dribble=ForwardD --pick best" \
                  "select --query Dribble=StillD --pick best"; do
     a="$("$mocapdb" $command "$work/none.mocapdb" --after "$after" --json 2>&1 || true)"
@@ -25,7 +25,10 @@ for after in 006_01@100 006_02@100 006_03@100 006_04@100 006_05@100 006_06@100 0
     total=$((total + 1))
     first_a="$(python3 -c 'import json,sys; d=json.loads(sys.argv[1]); m=(d.get("matches") or [d.get("chosen") or d])[0]; print(m.get("key"), m.get("frame", m.get("start_frame")), m.get("cost", m.get("distance")))' "$a" 2>/dev/null || echo "$a" | head -c 200)"
     first_b="$(python3 -c 'import json,sys; d=json.loads(sys.argv[1]); m=(d.get("matches") or [d.get("chosen") or d])[0]; print(m.get("key"), m.get("frame", m.get("start_frame")), m.get("cost", m.get("distance")))' "$b" 2>/dev/null || echo "$b" | head -c 200)"
-    if [ "${first_a% *}" = "${first_b% *}" ]; then same=$((same + 1)); fi
+    case "$first_a" in
+      006_*) if [ "${first_a% *}" = "${first_b% *}" ]; then same=$((same + 1)); fi ;;
+      *) total=$((total - 1)) ;;  # not a valid request (the same error from both)
+    esac
     printf '| %s | %s | %s | %s |\n' "$command" "$after" "$first_a" "$first_b"
   done
 done
