@@ -265,7 +265,7 @@ int main(int argc, char** argv) {
   const double cmu = 0.0254 / 0.45;
   std::vector<RigSet> sets = {
       {"classic 31 joints, 120 fps", ReadAll(data / "bvh/cmu-hahne"), cmu},
-      {"CC 99 joints (subject 6), 60 fps", ReadAll(data / "bvh/cmu-iclone/006"), 0.01}};
+      {"CC 100 joints (subject 6), 60 fps", ReadAll(data / "bvh/cmu-iclone/006"), 0.01}};
   for (size_t s = 0; s < 2; ++s) {
     RigSet resampled{
         sets[s].name.substr(0, sets[s].name.rfind(',')) + ", 24 fps", {}, sets[s].metres_per_unit};
