@@ -230,7 +230,11 @@ void BindMotion(py::module_& m) {
       .def_property_readonly(
           "lossy",
           [](const StoredMotion& s) -> py::object {
-            std::optional<LossyErrorInfo> info = ValueOrThrow(Open(s.owner).LossyError(s.ref));
+            std::optional<LossyErrorInfo> info;
+            {
+              std::shared_lock lock(s.owner->lock);
+              info = ValueOrThrow(Open(s.owner).LossyError(s.ref));
+            }
             if (!info) return py::none();
             py::dict out;
             out["bound"] = info->bound;
