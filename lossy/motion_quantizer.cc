@@ -13,6 +13,9 @@ namespace {
 // The first guess of each column's rate leaves the other half of the bound to
 // the columns above and below it on its chain.
 constexpr double kOwnShare = 0.5;
+// Steps down per column once the bound holds (each costs one measurement of
+// the segment).
+constexpr int kLowerSteps = 8;
 constexpr uint32_t kHistogramBins = 4096;
 
 struct ColumnInfo {
@@ -45,6 +48,14 @@ std::vector<double> ReachOf(const Motion& motion, double shell) {
   return reach;
 }
 
+// Does joint `a` descend from joint `b`?
+bool IsBelow(const Skeleton& skeleton, size_t a, size_t b) {
+  for (int64_t p = skeleton.joint(a).parent; p >= 0; p = skeleton.joint(p).parent) {
+    if (static_cast<size_t>(p) == b) return true;
+  }
+  return false;
+}
+
 // Chord of the rotation between two quaternions (2 sin(theta / 2)), binary64.
 double RotationChord(const Quat& source, const Quat& decoded) {
   const double a[4] = {source.w, source.x, source.y, source.z};
@@ -66,6 +77,14 @@ class SegmentSearch {
         parameters_(parameters),
         meter_(*motion.skeleton, parameters.shell) {
     const Skeleton& skeleton = *motion.skeleton;
+    // Joints are in depth-first order: a subtree is the joint and the run of
+    // joints after it that descend from it.
+    subtree_end_.resize(skeleton.joint_count());
+    for (size_t j = skeleton.joint_count(); j-- > 0;) {
+      size_t end = j + 1;
+      while (end < skeleton.joint_count() && IsBelow(skeleton, end, j)) end = subtree_end_[end];
+      subtree_end_[j] = end;
+    }
     chains_.resize(skeleton.joint_count());
     std::vector<int64_t> ordinal_of(motion.joint_count() + motion.translated_count(), -1);
     for (size_t o = 0; o < columns.size(); ++o) ordinal_of[columns[o].column] = int64_t(o);
@@ -105,8 +124,9 @@ class SegmentSearch {
       }
     }
     per_joint_.resize(size_t{frames} * m);
+    decoded_world_.resize(frames);
+    Measure(frames);
     for (;;) {
-      Measure(frames);
       size_t worst = 0;
       for (size_t i = 1; i < per_joint_.size(); ++i) {
         if (per_joint_[i] > per_joint_[worst]) worst = i;
@@ -120,6 +140,24 @@ class SegmentSearch {
       if (pick < 0) break;  // every column on the chain exact: nothing left to raise
       own_[pick] = Apply(size_t(pick), cells_in[pick]->clip, begin, end, NextCode(out[pick]->code),
                          out[pick]);
+      MeasureSubtree(frames, columns_[pick].joint);
+    }
+    // The raises went one column at a time and may have left others higher
+    // than the bound needs: each column goes down while it still holds.
+    for (size_t o = 0; o < columns_.size(); ++o) {
+      for (int step = 0; step < kLowerSteps && out[o]->code > 0; ++step) {
+        const uint8_t code = out[o]->code;
+        const uint8_t lower = code == ff::kLossyRawCode ? ff::kMaxLossyBits : code - 1;
+        const double own = Apply(o, cells_in[o]->clip, begin, end, lower, out[o]);
+        MeasureSubtree(frames, columns_[o].joint);
+        if (Worst() <= parameters_.bound) {
+          own_[o] = own;
+          continue;
+        }
+        Apply(o, cells_in[o]->clip, begin, end, code, out[o]);
+        MeasureSubtree(frames, columns_[o].joint);
+        break;
+      }
     }
     errors->insert(errors->end(), per_joint_.begin(), per_joint_.end());
   }
@@ -155,12 +193,32 @@ class SegmentSearch {
     return std::isnan(own) ? INFINITY : own;
   }
 
+  double Worst() const {
+    double worst = 0.0;
+    for (double e : per_joint_) {
+      if (std::isnan(e)) return INFINITY;
+      worst = std::max(worst, e);
+    }
+    return worst;
+  }
+
   void Measure(uint32_t frames) {
     const size_t m = motion_.joint_count();
     const size_t t = motion_.translated_count();
     for (uint32_t i = 0; i < frames; ++i) {
-      meter_.WorldPose(&rotations_[i * m], &translations_[i * t], &decoded_world_);
-      meter_.JointErrors(source_world_[i], decoded_world_, &per_joint_[i * m]);
+      meter_.WorldPose(&rotations_[i * m], &translations_[i * t], &decoded_world_[i]);
+      meter_.JointErrors(source_world_[i], decoded_world_[i], &per_joint_[i * m]);
+    }
+  }
+
+  // After a change of a column of `joint`: only its subtree moved.
+  void MeasureSubtree(uint32_t frames, uint32_t joint) {
+    const size_t m = motion_.joint_count();
+    const size_t t = motion_.translated_count();
+    const size_t end = subtree_end_[joint];
+    for (uint32_t i = 0; i < frames; ++i) {
+      meter_.WorldPose(&rotations_[i * m], &translations_[i * t], joint, end, &decoded_world_[i]);
+      meter_.JointErrors(source_world_[i], decoded_world_[i], joint, end, &per_joint_[i * m]);
     }
   }
 
@@ -172,7 +230,8 @@ class SegmentSearch {
   std::vector<Quat> rotations_;
   std::vector<Vec3> translations_;
   std::vector<std::vector<WorldJoint>> source_world_;
-  std::vector<WorldJoint> decoded_world_;
+  std::vector<std::vector<WorldJoint>> decoded_world_;  // per frame
+  std::vector<size_t> subtree_end_;
   std::vector<double> own_;
   std::vector<double> per_joint_;
 };

@@ -51,9 +51,13 @@ VertexErrorMeter::VertexErrorMeter(const Skeleton& skeleton, double shell)
 
 void VertexErrorMeter::WorldPose(const Quat* rotations, const Vec3* translations,
                                  std::vector<WorldJoint>* out) const {
-  const size_t joints = skeleton_.joint_count();
-  out->resize(joints);
-  for (size_t j = 0; j < joints; ++j) {
+  out->resize(skeleton_.joint_count());
+  WorldPose(rotations, translations, 0, skeleton_.joint_count(), out);
+}
+
+void VertexErrorMeter::WorldPose(const Quat* rotations, const Vec3* translations, size_t begin,
+                                 size_t end, std::vector<WorldJoint>* out) const {
+  for (size_t j = begin; j < end; ++j) {
     const Joint& joint = skeleton_.joint(j);
     const Quat& q = rotations[j];
     double local[4] = {q.w, q.x, q.y, q.z};
@@ -83,7 +87,13 @@ void VertexErrorMeter::WorldPose(const Quat* rotations, const Vec3* translations
 
 void VertexErrorMeter::JointErrors(const std::vector<WorldJoint>& a,
                                    const std::vector<WorldJoint>& b, double* errors) const {
-  for (size_t j = 0; j < a.size(); ++j) {
+  JointErrors(a, b, 0, a.size(), errors);
+}
+
+void VertexErrorMeter::JointErrors(const std::vector<WorldJoint>& a,
+                                   const std::vector<WorldJoint>& b, size_t begin, size_t end,
+                                   double* errors) const {
+  for (size_t j = begin; j < end; ++j) {
     double worst = 0.0;
     for (int axis = 0; axis < 3; ++axis) {
       double v[3] = {0, 0, 0};

@@ -28,10 +28,17 @@ class VertexErrorMeter {
   // joint_count entries.
   void WorldPose(const Quat* rotations, const Vec3* translations,
                  std::vector<WorldJoint>* out) const;
+  // The same for joints [begin, end) only, the others' entries of *out (sized
+  // joint_count) taken as they are: a subtree after a change inside it.
+  void WorldPose(const Quat* rotations, const Vec3* translations, size_t begin, size_t end,
+                 std::vector<WorldJoint>* out) const;
 
-  // errors[j] = max over joint j's virtual vertices of |vertex in a - vertex in b|.
+  // errors[j] = max over joint j's virtual vertices of |vertex in a - vertex in b|,
+  // for every joint, or for joints [begin, end).
   void JointErrors(const std::vector<WorldJoint>& a, const std::vector<WorldJoint>& b,
                    double* errors) const;
+  void JointErrors(const std::vector<WorldJoint>& a, const std::vector<WorldJoint>& b, size_t begin,
+                   size_t end, double* errors) const;
 
  private:
   const Skeleton& skeleton_;

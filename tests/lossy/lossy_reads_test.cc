@@ -134,8 +134,8 @@ TEST(LossyReads, RelayoutBetweenEveryKindAndCompactionKeepTheNumbers) {
       EXPECT_FALSE((*db->LossyError(*ref)).has_value());
     }
   }
-  // Lossy again, from a lossy motion: the error is measured against the
-  // decoded numbers and added to the old one.
+  // Lossy again: from the lossless copy the error is measured against its
+  // numbers (the first decode); from a lossy motion it adds to the old one.
   ASSERT_TRUE(db->Relayout("m", Lossy("joint")).ok());
   ASSERT_TRUE(db->Commit().ok());
   ASSERT_TRUE(db->Relayout("m", Lossy("full", "lossy:0.02u:3u")).ok());
@@ -147,9 +147,13 @@ TEST(LossyReads, RelayoutBetweenEveryKindAndCompactionKeepTheNumbers) {
   EXPECT_GE((*info)->max_error, first_max);
   auto relaid = db->ReadMotion(*ref, FrameRange{0, 50});
   ASSERT_TRUE(relaid.ok());
-  double worst = 0;
-  for (double e : VirtualVertexErrors(motion, *relaid, 3.0)) worst = std::max(worst, e);
-  EXPECT_LE(worst, (*info)->max_error + 1e-9);
+  double from_first_decode = 0, from_source = 0;
+  for (double e : VirtualVertexErrors(*decoded, *relaid, 3.0)) {
+    from_first_decode = std::max(from_first_decode, e);
+  }
+  for (double e : VirtualVertexErrors(motion, *relaid, 3.0)) from_source = std::max(from_source, e);
+  EXPECT_LE(from_first_decode, (*info)->max_error + 1e-9);
+  EXPECT_LE(from_source, first_max + (*info)->max_error + 1e-9);
   ASSERT_TRUE(db->Compact().ok());
   EXPECT_TRUE(db->Check().ok());
   auto compacted = db->ReadMotion(*db->Find("m"), FrameRange{0, 50});
