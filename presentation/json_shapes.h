@@ -67,11 +67,17 @@ void WriteJoints(JsonWriter& json, const Skeleton& skeleton);
 
 // The fields key, frame_count, joint_count, frame_time of a stored motion,
 // inside an object the caller opened: the list and `info DB KEY --json` add
-// its layout (and info its counts, warnings and left_out), `get --json` the
-// joints and frames it prints (not the layout: a relayout changes no data).
+// its layout and lossy (and info its counts, warnings and left_out), `get
+// --json` the joints and frames it prints (not the layout: a relayout changes
+// no data).
 void WriteMotionHeader(JsonWriter& json, const MotionRef& motion);
-// {key, frame_count, joint_count, frame_time, layout}: one motion of the list.
-void WriteMotionSummary(JsonWriter& json, const MotionRef& motion);
+// {key, frame_count, joint_count, frame_time, layout, lossy}: one motion of the
+// list; `lossy` is Database::LossyError's (null when not lossy).
+void WriteMotionSummary(JsonWriter& json, const MotionRef& motion,
+                        const std::optional<LossyErrorInfo>& lossy);
+// The member "lossy": null, or {bound, shell, max_error, p99_error (skeleton
+// units), metres_per_unit (null when unknown), inherited} (spec/format.md 3.4.2).
+void WriteLossyField(JsonWriter& json, const std::optional<LossyErrorInfo>& lossy);
 // The member "rejected_newer_state": [text], inside an object the caller
 // opened: Database::RejectedNewerState(), empty unless the state shown is
 // older than the file may hold (`list`, `info` and /api/motions).
