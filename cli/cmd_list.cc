@@ -46,7 +46,7 @@ int RunList(const std::vector<std::string>& argv) {
     json.BeginArray();
     for (const auto& [key, motion] : sorted) {
       // A damaged lossy record leaves the numbers out; the layout still says lossy.
-      auto lossy = (*db)->LossyError(motion);
+      auto lossy = (*db)->DatabaseOf(motion).LossyError(motion);
       WriteMotionSummary(json, motion, lossy.ok() ? *lossy : std::nullopt);
     }
     json.EndArray();

@@ -7,7 +7,7 @@
 
 #include "generated_corpus/synthetic_corpus.h"
 #include "mocapdb/bvh_writer.h"
-#include "tests/cli/json_value.h"
+#include "tests/cli/strict_json.h"
 #include "tests/test_support.h"
 
 namespace mocapdb {
@@ -49,24 +49,24 @@ TEST(LossyCommands, InfoAndListShowTheBoundAndTheMeasuredError) {
   const CommandResult info = RunMocapdb({"info", db, "walk", "--json"});
   ASSERT_EQ(info.exit_code, 0) << info.err;
   const auto json = ParseJson(info.out);
-  EXPECT_EQ(json["layout"].str(), "full+lossy");
-  EXPECT_NEAR(json["lossy"]["bound"].number(), 0.0001 / cmu, 1e-7);
-  EXPECT_NEAR(json["lossy"]["shell"].number(), 0.03 / cmu, 1e-6);
-  EXPECT_NEAR(json["lossy"]["metres_per_unit"].number(), cmu, 1e-12);
-  EXPECT_LE(json["lossy"]["max_error"].number(), json["lossy"]["bound"].number());
-  EXPECT_LE(json["lossy"]["p99_error"].number(), json["lossy"]["max_error"].number());
+  EXPECT_EQ(json["layout"].get<std::string>(), "full+lossy");
+  EXPECT_NEAR(json["lossy"]["bound"].get<double>(), 0.0001 / cmu, 1e-7);
+  EXPECT_NEAR(json["lossy"]["shell"].get<double>(), 0.03 / cmu, 1e-6);
+  EXPECT_NEAR(json["lossy"]["metres_per_unit"].get<double>(), cmu, 1e-12);
+  EXPECT_LE(json["lossy"]["max_error"].get<double>(), json["lossy"]["bound"].get<double>());
+  EXPECT_LE(json["lossy"]["p99_error"].get<double>(), json["lossy"]["max_error"].get<double>());
   const CommandResult text = RunMocapdb({"info", db, "walk"});
   EXPECT_NE(text.out.find("lossy: virtual vertices at 3 cm"), std::string::npos) << text.out;
   const CommandResult list = RunMocapdb({"list", db, "--json"});
   ASSERT_EQ(list.exit_code, 0) << list.err;
   const auto listed = ParseJson(list.out);
-  EXPECT_EQ(listed["motions"][0]["layout"].str(), "full+lossy");
-  EXPECT_NEAR(listed["motions"][0]["lossy"]["bound"].number(), 0.0001 / cmu, 1e-7);
+  EXPECT_EQ(listed["motions"][0]["layout"].get<std::string>(), "full+lossy");
+  EXPECT_NEAR(listed["motions"][0]["lossy"]["bound"].get<double>(), 0.0001 / cmu, 1e-7);
   // Lossless again: the decoded numbers kept, the lossy record gone.
   const CommandResult relayout = RunMocapdb({"relayout", db, "joint"});
   ASSERT_EQ(relayout.exit_code, 0) << relayout.err;
   const auto after = ParseJson(RunMocapdb({"info", db, "walk", "--json"}).out);
-  EXPECT_EQ(after["layout"].str(), "joint");
+  EXPECT_EQ(after["layout"].get<std::string>(), "joint");
   EXPECT_TRUE(after["lossy"].is_null());
 }
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/cli/json_value.h"
+#include "tests/cli/strict_json.h"
 #include "tests/test_support.h"
 
 namespace mocapdb {
@@ -56,11 +56,11 @@ class OptionSpelling : public ::testing::Test {
     EXPECT_EQ(result.exit_code, 0) << result.err;
     Json json = ParseJson(result.out);
     auto line = [](const Json& choice) {
-      return choice["key"].str() + " " + std::to_string(choice["start_frame"].number()) + ":" +
-             std::to_string(choice["end_frame"].number()) + " " +
-             std::to_string(choice["distance"].number()) + "\n";
+      return choice["key"].get<std::string>() + " " + std::to_string(choice["start_frame"].get<double>()) + ":" +
+             std::to_string(choice["end_frame"].get<double>()) + " " +
+             std::to_string(choice["distance"].get<double>()) + "\n";
     };
-    if (!json.has("choices")) return line(json);  // one choice, without --k
+    if (!json.contains("choices")) return line(json);  // one choice, without --k
     std::string choices;
     for (size_t i = 0; i < json["choices"].size(); ++i) choices += line(json["choices"][i]);
     return choices;
