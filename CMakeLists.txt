@@ -32,6 +32,8 @@ find_package(XercesC REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# Reading a database by URL (engine/http_range_client.cc, spec/remote.md).
+find_package(CURL REQUIRED)
 # FBX, glTF and Collada in (scene_import/ only): Debian's assimp CMake package names targets it
 # does not define (draco::draco), so it is found through its pkg-config file.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)

@@ -48,6 +48,9 @@ foreach(source ${bench_sources})
     target_link_libraries(${name} PRIVATE mocapdb_baselines)
   endif()
 endforeach()
+# Reading by URL is measured against nginx behind the remote tests' delaying proxy.
+target_sources(remote_read_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/remote/http_fixture_support.cc)
+target_include_directories(remote_read_bench PRIVATE ${PROJECT_SOURCE_DIR})
 # The measurement behind not requiring Boost.Interprocess (README, "The design's libraries").
 target_link_libraries(mapping_bench PRIVATE Boost::headers)
 

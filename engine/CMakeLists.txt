@@ -2,4 +2,4 @@
 file(GLOB engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 mocapdb_module(mocapdb_engine SOURCES ${engine_sources}
   PUBLIC_DEPS mocapdb_format Threads::Threads
-  PRIVATE_DEPS PkgConfig::ZSTD)
+  PRIVATE_DEPS PkgConfig::ZSTD CURL::libcurl)

@@ -51,7 +51,14 @@ Status ForEachMotionIn(const internal::Snapshot* snapshot, const std::string& pa
   uint64_t damaged = 0;
   Status first;
   MotionRef ref;  // one hold for the whole iteration
+  // Over a URL, the entries and extent heads of a stretch are fetched together.
+  constexpr uint32_t kFetchStretch = 1024;
   for (uint64_t i = 0; i < snapshot->motion_count(); ++i) {
+    if (i % kFetchStretch == 0) {
+      const uint32_t end = static_cast<uint32_t>(
+          std::min<uint64_t>(snapshot->motion_count(), i + kFetchStretch));
+      MOCAPDB_RETURN_IF_ERROR(snapshot->FetchEntries(static_cast<uint32_t>(i), end));
+    }
     auto access = snapshot->ReaderAccess(static_cast<uint32_t>(i));
     if (access.ok()) {
       if (ref.valid()) {
@@ -135,6 +142,11 @@ std::vector<std::string> Database::RejectedNewerState() const {
   const internal::Snapshot* snapshot = impl_->current();
   if (!snapshot->newer_state_rejected()) return {};
   return snapshot->superblock_notes();
+}
+
+RemoteReadStats Database::RemoteStats() const {
+  const internal::RemoteFile* remote = impl_->current()->map()->remote();
+  return remote == nullptr ? RemoteReadStats{} : remote->stats();
 }
 
 DatabaseStats Database::Stats() const {
@@ -225,7 +237,14 @@ Status Database::Get(const MotionRef& motion, const GetRequest& request,
   // joints), then the executor of the motion's storage kind.
   Status status = internal::PlanRead(access, request, out, &scratch.plan);
   if (status.ok() && !scratch.plan.empty()) {
-    internal::AdviseColdRead(access, scratch);
+    const internal::MappedFile& map = *MotionRefAccess::snapshot(motion)->map();
+    if (map.remote() != nullptr) {
+      status = internal::FetchPlannedRead(access, scratch, *map.remote());
+    } else {
+      internal::AdviseColdRead(access, scratch);
+    }
+  }
+  if (status.ok() && !scratch.plan.empty()) {
     status = access.compressed() ? internal::ReadCompressed(access, scratch)
                                  : internal::ReadUncompressed(access, scratch);
   }

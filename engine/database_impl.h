@@ -74,6 +74,8 @@ Status InitializeDatabase(File& file);
 struct Database::Impl {
   std::string path;
   bool read_only = true;
+  bool remote = false;  // path is a URL (spec/remote.md); `file` stays closed
+  RemoteOptions remote_options;
   internal::File file;
   internal::SnapshotPin current_state;          // never empty once opened
   std::unique_ptr<internal::WriteBatch> batch;  // writers only

@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "engine/database_impl.h"
+#include "engine/http_range_client.h"
+#include "engine/remote_open.h"
 #include "engine/stale_temporaries.h"
 #include "engine/superblock.h"
 #include "mocapdb/database.h"
@@ -93,6 +95,7 @@ Result<bool> NeverInitialized(const File& file) {
 }
 
 }  // namespace
+
 }  // namespace internal
 
 Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
@@ -100,6 +103,19 @@ Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->read_only = options.read_only;
+  if (internal::IsDatabaseUrl(path)) {
+    if (!options.read_only) {
+      return Status::NotSupported(path +
+                                  ": a database read by URL is read-only; write to its local "
+                                  "file and put that on the server");
+    }
+    impl->remote = true;
+    impl->remote_options = options.remote;
+    MOCAPDB_ASSIGN_OR_RETURN(auto remote, internal::RemoteFile::Open(path, options.remote));
+    MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadRemoteSnapshot(std::move(remote), nullptr));
+    impl->Adopt(std::move(snapshot));
+    return std::unique_ptr<Database>(new Database(std::move(impl)));
+  }
   if (options.read_only) {
     MOCAPDB_ASSIGN_OR_RETURN(impl->file, internal::File::Open(path, false, false));
   } else {
@@ -147,6 +163,18 @@ Status Database::RepairSuperblocks(const std::string& path, std::vector<std::str
 
 Status Database::Refresh() {
   if (!impl_->read_only) return Status::Ok();  // the writer's state is always the latest
+  if (impl_->remote) {
+    // A new version on the server (another validator) is opened afresh; the
+    // same one keeps the current state and its cached blocks. One round trip.
+    MOCAPDB_ASSIGN_OR_RETURN(auto remote,
+                             internal::RemoteFile::Open(impl_->path, impl_->remote_options));
+    const internal::RemoteFile* open = impl_->current()->map()->remote();
+    if (open != nullptr && open->validator() == remote->validator()) return Status::Ok();
+    MOCAPDB_ASSIGN_OR_RETURN(auto snapshot,
+                             internal::LoadRemoteSnapshot(std::move(remote), impl_->current()));
+    impl_->Adopt(std::move(snapshot));
+    return Status::Ok();
+  }
   auto named = internal::InodeOfPath(impl_->path);
   if (!named.ok()) return named.status();
   MOCAPDB_ASSIGN_OR_RETURN(uint64_t open_inode, impl_->file.Inode());

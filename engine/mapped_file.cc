@@ -31,6 +31,14 @@ Result<std::shared_ptr<const MappedFile>> MappedFile::Map(const File& file, uint
       new MappedFile(static_cast<const std::byte*>(address), reserve, inode));
 }
 
-MappedFile::~MappedFile() { ::munmap(const_cast<std::byte*>(data_), reserved_); }
+std::shared_ptr<const MappedFile> MappedFile::OverRemote(std::shared_ptr<RemoteFile> remote) {
+  auto map = std::shared_ptr<MappedFile>(new MappedFile(remote->data(), remote->length(), 0));
+  map->remote_ = std::move(remote);
+  return map;
+}
+
+MappedFile::~MappedFile() {
+  if (remote_ == nullptr) ::munmap(const_cast<std::byte*>(data_), reserved_);
+}
 
 }  // namespace mocapdb::internal

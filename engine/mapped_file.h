@@ -19,6 +19,7 @@
 #include <memory>
 
 #include "engine/file_io.h"
+#include "engine/remote_file.h"
 #include "mocapdb/status.h"
 
 namespace mocapdb::internal {
@@ -30,6 +31,8 @@ class MappedFile {
   // Maps `file` (of current size `file_size` > 0) reserving twice its size
   // (at least kMinReservedBytes), rounded up to a power of two.
   static Result<std::shared_ptr<const MappedFile>> Map(const File& file, uint64_t file_size);
+  // The region of a file read by URL (read-only; never grows).
+  static std::shared_ptr<const MappedFile> OverRemote(std::shared_ptr<RemoteFile> remote);
   ~MappedFile();
   MappedFile(const MappedFile&) = delete;
   MappedFile& operator=(const MappedFile&) = delete;
@@ -38,6 +41,13 @@ class MappedFile {
   // Bytes of address space reserved; only bytes below the file size may be read.
   uint64_t reserved() const { return reserved_; }
   uint64_t inode() const { return inode_; }
+  // The file read by URL behind the region, or null for a local file.
+  RemoteFile* remote() const { return remote_.get(); }
+  // Makes file bytes [offset, offset + length) readable: a no-op for a local
+  // file; for a URL, fetches what is absent (RemoteFile::Fetch).
+  Status Fetch(uint64_t offset, uint64_t length) const {
+    return remote_ == nullptr ? Status::Ok() : remote_->Fetch(offset, length);
+  }
 
  private:
   MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode)
@@ -45,6 +55,7 @@ class MappedFile {
   const std::byte* data_;
   uint64_t reserved_;
   uint64_t inode_;
+  std::shared_ptr<RemoteFile> remote_;  // owns the region when set
 };
 
 }  // namespace mocapdb::internal

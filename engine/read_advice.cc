@@ -130,4 +130,19 @@ void AdviseColdRead(const MotionAccess& motion, ReadScratch& scratch) {
   WillNeed(run.begin, run.end);
 }
 
+Status FetchPlannedRead(const MotionAccess& motion, ReadScratch& scratch, RemoteFile& remote) {
+  const ReadPlan& plan = scratch.plan;
+  const uint32_t p = motion.entry.block_frames;
+  std::vector<RemoteFile::Range> ranges;
+  for (uint32_t block = plan.frames.begin / p; block <= (plan.frames.end - 1) / p; ++block) {
+    for (const ColumnRead& read : plan.columns()) {
+      const ByteRange range = RangeOf(motion, plan, read, block);
+      if (range.begin == range.end) continue;
+      ranges.push_back({static_cast<uint64_t>(range.begin - remote.data()),
+                        static_cast<uint64_t>(range.end - range.begin)});
+    }
+  }
+  return remote.Fetch(ranges);
+}
+
 }  // namespace mocapdb::internal

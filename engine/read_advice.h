@@ -19,10 +19,16 @@
 
 #include "engine/motion_access.h"
 #include "engine/read_plan.h"
+#include "engine/remote_file.h"
 
 namespace mocapdb::internal {
 
 // REQUIRES: scratch.plan made by PlanRead for `motion`, not empty.
 void AdviseColdRead(const MotionAccess& motion, ReadScratch& scratch);
+
+// For a file read by URL: fetches every byte range of the plan that is not
+// cached, in one batch (spec/remote.md). REQUIRES as AdviseColdRead, and the
+// motion's extent head present (Find fetched it).
+Status FetchPlannedRead(const MotionAccess& motion, ReadScratch& scratch, RemoteFile& remote);
 
 }  // namespace mocapdb::internal

@@ -145,6 +145,7 @@ Status Snapshot::FindWith(std::string_view key, bool verify_entries, uint32_t* f
   if (sb_.entries.count == 0)
     return Status::NotFound(path_ + ": no motion '" + std::string(key) + "'");
   uint64_t hash = Checksum64(key.data(), key.size(), ChecksumSeed::kKey);
+  MOCAPDB_RETURN_IF_ERROR(FetchSlotsFor(hash));
   DirectoryProbe probe(base() + sb_.directory.offset, sb_.directory.count, hash);
   Status damaged;
   uint32_t index = 0;
@@ -154,6 +155,7 @@ Status Snapshot::FindWith(std::string_view key, bool verify_entries, uint32_t* f
                                    " of " + std::to_string(sb_.entries.count));
       continue;
     }
+    MOCAPDB_RETURN_IF_ERROR(FetchEntries(index, index + 1));
     // Only the two fields that tell a match are read before the entry is
     // known to be this key's (a probe may pass other keys' entries).
     const std::byte* mapped = base() + EntryFileOffset(index);
@@ -214,6 +216,7 @@ Result<std::shared_ptr<const Skeleton>> Snapshot::GetSkeleton(uint32_t id) const
   const ff::SkeletonDesc& desc = skeletons_[id];
   std::string where =
       path_ + ": offset " + std::to_string(desc.offset) + " (skeleton " + std::to_string(id) + ")";
+  MOCAPDB_RETURN_IF_ERROR(map_->Fetch(desc.offset, desc.length));
   std::span<const std::byte> blob = SkeletonBlob(id);
   if (Checksum64(blob.data(), blob.size(), ChecksumSeed::kSkeleton) != desc.checksum) {
     return Status::Corruption(where + ": checksum mismatch");
@@ -249,6 +252,7 @@ Status Snapshot::VerifySection(size_t index) const {
 }
 
 Result<std::span<const std::byte>> Snapshot::Section(std::string_view name) const {
+  MOCAPDB_RETURN_IF_ERROR(FetchSections());
   auto it = std::lower_bound(sections_.begin(), sections_.end(), name,
                              [&](const ff::SectionDesc& desc, std::string_view wanted) {
                                return SectionName(&desc - sections_.data()) < wanted;
@@ -270,6 +274,7 @@ Result<std::span<const std::byte>> Snapshot::Section(std::string_view name) cons
   }
   uint8_t state = section_state_[index].load();
   if (state == 0) {
+    MOCAPDB_RETURN_IF_ERROR(map_->Fetch(it->data_offset, it->data_length));
     MOCAPDB_RETURN_IF_ERROR(VerifySection(index));
   } else if (state == 2) {
     return Status::Corruption(path_ + ": offset " + std::to_string(it->data_offset) +

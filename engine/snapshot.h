@@ -106,6 +106,15 @@ class Snapshot : public SnapshotHolders {
   // Verifies the directory slots: every occupied slot's check and entry index.
   Status CheckDirectory(std::vector<std::string>* problems) const;
 
+  // For a file read by URL (engine/snapshot_fetch.cc; no-ops for a local
+  // file), fetched before they are read so that a failure is a Status:
+  // the first directory slots a lookup of `key_hash` probes; the entries
+  // [begin, end) and their extents' heads (whole extents when small); the
+  // section names.
+  Status FetchSlotsFor(uint64_t key_hash) const;
+  Status FetchEntries(uint32_t begin, uint32_t end) const;
+  Status FetchSections() const;
+
  private:
   Snapshot() = default;
   Status FindWith(std::string_view key, bool verify_entries, uint32_t* found) const;

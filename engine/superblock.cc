@@ -89,14 +89,15 @@ struct Slot {
 
 // Reads both slots once. Returns false with choice->error set on a read error
 // or an unsupported version.
-bool ReadSlots(const File& file, uint64_t file_size, Slot* slots, SuperblockChoice* choice) {
+bool ReadSlots(const SuperblockSource& source, uint64_t file_size, Slot* slots,
+               SuperblockChoice* choice) {
   for (uint64_t i = 0; i < ff::kSuperblockSlots; ++i) {
     uint64_t offset = i * ff::kSuperblockSlotSize;
-    std::string where = Where(file.path(), offset);
+    std::string where = Where(source.path, offset);
     Slot& slot = slots[i];
     slot = Slot{};
     ff::Superblock& sb = slot.sb;
-    auto got = file.ReadUpTo(offset, &sb, sizeof(sb));
+    auto got = source.read_up_to(offset, &sb, sizeof(sb));
     if (!got.ok()) {
       choice->error = got.status();
       return false;
@@ -157,6 +158,16 @@ bool CertainlyNotNewer(const Slot& slot, uint64_t offset, const ff::Superblock& 
 }  // namespace
 
 SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size) {
+  SuperblockSource source{
+      file.path(),
+      [&file](uint64_t offset, void* buffer, size_t length) {
+        return file.ReadUpTo(offset, buffer, length);
+      },
+      [&file] { return file.Size(); }};
+  return ChooseSuperblock(source, file_size);
+}
+
+SuperblockChoice ChooseSuperblock(const SuperblockSource& source, uint64_t file_size) {
   SuperblockChoice choice;
   Slot slots[ff::kSuperblockSlots];
   // A reader may read a slot while the writer's 4096-byte pwrite of it is
@@ -164,7 +175,7 @@ SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size) {
   // moment. Damage that stays over a few reads is damage.
   constexpr int kReads = 3;
   for (int read = 0; read < kReads; ++read) {
-    if (!ReadSlots(file, file_size, slots, &choice)) return choice;
+    if (!ReadSlots(source, file_size, slots, &choice)) return choice;
     bool damaged = false;
     for (const Slot& slot : slots) damaged |= slot.written && !slot.valid;
     if (!damaged) break;
@@ -173,11 +184,11 @@ SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size) {
   // The caller's size may predate these reads: a writer committing in between
   // makes a sound superblock look truncated. Every state a slot read here can
   // name was written before that slot, so the size taken now covers it.
-  if (auto now = file.Size(); now.ok() && *now > file_size) file_size = *now;
+  if (auto now = source.size(); now.ok() && *now > file_size) file_size = *now;
   for (uint64_t i = 0; i < ff::kSuperblockSlots; ++i) {
     if (!slots[i].valid) continue;
     slots[i].usable =
-        ValidateSuperblock(slots[i].sb, file_size, file.path(), i * ff::kSuperblockSlotSize);
+        ValidateSuperblock(slots[i].sb, file_size, source.path, i * ff::kSuperblockSlotSize);
   }
   const Slot* best = nullptr;
   for (const Slot& slot : slots) {
@@ -193,7 +204,7 @@ SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size) {
       std::string reason = slot.valid ? std::string(slot.usable.message())
                            : slot.written
                                ? slot.damage
-                               : Where(file.path(), i * ff::kSuperblockSlotSize) +
+                               : Where(source.path, i * ff::kSuperblockSlotSize) +
                                      (slot.damage.empty() ? "never written" : slot.damage);
       if (!message.empty()) message += "; ";
       message += reason;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,14 @@ struct SuperblockChoice {
 // checksum, version, bounds of file_end and of the table references); the
 // caller verifies the tables it needs.
 SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size);
+
+// Where the slots are read from: a local file, or the fetched head of a file read by URL.
+struct SuperblockSource {
+  std::string path;
+  std::function<Result<size_t>(uint64_t offset, void* buffer, size_t length)> read_up_to;
+  std::function<Result<uint64_t>()> size;
+};
+SuperblockChoice ChooseSuperblock(const SuperblockSource& source, uint64_t file_size);
 
 // Checks one decoded superblock against the file size; the error names `slot_offset`.
 Status ValidateSuperblock(const file_format::Superblock& sb, uint64_t file_size,

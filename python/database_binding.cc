@@ -24,7 +24,11 @@ struct PyDatabase {
 
 PyDatabase OpenDatabase(const std::filesystem::path& path, bool writable) {
   std::error_code error;
-  if (!writable && !std::filesystem::exists(path, error)) throw MissingFileError(path.string());
+  // A URL is read by HTTP (spec/remote.md): Database::Open says whether it is there.
+  const bool url = path.string().starts_with("http://") || path.string().starts_with("https://");
+  if (!writable && !url && !std::filesystem::exists(path, error)) {
+    throw MissingFileError(path.string());
+  }
   OpenOptions options;
   options.read_only = !writable;
   options.create_if_missing = writable;

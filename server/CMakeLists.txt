@@ -35,7 +35,7 @@ add_custom_command(OUTPUT ${assets_cc}
 
 add_library(mocapdb_server STATIC catalog.cc connection_registry.cc export_routes.cc host_check.cc
             http_server.cc match_grouping.cc match_routes.cc motion_routes.cc own_segment_filter.cc
-            query_routes.cc route_workers.cc
+            query_routes.cc raw_file_route.cc route_workers.cc
             result_routes.cc routes.cc url.cc ${assets_cc})
 mocapdb_warnings(mocapdb_server)
 target_include_directories(mocapdb_server PUBLIC ${PROJECT_SOURCE_DIR})

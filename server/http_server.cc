@@ -8,6 +8,7 @@
 #include "server/beast.h"
 #include "server/connection_registry.h"
 #include "server/host_check.h"
+#include "server/raw_file_route.h"
 #include "server/route_handlers.h"
 #include "server/route_workers.h"
 #include "server/routes.h"
@@ -143,6 +144,16 @@ class Session : public std::enable_shared_from_this<Session>,
     const unsigned version = request.version();
     const bool keep_alive = request.keep_alive();
     const bool head = request.method() == http::verb::head;
+    if (IsRawFileTarget(target)) {
+      const auto header = [&request](http::field field) {
+        const auto found = request.find(field);
+        return found == request.end() ? std::string()
+                                      : std::string(found->value().data(), found->value().size());
+      };
+      return Write(RawFileRoute(*server_->catalog, method, target, header(http::field::range),
+                                header(http::field::if_match)),
+                   version, keep_alive, head);
+    }
     if (!RunsOnWorker(target)) {
       return Write(Route(*server_->catalog, server_->limits, method, target), version, keep_alive,
                    head);

@@ -78,6 +78,11 @@ mocapdb_test_dir(generated_corpus mocapdb_generated_corpus)
 mocapdb_test_dir(cli mocapdb mocapdb_generated_corpus)
 mocapdb_test_dir(reliability mocapdb mocapdb_database_test_support)
 mocapdb_test_dir(server mocapdb_server mocapdb_generated_corpus)
+# Reading by URL from nginx and a fault-injecting proxy on loopback (spec/remote.md).
+mocapdb_test_dir(remote mocapdb_engine)
+if(TARGET remote_tests)
+  target_link_libraries(remote_tests PRIVATE CURL::libcurl)
+endif()
 mocapdb_test_dir(interchange mocapdb mocapdb_generated_corpus)
 if(TARGET interchange_tests)
   # The validator script and .tools/ are found from the source tree.

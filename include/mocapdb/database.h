@@ -61,9 +61,33 @@ namespace mocapdb {
 struct SampleOptions;  // sample.h
 class Sampler;         // sample.h
 
+// Reading a database by URL (spec/remote.md). Database::Open takes an
+// http:// or https:// URL wherever it takes a path, read-only.
+struct RemoteOptions {
+  // Bytes of fetched 64 KiB blocks kept; beyond it the oldest fetched are
+  // dropped (and fetched again when touched).
+  uint64_t cache_bytes = uint64_t{256} << 20;
+  // Attempts after the first for a connection error, timeout, 5xx answer or
+  // short body, waiting 50 ms, 100 ms, 200 ms ... between them.
+  uint32_t retries = 4;
+  // The most one batch of requests (its retries included) may take.
+  uint32_t deadline_ms = 30'000;
+  // The most connecting may take.
+  uint32_t connect_timeout_ms = 5'000;
+};
+
 struct OpenOptions {
   bool read_only = true;
   bool create_if_missing = false;  // only with read_only = false
+  RemoteOptions remote = {};       // for a URL
+};
+
+// What reading by URL has cost so far (all zero for a local file).
+struct RemoteReadStats {
+  uint64_t requests = 0;     // HTTP requests sent, retries included
+  uint64_t bytes = 0;        // body bytes received
+  uint64_t round_trips = 0;  // batches waited on (a batch's requests go together)
+  uint64_t retries = 0;      // requests sent again after a transient failure
 };
 
 struct DatabaseStats {
@@ -121,6 +145,9 @@ class Database {
   // how many damaged ones there are besides).
   std::vector<std::string> Keys() const;
   DatabaseStats Stats() const;
+  // The requests, bytes and round trips reading by URL has made (since Open;
+  // a Refresh onto a new version of the file starts counting again).
+  RemoteReadStats RemoteStats() const;
   // Empty when the state read is the newest the file holds. Otherwise this
   // read-only Database shows an older state than the file may hold (a
   // rollback): one line per superblock slot that held, or may have held, a
