@@ -52,8 +52,8 @@ void MakeScaleDatabase(uint32_t motions) {
   if (!db.ok()) std::abort();
   auto skeleton = synth::SkeletonWithJoints(kJoints);
   for (uint32_t i = 0; i < motions; ++i) {
-    if (!(*db)->Put(Numbered("s", i), synth::GenerateMotion(skeleton, kFrames, 700000 + i),
-                    Layout{})
+    if (!(*db)
+             ->Put(Numbered("s", i), synth::GenerateMotion(skeleton, kFrames, 700000 + i), Layout{})
              .ok()) {
       std::abort();
     }
@@ -221,8 +221,7 @@ void Register() {
     for (const auto& [operation, name] : operations) {
       for (uint32_t motions : kMotionCounts) {
         benchmark::RegisterBenchmark(
-            ("remote/" + std::string(name) + "/motions:" + std::to_string(motions) + delay)
-                .c_str(),
+            ("remote/" + std::string(name) + "/motions:" + std::to_string(motions) + delay).c_str(),
             BM_Remote, operation, motions, d)
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond);

@@ -13,8 +13,8 @@ section it followed.
 
 import os
 
-from reporting import (figures, imports, others, overview, pose_search, sampling, scale, table1,
-                       targets)
+from reporting import (figures, imports, others, overview, pose_search, remote, sampling, scale,
+                       table1, targets)
 from reporting.merge import with_hand_written
 from reporting.paths import REPORT, RESULTS
 from reporting.results import load_results
@@ -38,6 +38,7 @@ def sections(runs, contexts):
         imports.import_breakdown_section(runs),
         scale.scale_section(runs, contexts),
         sampling.sampling_section(runs),
+        remote.remote_section(runs, contexts),
         others.others_section(runs),
         others.skipped_section(runs),
         others.python_section(),

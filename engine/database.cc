@@ -55,9 +55,10 @@ Status ForEachMotionIn(const internal::Snapshot* snapshot, const std::string& pa
   constexpr uint32_t kFetchStretch = 1024;
   for (uint64_t i = 0; i < snapshot->motion_count(); ++i) {
     if (i % kFetchStretch == 0) {
-      const uint32_t end = static_cast<uint32_t>(
-          std::min<uint64_t>(snapshot->motion_count(), i + kFetchStretch));
-      MOCAPDB_RETURN_IF_ERROR(snapshot->FetchEntries(static_cast<uint32_t>(i), end));
+      const uint32_t end =
+          static_cast<uint32_t>(std::min<uint64_t>(snapshot->motion_count(), i + kFetchStretch));
+      MOCAPDB_RETURN_IF_ERROR(
+          snapshot->FetchEntries(static_cast<uint32_t>(i), end, /*whole_small_extents=*/false));
     }
     auto access = snapshot->ReaderAccess(static_cast<uint32_t>(i));
     if (access.ok()) {

@@ -112,7 +112,8 @@ Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
     impl->remote = true;
     impl->remote_options = options.remote;
     MOCAPDB_ASSIGN_OR_RETURN(auto remote, internal::RemoteFile::Open(path, options.remote));
-    MOCAPDB_ASSIGN_OR_RETURN(auto snapshot, internal::LoadRemoteSnapshot(std::move(remote), nullptr));
+    MOCAPDB_ASSIGN_OR_RETURN(auto snapshot,
+                             internal::LoadRemoteSnapshot(std::move(remote), nullptr));
     impl->Adopt(std::move(snapshot));
     return std::unique_ptr<Database>(new Database(std::move(impl)));
   }

@@ -95,8 +95,7 @@ struct HttpRangeClient::Attempt {
       a.has_range = dash != std::string_view::npos && slash != std::string_view::npos &&
                     dash < slash && ParseNumber(value.substr(0, dash), &a.range_first) &&
                     ParseNumber(value.substr(dash + 1, slash - dash - 1), &a.range_last) &&
-                    ParseNumber(value.substr(slash + 1), &a.total) &&
-                    a.range_first <= a.range_last;
+                    ParseNumber(value.substr(slash + 1), &a.total) && a.range_first <= a.range_last;
     }
     return size * count;
   }
@@ -138,8 +137,7 @@ RemoteReadStats HttpRangeClient::stats() const {
 
 std::string HttpRangeClient::Where(const RangeTransfer& t) const {
   if (t.suffix && t.body.empty()) return url_ + ": the last " + std::to_string(t.length) + " bytes";
-  return url_ + ": bytes " + std::to_string(t.first) + "-" +
-         std::to_string(t.first + t.length - 1);
+  return url_ + ": bytes " + std::to_string(t.first) + "-" + std::to_string(t.first + t.length - 1);
 }
 
 Status HttpRangeClient::Fetch(std::span<RangeTransfer> transfers) {
@@ -200,8 +198,8 @@ Status HttpRangeClient::RunOnce(std::span<RangeTransfer*> pending, std::vector<A
     if (pinned_ && !validator_.etag.empty()) {
       a.headers = curl_slist_append(a.headers, ("If-Match: " + validator_.etag).c_str());
     } else if (pinned_ && !validator_.last_modified.empty()) {
-      a.headers = curl_slist_append(
-          a.headers, ("If-Unmodified-Since: " + validator_.last_modified).c_str());
+      a.headers = curl_slist_append(a.headers,
+                                    ("If-Unmodified-Since: " + validator_.last_modified).c_str());
     }
     // A CDN or proxy must not transform the bytes (a gzip body has other offsets).
     a.headers = curl_slist_append(a.headers, "Accept-Encoding: identity");
@@ -304,8 +302,9 @@ Status HttpRangeClient::Check(RangeTransfer& t, Attempt& a) {
   if (a.code != CURLE_OK || t.body.size() != t.length) {
     return Status::IOError(where + ": short body, " + std::to_string(t.body.size()) + " of " +
                            std::to_string(t.length) + " bytes" +
-                           (a.code != CURLE_OK ? std::string(" (") + curl_easy_strerror(a.code) + ")"
-                                               : std::string()));
+                           (a.code != CURLE_OK
+                                ? std::string(" (") + curl_easy_strerror(a.code) + ")"
+                                : std::string()));
   }
   return Status::Ok();
 }

@@ -70,8 +70,8 @@ Result<std::shared_ptr<RemoteFile>> RemoteFile::Open(const std::string& url,
       const uint64_t end = std::min(begin + kBlockBytes, length);
       if (end > part.first + part.length) break;
       if (file->blocks_[block] == BlockState::kPresent) continue;
-      file->Install(block, std::span<const std::byte>(part.body).subspan(begin - part.first,
-                                                                        end - begin));
+      file->Install(block,
+                    std::span<const std::byte>(part.body).subspan(begin - part.first, end - begin));
     }
   }
   return file;
@@ -79,8 +79,8 @@ Result<std::shared_ptr<RemoteFile>> RemoteFile::Open(const std::string& url,
 
 Status RemoteFile::MapRegion() {
   region_bytes_ = (length() + kBlockBytes - 1) / kBlockBytes * kBlockBytes;
-  void* address = ::mmap(nullptr, region_bytes_, PROT_READ,
-                         MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  void* address =
+      ::mmap(nullptr, region_bytes_, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
   if (address == MAP_FAILED) {
     return Status::IOError(url() + ": reserving " + std::to_string(region_bytes_) +
                            " bytes: " + std::strerror(errno));
@@ -92,8 +92,8 @@ Status RemoteFile::MapRegion() {
   blocks_.assign(region_bytes_ / kBlockBytes, BlockState::kAbsent);
   uffd_ = OpenUserfaultfd();
   if (uffd_ < 0) {
-    return Status::NotSupported(url() + ": reading by URL needs userfaultfd(2): " +
-                                std::strerror(errno));
+    return Status::NotSupported(url() +
+                                ": reading by URL needs userfaultfd(2): " + std::strerror(errno));
   }
   uffdio_api api{};
   api.api = UFFD_API;
@@ -102,8 +102,8 @@ Status RemoteFile::MapRegion() {
   reg.range.len = region_bytes_;
   reg.mode = UFFDIO_REGISTER_MODE_MISSING;
   if (::ioctl(uffd_, UFFDIO_API, &api) != 0 || ::ioctl(uffd_, UFFDIO_REGISTER, &reg) != 0) {
-    return Status::NotSupported(url() + ": registering the region with userfaultfd: " +
-                                std::strerror(errno));
+    return Status::NotSupported(
+        url() + ": registering the region with userfaultfd: " + std::strerror(errno));
   }
   stop_fd_ = ::eventfd(0, EFD_CLOEXEC);
   if (stop_fd_ < 0) return Status::IOError(url() + ": eventfd: " + std::strerror(errno));
@@ -161,9 +161,8 @@ Status RemoteFile::FetchBlocks(const std::vector<uint64_t>& blocks) {
       }
       for (const RangeTransfer& t : transfers) {
         for (uint64_t at = 0; at < t.length; at += kBlockBytes) {
-          Install((t.first + at) / kBlockBytes,
-                  std::span<const std::byte>(t.body).subspan(
-                      at, std::min(kBlockBytes, t.length - at)));
+          Install((t.first + at) / kBlockBytes, std::span<const std::byte>(t.body).subspan(
+                                                    at, std::min(kBlockBytes, t.length - at)));
         }
       }
       EvictOverBudget(blocks);

@@ -155,7 +155,7 @@ Status Snapshot::FindWith(std::string_view key, bool verify_entries, uint32_t* f
                                    " of " + std::to_string(sb_.entries.count));
       continue;
     }
-    MOCAPDB_RETURN_IF_ERROR(FetchEntries(index, index + 1));
+    MOCAPDB_RETURN_IF_ERROR(FetchEntries(index, index + 1, /*whole_small_extents=*/true));
     // Only the two fields that tell a match are read before the entry is
     // known to be this key's (a probe may pass other keys' entries).
     const std::byte* mapped = base() + EntryFileOffset(index);

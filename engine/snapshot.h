@@ -109,10 +109,11 @@ class Snapshot : public SnapshotHolders {
   // For a file read by URL (engine/snapshot_fetch.cc; no-ops for a local
   // file), fetched before they are read so that a failure is a Status:
   // the first directory slots a lookup of `key_hash` probes; the entries
-  // [begin, end) and their extents' heads (whole extents when small); the
-  // section names.
+  // [begin, end) and their extents' heads (key, constants, fragment table;
+  // with whole_small_extents, the whole extent of a motion of up to 512 KiB,
+  // for a lookup that a Get is likely to follow); the section names.
   Status FetchSlotsFor(uint64_t key_hash) const;
-  Status FetchEntries(uint32_t begin, uint32_t end) const;
+  Status FetchEntries(uint32_t begin, uint32_t end, bool whole_small_extents) const;
   Status FetchSections() const;
 
  private:

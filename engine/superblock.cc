@@ -158,12 +158,11 @@ bool CertainlyNotNewer(const Slot& slot, uint64_t offset, const ff::Superblock& 
 }  // namespace
 
 SuperblockChoice ChooseSuperblock(const File& file, uint64_t file_size) {
-  SuperblockSource source{
-      file.path(),
-      [&file](uint64_t offset, void* buffer, size_t length) {
-        return file.ReadUpTo(offset, buffer, length);
-      },
-      [&file] { return file.Size(); }};
+  SuperblockSource source{file.path(),
+                          [&file](uint64_t offset, void* buffer, size_t length) {
+                            return file.ReadUpTo(offset, buffer, length);
+                          },
+                          [&file] { return file.Size(); }};
   return ChooseSuperblock(source, file_size);
 }
 

@@ -99,12 +99,20 @@ TEST_F(CommandsOverHttp, Get) {
 
 TEST_F(CommandsOverHttp, ExportWritesTheSameFiles) {
   for (const char* extension : {".bvh", ".glb", ".npz", ".csv"}) {
+    // A BVH keeps the source's units; the others are told them.
+    const std::vector<std::string> unit = std::string(extension) == ".bvh"
+                                              ? std::vector<std::string>{}
+                                              : std::vector<std::string>{"--unit", "cm"};
     const fs::path from_file = *dir_ / (std::string("file") + extension);
     const fs::path from_url = *dir_ / (std::string("url") + extension);
-    CommandResult a = RunMocapdb({"export", (*dir_ / "served/db.mocapdb").string(), "synth_0002",
-                                  from_file.string(), "--force"});
-    CommandResult b = RunMocapdb(
-        {"export", nginx_->UrlOf("db.mocapdb"), "synth_0002", from_url.string(), "--force"});
+    std::vector<std::string> local = {"export", (*dir_ / "served/db.mocapdb").string(),
+                                      "synth_0002", from_file.string(), "--force"};
+    std::vector<std::string> remote = {"export", nginx_->UrlOf("db.mocapdb"), "synth_0002",
+                                       from_url.string(), "--force"};
+    local.insert(local.end(), unit.begin(), unit.end());
+    remote.insert(remote.end(), unit.begin(), unit.end());
+    CommandResult a = RunMocapdb(local);
+    CommandResult b = RunMocapdb(remote);
     ASSERT_EQ(a.exit_code, 0) << a.err;
     ASSERT_EQ(b.exit_code, 0) << b.err;
     EXPECT_EQ(ReadFileOrDie(from_url), ReadFileOrDie(from_file)) << extension;

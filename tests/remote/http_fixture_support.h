@@ -3,11 +3,12 @@
 // test-owned proxy in front of it that adds latency and injects faults.
 #pragma once
 
+#include <sys/types.h>
+
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <string>
-#include <sys/types.h>
 #include <thread>
 
 namespace mocapdb::testing {

@@ -152,9 +152,10 @@ struct FaultCase {
 };
 
 class RemoteFaults : public RemoteRead, public ::testing::WithParamInterface<FaultCase> {};
+// The faults that may pass (a server ignoring Range does so for good: not retried).
+class PassingRemoteFaults : public RemoteFaults {};
 
-TEST_P(RemoteFaults, AFaultThatPassesIsRetriedAndTheAnswerIsCorrect) {
-  if (GetParam().fault == Fault::kIgnoreRange) GTEST_SKIP() << "not retried: see the next test";
+TEST_P(PassingRemoteFaults, AreRetriedAndTheAnswerIsCorrect) {
   FaultProxy proxy(nginx_->port(), 0);
   auto local = OpenOrDie(Served("small.mocapdb"));
   proxy.Inject(GetParam().fault, 1);
@@ -165,7 +166,7 @@ TEST_P(RemoteFaults, AFaultThatPassesIsRetriedAndTheAnswerIsCorrect) {
   ExpectSameMotions(*local, *remote);
 }
 
-TEST_P(RemoteFaults, AFaultThatLastsIsAClearErrorNamingTheUrlAndTheBytes) {
+TEST_P(RemoteFaults, ThatLastAreAClearErrorNamingTheUrlAndTheBytes) {
   FaultProxy proxy(nginx_->port(), 0);
   const std::string url = proxy.UrlOf("small.mocapdb");
   auto remote = OpenOrDie(url, QuickRetries());  // opened before the fault
@@ -184,13 +185,22 @@ TEST_P(RemoteFaults, AFaultThatLastsIsAClearErrorNamingTheUrlAndTheBytes) {
   EXPECT_NE(message.find(GetParam().message), std::string::npos) << message;
 }
 
+std::string FaultName(const ::testing::TestParamInfo<FaultCase>& info) { return info.param.name; }
+
+INSTANTIATE_TEST_SUITE_P(
+    Faults, PassingRemoteFaults,
+    ::testing::Values(FaultCase{Fault::kServerError, "ServerError", "HTTP 500"},
+                      FaultCase{Fault::kShortBody, "ShortBody", "short body"},
+                      FaultCase{Fault::kStopMidRead, "StopMidRead", "short body"}),
+    FaultName);
+
 INSTANTIATE_TEST_SUITE_P(
     Faults, RemoteFaults,
     ::testing::Values(FaultCase{Fault::kServerError, "ServerError", "HTTP 500"},
                       FaultCase{Fault::kIgnoreRange, "IgnoreRange", "ignored the Range header"},
                       FaultCase{Fault::kShortBody, "ShortBody", "short body"},
                       FaultCase{Fault::kStopMidRead, "StopMidRead", "short body"}),
-    [](const ::testing::TestParamInfo<FaultCase>& info) { return info.param.name; });
+    FaultName);
 
 TEST_F(RemoteRead, AFileReplacedOnTheServerIsDetectedAndRefreshOpensIt) {
   const fs::path served = Served("replaced.mocapdb");

@@ -39,9 +39,9 @@ void ExpectSameMotions(const Database& local, const Database& remote) {
     EXPECT_EQ(a->skeleton->joint_count(), b->skeleton->joint_count()) << key;
     ASSERT_EQ(a->rotations.size(), b->rotations.size()) << key;
     ASSERT_EQ(a->translations.size(), b->translations.size()) << key;
-    EXPECT_EQ(std::memcmp(a->rotations.data(), b->rotations.data(),
-                          a->rotations.size() * sizeof(Quat)),
-              0)
+    EXPECT_EQ(
+        std::memcmp(a->rotations.data(), b->rotations.data(), a->rotations.size() * sizeof(Quat)),
+        0)
         << key;
     EXPECT_EQ(std::memcmp(a->translations.data(), b->translations.data(),
                           a->translations.size() * sizeof(Vec3)),

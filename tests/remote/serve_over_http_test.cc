@@ -121,9 +121,9 @@ TEST_F(ServeOverHttp, ServingADatabaseByUrlAnswersAsServingTheFile) {
   ServeProcess from_url(nginx.UrlOf("db.mocapdb"));
   ASSERT_FALSE(from_file.base().empty());
   ASSERT_FALSE(from_url.base().empty());
-  for (const char* route : {"/api/motions", "/api/skeleton?key=synth_0002",
-                            "/api/frames?key=synth_0003&start=5&end=40",
-                            "/api/query?q=ForwardD", "/api/phases?key=synth_0001"}) {
+  for (const char* route :
+       {"/api/motions", "/api/skeleton?key=synth_0002", "/api/frames?key=synth_0003&start=5&end=40",
+        "/api/query?q=ForwardD", "/api/phases?key=synth_0001"}) {
     long a = 0;
     long b = 0;
     const std::string expected = Get(from_file.base() + route, &a);
