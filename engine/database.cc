@@ -146,8 +146,7 @@ std::vector<std::string> Database::RejectedNewerState() const {
 }
 
 RemoteReadStats Database::RemoteStats() const {
-  const internal::RemoteFile* remote = impl_->current()->map()->remote();
-  return remote == nullptr ? RemoteReadStats{} : remote->stats();
+  return impl_->remote_counters == nullptr ? RemoteReadStats{} : impl_->remote_counters->Read();
 }
 
 DatabaseStats Database::Stats() const {

@@ -76,6 +76,7 @@ struct Database::Impl {
   bool read_only = true;
   bool remote = false;  // path is a URL (spec/remote.md); `file` stays closed
   RemoteOptions remote_options;
+  std::shared_ptr<internal::RemoteCounters> remote_counters;  // for a URL
   internal::File file;
   internal::SnapshotPin current_state;          // never empty once opened
   std::unique_ptr<internal::WriteBatch> batch;  // writers only

@@ -111,7 +111,9 @@ Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
     }
     impl->remote = true;
     impl->remote_options = options.remote;
-    MOCAPDB_ASSIGN_OR_RETURN(auto remote, internal::RemoteFile::Open(path, options.remote));
+    impl->remote_counters = std::make_shared<internal::RemoteCounters>();
+    MOCAPDB_ASSIGN_OR_RETURN(
+        auto remote, internal::RemoteFile::Open(path, options.remote, impl->remote_counters));
     MOCAPDB_ASSIGN_OR_RETURN(auto snapshot,
                              internal::LoadRemoteSnapshot(std::move(remote), nullptr));
     impl->Adopt(std::move(snapshot));
@@ -167,8 +169,9 @@ Status Database::Refresh() {
   if (impl_->remote) {
     // A new version on the server (another validator) is opened afresh; the
     // same one keeps the current state and its cached blocks. One round trip.
-    MOCAPDB_ASSIGN_OR_RETURN(auto remote,
-                             internal::RemoteFile::Open(impl_->path, impl_->remote_options));
+    MOCAPDB_ASSIGN_OR_RETURN(
+        auto remote,
+        internal::RemoteFile::Open(impl_->path, impl_->remote_options, impl_->remote_counters));
     const internal::RemoteFile* open = impl_->current()->map()->remote();
     if (open != nullptr && open->validator() == remote->validator()) return Status::Ok();
     MOCAPDB_ASSIGN_OR_RETURN(auto snapshot,

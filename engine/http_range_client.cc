@@ -119,8 +119,9 @@ struct HttpRangeClient::Attempt {
   }
 };
 
-HttpRangeClient::HttpRangeClient(std::string url, const RemoteOptions& options)
-    : url_(std::move(url)), options_(options) {
+HttpRangeClient::HttpRangeClient(std::string url, const RemoteOptions& options,
+                                 std::shared_ptr<RemoteCounters> counters)
+    : url_(std::move(url)), options_(options), counters_(std::move(counters)) {
   GlobalInitOnce();
   multi_ = curl_multi_init();
   curl_multi_setopt(multi_, CURLMOPT_MAX_HOST_CONNECTIONS, 8L);
@@ -129,10 +130,6 @@ HttpRangeClient::HttpRangeClient(std::string url, const RemoteOptions& options)
 HttpRangeClient::~HttpRangeClient() {
   for (void* easy : idle_easy_) curl_easy_cleanup(easy);
   curl_multi_cleanup(multi_);
-}
-
-RemoteReadStats HttpRangeClient::stats() const {
-  return RemoteReadStats{requests_.load(), bytes_.load(), round_trips_.load(), retries_.load()};
 }
 
 std::string HttpRangeClient::Where(const RangeTransfer& t) const {
@@ -147,7 +144,7 @@ Status HttpRangeClient::Fetch(std::span<RangeTransfer> transfers) {
   for (RangeTransfer& t : transfers) {
     if (t.length > 0) pending.push_back(&t);
   }
-  round_trips_.fetch_add(1);
+  counters_->round_trips.fetch_add(1);
   Status last;
   for (uint32_t attempt = 0; !pending.empty(); ++attempt) {
     std::vector<Attempt> attempts;
@@ -168,7 +165,7 @@ Status HttpRangeClient::Fetch(std::span<RangeTransfer> transfers) {
       return Status::IOError(std::string(last.message()) + " (gave up after " +
                              std::to_string(attempt + 1) + " attempts)");
     }
-    retries_.fetch_add(pending.size());
+    counters_->retries.fetch_add(pending.size());
     std::this_thread::sleep_for(std::chrono::milliseconds(backoff));
   }
   return Status::Ok();
@@ -220,7 +217,7 @@ Status HttpRangeClient::RunOnce(std::span<RangeTransfer*> pending, std::vector<A
     curl_easy_setopt(a.easy, CURLOPT_PRIVATE, &a);
     curl_multi_add_handle(multi_, a.easy);
   }
-  requests_.fetch_add(pending.size());
+  counters_->requests.fetch_add(pending.size());
   int running = 0;
   do {
     CURLMcode mc = curl_multi_perform(multi_, &running);
@@ -243,7 +240,7 @@ Status HttpRangeClient::RunOnce(std::span<RangeTransfer*> pending, std::vector<A
     curl_slist_free_all(a.headers);
     a.headers = nullptr;
     idle_easy_.push_back(a.easy);
-    bytes_.fetch_add(a.transfer->body.size());
+    counters_->bytes.fetch_add(a.transfer->body.size());
   }
   return Status::Ok();
 }

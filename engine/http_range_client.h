@@ -16,6 +16,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <span>
 #include <string>
@@ -45,9 +46,22 @@ struct RangeTransfer {
   std::vector<std::byte> body;  // the answer's bytes, `length` of them on success
 };
 
+// What reading by URL has cost, counted across every client of one Database
+// (its opens and Refreshes). Thread-safe.
+struct RemoteCounters {
+  std::atomic<uint64_t> requests{0};
+  std::atomic<uint64_t> bytes{0};
+  std::atomic<uint64_t> round_trips{0};
+  std::atomic<uint64_t> retries{0};
+  RemoteReadStats Read() const {
+    return RemoteReadStats{requests.load(), bytes.load(), round_trips.load(), retries.load()};
+  }
+};
+
 class HttpRangeClient {
  public:
-  HttpRangeClient(std::string url, const RemoteOptions& options);
+  HttpRangeClient(std::string url, const RemoteOptions& options,
+                  std::shared_ptr<RemoteCounters> counters);
   ~HttpRangeClient();
   HttpRangeClient(const HttpRangeClient&) = delete;
   HttpRangeClient& operator=(const HttpRangeClient&) = delete;
@@ -63,8 +77,6 @@ class HttpRangeClient {
   // to the file's length.
   Status Fetch(std::span<RangeTransfer> transfers);
 
-  RemoteReadStats stats() const;
-
  private:
   struct Attempt;
   Status RunOnce(std::span<RangeTransfer*> pending, std::vector<Attempt>& attempts,
@@ -79,10 +91,7 @@ class HttpRangeClient {
   std::vector<void*> idle_easy_;
   HttpValidator validator_;
   bool pinned_ = false;
-  std::atomic<uint64_t> requests_{0};
-  std::atomic<uint64_t> bytes_{0};
-  std::atomic<uint64_t> round_trips_{0};
-  std::atomic<uint64_t> retries_{0};
+  std::shared_ptr<RemoteCounters> counters_;
 };
 
 // Whether `path` names a database by URL (http:// or https://).

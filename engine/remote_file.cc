@@ -33,8 +33,9 @@ int OpenUserfaultfd() {
 
 }  // namespace
 
-RemoteFile::RemoteFile(std::string url, const RemoteOptions& options)
-    : client_(std::move(url), options), options_(options) {}
+RemoteFile::RemoteFile(std::string url, const RemoteOptions& options,
+                       std::shared_ptr<RemoteCounters> counters)
+    : client_(std::move(url), options, std::move(counters)), options_(options) {}
 
 RemoteFile::~RemoteFile() {
   if (fault_thread_.joinable()) {
@@ -48,8 +49,9 @@ RemoteFile::~RemoteFile() {
 }
 
 Result<std::shared_ptr<RemoteFile>> RemoteFile::Open(const std::string& url,
-                                                     const RemoteOptions& options) {
-  std::shared_ptr<RemoteFile> file(new RemoteFile(url, options));
+                                                     const RemoteOptions& options,
+                                                     std::shared_ptr<RemoteCounters> counters) {
+  std::shared_ptr<RemoteFile> file(new RemoteFile(url, options, std::move(counters)));
   RangeTransfer opening[2];
   opening[0].first = 0;
   opening[0].length = kOpenHeadBytes;

@@ -47,9 +47,10 @@ class RemoteFile {
   static constexpr uint64_t kOpenTailBytes = uint64_t{4} * kBlockBytes;
 
   // Opens `url`: one round trip (the head and the tail in parallel), which
-  // pins the file's validator and length.
+  // pins the file's validator and length. Its requests count in `counters`.
   static Result<std::shared_ptr<RemoteFile>> Open(const std::string& url,
-                                                  const RemoteOptions& options);
+                                                  const RemoteOptions& options,
+                                                  std::shared_ptr<RemoteCounters> counters);
   ~RemoteFile();
   RemoteFile(const RemoteFile&) = delete;
   RemoteFile& operator=(const RemoteFile&) = delete;
@@ -72,10 +73,9 @@ class RemoteFile {
     return Fetch(std::span<const Range>(&range, 1));
   }
 
-  RemoteReadStats stats() const { return client_.stats(); }
-
  private:
-  RemoteFile(std::string url, const RemoteOptions& options);
+  RemoteFile(std::string url, const RemoteOptions& options,
+             std::shared_ptr<RemoteCounters> counters);
   Status MapRegion();
   // Fetches the absent blocks among `blocks` (sorted, unique) and installs them.
   Status FetchBlocks(const std::vector<uint64_t>& blocks);

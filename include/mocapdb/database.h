@@ -145,8 +145,8 @@ class Database {
   // how many damaged ones there are besides).
   std::vector<std::string> Keys() const;
   DatabaseStats Stats() const;
-  // The requests, bytes and round trips reading by URL has made (since Open;
-  // a Refresh onto a new version of the file starts counting again).
+  // The requests, bytes and round trips reading by URL has made since Open
+  // (its Refreshes included; all zero for a local file).
   RemoteReadStats RemoteStats() const;
   // Empty when the state read is the newest the file holds. Otherwise this
   // read-only Database shows an older state than the file may hold (a

@@ -91,6 +91,21 @@ TEST_F(RemoteRead, ASecondReadOfTheSameBytesMakesNoRequest) {
   EXPECT_EQ(remote->RemoteStats().requests, before.requests);
 }
 
+TEST_F(RemoteRead, RefreshOfAnUnchangedFileIsOneRoundTripAndKeepsWhatWasFetched) {
+  auto remote = OpenOrDie(nginx_->UrlOf("large.mocapdb"));
+  ASSERT_NE(remote, nullptr);
+  auto ref = remote->Find("synth_0700");
+  ASSERT_TRUE(ref.ok()) << ref.status().message();
+  const RemoteReadStats before = remote->RemoteStats();
+  ASSERT_TRUE(remote->Refresh().ok());
+  EXPECT_EQ(remote->RemoteStats().round_trips, before.round_trips + 1);
+  const RemoteReadStats refreshed = remote->RemoteStats();
+  auto again = remote->Find("synth_0700");
+  ASSERT_TRUE(again.ok());
+  ASSERT_TRUE(remote->ReadMotion(*again, FrameRange{0, again->frame_count()}).ok());
+  EXPECT_EQ(remote->RemoteStats().requests, refreshed.requests);
+}
+
 TEST_F(RemoteRead, AColdFindAndGetTakeAFewDependentRoundTrips) {
   auto remote = OpenOrDie(nginx_->UrlOf("large.mocapdb"));
   ASSERT_NE(remote, nullptr);
@@ -201,6 +216,32 @@ INSTANTIATE_TEST_SUITE_P(
                       FaultCase{Fault::kShortBody, "ShortBody", "short body"},
                       FaultCase{Fault::kStopMidRead, "StopMidRead", "short body"}),
     FaultName);
+
+// A read through a view that finds its block dropped from the cache, and
+// cannot fetch it again, has no caller to return an error to: the process
+// stops with the error (spec/remote.md 3) rather than read other bytes.
+TEST_F(RemoteRead, AViewWhoseBlockCannotBeFetchedAgainStopsTheProcessNamingTheUrl) {
+  // Fast: the child forks without exec, and starts its own proxy and reader.
+  GTEST_FLAG_SET(death_test_style, "fast");
+  EXPECT_EXIT(
+      {
+        FaultProxy proxy(nginx_->port(), 0);
+        OpenOptions options = QuickRetries();
+        options.remote.cache_bytes = 64 << 10;  // one block
+        auto db = Database::Open(proxy.UrlOf("large.mocapdb"), options);
+        if (!db.ok()) std::_Exit(3);
+        auto ref = (*db)->Find("synth_0100");
+        if (!ref.ok()) std::_Exit(4);
+        auto view = (*db)->Rotations(*ref, 0, FrameRange{0, ref->frame_count()});
+        if (!view.ok()) std::_Exit(5);
+        if (!(*db)->Find("synth_1900").ok()) std::_Exit(6);  // drops the view's block
+        proxy.Inject(Fault::kServerError, 1 << 30);
+        volatile float w = (*view)[0].w;
+        static_cast<void>(w);
+        std::_Exit(0);
+      },
+      ::testing::ExitedWithCode(1), "bytes [0-9]+-[0-9]+: HTTP 500");
+}
 
 TEST_F(RemoteRead, AFileReplacedOnTheServerIsDetectedAndRefreshOpensIt) {
   const fs::path served = Served("replaced.mocapdb");
