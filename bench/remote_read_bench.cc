@@ -37,6 +37,9 @@ constexpr uint32_t kMotionCounts[] = {100, 10'000, 100'000};
 constexpr uint32_t kFrames = 8;
 constexpr uint32_t kJoints = 8;
 constexpr int kDelays[] = {0, 20};
+// Fixed: each operation's untimed open costs more than a warm operation, so
+// letting the library pick the count from the timed part would run for hours.
+constexpr int kIterations = 30;
 
 fs::path ServedDirectory() { return fs::path(BenchDirectory()) / "remote"; }
 
@@ -223,15 +226,18 @@ void Register() {
         benchmark::RegisterBenchmark(
             ("remote/" + std::string(name) + "/motions:" + std::to_string(motions) + delay).c_str(),
             BM_Remote, operation, motions, d)
+            ->Iterations(kIterations)
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond);
       }
     }
     benchmark::RegisterBenchmark(("remote/phase_query/motions:100" + delay).c_str(),
                                  BM_RemotePhaseQuery, d)
+        ->Iterations(kIterations)
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("remote/match/motions:100" + delay).c_str(), BM_RemoteMatch, d)
+        ->Iterations(kIterations)
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
   }

@@ -1,7 +1,7 @@
 // RemoteFile: a database file read by URL, seen as one read-only region of
 // memory of the file's length (spec/remote.md). Internal to engine/.
 //
-// The region is anonymous memory registered with userfaultfd: its 64 KiB
+// The region is anonymous memory registered with userfaultfd: its 16 KiB
 // blocks are absent until fetched. Reads that know their byte ranges first
 // (open, Find, Get, a section, a skeleton) call Fetch, which fetches every
 // absent block of those ranges in one batch of range requests (adjacent
@@ -39,12 +39,15 @@ namespace mocapdb::internal {
 
 class RemoteFile {
  public:
-  static constexpr uint64_t kBlockBytes = uint64_t{64} << 10;
+  // Small enough that a lookup's three structures (slot, entry, key) cost a
+  // few KiB each, large enough that a whole motion is a few requests' worth of
+  // blocks, which adjacent misses coalesce into one request anyway.
+  static constexpr uint64_t kBlockBytes = uint64_t{16} << 10;
   // What an open fetches in its one round trip: the head (both superblock
   // slots) and the tail, where every commit writes its metadata (directory,
   // entries, skeleton and section tables; spec/format.md 2).
   static constexpr uint64_t kOpenHeadBytes = kBlockBytes;
-  static constexpr uint64_t kOpenTailBytes = uint64_t{4} * kBlockBytes;
+  static constexpr uint64_t kOpenTailBytes = uint64_t{256} << 10;
 
   // Opens `url`: one round trip (the head and the tail in parallel), which
   // pins the file's validator and length. Its requests count in `counters`.

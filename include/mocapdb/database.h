@@ -64,7 +64,7 @@ class Sampler;         // sample.h
 // Reading a database by URL (spec/remote.md). Database::Open takes an
 // http:// or https:// URL wherever it takes a path, read-only.
 struct RemoteOptions {
-  // Bytes of fetched 64 KiB blocks kept; beyond it the oldest fetched are
+  // Bytes of fetched 16 KiB blocks kept; beyond it the oldest fetched are
   // dropped (and fetched again when touched).
   uint64_t cache_bytes = uint64_t{256} << 20;
   // Attempts after the first for a connection error, timeout, 5xx answer or

@@ -122,7 +122,7 @@ TEST_F(RemoteRead, AColdFindAndGetTakeAFewDependentRoundTrips) {
 
 TEST_F(RemoteRead, ABoundedCacheDropsBlocksAndFetchesThemAgainWithTheSameBytes) {
   OpenOptions options;
-  options.remote.cache_bytes = 64 << 10;  // one block
+  options.remote.cache_bytes = 32 << 10;  // two blocks
   auto remote = OpenOrDie(nginx_->UrlOf("small.mocapdb"), options);
   ASSERT_NE(remote, nullptr);
   auto local = OpenOrDie(Served("small.mocapdb"));
@@ -227,7 +227,7 @@ TEST_F(RemoteRead, AViewWhoseBlockCannotBeFetchedAgainStopsTheProcessNamingTheUr
       {
         FaultProxy proxy(nginx_->port(), 0);
         OpenOptions options = QuickRetries();
-        options.remote.cache_bytes = 64 << 10;  // one block
+        options.remote.cache_bytes = 16 << 10;  // one block
         auto db = Database::Open(proxy.UrlOf("large.mocapdb"), options);
         if (!db.ok()) std::_Exit(3);
         auto ref = (*db)->Find("synth_0100");
