@@ -8,7 +8,7 @@ from reporting.text import fmt_us, prose, table
 
 # Programs with sections of their own (pose_search_*: the hand-written "Pose search" section).
 OWN_SECTIONS = ("paper_", "import_breakdown_bench", "sample_bench", "basex_query_bench",
-                "pose_search_")
+                "pose_search_", "remote_read_bench")
 NOT_COUNTERS = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
                 "iterations", "real_time", "cpu_time", "time_unit", "family_index",
                 "per_family_instance_index", "program", "us", "label", "error_occurred",
