@@ -207,6 +207,12 @@ void FaultProxy::Serve(int client) {
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms_));
     Fault fault = Fault::kNone;
     if (fault_count_.fetch_sub(1) > 0) fault = fault_.load();
+    if (fault == Fault::kStall) {
+      for (int waited = 0; waited < 3000 && !stopping_.load(); ++waited) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      return;
+    }
     if (fault == Fault::kServerError) {
       if (!SendAll(client, "HTTP/1.1 500 Internal Server Error\r\nContent-Length: 0\r\n\r\n")) {
         return;

@@ -44,6 +44,7 @@ enum class Fault {
   kIgnoreRange,  // drops the Range header: the server answers 200 with the whole file
   kShortBody,    // a well-formed answer whose body is half the bytes the Content-Range says
   kStopMidRead,  // sends the headers and half the body, then closes the connection
+  kStall,        // answers nothing for 30 s (or until the proxy stops), then closes
 };
 
 // An HTTP proxy on 127.0.0.1 in front of 127.0.0.1:upstream_port: every

@@ -164,6 +164,7 @@ struct FaultCase {
   Fault fault;
   const char* name;
   const char* message;  // in the error when the fault lasts
+  uint32_t deadline_ms = 5000;
 };
 
 class RemoteFaults : public RemoteRead, public ::testing::WithParamInterface<FaultCase> {};
@@ -184,7 +185,9 @@ TEST_P(PassingRemoteFaults, AreRetriedAndTheAnswerIsCorrect) {
 TEST_P(RemoteFaults, ThatLastAreAClearErrorNamingTheUrlAndTheBytes) {
   FaultProxy proxy(nginx_->port(), 0);
   const std::string url = proxy.UrlOf("small.mocapdb");
-  auto remote = OpenOrDie(url, QuickRetries());  // opened before the fault
+  OpenOptions options = QuickRetries();
+  options.remote.deadline_ms = GetParam().deadline_ms;
+  auto remote = OpenOrDie(url, options);  // opened before the fault
   ASSERT_NE(remote, nullptr);
   proxy.Inject(GetParam().fault, 1 << 30);
   auto ref = remote->Find("synth_0002");
@@ -192,7 +195,7 @@ TEST_P(RemoteFaults, ThatLastAreAClearErrorNamingTheUrlAndTheBytes) {
   if (ref.ok()) status = remote->ReadMotion(*ref, FrameRange{0, ref->frame_count()}).status();
   // The open fetched the whole small file (it is shorter than the tail):
   // reads need no request, so the fault shows on a fresh open.
-  if (status.ok()) status = Database::Open(url, QuickRetries()).status();
+  if (status.ok()) status = Database::Open(url, options).status();
   ASSERT_FALSE(status.ok());
   const std::string message(status.message());
   EXPECT_NE(message.find(url), std::string::npos) << message;
@@ -214,7 +217,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(FaultCase{Fault::kServerError, "ServerError", "HTTP 500"},
                       FaultCase{Fault::kIgnoreRange, "IgnoreRange", "ignored the Range header"},
                       FaultCase{Fault::kShortBody, "ShortBody", "short body"},
-                      FaultCase{Fault::kStopMidRead, "StopMidRead", "short body"}),
+                      FaultCase{Fault::kStopMidRead, "StopMidRead", "short body"},
+                      // The batch's deadline (its retries included) ends the wait.
+                      FaultCase{Fault::kStall, "Stall", "Timeout", 800}),
     FaultName);
 
 // A read through a view that finds its block dropped from the cache, and
