@@ -90,21 +90,22 @@ struct Hosts {
   std::unique_ptr<FaultProxy> proxies[2];
 };
 
+// A function-local static: destroyed at exit, which stops nginx.
 Hosts& GetHosts() {
-  static Hosts* hosts = [] {
+  static Hosts hosts = [] {
     fs::create_directories(ServedDirectory());
     for (uint32_t motions : kMotionCounts) MakeScaleDatabase(motions);
     MakeAnnotatedDatabase();
-    auto* made = new Hosts;
-    made->nginx = std::make_unique<NginxServer>(ServedDirectory(),
-                                                fs::path(BenchDirectory()) / "remote_nginx");
-    if (!made->nginx->running()) std::abort();
+    Hosts made;
+    made.nginx = std::make_unique<NginxServer>(ServedDirectory(),
+                                               fs::path(BenchDirectory()) / "remote_nginx");
+    if (!made.nginx->running()) std::abort();
     for (int i = 0; i < 2; ++i) {
-      made->proxies[i] = std::make_unique<FaultProxy>(made->nginx->port(), kDelays[i]);
+      made.proxies[i] = std::make_unique<FaultProxy>(made.nginx->port(), kDelays[i]);
     }
     return made;
   }();
-  return *hosts;
+  return hosts;
 }
 
 std::string UrlOf(int delay_index, const std::string& file) {
