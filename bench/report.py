@@ -13,7 +13,7 @@ section it followed.
 
 import os
 
-from reporting import (figures, imports, lossy, others, overview, pose_search, sampling, scale,
+from reporting import (figures, imports, lossy, others, overview, pose_search, remote, sampling, scale,
                        table1, targets)
 from reporting.merge import with_hand_written
 from reporting.paths import REPORT, RESULTS
@@ -39,6 +39,7 @@ def sections(runs, contexts):
         scale.scale_section(runs, contexts),
         sampling.sampling_section(runs),
         lossy.lossy_section(),
+        remote.remote_section(runs, contexts),
         others.others_section(runs),
         others.skipped_section(runs),
         others.python_section(),

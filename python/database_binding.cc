@@ -37,8 +37,12 @@ PyDatabase OpenCatalog(const std::filesystem::path& path) {
 
 PyDatabase OpenDatabase(const std::filesystem::path& path, bool writable) {
   std::error_code error;
-  if (!writable && !std::filesystem::exists(path, error)) throw MissingFileError(path.string());
-  if (IsCatalogFile(path.string())) {
+  // A URL is read by HTTP (spec/remote.md): Database::Open says whether it is there.
+  const bool url = path.string().starts_with("http://") || path.string().starts_with("https://");
+  if (!writable && !url && !std::filesystem::exists(path, error)) {
+    throw MissingFileError(path.string());
+  }
+  if (!url && IsCatalogFile(path.string())) {
     if (writable) {
       throw StatusError(Status::InvalidArgument(path.string() +
                                                 ": a catalog opens read-only (write its shards)"));
