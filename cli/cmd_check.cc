@@ -5,6 +5,7 @@
 
 #include "cli/command.h"
 #include "mocapdb/database.h"
+#include "mocapdb/pose_index_store.h"
 #include "presentation/args.h"
 #include "presentation/json.h"
 #include "presentation/plural.h"
@@ -23,7 +24,8 @@ constexpr char kUsage[] =
     "\n"
     "  --repair   give up a damaged superblock's commit: rewrite it with the\n"
     "             intact state (one generation on), then check; only the\n"
-    "             superblocks are repaired, damaged motions stay as they are\n"
+    "             superblocks are repaired, damaged motions stay as they are;\n"
+    "             a damaged stored pose index is rebuilt from the features\n"
     "  --json     one object: {ok, problems: [text], repaired: [text], motions,\n"
     "             fragments, skeletons, generation} (spec/cli.md)\n"
     "\n"
@@ -67,6 +69,18 @@ int RunCheck(const std::vector<std::string>& argv) {
         !status.ok()) {
       return Fail("check", status);
     }
+    // A damaged stored pose index is derived data: rebuilt from the features.
+    auto writer = Database::Open(args.positional()[0], {.read_only = false});
+    if (!writer.ok()) return Fail("check", writer.status());
+    auto rebuilt = RepairPoseIndex(writer->get());
+    if (!rebuilt.ok()) {
+      // Damaged features, say: the check below lists them.
+      repaired.push_back("the stored pose index could not be rebuilt: " +
+                         std::string(rebuilt.status().message()));
+    } else if (*rebuilt) {
+      repaired.push_back("the stored pose index was damaged: rebuilt from the features");
+    }
+    writer->reset();
     if (!json) {
       for (const std::string& line : repaired) std::printf("repaired: %s\n", line.c_str());
     }

@@ -11,6 +11,7 @@
 #include "mocapdb/database.h"
 #include "mocapdb/feature_store.h"
 #include "mocapdb/pose_index.h"
+#include "mocapdb/pose_index_store.h"
 #include "presentation/args.h"
 #include "presentation/json.h"
 #include "presentation/terminal_text.h"
@@ -26,9 +27,12 @@ constexpr char kUsage[] =
     "Computes the motion-matching features of every motion of DB that lacks them\n"
     "or whose features are stale (spec/features.md), and commits them in one\n"
     "commit. Motions with valid features are not recomputed. `mocapdb import`\n"
-    "computes them for the motions it imports. Then lists every motion that\n"
-    "cannot be searched and why (a role no rule binds, too short for the\n"
-    "schema's offsets, a frame time that is not positive).\n"
+    "computes them for the motions it imports. Then stores the pose index that\n"
+    "`mocapdb match` maps (spec/features.md section 7; rebuilt from the stored\n"
+    "features, reading again only the motions changed since, and replacing a\n"
+    "damaged one), and lists every motion that cannot be searched and why (a\n"
+    "role no rule binds, too short for the schema's offsets, a frame time that\n"
+    "is not positive).\n"
     "\n"
     "  --schema FILE  use this schema (spec/features.md section 2); a schema other\n"
     "                 than the stored one recomputes every motion. Default: the\n"
@@ -131,14 +135,22 @@ int Compute(Database* db, const Args& args) {
   if (new_schema) {
     if (Status s = StageFeatureSchema(db, schema); !s.ok()) return Fail("features", s);
   }
+  // Motions the stored pose index vouches for are checked without reading their poses.
+  auto vouched = StoredIndexFingerprints(*db);
+  if (!vouched.ok()) return Fail("features", vouched.status());
   std::vector<std::string> keys = db->Keys();
   size_t computed = 0, kept = 0, failed = 0;
   for (const std::string& key : keys) {
     auto ref = db->Find(key);
     if (!ref.ok()) return Fail("features", ref.status());
-    if (!new_schema && !args.Has("all") && ReadMotionFeatures(*db, *ref, schema).ok()) {
-      ++kept;
-      continue;
+    if (!new_schema && !args.Has("all")) {
+      auto fingerprint = vouched->find(key);
+      if (fingerprint != vouched->end()
+              ? ReadMotionFeaturesOfFingerprint(*db, *ref, schema, fingerprint->second).ok()
+              : ReadMotionFeatures(*db, *ref, schema).ok()) {
+        ++kept;
+        continue;
+      }
     }
     auto motion = db->ReadMotion(*ref, {0, ref->frame_count()});
     Status status = motion.ok() ? StageMotionFeatures(db, key, *motion, schema) : motion.status();
@@ -154,9 +166,14 @@ int Compute(Database* db, const Args& args) {
   if (Status s = db->Commit(); !s.ok()) return Fail("features", s);
   std::printf("features of %zu motions computed, %zu kept, %zu failed (%u values per frame)\n",
               computed, kept, failed, schema.dimensions());
-  auto left_out = MotionsWithoutFeatures(*db);
-  if (!left_out.ok()) return Fail("features", left_out.status());
-  for (const FeaturelessMotion& motion : *left_out) {
+  // The index of what was just committed, in the next commit (spec/features.md 7.3).
+  auto rebuild = StagePoseIndex(db);
+  if (!rebuild.ok()) return Fail("features", rebuild.status());
+  if (Status s = db->Commit(); !s.ok()) return Fail("features", s);
+  std::printf("pose index stored: %zu motions read again, %llu unchanged%s%s\n",
+              rebuild->reread.size(), static_cast<unsigned long long>(rebuild->reused),
+              rebuild->note.empty() ? "" : "; ", PrintableLines(rebuild->note).c_str());
+  for (const FeaturelessMotion& motion : rebuild->left_out) {
     std::printf("left out: %s: %s\n", motion.key.c_str(), motion.reason.c_str());
   }
   return failed == 0 ? 0 : 1;

@@ -15,6 +15,7 @@
 #include "mocapdb/database.h"
 #include "mocapdb/feature_store.h"
 #include "mocapdb/input_files.h"
+#include "mocapdb/pose_index_store.h"
 #include "mocapdb/scene_reader.h"
 #include "presentation/args.h"
 #include "presentation/key_args.h"
@@ -219,6 +220,11 @@ int RunImport(const std::vector<std::string>& argv) {
   auto report = ImportFiles(db->get(), inputs.files, options, on_file);
   progress.Clear();
   if (!report.ok()) return Fail("import", report.status());
+  // The pose index `match` maps, of what was just committed (spec/features.md 7.3).
+  if (auto rebuild = StagePoseIndex(db->get()); !rebuild.ok()) {
+    return Fail("import", rebuild.status());
+  }
+  if (Status s = (*db)->Commit(); !s.ok()) return Fail("import", s);
 
   DatabaseStats stats = (*db)->Stats();
   std::printf(

@@ -7,6 +7,7 @@
 #include "cli/command.h"
 #include "mocapdb/database.h"
 #include "mocapdb/feature_store.h"
+#include "mocapdb/pose_index_store.h"
 #include "presentation/args.h"
 #include "presentation/json.h"
 #include "presentation/json_shapes.h"
@@ -49,7 +50,7 @@ int RunList(const std::vector<std::string>& argv) {
     json.Key("damaged");
     json.Uint((*db)->Stats().damaged_motion_count);
     WriteRejectedNewerState(json, **db);
-    auto left_out = MotionsWithoutFeatures(**db);
+    auto left_out = LeftOutMotions(**db);
     if (!left_out.ok()) return Fail("list", left_out.status());
     json.Key("left_out");
     WriteLeftOut(json, *left_out);

@@ -120,6 +120,10 @@ int RunMatch(const std::vector<std::string>& argv) {
   if (!db.ok()) return Fail("match", db.status());
   auto index = PoseIndex::Open(**db);
   if (!index.ok()) return Fail("match", index.status());
+  if (!(*index)->open_note().empty()) {
+    std::fprintf(stderr, "mocapdb match: note: %s\n",
+                 PrintableLines((*index)->open_note()).c_str());
+  }
   const uint32_t frame = *point->frame;
   if (auto query = args.Value("query")) {
     auto phases = PhaseIndex::Open(**db);

@@ -17,7 +17,7 @@ set(MOCAPDB_PUBLIC_HEADERS
   annotation.h annotation_import.h phase_index.h phase_query.h
   frame_distance.h motion_window.h dtw.h motion_store.h candidate_source.h selector.h synthesis.h
   motion_keys.h input_files.h bulk_importer.h
-  feature_schema.h feature_extractor.h feature_store.h pose_index.h pose_cost.h ground_path.h
+  feature_schema.h feature_extractor.h feature_store.h pose_index.h pose_index_store.h pose_cost.h ground_path.h
   path_synthesis.h motion_evaluation.h kinematics.h motion_files.h
   mocapdb.h)
 list(TRANSFORM MOCAPDB_PUBLIC_HEADERS PREPEND ${PROJECT_SOURCE_DIR}/include/mocapdb/)

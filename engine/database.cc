@@ -292,4 +292,10 @@ Result<std::span<const std::byte>> Database::Section(std::string_view name,
   return held->Section(name);
 }
 
+Result<std::span<const std::byte>> Database::SectionUnverified(
+    std::string_view name, const DatabaseSnapshot& snapshot) const {
+  MOCAPDB_ASSIGN_OR_RETURN(const internal::Snapshot* held, HeldState(snapshot, impl_->path));
+  return held->Section(name, /*verify=*/false);
+}
+
 }  // namespace mocapdb

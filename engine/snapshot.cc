@@ -242,13 +242,14 @@ Status Snapshot::VerifySection(size_t index) const {
           desc.data_checksum) {
     section_state_[index] = 2;
     return Status::Corruption(path_ + ": offset " + std::to_string(desc.data_offset) +
-                              " (section " + std::to_string(index) + "): checksum mismatch");
+                              " (section " + std::to_string(index) + " '" + std::string(name) +
+                              "'): checksum mismatch");
   }
   section_state_[index] = 1;
   return Status::Ok();
 }
 
-Result<std::span<const std::byte>> Snapshot::Section(std::string_view name) const {
+Result<std::span<const std::byte>> Snapshot::Section(std::string_view name, bool verify) const {
   auto it = std::lower_bound(sections_.begin(), sections_.end(), name,
                              [&](const ff::SectionDesc& desc, std::string_view wanted) {
                                return SectionName(&desc - sections_.data()) < wanted;
@@ -269,7 +270,7 @@ Result<std::span<const std::byte>> Snapshot::Section(std::string_view name) cons
     return Status::NotFound(path_ + ": no section '" + std::string(name) + "'");
   }
   uint8_t state = section_state_[index].load();
-  if (state == 0) {
+  if (state == 0 && verify) {
     MOCAPDB_RETURN_IF_ERROR(VerifySection(index));
   } else if (state == 2) {
     return Status::Corruption(path_ + ": offset " + std::to_string(it->data_offset) +

@@ -97,8 +97,9 @@ class Snapshot : public SnapshotHolders {
   Result<std::shared_ptr<const Skeleton>> GetSkeleton(uint32_t id) const;
   std::span<const std::byte> SkeletonBlob(uint32_t id) const;
 
-  // The section named `name`: NotFound, or its verified bytes.
-  Result<std::span<const std::byte>> Section(std::string_view name) const;
+  // The section named `name`: NotFound, or its bytes, verified unless `verify`
+  // is false (a section that checks its own parts).
+  Result<std::span<const std::byte>> Section(std::string_view name, bool verify = true) const;
   std::string_view SectionName(size_t index) const;
   // Verifies section `index` now (whatever its cached state).
   Status VerifySection(size_t index) const;

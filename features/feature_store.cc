@@ -53,8 +53,14 @@ Status DeleteMotionFeatures(Database* db, std::string_view key) {
   return status.IsNotFound() ? Status::Ok() : status;
 }
 
-Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
-                                              const FeatureSchema& schema) {
+namespace {
+
+// The section checked as ReadMotionFeatures does, the content fingerprint
+// asked of `fingerprint_of` (which may read the poses).
+template <class FingerprintOf>
+Result<FeatureSectionView> ReadCheckedFeatures(const Database& db, const MotionRef& motion,
+                                               const FeatureSchema& schema,
+                                               FingerprintOf fingerprint_of) {
   const std::string name = FeatureSectionName(motion.key());
   Result<std::span<const std::byte>> bytes = db.Section(name);
   if (!bytes.ok()) {
@@ -75,11 +81,26 @@ Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRe
   FeatureSectionExpectation expect{motion.key(), schema.dimensions(), motion.frame_count(),
                                    motion.frame_time(), schema.Hash()};
   if (std::string why = StaleHeaderReason(view, expect); !why.empty()) return stale(why);
-  MOCAPDB_ASSIGN_OR_RETURN(uint64_t fingerprint, StoredMotionFingerprint(db, motion));
+  MOCAPDB_ASSIGN_OR_RETURN(uint64_t fingerprint, fingerprint_of());
   if (fingerprint != view.content_fingerprint) {
     return stale("offset 48: computed for other poses than the motion's (it was replaced since)");
   }
   return view;
+}
+
+}  // namespace
+
+Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
+                                              const FeatureSchema& schema) {
+  return ReadCheckedFeatures(db, motion, schema,
+                             [&] { return StoredMotionFingerprint(db, motion); });
+}
+
+Result<FeatureSectionView> ReadMotionFeaturesOfFingerprint(const Database& db,
+                                                           const MotionRef& motion,
+                                                           const FeatureSchema& schema,
+                                                           uint64_t fingerprint) {
+  return ReadCheckedFeatures(db, motion, schema, [&]() -> Result<uint64_t> { return fingerprint; });
 }
 
 }  // namespace mocapdb

@@ -94,11 +94,11 @@ BlockTree::Level UnionLevel(uint64_t children, uint32_t stride, ChildLo child_lo
                             ChildHi child_hi) {
   BlockTree::Level level;
   level.count = (children + kFanout - 1) / kFanout;
-  level.lo.assign(level.count * stride, std::numeric_limits<float>::infinity());
-  level.hi.assign(level.count * stride, -std::numeric_limits<float>::infinity());
+  IndexFloats level_lo(level.count * stride, std::numeric_limits<float>::infinity());
+  IndexFloats level_hi(level.count * stride, -std::numeric_limits<float>::infinity());
   for (uint64_t c = 0; c < children; ++c) {
-    float* lo = level.lo.data() + (c / kFanout) * stride;
-    float* hi = level.hi.data() + (c / kFanout) * stride;
+    float* lo = level_lo.data() + (c / kFanout) * stride;
+    float* hi = level_hi.data() + (c / kFanout) * stride;
     const float* l = child_lo(c);
     const float* h = child_hi(c);
     for (uint32_t d = 0; d < stride; ++d) {
@@ -106,6 +106,8 @@ BlockTree::Level UnionLevel(uint64_t children, uint32_t stride, ChildLo child_lo
       hi[d] = std::max(hi[d], h[d]);
     }
   }
+  level.lo = IndexArray<float>(std::move(level_lo));
+  level.hi = IndexArray<float>(std::move(level_hi));
   return level;
 }
 
@@ -217,19 +219,23 @@ BlockTree BuildBlockTree(const IndexFloats& lo16, const IndexFloats& hi16, uint3
       centres[b * dims + d] = 0.5f * (lo16[b * stride + d] + hi16[b * stride + d]);
     }
   }
-  tree.leaf_order.resize(blocks);
-  std::iota(tree.leaf_order.begin(), tree.leaf_order.end(), 0u);
+  IndexArray<uint32_t>::Owned leaf_order(blocks);
+  std::iota(leaf_order.begin(), leaf_order.end(), 0u);
   std::vector<std::pair<double, uint32_t>> keyed;
-  OrderBlocks(tree.leaf_order, centres, dims, &keyed);
-  tree.leaf_slot.resize(blocks);
-  tree.leaf_lo.resize(lo16.size());
-  tree.leaf_hi.resize(hi16.size());
+  OrderBlocks(leaf_order, centres, dims, &keyed);
+  IndexArray<uint32_t>::Owned leaf_slot(blocks);
+  IndexFloats leaf_lo(lo16.size());
+  IndexFloats leaf_hi(hi16.size());
   for (uint64_t slot = 0; slot < blocks; ++slot) {
-    const uint64_t block = tree.leaf_order[slot];
-    tree.leaf_slot[block] = static_cast<uint32_t>(slot);
-    std::copy_n(lo16.begin() + block * stride, stride, tree.leaf_lo.begin() + slot * stride);
-    std::copy_n(hi16.begin() + block * stride, stride, tree.leaf_hi.begin() + slot * stride);
+    const uint64_t block = leaf_order[slot];
+    leaf_slot[block] = static_cast<uint32_t>(slot);
+    std::copy_n(lo16.begin() + block * stride, stride, leaf_lo.begin() + slot * stride);
+    std::copy_n(hi16.begin() + block * stride, stride, leaf_hi.begin() + slot * stride);
   }
+  tree.leaf_order = IndexArray<uint32_t>(std::move(leaf_order));
+  tree.leaf_slot = IndexArray<uint32_t>(std::move(leaf_slot));
+  tree.leaf_lo = IndexArray<float>(std::move(leaf_lo));
+  tree.leaf_hi = IndexArray<float>(std::move(leaf_hi));
   tree.levels.push_back(UnionLevel(
       blocks, stride, [&](uint64_t c) { return tree.leaf_lo.data() + c * stride; },
       [&](uint64_t c) { return tree.leaf_hi.data() + c * stride; }));

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "search/huge_page_allocator_internal.h"
+#include "search/index_array_internal.h"
 #include "search/pose_scan_internal.h"
 
 namespace mocapdb::internal {
@@ -24,16 +25,16 @@ struct BlockTree {
   static constexpr uint32_t kLeafRows = kSmallBlockRows;
   static constexpr uint32_t kFanout = 16;
   struct Level {
-    uint64_t count = 0;  // nodes
-    IndexFloats lo, hi;  // node n's box at n * stride
+    uint64_t count = 0;        // nodes
+    IndexArray<float> lo, hi;  // node n's box at n * stride
   };
   uint32_t stride = 0;
   // The leaves: blocks of 16 rows (block b: rows [16 b, 16 b + 16)) in tree
   // order, their boxes stored in that order so that a node's 16 are
   // contiguous; leaf_slot is the inverse of leaf_order.
-  std::vector<uint32_t> leaf_order;  // block of each slot
-  std::vector<uint32_t> leaf_slot;   // slot of each block
-  IndexFloats leaf_lo, leaf_hi;
+  IndexArray<uint32_t> leaf_order;  // block of each slot
+  IndexArray<uint32_t> leaf_slot;   // slot of each block
+  IndexArray<float> leaf_lo, leaf_hi;
   // levels[0]'s node n holds the leaves in slots [16 n, 16 n + 16);
   // levels[i]'s node n holds nodes [16 n, 16 n + 16) of levels[i - 1];
   // levels.back() is the root alone.

@@ -65,9 +65,9 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
     }
     d += n;
   }
-  impl->values.assign(impl->rows * impl->stride, 0.0f);
+  internal::IndexFloats values(impl->rows * impl->stride, 0.0f);
   for (size_t i = 0; i < motions.size(); ++i) {
-    float* out = impl->values.data() + impl->motions[i].first_row * impl->stride;
+    float* out = values.data() + impl->motions[i].first_row * impl->stride;
     const float* in = motions[i].values.data();
     for (uint32_t r = 0; r < motions[i].complete_count; ++r) {
       for (uint32_t k = 0; k < impl->dims; ++k) {
@@ -86,55 +86,14 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Build(const FeatureSchema& schema,
       in += impl->dims;
     }
   }
-  internal::IndexFloats lo16, hi16;
-  internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kSmallBlock, &lo16, &hi16);
-  internal::BuildBounds(impl->values.data(), impl->rows, impl->stride, kLargeBlock, &impl->lo64,
-                        &impl->hi64);
+  internal::IndexFloats lo16, hi16, lo64, hi64;
+  internal::BuildBounds(values.data(), impl->rows, impl->stride, kSmallBlock, &lo16, &hi16);
+  internal::BuildBounds(values.data(), impl->rows, impl->stride, kLargeBlock, &lo64, &hi64);
   impl->tree = internal::BuildBlockTree(lo16, hi16, impl->dims, impl->stride);
+  impl->values = internal::IndexArray<float>(std::move(values));
+  impl->lo64 = internal::IndexArray<float>(std::move(lo64));
+  impl->hi64 = internal::IndexArray<float>(std::move(hi64));
   return std::unique_ptr<PoseIndex>(new PoseIndex(std::move(impl)));
-}
-
-Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
-  MOCAPDB_ASSIGN_OR_RETURN(
-      FeatureSchema schema,
-      LoadFeatureSchema(db).status().IsNotFound()
-          ? Result<FeatureSchema>(Status::NotFound(
-                db.path() + ": no features (run mocapdb features " + db.path() + ")"))
-          : LoadFeatureSchema(db));
-  std::vector<PoseIndexMotion> motions;
-  std::vector<LeftOutMotion> left_out;
-  Status failure;
-  Status listed = db.ForEachMotion([&](const MotionRef& ref) {
-    if (!failure.ok()) return;
-    Result<FeatureSectionView> view = ReadMotionFeatures(db, ref, schema);
-    // Missing, stale or frameless features leave the motion out, said why; damage fails.
-    Result<std::optional<std::string>> why = WhyNotSearchable(db, ref, schema, view);
-    if (!why.ok()) {
-      failure = why.status();
-      return;
-    }
-    if (*why) {
-      left_out.push_back({std::string(ref.key()), std::move(**why)});
-      return;
-    }
-    const size_t first = size_t{view->first_complete} * view->dimensions;
-    motions.push_back({std::string(ref.key()), view->first_complete, view->complete_count,
-                       view->values.subspan(first, size_t{view->complete_count} * view->dimensions),
-                       view->stats});
-  });
-  if (!failure.ok()) return failure;
-  MOCAPDB_RETURN_IF_ERROR(listed);
-  MOCAPDB_ASSIGN_OR_RETURN(std::unique_ptr<PoseIndex> index, Build(schema, std::move(motions)));
-  std::sort(left_out.begin(), left_out.end(),
-            [](const LeftOutMotion& a, const LeftOutMotion& b) { return a.key < b.key; });
-  index->impl_->left_out = std::move(left_out);
-  Result<PhaseIndex> phases = PhaseIndex::Open(db);
-  if (phases.ok()) {
-    index->impl_->phases.emplace(std::move(*phases));
-  } else if (!phases.status().IsNotFound()) {
-    return phases.status();
-  }
-  return index;
 }
 
 const FeatureSchema& PoseIndex::schema() const { return impl_->schema; }
@@ -142,6 +101,7 @@ uint32_t PoseIndex::dimensions() const { return impl_->dims; }
 uint64_t PoseIndex::frame_count() const { return impl_->rows; }
 size_t PoseIndex::motion_count() const { return impl_->motions.size(); }
 const std::vector<LeftOutMotion>& PoseIndex::left_out() const { return impl_->left_out; }
+const std::string& PoseIndex::open_note() const { return impl_->open_note; }
 double PoseIndex::mean(uint32_t d) const { return impl_->mean[d]; }
 double PoseIndex::scale(uint32_t d) const { return impl_->scale[d]; }
 uint64_t PoseIndex::feature_bytes() const { return impl_->values.size() * sizeof(float); }

@@ -1,15 +1,18 @@
 // The state of a PoseIndex, shared by its construction (pose_index.cc) and its
-// search (pose_search.cc). Internal to select/.
+// search (pose_search.cc), and its stored section (pose_index_section.cc).
+// Internal to search/.
 #pragma once
 
 #include <algorithm>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "mocapdb/feature_schema.h"
 #include "mocapdb/phase_index.h"
 #include "mocapdb/pose_index.h"
+#include "search/index_array_internal.h"
 #include "search/motion_key_table_internal.h"
 #include "search/pose_block_tree_internal.h"
 #include "search/pose_candidates_internal.h"
@@ -29,11 +32,14 @@ struct PoseIndex::Impl {
   // after Build), so that each of many segments is found in O(1).
   internal::MotionKeyTable motion_by_key;
   uint64_t rows = 0;
-  internal::IndexFloats values;  // rows * stride, normalised and weighted
-  internal::IndexFloats lo64, hi64;
+  internal::IndexArray<float> values;  // rows * stride, normalised and weighted
+  internal::IndexArray<float> lo64, hi64;
   internal::BlockTree tree;  // over the 16-row blocks, with their boxes
   std::optional<PhaseIndex> phases;
   std::vector<LeftOutMotion> left_out;  // by key
+  // Opened from the stored section: the state whose map the arrays borrow.
+  std::optional<DatabaseSnapshot> held;
+  std::string open_note;
 
   internal::ScanData scan_data() const {
     return {.stride = stride,

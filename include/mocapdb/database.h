@@ -173,6 +173,19 @@ class Database {
   Result<std::span<const std::byte>> Section(std::string_view name,
                                              const DatabaseSnapshot& snapshot) const;
 
+  // The same without hashing the bytes now, for a section that checks the parts
+  // it uses itself (the stored pose index: spec/features.md section 7) and is
+  // too large to hash on every open. Check() and Section() still verify it.
+  Result<std::span<const std::byte>> SectionUnverified(std::string_view name,
+                                                       const DatabaseSnapshot& snapshot) const;
+
+  // A checksum of a motion's content as stored: its entry (but where its
+  // extent lies), its header region's checksum and its chunk checksums or
+  // fragment table (spec/format.md 3.3-3.7). It reads 8 bytes per chunk
+  // stripe, none of the data. Equal for the same stored bytes wherever they lie
+  // (Compact keeps it); any Put of the key, and Relayout, change it.
+  Result<uint64_t> StoredContentChecksum(const MotionRef& motion) const;
+
   // Verifies every checksum of the committed state; returns the first problem
   // and appends every problem found to *problems (if not null).
   Status Check(std::vector<std::string>* problems = nullptr) const;

@@ -69,6 +69,15 @@ Status DeleteMotionFeatures(Database* db, std::string_view key);
 Result<FeatureSectionView> ReadMotionFeatures(const Database& db, const MotionRef& motion,
                                               const FeatureSchema& schema);
 
+// The same, but compared with `fingerprint` (the content fingerprint the
+// motion is known to have, e.g. from a stored pose index whose stamp of the
+// motion is unchanged: spec/features.md 7.3) instead of recomputing it from
+// the poses: reads the feature section only.
+Result<FeatureSectionView> ReadMotionFeaturesOfFingerprint(const Database& db,
+                                                           const MotionRef& motion,
+                                                           const FeatureSchema& schema,
+                                                           uint64_t fingerprint);
+
 // Why a motion cannot be searched (spec/features.md section 4.3), given what
 // ReadMotionFeatures returned for it; nullopt when it can. Too short for the
 // schema's offsets (no complete frame); or, without current features, what

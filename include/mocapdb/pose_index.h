@@ -35,6 +35,10 @@
 
 namespace mocapdb {
 
+namespace internal {
+struct PoseIndexStore;  // search/pose_index_section_internal.h: the stored index
+}  // namespace internal
+
 struct PoseLocation {
   std::string key;
   uint32_t frame = 0;
@@ -132,6 +136,11 @@ class PoseIndex {
   size_t motion_count() const;
   // The motions Open left out, by key (bytewise); empty for Build.
   const std::vector<LeftOutMotion>& left_out() const;
+  // How Open got the index: empty when it mapped the stored index section
+  // (spec/features.md section 7); else why it built the index from every
+  // motion's features instead (no stored index, or which motion changed since
+  // it was stored) and what to run. Empty for Build.
+  const std::string& open_note() const;
   // The combined statistics of dimension d, and the divisor of its feature.
   double mean(uint32_t d) const;
   double scale(uint32_t d) const;
@@ -157,6 +166,7 @@ class PoseIndex {
                                             const PoseSearchOptions& options) const;
 
  private:
+  friend struct internal::PoseIndexStore;
   struct Impl;
   explicit PoseIndex(std::unique_ptr<Impl> impl);
   Result<PoseSearchResult> Run(std::span<const float> query, const PoseSearchOptions& options,
