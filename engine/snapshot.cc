@@ -269,8 +269,9 @@ Result<std::span<const std::byte>> Snapshot::Section(std::string_view name, bool
     }
     return Status::NotFound(path_ + ": no section '" + std::string(name) + "'");
   }
+  if (!verify) return std::span<const std::byte>(base() + it->data_offset, it->data_length);
   uint8_t state = section_state_[index].load();
-  if (state == 0 && verify) {
+  if (state == 0) {
     MOCAPDB_RETURN_IF_ERROR(VerifySection(index));
   } else if (state == 2) {
     return Status::Corruption(path_ + ": offset " + std::to_string(it->data_offset) +
