@@ -132,7 +132,8 @@ int Compute(Database* db, const Args& args) {
     schema = ResolveKeyScopes(*db, *parsed);
   }
   const bool new_schema = !stored.ok() || stored->Hash() != schema.Hash();
-  if (new_schema) {
+  // Other groups alone (not in the hash) are stored without recomputing anything.
+  if (new_schema || stored->ToText() != schema.ToText()) {
     if (Status s = StageFeatureSchema(db, schema); !s.ok()) return Fail("features", s);
   }
   // Motions the stored pose index vouches for are checked without reading their poses.

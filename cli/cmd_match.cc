@@ -49,10 +49,12 @@ constexpr char kUsage[] =
     "                     frames before FRAME to the WINDOW frames from each match\n"
     "  --window N         frames DTW compares (default 10)\n"
     "  --json             print {matches: [{key, frame, cost, segment, dtw,\n"
-    "                     cost_parts: {features: [{feature, cost}],\n"
-    "                     continuation_bias, total}}], time_us, candidate_frames,\n"
+    "                     cost_parts: {features: [{feature, cost}], groups:\n"
+    "                     [{group, cost}], continuation_bias, total}}], time_us,\n"
+    "                     candidate_frames,\n"
     "                     evaluated_frames, budget_exhausted, left_out}\n"
-    "  --explain          below each match, its cost per feature and the bias,\n"
+    "  --explain          below each match, its cost per feature (and per group\n"
+    "                     the schema names) and the bias,\n"
     "                     with their shares; they sum to the cost (spec/features.md\n"
     "                     section 6.2)\n"
     "\n"
@@ -75,6 +77,7 @@ void PrintCostTable(const CostBreakdown& parts) {
                 total != 0 ? 100.0 * cost / total : 0.0);
   };
   for (const FeatureCost& feature : parts.features) line(feature.feature, feature.cost);
+  for (const GroupCost& group : parts.groups) line("group " + group.group, group.cost);
   if (parts.continuation_bias != 0) line("continuation_bias", parts.continuation_bias);
   std::printf("  %-36s %12.6g\n", "total", total);
 }

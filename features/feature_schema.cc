@@ -68,6 +68,54 @@ Result<std::optional<SkeletonScope>> ParseScope(const std::vector<Field>& fields
   return std::optional<SkeletonScope>(std::move(scope));
 }
 
+// A `group` line, resolved when every feature is known.
+struct GroupLine {
+  size_t number = 0;
+  std::vector<Field> fields;
+};
+
+// The groups of `lines` over `features` (spec/features.md 2.6).
+Result<std::vector<FeatureGroup>> ResolveGroups(const std::vector<FeatureSpec>& features,
+                                                const std::vector<GroupLine>& lines,
+                                                std::string_view source) {
+  std::vector<FeatureGroup> groups;
+  std::map<std::string_view, size_t> feature_index;
+  for (size_t i = 0; i < features.size(); ++i) feature_index[features[i].name] = i;
+  std::vector<std::string_view> group_of(features.size());
+  std::set<std::string_view> group_names;
+  for (const GroupLine& line : lines) {
+    auto error = [&](const Field& field, const std::string& what) {
+      return Status::InvalidArgument(std::string(source) + ":" + std::to_string(line.number) + ":" +
+                                     std::to_string(field.column) + ": " + what);
+    };
+    const Field& name = line.fields[1];
+    if (!ValidName(name.text)) return error(name, "a group name is 1 to 64 of [A-Za-z0-9_.]");
+    if (name.text == kUngroupedFeatures) {
+      return error(name, "'other' names the features in no group; choose another name");
+    }
+    if (!group_names.insert(name.text).second) {
+      return error(name, "group '" + std::string(name.text) + "' is defined twice");
+    }
+    FeatureGroup group{std::string(name.text), {}};
+    for (size_t f = 2; f < line.fields.size(); ++f) {
+      const Field& feature = line.fields[f];
+      auto it = feature_index.find(feature.text);
+      if (it == feature_index.end()) {
+        return error(feature, "no feature '" + std::string(feature.text) + "'");
+      }
+      if (!group_of[it->second].empty()) {
+        return error(feature, "feature '" + std::string(feature.text) + "' is already in group '" +
+                                  std::string(group_of[it->second]) + "'");
+      }
+      group_of[it->second] = name.text;
+      group.features.push_back(it->second);
+    }
+    std::sort(group.features.begin(), group.features.end());
+    groups.push_back(std::move(group));
+  }
+  return groups;
+}
+
 }  // namespace
 
 uint32_t ValueCount(FeatureQuantity quantity) {
@@ -118,6 +166,8 @@ Result<FeatureSchema> FeatureSchema::Parse(std::string_view text, std::string_vi
   size_t line_number = 0;
   size_t pos = 0;
   bool in_scope = false;
+  // Resolved once every feature is known: a group may name features defined after it.
+  std::vector<GroupLine> group_lines;
   while (pos <= text.size()) {
     size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
@@ -147,9 +197,14 @@ Result<FeatureSchema> FeatureSchema::Parse(std::string_view text, std::string_vi
       if (in_scope) schema.scopes_.push_back(std::move(**scope));
       continue;
     }
+    if (head.text == "group") {
+      if (fields.size() < 3) return error(head, "expected 'group NAME FEATURE...'");
+      group_lines.push_back({line_number, std::move(fields)});
+      continue;
+    }
     if (head.text != "feature") {
       return error(head, "unknown line '" + std::string(head.text) +
-                             "' (expected 'joint', 'skeleton' or 'feature')");
+                             "' (expected 'joint', 'skeleton', 'feature' or 'group')");
     }
     if (fields.size() != 6) {
       return error(head, "expected 'feature NAME QUANTITY ROLE OFFSET_S WEIGHT'");
@@ -207,6 +262,7 @@ Result<FeatureSchema> FeatureSchema::Parse(std::string_view text, std::string_vi
   if (schema.features_.empty()) {
     return Status::InvalidArgument(std::string(source) + ": a schema needs at least one feature");
   }
+  MOCAPDB_ASSIGN_OR_RETURN(schema.groups_, ResolveGroups(schema.features_, group_lines, source));
   return schema;
 }
 
@@ -237,7 +293,7 @@ std::vector<std::string> FeatureSchema::Roles() const {
   return {roles.begin(), roles.end()};
 }
 
-std::string FeatureSchema::ToText() const {
+std::string FeatureSchema::TextWithoutGroups() const {
   std::string text;
   for (const auto& [role, joint] : explicit_joints_) text += "joint " + role + " " + joint + "\n";
   for (const SkeletonScope& scope : scopes_) {
@@ -259,8 +315,18 @@ std::string FeatureSchema::ToText() const {
   return text;
 }
 
+std::string FeatureSchema::ToText() const {
+  std::string text = TextWithoutGroups();
+  for (const FeatureGroup& group : groups_) {
+    text += "group " + group.name;
+    for (size_t f : group.features) text += " " + features_[f].name;
+    text += "\n";
+  }
+  return text;
+}
+
 uint64_t FeatureSchema::Hash() const {
-  std::string text = ToText();
+  std::string text = TextWithoutGroups();
   return Checksum64(text.data(), text.size(), ChecksumSeed::kSection);
 }
 

@@ -240,6 +240,15 @@ Status WriteCostParts(JsonWriter& json, const PoseIndex& index, std::span<const 
     json.EndObject();
   }
   json.EndArray();
+  json.Key("groups");
+  json.BeginArray();
+  for (const GroupCost& group : parts.groups) {
+    json.BeginObject();
+    json.StringField("group", group.group);
+    json.DoubleField("cost", group.cost);
+    json.EndObject();
+  }
+  json.EndArray();
   json.DoubleField("continuation_bias", parts.continuation_bias);
   json.DoubleField("total", parts.total);
   json.EndObject();

@@ -78,7 +78,8 @@ void WriteMatchFields(JsonWriter& json, const PoseMatch& match);
 // "left_out", spec/features.md section 4.3).
 void WriteLeftOut(JsonWriter& json, std::span<const LeftOutMotion> left_out);
 
-// "cost_parts": {features: [{feature, cost}], continuation_bias, total}, inside
+// "cost_parts": {features: [{feature, cost}], groups: [{group, cost}], continuation_bias,
+// total}, inside
 // a match's object (`match --json`, /api/match): its cost per feature and the
 // bias, which sum to total, the cost up to float rounding (spec/features.md 6.2).
 // `query` and `options` are the search's.

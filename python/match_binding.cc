@@ -31,6 +31,7 @@ struct Match {
   std::optional<std::tuple<int64_t, uint32_t, uint32_t>> segment;  // index, start, end
   std::vector<std::pair<std::string, double>> cost_parts;          // (feature, cost): ExplainCost
   double continuation_bias = 0.0;
+  std::vector<std::pair<std::string, double>> cost_groups;  // (group, cost): ExplainCost
 };
 
 struct MatchResult {
@@ -96,6 +97,8 @@ MatchResult OwnedResult(const PoseSearchResult& result, const PoseIndex& index,
     for (const FeatureCost& feature : parts.features) {
       match.cost_parts.emplace_back(feature.feature, feature.cost);
     }
+    for (const GroupCost& group : parts.groups)
+      match.cost_groups.emplace_back(group.group, group.cost);
     if (m.segment >= 0) {
       match.segment = std::make_tuple(m.segment, m.segment_frames.begin, m.segment_frames.end);
     }
@@ -215,6 +218,10 @@ void BindMatch(py::module_& m) {
                     "sum to cost up to float rounding (spec/features.md 6.2).")
       .def_readonly("continuation_bias", &Match::continuation_bias,
                     "-bias for the frame that continues after=, else 0.")
+      .def_readonly("cost_groups", &Match::cost_groups,
+                    "(group, cost) per group the schema names, then ('other', cost) for the "
+                    "features in none; empty without groups. With continuation_bias they sum "
+                    "to cost like cost_parts (spec/features.md 6.2).")
       .def("__repr__", [](const Match& match) {
         return "<mocapdb.Match '" + match.key + "'@" + std::to_string(match.frame) + " cost " +
                std::to_string(match.cost) + ">";

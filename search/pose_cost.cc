@@ -20,6 +20,26 @@ Result<CostBreakdown> ExplainCost(const PoseIndex& index, std::span<const float>
     breakdown.total += part.cost;
     breakdown.features.push_back(std::move(part));
   }
+  const std::vector<FeatureGroup>& groups = index.schema().groups();
+  if (!groups.empty()) {
+    std::vector<bool> grouped(breakdown.features.size(), false);
+    for (const FeatureGroup& group : groups) {
+      GroupCost part{group.name, 0.0};
+      for (size_t f : group.features) {
+        part.cost += breakdown.features[f].cost;
+        grouped[f] = true;
+      }
+      breakdown.groups.push_back(std::move(part));
+    }
+    GroupCost rest{std::string(kUngroupedFeatures), 0.0};
+    bool any_ungrouped = false;
+    for (size_t f = 0; f < grouped.size(); ++f) {
+      if (grouped[f]) continue;
+      rest.cost += breakdown.features[f].cost;
+      any_ungrouped = true;
+    }
+    if (any_ungrouped) breakdown.groups.push_back(std::move(rest));
+  }
   if (options.current && options.current->key == match.key &&
       options.current->frame + 1 == match.frame) {
     breakdown.continuation_bias = 0.0 - static_cast<double>(options.continuation_bias);  // never -0

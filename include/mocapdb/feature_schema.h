@@ -78,6 +78,16 @@ struct SkeletonScope {
 // and name), which `skeleton hash` scopes select by.
 uint64_t RigHash(const Skeleton& skeleton);
 
+// A named group of features (a `group` line, spec/features.md 2.6): what the
+// cost is explained by besides each feature (trajectory, feet, velocity).
+struct FeatureGroup {
+  std::string name;
+  std::vector<size_t> features;  // indices into features(), ascending
+};
+// The group the cost explanation puts the features of no named group in; no
+// `group` line may take its name.
+inline constexpr std::string_view kUngroupedFeatures = "other";
+
 class FeatureSchema {
  public:
   static constexpr size_t kMaxFeatures = 64;
@@ -99,6 +109,8 @@ class FeatureSchema {
     return explicit_joints_;
   }
   const std::vector<SkeletonScope>& scopes() const { return scopes_; }
+  // The named groups, in the order of their lines; a feature is in at most one.
+  const std::vector<FeatureGroup>& groups() const { return groups_; }
   uint32_t dimensions() const;
   // "left_foot_position.x", ... one per dimension, in vector order.
   std::vector<std::string> DimensionNames() const;
@@ -107,7 +119,8 @@ class FeatureSchema {
 
   // The canonical text (section 2); Parse(ToText()) gives this schema back.
   std::string ToText() const;
-  // H(ToText(), SEED_SECTION).
+  // H(the canonical text without its `group` lines, SEED_SECTION): groups
+  // only explain costs, so naming them leaves the stored features current.
   uint64_t Hash() const;
 
   // This schema with each `skeleton key` scope resolved to the rig of that
@@ -126,9 +139,12 @@ class FeatureSchema {
   Result<FeatureBinding> Bind(const Skeleton& skeleton, std::string_view motion) const;
 
  private:
+  std::string TextWithoutGroups() const;
+
   std::vector<FeatureSpec> features_;
   std::map<std::string, std::string, std::less<>> explicit_joints_;
   std::vector<SkeletonScope> scopes_;
+  std::vector<FeatureGroup> groups_;
 };
 
 }  // namespace mocapdb

@@ -1,5 +1,6 @@
 // A match's cost explained (spec/features.md section 6.2): the part of each
-// feature of the schema and the bias terms, which sum to the reported cost.
+// feature of the schema (and of each group it names) and the bias terms,
+// which sum to the reported cost.
 // What animators tune weights with (UE5's Pose Search debugger shows the same).
 #pragma once
 
@@ -17,9 +18,19 @@ struct FeatureCost {
   double cost = 0.0;    // sum over its dimensions of (q'_d - x'_d(f))^2, weights included
 };
 
+// A group's part: the sum of its features' parts (in schema order).
+struct GroupCost {
+  std::string group;  // a `group` line's name, or kUngroupedFeatures
+  double cost = 0.0;
+};
+
 struct CostBreakdown {
   std::vector<FeatureCost> features;  // in schema order
-  double continuation_bias = 0.0;     // <= 0: subtracted when the match continues `current`
+  // When the schema names groups: each group in the order of its line, then
+  // kUngroupedFeatures for the features in none (if any); empty otherwise.
+  // With continuation_bias they sum to `total` as the features do.
+  std::vector<GroupCost> groups;
+  double continuation_bias = 0.0;  // <= 0: subtracted when the match continues `current`
   // The sum of the parts: the match's cost up to float rounding (the search
   // sums in float, eight lanes; the parts in double).
   double total = 0.0;

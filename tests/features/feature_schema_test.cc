@@ -51,6 +51,27 @@ TEST(FeatureSchema, CanonicalTextParsesBackToTheSameSchema) {
   EXPECT_NE(custom->Hash(), schema.Hash());
 }
 
+TEST(FeatureSchema, GroupsAreInTheTextButNotInTheHash) {
+  const std::string features =
+      "feature lf position left_foot 0 1\nfeature rf position right_foot 0 1\n"
+      "feature hv velocity hips 0 1\nfeature t trajectory hips 0.5 1\n";
+  auto plain = FeatureSchema::Parse(features, "plain.schema");
+  // A group may name features defined after its line; its features are kept in schema order.
+  auto grouped =
+      FeatureSchema::Parse("group feet rf lf\n" + features + "group motion t hv\n", "g.schema");
+  ASSERT_TRUE(plain.ok() && grouped.ok()) << grouped.status().ToString();
+  ASSERT_EQ(grouped->groups().size(), 2u);
+  EXPECT_EQ(grouped->groups()[0].name, "feet");
+  EXPECT_EQ(grouped->groups()[0].features, (std::vector<size_t>{0, 1}));
+  EXPECT_EQ(grouped->groups()[1].features, (std::vector<size_t>{2, 3}));
+  EXPECT_EQ(grouped->ToText(), plain->ToText() + "group feet lf rf\ngroup motion hv t\n");
+  EXPECT_EQ(grouped->Hash(), plain->Hash());
+  auto again = FeatureSchema::Parse(grouped->ToText(), "canonical");
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->ToText(), grouped->ToText());
+  EXPECT_TRUE(FeatureSchema::Default().groups().empty());
+}
+
 TEST(FeatureSchema, TextErrorsNameTheFileLineAndColumn) {
   auto expect_error = [](std::string_view text, std::string_view message) {
     auto parsed = FeatureSchema::Parse(text, "walk.schema");
@@ -76,6 +97,13 @@ TEST(FeatureSchema, TextErrorsNameTheFileLineAndColumn) {
   expect_error("bone hips Hips\n", "walk.schema:1:1: unknown line 'bone'");
   expect_error("feature a position hips 0\n", "walk.schema:1:1: expected 'feature NAME");
   expect_error("# nothing\n", "walk.schema: a schema needs at least one feature");
+  const std::string two = "feature a position hips 0 1\nfeature b velocity hips 0 1\n";
+  expect_error(two + "group g a c\n", "walk.schema:3:11: no feature 'c'");
+  expect_error(two + "group g a\ngroup h b a\n",
+               "walk.schema:4:11: feature 'a' is already in group 'g'");
+  expect_error(two + "group g a\ngroup g b\n", "walk.schema:4:7: group 'g' is defined twice");
+  expect_error(two + "group other a\n", "walk.schema:3:7: 'other' names the features in no");
+  expect_error(two + "group g\n", "walk.schema:3:1: expected 'group NAME FEATURE...'");
 }
 
 TEST(FeatureSchema, BindsTheRigsOfCmuCharacterCreatorMixamoAndBandaiByName) {

@@ -75,5 +75,73 @@ TEST(PoseCost, ThePartsSumToTheCostOfEveryMatch) {
   }
 }
 
+TEST(PoseCost, GroupPartsAndTheBiasSumToTheCost) {
+  // Two named groups and one feature in none (reported as "other").
+  auto schema = FeatureSchema::Parse(
+      "feature feet position left_foot 0 2.5\nfeature hips_v velocity hips 0 0.5\n"
+      "feature future trajectory hips 0.5 1\nfeature facing direction - 0.5 3\n"
+      "group trajectory future facing\ngroup feet feet\n",
+      "grouped.schema");
+  ASSERT_TRUE(schema.ok()) << schema.status().ToString();
+  PoseIndexMotion motion;
+  motion.key = "walk";
+  motion.complete_count = 64;
+  std::vector<float> values;
+  for (uint32_t f = 0; f < motion.complete_count; ++f) {
+    for (uint32_t d = 0; d < schema->dimensions(); ++d) {
+      values.push_back(std::sin(0.1f * f * (d + 1)) + 0.01f * d);
+    }
+  }
+  std::vector<DimensionStats> stats(schema->dimensions(), DimensionStats{0.0, 20.0});
+  motion.values = values;
+  motion.stats = stats;
+  auto index = PoseIndex::Build(*schema, {motion});
+  ASSERT_TRUE(index.ok()) << index.status().ToString();
+  auto query = (*index)->StoredFeatures("walk", 10);
+  ASSERT_TRUE(query.ok());
+  PoseSearchOptions options;
+  options.k = 12;
+  options.current = PoseLocation{"walk", 20};
+  options.continuation_bias = 0.5f;
+  auto result = (*index)->Search(*query, options);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  for (const PoseMatch& match : result->matches) {
+    auto parts = ExplainCost(**index, *query, match, options);
+    ASSERT_TRUE(parts.ok()) << parts.status().ToString();
+    ASSERT_EQ(parts->groups.size(), 3u);
+    EXPECT_EQ(parts->groups[0].group, "trajectory");
+    EXPECT_EQ(parts->groups[1].group, "feet");
+    EXPECT_EQ(parts->groups[2].group, "other");
+    EXPECT_EQ(parts->groups[0].cost, parts->features[2].cost + parts->features[3].cost);
+    EXPECT_EQ(parts->groups[1].cost, parts->features[0].cost);
+    EXPECT_EQ(parts->groups[2].cost, parts->features[1].cost);
+    double sum = 0;
+    for (const GroupCost& group : parts->groups) sum += group.cost;
+    EXPECT_NEAR(sum + parts->continuation_bias, parts->total,
+                1e-12 * std::max(1.0, std::fabs(parts->total)));
+    EXPECT_NEAR(parts->total, match.cost, 1e-5 * std::max(1.0, std::fabs(parts->total)))
+        << match.frame;
+  }
+}
+
+TEST(PoseCost, WithoutGroupsThereAreNoGroupParts) {
+  auto schema = FeatureSchema::Parse("feature hips_v velocity hips 0 1\n", "plain.schema");
+  ASSERT_TRUE(schema.ok());
+  std::vector<float> values(3 * 4);
+  for (size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(i);
+  std::vector<DimensionStats> stats(3, DimensionStats{0.0, 4.0});
+  auto index = PoseIndex::Build(*schema, {{"m", 0, 4, values, stats}});
+  ASSERT_TRUE(index.ok());
+  auto query = (*index)->StoredFeatures("m", 0);
+  ASSERT_TRUE(query.ok());
+  PoseMatch match;
+  match.key = "m";
+  match.frame = 2;
+  auto parts = ExplainCost(**index, *query, match, {});
+  ASSERT_TRUE(parts.ok());
+  EXPECT_TRUE(parts->groups.empty());
+  EXPECT_GT(parts->total, 0.0);
+}
+
 }  // namespace
 }  // namespace mocapdb
