@@ -1,6 +1,7 @@
-// Database::StoredContentChecksum: the stamp by which a stored pose index
-// (spec/features.md section 7) knows, without reading any frame, that a motion
-// is still the one it indexed.
+// What a stored pose index (spec/features.md section 7) asks of the engine to
+// know, without reading any frame, that the motions are still the ones it
+// indexed: the generation of a state, whether motion changes are staged, and
+// a per-motion stamp of the stored content.
 #include <array>
 #include <cstring>
 
@@ -9,6 +10,18 @@
 
 namespace mocapdb {
 namespace ff = file_format;
+
+Result<uint64_t> Database::Generation(const DatabaseSnapshot& snapshot) const {
+  const internal::Snapshot* held = internal::MotionRefAccess::snapshot(snapshot);
+  if (held == nullptr) {
+    return Status::InvalidArgument(impl_->path + ": a DatabaseSnapshot that holds no state");
+  }
+  return held->superblock().generation;
+}
+
+bool Database::HasStagedMotionChanges() const {
+  return impl_->batch != nullptr && !impl_->batch->motions.empty();
+}
 
 Result<uint64_t> Database::StoredContentChecksum(const MotionRef& motion) const {
   internal::MotionAccess access;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -34,12 +35,34 @@ struct PoseIndex::Impl {
   uint64_t rows = 0;
   internal::IndexArray<float> values;  // rows * stride, normalised and weighted
   internal::IndexArray<float> lo64, hi64;
-  internal::BlockTree tree;  // over the 16-row blocks, with their boxes
-  std::optional<PhaseIndex> phases;
+  internal::BlockTree tree;             // over the 16-row blocks, with their boxes
   std::vector<LeftOutMotion> left_out;  // by key
   // Opened from the stored section: the state whose map the arrays borrow.
   std::optional<DatabaseSnapshot> held;
   std::string open_note;
+
+  // The database's phase index (for PoseSearchOptions::filter), opened by the
+  // first filtered search: opening it verifies its section, tens of
+  // milliseconds that a search without a filter must not pay. Null `db`
+  // (Build): none.
+  const Database* db = nullptr;
+  mutable std::once_flag phases_once;
+  mutable std::optional<PhaseIndex> phases;
+  mutable Status phases_status;
+  // Ok with the phase index in `phases`, or none there (the database has
+  // none); else why it could not be opened.
+  Status LoadPhases() const {
+    std::call_once(phases_once, [this] {
+      if (db == nullptr) return;
+      Result<PhaseIndex> opened = PhaseIndex::Open(*db);
+      if (opened.ok()) {
+        phases.emplace(std::move(*opened));
+      } else if (!opened.status().IsNotFound()) {
+        phases_status = opened.status();
+      }
+    });
+    return phases_status;
+  }
 
   internal::ScanData scan_data() const {
     return {.stride = stride,

@@ -83,6 +83,7 @@ IndexArray<T> Borrow(std::span<const std::byte> bytes, uint64_t at, uint64_t cou
 }  // namespace
 
 std::vector<std::byte> PoseIndexStore::Encode(const PoseIndex& index, uint64_t schema_hash,
+                                              uint64_t built_generation,
                                               std::span<const StoredMotionStamp> stamps) {
   const PoseIndex::Impl& impl = *index.impl_;
   std::string strings;
@@ -123,6 +124,7 @@ std::vector<std::byte> PoseIndexStore::Encode(const PoseIndex& index, uint64_t s
   Store<uint64_t>(h + 40, impl.motions.size());
   Store<uint64_t>(h + 48, impl.rows);
   Store<uint64_t>(h + 56, strings.size());
+  Store<uint64_t>(h + 72, built_generation);
   Put<std::byte>(&out, g.motions_at, table);
   Put<double>(&out, g.mean_at, impl.mean);
   Put<double>(&out, g.scale_at, impl.scale);
@@ -168,6 +170,7 @@ Result<std::unique_ptr<PoseIndex>> PoseIndexStore::Decode(std::span<const std::b
   const uint64_t indexed_count = Load<uint64_t>(p + 40);
   impl->rows = Load<uint64_t>(p + 48);
   const uint64_t strings = Load<uint64_t>(p + 56);
+  decoded->built_generation = Load<uint64_t>(p + 72);
   if (impl->dims != schema.dimensions()) {
     return bad(12, std::to_string(impl->dims) + " dimensions, the schema has " +
                        std::to_string(schema.dimensions()));

@@ -36,6 +36,7 @@ struct StoredMotionStamp {
 // What a decoded section says beyond the index itself.
 struct DecodedPoseIndex {
   uint64_t schema_hash = 0;
+  uint64_t built_generation = 0;          // of the state the index was built from
   std::vector<StoredMotionStamp> stamps;  // every motion, by key
 };
 
@@ -43,6 +44,7 @@ struct PoseIndexStore {
   // REQUIRES: `stamps` hold every motion of `index` (indexed and left out)
   // once, by key.
   static std::vector<std::byte> Encode(const PoseIndex& index, uint64_t schema_hash,
+                                       uint64_t built_generation,
                                        std::span<const StoredMotionStamp> stamps);
   // The index of `bytes` (borrowed: they must outlive it) under `schema`,
   // whose dimensions it must have.

@@ -83,15 +83,7 @@ Result<DecodedPoseIndex> ReusableStamps(const Database& db, const DatabaseSnapsh
   return decoded;
 }
 
-Status AttachPhases(const Database& db, PoseIndex* index) {
-  Result<PhaseIndex> phases = PhaseIndex::Open(db);
-  if (phases.ok()) {
-    PoseIndexStore::ImplOf(*index).phases.emplace(std::move(*phases));
-  } else if (!phases.status().IsNotFound()) {
-    return phases.status();
-  }
-  return Status::Ok();
-}
+void AttachPhases(const Database& db, PoseIndex* index) { PoseIndexStore::ImplOf(*index).db = &db; }
 
 }  // namespace
 
@@ -108,13 +100,17 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
     DecodedPoseIndex decoded;
     MOCAPDB_ASSIGN_OR_RETURN(std::unique_ptr<PoseIndex> stored,
                              PoseIndexStore::Decode(*bytes, *schema, Where(db), &decoded));
-    MOCAPDB_ASSIGN_OR_RETURN(std::string stale,
-                             decoded.schema_hash == schema->Hash()
-                                 ? StaleReason(db, snapshot, decoded)
-                                 : Result<std::string>("the schema was changed since"));
+    // Committed by the very next commit after the state it was built from
+    // (section 7.3): nothing can have changed. Otherwise each motion's stamp says.
+    MOCAPDB_ASSIGN_OR_RETURN(uint64_t generation, db.Generation(snapshot));
+    MOCAPDB_ASSIGN_OR_RETURN(
+        std::string stale,
+        decoded.schema_hash != schema->Hash() ? Result<std::string>("the schema was changed since")
+        : generation == decoded.built_generation + 1 ? Result<std::string>("")
+                                                     : StaleReason(db, snapshot, decoded));
     if (stale.empty()) {
       PoseIndexStore::ImplOf(*stored).held.emplace(std::move(snapshot));
-      MOCAPDB_RETURN_IF_ERROR(AttachPhases(db, stored.get()));
+      AttachPhases(db, stored.get());
       return stored;
     }
     note = "the stored pose index is stale (" + stale + ")";
@@ -130,7 +126,7 @@ Result<std::unique_ptr<PoseIndex>> PoseIndex::Open(const Database& db) {
   PoseIndexStore::ImplOf(*built.index).open_note =
       note + ": built from every motion's features at open (run mocapdb features " + db.path() +
       " to store it)";
-  MOCAPDB_RETURN_IF_ERROR(AttachPhases(db, built.index.get()));
+  AttachPhases(db, built.index.get());
   return std::move(built.index);
 }
 
@@ -143,7 +139,13 @@ Result<PoseIndexRebuild> StagePoseIndex(Database* db) {
     return rebuild;
   }
   MOCAPDB_RETURN_IF_ERROR(schema.status());
+  if (db->HasStagedMotionChanges()) {
+    return Status::InvalidArgument(db->path() +
+                                   ": the pose index is built from the committed motions: commit "
+                                   "the staged Put, Delete or Relayout first");
+  }
   DatabaseSnapshot snapshot = db->GetSnapshot();
+  MOCAPDB_ASSIGN_OR_RETURN(const uint64_t generation, db->Generation(snapshot));
   MOCAPDB_ASSIGN_OR_RETURN(DecodedPoseIndex decoded,
                            ReusableStamps(*db, snapshot, *schema, &rebuild.note));
   // An unchanged motion the old index held keeps its vouched fingerprint; a
@@ -156,7 +158,7 @@ Result<PoseIndexRebuild> StagePoseIndex(Database* db) {
   MOCAPDB_ASSIGN_OR_RETURN(internal::IndexFromFeatures built,
                            internal::BuildIndexFromFeatures(*db, snapshot, *schema, vouched));
   std::vector<std::byte> section =
-      PoseIndexStore::Encode(*built.index, schema->Hash(), built.stamps);
+      PoseIndexStore::Encode(*built.index, schema->Hash(), generation, built.stamps);
   MOCAPDB_RETURN_IF_ERROR(db->PutSection(kPoseIndexSection, section));
   rebuild.reread = std::move(built.reread);
   rebuild.reused = built.reused;

@@ -93,6 +93,7 @@ Result<PoseSearchResult> PoseIndex::Run(std::span<const float> query,
   std::optional<std::vector<internal::SegmentInput>> segments;
   std::vector<QueryHit> hits;
   if (options.filter) {
+    MOCAPDB_RETURN_IF_ERROR(index.LoadPhases());
     if (!index.phases) {
       return Status::NotFound("pose search: the database has no phase index for the filter");
     }

@@ -186,6 +186,12 @@ class Database {
   // (Compact keeps it); any Put of the key, and Relayout, change it.
   Result<uint64_t> StoredContentChecksum(const MotionRef& motion) const;
 
+  // The commit generation of the state `snapshot` holds (spec/format.md 3.1):
+  // each Commit and Compact raises it.
+  Result<uint64_t> Generation(const DatabaseSnapshot& snapshot) const;
+  // True when a Put, Delete or Relayout is staged and not yet committed.
+  bool HasStagedMotionChanges() const;
+
   // Verifies every checksum of the committed state; returns the first problem
   // and appends every problem found to *problems (if not null).
   Status Check(std::vector<std::string>* problems = nullptr) const;

@@ -5,13 +5,17 @@
 // Search(query, options) returns the k frames of least weighted squared
 // distance, ties ordered by key, then frame.
 //
-// Build it from a Database (Open: reads and checks every motion's feature
-// section, combines their statistics exactly; a motion without features or with
-// stale ones is left out and listed in left_out(), damaged ones are an error
-// naming the motion) or from features in memory (Build, for
-// generated data and tests). The index owns its copy of the features; a
-// PoseIndex opened from a Database also keeps its phase index (for
-// PoseSearchOptions::filter) and borrows the Database, which must outlive it.
+// Open it from a Database: it maps the stored index (spec/features.md section
+// 7, staged by StagePoseIndex in pose_index_store.h) when that is current, and
+// otherwise builds one as Build does from every motion's checked feature
+// section, combining their statistics exactly (open_note() says why). Either
+// way a motion without features or with stale ones is left out and listed in
+// left_out(), and damage (of the stored index or of a feature section) is an
+// error naming the file and section. Or build it from features in memory
+// (Build, for generated data and tests), which the index then owns. A PoseIndex
+// opened from a Database borrows it (and maps its file): the Database must
+// outlive it; its phase index (for PoseSearchOptions::filter) is opened by the
+// first filtered search.
 //
 // Thread safety: Search is const and may run on many threads at once.
 #pragma once

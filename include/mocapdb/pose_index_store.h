@@ -56,6 +56,10 @@ Result<std::map<std::string, uint64_t, std::less<>>> StoredIndexFingerprints(con
 // listed with its reason (as PoseIndex::Open would). A database without a
 // feature schema gets its section deleted. A damaged stored index is not an
 // error here: it is replaced (the note says so); damaged features are.
+// The index records the generation it was built from, and a reader takes it
+// as current without checking each motion when the state it reads is the next
+// one (spec/features.md 7.4): so commit it right away, with nothing else staged
+// after it. A staged motion change is refused (InvalidArgument).
 // REQUIRES: `db` open for writing.
 Result<PoseIndexRebuild> StagePoseIndex(Database* db);
 

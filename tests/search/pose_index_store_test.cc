@@ -305,6 +305,31 @@ TEST(PoseIndexStore, DamagedRowsAreFoundByCheckAndRepairRebuildsTheIndex) {
   EXPECT_EQ(OpenIndex(*db)->open_note(), "");
 }
 
+TEST(PoseIndexStore, StagingRefusesStagedMotionChangesAndALaterCommitIsCheckedByStamps) {
+  TempDir dir;
+  auto db = OpenWriter((dir / "order.mocap").string());
+  ASSERT_TRUE(db);
+  PutWithFeatures(db.get(), 0, 3);
+  StageAndCommit(db.get());
+  ASSERT_TRUE(db->Put(Key(5), MotionOf(5), Layout{}).ok());
+  auto refused = StagePoseIndex(db.get());
+  ASSERT_FALSE(refused.ok());
+  EXPECT_TRUE(refused.status().IsInvalidArgument()) << refused.status().ToString();
+  ASSERT_TRUE(db->Commit().ok());
+  // Committed after the index: the stamps find the added motion.
+  EXPECT_NE(OpenIndex(*db)->open_note().find("'motion_5' was added since"), std::string::npos);
+  StageAndCommit(db.get());
+  // An unrelated commit after the index: every stamp is checked, and all agree.
+  const std::byte note[1] = {std::byte{7}};
+  ASSERT_TRUE(db->PutSection("note", note).ok());
+  ASSERT_TRUE(db->Commit().ok());
+  auto checked = OpenIndex(*db);
+  ASSERT_TRUE(checked);
+  EXPECT_EQ(checked->open_note(), "");
+  EXPECT_EQ(checked->motion_count(), 3u);
+  EXPECT_EQ(checked->left_out().size(), 1u);  // motion 5 has no features
+}
+
 TEST(PoseIndexStore, ADatabaseWithoutTheSectionStillOpensAndItsFirstStageReadsEveryMotion) {
   TempDir dir;
   auto db = OpenWriter((dir / "old.mocap").string());
