@@ -6,6 +6,7 @@
 #include "cli/command.h"
 #include "mocapdb/database.h"
 #include "mocapdb/feature_store.h"
+#include "mocapdb/pose_index_store.h"
 #include "presentation/args.h"
 #include "presentation/plural.h"
 
@@ -35,6 +36,9 @@ int RunRm(const std::vector<std::string>& argv) {
       return Fail("rm", status);
     }
   }
+  if (Status status = (*db)->Commit(); !status.ok()) return Fail("rm", status);
+  // The stored pose index without them, in the next commit (spec/features.md 7.3).
+  if (auto rebuild = StagePoseIndex(db->get()); !rebuild.ok()) return Fail("rm", rebuild.status());
   if (Status status = (*db)->Commit(); !status.ok()) return Fail("rm", status);
   std::printf("deleted %s\n", Counted(args.positional().size() - 1, "motion").c_str());
   return 0;

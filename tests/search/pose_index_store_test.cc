@@ -16,7 +16,9 @@
 #include "mocapdb/pose_index.h"
 #include "tests/test_support.h"
 
-namespace mocapdb {
+// A namespace of its own: under the unity build pose_database_test.cc's
+// helpers of the same names share the translation unit.
+namespace mocapdb::pose_index_store_test {
 namespace {
 
 using testing::TempDir;
@@ -349,4 +351,4 @@ TEST(PoseIndexStore, ADatabaseWithoutTheSectionStillOpensAndItsFirstStageReadsEv
 }
 
 }  // namespace
-}  // namespace mocapdb
+}  // namespace mocapdb::pose_index_store_test
