@@ -93,7 +93,7 @@ MatchResult OwnedResult(const PoseSearchResult& result, const PoseIndex& index,
   out.matches.reserve(result.matches.size());
   for (const PoseMatch& m : result.matches) {
     const CostBreakdown parts = ValueOrThrow(ExplainCost(index, query, m, options));
-    Match match{std::string(m.key), m.frame, m.cost, std::nullopt, {}, parts.continuation_bias};
+    Match match{std::string(m.key), m.frame, m.cost, std::nullopt, {}, parts.continuation_bias, {}};
     for (const FeatureCost& feature : parts.features) {
       match.cost_parts.emplace_back(feature.feature, feature.cost);
     }
