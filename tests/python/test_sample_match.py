@@ -4,6 +4,7 @@ slerp, and the `mocapdb match --json` command."""
 
 import json
 import os
+import shutil
 import subprocess
 import threading
 import time
@@ -346,6 +347,43 @@ def test_match_cost_parts_sum_to_the_cost_as_the_command_gives_them(mdb, match_d
         np.testing.assert_allclose(total, match.cost, rtol=1e-5, atol=1e-5)
     continuing = [m for m in result if m.key == "synth_0002" and m.frame == 61]
     assert continuing and continuing[0].continuation_bias == -0.25
+
+
+def test_match_cost_groups_sum_to_the_cost_as_the_command_gives_them(tmp_path, match_db_path):
+    # The default schema's features with two named groups (spec/features.md 2.6): no feature
+    # is recomputed, and the groups with the bias sum to the cost.
+    path = tmp_path / "grouped.mocap"
+    shutil.copyfile(match_db_path, path)
+    schema = tmp_path / "grouped.schema"
+    schema.write_text(
+        "feature left_foot_position position left_foot 0 1\n"
+        "feature right_foot_position position right_foot 0 1\n"
+        "feature left_foot_velocity velocity left_foot 0 1\n"
+        "feature right_foot_velocity velocity right_foot 0 1\n"
+        "feature hip_velocity velocity hips 0 1\n"
+        "feature trajectory_position_0.33 trajectory hips 0.333333 1\n"
+        "feature trajectory_position_0.67 trajectory hips 0.666667 1\n"
+        "feature trajectory_position_1.00 trajectory hips 1 1\n"
+        "feature trajectory_direction_0.33 direction - 0.333333 1\n"
+        "feature trajectory_direction_0.67 direction - 0.666667 1\n"
+        "feature trajectory_direction_1.00 direction - 1 1\n"
+        "group feet left_foot_position right_foot_position\n"
+        "group trajectory trajectory_position_0.33 trajectory_direction_1.00\n")
+    stored = subprocess.run([os.environ["MOCAPDB_BIN"], "features", str(path), "--schema",
+                             str(schema)], check=True, capture_output=True, text=True)
+    assert "features of 0 motions computed" in stored.stdout
+    with mocapdb.open(path) as db:
+        result = db.match(after=("synth_0002", 60), k=3, exclude_near=0, bias=0.25)
+    expected = command_matches(path, "--after", "synth_0002@60", "--k", "3",
+                               "--exclude-near", "0", "--bias", "0.25")
+    for match, shown in zip(result, expected["matches"]):
+        groups = shown["cost_parts"]["groups"]
+        assert [name for name, _ in match.cost_groups] == ["feet", "trajectory", "other"]
+        assert [name for name, _ in match.cost_groups] == [g["group"] for g in groups]
+        np.testing.assert_allclose([cost for _, cost in match.cost_groups],
+                                   [g["cost"] for g in groups], rtol=1e-12)
+        total = sum(cost for _, cost in match.cost_groups) + match.continuation_bias
+        np.testing.assert_allclose(total, match.cost, rtol=1e-5, atol=1e-5)
 
 
 def test_an_exclusion_past_the_last_frame_leaves_out_the_whole_motion(mdb):
