@@ -153,11 +153,11 @@ std::vector<std::string> Catalog::RejectedNewerState() const {
   return lines;
 }
 
-Result<std::vector<FeaturelessMotion>> MotionsWithoutFeatures(const Catalog& catalog) {
+Result<std::vector<FeaturelessMotion>> LeftOutMotions(const Catalog& catalog) {
   std::vector<FeaturelessMotion> all;
   for (size_t s = 0; s < catalog.shard_count(); ++s) {
     MOCAPDB_ASSIGN_OR_RETURN(std::vector<FeaturelessMotion> some,
-                             MotionsWithoutFeatures(catalog.shard(s)));
+                             LeftOutMotions(catalog.shard(s)));
     std::move(some.begin(), some.end(), std::back_inserter(all));
   }
   std::sort(all.begin(), all.end(),

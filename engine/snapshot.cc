@@ -245,13 +245,14 @@ Status Snapshot::VerifySection(size_t index) const {
           desc.data_checksum) {
     section_state_[index] = 2;
     return Status::Corruption(path_ + ": offset " + std::to_string(desc.data_offset) +
-                              " (section " + std::to_string(index) + "): checksum mismatch");
+                              " (section " + std::to_string(index) + " '" + std::string(name) +
+                              "'): checksum mismatch");
   }
   section_state_[index] = 1;
   return Status::Ok();
 }
 
-Result<std::span<const std::byte>> Snapshot::Section(std::string_view name) const {
+Result<std::span<const std::byte>> Snapshot::Section(std::string_view name, bool verify) const {
   MOCAPDB_RETURN_IF_ERROR(FetchSections());
   auto it = std::lower_bound(sections_.begin(), sections_.end(), name,
                              [&](const ff::SectionDesc& desc, std::string_view wanted) {
@@ -271,6 +272,10 @@ Result<std::span<const std::byte>> Snapshot::Section(std::string_view name) cons
       }
     }
     return Status::NotFound(path_ + ": no section '" + std::string(name) + "'");
+  }
+  if (!verify) {
+    MOCAPDB_RETURN_IF_ERROR(map_->Fetch(it->data_offset, it->data_length));
+    return std::span<const std::byte>(base() + it->data_offset, it->data_length);
   }
   uint8_t state = section_state_[index].load();
   if (state == 0) {

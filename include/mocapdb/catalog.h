@@ -116,8 +116,8 @@ class Catalog {
   std::unique_ptr<Impl> impl_;
 };
 
-// MotionsWithoutFeatures (feature_store.h) over every shard, by key.
-Result<std::vector<FeaturelessMotion>> MotionsWithoutFeatures(const Catalog& catalog);
+// LeftOutMotions (pose_index_store.h) over every shard, by key.
+Result<std::vector<FeaturelessMotion>> LeftOutMotions(const Catalog& catalog);
 
 // A MotionStore over a catalog: Find routes by key and every read goes to the
 // shard holding the motion (a DatabaseMotionStore per shard, made when first
