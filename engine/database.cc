@@ -225,7 +225,7 @@ Status Database::Get(const MotionRef& motion, const GetRequest& request,
   // joints), then the executor of the motion's storage kind.
   Status status = internal::PlanRead(access, request, out, &scratch.plan);
   if (status.ok() && !scratch.plan.empty()) {
-    internal::AdviseColdRead(access, scratch);
+    internal::PrepareColdRead(*MotionRefAccess::snapshot(motion)->map(), scratch);
     status = access.compressed() ? internal::ReadCompressed(access, scratch)
                                  : internal::ReadUncompressed(access, scratch);
   }

@@ -1,11 +1,13 @@
 #include "engine/mapped_file.h"
 
+#include <fcntl.h>
 #include <sys/mman.h>
 
 #include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cstring>
+#include <utility>
 
 namespace mocapdb::internal {
 
@@ -27,8 +29,13 @@ Result<std::shared_ptr<const MappedFile>> MappedFile::Map(const File& file, uint
   // announces the exact ranges it reads when they are cold
   // (engine/read_advice.h). Advice only: a refusal changes no result.
   ::madvise(address, reserve, MADV_RANDOM);
+  // A copy of the descriptor, so that a cold read can pread the very file
+  // this maps for as long as the mapping lives (the database may close or
+  // replace its own descriptor first).
+  const int fd = ::fcntl(file.fd(), F_DUPFD_CLOEXEC, 0);
+  File own = fd >= 0 ? File::Adopt(fd, file.path()) : File();
   return std::shared_ptr<const MappedFile>(
-      new MappedFile(static_cast<const std::byte*>(address), reserve, inode));
+      new MappedFile(static_cast<const std::byte*>(address), reserve, inode, std::move(own)));
 }
 
 MappedFile::~MappedFile() { ::munmap(const_cast<std::byte*>(data_), reserved_); }

@@ -10,13 +10,16 @@
 // or the file renamed over. Thread-safe to read.
 //
 // The mapping does no read-around (MADV_RANDOM): a first touch of a page reads
-// that page alone. A Get whose bytes are cold announces the ranges it reads
-// first (engine/read_advice.h), so that they are read in few requests.
+// that page alone. A Get whose bytes are not mapped reads them with pread
+// through the mapping's own descriptor of the file, or announces the ranges
+// it reads first (engine/read_advice.h), so that they are read in few
+// requests.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <utility>
 
 #include "engine/file_io.h"
 #include "mocapdb/status.h"
@@ -38,13 +41,19 @@ class MappedFile {
   // Bytes of address space reserved; only bytes below the file size may be read.
   uint64_t reserved() const { return reserved_; }
   uint64_t inode() const { return inode_; }
+  // A read-only descriptor of the mapped file, the mapping's own (a copy of
+  // the one it was mapped from, so it names the same file after a rename
+  // over it); not open if the copy was refused (EMFILE), which only leaves
+  // cold reads on the map. pread from any thread.
+  const File& file() const { return file_; }
 
  private:
-  MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode)
-      : data_(data), reserved_(reserved), inode_(inode) {}
+  MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode, File file)
+      : data_(data), reserved_(reserved), inode_(inode), file_(std::move(file)) {}
   const std::byte* data_;
   uint64_t reserved_;
   uint64_t inode_;
+  File file_;
 };
 
 }  // namespace mocapdb::internal

@@ -49,7 +49,7 @@ inline void FillColumnSpace(const file_format::MotionEntry& entry, const std::by
 struct MotionAccess {
   file_format::MotionEntry entry;  // a checked copy
   uint32_t entry_index = 0;
-  const std::byte* extent = nullptr;  // in the map
+  const std::byte* extent = nullptr;  // in the map, or its staged copy (read_advice.h)
   std::string_view key;               // in the map
   const std::string* path = nullptr;  // of the database, for messages
 

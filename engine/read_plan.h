@@ -5,8 +5,8 @@
 // runs the plan top to bottom: uncompressed_read.h (column chunks in the map)
 // or compressed_read.h (zstd fragments). Internal to engine/.
 //
-//   Database::Get -> CheckRead -> PlanRead -> AdviseColdRead -> ReadUncompressed
-//                                                            or ReadCompressed
+//   Database::Get -> CheckRead -> PlanRead -> PrepareColdRead -> ReadUncompressed
+//                                                             or ReadCompressed
 //
 // On a failed read the caller poisons the output (PoisonOutput), so no number
 // from a damaged chunk survives in it.
