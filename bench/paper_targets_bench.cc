@@ -15,6 +15,8 @@
 //   BM_ViewTouch/mocapdb/<layout>/4000x38/joint/warm         lookup, view, every quaternion read
 //   BM_ColdRead/disk-pread/floor/4000x38/<part>/cold         the disk's own speed for those bytes
 //   BM_ColdRead/disk-pread-64k/floor/4000x38/<part>/cold     the same bytes in 64 KiB preads
+//   BM_ColdRead/disk-map/floor/4000x38/<part>/cold           the same bytes copied out of a
+//                                                            fresh mapping, advised
 //   BM_Transpose/floor/4000x38/all/warm                       joint-major image -> frame-major
 //                                                            rows and root positions: the floor
 //                                                            of a frame-major get of a columnar
@@ -24,6 +26,7 @@
 // median repetition: other engineers' builds share the disk and the cores.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -280,11 +283,30 @@ class DiskFloor {
   int fd_ = -1;
 };
 
-// One pread of `bytes`, or (piece > 0) preads of `piece` bytes in file order,
-// the way an engine with 64 KiB pages reads a value: on a virtio disk the
-// kernel's readahead then keeps several requests in flight.
-Status PreadAll(int fd, std::byte* into, uint64_t bytes, uint64_t offset, uint64_t piece) {
-  const uint64_t step = piece == 0 ? bytes : piece;
+// How a floor benchmark reads a run of bytes from the dropped file.
+enum class FloorRead {
+  kOnePread,     // one pread of the run
+  kPreads64k,    // 64 KiB preads in file order, the way an engine with 64 KiB pages reads a
+                 // value: on a virtio disk the kernel's readahead then keeps several
+                 // requests in flight
+  kMapWillNeed,  // a fresh mapping advised as mocapdb's was before staged reads (MADV_RANDOM,
+                 // the run MADV_WILLNEED), the run copied out of it: the cost of the map
+};
+
+Status ReadRun(int fd, std::byte* into, uint64_t bytes, uint64_t offset, FloorRead how) {
+  if (how == FloorRead::kMapWillNeed) {
+    const uint64_t start = offset / 4096 * 4096;
+    const size_t length = size_t(offset + bytes - start);
+    void* map = ::mmap(nullptr, length, PROT_READ, MAP_SHARED, fd, off_t(start));
+    if (map == MAP_FAILED)
+      return Status::IOError(std::string("disk floor mmap: ") + std::strerror(errno));
+    ::madvise(map, length, MADV_RANDOM);
+    ::madvise(map, length, MADV_WILLNEED);
+    std::memcpy(into, static_cast<const std::byte*>(map) + (offset - start), bytes);
+    ::munmap(map, length);
+    return Status::Ok();
+  }
+  const uint64_t step = how == FloorRead::kPreads64k ? uint64_t{64} << 10 : bytes;
   for (uint64_t done = 0; done < bytes; done += step) {
     const uint64_t n = std::min(step, bytes - done);
     if (::pread(fd, into + done, n, off_t(offset + done)) != ssize_t(n)) {
@@ -294,7 +316,7 @@ Status PreadAll(int fd, std::byte* into, uint64_t bytes, uint64_t offset, uint64
   return Status::Ok();
 }
 
-void RunDiskFloor(benchmark::State& state, const Part& part, uint64_t piece) {
+void RunDiskFloor(benchmark::State& state, const Part& part, FloorRead how) {
   static const Status possible = CheckColdRunsPossible(BenchDirectory());
   if (!possible.ok()) {
     state.SkipWithError(("cold run impossible: " + std::string(possible.message())).c_str());
@@ -317,20 +339,20 @@ void RunDiskFloor(benchmark::State& state, const Part& part, uint64_t piece) {
     state.ResumeTiming();
     const uint32_t frames = probe.frames.size();
     if (status.ok() && !probe.joints.empty()) {
-      status = PreadAll((*floor)->fd(), out.data(), uint64_t{frames} * sizeof(Quat),
-                        (*floor)->JointMajor(probe.motion, probe.joints[0]) +
-                            uint64_t{probe.frames.begin} * sizeof(Quat),
-                        piece);
+      status = ReadRun((*floor)->fd(), out.data(), uint64_t{frames} * sizeof(Quat),
+                       (*floor)->JointMajor(probe.motion, probe.joints[0]) +
+                           uint64_t{probe.frames.begin} * sizeof(Quat),
+                       how);
     } else if (status.ok()) {
       const uint64_t rows = uint64_t{frames} * kJoints * sizeof(Quat);
-      status = PreadAll((*floor)->fd(), out.data(), rows,
-                        (*floor)->FrameMajor(probe.motion) +
-                            uint64_t{probe.frames.begin} * kJoints * sizeof(Quat),
-                        piece);
+      status = ReadRun((*floor)->fd(), out.data(), rows,
+                       (*floor)->FrameMajor(probe.motion) +
+                           uint64_t{probe.frames.begin} * kJoints * sizeof(Quat),
+                       how);
       if (status.ok() && part.root_positions) {
-        status = PreadAll(
+        status = ReadRun(
             (*floor)->fd(), out.data() + rows, uint64_t{frames} * sizeof(Vec3),
-            (*floor)->Roots(probe.motion) + uint64_t{probe.frames.begin} * sizeof(Vec3), piece);
+            (*floor)->Roots(probe.motion) + uint64_t{probe.frames.begin} * sizeof(Vec3), how);
       }
     }
     if (!status.ok()) {
@@ -347,14 +369,15 @@ void RegisterDiskFloor() {
   const std::vector<Part> parts = {{"all", true, WholeProbes},
                                    {"joint", false, JointProbes},
                                    {Numbered("frames:", kRangeFrames), true, RangeProbes}};
-  const std::pair<const char*, uint64_t> readers[] = {{"disk-pread", 0},
-                                                      {"disk-pread-64k", uint64_t{64} << 10}};
-  for (const auto& [reader, piece] : readers) {
+  const std::pair<const char*, FloorRead> readers[] = {{"disk-pread", FloorRead::kOnePread},
+                                                       {"disk-pread-64k", FloorRead::kPreads64k},
+                                                       {"disk-map", FloorRead::kMapWillNeed}};
+  for (const auto& [reader, how] : readers) {
     for (const Part& part : parts) {
       std::string name = "BM_ColdRead/" + std::string(reader) + "/floor/" +
                          ShapeName(kFrames, kJoints) + "/" + part.name + "/cold";
       auto* benchmark = benchmark::RegisterBenchmark(
-          name.c_str(), [=](benchmark::State& state) { RunDiskFloor(state, part, piece); });
+          name.c_str(), [=](benchmark::State& state) { RunDiskFloor(state, part, how); });
       Configure(benchmark, true);
       ConfigureCold(benchmark);
     }

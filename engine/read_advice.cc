@@ -1,5 +1,6 @@
 #include "engine/read_advice.h"
 
+#include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -45,6 +46,8 @@ constexpr uint64_t kMostStagedBytes = uint64_t{64} << 20;
 // A thread keeps its staging buffer for the next read up to this size.
 constexpr uint64_t kKeptStagingBytes = uint64_t{16} << 20;
 constexpr size_t kPage = 4096;
+// A staged read is announced to the kernel in pieces of this size (Stage).
+constexpr uint64_t kReadPieceBytes = uint64_t{512} << 10;
 
 // The thread's staging buffer: page-aligned, never value-initialized (the
 // pread writes it).
@@ -193,6 +196,16 @@ bool Stage(const MappedFile& map, uint64_t length, ReadScratch& scratch) {
   StagingBuffer& staging = ThreadStaging();
   std::byte* buffer = staging.Reserve(phase + length);
   if (buffer == nullptr) return false;
+  // The read announced in pieces first: each becomes its own disk request,
+  // and the pread then waits on all of them in flight at once. One pread of
+  // the whole is one request the size of the device's largest (4 MiB here),
+  // served one after another: 1.4x slower for a 2 MiB motion on this
+  // project's disk (bench/REPORT.md, "Cold reads, session 8").
+  const int fd = map.file().fd();
+  for (uint64_t done = 0; length > kReadPieceBytes && done < length; done += kReadPieceBytes) {
+    ::posix_fadvise(fd, off_t(motion.entry.extent_offset + done),
+                    off_t(std::min(kReadPieceBytes, length - done)), POSIX_FADV_WILLNEED);
+  }
   Result<size_t> read = map.file().ReadUpTo(motion.entry.extent_offset, buffer + phase, length);
   if (!read.ok() || *read != length) {
     staging.Trim();
