@@ -62,7 +62,8 @@ class StagingBuffer {
     }
     return bytes_.get();
   }
-  // Gives a buffer too large to keep back after its read.
+  // Gives a buffer too large to keep back (after its read: at the next
+  // PrepareColdRead of a probed motion).
   void Trim() {
     if (capacity_ > kKeptStagingBytes) {
       bytes_.reset();
@@ -130,14 +131,15 @@ bool PlanUnmapped(const MotionAccess& motion, const ReadPlan& plan) {
   const size_t n = plan.column_count;
   const std::pair<size_t, uint32_t> probes[] = {
       {0, first_block}, {n / 3, first_block}, {2 * n / 3, first_block}, {n - 1, last_block}};
+  uint64_t before = Ticks();
   for (size_t i = 0; i < std::size(probes); ++i) {
     const ByteRange range =
         RangeOf(motion, plan, plan.columns()[probes[i].first], probes[i].second);
     if (range.begin == range.end) continue;
-    const std::byte* at = i + 1 == std::size(probes) ? range.end - 1 : range.begin;
-    const uint64_t before = Ticks();
-    Touch(at);
-    if (Ticks() - before > kUnmappedTouchTicks) return true;
+    Touch(i + 1 == std::size(probes) ? range.end - 1 : range.begin);
+    const uint64_t after = Ticks();
+    if (after - before > kUnmappedTouchTicks) return true;
+    before = after;
   }
   return false;
 }
@@ -222,12 +224,12 @@ bool Stage(const MappedFile& map, uint64_t length, ReadScratch& scratch) {
 }  // namespace
 
 void PrepareColdRead(const MappedFile& map, ReadScratch& scratch) {
-  ThreadStaging().Trim();
   const MotionAccess& motion = scratch.motion;
   const ReadPlan& plan = scratch.plan;
   // Data of a few pages faults in in as few reads as staging would take, and
   // the probes' clock reads would be a large part of a small Get's cost.
   if (motion.entry.data_length <= kUnprobedDataBytes) return;
+  ThreadStaging().Trim();
   if (!PlanUnmapped(motion, plan)) return;
   // Staged: the extent from its first byte (header, table, data) up to the
   // last planned one, when the planned bytes, header and table are at least

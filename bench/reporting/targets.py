@@ -51,6 +51,10 @@ def cold_targets_text(runs, contexts):
     rows.append(cold_row(runs, COLD["one_joint"]["workload"], COLD["one_joint"], "joint",
                          target_get(runs, "mocapdb", "ByJoint", "joint", "cold"),
                          [(e, layout) for e in BASELINES for layout in TARGET_LAYOUTS]))
+    for part in COLD["disk"]["parts"]:
+        for layout in TARGET_LAYOUTS:
+            rows.append(disk_row(runs, f"`{part}` cold, {layout}, to the disk", part,
+                                 target_get(runs, "mocapdb", layout, part, "cold")))
     date = contexts.get("paper_targets_bench", {}).get("date", "at an unrecorded time")
     return "\n" + prose("targets/cold", repetitions=COLD["repetitions"],
                         load=load_of(contexts, "paper_targets_bench"), date=date) + "\n" + table(
@@ -67,6 +71,16 @@ def cold_row(runs, workload, rule, part, mine, candidates):
     return (workload, rule["target"].format(engine=engine, best=fmt_us(best)), fmt_us(mine),
             f"{fmt_us(disk_read(runs, part))} / {fmt_us(disk_read(runs, part, '-64k'))}",
             verdict(meets(ratio(mine, best), rule)))
+
+
+def disk_row(runs, workload, part, mine):
+    """mocapdb's cold get against the better of the disk's two reads of the same bytes."""
+    floors = [f for f in (disk_read(runs, part), disk_read(runs, part, "-64k")) if f]
+    floor = min(floors) if floors else None
+    rule = COLD["disk"]
+    return (workload, rule["target"].format(floor=fmt_us(floor)), fmt_us(mine),
+            f"{fmt_us(disk_read(runs, part))} / {fmt_us(disk_read(runs, part, '-64k'))}",
+            verdict(meets(ratio(mine, floor), rule)))
 
 
 def disk_read(runs, part, reads=""):
