@@ -22,8 +22,8 @@
 namespace mocapdb::testing {
 namespace {
 
-constexpr uint32_t kJoints = 24;
-constexpr uint32_t kFrames = 3000;  // 1.15 MB of rotations, about 280 pages
+constexpr uint32_t kStagedJoints = 24;
+constexpr uint32_t kStagedFrames = 3000;  // 1.15 MB of rotations, about 280 pages
 
 // Drops the file's pages from the page cache (pages mapped by this process
 // stay); false where the file system keeps them (tmpfs).
@@ -69,10 +69,10 @@ ThreadIo IoOf(Work&& work) {
 // Every column varying, so that the motion's data is its whole pose bytes.
 Motion VaryingMotion(uint64_t seed) {
   RandomMotionOptions options;
-  options.min_joints = kJoints;
-  options.max_joints = kJoints;
-  options.min_frames = kFrames;
-  options.max_frames = kFrames;
+  options.min_joints = kStagedJoints;
+  options.max_joints = kStagedJoints;
+  options.min_frames = kStagedFrames;
+  options.max_frames = kStagedFrames;
   options.constant_chance = 0.0;
   return RandomMotion(seed, options);
 }
@@ -121,8 +121,8 @@ TEST(StagedColdReads, AnUnmappedWholeMotionIsOnePreadOfItsExtent) {
   TempDir dir;
   const auto path = dir / "staged.mocap";
   const Motion motion = VaryingMotion(7);
-  const uint64_t pose_bytes =
-      uint64_t{kFrames} * (kJoints * sizeof(Quat) + motion.translated_count() * sizeof(Vec3));
+  const uint64_t pose_bytes = uint64_t{kStagedFrames} * (kStagedJoints * sizeof(Quat) +
+                                                         motion.translated_count() * sizeof(Vec3));
   const std::vector<Layout> layouts = AllLayouts();
   {
     auto writer = OpenWriter(path);
@@ -149,7 +149,7 @@ TEST(StagedColdReads, AnUnmappedWholeMotionIsOnePreadOfItsExtent) {
         Motion out = motion;
         out.rotations = get.rotations;
         out.translations = get.translations;
-        ExpectSameFrames(motion, {0, kFrames}, out);
+        ExpectSameFrames(motion, {0, kStagedFrames}, out);
       }
       EXPECT_EQ(io.reads, 1u);
       EXPECT_LE(io.bytes, EntryOf(*OpenReader(path), NumberedKey("m", i)).extent_length);
@@ -220,7 +220,7 @@ TEST(StagedColdReads, DamageIsReportedAtTheOffsetAMapReadNames) {
     ASSERT_TRUE(writer->Commit().ok());
     const file_format::MotionEntry plain = EntryOf(*writer, "plain");
     const file_format::MotionEntry packed = EntryOf(*writer, "packed");
-    ASSERT_EQ(FragmentCount(MakeLayout("full", "zstd:3"), kFrames, kJoints), 1u);
+    ASSERT_EQ(FragmentCount(MakeLayout("full", "zstd:3"), kStagedFrames, kStagedJoints), 1u);
     chunk_byte = plain.extent_offset + plain.data_offset + plain.data_length / 2;
     fragment_byte = packed.extent_offset + packed.data_offset + packed.data_length / 2;
     fragment_desc = packed.extent_offset + packed.table_offset;
