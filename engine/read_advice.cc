@@ -199,10 +199,10 @@ bool Stage(const MappedFile& map, uint64_t length, ReadScratch& scratch) {
   std::byte* buffer = staging.Reserve(phase + length);
   if (buffer == nullptr) return false;
   // The read announced in pieces first: each becomes its own disk request,
-  // and the pread then waits on all of them in flight at once. One pread of
-  // the whole is one request the size of the device's largest (4 MiB here),
-  // served one after another: 1.4x slower for a 2 MiB motion on this
-  // project's disk (bench/REPORT.md, "Cold reads, session 8").
+  // all in flight together, and the pread then waits on them. One pread of
+  // the whole becomes a single request (the device takes up to 4 MiB), served
+  // alone: 1.4x slower for a 2 MiB motion on this project's disk
+  // (bench/REPORT.md, "Cold reads, session 8").
   const int fd = map.file().fd();
   for (uint64_t done = 0; length > kReadPieceBytes && done < length; done += kReadPieceBytes) {
     ::posix_fadvise(fd, off_t(motion.entry.extent_offset + done),
@@ -214,8 +214,10 @@ bool Stage(const MappedFile& map, uint64_t length, ReadScratch& scratch) {
     return false;
   }
   const std::byte* staged = buffer + phase;
+  // A compressed column has no chunk in the map (its base is null): it is
+  // found through the fragment table, which moves with the extent.
   for (ColumnRead& column : scratch.plan.columns()) {
-    column.ref.base = staged + (column.ref.base - motion.extent);
+    if (column.ref.base != nullptr) column.ref.base = staged + (column.ref.base - motion.extent);
   }
   motion.extent = staged;
   return true;
