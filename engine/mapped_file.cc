@@ -26,8 +26,9 @@ Result<std::shared_ptr<const MappedFile>> MappedFile::Map(const File& file, uint
   // read-ahead window around every cold page touched (8 MiB on this project's
   // disks), so a Find over a large file read megabytes for one 16-byte slot
   // and one 128-byte entry. Small structures fault in one page each, and a Get
-  // announces the exact ranges it reads when they are cold
-  // (engine/read_advice.h). Advice only: a refusal changes no result.
+  // whose bytes are not mapped reads them with pread or announces the exact
+  // ranges it reads (engine/read_advice.h). Advice only: a refusal changes no
+  // result.
   ::madvise(address, reserve, MADV_RANDOM);
   // A copy of the descriptor, so that a cold read can pread the very file
   // this maps for as long as the mapping lives (the database may close or

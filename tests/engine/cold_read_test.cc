@@ -1,7 +1,8 @@
 // Cold reads (spec/format.md 6.5): a Get whose bytes are not in the page
 // cache returns the same numbers in every layout, and reads the bytes it was
-// asked for, not the read-around of its neighbours (the map is MADV_RANDOM,
-// the plan's ranges are advised).
+// asked for, not the read-around of its neighbours (the map is MADV_RANDOM;
+// a sparse plan's ranges are advised, a dense one is staged with one pread:
+// cold_read_staging_test.cc).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/mman.h>
