@@ -43,12 +43,13 @@ class MappedFile {
   uint64_t inode() const { return inode_; }
   // A read-only descriptor of the mapped file, the mapping's own (a copy of
   // the one it was mapped from, so it names the same file after a rename
-  // over it); not open if the copy was refused (EMFILE), which only leaves
-  // cold reads on the map. pread from any thread.
+  // over it); not open if the copy was refused (EMFILE) or the region has no
+  // local file behind it, which only leaves cold reads on the map. pread from
+  // any thread.
   const File& file() const { return file_; }
 
  private:
-  MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode, File file)
+  MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode, File file = File())
       : data_(data), reserved_(reserved), inode_(inode), file_(std::move(file)) {}
   const std::byte* data_;
   uint64_t reserved_;
