@@ -5,6 +5,7 @@
 #include "catalog/catalog_file.h"
 #include "catalog/catalog_impl.h"
 #include "catalog/parallel_for.h"
+#include "mocapdb/pose_index_store.h"
 
 namespace mocapdb {
 

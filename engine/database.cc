@@ -244,7 +244,7 @@ Status Database::Get(const MotionRef& motion, const GetRequest& request,
     if (map.remote() != nullptr) {
       status = internal::FetchPlannedRead(access, scratch, *map.remote());
     } else {
-      internal::AdviseColdRead(access, scratch);
+      internal::PrepareColdRead(map, scratch);
     }
   }
   if (status.ok() && !scratch.plan.empty()) {

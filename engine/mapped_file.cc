@@ -1,11 +1,13 @@
 #include "engine/mapped_file.h"
 
+#include <fcntl.h>
 #include <sys/mman.h>
 
 #include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cstring>
+#include <utility>
 
 namespace mocapdb::internal {
 
@@ -24,11 +26,17 @@ Result<std::shared_ptr<const MappedFile>> MappedFile::Map(const File& file, uint
   // read-ahead window around every cold page touched (8 MiB on this project's
   // disks), so a Find over a large file read megabytes for one 16-byte slot
   // and one 128-byte entry. Small structures fault in one page each, and a Get
-  // announces the exact ranges it reads when they are cold
-  // (engine/read_advice.h). Advice only: a refusal changes no result.
+  // whose bytes are not mapped reads them with pread or announces the exact
+  // ranges it reads (engine/read_advice.h). Advice only: a refusal changes no
+  // result.
   ::madvise(address, reserve, MADV_RANDOM);
+  // A copy of the descriptor, so that a cold read can pread the very file
+  // this maps for as long as the mapping lives (the database may close or
+  // replace its own descriptor first).
+  const int fd = ::fcntl(file.fd(), F_DUPFD_CLOEXEC, 0);
+  File own = fd >= 0 ? File::Adopt(fd, file.path()) : File();
   return std::shared_ptr<const MappedFile>(
-      new MappedFile(static_cast<const std::byte*>(address), reserve, inode));
+      new MappedFile(static_cast<const std::byte*>(address), reserve, inode, std::move(own)));
 }
 
 std::shared_ptr<const MappedFile> MappedFile::OverRemote(std::shared_ptr<RemoteFile> remote) {

@@ -10,13 +10,16 @@
 // or the file renamed over. Thread-safe to read.
 //
 // The mapping does no read-around (MADV_RANDOM): a first touch of a page reads
-// that page alone. A Get whose bytes are cold announces the ranges it reads
-// first (engine/read_advice.h), so that they are read in few requests.
+// that page alone. A Get whose bytes are not mapped reads them with pread
+// through the mapping's own descriptor of the file, or announces the ranges
+// it reads first (engine/read_advice.h), so that they are read in few
+// requests.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <utility>
 
 #include "engine/file_io.h"
 #include "engine/remote_file.h"
@@ -48,14 +51,21 @@ class MappedFile {
   Status Fetch(uint64_t offset, uint64_t length) const {
     return remote_ == nullptr ? Status::Ok() : remote_->Fetch(offset, length);
   }
+  // A read-only descriptor of the mapped file, the mapping's own (a copy of
+  // the one it was mapped from, so it names the same file after a rename
+  // over it); not open if the copy was refused (EMFILE) or the region has no
+  // local file behind it, which only leaves cold reads on the map. pread from
+  // any thread.
+  const File& file() const { return file_; }
 
  private:
-  MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode)
-      : data_(data), reserved_(reserved), inode_(inode) {}
+  MappedFile(const std::byte* data, uint64_t reserved, uint64_t inode, File file = File())
+      : data_(data), reserved_(reserved), inode_(inode), file_(std::move(file)) {}
   const std::byte* data_;
   uint64_t reserved_;
   uint64_t inode_;
   std::shared_ptr<RemoteFile> remote_;  // owns the region when set
+  File file_;
 };
 
 }  // namespace mocapdb::internal
