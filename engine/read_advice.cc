@@ -108,11 +108,11 @@ ByteRange RangeOf(const MotionAccess& motion, const ReadPlan& plan, const Column
       BlockSpanOf(e.frame_count, e.block_frames, block, plan.frames.begin, plan.frames.end);
   uint32_t lo = span.copy_lo;
   uint32_t hi = span.copy_hi;
-  if (plan.verify) {
+  if (plan.verify) {  // whole checksum units
     const ChecksumUnits units = ChecksumUnitsOf(e.flags, e.block_frames);
-    const uint64_t unit = units.frames;
-    lo = static_cast<uint32_t>(lo / unit * unit);
-    hi = static_cast<uint32_t>(std::min<uint64_t>(span.valid, (hi + unit - 1) / unit * unit));
+    const UnitRange held = UnitsHolding(units, span);
+    lo = ChecksumUnitFrames(units, held.first, span.valid).lo;
+    hi = ChecksumUnitFrames(units, held.last, span.valid).hi;
   }
   const std::byte* chunk = read.chunk(block);
   return {chunk + uint64_t{lo} * read.element_bytes, chunk + uint64_t{hi} * read.element_bytes};
@@ -121,9 +121,9 @@ ByteRange RangeOf(const MotionAccess& motion, const ReadPlan& plan, const Column
 // True if a probe touch of the plan's bytes was slower than a load of a
 // mapped page.
 bool PlanUnmapped(const MotionAccess& motion, const ReadPlan& plan) {
-  const uint32_t p = motion.entry.block_frames;
-  const uint32_t first_block = plan.frames.begin / p;
-  const uint32_t last_block = (plan.frames.end - 1) / p;
+  const BlockRange blocks = BlocksHolding(plan.frames, motion.entry.block_frames);
+  const uint32_t first_block = blocks.first;
+  const uint32_t last_block = blocks.last;
   // A few probes, spread over the plan's columns and its first and last
   // blocks, keep a warm read's cost flat in the number of columns. The last
   // touches the read's last byte: a compressed read's others may all be the
@@ -149,8 +149,8 @@ bool PlanUnmapped(const MotionAccess& motion, const ReadPlan& plan) {
 // once per block.
 template <typename Visit>
 void ForEachPlannedRange(const MotionAccess& motion, const ReadPlan& plan, Visit&& visit) {
-  const uint32_t p = motion.entry.block_frames;
-  for (uint32_t block = plan.frames.begin / p; block <= (plan.frames.end - 1) / p; ++block) {
+  const BlockRange blocks = BlocksHolding(plan.frames, motion.entry.block_frames);
+  for (uint32_t block = blocks.first; block <= blocks.last; ++block) {
     const std::byte* previous = nullptr;
     for (const ColumnRead& read : plan.columns()) {
       const ByteRange range = RangeOf(motion, plan, read, block);
@@ -251,9 +251,9 @@ void PrepareColdRead(const MappedFile& map, ReadScratch& scratch) {
 
 Status FetchPlannedRead(const MotionAccess& motion, ReadScratch& scratch, RemoteFile& remote) {
   const ReadPlan& plan = scratch.plan;
-  const uint32_t p = motion.entry.block_frames;
+  const BlockRange blocks = BlocksHolding(plan.frames, motion.entry.block_frames);
   std::vector<RemoteFile::Range> ranges;
-  for (uint32_t block = plan.frames.begin / p; block <= (plan.frames.end - 1) / p; ++block) {
+  for (uint32_t block = blocks.first; block <= blocks.last; ++block) {
     for (const ColumnRead& read : plan.columns()) {
       const ByteRange range = RangeOf(motion, plan, read, block);
       if (range.begin == range.end) continue;

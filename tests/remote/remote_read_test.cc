@@ -8,6 +8,7 @@
 
 #include "mocapdb/database.h"
 #include "tests/remote/http_fixture_support.h"
+#include "tests/remote/nginx_required.h"
 #include "tests/remote/remote_support.h"
 #include "tests/test_support.h"
 
@@ -36,7 +37,7 @@ class RemoteRead : public ::testing::Test {
     dir_ = nullptr;
   }
   void SetUp() override {
-    if (NginxBinary().empty()) GTEST_SKIP() << "nginx is not installed (scripts/install-deps)";
+    MOCAPDB_SKIP_WITHOUT_NGINX();
     ASSERT_TRUE(nginx_->running()) << nginx_->failure();
   }
   static fs::path Served(const std::string& name) { return *dir_ / "served" / name; }

@@ -12,6 +12,7 @@
 
 #include "mocapdb/database.h"
 #include "tests/remote/http_fixture_support.h"
+#include "tests/remote/nginx_required.h"
 #include "tests/remote/remote_support.h"
 #include "tests/test_support.h"
 
@@ -114,7 +115,7 @@ TEST_F(ServeOverHttp, TheRawRouteServesRangesThatDatabaseOpenReads) {
 }
 
 TEST_F(ServeOverHttp, ServingADatabaseByUrlAnswersAsServingTheFile) {
-  if (NginxBinary().empty()) GTEST_SKIP() << "nginx is not installed (scripts/install-deps)";
+  MOCAPDB_SKIP_WITHOUT_NGINX();
   NginxServer nginx(*dir_ / "served", *dir_ / "nginx");
   ASSERT_TRUE(nginx.running()) << nginx.failure();
   ServeProcess from_file(Local());
