@@ -157,8 +157,7 @@ std::vector<std::string> Catalog::RejectedNewerState() const {
 Result<std::vector<FeaturelessMotion>> LeftOutMotions(const Catalog& catalog) {
   std::vector<FeaturelessMotion> all;
   for (size_t s = 0; s < catalog.shard_count(); ++s) {
-    MOCAPDB_ASSIGN_OR_RETURN(std::vector<FeaturelessMotion> some,
-                             LeftOutMotions(catalog.shard(s)));
+    MOCAPDB_ASSIGN_OR_RETURN(std::vector<FeaturelessMotion> some, LeftOutMotions(catalog.shard(s)));
     std::move(some.begin(), some.end(), std::back_inserter(all));
   }
   std::sort(all.begin(), all.end(),

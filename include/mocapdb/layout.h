@@ -68,7 +68,7 @@ struct Layout {
   AccessMode mode = AccessMode::kFullAccess;
   uint32_t frames_per_block = 0;  // p for kByFrame and kByJointAndFrame; 0 otherwise
   Compression compression = Compression::kNone;
-  int zstd_level = 3;  // used when compression == kZstd
+  int zstd_level = 3;       // used when compression == kZstd
   LossyOptions lossy = {};  // used when compression == kLossy (a stored motion's: the defaults)
 
   bool operator==(const Layout&) const = default;

@@ -56,7 +56,8 @@ class OptionSpelling : public ::testing::Test {
     EXPECT_EQ(result.exit_code, 0) << result.err;
     Json json = ParseJson(result.out);
     auto line = [](const Json& choice) {
-      return choice["key"].get<std::string>() + " " + std::to_string(choice["start_frame"].get<double>()) + ":" +
+      return choice["key"].get<std::string>() + " " +
+             std::to_string(choice["start_frame"].get<double>()) + ":" +
              std::to_string(choice["end_frame"].get<double>()) + " " +
              std::to_string(choice["distance"].get<double>()) + "\n";
     };
