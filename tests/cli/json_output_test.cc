@@ -59,7 +59,8 @@ TEST(JsonOutput, ListHasEveryMotionSortedWithItsShape) {
 }
 
 // One motion's header (spec/cli.md) is the same in `list`, `info DB KEY` and
-// `get`: each only adds its own fields after it (the layout in list and info).
+// `get`: each only adds its own fields after it (the layout and the lossy
+// record in list and info).
 TEST(JsonOutput, ListInfoAndGetShareTheMotionHeader) {
   TempDir dir;
   const std::string db = TwoMotions(dir);
@@ -67,13 +68,15 @@ TEST(JsonOutput, ListInfoAndGetShareTheMotionHeader) {
   const Json info = ParseJson(RunMocapdb({"info", db, "m1", "--json"}).out);
   const Json get = ParseJson(RunMocapdb({"get", db, "m1", "--frames", "2:4", "--json"}).out);
   const Json& listed = list.at("motions").at(1);
-  ASSERT_EQ(listed.size(), 5u) << listed;
+  ASSERT_EQ(listed.size(), 6u) << listed;  // the header, layout and lossy
   for (const Json* shown : {&info, &get}) {
     for (const char* name : {"key", "frame_count", "joint_count", "frame_time"}) {
       EXPECT_EQ(shown->at(name), listed.at(name)) << name << " in " << *shown;
     }
   }
   EXPECT_EQ(info.at("layout"), listed.at("layout"));
+  EXPECT_EQ(info.at("lossy"), listed.at("lossy"));
+  EXPECT_TRUE(listed.at("lossy").is_null()) << "stored exactly";
   EXPECT_FALSE(get.contains("layout")) << "a relayout changes no data get prints";
   EXPECT_EQ(info.at("frame_count"), 80);
   EXPECT_EQ(info.at("translated_joints"), 1);
