@@ -132,7 +132,7 @@ std::vector<std::byte> PoseIndexStore::Encode(const PoseIndex& index, uint64_t s
   Put<uint64_t>(&out, g.levels_at, level_counts);
   Put<uint32_t>(&out, g.order_at, impl.tree.leaf_order.span());
   Put<uint32_t>(&out, g.slot_at, impl.tree.leaf_slot.span());
-  std::memcpy(out.data() + g.strings_at, strings.data(), strings.size());
+  if (!strings.empty()) std::memcpy(out.data() + g.strings_at, strings.data(), strings.size());
   Put<float>(&out, g.rows_at, impl.values.span());
   Put<float>(&out, g.lo64_at, impl.lo64.span());
   Put<float>(&out, g.hi64_at, impl.hi64.span());
@@ -188,7 +188,8 @@ Result<std::unique_ptr<PoseIndex>> PoseIndexStore::Decode(std::span<const std::b
   const Geometry head = Lay(impl->dims, impl->stride, motion_count, impl->rows, strings, {});
   if (head.strings_at + strings > size) return bad(0, "metadata longer than the section");
   std::vector<uint64_t> level_counts(level_count);
-  std::memcpy(level_counts.data(), p + head.levels_at, 8 * level_count);
+  // An index of no rows has no tree levels (and memcpy takes no null pointer).
+  if (level_count > 0) std::memcpy(level_counts.data(), p + head.levels_at, 8 * level_count);
   uint64_t expected_nodes = (impl->rows + 15) / 16;
   for (uint64_t l = 0; l < level_count; ++l) {
     expected_nodes = (expected_nodes + 15) / 16;
