@@ -1,9 +1,13 @@
 #include "catalog/catalog_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
+
+#include "base/input_file.h"
 
 namespace mocapdb {
 namespace {
@@ -79,31 +83,30 @@ Result<std::vector<CatalogEntry>> ParseCatalogText(std::string_view text, const 
 }
 
 Result<std::vector<CatalogEntry>> ReadCatalogFile(const std::string& path) {
-  std::error_code error;
-  const uintmax_t size = std::filesystem::file_size(path, error);
-  if (error) return Status::IOError(path + ": " + error.message());
   // A database (or any large file) given as a catalog is named as what it is not.
   if (!IsCatalogFile(path)) {
     return Status::InvalidArgument(path + ":1: not a catalog: expected '" +
                                    std::string(kCatalogHeader) + "'");
   }
-  if (size > kMaxCatalogBytes) {
-    return Status::InvalidArgument(path + ": a catalog is at most " +
-                                   std::to_string(kMaxCatalogBytes) + " bytes");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::IOError(path + ": cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseCatalogText(text.str(), path);
+  // Regular files only, at most kMaxCatalogBytes (base/input_file.h).
+  MOCAPDB_ASSIGN_OR_RETURN(std::string text, ReadInputFile(path, kMaxCatalogBytes));
+  return ParseCatalogText(text, path);
 }
 
 bool IsCatalogFile(const std::string& path) {
   if (IsUrl(path)) return false;
-  std::ifstream in(path, std::ios::binary);
+  // O_NONBLOCK and a regular file only: a FIFO, a socket or a device is no
+  // catalog, and probing one must not wait for a writer (Database::Open then
+  // refuses it by name).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct stat st;
   char head[kCatalogMagic.size()];
-  if (!in.read(head, sizeof head)) return false;
-  return std::string_view(head, sizeof head) == kCatalogMagic;
+  const bool is_catalog = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) &&
+                          ::pread(fd, head, sizeof head, 0) == static_cast<ssize_t>(sizeof head) &&
+                          std::string_view(head, sizeof head) == kCatalogMagic;
+  ::close(fd);
+  return is_catalog;
 }
 
 }  // namespace mocapdb

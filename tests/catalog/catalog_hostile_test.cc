@@ -2,6 +2,7 @@
 // catalog file and the line, or both files of a key they share; a damaged or
 // missing shard is named, never a crash; `mocapdb shard` overwrites nothing.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -157,6 +158,23 @@ TEST_F(HostileCatalog, ShardOverwritesNothingAndChecksItsArguments) {
                            (dir_ / "none").string()});
   EXPECT_EQ(usage.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir_ / "none"));
+}
+
+// A FIFO is neither a catalog nor a database: a reading command names it
+// and does not wait for a writer (the catalog probe opened it blocking, so
+// `mocapdb list FIFO` hung until ctest's timeout before the fix), whether it
+// is given as the database or listed in a catalog.
+TEST(CatalogPaths, AFifoIsRefusedByNameAndNeverWaitedOn) {
+  TempDir dir;
+  const std::string fifo = (dir / "motions.mocap").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto listed = RunMocapdb({"list", fifo});
+  EXPECT_EQ(listed.exit_code, 1) << listed.err;
+  EXPECT_NE(listed.err.find(fifo + ": not a regular file"), std::string::npos) << listed.err;
+  WriteFileOrDie(dir / "library.catalog", "mocapdb-catalog 1\nmotions.mocap\n");
+  const auto via_catalog = RunMocapdb({"list", (dir / "library.catalog").string()});
+  EXPECT_EQ(via_catalog.exit_code, 1) << via_catalog.err;
+  EXPECT_NE(via_catalog.err.find("not a regular file"), std::string::npos) << via_catalog.err;
 }
 
 }  // namespace
